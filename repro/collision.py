@@ -1,0 +1,95 @@
+"""Collision detection between the arm's links and the obstacle balls, Sec. 3.2.
+
+Each link is a segment (the axis of its enveloping cylinder); each ball is inflated by the
+link radius, so link against ball becomes segment against ball.  The segment P + t (Q - P),
+0 <= t <= 1 (Eqs. 3-4) meets the ball (Eq. 5) where a t^2 + b t + c = 0, and Table 2
+decides from the roots.  Table 2's last row says the segment misses when both roots are
+below 0 *and* both above 1, which no pair satisfies; it is read as *or*.
+
+Everything is batched: ``seg_start``/``seg_end`` have shape (..., 3) and the balls (m,),
+giving verdicts of shape (..., m).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import numpy.typing as npt
+
+Array = npt.NDArray[np.float64]
+
+
+def segment_hits_ball(
+    seg_start: Array, seg_end: Array, centers: Array, radii: Array
+) -> npt.NDArray[np.bool_]:
+    """Table 2: does each segment meet each (already inflated) ball?
+
+    Parameters
+    ----------
+    seg_start, seg_end : ndarray, shape (..., 3)
+        Segment end points, m.
+    centers : ndarray, shape (m, 3)
+        Ball centres, m.
+    radii : ndarray, shape (m,)
+        Ball radii including the link radius, m.
+
+    Returns
+    -------
+    ndarray of bool, shape (..., m)
+    """
+    P = seg_start[..., None, :]
+    d = (seg_end - seg_start)[..., None, :]
+    w = P - centers
+    a = np.sum(d * d, axis=-1)
+    b = 2.0 * np.sum(d * w, axis=-1)
+    c = np.sum(w * w, axis=-1) - radii**2
+    disc = b * b - 4.0 * a * c
+    # Table 2 row 1: no real solution, no collision.
+    real = disc >= 0.0
+    sq = np.sqrt(np.where(real, disc, 0.0))
+    t1 = (-b - sq) / (2.0 * a)
+    t2 = (-b + sq) / (2.0 * a)
+    # Rows 2-5: a root inside [0, 1], or the roots on both sides of it (segment inside).
+    inside1 = (t1 >= 0.0) & (t1 <= 1.0)
+    inside2 = (t2 >= 0.0) & (t2 <= 1.0)
+    straddle = (t1 < 0.0) & (t2 > 1.0)
+    return real & (inside1 | inside2 | straddle)
+
+
+def segment_ball_distance(seg_start: Array, seg_end: Array, centers: Array) -> Array:
+    """Distance from each segment to each ball centre, m, shape (..., m)."""
+    P = seg_start[..., None, :]
+    d = (seg_end - seg_start)[..., None, :]
+    w = centers - P
+    t = np.clip(np.sum(w * d, axis=-1) / np.sum(d * d, axis=-1), 0.0, 1.0)
+    closest = P + t[..., None] * d
+    return np.linalg.norm(centers - closest, axis=-1)
+
+
+def arm_segments(points: Array) -> tuple[Array, Array]:
+    """The three link segments from the arm points of :func:`repro.kinematics.arm_points`.
+
+    Shoulder offset (frame 1 -> frame 2), upper arm (frame 2 -> 3), forearm (frame 3 ->
+    wrist centre).  Input shape (..., 4, 3); output two arrays of shape (..., 3, 3).
+    """
+    return points[..., :-1, :], points[..., 1:, :]
+
+
+def arm_hits_balls(points: Array, centers: Array, radii: Array, link_radius: float) -> Array:
+    """Table 2 for the whole arm: True where any link meets any ball, shape (...)."""
+    if len(radii) == 0:
+        return np.zeros(points.shape[:-2], dtype=bool)
+    start, end = arm_segments(points)
+    hits = segment_hits_ball(start, end, centers, radii + link_radius)
+    return np.any(hits, axis=(-2, -1))
+
+
+def arm_clearance(points: Array, centers: Array, radii: Array, link_radius: float) -> Array:
+    """Signed clearance: smallest distance from the link capsules to the ball surfaces, m.
+
+    Negative when a capsule penetrates a ball.  ``inf`` when there are no balls.
+    """
+    if len(radii) == 0:
+        return np.full(points.shape[:-2], np.inf)
+    start, end = arm_segments(points)
+    dist = segment_ball_distance(start, end, centers) - radii - link_radius
+    return np.min(dist, axis=(-2, -1))

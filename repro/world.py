@@ -1,0 +1,279 @@
+"""Worlds that host the arm and the obstacle balls.
+
+Two backends answer the same questions, so planners run on either and the two cross-check
+each other:
+
+* :class:`AnalyticWorld`: numpy kinematics (Eq. 2) and the Table 2 test, batched.
+* :class:`BulletWorld`: a headless PyBullet client (DIRECT mode) that holds the generated
+  URDF and one sphere body per ball.  It moves the arm only with ``resetJointState`` and
+  answers with ``getLinkState`` and ``getClosestPoints``.  Create it with
+  :func:`bullet_world`, a context manager that disconnects.
+
+Both take joint configurations of shape (6,), (3,), (n, 6) or (n, 3) (missing wrist joints
+are zero) and return per-configuration answers of shape () or (n,).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import tempfile
+from collections.abc import Iterator, Sequence
+from pathlib import Path
+from typing import Protocol
+
+import numpy as np
+import numpy.typing as npt
+
+from .collision import arm_clearance, arm_hits_balls
+from .kinematics import PUMA560, Joints, Robot, _as_batch, arm_points
+from .obstacles import Ball
+from .urdf import DEFAULT_LINK_RADIUS, URDF_PATH, urdf_text
+
+ARM_LINKS = (0, 1, 2)
+"""PyBullet link indices of link1..link3, the links with collision capsules."""
+WRIST_LINK = 3
+"""PyBullet link index of link4, whose frame origin is the wrist centre."""
+
+
+class World(Protocol):
+    """What a planner may ask of a world."""
+
+    balls: tuple[Ball, ...]
+    link_radius: float
+    robot: Robot
+
+    def link_points(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+
+    def in_collision(self, q: npt.ArrayLike) -> npt.NDArray[np.bool_]: ...
+
+    def clearance(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+
+
+def _ball_arrays(balls: Sequence[Ball]) -> tuple[np.ndarray, np.ndarray]:
+    centers = np.array([b.center for b in balls], dtype=float).reshape(-1, 3)
+    radii = np.array([b.radius for b in balls], dtype=float)
+    return centers, radii
+
+
+class AnalyticWorld:
+    """The numpy world: DH kinematics and the Table 2 collision test."""
+
+    name = "analytic"
+
+    def __init__(
+        self,
+        balls: Sequence[Ball],
+        link_radius: float = DEFAULT_LINK_RADIUS,
+        robot: Robot = PUMA560,
+    ) -> None:
+        self.balls = tuple(balls)
+        self.link_radius = float(link_radius)
+        self.robot = robot
+        self.centers, self.radii = _ball_arrays(self.balls)
+
+    def link_points(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Base, shoulder-offset end, elbow and wrist centre, m, shape (..., 4, 3)."""
+        return arm_points(q, self.robot)
+
+    def in_collision(self, q: npt.ArrayLike) -> npt.NDArray[np.bool_]:
+        """Table 2 verdict for each configuration."""
+        return arm_hits_balls(self.link_points(q), self.centers, self.radii, self.link_radius)
+
+    def clearance(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Signed distance from the link capsules to the nearest ball surface, m."""
+        return arm_clearance(self.link_points(q), self.centers, self.radii, self.link_radius)
+
+
+class BulletWorld:
+    """A PyBullet DIRECT client holding the arm and the balls; use :func:`bullet_world`."""
+
+    name = "bullet"
+
+    def __init__(
+        self,
+        balls: Sequence[Ball],
+        link_radius: float = DEFAULT_LINK_RADIUS,
+        robot: Robot = PUMA560,
+    ) -> None:
+        import pybullet
+
+        self._p = pybullet
+        self.balls = tuple(balls)
+        self.link_radius = float(link_radius)
+        self.robot = robot
+        self.client = pybullet.connect(pybullet.DIRECT)
+        cid = self.client
+        with _urdf_file(link_radius) as path:
+            self.arm = pybullet.loadURDF(
+                str(path), basePosition=[0, 0, 0], useFixedBase=True, physicsClientId=cid
+            )
+        self.ball_ids = []
+        for ball in self.balls:
+            shape = pybullet.createCollisionShape(
+                pybullet.GEOM_SPHERE, radius=ball.radius, physicsClientId=cid
+            )
+            visual = pybullet.createVisualShape(
+                pybullet.GEOM_SPHERE,
+                radius=ball.radius,
+                rgbaColor=[0.3, 0.5, 0.9, 0.6],
+                physicsClientId=cid,
+            )
+            body = pybullet.createMultiBody(
+                baseMass=0.0,
+                baseCollisionShapeIndex=shape,
+                baseVisualShapeIndex=visual,
+                basePosition=list(ball.center),
+                physicsClientId=cid,
+            )
+            self.ball_ids.append(body)
+        self.n_joints = pybullet.getNumJoints(self.arm, physicsClientId=cid)
+
+    def close(self) -> None:
+        """Disconnect the client (idempotent)."""
+        if self.client is not None and self._p.isConnected(physicsClientId=self.client):
+            self._p.disconnect(physicsClientId=self.client)
+        self.client = None
+
+    def set_joints(self, q: npt.ArrayLike) -> None:
+        """Move the arm to one configuration by ``resetJointState`` (no physics stepping)."""
+        qb, _ = _as_batch(q, self.n_joints)
+        for j, angle in enumerate(qb[0]):
+            self._p.resetJointState(self.arm, j, float(angle), physicsClientId=self.client)
+
+    def joints(self) -> Joints:
+        """The arm's current joint angles, rad, shape (6,)."""
+        states = self._p.getJointStates(
+            self.arm, list(range(self.n_joints)), physicsClientId=self.client
+        )
+        return np.array([s[0] for s in states])
+
+    def current_link_frames(self) -> npt.NDArray[np.float64]:
+        """The URDF link frames 1..6 of the current configuration, shape (6, 4, 4)."""
+        out = np.zeros((self.n_joints, 4, 4))
+        for j in range(self.n_joints):
+            state = self._p.getLinkState(
+                self.arm, j, computeForwardKinematics=True, physicsClientId=self.client
+            )
+            pos, orn = state[4], state[5]  # the link frame, not the centre of mass
+            rot = np.array(self._p.getMatrixFromQuaternion(orn)).reshape(3, 3)
+            out[j, :3, :3] = rot
+            out[j, :3, 3] = pos
+            out[j, 3, 3] = 1.0
+        return out
+
+    def _for_each(self, q: npt.ArrayLike, read) -> np.ndarray:
+        qb, single = _as_batch(q, self.n_joints)
+        before = self.joints()
+        try:
+            values = []
+            for row in qb:
+                self.set_joints(row)
+                values.append(read())
+        finally:
+            self.set_joints(before)  # queries leave the arm where they found it
+        arr = np.array(values)
+        return arr[0] if single else arr
+
+    def link_frames(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Link frames read back from PyBullet, shape (..., 6, 4, 4)."""
+        return self._for_each(q, self.current_link_frames)
+
+    def link_points(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
+        """Arm points read back from PyBullet, m, shape (..., 4, 3)."""
+
+        def read() -> np.ndarray:
+            pts = [(0.0, 0.0, 0.0)]
+            for j in (*ARM_LINKS[1:], WRIST_LINK):
+                state = self._p.getLinkState(
+                    self.arm, j, computeForwardKinematics=True, physicsClientId=self.client
+                )
+                pts.append(state[4])
+            base = self._p.getLinkState(
+                self.arm, 0, computeForwardKinematics=True, physicsClientId=self.client
+            )
+            pts[0] = base[4]
+            return np.array(pts)
+
+        return self._for_each(q, read)
+
+    def _current_clearance(self, max_distance: float) -> float:
+        best = np.inf
+        for body in self.ball_ids:
+            pts = self._p.getClosestPoints(
+                self.arm, body, distance=max_distance, physicsClientId=self.client
+            )
+            for p in pts:
+                best = min(best, p[8])
+        return best
+
+    def in_collision(self, q: npt.ArrayLike) -> npt.NDArray[np.bool_]:
+        """Collision verdict from ``getClosestPoints`` (any capsule within 0 of a ball)."""
+        return self._for_each(q, lambda: self._current_clearance(0.0) < 0.0)
+
+    def clearance(self, q: npt.ArrayLike, max_distance: float = 10.0) -> npt.NDArray[np.float64]:
+        """Signed capsule-to-ball distance from ``getClosestPoints``, m (inf beyond max)."""
+        return self._for_each(q, lambda: self._current_clearance(max_distance))
+
+    def render(self, width: int = 640, height: int = 480, **camera) -> np.ndarray:
+        """An RGB image of the current scene from PyBullet's TinyRenderer, shape (h, w, 3)."""
+        p = self._p
+        view = p.computeViewMatrixFromYawPitchRoll(
+            cameraTargetPosition=camera.get("target", [0.3, 0.0, 0.0]),
+            distance=camera.get("distance", 2.0),
+            yaw=camera.get("yaw", 50.0),
+            pitch=camera.get("pitch", -25.0),
+            roll=0.0,
+            upAxisIndex=2,
+            physicsClientId=self.client,
+        )
+        proj = p.computeProjectionMatrixFOV(
+            fov=45.0, aspect=width / height, nearVal=0.05, farVal=10.0, physicsClientId=self.client
+        )
+        img = p.getCameraImage(
+            width,
+            height,
+            viewMatrix=view,
+            projectionMatrix=proj,
+            renderer=p.ER_TINY_RENDERER,
+            physicsClientId=self.client,
+        )
+        rgba = np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))
+        return rgba[:, :, :3]
+
+
+@contextlib.contextmanager
+def _urdf_file(link_radius: float) -> Iterator[Path]:
+    """The committed URDF for the default link radius, else a generated temporary one."""
+    if link_radius == DEFAULT_LINK_RADIUS and URDF_PATH.is_file():
+        yield URDF_PATH
+        return
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "puma560.urdf"
+        path.write_text(urdf_text(link_radius=link_radius))
+        yield path
+
+
+@contextlib.contextmanager
+def bullet_world(
+    balls: Sequence[Ball], link_radius: float = DEFAULT_LINK_RADIUS, robot: Robot = PUMA560
+) -> Iterator[BulletWorld]:
+    """Open a :class:`BulletWorld` and disconnect it on exit."""
+    world = BulletWorld(balls, link_radius, robot)
+    try:
+        yield world
+    finally:
+        world.close()
+
+
+@contextlib.contextmanager
+def open_world(
+    backend: str, balls: Sequence[Ball], link_radius: float = DEFAULT_LINK_RADIUS
+) -> Iterator[World]:
+    """Either backend by name, ``"bullet"`` or ``"analytic"``, as a context manager."""
+    if backend == "bullet":
+        with bullet_world(balls, link_radius) as world:
+            yield world
+    elif backend == "analytic":
+        yield AnalyticWorld(balls, link_radius)
+    else:
+        raise ValueError(f"unknown backend {backend!r}; use 'bullet' or 'analytic'")
