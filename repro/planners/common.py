@@ -1,0 +1,262 @@
+"""Pieces both planners share: the neighbour search of Sec. 4.3 steps (4)-(7), the field,
+the dense motion check, and the result record with the metrics of Eqs. (18)-(21)."""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from ..kinematics import PUMA560, Robot, wrist_centre
+from ..obstacles import Ball
+from ..params import PlannerParams
+from ..potential import influence_distances
+
+Array = npt.NDArray[np.float64]
+
+OFFSETS = np.array(list(itertools.product((-1.0, 0.0, 1.0), repeat=3)))
+"""Sec. 4.3 step (4): the 27 combinations of (theta_i - lambda, theta_i, theta_i + lambda),
+as multiples of lambda, shape (27, 3).  Index 13 is the current configuration."""
+
+FORCE_DIGITS = 12
+"""|F| is compared after rounding to this many significant digits, and ties go to the
+lower candidate index, so that a difference in the last bits cannot flip a choice."""
+
+
+class Field:
+    """The obstacles as the potential sees them: balls plus any invisible obstacle, with
+    their influence distances rho0_i = b r_i (Sec. 4.2.2)."""
+
+    def __init__(self, balls: tuple[Ball, ...], params: PlannerParams, invisible: Ball | None):
+        extra = (invisible,) if invisible is not None else ()
+        every = tuple(balls) + extra
+        self.centers = np.array([b.center for b in every], dtype=float).reshape(-1, 3)
+        self.radii = np.array([b.radius for b in every], dtype=float)
+        self.rho0 = influence_distances(self.radii, params.b)
+        self.k_att = params.k_att
+        self.eta = params.eta
+        # plain-float copies for the one-point-at-a-time path of Sec. 4.2.1
+        self._py = [
+            (float(c[0]), float(c[1]), float(c[2]), float(r), float(r0))
+            for c, r, r0 in zip(self.centers, self.radii, self.rho0, strict=True)
+        ]
+
+    def forces(self, X: Array, Xg: Array) -> Array:
+        """Resultant force vectors at points X (n, 3) for target Xg (3,), Eq. (16)."""
+        F = self.k_att * (Xg - X)
+        if len(self.radii):
+            diff = X[:, None, :] - self.centers
+            dist = np.sqrt(np.einsum("nmk,nmk->nm", diff, diff))
+            rho = np.maximum(np.abs(dist - self.radii), 1e-12)
+            mag = np.where(rho <= self.rho0, self.eta * (1.0 / rho - 1.0 / self.rho0) / rho**2, 0.0)
+            F = F + np.einsum("nm,nmk->nk", mag / np.maximum(dist, 1e-12), diff)
+        return F
+
+    def force_py(self, x: float, y: float, z: float, g: tuple[float, float, float]):
+        """The same resultant at one point in plain floats (fast for one point)."""
+        k = self.k_att
+        fx, fy, fz = k * (g[0] - x), k * (g[1] - y), k * (g[2] - z)
+        eta = self.eta
+        for cx, cy, cz, r, r0 in self._py:
+            dx, dy, dz = x - cx, y - cy, z - cz
+            dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+            rho = max(abs(dist - r), 1e-12)
+            if rho <= r0:
+                mag = eta * (1.0 / rho - 1.0 / r0) / (rho * rho) / max(dist, 1e-12)
+                fx += mag * dx
+                fy += mag * dy
+                fz += mag * dz
+        return fx, fy, fz
+
+
+def select(
+    F: Array, X: Array, x_now: Array, rule: str, l: float
+) -> npt.NDArray[np.intp]:
+    """Sec. 4.3 step (7): candidate indices in order of preference.
+
+    ``min_force``: smallest |F| at the candidate's end point (the literal step 7).
+    ``eq17``: nearest to the point of Eq. (17) taken from the current end with the force at
+    the current end, ``F[-1]`` being that force.
+    """
+    if rule == "min_force":
+        key = np.sqrt(np.einsum("nk,nk->n", F[:-1], F[:-1]))
+    else:
+        f_now = F[-1]
+        norm = math.sqrt(float(f_now @ f_now))
+        target = x_now + (l * f_now / norm if norm > 1e-12 else 0.0)
+        d = X - target
+        key = np.einsum("nk,nk->n", d, d)
+    scale = np.max(np.abs(key)) if len(key) else 1.0
+    scale = 10.0 ** (math.floor(math.log10(scale)) if scale > 0 else 0)
+    rounded = np.round(key / scale, FORCE_DIGITS)
+    return np.lexsort((np.arange(len(key)), rounded))
+
+
+def motion_steps(qa: Array, qb: Array, max_joint_step: float) -> Array:
+    """Configurations from qa to qb (exclusive of qa, inclusive of qb), at most
+    ``max_joint_step`` apart in every joint, shape (n, len(qa))."""
+    n = max(1, math.ceil(float(np.max(np.abs(qb - qa))) / max_joint_step - 1e-9))
+    s = np.arange(1, n + 1)[:, None] / n
+    return qa + s * (qb - qa)
+
+
+def motion_free(world, qa: Array, qb: Array, max_joint_step: float) -> bool:
+    """True when the straight joint-space motion qa -> qb stays out of collision."""
+    return not bool(np.any(world.in_collision(motion_steps(qa, qb, max_joint_step))))
+
+
+@dataclass
+class Trace:
+    """The path as it is executed: joints (3 arm joints) and wrist-centre points."""
+
+    robot: Robot = PUMA560
+    joints: list[Array] = field(default_factory=list)
+    points: list[Array] = field(default_factory=list)
+
+    def add(self, q: Array, x: Array | None = None) -> None:
+        self.joints.append(np.array(q, dtype=float))
+        self.points.append(wrist_centre(q, self.robot) if x is None else np.array(x, dtype=float))
+
+    def repeats(self, x: Array, tol: float) -> bool:
+        """Sec. 4.3 step (9): is x within tol of a position passed before?"""
+        pts = np.asarray(self.points)
+        d2 = np.einsum("nk,nk->n", pts - x, pts - x)
+        return bool(np.any(d2 <= tol * tol))
+
+
+@dataclass
+class PlanResult:
+    """What a planner returns.  ``joints`` (s_sum + 1, 6) rad and ``end_points``
+    (s_sum + 1, 3) m start with the start configuration."""
+
+    success: bool
+    reason: str
+    planner: str
+    seed: int
+    backend: str
+    scenario: str
+    joints: Array
+    end_points: Array
+    extreme_points: list[int]
+    params: PlannerParams
+    warnings: list[str] = field(default_factory=list)
+    final_distance: float = float("nan")
+    timing: dict[str, float] = field(default_factory=dict)
+
+    @property
+    def s_sum(self) -> int:
+        """Steps executed (Sec. 5)."""
+        return len(self.joints) - 1
+
+    @property
+    def dtheta_sum(self) -> float:
+        """Eqs. (18)-(19): summed absolute changes of joints 1-3, rad."""
+        return float(np.sum(np.abs(np.diff(self.joints[:, :3], axis=0))))
+
+    @property
+    def dx_sum(self) -> float:
+        """Eqs. (20)-(21): summed end-point displacements, m."""
+        return float(np.sum(np.linalg.norm(np.diff(self.end_points, axis=0), axis=1)))
+
+    def to_json(self) -> dict[str, Any]:
+        """A JSON-ready dict; everything but ``timing`` is a function of the inputs."""
+        return {
+            "success": self.success,
+            "reason": self.reason,
+            "planner": self.planner,
+            "scenario": self.scenario,
+            "seed": self.seed,
+            "backend": self.backend,
+            "s_sum": self.s_sum,
+            "dtheta_sum": self.dtheta_sum,
+            "dx_sum": self.dx_sum,
+            "extreme_points": list(self.extreme_points),
+            "link_radius": self.params.link_radius,
+            "goal_tolerance": self.params.goal_tolerance,
+            "final_distance": self.final_distance,
+            "warnings": list(self.warnings),
+            "params": self.params.as_dict(),
+            "joints": self.joints.tolist(),
+            "end_points": self.end_points.tolist(),
+            "timing": dict(self.timing),
+        }
+
+
+def goal_warnings(balls: tuple[Ball, ...], goal: Array, params: PlannerParams) -> list[str]:
+    """Sec. 4.2.2 check: a goal inside an influence zone is no longer the potential's minimum."""
+    out = []
+    for i, b in enumerate(balls):
+        gap = float(np.linalg.norm(goal - b.c)) - b.radius
+        rho0 = params.b * b.radius
+        if gap <= rho0:
+            out.append(
+                f"goal lies inside the influence zone of ball {i} ({gap:.3f} m from its surface, "
+                f"rho0 = b*r = {rho0:.3f} m): the goal is not the potential's minimum there"
+            )
+    return out
+
+
+class NeighbourSearch:
+    """Sec. 4.3 steps (4)-(7) on a world: the 27 neighbours of the arm joints, those within
+    the limits and out of collision, ranked by the force at their end points."""
+
+    def __init__(self, world, field_: Field, params: PlannerParams, robot: Robot = PUMA560):
+        self.world = world
+        self.field = field_
+        self.params = params
+        self.robot = robot
+        self.offsets = params.step * OFFSETS
+        self.lower = robot.lower[:3]
+        self.upper = robot.upper[:3]
+        self.dense = params.step / 10.0
+
+    def best(self, T: Array, x_now: Array, Xg: Array) -> tuple[Array, Array] | None:
+        """The chosen neighbour (joints (3,), end point (3,)), or None when none is valid.
+
+        Candidates are ranked by the selection rule; the first whose motion from T is free
+        when checked every lambda/10 is taken, so no step passes through an obstacle.
+        """
+        cand = T + self.offsets
+        ok = np.all((cand >= self.lower) & (cand <= self.upper), axis=1)
+        cand = cand[ok]
+        if len(cand) == 0:
+            return None
+        free = ~np.asarray(self.world.in_collision(cand), dtype=bool).reshape(-1)
+        cand = cand[free]
+        if len(cand) == 0:
+            return None
+        X = wrist_centre(cand, self.robot)
+        F = self.field.forces(np.vstack([X, x_now]), Xg)
+        for i in select(F, X, x_now, self.params.selection, self.params.vt_point_step):
+            q = cand[i]
+            if np.array_equal(q, T) or motion_free(self.world, T, q, self.dense):
+                return q, X[i]
+        return None
+
+
+def finish(
+    trace: Trace, success: bool, reason: str, planner: str, seed: int, world, scenario: str,
+    goal: Array, extreme: list[int], params: PlannerParams, warnings: list[str],
+) -> PlanResult:
+    """Package a trace as a :class:`PlanResult` (wrist joints appended as zeros)."""
+    q = np.asarray(trace.joints)
+    joints = np.concatenate([q, np.zeros((len(q), 3))], axis=1)
+    pts = np.asarray(trace.points)
+    return PlanResult(
+        success=success,
+        reason=reason,
+        planner=planner,
+        seed=seed,
+        backend=getattr(world, "name", type(world).__name__),
+        scenario=scenario,
+        joints=joints,
+        end_points=pts,
+        extreme_points=extreme,
+        params=params,
+        warnings=warnings,
+        final_distance=float(np.linalg.norm(pts[-1] - goal)),
+    )
