@@ -39,6 +39,30 @@ def _cmd_urdf(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_plan(args: argparse.Namespace) -> int:
+    from .experiments import run_plan
+    from .io import write_json_atomic
+    from .params import parse_set_option
+    from .scenario import load_scenario
+
+    scenario = load_scenario(args.scenario)
+    overrides = parse_set_option(args.set or [])
+    result = run_plan(scenario, args.planner, args.seed, args.backend, overrides)
+    for w in result.warnings:
+        print(f"repro: warning: {w}", file=sys.stderr)
+    if args.out:
+        write_json_atomic(args.out, result.to_json())
+    status = "reached the goal" if result.success else f"FAILED: {result.reason}"
+    print(
+        f"{scenario.name} {result.planner} seed {result.seed} ({result.backend}): {status}; "
+        f"s_sum {result.s_sum}, dtheta_sum {result.dtheta_sum:.4f} rad, "
+        f"dx_sum {result.dx_sum:.4f} m, extreme points {result.extreme_points or 'none'}, "
+        f"final distance {result.final_distance:.4f} m, {result.timing['plan_s'] * 1e3:.1f} ms",
+        file=sys.stderr,
+    )
+    return 0 if result.success else 1
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     from .urdf import DEFAULT_LINK_RADIUS
@@ -58,6 +82,41 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("scenario", metavar="SCENARIO", help="TOML file or built-in scenario name")
     p.set_defaults(func=_cmd_check)
+
+    p = sub.add_parser(
+        "plan",
+        help="plan a path with the improved planner or the baseline",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Plan a path for SCENARIO and print a one-line summary on stderr.\n\n"
+        "  improved  the paper's method (Sec. 4.2-4.3): dynamic virtual target, variable\n"
+        "            rho0, invisible obstacle, BQGA + RRT extreme-point jump-out\n"
+        "  baseline  the commonly used APF+RRT method (Sec. 5.3)\n\n"
+        "Exit 0 when the goal is reached, 1 when planning failed (the result is still\n"
+        "written), 2 for bad input.  Parameters (see repro/params.py and REPORT.md) can be\n"
+        "overridden with --set, e.g. --set b=1.2 --set selection=eq17.",
+    )
+    p.add_argument("scenario", metavar="SCENARIO", help="TOML file or built-in scenario name")
+    p.add_argument(
+        "--planner",
+        choices=("improved", "baseline"),
+        default="improved",
+        help="which method (default improved)",
+    )
+    p.add_argument("--seed", type=int, default=0, help="seed of the planner's rng (default 0)")
+    p.add_argument(
+        "--backend",
+        choices=("bullet", "analytic"),
+        default="bullet",
+        help="collision world: PyBullet DIRECT (default) or the numpy one",
+    )
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a planner parameter (repeatable)",
+    )
+    p.add_argument("--out", metavar="FILE.json", help="write the full result as JSON")
+    p.set_defaults(func=_cmd_plan)
 
     p = sub.add_parser(
         "urdf",

@@ -35,6 +35,28 @@ WRIST_LINK = 3
 """PyBullet link index of link4, whose frame origin is the wrist centre."""
 
 
+def _import_pybullet():
+    """Import pybullet without its build-time banner on stdout."""
+    import ctypes
+    import os
+    import sys
+
+    if "pybullet" in sys.modules:
+        return sys.modules["pybullet"]
+    sys.stdout.flush()
+    saved = os.dup(1)
+    try:
+        with open(os.devnull, "w") as null:
+            os.dup2(null.fileno(), 1)
+            import pybullet
+
+            ctypes.CDLL(None).fflush(None)  # the banner sits in C's stdout buffer
+    finally:
+        os.dup2(saved, 1)
+        os.close(saved)
+    return pybullet
+
+
 class World(Protocol):
     """What a planner may ask of a world."""
 
@@ -95,8 +117,7 @@ class BulletWorld:
         link_radius: float = DEFAULT_LINK_RADIUS,
         robot: Robot = PUMA560,
     ) -> None:
-        import pybullet
-
+        pybullet = _import_pybullet()
         self._p = pybullet
         self.balls = tuple(balls)
         self.link_radius = float(link_radius)

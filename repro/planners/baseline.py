@@ -56,9 +56,7 @@ def plan_baseline(
         if trace_steps(trace) >= params.max_steps:
             reason = f"step budget of {params.max_steps} spent"
             break
-        if x_vt is not None and (
-            np.linalg.norm(x - x_vt) <= params.baseline_vt_tolerance
-        ):
+        if x_vt is not None and (np.linalg.norm(x - x_vt) <= params.baseline_vt_tolerance):
             x_vt = None  # virtual target reached: head for the goal again
         Xg = goal if x_vt is None else x_vt
         choice = search.best(T, x, Xg)

@@ -73,9 +73,7 @@ class Field:
         return fx, fy, fz
 
 
-def select(
-    F: Array, X: Array, x_now: Array, rule: str, l: float
-) -> npt.NDArray[np.intp]:
+def select(F: Array, X: Array, x_now: Array, rule: str, l: float) -> npt.NDArray[np.intp]:
     """Sec. 4.3 step (7): candidate indices in order of preference.
 
     ``min_force``: smallest |F| at the candidate's end point (the literal step 7).
@@ -239,8 +237,17 @@ class NeighbourSearch:
 
 
 def finish(
-    trace: Trace, success: bool, reason: str, planner: str, seed: int, world, scenario: str,
-    goal: Array, extreme: list[int], params: PlannerParams, warnings: list[str],
+    trace: Trace,
+    success: bool,
+    reason: str,
+    planner: str,
+    seed: int,
+    world,
+    scenario: str,
+    goal: Array,
+    extreme: list[int],
+    params: PlannerParams,
+    warnings: list[str],
 ) -> PlanResult:
     """Package a trace as a :class:`PlanResult` (wrist joints appended as zeros)."""
     q = np.asarray(trace.joints)

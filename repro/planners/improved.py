@@ -22,7 +22,6 @@ import time
 
 import numpy as np
 
-from ..collision import segment_hits_ball  # noqa: F401  (documented dependency of rrt)
 from ..kinematics import PUMA560, Robot, within_limits, wrist_centre
 from ..obstacles import Ball
 from ..params import PlannerParams

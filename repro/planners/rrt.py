@@ -71,7 +71,10 @@ def grow_tree(
         vec = q_rand - nodes[near]
         dist = float(np.linalg.norm(vec))
         q_new = q_rand if dist < step else nodes[near] + step * vec / dist
-        if len(inflated_radii) and segment_hits_ball(nodes[near], q_new, centers, inflated_radii).any():
+        if (
+            len(inflated_radii)
+            and segment_hits_ball(nodes[near], q_new, centers, inflated_radii).any()
+        ):
             continue  # step (4): round off q_new
         nodes[k] = q_new
         parents[k] = near
