@@ -36,23 +36,20 @@ def segment_hits_ball(
     -------
     ndarray of bool, shape (..., m)
     """
-    P = seg_start[..., None, :]
-    d = (seg_end - seg_start)[..., None, :]
-    w = P - centers
-    a = np.sum(d * d, axis=-1)
-    b = 2.0 * np.sum(d * w, axis=-1)
-    c = np.sum(w * w, axis=-1) - radii**2
-    disc = b * b - 4.0 * a * c
+    d = seg_end - seg_start
+    w = seg_start[..., None, :] - centers  # (..., m, 3)
+    a = np.einsum("...k,...k->...", d, d)[..., None]
+    half_b = np.einsum("...mk,...k->...m", w, d)  # b / 2
+    c = np.einsum("...mk,...mk->...m", w, w) - radii**2
+    disc = half_b * half_b - a * c  # (b^2 - 4ac) / 4
     # Table 2 row 1: no real solution, no collision.
     real = disc >= 0.0
-    sq = np.sqrt(np.where(real, disc, 0.0))
-    t1 = (-b - sq) / (2.0 * a)
-    t2 = (-b + sq) / (2.0 * a)
-    # Rows 2-5: a root inside [0, 1], or the roots on both sides of it (segment inside).
-    inside1 = (t1 >= 0.0) & (t1 <= 1.0)
-    inside2 = (t2 >= 0.0) & (t2 <= 1.0)
-    straddle = (t1 < 0.0) & (t2 > 1.0)
-    return real & (inside1 | inside2 | straddle)
+    sq = np.sqrt(np.maximum(disc, 0.0))
+    t1 = (-half_b - sq) / a
+    t2 = (-half_b + sq) / a
+    # Rows 2-5 (last row read with "or"): a root in [0, 1], or t1 < 0 < 1 < t2 (the segment
+    # lies inside the ball).  With t1 <= t2 that is exactly: t1 <= 1 and t2 >= 0.
+    return real & (t1 <= 1.0) & (t2 >= 0.0)
 
 
 def segment_ball_distance(seg_start: Array, seg_end: Array, centers: Array) -> Array:

@@ -8,6 +8,7 @@ Units: metres and radians throughout; Table 1 gives angles in degrees and length
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -132,16 +133,54 @@ def link_frames(q: npt.ArrayLike, robot: Robot = PUMA560) -> npt.NDArray[np.floa
 
 
 def arm_points(q: npt.ArrayLike, robot: Robot = PUMA560) -> Point:
-    """The four points that carry the arm: base (frame 1), shoulder offset end (frame 2),
+    """The four points that carry the arm: base (frame 1), shoulder-offset end (frame 2),
     elbow (frame 3) and wrist centre (frame 4 = 5 = 6).
 
-    Only the first three joints move them.  Returns shape (4, 3) or (n, 4, 3), m.
+    Only the first three joints move them.  Eq. (2) multiplied out for Table 1's structure
+    (alpha = 0, -90, 0, -90 deg; a1 = d3 = 0): in the arm plane of joint 1 the elbow sits at
+    (r, z) = (a2 c2, -a2 s2) and the wrist at (a2 c2 + a3 c23 - d4 s23,
+    -a2 s2 - a3 s23 - d4 c23), offset sideways by d2; joint 1 turns that plane about z.
+    Tested against :func:`link_frames` and against PyBullet.  Returns shape (4, 3) or
+    (n, 4, 3), m.
     """
-    qb, single = _as_batch(q, len(robot.links))
+    q = np.asarray(q, dtype=float)
+    single = q.ndim == 1
+    q = np.atleast_2d(q)
+    if not _is_puma_structure(robot):
+        return _arm_points_generic(q, robot, single)
+    a2, a3, d2, d4 = robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d
+    ang = np.empty((q.shape[0], 3))
+    ang[:, :2] = q[:, :2]
+    ang[:, 2] = q[:, 1] + q[:, 2]
+    c, s = np.cos(ang), np.sin(ang)  # columns: joint 1, joint 2, joints 2 + 3
+    pts = np.zeros((q.shape[0], 4, 3))
+    # (r, z) in the arm plane for frame 2, the elbow and the wrist centre
+    r = np.zeros((q.shape[0], 3))
+    r[:, 1] = a2 * c[:, 1]
+    r[:, 2] = r[:, 1] + a3 * c[:, 2] - d4 * s[:, 2]
+    pts[:, 2, 2] = -a2 * s[:, 1]
+    pts[:, 3, 2] = pts[:, 2, 2] - a3 * s[:, 2] - d4 * c[:, 2]
+    pts[:, 1:, 0] = c[:, :1] * r - s[:, :1] * d2
+    pts[:, 1:, 1] = s[:, :1] * r + c[:, :1] * d2
+    return pts[0] if single else pts
+
+
+@functools.lru_cache(maxsize=8)
+def _is_puma_structure(robot: Robot) -> bool:
+    L = robot.links
+    return (
+        np.allclose(
+            [L[0].alpha, L[1].alpha, L[2].alpha, L[3].alpha], [0, -np.pi / 2, 0, -np.pi / 2]
+        )
+        and L[0].a == L[1].a == L[0].d == L[2].d == 0.0
+    )
+
+
+def _arm_points_generic(qb: np.ndarray, robot: Robot, single: bool) -> Point:
+    qb, _ = _as_batch(qb, len(robot.links))
     frames = link_frames(qb[:, :3], robot)  # wrist joints do not move frames 1-4
     pts = np.empty((qb.shape[0], 4, 3))
     pts[:, :3] = frames[:, :3, :3, 3]
-    # frame 4's origin in frame 3: Eq. (1) with theta_4 = anything (the origin does not rotate)
     l4 = robot.links[3]
     p4_in_3 = np.array([l4.a, -l4.d * np.sin(l4.alpha), l4.d * np.cos(l4.alpha), 1.0])
     pts[:, 3] = (frames[:, 2] @ p4_in_3)[:, :3]

@@ -66,7 +66,7 @@ class World(Protocol):
 
     def link_points(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
 
-    def in_collision(self, q: npt.ArrayLike) -> npt.NDArray[np.bool_]: ...
+    def in_collision(self, q: npt.ArrayLike, points=None) -> npt.NDArray[np.bool_]: ...
 
     def clearance(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
 
@@ -97,9 +97,12 @@ class AnalyticWorld:
         """Base, shoulder-offset end, elbow and wrist centre, m, shape (..., 4, 3)."""
         return arm_points(q, self.robot)
 
-    def in_collision(self, q: npt.ArrayLike) -> npt.NDArray[np.bool_]:
-        """Table 2 verdict for each configuration."""
-        return arm_hits_balls(self.link_points(q), self.centers, self.radii, self.link_radius)
+    def in_collision(
+        self, q: npt.ArrayLike, points: npt.NDArray[np.float64] | None = None
+    ) -> npt.NDArray[np.bool_]:
+        """Table 2 verdict for each configuration (``points``: its arm points, if known)."""
+        pts = self.link_points(q) if points is None else points
+        return arm_hits_balls(pts, self.centers, self.radii, self.link_radius)
 
     def clearance(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Signed distance from the link capsules to the nearest ball surface, m."""
@@ -227,8 +230,10 @@ class BulletWorld:
                 best = min(best, p[8])
         return best
 
-    def in_collision(self, q: npt.ArrayLike) -> npt.NDArray[np.bool_]:
-        """Collision verdict from ``getClosestPoints`` (any capsule within 0 of a ball)."""
+    def in_collision(self, q: npt.ArrayLike, points=None) -> npt.NDArray[np.bool_]:
+        """Collision verdict from ``getClosestPoints`` (any capsule within 0 of a ball).
+
+        ``points`` is accepted for interface parity and ignored: PyBullet poses the arm."""
         return self._for_each(q, lambda: self._current_clearance(0.0) < 0.0)
 
     def clearance(self, q: npt.ArrayLike, max_distance: float = 10.0) -> npt.NDArray[np.float64]:

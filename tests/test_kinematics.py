@@ -60,3 +60,11 @@ def test_within_limits():
     assert within_limits(np.zeros(6))
     assert not within_limits([np.deg2rad(161), 0, 0, 0, 0, 0])
     assert list(within_limits(np.array([PUMA560.lower, PUMA560.upper]))) == [True, True]
+
+
+def test_closed_form_arm_points_equal_the_dh_product(rng):
+    from repro.kinematics import _arm_points_generic
+
+    q = random_joints(rng, 100)
+    assert_allclose(arm_points(q), _arm_points_generic(q, PUMA560, False), atol=1e-14)
+    assert_allclose(arm_points(q)[:, 1:3], link_frames(q)[:, 1:3, :3, 3], atol=1e-14)

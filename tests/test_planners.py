@@ -149,7 +149,7 @@ def test_budgets_end_a_plan(s52):
 
 def test_no_valid_candidate_is_reported():
     class Walled(AnalyticWorld):
-        def in_collision(self, q):
+        def in_collision(self, q, points=None):
             return np.ones(len(np.atleast_2d(q)), dtype=bool)
 
     r = PLANNERS["improved"](Walled([]), (0.3, -0.15, 0.72))
@@ -158,7 +158,7 @@ def test_no_valid_candidate_is_reported():
 
 def test_trapped_arm_spends_its_jumpout_budget():
     class Caged(AnalyticWorld):  # only the start configuration is free
-        def in_collision(self, q):
+        def in_collision(self, q, points=None):
             return np.any(np.abs(np.atleast_2d(q)[:, :3]) > 1e-12, axis=1)
 
     r = PLANNERS["improved"](Caged([]), (0.3, -0.15, 0.72), params=PlannerParams(max_jumpouts=3))

@@ -11,7 +11,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ..kinematics import PUMA560, Robot, wrist_centre
+from ..collision import arm_clearance
+from ..kinematics import PUMA560, Robot, arm_points, wrist_centre
 from ..obstacles import Ball
 from ..params import PlannerParams
 from ..potential import influence_distances
@@ -198,6 +199,15 @@ def goal_warnings(balls: tuple[Ball, ...], goal: Array, params: PlannerParams) -
     return out
 
 
+SWEEP_ARMS = (
+    PUMA560.reach,
+    0.4318 + float(np.hypot(0.02032, 0.43307)),
+    float(np.hypot(0.02032, 0.43307)),
+)
+"""Upper bounds on the distance of any arm point from the axes of joints 1, 2 and 3, m: a
+joint turn of phi moves a point at most phi times that far."""
+
+
 class NeighbourSearch:
     """Sec. 4.3 steps (4)-(7) on a world: the 27 neighbours of the arm joints, those within
     the limits and out of collision, ranked by the force at their end points."""
@@ -211,27 +221,50 @@ class NeighbourSearch:
         self.lower = robot.lower[:3]
         self.upper = robot.upper[:3]
         self.dense = params.step / 10.0
+        self.centers = np.array([b.center for b in world.balls], dtype=float).reshape(-1, 3)
+        self.radii = np.array([b.radius for b in world.balls], dtype=float)
+        self.arms = np.array(SWEEP_ARMS)
+
+    def clearance(self, points: Array) -> Array:
+        """Analytic capsule clearance of arm points (..., 4, 3), m."""
+        return arm_clearance(points, self.centers, self.radii, self.params.link_radius)
+
+    def motion_ok(self, T: Array, q: Array, pts_T: Array, pts_q: Array) -> bool:
+        """Is the straight joint motion T -> q free?  Proven at once when the clearances at
+        both ends exceed the sweep bound sum_i |dq_i| L_i; else checked every lambda/10."""
+        sweep = float(np.abs(q - T) @ self.arms)
+        if float(self.clearance(pts_T)) + float(self.clearance(pts_q)) > sweep:
+            return True
+        return motion_free(self.world, T, q, self.dense)
 
     def best(self, T: Array, x_now: Array, Xg: Array) -> tuple[Array, Array] | None:
         """The chosen neighbour (joints (3,), end point (3,)), or None when none is valid.
 
         Candidates are ranked by the selection rule; the first whose motion from T is free
-        when checked every lambda/10 is taken, so no step passes through an obstacle.
+        is taken, so no step passes through an obstacle.
         """
         cand = T + self.offsets
         ok = np.all((cand >= self.lower) & (cand <= self.upper), axis=1)
-        cand = cand[ok]
-        if len(cand) == 0:
-            return None
-        free = ~np.asarray(self.world.in_collision(cand), dtype=bool).reshape(-1)
-        cand = cand[free]
-        if len(cand) == 0:
-            return None
-        X = wrist_centre(cand, self.robot)
+        if not ok.all():
+            cand = cand[ok]
+            if len(cand) == 0:
+                return None
+        pts = arm_points(cand, self.robot)
+        free = ~np.asarray(self.world.in_collision(cand, pts), dtype=bool).reshape(-1)
+        if not free.all():
+            cand, pts = cand[free], pts[free]
+            if len(cand) == 0:
+                return None
+        X = pts[:, 3]
         F = self.field.forces(np.vstack([X, x_now]), Xg)
+        pts_T = None
         for i in select(F, X, x_now, self.params.selection, self.params.vt_point_step):
             q = cand[i]
-            if np.array_equal(q, T) or motion_free(self.world, T, q, self.dense):
+            if np.array_equal(q, T):
+                return q, X[i]
+            if pts_T is None:
+                pts_T = arm_points(T, self.robot)
+            if self.motion_ok(T, q, pts_T, pts[i]):
                 return q, X[i]
         return None
 
