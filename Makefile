@@ -32,5 +32,8 @@ reproduce: $(STAMP) ## regenerate the paper's results
 	$(BIN)/repro check paper-5.1
 	$(BIN)/repro check paper-5.2
 
+bench: $(STAMP) ## time the hot paths (27-candidate step, whole plans); asserts nothing
+	$(BIN)/python -m repro.bench
+
 clean: ## remove generated results
 	rm -rf results .pytest_cache .ruff_cache

@@ -1,15 +1,20 @@
-"""``make bench``: how long the hot paths take.  Measures, asserts nothing.
+"""``make bench``: how long the hot paths take.  Measures and prints; asserts nothing.
 
-* one 27-candidate evaluation (Sec. 4.3 steps 4-7: limits, collision, forces, ranking) on
-  each backend, at the start of ``paper-5.2``;
+* one 27-candidate evaluation (Sec. 4.3 steps 4-7: kinematics, limits, collision, forces,
+  ranking, motion check of the chosen one), median over the configurations of the
+  ``paper-5.1`` path, on each backend;
 * the median wall-clock time of whole plans for both paper scenarios, both planners and
-  both backends.
+  both backends;
+* where a ``paper-5.1`` plan spends its time (cProfile, cumulative).
 """
 
 from __future__ import annotations
 
 import argparse
+import cProfile
+import io
 import platform
+import pstats
 import statistics
 import sys
 import time
@@ -23,30 +28,35 @@ from .scenario import load_scenario
 from .world import open_world
 
 
-def _median_time(fn, repeat: int) -> float:
+def bench_step(backend: str, repeat: int) -> float:
+    """Median seconds of one neighbour evaluation over the configurations of a 5.1 path."""
+    s = load_scenario("paper-5.1")
+    p = s.params()
+    path = run_plan(s, "improved", 0, "analytic")
+    goal = np.asarray(s.goal)
     times = []
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        times.append(time.perf_counter() - t)
+    with open_world(backend, s.balls, p.link_radius) as world:
+        search = NeighbourSearch(world, Field(s.balls, p, invisible_obstacle(p)), p)
+        for q, x in zip(path.joints[:-1, :3], path.end_points[:-1], strict=True):
+            for _ in range(repeat):
+                search._clear_at = None  # as at a fresh step: nothing cached
+                t = time.perf_counter()
+                search.best(q, x, goal)
+                times.append(time.perf_counter() - t)
     return statistics.median(times)
 
 
-def bench_step(backend: str, repeat: int) -> float:
-    """Median seconds of one neighbour evaluation."""
-    s = load_scenario("paper-5.2")
-    p = s.params()
-    with open_world(backend, s.balls, p.link_radius) as world:
-        search = NeighbourSearch(world, Field(s.balls, p, invisible_obstacle(p)), p)
-        T = np.zeros(3)
-        x = (
-            world.link_points(T)[3]
-            if backend == "analytic"
-            else np.array([0.45212, 0.14909, -0.43307])
-        )
-        goal = np.asarray(s.goal)
-        search.best(T, x, goal)
-        return _median_time(lambda: search.best(T, x, goal), repeat)
+def profile_plan(top: int = 12) -> str:
+    """cProfile of ten paper-5.1 improved plans on the analytic backend, by cumulative time."""
+    s = load_scenario("paper-5.1")
+    prof = cProfile.Profile()
+    prof.enable()
+    for _ in range(10):
+        run_plan(s, "improved", 0, "analytic")
+    prof.disable()
+    out = io.StringIO()
+    pstats.Stats(prof, stream=out).sort_stats("cumulative").print_stats(r"repro", top)
+    return out.getvalue()
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -56,27 +66,31 @@ def main(argv: list[str] | None = None) -> int:
         formatter_class=argparse.RawDescriptionHelpFormatter,
     )
     ap.add_argument("--repeat", type=int, default=15, help="runs per plan measurement")
+    ap.add_argument("--no-profile", action="store_true", help="skip the cProfile breakdown")
     args = ap.parse_args(argv)
     print(
-        f"# repro bench — {platform.processor() or platform.machine()}, "
-        f"python {platform.python_version()}, numpy {np.__version__}"
+        f"# repro bench: {platform.machine()}, {platform.python_version()}, "
+        f"numpy {np.__version__}, {time.strftime('%Y-%m-%d')}"
     )
     print("\n| what | backend | median |\n|---|---|---|")
-    for backend in ("analytic", "bullet"):
-        t = bench_step(backend, 2000 if backend == "analytic" else 300)
-        print(f"| one 27-candidate step | {backend} | {t * 1e6:.1f} µs |")
+    for backend, reps in (("analytic", 20), ("bullet", 3)):
+        t = bench_step(backend, reps)
+        print(f"| one 27-candidate step (paper-5.1 path) | {backend} | {t * 1e6:.1f} µs |")
     for name in ("paper-5.1", "paper-5.2"):
         s = load_scenario(name)
         for planner in ("improved", "baseline"):
             for backend in ("analytic", "bullet"):
+                run_plan(s, planner, 0, backend)  # warm-up
                 times, steps = [], 0
                 for _ in range(args.repeat):
                     r = run_plan(s, planner, 0, backend)
                     times.append(r.timing["plan_s"])
                     steps = r.s_sum
                 med = statistics.median(times)
-                print(f"| {name} {planner} plan ({steps} steps) | {backend} | {med * 1e3:.2f} ms |")
-    sys.stdout.flush()
+                print(f"| {name} {planner} plan, {steps} steps | {backend} | {med * 1e3:.2f} ms |")
+    if not args.no_profile:
+        print("\n## Where a paper-5.1 plan spends its time (10 plans, analytic)\n")
+        print("```\n" + profile_plan().strip() + "\n```")
     return 0
 
 

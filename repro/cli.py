@@ -149,5 +149,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         return 130
 
 
-if __name__ == "__main__":
+def entry() -> None:
+    """The console script: run :func:`main`, then exit quietly with its code."""
     sys.exit(main())
+
+
+if __name__ == "__main__":
+    entry()

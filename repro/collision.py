@@ -54,12 +54,11 @@ def segment_hits_ball(
 
 def segment_ball_distance(seg_start: Array, seg_end: Array, centers: Array) -> Array:
     """Distance from each segment to each ball centre, m, shape (..., m)."""
-    P = seg_start[..., None, :]
     d = (seg_end - seg_start)[..., None, :]
-    w = centers - P
-    t = np.clip(np.sum(w * d, axis=-1) / np.sum(d * d, axis=-1), 0.0, 1.0)
-    closest = P + t[..., None] * d
-    return np.linalg.norm(centers - closest, axis=-1)
+    w = centers - seg_start[..., None, :]
+    t = np.clip((w * d).sum(axis=-1) / (d * d).sum(axis=-1), 0.0, 1.0)
+    gap = w - t[..., None] * d
+    return np.sqrt((gap * gap).sum(axis=-1))
 
 
 def arm_segments(points: Array) -> tuple[Array, Array]:

@@ -9,6 +9,7 @@ Units: metres and radians throughout; Table 1 gives angles in degrees and length
 from __future__ import annotations
 
 import functools
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -197,3 +198,61 @@ def within_limits(q: npt.ArrayLike, robot: Robot = PUMA560, tol: float = 1e-12) 
     qb, single = _as_batch(q, len(robot.links))
     ok = np.all((qb >= robot.lower - tol) & (qb <= robot.upper + tol), axis=1)
     return ok[0] if single else ok
+
+
+class NeighbourKinematics:
+    """Arm points of the 27 neighbours T + lambda * offsets in a handful of numpy calls.
+
+    The neighbours differ from T by 0 or +-lambda per joint, so the cosines and sines of
+    (theta1, theta2, theta2 + theta3) for all of them follow from those of T by angle
+    addition: one (27, 6) x (6, 6) product gives, per candidate, cos and sin of joint 1
+    and the arm-plane coordinates (r, z) of the elbow and the wrist centre (see
+    :func:`arm_points`).  Valid for Table 1's structure only.
+    """
+
+    def __init__(self, offsets: npt.ArrayLike, robot: Robot = PUMA560) -> None:
+        if not _is_puma_structure(robot):
+            raise ValueError("NeighbourKinematics needs the PUMA560 structure of Table 1")
+        d = np.asarray(offsets, dtype=float)
+        self.offsets = d
+        delta = np.stack([d[:, 0], d[:, 1], d[:, 1] + d[:, 2]], axis=1)
+        self.K = np.concatenate([np.cos(delta), np.sin(delta)], axis=1)  # (n, 6)
+        self.a2, self.a3 = robot.links[2].a, robot.links[3].a
+        self.d2, self.d4 = robot.links[1].d, robot.links[3].d
+        self.n = len(d)
+        self._W = np.zeros((6, 8))
+        # the non-zero entries of W, row-major, in the order points() fills them
+        self._slots = np.ravel_multi_index(
+            (
+                [0, 0, 1, 1, 1, 1, 2, 2, 3, 3, 4, 4, 4, 4, 5, 5],
+                [0, 1, 3, 4, 6, 7, 4, 7, 0, 1, 3, 4, 6, 7, 4, 7],
+            ),
+            (6, 8),
+        )
+
+    def points(self, T: npt.ArrayLike) -> Point:
+        """Arm points of the neighbours of T (3 joints), shape (n, 4, 3), m (a new array)."""
+        t1, t2, t23 = float(T[0]), float(T[1]), float(T[1]) + float(T[2])
+        c1, c2, c3 = math.cos(t1), math.cos(t2), math.cos(t23)
+        s1, s2, s3 = math.sin(t1), math.sin(t2), math.sin(t23)
+        a2, a3, d4 = self.a2, self.a3, self.d4
+        # Rows multiply K = [cos d1, cos d2, cos d23, sin d1, sin d2, sin d23].  By angle
+        # addition C_j = c_j cos d_j - s_j sin d_j, S_j = s_j cos d_j + c_j sin d_j, so the
+        # columns are C1, S1, 0, r_elbow = a2 C2, r_wrist = a2 C2 + a3 C23 - d4 S23,
+        # 0, z_elbow = -a2 S2, z_wrist = -a2 S2 - a3 S23 - d4 C23.
+        rw3, zw3 = a3 * c3 - d4 * s3, -a3 * s3 - d4 * c3  # coefficients of cos d23
+        rw6, zw6 = -a3 * s3 - d4 * c3, -a3 * c3 + d4 * s3  # coefficients of sin d23
+        W = self._W
+        W.flat[self._slots] = (
+            c1, s1, a2 * c2, a2 * c2, -a2 * s2, -a2 * s2, rw3, zw3,
+            -s1, c1, -a2 * s2, -a2 * s2, -a2 * c2, -a2 * c2, rw6, zw6,
+        )  # fmt: skip
+        G = self.K @ W
+        C1, S1 = G[:, 0:1], G[:, 1:2]
+        R = G[:, 2:5]  # r of shoulder-offset end (0), elbow, wrist
+        pts = np.empty((self.n, 4, 3))
+        pts[:, 0] = 0.0
+        pts[:, 1:, 0] = C1 * R - self.d2 * S1
+        pts[:, 1:, 1] = S1 * R + self.d2 * C1
+        pts[:, 1:, 2] = G[:, 5:8]
+        return pts

@@ -40,6 +40,8 @@ class PlannerParams:
     """Sec. 4.3 step (8): the end 'reaches the vicinity' of X_g0 within this distance, m."""
     selection: str = "min_force"
     """Sec. 4.3 step (7): 'min_force' (smallest |F|, literal) or 'eq17' (nearest Eq. 17 point)."""
+    eq17_step: float = 0.025
+    """l of Eq. (17) for ``selection = "eq17"``, m (about one step's end displacement)."""
     max_steps: int = 400
     """Budget of executed steps before a plan fails."""
     repeat_tolerance: float = 1e-6
@@ -92,7 +94,7 @@ class PlannerParams:
             if isinstance(v, float) and not math.isfinite(v):
                 raise ReproError(f"{where}: '{f.name}' must be finite, got {v}")
         positive = [
-            "step", "k_att", "eta", "b", "link_radius", "goal_tolerance", "max_steps",
+            "step", "k_att", "eta", "b", "link_radius", "goal_tolerance", "eq17_step", "max_steps",
             "repeat_tolerance", "vt_point_step", "vt_max_points", "invisible_factor",
             "bqga_population", "bqga_generations", "bqga_box", "bqga_rotation", "rrt_step",
             "rrt_iterations", "baseline_vt_tolerance", "baseline_vt_steps",

@@ -35,26 +35,22 @@ WRIST_LINK = 3
 """PyBullet link index of link4, whose frame origin is the wrist centre."""
 
 
-def _import_pybullet():
-    """Import pybullet without its build-time banner on stdout."""
-    import ctypes
+@contextlib.contextmanager
+def _quiet_stderr() -> Iterator[None]:
+    """Point file descriptor 2 at /dev/null for the duration (C-level writes included)."""
     import os
     import sys
 
-    if "pybullet" in sys.modules:
-        return sys.modules["pybullet"]
-    sys.stdout.flush()
-    saved = os.dup(1)
+    sys.stderr.flush()
+    saved = os.dup(2)
+    null = os.open(os.devnull, os.O_WRONLY)
     try:
-        with open(os.devnull, "w") as null:
-            os.dup2(null.fileno(), 1)
-            import pybullet
-
-            ctypes.CDLL(None).fflush(None)  # the banner sits in C's stdout buffer
+        os.dup2(null, 2)
+        yield
     finally:
-        os.dup2(saved, 1)
+        os.dup2(saved, 2)
         os.close(saved)
-    return pybullet
+        os.close(null)
 
 
 class World(Protocol):
@@ -120,12 +116,14 @@ class BulletWorld:
         link_radius: float = DEFAULT_LINK_RADIUS,
         robot: Robot = PUMA560,
     ) -> None:
-        pybullet = _import_pybullet()
+        with _quiet_stderr():  # pybullet writes a build banner when first imported
+            import pybullet
+
+            self.client = pybullet.connect(pybullet.DIRECT)
         self._p = pybullet
         self.balls = tuple(balls)
         self.link_radius = float(link_radius)
         self.robot = robot
-        self.client = pybullet.connect(pybullet.DIRECT)
         cid = self.client
         with _urdf_file(link_radius) as path:
             self.arm = pybullet.loadURDF(

@@ -12,7 +12,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..collision import arm_clearance
-from ..kinematics import PUMA560, Robot, arm_points, wrist_centre
+from ..kinematics import PUMA560, NeighbourKinematics, Robot, wrist_centre
 from ..obstacles import Ball
 from ..params import PlannerParams
 from ..potential import influence_distances
@@ -22,6 +22,7 @@ Array = npt.NDArray[np.float64]
 OFFSETS = np.array(list(itertools.product((-1.0, 0.0, 1.0), repeat=3)))
 """Sec. 4.3 step (4): the 27 combinations of (theta_i - lambda, theta_i, theta_i + lambda),
 as multiples of lambda, shape (27, 3).  Index 13 is the current configuration."""
+CURRENT = 13
 
 FORCE_DIGITS = 12
 """|F| is compared after rounding to this many significant digits, and ties go to the
@@ -38,6 +39,7 @@ class Field:
         self.centers = np.array([b.center for b in every], dtype=float).reshape(-1, 3)
         self.radii = np.array([b.radius for b in every], dtype=float)
         self.rho0 = influence_distances(self.radii, params.b)
+        self.inv_rho0 = 1.0 / self.rho0
         self.k_att = params.k_att
         self.eta = params.eta
         # plain-float copies for the one-point-at-a-time path of Sec. 4.2.1
@@ -50,11 +52,12 @@ class Field:
         """Resultant force vectors at points X (n, 3) for target Xg (3,), Eq. (16)."""
         F = self.k_att * (Xg - X)
         if len(self.radii):
-            diff = X[:, None, :] - self.centers
-            dist = np.sqrt(np.einsum("nmk,nmk->nm", diff, diff))
+            diff = X[:, None, :] - self.centers  # (n, m, 3)
+            dist = np.sqrt((diff * diff).sum(axis=2))
             rho = np.maximum(np.abs(dist - self.radii), 1e-12)
-            mag = np.where(rho <= self.rho0, self.eta * (1.0 / rho - 1.0 / self.rho0) / rho**2, 0.0)
-            F = F + np.einsum("nm,nmk->nk", mag / np.maximum(dist, 1e-12), diff)
+            w = (self.eta * (1.0 / rho - self.inv_rho0) / (rho * rho)) / np.maximum(dist, 1e-12)
+            w[rho > self.rho0] = 0.0
+            F += (w[:, None, :] @ diff)[:, 0, :]
         return F
 
     def force_py(self, x: float, y: float, z: float, g: tuple[float, float, float]):
@@ -74,25 +77,28 @@ class Field:
         return fx, fy, fz
 
 
-def select(F: Array, X: Array, x_now: Array, rule: str, l: float) -> npt.NDArray[np.intp]:
-    """Sec. 4.3 step (7): candidate indices in order of preference.
+def select(
+    field_: Field, X: Array, x_now: Array, Xg: Array, rule: str, l: float
+) -> npt.NDArray[np.intp]:
+    """Sec. 4.3 step (7): indices of the candidate end points X (n, 3) in order of preference.
 
     ``min_force``: smallest |F| at the candidate's end point (the literal step 7).
-    ``eq17``: nearest to the point of Eq. (17) taken from the current end with the force at
-    the current end, ``F[-1]`` being that force.
+    ``eq17``: nearest to the point of Eq. (17), x_now + l F/|F| with F at the current end.
+    Keys are rounded to :data:`FORCE_DIGITS` significant digits and ties go to the lower
+    index, so that last-bit differences cannot flip a choice.
     """
     if rule == "min_force":
-        key = np.sqrt(np.einsum("nk,nk->n", F[:-1], F[:-1]))
+        F = field_.forces(X, Xg)
+        key = (F * F).sum(axis=1)
     else:
-        f_now = F[-1]
+        f_now = field_.forces(x_now[None, :], Xg)[0]
         norm = math.sqrt(float(f_now @ f_now))
         target = x_now + (l * f_now / norm if norm > 1e-12 else 0.0)
         d = X - target
-        key = np.einsum("nk,nk->n", d, d)
-    scale = np.max(np.abs(key)) if len(key) else 1.0
-    scale = 10.0 ** (math.floor(math.log10(scale)) if scale > 0 else 0)
-    rounded = np.round(key / scale, FORCE_DIGITS)
-    return np.lexsort((np.arange(len(key)), rounded))
+        key = (d * d).sum(axis=1)
+    top = float(key.max())
+    scale = 10.0 ** math.floor(math.log10(top)) if top > 0 else 1.0
+    return np.argsort(np.round(key / scale, FORCE_DIGITS), kind="stable")
 
 
 def motion_steps(qa: Array, qb: Array, max_joint_step: float) -> Array:
@@ -108,23 +114,28 @@ def motion_free(world, qa: Array, qb: Array, max_joint_step: float) -> bool:
     return not bool(np.any(world.in_collision(motion_steps(qa, qb, max_joint_step))))
 
 
-@dataclass
 class Trace:
     """The path as it is executed: joints (3 arm joints) and wrist-centre points."""
 
-    robot: Robot = PUMA560
-    joints: list[Array] = field(default_factory=list)
-    points: list[Array] = field(default_factory=list)
+    def __init__(self, robot: Robot = PUMA560) -> None:
+        self.robot = robot
+        self.joints: list[Array] = []
+        self.points: list[Array] = []
+        self._pts = np.empty((64, 3))
 
     def add(self, q: Array, x: Array | None = None) -> None:
+        x = wrist_centre(q, self.robot) if x is None else np.array(x, dtype=float)
+        n = len(self.points)
+        if n == len(self._pts):
+            self._pts = np.concatenate([self._pts, np.empty_like(self._pts)])
+        self._pts[n] = x
         self.joints.append(np.array(q, dtype=float))
-        self.points.append(wrist_centre(q, self.robot) if x is None else np.array(x, dtype=float))
+        self.points.append(x)
 
     def repeats(self, x: Array, tol: float) -> bool:
         """Sec. 4.3 step (9): is x within tol of a position passed before?"""
-        pts = np.asarray(self.points)
-        d2 = np.einsum("nk,nk->n", pts - x, pts - x)
-        return bool(np.any(d2 <= tol * tol))
+        d = self._pts[: len(self.points)] - x
+        return bool(((d * d).sum(axis=1) <= tol * tol).any())
 
 
 @dataclass
@@ -224,6 +235,8 @@ class NeighbourSearch:
         self.centers = np.array([b.center for b in world.balls], dtype=float).reshape(-1, 3)
         self.radii = np.array([b.radius for b in world.balls], dtype=float)
         self.arms = np.array(SWEEP_ARMS)
+        self.kin = NeighbourKinematics(self.offsets, robot)
+        self._clear_at: tuple[Array, float] | None = None  # (joints, clearance) cache
 
     def clearance(self, points: Array) -> Array:
         """Analytic capsule clearance of arm points (..., 4, 3), m."""
@@ -233,9 +246,13 @@ class NeighbourSearch:
         """Is the straight joint motion T -> q free?  Proven at once when the clearances at
         both ends exceed the sweep bound sum_i |dq_i| L_i; else checked every lambda/10."""
         sweep = float(np.abs(q - T) @ self.arms)
-        if float(self.clearance(pts_T)) + float(self.clearance(pts_q)) > sweep:
-            return True
-        return motion_free(self.world, T, q, self.dense)
+        if self._clear_at is None or not np.array_equal(self._clear_at[0], T):
+            self._clear_at = (T.copy(), float(self.clearance(pts_T)))
+        c_q = float(self.clearance(pts_q))
+        ok = self._clear_at[1] + c_q > sweep or motion_free(self.world, T, q, self.dense)
+        if ok:
+            self._clear_at = (q.copy(), c_q)  # the next step starts here
+        return ok
 
     def best(self, T: Array, x_now: Array, Xg: Array) -> tuple[Array, Array] | None:
         """The chosen neighbour (joints (3,), end point (3,)), or None when none is valid.
@@ -244,29 +261,26 @@ class NeighbourSearch:
         is taken, so no step passes through an obstacle.
         """
         cand = T + self.offsets
-        ok = np.all((cand >= self.lower) & (cand <= self.upper), axis=1)
-        if not ok.all():
-            cand = cand[ok]
-            if len(cand) == 0:
-                return None
-        pts = arm_points(cand, self.robot)
-        free = ~np.asarray(self.world.in_collision(cand, pts), dtype=bool).reshape(-1)
-        if not free.all():
-            cand, pts = cand[free], pts[free]
-            if len(cand) == 0:
-                return None
-        X = pts[:, 3]
-        F = self.field.forces(np.vstack([X, x_now]), Xg)
-        pts_T = None
-        for i in select(F, X, x_now, self.params.selection, self.params.vt_point_step):
-            q = cand[i]
-            if np.array_equal(q, T):
-                return q, X[i]
-            if pts_T is None:
-                pts_T = arm_points(T, self.robot)
-            if self.motion_ok(T, q, pts_T, pts[i]):
-                return q, X[i]
+        pts = self.kin.points(T)
+        valid = ~np.asarray(self.world.in_collision(cand, pts), dtype=bool).reshape(-1)
+        if self.near_limits(T):
+            valid &= np.all((cand >= self.lower) & (cand <= self.upper), axis=1)
+        idx = np.flatnonzero(valid)
+        if len(idx) == 0:
+            return None
+        X = pts[idx, 3]
+        order = select(self.field, X, x_now, Xg, self.params.selection, self.params.eq17_step)
+        pts_T = pts[CURRENT]
+        for i in idx[order]:
+            if i == CURRENT or self.motion_ok(T, cand[i], pts_T, pts[i]):
+                return cand[i], pts[i, 3]
         return None
+
+    def near_limits(self, T: Array) -> bool:
+        """Could a neighbour of T leave the joint limits?"""
+        return bool(
+            np.any(T - self.params.step < self.lower) or np.any(T + self.params.step > self.upper)
+        )
 
 
 def finish(
