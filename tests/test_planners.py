@@ -228,3 +228,11 @@ def test_cli_plan_writes_json_and_exit_codes(tmp_path, capsys):
     assert main(["plan", "paper-5.1", "--set", "selection=best"]) == 2
     assert main(["plan", "paper-5.1", "--set", "max_steps=many"]) == 2
     assert "selection" in capsys.readouterr().err
+
+
+def test_eq17_selection_reproduces_table4_first_rows(s52):
+    r = run_plan(s52, "improved", seed=0, backend="analytic", overrides={"selection": "eq17"})
+    moves = np.round(np.diff(r.joints[:4, :3], axis=0) / LAM)
+    assert_allclose(moves, [[0, -1, 1]] * 3)
+    want = [(0.4519, 0.1491, -0.4195), (0.4513, 0.1491, -0.4060), (0.4502, 0.1491, -0.3924)]
+    assert_allclose(np.round(r.end_points[1:4], 4), want)
