@@ -3,9 +3,13 @@ PY      ?= python3
 VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
+REPRO   := $(BIN)/repro
+
+FIGS    := fig02 fig03 fig04 fig05 fig06 fig07 fig08 fig09 fig10 fig11 fig12 fig13 fig14
+TABS    := table4 table5 table6 table7
 
 .DEFAULT_GOAL := help
-.PHONY: help install test lint reproduce urdf bench clean
+.PHONY: help install test lint reproduce figures tables report urdf bench clean $(FIGS) $(TABS)
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z0-9_-]+:.*## ' $(MAKEFILE_LIST) | \
@@ -25,15 +29,58 @@ lint: $(STAMP) ## ruff over the package and the tests
 test: lint ## ruff, then the test suite
 	$(BIN)/pytest
 
-urdf: $(STAMP) ## regenerate urdf/puma560.urdf from the DH table
-	$(BIN)/repro urdf
+reproduce: $(STAMP) ## every figure and table, then REPORT.md (plans cached in results/)
+	$(REPRO) reproduce
 
-reproduce: $(STAMP) ## regenerate the paper's results
-	$(BIN)/repro check paper-5.1
-	$(BIN)/repro check paper-5.2
+figures: $(STAMP) ## Figures 2-14 into figures/
+	$(REPRO) figures
+
+tables: $(STAMP) ## Tables 4-7 into figures/
+	$(REPRO) tables
+
+report: $(STAMP) ## REPORT.md (plans what it needs)
+	$(REPRO) report
+
+fig02: $(STAMP) ## Fig. 2: the arm's path past one obstacle (Sec. 5.1), plus a PyBullet rendering
+	$(REPRO) figures $@
+fig03: $(STAMP) ## Fig. 3: joint angles against step, Sec. 5.1
+	$(REPRO) figures $@
+fig04: $(STAMP) ## Fig. 4: the arm's path past three obstacles (Sec. 5.2), plus a PyBullet rendering
+	$(REPRO) figures $@
+fig05: $(STAMP) ## Fig. 5: joint angles against step, Sec. 5.2
+	$(REPRO) figures $@
+fig06: $(STAMP) ## Fig. 6: s_sum, one obstacle (Table 5)
+	$(REPRO) figures $@
+fig07: $(STAMP) ## Fig. 7: delta-theta_sum, one obstacle
+	$(REPRO) figures $@
+fig08: $(STAMP) ## Fig. 8: delta-X_sum, one obstacle
+	$(REPRO) figures $@
+fig09: $(STAMP) ## Fig. 9: s_sum, two obstacles (Table 6)
+	$(REPRO) figures $@
+fig10: $(STAMP) ## Fig. 10: delta-theta_sum, two obstacles
+	$(REPRO) figures $@
+fig11: $(STAMP) ## Fig. 11: delta-X_sum, two obstacles
+	$(REPRO) figures $@
+fig12: $(STAMP) ## Fig. 12: s_sum, three or more obstacles (Table 7)
+	$(REPRO) figures $@
+fig13: $(STAMP) ## Fig. 13: delta-theta_sum, three or more
+	$(REPRO) figures $@
+fig14: $(STAMP) ## Fig. 14: delta-X_sum, three or more
+	$(REPRO) figures $@
+table4: $(STAMP) ## Table 4: the 5.2 path's end positions (md + csv)
+	$(REPRO) tables $@
+table5: $(STAMP) ## Table 5: the methods compared, one obstacle
+	$(REPRO) tables $@
+table6: $(STAMP) ## Table 6: two obstacles
+	$(REPRO) tables $@
+table7: $(STAMP) ## Table 7: three or more obstacles
+	$(REPRO) tables $@
+
+urdf: $(STAMP) ## regenerate urdf/puma560.urdf from the DH table
+	$(REPRO) urdf
 
 bench: $(STAMP) ## time the hot paths (27-candidate step, whole plans); asserts nothing
 	$(BIN)/python -m repro.bench
 
-clean: ## remove generated results
+clean: ## remove generated results (the plan cache)
 	rm -rf results .pytest_cache .ruff_cache

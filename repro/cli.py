@@ -63,6 +63,58 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
+def _context(args: argparse.Namespace):
+    from pathlib import Path
+
+    from .reproduce import Context
+
+    return Context(
+        results=Path(args.results),
+        figures=Path(args.out),
+        scenarios=Path(args.scenarios),
+        report=Path(args.report),
+        backend=args.backend,
+        workers=args.workers,
+        progress=not args.no_progress,
+    )
+
+
+def _cmd_build(args: argparse.Namespace) -> int:
+    from .reproduce import FIGURES, TABLES, TARGETS
+
+    groups = {
+        "figures": FIGURES,
+        "tables": TABLES,
+        "report": ("report",),
+        "reproduce": FIGURES + TABLES + ("report",),
+    }
+    names = list(args.names or groups[args.command])
+    for name in names:
+        if name not in TARGETS:
+            raise ReproError(f"unknown target {name!r}; known: {', '.join(TARGETS)}")
+    ctx = _context(args)
+    for name in names:
+        for path in TARGETS[name](ctx):
+            print(f"wrote {path}", file=sys.stderr)
+    return 0
+
+
+def _cmd_scenarios(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .generator import TABLE_SETS, write_random, write_set
+
+    if args.set in TABLE_SETS:
+        paths = write_set(Path(args.out) / args.set, args.set, args.count, args.seed)
+    else:
+        if args.balls is None or args.balls < 1:
+            raise ReproError("repro scenarios random: give --balls N (N >= 1)")
+        paths = write_random(Path(args.out), args.balls, args.count, args.seed, args.prefix)
+    for p in paths:
+        print(f"wrote {p}", file=sys.stderr)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     from .urdf import DEFAULT_LINK_RADIUS
@@ -117,6 +169,71 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--out", metavar="FILE.json", help="write the full result as JSON")
     p.set_defaults(func=_cmd_plan)
+
+    for name, text in (
+        ("figures", "regenerate Figures 2-14 (figures/figNN.png and .pdf)"),
+        ("tables", "regenerate Tables 4-7 (figures/tableN.md and .csv)"),
+        ("report", "regenerate REPORT.md (the paper's numbers beside ours)"),
+        ("reproduce", "all figures, tables and REPORT.md"),
+    ):
+        p = sub.add_parser(
+            name,
+            help=text,
+            description=f"{text[0].upper()}{text[1:]}.  Plans are cached in the results folder, "
+            "keyed by scenario, planner, seed, backend, parameters and the planning code; only "
+            "missing plans are run (in a process pool, with a progress bar on stderr).  "
+            "Targets: fig02 ... fig14, table4 ... table7, report.",
+        )
+        p.add_argument("names", nargs="*", metavar="TARGET", help="only these targets")
+        p.add_argument("--results", default="results", help="result cache folder (default results)")
+        p.add_argument("--out", default="figures", help="figure and table folder (default figures)")
+        p.add_argument(
+            "--scenarios",
+            default="scenarios",
+            help="folder of the table5/6/7 scenario sets (default scenarios)",
+        )
+        p.add_argument("--report", default="REPORT.md", help="report path (default REPORT.md)")
+        p.add_argument(
+            "--backend",
+            choices=("bullet", "analytic"),
+            default="bullet",
+            help="collision world for the plans (default bullet)",
+        )
+        p.add_argument(
+            "--workers",
+            type=int,
+            default=None,
+            help="parallel planning processes (default: number of cores)",
+        )
+        p.add_argument("--no-progress", action="store_true", help="no progress bar")
+        p.set_defaults(func=_cmd_build)
+
+    p = sub.add_parser(
+        "scenarios",
+        help="generate comparison scenarios (Tables 5-7 sets or random ones)",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Write seeded scenarios of the kind of Sec. 5.1/5.2 (see repro/generator.py "
+        "for the constraints).\n\n"
+        "  repro scenarios table5 --seed 2020        the six one-ball scenarios of Table 5\n"
+        "  repro scenarios random --balls 3 --count 20 --out my-scenarios\n\n"
+        "The same seed gives the same files, byte for byte.",
+    )
+    p.add_argument(
+        "set",
+        choices=("table5", "table6", "table7", "random"),
+        metavar="SET",
+        help="table5, table6, table7 or random",
+    )
+    p.add_argument("--seed", type=int, default=2020, help="generator seed (default 2020)")
+    p.add_argument("--count", type=int, default=6, help="how many scenarios (default 6)")
+    p.add_argument("--balls", type=int, default=None, help="balls per scenario (random only)")
+    p.add_argument(
+        "--out",
+        default="scenarios",
+        help="output folder (default scenarios; table sets go in OUT/SET/)",
+    )
+    p.add_argument("--prefix", default="random", help="name prefix of random scenarios")
+    p.set_defaults(func=_cmd_scenarios)
 
     p = sub.add_parser(
         "urdf",

@@ -66,8 +66,9 @@ def _goal(rng: np.random.Generator, s: GeneratorSettings) -> np.ndarray:
     raise ReproError("generator: no goal found; relax the goal distance range")
 
 
-def satisfies(scenario: Scenario, q_goal: np.ndarray | None, s: GeneratorSettings,
-              params: PlannerParams) -> list[str]:
+def satisfies(
+    scenario: Scenario, q_goal: np.ndarray | None, s: GeneratorSettings, params: PlannerParams
+) -> list[str]:
     """The constraints a generated scenario breaks (empty when it is fine)."""
     problems = []
     balls = scenario.balls
@@ -95,8 +96,9 @@ def satisfies(scenario: Scenario, q_goal: np.ndarray | None, s: GeneratorSetting
     return problems
 
 
-def generate(n_balls: int, rng: np.random.Generator, name: str,
-             s: GeneratorSettings | None = None) -> tuple[Scenario, np.ndarray]:
+def generate(
+    n_balls: int, rng: np.random.Generator, name: str, s: GeneratorSettings | None = None
+) -> tuple[Scenario, np.ndarray]:
     """One scenario with ``n_balls`` balls; returns it with its goal configuration."""
     s = s or GeneratorSettings()
     params = PlannerParams()
@@ -124,12 +126,16 @@ def generate(n_balls: int, rng: np.random.Generator, name: str,
 
 def to_toml(scenario: Scenario, comment: str = "") -> str:
     """The scenario as TOML text in the documented format."""
+
     def vec(v) -> str:
         return "[" + ", ".join(f"{x:.4f}" for x in v) + "]"
 
     lines = [f"# {comment}"] if comment else []
-    lines += [f'name = "{scenario.name}"', f"goal = {vec(scenario.goal)}",
-              f"start = {vec(scenario.start)}"]
+    lines += [
+        f'name = "{scenario.name}"',
+        f"goal = {vec(scenario.goal)}",
+        f"start = {vec(scenario.start)}",
+    ]
     for b in scenario.obstacles:
         lines += ["", "[[obstacles]]", f"center = {vec(b.center)}", f"radius = {b.radius:.4f}"]
     return "\n".join(lines) + "\n"

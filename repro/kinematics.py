@@ -244,9 +244,23 @@ class NeighbourKinematics:
         rw6, zw6 = -a3 * s3 - d4 * c3, -a3 * c3 + d4 * s3  # coefficients of sin d23
         W = self._W
         W.flat[self._slots] = (
-            c1, s1, a2 * c2, a2 * c2, -a2 * s2, -a2 * s2, rw3, zw3,
-            -s1, c1, -a2 * s2, -a2 * s2, -a2 * c2, -a2 * c2, rw6, zw6,
-        )  # fmt: skip
+            c1,
+            s1,
+            a2 * c2,
+            a2 * c2,
+            -a2 * s2,
+            -a2 * s2,
+            rw3,
+            zw3,
+            -s1,
+            c1,
+            -a2 * s2,
+            -a2 * s2,
+            -a2 * c2,
+            -a2 * c2,
+            rw6,
+            zw6,
+        )
         G = self.K @ W
         C1, S1 = G[:, 0:1], G[:, 1:2]
         R = G[:, 2:5]  # r of shoulder-offset end (0), elbow, wrist

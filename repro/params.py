@@ -94,11 +94,27 @@ class PlannerParams:
             if isinstance(v, float) and not math.isfinite(v):
                 raise ReproError(f"{where}: '{f.name}' must be finite, got {v}")
         positive = [
-            "step", "k_att", "eta", "b", "link_radius", "goal_tolerance", "eq17_step", "max_steps",
-            "repeat_tolerance", "vt_point_step", "vt_max_points", "invisible_factor",
-            "bqga_population", "bqga_generations", "bqga_box", "bqga_rotation", "rrt_step",
-            "rrt_iterations", "baseline_vt_tolerance", "baseline_vt_steps",
-        ]  # fmt: skip
+            "step",
+            "k_att",
+            "eta",
+            "b",
+            "link_radius",
+            "goal_tolerance",
+            "eq17_step",
+            "max_steps",
+            "repeat_tolerance",
+            "vt_point_step",
+            "vt_max_points",
+            "invisible_factor",
+            "bqga_population",
+            "bqga_generations",
+            "bqga_box",
+            "bqga_rotation",
+            "rrt_step",
+            "rrt_iterations",
+            "baseline_vt_tolerance",
+            "baseline_vt_steps",
+        ]
         for name in positive:
             if getattr(self, name) <= 0:
                 raise ReproError(f"{where}: '{name}' must be positive, got {getattr(self, name)}")

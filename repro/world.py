@@ -238,6 +238,32 @@ class BulletWorld:
         """Signed capsule-to-ball distance from ``getClosestPoints``, m (inf beyond max)."""
         return self._for_each(q, lambda: self._current_clearance(max_distance))
 
+    def add_ghost(self, q: npt.ArrayLike) -> int:
+        """Load another, non-colliding copy of the arm posed at q (for pictures only)."""
+        p, cid = self._p, self.client
+        with _urdf_file(self.link_radius) as path:
+            body = p.loadURDF(str(path), useFixedBase=True, physicsClientId=cid)
+        qb, _ = _as_batch(q, self.n_joints)
+        for j in range(-1, self.n_joints):
+            p.setCollisionFilterGroupMask(body, j, 0, 0, physicsClientId=cid)
+            p.changeVisualShape(body, j, rgbaColor=[0.7, 0.7, 0.72, 0.45], physicsClientId=cid)
+        for j, angle in enumerate(qb[0]):
+            p.resetJointState(body, j, float(angle), physicsClientId=cid)
+        return body
+
+    def add_marker(self, point: npt.ArrayLike, radius: float, rgba) -> int:
+        """A visual-only sphere (no collision shape) at point, for pictures."""
+        p, cid = self._p, self.client
+        vis = p.createVisualShape(
+            p.GEOM_SPHERE, radius=radius, rgbaColor=list(rgba), physicsClientId=cid
+        )
+        return p.createMultiBody(
+            baseMass=0,
+            baseVisualShapeIndex=vis,
+            basePosition=[float(v) for v in point],
+            physicsClientId=cid,
+        )
+
     def render(self, width: int = 640, height: int = 480, **camera) -> np.ndarray:
         """An RGB image of the current scene from PyBullet's TinyRenderer, shape (h, w, 3)."""
         p = self._p

@@ -180,8 +180,16 @@ def test_bqga_finds_the_minimum_and_is_seeded():
 def test_rrt_edges_miss_inflated_balls():
     c = np.array([[0.5, 0.0, 0.0]])
     r = np.array([0.2])
-    tree = grow_tree(np.array([0.45, 0.3, -0.4]), np.array([0.3, -0.2, 0.5]), c, r, 0.88, 0.05,
-                     200, np.random.default_rng(0))  # fmt: skip
+    tree = grow_tree(
+        np.array([0.45, 0.3, -0.4]),
+        np.array([0.3, -0.2, 0.5]),
+        c,
+        r,
+        0.88,
+        0.05,
+        200,
+        np.random.default_rng(0),
+    )
     from repro.collision import segment_hits_ball
 
     for k in range(1, len(tree.nodes)):
@@ -216,14 +224,29 @@ def test_cli_plan_writes_json_and_exit_codes(tmp_path, capsys):
     err = capsys.readouterr().err
     assert code == 0 and "reached the goal" in err and len(err.strip().splitlines()) == 1
     data = json.loads(out.read_text())
-    for key in ("success", "reason", "planner", "seed", "backend", "joints", "end_points", "s_sum",
-                "dtheta_sum", "dx_sum", "extreme_points", "link_radius", "goal_tolerance",
-                "params", "timing"):  # fmt: skip
+    for key in (
+        "success",
+        "reason",
+        "planner",
+        "seed",
+        "backend",
+        "joints",
+        "end_points",
+        "s_sum",
+        "dtheta_sum",
+        "dx_sum",
+        "extreme_points",
+        "link_radius",
+        "goal_tolerance",
+        "params",
+        "timing",
+    ):
         assert key in data
     assert data["joints"][0] == [0.0] * 6 and data["params"]["k_att"] == 10.0
     out2 = tmp_path / "f.json"
-    code = main(["plan", "paper-5.2", "--backend", "analytic", "--set", "max_steps=3",
-                 "--out", str(out2)])  # fmt: skip
+    code = main(
+        ["plan", "paper-5.2", "--backend", "analytic", "--set", "max_steps=3", "--out", str(out2)]
+    )
     assert code == 1 and json.loads(out2.read_text())["success"] is False
     assert main(["plan", "paper-5.1", "--set", "selection=best"]) == 2
     assert main(["plan", "paper-5.1", "--set", "max_steps=many"]) == 2

@@ -74,9 +74,15 @@ def plan_baseline(
                 break
             traps.append(trace_steps(trace) + 1)
             tree = grow_tree(
-                x, goal, centers, inflated, robot.reach, params.rrt_step,
-                params.rrt_iterations, rng,
-            )  # fmt: skip
+                x,
+                goal,
+                centers,
+                inflated,
+                robot.reach,
+                params.rrt_step,
+                params.rrt_iterations,
+                rng,
+            )
             x_vt, vt_steps = tree.target, 0
             continue
         T = q_next

@@ -66,9 +66,15 @@ def jump_out(search: NeighbourSearch, T, Xg, params: PlannerParams, rng):
         return fit
 
     res = bqga_minimise(
-        fitness, lo, hi, params.bqga_population, params.bqga_generations,
-        params.bqga_rotation, params.bqga_mutation, rng,
-    )  # fmt: skip
+        fitness,
+        lo,
+        hi,
+        params.bqga_population,
+        params.bqga_generations,
+        params.bqga_rotation,
+        params.bqga_mutation,
+        rng,
+    )
     for lam, fit in zip(res.solutions[:BQGA_MOTION_TRIES], res.fitness, strict=False):
         if not np.isfinite(fit):
             break
@@ -140,9 +146,15 @@ def plan_improved(
                 T = q_jump
                 trace.add(T)
             tree = grow_tree(
-                trace.points[-1], goal, centers, inflated, robot.reach, params.rrt_step,
-                params.rrt_iterations, rng,
-            )  # fmt: skip
+                trace.points[-1],
+                goal,
+                centers,
+                inflated,
+                robot.reach,
+                params.rrt_step,
+                params.rrt_iterations,
+                rng,
+            )
             x_ggg = tree.target
             continue
         T = q_next
