@@ -52,7 +52,8 @@ def save(fig, stem: Path) -> list[Path]:
     out = []
     for ext in ("png", "pdf"):
         buf = io.BytesIO()
-        fig.savefig(buf, format=ext, bbox_inches="tight")
+        meta = {"CreationDate": None} if ext == "pdf" else {}
+        fig.savefig(buf, format=ext, bbox_inches="tight", metadata=meta)
         path = Path(f"{stem}.{ext}")
         write_bytes_atomic(path, buf.getvalue())
         out.append(path)

@@ -186,11 +186,7 @@ def write_report(ctx: Context) -> Path:
         "`repro/paper_data.py`. A single number is *reproduced* when it lies within "
         f"±{TOLERANCE:.0%} of the paper's.",
         "",
-        "Default parameters (all in `repro/params.py`): λ = 0.01π, k = 10, η = 1 (Table 3); "
-        "b = 1.0, link radius 0.05 m, goal tolerance 0.03 m, selection `min_force` (the "
-        "literal step 7), virtual target from the point-APF path at an arc length drawn in "
-        "[0.05, 0.15] m (goal itself when the path is shorter than 0.15 m), BQGA 10 chromosomes "
-        "× 20 generations in a ±0.05π box, RRT Δl = 0.05 m with 60 iterations.",
+        _defaults_text(),
         "",
         "## Sec. 5.1: one obstacle (Figs. 2, 3)",
         "",
@@ -323,8 +319,8 @@ def write_report(ctx: Context) -> Path:
         f"(5/18 and 4/18, counting failures as extreme points), but {theirs['steps']:.2f} %, "
         f"{theirs['angle']:.2f} % and {theirs['distance']:.2f} % over the "
         f"{int(theirs['n_both'])} two-or-more-obstacle runs where both succeed, not quite the "
-        "paper's 27.37 %, 31.66 % and 28.77 %; no other subset or averaging we tried gives "
-        f"those. Ours use {int(ours0['n_both'])} such runs at seed 0.",
+        "paper's 27.37 %, 31.66 % and 28.77 %: the paper's own averaging is not stated. "
+        f"Ours use {int(ours0['n_both'])} such runs at seed 0.",
         "",
     ]
 
@@ -345,6 +341,25 @@ def write_report(ctx: Context) -> Path:
     path = Path(ctx.report)
     write_text_atomic(path, "\n".join(L) + "\n")
     return path
+
+
+def _defaults_text() -> str:
+    from .params import PlannerParams
+
+    p = PlannerParams()
+    return (
+        f"Default parameters (all in `repro/params.py`): λ = {p.step / np.pi:.2f}π, "
+        f"k = {p.k_att:g}, η = {p.eta:g} (Table 3); b = {p.b:g}, link radius {p.link_radius:g} m, "
+        f"goal tolerance {p.goal_tolerance:g} m, selection `{p.selection}`, virtual target "
+        f"from the point-APF path (step {p.vt_point_step:g} m) at an arc length drawn in "
+        f"[{p.vt_range_min:g}, {p.vt_range_max:g}] m (the goal itself when that path is shorter "
+        f"than {p.vt_threshold:g} m), invisible obstacle {p.invisible_factor:g} × link radius, "
+        f"BQGA {p.bqga_population} chromosomes × {p.bqga_generations} generations in a "
+        f"±{p.bqga_box / np.pi:.2f}π box, RRT Δl = {p.rrt_step:g} m with {p.rrt_iterations} "
+        f"iterations, at most {p.max_steps} steps and {p.max_jumpouts} jump-outs per plan. A run "
+        "without jump-outs moves every joint by 0 or ±λ per step, so its Δθ_sum is an integer "
+        "multiple of λ (tested)."
+    )
 
 
 def _ext_text(r: dict) -> str:
