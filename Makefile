@@ -9,7 +9,7 @@ FIGS    := fig02 fig03 fig04 fig05 fig06 fig07 fig08 fig09 fig10 fig11 fig12 fig
 TABS    := table4 table5 table6 table7
 
 .DEFAULT_GOAL := help
-.PHONY: help install test lint reproduce figures tables report urdf bench clean $(FIGS) $(TABS)
+.PHONY: help install test lint reproduce figures tables report urdf bench benchmark benchmark-full sweep clean $(FIGS) $(TABS)
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z0-9_-]+:.*## ' $(MAKEFILE_LIST) | \
@@ -29,7 +29,7 @@ lint: $(STAMP) ## ruff over the package and the tests
 test: lint ## ruff, then the test suite
 	$(BIN)/pytest
 
-reproduce: $(STAMP) ## every figure and table, then REPORT.md (plans cached in results/)
+reproduce: $(STAMP) ## every figure, table and animation, then REPORT.md (plans cached in results/)
 	$(REPRO) reproduce
 
 figures: $(STAMP) ## Figures 2-14 into figures/
@@ -81,6 +81,17 @@ urdf: $(STAMP) ## regenerate urdf/puma560.urdf from the DH table
 
 bench: $(STAMP) ## time the hot paths (27-candidate step, whole plans); asserts nothing
 	$(BIN)/python -m repro.bench
+
+benchmark: $(STAMP) ## quick benchmark vs RRT-Connect: BENCHMARK.md and figures/benchmark_*.png
+	$(REPRO) bench obstacles --quick
+
+benchmark-full: $(STAMP) ## the full benchmark (200 scenarios per obstacle count)
+	$(REPRO) bench obstacles
+
+sweep: $(STAMP) ## sensitivity of success to b and the link radius: figures/sweep.png, sweep.md
+	$(REPRO) sweep scenarios/table5 scenarios/table6 scenarios/table7 --param b=0.5,0.75,1,1.5,2 \
+	  --param link_radius=0.03,0.05,0.07 --seeds 0-2 --out results/sweep-b-radius.jsonl \
+	  --figure figures/sweep --markdown figures/sweep.md
 
 clean: ## remove generated results (the plan cache)
 	rm -rf results .pytest_cache .ruff_cache

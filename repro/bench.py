@@ -59,6 +59,23 @@ def profile_plan(top: int = 12) -> str:
     return out.getvalue()
 
 
+def sweep_throughput(workers: int, n: int = 60) -> tuple[float, int]:
+    """Plans per minute of the improved planner on n generated 3-ball scenarios (analytic
+    backend) through the sweep machinery with ``workers`` processes; and the successes."""
+    import tempfile
+    from pathlib import Path
+
+    from .benchmark import suite_tasks
+    from .sweep import run_sweep
+
+    tasks = suite_tasks(n, seed=7, counts=(3,), planners=("improved",))
+    with tempfile.TemporaryDirectory() as tmp:
+        t = time.perf_counter()
+        recs = run_sweep(tasks, Path(tmp) / "s.jsonl", workers=workers, progress=False)
+        wall = time.perf_counter() - t
+    return 60.0 * len(tasks) / wall, sum(r["result"]["success"] for r in recs)
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(
         prog="python -m repro.bench",
@@ -88,6 +105,12 @@ def main(argv: list[str] | None = None) -> int:
                     steps = r.s_sum
                 med = statistics.median(times)
                 print(f"| {name} {planner} plan, {steps} steps | {backend} | {med * 1e3:.2f} ms |")
+    for workers in (1, 2):
+        rate, ok = sweep_throughput(workers)
+        print(
+            f"| sweep throughput, improved, 60 three-ball scenarios ({ok} solved), "
+            f"{workers} worker{'s' if workers > 1 else ''} | analytic | {rate:.0f} plans/min |"
+        )
     if not args.no_profile:
         print("\n## Where a paper-5.1 plan spends its time (10 plans, analytic)\n")
         print("```\n" + profile_plan().strip() + "\n```")

@@ -20,6 +20,37 @@ SCENARIO is a TOML file or the name of a built-in scenario (paper-5.1, paper-5.2
 Run `repro COMMAND --help` for the options of each command."""
 
 
+class Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (exit 2), like every other bad input."""
+
+    def error(self, message: str):
+        print(f"{self.prog}: error: {message} (see {self.prog} --help)", file=sys.stderr)
+        sys.exit(2)
+
+
+def _seed(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
+    return value
+
+
+def _output_path(path: str | None) -> None:
+    """Refuse an output path that cannot be written, before any work is done."""
+    from pathlib import Path
+
+    if path is None:
+        return
+    p = Path(path)
+    if p.is_dir():
+        raise ReproError(f"{path}: is a folder; give a file name")
+    if not p.parent.is_dir():
+        raise ReproError(f"{path}: the folder {p.parent} does not exist")
+
+
 def _cmd_check(args: argparse.Namespace) -> int:
     from .scenario import load_scenario, summary
 
@@ -45,6 +76,7 @@ def _cmd_plan(args: argparse.Namespace) -> int:
     from .params import parse_set_option
     from .scenario import load_scenario
 
+    _output_path(args.out)
     scenario = load_scenario(args.scenario)
     overrides = parse_set_option(args.set or [])
     result = run_plan(scenario, args.planner, args.seed, args.backend, overrides)
@@ -115,11 +147,89 @@ def _cmd_scenarios(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_bench(args: argparse.Namespace) -> int:
+    import shlex
+    import time
+    from pathlib import Path
+
+    from .benchmark import suite_tasks, write_figures, write_markdown
+    from .sweep import run_sweep
+
+    if args.suite != "obstacles":
+        raise ReproError(f"unknown suite {args.suite!r}; use obstacles")
+    n = args.n if args.n is not None else (10 if args.quick else 200)
+    if n < 1:
+        raise ReproError(f"--n must be at least 1, got {n}")
+    planners = args.planners.split(",")
+    tasks = suite_tasks(n, args.seed, planners=planners, time_budget=args.time_budget)
+    out = Path(args.results) / f"bench-{args.suite}-n{n}-seed{args.seed}.jsonl"
+    from .sweep import read_done
+
+    new = len([t for t in tasks if t.task_id not in read_done(out)])
+    t0 = time.perf_counter()
+    records = run_sweep(tasks, out, args.workers, args.scheduler, not args.no_progress)
+    wall = time.perf_counter() - t0
+    command = "repro bench " + " ".join(shlex.quote(a) for a in sys.argv[2:])
+    md = write_markdown(records, Path(args.report), command.strip(), wall, n, new)
+    figs = write_figures(records, Path(args.figures))
+    for path in [out, md, *figs]:
+        print(f"wrote {path}", file=sys.stderr)
+    return 0
+
+
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    import shlex
+    from pathlib import Path
+
+    from .sweep import (
+        expand_scenarios,
+        grid_tasks,
+        parse_grid,
+        parse_seeds,
+        run_sweep,
+        write_heatmap,
+        write_sweep_markdown,
+    )  # fmt: skip
+
+    grid = parse_grid(args.param or [])
+    scenarios = expand_scenarios(args.scenarios)
+    tasks = grid_tasks(scenarios, grid, parse_seeds(args.seeds), args.planner, args.backend)
+    records = run_sweep(tasks, Path(args.out), args.workers, args.scheduler, not args.no_progress)
+    command = "repro sweep " + " ".join(shlex.quote(a) for a in sys.argv[2:])
+    print(f"wrote {args.out} ({len(records)} tasks)", file=sys.stderr)
+    if args.figure:
+        title = f"{args.planner}: success rate over {len(scenarios)} scenarios"
+        for p in write_heatmap(records, grid, Path(args.figure), title):
+            print(f"wrote {p}", file=sys.stderr)
+    if args.markdown:
+        print(f"wrote {write_sweep_markdown(records, grid, Path(args.markdown), command.strip())}",
+              file=sys.stderr)  # fmt: skip
+    return 0
+
+
+def _cmd_animate(args: argparse.Namespace) -> int:
+    from .animate import animate
+    from .experiments import run_plan, scenario_data
+    from .params import parse_set_option
+    from .scenario import load_scenario
+
+    _output_path(args.out)
+    scenario = load_scenario(args.scenario)
+    result = run_plan(scenario, args.planner, args.seed, args.backend,
+                      parse_set_option(args.set or []))  # fmt: skip
+    data = result.to_json()
+    data["scenario_data"] = scenario_data(scenario)
+    path = animate(data, args.out, fps=args.fps, max_frames=args.frames)
+    status = "reached the goal" if result.success else f"failed: {result.reason}"
+    print(f"wrote {path} ({scenario.name}, {result.planner}, {status})", file=sys.stderr)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser with every subcommand."""
     from .urdf import DEFAULT_LINK_RADIUS
 
-    parser = argparse.ArgumentParser(
+    parser = Parser(
         prog="repro", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
@@ -154,7 +264,7 @@ def build_parser() -> argparse.ArgumentParser:
         default="improved",
         help="which method (default improved)",
     )
-    p.add_argument("--seed", type=int, default=0, help="seed of the planner's rng (default 0)")
+    p.add_argument("--seed", type=_seed, default=0, help="seed of the planner's rng (default 0)")
     p.add_argument(
         "--backend",
         choices=("bullet", "analytic"),
@@ -209,6 +319,94 @@ def build_parser() -> argparse.ArgumentParser:
         p.set_defaults(func=_cmd_build)
 
     p = sub.add_parser(
+        "bench",
+        help="benchmark the planners against OMPL's RRT-Connect (BENCHMARK.md)",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Run a benchmark SUITE and write BENCHMARK.md and its figures.\n\n"
+        "  obstacles  1-5 balls, N generated scenarios each, solved by the improved planner,\n"
+        "             the baseline and RRT-Connect with and without simplification\n\n"
+        "Success rates carry Wilson 95 % intervals; paired differences are taken on the\n"
+        "scenarios both planners solved.  Plans stream to a JSON-lines file in --results\n"
+        "and a re-run resumes where it stopped.  RRT-Connect needs repro[ompl].",
+    )
+    p.add_argument("suite", metavar="SUITE", help="obstacles")
+    p.add_argument("--quick", action="store_true", help="10 scenarios per count (default 200)")
+    p.add_argument("--n", type=int, default=None, help="scenarios per obstacle count")
+    p.add_argument(
+        "--seed", type=_seed, default=2020, help="scenario generator seed (default 2020)"
+    )
+    p.add_argument(
+        "--planners",
+        default="improved,baseline,rrtconnect,rrtconnect-simplify",
+        help="comma-separated planners (default all four)",
+    )
+    p.add_argument(
+        "--time-budget", type=float, default=1.0, help="seconds per RRT-Connect query (default 1.0)"
+    )
+    p.add_argument("--workers", type=int, default=None, help="local processes (default: cores)")
+    p.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="run on an existing Dask scheduler, e.g. tcp://10.0.0.5:8786",
+    )
+    p.add_argument("--results", default="results", help="folder of the JSON-lines file")
+    p.add_argument(
+        "--report", default="BENCHMARK.md", help="Markdown output (default BENCHMARK.md)"
+    )
+    p.add_argument("--figures", default="figures", help="figure folder (default figures)")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_bench)
+
+    p = sub.add_parser(
+        "sweep",
+        help="parameter-sensitivity sweep with a success-rate heatmap",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Plan every SCENARIO (names, .toml files or folders of them) for every\n"
+        "combination of the --param values and every seed, and map the success rate.\n\n"
+        "  repro sweep scenarios/table6 scenarios/table7 --param b=0.5,1,1.5 \\\n"
+        "        --param link_radius=0.03,0.05 --seeds 0-2 --figure figures/sweep\n\n"
+        "Each finished plan is appended to --out (JSON lines, flushed at once); running\n"
+        "the same command again skips what is done, so a killed sweep resumes where it\n"
+        "stopped.  --workers N runs N local processes; --scheduler ADDRESS sends the same\n"
+        "tasks to a Dask cluster (start one with `dask scheduler` and `dask worker ADDRESS`\n"
+        "on each machine; needs repro[dask]).  Results do not depend on where tasks ran.",
+    )
+    p.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="names, files or folders")
+    p.add_argument(
+        "--param",
+        action="append",
+        metavar="KEY=V1,V2,...",
+        help="a planner parameter and its values (repeatable); first = heatmap rows",
+    )
+    p.add_argument("--seeds", default="0", help="seeds, A-B or A,B,C (default 0)")
+    p.add_argument("--planner", choices=("improved", "baseline"), default="improved")
+    p.add_argument("--backend", choices=("bullet", "analytic"), default="analytic")
+    p.add_argument("--out", default="results/sweep.jsonl", help="JSON-lines results file")
+    p.add_argument("--figure", default=None, metavar="STEM", help="write STEM.png and STEM.pdf")
+    p.add_argument("--markdown", default=None, metavar="FILE.md", help="write a Markdown table")
+    p.add_argument("--workers", type=int, default=None, help="local processes (default: cores)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.set_defaults(func=_cmd_sweep)
+
+    p = sub.add_parser(
+        "animate",
+        help="animate a planned path (GIF or MP4)",
+        description="Plan SCENARIO and write the arm's motion along the path, with the end "
+        "path traced, as a GIF (Pillow) or MP4 (needs ffmpeg).  Headless.",
+    )
+    p.add_argument("scenario", metavar="SCENARIO", help="TOML file or built-in scenario name")
+    p.add_argument("--planner", choices=("improved", "baseline"), default="improved")
+    p.add_argument("--seed", type=_seed, default=0, help="planner seed (default 0)")
+    p.add_argument("--backend", choices=("bullet", "analytic"), default="bullet")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="planner override")
+    p.add_argument("--out", required=True, metavar="FILE.gif|FILE.mp4", help="output file")
+    p.add_argument("--fps", type=int, default=12, help="frames per second (default 12)")
+    p.add_argument("--frames", type=int, default=60, help="at most this many frames (default 60)")
+    p.set_defaults(func=_cmd_animate)
+
+    p = sub.add_parser(
         "scenarios",
         help="generate comparison scenarios (Tables 5-7 sets or random ones)",
         formatter_class=argparse.RawDescriptionHelpFormatter,
@@ -224,7 +422,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="SET",
         help="table5, table6, table7 or random",
     )
-    p.add_argument("--seed", type=int, default=2020, help="generator seed (default 2020)")
+    p.add_argument("--seed", type=_seed, default=2020, help="generator seed (default 2020)")
     p.add_argument("--count", type=int, default=6, help="how many scenarios (default 6)")
     p.add_argument("--balls", type=int, default=None, help="balls per scenario (random only)")
     p.add_argument(
@@ -260,6 +458,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(args.func(args))
     except ReproError as exc:
         print(f"repro: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # an output that cannot be written
+        print(f"repro: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("repro: interrupted", file=sys.stderr)

@@ -16,10 +16,15 @@ BACKENDS = ("bullet", "analytic")
 
 
 def resolve_params(scenario: Scenario, overrides: dict[str, Any] | None = None) -> PlannerParams:
-    """Defaults, then the scenario's [planner] table, then command-line overrides."""
+    """Defaults, then the scenario's [planner] table, then command-line overrides; the
+    scenario is validated again with the result (a larger link radius can put the start in
+    collision)."""
+    from .scenario import validate
+
     params = scenario.params()
     if overrides:
         params = params_from_mapping(overrides, params, where="--set")
+        validate(scenario, params=params)
     return params
 
 
@@ -120,7 +125,7 @@ def _stem(scenario: str) -> str:
     from pathlib import Path
 
     p = Path(scenario)
-    return scenario if not p.suffix else f"{p.parent.name}-{p.stem}"
+    return f"{p.parent.name}-{p.stem}" if p.suffix == ".toml" else scenario
 
 
 def result_path(results_dir, task: Task, key: str):

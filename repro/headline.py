@@ -38,7 +38,14 @@ def headline(tables: Mapping[int, Sequence[tuple[Run, Run]]]) -> dict[str, float
     e = sum(trapped(b) for _, _, b in rows) - sum(trapped(i) for _, i, _ in rows)
     f = sum(failed(b) for _, _, b in rows) - sum(failed(i) for _, i, _ in rows)
     both = [(i, b) for t, i, b in rows if t >= 6 and not failed(i) and not failed(b)]
-    out = {"extreme": 100.0 * e / n, "failure": 100.0 * f / n, "n_both": float(len(both))}
+    out = {
+        "extreme": 100.0 * e / n,
+        "failure": 100.0 * f / n,
+        "n_both": float(len(both)),
+        "n": float(n),
+        "e_count": float(e),
+        "f_count": float(f),
+    }
     for name, key in (("steps", "s_sum"), ("angle", "dtheta_sum"), ("distance", "dx_sum")):
         red = [(b[key] - i[key]) / b[key] for i, b in both]
         out[name] = 100.0 * float(np.mean(red)) if red else float("nan")

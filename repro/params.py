@@ -121,6 +121,10 @@ class PlannerParams:
         for name in ("vt_threshold", "vt_range_min", "max_jumpouts", "bqga_mutation"):
             if getattr(self, name) < 0:
                 raise ReproError(f"{where}: '{name}' must be >= 0, got {getattr(self, name)}")
+        if not 1e-4 <= self.step <= 0.5:
+            raise ReproError(f"{where}: 'step' must lie in [1e-4, 0.5] rad, got {self.step}")
+        if self.bqga_box > math.pi:
+            raise ReproError(f"{where}: 'bqga_box' must be at most pi rad, got {self.bqga_box}")
         if self.vt_range_max < self.vt_range_min:
             raise ReproError(f"{where}: 'vt_range_max' must be >= 'vt_range_min'")
         if self.bqga_mutation > 1:
@@ -191,6 +195,8 @@ def parse_set_option(items: list[str]) -> dict[str, Any]:
         key = key.strip()
         if key not in types:
             raise ReproError(f"--set: unknown planner parameter '{key}'")
+        if key in out:
+            raise ReproError(f"--set: '{key}' given twice")
         kind = types[key]
         try:
             if kind is float:

@@ -315,26 +315,44 @@ def write_report(ctx: Context) -> Path:
         )
     L += [
         "",
-        f"From the paper's own tables the formula gives 27.78 % and 22.22 % exactly "
-        f"(5/18 and 4/18, counting failures as extreme points), but {theirs['steps']:.2f} %, "
+        f"From the paper's own tables the formula gives {theirs['extreme']:.2f} % and "
+        f"{theirs['failure']:.2f} % ({theirs['e_count']:.0f}/{theirs['n']:.0f} and "
+        f"{theirs['f_count']:.0f}/{theirs['n']:.0f}, counting failures as extreme points), "
+        f"against the text's {paper.HEADLINE['extreme']:.2f} % and "
+        f"{paper.HEADLINE['failure']:.2f} %; and {theirs['steps']:.2f} %, "
         f"{theirs['angle']:.2f} % and {theirs['distance']:.2f} % over the "
         f"{int(theirs['n_both'])} two-or-more-obstacle runs where both succeed, not quite the "
-        "paper's 27.37 %, 31.66 % and 28.77 %: the paper's own averaging is not stated. "
+        f"paper's {paper.HEADLINE['steps']:.2f} %, {paper.HEADLINE['angle']:.2f} % and "
+        f"{paper.HEADLINE['distance']:.2f} %: the paper's own averaging is not stated. "
         f"Ours use {int(ours0['n_both'])} such runs at seed 0.",
         "",
     ]
+
+    L += _sweep_section(ctx)
 
     r51_0 = [
         r
         for r in r51
         if r["planner"] == "improved" and r["seed"] == 0 and r["params"]["selection"] == "min_force"
     ][0]
-    goal52 = np.array([0.30, -0.15, 0.72])
+    from .params import PlannerParams
+    from .scenario import load_scenario
+
+    goal52 = np.asarray(load_scenario("paper-5.2").goal)
     rows = dict(paper.TABLE4)
     tol_lo = float(np.linalg.norm(np.array(rows[64]) - goal52))
     tol_hi = float(np.linalg.norm(np.array(rows[65]) - goal52))
     L += [
-        _AMBIGUITIES.format(b_goal=_b_goal_inside(), tol_lo=tol_lo, tol_hi=tol_hi),
+        _AMBIGUITIES.format(
+            b_goal=_b_goal_inside(),
+            tol_lo=tol_lo,
+            tol_hi=tol_hi,
+            p=PlannerParams(),
+            bqga_box=PlannerParams().bqga_box / np.pi,
+            sel_note=_selection_note(r51),
+            t4_steps=max(rows),
+            s52_paper=paper.SEC52["s_sum"],
+        ),
         "",
         _FIGURES_SECTION.format(ext51=_ext_text(r51_0), ext52=_ext_text(imp52), s52=imp52["s_sum"]),
     ]
@@ -362,6 +380,66 @@ def _defaults_text() -> str:
     )
 
 
+def _sweep_section(ctx: Context) -> list[str]:
+    """The parameter sweep of `make sweep` (figures/sweep.md and .json), if it was run."""
+    import json
+
+    md, js = ctx.figures / "sweep.md", ctx.figures / "sweep.json"
+    if not (md.is_file() and js.is_file()):
+        return [
+            "## Sensitivity to the unstated parameters",
+            "",
+            "Not run yet: `make sweep` writes `figures/sweep.md`, which this section shows.",
+            "",
+        ]
+    data = json.loads(js.read_text())
+    rate = np.array([[np.nan if v is None else v for v in row] for row in data["success_rate"]])
+    rows, key = data["rows"], data["keys"][0]
+    row_mean = np.nanmean(rate, axis=1)
+    col_mean = np.nanmean(rate, axis=0)
+    best, worst = int(np.nanargmax(row_mean)), int(np.nanargmin(row_mean))
+    spread_rows = 100 * (np.nanmax(row_mean) - np.nanmin(row_mean))
+    spread_cols = 100 * (np.nanmax(col_mean) - np.nanmin(col_mean))
+    sentence = (
+        f"Averaged over the other parameter, success is highest at {key} = {rows[best]} "
+        f"({100 * row_mean[best]:.0f} %) and lowest at {key} = {rows[worst]} "
+        f"({100 * row_mean[worst]:.0f} %), a spread of {spread_rows:.0f} points; across "
+        f"{', '.join(data['columns'])} the spread of the column means is {spread_cols:.0f} "
+        "points. Large b puts goals inside influence zones (the planner warns), where the goal "
+        "is no longer the potential's minimum."
+    )
+    return [
+        "## Sensitivity to the unstated parameters (`make sweep`)",
+        "",
+        md.read_text().strip(),
+        "",
+        sentence,
+        "",
+        "![sweep](figures/sweep.png)",
+        "",
+    ]
+
+
+def _selection_note(r51: list[dict]) -> str:
+    """Which selection rule comes closer to Sec. 5.1's three totals (10-seed means)."""
+    parts = []
+    for key, label in (("s_sum", "s_sum"), ("dtheta_sum", "Δθ_sum"), ("dx_sum", "ΔX_sum")):
+        means = {}
+        for sel in ("min_force", "eq17"):
+            vals = [
+                r[key]
+                for r in r51
+                if r["planner"] == "improved" and r["success"] and r["params"]["selection"] == sel
+            ]
+            means[sel] = statistics.mean(vals)
+        best = min(means, key=lambda k: abs(means[k] - paper.SEC51[key]))
+        parts.append(
+            f"`{best}` is closer in {label} ({means['min_force']:.4g} vs "
+            f"{means['eq17']:.4g}, paper {paper.SEC51[key]})"
+        )
+    return "; ".join(parts)
+
+
 def _ext_text(r: dict) -> str:
     e = r["extreme_points"]
     return "no jump-out" if not e else "jump-outs at steps " + ", ".join(map(str, e))
@@ -383,16 +461,16 @@ _AMBIGUITIES = """## The paper's ambiguities and inconsistencies, and the readin
 | Table 2, last row | no collision when both roots < 0 *and* both > 1 | *or* | no pair of roots satisfies the literal condition; the segment misses the ball only when both roots lie on the same side outside [0, 1] |
 | Eq. (8) | attraction angles taken to "the obstacle centre" | the target | a copy of Eq. (14)'s wording; attraction points at the target |
 | Eq. (15) | F_j = F_jx + F_jy + F_jz | the vector sum and its magnitude \\|F\\| | the scalar sum is no magnitude and can vanish for a large force |
-| Sec. 4.2.2 | ρ0,i = b·r_i, b unstated | b = 1.0 (`b`), ρ0 measured from the ball's surface | with ρ0 from the surface, b ≥ {b_goal} puts the 5.1 goal inside the obstacle's influence zone, where the goal is no longer the potential's minimum and the arm stalls short of it; the planner warns when that happens |
-| Sec. 3.2 | a link radius, value unstated | 0.05 m (`link_radius`) | a plausible PUMA560 link; every check uses it |
-| Sec. 4.3 step (8) | "reaches the vicinity" of the goal | 0.03 m (`goal_tolerance`) | Table 4 stops at row 65, {tol_hi:.4f} m from the goal, and went on at row 64, {tol_lo:.4f} m away: the tolerance lies between |
-| Sec. 4.3 step (7) | choose the candidate with the smallest resultant force | literal rule by default (`selection = "min_force"`); `eq17` offered | only `eq17` (the candidate nearest the Eq. 17 point) reproduces Table 4's first moves; the literal rule matches Sec. 5.1's totals better (see above) |
-| Sec. 4.2.1 | virtual target on the point path "within the specified range"; "small" path length | arc length uniform in [0.05, 0.15] m, goal when the path is shorter than 0.15 m, point step 0.02 m (`vt_range_min`, `vt_range_max`, `vt_threshold`, `vt_point_step`) | unstated; a range of one to five arm steps ahead |
-| Sec. 4.2.3 | an invisible obstacle at "the initial joint angle portion" | a ball of 1.5 × link radius at the arm's first joint (the base at the shoulder) (`invisible_factor`) | the literal alternative, a ball at the start end point, puts the end at the ball's centre, makes the arm flee its start and contradicts Table 4 |
+| Sec. 4.2.2 | ρ0,i = b·r_i, b unstated | b = {p.b:g} (`b`), ρ0 measured from the ball's surface | with ρ0 from the surface, b ≥ {b_goal} puts the 5.1 goal inside the obstacle's influence zone, where the goal is no longer the potential's minimum and the arm stalls short of it; the planner warns when that happens |
+| Sec. 3.2 | a link radius, value unstated | {p.link_radius:g} m (`link_radius`) | a plausible PUMA560 link; every check uses it |
+| Sec. 4.3 step (8) | "reaches the vicinity" of the goal | {p.goal_tolerance:g} m (`goal_tolerance`) | Table 4 stops at row 65, {tol_hi:.4f} m from the goal, and went on at row 64, {tol_lo:.4f} m away: the tolerance lies between |
+| Sec. 4.3 step (7) | choose the candidate with the smallest resultant force | literal rule by default (`selection = "min_force"`); `eq17` offered | only `eq17` (the candidate nearest the Eq. 17 point) reproduces Table 4's first moves; on Sec. 5.1 (means over 10 seeds) {sel_note} |
+| Sec. 4.2.1 | virtual target on the point path "within the specified range"; "small" path length | arc length uniform in [{p.vt_range_min:g}, {p.vt_range_max:g}] m, goal when the path is shorter than {p.vt_threshold:g} m, point step {p.vt_point_step:g} m (`vt_range_min`, `vt_range_max`, `vt_threshold`, `vt_point_step`) | unstated; a range of one to five arm steps ahead |
+| Sec. 4.2.3 | an invisible obstacle at "the initial joint angle portion" | a ball of {p.invisible_factor:g} × link radius at the arm's first joint (the base at the shoulder) (`invisible_factor`) | the literal alternative, a ball at the start end point, puts the end at the ball's centre, makes the arm flee its start and contradicts Table 4 |
 | Sec. 4.2.4, BQGA step (7) | "if fit(BX) < fit(GX), update BX ← GX … otherwise GX ← BX" | the global best only improves | read literally the global best would get worse |
-| Sec. 4.2.4, BQGA and RRT settings | population, generations, search box, Δl, iterations unstated | 10 × 20 generations in ±0.05π; Δl = 0.05 m, 60 iterations; X_ggg the tree node nearest the goal (`bqga_*`, `rrt_*`) | small and cheap; the paper's "node at the end of the path" needs a path, taken to the node nearest the goal |
-| Sec. 5.3 | the commonly used method's settings | the same field, neighbour search and RRT; the RRT node must be reached within 0.03 m (`baseline_vt_tolerance`) in 40 steps (`baseline_vt_steps`) | the paper compares "under the same conditions" |
-| Table 4 vs text | Table 4 lists 66 steps; the text says 59 | both reported; neither matches our 5.2 runs | an inconsistency of the paper |
+| Sec. 4.2.4, BQGA and RRT settings | population, generations, search box, Δl, iterations unstated | {p.bqga_population} × {p.bqga_generations} generations in ±{bqga_box:.2f}π; Δl = {p.rrt_step:g} m, {p.rrt_iterations} iterations; X_ggg the tree node nearest the goal (`bqga_*`, `rrt_*`) | small and cheap; the paper's "node at the end of the path" needs a path, taken to the node nearest the goal |
+| Sec. 5.3 | the commonly used method's settings | the same field, neighbour search and RRT; a random node of the RRT grown from the end, to be reached within {p.baseline_vt_tolerance:g} m (`baseline_vt_tolerance`) in {p.baseline_vt_steps} steps (`baseline_vt_steps`) | the paper compares "under the same conditions" |
+| Table 4 vs text | Table 4 lists {t4_steps} steps; the text says {s52_paper} | both reported; neither matches our 5.2 runs | an inconsistency of the paper |
 | Table 4, last row | x = 0.2000 | — | the goal's x is 0.30, and 0.2000 is 0.12 m from the previous row, far more than one step: a typo |
 | Table 4, rows 20/21 and 24/25 | identical rows, although the text says repeated positions are not shown | the jump-out step is recorded as a step of its own | the table contradicts the text |
 | Table 5 vs Sec. 5.1 | the 5.1 run (52 steps) is in no row of Table 5 | Tables 5–7 use generated scenarios | the paper's comparison scenarios are not given |

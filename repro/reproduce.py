@@ -16,7 +16,7 @@ from .experiments import Task, ensure_results
 
 SEEDS = tuple(range(10))
 """Seeds of the repeated runs reported as mean +- sd (the tables show seed 0)."""
-EQ17_SEEDS = tuple(range(5))
+EQ17_SEEDS = tuple(range(3))
 """Seeds of the table scenarios re-run with the eq17 selection rule (report only)."""
 PLANNER_NAMES = ("improved", "baseline")
 TABLE_OBSTACLES = {5: "an obstacle", 6: "two obstacles", 7: "3 or more obstacles"}
@@ -110,6 +110,29 @@ def build_table(ctx: Context, table: int) -> list[Path]:
     )
 
 
+def build_animations(ctx: Context) -> list[Path]:
+    """figures/anim_paper-5.1.gif and anim_paper-5.2.gif, redrawn only when the plan changed
+    (the plan's cache key is kept beside each GIF)."""
+    from .animate import animate
+    from .io import write_text_atomic
+
+    out = []
+    for scenario in ("paper-5.1", "paper-5.2"):
+        (result,) = ctx.run([ctx.task(scenario)])
+        gif = ctx.figures / f"anim_{scenario}.gif"
+        key_file = ctx.figures / f".anim_{scenario}.key"
+        if (
+            gif.is_file()
+            and key_file.is_file()
+            and key_file.read_text().strip() == result["cache_key"]
+        ):
+            continue
+        animate(result, gif, max_frames=30)
+        write_text_atomic(key_file, result["cache_key"] + "\n")
+        out.append(gif)
+    return out
+
+
 def build_report(ctx: Context) -> list[Path]:
     from .report import write_report
 
@@ -124,6 +147,7 @@ for _n in BAR_FIGURES:
 TARGETS["table4"] = build_table4
 for _n in (5, 6, 7):
     TARGETS[f"table{_n}"] = lambda ctx, n=_n: build_table(ctx, n)
+TARGETS["animations"] = build_animations
 TARGETS["report"] = build_report
 
 FIGURES = tuple(t for t in TARGETS if t.startswith("fig"))

@@ -41,6 +41,8 @@ T0 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 TOP_KEYS = {"name", "goal", "start", "obstacles", "boxes", "planner"}
 BALL_KEYS = {"center", "radius"}
 BOX_KEYS = {"center", "size", "rpy"}
+MAX_ABS = 1000.0
+"""No coordinate or size in a scenario may exceed this (m or rad): a sanity bound."""
 REACH_TOLERANCE = 1e-3
 """A goal is reachable when some configuration within the limits puts the wrist there, m."""
 
@@ -104,6 +106,8 @@ def _vector(where: str, key: str, value: Any, n: int) -> tuple[float, ...]:
             raise ReproError(f"{where}: '{key}' must hold numbers, got {v!r}")
         if not math.isfinite(v):
             raise ReproError(f"{where}: '{key}' must be finite, got {v}")
+        if abs(v) > MAX_ABS:
+            raise ReproError(f"{where}: '{key}' values must lie within ±{MAX_ABS:g}, got {v}")
         out.append(float(v))
     return tuple(out)
 
@@ -113,6 +117,8 @@ def _positive(where: str, key: str, value: Any) -> float:
         raise ReproError(f"{where}: '{key}' must be a number, got {value!r}")
     if not math.isfinite(value) or value <= 0:
         raise ReproError(f"{where}: '{key}' must be a positive finite number, got {value}")
+    if value > MAX_ABS:
+        raise ReproError(f"{where}: '{key}' must be at most {MAX_ABS:g}, got {value}")
     return float(value)
 
 
@@ -209,13 +215,20 @@ def reach_residual(goal: Any, robot: Robot = PUMA560) -> tuple[float, np.ndarray
     return best
 
 
-def validate(scenario: Scenario, robot: Robot = PUMA560) -> None:
+def validate(
+    scenario: Scenario, robot: Robot = PUMA560, params: PlannerParams | None = None
+) -> None:
     """Semantic checks: limits, collisions, reach; raises :class:`ReproError`."""
     from .world import AnalyticWorld
 
     src = scenario.source
-    params = scenario.params()
+    params = params or scenario.params()
     start = np.asarray(scenario.start)
+    if np.any(start[3:] != 0.0):
+        raise ReproError(
+            f"{src}: 'start' wrist joints 4-6 must be 0 (Sec. 2.1 fixes them), got "
+            f"{list(scenario.start[3:])}"
+        )
     if not within_limits(start, robot):
         bad = int(np.argmax((start < robot.lower) | (start > robot.upper)))
         raise ReproError(
@@ -226,7 +239,8 @@ def validate(scenario: Scenario, robot: Robot = PUMA560) -> None:
     if scenario.balls and world.in_collision(start):
         raise ReproError(
             f"{src}: 'start' puts the arm in collision "
-            f"(clearance {float(world.clearance(start)):.4f} m)"
+            f"(clearance {float(world.clearance(start)):.4f} m with link radius "
+            f"{params.link_radius} m)"
         )
     goal = np.asarray(scenario.goal)
     for i, ball in enumerate(scenario.balls):

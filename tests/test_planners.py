@@ -81,7 +81,7 @@ def test_paper_paths_are_valid_on_the_other_backend(s51, s52, planner):
         for seed in (0, 1):
             r = run_plan(s, planner, seed=seed, backend="analytic")
             with bullet_world(s.balls) as bw:
-                dense_check(bw, r.joints, step=LAM / 5)
+                dense_check(bw, r.joints)
             dense_check(AnalyticWorld(s.balls), r.joints)
 
 
@@ -163,6 +163,35 @@ def test_trapped_arm_spends_its_jumpout_budget():
 
     r = PLANNERS["improved"](Caged([]), (0.3, -0.15, 0.72), params=PlannerParams(max_jumpouts=3))
     assert not r.success and "jump-out budget of 3" in r.reason and len(r.extreme_points) == 3
+
+
+def test_planner_forces_equal_the_potential_module(rng):
+    from repro.potential import resultant
+
+    p = PlannerParams(b=1.3)
+    balls = (Ball((0.4, -0.3, -0.15), 0.25), Ball((0.6, 0.35, -0.1), 0.15))
+    f = Field(balls, p, Ball((0.0, 0.0, 0.0), 0.075))
+    X = rng.uniform(-0.5, 1.0, (200, 3))
+    g = np.array([0.3, -0.15, 0.72])
+    want = resultant(X, g, f.centers, f.radii, f.rho0, p.k_att, p.eta)
+    assert_allclose(f.forces(X, g), want, rtol=1e-12, atol=1e-12)
+    assert_allclose([f.force_py(*x, tuple(g)) for x in X], want, rtol=1e-12, atol=1e-10)
+    assert np.any(np.linalg.norm(want - p.k_att * (g - X), axis=1) > 0)  # repulsion present
+
+
+def test_motion_check_is_conservative(rng):
+    from repro.planners.common import motion_free, sweep_arms
+
+    world = AnalyticWorld([Ball((0.5, 0.0, 0.0), 0.2)])
+    arms = sweep_arms()
+    for _ in range(200):
+        qa = rng.uniform(PUMA560.lower[:3], PUMA560.upper[:3])
+        qb = qa + rng.uniform(-0.1, 0.1, 3)
+        if not within_limits(qb):
+            continue
+        fine = np.vstack([qa, motion_steps(qa, qb, 1e-4)])
+        if motion_free(world, qa, qb, LAM / 10, arms):
+            assert not world.in_collision(fine).any()
 
 
 def test_bqga_finds_the_minimum_and_is_seeded():

@@ -7,5 +7,6 @@ from .common import PlanResult
 from .improved import plan_improved
 
 PLANNERS = {"improved": plan_improved, "baseline": plan_baseline}
+"""The paper's two methods.  OMPL's RRT-Connect (``rrtconnect.py``) is an optional extra."""
 
 __all__ = ["PLANNERS", "PlanResult", "plan_baseline", "plan_improved"]

@@ -3,9 +3,10 @@
 The same potential field and neighbour search as the improved planner, towards the fixed
 goal X_g0, with no dynamic virtual target and no invisible obstacle.  When the arm is
 trapped (the chosen end position repeats one passed before), a workspace RRT from the end
-builds a virtual target, which the arm must reach (within ``baseline_vt_tolerance``) before
-it heads for the goal again.  A virtual target not reached within ``baseline_vt_steps``
-steps, or a new trap on the way to it, counts as another trap and gets a new tree.
+builds a virtual target (a random node of the tree), which the arm must reach (within
+``baseline_vt_tolerance``) before it heads for the goal again.  A virtual target not
+reached within ``baseline_vt_steps`` steps, or a new trap on the way to it, counts as
+another trap and gets a new tree.
 """
 
 from __future__ import annotations
@@ -19,6 +20,14 @@ from ..params import PlannerParams
 from .common import Field, NeighbourSearch, PlanResult, Trace, finish, goal_warnings
 from .improved import trace_steps
 from .rrt import grow_tree
+
+
+def baseline_target(tree, rng: np.random.Generator) -> np.ndarray:
+    """The commonly used method's virtual target "near the end" (Sec. 5.3, ref. 16): a
+    random node of the tree grown from the end (the root itself only when nothing grew)."""
+    if len(tree.nodes) == 1:
+        return tree.nodes[0]
+    return tree.nodes[int(rng.integers(1, len(tree.nodes)))]
 
 
 def plan_baseline(
@@ -83,7 +92,7 @@ def plan_baseline(
                 params.rrt_iterations,
                 rng,
             )
-            x_vt, vt_steps = tree.target, 0
+            x_vt, vt_steps = baseline_target(tree, rng), 0
             continue
         T = q_next
         trace.add(T, x_next)

@@ -109,9 +109,32 @@ def motion_steps(qa: Array, qb: Array, max_joint_step: float) -> Array:
     return qa + s * (qb - qa)
 
 
-def motion_free(world, qa: Array, qb: Array, max_joint_step: float) -> bool:
-    """True when the straight joint-space motion qa -> qb stays out of collision."""
-    return not bool(np.any(world.in_collision(motion_steps(qa, qb, max_joint_step))))
+def sweep_arms(robot: Robot = PUMA560) -> Array:
+    """Upper bounds L_i on the distance of any arm point from the axes of joints 1, 2 and 3,
+    m: turning joint i by phi moves a point of the arm at most |phi| L_i (Table 1's
+    structure: joint 1's axis passes through the base, joint 2's through the shoulder-offset
+    end, joint 3's through the elbow)."""
+    forearm = float(np.hypot(robot.links[3].a, robot.links[3].d))
+    return np.array([robot.reach, robot.links[2].a + forearm, forearm])
+
+
+MAX_MOTION_SAMPLES = 20000
+"""A motion is never split into more samples than this (guards tiny steps)."""
+
+
+def motion_free(world, qa: Array, qb: Array, max_joint_step: float, arms: Array) -> bool:
+    """True when the straight joint-space motion qa -> qb provably stays out of collision.
+
+    The motion is sampled at most ``max_joint_step`` apart per joint; between two samples
+    any arm point moves at most sum_i |dq_i| L_i / n (:func:`sweep_arms`), so the motion is
+    free when every sample's clearance exceeds half that (and the start's is the caller's).
+    """
+    span = float(np.max(np.abs(qb - qa)))
+    step = max(max_joint_step, span / MAX_MOTION_SAMPLES)
+    samples = motion_steps(qa, qb, step)
+    between = float(np.abs(qb - qa) @ arms) / len(samples)
+    clear = np.asarray(world.clearance(np.vstack([qa, samples])), dtype=float).reshape(-1)
+    return bool(np.all(clear > 0.5 * between))
 
 
 class Trace:
@@ -155,6 +178,7 @@ class PlanResult:
     params: PlannerParams
     warnings: list[str] = field(default_factory=list)
     final_distance: float = float("nan")
+    extra: dict[str, Any] = field(default_factory=dict)
     timing: dict[str, float] = field(default_factory=dict)
 
     @property
@@ -192,6 +216,7 @@ class PlanResult:
             "params": self.params.as_dict(),
             "joints": self.joints.tolist(),
             "end_points": self.end_points.tolist(),
+            "extra": dict(self.extra),
             "timing": dict(self.timing),
         }
 
@@ -210,15 +235,6 @@ def goal_warnings(balls: tuple[Ball, ...], goal: Array, params: PlannerParams) -
     return out
 
 
-SWEEP_ARMS = (
-    PUMA560.reach,
-    0.4318 + float(np.hypot(0.02032, 0.43307)),
-    float(np.hypot(0.02032, 0.43307)),
-)
-"""Upper bounds on the distance of any arm point from the axes of joints 1, 2 and 3, m: a
-joint turn of phi moves a point at most phi times that far."""
-
-
 class NeighbourSearch:
     """Sec. 4.3 steps (4)-(7) on a world: the 27 neighbours of the arm joints, those within
     the limits and out of collision, ranked by the force at their end points."""
@@ -234,7 +250,7 @@ class NeighbourSearch:
         self.dense = params.step / 10.0
         self.centers = np.array([b.center for b in world.balls], dtype=float).reshape(-1, 3)
         self.radii = np.array([b.radius for b in world.balls], dtype=float)
-        self.arms = np.array(SWEEP_ARMS)
+        self.arms = sweep_arms(robot)
         self.kin = NeighbourKinematics(self.offsets, robot)
         self._clear_at: tuple[Array, float] | None = None  # (joints, clearance) cache
 
@@ -244,12 +260,12 @@ class NeighbourSearch:
 
     def motion_ok(self, T: Array, q: Array, pts_T: Array, pts_q: Array) -> bool:
         """Is the straight joint motion T -> q free?  Proven at once when the clearances at
-        both ends exceed the sweep bound sum_i |dq_i| L_i; else checked every lambda/10."""
+        both ends exceed the sweep bound sum_i |dq_i| L_i; else by :func:`motion_free`."""
         sweep = float(np.abs(q - T) @ self.arms)
         if self._clear_at is None or not np.array_equal(self._clear_at[0], T):
             self._clear_at = (T.copy(), float(self.clearance(pts_T)))
         c_q = float(self.clearance(pts_q))
-        ok = self._clear_at[1] + c_q > sweep or motion_free(self.world, T, q, self.dense)
+        ok = self._clear_at[1] + c_q > sweep or motion_free(self.world, T, q, self.dense, self.arms)
         if ok:
             self._clear_at = (q.copy(), c_q)  # the next step starts here
         return ok

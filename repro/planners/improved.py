@@ -79,7 +79,7 @@ def jump_out(search: NeighbourSearch, T, Xg, params: PlannerParams, rng):
         if not np.isfinite(fit):
             break
         q = T + lam
-        if motion_free(world, T, q, search.dense):
+        if motion_free(world, T, q, search.dense, search.arms):
             return q
     return None
 
