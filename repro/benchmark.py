@@ -193,7 +193,13 @@ def write_markdown(
                 m, lo, hi = t_interval(d)
                 cells.append(f"{m:+.3f} [{lo:+.3f}, {hi:+.3f}]" if n_pair > 1 else "–")
             L.append(f"| {a} − {b} | {c} | {n_pair} | " + " | ".join(cells) + " |")
+    total = sum(r["result"]["plan_s"] for r in records)
+    full = total * 200 / n / (os.cpu_count() or 1)
     L += [
+        "",
+        f"The full run (`repro bench obstacles`, 200 scenarios per count, "
+        f"{len(records) * 200 // n} plans) costs about {full / 60:.0f} minutes of wall clock on "
+        "this machine, scaled from these planning times; the RRT-Connect queries dominate.",
         "",
         "![success](figures/benchmark_success.png)",
         "",

@@ -147,7 +147,7 @@ def arm_points(q: npt.ArrayLike, robot: Robot = PUMA560) -> Point:
     q = np.asarray(q, dtype=float)
     single = q.ndim == 1
     q = np.atleast_2d(q)
-    if not _is_puma_structure(robot):
+    if robot is not PUMA560 and not _is_puma_structure(robot):
         return _arm_points_generic(q, robot, single)
     a2, a3, d2, d4 = robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d
     ang = np.empty((q.shape[0], 3))

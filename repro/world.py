@@ -33,6 +33,11 @@ ARM_LINKS = (0, 1, 2)
 """PyBullet link indices of link1..link3, the links with collision capsules."""
 WRIST_LINK = 3
 """PyBullet link index of link4, whose frame origin is the wrist centre."""
+BATCH_COPIES = 27
+"""Copies of the arm a :class:`BulletWorld` poses at once for batched collision checks
+(PyBullet allows at most 128 links in one body: 27 x 3 = 81)."""
+ARM_GROUP, BALL_GROUP = 1, 2
+"""Collision filter groups: arms collide with balls only, never with one another."""
 
 
 @contextlib.contextmanager
@@ -149,6 +154,16 @@ class BulletWorld:
             )
             self.ball_ids.append(body)
         self.n_joints = pybullet.getNumJoints(self.arm, physicsClientId=cid)
+        self._batch: int | None = None
+        self._batch_joints: list[int] = []
+        for j in range(-1, self.n_joints):
+            pybullet.setCollisionFilterGroupMask(
+                self.arm, j, ARM_GROUP, BALL_GROUP, physicsClientId=cid
+            )
+        for body in self.ball_ids:
+            pybullet.setCollisionFilterGroupMask(
+                body, -1, BALL_GROUP, ARM_GROUP, physicsClientId=cid
+            )
 
     def close(self) -> None:
         """Disconnect the client (idempotent)."""
@@ -229,10 +244,80 @@ class BulletWorld:
         return best
 
     def in_collision(self, q: npt.ArrayLike, points=None) -> npt.NDArray[np.bool_]:
-        """Collision verdict from ``getClosestPoints`` (any capsule within 0 of a ball).
+        """Collision verdict from PyBullet's narrow phase, for many configurations at once.
 
-        ``points`` is accepted for interface parity and ignored: PyBullet poses the arm."""
-        return self._for_each(q, lambda: self._current_clearance(0.0) < 0.0)
+        PyBullet has no batched closest-point query, so the world keeps one extra body that
+        holds :data:`BATCH_COPIES` copies of the arm's three capsule links side by side
+        (links of one body never collide with each other): a batch is posed with one
+        ``resetJointStatesMultiDof``, checked with one ``performCollisionDetection`` and
+        read with one ``getContactPoints`` (a copy collides when one of its contacts has
+        negative distance).  The main arm is not moved.  ``points`` is accepted for
+        interface parity and ignored.
+        """
+        qb, single = _as_batch(q, self.n_joints)
+        p, cid = self._p, self.client
+        body = self._batch_body()
+        out = np.zeros(len(qb), dtype=bool)
+        for start in range(0, len(qb), BATCH_COPIES):
+            chunk = qb[start : start + BATCH_COPIES, :3]
+            n = 3 * len(chunk)
+            p.resetJointStatesMultiDof(
+                body,
+                self._batch_joints[:n],
+                [[float(v)] for v in chunk.ravel()],
+                physicsClientId=cid,
+            )
+            p.performCollisionDetection(physicsClientId=cid)
+            for c in p.getContactPoints(bodyA=body, physicsClientId=cid):
+                if c[8] < 0.0 and c[3] < n:
+                    out[start + c[3] // 3] = True
+        return out[0] if single else out
+
+    def _batch_body(self) -> int:
+        """The body of :data:`BATCH_COPIES` three-link arms used by :meth:`in_collision`."""
+        if self._batch is not None:
+            return self._batch
+        from .urdf import _rpy_z_to, link_segments
+
+        p, cid, r = self._p, self.client, self.link_radius
+        shapes = []
+        for a, b in (link_segments(self.robot)[i] for i in (1, 2, 3)):
+            shapes.append(
+                p.createCollisionShape(
+                    p.GEOM_CAPSULE,
+                    radius=r,
+                    height=float(np.linalg.norm(b - a)),
+                    collisionFramePosition=(0.5 * (a + b)).tolist(),
+                    collisionFrameOrientation=p.getQuaternionFromEuler(_rpy_z_to(b - a)),
+                    physicsClientId=cid,
+                )
+            )
+        links = self.robot.links[:3]
+        pos = [[lk.a, -lk.d * np.sin(lk.alpha), lk.d * np.cos(lk.alpha)] for lk in links]
+        orn = [p.getQuaternionFromEuler([lk.alpha, 0.0, 0.0]) for lk in links]
+        k = BATCH_COPIES
+        parents = [j for c in range(k) for j in (0, 3 * c + 1, 3 * c + 2)]
+        self._batch = p.createMultiBody(
+            baseMass=0.0,
+            baseCollisionShapeIndex=-1,
+            linkMasses=[1.0] * 3 * k,
+            linkCollisionShapeIndices=shapes * k,
+            linkVisualShapeIndices=[-1] * 3 * k,
+            linkPositions=pos * k,
+            linkOrientations=orn * k,
+            linkInertialFramePositions=[[0.0, 0.0, 0.0]] * 3 * k,
+            linkInertialFrameOrientations=[[0.0, 0.0, 0.0, 1.0]] * 3 * k,
+            linkParentIndices=parents,
+            linkJointTypes=[p.JOINT_REVOLUTE] * 3 * k,
+            linkJointAxis=[[0.0, 0.0, 1.0]] * 3 * k,
+            physicsClientId=cid,
+        )
+        for j in range(-1, 3 * k):
+            p.setCollisionFilterGroupMask(
+                self._batch, j, ARM_GROUP, BALL_GROUP, physicsClientId=cid
+            )
+        self._batch_joints = list(range(3 * k))
+        return self._batch
 
     def clearance(self, q: npt.ArrayLike, max_distance: float = 10.0) -> npt.NDArray[np.float64]:
         """Signed capsule-to-ball distance from ``getClosestPoints``, m (inf beyond max)."""

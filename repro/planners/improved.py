@@ -22,7 +22,7 @@ import time
 
 import numpy as np
 
-from ..kinematics import PUMA560, Robot, within_limits, wrist_centre
+from ..kinematics import PUMA560, Robot, arm_points, within_limits
 from ..obstacles import Ball
 from ..params import PlannerParams
 from .bqga import bqga_minimise
@@ -58,11 +58,14 @@ def jump_out(search: NeighbourSearch, T, Xg, params: PlannerParams, rng):
         q = T + lam
         fit = np.full(len(q), np.inf)
         ok = within_limits(q, search.robot)
-        if ok.any():
-            ok[ok] = ~np.asarray(world.in_collision(q[ok]), dtype=bool).reshape(-1)
-        if ok.any():
-            F = field_.forces(wrist_centre(q[ok], search.robot), Xg)
-            fit[ok] = np.sqrt(np.einsum("nk,nk->n", F, F))
+        if not ok.any():
+            return fit
+        pts = arm_points(q[ok], search.robot)
+        free = ~np.asarray(world.in_collision(q[ok], pts), dtype=bool).reshape(-1)
+        if free.any():
+            F = field_.forces(pts[free, 3], Xg)
+            idx = np.flatnonzero(ok)[free]
+            fit[idx] = np.sqrt((F * F).sum(axis=1))
         return fit
 
     res = bqga_minimise(

@@ -42,11 +42,11 @@ class Tree:
         return np.array(out[::-1])
 
 
-def sample_workspace(rng: np.random.Generator, reach: float) -> Array:
-    """A point uniform in the ball of radius ``reach`` about the base origin."""
-    v = rng.normal(size=3)
-    v /= np.linalg.norm(v)
-    return v * reach * rng.random() ** (1.0 / 3.0)
+def sample_workspace(rng: np.random.Generator, reach: float, n: int) -> Array:
+    """n points uniform in the ball of radius ``reach`` about the base origin, (n, 3)."""
+    v = rng.normal(size=(n, 3))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    return v * (reach * rng.random(n) ** (1.0 / 3.0))[:, None]
 
 
 def grow_tree(
@@ -64,10 +64,9 @@ def grow_tree(
     parents = np.full(iterations + 1, -1, dtype=np.intp)
     nodes[0] = start
     k = 1
-    for _ in range(iterations):
-        q_rand = sample_workspace(rng, reach)
+    for q_rand in sample_workspace(rng, reach, iterations):  # step (2), drawn up front
         d = nodes[:k] - q_rand
-        near = int(np.argmin(np.einsum("nk,nk->n", d, d)))
+        near = int(np.argmin((d * d).sum(axis=1)))
         vec = q_rand - nodes[near]
         dist = float(np.linalg.norm(vec))
         q_new = q_rand if dist < step else nodes[near] + step * vec / dist
