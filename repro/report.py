@@ -251,7 +251,9 @@ def write_report(ctx: Context) -> Path:
             rs = [
                 r
                 for r in results
-                if r["scenario"].startswith(f"table{t}-") and r["planner"] == planner
+                if r["scenario"].startswith(f"table{t}-")
+                and r["planner"] == planner
+                and r["params"]["selection"] == "min_force"
             ]
             s = _seed_summary(rs)
             L.append(
