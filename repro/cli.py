@@ -118,7 +118,7 @@ def _cmd_build(args: argparse.Namespace) -> int:
         "figures": FIGURES,
         "tables": TABLES,
         "report": ("report",),
-        "reproduce": FIGURES + TABLES + ("report",),
+        "reproduce": FIGURES + TABLES + ("animations", "report"),
     }
     names = list(args.names or groups[args.command])
     for name in names:

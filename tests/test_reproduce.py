@@ -204,3 +204,33 @@ def test_cli_scenarios_is_deterministic_and_rejects_bad_targets(tmp_path, capsys
     assert main(["scenarios", "random", "--out", str(tmp_path)]) == 2
     assert main(["figures", "fig99", "--results", str(tmp_path / "r")]) == 2
     assert "unknown target 'fig99'" in capsys.readouterr().err
+
+
+def test_reproduce_includes_animations_and_skips_unchanged(tmp_path, monkeypatch):
+    from repro import reproduce
+    from repro.cli import main
+
+    calls = []
+
+    def fake_animate(result, out, **kw):
+        calls.append(out)
+        Path(out).parent.mkdir(parents=True, exist_ok=True)
+        Path(out).write_bytes(b"GIF89a")
+        return Path(out)
+
+    monkeypatch.setattr("repro.animate.animate", fake_animate)
+    ctx = reproduce.Context(
+        results=tmp_path / "r",
+        figures=tmp_path / "f",
+        backend="analytic",
+        workers=1,
+        progress=False,
+    )
+    assert len(reproduce.build_animations(ctx)) == 2 and len(calls) == 2
+    assert reproduce.build_animations(ctx) == [] and len(calls) == 2  # unchanged: skipped
+    monkeypatch.setattr(reproduce, "TARGETS", {**reproduce.TARGETS})
+    seen = []
+    for name in list(reproduce.TARGETS):
+        reproduce.TARGETS[name] = lambda ctx, n=name: seen.append(n) or []
+    assert main(["reproduce", "--results", str(tmp_path / "r"), "--out", str(tmp_path / "f")]) == 0
+    assert "animations" in seen and seen[-1] == "report" and "fig14" in seen and "table7" in seen

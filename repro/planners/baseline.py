@@ -17,9 +17,7 @@ import numpy as np
 
 from ..kinematics import PUMA560, Robot
 from ..params import PlannerParams
-from .common import Field, NeighbourSearch, PlanResult, Trace, finish, goal_warnings
-from .improved import trace_steps
-from .rrt import grow_tree
+from .common import PlanResult, finish, setup
 
 
 def baseline_target(tree, rng: np.random.Generator) -> np.ndarray:
@@ -42,18 +40,9 @@ def plan_baseline(
     """Plan with the commonly used APF+RRT method on ``world``."""
     t0 = time.perf_counter()
     params = params or PlannerParams()
-    rng = np.random.default_rng(seed)
-    goal = np.asarray(goal, dtype=float)
-    balls = tuple(world.balls)
-    field_ = Field(balls, params, invisible=None)
-    search = NeighbourSearch(world, field_, params, robot)
-    inflated = np.array([b.radius for b in balls]) + params.link_radius
-    centers = np.array([b.center for b in balls], dtype=float).reshape(-1, 3)
-    warnings = goal_warnings(balls, goal, params)
-
-    T = np.asarray(start, dtype=float)[:3].copy()
-    trace = Trace(robot)
-    trace.add(T)
+    st = setup(world, goal, start, params, seed, robot, invisible=None)
+    rng, goal, search, trace = st.rng, st.goal, st.search, st.trace
+    T = trace.joints[0].copy()
     traps: list[int] = []
     x_vt, vt_steps = None, 0
     success, reason = False, ""
@@ -62,7 +51,7 @@ def plan_baseline(
         if np.linalg.norm(x - goal) <= params.goal_tolerance:
             success, reason = True, "reached the goal"
             break
-        if trace_steps(trace) >= params.max_steps:
+        if trace.steps >= params.max_steps:
             reason = f"step budget of {params.max_steps} spent"
             break
         if x_vt is not None and (np.linalg.norm(x - x_vt) <= params.baseline_vt_tolerance):
@@ -70,7 +59,7 @@ def plan_baseline(
         Xg = goal if x_vt is None else x_vt
         choice = search.best(T, x, Xg)
         if choice is None:
-            reason = f"no valid candidate at step {trace_steps(trace) + 1}"
+            reason = f"no valid candidate at step {trace.steps + 1}"
             break
         q_next, x_next = choice
         stuck = trace.repeats(x_next, params.repeat_tolerance) and not (
@@ -81,25 +70,25 @@ def plan_baseline(
             if len(traps) >= params.max_jumpouts:
                 reason = f"trap budget of {params.max_jumpouts} spent"
                 break
-            traps.append(trace_steps(trace) + 1)
-            tree = grow_tree(
-                x,
-                goal,
-                centers,
-                inflated,
-                robot.reach,
-                params.rrt_step,
-                params.rrt_iterations,
-                rng,
-            )
-            x_vt, vt_steps = baseline_target(tree, rng), 0
+            traps.append(trace.steps + 1)
+            x_vt, vt_steps = baseline_target(st.grow(x), rng), 0
             continue
         T = q_next
         trace.add(T, x_next)
         if x_vt is not None:
             vt_steps += 1
     result = finish(
-        trace, success, reason, "baseline", seed, world, scenario, goal, traps, params, warnings
+        trace,
+        success,
+        reason,
+        "baseline",
+        seed,
+        world,
+        scenario,
+        goal,
+        traps,
+        params,
+        st.warnings,
     )
     result.timing["plan_s"] = time.perf_counter() - t0
     return result

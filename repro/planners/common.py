@@ -155,6 +155,11 @@ class Trace:
         self.joints.append(np.array(q, dtype=float))
         self.points.append(x)
 
+    @property
+    def steps(self) -> int:
+        """Steps executed so far."""
+        return len(self.joints) - 1
+
     def repeats(self, x: Array, tol: float) -> bool:
         """Sec. 4.3 step (9): is x within tol of a position passed before?"""
         d = self._pts[: len(self.points)] - x
@@ -297,6 +302,59 @@ class NeighbourSearch:
         return bool(
             np.any(T - self.params.step < self.lower) or np.any(T + self.params.step > self.upper)
         )
+
+
+@dataclass
+class Setup:
+    """What both planners start from: parameters, rng, goal, the neighbour search, the
+    trace holding the start, the goal warnings, and a tree grower for the jump-outs."""
+
+    params: PlannerParams
+    rng: np.random.Generator
+    goal: Array
+    search: NeighbourSearch
+    trace: Trace
+    warnings: list[str]
+    centers: Array
+    inflated: Array
+    robot: Robot
+
+    def grow(self, x: Array):
+        """The workspace RRT of Sec. 4.2.4 from end point x."""
+        from .rrt import grow_tree
+
+        p = self.params
+        return grow_tree(
+            x,
+            self.goal,
+            self.centers,
+            self.inflated,
+            self.robot.reach,
+            p.rrt_step,
+            p.rrt_iterations,
+            self.rng,
+        )
+
+
+def setup(world, goal, start, params, seed, robot, invisible: Ball | None) -> Setup:
+    """Build a :class:`Setup` (the repulsion includes ``invisible`` when given)."""
+    params = params or PlannerParams()
+    goal = np.asarray(goal, dtype=float)
+    balls = tuple(world.balls)
+    search = NeighbourSearch(world, Field(balls, params, invisible), params, robot)
+    trace = Trace(robot)
+    trace.add(np.asarray(start, dtype=float)[:3].copy())
+    return Setup(
+        params=params,
+        rng=np.random.default_rng(seed),
+        goal=goal,
+        search=search,
+        trace=trace,
+        warnings=goal_warnings(balls, goal, params),
+        centers=np.array([b.center for b in balls], dtype=float).reshape(-1, 3),
+        inflated=np.array([b.radius for b in balls]) + params.link_radius,
+        robot=robot,
+    )
 
 
 def finish(

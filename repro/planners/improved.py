@@ -26,16 +26,7 @@ from ..kinematics import PUMA560, Robot, arm_points, within_limits
 from ..obstacles import Ball
 from ..params import PlannerParams
 from .bqga import bqga_minimise
-from .common import (
-    Field,
-    NeighbourSearch,
-    PlanResult,
-    Trace,
-    finish,
-    goal_warnings,
-    motion_free,
-)
-from .rrt import grow_tree
+from .common import NeighbourSearch, PlanResult, finish, motion_free, setup
 from .virtual_target import virtual_target
 
 BQGA_MOTION_TRIES = 25
@@ -99,18 +90,9 @@ def plan_improved(
     """Plan with the improved method on ``world`` from ``start`` (rad) to ``goal`` (m)."""
     t0 = time.perf_counter()
     params = params or PlannerParams()
-    rng = np.random.default_rng(seed)
-    goal = np.asarray(goal, dtype=float)
-    balls = tuple(world.balls)
-    field_ = Field(balls, params, invisible_obstacle(params, robot))
-    search = NeighbourSearch(world, field_, params, robot)
-    inflated = np.array([b.radius for b in balls]) + params.link_radius
-    centers = np.array([b.center for b in balls], dtype=float).reshape(-1, 3)
-    warnings = goal_warnings(balls, goal, params)
-
-    T = np.asarray(start, dtype=float)[:3].copy()
-    trace = Trace(robot)
-    trace.add(T)
+    st = setup(world, goal, start, params, seed, robot, invisible_obstacle(params, robot))
+    rng, goal, search, trace, field_ = st.rng, st.goal, st.search, st.trace, st.search.field
+    T = trace.joints[0].copy()
     extreme: list[int] = []
     x_ggg = None  # sg = 1 while set
     success, reason = False, ""
@@ -119,7 +101,7 @@ def plan_improved(
         if np.linalg.norm(x - goal) <= params.goal_tolerance:
             success, reason = True, "reached the goal"
             break
-        if trace_steps(trace) >= params.max_steps:
+        if trace.steps >= params.max_steps:
             reason = f"step budget of {params.max_steps} spent"
             break
         # step (3)
@@ -130,7 +112,7 @@ def plan_improved(
         # steps (4)-(7)
         choice = search.best(T, x, Xg)
         if choice is None:
-            reason = f"no valid candidate at step {trace_steps(trace) + 1}"
+            reason = f"no valid candidate at step {trace.steps + 1}"
             break
         q_next, x_next = choice
         # step (8)
@@ -143,32 +125,27 @@ def plan_improved(
             if len(extreme) >= params.max_jumpouts:
                 reason = f"jump-out budget of {params.max_jumpouts} spent"
                 break
-            extreme.append(trace_steps(trace) + 1)
+            extreme.append(trace.steps + 1)
             q_jump = jump_out(search, T, Xg, params, rng)
             if q_jump is not None:
                 T = q_jump
                 trace.add(T)
-            tree = grow_tree(
-                trace.points[-1],
-                goal,
-                centers,
-                inflated,
-                robot.reach,
-                params.rrt_step,
-                params.rrt_iterations,
-                rng,
-            )
-            x_ggg = tree.target
+            x_ggg = st.grow(trace.points[-1]).target
             continue
         T = q_next
         trace.add(T, x_next)
     result = finish(
-        trace, success, reason, "improved", seed, world, scenario, goal, extreme, params, warnings
+        trace,
+        success,
+        reason,
+        "improved",
+        seed,
+        world,
+        scenario,
+        goal,
+        extreme,
+        params,
+        st.warnings,
     )
     result.timing["plan_s"] = time.perf_counter() - t0
     return result
-
-
-def trace_steps(trace: Trace) -> int:
-    """Steps executed so far."""
-    return len(trace.joints) - 1
