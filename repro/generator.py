@@ -11,8 +11,9 @@ what they were.  This generator makes scenarios of the same kind as Sec. 5.1 and
   Sec. 5.1 and 5.2 (about (-0.9, -1.6, 0.2) and (-0.9, -1.7, -0.5) rad): goals in front of
   and above the start, reached without flipping the elbow or turning the base round;
 * each ball sits near the straight line from the start's end point to the goal (at a
-  fraction ``along`` of the way, displaced sideways by at most ``max_offset``), so it lies
-  between start and goal and matters;
+  fraction ``along`` of the way, displaced by at most ``max_offset`` per axis), so it lies
+  between start and goal, and that line crosses its influence zone (b r from its surface,
+  default b), so it matters;
 * the start's clearance is at least ``margin``; the goal lies outside every ball's
   influence zone (b r_i from the surface, for the default b) by ``margin``; no ball comes
   within ``base_clearance`` of the vertical axis of the base (the pedestal); balls do not
@@ -29,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .collision import segment_ball_distance
 from .errors import ReproError
 from .io import write_text_atomic
 from .kinematics import PUMA560, wrist_centre
@@ -90,6 +92,10 @@ def satisfies(
         u = float((c - x0) @ (goal - x0) / np.dot(goal - x0, goal - x0))
         if not 0.0 < u < 1.0:
             problems.append(f"ball {i} is not between start and goal")
+        # it matters: the straight start-goal line crosses its influence zone
+        line = float(segment_ball_distance(x0, goal, c[None])[0])
+        if line - b.radius > params.b * b.radius:
+            problems.append(f"ball {i} is too far from the straight start-goal line to matter")
         for j in range(i):
             if np.linalg.norm(c - balls[j].c) < b.radius + balls[j].radius:
                 problems.append(f"balls {j} and {i} overlap")
