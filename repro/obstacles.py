@@ -65,16 +65,21 @@ def _circumscribed(center: np.ndarray, size: np.ndarray) -> Ball:
     return Ball(tuple(float(v) for v in center), float(0.5 * np.linalg.norm(size)))
 
 
-def box_to_balls(box: Box, max_depth: int = 10) -> list[Ball]:
+def box_to_balls(box: Box, max_depth: int = 16) -> list[Ball]:
     """Sec. 3.1 applied to a box: one circumscribed ball, or the balls of its two halves.
 
-    ``max_depth`` bounds the recursion for nearly flat boxes (whose short side would need
-    ever more splits); a box reached at that depth gets its circumscribed ball anyway.
+    Raises ``ValueError`` when the box is so elongated that ``max_depth`` halvings (at most
+    2**max_depth balls) do not bring every part below the ratio of Sec. 3.1 (ii).
     """
     center = np.asarray(box.center, dtype=float)
     size = np.asarray(box.size, dtype=float)
-    if size.max() < SPLIT_RATIO * size.min() or max_depth <= 0:
+    if size.max() < SPLIT_RATIO * size.min():
         return [_circumscribed(center, size)]
+    if max_depth <= 0:
+        raise ValueError(
+            f"box of size {size.tolist()} needs more than the allowed halvings to reach "
+            f"a side ratio below {SPLIT_RATIO:g} (Sec. 3.1)"
+        )
     axis = int(np.argmax(size))
     half = size.copy()
     half[axis] /= 2.0

@@ -174,7 +174,12 @@ def parse_scenario(text: str, source: str = "<memory>", robot: Robot = PUMA560) 
             if s <= 0:
                 raise ReproError(f"{where}: 'size' must be positive, got {list(size)}")
         R = rotation_from_rpy(_vector(where, "rpy", t.get("rpy", [0, 0, 0]), 3))
-        boxes.append(Box(_vector(where, "center", t["center"], 3), size, tuple(map(tuple, R))))
+        box = Box(_vector(where, "center", t["center"], 3), size, tuple(map(tuple, R)))
+        try:
+            box_to_balls(box)
+        except ValueError as exc:
+            raise ReproError(f"{where}: 'size': {exc}; split it into several boxes") from None
+        boxes.append(box)
     planner = data.get("planner", {})
     if not isinstance(planner, dict):
         raise ReproError(f"{source}: 'planner' must be a table ([planner])")

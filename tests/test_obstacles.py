@@ -36,7 +36,7 @@ def test_rotated_box_splits_along_its_own_long_axis():
 
 @settings(max_examples=60, deadline=None)
 @given(
-    size=st.tuples(*[st.floats(0.01, 2.0)] * 3),
+    size=st.tuples(*[st.floats(0.05, 2.0)] * 3),
     rpy=st.tuples(*[st.floats(-np.pi, np.pi)] * 3),
     center=st.tuples(*[st.floats(-1, 1)] * 3),
 )
@@ -49,6 +49,13 @@ def test_every_point_of_a_box_is_inside_its_balls(size, rpy, center):
     assert covered(pts, balls)
     for b in balls:  # no ball is elongated any more: radius <= circumscribed radius of the box
         assert b.radius <= 0.5 * np.linalg.norm(size) + 1e-12
+
+
+def test_too_elongated_box_is_refused():
+    import pytest
+
+    with pytest.raises(ValueError, match="halvings"):
+        box_to_balls(Box((0, 0, 0), (1e-9, 1e-9, 10.0)))
 
 
 def test_point_set_is_covered(rng):

@@ -85,6 +85,12 @@ BAD = {
         "'goal' lies inside",
     ),
     "planner type": (GOOD + '[planner]\nb = "big"\n', "'b' must be a number"),
+    "needle box": (
+        GOOD + "[[boxes]]\ncenter = [0.6, 0.5, 0.5]\nsize = [1e-9, 1e-9, 0.5]\n",
+        "boxes[0]: 'size': box of size",
+    ),
+    "wrist joints": ("start = [0, 0, 0, 0.1, 0, 0]\n" + GOOD, "wrist joints 4-6 must be 0"),
+    "huge radius": (GOOD.replace("radius = 0.25", "radius = 1e308"), "must be at most 1000"),
 }
 
 

@@ -13,7 +13,9 @@ are rho0_i = b r_i (Sec. 4.2.2).
 
 The jump-out (Sec. 4.2.4) is BQGA's small displacement of the arm joints (executed as one
 step, its motion checked densely) followed by a workspace RRT from the new end point whose
-chosen node X_ggg directs the next action only.
+chosen node X_ggg directs the next action only.  ``extreme_points`` lists the step number
+at which each repeat was detected (the BQGA move, when one is found, is that step; when no
+feasible move exists only the RRT's direction is used).
 """
 
 from __future__ import annotations
