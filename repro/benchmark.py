@@ -35,7 +35,8 @@ def suite_tasks(
     counts: Sequence[int] = COUNTS,
     planners: Sequence[str] = BENCH_PLANNERS,
     backend: str = "analytic",
-    time_budget: float = 1.0,
+    time_budget: float = 10.0,
+    rrt_iterations: int = 5000,
 ) -> list[SweepTask]:
     """The ``obstacles`` suite as sweep tasks."""
     from .experiments import code_hash
@@ -49,7 +50,18 @@ def suite_tasks(
             text = to_toml(sc)
             for p in planners:
                 tasks.append(
-                    SweepTask(text, name, p, i, backend, (), (("obstacles", c),), time_budget, code)
+                    SweepTask(
+                        text,
+                        name,
+                        p,
+                        i,
+                        backend,
+                        (),
+                        (("obstacles", c),),
+                        time_budget,
+                        rrt_iterations,
+                        code,
+                    )
                 )
     return tasks
 
@@ -136,9 +148,13 @@ def write_markdown(
         "Scenarios from `repro.generator` (goals in front of and above the start, balls between "
         "start and goal); planners on the analytic backend with the default parameters; "
         "RRT-Connect from OMPL in the same three-joint space with the same collision checker, "
-        f"motions checked every λ/10, a budget of {records[0]['task']['time_budget']:g} s per "
-        "query (and as much again for simplification). RRT-Connect's 's_sum' is its number of "
-        "path segments and its ΔX_sum the wrist's path along the joint-space segments.",
+        f"motions checked every λ/10, a fixed budget of {records[0]['task']['rrt_iterations']} "
+        f"iterations per query with a wall-clock guard of {records[0]['task']['time_budget']:g} s "
+        f"(reached in {sum(bool(r['result'].get('time_guard_hit')) for r in records)} queries), "
+        "OMPL's seed reset for every query: RRT-Connect results are reproducible too. Its "
+        "planning time includes the inverse kinematics that turns the workspace goal into goal "
+        "configurations. RRT-Connect's 's_sum' is its number of path segments and its ΔX_sum "
+        "the wrist's path along the joint-space segments.",
         "",
         "## Success rate (Wilson 95 % interval)",
         "",

@@ -38,6 +38,35 @@ def _seed(text: str) -> int:
     return value
 
 
+def _positive_int(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
+def _positive_float(text: str) -> float:
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text}")
+    return value
+
+
+def _output_folder(path: str) -> None:
+    from pathlib import Path
+
+    if not Path(path).is_dir():
+        raise ReproError(f"{path}: no such folder; create it first")
+
+
 def _output_path(path: str | None) -> None:
     """Refuse an output path that cannot be written, before any work is done."""
     from pathlib import Path
@@ -152,20 +181,28 @@ def _cmd_bench(args: argparse.Namespace) -> int:
     import time
     from pathlib import Path
 
-    from .benchmark import suite_tasks, write_figures, write_markdown
-    from .sweep import run_sweep
+    from .benchmark import BENCH_PLANNERS, suite_tasks, write_figures, write_markdown
+    from .sweep import read_done, run_sweep
 
     if args.suite != "obstacles":
         raise ReproError(f"unknown suite {args.suite!r}; use obstacles")
     n = args.n if args.n is not None else (10 if args.quick else 200)
-    if n < 1:
-        raise ReproError(f"--n must be at least 1, got {n}")
-    planners = args.planners.split(",")
-    tasks = suite_tasks(n, args.seed, planners=planners, time_budget=args.time_budget)
+    planners = [p.strip() for p in args.planners.split(",") if p.strip()]
+    for p in planners:
+        if p not in BENCH_PLANNERS:
+            raise ReproError(f"--planners: unknown planner {p!r}; use {', '.join(BENCH_PLANNERS)}")
+    _output_path(args.report)
+    _output_folder(args.figures)
+    tasks = suite_tasks(
+        n,
+        args.seed,
+        planners=planners,
+        time_budget=args.time_budget,
+        rrt_iterations=args.rrt_iterations,
+    )
     out = Path(args.results) / f"bench-{args.suite}-n{n}-seed{args.seed}.jsonl"
-    from .sweep import read_done
-
-    new = len([t for t in tasks if t.task_id not in read_done(out)])
+    finished = read_done(out)
+    new = sum(t.task_id not in finished for t in tasks)
     t0 = time.perf_counter()
     records = run_sweep(tasks, out, args.workers, args.scheduler, not args.no_progress)
     wall = time.perf_counter() - t0
@@ -192,6 +229,9 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     )  # fmt: skip
 
     grid = parse_grid(args.param or [])
+    _output_path(args.out)
+    _output_path(args.markdown)
+    _output_path(f"{args.figure}.png" if args.figure else None)
     scenarios = expand_scenarios(args.scenarios)
     tasks = grid_tasks(scenarios, grid, parse_seeds(args.seeds), args.planner, args.backend)
     records = run_sweep(tasks, Path(args.out), args.workers, args.scheduler, not args.no_progress)
@@ -311,7 +351,7 @@ def build_parser() -> argparse.ArgumentParser:
         )
         p.add_argument(
             "--workers",
-            type=int,
+            type=_positive_int,
             default=None,
             help="parallel planning processes (default: number of cores)",
         )
@@ -331,7 +371,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("suite", metavar="SUITE", help="obstacles")
     p.add_argument("--quick", action="store_true", help="10 scenarios per count (default 200)")
-    p.add_argument("--n", type=int, default=None, help="scenarios per obstacle count")
+    p.add_argument("--n", type=_positive_int, default=None, help="scenarios per obstacle count")
     p.add_argument(
         "--seed", type=_seed, default=2020, help="scenario generator seed (default 2020)"
     )
@@ -341,9 +381,20 @@ def build_parser() -> argparse.ArgumentParser:
         help="comma-separated planners (default all four)",
     )
     p.add_argument(
-        "--time-budget", type=float, default=1.0, help="seconds per RRT-Connect query (default 1.0)"
+        "--time-budget",
+        type=_positive_float,
+        default=10.0,
+        help="wall-clock guard per RRT-Connect query, s (default 10)",
     )
-    p.add_argument("--workers", type=int, default=None, help="local processes (default: cores)")
+    p.add_argument(
+        "--rrt-iterations",
+        type=_positive_int,
+        default=5000,
+        help="RRT-Connect iterations per query, its budget (default 5000)",
+    )
+    p.add_argument(
+        "--workers", type=_positive_int, default=None, help="local processes (default: cores)"
+    )
     p.add_argument(
         "--scheduler",
         default=None,
@@ -385,7 +436,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", default="results/sweep.jsonl", help="JSON-lines results file")
     p.add_argument("--figure", default=None, metavar="STEM", help="write STEM.png and STEM.pdf")
     p.add_argument("--markdown", default=None, metavar="FILE.md", help="write a Markdown table")
-    p.add_argument("--workers", type=int, default=None, help="local processes (default: cores)")
+    p.add_argument(
+        "--workers", type=_positive_int, default=None, help="local processes (default: cores)"
+    )
     p.add_argument("--scheduler", default=None, metavar="ADDRESS", help="Dask scheduler address")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.set_defaults(func=_cmd_sweep)
@@ -402,8 +455,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--backend", choices=("bullet", "analytic"), default="bullet")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", help="planner override")
     p.add_argument("--out", required=True, metavar="FILE.gif|FILE.mp4", help="output file")
-    p.add_argument("--fps", type=int, default=12, help="frames per second (default 12)")
-    p.add_argument("--frames", type=int, default=60, help="at most this many frames (default 60)")
+    p.add_argument("--fps", type=_positive_int, default=12, help="frames per second (default 12)")
+    p.add_argument(
+        "--frames", type=_positive_int, default=60, help="at most this many frames (default 60)"
+    )
     p.set_defaults(func=_cmd_animate)
 
     p = sub.add_parser(

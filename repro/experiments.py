@@ -61,6 +61,7 @@ CODE_FILES = (
     "scenario.py",
     "urdf.py",
     "experiments.py",
+    "sweep.py",
     "planners/*.py",
 )
 """Sources whose change invalidates cached plans."""

@@ -38,7 +38,9 @@ class SweepTask:
     backend: str = "analytic"
     overrides: tuple[tuple[str, Any], ...] = ()
     tags: tuple[tuple[str, Any], ...] = ()
-    time_budget: float = 1.0
+    time_budget: float = 10.0
+    """RRT-Connect only: wall-clock guard per query, s (the budget is ``rrt_iterations``)."""
+    rrt_iterations: int = 5000
     code: str = ""
     """Hash of the planning code (:func:`repro.experiments.code_hash`), so that a sweep file
     never serves results of older code; empty for ad-hoc tasks."""
@@ -70,19 +72,25 @@ def summarise(result) -> dict[str, Any]:
         "final_distance": d["final_distance"],
         "warnings": d["warnings"],
         "plan_s": d["timing"].get("plan_s"),
+        "time_guard_hit": d["extra"].get("time_guard_hit", False),
     }
 
 
 def run_task(task: SweepTask) -> dict[str, Any]:
     """Run one task (in whatever process) and return its line record."""
-    from .experiments import resolve_params
+    from .experiments import code_hash, resolve_params
     from .scenario import parse_scenario
     from .world import open_world
 
+    if task.code and task.code != code_hash():
+        raise ReproError(
+            f"task {task.task_id}: this worker runs other planning code than the sweep was "
+            "made with; install the same version of repro on every worker"
+        )
     sc = parse_scenario(task.scenario_toml, task.scenario_name)
     params = resolve_params(sc, dict(task.overrides))
     with open_world(task.backend, sc.balls, params.link_radius) as world:
-        if task.planner.startswith("rrtconnect"):
+        if task.planner in ("rrtconnect", "rrtconnect-simplify"):
             from .planners.rrtconnect import plan_rrtconnect
 
             result = plan_rrtconnect(
@@ -92,8 +100,9 @@ def run_task(task: SweepTask) -> dict[str, Any]:
                 params,
                 task.seed,
                 sc.name,
-                simplify=task.planner.endswith("simplify"),
-                time_budget=task.time_budget,
+                simplify=task.planner == "rrtconnect-simplify",
+                iterations=task.rrt_iterations,
+                time_guard=task.time_budget,
             )
         else:
             from .planners import PLANNERS as OURS
@@ -105,29 +114,34 @@ def run_task(task: SweepTask) -> dict[str, Any]:
 
 
 def read_done(path: Path) -> dict[str, dict[str, Any]]:
-    """The complete records in a sweep file by task id; a torn last line is cut off."""
+    """The complete records in a sweep file by task id.
+
+    A last line without its newline (a write cut short by a kill) is cut off the file;
+    an unreadable line elsewhere is skipped (its task runs again).  A file that does not
+    start with a sweep record is refused rather than touched.
+    """
     path = Path(path)
-    if not path.exists():
+    if not path.exists() or path.stat().st_size == 0:
         return {}
     data = path.read_bytes()
+    lines = data.split(b"\n")
+    torn = lines.pop()  # b"" when the file ends with a newline
     done: dict[str, dict[str, Any]] = {}
-    good = 0
-    pos = 0
-    while pos < len(data):
-        end = data.find(b"\n", pos)
-        if end < 0:
-            break  # no newline: a line cut short
-        line = data[pos:end]
+    for n, line in enumerate(lines):
         try:
             rec = json.loads(line)
             done[rec["task_id"]] = rec
         except (ValueError, KeyError, TypeError):
-            break  # a corrupt line: drop it and everything after it
-        pos = end + 1
-        good = pos
-    if good < len(data):
+            if n == 0:
+                raise ReproError(
+                    f"{path}: not a sweep results file (its first line is no sweep record); "
+                    "give another --out"
+                ) from None
+    if torn:
+        if not lines:
+            raise ReproError(f"{path}: not a sweep results file; give another --out")
         with open(path, "r+b") as fh:
-            fh.truncate(good)
+            fh.truncate(len(data) - len(torn))
     return done
 
 
@@ -141,7 +155,7 @@ def _executor(workers: int | None, scheduler: str | None) -> tuple[Executor, Any
             ) from None
         try:
             client = Client(scheduler, timeout=10)
-        except OSError as exc:
+        except (OSError, ValueError, TypeError) as exc:
             raise ReproError(f"--scheduler {scheduler}: cannot connect: {exc}") from None
         return client.get_executor(), client
     return ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1), None
@@ -181,18 +195,33 @@ def run_sweep(
                         bar.update()
             else:
                 ex, client = _executor(workers, scheduler)
+                failure = None
                 try:
-                    pending = {ex.submit(run_task, t) for t in todo}
-                    while pending:
-                        finished, pending = wait(pending, return_when=FIRST_COMPLETED)
+                    pending = {ex.submit(run_task, t): t for t in todo}
+                    while pending and failure is None:
+                        finished, _ = wait(pending, return_when=FIRST_COMPLETED)
                         for f in finished:
-                            _append(fh, f.result(), done)
+                            task = pending.pop(f)
+                            if f.exception() is not None:
+                                failure = (task, f.exception())
+                                continue
+                            _append(fh, f.result(), done)  # finished work is kept
                             if bar:
                                 bar.update()
+                    for f in pending:
+                        f.cancel()
                 finally:
-                    ex.shutdown(wait=True)
+                    ex.shutdown(wait=True)  # pending futures were cancelled above
                     if client is not None:
                         client.close()
+                if failure is not None:
+                    task, exc = failure
+                    if isinstance(exc, ReproError):
+                        raise exc
+                    raise ReproError(
+                        f"task {task.task_id} ({task.scenario_name}, {task.planner}, seed "
+                        f"{task.seed}) failed: {type(exc).__name__}: {exc}"
+                    ) from exc
     if bar:
         bar.close()
     return [done[t.task_id] for t in tasks]

@@ -89,13 +89,54 @@ def test_same_results_with_one_two_workers_and_dask(tmp_path):
     one = run_sweep(ts, tmp_path / "1.jsonl", workers=1, progress=False)
     two = run_sweep(ts, tmp_path / "2.jsonl", workers=2, progress=False)
     with distributed.LocalCluster(
-        n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
-    ) as cluster:
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    ) as cluster:  # real worker processes: tasks are pickled and shipped
         dask = run_sweep(
             ts, tmp_path / "d.jsonl", scheduler=cluster.scheduler_address, progress=False
         )
     assert comparable(one) == comparable(two) == comparable(dask)
     assert len(dask) == len(ts)
+
+
+def test_rrtconnect_results_do_not_depend_on_workers_or_order(tmp_path):
+    pytest.importorskip("ompl")
+    ts = [
+        SweepTask(TOML52, "paper-5.2", p, s, rrt_iterations=3000)
+        for p in ("rrtconnect", "rrtconnect-simplify")
+        for s in range(3)
+    ]
+    one = run_sweep(ts, tmp_path / "1.jsonl", workers=1, progress=False)
+    two = run_sweep(ts[::-1], tmp_path / "2.jsonl", workers=2, progress=False)
+    assert not any(r["result"]["time_guard_hit"] for r in one + two)
+    assert comparable(one) == comparable(two)
+
+
+def test_a_corrupt_middle_line_costs_only_its_task(tmp_path):
+    out = tmp_path / "s.jsonl"
+    run_sweep(tasks(1)[:3], out, workers=1, progress=False)
+    lines = out.read_text().splitlines()
+    lines[1] = lines[1][:20]  # damaged in the middle
+    out.write_text("\n".join(lines) + "\n")
+    assert len(read_done(out)) == 2
+    assert len(run_sweep(tasks(1)[:3], out, workers=1, progress=False)) == 3
+
+
+def test_a_file_that_is_not_a_sweep_is_refused(tmp_path):
+    other = tmp_path / "notes.md"
+    other.write_text("# my notes\nkeep me\n")
+    with pytest.raises(ReproError, match="not a sweep results file"):
+        run_sweep(tasks(1)[:1], other, workers=1, progress=False)
+    assert other.read_text() == "# my notes\nkeep me\n"
+
+
+def test_a_failing_task_keeps_finished_work(tmp_path):
+    out = tmp_path / "s.jsonl"
+    good = tasks(1)[:2]
+    bad = SweepTask(TOML51, "paper-5.1", "no-such-planner", 0)
+    with pytest.raises(ReproError, match="unknown planner"):
+        run_sweep(good + [bad], out, workers=2, progress=False)
+    assert len(read_done(out)) >= 1
+    assert len(run_sweep(good, out, workers=1, progress=False)) == 2
 
 
 def test_wilson_and_t_interval():
@@ -110,7 +151,7 @@ def test_wilson_and_t_interval():
 
 def test_benchmark_outputs_on_a_small_suite(tmp_path):
     pytest.importorskip("ompl")
-    ts = suite_tasks(2, seed=3, counts=(1, 2), time_budget=0.5)
+    ts = suite_tasks(2, seed=3, counts=(1, 2), rrt_iterations=2000)
     records = run_sweep(ts, tmp_path / "b.jsonl", workers=2, progress=False)
     md = write_markdown(records, tmp_path / "B.md", "repro bench test", 1.0, 2, len(ts))
     text = md.read_text()
@@ -132,7 +173,7 @@ def test_rrtconnect_paths_are_valid():
     s = load_scenario("paper-5.2")
     world = AnalyticWorld(s.balls)
     for simplify in (False, True):
-        r = plan_rrtconnect(world, s.goal, s.start, seed=0, simplify=simplify, time_budget=0.5)
+        r = plan_rrtconnect(world, s.goal, s.start, seed=0, simplify=simplify, iterations=3000)
         assert r.success, r.reason
         assert r.final_distance < 1e-3
         dense_check(world, r.joints)

@@ -6,9 +6,12 @@ checked by OMPL every lambda/10 per joint, as our dense re-checks do.  RRT-Conne
 goal *configurations*: the workspace goal is turned into every distinct collision-free
 inverse-kinematics solution found from a fixed set of starts (bounded least squares).
 
-OMPL seeds its generators once per process (``ompl.util.RNG.setSeed`` before any
-sampling) and stops each query on a wall-clock budget, so its results are not
-bit-reproducible across runs; ours are.  Needs the optional extra ``repro[ompl]``.
+Reproducibility: every query first resets OMPL's seed generator (``ompl.util.RNG.setSeed``,
+from which each new planner, sampler and simplifier draws its seed), and it stops after a
+fixed number of planner iterations (``iterations``; a termination condition that counts its
+own calls), not on the wall clock, so the same seed gives the same path in any process and
+in any order.  A wall-clock guard (``time_guard``) ends only runaway queries.  Needs the
+optional extra ``repro[ompl]``.
 """
 
 from __future__ import annotations
@@ -23,9 +26,12 @@ from ..kinematics import PUMA560, Robot, wrist_centre
 from ..params import PlannerParams
 from .common import PlanResult, goal_warnings, motion_steps
 
-DEFAULT_TIME_BUDGET = 1.0
-"""Seconds per RRT-Connect query (and as much again for simplification)."""
-_SEEDED = []
+DEFAULT_ITERATIONS = 5000
+"""Planner iterations per RRT-Connect query."""
+DEFAULT_SIMPLIFY_CHECKS = 500
+"""Termination checks allowed to OMPL's path simplification (its unit of work)."""
+DEFAULT_TIME_GUARD = 10.0
+"""Seconds after which a runaway query is stopped whatever its iteration count."""
 
 
 def _ompl():
@@ -70,25 +76,39 @@ def plan_rrtconnect(
     scenario: str = "",
     robot: Robot = PUMA560,
     simplify: bool = False,
-    time_budget: float = DEFAULT_TIME_BUDGET,
+    iterations: int = DEFAULT_ITERATIONS,
+    time_guard: float = DEFAULT_TIME_GUARD,
+    simplify_checks: int = DEFAULT_SIMPLIFY_CHECKS,
 ) -> PlanResult:
     """One RRT-Connect query from ``start`` to any goal configuration."""
     t0 = time.perf_counter()
     params = params or PlannerParams()
     ob, og, ou = _ompl()
-    ou.setLogLevel(ou.LOG_NONE)
-    if not _SEEDED:  # OMPL accepts a seed only before its first sample in a process
-        ou.RNG.setSeed(int(seed) + 1)
-        _SEEDED.append(seed)
+    ou.setLogLevel(ou.LOG_NONE)  # setSeed complains once sampling has started; it still works
+    ou.RNG.setSeed(int(seed) + 1)  # 0 would mean "random"
     q0 = np.asarray(start, dtype=float)[:3]
     goal = np.asarray(goal, dtype=float)
     name = "rrtconnect-simplify" if simplify else "rrtconnect"
     goals = goal_configurations(world, goal, robot)
     warnings = goal_warnings(tuple(world.balls), goal, params)
     if len(goals) == 0:
-        path, ok, reason = q0[None], False, "no collision-free goal configuration"
+        path, ok, reason, clock = q0[None], False, "no collision-free goal configuration", False
     else:
-        path, ok, reason = _solve(ob, og, world, robot, q0, goals, params, simplify, time_budget)
+        t_solve = time.perf_counter()
+        path, ok, reason, clock = _solve(
+            ob,
+            og,
+            world,
+            robot,
+            q0,
+            goals,
+            params,
+            simplify,
+            iterations,
+            time_guard,
+            simplify_checks,
+        )
+        solve_s = time.perf_counter() - t_solve
     joints = np.concatenate([path, np.zeros((len(path), 3))], axis=1)
     # end points along the executed joint-space motion, for dx_sum comparable to ours
     dense = [path[:1]] + [
@@ -112,11 +132,32 @@ def plan_rrtconnect(
     result.extra["path_states"] = len(path)
     result.extra["dense_dx_sum"] = float(np.sum(np.linalg.norm(np.diff(dense_pts, axis=0), axis=1)))
     result.extra["goal_configurations"] = len(goals)
+    result.extra["time_guard_hit"] = clock  # results are reproducible only when False
     result.timing["plan_s"] = time.perf_counter() - t0
+    if len(goals):
+        result.timing["solve_s"] = solve_s  # without the inverse kinematics
     return result
 
 
-def _solve(ob, og, world, robot, q0, goals, params, simplify, budget):
+def _budget(ob, iterations: int, guard: float, hit: list[bool]):
+    """A termination condition true after ``iterations`` calls or ``guard`` seconds; sets
+    ``hit[0]`` when the clock ended it."""
+    calls = [0]
+    deadline = time.perf_counter() + guard
+
+    def done() -> bool:
+        calls[0] += 1
+        if calls[0] > iterations:
+            return True
+        if time.perf_counter() > deadline:
+            hit[0] = True
+            return True
+        return False
+
+    return ob.PlannerTerminationCondition(done)
+
+
+def _solve(ob, og, world, robot, q0, goals, params, simplify, iterations, guard, checks):
     space = ob.RealVectorStateSpace(3)
     bounds = ob.RealVectorBounds(3)
     for i in range(3):
@@ -144,10 +185,11 @@ def _solve(ob, og, world, robot, q0, goals, params, simplify, budget):
         goal_states.addState(g)
     ss.setGoal(goal_states)
     ss.setPlanner(og.RRTConnect(si))
-    ss.solve(budget)
+    hit = [False]
+    ss.solve(_budget(ob, iterations, guard, hit))
     ok = bool(ss.haveExactSolutionPath())
     if ok and simplify:
-        ss.simplifySolution(budget)
+        ss.simplifySolution(_budget(ob, checks, guard, hit))
     if ss.haveSolutionPath():
         p = ss.getSolutionPath()
         path = np.array([[p.getState(i)[j] for j in range(3)] for i in range(p.getStateCount())])
@@ -156,5 +198,5 @@ def _solve(ob, og, world, robot, q0, goals, params, simplify, budget):
     ss.clear()
     del ss, si, goal_states, space
     gc.collect()
-    reason = "reached the goal" if ok else f"no exact solution within {budget:g} s"
-    return path, ok, reason
+    reason = "reached the goal" if ok else f"no exact solution within {iterations} iterations"
+    return path, ok, reason, hit[0]
