@@ -400,15 +400,28 @@ def _sweep_section(ctx: Context) -> list[str]:
     row_mean = np.nanmean(rate, axis=1)
     col_mean = np.nanmean(rate, axis=0)
     best, worst = int(np.nanargmax(row_mean)), int(np.nanargmin(row_mean))
-    spread_rows = 100 * (np.nanmax(row_mean) - np.nanmin(row_mean))
     spread_cols = 100 * (np.nanmax(col_mean) - np.nanmin(col_mean))
+    from .benchmark import wilson
+
+    per_row = int(data["plans_per_cell"]) * rate.shape[1]
+    ci = [wilson(round(m * per_row), per_row) for m in row_mean]
+    overlap = [i for i in range(len(rows)) if i != best and ci[i][2] >= ci[best][1]]
     sentence = (
-        f"Averaged over the other parameter, success is highest at {key} = {rows[best]} "
-        f"({100 * row_mean[best]:.0f} %) and lowest at {key} = {rows[worst]} "
-        f"({100 * row_mean[worst]:.0f} %), a spread of {spread_rows:.0f} points; across "
-        f"{', '.join(data['columns'])} the spread of the column means is {spread_cols:.0f} "
-        "points. Large b puts goals inside influence zones (the planner warns), where the goal "
-        "is no longer the potential's minimum."
+        f"Averaged over the other parameter ({per_row} plans per value of {key}, Wilson 95 % "
+        f"intervals), success is highest at {key} = {rows[best]} ({100 * row_mean[best]:.0f} % "
+        f"[{100 * ci[best][1]:.0f}, {100 * ci[best][2]:.0f}]) and lowest at {key} = "
+        f"{rows[worst]} ({100 * row_mean[worst]:.0f} % [{100 * ci[worst][1]:.0f}, "
+        f"{100 * ci[worst][2]:.0f}]). "
+        + (
+            f"The intervals of {key} = {', '.join(str(rows[i]) for i in overlap)} overlap the "
+            "best one, so those settings are not distinguishable with this sample; "
+            if overlap
+            else "No other setting's interval overlaps the best one; "
+        )
+        + f"across {', '.join(data['columns'])} the column means differ by {spread_cols:.0f} "
+        "points. Larger b widens the influence zones until they hold goals (the planner warns "
+        "then), where the goal is no longer the potential's minimum. The plans of a row share "
+        "scenarios and seeds, so the intervals are optimistic."
     )
     return [
         "## Sensitivity to the unstated parameters (`make sweep`)",
