@@ -51,6 +51,23 @@ def _get(r: dict, key: str):
     return r[key]
 
 
+def _table_row(results: list[dict], table: int, planner: str, selection: str) -> str:
+    """Success, extreme points and mean +- sd metrics of one planner on one table's
+    scenarios, all seeds, as Markdown cells."""
+    rs = [
+        r
+        for r in results
+        if r["scenario"].startswith(f"table{table}-")
+        and r["planner"] == planner
+        and r["params"]["selection"] == selection
+    ]
+    s = _seed_summary(rs)
+    return (
+        f"{s['success']}/{s['n']} | {s['extreme']}/{s['n']} | "
+        f"{_ms(s['s'], 1)} | {_ms(s['th'])} | {_ms(s['dx'])}"
+    )
+
+
 def _seed_summary(rs: list[dict]) -> dict[str, Any]:
     ok = [r for r in rs if r["success"]]
     return {
@@ -247,19 +264,7 @@ def write_report(ctx: Context) -> Path:
             "$\\Delta\\theta_{sum}$ [rad] | $\\Delta X_{sum}$ [m] |",
             "|---|---|---|---|---|---|",
         ]
-        for planner in PLANNER_NAMES:
-            rs = [
-                r
-                for r in results
-                if r["scenario"].startswith(f"table{t}-")
-                and r["planner"] == planner
-                and r["params"]["selection"] == "min_force"
-            ]
-            s = _seed_summary(rs)
-            L.append(
-                f"| {planner} | {s['success']}/{s['n']} | {s['extreme']}/{s['n']} | "
-                f"{_ms(s['s'], 1)} | {_ms(s['th'])} | {_ms(s['dx'])} |"
-            )
+        L += [f"| {p} | {_table_row(results, t, p, 'min_force')} |" for p in PLANNER_NAMES]
         L.append("")
 
     L += [
@@ -273,19 +278,7 @@ def write_report(ctx: Context) -> Path:
         "|---|---|---|---|---|---|---|",
     ]
     for t in (5, 6, 7):
-        for planner in PLANNER_NAMES:
-            rs = [
-                r
-                for r in results
-                if r["scenario"].startswith(f"table{t}-")
-                and r["planner"] == planner
-                and r["params"]["selection"] == "eq17"
-            ]
-            s_ = _seed_summary(rs)
-            L.append(
-                f"| {t} | {planner} | {s_['success']}/{s_['n']} | {s_['extreme']}/{s_['n']} | "
-                f"{_ms(s_['s'], 1)} | {_ms(s_['th'])} | {_ms(s_['dx'])} |"
-            )
+        L += [f"| {t} | {p} | {_table_row(results, t, p, 'eq17')} |" for p in PLANNER_NAMES]
     L.append("")
 
     # headline
