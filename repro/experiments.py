@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 import sys
 from dataclasses import dataclass
 from typing import Any
@@ -24,7 +25,7 @@ def resolve_params(scenario: Scenario, overrides: dict[str, Any] | None = None) 
     params = scenario.params()
     if overrides:
         params = params_from_mapping(overrides, params, where="--set")
-        validate(scenario, params=params)
+        validate(scenario, params=params, check_reach=False)  # reach was checked on load
     return params
 
 
@@ -91,6 +92,22 @@ def scenario_data(scenario: Scenario) -> dict[str, Any]:
     }
 
 
+def cached_scenario(spec: str) -> Scenario:
+    """:func:`repro.scenario.load_scenario`, loaded once per file content: a report keys
+    hundreds of tasks over a few dozen scenarios, and validation runs inverse kinematics."""
+    from pathlib import Path
+
+    path = Path(spec)
+    return _load_once(spec, path.read_bytes() if path.is_file() else None)
+
+
+@functools.lru_cache(maxsize=256)
+def _load_once(spec: str, content: bytes | None) -> Scenario:
+    from .scenario import load_scenario
+
+    return load_scenario(spec)
+
+
 @dataclass(frozen=True)
 class Task:
     """One plan to run: a scenario (file or built-in name), planner, seed, backend and
@@ -107,9 +124,7 @@ class Task:
         import hashlib
         import json
 
-        from .scenario import load_scenario
-
-        sc = load_scenario(self.scenario)
+        sc = cached_scenario(self.scenario)
         params = resolve_params(sc, dict(self.overrides)).as_dict()
         blob = json.dumps(
             [scenario_data(sc), self.planner, self.seed, self.backend, params, code],
@@ -139,10 +154,8 @@ def result_path(results_dir, task: Task, key: str):
 def _run_task(args: tuple[Task, str, str]) -> str:
     """Worker: run one task and write its JSON atomically; returns the path."""
     from .io import write_json_atomic
-    from .scenario import load_scenario
-
     task, key, path = args
-    sc = load_scenario(task.scenario)
+    sc = cached_scenario(task.scenario)
     result = run_plan(sc, task.planner, task.seed, task.backend, dict(task.overrides))
     data = result.to_json()
     data["scenario_data"] = scenario_data(sc)

@@ -221,9 +221,15 @@ def reach_residual(goal: Any, robot: Robot = PUMA560) -> tuple[float, np.ndarray
 
 
 def validate(
-    scenario: Scenario, robot: Robot = PUMA560, params: PlannerParams | None = None
+    scenario: Scenario,
+    robot: Robot = PUMA560,
+    params: PlannerParams | None = None,
+    check_reach: bool = True,
 ) -> None:
-    """Semantic checks: limits, collisions, reach; raises :class:`ReproError`."""
+    """Semantic checks: limits, collisions, reach; raises :class:`ReproError`.
+
+    The reach check (inverse kinematics) does not depend on ``params``; re-validating a
+    loaded scenario with new parameters may skip it with ``check_reach=False``."""
     from .world import AnalyticWorld
 
     src = scenario.source
@@ -255,6 +261,8 @@ def validate(
                 f"{src}: 'goal' lies inside {kind} (centre {list(ball.center)}, "
                 f"radius {ball.radius} + link radius {params.link_radius})"
             )
+    if not check_reach:
+        return
     residual, _ = reach_residual(goal, robot)
     if residual > REACH_TOLERANCE:
         raise ReproError(
