@@ -29,7 +29,7 @@ lint: $(STAMP) ## ruff over the package and the tests
 test: lint ## ruff, then the test suite
 	$(BIN)/pytest
 
-reproduce: $(STAMP) ## every figure, table and animation, then REPORT.md (plans cached in results/)
+reproduce: $(STAMP) ## every figure, table, animation and the sweep, then REPORT.md (plans cached in results/)
 	$(REPRO) reproduce
 
 figures: $(STAMP) ## Figures 2-14 into figures/
@@ -80,7 +80,7 @@ urdf: $(STAMP) ## regenerate urdf/puma560.urdf from the DH table
 	$(REPRO) urdf
 
 bench: $(STAMP) ## time the hot paths (27-candidate step, whole plans); asserts nothing
-	$(BIN)/python -m repro.bench
+	$(BIN)/python -m repro.studies.timing
 
 benchmark: $(STAMP) ## quick benchmark vs RRT-Connect: BENCHMARK.md and figures/benchmark_*.png
 	$(REPRO) bench obstacles --quick

@@ -1,0 +1,54 @@
+"""repro: a reproduction of Zhao & Lv (2020), "Improved Manipulator Obstacle Avoidance Path
+Planning Based on Potential Field Method", Mathematical Problems in Engineering.
+
+Layers, each importing only those above it in this list: ``robot`` (Table 1 as data,
+kinematics, inverse kinematics, URDF), ``world`` (obstacles, collision, the analytic and
+PyBullet worlds), ``planners`` (one registry; one module per paper mechanism),
+``scenarios``, ``runs`` (one task type, one runner, the stores, the typed record), ``viz``,
+``studies`` (benchmark, sensitivity, timing), ``paper`` (the reproduction: data, targets,
+figures, tables, report) and ``cli``.
+
+Index of the paper: where each section, equation and table is implemented.  Every entry
+names a ``module:object``; a test imports each, so the index cannot rot.
+
+Paper index:
+    Table 1            repro.robot.model:PUMA560
+    Eq. 1              repro.robot.kinematics:link_transform
+    Eq. 2              repro.robot.kinematics:link_frames
+    Sec. 2.1           repro.robot.kinematics:arm_points
+    Sec. 2.1, IK       repro.robot.ik:reach_residual
+    Sec. 3.1           repro.world.obstacles:box_to_balls
+    Sec. 3.1, points   repro.world.obstacles:points_to_balls
+    Sec. 3.2           repro.world.collision:arm_hits_balls
+    Eqs. 3-5           repro.world.collision:segment_hits_ball
+    Table 2            repro.world.collision:segment_hits_ball
+    Eqs. 6-8           repro.planners.field:attraction
+    Eqs. 9-14          repro.planners.field:repulsion
+    Eqs. 15-16         repro.planners.field:resultant
+    Eq. 17             repro.planners.field:eq17_step
+    Sec. 4.1           repro.planners.field:Field
+    Sec. 4.2.1         repro.planners.improved.virtual_target:virtual_target
+    Sec. 4.2.2         repro.planners.field:influence_distances
+    Sec. 4.2.3         repro.planners.improved.invisible:invisible_obstacle
+    Sec. 4.2.4         repro.planners.improved.jump_out:jump_out
+    Sec. 4.2.4, BQGA   repro.planners.improved.bqga:bqga_minimise
+    Sec. 4.2.4, RRT    repro.planners.improved.rrt:grow_tree
+    Sec. 4.3           repro.planners.improved:plan_improved
+    Sec. 4.3 (4)-(7)   repro.planners.neighbours:NeighbourSearch
+    Sec. 4.3 (7)       repro.planners.neighbours:select
+    Sec. 4.3 (9)       repro.planners.result:Trace.repeats
+    Table 3            repro.planners.params:PlannerParams
+    Eqs. 18-19         repro.planners.result:PlanResult.dtheta_sum
+    Eqs. 20-21         repro.planners.result:PlanResult.dx_sum
+    Sec. 5.1           repro.scenarios.builtin:paper-5.1.toml
+    Sec. 5.2           repro.scenarios.builtin:paper-5.2.toml
+    Table 4            repro.paper.tables:table4_markdown
+    Tables 5-7         repro.paper.tables:comparison_markdown
+    Tables 5-7, data   repro.scenarios.generator:write_set
+    Sec. 5.3           repro.planners.baseline:plan_baseline
+    Sec. 5.3, headline repro.paper.headline:headline
+    Figs. 2, 4         repro.paper.figures:fig_arm
+    Figs. 3, 5         repro.paper.figures:fig_joints
+    Figs. 6-14         repro.paper.figures:fig_bars
+    the paper's data   repro.paper.data:TABLES
+"""

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from repro.kinematics import PUMA560
+from repro.robot.model import PUMA560
 
 
 @pytest.fixture

@@ -1,12 +1,7 @@
-"""Planners: the paper's improved APF planner (Sec. 4.2-4.3) and the commonly used
-APF+RRT method (Sec. 5.3).  Planners never import pybullet: they receive a world
-(:class:`repro.world.World`) that answers collision queries, and an ``rng``."""
+"""Planners: the paper's improved APF planner (Sec. 4.2-4.3), the commonly used APF+RRT
+method (Sec. 5.3) and OMPL's RRT-Connect, behind one registry (:mod:`.registry`).
 
-from .baseline import plan_baseline
-from .common import PlanResult
-from .improved import plan_improved
-
-PLANNERS = {"improved": plan_improved, "baseline": plan_baseline}
-"""The paper's two methods.  OMPL's RRT-Connect (``rrtconnect.py``) is an optional extra."""
-
-__all__ = ["PLANNERS", "PlanResult", "plan_baseline", "plan_improved"]
+Planners never import pybullet: they receive a world (:class:`repro.world.base.World`)
+that answers collision queries, a :class:`~repro.planners.problem.Problem`, the parameters
+and a seed.
+"""

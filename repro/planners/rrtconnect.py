@@ -8,9 +8,10 @@ inverse-kinematics solution found from a fixed set of starts (bounded least squa
 
 Reproducibility: every query first resets OMPL's seed generator (``ompl.util.RNG.setSeed``,
 from which each new planner, sampler and simplifier draws its seed), and it stops after a
-fixed number of planner iterations (``iterations``; a termination condition that counts its
-own calls), not on the wall clock, so the same seed gives the same path in any process and
-in any order.  A wall-clock guard (``time_guard``) ends only runaway queries.  Needs the
+fixed number of planner iterations (``rrtconnect_iterations``; a termination condition
+that counts its own calls), not on the wall clock, so the same seed gives the same path in
+any process and in any order.  A wall-clock guard (``rrtconnect_time_guard``) ends only
+runaway queries.  Needs the
 optional extra ``repro[ompl]``.
 """
 
@@ -22,16 +23,15 @@ import time
 import numpy as np
 
 from ..errors import ReproError
-from ..kinematics import PUMA560, Robot, wrist_centre
-from ..params import PlannerParams
-from .common import PlanResult, goal_warnings, motion_steps
-
-DEFAULT_ITERATIONS = 5000
-"""Planner iterations per RRT-Connect query."""
-DEFAULT_SIMPLIFY_CHECKS = 500
-"""Termination checks allowed to OMPL's path simplification (its unit of work)."""
-DEFAULT_TIME_GUARD = 10.0
-"""Seconds after which a runaway query is stopped whatever its iteration count."""
+from ..robot.ik import goal_configurations
+from ..robot.kinematics import wrist_centre
+from ..robot.model import PUMA560, Robot
+from ..world.base import World
+from .field import goal_warnings
+from .motion import motion_steps
+from .params import PlannerParams
+from .problem import Problem
+from .result import PlanResult
 
 
 def _ompl():
@@ -46,83 +46,50 @@ def _ompl():
     return ob, og, ou
 
 
-def goal_configurations(world, goal, robot: Robot = PUMA560, tol: float = 1e-4) -> np.ndarray:
-    """Distinct collision-free joint solutions (k, 3) whose wrist centre is at ``goal``."""
-    from scipy.optimize import least_squares
-
-    goal = np.asarray(goal, dtype=float)
-    lo, hi = robot.lower[:3], robot.upper[:3]
-    found: list[np.ndarray] = []
-    for f2 in (0.3, 0.7):
-        for f3 in (0.3, 0.7):
-            for q1 in np.linspace(lo[0], hi[0], 5):
-                x0 = np.array([q1, lo[1] + f2 * (hi[1] - lo[1]), lo[2] + f3 * (hi[2] - lo[2])])
-                sol = least_squares(lambda q: wrist_centre(q, robot) - goal, x0, bounds=(lo, hi))
-                if np.linalg.norm(sol.fun) > tol:
-                    continue
-                if any(np.max(np.abs(sol.x - q)) < 1e-3 for q in found):
-                    continue
-                if not bool(np.asarray(world.in_collision(sol.x)).reshape(-1)[0]):
-                    found.append(sol.x)
-    return np.array(found).reshape(-1, 3)
-
-
 def plan_rrtconnect(
-    world,
-    goal,
-    start=(0.0,) * 6,
-    params: PlannerParams | None = None,
-    seed: int = 0,
-    scenario: str = "",
-    robot: Robot = PUMA560,
-    simplify: bool = False,
-    iterations: int = DEFAULT_ITERATIONS,
-    time_guard: float = DEFAULT_TIME_GUARD,
-    simplify_checks: int = DEFAULT_SIMPLIFY_CHECKS,
+    world: World, problem: Problem, params: PlannerParams, seed: int, robot: Robot = PUMA560
 ) -> PlanResult:
-    """One RRT-Connect query from ``start`` to any goal configuration."""
+    """One RRT-Connect query from ``problem.start`` to any goal configuration."""
+    return _plan(world, problem, params, seed, robot, simplify=False)
+
+
+def plan_rrtconnect_simplify(
+    world: World, problem: Problem, params: PlannerParams, seed: int, robot: Robot = PUMA560
+) -> PlanResult:
+    """:func:`plan_rrtconnect`, then OMPL's path simplification."""
+    return _plan(world, problem, params, seed, robot, simplify=True)
+
+
+def _plan(
+    world: World,
+    problem: Problem,
+    params: PlannerParams,
+    seed: int,
+    robot: Robot,
+    simplify: bool,
+) -> PlanResult:
     t0 = time.perf_counter()
-    params = params or PlannerParams()
     ob, og, ou = _ompl()
     ou.setLogLevel(ou.LOG_NONE)  # setSeed complains once sampling has started; it still works
     ou.RNG.setSeed(int(seed) + 1)  # 0 would mean "random"
-    q0 = np.asarray(start, dtype=float)[:3]
-    goal = np.asarray(goal, dtype=float)
-    name = "rrtconnect-simplify" if simplify else "rrtconnect"
-    goals = goal_configurations(world, goal, robot)
+    q0 = np.asarray(problem.start, dtype=float)[:3]
+    goal = np.asarray(problem.goal, dtype=float)
+    goals = goal_configurations(goal, lambda q: _colliding(world, q), robot)
     warnings = goal_warnings(tuple(world.balls), goal, params)
     if len(goals) == 0:
         path, ok, reason, clock = q0[None], False, "no collision-free goal configuration", False
     else:
         t_solve = time.perf_counter()
-        path, ok, reason, clock = _solve(
-            ob,
-            og,
-            world,
-            robot,
-            q0,
-            goals,
-            params,
-            simplify,
-            iterations,
-            time_guard,
-            simplify_checks,
-        )
+        path, ok, reason, clock = _solve(ob, og, world, robot, q0, goals, params, simplify)
         solve_s = time.perf_counter() - t_solve
-    joints = np.concatenate([path, np.zeros((len(path), 3))], axis=1)
-    # end points along the executed joint-space motion, for dx_sum comparable to ours
-    dense = [path[:1]] + [
-        motion_steps(a, b, params.step / 10) for a, b in zip(path, path[1:], strict=False)
-    ]
-    dense_pts = wrist_centre(np.vstack(dense), robot)
     result = PlanResult(
         success=ok,
         reason=reason,
-        planner=name,
+        planner="rrtconnect-simplify" if simplify else "rrtconnect",
         seed=seed,
-        backend=getattr(world, "name", type(world).__name__),
-        scenario=scenario,
-        joints=joints,
+        backend=world.name,
+        scenario=problem.name,
+        joints=np.concatenate([path, np.zeros((len(path), 3))], axis=1),
         end_points=wrist_centre(path, robot),
         extreme_points=[],
         params=params,
@@ -130,13 +97,28 @@ def plan_rrtconnect(
         final_distance=float(np.linalg.norm(wrist_centre(path[-1], robot) - goal)),
     )
     result.extra["path_states"] = len(path)
-    result.extra["dense_dx_sum"] = float(np.sum(np.linalg.norm(np.diff(dense_pts, axis=0), axis=1)))
+    result.extra["dense_dx_sum"] = dense_dx_sum(path, params.step / 10, robot)
     result.extra["goal_configurations"] = len(goals)
     result.extra["time_guard_hit"] = clock  # results are reproducible only when False
     result.timing["plan_s"] = time.perf_counter() - t0
     if len(goals):
         result.timing["solve_s"] = solve_s  # without the inverse kinematics
     return result
+
+
+def _colliding(world: World, q: np.ndarray) -> bool:
+    return bool(np.asarray(world.in_collision(q)).reshape(-1)[0])
+
+
+def dense_dx_sum(path: np.ndarray, max_joint_step: float, robot: Robot = PUMA560) -> float:
+    """The wrist centre's path length along the executed joint-space segments of ``path``
+    (k, 3), sampled at most ``max_joint_step`` apart, m: the Delta-X_sum comparable with the
+    lattice planners' (whose steps are short)."""
+    dense = [path[:1]] + [
+        motion_steps(a, b, max_joint_step) for a, b in zip(path, path[1:], strict=False)
+    ]
+    pts = wrist_centre(np.vstack(dense), robot)
+    return float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
 
 
 def _budget(ob, iterations: int, guard: float, hit: list[bool]):
@@ -157,7 +139,8 @@ def _budget(ob, iterations: int, guard: float, hit: list[bool]):
     return ob.PlannerTerminationCondition(done)
 
 
-def _solve(ob, og, world, robot, q0, goals, params, simplify, iterations, guard, checks):
+def _solve(ob, og, world, robot, q0, goals, params: PlannerParams, simplify: bool):
+    iterations, guard = params.rrtconnect_iterations, params.rrtconnect_time_guard
     space = ob.RealVectorStateSpace(3)
     bounds = ob.RealVectorBounds(3)
     for i in range(3):
@@ -167,8 +150,7 @@ def _solve(ob, og, world, robot, q0, goals, params, simplify, iterations, guard,
     ss = og.SimpleSetup(space)
 
     def valid(state) -> bool:
-        q = np.array([state[0], state[1], state[2]])
-        return not bool(np.asarray(world.in_collision(q)).reshape(-1)[0])
+        return not _colliding(world, np.array([state[0], state[1], state[2]]))
 
     ss.setStateValidityChecker(valid)
     si = ss.getSpaceInformation()
@@ -189,7 +171,7 @@ def _solve(ob, og, world, robot, q0, goals, params, simplify, iterations, guard,
     ss.solve(_budget(ob, iterations, guard, hit))
     ok = bool(ss.haveExactSolutionPath())
     if ok and simplify:
-        ss.simplifySolution(_budget(ob, checks, guard, hit))
+        ss.simplifySolution(_budget(ob, params.rrtconnect_simplify_checks, guard, hit))
     if ss.haveSolutionPath():
         p = ss.getSolutionPath()
         path = np.array([[p.getState(i)[j] for j in range(3)] for i in range(p.getStateCount())])

@@ -1,0 +1,64 @@
+"""The ``repro`` command line.  Library code raises; this package prints and picks exit
+codes.  Each command group lives in its own module and registers its own subparser.
+
+Exit codes: 0 success, 1 planning failed (the result is still written), 2 bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from ..errors import ReproError
+from . import bench, build, check, plan, scenarios, sweep
+from .args import Parser
+
+DESCRIPTION = """\
+Reproduction of Zhao & Lv (2020), "Improved Manipulator Obstacle Avoidance Path Planning
+Based on Potential Field Method": the PUMA560 in a headless PyBullet world, the paper's
+improved APF planner and the commonly used APF+RRT method.
+
+SCENARIO is a TOML file or the name of a built-in scenario (paper-5.1, paper-5.2).
+Run `repro COMMAND --help` for the options of each command."""
+
+COMMANDS = (check, plan, build, bench, sweep, scenarios)
+"""The modules that register commands, in the order ``repro --help`` lists them."""
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser with every subcommand."""
+    parser = Parser(
+        prog="repro", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+    sub.required = True
+    for module in COMMANDS:
+        module.register(sub)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``repro`` console script."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.func(args))
+    except ReproError as exc:
+        print(f"repro: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # an output that cannot be written
+        print(f"repro: error: {exc.filename or ''}: {exc.strerror or exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("repro: interrupted", file=sys.stderr)
+        return 130
+
+
+def entry() -> None:
+    """The console script: run :func:`main`, then exit quietly with its code."""
+    sys.exit(main())
+
+
+if __name__ == "__main__":
+    entry()

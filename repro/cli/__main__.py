@@ -1,0 +1,6 @@
+"""``python -m repro.cli``: the ``repro`` command."""
+
+from . import entry
+
+if __name__ == "__main__":
+    entry()

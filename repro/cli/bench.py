@@ -1,0 +1,98 @@
+"""``repro bench``: the planners against OMPL's RRT-Connect on generated scenarios."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from ..errors import ReproError
+from ..planners.params import PlannerParams
+from ..runs.execute import execute
+from ..runs.store import ResultLines
+from ..studies.benchmark import BENCH_PLANNERS, suite_tasks
+from ..studies.benchmark_report import write_figures, write_markdown
+from .args import (
+    add_pool,
+    command_line,
+    output_folder,
+    output_path,
+    positive_float,
+    positive_int,
+    seed,
+)
+
+DEFAULTS = PlannerParams()
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "bench",
+        help="benchmark the planners against OMPL's RRT-Connect (BENCHMARK.md)",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Run a benchmark SUITE and write BENCHMARK.md and its figures.\n\n"
+        "  obstacles  1-5 balls, N generated scenarios each, solved by the improved planner,\n"
+        "             the baseline and RRT-Connect with and without simplification\n\n"
+        "Success rates carry Wilson 95 % intervals; paired differences are taken on the\n"
+        "scenarios both planners solved.  Plans stream to a JSON-lines file in --results\n"
+        "and a re-run resumes where it stopped.  RRT-Connect needs repro[ompl].",
+    )
+    p.add_argument("suite", metavar="SUITE", help="obstacles")
+    p.add_argument("--quick", action="store_true", help="10 scenarios per count (default 200)")
+    p.add_argument("--n", type=positive_int, default=None, help="scenarios per obstacle count")
+    p.add_argument("--seed", type=seed, default=2020, help="scenario generator seed (default 2020)")
+    p.add_argument(
+        "--planners",
+        default=",".join(BENCH_PLANNERS),
+        help=f"comma-separated planners (default all: {', '.join(BENCH_PLANNERS)})",
+    )
+    p.add_argument(
+        "--time-budget",
+        type=positive_float,
+        default=DEFAULTS.rrtconnect_time_guard,
+        help="wall-clock guard per RRT-Connect query, s "
+        f"(default {DEFAULTS.rrtconnect_time_guard:g})",
+    )
+    p.add_argument(
+        "--rrt-iterations",
+        type=positive_int,
+        default=DEFAULTS.rrtconnect_iterations,
+        help="RRT-Connect iterations per query, its budget "
+        f"(default {DEFAULTS.rrtconnect_iterations})",
+    )
+    add_pool(p)
+    p.add_argument("--results", default="results", help="folder of the JSON-lines file")
+    p.add_argument(
+        "--report", default="BENCHMARK.md", help="Markdown output (default BENCHMARK.md)"
+    )
+    p.add_argument("--figures", default="figures", help="figure folder (default figures)")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.suite != "obstacles":
+        raise ReproError(f"unknown suite {args.suite!r}; use obstacles")
+    n = args.n if args.n is not None else (10 if args.quick else 200)
+    planners = [p.strip() for p in args.planners.split(",") if p.strip()]
+    for p in planners:
+        if p not in BENCH_PLANNERS:
+            raise ReproError(f"--planners: unknown planner {p!r}; use {', '.join(BENCH_PLANNERS)}")
+    output_path(args.report)
+    output_folder(args.figures)
+    rrt = {
+        "rrtconnect_iterations": args.rrt_iterations,
+        "rrtconnect_time_guard": args.time_budget,
+    }
+    tasks = suite_tasks(n, args.seed, planners=planners, rrt=rrt)
+    store = ResultLines(Path(args.results) / f"bench-{args.suite}-n{n}-seed{args.seed}.jsonl")
+    finished = store.load()
+    new = sum(t.task_id not in finished for t in tasks)
+    t0 = time.perf_counter()
+    records = execute(tasks, store, args.workers, args.scheduler, not args.no_progress, "bench")
+    wall = time.perf_counter() - t0
+    md = write_markdown(records, Path(args.report), command_line("bench").strip(), wall, n, new)
+    figs = write_figures(records, Path(args.figures))
+    for path in [store.path, md, *figs]:
+        print(f"wrote {path}", file=sys.stderr)
+    return 0

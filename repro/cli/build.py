@@ -1,0 +1,66 @@
+"""``repro figures|tables|report|reproduce``: the reproduction's targets."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..paper.config import PaperConfig
+from ..paper.targets import FIGURES, TABLE_TARGETS, TARGETS, build
+from .args import add_backend, add_pool
+
+GROUPS = {
+    "figures": FIGURES,
+    "tables": TABLE_TARGETS,
+    "report": ("report",),
+    "reproduce": tuple(TARGETS),
+}
+"""The targets each command builds when none are named."""
+HELP = {
+    "figures": "regenerate Figures 2-14 (figures/figNN.png and .pdf)",
+    "tables": "regenerate Tables 4-7 (figures/tableN.md and .csv)",
+    "report": "regenerate REPORT.md (the paper's numbers beside ours)",
+    "reproduce": "all figures, tables, animations, the sweep and REPORT.md",
+}
+
+
+def register(sub) -> None:
+    targets = "\n".join(f"  {t.name:<11} {t.caption}" for t in TARGETS.values())
+    for name, text in HELP.items():
+        p = sub.add_parser(
+            name,
+            help=text,
+            formatter_class=argparse.RawDescriptionHelpFormatter,
+            description=f"{text[0].upper()}{text[1:]}.\n\nPlans are cached in the results "
+            "folder, keyed by scenario, planner, seed, backend,\nparameters and the planning "
+            "code; only missing plans are run (in a process pool,\nwith a progress bar on "
+            f"stderr).  Targets:\n\n{targets}",
+        )
+        p.add_argument("names", nargs="*", metavar="TARGET", help="only these targets")
+        p.add_argument("--results", default="results", help="result cache folder (default results)")
+        p.add_argument("--out", default="figures", help="figure and table folder (default figures)")
+        p.add_argument(
+            "--scenarios",
+            default="scenarios",
+            help="folder of the table5/6/7 scenario sets (default scenarios)",
+        )
+        p.add_argument("--report", default="REPORT.md", help="report path (default REPORT.md)")
+        add_backend(p, "bullet", "collision world for the plans (default bullet)")
+        add_pool(p, dask=False)
+        p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    config = PaperConfig(
+        results=Path(args.results),
+        figures=Path(args.out),
+        scenarios=Path(args.scenarios),
+        report=Path(args.report),
+        backend=args.backend,
+        workers=args.workers,
+        progress=not args.no_progress,
+    )
+    for path in build(config, list(args.names or GROUPS[args.command])):
+        print(f"wrote {path}", file=sys.stderr)
+    return 0

@@ -1,0 +1,65 @@
+"""``repro check``: validate a scenario and print what it holds."""
+
+from __future__ import annotations
+
+import argparse
+import math
+
+import numpy as np
+
+from ..robot.kinematics import wrist_centre
+from ..scenarios.load import load_scenario
+from ..scenarios.model import Scenario
+from ..world.analytic import AnalyticWorld
+from ..world.obstacles import box_to_balls
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "check",
+        help="validate a scenario and print a summary",
+        description="Load and validate a scenario (TOML file or built-in name) and print its "
+        "balls (including those made from boxes by Sec. 3.1), the start wrist-centre position, "
+        "the goal, their distance and the start's clearance.  Exit 0 when valid, 2 otherwise.",
+    )
+    p.add_argument("scenario", metavar="SCENARIO", help="TOML file or built-in scenario name")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    print(summary(load_scenario(args.scenario)))
+    return 0
+
+
+def _fmt(v) -> str:
+    return "(" + ", ".join(f"{x:+.4f}" for x in v) + ")"
+
+
+def summary(scenario: Scenario) -> str:
+    """A human-readable summary of a validated scenario."""
+    params = scenario.params()
+    world = AnalyticWorld(scenario.balls, params.link_radius)
+    x0 = wrist_centre(np.asarray(scenario.start))
+    goal = np.asarray(scenario.goal)
+    lines = [f"scenario {scenario.name}  ({scenario.source})"]
+    lines.append(f"  balls: {len(scenario.balls)}")
+    for i, b in enumerate(scenario.obstacles):
+        lines.append(f"    [{i}] centre {_fmt(b.center)} m, radius {b.radius:.4f} m")
+    for j, box in enumerate(scenario.boxes):
+        made = box_to_balls(box)
+        lines.append(
+            f"    box[{j}] centre {_fmt(box.center)} size {_fmt(box.size)} -> {len(made)} ball(s)"
+        )
+        for b in made:
+            lines.append(f"        centre {_fmt(b.center)} m, radius {b.radius:.4f} m")
+    lines.append(f"  start joints   {_fmt(scenario.start)} rad")
+    lines.append(f"  start X0       {_fmt(x0)} m (wrist centre)")
+    lines.append(f"  goal  Xg0      {_fmt(goal)} m")
+    lines.append(f"  start-goal     {np.linalg.norm(goal - x0):.4f} m")
+    clear = float(world.clearance(np.asarray(scenario.start)))
+    clear_txt = "no obstacles" if math.isinf(clear) else f"{clear:.4f} m"
+    lines.append(f"  start clearance {clear_txt} (link radius {params.link_radius} m)")
+    if scenario.planner:
+        over = ", ".join(f"{k}={v}" for k, v in scenario.planner.items())
+        lines.append(f"  planner overrides: {over}")
+    return "\n".join(lines)

@@ -1,0 +1,92 @@
+"""``repro plan`` and ``repro animate``: one plan of one scenario."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from ..atomic import write_json_atomic
+from ..planners.params import parse_set_option
+from ..planners.registry import PLANNERS
+from ..runs.execute import run_plan
+from ..runs.record import Record, ScenarioData
+from ..scenarios.load import load_scenario
+from ..viz.animate import animate
+from .args import add_backend, add_planner, output_path, positive_int, seed
+
+_PLANNER_LINES = "\n".join(f"  {name:<20}{spec.description}" for name, spec in PLANNERS.items())
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "plan",
+        help="plan a path with one of the planners",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Plan a path for SCENARIO and print a one-line summary on stderr.\n\n"
+        f"{_PLANNER_LINES}\n\n"
+        "Exit 0 when the goal is reached, 1 when planning failed (the result is still\n"
+        "written), 2 for bad input.  Parameters (see repro/planners/params.py and REPORT.md)\n"
+        "can be overridden with --set, e.g. --set b=1.2 --set selection=eq17.",
+    )
+    p.add_argument("scenario", metavar="SCENARIO", help="TOML file or built-in scenario name")
+    add_planner(p, paper_only=False)
+    p.add_argument("--seed", type=seed, default=0, help="seed of the planner's rng (default 0)")
+    add_backend(p, "bullet", "collision world: PyBullet DIRECT (default) or the numpy one")
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a planner parameter (repeatable)",
+    )
+    p.add_argument("--out", metavar="FILE.json", help="write the full result as JSON")
+    p.set_defaults(func=run_plan_command)
+
+    p = sub.add_parser(
+        "animate",
+        help="animate a planned path (GIF or MP4)",
+        description="Plan SCENARIO and write the arm's motion along the path, with the end "
+        "path traced, as a GIF (Pillow) or MP4 (needs ffmpeg).  Headless.",
+    )
+    p.add_argument("scenario", metavar="SCENARIO", help="TOML file or built-in scenario name")
+    add_planner(p, paper_only=False)
+    p.add_argument("--seed", type=seed, default=0, help="planner seed (default 0)")
+    add_backend(p, "bullet", "collision world (default bullet)")
+    p.add_argument("--set", action="append", metavar="KEY=VALUE", help="planner override")
+    p.add_argument("--out", required=True, metavar="FILE.gif|FILE.mp4", help="output file")
+    p.add_argument("--fps", type=positive_int, default=12, help="frames per second (default 12)")
+    p.add_argument(
+        "--frames", type=positive_int, default=60, help="at most this many frames (default 60)"
+    )
+    p.set_defaults(func=run_animate)
+
+
+def run_plan_command(args: argparse.Namespace) -> int:
+    output_path(args.out)
+    scenario = load_scenario(args.scenario)
+    overrides = parse_set_option(args.set or [])
+    result = run_plan(scenario, args.planner, args.seed, args.backend, overrides)
+    for w in result.warnings:
+        print(f"repro: warning: {w}", file=sys.stderr)
+    if args.out:
+        write_json_atomic(args.out, result.to_json())
+    status = "reached the goal" if result.success else f"FAILED: {result.reason}"
+    print(
+        f"{scenario.name} {result.planner} seed {result.seed} ({result.backend}): {status}; "
+        f"s_sum {result.s_sum}, dtheta_sum {result.dtheta_sum:.4f} rad, "
+        f"dx_sum {result.dx_sum:.4f} m, extreme points {result.extreme_points or 'none'}, "
+        f"final distance {result.final_distance:.4f} m, {result.timing['plan_s'] * 1e3:.1f} ms",
+        file=sys.stderr,
+    )
+    return 0 if result.success else 1
+
+
+def run_animate(args: argparse.Namespace) -> int:
+    output_path(args.out)
+    scenario = load_scenario(args.scenario)
+    overrides = parse_set_option(args.set or [])
+    result = run_plan(scenario, args.planner, args.seed, args.backend, overrides)
+    data = {**result.to_json(), "scenario_data": ScenarioData.of(scenario).to_json()}
+    path = animate(Record.from_json(data), args.out, fps=args.fps, max_frames=args.frames)
+    status = "reached the goal" if result.success else f"failed: {result.reason}"
+    print(f"wrote {path} ({scenario.name}, {result.planner}, {status})", file=sys.stderr)
+    return 0

@@ -1,0 +1,71 @@
+"""``repro sweep``: success rates over a grid of planner parameters."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..runs.execute import execute
+from ..runs.store import ResultLines
+from ..scenarios.load import expand_specs
+from ..studies.sensitivity import (
+    grid_tasks,
+    parse_grid,
+    parse_seeds,
+    write_heatmap,
+    write_sweep_markdown,
+)
+from .args import add_backend, add_planner, add_pool, command_line, output_path
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "sweep",
+        help="parameter-sensitivity sweep with a success-rate heatmap",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Plan every SCENARIO (names, .toml files or folders of them) for every\n"
+        "combination of the --param values and every seed, and map the success rate.\n\n"
+        "  repro sweep scenarios/table6 scenarios/table7 --param b=0.5,1,1.5 \\\n"
+        "        --param link_radius=0.03,0.05 --seeds 0-2 --figure figures/sweep\n\n"
+        "Each finished plan is appended to --out (JSON lines, flushed at once); running\n"
+        "the same command again skips what is done, so a killed sweep resumes where it\n"
+        "stopped.  --workers N runs N local processes; --scheduler ADDRESS sends the same\n"
+        "tasks to a Dask cluster (start one with `dask scheduler` and `dask worker ADDRESS`\n"
+        "on each machine; needs repro[dask]).  Results do not depend on where tasks ran.",
+    )
+    p.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="names, files or folders")
+    p.add_argument(
+        "--param",
+        action="append",
+        metavar="KEY=V1,V2,...",
+        help="a planner parameter and its values (repeatable); first = heatmap rows",
+    )
+    p.add_argument("--seeds", default="0", help="seeds, A-B or A,B,C (default 0)")
+    add_planner(p, paper_only=False)
+    add_backend(p, "analytic", "collision world (default analytic)")
+    p.add_argument("--out", default="results/sweep.jsonl", help="JSON-lines results file")
+    p.add_argument("--figure", default=None, metavar="STEM", help="write STEM.png and STEM.pdf")
+    p.add_argument("--markdown", default=None, metavar="FILE.md", help="write a Markdown table")
+    add_pool(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    grid = parse_grid(args.param or [])
+    output_path(args.out)
+    output_path(args.markdown)
+    output_path(f"{args.figure}.png" if args.figure else None)
+    scenarios = expand_specs(args.scenarios)
+    tasks = grid_tasks(scenarios, grid, parse_seeds(args.seeds), args.planner, args.backend)
+    store = ResultLines(args.out)
+    records = execute(tasks, store, args.workers, args.scheduler, not args.no_progress, "sweep")
+    print(f"wrote {args.out} ({len(records)} tasks)", file=sys.stderr)
+    if args.figure:
+        title = f"{args.planner}: success rate over {len(scenarios)} scenarios"
+        for p in write_heatmap(records, grid, Path(args.figure), title):
+            print(f"wrote {p}", file=sys.stderr)
+    if args.markdown:
+        md = write_sweep_markdown(records, grid, Path(args.markdown), command_line("sweep").strip())
+        print(f"wrote {md}", file=sys.stderr)
+    return 0

@@ -1,0 +1,84 @@
+"""Where a reproduction reads and writes, how it plans, and which runs it makes.
+
+Seeds, the table scenarios and the parameter sweep are fixed here, once: the targets
+(:mod:`.targets`) and the report (:mod:`.report`) read them from this module.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..planners.registry import PAPER_PLANNERS
+from ..runs.record import Record
+from ..runs.task import Task
+from ..studies.sensitivity import grid_tasks
+
+SEEDS = tuple(range(10))
+"""Seeds of the repeated runs reported as mean +- sd (the tables show seed 0)."""
+EQ17_SEEDS = tuple(range(3))
+"""Seeds of the table scenarios re-run with the eq17 selection rule (report only)."""
+PAPER_SCENARIOS = ("paper-5.1", "paper-5.2")
+"""The built-in scenarios of Sec. 5.1 and 5.2."""
+TABLES = (5, 6, 7)
+TABLE_OBSTACLES = {5: "an obstacle", 6: "two obstacles", 7: "3 or more obstacles"}
+SWEEP_GRID = {"b": [0.5, 0.75, 1.0, 1.5, 2.0], "link_radius": [0.03, 0.05, 0.07]}
+"""The sensitivity sweep over the two physical parameters the paper leaves unstated."""
+SWEEP_SEEDS = (0, 1, 2)
+SWEEP_BACKEND = "analytic"
+
+
+@dataclass
+class PaperConfig:
+    """Where things go and how plans are run."""
+
+    results: Path = Path("results")
+    figures: Path = Path("figures")
+    scenarios: Path = Path("scenarios")
+    report: Path = Path("REPORT.md")
+    backend: str = "bullet"
+    workers: int | None = None
+    progress: bool = True
+
+    def task(self, scenario: str, planner: str = "improved", seed: int = 0, **over) -> Task:
+        """A run of the reproduction on this config's backend."""
+        return Task.make(scenario, planner, seed, self.backend, over)
+
+    def table_scenarios(self, table: int) -> list[str]:
+        """The six scenario files of Table 5, 6 or 7."""
+        return [str(self.scenarios / f"table{table}" / f"s{i}.toml") for i in range(1, 7)]
+
+    def table_tasks(self, table: int, seed: int = 0) -> list[Task]:
+        """Each scenario of a table with the improved planner, then the baseline."""
+        return [
+            self.task(s, p, seed) for s in self.table_scenarios(table) for p in PAPER_PLANNERS
+        ]
+
+    def sweep_command(self) -> str:
+        """The ``repro sweep`` command that makes the same sweep (``make sweep``)."""
+        folders = " ".join(str(self.scenarios / f"table{t}") for t in TABLES)
+        params = " ".join(
+            f"--param {k}=" + ",".join(f"{v:g}" for v in vs) for k, vs in SWEEP_GRID.items()
+        )
+        seeds = f"{SWEEP_SEEDS[0]}-{SWEEP_SEEDS[-1]}"
+        return (
+            f"repro sweep {folders} {params} --seeds {seeds} --out "
+            f"{self.results}/sweep-b-radius.jsonl --figure {self.figures}/sweep "
+            f"--markdown {self.figures}/sweep.md"
+        )
+
+    def sweep_tasks(self) -> list[Task]:
+        """The sensitivity sweep's runs, in the order ``repro sweep`` makes them."""
+        files = [(s, "", None) for t in TABLES for s in self.table_scenarios(t)]
+        return grid_tasks(files, SWEEP_GRID, list(SWEEP_SEEDS), "improved", SWEEP_BACKEND)
+
+
+def pairs(records: list[Record]) -> list[tuple[Record, Record]]:
+    """(improved, baseline) pairs from records alternating as :meth:`table_tasks` does."""
+    return [(records[i], records[i + 1]) for i in range(0, len(records), 2)]
+
+
+def select(records: list[Record], tasks: list[Task]) -> list[Record]:
+    """The records of ``tasks``, in their order."""
+    by_id = {r.task_id: r for r in records}
+    return [by_id[t.task_id] for t in tasks]

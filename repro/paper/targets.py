@@ -1,0 +1,211 @@
+"""The reproduction as a table of targets: what each figure and table needs, and how it is
+drawn.
+
+A :class:`Target` names the runs it needs and a ``draw`` function of exactly those runs'
+records; :func:`build` collects the runs of every target asked for, plans the missing ones
+once with the one runner (:func:`repro.runs.execute.execute`, cached in ``results/``), then
+draws each target.  Nothing here plans on its own.  Targets: fig02 ... fig14, table4 ...
+table7, animations, sweep, report.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..atomic import write_text_atomic
+from ..errors import ReproError
+from ..planners.registry import PAPER_PLANNERS
+from ..runs.execute import execute
+from ..runs.record import Record
+from ..runs.store import ResultDir
+from ..runs.task import Task
+from ..studies.sensitivity import write_heatmap, write_sweep_markdown
+from ..viz.animate import animate
+from .config import (
+    EQ17_SEEDS,
+    PAPER_SCENARIOS,
+    SEEDS,
+    SWEEP_GRID,
+    TABLE_OBSTACLES,
+    TABLES,
+    PaperConfig,
+    pairs,
+)
+from .figures import METRICS, fig_arm, fig_bars, fig_bullet, fig_joints
+from .report import write_report
+from .tables import comparison_csv, comparison_markdown, table4_csv, table4_markdown, write_table
+
+Draw = Callable[[PaperConfig, list[Record]], list[Path]]
+
+
+@dataclass(frozen=True)
+class Target:
+    """One output of the reproduction: the runs it needs and how it is drawn from them."""
+
+    name: str
+    needs: Callable[[PaperConfig], list[Task]]
+    draw: Draw
+    caption: str
+
+
+def paper_run(scenario: str) -> Callable[[PaperConfig], list[Task]]:
+    """The improved planner's seed-0 run of a paper scenario."""
+    return lambda c: [c.task(scenario)]
+
+
+def table_runs(table: int) -> Callable[[PaperConfig], list[Task]]:
+    """Both planners' seed-0 runs of a table's scenarios, improved then baseline."""
+    return lambda c: c.table_tasks(table)
+
+
+def draw_arm(number: int, what: str) -> Draw:
+    def draw(c: PaperConfig, records: list[Record]) -> list[Path]:
+        stem = c.figures / f"fig{number:02d}"
+        title = f"Fig. {number}: path plan of {what}"
+        return fig_arm(records[0], stem, title) + [
+            fig_bullet(records[0], Path(f"{stem}_bullet"), title)
+        ]
+
+    return draw
+
+
+def draw_joints(number: int, section: str) -> Draw:
+    def draw(c: PaperConfig, records: list[Record]) -> list[Path]:
+        return fig_joints(records[0], c.figures / f"fig{number:02d}", f"Fig. {number} ({section})")
+
+    return draw
+
+
+def draw_bars(number: int, table: int, metric: str) -> Draw:
+    def draw(c: PaperConfig, records: list[Record]) -> list[Path]:
+        title = (
+            f"Fig. {number}: comparison of {METRICS[metric][0]} with {TABLE_OBSTACLES[table]} "
+            f"(Table {table}, seed 0)"
+        )
+        return fig_bars(pairs(records), metric, c.figures / f"fig{number:02d}", title)
+
+    return draw
+
+
+def draw_table4(c: PaperConfig, records: list[Record]) -> list[Path]:
+    cap = (
+        f"Table 4: coordinates of the path points of the end (paper-5.2, improved, seed 0, "
+        f"{c.backend}); full path in table4.csv"
+    )
+    (result,) = records
+    return write_table(c.figures / "table4", table4_markdown(result, cap), table4_csv(result))
+
+
+def draw_table(table: int) -> Draw:
+    def draw(c: PaperConfig, records: list[Record]) -> list[Path]:
+        cap = (
+            f"Table {table}: comparison of the two methods with {TABLE_OBSTACLES[table]} "
+            "(improved outside the parentheses, baseline inside; ∞: planning failed; seed 0)"
+        )
+        md, csv = comparison_markdown(pairs(records), cap), comparison_csv(pairs(records))
+        return write_table(c.figures / f"table{table}", md, csv)
+
+    return draw
+
+
+def plan_digest(record: Record) -> str:
+    """A hash of what an animation shows: the scenario and the path."""
+    blob = json.dumps(
+        [record.scenario_data.to_json(), record.planner, record.joints.tolist()], sort_keys=True
+    )
+    return hashlib.sha256(blob.encode()).hexdigest()[:16]
+
+
+def draw_animations(c: PaperConfig, records: list[Record]) -> list[Path]:
+    """figures/anim_paper-5.1.gif and anim_paper-5.2.gif, redrawn only when the plan changed
+    (a digest of the plan is kept beside each GIF)."""
+    out = []
+    for result in records:
+        gif = c.figures / f"anim_{result.scenario}.gif"
+        key_file = c.figures / f".anim_{result.scenario}.key"
+        digest = plan_digest(result)
+        if gif.is_file() and key_file.is_file() and key_file.read_text().strip() == digest:
+            continue
+        animate(result, gif, max_frames=30)
+        write_text_atomic(key_file, digest + "\n")
+        out.append(gif)
+    return out
+
+
+def draw_sweep(c: PaperConfig, records: list[Record]) -> list[Path]:
+    title = f"improved: success rate over {3 * 6} scenarios"
+    figs = write_heatmap(records, SWEEP_GRID, c.figures / "sweep", title)
+    md = write_sweep_markdown(records, SWEEP_GRID, c.figures / "sweep.md", c.sweep_command())
+    return figs + [md]
+
+
+def report_runs(c: PaperConfig) -> list[Task]:
+    """Every plan the report needs: both paper scenarios and all table scenarios, both
+    planners, every seed, with both selection rules; then the sensitivity sweep."""
+    tasks = []
+    for scenario in PAPER_SCENARIOS:
+        for p in PAPER_PLANNERS:
+            tasks += [c.task(scenario, p, s) for s in SEEDS]
+            tasks += [c.task(scenario, p, s, selection="eq17") for s in SEEDS]
+    for table in TABLES:
+        for scenario in c.table_scenarios(table):
+            tasks += [c.task(scenario, p, s) for p in PAPER_PLANNERS for s in SEEDS]
+            tasks += [
+                c.task(scenario, p, s, selection="eq17")
+                for p in PAPER_PLANNERS
+                for s in EQ17_SEEDS
+            ]
+    return tasks + c.sweep_tasks()
+
+
+def _targets() -> Iterator[Target]:
+    for n, sc, what in ((2, "paper-5.1", "an obstacle (Sec. 5.1)"),
+                        (4, "paper-5.2", "three obstacles (Sec. 5.2)")):  # fmt: skip
+        yield Target(f"fig{n:02d}", paper_run(sc), draw_arm(n, what), f"Fig. {n}: {what}")
+        sec = sc.removeprefix("paper-")
+        yield Target(
+            f"fig{n + 1:02d}",
+            paper_run(sc),
+            draw_joints(n + 1, f"Sec. {sec}"),
+            f"Fig. {n + 1}: joint angles against step, Sec. {sec}",
+        )
+    for i, table in enumerate(TABLES):
+        for j, metric in enumerate(METRICS):
+            n = 6 + 3 * i + j
+            cap = f"Fig. {n}: {metric} with {TABLE_OBSTACLES[table]} (Table {table})"
+            yield Target(f"fig{n:02d}", table_runs(table), draw_bars(n, table, metric), cap)
+    yield Target("table4", paper_run("paper-5.2"), draw_table4, "Table 4: the 5.2 path")
+    for table in TABLES:
+        cap = f"Table {table}: the methods compared with {TABLE_OBSTACLES[table]}"
+        yield Target(f"table{table}", table_runs(table), draw_table(table), cap)
+    yield Target(
+        "animations",
+        lambda c: [c.task(s) for s in PAPER_SCENARIOS],
+        draw_animations,
+        "the arm moving along the 5.1 and 5.2 paths (GIF)",
+    )
+    yield Target("sweep", PaperConfig.sweep_tasks, draw_sweep, "success against b and link radius")
+    yield Target("report", report_runs, write_report, "REPORT.md, the paper's numbers beside ours")
+
+
+TARGETS: dict[str, Target] = {t.name: t for t in _targets()}
+"""Every target by name, in the order ``repro reproduce`` builds them."""
+FIGURES = tuple(t for t in TARGETS if t.startswith("fig"))
+TABLE_TARGETS = tuple(t for t in TARGETS if t.startswith("table"))
+
+
+def build(config: PaperConfig, names: list[str]) -> Iterator[Path]:
+    """Plan what the targets ``names`` need (once, cached), then draw each of them."""
+    for name in names:
+        if name not in TARGETS:
+            raise ReproError(f"unknown target {name!r}; known: {', '.join(TARGETS)}")
+    needs = [TARGETS[name].needs(config) for name in names]
+    every = [t for tasks in needs for t in tasks]
+    records = execute(every, ResultDir(config.results), config.workers, progress=config.progress)
+    by_id = {r.task_id: r for r in records}
+    for name, tasks in zip(names, needs, strict=True):
+        yield from TARGETS[name].draw(config, [by_id[t.task_id] for t in tasks])

@@ -1,0 +1,104 @@
+"""The extreme-point jump-out of Sec. 4.2.4, all of it.
+
+When the chosen end position repeats one passed before (Sec. 4.3 step 9), the arm is at an
+extreme point (a local minimum of the field).  The jump-out then
+
+1. moves the arm by BQGA's small displacement (:mod:`.bqga`): the best
+   (lambda_1, lambda_2, lambda_3) in a box of +-``bqga_box`` about the current joints whose
+   configuration is within the limits and out of collision, minimising |F| at its end point,
+   executed as one step whose motion is validated; when no such move is found, the arm
+   stays;
+2. grows a workspace RRT (:mod:`.rrt`) from the (new) end point, whose chosen node X_ggg
+   directs the next action only (sg = 1 in the flow chart of Fig. 1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from ...robot.kinematics import arm_points, wrist_centre
+from ...robot.model import within_limits
+from ..neighbours import NeighbourSearch
+from ..params import PlannerParams
+from ..problem import Setup
+from .bqga import bqga_minimise
+from .rrt import Tree, grow_tree
+
+Array = npt.NDArray[np.float64]
+
+BQGA_MOTION_TRIES = 25
+"""How many of BQGA's best solutions are tried, best first, for a collision-free motion."""
+
+
+@dataclass(frozen=True)
+class JumpOut:
+    """What one jump-out does: the BQGA move (joints (3,), or None when the arm stays) and
+    the RRT whose chosen node is the next step's target X_ggg."""
+
+    q: Array | None
+    tree: Tree
+
+    @property
+    def target(self) -> Array:
+        """X_ggg, m, shape (3,)."""
+        return self.tree.target
+
+
+def jump_out(st: Setup, T: Array, Xg: Array, x_now: Array) -> JumpOut:
+    """Sec. 4.2.4 from joints T (end point ``x_now``) trapped while heading for ``Xg``."""
+    q = bqga_move(st.search, T, Xg, st.params, st.rng)
+    x = x_now if q is None else wrist_centre(q, st.robot)
+    return JumpOut(q, workspace_tree(st, x))
+
+
+def workspace_tree(st: Setup, x: Array) -> Tree:
+    """The workspace RRT of Sec. 4.2.4 from end point x towards the goal X_g0."""
+    p = st.params
+    return grow_tree(
+        x, st.goal, st.centers, st.inflated, st.robot.reach, p.rrt_step, p.rrt_iterations, st.rng
+    )
+
+
+def bqga_move(
+    search: NeighbourSearch, T: Array, Xg: Array, params: PlannerParams, rng: np.random.Generator
+) -> Array | None:
+    """BQGA's small displacement from T: the best (lambda_1, lambda_2, lambda_3) in the box
+    whose end is out of collision, minimising |F| there.  Returns new joints or None."""
+    world, field_ = search.world, search.field
+    lo = np.maximum(T - params.bqga_box, search.lower) - T
+    hi = np.minimum(T + params.bqga_box, search.upper) - T
+
+    def fitness(lam: Array) -> Array:
+        q = T + lam
+        fit = np.full(len(q), np.inf)
+        ok = within_limits(q, search.robot)
+        if not ok.any():
+            return fit
+        pts = arm_points(q[ok], search.robot)
+        free = ~np.asarray(world.in_collision(q[ok], pts), dtype=bool).reshape(-1)
+        if free.any():
+            F = field_.forces(pts[free, 3], Xg)
+            idx = np.flatnonzero(ok)[free]
+            fit[idx] = np.sqrt((F * F).sum(axis=1))
+        return fit
+
+    res = bqga_minimise(
+        fitness,
+        lo,
+        hi,
+        params.bqga_population,
+        params.bqga_generations,
+        params.bqga_rotation,
+        params.bqga_mutation,
+        rng,
+    )
+    for lam, fit in zip(res.solutions[:BQGA_MOTION_TRIES], res.fitness, strict=False):
+        if not np.isfinite(fit):
+            break
+        q = T + lam
+        if search.motion.free(T, q):
+            return q
+    return None

@@ -1,0 +1,99 @@
+"""The neighbour search of Sec. 4.3 steps (4)-(7): the 27 joint combinations around the
+current arm joints, those within the limits and out of collision, ranked by the selection
+rule of step (7), the first whose motion is free taken."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import numpy.typing as npt
+
+from ..robot.kinematics import NeighbourKinematics
+from ..robot.model import PUMA560, Robot
+from ..world.base import World
+from .field import Field
+from .motion import MotionValidator
+from .params import PlannerParams
+
+Array = npt.NDArray[np.float64]
+
+OFFSETS = np.array(list(itertools.product((-1.0, 0.0, 1.0), repeat=3)))
+"""Sec. 4.3 step (4): the 27 combinations of (theta_i - lambda, theta_i, theta_i + lambda),
+as multiples of lambda, shape (27, 3).  Index 13 is the current configuration."""
+CURRENT = 13
+
+FORCE_DIGITS = 12
+"""|F| is compared after rounding to this many significant digits, and ties go to the
+lower candidate index, so that a difference in the last bits cannot flip a choice."""
+
+
+def select(
+    field_: Field, X: Array, x_now: Array, Xg: Array, rule: str, l: float
+) -> npt.NDArray[np.intp]:
+    """Sec. 4.3 step (7): indices of the candidate end points X (n, 3) in order of preference.
+
+    ``min_force``: smallest |F| at the candidate's end point (the literal step 7).
+    ``eq17``: nearest to the point of Eq. (17), x_now + l F/|F| with F at the current end.
+    Keys are rounded to :data:`FORCE_DIGITS` significant digits and ties go to the lower
+    index, so that last-bit differences cannot flip a choice.
+    """
+    if rule == "min_force":
+        F = field_.forces(X, Xg)
+        key = (F * F).sum(axis=1)
+    else:
+        f_now = field_.forces(x_now[None, :], Xg)[0]
+        norm = math.sqrt(float(f_now @ f_now))
+        target = x_now + (l * f_now / norm if norm > 1e-12 else 0.0)
+        d = X - target
+        key = (d * d).sum(axis=1)
+    top = float(key.max())
+    scale = 10.0 ** math.floor(math.log10(top)) if top > 0 else 1.0
+    return np.argsort(np.round(key / scale, FORCE_DIGITS), kind="stable")
+
+
+class NeighbourSearch:
+    """Sec. 4.3 steps (4)-(7) on a world: the 27 neighbours of the arm joints, those within
+    the limits and out of collision, ranked by the force at their end points."""
+
+    def __init__(
+        self, world: World, field_: Field, params: PlannerParams, robot: Robot = PUMA560
+    ) -> None:
+        self.world = world
+        self.field = field_
+        self.params = params
+        self.robot = robot
+        self.offsets = params.step * OFFSETS
+        self.lower = robot.lower[:3]
+        self.upper = robot.upper[:3]
+        self.motion = MotionValidator(world, params.step / 10.0, robot)
+        self.kin = NeighbourKinematics(self.offsets, robot)
+
+    def best(self, T: Array, x_now: Array, Xg: Array) -> tuple[Array, Array] | None:
+        """The chosen neighbour (joints (3,), end point (3,)), or None when none is valid.
+
+        Candidates are ranked by the selection rule; the first whose motion from T is free
+        is taken, so no step passes through an obstacle.
+        """
+        cand = T + self.offsets
+        pts = self.kin.points(T)
+        valid = ~np.asarray(self.world.in_collision(cand, pts), dtype=bool).reshape(-1)
+        if self.near_limits(T):
+            valid &= np.all((cand >= self.lower) & (cand <= self.upper), axis=1)
+        idx = np.flatnonzero(valid)
+        if len(idx) == 0:
+            return None
+        X = pts[idx, 3]
+        order = select(self.field, X, x_now, Xg, self.params.selection, self.params.eq17_step)
+        pts_T = pts[CURRENT]
+        for i in idx[order]:
+            if i == CURRENT or self.motion.step_free(T, cand[i], pts_T, pts[i]):
+                return cand[i], pts[i, 3]
+        return None
+
+    def near_limits(self, T: Array) -> bool:
+        """Could a neighbour of T leave the joint limits?"""
+        return bool(
+            np.any(T - self.params.step < self.lower) or np.any(T + self.params.step > self.upper)
+        )

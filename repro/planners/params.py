@@ -1,0 +1,224 @@
+"""Planner parameters: Table 3's values and every setting the paper leaves unstated.
+
+One frozen dataclass holds them all with their defaults; a scenario's ``[planner]`` table
+and ``repro plan --set KEY=VALUE`` override fields by name, and unknown names are errors.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, fields
+from typing import Any
+
+from ..errors import ReproError
+from ..robot.model import DEFAULT_LINK_RADIUS
+
+SELECTIONS = ("min_force", "eq17")
+
+
+@dataclass(frozen=True)
+class PlannerParams:
+    """Parameters of every planner.  Lengths in m, angles in rad.
+
+    Table 3: ``step`` (lambda = 0.01 pi), ``k_att`` (k = 10), ``eta`` (1).  The rest are not
+    given by the paper; the defaults and the reasons for them are in REPORT.md.
+    """
+
+    # Table 3 and Sec. 4.1
+    step: float = 0.01 * math.pi
+    """lambda: the joint increment of the neighbour search, rad (Table 3)."""
+    k_att: float = 10.0
+    """k: attraction gain, Eq. (6) (Table 3)."""
+    eta: float = 1.0
+    """eta: repulsion gain, Eq. (12) (Table 3)."""
+    b: float = 1.0
+    """Sec. 4.2.2: influence distance rho0_i = b * r_i, measured from the ball's surface."""
+    link_radius: float = DEFAULT_LINK_RADIUS
+    """Radius of the links' enveloping cylinders, m (Sec. 3.2)."""
+    goal_tolerance: float = 0.03
+    """Sec. 4.3 step (8): the end 'reaches the vicinity' of X_g0 within this distance, m."""
+    selection: str = "min_force"
+    """Sec. 4.3 step (7): 'min_force' (smallest |F|, literal) or 'eq17' (nearest Eq. 17 point)."""
+    eq17_step: float = 0.025
+    """l of Eq. (17) for ``selection = "eq17"``, m (about one step's end displacement)."""
+    max_steps: int = 400
+    """Budget of executed steps before a plan fails."""
+    repeat_tolerance: float = 1e-6
+    """Sec. 4.3 step (9): an end position within this distance of a passed one repeats it, m."""
+    # Sec. 4.2.1, dynamic virtual target
+    vt_point_step: float = 0.02
+    """l of Eq. (17) for the point APF path that picks X_gg, m."""
+    vt_max_points: int = 200
+    """Length budget of that point path, in points."""
+    vt_threshold: float = 0.15
+    """When the point path is shorter than this, X_gg is the goal itself, m."""
+    vt_range_min: float = 0.05
+    """X_gg is a random point of the point path at arc length in [vt_range_min, vt_range_max], m."""
+    vt_range_max: float = 0.15
+    """Upper end of that arc-length range, m."""
+    # Sec. 4.2.3, invisible obstacle
+    invisible_factor: float = 1.5
+    """Radius of the invisible obstacle as a multiple of the link radius."""
+    # Sec. 4.2.4, extreme-point jump-out
+    max_jumpouts: int = 20
+    """Budget of jump-outs (improved) or traps (baseline) before a plan fails."""
+    bqga_population: int = 10
+    """BQGA: chromosomes in the population."""
+    bqga_generations: int = 20
+    """BQGA: generations (M_g of step 8)."""
+    bqga_box: float = 0.05 * math.pi
+    """BQGA: each of lambda_1..lambda_3 lies in [-bqga_box, +bqga_box], rad."""
+    bqga_rotation: float = 0.05 * math.pi
+    """BQGA: rotation angle step towards the global best, rad."""
+    bqga_mutation: float = 0.1
+    """BQGA: probability of a qubit's mutation per generation."""
+    rrt_step: float = 0.05
+    """Delta l of the workspace RRT, m."""
+    rrt_iterations: int = 60
+    """Iteration budget of the workspace RRT."""
+    # Sec. 5.3, the commonly used method
+    baseline_vt_tolerance: float = 0.03
+    """Baseline: the RRT virtual target counts as reached within this distance, m."""
+    baseline_vt_steps: int = 40
+    """Baseline: steps allowed to reach one RRT virtual target before it is dropped."""
+    # OMPL's RRT-Connect (not in the paper; the benchmark's standard planner)
+    rrtconnect_iterations: int = 5000
+    """RRT-Connect: planner iterations per query, its budget."""
+    rrtconnect_time_guard: float = 10.0
+    """RRT-Connect: seconds after which a runaway query stops whatever its iteration count."""
+    rrtconnect_simplify_checks: int = 500
+    """RRT-Connect: termination checks allowed to OMPL's path simplification."""
+
+    def replace(self, **changes: Any) -> PlannerParams:
+        """A copy with some fields changed (validated)."""
+        return dataclasses.replace(self, **changes).validated()
+
+    def validated(self, where: str = "planner parameters") -> PlannerParams:
+        """Check ranges; raise :class:`ReproError` naming the field."""
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if isinstance(v, float) and not math.isfinite(v):
+                raise ReproError(f"{where}: '{f.name}' must be finite, got {v}")
+        positive = [
+            "step",
+            "k_att",
+            "eta",
+            "b",
+            "link_radius",
+            "goal_tolerance",
+            "eq17_step",
+            "max_steps",
+            "repeat_tolerance",
+            "vt_point_step",
+            "vt_max_points",
+            "invisible_factor",
+            "bqga_population",
+            "bqga_generations",
+            "bqga_box",
+            "bqga_rotation",
+            "rrt_step",
+            "rrt_iterations",
+            "baseline_vt_tolerance",
+            "baseline_vt_steps",
+            "rrtconnect_iterations",
+            "rrtconnect_time_guard",
+            "rrtconnect_simplify_checks",
+        ]
+        for name in positive:
+            if getattr(self, name) <= 0:
+                raise ReproError(f"{where}: '{name}' must be positive, got {getattr(self, name)}")
+        for name in ("vt_threshold", "vt_range_min", "max_jumpouts", "bqga_mutation"):
+            if getattr(self, name) < 0:
+                raise ReproError(f"{where}: '{name}' must be >= 0, got {getattr(self, name)}")
+        if not 1e-4 <= self.step <= 0.5:
+            raise ReproError(f"{where}: 'step' must lie in [1e-4, 0.5] rad, got {self.step}")
+        if self.bqga_box > math.pi:
+            raise ReproError(f"{where}: 'bqga_box' must be at most pi rad, got {self.bqga_box}")
+        if self.vt_range_max < self.vt_range_min:
+            raise ReproError(f"{where}: 'vt_range_max' must be >= 'vt_range_min'")
+        if self.bqga_mutation > 1:
+            raise ReproError(f"{where}: 'bqga_mutation' is a probability, got {self.bqga_mutation}")
+        if self.selection not in SELECTIONS:
+            raise ReproError(
+                f"{where}: 'selection' must be one of {', '.join(SELECTIONS)}, "
+                f"got {self.selection!r}"
+            )
+        return self
+
+    def as_dict(self) -> dict[str, Any]:
+        """Every parameter by name, defaults included."""
+        return dataclasses.asdict(self)
+
+
+def _coerce(name: str, value: Any, kind: type, where: str) -> Any:
+    if kind is bool:
+        if not isinstance(value, bool):
+            raise ReproError(f"{where}: '{name}' must be true or false, got {value!r}")
+        return value
+    if kind is int:
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ReproError(f"{where}: '{name}' must be an integer, got {value!r}")
+        return value
+    if kind is float:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            raise ReproError(f"{where}: '{name}' must be a number, got {value!r}")
+        return float(value)
+    if not isinstance(value, str):
+        raise ReproError(f"{where}: '{name}' must be a string, got {value!r}")
+    return value
+
+
+_TYPES = {"float": float, "int": int, "str": str, "bool": bool}
+
+
+def field_types() -> dict[str, type]:
+    """Each parameter's type, by name."""
+    return {
+        f.name: _TYPES[f.type] if isinstance(f.type, str) else f.type for f in fields(PlannerParams)
+    }
+
+
+def params_from_mapping(
+    overrides: dict[str, Any], base: PlannerParams | None = None, where: str = "[planner]"
+) -> PlannerParams:
+    """Apply a mapping of overrides; unknown keys and wrong types raise :class:`ReproError`."""
+    types = field_types()
+    clean = {}
+    for name, value in overrides.items():
+        if name not in types:
+            close = [n for n in types if n.startswith(name[:3])]
+            hint = f" (did you mean {', '.join(close)}?)" if close else ""
+            raise ReproError(f"{where}: unknown planner parameter '{name}'{hint}")
+        clean[name] = _coerce(name, value, types[name], where)
+    return dataclasses.replace(base or PlannerParams(), **clean).validated(where)
+
+
+def parse_set_option(items: list[str]) -> dict[str, Any]:
+    """Parse ``--set KEY=VALUE`` strings to typed values using the parameter types."""
+    types = field_types()
+    out: dict[str, Any] = {}
+    for item in items:
+        if "=" not in item:
+            raise ReproError(f"--set {item!r}: expected KEY=VALUE")
+        key, raw = item.split("=", 1)
+        key = key.strip()
+        if key not in types:
+            raise ReproError(f"--set: unknown planner parameter '{key}'")
+        if key in out:
+            raise ReproError(f"--set: '{key}' given twice")
+        kind = types[key]
+        try:
+            if kind is float:
+                out[key] = float(raw)
+            elif kind is int:
+                out[key] = int(raw)
+            elif kind is bool:
+                if raw.lower() not in ("true", "false"):
+                    raise ValueError
+                out[key] = raw.lower() == "true"
+            else:
+                out[key] = raw
+        except ValueError:
+            raise ReproError(f"--set {key}: cannot read {raw!r} as {kind.__name__}") from None
+    return out

@@ -1,0 +1,78 @@
+"""The one list of planners: each name with its solve function and what it is.
+
+Every planner has one signature, ``solve(world, problem, params, seed) -> PlanResult``
+(:class:`~repro.planners.problem.Problem`, :class:`~repro.planners.params.PlannerParams`).
+The command line's choices, the runs, the sweeps, the benchmark and the report all read
+:data:`PLANNERS`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+from ..errors import ReproError
+from ..world.base import World
+from .baseline import plan_baseline
+from .improved import plan_improved
+from .params import PlannerParams
+from .problem import Problem
+from .result import PlanResult
+from .rrtconnect import plan_rrtconnect, plan_rrtconnect_simplify
+
+Solve = Callable[[World, Problem, PlannerParams, int], PlanResult]
+
+
+@dataclass(frozen=True)
+class PlannerSpec:
+    """A planner: its name, solve function, one-line description, whether it is one of the
+    paper's two methods, and the optional extra it needs (``None``: none)."""
+
+    name: str
+    solve: Solve
+    description: str
+    paper: bool = False
+    extra: str | None = None
+
+
+PLANNERS: dict[str, PlannerSpec] = {
+    spec.name: spec
+    for spec in (
+        PlannerSpec(
+            "improved",
+            plan_improved,
+            "the paper's method (Sec. 4.2-4.3): dynamic virtual target, variable rho0, "
+            "invisible obstacle, BQGA + RRT extreme-point jump-out",
+            paper=True,
+        ),
+        PlannerSpec(
+            "baseline",
+            plan_baseline,
+            "the commonly used APF+RRT method (Sec. 5.3)",
+            paper=True,
+        ),
+        PlannerSpec(
+            "rrtconnect",
+            plan_rrtconnect,
+            "OMPL's RRT-Connect in the same joint space with the same checker",
+            extra="ompl",
+        ),
+        PlannerSpec(
+            "rrtconnect-simplify",
+            plan_rrtconnect_simplify,
+            "RRT-Connect followed by OMPL's path simplification",
+            extra="ompl",
+        ),
+    )
+}
+"""Every planner by name, the paper's two first."""
+
+PAPER_PLANNERS = tuple(name for name, spec in PLANNERS.items() if spec.paper)
+"""The paper's two methods, improved first: ("improved", "baseline")."""
+
+
+def planner(name: str) -> PlannerSpec:
+    """The planner called ``name``; :class:`ReproError` naming the known ones otherwise."""
+    if name not in PLANNERS:
+        raise ReproError(f"unknown planner {name!r}; use one of {', '.join(PLANNERS)}")
+    return PLANNERS[name]

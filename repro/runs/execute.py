@@ -1,0 +1,135 @@
+"""The one runner: tasks in, records out, each finished plan kept at once.
+
+:func:`execute` plans the tasks its store does not hold yet, in this process, in a local
+process pool or on a Dask cluster (``distributed.Client``'s ``concurrent.futures``
+executor); the results do not depend on where a task ran.  Every finished task is put into
+the store as soon as it arrives, so a run killed at any moment loses only the tasks in
+flight, and running it again resumes.  A failing task stops the run with its name, keeping
+everything already finished.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from collections.abc import Iterable
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
+from typing import Any
+
+from ..errors import ReproError
+from ..planners.registry import planner
+from ..planners.result import PlanResult
+from ..scenarios.model import Scenario
+from ..world import BACKENDS, open_world
+from .record import Record
+from .store import Store
+from .task import Task, code_hash, resolve_params
+
+
+def run_plan(
+    scenario: Scenario,
+    planner_name: str = "improved",
+    seed: int = 0,
+    backend: str = "bullet",
+    overrides: dict[str, Any] | None = None,
+) -> PlanResult:
+    """Plan ``scenario`` with the registry's ``planner_name`` on a fresh world."""
+    spec = planner(planner_name)
+    if backend not in BACKENDS:
+        raise ReproError(f"unknown backend {backend!r}; use {' or '.join(BACKENDS)}")
+    params = resolve_params(scenario, overrides)
+    with open_world(backend, scenario.balls, params.link_radius) as world:
+        return spec.solve(world, scenario.problem, params, seed)
+
+
+def run_task(task: Task) -> Record:
+    """Run one task (in whatever process) and return its record."""
+    if task.code and task.code != code_hash():
+        raise ReproError(
+            f"{task.describe()}: this worker runs other planning code than the run was "
+            "made with; install the same version of repro on every worker"
+        )
+    result = run_plan(task.scenario(), task.planner, task.seed, task.backend, dict(task.overrides))
+    return Record.of(result, task)
+
+
+def executor(workers: int | None, scheduler: str | None) -> tuple[Executor, Any]:
+    """A local process pool of ``workers`` (default: the cores), or the executor of the Dask
+    scheduler at ``scheduler`` with its client (to close)."""
+    if scheduler:
+        try:
+            from distributed import Client
+        except ImportError:
+            raise ReproError(
+                "--scheduler needs Dask: pip install 'repro[dask]' (package distributed)"
+            ) from None
+        try:
+            client = Client(scheduler, timeout=10)
+        except (OSError, ValueError, TypeError) as exc:
+            raise ReproError(f"--scheduler {scheduler}: cannot connect: {exc}") from None
+        return client.get_executor(), client
+    return ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1), None
+
+
+def execute(
+    tasks: Iterable[Task],
+    store: Store,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: bool = True,
+    desc: str = "planning",
+) -> list[Record]:
+    """Every task's record in task order, planning only those ``store`` lacks."""
+    tasks = list(tasks)
+    done = store.load(tasks)
+    todo = [t for t in dict.fromkeys(tasks) if t.task_id not in done]
+    bar = None
+    if progress and todo:
+        from tqdm import tqdm
+
+        bar = tqdm(
+            total=len(tasks), initial=len(tasks) - len(todo), desc=desc, unit="plan",
+            file=sys.stderr,
+        )  # fmt: skip
+
+    def keep(record: Record) -> None:
+        done[record.task_id] = store.put(record)
+        if bar:
+            bar.update()
+
+    try:
+        if not scheduler and (workers == 1 or len(todo) == 1):
+            for t in todo:
+                keep(run_task(t))
+        elif todo:
+            _in_pool(todo, keep, workers, scheduler)
+    finally:
+        if bar:
+            bar.close()
+    return [done[t.task_id] for t in tasks]
+
+
+def _in_pool(todo: list[Task], keep, workers: int | None, scheduler: str | None) -> None:
+    ex, client = executor(workers, scheduler)
+    failure = None
+    try:
+        pending: dict[Future, Task] = {ex.submit(run_task, t): t for t in todo}
+        while pending and failure is None:
+            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
+            for f in finished:
+                task = pending.pop(f)
+                if f.exception() is not None:
+                    failure = (task, f.exception())
+                    continue
+                keep(f.result())  # finished work is kept
+    finally:
+        for f in pending:
+            f.cancel()
+        ex.shutdown(wait=True)  # pending futures were cancelled above
+        if client is not None:
+            client.close()
+    if failure is not None:
+        task, exc = failure
+        if isinstance(exc, ReproError):
+            raise exc
+        raise ReproError(f"{task.describe()} failed: {type(exc).__name__}: {exc}") from exc

@@ -1,0 +1,151 @@
+"""The typed result record: a plan's outcome with the task it answers, read back from JSON.
+
+One record type serves every consumer (figures, tables, the report, sweeps, the benchmark).
+It is a :class:`~repro.planners.result.PlanResult` flattened with its metrics of
+Eqs. (18)-(21), the scenario it was planned on and the task's id, tags and overrides.
+Stores may leave out the path arrays (``joints``, ``end_points``) to stay small.
+"""
+
+from __future__ import annotations
+
+from dataclasses import MISSING, dataclass, field, fields
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from ..planners.params import PlannerParams
+from ..planners.result import PlanResult
+from ..scenarios.model import Scenario
+from ..world.obstacles import Ball
+from .task import Task
+
+Array = npt.NDArray[np.float64]
+
+
+@dataclass(frozen=True)
+class ScenarioData:
+    """What a plan depends on in a scenario: name, goal (m), start (rad) and the balls
+    after Sec. 3.1."""
+
+    name: str
+    goal: tuple[float, ...]
+    start: tuple[float, ...]
+    balls: tuple[Ball, ...]
+
+    @classmethod
+    def of(cls, scenario: Scenario) -> ScenarioData:
+        return cls(scenario.name, scenario.goal, scenario.start, scenario.balls)
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "name": self.name,
+            "goal": list(self.goal),
+            "start": list(self.start),
+            "balls": [{"center": list(b.center), "radius": b.radius} for b in self.balls],
+        }
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> ScenarioData:
+        balls = tuple(Ball(tuple(b["center"]), b["radius"]) for b in d["balls"])
+        return cls(d["name"], tuple(d["goal"]), tuple(d["start"]), balls)
+
+
+@dataclass(frozen=True, eq=False)
+class Record:
+    """One finished plan.  ``joints`` (s_sum + 1, 6) rad and ``end_points`` (s_sum + 1, 3) m
+    start with the start configuration; ``None`` where a store left them out."""
+
+    success: bool
+    reason: str
+    planner: str
+    scenario: str
+    seed: int
+    backend: str
+    s_sum: int
+    dtheta_sum: float
+    dx_sum: float
+    extreme_points: tuple[int, ...]
+    link_radius: float
+    goal_tolerance: float
+    final_distance: float
+    warnings: tuple[str, ...]
+    params: PlannerParams
+    joints: Array | None
+    end_points: Array | None
+    extra: dict[str, Any] = field(default_factory=dict)
+    timing: dict[str, float] = field(default_factory=dict)
+    scenario_data: ScenarioData | None = None
+    task_id: str = ""
+    tags: dict[str, Any] = field(default_factory=dict)
+    overrides: dict[str, Any] = field(default_factory=dict)
+
+    @classmethod
+    def of(cls, result: PlanResult, task: Task) -> Record:
+        """The record of ``result``, the answer to ``task``."""
+        return cls.from_json(
+            {
+                **result.to_json(),
+                "scenario_data": ScenarioData.of(task.scenario()).to_json(),
+                "task_id": task.task_id,
+                "tags": dict(task.tags),
+                "overrides": dict(task.overrides),
+            }
+        )
+
+    @property
+    def selection(self) -> str:
+        """The selection rule of Sec. 4.3 step (7) the plan used."""
+        return self.params.selection
+
+    @property
+    def plan_s(self) -> float:
+        """Planning time, s (not a function of the inputs)."""
+        return float(self.timing.get("plan_s", float("nan")))
+
+    @property
+    def dx_executed(self) -> float:
+        """The wrist's path length along the executed joint-space motion, m: Delta-X_sum of
+        Eqs. (20)-(21) for the lattice planners, whose steps are short; the densely sampled
+        length for RRT-Connect, whose path states are far apart."""
+        return float(self.extra.get("dense_dx_sum", self.dx_sum))
+
+    def to_json(self, with_path: bool = True) -> dict[str, Any]:
+        """A JSON-ready dict (without the path arrays unless ``with_path``)."""
+        out: dict[str, Any] = {}
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if f.name == "params":
+                v = v.as_dict()
+            elif f.name == "scenario_data":
+                v = None if v is None else v.to_json()
+            elif f.name in ("joints", "end_points"):
+                v = None if v is None or not with_path else v.tolist()
+            elif isinstance(v, tuple):
+                v = list(v)
+            elif isinstance(v, dict):
+                v = dict(v)
+            out[f.name] = v
+        return out
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> Record:
+        """Read a record back; raises ``KeyError``, ``TypeError`` or ``ValueError`` when
+        ``d`` is not one."""
+        kw: dict[str, Any] = {}
+        for f in fields(cls):
+            if f.name not in d:
+                if f.default is MISSING and f.default_factory is MISSING:
+                    raise KeyError(f.name)
+                continue
+            v = d[f.name]
+            if f.name == "params":
+                v = PlannerParams(**v)
+            elif f.name == "scenario_data":
+                v = None if v is None else ScenarioData.from_json(v)
+            elif f.name in ("joints", "end_points"):
+                v = None if v is None else np.asarray(v, dtype=float)
+            elif f.name in ("extreme_points", "warnings"):
+                v = tuple(v)
+            kw[f.name] = v
+        return cls(**kw)

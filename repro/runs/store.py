@@ -1,0 +1,111 @@
+"""Where finished plans are kept, so that no run plans anything twice.
+
+Two stores, one interface (``load(tasks)`` and ``put(record)``), both safe against a kill
+at any moment:
+
+* :class:`ResultDir`: one JSON file per task, ``ROOT/<scenario>/<label>-<id>.json``,
+  written atomically (a reproduction's cache; figures and tables read it);
+* :class:`ResultLines`: one JSON line per task in a single file, flushed and fsync'ed at
+  once (a sweep's or benchmark's results, without the path arrays).  A line cut short by a
+  kill is dropped (the file is truncated back to its last complete line).
+
+A file that cannot be read back as a record counts as missing: its task runs again.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Iterable
+from pathlib import Path
+from typing import Protocol
+
+from ..atomic import write_json_atomic
+from ..errors import ReproError
+from .record import Record
+from .task import Task
+
+
+class Store(Protocol):
+    """Finished plans by task id."""
+
+    def load(self, tasks: Iterable[Task]) -> dict[str, Record]: ...
+
+    def put(self, record: Record) -> Record:
+        """Keep ``record``; returns it as the store will give it back."""
+        ...
+
+
+class ResultDir:
+    """One JSON file per task under ``root``."""
+
+    def __init__(self, root: str | Path) -> None:
+        self.root = Path(root)
+        self._paths: dict[str, Path] = {}
+
+    def path(self, task: Task) -> Path:
+        """Where ``task``'s record lives."""
+        return self.root / task.scenario_name / f"{task.label()}-{task.task_id[:16]}.json"
+
+    def load(self, tasks: Iterable[Task]) -> dict[str, Record]:
+        done = {}
+        for task in tasks:
+            path = self.path(task)
+            self._paths[task.task_id] = path
+            if path.is_file():
+                try:
+                    done[task.task_id] = Record.from_json(json.loads(path.read_text()))
+                except (ValueError, KeyError, TypeError):
+                    pass  # damaged: planned again
+        return done
+
+    def put(self, record: Record) -> Record:
+        write_json_atomic(self._paths[record.task_id], record.to_json())
+        return record
+
+
+class ResultLines:
+    """One JSON line per task in the file ``path``."""
+
+    def __init__(self, path: str | Path) -> None:
+        self.path = Path(path)
+
+    def load(self, tasks: Iterable[Task] = ()) -> dict[str, Record]:
+        """The complete records in the file by task id (all of them, not only ``tasks``'s).
+
+        A last line without its newline is cut off the file; an unreadable line elsewhere
+        is skipped (its task runs again).  A file that does not start with a record is
+        refused rather than touched.
+        """
+        path = self.path
+        if not path.exists() or path.stat().st_size == 0:
+            return {}
+        data = path.read_bytes()
+        lines = data.split(b"\n")
+        torn = lines.pop()  # b"" when the file ends with a newline
+        done: dict[str, Record] = {}
+        for n, line in enumerate(lines):
+            try:
+                rec = Record.from_json(json.loads(line))
+                done[rec.task_id] = rec
+            except (ValueError, KeyError, TypeError):
+                if n == 0:
+                    raise ReproError(
+                        f"{path}: not a sweep results file (its first line is no sweep "
+                        "record); give another --out"
+                    ) from None
+        if torn:
+            if not lines:
+                raise ReproError(f"{path}: not a sweep results file; give another --out")
+            with open(path, "r+b") as fh:
+                fh.truncate(len(data) - len(torn))
+        return done
+
+    def put(self, record: Record) -> Record:
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        data = record.to_json(with_path=False)
+        with open(self.path, "ab") as fh:
+            fh.write((json.dumps(data, allow_nan=True) + "\n").encode())
+            fh.flush()
+            os.fsync(fh.fileno())
+        return Record.from_json(data)  # without the path, as a resumed run reads it

@@ -1,0 +1,198 @@
+"""Scenarios: a goal, a start, obstacle balls and boxes, and planner overrides, from TOML.
+
+File format (all lengths m, angles rad, base frame)::
+
+    name = "paper-5.1"
+    goal = [0.35, -0.25, 0.40]     # the wrist-centre target X_g0
+    start = [0, 0, 0, 0, 0, 0]     # optional; default T0 of Table 3
+    [[obstacles]]                  # balls, as the paper gives them
+    center = [0.40, -0.30, -0.15]
+    radius = 0.25
+    [[boxes]]                      # optional raw obstacles, turned into balls by Sec. 3.1
+    center = [0.6, 0.0, 0.2]
+    size = [0.1, 0.1, 0.5]
+    rpy = [0, 0, 0]                # optional orientation (roll, pitch, yaw about x, y, z)
+    [planner]                      # optional overrides of repro.planners.params.PlannerParams
+
+Built-in scenarios (``paper-5.1``, ``paper-5.2``) ship with the package and can be named
+instead of a path.  Every problem raises :class:`~repro.errors.ReproError` with a message
+that names the file and the key.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+import tomllib
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from ..errors import ReproError
+from ..robot.model import PUMA560, Robot
+from ..world.obstacles import Ball, Box, box_to_balls, rotation_from_rpy
+from .model import T0, Scenario
+from .validate import validate
+
+TOP_KEYS = {"name", "goal", "start", "obstacles", "boxes", "planner"}
+BALL_KEYS = {"center", "radius"}
+BOX_KEYS = {"center", "size", "rpy"}
+MAX_ABS = 1000.0
+"""No coordinate or size in a scenario may exceed this (m or rad): a sanity bound."""
+BUILTIN = "repro.scenarios.builtin"
+"""The package folder of the built-in scenarios."""
+
+
+def builtin_names() -> list[str]:
+    """Names of the scenarios that ship with the package."""
+    folder = resources.files(BUILTIN)
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
+
+
+def load_scenario(spec: str | Path, robot: Robot = PUMA560) -> Scenario:
+    """Load a scenario from a path, or a built-in one by name, and validate it."""
+    return parse_scenario(read_spec(spec), str(spec), robot)
+
+
+def read_spec(spec: str | Path) -> str:
+    """The TOML text of a scenario file, or of a built-in scenario named ``spec``."""
+    spec_str = str(spec)
+    if spec_str in builtin_names() and not Path(spec_str).exists():
+        return (resources.files(BUILTIN) / f"{spec_str}.toml").read_text()
+    path = Path(spec_str)
+    if not path.is_file():
+        known = ", ".join(builtin_names())
+        raise ReproError(f"{spec_str}: no such scenario file (built-in scenarios: {known})")
+    try:
+        return path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ReproError(f"{spec_str}: cannot read: {exc}") from None
+
+
+@functools.lru_cache(maxsize=256)
+def parse_cached(text: str, source: str) -> Scenario:
+    """:func:`parse_scenario`, once per text and source: a reproduction keys hundreds of
+    runs over a few dozen scenarios, and validation runs inverse kinematics."""
+    return parse_scenario(text, source)
+
+
+def expand_specs(specs: list[str]) -> list[tuple[str, str, str]]:
+    """Scenario names, files or folders of .toml files to (spec, name, TOML text), each
+    validated with its file named in errors."""
+    out = []
+    for spec in specs:
+        p = Path(spec)
+        files = sorted(p.glob("*.toml")) if p.is_dir() else [p]
+        if p.is_dir() and not files:
+            raise ReproError(f"{spec}: no .toml files in this folder")
+        for f in files:
+            text = read_spec(f)
+            out.append((str(f), parse_cached(text, str(f)).name, text))
+    return out
+
+
+def _vector(where: str, key: str, value: Any, n: int) -> tuple[float, ...]:
+    if not isinstance(value, list) or len(value) != n:
+        raise ReproError(f"{where}: '{key}' must be a list of {n} numbers, got {value!r}")
+    out = []
+    for v in value:
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise ReproError(f"{where}: '{key}' must hold numbers, got {v!r}")
+        if not math.isfinite(v):
+            raise ReproError(f"{where}: '{key}' must be finite, got {v}")
+        if abs(v) > MAX_ABS:
+            raise ReproError(f"{where}: '{key}' values must lie within ±{MAX_ABS:g}, got {v}")
+        out.append(float(v))
+    return tuple(out)
+
+
+def _positive(where: str, key: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ReproError(f"{where}: '{key}' must be a number, got {value!r}")
+    if not math.isfinite(value) or value <= 0:
+        raise ReproError(f"{where}: '{key}' must be a positive finite number, got {value}")
+    if value > MAX_ABS:
+        raise ReproError(f"{where}: '{key}' must be at most {MAX_ABS:g}, got {value}")
+    return float(value)
+
+
+def _unknown(where: str, data: dict, allowed: set[str]) -> None:
+    extra = sorted(set(data) - allowed)
+    if extra:
+        raise ReproError(
+            f"{where}: unknown key '{extra[0]}' (allowed: {', '.join(sorted(allowed))})"
+        )
+
+
+def _tables(src: str, data: dict, key: str) -> list[dict]:
+    items = data.get(key, [])
+    if not isinstance(items, list) or not all(isinstance(t, dict) for t in items):
+        raise ReproError(f"{src}: '{key}' must be an array of tables ([[{key}]])")
+    return items
+
+
+def parse_scenario(text: str, source: str = "<memory>", robot: Robot = PUMA560) -> Scenario:
+    """Parse and validate scenario TOML text; ``source`` names it in error messages."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ReproError(f"{source}: not valid TOML: {exc}") from None
+    _unknown(source, data, TOP_KEYS)
+    for key in ("name", "goal"):
+        if key not in data:
+            raise ReproError(f"{source}: missing key '{key}'")
+    name = data["name"]
+    if not isinstance(name, str) or not name:
+        raise ReproError(f"{source}: 'name' must be a non-empty string, got {name!r}")
+    planner = data.get("planner", {})
+    if not isinstance(planner, dict):
+        raise ReproError(f"{source}: 'planner' must be a table ([planner])")
+    scenario = Scenario(
+        name=name,
+        goal=_vector(source, "goal", data["goal"], 3),
+        start=_vector(source, "start", data.get("start", list(T0)), 6),
+        obstacles=_balls(source, data),
+        boxes=_boxes(source, data),
+        planner=dict(planner),
+        source=source,
+    )
+    validate(scenario, robot)
+    return scenario
+
+
+def _balls(source: str, data: dict) -> tuple[Ball, ...]:
+    obstacles = []
+    for i, t in enumerate(_tables(source, data, "obstacles")):
+        where = f"{source}: obstacles[{i}]"
+        _unknown(where, t, BALL_KEYS)
+        for key in BALL_KEYS:
+            if key not in t:
+                raise ReproError(f"{where}: missing key '{key}'")
+        obstacles.append(
+            Ball(_vector(where, "center", t["center"], 3), _positive(where, "radius", t["radius"]))
+        )
+    return tuple(obstacles)
+
+
+def _boxes(source: str, data: dict) -> tuple[Box, ...]:
+    boxes = []
+    for i, t in enumerate(_tables(source, data, "boxes")):
+        where = f"{source}: boxes[{i}]"
+        _unknown(where, t, BOX_KEYS)
+        for key in ("center", "size"):
+            if key not in t:
+                raise ReproError(f"{where}: missing key '{key}'")
+        size = _vector(where, "size", t["size"], 3)
+        for s in size:
+            if s <= 0:
+                raise ReproError(f"{where}: 'size' must be positive, got {list(size)}")
+        R = rotation_from_rpy(_vector(where, "rpy", t.get("rpy", [0, 0, 0]), 3))
+        box = Box(_vector(where, "center", t["center"], 3), size, tuple(map(tuple, R)))
+        try:
+            box_to_balls(box)
+        except ValueError as exc:
+            raise ReproError(f"{where}: 'size': {exc}; split it into several boxes") from None
+        boxes.append(box)
+    return tuple(boxes)
+
+

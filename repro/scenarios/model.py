@@ -1,0 +1,44 @@
+"""A scenario: a validated planning problem with its obstacles and planner overrides."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..planners.params import PlannerParams, params_from_mapping
+from ..planners.problem import T0, Problem
+from ..world.obstacles import Ball, Box, box_to_balls
+
+__all__ = ["T0", "Scenario"]
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated planning problem."""
+
+    name: str
+    goal: tuple[float, float, float]
+    start: tuple[float, ...] = T0
+    obstacles: tuple[Ball, ...] = ()
+    boxes: tuple[Box, ...] = ()
+    planner: dict[str, Any] = field(default_factory=dict)
+    source: str = "<memory>"
+
+    @property
+    def box_balls(self) -> tuple[Ball, ...]:
+        """Balls made from the boxes by Sec. 3.1."""
+        return tuple(b for box in self.boxes for b in box_to_balls(box))
+
+    @property
+    def balls(self) -> tuple[Ball, ...]:
+        """Every obstacle ball: the given ones, then those made from boxes."""
+        return self.obstacles + self.box_balls
+
+    def params(self, base: PlannerParams | None = None) -> PlannerParams:
+        """The planner parameters with this scenario's overrides applied."""
+        return params_from_mapping(self.planner, base, where=f"{self.source}: [planner]")
+
+    @property
+    def problem(self) -> Problem:
+        """What a planner is asked: start, goal and this scenario's name."""
+        return Problem(self.goal, self.start, self.name)

@@ -1,0 +1,95 @@
+"""``repro bench SUITE`` / ``make benchmark``: every registered planner on many generated
+scenarios: the improved planner, the baseline and OMPL's RRT-Connect (with and without path
+simplification).
+
+Suite ``obstacles``: for 1, 2, 3, 4 and 5 balls, N scenarios each from the seeded generator
+(:mod:`repro.scenarios.generator`; scenario i of count c from
+``SeedSequence([seed, c]).spawn(N)[i]``), every scenario solved by every planner with
+planner seed i.  :mod:`.benchmark_report` reports per planner and count: success with a
+Wilson 95 % interval; median and interquartile range of s_sum (path states for
+RRT-Connect), Delta-theta_sum, Delta-X_sum and planning time; the rate of extreme points;
+and paired differences on the scenarios both planners of a pair solved, with a 95 % t
+interval.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from ..planners.registry import PLANNERS
+from ..runs.record import Record
+from ..runs.task import Task
+from ..scenarios.generator import generate, to_toml
+
+COUNTS = (1, 2, 3, 4, 5)
+BENCH_PLANNERS = tuple(PLANNERS)
+"""Every registered planner."""
+PAIRS = (("improved", "baseline"), ("improved", "rrtconnect-simplify"), ("improved", "rrtconnect"))
+
+
+def suite_tasks(
+    n: int,
+    seed: int = 2020,
+    counts: Sequence[int] = COUNTS,
+    planners: Sequence[str] = BENCH_PLANNERS,
+    backend: str = "analytic",
+    rrt: dict[str, float] | None = None,
+) -> list[Task]:
+    """The ``obstacles`` suite; ``rrt`` overrides RRT-Connect's parameters
+    (``rrtconnect_iterations``, ``rrtconnect_time_guard``) for its tasks only."""
+    tasks = []
+    for c in counts:
+        for i, ss in enumerate(np.random.SeedSequence([seed, c]).spawn(n)):
+            name = f"bench-{c}b-{i}"
+            sc, _ = generate(c, np.random.default_rng(ss), name)
+            text = to_toml(sc)
+            for p in planners:
+                over = dict(rrt or {}) if PLANNERS[p].extra == "ompl" else {}
+                tags = {"obstacles": c}
+                tasks.append(Task.make(name, p, i, backend, over, tags, text=text))
+    return tasks
+
+
+def group(records: list[Record]) -> dict[tuple[str, int], list[Record]]:
+    """Records by (planner, obstacle count)."""
+    out: dict[tuple[str, int], list[Record]] = {}
+    for r in records:
+        out.setdefault((r.planner, r.tags["obstacles"]), []).append(r)
+    return out
+
+
+def metric(r: Record, name: str) -> float:
+    """``dtheta_sum``, ``dx_sum`` (along the executed motion: :attr:`Record.dx_executed`),
+    ``s_sum`` or ``plan_s`` of a record."""
+    if name == "dx_sum":
+        return r.dx_executed
+    if name == "plan_s":
+        return r.plan_s
+    return getattr(r, name)
+
+
+def paired(records: list[Record], a: str, b: str, name: str, count: int) -> list[float]:
+    """Differences a - b of metric ``name`` on scenarios of ``count`` balls both solved."""
+    by = {}
+    for r in records:
+        if r.tags["obstacles"] == count and r.success:
+            by[(r.planner, r.scenario)] = metric(r, name)
+    names = sorted({n for p, n in by if p == a} & {n for p, n in by if p == b})
+    return [by[(a, n)] - by[(b, n)] for n in names]
+
+
+def versions() -> str:
+    """The versions of the packages the results depend on."""
+    import importlib.metadata as md
+
+    out = []
+    for pkg in ("numpy", "scipy", "pybullet", "matplotlib", "ompl", "distributed"):
+        try:
+            out.append(f"{pkg} {md.version(pkg)}")
+        except md.PackageNotFoundError:
+            out.append(f"{pkg} (not installed)")
+    return ", ".join(out)
+
+

@@ -1,0 +1,162 @@
+"""Parameter-sensitivity sweeps (``repro sweep``, ``make sweep``): a grid of planner
+parameter values over scenarios and seeds, and the success rate of each setting as a
+heatmap, a Markdown table and JSON."""
+
+from __future__ import annotations
+
+import itertools
+import json
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..atomic import write_text_atomic
+from ..errors import ReproError
+from ..planners.params import field_types, parse_set_option
+from ..runs.record import Record
+from ..runs.task import Task
+from ..viz.style import pyplot, save
+
+
+def parse_grid(items: list[str]) -> dict[str, list[Any]]:
+    """``KEY=V1,V2,...`` strings to typed value lists (types from PlannerParams)."""
+    grid: dict[str, list[Any]] = {}
+    types = field_types()
+    for item in items:
+        if "=" not in item:
+            raise ReproError(f"--param {item!r}: expected KEY=V1,V2,...")
+        key, raw = item.split("=", 1)
+        key = key.strip()
+        if key not in types:
+            raise ReproError(f"--param: unknown planner parameter '{key}'")
+        values = [v for v in raw.split(",") if v.strip()]
+        if not values:
+            raise ReproError(f"--param {key}: no values")
+        grid[key] = [parse_set_option([f"{key}={v.strip()}"])[key] for v in values]
+    if not grid:
+        raise ReproError("repro sweep: give at least one --param KEY=V1,V2,...")
+    return grid
+
+
+def parse_seeds(text: str) -> list[int]:
+    """``0-9`` or ``0,3,5`` to a list of seeds."""
+    try:
+        if "-" in text:
+            lo, hi = text.split("-", 1)
+            seeds = list(range(int(lo), int(hi) + 1))
+        else:
+            seeds = [int(v) for v in text.split(",")]
+    except ValueError:
+        raise ReproError(f"--seeds {text!r}: expected A-B or A,B,C") from None
+    if not seeds:
+        raise ReproError(f"--seeds {text!r}: empty")
+    return seeds
+
+
+def grid_tasks(
+    scenarios: list[tuple[str, str, str]],
+    grid: dict[str, list[Any]],
+    seeds: list[int],
+    planner: str,
+    backend: str,
+) -> list[Task]:
+    """Every (setting, scenario, seed) of the grid as a task; ``scenarios`` as given by
+    :func:`repro.scenarios.load.expand_specs`."""
+    keys = list(grid)
+    tasks = []
+    for combo in itertools.product(*(grid[k] for k in keys)):
+        over = dict(zip(keys, combo, strict=True))
+        for spec, _, text in scenarios:
+            for s in seeds:
+                tasks.append(Task.make(spec, planner, s, backend, over, text=text))
+    return tasks
+
+
+def grid_table(
+    records: list[Record], grid: dict[str, list[Any]]
+) -> tuple[list, list, np.ndarray, np.ndarray]:
+    """Success rate per grid cell: rows = first parameter, columns = the others' combos."""
+    keys = list(grid)
+    rows = grid[keys[0]]
+    cols = list(itertools.product(*(grid[k] for k in keys[1:]))) or [()]
+    rate = np.full((len(rows), len(cols)), np.nan)
+    count = np.zeros((len(rows), len(cols)), dtype=int)
+    for i, rv in enumerate(rows):
+        for j, cv in enumerate(cols):
+            want = {keys[0]: rv, **dict(zip(keys[1:], cv, strict=True))}
+            rs = [r for r in records if r.overrides == want]
+            if rs:
+                rate[i, j] = np.mean([r.success for r in rs])
+                count[i, j] = len(rs)
+    return rows, cols, rate, count
+
+
+def write_heatmap(records: list[Record], grid: dict, stem: Path, title: str) -> list[Path]:
+    """The success rate of every setting as a heatmap, ``stem``.png and .pdf."""
+    plt = pyplot()
+    keys = list(grid)
+    rows, cols, rate, count = grid_table(records, grid)
+    fig, ax = plt.subplots(figsize=(1.6 + 1.1 * len(cols), 1.4 + 0.6 * len(rows)))
+    im = ax.imshow(100 * rate, vmin=0, vmax=100, cmap="viridis", aspect="auto")
+    for i in range(len(rows)):
+        for j in range(len(cols)):
+            v = rate[i, j]
+            ax.text(
+                j,
+                i,
+                "–" if np.isnan(v) else f"{100 * v:.0f}%",
+                ha="center",
+                va="center",
+                color="white" if v < 0.6 else "black",
+                fontsize=8,
+            )
+    ax.set_yticks(range(len(rows)), [f"{keys[0]}={v}" for v in rows])
+    ax.set_xticks(range(len(cols)), column_labels(grid), rotation=30, ha="right")
+    ax.grid(False)
+    fig.colorbar(im, ax=ax, label="success rate [%]")
+    ax.set_title(title, fontsize=9)
+    return save(fig, stem)
+
+
+def column_labels(grid: dict[str, list[Any]]) -> list[str]:
+    """The heatmap's column labels: each combination of the parameters after the first."""
+    keys = list(grid)
+    cols = list(itertools.product(*(grid[k] for k in keys[1:]))) or [()]
+    return [", ".join(f"{k}={v}" for k, v in zip(keys[1:], c, strict=True)) or "all" for c in cols]
+
+
+def sweep_markdown(records: list[Record], grid: dict[str, list[Any]], command: str) -> list[str]:
+    """The success rates as the lines of a Markdown table, headed by ``command``."""
+    keys = list(grid)
+    rows, cols, rate, count = grid_table(records, grid)
+    L = [
+        f"Sweep `{command}`: success rate of each setting ({len(records)} plans; each cell "
+        f"pools {int(count.max())} plans).",
+        "",
+        f"| {keys[0]} | " + " | ".join(column_labels(grid)) + " |",
+        "|---|" + "---|" * len(cols),
+    ]
+    for i, rv in enumerate(rows):
+        L.append(
+            f"| {rv} | "
+            + " | ".join("–" if np.isnan(v) else f"{100 * v:.0f} %" for v in rate[i])
+            + " |"
+        )
+    return L
+
+
+def write_sweep_markdown(records: list[Record], grid: dict, path: Path, command: str) -> Path:
+    """The success rates as a Markdown table at ``path`` and as JSON beside it."""
+    rows, cols, rate, count = grid_table(records, grid)
+    write_text_atomic(Path(path), "\n".join(sweep_markdown(records, grid, command)) + "\n")
+    summary = {
+        "command": command,
+        "keys": list(grid),
+        "rows": rows,
+        "columns": column_labels(grid),
+        "success_rate": [[None if np.isnan(v) else float(v) for v in r] for r in rate],
+        "plans_per_cell": int(count.max()),
+    }
+    write_text_atomic(Path(path).with_suffix(".json"), json.dumps(summary, indent=1) + "\n")
+    return Path(path)

@@ -1,0 +1,1 @@
+"""Pictures: the shared style (:mod:`.style`) and animations (:mod:`.animate`)."""

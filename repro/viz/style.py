@@ -1,0 +1,85 @@
+"""One style for every picture: Matplotlib on the Agg backend (no display), shared rcParams,
+colours, deterministic PNG and PDF output written atomically."""
+
+from __future__ import annotations
+
+import io
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from ..atomic import write_bytes_atomic
+
+IMPROVED_COLOUR = "#1f77b4"
+BASELINE_COLOUR = "#ff7f0e"
+PLANNER_COLOURS = {
+    "improved": IMPROVED_COLOUR,
+    "baseline": BASELINE_COLOUR,
+    "rrtconnect": "#2ca02c",
+    "rrtconnect-simplify": "#9467bd",
+}
+"""A planner's colour in every figure."""
+ARM_LIMITS = np.array([[-0.3, 0.9], [-0.7, 0.6], [-0.7, 0.9]])
+"""The x, y, z ranges of the arm's 3-D views, m."""
+
+
+def pyplot():
+    """matplotlib.pyplot on the Agg backend with the project's rcParams."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    plt.rcParams.update(
+        {
+            "figure.dpi": 110,
+            "savefig.dpi": 150,
+            "font.size": 10,
+            "axes.grid": True,
+            "grid.alpha": 0.3,
+            "legend.frameon": False,
+        }
+    )
+    return plt
+
+
+def save(fig, stem: Path, formats: Sequence[str] = ("png", "pdf")) -> list[Path]:
+    """Write ``stem``.png and ``stem``.pdf atomically and close the figure."""
+    plt = pyplot()
+    out = []
+    for ext in formats:
+        buf = io.BytesIO()
+        meta = {"CreationDate": None} if ext == "pdf" else {}
+        fig.savefig(buf, format=ext, bbox_inches="tight", metadata=meta)
+        path = Path(f"{stem}.{ext}")
+        write_bytes_atomic(path, buf.getvalue())
+        out.append(path)
+    plt.close(fig)
+    return out
+
+
+def sphere(ax, center, radius, colour="#4a78c2", alpha=0.25) -> None:
+    """A translucent ball on a 3-D axis."""
+    u, v = np.mgrid[0 : 2 * np.pi : 30j, 0 : np.pi : 16j]
+    ax.plot_surface(
+        center[0] + radius * np.cos(u) * np.sin(v),
+        center[1] + radius * np.sin(u) * np.sin(v),
+        center[2] + radius * np.cos(v),
+        color=colour,
+        alpha=alpha,
+        linewidth=0,
+        shade=True,
+    )
+
+
+def arm_axes(ax, lim: np.ndarray = ARM_LIMITS, view=(22, -58)) -> None:
+    """Labels in metres, the arm's ranges at equal scale, and the view of Figs. 2 and 4."""
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_zlabel("z [m]")
+    ax.set_xlim(*lim[0])
+    ax.set_ylim(*lim[1])
+    ax.set_zlim(*lim[2])
+    ax.set_box_aspect(lim[:, 1] - lim[:, 0])
+    ax.view_init(*view)

@@ -1,0 +1,33 @@
+"""What a planner may ask of a world, whichever backend answers.
+
+Two backends answer the same questions, so planners run on either and the two cross-check
+each other: :class:`repro.world.analytic.AnalyticWorld` (numpy kinematics, Eq. 2, and the
+Table 2 test, batched) and :class:`repro.world.bullet.BulletWorld` (a headless PyBullet
+client).  Both take joint configurations of shape (6,), (3,), (n, 6) or (n, 3) (missing
+wrist joints are zero) and return per-configuration answers of shape () or (n,).
+"""
+
+from __future__ import annotations
+
+from typing import Protocol
+
+import numpy as np
+import numpy.typing as npt
+
+from ..robot.model import Robot
+from .obstacles import Ball
+
+
+class World(Protocol):
+    """What a planner may ask of a world."""
+
+    name: str
+    balls: tuple[Ball, ...]
+    link_radius: float
+    robot: Robot
+
+    def link_points(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+
+    def in_collision(self, q: npt.ArrayLike, points=None) -> npt.NDArray[np.bool_]: ...
+
+    def clearance(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]: ...

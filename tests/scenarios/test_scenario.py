@@ -1,0 +1,127 @@
+import subprocess
+import sys
+
+import pytest
+
+from repro.errors import ReproError
+from repro.scenarios.load import builtin_names, load_scenario, parse_scenario
+
+GOOD = """
+name = "t"
+goal = [0.35, -0.25, 0.40]
+[[obstacles]]
+center = [0.40, -0.30, -0.15]
+radius = 0.25
+"""
+
+
+def run(capsys, *argv):
+    from repro.cli import main
+
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def write(tmp_path, text, name="s.toml"):
+    path = tmp_path / name
+    path.write_text(text)
+    return str(path)
+
+
+def test_builtin_scenarios():
+    assert {"paper-5.1", "paper-5.2"} <= set(builtin_names())
+    s = load_scenario("paper-5.2")
+    assert s.goal == (0.30, -0.15, 0.72) and len(s.balls) == 3
+    assert s.balls[1].center == (0.70, -0.40, 0.30) and s.balls[1].radius == 0.25
+    s = load_scenario("paper-5.1")
+    assert s.goal == (0.35, -0.25, 0.40) and s.start == (0,) * 6
+
+
+def test_check_prints_summary(capsys):
+    code, out, err = run(capsys, "check", "paper-5.1")
+    assert code == 0 and err == ""
+    assert "(+0.4521, +0.1491, -0.4331)" in out  # start wrist centre
+    assert "(+0.3500, -0.2500, +0.4000)" in out  # goal
+    assert "start-goal     0.9294 m" in out
+    assert "start clearance" in out and "radius 0.2500 m" in out
+
+
+def test_boxes_become_balls(tmp_path, capsys):
+    text = GOOD + "[[boxes]]\ncenter = [0.6, 0.5, 0.5]\nsize = [0.1, 0.1, 0.5]\n"
+    s = load_scenario(write(tmp_path, text))
+    assert len(s.box_balls) == 2 and len(s.balls) == 3
+    code, out, _ = run(capsys, "check", write(tmp_path, text))
+    assert code == 0 and "-> 2 ball(s)" in out
+
+
+BAD = {
+    "not toml": ("goal = [1, 2", "not valid TOML"),
+    "unknown key": ("goall = [0, 0, 0]\n" + GOOD, "unknown key 'goall'"),
+    "unknown ball key": (GOOD.replace("radius", "radiuss"), "obstacles[0]: unknown key 'radiuss'"),
+    "unknown planner key": (GOOD + "[planner]\nbb = 1.0\n", "unknown planner parameter 'bb'"),
+    "missing goal": ('name = "t"\n', "missing key 'goal'"),
+    "goal length": (GOOD.replace("[0.35, -0.25, 0.40]", "[0.35, -0.25]"), "'goal' must be a list"),
+    "goal type": (GOOD.replace("[0.35, -0.25, 0.40]", '"up"'), "'goal' must be a list of 3"),
+    "goal nan": (GOOD.replace("0.35, -0.25", "nan, -0.25"), "'goal' must be finite"),
+    "radius inf": (GOOD.replace("0.25\n", "inf\n"), "'radius' must be a positive finite"),
+    "radius zero": (GOOD.replace("radius = 0.25", "radius = 0"), "'radius' must be a positive"),
+    "size negative": (
+        GOOD + "[[boxes]]\ncenter = [0.6, 0.5, 0.5]\nsize = [0.1, -0.1, 0.5]\n",
+        "'size' must be positive",
+    ),
+    "start limits": ("start = [3.0, 0, 0, 0, 0, 0]\n" + GOOD, "joint 1 = 3.0000 rad is outside"),
+    "start collision": (
+        GOOD.replace("[0.40, -0.30, -0.15]", "[0.45, 0.15, -0.43]").replace(
+            "0.35, -0.25", "0.1, -0.5"
+        ),
+        "'start' puts the arm in collision",
+    ),
+    "goal out of reach": (
+        GOOD.replace("0.35, -0.25, 0.40", "1.5, 0.0, 0.0"),
+        "out of the arm's reach",
+    ),
+    "goal inside obstacle": (
+        GOOD.replace("0.35, -0.25, 0.40", "0.40, -0.30, -0.05"),
+        "'goal' lies inside",
+    ),
+    "planner type": (GOOD + '[planner]\nb = "big"\n', "'b' must be a number"),
+    "needle box": (
+        GOOD + "[[boxes]]\ncenter = [0.6, 0.5, 0.5]\nsize = [1e-9, 1e-9, 0.5]\n",
+        "boxes[0]: 'size': box of size",
+    ),
+    "wrist joints": ("start = [0, 0, 0, 0.1, 0, 0]\n" + GOOD, "wrist joints 4-6 must be 0"),
+    "huge radius": (GOOD.replace("radius = 0.25", "radius = 1e308"), "must be at most 1000"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD))
+def test_bad_input_is_one_line_exit_2(case, tmp_path, capsys):
+    text, message = BAD[case]
+    path = write(tmp_path, text)
+    code, out, err = run(capsys, "check", path)
+    assert code == 2
+    assert out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1, err
+    assert path in lines[0] and message in lines[0], lines[0]
+    assert "Traceback" not in err
+
+
+def test_missing_file(capsys):
+    code, _, err = run(capsys, "check", "/nonexistent/s.toml")
+    assert code == 2 and "/nonexistent/s.toml: no such scenario file" in err
+
+
+def test_parse_scenario_raises_named_error():
+    with pytest.raises(ReproError, match="mem: missing key 'name'"):
+        parse_scenario("goal = [0.3, 0, 0.4]", "mem")
+
+
+def test_console_script_exit_code_without_traceback(tmp_path):
+    path = write(tmp_path, "goal = [1, 2")
+    proc = subprocess.run(
+        [sys.executable, "-m", "repro.cli", "check", path], capture_output=True, text=True
+    )
+    assert proc.returncode == 2 and "Traceback" not in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1

@@ -1,0 +1,65 @@
+import pytest
+from numpy.testing import assert_allclose
+
+from repro.runs.execute import execute
+from repro.runs.store import ResultLines
+from repro.studies.benchmark import paired, suite_tasks
+from repro.studies.benchmark_report import write_figures, write_markdown
+from repro.studies.stats import t_interval, wilson
+
+
+def test_wilson_and_t_interval():
+    assert_allclose(wilson(5, 10), (0.5, 0.2366, 0.7634), atol=1e-4)
+    p, lo, hi = wilson(0, 10)
+    assert p == 0 and lo == 0 and abs(hi - 0.2775) < 1e-4
+    p, lo, hi = wilson(10, 10)
+    assert p == 1 and abs(hi - 1) < 1e-12 and abs(lo - 0.7225) < 1e-4
+    m, lo, hi = t_interval([1.0, 2.0, 3.0])
+    assert m == 2.0 and abs(hi - m - 2.4841) < 1e-3
+
+
+def test_benchmark_outputs_on_a_small_suite(tmp_path):
+    pytest.importorskip("ompl")
+    ts = suite_tasks(2, seed=3, counts=(1, 2), rrt={"rrtconnect_iterations": 2000})
+    records = execute(ts, ResultLines(tmp_path / "b.jsonl"), workers=2, progress=False)
+    md = write_markdown(records, tmp_path / "B.md", "repro bench test", 1.0, 2, len(ts))
+    text = md.read_text()
+    assert "Wilson" in text and "| rrtconnect-simplify |" in text and "improved − baseline" in text
+    for p in write_figures(records, tmp_path):
+        assert p.stat().st_size > 1000
+    d = paired(records, "improved", "rrtconnect", "dx_sum", 1)
+    assert len(d) <= 2
+
+
+def test_sweep_cli_heatmap_and_errors(tmp_path, capsys):
+    from repro.cli import main
+
+    out = tmp_path / "s.jsonl"
+    argv = [
+        "sweep",
+        "paper-5.1",
+        "--param",
+        "b=0.5,1.0",
+        "--param",
+        "selection=min_force,eq17",
+        "--seeds",
+        "0-1",
+        "--out",
+        str(out),
+        "--figure",
+        str(tmp_path / "h"),
+        "--markdown",
+        str(tmp_path / "h.md"),
+        "--workers",
+        "1",
+        "--no-progress",
+    ]
+    assert main(argv) == 0
+    assert len(out.read_text().splitlines()) == 8
+    assert (tmp_path / "h.png").stat().st_size > 1000
+    md = (tmp_path / "h.md").read_text()
+    assert "| b | selection=min_force | selection=eq17 |" in md and "| 0.5 | 100 % | 100 % |" in md
+    assert main(["sweep", "paper-5.1", "--param", "bb=1", "--out", str(out)]) == 2
+    assert main(["sweep", "paper-5.1", "--param", "b=x", "--out", str(out)]) == 2
+    assert main(["sweep", "paper-5.1", "--out", str(out)]) == 2
+    assert "at least one --param" in capsys.readouterr().err

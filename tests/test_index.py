@@ -1,0 +1,111 @@
+"""The package docstring's index of the paper: every entry resolves, and the import graph
+of the package has no cycle and no import of another module's private name."""
+
+import ast
+import importlib
+import re
+from importlib import resources
+from pathlib import Path
+
+import pytest
+
+import repro
+
+PACKAGE = Path(repro.__file__).parent
+ENTRY = re.compile(r"^\s{4}(\S.*?)\s{2,}(repro[\w.]*):(\S+)$")
+
+
+def index_entries():
+    doc = repro.__doc__.split("Paper index:")[1]
+    return [m.groups() for line in doc.splitlines() if (m := ENTRY.match(line))]
+
+
+def test_the_index_lists_the_paper():
+    names = [name for name, _, _ in index_entries()]
+    assert len(names) >= 35
+    for wanted in ("Table 1", "Eq. 1", "Eq. 17", "Sec. 4.2.1", "Sec. 4.2.4", "Table 4"):
+        assert wanted in names
+
+
+@pytest.mark.parametrize("name,module,obj", index_entries())
+def test_every_index_entry_resolves(name, module, obj):
+    if obj.endswith(".toml"):
+        assert (resources.files(module) / obj).is_file(), name
+        return
+    target = importlib.import_module(module)
+    for part in obj.split("."):
+        target = getattr(target, part)
+    assert target is not None, name
+
+
+def _imports(path: Path) -> list[tuple[str, list[str], bool]]:
+    """(imported module, names, at top level) of each import from the package itself."""
+    tree = ast.parse(path.read_text())
+    mod = ".".join(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+    package = mod if path.name == "__init__.py" else mod.rsplit(".", 1)[0]
+    out = []
+    top = set(map(id, tree.body))
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.level:
+            base = package.split(".")
+            base = base[: len(base) - node.level + 1]
+            target = ".".join(base + ([node.module] if node.module else []))
+            out.append((target, [a.name for a in node.names], id(node) in top))
+        elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("repro"):
+            out.append((node.module, [a.name for a in node.names], id(node) in top))
+    return out
+
+
+def _module_of(name: str) -> str:
+    path = PACKAGE.parent / Path(*name.split("."))
+    return name if path.with_suffix(".py").is_file() or path.is_dir() else name.rsplit(".", 1)[0]
+
+
+def test_no_cycle_and_no_private_import():
+    graph: dict[str, set[str]] = {}
+    for path in sorted(PACKAGE.rglob("*.py")):
+        mod = ".".join(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+        mod = mod.removesuffix(".__init__")
+        deps = graph.setdefault(mod, set())
+        for target, names, _ in _imports(path):
+            for n in names:
+                assert not n.startswith("_") or n == "__version__", f"{mod} imports {target}.{n}"
+                full = f"{target}.{n}"
+                deps.add(_module_of(full) if _module_of(full) != target else target)
+    state: dict[str, int] = {}
+
+    def visit(m: str, trail: list[str]) -> None:
+        if state.get(m) == 2:
+            return
+        assert state.get(m) != 1, "import cycle: " + " -> ".join(trail + [m])
+        state[m] = 1
+        for d in sorted(graph.get(m, ())):
+            if d != m and d in graph and not m.startswith(d + "."):
+                visit(d, trail + [m])
+        state[m] = 2
+
+    for m in sorted(graph):
+        visit(m, [])
+
+
+def test_imports_of_the_package_are_at_the_top_of_modules():
+    late = [
+        f"{path.relative_to(PACKAGE.parent)}: {target}"
+        for path in sorted(PACKAGE.rglob("*.py"))
+        for target, _, top in _imports(path)
+        if not top
+    ]
+    assert late == []
+
+
+def test_modules_and_functions_stay_small():
+    big = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        src = path.read_text()
+        if src.count("\n") > 300:
+            big.append(f"{path.name}: {src.count(chr(10))} lines")
+        for node in ast.walk(ast.parse(src)):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                if node.end_lineno - node.lineno + 1 > 60:
+                    big.append(f"{path.name}:{node.name}")
+    assert big == []
