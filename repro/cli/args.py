@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import shlex
 import sys
 from pathlib import Path
 
@@ -103,6 +104,4 @@ def add_pool(p: argparse.ArgumentParser, dask: bool = True) -> None:
 
 def command_line(name: str) -> str:
     """The command as typed, for the record in an output file."""
-    import shlex
-
     return f"repro {name} " + " ".join(shlex.quote(a) for a in sys.argv[2:])

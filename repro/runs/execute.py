@@ -81,14 +81,15 @@ def execute(
 ) -> list[Record]:
     """Every task's record in task order, planning only those ``store`` lacks."""
     tasks = list(tasks)
-    done = store.load(tasks)
-    todo = [t for t in dict.fromkeys(tasks) if t.task_id not in done]
+    unique = list(dict.fromkeys(tasks))  # targets may share runs
+    done = store.load(unique)
+    todo = [t for t in unique if t.task_id not in done]
     bar = None
     if progress and todo:
         from tqdm import tqdm
 
         bar = tqdm(
-            total=len(tasks), initial=len(tasks) - len(todo), desc=desc, unit="plan",
+            total=len(unique), initial=len(unique) - len(todo), desc=desc, unit="plan",
             file=sys.stderr,
         )  # fmt: skip
 

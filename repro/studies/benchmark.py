@@ -14,6 +14,7 @@ interval.
 
 from __future__ import annotations
 
+import importlib.metadata as md
 from collections.abc import Sequence
 
 import numpy as np
@@ -82,8 +83,6 @@ def paired(records: list[Record], a: str, b: str, name: str, count: int) -> list
 
 def versions() -> str:
     """The versions of the packages the results depend on."""
-    import importlib.metadata as md
-
     out = []
     for pkg in ("numpy", "scipy", "pybullet", "matplotlib", "ompl", "distributed"):
         try:
