@@ -137,7 +137,8 @@ def draw_animations(c: PaperConfig, records: list[Record]) -> list[Path]:
 
 
 def draw_sweep(c: PaperConfig, records: list[Record]) -> list[Path]:
-    title = f"improved: success rate over {3 * 6} scenarios"
+    n = sum(len(c.table_scenarios(t)) for t in TABLES)
+    title = f"improved: success rate over {n} scenarios"
     figs = write_heatmap(records, SWEEP_GRID, c.figures / "sweep", title)
     md = write_sweep_markdown(records, SWEEP_GRID, c.figures / "sweep.md", c.sweep_command())
     return figs + [md]
