@@ -16,7 +16,7 @@ Paper index:
     Eq. 1              repro.robot.kinematics:link_transform
     Eq. 2              repro.robot.kinematics:link_frames
     Sec. 2.1           repro.robot.kinematics:arm_points
-    Sec. 2.1, IK       repro.robot.ik:reach_residual
+    Sec. 2.1, IK       repro.robot.ik:solutions
     Sec. 3.1           repro.world.obstacles:box_to_balls
     Sec. 3.1, points   repro.world.obstacles:points_to_balls
     Sec. 3.2           repro.world.collision:arm_hits_balls

@@ -1,4 +1,4 @@
-"""``repro bench``: the planners against OMPL's RRT-Connect on generated scenarios."""
+"""``repro bench``: the paper's planners against OMPL's on generated scenarios."""
 
 from __future__ import annotations
 
@@ -29,14 +29,18 @@ DEFAULTS = PlannerParams()
 def register(sub) -> None:
     p = sub.add_parser(
         "bench",
-        help="benchmark the planners against OMPL's RRT-Connect (BENCHMARK.md)",
+        help="benchmark the paper's planners against OMPL's (BENCHMARK.md)",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Run a benchmark SUITE and write BENCHMARK.md and its figures.\n\n"
-        "  obstacles  1-5 balls, N generated scenarios each, solved by the improved planner,\n"
-        "             the baseline and RRT-Connect with and without simplification\n\n"
-        "Success rates carry Wilson 95 % intervals; paired differences are taken on the\n"
-        "scenarios both planners solved.  Plans stream to a JSON-lines file in --results\n"
-        "and a re-run resumes where it stopped.  RRT-Connect needs repro[ompl].",
+        "  obstacles  1-5 balls, N generated scenarios each, solved by every planner:\n"
+        "             the improved planner, the baseline and OMPL's (RRT-Connect with and\n"
+        "             without simplification, RRT, RRT*, BIT*, KPIECE, FMT*, ...)\n\n"
+        "All planners share one checker and its exact motion validation, and every result\n"
+        "counts its configuration checks and motion validations.  Success rates carry\n"
+        "Wilson 95 % intervals; paired differences are taken on the scenarios both planners\n"
+        "solved; success is also drawn against time and check budgets.  Plans stream to a\n"
+        "JSON-lines file in --results and a re-run resumes where it stopped.  The OMPL\n"
+        "planners need repro[ompl].",
     )
     p.add_argument("suite", metavar="SUITE", help="obstacles")
     p.add_argument("--quick", action="store_true", help="10 scenarios per count (default 200)")
@@ -48,18 +52,18 @@ def register(sub) -> None:
         help=f"comma-separated planners (default all: {', '.join(BENCH_PLANNERS)})",
     )
     p.add_argument(
-        "--time-budget",
+        "--ompl-time-guard",
         type=positive_float,
-        default=DEFAULTS.rrtconnect_time_guard,
-        help="wall-clock guard per RRT-Connect query, s "
-        f"(default {DEFAULTS.rrtconnect_time_guard:g})",
+        default=DEFAULTS.ompl_time_guard,
+        help="wall-clock guard per OMPL query, s; ends only runaway queries "
+        f"(default {DEFAULTS.ompl_time_guard:g})",
     )
     p.add_argument(
-        "--rrt-iterations",
+        "--ompl-iterations",
         type=positive_int,
-        default=DEFAULTS.rrtconnect_iterations,
-        help="RRT-Connect iterations per query, its budget "
-        f"(default {DEFAULTS.rrtconnect_iterations})",
+        default=DEFAULTS.ompl_iterations,
+        help="termination polls per OMPL query (about one per iteration), its budget "
+        f"(default {DEFAULTS.ompl_iterations})",
     )
     add_pool(p)
     p.add_argument("--results", default="results", help="folder of the JSON-lines file")
@@ -81,8 +85,8 @@ def run(args: argparse.Namespace) -> int:
     output_path(args.report)
     output_folder(args.figures)
     rrt = {
-        "rrtconnect_iterations": args.rrt_iterations,
-        "rrtconnect_time_guard": args.time_budget,
+        "ompl_iterations": args.ompl_iterations,
+        "ompl_time_guard": args.ompl_time_guard,
     }
     tasks = suite_tasks(n, args.seed, planners=planners, rrt=rrt)
     store = ResultLines(Path(args.results) / f"bench-{args.suite}-n{n}-seed{args.seed}.jsonl")

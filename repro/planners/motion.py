@@ -1,26 +1,48 @@
-"""Motion validation: is the straight joint-space motion between two configurations free?
+"""The one collision checker every planner uses: configuration checks and exact motion
+validation, both counted.
 
-Every planner's steps go through one :class:`MotionValidator`.  A motion is accepted at once
-when the clearances at its two ends exceed the sweep bound sum_i |dq_i| L_i
-(:func:`repro.robot.kinematics.sweep_arms`: no arm point moves farther than that); otherwise
-it is sampled densely and accepted only when every sample's clearance exceeds half the sweep
-between samples.  Both tests are sound: an accepted motion is free.
+Motion validation is Schwarzer, Saha and Latombe's exact adaptive test ("Exact collision
+checking of robot paths", 2002; IEEE T-RO 2005).  Along the straight joint motion
+qa -> qb no point of link k travels farther than sum_i |dq_i| L_ki
+(:func:`repro.robot.kinematics.link_sweep_bounds`), so when, for every link k and ball j,
+the capsule-to-ball clearances at the two ends satisfy
+
+    c_kj(qa) + c_kj(qb) > sum_i |dq_i| L_ki,
+
+no point of the link can reach the ball in between: the motion is free.  Otherwise the
+motion is bisected and both halves are tested the same way (all open halves of one level
+in one batch).  The test ends with one of three verdicts: :data:`FREE` (proved),
+:data:`COLLIDES` (a configuration on the motion is in collision), or :data:`UNPROVEN` when
+a half shorter than :data:`MIN_RESOLUTION` (or :data:`MAX_EVALUATIONS` clearances) still
+cannot be decided, as when the motion grazes a ball.  Only :data:`FREE` is accepted, so an
+accepted motion is free.  Clearances are the exact capsule distances of the Table 2
+geometry on either backend.
 """
 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 
 import numpy as np
 import numpy.typing as npt
 
-from ..robot.kinematics import sweep_arms
+from ..robot.kinematics import arm_points, link_sweep_bounds
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
-from ..world.collision import arm_clearance
+from ..world.collision import pair_clearance
 from ..world.obstacles import ball_arrays
 
 Array = npt.NDArray[np.float64]
+
+FREE, COLLIDES, UNPROVEN = "free", "in collision", "not provably free"
+"""The three verdicts of a motion validation."""
+
+MIN_RESOLUTION = 1e-9
+"""Halves shorter than this in every joint (rad) are not split further: UNPROVEN."""
+
+MAX_EVALUATIONS = 20_000
+"""A validation computes at most this many intermediate clearances, then says UNPROVEN."""
 
 
 def motion_steps(qa: Array, qb: Array, max_joint_step: float) -> Array:
@@ -31,61 +53,113 @@ def motion_steps(qa: Array, qb: Array, max_joint_step: float) -> Array:
     return qa + s * (qb - qa)
 
 
-MAX_MOTION_SAMPLES = 20000
-"""A motion is never split into more samples than this (guards tiny steps)."""
+def certify(
+    qa: Array,
+    qb: Array,
+    ca: Array,
+    cb: Array,
+    bounds: Array,
+    clearances: Callable[[Array], Array],
+) -> tuple[str, int]:
+    """The exact adaptive test of qa -> qb (3 joints each) given the link-ball clearances
+    ``ca``, ``cb`` (3, m) at its ends, the lever arms ``bounds`` (3, 3) and a function giving
+    the clearances (n, 3, m) of configurations (n, 3).  Returns (verdict, clearances
+    computed)."""
+    if (ca <= 0.0).any() or (cb <= 0.0).any():
+        return COLLIDES, 0
+    a, b, ca, cb = qa[None], qb[None], ca[None], cb[None]
+    used = 0
+    while True:
+        need = np.abs(b - a) @ bounds.T  # (n, 3 links)
+        open_ = ~np.all(ca + cb > need[:, :, None], axis=(1, 2))
+        if not open_.any():
+            return FREE, used
+        a, b, ca, cb = a[open_], b[open_], ca[open_], cb[open_]
+        if np.max(np.abs(b - a), axis=1).min() <= MIN_RESOLUTION or used + len(a) > MAX_EVALUATIONS:
+            return UNPROVEN, used
+        mid = 0.5 * (a + b)
+        cm = clearances(mid)
+        used += len(mid)
+        if (cm <= 0.0).any():
+            return COLLIDES, used
+        a, b = np.concatenate([a, mid]), np.concatenate([mid, b])
+        ca, cb = np.concatenate([ca, cm]), np.concatenate([cm, cb])
 
 
-def motion_free(world: World, qa: Array, qb: Array, max_joint_step: float, arms: Array) -> bool:
-    """True when the straight joint-space motion qa -> qb provably stays out of collision.
+class Checker:
+    """Every question a planner asks about collisions on one world, counted.
 
-    The motion is sampled at most ``max_joint_step`` apart per joint; between two samples
-    any arm point moves at most sum_i |dq_i| L_i / n (:func:`sweep_arms`), so the motion is
-    free when every sample's clearance exceeds half that (and the start's is the caller's).
+    ``checks`` counts configurations whose verdict or clearance was computed (the batches of
+    the lattice planners and BQGA count each configuration); ``motion_checks`` counts
+    motion validations and ``unproven`` those that ended :data:`UNPROVEN`.  These are the
+    machine-independent costs every result reports.
     """
-    span = float(np.max(np.abs(qb - qa)))
-    step = max(max_joint_step, span / MAX_MOTION_SAMPLES)
-    samples = motion_steps(qa, qb, step)
-    between = float(np.abs(qb - qa) @ arms) / len(samples)
-    clear = np.asarray(world.clearance(np.vstack([qa, samples])), dtype=float).reshape(-1)
-    return bool(np.all(clear > 0.5 * between))
 
-
-class MotionValidator:
-    """The motion check every planner uses on one world.
-
-    ``max_joint_step`` is the dense sampling resolution, rad per joint (lambda / 10 for the
-    paper's planners).  :meth:`step_free` remembers the clearance of the configuration the
-    last accepted step ended at, since the next step starts there.
-    """
-
-    def __init__(self, world: World, max_joint_step: float, robot: Robot = PUMA560) -> None:
+    def __init__(self, world: World, robot: Robot = PUMA560) -> None:
         self.world = world
-        self.dense = max_joint_step
-        self.arms = sweep_arms(robot)
+        self.robot = robot
+        self.bounds = link_sweep_bounds(robot)
         self.centers, self.radii = ball_arrays(world.balls)
         self.link_radius = world.link_radius
-        self._clear_at: tuple[Array, float] | None = None  # (joints, clearance)
+        self.checks = 0
+        self.motion_checks = 0
+        self.unproven = 0
+        self._memo: dict[bytes, Array] = {}
 
-    def forget(self) -> None:
-        """Drop the remembered clearance (as at a fresh start)."""
-        self._clear_at = None
+    def counts(self) -> dict[str, int]:
+        """The counters as a dict."""
+        return {
+            "checks": self.checks,
+            "motion_checks": self.motion_checks,
+            "motion_unproven": self.unproven,
+        }
 
-    def clearance(self, points: Array) -> Array:
-        """Analytic capsule clearance of arm points (..., 4, 3), m."""
-        return arm_clearance(points, self.centers, self.radii, self.link_radius)
+    def in_collision(self, q: Array, points: Array | None = None) -> npt.NDArray[np.bool_]:
+        """The world's verdicts for configurations (n, 3) (``points``: their arm points)."""
+        out = np.asarray(self.world.in_collision(q, points), dtype=bool).reshape(-1)
+        self.checks += len(out)
+        return out
 
-    def step_free(self, T: Array, q: Array, pts_T: Array, pts_q: Array) -> bool:
-        """Is the straight joint motion T -> q free?  Proven at once when the clearances at
-        both ends exceed the sweep bound sum_i |dq_i| L_i; else by :meth:`free`."""
-        sweep = float(np.abs(q - T) @ self.arms)
-        if self._clear_at is None or not np.array_equal(self._clear_at[0], T):
-            self._clear_at = (T.copy(), float(self.clearance(pts_T)))
-        c_q = float(self.clearance(pts_q))
-        ok = self._clear_at[1] + c_q > sweep or self.free(T, q)
-        if ok:
-            self._clear_at = (q.copy(), c_q)  # the next step starts here
-        return ok
+    def colliding(self, q: Array) -> bool:
+        """The world's verdict for one configuration, by its fastest single path."""
+        self.checks += 1
+        return self.world.colliding(q)
 
-    def free(self, qa: Array, qb: Array) -> bool:
-        """:func:`motion_free` on this world at this resolution."""
-        return motion_free(self.world, qa, qb, self.dense, self.arms)
+    def clearances(self, q: Array, points: Array | None = None) -> Array:
+        """Link-ball clearances (n, 3, m) of configurations (n, 3), m."""
+        pts = arm_points(q, self.robot) if points is None else points
+        self.checks += len(pts)
+        return pair_clearance(pts, self.centers, self.radii, self.link_radius)
+
+    def _at(self, q: Array, points: Array | None) -> Array:
+        """Clearances (3, m) of one configuration, remembering the last few (a planner's
+        motions often share an end)."""
+        key = q.tobytes()
+        c = self._memo.get(key)
+        if c is None:
+            if len(self._memo) >= 4:
+                self._memo.pop(next(iter(self._memo)))
+            c = self.clearances(q[None], None if points is None else points[None])[0]
+            self._memo[key] = c
+        return c
+
+    def motion(
+        self, qa: Array, qb: Array, pts_a: Array | None = None, pts_b: Array | None = None
+    ) -> str:
+        """The verdict on the straight joint motion qa -> qb (arm points of the ends
+        optional): :data:`FREE`, :data:`COLLIDES` or :data:`UNPROVEN`."""
+        self.motion_checks += 1
+        qa = np.asarray(qa, dtype=float)[:3]
+        qb = np.asarray(qb, dtype=float)[:3]
+        verdict, used = certify(
+            qa, qb, self._at(qa, pts_a), self._at(qb, pts_b), self.bounds, self.clearances
+        )
+        if verdict == UNPROVEN:
+            self.unproven += 1
+        return verdict
+
+    def free(
+        self, qa: Array, qb: Array, pts_a: Array | None = None, pts_b: Array | None = None
+    ) -> bool:
+        """Is the straight joint motion qa -> qb provably free?"""
+        return self.motion(qa, qb, pts_a, pts_b) == FREE

@@ -14,7 +14,7 @@ from ..robot.kinematics import NeighbourKinematics
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
 from .field import Field
-from .motion import MotionValidator
+from .motion import Checker
 from .params import PlannerParams
 
 Array = npt.NDArray[np.float64]
@@ -67,18 +67,19 @@ class NeighbourSearch:
         self.offsets = params.step * OFFSETS
         self.lower = robot.lower[:3]
         self.upper = robot.upper[:3]
-        self.motion = MotionValidator(world, params.step / 10.0, robot)
+        self.checker = Checker(world, robot)
         self.kin = NeighbourKinematics(self.offsets, robot)
 
     def best(self, T: Array, x_now: Array, Xg: Array) -> tuple[Array, Array] | None:
         """The chosen neighbour (joints (3,), end point (3,)), or None when none is valid.
 
-        Candidates are ranked by the selection rule; the first whose motion from T is free
-        is taken, so no step passes through an obstacle.
+        Candidates are ranked by the selection rule; the first whose motion from T is
+        provably free (:class:`~repro.planners.motion.Checker`) is taken, so no step passes
+        through an obstacle.
         """
         cand = T + self.offsets
         pts = self.kin.points(T)
-        valid = ~np.asarray(self.world.in_collision(cand, pts), dtype=bool).reshape(-1)
+        valid = ~self.checker.in_collision(cand, pts)
         if self.near_limits(T):
             valid &= np.all((cand >= self.lower) & (cand <= self.upper), axis=1)
         idx = np.flatnonzero(valid)
@@ -88,7 +89,7 @@ class NeighbourSearch:
         order = select(self.field, X, x_now, Xg, self.params.selection, self.params.eq17_step)
         pts_T = pts[CURRENT]
         for i in idx[order]:
-            if i == CURRENT or self.motion.step_free(T, cand[i], pts_T, pts[i]):
+            if i == CURRENT or self.checker.free(T, cand[i], pts_T, pts[i]):
                 return cand[i], pts[i, 3]
         return None
 

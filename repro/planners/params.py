@@ -82,13 +82,14 @@ class PlannerParams:
     """Baseline: the RRT virtual target counts as reached within this distance, m."""
     baseline_vt_steps: int = 40
     """Baseline: steps allowed to reach one RRT virtual target before it is dropped."""
-    # OMPL's RRT-Connect (not in the paper; the benchmark's standard planner)
-    rrtconnect_iterations: int = 5000
-    """RRT-Connect: planner iterations per query, its budget."""
-    rrtconnect_time_guard: float = 10.0
-    """RRT-Connect: seconds after which a runaway query stops whatever its iteration count."""
-    rrtconnect_simplify_checks: int = 500
-    """RRT-Connect: termination checks allowed to OMPL's path simplification."""
+    # OMPL's planners (not in the paper; the benchmark's standard planners)
+    ompl_iterations: int = 5000
+    """OMPL planners: termination-condition polls per query (about one per iteration), the
+    budget."""
+    ompl_time_guard: float = 10.0
+    """OMPL planners: seconds after which a runaway query stops whatever its poll count."""
+    ompl_simplify_checks: int = 500
+    """rrtconnect-simplify: termination polls allowed to OMPL's path simplification."""
 
     def replace(self, **changes: Any) -> PlannerParams:
         """A copy with some fields changed (validated)."""
@@ -121,9 +122,9 @@ class PlannerParams:
             "rrt_iterations",
             "baseline_vt_tolerance",
             "baseline_vt_steps",
-            "rrtconnect_iterations",
-            "rrtconnect_time_guard",
-            "rrtconnect_simplify_checks",
+            "ompl_iterations",
+            "ompl_time_guard",
+            "ompl_simplify_checks",
         ]
         for name in positive:
             if getattr(self, name) <= 0:

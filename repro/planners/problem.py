@@ -116,4 +116,7 @@ def plan_on_lattice(
         st.warnings,
     )
     result.timing["plan_s"] = time.perf_counter() - t0
+    counts = st.search.checker.counts()
+    result.checks, result.motion_checks = counts["checks"], counts["motion_checks"]
+    result.extra["motion_unproven"] = counts["motion_unproven"]
     return result

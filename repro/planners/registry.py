@@ -15,10 +15,10 @@ from ..errors import ReproError
 from ..world.base import World
 from .baseline import plan_baseline
 from .improved import plan_improved
+from .ompl import OMPL_PLANNERS
 from .params import PlannerParams
 from .problem import Problem
 from .result import PlanResult
-from .rrtconnect import plan_rrtconnect, plan_rrtconnect_simplify
 
 Solve = Callable[[World, Problem, PlannerParams, int], PlanResult]
 
@@ -51,21 +51,10 @@ PLANNERS: dict[str, PlannerSpec] = {
             "the commonly used APF+RRT method (Sec. 5.3)",
             paper=True,
         ),
-        PlannerSpec(
-            "rrtconnect",
-            plan_rrtconnect,
-            "OMPL's RRT-Connect in the same joint space with the same checker",
-            extra="ompl",
-        ),
-        PlannerSpec(
-            "rrtconnect-simplify",
-            plan_rrtconnect_simplify,
-            "RRT-Connect followed by OMPL's path simplification",
-            extra="ompl",
-        ),
+        *(PlannerSpec(p.name, p, p.description, extra="ompl") for p in OMPL_PLANNERS),
     )
 }
-"""Every planner by name, the paper's two first."""
+"""Every planner by name: the paper's two first, then OMPL's (RRT-Connect first)."""
 
 PAPER_PLANNERS = tuple(name for name, spec in PLANNERS.items() if spec.paper)
 """The paper's two methods, improved first: ("improved", "baseline")."""

@@ -62,6 +62,8 @@ class PlanResult:
     params: PlannerParams
     warnings: list[str] = field(default_factory=list)
     final_distance: float = float("nan")
+    checks: int = 0
+    motion_checks: int = 0
     extra: dict[str, Any] = field(default_factory=dict)
     timing: dict[str, float] = field(default_factory=dict)
 
@@ -96,6 +98,8 @@ class PlanResult:
             "link_radius": self.params.link_radius,
             "goal_tolerance": self.params.goal_tolerance,
             "final_distance": self.final_distance,
+            "checks": self.checks,
+            "motion_checks": self.motion_checks,
             "warnings": list(self.warnings),
             "params": self.params.as_dict(),
             "joints": self.joints.tolist(),

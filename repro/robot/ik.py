@@ -1,71 +1,137 @@
-"""Position inverse kinematics of the wrist centre (joints 1-3), by bounded least squares.
+"""Closed-form position inverse kinematics of the wrist centre (joints 1-3).
 
-One routine serves both users: the reach check of scenario validation
-(:func:`reach_residual`) and the goal configurations of RRT-Connect
-(:func:`goal_configurations`).  Each solve starts from a fixed configuration, so the answers
-are deterministic.
+Table 1's arm puts the wrist centre at (see :func:`repro.robot.kinematics.arm_points`)
+
+    x = c1 r - s1 d2,   y = s1 r + c1 d2,
+    r = a2 c2 + a3 c23 - d4 s23,   z = -a2 s2 - a3 s23 - d4 c23,
+
+so for a goal (x, y, z):
+
+* joint 1: (x, y) is (r, d2) turned by theta1, hence r = +-sqrt(x^2 + y^2 - d2^2) and
+  theta1 = atan2(y, x) - atan2(d2, r) (the shoulder left or right);
+* joint 3: r^2 + z^2 = a2^2 + f^2 + 2 a2 (a3 c3 - d4 s3) with f = |(a3, d4)|, and
+  a3 c3 - d4 s3 = f cos(theta3 + phi), phi = atan2(d4, a3), hence
+  theta3 = +-acos(K / f) - phi with K = (r^2 + z^2 - a2^2 - f^2) / (2 a2) (elbow up or down);
+* joint 2: (r, -z) is (A, B) = (a2 + a3 c3 - d4 s3, a3 s3 + d4 c3) turned by theta2.
+
+That is up to four solutions, each shifted by whole turns into Table 1's limits where it
+can be and dropped where it cannot.  One routine serves both users: the reach check of
+scenario validation (:func:`reach`) and the goal configurations of RRT-Connect
+(:func:`goal_configurations`).  Valid for Table 1's structure only.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Iterable, Iterator
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import least_squares
 
-from .kinematics import wrist_centre
+from .kinematics import is_puma_structure
 from .model import PUMA560, Joints, Robot
 
+DUPLICATE = 1e-9
+"""Two solutions closer than this in every joint (rad) are one (the branches meet)."""
 
-def solve_from(
-    goal: npt.ArrayLike, starts: Iterable[Joints], robot: Robot = PUMA560
-) -> Iterator[tuple[float, Joints]]:
-    """For each start configuration (3,), the bounded least-squares solution of
-    wrist_centre(q) = goal within Table 1's limits: yields (residual in m, q of shape (3,))."""
-    goal = np.asarray(goal, dtype=float)
+
+def _arm_constants(robot: Robot) -> tuple[float, float, float, float]:
+    if not is_puma_structure(robot):
+        raise ValueError("closed-form inverse kinematics needs the PUMA560 structure of Table 1")
+    return robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d
+
+
+def _into_limits(angle: float, lo: float, hi: float) -> float | None:
+    """``angle`` shifted by whole turns into [lo, hi] (the nearest such), or None."""
+    k_lo, k_hi = (
+        math.ceil((lo - angle) / math.tau - 1e-12),
+        math.floor((hi - angle) / math.tau + 1e-12),
+    )
+    if k_lo > k_hi:
+        return None
+    k = min(max(0, k_lo), k_hi)
+    return min(max(angle + k * math.tau, lo), hi)
+
+
+def branches(goal: npt.ArrayLike, robot: Robot = PUMA560) -> list[tuple[float, float, float]]:
+    """All (theta1, theta2, theta3) placing the wrist centre at ``goal`` (m), ignoring the
+    joint limits: four, two (at a shoulder or elbow singularity) or none (out of reach)."""
+    a2, a3, d2, d4 = _arm_constants(robot)
+    x, y, z = (float(v) for v in np.asarray(goal, dtype=float).reshape(3))
+    rr = x * x + y * y - d2 * d2
+    f = math.hypot(a3, d4)
+    phi = math.atan2(d4, a3)
+    if rr < -1e-15:
+        return []
+    out = []
+    for r in {math.sqrt(max(rr, 0.0)), -math.sqrt(max(rr, 0.0))}:
+        t1 = math.atan2(y, x) - math.atan2(d2, r)
+        K = (r * r + z * z - a2 * a2 - f * f) / (2.0 * a2)
+        if abs(K) > f * (1 + 1e-15):
+            continue
+        acos = math.acos(max(-1.0, min(1.0, K / f)))
+        for t3 in {acos - phi, -acos - phi}:
+            c3, s3 = math.cos(t3), math.sin(t3)
+            A, B = a2 + a3 * c3 - d4 * s3, a3 * s3 + d4 * c3
+            t2 = math.atan2(-z, r) - math.atan2(B, A)
+            out.append((t1, t2, t3))
+    return out
+
+
+def solutions(goal: npt.ArrayLike, robot: Robot = PUMA560) -> Joints:
+    """Every distinct arm configuration (k, 3), k <= 4, within Table 1's limits whose wrist
+    centre is at ``goal``; shape (0, 3) when there is none."""
     lo, hi = robot.lower[:3], robot.upper[:3]
-    for x0 in starts:
-        sol = least_squares(lambda q: wrist_centre(q, robot) - goal, x0, bounds=(lo, hi))
-        yield float(np.linalg.norm(sol.fun)), sol.x
+    found: list[tuple[float, ...]] = []
+    for sol in branches(goal, robot):
+        q = tuple(_into_limits(a, float(lo[i]), float(hi[i])) for i, a in enumerate(sol))
+        if any(a is None for a in q):
+            continue
+        if all(
+            max(abs(a - b) for a, b in zip(q, other, strict=True)) > DUPLICATE for other in found
+        ):
+            found.append(q)  # type: ignore[arg-type]
+    return np.array(found, dtype=float).reshape(-1, 3)
 
 
-def _grid_starts(fractions: Iterable[tuple[float, float]], robot: Robot) -> Iterator[Joints]:
-    """Starts with joint 1 at five points of its range and joints 2, 3 at the given fractions
-    of theirs (fractions outer, joint 1 inner)."""
-    lo, hi = robot.lower[:3], robot.upper[:3]
-    for f2, f3 in fractions:
-        for q1 in np.linspace(lo[0], hi[0], 5):
-            yield np.array([q1, lo[1] + f2 * (hi[1] - lo[1]), lo[2] + f3 * (hi[2] - lo[2])])
+@dataclass(frozen=True)
+class Reach:
+    """Whether the wrist centre can be placed at a goal, and if not, why."""
+
+    solutions: Joints
+    reason: str
+
+    @property
+    def reachable(self) -> bool:
+        return len(self.solutions) > 0
 
 
-def reach_residual(goal: npt.ArrayLike, robot: Robot = PUMA560) -> tuple[float, Joints]:
-    """Distance from ``goal`` to the nearest wrist centre reachable within the joint limits.
-
-    Returns (residual in m, the best joints of shape (3,)); stops at the first exact solve.
-    """
-    best = (np.inf, np.zeros(3))
-    starts = _grid_starts(((f, f) for f in (0.25, 0.5, 0.75)), robot)
-    for res, q in solve_from(goal, starts, robot):
-        if res < best[0]:
-            best = (res, q)
-        if res < 1e-9:
-            break
-    return best
+def reach(goal: npt.ArrayLike, robot: Robot = PUMA560) -> Reach:
+    """The solutions within the limits for ``goal``, with the reason when there are none."""
+    sols = solutions(goal, robot)
+    if len(sols):
+        return Reach(sols, f"{len(sols)} joint solution(s) within the limits")
+    n = len(branches(goal, robot))
+    if n == 0:
+        a2, a3, d2, d4 = _arm_constants(robot)
+        f = math.hypot(a3, d4)
+        x, y, z = (float(v) for v in np.asarray(goal, dtype=float).reshape(3))
+        rr = x * x + y * y - d2 * d2
+        if rr < 0:
+            why = f"it is closer than the shoulder offset d2 = {d2:.3f} m to joint 1's axis"
+        else:
+            why = (
+                f"its distance from joint 2 in the arm plane is {math.hypot(rr**0.5, z):.3f} m, "
+                f"outside the {abs(a2 - f):.3f} m to {a2 + f:.3f} m the arm spans"
+            )
+        return Reach(sols, f"out of the arm's reach: {why}")
+    return Reach(sols, f"all {n} joint solutions leave Table 1's joint limits")
 
 
 def goal_configurations(
-    goal: npt.ArrayLike,
-    in_collision: Callable[[Joints], bool],
-    robot: Robot = PUMA560,
-    tol: float = 1e-4,
+    goal: npt.ArrayLike, in_collision: Callable[[Joints], bool], robot: Robot = PUMA560
 ) -> npt.NDArray[np.float64]:
-    """Distinct collision-free joint solutions (k, 3) whose wrist centre is at ``goal``."""
-    found: list[Joints] = []
-    fractions = ((f2, f3) for f2 in (0.3, 0.7) for f3 in (0.3, 0.7))
-    for res, q in solve_from(goal, _grid_starts(fractions, robot), robot):
-        if res > tol or any(np.max(np.abs(q - other)) < 1e-3 for other in found):
-            continue
-        if not in_collision(q):
-            found.append(q)
-    return np.array(found).reshape(-1, 3)
+    """The collision-free solutions (k, 3) within the limits whose wrist centre is at ``goal``."""
+    sols = solutions(goal, robot)
+    return sols[[not in_collision(q) for q in sols]].reshape(-1, 3)

@@ -71,7 +71,7 @@ def arm_points(q: npt.ArrayLike, robot: Robot = PUMA560) -> Point:
     q = np.asarray(q, dtype=float)
     single = q.ndim == 1
     q = np.atleast_2d(q)
-    if robot is not PUMA560 and not _is_puma_structure(robot):
+    if robot is not PUMA560 and not is_puma_structure(robot):
         return _arm_points_generic(q, robot, single)
     a2, a3, d2, d4 = robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d
     ang = np.empty((q.shape[0], 3))
@@ -90,8 +90,27 @@ def arm_points(q: npt.ArrayLike, robot: Robot = PUMA560) -> Point:
     return pts[0] if single else pts
 
 
+def arm_points_floats(q: npt.ArrayLike, robot: Robot = PUMA560) -> list[tuple[float, float, float]]:
+    """:func:`arm_points` of one configuration in plain floats (no arrays), for the
+    single-configuration checks of sampling-based planners.  Table 1's structure only."""
+    a2, a3, d2, d4 = robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d
+    t1, t2, t3 = float(q[0]), float(q[1]), float(q[2])
+    c1, s1, c2, s2 = math.cos(t1), math.sin(t1), math.cos(t2), math.sin(t2)
+    c23, s23 = math.cos(t2 + t3), math.sin(t2 + t3)
+    r_elbow, z_elbow = a2 * c2, -a2 * s2
+    r_wrist, z_wrist = r_elbow + a3 * c23 - d4 * s23, z_elbow - a3 * s23 - d4 * c23
+    side_x, side_y = -s1 * d2, c1 * d2
+    return [
+        (0.0, 0.0, 0.0),
+        (side_x, side_y, 0.0),
+        (c1 * r_elbow + side_x, s1 * r_elbow + side_y, z_elbow),
+        (c1 * r_wrist + side_x, s1 * r_wrist + side_y, z_wrist),
+    ]
+
+
 @functools.lru_cache(maxsize=8)
-def _is_puma_structure(robot: Robot) -> bool:
+def is_puma_structure(robot: Robot) -> bool:
+    """Does ``robot`` have Table 1's structure (the one the closed forms here assume)?"""
     L = robot.links
     return (
         np.allclose(
@@ -117,13 +136,26 @@ def wrist_centre(q: npt.ArrayLike, robot: Robot = PUMA560) -> Point:
     return arm_points(q, robot)[..., 3, :]
 
 
-def sweep_arms(robot: Robot = PUMA560) -> npt.NDArray[np.float64]:
-    """Upper bounds L_i on the distance of any arm point from the axes of joints 1, 2 and 3,
-    m: turning joint i by phi moves a point of the arm at most |phi| L_i (Table 1's
-    structure: joint 1's axis passes through the base, joint 2's through the shoulder-offset
-    end, joint 3's through the elbow)."""
+def link_sweep_bounds(robot: Robot = PUMA560) -> npt.NDArray[np.float64]:
+    """Per-link lever arms L_ki, m, shape (3 links, 3 joints): no point of link k (shoulder
+    offset, upper arm, forearm) is farther than L_ki from the axis of joint i while joint i
+    moves it, so along a straight joint motion dq every point of link k travels at most
+    sum_i |dq_i| L_ki (Schwarzer, Saha & Latombe's bound).
+
+    Table 1's structure: the shoulder offset lies on joint 2's axis and turns with joint 1
+    only (at most d2 from its axis); the upper arm turns with joints 1 and 2 (at most
+    |(a2, d2)| and a2 from their axes); the forearm with all three (the reach, a2 + f and
+    f, with f = |(a3, d4)|).
+    """
+    a2, d2 = robot.links[2].a, robot.links[1].d
     forearm = float(np.hypot(robot.links[3].a, robot.links[3].d))
-    return np.array([robot.reach, robot.links[2].a + forearm, forearm])
+    return np.array(
+        [
+            [d2, 0.0, 0.0],
+            [float(np.hypot(a2, d2)), a2, 0.0],
+            [robot.reach, a2 + forearm, forearm],
+        ]
+    )
 
 
 class NeighbourKinematics:
@@ -137,7 +169,7 @@ class NeighbourKinematics:
     """
 
     def __init__(self, offsets: npt.ArrayLike, robot: Robot = PUMA560) -> None:
-        if not _is_puma_structure(robot):
+        if not is_puma_structure(robot):
             raise ValueError("NeighbourKinematics needs the PUMA560 structure of Table 1")
         d = np.asarray(offsets, dtype=float)
         self.offsets = d

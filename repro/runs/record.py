@@ -71,6 +71,8 @@ class Record:
     final_distance: float
     warnings: tuple[str, ...]
     params: PlannerParams
+    checks: int
+    motion_checks: int
     joints: Array | None
     end_points: Array | None
     extra: dict[str, Any] = field(default_factory=dict)

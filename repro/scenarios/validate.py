@@ -6,13 +6,10 @@ import numpy as np
 
 from ..errors import ReproError
 from ..planners.params import PlannerParams
-from ..robot.ik import reach_residual
+from ..robot.ik import reach
 from ..robot.model import PUMA560, Robot, within_limits
 from ..world.analytic import AnalyticWorld
 from .model import Scenario
-
-REACH_TOLERANCE = 1e-3
-"""A goal is reachable when some configuration within the limits puts the wrist there, m."""
 
 
 def validate(
@@ -56,9 +53,9 @@ def validate(
             )
     if not check_reach:
         return
-    residual, _ = reach_residual(goal, robot)
-    if residual > REACH_TOLERANCE:
+    verdict = reach(goal, robot)
+    if not verdict.reachable:
         raise ReproError(
-            f"{src}: 'goal' {list(scenario.goal)} is out of the arm's reach "
-            f"(nearest reachable wrist centre is {residual:.3f} m away)"
+            f"{src}: 'goal' {list(scenario.goal)} cannot be reached: {verdict.reason}; "
+            "choose a goal the wrist centre can reach within Table 1's limits"
         )

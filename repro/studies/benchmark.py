@@ -1,15 +1,17 @@
 """``repro bench SUITE`` / ``make benchmark``: every registered planner on many generated
-scenarios: the improved planner, the baseline and OMPL's RRT-Connect (with and without path
-simplification).
+scenarios: the improved planner, the baseline and OMPL's planners (RRT-Connect with and
+without path simplification, RRT, RRT*, BIT*, KPIECE, FMT*, ...), all on one checker
+(:class:`repro.planners.motion.Checker`) with the same exact motion validation.
 
 Suite ``obstacles``: for 1, 2, 3, 4 and 5 balls, N scenarios each from the seeded generator
 (:mod:`repro.scenarios.generator`; scenario i of count c from
 ``SeedSequence([seed, c]).spawn(N)[i]``), every scenario solved by every planner with
 planner seed i.  :mod:`.benchmark_report` reports per planner and count: success with a
 Wilson 95 % interval; median and interquartile range of s_sum (path states for
-RRT-Connect), Delta-theta_sum, Delta-X_sum and planning time; the rate of extreme points;
-and paired differences on the scenarios both planners of a pair solved, with a 95 % t
-interval.
+the OMPL planners), Delta-theta_sum, Delta-X_sum, planning time and the machine-independent
+costs (configurations checked, motions validated); the rate of extreme points; success
+against a planning-time budget and a check budget (Planner Arena's curves); and paired
+differences on the scenarios both planners of a pair solved, with a 95 % t interval.
 """
 
 from __future__ import annotations
@@ -38,8 +40,8 @@ def suite_tasks(
     backend: str = "analytic",
     rrt: dict[str, float] | None = None,
 ) -> list[Task]:
-    """The ``obstacles`` suite; ``rrt`` overrides RRT-Connect's parameters
-    (``rrtconnect_iterations``, ``rrtconnect_time_guard``) for its tasks only."""
+    """The ``obstacles`` suite; ``rrt`` overrides the OMPL planners' parameters
+    (``ompl_iterations``, ``ompl_time_guard``) for their tasks only."""
     tasks = []
     for c in counts:
         for i, ss in enumerate(np.random.SeedSequence([seed, c]).spawn(n)):
@@ -63,12 +65,23 @@ def group(records: list[Record]) -> dict[tuple[str, int], list[Record]]:
 
 def metric(r: Record, name: str) -> float:
     """``dtheta_sum``, ``dx_sum`` (along the executed motion: :attr:`Record.dx_executed`),
-    ``s_sum`` or ``plan_s`` of a record."""
+    ``s_sum``, ``checks``, ``motion_checks``, or a timing (``plan_s``, ``solve_s``, ``ik_s``)
+    of a record."""
     if name == "dx_sum":
         return r.dx_executed
-    if name == "plan_s":
-        return r.plan_s
-    return getattr(r, name)
+    if name.endswith("_s"):
+        return float(r.timing.get(name, float("nan")))
+    return float(getattr(r, name))
+
+
+def solved_within(records: list[Record], name: str, budgets: Sequence[float]) -> list[float]:
+    """The fraction of ``records`` solved within each budget of metric ``name`` (``plan_s``
+    or ``checks``).  Each plan runs once with the full budget; since no planner here
+    behaves differently before a smaller budget would stop it, a plan solved at cost c
+    counts as solved for every budget >= c (Planner Arena's success against time)."""
+    costs = np.sort([metric(r, name) for r in records if r.success])
+    n = max(1, len(records))
+    return [float(np.searchsorted(costs, b, side="right")) / n for b in budgets]
 
 
 def paired(records: list[Record], a: str, b: str, name: str, count: int) -> list[float]:
@@ -90,5 +103,3 @@ def versions() -> str:
         except md.PackageNotFoundError:
             out.append(f"{pkg} (not installed)")
     return ", ".join(out)
-
-

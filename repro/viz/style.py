@@ -10,14 +10,21 @@ from pathlib import Path
 import numpy as np
 
 from ..atomic import write_bytes_atomic
+from ..planners.registry import PLANNERS
 
 IMPROVED_COLOUR = "#1f77b4"
 BASELINE_COLOUR = "#ff7f0e"
+_OTHER_COLOURS = (
+    "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf",
+    "#d62728", "#98df8a", "#c5b0d5", "#c49c94", "#f7b6d2", "#dbdb8d", "#9edae5",
+)  # fmt: skip
 PLANNER_COLOURS = {
     "improved": IMPROVED_COLOUR,
     "baseline": BASELINE_COLOUR,
-    "rrtconnect": "#2ca02c",
-    "rrtconnect-simplify": "#9467bd",
+    **{
+        name: _OTHER_COLOURS[i % len(_OTHER_COLOURS)]
+        for i, name in enumerate(n for n in PLANNERS if n not in ("improved", "baseline"))
+    },
 }
 """A planner's colour in every figure."""
 ARM_LIMITS = np.array([[-0.3, 0.9], [-0.7, 0.6], [-0.7, 0.9]])

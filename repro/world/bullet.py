@@ -50,7 +50,6 @@ def _quiet_stderr() -> Iterator[None]:
         os.close(null)
 
 
-
 class BulletWorld:
     """A PyBullet DIRECT client holding the arm and the balls; use :func:`bullet_world`."""
 
@@ -214,6 +213,10 @@ class BulletWorld:
                 if c[8] < 0.0 and c[3] < n:
                     out[start + c[3] // 3] = True
         return out[0] if single else out
+
+    def colliding(self, q: npt.ArrayLike) -> bool:
+        """The verdict for one configuration (PyBullet's narrow phase, as :meth:`in_collision`)."""
+        return bool(self.in_collision(np.asarray(q, dtype=float)[None])[0])
 
     def _batch_body(self) -> int:
         """The body of :data:`BATCH_COPIES` three-link arms used by :meth:`in_collision`."""

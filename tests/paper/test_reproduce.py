@@ -65,6 +65,8 @@ def _record(success, s=44, th=3.55, dx=1.4616, ext=(), **kw):
         "final_distance": 0.0,
         "warnings": (),
         "params": PlannerParams(),
+        "checks": 0,
+        "motion_checks": 0,
         "joints": None,
         "end_points": None,
     }

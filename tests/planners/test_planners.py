@@ -4,11 +4,10 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from repro.planners.motion import motion_free, motion_steps
+from repro.planners.motion import motion_steps
 from repro.planners.params import PlannerParams
 from repro.planners.problem import Problem
 from repro.planners.registry import PLANNERS
-from repro.robot.kinematics import sweep_arms
 from repro.robot.model import PUMA560, within_limits
 from repro.runs.execute import run_plan
 from repro.scenarios.load import load_scenario
@@ -145,19 +144,6 @@ def test_budgets_end_a_plan(s52):
     assert r.success or "budget" in r.reason
 
 
-def test_motion_check_is_conservative(rng):
-    world = AnalyticWorld([Ball((0.5, 0.0, 0.0), 0.2)])
-    arms = sweep_arms()
-    for _ in range(200):
-        qa = rng.uniform(PUMA560.lower[:3], PUMA560.upper[:3])
-        qb = qa + rng.uniform(-0.1, 0.1, 3)
-        if not within_limits(qb):
-            continue
-        fine = np.vstack([qa, motion_steps(qa, qb, 1e-4)])
-        if motion_free(world, qa, qb, LAM / 10, arms):
-            assert not world.in_collision(fine).any()
-
-
 def test_cli_plan_writes_json_and_exit_codes(tmp_path, capsys):
     from repro.cli import main
 
@@ -203,19 +189,23 @@ def test_eq17_selection_reproduces_table4_first_rows(s52):
     assert_allclose(np.round(r.end_points[1:4], 4), want)
 
 
-def test_rrtconnect_paths_are_valid():
-    pytest.importorskip("ompl")
-    from repro.planners.rrtconnect import plan_rrtconnect, plan_rrtconnect_simplify
+OMPL_NAMES = [name for name, spec in PLANNERS.items() if spec.extra == "ompl"]
 
-    s = load_scenario("paper-5.2")
-    world = AnalyticWorld(s.balls)
-    params = PlannerParams(rrtconnect_iterations=3000)
-    for solve in (plan_rrtconnect, plan_rrtconnect_simplify):
-        r = solve(world, s.problem, params, 0)
-        assert r.success, r.reason
-        assert r.final_distance < 1e-3
-        dense_check(world, r.joints)
-        assert (
-            r.extra["dense_dx_sum"]
-            >= np.sum(np.linalg.norm(np.diff(r.end_points, axis=0), axis=1)) - 1e-9
-        )
+
+@pytest.mark.parametrize("name", OMPL_NAMES)
+def test_ompl_paths_are_valid_and_counted(name, s52):
+    pytest.importorskip("ompl")
+    world = AnalyticWorld(s52.balls)
+    params = PlannerParams(ompl_iterations=3000)
+    r = PLANNERS[name].solve(world, s52.problem, params, 0)
+    assert r.success, r.reason
+    assert r.final_distance < 1e-9  # closed-form goal configurations
+    dense_check(world, r.joints, step=1e-3)
+    assert r.checks > 0 and r.motion_checks > 0
+    assert set(r.timing) == {"plan_s", "ik_s", "solve_s"}
+    assert (
+        r.extra["dense_dx_sum"]
+        >= np.sum(np.linalg.norm(np.diff(r.end_points, axis=0), axis=1)) - 1e-9
+    )
+
+

@@ -1,6 +1,79 @@
-from repro.robot.ik import reach_residual
+"""Closed-form wrist-centre inverse kinematics against forward kinematics and a joint grid."""
+
+import numpy as np
+import pytest
+from conftest import random_joints
+
+from repro.robot.ik import branches, goal_configurations, reach, solutions
+from repro.robot.kinematics import wrist_centre
+from repro.robot.model import PUMA560, within_limits
 
 
-def test_reach_residual():
-    assert reach_residual((0.35, -0.25, 0.40))[0] < 1e-6
-    assert reach_residual((1.5, 0.0, 0.0))[0] > 0.5
+def test_fk_of_ik_is_identity_on_random_reachable_points(rng):
+    q = random_joints(rng, 10_000, 3)
+    goals = wrist_centre(q)
+    worst = 0.0
+    for goal, q_true in zip(goals, q, strict=True):
+        sols = solutions(goal)
+        assert len(sols) >= 1
+        assert np.all(within_limits(sols))
+        worst = max(worst, float(np.max(np.abs(wrist_centre(sols) - goal))))
+        # the configuration the point came from is among the solutions
+        assert np.min(np.max(np.abs(sols - q_true), axis=1)) < 1e-7
+    assert worst < 1e-10
+
+
+def test_every_solution_within_the_limits_is_found_on_a_joint_grid():
+    lo, hi = PUMA560.lower[:3], PUMA560.upper[:3]
+    grid = np.stack(np.meshgrid(*[np.linspace(lo[i], hi[i], 9) for i in range(3)]), -1)
+    grid = grid.reshape(-1, 3)
+    goals = wrist_centre(grid)
+    for goal in goals[::7]:
+        sols = solutions(goal)
+        # every grid configuration with (almost) the same wrist centre is a found solution
+        same = grid[np.linalg.norm(goals - goal, axis=1) < 1e-12]
+        for q in same:
+            assert np.min(np.max(np.abs(sols - q), axis=1)) < 1e-7
+        # and the solutions are distinct
+        d = np.max(np.abs(sols[:, None] - sols[None]), axis=2) + np.eye(len(sols))
+        assert np.all(d > 1e-9)
+
+
+def test_four_branches_in_general_position():
+    goal = wrist_centre(np.array([0.3, -0.4, 0.5]))
+    assert len(branches(goal)) == 4
+    assert np.max(np.abs(wrist_centre(np.array(branches(goal))) - goal)) < 1e-12
+
+
+@pytest.mark.parametrize(
+    "goal, why",
+    [((1.5, 0.0, 0.0), "out of the arm's reach"), ((0.0, 0.0, 0.05), "shoulder offset")],
+)
+def test_unreachable_points_are_reported(goal, why):
+    verdict = reach(goal)
+    assert not verdict.reachable
+    assert why in verdict.reason
+    assert solutions(goal).shape == (0, 3)
+
+
+def test_points_reachable_only_outside_the_limits_are_unreachable(rng):
+    q = rng.uniform([np.deg2rad(161), -0.5, 0.0], [np.deg2rad(199), 0.5, 1.0], (2000, 3))
+    unreachable = [g for g in wrist_centre(q) if not reach(g).reachable]
+    assert unreachable, "expected goals reachable only with joint 1 beyond +-160 deg"
+    lo, hi = PUMA560.lower[:3], PUMA560.upper[:3]
+    for goal in unreachable:
+        assert "joint limits" in reach(goal).reason
+        for t in branches(goal):  # no whole-turn shift of any branch fits the limits
+            fits = [
+                any(lo[i] <= a + k * 2 * np.pi <= hi[i] for k in (-1, 0, 1))
+                for i, a in enumerate(t)
+            ]
+            assert not all(fits)
+
+
+def test_goal_configurations_drop_colliding_solutions():
+    goal = wrist_centre(np.array([0.3, -0.4, 0.5]))
+    all_sols = solutions(goal)
+    first = all_sols[0]
+    kept = goal_configurations(goal, lambda q: bool(np.allclose(q, first)))
+    assert len(kept) == len(all_sols) - 1

@@ -149,7 +149,7 @@ def test_same_results_with_one_two_workers_and_dask(tmp_path):
 def test_rrtconnect_results_do_not_depend_on_workers_or_order(tmp_path):
     pytest.importorskip("ompl")
     ts = [
-        Task.make("paper-5.2", p, s, "analytic", {"rrtconnect_iterations": 3000}, text=TOML52)
+        Task.make("paper-5.2", p, s, "analytic", {"ompl_iterations": 3000}, text=TOML52)
         for p in ("rrtconnect", "rrtconnect-simplify")
         for s in range(3)
     ]

@@ -20,7 +20,7 @@ def test_wilson_and_t_interval():
 
 def test_benchmark_outputs_on_a_small_suite(tmp_path):
     pytest.importorskip("ompl")
-    ts = suite_tasks(2, seed=3, counts=(1, 2), rrt={"rrtconnect_iterations": 2000})
+    ts = suite_tasks(2, seed=3, counts=(1, 2), rrt={"ompl_iterations": 2000})
     records = execute(ts, ResultLines(tmp_path / "b.jsonl"), workers=2, progress=False)
     md = write_markdown(records, tmp_path / "B.md", "repro bench test", 1.0, 2, len(ts))
     text = md.read_text()
@@ -29,6 +29,19 @@ def test_benchmark_outputs_on_a_small_suite(tmp_path):
         assert p.stat().st_size > 1000
     d = paired(records, "improved", "rrtconnect", "dx_sum", 1)
     assert len(d) <= 2
+    assert "| ompl-bitstar |" in text and "Success against a budget" in text
+    assert all(r.checks > 0 for r in records)
+
+
+def test_solved_within_counts_successes_at_or_below_the_budget():
+    from repro.studies.benchmark import solved_within
+
+    class R:
+        def __init__(self, ok, t):
+            self.success, self.timing = ok, {"plan_s": t}
+
+    rs = [R(True, 0.01), R(True, 0.1), R(False, 0.001), R(True, 1.0)]
+    assert solved_within(rs, "plan_s", (0.001, 0.01, 0.5, 1.0)) == [0.0, 0.25, 0.5, 0.75]
 
 
 def test_sweep_cli_heatmap_and_errors(tmp_path, capsys):

@@ -67,7 +67,7 @@ def bqga_move(
 ) -> Array | None:
     """BQGA's small displacement from T: the best (lambda_1, lambda_2, lambda_3) in the box
     whose end is out of collision, minimising |F| there.  Returns new joints or None."""
-    world, field_ = search.world, search.field
+    field_ = search.field
     lo = np.maximum(T - params.bqga_box, search.lower) - T
     hi = np.minimum(T + params.bqga_box, search.upper) - T
 
@@ -78,7 +78,7 @@ def bqga_move(
         if not ok.any():
             return fit
         pts = arm_points(q[ok], search.robot)
-        free = ~np.asarray(world.in_collision(q[ok], pts), dtype=bool).reshape(-1)
+        free = ~search.checker.in_collision(q[ok], pts)
         if free.any():
             F = field_.forces(pts[free, 3], Xg)
             idx = np.flatnonzero(ok)[free]
@@ -99,6 +99,6 @@ def bqga_move(
         if not np.isfinite(fit):
             break
         q = T + lam
-        if search.motion.free(T, q):
+        if search.checker.free(T, q):
             return q
     return None

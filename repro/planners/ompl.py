@@ -1,0 +1,255 @@
+"""OMPL's geometric planners in the same 3-joint space with the same checker.
+
+External, standard sampling-based baselines for the benchmark (not part of the paper).
+Every query uses one :class:`~repro.planners.motion.Checker`: OMPL's state validity
+checker is its single-configuration verdict and OMPL's motion validator is a Python
+subclass of ``ompl.base.MotionValidator`` that runs the same exact adaptive motion test as
+the lattice planners (so no resolution parameter is involved and the counts of checks are
+comparable).  The workspace goal X_g0 becomes goal *configurations*: every collision-free
+closed-form inverse-kinematics solution within the limits (:mod:`repro.robot.ik`); the time
+spent on them is reported apart (``timing.ik_s``) from OMPL's (``timing.solve_s``).
+
+Each planner stops at its first exact solution: the optimization objective's cost
+threshold is infinite, so the asymptotically optimal planners (RRT*, BIT*, ...) return the
+first path they find, as "time to first solution" in Planner Arena.  Left out: PRM and
+PRM*, which grow their roadmap in a second thread that deadlocks on the Python callbacks,
+and AORRTC, which on paper-5.2 did not return within 30 s although its termination
+condition had long been met.
+
+Reproducibility: every query first resets OMPL's seed generator (``ompl.util.RNG.setSeed``,
+from which each new planner, sampler and simplifier draws its seed), and it stops after a
+fixed number of polls of its termination condition (``ompl_iterations``), not on the wall
+clock, so the same seed gives the same path in any process and in any order.  A
+wall-clock guard (``ompl_time_guard``) ends only runaway queries.  Needs the optional
+extra ``repro[ompl]``.
+"""
+
+from __future__ import annotations
+
+import functools
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ReproError
+from ..robot.ik import goal_configurations
+from ..robot.kinematics import wrist_centre
+from ..robot.model import PUMA560, Robot
+from ..world.base import World
+from .field import goal_warnings
+from .motion import Checker, motion_steps
+from .params import PlannerParams
+from .problem import Problem
+from .result import PlanResult
+
+Array = np.ndarray
+
+
+@dataclass(frozen=True)
+class OmplPlanner:
+    """One of OMPL's geometric planners under our name: the ``ompl.geometric`` class and
+    whether OMPL's path simplification follows the query."""
+
+    name: str
+    cls: str
+    description: str
+    simplify: bool = False
+
+    def __call__(
+        self,
+        world: World,
+        problem: Problem,
+        params: PlannerParams,
+        seed: int,
+        robot: Robot = PUMA560,
+    ) -> PlanResult:
+        return plan_ompl(world, problem, params, seed, self, robot)
+
+
+OMPL_PLANNERS = (
+    OmplPlanner("rrtconnect", "RRTConnect", "OMPL's RRT-Connect (bidirectional RRT)"),
+    OmplPlanner(
+        "rrtconnect-simplify",
+        "RRTConnect",
+        "RRT-Connect followed by OMPL's path simplification",
+        simplify=True,
+    ),
+    OmplPlanner("ompl-rrt", "RRT", "OMPL's RRT (one tree, goal bias 0.05)"),
+    OmplPlanner("ompl-rrtstar", "RRTstar", "OMPL's RRT*, first solution"),
+    OmplPlanner("ompl-informed-rrtstar", "InformedRRTstar", "OMPL's Informed RRT*, first solution"),
+    OmplPlanner("ompl-sorrtstar", "SORRTstar", "OMPL's Sorting RRT*, first solution"),
+    OmplPlanner("ompl-bitstar", "BITstar", "OMPL's BIT* (batch informed trees), first solution"),
+    OmplPlanner("ompl-kpiece", "KPIECE1", "OMPL's KPIECE (projection-cell exploration)"),
+    OmplPlanner("ompl-bkpiece", "BKPIECE1", "OMPL's bidirectional KPIECE"),
+    OmplPlanner("ompl-lbkpiece", "LBKPIECE1", "OMPL's lazy bidirectional KPIECE"),
+    OmplPlanner("ompl-fmt", "FMT", "OMPL's FMT* (fast marching tree, 1000 samples)"),
+    OmplPlanner("ompl-bfmt", "BFMT", "OMPL's bidirectional FMT* (1000 samples)"),
+)
+"""The OMPL planners offered, RRT-Connect first."""
+
+
+def _ompl():
+    try:
+        from ompl import base as ob
+        from ompl import geometric as og
+        from ompl import util as ou
+    except ImportError:
+        raise ReproError(
+            "the OMPL planners need OMPL: pip install 'repro[ompl]' (PyPI package ompl)"
+        ) from None
+    return ob, og, ou
+
+
+def plan_rrtconnect(
+    world: World, problem: Problem, params: PlannerParams, seed: int, robot: Robot = PUMA560
+) -> PlanResult:
+    """One RRT-Connect query from ``problem.start`` to any goal configuration."""
+    return OMPL_PLANNERS[0](world, problem, params, seed, robot)
+
+
+def plan_ompl(
+    world: World,
+    problem: Problem,
+    params: PlannerParams,
+    seed: int,
+    planner: OmplPlanner,
+    robot: Robot = PUMA560,
+) -> PlanResult:
+    """One query of ``planner`` from ``problem.start`` to any goal configuration."""
+    t0 = time.perf_counter()
+    ob, og, ou = _ompl()
+    ou.setLogLevel(ou.LOG_NONE)  # setSeed complains once sampling has started; it still works
+    ou.RNG.setSeed(int(seed) + 1)  # 0 would mean "random"
+    checker = Checker(world, robot)
+    q0 = np.asarray(problem.start, dtype=float)[:3]
+    goal = np.asarray(problem.goal, dtype=float)
+    t_ik = time.perf_counter()
+    goals = goal_configurations(goal, checker.colliding, robot)
+    ik_s = time.perf_counter() - t_ik
+    warnings = goal_warnings(tuple(world.balls), goal, params)
+    t_solve = time.perf_counter()
+    if len(goals) == 0:
+        path, ok, reason, clock = q0[None], False, "no collision-free goal configuration", False
+    else:
+        path, ok, reason, clock = _solve(ob, og, checker, q0, goals, params, planner)
+    solve_s = time.perf_counter() - t_solve
+    counts = checker.counts()
+    result = PlanResult(
+        success=ok,
+        reason=reason,
+        planner=planner.name,
+        seed=seed,
+        backend=world.name,
+        scenario=problem.name,
+        joints=np.concatenate([path, np.zeros((len(path), 3))], axis=1),
+        end_points=wrist_centre(path, robot),
+        extreme_points=[],
+        params=params,
+        warnings=warnings,
+        final_distance=float(np.linalg.norm(wrist_centre(path[-1], robot) - goal)),
+        checks=counts["checks"],
+        motion_checks=counts["motion_checks"],
+    )
+    result.extra["path_states"] = len(path)
+    result.extra["dense_dx_sum"] = dense_dx_sum(path, params.step / 10, robot)
+    result.extra["goal_configurations"] = len(goals)
+    result.extra["motion_unproven"] = counts["motion_unproven"]
+    result.extra["time_guard_hit"] = clock  # results are reproducible only when False
+    result.timing.update(plan_s=time.perf_counter() - t0, ik_s=ik_s, solve_s=solve_s)
+    return result
+
+
+def dense_dx_sum(path: np.ndarray, max_joint_step: float, robot: Robot = PUMA560) -> float:
+    """The wrist centre's path length along the executed joint-space segments of ``path``
+    (k, 3), sampled at most ``max_joint_step`` apart, m: the Delta-X_sum comparable with the
+    lattice planners' (whose steps are short)."""
+    dense = [path[:1]] + [
+        motion_steps(a, b, max_joint_step) for a, b in zip(path, path[1:], strict=False)
+    ]
+    pts = wrist_centre(np.vstack(dense), robot)
+    return float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
+
+
+def _budget(ob, iterations: int, guard: float, hit: list[bool]):
+    """A termination condition true after ``iterations`` polls or ``guard`` seconds; sets
+    ``hit[0]`` when the clock ended it."""
+    calls = [0]
+    deadline = time.perf_counter() + guard
+
+    def done() -> bool:
+        calls[0] += 1
+        if calls[0] > iterations:
+            return True
+        if time.perf_counter() > deadline:
+            hit[0] = True
+            return True
+        return False
+
+    return ob.PlannerTerminationCondition(done)
+
+
+@functools.cache
+def _validator_class(ob) -> type:
+    """``ompl.base.MotionValidator`` answered by a :class:`Checker`."""
+
+    class CheckerMotionValidator(ob.MotionValidator):
+        def __init__(self, si, checker: Checker) -> None:
+            super().__init__(si)
+            self.checker = checker
+
+        def checkMotion(self, s1, s2, *last_valid) -> bool:  # noqa: N802 (OMPL's name)
+            if last_valid:
+                raise NotImplementedError("the last-valid-state form is not supported")
+            qa = np.array([s1[0], s1[1], s1[2]])
+            qb = np.array([s2[0], s2[1], s2[2]])
+            return self.checker.free(qa, qb)
+
+    return CheckerMotionValidator
+
+
+def _state(space, q: Array):
+    s = space.allocState()
+    for i in range(3):
+        s[i] = float(q[i])
+    return s
+
+
+def _solve(ob, og, checker: Checker, q0, goals, params: PlannerParams, planner: OmplPlanner):
+    iterations, guard = params.ompl_iterations, params.ompl_time_guard
+    robot = checker.robot
+    space = ob.RealVectorStateSpace(3)
+    bounds = ob.RealVectorBounds(3)
+    for i in range(3):
+        bounds.setLow(i, float(robot.lower[i]))
+        bounds.setHigh(i, float(robot.upper[i]))
+    space.setBounds(bounds)
+    ss = og.SimpleSetup(space)
+    colliding: Callable[[Array], bool] = checker.colliding
+    ss.setStateValidityChecker(lambda s: not colliding(np.array([s[0], s[1], s[2]])))
+    si = ss.getSpaceInformation()
+    validator = _validator_class(ob)(si, checker)
+    si.setMotionValidator(validator)
+    objective = ob.PathLengthOptimizationObjective(si)
+    objective.setCostThreshold(ob.Cost(float("inf")))  # the first solution satisfies
+    ss.setOptimizationObjective(objective)
+    ss.setStartState(_state(space, q0))
+    goal_states = ob.GoalStates(si)
+    for q in goals:
+        goal_states.addState(_state(space, q))
+    ss.setGoal(goal_states)
+    ss.setPlanner(getattr(og, planner.cls)(si))
+    hit = [False]
+    ss.solve(_budget(ob, iterations, guard, hit))
+    ok = bool(ss.haveExactSolutionPath())
+    if ok and planner.simplify:
+        ss.simplifySolution(_budget(ob, params.ompl_simplify_checks, guard, hit))
+    if ok:
+        p = ss.getSolutionPath()
+        path = np.array([[p.getState(i)[j] for j in range(3)] for i in range(p.getStateCount())])
+    else:
+        path = q0[None]
+    ss.clear()
+    reason = "reached the goal" if ok else f"no exact solution within {iterations} polls"
+    return path, ok, reason, hit[0]
