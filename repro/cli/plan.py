@@ -14,7 +14,10 @@ from ..scenarios.load import load_scenario
 from ..viz.animate import animate
 from .args import add_backend, add_planner, output_path, positive_int, seed
 
-_PLANNER_LINES = "\n".join(f"  {name:<20}{spec.description}" for name, spec in PLANNERS.items())
+_WIDTH = max(len(name) for name in PLANNERS) + 2
+_PLANNER_LINES = "\n".join(
+    f"  {name:<{_WIDTH}}{spec.description}" for name, spec in PLANNERS.items()
+)
 
 
 def register(sub) -> None:

@@ -106,6 +106,10 @@ class Checker:
         self.unproven = 0
         self._memo: dict[bytes, Array] = {}
 
+    def forget(self) -> None:
+        """Drop the remembered clearances (as at a fresh start)."""
+        self._memo.clear()
+
     def counts(self) -> dict[str, int]:
         """The counters as a dict."""
         return {

@@ -6,6 +6,13 @@ Measures and prints; asserts nothing.
   ``paper-5.1`` path, on each backend;
 * the median wall-clock time of whole plans for both paper scenarios, both planners and
   both backends;
+* the cost of one single-configuration check through the checker each planner builds
+  (they share one :class:`~repro.planners.motion.Checker`, so these must agree within
+  noise);
+* RRT-Connect against its floor, measured in the same run on 40 generated scenarios: the
+  median OMPL solve time of ``repro plan --planner rrtconnect`` (exact motion validation)
+  over that of a bare OMPL RRT-Connect with the same scalar state checker, OMPL's own
+  discrete motion validator at lambda / 10 and the same closed-form goal states;
 * where a ``paper-5.1`` plan spends its time (cProfile, cumulative).
 """
 
@@ -26,9 +33,17 @@ import numpy as np
 
 from ..planners.field import Field
 from ..planners.improved.invisible import invisible_obstacle
+from ..planners.motion import Checker
 from ..planners.neighbours import NeighbourSearch
+from ..planners.ompl import OMPL_PLANNERS
+from ..planners.params import PlannerParams
+from ..planners.problem import setup
+from ..planners.registry import PLANNERS
+from ..robot.ik import goal_configurations
+from ..robot.model import PUMA560
 from ..runs.execute import execute, run_plan
 from ..runs.store import ResultLines
+from ..scenarios.generator import generate
 from ..scenarios.load import load_scenario
 from ..world import open_world
 from .benchmark import suite_tasks
@@ -45,11 +60,103 @@ def bench_step(backend: str, repeat: int) -> float:
         search = NeighbourSearch(world, Field(s.balls, p, invisible_obstacle(p)), p)
         for q, x in zip(path.joints[:-1, :3], path.end_points[:-1], strict=True):
             for _ in range(repeat):
-                search.motion.forget()  # as at a fresh step: nothing remembered
+                search.checker.forget()  # as at a fresh step: nothing remembered
                 t = time.perf_counter()
                 search.best(q, x, goal)
                 times.append(time.perf_counter() - t)
     return statistics.median(times)
+
+
+def planner_checker(name: str, world, scenario) -> Checker:
+    """The checker planner ``name`` builds on ``world``: the neighbour search's for the
+    lattice planners (:func:`repro.planners.problem.setup`), a fresh one for OMPL's (as
+    :func:`repro.planners.ompl.plan_ompl` does)."""
+    if PLANNERS[name].extra == "ompl":
+        return Checker(world)
+    p = scenario.params()
+    return setup(world, scenario.problem, p, 0, PUMA560, invisible_obstacle(p)).search.checker
+
+
+def check_costs(backend: str, n: int = 4000) -> dict[str, float]:
+    """Median seconds of one single-configuration check through each planner's checker on
+    the paper-5.2 world, over ``n`` random configurations timed in blocks of 100, the
+    planners interleaved block by block so that drifts of the machine hit all alike."""
+    s = load_scenario("paper-5.2")
+    rng = np.random.default_rng(5)
+    qs = rng.uniform(PUMA560.lower[:3], PUMA560.upper[:3], (n, 3))
+    times: dict[str, list[float]] = {name: [] for name in PLANNERS}
+    with open_world(backend, s.balls, s.params().link_radius) as world:
+        checkers = {name: planner_checker(name, world, s) for name in PLANNERS}
+        for block in qs.reshape(-1, 100, 3):
+            for name, checker in checkers.items():
+                t = time.perf_counter()
+                for q in block:
+                    checker.colliding(q)
+                times[name].append((time.perf_counter() - t) / len(block))
+    return {name: statistics.median(v) for name, v in times.items()}
+
+
+def bare_rrtconnect_solve(world, q0, goals, params: PlannerParams) -> tuple[float, bool]:
+    """Seconds of one bare OMPL RRT-Connect solve (the floor): the world's scalar state
+    checker, OMPL's discrete motion validator at lambda / 10, the given goal states."""
+    from ompl import base as ob
+    from ompl import geometric as og
+    from ompl import util as ou
+
+    ou.setLogLevel(ou.LOG_NONE)
+    ou.RNG.setSeed(1)
+    space = ob.RealVectorStateSpace(3)
+    bounds = ob.RealVectorBounds(3)
+    for i in range(3):
+        bounds.setLow(i, float(PUMA560.lower[i]))
+        bounds.setHigh(i, float(PUMA560.upper[i]))
+    space.setBounds(bounds)
+    ss = og.SimpleSetup(space)
+    ss.setStateValidityChecker(lambda st: not world.colliding((st[0], st[1], st[2])))
+    si = ss.getSpaceInformation()
+    si.setStateValidityCheckingResolution((params.step / 10) / space.getMaximumExtent())
+    start = space.allocState()
+    for i in range(3):
+        start[i] = float(q0[i])
+    ss.setStartState(start)
+    gs = ob.GoalStates(si)
+    for q in goals:
+        g = space.allocState()
+        for i in range(3):
+            g[i] = float(q[i])
+        gs.addState(g)
+    ss.setGoal(gs)
+    ss.setPlanner(og.RRTConnect(si))
+    t = time.perf_counter()
+    ss.solve(params.ompl_time_guard)
+    return time.perf_counter() - t, bool(ss.haveExactSolutionPath())
+
+
+def rrtconnect_against_floor(n_per_count: int = 8) -> tuple[float, float, int, int, float]:
+    """Median solve seconds of our RRT-Connect and of the bare floor on 5 x n generated
+    scenarios (analytic world, seed 0); also their successes and our median checks."""
+    ours, floor, ok_ours, ok_floor, checks = [], [], 0, 0, []
+    for c in (1, 2, 3, 4, 5):
+        for i, ss in enumerate(np.random.SeedSequence([2026, c]).spawn(n_per_count)):
+            sc, _ = generate(c, np.random.default_rng(ss), f"floor-{c}-{i}")
+            p = sc.params()
+            with open_world("analytic", sc.balls, p.link_radius) as world:
+                r = OMPL_PLANNERS[0](world, sc.problem, p, 0)
+                ours.append(r.timing["solve_s"])
+                ok_ours += r.success
+                checks.append(r.checks)
+                goals = goal_configurations(np.asarray(sc.goal), world.colliding)
+                if len(goals):
+                    t, ok = bare_rrtconnect_solve(world, np.zeros(3), goals, p)
+                    floor.append(t)
+                    ok_floor += ok
+    return (
+        statistics.median(ours),
+        statistics.median(floor),
+        ok_ours,
+        ok_floor,
+        statistics.median(checks),
+    )
 
 
 def profile_plan(top: int = 12) -> str:
@@ -105,6 +212,22 @@ def main(argv: list[str] | None = None) -> int:
                     steps = r.s_sum
                 med = statistics.median(times)
                 print(f"| {name} {planner} plan, {steps} steps | {backend} | {med * 1e3:.2f} ms |")
+    for backend, n in (("analytic", 4000), ("bullet", 600)):
+        for name, t in check_costs(backend, n).items():
+            what = f"one single-configuration check, {name}'s checker"
+            print(f"| {what} | {backend} | {t * 1e6:.2f} µs |")
+    try:
+        ours, floor, ok_o, ok_f, checks = rrtconnect_against_floor()
+    except ImportError:
+        print("| RRT-Connect against its floor | analytic | needs repro[ompl] |")
+    else:
+        print(
+            f"| RRT-Connect solve, 40 generated scenarios ({ok_o} solved, median {checks:.0f} "
+            f"checks) | analytic | {ours * 1e3:.2f} ms |\n"
+            f"| bare OMPL RRT-Connect floor, same scenarios ({ok_f} solved) | analytic | "
+            f"{floor * 1e3:.2f} ms |\n"
+            f"| ratio RRT-Connect / floor | analytic | {ours / floor:.2f} |"
+        )
     for workers in (1, 2):
         rate, ok = sweep_throughput(workers)
         print(
