@@ -18,6 +18,8 @@ SEEDS = tuple(range(10))
 """Seeds of the repeated runs reported as mean +- sd (the tables show seed 0)."""
 EQ17_SEEDS = tuple(range(3))
 """Seeds of the table scenarios re-run with the eq17 selection rule (report only)."""
+OMPL_COMPARED = ("rrtconnect", "rrtconnect-simplify")
+"""OMPL's planners that the report sets beside the paper's on the paper's scenarios."""
 PAPER_SCENARIOS = ("paper-5.1", "paper-5.2")
 """The built-in scenarios of Sec. 5.1 and 5.2."""
 TABLES = (5, 6, 7)
@@ -50,9 +52,7 @@ class PaperConfig:
 
     def table_tasks(self, table: int, seed: int = 0) -> list[Task]:
         """Each scenario of a table with the improved planner, then the baseline."""
-        return [
-            self.task(s, p, seed) for s in self.table_scenarios(table) for p in PAPER_PLANNERS
-        ]
+        return [self.task(s, p, seed) for s in self.table_scenarios(table) for p in PAPER_PLANNERS]
 
     def sweep_command(self) -> str:
         """The ``repro sweep`` command that makes the same sweep (``make sweep``)."""

@@ -11,6 +11,7 @@ table7, animations, sweep, report.
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import json
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -27,6 +28,7 @@ from ..studies.sensitivity import write_heatmap, write_sweep_markdown
 from ..viz.animate import animate
 from .config import (
     EQ17_SEEDS,
+    OMPL_COMPARED,
     PAPER_SCENARIOS,
     SEEDS,
     SWEEP_GRID,
@@ -146,7 +148,9 @@ def draw_sweep(c: PaperConfig, records: list[Record]) -> list[Path]:
 
 def report_runs(c: PaperConfig) -> list[Task]:
     """Every plan the report needs: both paper scenarios and all table scenarios, both
-    planners, every seed, with both selection rules; then the sensitivity sweep."""
+    planners, every seed, with both selection rules; RRT-Connect with and without
+    simplification on the same scenarios and seeds (when OMPL is installed); then the
+    sensitivity sweep."""
     tasks = []
     for scenario in PAPER_SCENARIOS:
         for p in PAPER_PLANNERS:
@@ -156,10 +160,11 @@ def report_runs(c: PaperConfig) -> list[Task]:
         for scenario in c.table_scenarios(table):
             tasks += [c.task(scenario, p, s) for p in PAPER_PLANNERS for s in SEEDS]
             tasks += [
-                c.task(scenario, p, s, selection="eq17")
-                for p in PAPER_PLANNERS
-                for s in EQ17_SEEDS
+                c.task(scenario, p, s, selection="eq17") for p in PAPER_PLANNERS for s in EQ17_SEEDS
             ]
+    if importlib.util.find_spec("ompl") is not None:  # the comparison with RRT-Connect
+        for scenario in [*PAPER_SCENARIOS, *(s for t in TABLES for s in c.table_scenarios(t))]:
+            tasks += [c.task(scenario, p, s) for p in OMPL_COMPARED for s in SEEDS]
     return tasks + c.sweep_tasks()
 
 

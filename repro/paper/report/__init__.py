@@ -25,6 +25,7 @@ from ..config import (
     select,
 )
 from ..tables import comparison_markdown
+from .comparison import comparison_section
 from .sections import (
     TOLERANCE,
     b_goal_inside,
@@ -62,6 +63,7 @@ def write_report(c: PaperConfig, records: list[Record]) -> list[Path]:
     L += paper_section("paper-5.2", paper.SEC52, r52)
     L += _table4_rows(imp52, group(r52, planner="improved", seed=0, selection="eq17")[0])
     L += _tables_section(c, results) + _eq17_section(results) + _headline_section(c, results)
+    L += comparison_section(results)
     L += sweep_section(c, sweep)
     L += _closing(r51, imp52)
     path = Path(c.report)

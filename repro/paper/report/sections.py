@@ -261,4 +261,3 @@ def b_goal_inside() -> str:
     b = s.balls[0]
     gap = float(np.linalg.norm(np.asarray(s.goal) - b.c)) - b.radius
     return f"{gap / b.radius:.2f}"
-

@@ -1,0 +1,107 @@
+"""The report's comparison with RRT-Connect on the paper's own scenarios, on one checker,
+and what the exact motion validation did in every run of the report."""
+
+from __future__ import annotations
+
+import statistics
+
+from ...planners.motion import MAX_EVALUATIONS, MIN_RESOLUTION
+from ...planners.registry import PAPER_PLANNERS
+from ...runs.record import Record
+from ...studies.stats import wilson
+from ..config import OMPL_COMPARED
+
+COMPARED = (*PAPER_PLANNERS, *OMPL_COMPARED)
+"""The planners of the comparison: the paper's two and OMPL's RRT-Connect."""
+
+
+def _median(values: list[float], fmt: str) -> str:
+    return format(statistics.median(values), fmt) if values else "–"
+
+
+def comparison_section(results: list[Record]) -> list[str]:
+    """Success, path length, checks and time of the paper's planners beside RRT-Connect's on
+    the Sec. 5 and Tables 5-7 scenarios (min_force selection, every seed)."""
+    rs = [r for r in results if r.planner in COMPARED and r.selection == "min_force"]
+    if not any(r.planner.startswith("rrtconnect") for r in rs):
+        return [
+            "## Against RRT-Connect on the paper's scenarios",
+            "",
+            "Not made: OMPL is not installed (`pip install 'repro[ompl]'`).",
+            "",
+        ]
+    n_scen = len({r.scenario for r in rs})
+    L = [
+        "## Against RRT-Connect on the paper's scenarios",
+        "",
+        f"Not in the paper. The {n_scen} scenarios of Sec. 5.1, 5.2 and Tables 5–7, every "
+        "seed, planned by the paper's two methods and by OMPL's RRT-Connect (with and without "
+        "path simplification) on the same backend and the same checker "
+        "(`repro.planners.motion.Checker`: one single-configuration verdict, one exact "
+        "motion validation, both counted). RRT-Connect's goal states are the closed-form "
+        "inverse-kinematics solutions. `checks` are configurations whose verdict or "
+        "clearance was computed, `motions` motion validations: costs that do not depend on "
+        "the machine. Medians over the successful plans; ΔX_sum along the executed "
+        "joint-space motion.  Only seeded, machine-independent quantities appear here, so "
+        "this report stays byte-identical between runs.",
+        "",
+        "| planner | success (Wilson 95 %) | ΔX_sum [m] | Δθ_sum [rad] | checks | motions |",
+        "|---|---|---|---|---|---|",
+    ]
+    for p in COMPARED:
+        mine = [r for r in rs if r.planner == p]
+        ok = [r for r in mine if r.success]
+        rate, lo, hi = wilson(len(ok), len(mine))
+        L.append(
+            f"| {p} | {len(ok)}/{len(mine)} = {rate:.0%} [{lo:.0%}, {hi:.0%}] | "
+            f"{_median([r.dx_executed for r in ok], '.3f')} | "
+            f"{_median([r.dtheta_sum for r in ok], '.3f')} | "
+            f"{_median([float(r.checks) for r in ok], '.0f')} | "
+            f"{_median([float(r.motion_checks) for r in ok], '.0f')} |"
+        )
+    L += ["", _verdict(rs), "", *_motion_note(results), ""]
+    return L
+
+
+def _verdict(rs: list[Record]) -> str:
+    """The comparison in words, computed from the medians."""
+
+    def med(p: str, f) -> float:
+        ok = [f(r) for r in rs if r.planner == p and r.success]
+        return statistics.median(ok) if ok else float("nan")
+
+    def rate(p: str) -> float:
+        mine = [r for r in rs if r.planner == p]
+        return sum(r.success for r in mine) / max(1, len(mine))
+
+    imp_c, rrt_c = med("improved", lambda r: r.checks), med("rrtconnect", lambda r: r.checks)
+    imp_x = med("improved", lambda r: r.dx_executed)
+    sim_x = med("rrtconnect-simplify", lambda r: r.dx_executed)
+    ratio = imp_c / rrt_c if rrt_c < imp_c else rrt_c / imp_c
+    fewer = "fewer" if rrt_c < imp_c else "more"
+    shorter = "shorter" if sim_x < imp_x else "longer"
+    return (
+        f"RRT-Connect solved {rate('rrtconnect'):.0%} of these queries and the improved "
+        f"planner {rate('improved'):.0%}. RRT-Connect's median plan checks {ratio:.0f} times "
+        f"{fewer} configurations ({rrt_c:.0f} against {imp_c:.0f}); after simplification its wrist path is {shorter} than the improved "
+        f"planner's ({sim_x:.3f} m against {imp_x:.3f} m). Planning times depend on the "
+        "machine and are left to `BENCHMARK.md`, which extends this comparison to generated "
+        "scenarios and more of OMPL's planners."
+    )
+
+
+def _motion_note(results: list[Record]) -> list[str]:
+    motions = sum(r.motion_checks for r in results)
+    unproven = sum(int(r.extra.get("motion_unproven", 0)) for r in results)
+    return [
+        f"Motion validation in all {len(results)} plans of this report: {motions} motions "
+        f'validated, {unproven} of them ended "not provably free" (a half-motion shorter '
+        f"than {MIN_RESOLUTION:g} rad, or {MAX_EVALUATIONS} clearances, without a verdict) "
+        "and were refused. Every planner's motions go through the exact adaptive test of "
+        "Schwarzer, Saha & Latombe (free when the two ends' clearances exceed the sweep "
+        "bound, else bisected). It replaced a λ/10-sampled test whose uniform bound refused "
+        "every motion once a link came within about 1.4 mm of a ball, so that "
+        "`scenarios/table5/s2.toml` (improved, seed 0) froze at step 31; "
+        "`tests/planners/test_frozen.py` checks that no planner ends frozen while a provably "
+        "free move exists."
+    ]
