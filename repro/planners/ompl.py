@@ -209,22 +209,36 @@ def _validator_class(ob) -> type:
     return CheckerMotionValidator
 
 
-def _state(space, q: Array):
-    s = space.allocState()
-    for i in range(3):
-        s[i] = float(q[i])
-    return s
-
-
-def _solve(ob, og, checker: Checker, q0, goals, params: PlannerParams, planner: OmplPlanner):
-    iterations, guard = params.ompl_iterations, params.ompl_time_guard
-    robot = checker.robot
+def joint_space(ob, robot: Robot = PUMA560):
+    """OMPL's state space of joints 1-3 within Table 1's limits."""
     space = ob.RealVectorStateSpace(3)
     bounds = ob.RealVectorBounds(3)
     for i in range(3):
         bounds.setLow(i, float(robot.lower[i]))
         bounds.setHigh(i, float(robot.upper[i]))
     space.setBounds(bounds)
+    return space
+
+
+def state(space, q: Array):
+    """A state of ``space`` holding joints q (3,)."""
+    s = space.allocState()
+    for i in range(3):
+        s[i] = float(q[i])
+    return s
+
+
+def goal_states(ob, si, space, goals: Array):
+    """OMPL goal states for the goal configurations (k, 3)."""
+    out = ob.GoalStates(si)
+    for q in goals:
+        out.addState(state(space, q))
+    return out
+
+
+def _solve(ob, og, checker: Checker, q0, goals, params: PlannerParams, planner: OmplPlanner):
+    iterations, guard = params.ompl_iterations, params.ompl_time_guard
+    space = joint_space(ob, checker.robot)
     ss = og.SimpleSetup(space)
     colliding: Callable[[Array], bool] = checker.colliding
     ss.setStateValidityChecker(lambda s: not colliding(np.array([s[0], s[1], s[2]])))
@@ -234,11 +248,8 @@ def _solve(ob, og, checker: Checker, q0, goals, params: PlannerParams, planner: 
     objective = ob.PathLengthOptimizationObjective(si)
     objective.setCostThreshold(ob.Cost(float("inf")))  # the first solution satisfies
     ss.setOptimizationObjective(objective)
-    ss.setStartState(_state(space, q0))
-    goal_states = ob.GoalStates(si)
-    for q in goals:
-        goal_states.addState(_state(space, q))
-    ss.setGoal(goal_states)
+    ss.setStartState(state(space, q0))
+    ss.setGoal(goal_states(ob, si, space, goals))
     ss.setPlanner(getattr(og, planner.cls)(si))
     hit = [False]
     ss.solve(_budget(ob, iterations, guard, hit))

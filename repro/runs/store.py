@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import json
 import os
+import sys
 from collections.abc import Iterable
 from pathlib import Path
 from typing import Protocol
@@ -74,8 +75,9 @@ class ResultLines:
         """The complete records in the file by task id (all of them, not only ``tasks``'s).
 
         A last line without its newline is cut off the file; an unreadable line elsewhere
-        is skipped (its task runs again).  A file that does not start with a record is
-        refused rather than touched.
+        is skipped (its task runs again), and so are records written by another version of
+        repro (a note on stderr counts them).  A file that does not start with a record of
+        some version is refused rather than touched.
         """
         path = self.path
         if not path.exists() or path.stat().st_size == 0:
@@ -84,19 +86,32 @@ class ResultLines:
         lines = data.split(b"\n")
         torn = lines.pop()  # b"" when the file ends with a newline
         done: dict[str, Record] = {}
+        stale = 0
         for n, line in enumerate(lines):
             try:
-                rec = Record.from_json(json.loads(line))
+                d = json.loads(line)
+            except ValueError:
+                d = None
+            try:
+                rec = Record.from_json(d)
                 done[rec.task_id] = rec
-            except (ValueError, KeyError, TypeError):
-                if n == 0:
+            except (ValueError, KeyError, TypeError, AttributeError):
+                if isinstance(d, dict) and "task_id" in d and "planner" in d:
+                    stale += 1  # a record of another version: its task runs again
+                elif n == 0:
                     raise ReproError(
-                        f"{path}: not a sweep results file (its first line is no sweep "
-                        "record); give another --out"
+                        f"{path}: not a results file (its first line is no plan record); "
+                        "give another output file"
                     ) from None
+        if stale:
+            print(
+                f"{path}: {stale} record(s) written by another version of repro are not "
+                "reused (their tasks run again; delete the file to drop them)",
+                file=sys.stderr,
+            )
         if torn:
             if not lines:
-                raise ReproError(f"{path}: not a sweep results file; give another --out")
+                raise ReproError(f"{path}: not a results file; give another output file")
             with open(path, "r+b") as fh:
                 fh.truncate(len(data) - len(torn))
         return done

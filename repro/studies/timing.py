@@ -35,7 +35,7 @@ from ..planners.field import Field
 from ..planners.improved.invisible import invisible_obstacle
 from ..planners.motion import Checker
 from ..planners.neighbours import NeighbourSearch
-from ..planners.ompl import OMPL_PLANNERS
+from ..planners.ompl import OMPL_PLANNERS, goal_states, joint_space, state
 from ..planners.params import PlannerParams
 from ..planners.problem import setup
 from ..planners.registry import PLANNERS
@@ -105,27 +105,13 @@ def bare_rrtconnect_solve(world, q0, goals, params: PlannerParams) -> tuple[floa
 
     ou.setLogLevel(ou.LOG_NONE)
     ou.RNG.setSeed(1)
-    space = ob.RealVectorStateSpace(3)
-    bounds = ob.RealVectorBounds(3)
-    for i in range(3):
-        bounds.setLow(i, float(PUMA560.lower[i]))
-        bounds.setHigh(i, float(PUMA560.upper[i]))
-    space.setBounds(bounds)
+    space = joint_space(ob, PUMA560)
     ss = og.SimpleSetup(space)
     ss.setStateValidityChecker(lambda st: not world.colliding((st[0], st[1], st[2])))
     si = ss.getSpaceInformation()
     si.setStateValidityCheckingResolution((params.step / 10) / space.getMaximumExtent())
-    start = space.allocState()
-    for i in range(3):
-        start[i] = float(q0[i])
-    ss.setStartState(start)
-    gs = ob.GoalStates(si)
-    for q in goals:
-        g = space.allocState()
-        for i in range(3):
-            g[i] = float(q[i])
-        gs.addState(g)
-    ss.setGoal(gs)
+    ss.setStartState(state(space, q0))
+    ss.setGoal(goal_states(ob, si, space, goals))
     ss.setPlanner(og.RRTConnect(si))
     t = time.perf_counter()
     ss.solve(params.ompl_time_guard)

@@ -172,9 +172,22 @@ def test_a_corrupt_middle_line_costs_only_its_task(tmp_path):
 def test_a_file_that_is_not_a_sweep_is_refused(tmp_path):
     other = tmp_path / "notes.md"
     other.write_text("# my notes\nkeep me\n")
-    with pytest.raises(ReproError, match="not a sweep results file"):
+    with pytest.raises(ReproError, match="not a results file"):
         execute(tasks(1)[:1], ResultLines(other), workers=1, progress=False)
     assert other.read_text() == "# my notes\nkeep me\n"
+
+
+def test_records_of_another_version_are_run_again_not_reused(tmp_path, capsys):
+    out = tmp_path / "s.jsonl"
+    execute(tasks(1)[:2], ResultLines(out), workers=1, progress=False)
+    old = [json.loads(line) for line in out.read_text().splitlines()]
+    for d in old:
+        del d["checks"]  # as written before the checker counted
+    out.write_text("".join(json.dumps(d) + "\n" for d in old))
+    assert ResultLines(out).load() == {}
+    assert "2 record(s) written by another version" in capsys.readouterr().err
+    assert len(execute(tasks(1)[:2], ResultLines(out), workers=1, progress=False)) == 2
+    assert len(ResultLines(out).load()) == 2
 
 
 def test_a_failing_task_keeps_finished_work(tmp_path):
