@@ -13,8 +13,9 @@ Each planner stops at its first exact solution: the optimization objective's cos
 threshold is infinite, so the asymptotically optimal planners (RRT*, BIT*, ...) return the
 first path they find, as "time to first solution" in Planner Arena.  Left out: PRM and
 PRM*, which grow their roadmap in a second thread that deadlocks on the Python callbacks,
-and AORRTC, which on paper-5.2 did not return within 30 s although its termination
-condition had long been met.
+AORRTC, which on paper-5.2 did not return within 30 s although its termination
+condition had long been met, and BFMT*, after whose first query the next query of any
+planner in the same process crashed (a segmentation fault, ompl 2.0.1).
 
 Reproducibility: every query first resets OMPL's seed generator (``ompl.util.RNG.setSeed``,
 from which each new planner, sampler and simplifier draws its seed), and it stops after a
@@ -85,7 +86,6 @@ OMPL_PLANNERS = (
     OmplPlanner("ompl-bkpiece", "BKPIECE1", "OMPL's bidirectional KPIECE"),
     OmplPlanner("ompl-lbkpiece", "LBKPIECE1", "OMPL's lazy bidirectional KPIECE"),
     OmplPlanner("ompl-fmt", "FMT", "OMPL's FMT* (fast marching tree, 1000 samples)"),
-    OmplPlanner("ompl-bfmt", "BFMT", "OMPL's bidirectional FMT* (1000 samples)"),
 )
 """The OMPL planners offered, RRT-Connect first."""
 
@@ -262,5 +262,8 @@ def _solve(ob, og, checker: Checker, q0, goals, params: PlannerParams, planner: 
     else:
         path = q0[None]
     ss.clear()
+    # release OMPL's objects before the Python-side validator and objective they hold
+    del ss, si
+    del validator, objective
     reason = "reached the goal" if ok else f"no exact solution within {iterations} polls"
     return path, ok, reason, hit[0]

@@ -70,6 +70,7 @@ class ResultLines:
 
     def __init__(self, path: str | Path) -> None:
         self.path = Path(path)
+        self._noted = False  # the note on other versions' records is printed once
 
     def load(self, tasks: Iterable[Task] = ()) -> dict[str, Record]:
         """The complete records in the file by task id (all of them, not only ``tasks``'s).
@@ -103,7 +104,8 @@ class ResultLines:
                         f"{path}: not a results file (its first line is no plan record); "
                         "give another output file"
                     ) from None
-        if stale:
+        if stale and not self._noted:
+            self._noted = True
             print(
                 f"{path}: {stale} record(s) written by another version of repro are not "
                 "reused (their tasks run again; delete the file to drop them)",

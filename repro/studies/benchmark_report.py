@@ -65,8 +65,9 @@ def _header(records: list[Record], command: str, wall_s: float, n: int, new: int
         f"{sum(bool(r.extra.get('time_guard_hit')) for r in records)} queries), OMPL's seed "
         "reset for every query, so their results are reproducible too. Their 's_sum' is "
         "the number of path segments and their ΔX_sum the wrist's path along the joint-space "
-        "segments. PRM, PRM* (threaded roadmap construction deadlocks on Python callbacks) "
-        "and AORRTC (did not return) are left out.",
+        "segments. Left out: PRM and PRM* (their threaded roadmap construction deadlocks on "
+        "Python callbacks), AORRTC (did not return) and BFMT* (the query after it crashed "
+        "the process).",
         "",
     ]
 
