@@ -82,10 +82,10 @@ urdf: $(STAMP) ## regenerate urdf/puma560.urdf from the DH table
 bench: $(STAMP) ## time the hot paths (27-candidate step, whole plans); asserts nothing
 	$(BIN)/python -m repro.studies.timing
 
-benchmark: $(STAMP) ## quick benchmark vs RRT-Connect: BENCHMARK.md and figures/benchmark_*.png
+benchmark: $(STAMP) ## every planner on 200 generated scenarios (40 per obstacle count, about 2 min): BENCHMARK.md, figures/benchmark_*.png
 	$(REPRO) bench obstacles --quick
 
-benchmark-full: $(STAMP) ## the full benchmark (200 scenarios per obstacle count)
+benchmark-full: $(STAMP) ## the full benchmark (200 scenarios per obstacle count, about 10 min)
 	$(REPRO) bench obstacles
 
 sweep: $(STAMP) ## sensitivity of success to b and the link radius: figures/sweep.png, sweep.md

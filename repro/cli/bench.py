@@ -43,7 +43,7 @@ def register(sub) -> None:
         "planners need repro[ompl].",
     )
     p.add_argument("suite", metavar="SUITE", help="obstacles")
-    p.add_argument("--quick", action="store_true", help="10 scenarios per count (default 200)")
+    p.add_argument("--quick", action="store_true", help="40 scenarios per count (default 200)")
     p.add_argument("--n", type=positive_int, default=None, help="scenarios per obstacle count")
     p.add_argument("--seed", type=seed, default=2020, help="scenario generator seed (default 2020)")
     p.add_argument(
@@ -77,7 +77,7 @@ def register(sub) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.suite != "obstacles":
         raise ReproError(f"unknown suite {args.suite!r}; use obstacles")
-    n = args.n if args.n is not None else (10 if args.quick else 200)
+    n = args.n if args.n is not None else (40 if args.quick else 200)
     planners = [p.strip() for p in args.planners.split(",") if p.strip()]
     for p in planners:
         if p not in BENCH_PLANNERS:

@@ -35,4 +35,6 @@ def quartiles(v: Sequence[float]) -> str:
     if not len(v):
         return "–"
     q1, med, q3 = np.percentile(v, [25, 50, 75])
+    if max(abs(q1), abs(q3)) >= 1000:  # counts: whole numbers, not 1.2e+03
+        return f"{med:.0f} [{q1:.0f}, {q3:.0f}]"
     return f"{med:.3g} [{q1:.3g}, {q3:.3g}]"
