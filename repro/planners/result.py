@@ -122,10 +122,14 @@ def finish(
     params: PlannerParams,
     warnings: list[str],
 ) -> PlanResult:
-    """Package a trace as a :class:`PlanResult` (wrist joints appended as zeros)."""
+    """Package a trace as a :class:`PlanResult` (wrist joints appended as zeros).
+
+    The recorded end points are the reference kinematics (:func:`wrist_centre`) of the
+    executed joints, so that what a result says does not depend on how fast the planner
+    computed its candidates (the trace's own points steer the planner only)."""
     q = np.asarray(trace.joints)
     joints = np.concatenate([q, np.zeros((len(q), 3))], axis=1)
-    pts = np.asarray(trace.points)
+    pts = wrist_centre(q, trace.robot)
     return PlanResult(
         success=success,
         reason=reason,
