@@ -27,6 +27,11 @@ from collections.abc import Callable
 import numpy as np
 import numpy.typing as npt
 
+from ..kernels.geometry import arm_constants, arm_points_one, pair_clearances
+from ..kernels.motion import COLLIDES as COLLIDES_CODE
+from ..kernels.motion import FREE as FREE_CODE
+from ..kernels.motion import UNPROVEN as UNPROVEN_CODE
+from ..kernels.motion import certify as certify_compiled
 from ..robot.kinematics import arm_points, link_sweep_bounds
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
@@ -37,6 +42,7 @@ Array = npt.NDArray[np.float64]
 
 FREE, COLLIDES, UNPROVEN = "free", "in collision", "not provably free"
 """The three verdicts of a motion validation."""
+_VERDICTS = {FREE_CODE: FREE, COLLIDES_CODE: COLLIDES, UNPROVEN_CODE: UNPROVEN}
 
 MIN_RESOLUTION = 1e-9
 """Halves shorter than this in every joint (rad) are not split further: UNPROVEN."""
@@ -105,6 +111,7 @@ class Checker:
         self.motion_checks = 0
         self.unproven = 0
         self._memo: dict[bytes, Array] = {}
+        self._consts = arm_constants(robot)
 
     def forget(self) -> None:
         """Drop the remembered clearances (as at a fresh start)."""
@@ -130,7 +137,8 @@ class Checker:
         return self.world.colliding(q)
 
     def clearances(self, q: Array, points: Array | None = None) -> Array:
-        """Link-ball clearances (n, 3, m) of configurations (n, 3), m."""
+        """Link-ball clearances (n, 3, m) of configurations (n, 3), m (the numpy reference;
+        the motion test itself runs compiled)."""
         pts = arm_points(q, self.robot) if points is None else points
         self.checks += len(pts)
         return pair_clearance(pts, self.centers, self.radii, self.link_radius)
@@ -143,7 +151,12 @@ class Checker:
         if c is None:
             if len(self._memo) >= 4:
                 self._memo.pop(next(iter(self._memo)))
-            c = self.clearances(q[None], None if points is None else points[None])[0]
+            if points is None:
+                points = np.empty((4, 3))
+                arm_points_one(q, self._consts, points)
+            c = np.empty((3, len(self.radii)))
+            pair_clearances(points, self.centers, self.radii, self.link_radius, c)
+            self.checks += 1
             self._memo[key] = c
         return c
 
@@ -153,11 +166,15 @@ class Checker:
         """The verdict on the straight joint motion qa -> qb (arm points of the ends
         optional): :data:`FREE`, :data:`COLLIDES` or :data:`UNPROVEN`."""
         self.motion_checks += 1
-        qa = np.asarray(qa, dtype=float)[:3]
-        qb = np.asarray(qb, dtype=float)[:3]
-        verdict, used = certify(
-            qa, qb, self._at(qa, pts_a), self._at(qb, pts_b), self.bounds, self.clearances
-        )
+        qa = np.ascontiguousarray(qa, dtype=float)[:3]
+        qb = np.ascontiguousarray(qb, dtype=float)[:3]
+        ca, cb = self._at(qa, pts_a), self._at(qb, pts_b)
+        code, used = certify_compiled(
+            qa, qb, ca, cb, self.bounds, self._consts, self.centers, self.radii,
+            self.link_radius, MIN_RESOLUTION, MAX_EVALUATIONS,
+        )  # fmt: skip
+        self.checks += used
+        verdict = _VERDICTS[code]
         if verdict == UNPROVEN:
             self.unproven += 1
         return verdict

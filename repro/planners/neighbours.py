@@ -10,7 +10,9 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from ..robot.kinematics import NeighbourKinematics
+from ..kernels.geometry import arm_constants, neighbour_points
+from ..kernels.step import EQ17, MIN_FORCE, rank_neighbours, within
+from ..robot.kinematics import is_puma_structure
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
 from .field import Field
@@ -55,11 +57,17 @@ def select(
 
 class NeighbourSearch:
     """Sec. 4.3 steps (4)-(7) on a world: the 27 neighbours of the arm joints, those within
-    the limits and out of collision, ranked by the force at their end points."""
+    the limits and out of collision, ranked by the force at their end points.
+
+    The arm points, the limits and the ranking are the compiled kernels
+    (:mod:`repro.kernels`); the verdicts are the world's; :func:`select` and
+    :class:`~repro.robot.kinematics.NeighbourKinematics` are their reference."""
 
     def __init__(
         self, world: World, field_: Field, params: PlannerParams, robot: Robot = PUMA560
     ) -> None:
+        if not is_puma_structure(robot):
+            raise ValueError("NeighbourSearch needs the PUMA560 structure of Table 1")
         self.world = world
         self.field = field_
         self.params = params
@@ -68,7 +76,9 @@ class NeighbourSearch:
         self.lower = robot.lower[:3]
         self.upper = robot.upper[:3]
         self.checker = Checker(world, robot)
-        self.kin = NeighbourKinematics(self.offsets, robot)
+        self._consts = arm_constants(robot)
+        self._rule = EQ17 if params.selection == "eq17" else MIN_FORCE
+        self._pts = np.empty((len(OFFSETS), 4, 3))
 
     def best(self, T: Array, x_now: Array, Xg: Array) -> tuple[Array, Array] | None:
         """The chosen neighbour (joints (3,), end point (3,)), or None when none is valid.
@@ -78,19 +88,22 @@ class NeighbourSearch:
         through an obstacle.
         """
         cand = T + self.offsets
-        pts = self.kin.points(T)
+        pts = self._pts
+        neighbour_points(T, self.offsets, self._consts, pts)
         valid = ~self.checker.in_collision(cand, pts)
         if self.near_limits(T):
-            valid &= np.all((cand >= self.lower) & (cand <= self.upper), axis=1)
-        idx = np.flatnonzero(valid)
-        if len(idx) == 0:
+            within(T, self.offsets, self.lower, self.upper, valid)
+        f, p = self.field, self.params
+        order = rank_neighbours(
+            valid, pts, f.centers, f.radii, f.rho0, f.k_att, f.eta, Xg, x_now, self._rule,
+            p.eq17_step, FORCE_DIGITS,
+        )  # fmt: skip
+        if len(order) == 0:
             return None
-        X = pts[idx, 3]
-        order = select(self.field, X, x_now, Xg, self.params.selection, self.params.eq17_step)
         pts_T = pts[CURRENT]
-        for i in idx[order]:
+        for i in order:
             if i == CURRENT or self.checker.free(T, cand[i], pts_T, pts[i]):
-                return cand[i], pts[i, 3]
+                return cand[i], pts[i, 3].copy()
         return None
 
     def near_limits(self, T: Array) -> bool:

@@ -90,24 +90,6 @@ def arm_points(q: npt.ArrayLike, robot: Robot = PUMA560) -> Point:
     return pts[0] if single else pts
 
 
-def arm_points_floats(q: npt.ArrayLike, robot: Robot = PUMA560) -> list[tuple[float, float, float]]:
-    """:func:`arm_points` of one configuration in plain floats (no arrays), for the
-    single-configuration checks of sampling-based planners.  Table 1's structure only."""
-    a2, a3, d2, d4 = robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d
-    t1, t2, t3 = float(q[0]), float(q[1]), float(q[2])
-    c1, s1, c2, s2 = math.cos(t1), math.sin(t1), math.cos(t2), math.sin(t2)
-    c23, s23 = math.cos(t2 + t3), math.sin(t2 + t3)
-    r_elbow, z_elbow = a2 * c2, -a2 * s2
-    r_wrist, z_wrist = r_elbow + a3 * c23 - d4 * s23, z_elbow - a3 * s23 - d4 * c23
-    side_x, side_y = -s1 * d2, c1 * d2
-    return [
-        (0.0, 0.0, 0.0),
-        (side_x, side_y, 0.0),
-        (c1 * r_elbow + side_x, s1 * r_elbow + side_y, z_elbow),
-        (c1 * r_wrist + side_x, s1 * r_wrist + side_y, z_wrist),
-    ]
-
-
 @functools.lru_cache(maxsize=8)
 def is_puma_structure(robot: Robot) -> bool:
     """Does ``robot`` have Table 1's structure (the one the closed forms here assume)?"""

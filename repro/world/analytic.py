@@ -1,4 +1,10 @@
-"""The numpy world: DH kinematics (Eq. 2) and the Table 2 collision test, batched."""
+"""The analytic world: DH kinematics (Eq. 2) and the Table 2 collision test.
+
+Its verdicts come from the compiled kernels (:mod:`repro.kernels.geometry`); the numpy
+functions of :mod:`.collision` and :func:`repro.robot.kinematics.arm_points` are the
+reference they are tested against.  Its clearances are numpy (used for reports and tests,
+not in planning loops).
+"""
 
 from __future__ import annotations
 
@@ -7,14 +13,15 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from ..robot.kinematics import arm_points, arm_points_floats, is_puma_structure
+from ..kernels.geometry import arm_constants, arms_hit, config_hits, configs_hit
+from ..robot.kinematics import arm_points, is_puma_structure
 from ..robot.model import DEFAULT_LINK_RADIUS, PUMA560, Robot
-from .collision import arm_clearance, arm_hits_balls, segments_hit_balls
+from .collision import arm_clearance, arm_hits_balls
 from .obstacles import Ball, ball_arrays
 
 
 class AnalyticWorld:
-    """The numpy world: DH kinematics and the Table 2 collision test."""
+    """The analytic world: DH kinematics and the Table 2 collision test, compiled."""
 
     name = "analytic"
 
@@ -28,11 +35,9 @@ class AnalyticWorld:
         self.link_radius = float(link_radius)
         self.robot = robot
         self.centers, self.radii = ball_arrays(self.balls)
-        self._inflated = tuple(
-            (float(c[0]), float(c[1]), float(c[2]), float(r + self.link_radius) ** 2)
-            for c, r in zip(self.centers, self.radii, strict=True)
-        )
-        self._floats = is_puma_structure(robot)
+        self.inflated = self.radii + self.link_radius
+        self._compiled = is_puma_structure(robot)
+        self._consts = arm_constants(robot)
 
     def link_points(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Base, shoulder-offset end, elbow and wrist centre, m, shape (..., 4, 3)."""
@@ -42,16 +47,28 @@ class AnalyticWorld:
         self, q: npt.ArrayLike, points: npt.NDArray[np.float64] | None = None
     ) -> npt.NDArray[np.bool_]:
         """Table 2 verdict for each configuration (``points``: its arm points, if known)."""
-        pts = self.link_points(q) if points is None else points
-        return arm_hits_balls(pts, self.centers, self.radii, self.link_radius)
+        if not self._compiled:
+            pts = self.link_points(q) if points is None else points
+            return arm_hits_balls(pts, self.centers, self.radii, self.link_radius)
+        if points is not None:
+            pts = np.asarray(points, dtype=float)
+            single = pts.ndim == 2
+            out = arms_hit(pts.reshape(-1, 4, 3), self.centers, self.inflated)
+        else:
+            qa = np.asarray(q, dtype=float)
+            single = qa.ndim == 1
+            out = configs_hit(
+                np.atleast_2d(qa)[:, :3].copy(), self._consts, self.centers, self.inflated
+            )
+        return out[0] if single else out
 
     def colliding(self, q: npt.ArrayLike) -> bool:
-        """The Table 2 verdict for one configuration, in plain floats (no batch machinery)."""
-        if not self._floats:
+        """The Table 2 verdict for one configuration (compiled, no batch machinery)."""
+        if not self._compiled:
             return bool(self.in_collision(q))
-        p = arm_points_floats(q, self.robot)
-        segments = tuple((*p[k], *p[k + 1]) for k in range(3))
-        return segments_hit_balls(segments, self._inflated)
+        return bool(
+            config_hits(np.asarray(q, dtype=float), self._consts, self.centers, self.inflated)
+        )
 
     def clearance(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Signed distance from the link capsules to the nearest ball surface, m."""

@@ -96,27 +96,3 @@ def arm_clearance(points: Array, centers: Array, radii: Array, link_radius: floa
     if len(radii) == 0:
         return np.full(points.shape[:-2], np.inf)
     return np.min(pair_clearance(points, centers, radii, link_radius), axis=(-2, -1))
-
-
-def segments_hit_balls(
-    segments: tuple[tuple[float, float, float, float, float, float], ...],
-    balls: tuple[tuple[float, float, float, float], ...],
-) -> bool:
-    """Table 2 for one configuration in plain floats, with no array machinery: does any
-    segment (x0, y0, z0, x1, y1, z1) come within R of a ball (cx, cy, cz, R^2)?
-
-    The same test as :func:`segment_hits_ball` (the segment meets the inflated ball exactly
-    when its nearest point to the centre is within R), for the single-configuration checks
-    of sampling-based planners.
-    """
-    for x0, y0, z0, x1, y1, z1 in segments:
-        dx, dy, dz = x1 - x0, y1 - y0, z1 - z0
-        dd = dx * dx + dy * dy + dz * dz
-        for cx, cy, cz, r2 in balls:
-            wx, wy, wz = cx - x0, cy - y0, cz - z0
-            t = (wx * dx + wy * dy + wz * dz) / dd if dd > 0.0 else 0.0
-            t = 0.0 if t < 0.0 else (1.0 if t > 1.0 else t)
-            gx, gy, gz = wx - t * dx, wy - t * dy, wz - t * dz
-            if gx * gx + gy * gy + gz * gz <= r2:
-                return True
-    return False

@@ -5,7 +5,8 @@ current end towards the goal.  When that path is short (it reaches the goal with
 ``vt_threshold``), X_gg is the goal; otherwise X_gg is a random point of the path, at an arc
 length drawn uniformly from [vt_range_min, vt_range_max].  Only the first
 max(vt_threshold, vt_range_max) of the path are ever needed, so only that much is traced.
-Plain floats: one point at a time is about ten times faster than numpy here.
+The planner traces it with the compiled :func:`repro.kernels.field.point_path`, whose
+reference is :func:`point_path` here (plain floats, the same operations in the same order).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ import math
 import numpy as np
 import numpy.typing as npt
 
+from ...kernels.field import point_path as compiled_point_path
 from ..field import Field
 from ..params import PlannerParams
 
@@ -64,9 +66,12 @@ def virtual_target(
 ) -> Array:
     """X_gg for the current end point x (m)."""
     limit = max(params.vt_threshold, params.vt_range_max)
-    pts, reached = point_path(
-        x, goal, field_, params.vt_point_step, limit + params.vt_point_step, params.vt_max_points
-    )
+    f = field_
+    arr, n, reached = compiled_point_path(
+        np.asarray(x, dtype=float), np.asarray(goal, dtype=float), f.centers, f.radii, f.rho0,
+        f.k_att, f.eta, params.vt_point_step, limit + params.vt_point_step, params.vt_max_points,
+    )  # fmt: skip
+    pts = [tuple(p) for p in arr[:n].tolist()]
     length = sum(math.dist(a, b) for a, b in zip(pts, pts[1:], strict=False))
     s = rng.uniform(params.vt_range_min, params.vt_range_max)
     if reached and (length <= params.vt_threshold or s >= length):

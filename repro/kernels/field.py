@@ -1,0 +1,59 @@
+"""The resultant force of Eq. (16) and the point-APF path of Sec. 4.2.1, compiled.
+
+The field is ``centers`` (m, 3), ``radii`` (m,) and influence distances ``rho0`` (m,) with
+gains ``k_att`` and ``eta`` (:class:`repro.planners.field.Field`).  The operations run in
+the order of ``Field.force_py`` and ``point_path``, so the point path is the same to the
+last bit as the plain-float reference.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def force(x, y, z, gx, gy, gz, centers, radii, rho0, k_att, eta):
+    """Eq. (16) at one point towards the target (gx, gy, gz): (fx, fy, fz)."""
+    fx, fy, fz = k_att * (gx - x), k_att * (gy - y), k_att * (gz - z)
+    for j in range(centers.shape[0]):
+        dx, dy, dz = x - centers[j, 0], y - centers[j, 1], z - centers[j, 2]
+        dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+        rho = max(abs(dist - radii[j]), 1e-12)
+        if rho <= rho0[j]:
+            mag = eta * (1.0 / rho - 1.0 / rho0[j]) / (rho * rho) / max(dist, 1e-12)
+            fx += mag * dx
+            fy += mag * dy
+            fz += mag * dz
+    return fx, fy, fz
+
+
+@njit(cache=True)
+def point_path(x, goal, centers, radii, rho0, k_att, eta, l, max_length, max_points):
+    """The point APF path from x towards goal (Eq. 17 with step l) until it reaches the goal
+    (within l), passes ``max_length`` of arc length, or has ``max_points`` points.
+
+    Returns (points (max_points + 1, 3), how many are filled, whether the goal was reached).
+    """
+    pts = np.empty((max_points + 1, 3))
+    gx, gy, gz = goal[0], goal[1], goal[2]
+    px, py, pz = x[0], x[1], x[2]
+    pts[0, 0], pts[0, 1], pts[0, 2] = px, py, pz
+    n = 1
+    length = 0.0
+    while n < max_points and length < max_length:
+        ex, ey, ez = px - gx, py - gy, pz - gz
+        if math.sqrt(ex * ex + ey * ey + ez * ez) <= l:
+            pts[n, 0], pts[n, 1], pts[n, 2] = gx, gy, gz
+            return pts, n + 1, True
+        fx, fy, fz = force(px, py, pz, gx, gy, gz, centers, radii, rho0, k_att, eta)
+        norm = math.sqrt(fx * fx + fy * fy + fz * fz)
+        if norm < 1e-12:
+            break
+        px, py, pz = px + l * fx / norm, py + l * fy / norm, pz + l * fz / norm
+        pts[n, 0], pts[n, 1], pts[n, 2] = px, py, pz
+        n += 1
+        length += l
+    return pts, n, False

@@ -1,0 +1,136 @@
+"""Arm points, the Table 2 test and capsule clearances, compiled.
+
+``consts`` is (a2, a3, d2, d4) of Table 1 (:func:`arm_constants`); balls are ``centers``
+(m, 3) with ``radii`` (m,) already inflated by the link radius.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+
+@njit(cache=True)
+def arm_points_one(q, consts, out):
+    """The four arm points of joints q (3,) into ``out`` (4, 3): base, shoulder-offset end,
+    elbow, wrist centre (the closed form of ``arm_points``)."""
+    a2, a3, d2, d4 = consts[0], consts[1], consts[2], consts[3]
+    c1, s1 = math.cos(q[0]), math.sin(q[0])
+    c2, s2 = math.cos(q[1]), math.sin(q[1])
+    c23, s23 = math.cos(q[1] + q[2]), math.sin(q[1] + q[2])
+    r_e, z_e = a2 * c2, -a2 * s2
+    r_w, z_w = r_e + a3 * c23 - d4 * s23, z_e - a3 * s23 - d4 * c23
+    sx, sy = -s1 * d2, c1 * d2
+    out[0, 0] = 0.0
+    out[0, 1] = 0.0
+    out[0, 2] = 0.0
+    out[1, 0] = sx
+    out[1, 1] = sy
+    out[1, 2] = 0.0
+    out[2, 0] = c1 * r_e + sx
+    out[2, 1] = s1 * r_e + sy
+    out[2, 2] = z_e
+    out[3, 0] = c1 * r_w + sx
+    out[3, 1] = s1 * r_w + sy
+    out[3, 2] = z_w
+
+
+@njit(cache=True)
+def neighbour_points(T, offsets, consts, out):
+    """Arm points (n, 4, 3) of the neighbours T + offsets (n, 3) into ``out``, by angle
+    addition from the cosines and sines of T (as ``NeighbourKinematics``)."""
+    a2, a3, d2, d4 = consts[0], consts[1], consts[2], consts[3]
+    c1, s1 = math.cos(T[0]), math.sin(T[0])
+    c2, s2 = math.cos(T[1]), math.sin(T[1])
+    c3, s3 = math.cos(T[1] + T[2]), math.sin(T[1] + T[2])
+    for n in range(offsets.shape[0]):
+        d1, d2_, d23 = offsets[n, 0], offsets[n, 1], offsets[n, 1] + offsets[n, 2]
+        k1, e1 = math.cos(d1), math.sin(d1)
+        k2, e2 = math.cos(d2_), math.sin(d2_)
+        k3, e3 = math.cos(d23), math.sin(d23)
+        C1, S1 = c1 * k1 - s1 * e1, s1 * k1 + c1 * e1
+        C2, S2 = c2 * k2 - s2 * e2, s2 * k2 + c2 * e2
+        C3, S3 = c3 * k3 - s3 * e3, s3 * k3 + c3 * e3
+        r_e, z_e = a2 * C2, -a2 * S2
+        r_w, z_w = r_e + a3 * C3 - d4 * S3, z_e - a3 * S3 - d4 * C3
+        sx, sy = -S1 * d2, C1 * d2
+        out[n, 0, 0] = 0.0
+        out[n, 0, 1] = 0.0
+        out[n, 0, 2] = 0.0
+        out[n, 1, 0] = sx
+        out[n, 1, 1] = sy
+        out[n, 1, 2] = 0.0
+        out[n, 2, 0] = C1 * r_e + sx
+        out[n, 2, 1] = S1 * r_e + sy
+        out[n, 2, 2] = z_e
+        out[n, 3, 0] = C1 * r_w + sx
+        out[n, 3, 1] = S1 * r_w + sy
+        out[n, 3, 2] = z_w
+
+
+@njit(cache=True)
+def segment_ball_gap(p, q, c):
+    """Distance from the segment p -> q (3,) to the point c (3,), m."""
+    dx, dy, dz = q[0] - p[0], q[1] - p[1], q[2] - p[2]
+    wx, wy, wz = c[0] - p[0], c[1] - p[1], c[2] - p[2]
+    dd = dx * dx + dy * dy + dz * dz
+    t = (wx * dx + wy * dy + wz * dz) / dd if dd > 0.0 else 0.0
+    t = min(max(t, 0.0), 1.0)
+    gx, gy, gz = wx - t * dx, wy - t * dy, wz - t * dz
+    return math.sqrt(gx * gx + gy * gy + gz * gz)
+
+
+@njit(cache=True)
+def arm_hits(pts, centers, radii):
+    """Table 2 for one configuration's arm points (4, 3): does a link segment come within
+    the inflated radius of a ball?"""
+    for k in range(3):
+        for j in range(centers.shape[0]):
+            if segment_ball_gap(pts[k], pts[k + 1], centers[j]) <= radii[j]:
+                return True
+    return False
+
+
+@njit(cache=True)
+def config_hits(q, consts, centers, radii):
+    """The single-configuration check: Table 2 for joints q (3,)."""
+    pts = np.empty((4, 3))
+    arm_points_one(q, consts, pts)
+    return arm_hits(pts, centers, radii)
+
+
+@njit(cache=True)
+def arms_hit(pts, centers, radii):
+    """Table 2 for many configurations' arm points (n, 4, 3): (n,) bool."""
+    out = np.empty(pts.shape[0], dtype=np.bool_)
+    for i in range(pts.shape[0]):
+        out[i] = arm_hits(pts[i], centers, radii)
+    return out
+
+
+@njit(cache=True)
+def configs_hit(q, consts, centers, radii):
+    """Table 2 for many configurations q (n, >= 3): (n,) bool."""
+    out = np.empty(q.shape[0], dtype=np.bool_)
+    pts = np.empty((4, 3))
+    for i in range(q.shape[0]):
+        arm_points_one(q[i], consts, pts)
+        out[i] = arm_hits(pts, centers, radii)
+    return out
+
+
+@njit(cache=True)
+def pair_clearances(pts, centers, radii, link_radius, out):
+    """Capsule-ball clearances (3, m) of arm points (4, 3) into ``out``: the segment's
+    distance to the centre, minus the ball's radius (``radii``, not inflated), minus the
+    link radius (the order of ``repro.world.collision.pair_clearance``)."""
+    for k in range(3):
+        for j in range(centers.shape[0]):
+            out[k, j] = segment_ball_gap(pts[k], pts[k + 1], centers[j]) - radii[j] - link_radius
+
+
+def arm_constants(robot) -> np.ndarray:
+    """(a2, a3, d2, d4) of Table 1's structure, m."""
+    return np.array([robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d])

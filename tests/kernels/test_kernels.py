@@ -1,0 +1,130 @@
+"""The compiled kernels against their numpy and plain-float references."""
+
+import numpy as np
+import pytest
+from conftest import random_joints
+
+from repro.kernels.field import point_path as compiled_point_path
+from repro.kernels.geometry import (
+    arm_constants,
+    arms_hit,
+    config_hits,
+    configs_hit,
+    neighbour_points,
+    pair_clearances,
+)
+from repro.kernels.motion import certify as compiled_certify
+from repro.kernels.step import EQ17, MIN_FORCE, rank_neighbours
+from repro.planners.field import Field
+from repro.planners.improved.virtual_target import point_path
+from repro.planners.motion import (
+    COLLIDES,
+    FREE,
+    MAX_EVALUATIONS,
+    MIN_RESOLUTION,
+    UNPROVEN,
+    Checker,
+    certify,
+)
+from repro.planners.neighbours import FORCE_DIGITS, OFFSETS, select
+from repro.planners.params import PlannerParams
+from repro.robot.kinematics import NeighbourKinematics, arm_points, link_sweep_bounds
+from repro.robot.model import PUMA560
+from repro.world import AnalyticWorld
+from repro.world.collision import arm_hits_balls, pair_clearance
+from repro.world.obstacles import Ball, ball_arrays
+
+CONSTS = arm_constants(PUMA560)
+LAM = 0.01 * np.pi
+
+
+def random_balls(rng, m):
+    return [
+        Ball(tuple(rng.uniform(-0.6, 0.6, 3)), float(rng.uniform(0.05, 0.25))) for _ in range(m)
+    ]
+
+
+def test_neighbour_points_match_the_reference_kinematics(rng):
+    offsets = LAM * OFFSETS
+    kin = NeighbourKinematics(offsets)
+    out = np.empty((27, 4, 3))
+    for T in random_joints(rng, 300, 3):
+        neighbour_points(T, offsets, CONSTS, out)
+        assert np.max(np.abs(out - kin.points(T))) < 1e-13
+        assert np.max(np.abs(out - arm_points(T + offsets))) < 1e-13
+
+
+@pytest.mark.parametrize("m", [0, 1, 4])
+def test_table2_and_clearances_match_numpy(rng, m):
+    balls = random_balls(rng, m)
+    centers, radii = ball_arrays(balls)
+    rl = 0.05
+    q = random_joints(rng, 3000, 3)
+    pts = arm_points(q)
+    want = arm_hits_balls(pts, centers, radii, rl)
+    assert np.array_equal(arms_hit(pts, centers, radii + rl), want)
+    assert np.array_equal(configs_hit(q, CONSTS, centers, radii + rl), want)
+    assert np.array_equal(
+        [config_hits(x, CONSTS, centers, radii + rl) for x in q[:300]], want[:300]
+    )
+    c = np.empty((3, m))
+    ref = pair_clearance(pts, centers, radii, rl)
+    for i in range(0, 3000, 10):
+        pair_clearances(pts[i], centers, radii, rl, c)
+        assert np.array_equal(c, ref[i])
+    if m:
+        assert 0.02 < want.mean() < 0.98
+
+
+def test_point_path_is_bit_identical_to_the_plain_float_reference(rng):
+    params = PlannerParams()
+    for _ in range(200):
+        field_ = Field(tuple(random_balls(rng, int(rng.integers(0, 5)))), params, None)
+        x, goal = rng.uniform(-0.5, 0.5, 3), rng.uniform(-0.5, 0.5, 3)
+        want, reached = point_path(x, goal, field_, 0.02, 0.6, 150)
+        got, n, r = compiled_point_path(
+            x, goal, field_.centers, field_.radii, field_.rho0, field_.k_att, field_.eta,
+            0.02, 0.6, 150,
+        )  # fmt: skip
+        assert r == reached and n == len(want)
+        assert got[:n].tolist() == [list(p) for p in want]
+
+
+@pytest.mark.parametrize("rule", ["min_force", "eq17"])
+def test_ranking_matches_select(rng, rule):
+    params = PlannerParams(selection=rule)
+    offsets = LAM * OFFSETS
+    pts = np.empty((27, 4, 3))
+    code = EQ17 if rule == "eq17" else MIN_FORCE
+    for T in random_joints(rng, 300, 3):
+        f = Field(tuple(random_balls(rng, 3)), params, None)
+        neighbour_points(T, offsets, CONSTS, pts)
+        valid = rng.random(27) < 0.8
+        Xg, x_now = rng.uniform(-0.5, 0.5, 3), pts[13, 3]
+        idx = np.flatnonzero(valid)
+        want = idx[select(f, pts[idx, 3], x_now, Xg, rule, params.eq17_step)]
+        got = rank_neighbours(
+            valid, pts, f.centers, f.radii, f.rho0, f.k_att, f.eta, Xg, x_now, code,
+            params.eq17_step, FORCE_DIGITS,
+        )  # fmt: skip
+        assert got.tolist() == want.tolist()
+
+
+def test_compiled_motion_test_gives_the_reference_verdict_and_count(rng):
+    bounds = link_sweep_bounds()
+    codes = {0: FREE, 1: COLLIDES, 2: UNPROVEN}
+    seen = set()
+    for qa in random_joints(rng, 1500, 3):
+        balls = random_balls(rng, 2)
+        world = AnalyticWorld(balls)
+        checker = Checker(world)
+        qb = qa + rng.uniform(-1, 1, 3) * 10 ** rng.uniform(-3, 0)
+        ca, cb = checker.clearances(np.vstack([qa, qb]))
+        want = certify(qa, qb, ca, cb, bounds, checker.clearances)
+        got = compiled_certify(
+            qa, qb, ca, cb, bounds, CONSTS, world.centers, world.radii, world.link_radius,
+            MIN_RESOLUTION, MAX_EVALUATIONS,
+        )  # fmt: skip
+        assert (codes[got[0]], got[1]) == want
+        seen.add(want[0])
+    assert {FREE, COLLIDES} <= seen
