@@ -16,8 +16,8 @@ from ..atomic import write_bytes_atomic
 from ..robot.kinematics import arm_points
 from ..runs.record import Record
 from ..viz.style import BASELINE_COLOUR, IMPROVED_COLOUR, arm_axes, pyplot, save, sphere
-from ..world.bullet import bullet_world
 from ..world.render import add_ghost, add_marker, render
+from ..world.sessions import bullet_world
 
 METRICS = {
     "s_sum": ("$s_{sum}$", "steps"),

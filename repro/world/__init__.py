@@ -9,8 +9,9 @@ from collections.abc import Iterator, Sequence
 from ..robot.model import DEFAULT_LINK_RADIUS
 from .analytic import AnalyticWorld
 from .base import World
-from .bullet import BulletWorld, bullet_world
+from .bullet import BulletWorld
 from .obstacles import Ball
+from .sessions import bullet_world, shared_bullet_world
 
 BACKENDS = ("bullet", "analytic")
 """The two backends by name; ``bullet`` is the reproduction's default."""
@@ -20,9 +21,10 @@ BACKENDS = ("bullet", "analytic")
 def open_world(
     backend: str, balls: Sequence[Ball], link_radius: float = DEFAULT_LINK_RADIUS
 ) -> Iterator[World]:
-    """Either backend by name, ``"bullet"`` or ``"analytic"``, as a context manager."""
+    """Either backend by name, ``"bullet"`` or ``"analytic"``, as a context manager (the
+    bullet world is the process's shared one, :func:`shared_bullet_world`)."""
     if backend == "bullet":
-        with bullet_world(balls, link_radius) as world:
+        with shared_bullet_world(balls, link_radius) as world:
             yield world
     elif backend == "analytic":
         yield AnalyticWorld(balls, link_radius)
@@ -30,4 +32,12 @@ def open_world(
         raise ValueError(f"unknown backend {backend!r}; use 'bullet' or 'analytic'")
 
 
-__all__ = ["BACKENDS", "AnalyticWorld", "BulletWorld", "World", "bullet_world", "open_world"]
+__all__ = [
+    "BACKENDS",
+    "AnalyticWorld",
+    "BulletWorld",
+    "World",
+    "bullet_world",
+    "open_world",
+    "shared_bullet_world",
+]

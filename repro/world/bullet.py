@@ -67,7 +67,6 @@ class BulletWorld:
             self.client = pybullet.connect(pybullet.DIRECT)
         self.pybullet = pybullet
         """The pybullet module, for callers that pose or draw (see repro.world.render)."""
-        self.balls = tuple(balls)
         self.link_radius = float(link_radius)
         self.robot = robot
         cid = self.client
@@ -75,25 +74,6 @@ class BulletWorld:
             self.arm = pybullet.loadURDF(
                 str(path), basePosition=[0, 0, 0], useFixedBase=True, physicsClientId=cid
             )
-        self.ball_ids = []
-        for ball in self.balls:
-            shape = pybullet.createCollisionShape(
-                pybullet.GEOM_SPHERE, radius=ball.radius, physicsClientId=cid
-            )
-            visual = pybullet.createVisualShape(
-                pybullet.GEOM_SPHERE,
-                radius=ball.radius,
-                rgbaColor=[0.3, 0.5, 0.9, 0.6],
-                physicsClientId=cid,
-            )
-            body = pybullet.createMultiBody(
-                baseMass=0.0,
-                baseCollisionShapeIndex=shape,
-                baseVisualShapeIndex=visual,
-                basePosition=list(ball.center),
-                physicsClientId=cid,
-            )
-            self.ball_ids.append(body)
         self.n_joints = pybullet.getNumJoints(self.arm, physicsClientId=cid)
         self._batch: int | None = None
         self._batch_joints: list[int] = []
@@ -101,10 +81,31 @@ class BulletWorld:
             pybullet.setCollisionFilterGroupMask(
                 self.arm, j, ARM_GROUP, BALL_GROUP, physicsClientId=cid
             )
+        self.ball_ids: list[int] = []
+        self.set_balls(balls)
+
+    def set_balls(self, balls: Sequence[Ball]) -> None:
+        """Replace the obstacle balls (the arm, its URDF and the batch body stay)."""
+        p, cid = self.pybullet, self.client
         for body in self.ball_ids:
-            pybullet.setCollisionFilterGroupMask(
-                body, -1, BALL_GROUP, ARM_GROUP, physicsClientId=cid
+            p.removeBody(body, physicsClientId=cid)
+        self.balls = tuple(balls)
+        self.ball_ids = []
+        for ball in self.balls:
+            shape = p.createCollisionShape(p.GEOM_SPHERE, radius=ball.radius, physicsClientId=cid)
+            visual = p.createVisualShape(
+                p.GEOM_SPHERE, radius=ball.radius, rgbaColor=[0.3, 0.5, 0.9, 0.6],
+                physicsClientId=cid,
+            )  # fmt: skip
+            body = p.createMultiBody(
+                baseMass=0.0,
+                baseCollisionShapeIndex=shape,
+                baseVisualShapeIndex=visual,
+                basePosition=list(ball.center),
+                physicsClientId=cid,
             )
+            p.setCollisionFilterGroupMask(body, -1, BALL_GROUP, ARM_GROUP, physicsClientId=cid)
+            self.ball_ids.append(body)
 
     def close(self) -> None:
         """Disconnect the client (idempotent)."""
@@ -277,15 +278,3 @@ def urdf_file(link_radius: float) -> Iterator[Path]:
         path = Path(tmp) / "puma560.urdf"
         path.write_text(urdf_text(link_radius=link_radius))
         yield path
-
-
-@contextlib.contextmanager
-def bullet_world(
-    balls: Sequence[Ball], link_radius: float = DEFAULT_LINK_RADIUS, robot: Robot = PUMA560
-) -> Iterator[BulletWorld]:
-    """Open a :class:`BulletWorld` and disconnect it on exit."""
-    world = BulletWorld(balls, link_radius, robot)
-    try:
-        yield world
-    finally:
-        world.close()

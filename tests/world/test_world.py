@@ -1,6 +1,7 @@
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from conftest import random_joints
 from numpy.testing import assert_allclose
@@ -67,3 +68,20 @@ def test_render_makes_an_image():
     with bullet_world([Ball((0.5, 0.0, 0.0), 0.1)]) as world:
         img = render(world, 64, 48)
     assert img.shape == (48, 64, 3) and img.std() > 0
+
+
+def test_the_shared_bullet_world_answers_as_a_fresh_one(rng):
+    from repro.world import shared_bullet_world
+
+    for _ in range(4):
+        m = int(rng.integers(0, 5))
+        balls = [
+            Ball(tuple(rng.uniform(-0.6, 0.6, 3)), float(rng.uniform(0.05, 0.25))) for _ in range(m)
+        ]
+        q = random_joints(rng, 300, 3)
+        with bullet_world(balls) as fresh:
+            want = fresh.in_collision(q)
+        with shared_bullet_world(balls) as shared:
+            assert shared.balls == tuple(balls) and len(shared.ball_ids) == m
+            assert np.array_equal(shared.in_collision(q), want)
+            assert [shared.colliding(x) for x in q[:40]] == want[:40].tolist()
