@@ -47,6 +47,7 @@ from ..scenarios.generator import generate
 from ..scenarios.load import load_scenario
 from ..world import open_world
 from .benchmark import suite_tasks
+from .speed_targets import TABLE_HEAD, targets
 
 
 def bench_step(backend: str, repeat: int) -> float:
@@ -183,8 +184,9 @@ def main(argv: list[str] | None = None) -> int:
         f"numpy {np.__version__}, {time.strftime('%Y-%m-%d')}"
     )
     print("\n| what | backend | median |\n|---|---|---|")
+    measured: dict[str, float] = {}
     for backend, reps in (("analytic", 20), ("bullet", 3)):
-        t = bench_step(backend, reps)
+        t = measured[f"step_{backend}"] = bench_step(backend, reps)
         print(f"| one 27-candidate step (paper-5.1 path) | {backend} | {t * 1e6:.1f} µs |")
     for name in ("paper-5.1", "paper-5.2"):
         s = load_scenario(name)
@@ -197,6 +199,8 @@ def main(argv: list[str] | None = None) -> int:
                     times.append(r.timing["plan_s"])
                     steps = r.s_sum
                 med = statistics.median(times)
+                if name == "paper-5.1" and planner == "improved":
+                    measured[f"plan51_{backend}"] = med
                 print(f"| {name} {planner} plan, {steps} steps | {backend} | {med * 1e3:.2f} ms |")
     for backend, n in (("analytic", 4000), ("bullet", 600)):
         for name, t in check_costs(backend, n).items():
@@ -216,10 +220,14 @@ def main(argv: list[str] | None = None) -> int:
         )
     for workers in (1, 2):
         rate, ok = sweep_throughput(workers)
+        measured[f"plans_per_min_{workers}"] = rate
         print(
             f"| sweep throughput, improved, 60 three-ball scenarios ({ok} solved), "
             f"{workers} worker{'s' if workers > 1 else ''} | analytic | {rate:.0f} plans/min |"
         )
+    print("\n## Targets\n\n" + TABLE_HEAD)
+    for target in targets(measured):
+        print(target.row())
     if not args.no_profile:
         print("\n## Where a paper-5.1 plan spends its time (10 plans, analytic)\n")
         print("```\n" + profile_plan().strip() + "\n```")
