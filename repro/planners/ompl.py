@@ -199,9 +199,10 @@ def _validator_class(ob) -> type:
             super().__init__(si)
             self.checker = checker
 
-        def checkMotion(self, s1, s2, *last_valid) -> bool:  # noqa: N802 (OMPL's name)
-            if last_valid:
-                raise NotImplementedError("the last-valid-state form is not supported")
+        def checkMotion(self, s1, s2) -> bool:  # noqa: N802 (OMPL's name)
+            # ompl 2.0's binding maps the last-valid-state form onto this one without
+            # setting the last valid state, so the KPIECE planners never keep part of a
+            # refused motion (safe; they differ there from native OMPL)
             qa = np.array([s1[0], s1[1], s1[2]])
             qb = np.array([s2[0], s2[1], s2[2]])
             return self.checker.free(qa, qb)

@@ -32,8 +32,12 @@ import numpy.typing as npt
 from .kinematics import is_puma_structure
 from .model import PUMA560, Joints, Robot
 
-DUPLICATE = 1e-9
-"""Two solutions closer than this in every joint (rad) are one (the branches meet)."""
+DUPLICATE = 1e-6
+"""Two solutions closer than this in every joint (rad) are one (the branches meet: at a
+shoulder singularity rounding leaves them up to about 1e-6 rad apart)."""
+LIMIT_TOLERANCE = 1e-9
+"""A solution this close outside a joint limit (rad) is put on the limit, not dropped (the
+closed form's rounding reaches about 1e-11 rad near a folded elbow)."""
 
 
 def _arm_constants(robot: Robot) -> tuple[float, float, float, float]:
@@ -56,7 +60,8 @@ def _into_limits(angle: float, lo: float, hi: float) -> float | None:
 
 def branches(goal: npt.ArrayLike, robot: Robot = PUMA560) -> list[tuple[float, float, float]]:
     """All (theta1, theta2, theta3) placing the wrist centre at ``goal`` (m), ignoring the
-    joint limits: four, two (at a shoulder or elbow singularity) or none (out of reach)."""
+    joint limits: four, or none (out of reach).  At a shoulder or elbow singularity two
+    pairs coincide (up to rounding, or a whole turn); :func:`solutions` merges them."""
     a2, a3, d2, d4 = _arm_constants(robot)
     x, y, z = (float(v) for v in np.asarray(goal, dtype=float).reshape(3))
     rr = x * x + y * y - d2 * d2

@@ -77,3 +77,21 @@ def test_goal_configurations_drop_colliding_solutions():
     first = all_sols[0]
     kept = goal_configurations(goal, lambda q: bool(np.allclose(q, first)))
     assert len(kept) == len(all_sols) - 1
+
+
+def test_a_solution_on_a_joint_limit_is_kept():
+    # rounding puts the closed form 1.5e-11 rad below joint 2's lower limit here
+    q = np.array([-0.7231117891014203, PUMA560.lower[1], 1.6193852143946406])
+    sols = solutions(wrist_centre(q))
+    assert np.min(np.max(np.abs(sols - q), axis=1)) < 1e-9
+    assert np.all(within_limits(sols, tol=0.0))
+
+
+def test_singular_branches_are_merged():
+    # a goal on the shoulder-singular cylinder x^2 + y^2 = d2^2 (joint 1 axis at distance d2)
+    d2 = PUMA560.links[1].d
+    goal = np.array([d2 * np.cos(0.3), d2 * np.sin(0.3), 0.5])
+    sols = solutions(goal)
+    d = np.max(np.abs(sols[:, None] - sols[None]), axis=2) + np.eye(len(sols))
+    assert len(sols) >= 1 and np.all(d > 1e-6)
+    assert np.max(np.abs(wrist_centre(sols) - goal)) < 1e-10
