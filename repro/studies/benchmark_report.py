@@ -15,7 +15,7 @@ from ..planners.registry import PLANNERS
 from ..runs.record import Record
 from ..viz.style import PLANNER_COLOURS, pyplot, save
 from .benchmark import BENCH_PLANNERS, PAIRS, group, metric, paired, solved_within, versions
-from .stats import quartiles, t_interval, wilson
+from .stats import quartiles, success_text, t_interval, wilson
 
 MAIN = ("improved", "baseline", "rrtconnect", "rrtconnect-simplify")
 """The planners with a table per obstacle count; the others appear pooled."""
@@ -83,9 +83,7 @@ def _success(g, planners: list[str], counts: list[int]) -> list[str]:
         cells = []
         for c in [*counts, None]:
             rs = [r for (q, k), v in g.items() if q == p and c in (None, k) for r in v]
-            k = sum(r.success for r in rs)
-            rate, lo, hi = wilson(k, len(rs))
-            cells.append(f"{k}/{len(rs)} = {rate:.0%} [{lo:.0%}, {hi:.0%}]")
+            cells.append(success_text(sum(r.success for r in rs), len(rs)))
         L.append(f"| {p} | " + " | ".join(cells) + " |")
     return L
 

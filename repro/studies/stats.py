@@ -38,3 +38,9 @@ def quartiles(v: Sequence[float]) -> str:
     if max(abs(q1), abs(q3)) >= 1000:  # counts: whole numbers, not 1.2e+03
         return f"{med:.0f} [{q1:.0f}, {q3:.0f}]"
     return f"{med:.3g} [{q1:.3g}, {q3:.3g}]"
+
+
+def success_text(k: int, n: int) -> str:
+    """"k/n = rate [lo, hi]" with the Wilson 95 % interval, in whole percent."""
+    rate, lo, hi = wilson(k, n)
+    return f"{k}/{n} = {rate:.0%} [{lo:.0%}, {hi:.0%}]"

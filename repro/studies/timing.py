@@ -170,6 +170,40 @@ def sweep_throughput(workers: int, n: int = 60) -> tuple[float, int]:
     return 60.0 * len(tasks) / wall, sum(r.success for r in recs)
 
 
+def print_plans(repeat: int, measured: dict[str, float]) -> None:
+    """Median whole-plan times of both paper scenarios, both planners, both backends."""
+    for name in ("paper-5.1", "paper-5.2"):
+        s = load_scenario(name)
+        for planner in ("improved", "baseline"):
+            for backend in ("analytic", "bullet"):
+                run_plan(s, planner, 0, backend)  # warm-up
+                times, steps = [], 0
+                for _ in range(repeat):
+                    r = run_plan(s, planner, 0, backend)
+                    times.append(r.timing["plan_s"])
+                    steps = r.s_sum
+                med = statistics.median(times)
+                if name == "paper-5.1" and planner == "improved":
+                    measured[f"plan51_{backend}"] = med
+                print(f"| {name} {planner} plan, {steps} steps | {backend} | {med * 1e3:.2f} ms |")
+
+
+def print_rrtconnect() -> None:
+    """RRT-Connect beside its bare-OMPL floor."""
+    try:
+        ours, floor, ok_o, ok_f, checks = rrtconnect_against_floor()
+    except ImportError:
+        print("| RRT-Connect against its floor | analytic | needs repro[ompl] |")
+        return
+    print(
+        f"| RRT-Connect solve, 40 generated scenarios ({ok_o} solved, median {checks:.0f} "
+        f"checks) | analytic | {ours * 1e3:.2f} ms |\n"
+        f"| bare OMPL RRT-Connect floor, same scenarios ({ok_f} solved) | analytic | "
+        f"{floor * 1e3:.2f} ms |\n"
+        f"| ratio RRT-Connect / floor | analytic | {ours / floor:.2f} |"
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(
         prog="python -m repro.studies.timing",
@@ -188,36 +222,12 @@ def main(argv: list[str] | None = None) -> int:
     for backend, reps in (("analytic", 20), ("bullet", 3)):
         t = measured[f"step_{backend}"] = bench_step(backend, reps)
         print(f"| one 27-candidate step (paper-5.1 path) | {backend} | {t * 1e6:.1f} µs |")
-    for name in ("paper-5.1", "paper-5.2"):
-        s = load_scenario(name)
-        for planner in ("improved", "baseline"):
-            for backend in ("analytic", "bullet"):
-                run_plan(s, planner, 0, backend)  # warm-up
-                times, steps = [], 0
-                for _ in range(args.repeat):
-                    r = run_plan(s, planner, 0, backend)
-                    times.append(r.timing["plan_s"])
-                    steps = r.s_sum
-                med = statistics.median(times)
-                if name == "paper-5.1" and planner == "improved":
-                    measured[f"plan51_{backend}"] = med
-                print(f"| {name} {planner} plan, {steps} steps | {backend} | {med * 1e3:.2f} ms |")
+    print_plans(args.repeat, measured)
     for backend, n in (("analytic", 4000), ("bullet", 600)):
         for name, t in check_costs(backend, n).items():
             what = f"one single-configuration check, {name}'s checker"
             print(f"| {what} | {backend} | {t * 1e6:.2f} µs |")
-    try:
-        ours, floor, ok_o, ok_f, checks = rrtconnect_against_floor()
-    except ImportError:
-        print("| RRT-Connect against its floor | analytic | needs repro[ompl] |")
-    else:
-        print(
-            f"| RRT-Connect solve, 40 generated scenarios ({ok_o} solved, median {checks:.0f} "
-            f"checks) | analytic | {ours * 1e3:.2f} ms |\n"
-            f"| bare OMPL RRT-Connect floor, same scenarios ({ok_f} solved) | analytic | "
-            f"{floor * 1e3:.2f} ms |\n"
-            f"| ratio RRT-Connect / floor | analytic | {ours / floor:.2f} |"
-        )
+    print_rrtconnect()
     for workers in (1, 2):
         rate, ok = sweep_throughput(workers)
         measured[f"plans_per_min_{workers}"] = rate

@@ -8,7 +8,7 @@ import statistics
 from ...planners.motion import MAX_EVALUATIONS, MIN_RESOLUTION
 from ...planners.registry import PAPER_PLANNERS
 from ...runs.record import Record
-from ...studies.stats import wilson
+from ...studies.stats import success_text
 from ..config import OMPL_COMPARED
 
 COMPARED = (*PAPER_PLANNERS, *OMPL_COMPARED)
@@ -51,9 +51,8 @@ def comparison_section(results: list[Record]) -> list[str]:
     for p in COMPARED:
         mine = [r for r in rs if r.planner == p]
         ok = [r for r in mine if r.success]
-        rate, lo, hi = wilson(len(ok), len(mine))
         L.append(
-            f"| {p} | {len(ok)}/{len(mine)} = {rate:.0%} [{lo:.0%}, {hi:.0%}] | "
+            f"| {p} | {success_text(len(ok), len(mine))} | "
             f"{_median([r.dx_executed for r in ok], '.3f')} | "
             f"{_median([r.dtheta_sum for r in ok], '.3f')} | "
             f"{_median([float(r.checks) for r in ok], '.0f')} | "
