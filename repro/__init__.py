@@ -2,9 +2,9 @@
 Planning Based on Potential Field Method", Mathematical Problems in Engineering.
 
 Layers, each importing only those above it in this list: ``kernels`` (the compiled hot
-loops, importing nothing of the package), ``robot`` (Table 1 as data,
-kinematics, inverse kinematics, URDF), ``world`` (obstacles, collision, the analytic and
-PyBullet worlds), ``planners`` (one registry; one module per paper mechanism; the one counted checker),
+loops, importing nothing of the package), ``robot`` (Table 1 as data, kinematics, inverse
+kinematics, URDF), ``world`` (obstacles, collision, the analytic and PyBullet worlds),
+``planners`` (one registry; one module per paper mechanism; the one counted checker),
 ``scenarios``, ``runs`` (one task type, one runner, the stores, the typed record), ``viz``,
 ``studies`` (benchmark, sensitivity, timing), ``paper`` (the reproduction: data, targets,
 figures, tables, report) and ``cli``.

@@ -131,6 +131,16 @@ def pair_clearances(pts, centers, radii, link_radius, out):
             out[k, j] = segment_ball_gap(pts[k], pts[k + 1], centers[j]) - radii[j] - link_radius
 
 
+@njit(cache=True)
+def any_within(points, n, x, tol2):
+    """Is any of the first n points (k, 3) within squared distance ``tol2`` of x (3,)?"""
+    for i in range(n):
+        dx, dy, dz = points[i, 0] - x[0], points[i, 1] - x[1], points[i, 2] - x[2]
+        if dx * dx + dy * dy + dz * dz <= tol2:
+            return True
+    return False
+
+
 def arm_constants(robot) -> np.ndarray:
     """(a2, a3, d2, d4) of Table 1's structure, m."""
     return np.array([robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d])

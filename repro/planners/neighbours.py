@@ -91,8 +91,7 @@ class NeighbourSearch:
         pts = self._pts
         neighbour_points(T, self.offsets, self._consts, pts)
         valid = ~self.checker.in_collision(cand, pts)
-        if self.near_limits(T):
-            within(T, self.offsets, self.lower, self.upper, valid)
+        within(T, self.offsets, self.lower, self.upper, valid)  # clears only those outside
         f, p = self.field, self.params
         order = rank_neighbours(
             valid, pts, f.centers, f.radii, f.rho0, f.k_att, f.eta, Xg, x_now, self._rule,
@@ -105,9 +104,3 @@ class NeighbourSearch:
             if i == CURRENT or self.checker.free(T, cand[i], pts_T, pts[i]):
                 return cand[i], pts[i, 3].copy()
         return None
-
-    def near_limits(self, T: Array) -> bool:
-        """Could a neighbour of T leave the joint limits?"""
-        return bool(
-            np.any(T - self.params.step < self.lower) or np.any(T + self.params.step > self.upper)
-        )

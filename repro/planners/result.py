@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from ..kernels.geometry import any_within
 from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560, Robot
 from .params import PlannerParams
@@ -40,9 +41,9 @@ class Trace:
         return len(self.joints) - 1
 
     def repeats(self, x: Array, tol: float) -> bool:
-        """Sec. 4.3 step (9): is x within tol of a position passed before?"""
-        d = self._pts[: len(self.points)] - x
-        return bool(((d * d).sum(axis=1) <= tol * tol).any())
+        """Sec. 4.3 step (9): is x within tol of a position passed before?  (Compiled; the
+        reference is ``((points - x) ** 2).sum(axis=1) <= tol ** 2``.)"""
+        return bool(any_within(self._pts, len(self.points), x, tol * tol))
 
 
 @dataclass

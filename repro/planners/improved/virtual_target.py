@@ -71,7 +71,7 @@ def virtual_target(
         np.asarray(x, dtype=float), np.asarray(goal, dtype=float), f.centers, f.radii, f.rho0,
         f.k_att, f.eta, params.vt_point_step, limit + params.vt_point_step, params.vt_max_points,
     )  # fmt: skip
-    pts = [tuple(p) for p in arr[:n].tolist()]
+    pts = arr[:n].tolist()
     length = sum(math.dist(a, b) for a, b in zip(pts, pts[1:], strict=False))
     s = rng.uniform(params.vt_range_min, params.vt_range_max)
     if reached and (length <= params.vt_threshold or s >= length):
