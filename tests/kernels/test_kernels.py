@@ -128,3 +128,39 @@ def test_compiled_motion_test_gives_the_reference_verdict_and_count(rng):
         assert (codes[got[0]], got[1]) == want
         seen.add(want[0])
     assert {FREE, COLLIDES} <= seen
+
+
+def test_workspace_rrt_growth_matches_the_numpy_reference(rng):
+    from repro.kernels.jump import grow_tree as compiled_grow_tree
+    from repro.planners.improved.rrt import grow_tree_reference, sample_workspace
+
+    for _ in range(50):
+        balls = random_balls(rng, int(rng.integers(0, 5)))
+        centers, radii = ball_arrays(balls)
+        start = rng.uniform(-0.3, 0.3, 3)
+        samples = sample_workspace(rng, PUMA560.reach, 60)
+        nodes, parents = grow_tree_reference(start, samples, centers, radii + 0.05, 0.05)
+        got_nodes, got_parents, k = compiled_grow_tree(start, samples, centers, radii + 0.05, 0.05)
+        assert k == len(nodes) and np.array_equal(got_parents[:k], parents)
+        assert np.max(np.abs(got_nodes[:k] - nodes)) < 1e-12
+
+
+def test_bqga_fitness_pieces_match_the_reference(rng):
+    from repro.kernels.jump import bqga_points, edge_hits, force_norms
+    from repro.robot.model import within_limits
+    from repro.world.collision import segment_hits_ball
+
+    T = random_joints(rng, 1, 3)[0]
+    lam = rng.uniform(-0.3, 0.3, (200, 3))
+    ok, pts = bqga_points(T, lam, PUMA560.lower[:3], PUMA560.upper[:3], CONSTS, 1e-12)
+    assert np.array_equal(ok, within_limits(T + lam))
+    assert np.max(np.abs(pts - arm_points(T + lam))) < 1e-13
+    f = Field(tuple(random_balls(rng, 3)), PlannerParams(), None)
+    Xg = rng.uniform(-0.5, 0.5, 3)
+    ends = np.ascontiguousarray(pts[:, 3])
+    want = np.sqrt((f.forces(ends, Xg) ** 2).sum(axis=1))
+    got = force_norms(ends, Xg, f.centers, f.radii, f.rho0, f.k_att, f.eta)
+    assert np.allclose(got, want, rtol=1e-13, atol=0)
+    centers, radii = ball_arrays(random_balls(rng, 4))
+    for p, q in rng.uniform(-0.6, 0.6, (500, 2, 3)):
+        assert edge_hits(p, q, centers, radii) == segment_hits_ball(p, q, centers, radii).any()

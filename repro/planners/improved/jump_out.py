@@ -19,8 +19,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ...robot.kinematics import arm_points, wrist_centre
-from ...robot.model import within_limits
+from ...kernels.geometry import arm_constants
+from ...kernels.jump import bqga_points, force_norms
+from ...robot.kinematics import wrist_centre
 from ..neighbours import NeighbourSearch
 from ..params import PlannerParams
 from ..problem import Setup
@@ -68,21 +69,24 @@ def bqga_move(
     """BQGA's small displacement from T: the best (lambda_1, lambda_2, lambda_3) in the box
     whose end is out of collision, minimising |F| there.  Returns new joints or None."""
     field_ = search.field
+    consts = arm_constants(search.robot)
     lo = np.maximum(T - params.bqga_box, search.lower) - T
     hi = np.minimum(T + params.bqga_box, search.upper) - T
 
+    f = field_
+
     def fitness(lam: Array) -> Array:
-        q = T + lam
-        fit = np.full(len(q), np.inf)
-        ok = within_limits(q, search.robot)
+        """|F| at the end of each displaced configuration (inf where it leaves the limits
+        or collides); compiled limits, kinematics and forces, the world's verdicts."""
+        fit = np.full(len(lam), np.inf)
+        ok, pts = bqga_points(T, lam, search.lower, search.upper, consts, 1e-12)
         if not ok.any():
             return fit
-        pts = arm_points(q[ok], search.robot)
-        free = ~search.checker.in_collision(q[ok], pts)
+        idx = np.flatnonzero(ok)
+        free = ~search.checker.in_collision(T + lam[idx], pts[idx])
         if free.any():
-            F = field_.forces(pts[free, 3], Xg)
-            idx = np.flatnonzero(ok)[free]
-            fit[idx] = np.sqrt((F * F).sum(axis=1))
+            ends = np.ascontiguousarray(pts[idx[free], 3])
+            fit[idx[free]] = force_norms(ends, Xg, f.centers, f.radii, f.rho0, f.k_att, f.eta)
         return fit
 
     res = bqga_minimise(

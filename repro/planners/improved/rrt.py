@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from ...kernels.jump import grow_tree as compiled_grow_tree
 from ...world.collision import segment_hits_ball
 
 Array = npt.NDArray[np.float64]
@@ -59,12 +60,33 @@ def grow_tree(
     iterations: int,
     rng: np.random.Generator,
 ) -> Tree:
-    """Grow the tree for ``iterations`` samples and choose the node nearest ``goal``."""
-    nodes = np.empty((iterations + 1, 3))
-    parents = np.full(iterations + 1, -1, dtype=np.intp)
+    """Grow the tree for ``iterations`` samples and choose the node nearest ``goal``.
+
+    The growth runs compiled (:func:`repro.kernels.jump.grow_tree`); :func:`grow_tree_reference`
+    is the numpy reference it is tested against."""
+    samples = sample_workspace(rng, reach, iterations)  # step (2), drawn up front
+    nodes, parents, k = compiled_grow_tree(
+        np.asarray(start, dtype=float), samples, centers, inflated_radii, step
+    )
+    nodes, parents = nodes[:k], parents[:k]
+    dg = nodes - goal
+    chosen = int(np.argmin(np.einsum("nk,nk->n", dg, dg)))
+    return Tree(nodes, parents, chosen)
+
+
+def grow_tree_reference(
+    start: Array,
+    samples: Array,
+    centers: Array,
+    inflated_radii: Array,
+    step: float,
+) -> tuple[Array, npt.NDArray[np.intp]]:
+    """Steps (1), (3) and (4) in numpy for the drawn samples: (nodes, parents)."""
+    nodes = np.empty((len(samples) + 1, 3))
+    parents = np.full(len(samples) + 1, -1, dtype=np.intp)
     nodes[0] = start
     k = 1
-    for q_rand in sample_workspace(rng, reach, iterations):  # step (2), drawn up front
+    for q_rand in samples:
         d = nodes[:k] - q_rand
         near = int(np.argmin((d * d).sum(axis=1)))
         vec = q_rand - nodes[near]
@@ -78,7 +100,4 @@ def grow_tree(
         nodes[k] = q_new
         parents[k] = near
         k += 1
-    nodes, parents = nodes[:k], parents[:k]
-    dg = nodes - goal
-    chosen = int(np.argmin(np.einsum("nk,nk->n", dg, dg)))
-    return Tree(nodes, parents, chosen)
+    return nodes[:k], parents[:k]

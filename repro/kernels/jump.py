@@ -1,0 +1,98 @@
+"""The extreme-point jump-out of Sec. 4.2.4, compiled: BQGA's fitness pieces and the
+workspace RRT's growth (references: ``bqga_move``'s fitness in
+:mod:`repro.planners.improved.jump_out` and :func:`repro.planners.improved.rrt.grow_tree`)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from .field import force
+from .geometry import arm_points_one
+
+
+@njit(cache=True)
+def bqga_points(T, lam, lower, upper, consts, tol):
+    """For the BQGA displacements ``lam`` (n, 3) from T: which stay within the limits
+    (``tol`` of slack) and the arm points (n, 4, 3) of every one."""
+    n = lam.shape[0]
+    ok = np.ones(n, dtype=np.bool_)
+    pts = np.empty((n, 4, 3))
+    q = np.empty(3)
+    for i in range(n):
+        for k in range(3):
+            q[k] = T[k] + lam[i, k]
+            if q[k] < lower[k] - tol or q[k] > upper[k] + tol:
+                ok[i] = False
+        arm_points_one(q, consts, pts[i])
+    return ok, pts
+
+
+@njit(cache=True)
+def force_norms(ends, Xg, centers, radii, rho0, k_att, eta):
+    """|F| of Eq. (16) at the end points (n, 3) towards Xg."""
+    out = np.empty(ends.shape[0])
+    for i in range(ends.shape[0]):
+        fx, fy, fz = force(
+            ends[i, 0], ends[i, 1], ends[i, 2], Xg[0], Xg[1], Xg[2], centers, radii, rho0,
+            k_att, eta,
+        )  # fmt: skip
+        out[i] = math.sqrt(fx * fx + fy * fy + fz * fz)
+    return out
+
+
+@njit(cache=True)
+def edge_hits(p, q, centers, radii):
+    """Table 2 for the segment p -> q (3,) against the (inflated) balls, in the quadratic
+    form of ``segment_hits_ball``."""
+    dx, dy, dz = q[0] - p[0], q[1] - p[1], q[2] - p[2]
+    a = dx * dx + dy * dy + dz * dz
+    for j in range(centers.shape[0]):
+        wx, wy, wz = p[0] - centers[j, 0], p[1] - centers[j, 1], p[2] - centers[j, 2]
+        half_b = wx * dx + wy * dy + wz * dz
+        c = wx * wx + wy * wy + wz * wz - radii[j] ** 2
+        disc = half_b * half_b - a * c
+        if disc >= 0.0:
+            sq = math.sqrt(disc)
+            if (-half_b - sq) / a <= 1.0 and (-half_b + sq) / a >= 0.0:
+                return True
+    return False
+
+
+@njit(cache=True)
+def grow_tree(start, samples, centers, radii, step):
+    """The workspace RRT from ``start`` through the drawn ``samples`` (n, 3): (nodes,
+    parents, how many nodes)."""
+    n = samples.shape[0]
+    nodes = np.empty((n + 1, 3))
+    parents = np.full(n + 1, -1, dtype=np.intp)
+    nodes[0] = start
+    k = 1
+    q_new = np.empty(3)
+    for s in range(n):
+        best, near = np.inf, 0
+        for i in range(k):
+            dx = nodes[i, 0] - samples[s, 0]
+            dy = nodes[i, 1] - samples[s, 1]
+            dz = nodes[i, 2] - samples[s, 2]
+            d = dx * dx + dy * dy + dz * dz
+            if d < best:
+                best, near = d, i
+        vx = samples[s, 0] - nodes[near, 0]
+        vy = samples[s, 1] - nodes[near, 1]
+        vz = samples[s, 2] - nodes[near, 2]
+        dist = math.sqrt(vx * vx + vy * vy + vz * vz)
+        if dist < step:
+            q_new[:] = samples[s]
+        else:
+            q_new[0] = nodes[near, 0] + step * vx / dist
+            q_new[1] = nodes[near, 1] + step * vy / dist
+            q_new[2] = nodes[near, 2] + step * vz / dist
+        if centers.shape[0] and edge_hits(nodes[near], q_new, centers, radii):
+            continue
+        nodes[k] = q_new
+        parents[k] = near
+        k += 1
+    return nodes, parents, k
