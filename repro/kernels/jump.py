@@ -96,3 +96,41 @@ def grow_tree(start, samples, centers, radii, step):
         parents[k] = near
         k += 1
     return nodes, parents, k
+
+
+@njit(cache=True)
+def bloch_solutions(phi, theta, lower, upper):
+    """BQGA's step (2)/(6): the three solutions (3P, n) of each chromosome's Bloch
+    coordinates (cos phi sin theta, sin phi sin theta, cos theta), mapped to the box."""
+    P, n = phi.shape
+    x = np.empty((3 * P, n))
+    for i in range(P):
+        for j in range(n):
+            st = math.sin(theta[i, j])
+            u0 = math.cos(phi[i, j]) * st
+            u1 = math.sin(phi[i, j]) * st
+            u2 = math.cos(theta[i, j])
+            span = upper[j] - lower[j]
+            x[i, j] = lower[j] + 0.5 * (u0 + 1.0) * span
+            x[P + i, j] = lower[j] + 0.5 * (u1 + 1.0) * span
+            x[2 * P + i, j] = lower[j] + 0.5 * (u2 + 1.0) * span
+    return x
+
+
+@njit(cache=True)
+def rotate_and_mutate(phi, theta, g_phi, g_theta, rotation, flip):
+    """BQGA's step (5): turn every qubit by ``rotation`` towards the global best chromosome
+    (the shortest way round for phi), then apply the quantum NOT where ``flip``."""
+    P, n = phi.shape
+    new_phi, new_theta = np.empty((P, n)), np.empty((P, n))
+    half_pi = 0.5 * np.pi
+    for i in range(P):
+        for j in range(n):
+            d = g_phi[j] - phi[i, j]
+            dphi = math.atan2(math.sin(d), math.cos(d))
+            p = phi[i, j] + rotation * np.sign(dphi)
+            t = theta[i, j] + rotation * np.sign(g_theta[j] - theta[i, j])
+            if flip[i, j]:
+                p, t = half_pi - p, half_pi - t
+            new_phi[i, j], new_theta[i, j] = p, t
+    return new_phi, new_theta

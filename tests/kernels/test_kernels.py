@@ -164,3 +164,20 @@ def test_bqga_fitness_pieces_match_the_reference(rng):
     centers, radii = ball_arrays(random_balls(rng, 4))
     for p, q in rng.uniform(-0.6, 0.6, (500, 2, 3)):
         assert edge_hits(p, q, centers, radii) == segment_hits_ball(p, q, centers, radii).any()
+
+
+def test_bqga_generation_steps_are_bit_identical_to_numpy(rng):
+    from repro.kernels.jump import bloch_solutions, rotate_and_mutate
+    from repro.planners.improved.bqga import bloch_reference, rotate_reference
+
+    lower, upper = np.array([-0.2, -0.1, -0.3]), np.array([0.2, 0.3, 0.1])
+    for _ in range(100):
+        phi = rng.uniform(0, 2 * np.pi, (10, 3))
+        theta = rng.uniform(0, np.pi, (10, 3))
+        assert np.array_equal(bloch_solutions(phi, theta, lower, upper),
+                              bloch_reference(phi, theta, lower, upper))  # fmt: skip
+        g_phi, g_theta = phi[3].copy(), theta[3].copy()
+        flip = rng.random((10, 3)) < 0.1
+        got = rotate_and_mutate(phi, theta, g_phi, g_theta, 0.05, flip)
+        want = rotate_reference(phi, theta, g_phi, g_theta, 0.05, flip)
+        assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])

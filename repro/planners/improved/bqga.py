@@ -14,6 +14,10 @@ best get worse); (8) stop after the last generation; (9) the caller applies GX.
 
 Mutation is Li & Li's quantum NOT on the Bloch sphere: (phi, theta) -> (pi/2 - phi,
 pi/2 - theta), applied to each qubit with the mutation probability.
+
+Steps (2)/(6) and (5) run compiled (:func:`repro.kernels.jump.bloch_solutions`,
+:func:`repro.kernels.jump.rotate_and_mutate`); :func:`bloch_reference` and
+:func:`rotate_reference` are the numpy forms they are tested against.
 """
 
 from __future__ import annotations
@@ -23,6 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
+
+from ...kernels.jump import bloch_solutions, rotate_and_mutate
 
 Array = npt.NDArray[np.float64]
 
@@ -61,10 +67,7 @@ def bqga_minimise(
     seen_x, seen_f = [], []
     for _ in range(generations + 1):
         # step (2)/(6): Bloch coordinates -> three solutions per chromosome
-        u = np.concatenate(
-            [np.cos(phi) * np.sin(theta), np.sin(phi) * np.sin(theta), np.cos(theta)]
-        )
-        x = lower + 0.5 * (u + 1.0) * (upper - lower)
+        x = bloch_solutions(phi, theta, lower, upper)
         f = np.asarray(fitness(x), dtype=float)  # step (3)
         seen_x.append(x)
         seen_f.append(f)
@@ -74,13 +77,25 @@ def bqga_minimise(
             c = b % population
             g_phi, g_theta = phi[c].copy(), theta[c].copy()
         # step (5): rotate towards the global best chromosome, then mutate
-        dphi = np.angle(np.exp(1j * (g_phi - phi)))  # shortest signed angle
-        phi = phi + rotation * np.sign(dphi)
-        theta = theta + rotation * np.sign(g_theta - theta)
         flip = rng.random((population, n)) < mutation
-        phi = np.where(flip, 0.5 * np.pi - phi, phi)
-        theta = np.where(flip, 0.5 * np.pi - theta, theta)
+        phi, theta = rotate_and_mutate(phi, theta, g_phi, g_theta, rotation, flip)
     X = np.concatenate(seen_x)
     F = np.concatenate(seen_f)
     order = np.lexsort((np.arange(len(F)), F))
     return BQGAResult(X[order], F[order], generations)
+
+
+def bloch_reference(phi: Array, theta: Array, lower: Array, upper: Array) -> Array:
+    """Steps (2)/(6) in numpy: the three solutions (3P, n) of each chromosome."""
+    u = np.concatenate([np.cos(phi) * np.sin(theta), np.sin(phi) * np.sin(theta), np.cos(theta)])
+    return lower + 0.5 * (u + 1.0) * (upper - lower)
+
+
+def rotate_reference(
+    phi: Array, theta: Array, g_phi: Array, g_theta: Array, rotation: float, flip: Array
+) -> tuple[Array, Array]:
+    """Step (5) in numpy: rotate towards the global best chromosome, then mutate."""
+    dphi = np.angle(np.exp(1j * (g_phi - phi)))  # shortest signed angle
+    phi = phi + rotation * np.sign(dphi)
+    theta = theta + rotation * np.sign(g_theta - theta)
+    return np.where(flip, 0.5 * np.pi - phi, phi), np.where(flip, 0.5 * np.pi - theta, theta)
