@@ -10,6 +10,7 @@ import numpy as np
 from numba import njit
 
 from .field import force
+from .geometry import arms_hit, neighbour_points
 
 MIN_FORCE, EQ17 = 0, 1
 """The selection rules of Sec. 4.3 step (7), as kernel codes."""
@@ -60,3 +61,19 @@ def rank_neighbours(valid, pts, f_centers, f_radii, f_rho0, k_att, eta, Xg, x_no
     scale = 10.0 ** math.floor(math.log10(top)) if top > 0 else 1.0
     rounded = np.rint((key / scale) * 10.0**digits)
     return idx[np.argsort(rounded, kind="mergesort")]
+
+
+@njit(cache=True)
+def analytic_step(
+    T, offsets, consts, lower, upper, centers, inflated, f_centers, f_radii, f_rho0,
+    k_att, eta, Xg, x_now, rule, l, digits, pts,
+):  # fmt: skip
+    """One whole step on the analytic world in one call: the neighbours' arm points into
+    ``pts``, the Table 2 test, the limits and the ranking (the same kernels the split path
+    runs one by one).  Returns the ranked indices of the valid neighbours."""
+    neighbour_points(T, offsets, consts, pts)
+    valid = ~arms_hit(pts, centers, inflated)
+    within(T, offsets, lower, upper, valid)
+    return rank_neighbours(
+        valid, pts, f_centers, f_radii, f_rho0, k_att, eta, Xg, x_now, rule, l, digits
+    )

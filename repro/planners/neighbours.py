@@ -11,9 +11,10 @@ import numpy as np
 import numpy.typing as npt
 
 from ..kernels.geometry import arm_constants, neighbour_points
-from ..kernels.step import EQ17, MIN_FORCE, rank_neighbours, within
+from ..kernels.step import EQ17, MIN_FORCE, analytic_step, rank_neighbours, within
 from ..robot.kinematics import is_puma_structure
 from ..robot.model import PUMA560, Robot
+from ..world.analytic import AnalyticWorld
 from ..world.base import World
 from .field import Field
 from .motion import Checker
@@ -79,6 +80,10 @@ class NeighbourSearch:
         self._consts = arm_constants(robot)
         self._rule = EQ17 if params.selection == "eq17" else MIN_FORCE
         self._pts = np.empty((len(OFFSETS), 4, 3))
+        compiled = isinstance(world, AnalyticWorld) and type(world).in_collision is (
+            AnalyticWorld.in_collision
+        )
+        self._fused = world if compiled and is_puma_structure(world.robot) else None
 
     def best(self, T: Array, x_now: Array, Xg: Array) -> tuple[Array, Array] | None:
         """The chosen neighbour (joints (3,), end point (3,)), or None when none is valid.
@@ -89,14 +94,23 @@ class NeighbourSearch:
         """
         cand = T + self.offsets
         pts = self._pts
-        neighbour_points(T, self.offsets, self._consts, pts)
-        valid = ~self.checker.in_collision(cand, pts)
-        within(T, self.offsets, self.lower, self.upper, valid)  # clears only those outside
         f, p = self.field, self.params
-        order = rank_neighbours(
-            valid, pts, f.centers, f.radii, f.rho0, f.k_att, f.eta, Xg, x_now, self._rule,
-            p.eq17_step, FORCE_DIGITS,
-        )  # fmt: skip
+        if self._fused is not None:  # the analytic world: the whole step in one kernel
+            w = self._fused
+            order = analytic_step(
+                T, self.offsets, self._consts, self.lower, self.upper, w.centers, w.inflated,
+                f.centers, f.radii, f.rho0, f.k_att, f.eta, Xg, x_now, self._rule,
+                p.eq17_step, FORCE_DIGITS, pts,
+            )  # fmt: skip
+            self.checker.checks += len(cand)
+        else:  # the world decides the verdicts (PyBullet)
+            neighbour_points(T, self.offsets, self._consts, pts)
+            valid = ~self.checker.in_collision(cand, pts)
+            within(T, self.offsets, self.lower, self.upper, valid)  # clears those outside
+            order = rank_neighbours(
+                valid, pts, f.centers, f.radii, f.rho0, f.k_att, f.eta, Xg, x_now, self._rule,
+                p.eq17_step, FORCE_DIGITS,
+            )  # fmt: skip
         if len(order) == 0:
             return None
         pts_T = pts[CURRENT]
