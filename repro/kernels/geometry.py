@@ -37,19 +37,36 @@ def arm_points_one(q, consts, out):
     out[3, 2] = z_w
 
 
+def offset_trig(offsets):
+    """cos and sin of the neighbours' offsets of joint 1, joint 2 and joints 2 + 3, (n, 6):
+    the fixed half of the angle addition in :func:`neighbour_points`."""
+    d = np.asarray(offsets, dtype=float)
+    a = np.stack([d[:, 0], d[:, 1], d[:, 1] + d[:, 2]], axis=1)
+    out = np.empty((len(d), 6))
+    for n in range(len(d)):
+        for k in range(3):
+            out[n, 2 * k], out[n, 2 * k + 1] = math.cos(a[n, k]), math.sin(a[n, k])
+    return out
+
+
 @njit(cache=True)
-def neighbour_points(T, offsets, consts, out):
-    """Arm points (n, 4, 3) of the neighbours T + offsets (n, 3) into ``out``, by angle
-    addition from the cosines and sines of T (as ``NeighbourKinematics``)."""
+def neighbour_points(T, trig, consts, out):
+    """Arm points (n, 4, 3) of the neighbours T + offsets into ``out``, by angle addition
+    from the cosines and sines of T and of the offsets (``trig``, :func:`offset_trig`), as
+    ``NeighbourKinematics`` does."""
     a2, a3, d2, d4 = consts[0], consts[1], consts[2], consts[3]
     c1, s1 = math.cos(T[0]), math.sin(T[0])
     c2, s2 = math.cos(T[1]), math.sin(T[1])
     c3, s3 = math.cos(T[1] + T[2]), math.sin(T[1] + T[2])
-    for n in range(offsets.shape[0]):
-        d1, d2_, d23 = offsets[n, 0], offsets[n, 1], offsets[n, 1] + offsets[n, 2]
-        k1, e1 = math.cos(d1), math.sin(d1)
-        k2, e2 = math.cos(d2_), math.sin(d2_)
-        k3, e3 = math.cos(d23), math.sin(d23)
+    for n in range(trig.shape[0]):
+        k1, e1, k2, e2, k3, e3 = (
+            trig[n, 0],
+            trig[n, 1],
+            trig[n, 2],
+            trig[n, 3],
+            trig[n, 4],
+            trig[n, 5],
+        )
         C1, S1 = c1 * k1 - s1 * e1, s1 * k1 + c1 * e1
         C2, S2 = c2 * k2 - s2 * e2, s2 * k2 + c2 * e2
         C3, S3 = c3 * k3 - s3 * e3, s3 * k3 + c3 * e3

@@ -65,13 +65,13 @@ def rank_neighbours(valid, pts, f_centers, f_radii, f_rho0, k_att, eta, Xg, x_no
 
 @njit(cache=True)
 def analytic_step(
-    T, offsets, consts, lower, upper, centers, inflated, f_centers, f_radii, f_rho0,
+    T, offsets, trig, consts, lower, upper, centers, inflated, f_centers, f_radii, f_rho0,
     k_att, eta, Xg, x_now, rule, l, digits, pts,
 ):  # fmt: skip
     """One whole step on the analytic world in one call: the neighbours' arm points into
     ``pts``, the Table 2 test, the limits and the ranking (the same kernels the split path
     runs one by one).  Returns the ranked indices of the valid neighbours."""
-    neighbour_points(T, offsets, consts, pts)
+    neighbour_points(T, trig, consts, pts)
     valid = ~arms_hit(pts, centers, inflated)
     within(T, offsets, lower, upper, valid)
     return rank_neighbours(

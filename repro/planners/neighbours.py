@@ -10,7 +10,7 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from ..kernels.geometry import arm_constants, neighbour_points
+from ..kernels.geometry import arm_constants, neighbour_points, offset_trig
 from ..kernels.step import EQ17, MIN_FORCE, analytic_step, rank_neighbours, within
 from ..robot.kinematics import is_puma_structure
 from ..robot.model import PUMA560, Robot
@@ -78,6 +78,7 @@ class NeighbourSearch:
         self.upper = robot.upper[:3]
         self.checker = Checker(world, robot)
         self._consts = arm_constants(robot)
+        self._trig = offset_trig(self.offsets)
         self._rule = EQ17 if params.selection == "eq17" else MIN_FORCE
         self._pts = np.empty((len(OFFSETS), 4, 3))
         compiled = isinstance(world, AnalyticWorld) and type(world).in_collision is (
@@ -98,13 +99,13 @@ class NeighbourSearch:
         if self._fused is not None:  # the analytic world: the whole step in one kernel
             w = self._fused
             order = analytic_step(
-                T, self.offsets, self._consts, self.lower, self.upper, w.centers, w.inflated,
-                f.centers, f.radii, f.rho0, f.k_att, f.eta, Xg, x_now, self._rule,
-                p.eq17_step, FORCE_DIGITS, pts,
+                T, self.offsets, self._trig, self._consts, self.lower, self.upper,
+                w.centers, w.inflated, f.centers, f.radii, f.rho0, f.k_att, f.eta, Xg, x_now,
+                self._rule, p.eq17_step, FORCE_DIGITS, pts,
             )  # fmt: skip
             self.checker.checks += len(cand)
         else:  # the world decides the verdicts (PyBullet)
-            neighbour_points(T, self.offsets, self._consts, pts)
+            neighbour_points(T, self._trig, self._consts, pts)
             valid = ~self.checker.in_collision(cand, pts)
             within(T, self.offsets, self.lower, self.upper, valid)  # clears those outside
             order = rank_neighbours(

@@ -11,6 +11,7 @@ from repro.kernels.geometry import (
     config_hits,
     configs_hit,
     neighbour_points,
+    offset_trig,
     pair_clearances,
 )
 from repro.kernels.motion import certify as compiled_certify
@@ -49,7 +50,7 @@ def test_neighbour_points_match_the_reference_kinematics(rng):
     kin = NeighbourKinematics(offsets)
     out = np.empty((27, 4, 3))
     for T in random_joints(rng, 300, 3):
-        neighbour_points(T, offsets, CONSTS, out)
+        neighbour_points(T, offset_trig(offsets), CONSTS, out)
         assert np.max(np.abs(out - kin.points(T))) < 1e-13
         assert np.max(np.abs(out - arm_points(T + offsets))) < 1e-13
 
@@ -98,7 +99,7 @@ def test_ranking_matches_select(rng, rule):
     code = EQ17 if rule == "eq17" else MIN_FORCE
     for T in random_joints(rng, 300, 3):
         f = Field(tuple(random_balls(rng, 3)), params, None)
-        neighbour_points(T, offsets, CONSTS, pts)
+        neighbour_points(T, offset_trig(offsets), CONSTS, pts)
         valid = rng.random(27) < 0.8
         Xg, x_now = rng.uniform(-0.5, 0.5, 3), pts[13, 3]
         idx = np.flatnonzero(valid)
