@@ -16,7 +16,8 @@ in one batch).  The test ends with one of three verdicts: :data:`FREE` (proved),
 a half shorter than :data:`MIN_RESOLUTION` (or :data:`MAX_EVALUATIONS` clearances) still
 cannot be decided, as when the motion grazes a ball.  Only :data:`FREE` is accepted, so an
 accepted motion is free.  Clearances are the exact capsule distances of the Table 2
-geometry on either backend.
+geometry on either backend.  The checker runs the test compiled
+(:func:`repro.kernels.motion.certify`); :func:`certify` here is its numpy reference.
 """
 
 from __future__ import annotations
