@@ -57,3 +57,28 @@ def point_path(x, goal, centers, radii, rho0, k_att, eta, l, max_length, max_poi
         n += 1
         length += l
     return pts, n, False
+
+
+@njit(cache=True)
+def arc_point(pts, n, s):
+    """The length of the polyline of the first n points (k, 3), and its point at arc length
+    min(s, length) (the last point when no segment reaches it).  Segment lengths are
+    summed in order, so the result does not depend on the Python version's ``sum``."""
+    length = 0.0
+    for i in range(n - 1):
+        dx, dy, dz = pts[i + 1, 0] - pts[i, 0], pts[i + 1, 1] - pts[i, 1], pts[i + 1, 2] - pts[i, 2]
+        length += math.sqrt(dx * dx + dy * dy + dz * dz)
+    target = min(s, length)
+    out = pts[n - 1].copy()
+    acc = 0.0
+    for i in range(n - 1):
+        dx, dy, dz = pts[i + 1, 0] - pts[i, 0], pts[i + 1, 1] - pts[i, 1], pts[i + 1, 2] - pts[i, 2]
+        seg = math.sqrt(dx * dx + dy * dy + dz * dz)
+        if acc + seg >= target and seg > 0:
+            t = (target - acc) / seg
+            out[0] = pts[i, 0] + t * dx
+            out[1] = pts[i, 1] + t * dy
+            out[2] = pts[i, 2] + t * dz
+            return length, out
+        acc += seg
+    return length, out

@@ -182,3 +182,20 @@ def test_bqga_generation_steps_are_bit_identical_to_numpy(rng):
         got = rotate_and_mutate(phi, theta, g_phi, g_theta, 0.05, flip)
         want = rotate_reference(phi, theta, g_phi, g_theta, 0.05, flip)
         assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
+
+
+def test_arc_point_matches_the_plain_float_reference(rng):
+    import math
+
+    from repro.kernels.field import arc_point
+    from repro.planners.improved.virtual_target import at_arc_length
+
+    for _ in range(300):
+        n = int(rng.integers(1, 40))
+        pts = np.cumsum(rng.normal(scale=0.02, size=(n, 3)), axis=0)
+        s = float(rng.uniform(0, 0.8))
+        lst = pts.tolist()
+        length = sum(math.dist(a, b) for a, b in zip(lst, lst[1:], strict=False))
+        got_length, got = arc_point(pts, n, s)
+        assert abs(got_length - length) < 1e-14
+        assert np.max(np.abs(got - at_arc_length(lst, min(s, length)))) < 1e-14

@@ -6,7 +6,9 @@ current end towards the goal.  When that path is short (it reaches the goal with
 length drawn uniformly from [vt_range_min, vt_range_max].  Only the first
 max(vt_threshold, vt_range_max) of the path are ever needed, so only that much is traced.
 The planner traces it with the compiled :func:`repro.kernels.field.point_path`, whose
-reference is :func:`point_path` here (plain floats, the same operations in the same order).
+reference is :func:`point_path` here (plain floats, the same operations in the same order),
+and measures it with :func:`repro.kernels.field.arc_point` (reference: :func:`at_arc_length`
+and a sum of ``math.dist``).
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ import math
 import numpy as np
 import numpy.typing as npt
 
+from ...kernels.field import arc_point as compiled_arc_point
 from ...kernels.field import point_path as compiled_point_path
 from ..field import Field
 from ..params import PlannerParams
@@ -50,7 +53,9 @@ def point_path(
     return pts, False
 
 
-def _at_arc_length(pts: list[tuple[float, float, float]], s: float) -> Array:
+def at_arc_length(pts: list[tuple[float, float, float]], s: float) -> Array:
+    """The point at arc length s along the polyline ``pts`` (the last when s is beyond it);
+    the reference of :func:`repro.kernels.field.arc_point`."""
     acc = 0.0
     for a, b in zip(pts, pts[1:], strict=False):
         seg = math.dist(a, b)
@@ -71,9 +76,8 @@ def virtual_target(
         np.asarray(x, dtype=float), np.asarray(goal, dtype=float), f.centers, f.radii, f.rho0,
         f.k_att, f.eta, params.vt_point_step, limit + params.vt_point_step, params.vt_max_points,
     )  # fmt: skip
-    pts = arr[:n].tolist()
-    length = sum(math.dist(a, b) for a, b in zip(pts, pts[1:], strict=False))
     s = rng.uniform(params.vt_range_min, params.vt_range_max)
+    length, point = compiled_arc_point(arr, n, s)
     if reached and (length <= params.vt_threshold or s >= length):
         return np.asarray(goal, dtype=float)
-    return _at_arc_length(pts, min(s, length))
+    return point
