@@ -158,6 +158,13 @@ def any_within(points, n, x, tol2):
     return False
 
 
+@njit(cache=True)
+def distance(a, b):
+    """|a - b| of two points (3,), m."""
+    dx, dy, dz = a[0] - b[0], a[1] - b[1], a[2] - b[2]
+    return math.sqrt(dx * dx + dy * dy + dz * dz)
+
+
 def arm_constants(robot) -> np.ndarray:
     """(a2, a3, d2, d4) of Table 1's structure, m."""
     return np.array([robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d])

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..kernels.geometry import distance
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
 from .improved.jump_out import workspace_tree
@@ -46,11 +47,11 @@ def _walk(st: Setup) -> tuple[bool, str, list[int]]:
     x_vt, vt_steps = None, 0
     while True:
         x = trace.points[-1]
-        if np.linalg.norm(x - goal) <= params.goal_tolerance:
+        if distance(x, goal) <= params.goal_tolerance:
             return True, "reached the goal", traps
         if trace.steps >= params.max_steps:
             return False, f"step budget of {params.max_steps} spent", traps
-        if x_vt is not None and (np.linalg.norm(x - x_vt) <= params.baseline_vt_tolerance):
+        if x_vt is not None and (distance(x, x_vt) <= params.baseline_vt_tolerance):
             x_vt = None  # virtual target reached: head for the goal again
         Xg = goal if x_vt is None else x_vt
         choice = search.best(T, x, Xg)
@@ -58,7 +59,7 @@ def _walk(st: Setup) -> tuple[bool, str, list[int]]:
             return False, f"no valid candidate at step {trace.steps + 1}", traps
         q_next, x_next = choice
         stuck = trace.repeats(x_next, params.repeat_tolerance) and not (
-            np.linalg.norm(x_next - goal) <= params.goal_tolerance
+            distance(x_next, goal) <= params.goal_tolerance
         )
         overdue = x_vt is not None and vt_steps >= params.baseline_vt_steps
         if stuck or overdue:

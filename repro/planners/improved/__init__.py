@@ -26,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from ...kernels.geometry import distance
 from ...robot.model import PUMA560, Robot
 from ...world.base import World
 from ..params import PlannerParams
@@ -55,7 +56,7 @@ def _walk(st: Setup) -> tuple[bool, str, list[int]]:
     x_ggg = None  # sg = 1 while set
     while True:
         x = trace.points[-1]
-        if np.linalg.norm(x - goal) <= params.goal_tolerance:
+        if distance(x, goal) <= params.goal_tolerance:
             return True, "reached the goal", extreme
         if trace.steps >= params.max_steps:
             return False, f"step budget of {params.max_steps} spent", extreme
@@ -71,7 +72,7 @@ def _walk(st: Setup) -> tuple[bool, str, list[int]]:
         q_next, x_next = choice
         # step (8): the goal's vicinity ends the plan at the next pass
         # step (9): a repeated end position is an extreme point
-        if np.linalg.norm(x_next - goal) > params.goal_tolerance and trace.repeats(
+        if distance(x_next, goal) > params.goal_tolerance and trace.repeats(
             x_next, params.repeat_tolerance
         ):
             if len(extreme) >= params.max_jumpouts:
