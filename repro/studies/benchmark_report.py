@@ -19,8 +19,8 @@ from .stats import quartiles, success_text, t_interval, wilson
 
 MAIN = ("improved", "baseline", "rrtconnect", "rrtconnect-simplify")
 """The planners with a table per obstacle count; the others appear pooled."""
-TIME_BUDGETS = np.geomspace(1e-3, 1.0, 61)
-"""Planning-time budgets of the success curves, s (1 ms to 1 s)."""
+TIME_BUDGETS = np.geomspace(1e-4, 1.0, 81)
+"""Planning-time budgets of the success curves, s (0.1 ms to 1 s)."""
 CHECK_BUDGETS = np.geomspace(10, 1e5, 61)
 """Check budgets of the success curves, configurations."""
 
