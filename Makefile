@@ -79,7 +79,7 @@ table7: $(STAMP) ## Table 7: three or more obstacles
 urdf: $(STAMP) ## regenerate urdf/puma560.urdf from the DH table
 	$(REPRO) urdf
 
-bench: $(STAMP) ## time the hot paths (27-candidate step, whole plans); asserts nothing
+bench: $(STAMP) ## time the hot paths and print each speed target beside its value and its floor; asserts nothing
 	$(BIN)/python -m repro.studies.timing
 
 benchmark: $(STAMP) ## every planner on 200 generated scenarios (40 per obstacle count, about 2 min): BENCHMARK.md, figures/benchmark_*.png
