@@ -100,13 +100,35 @@ def segment_ball_gap(p, q, c):
 
 
 @njit(cache=True)
-def arm_hits(pts, centers, radii):
-    """Table 2 for one configuration's arm points (4, 3): does a link segment come within
-    the inflated radius of a ball?"""
-    for k in range(3):
-        for j in range(centers.shape[0]):
-            if segment_ball_gap(pts[k], pts[k + 1], centers[j]) <= radii[j]:
+def segment_hits(p, q, centers, radii):
+    """Table 2 for the segment p -> q (3,) against the (inflated) balls, in the quadratic
+    form of ``repro.world.collision.segment_hits_ball``: a root of a t^2 + b t + c = 0 in
+    [0, 1], or the segment inside the ball.  A zero-length segment is a point."""
+    dx, dy, dz = q[0] - p[0], q[1] - p[1], q[2] - p[2]
+    a = dx * dx + dy * dy + dz * dz
+    for j in range(centers.shape[0]):
+        wx, wy, wz = p[0] - centers[j, 0], p[1] - centers[j, 1], p[2] - centers[j, 2]
+        half_b = wx * dx + wy * dy + wz * dz
+        c = wx * wx + wy * wy + wz * wz - radii[j] ** 2
+        if a == 0.0:
+            if c <= 0.0:
                 return True
+            continue
+        disc = half_b * half_b - a * c
+        if disc >= 0.0:
+            sq = math.sqrt(disc)
+            if (-half_b - sq) / a <= 1.0 and (-half_b + sq) / a >= 0.0:
+                return True
+    return False
+
+
+@njit(cache=True)
+def arm_hits(pts, centers, radii):
+    """Table 2 for one configuration's arm points (4, 3): does a link segment meet a ball
+    inflated by the link radius?"""
+    for k in range(3):
+        if segment_hits(pts[k], pts[k + 1], centers, radii):
+            return True
     return False
 
 

@@ -10,7 +10,7 @@ import numpy as np
 from numba import njit
 
 from .field import force
-from .geometry import arm_points_one
+from .geometry import arm_points_one, segment_hits
 
 
 @njit(cache=True)
@@ -44,24 +44,6 @@ def force_norms(ends, Xg, centers, radii, rho0, k_att, eta):
 
 
 @njit(cache=True)
-def edge_hits(p, q, centers, radii):
-    """Table 2 for the segment p -> q (3,) against the (inflated) balls, in the quadratic
-    form of ``segment_hits_ball``."""
-    dx, dy, dz = q[0] - p[0], q[1] - p[1], q[2] - p[2]
-    a = dx * dx + dy * dy + dz * dz
-    for j in range(centers.shape[0]):
-        wx, wy, wz = p[0] - centers[j, 0], p[1] - centers[j, 1], p[2] - centers[j, 2]
-        half_b = wx * dx + wy * dy + wz * dz
-        c = wx * wx + wy * wy + wz * wz - radii[j] ** 2
-        disc = half_b * half_b - a * c
-        if disc >= 0.0:
-            sq = math.sqrt(disc)
-            if (-half_b - sq) / a <= 1.0 and (-half_b + sq) / a >= 0.0:
-                return True
-    return False
-
-
-@njit(cache=True)
 def grow_tree(start, samples, centers, radii, step):
     """The workspace RRT from ``start`` through the drawn ``samples`` (n, 3): (nodes,
     parents, how many nodes)."""
@@ -90,7 +72,7 @@ def grow_tree(start, samples, centers, radii, step):
             q_new[0] = nodes[near, 0] + step * vx / dist
             q_new[1] = nodes[near, 1] + step * vy / dist
             q_new[2] = nodes[near, 2] + step * vz / dist
-        if centers.shape[0] and edge_hits(nodes[near], q_new, centers, radii):
+        if centers.shape[0] and segment_hits(nodes[near], q_new, centers, radii):
             continue
         nodes[k] = q_new
         parents[k] = near

@@ -33,7 +33,7 @@ from ..kernels.motion import COLLIDES as COLLIDES_CODE
 from ..kernels.motion import FREE as FREE_CODE
 from ..kernels.motion import UNPROVEN as UNPROVEN_CODE
 from ..kernels.motion import certify as certify_compiled
-from ..robot.kinematics import arm_points, link_sweep_bounds
+from ..robot.kinematics import arm_points, is_puma_structure, link_sweep_bounds
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
 from ..world.collision import pair_clearance
@@ -103,6 +103,8 @@ class Checker:
     """
 
     def __init__(self, world: World, robot: Robot = PUMA560) -> None:
+        if not is_puma_structure(robot):
+            raise ValueError("the checker's compiled motion test needs the PUMA560 structure")
         self.world = world
         self.robot = robot
         self.bounds = link_sweep_bounds(robot)

@@ -147,7 +147,8 @@ def test_workspace_rrt_growth_matches_the_numpy_reference(rng):
 
 
 def test_bqga_fitness_pieces_match_the_reference(rng):
-    from repro.kernels.jump import bqga_points, edge_hits, force_norms
+    from repro.kernels.geometry import segment_hits
+    from repro.kernels.jump import bqga_points, force_norms
     from repro.robot.model import within_limits
     from repro.world.collision import segment_hits_ball
 
@@ -164,7 +165,8 @@ def test_bqga_fitness_pieces_match_the_reference(rng):
     assert np.allclose(got, want, rtol=1e-13, atol=0)
     centers, radii = ball_arrays(random_balls(rng, 4))
     for p, q in rng.uniform(-0.6, 0.6, (500, 2, 3)):
-        assert edge_hits(p, q, centers, radii) == segment_hits_ball(p, q, centers, radii).any()
+        assert segment_hits(p, q, centers, radii) == segment_hits_ball(p, q, centers, radii).any()
+    assert segment_hits(centers[0], centers[0], centers, radii)  # a point inside a ball
 
 
 def test_bqga_generation_steps_are_bit_identical_to_numpy(rng):

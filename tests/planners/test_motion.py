@@ -118,3 +118,12 @@ def test_link_sweep_bounds_bound_every_link_point(rng, link):
             p = path[:, link] + t * (path[:, link + 1] - path[:, link])
             travelled = np.sum(np.linalg.norm(np.diff(p, axis=0), axis=1))
             assert travelled <= float(np.abs(qb - qa) @ bounds) + 1e-12
+
+
+def test_the_checker_refuses_a_robot_of_another_structure():
+    import dataclasses
+
+    links = (dataclasses.replace(PUMA560.links[0], a=0.2), *PUMA560.links[1:])
+    other = dataclasses.replace(PUMA560, name="other", links=links)
+    with pytest.raises(ValueError, match="PUMA560 structure"):
+        Checker(AnalyticWorld([], robot=other), other)

@@ -85,3 +85,30 @@ def test_the_shared_bullet_world_answers_as_a_fresh_one(rng):
             assert shared.balls == tuple(balls) and len(shared.ball_ids) == m
             assert np.array_equal(shared.in_collision(q), want)
             assert [shared.colliding(x) for x in q[:40]] == want[:40].tolist()
+
+
+def test_nested_and_threaded_shared_worlds_keep_their_own_balls():
+    import threading
+
+    from repro.world import shared_bullet_world
+
+    a, b = [Ball((0.4, -0.3, -0.15), 0.25)], [Ball((0.0, 0.5, 0.5), 0.1)]
+    with shared_bullet_world(a) as outer:
+        with shared_bullet_world(b) as inner:
+            assert inner is not outer and inner.balls == tuple(b)
+        assert outer.balls == tuple(a) and len(outer.ball_ids) == 1
+    seen = {}
+
+    def plan_in_thread(name, balls):
+        with shared_bullet_world(balls) as w:
+            seen[name] = (id(w), w.balls)
+
+    threads = [
+        threading.Thread(target=plan_in_thread, args=(n, x)) for n, x in (("a", a), ("b", b))
+    ]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert seen["a"][0] != seen["b"][0]
+    assert seen["a"][1] == tuple(a) and seen["b"][1] == tuple(b)
