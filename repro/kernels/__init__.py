@@ -13,7 +13,8 @@ Each kernel is the runtime form of a reference implementation elsewhere in the p
 * :mod:`.step`: one Sec. 4.3 step (4)-(7): limits, collisions, forces and the ranking of
   :func:`repro.planners.neighbours.select`;
 * :mod:`.motion`: the exact adaptive motion test of :func:`repro.planners.motion.certify`,
-  halves evaluated level by level in the same order, so its counts are the same.
+  halves evaluated level by level in the same order, so its counts are the same (up to
+  last-bit ties).
 
 The kernels take arrays and floats only.  They are compiled at first use and cached on disk
 next to the module (numba's ``cache=True``), so only the first run of a fresh install pays

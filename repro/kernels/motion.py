@@ -2,7 +2,8 @@
 
 The open halves of each level are split together and their midpoints' clearances computed
 before any is inspected, as in the reference, so the verdict and the number of clearances
-computed are the same.
+computed are the same (up to a clearance sum that ties its bound to the last bit: the
+reference sums the bound with a matrix product, the kernel in order).
 """
 
 from __future__ import annotations
