@@ -159,9 +159,15 @@ def profile_plan(top: int = 12) -> str:
     return out.getvalue()
 
 
-def sweep_throughput(workers: int, n: int = 60) -> tuple[float, int]:
+THROUGHPUT_SCENARIOS = 240
+"""Scenarios of the throughput measurement: enough that the workers' start-up (about 1 s
+each, mostly loading the compiled kernels) does not dominate it."""
+
+
+def sweep_throughput(workers: int, n: int = THROUGHPUT_SCENARIOS) -> tuple[float, int]:
     """Plans per minute of the improved planner on n generated 3-ball scenarios (analytic
-    backend) through the sweep machinery with ``workers`` processes; and the successes."""
+    backend) through the sweep machinery with ``workers`` processes, start-up included;
+    and the successes."""
     tasks = suite_tasks(n, seed=7, counts=(3,), planners=("improved",))
     with tempfile.TemporaryDirectory() as tmp:
         t = time.perf_counter()
@@ -232,7 +238,8 @@ def main(argv: list[str] | None = None) -> int:
         rate, ok = sweep_throughput(workers)
         measured[f"plans_per_min_{workers}"] = rate
         print(
-            f"| sweep throughput, improved, 60 three-ball scenarios ({ok} solved), "
+            f"| sweep throughput, improved, {THROUGHPUT_SCENARIOS} three-ball scenarios "
+            f"({ok} solved), "
             f"{workers} worker{'s' if workers > 1 else ''} | analytic | {rate:.0f} plans/min |"
         )
     print("\n## Targets\n\n" + TABLE_HEAD)
