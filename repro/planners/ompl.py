@@ -102,13 +102,6 @@ def _ompl():
     return ob, og, ou
 
 
-def plan_rrtconnect(
-    world: World, problem: Problem, params: PlannerParams, seed: int, robot: Robot = PUMA560
-) -> PlanResult:
-    """One RRT-Connect query from ``problem.start`` to any goal configuration."""
-    return OMPL_PLANNERS[0](world, problem, params, seed, robot)
-
-
 def plan_ompl(
     world: World,
     problem: Problem,

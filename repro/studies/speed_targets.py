@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import statistics
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 
 import numpy as np
@@ -25,6 +25,7 @@ from ..robot.kinematics import NeighbourKinematics
 from ..runs.execute import run_plan
 from ..scenarios.generator import generate
 from ..scenarios.load import load_scenario
+from ..scenarios.model import Scenario
 from ..world import open_world
 from ..world.collision import arm_hits_balls
 from ..world.obstacles import ball_arrays
@@ -150,22 +151,18 @@ def bullet_setup(repeat: int = 20) -> float:
     return _median_time(enter, repeat) / 2
 
 
-def improved_against_rrtconnect(n_per_count: int = 8) -> tuple[float, float]:
-    """Median plan seconds of the improved planner and of RRT-Connect (closed-form IK and
-    solve) on the same 5 x n generated scenarios, analytic world, seed 0."""
-    imp, rrt = [], []
+def floor_scenarios(n_per_count: int = 8) -> Iterator[Scenario]:
+    """The 5 x n generated scenarios (1-5 balls) on which ``make bench`` times RRT-Connect
+    against its floor and against the improved planner."""
     for c in (1, 2, 3, 4, 5):
         for i, ss in enumerate(np.random.SeedSequence([2026, c]).spawn(n_per_count)):
-            sc, _ = generate(c, np.random.default_rng(ss), f"floor-{c}-{i}")
-            imp.append(run_plan(sc, "improved", 0, "analytic").timing["plan_s"])
-            rrt.append(run_plan(sc, "rrtconnect", 0, "analytic").timing["plan_s"])
-    return statistics.median(imp), statistics.median(rrt)
+            yield generate(c, np.random.default_rng(ss), f"floor-{c}-{i}")[0]
 
 
 def targets(measured: dict[str, float]) -> list[Target]:
     """The targets, from what ``make bench`` measured (``step_analytic``, ``step_bullet``,
-    ``plan51_analytic``, ``plan51_bullet`` in s; ``plans_per_min_2``) and the floors
-    measured here."""
+    ``plan51_analytic``, ``plan51_bullet`` in s; ``plans_per_min_2``; and, with OMPL,
+    ``improved_over_rrtconnect``) and the floors measured here."""
     ref_step = reference_step()
     path_ours, path_ref = point_path_times()
     bpass = bullet_pass()
@@ -184,14 +181,11 @@ def targets(measured: dict[str, float]) -> list[Target]:
         Target("plans per minute, improved, 3 balls, 2 workers", measured["plans_per_min_2"],
                20000.0, "/min", higher_is_better=True),
     ]  # fmt: skip
-    try:
-        imp, rrt = improved_against_rrtconnect()
-    except ImportError:
-        return out
-    out.append(
-        Target("improved / RRT-Connect median plan time, 40 generated scenarios", imp / rrt,
-               1 / 3, "")
-    )  # fmt: skip
+    if "improved_over_rrtconnect" in measured:
+        out.append(
+            Target("improved / RRT-Connect median plan time, 40 generated scenarios",
+                   measured["improved_over_rrtconnect"], 1 / 3, "")
+        )  # fmt: skip
     return out
 
 

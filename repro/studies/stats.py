@@ -41,6 +41,6 @@ def quartiles(v: Sequence[float]) -> str:
 
 
 def success_text(k: int, n: int) -> str:
-    """"k/n = rate [lo, hi]" with the Wilson 95 % interval, in whole percent."""
+    """ "k/n = rate [lo, hi]" with the Wilson 95 % interval, in whole percent."""
     rate, lo, hi = wilson(k, n)
     return f"{k}/{n} = {rate:.0%} [{lo:.0%}, {hi:.0%}]"

@@ -43,11 +43,10 @@ from ..robot.ik import goal_configurations
 from ..robot.model import PUMA560
 from ..runs.execute import execute, run_plan
 from ..runs.store import ResultLines
-from ..scenarios.generator import generate
 from ..scenarios.load import load_scenario
 from ..world import open_world
 from .benchmark import suite_tasks
-from .speed_targets import TABLE_HEAD, targets
+from .speed_targets import TABLE_HEAD, floor_scenarios, targets
 
 
 def bench_step(backend: str, repeat: int) -> float:
@@ -119,31 +118,37 @@ def bare_rrtconnect_solve(world, q0, goals, params: PlannerParams) -> tuple[floa
     return time.perf_counter() - t, bool(ss.haveExactSolutionPath())
 
 
-def rrtconnect_against_floor(n_per_count: int = 8) -> tuple[float, float, int, int, float]:
-    """Median solve seconds of our RRT-Connect and of the bare floor on 5 x n generated
-    scenarios (analytic world, seed 0); also their successes and our median checks."""
-    ours, floor, ok_ours, ok_floor, checks = [], [], 0, 0, []
-    for c in (1, 2, 3, 4, 5):
-        for i, ss in enumerate(np.random.SeedSequence([2026, c]).spawn(n_per_count)):
-            sc, _ = generate(c, np.random.default_rng(ss), f"floor-{c}-{i}")
-            p = sc.params()
-            with open_world("analytic", sc.balls, p.link_radius) as world:
-                r = OMPL_PLANNERS[0](world, sc.problem, p, 0)
-                ours.append(r.timing["solve_s"])
-                ok_ours += r.success
-                checks.append(r.checks)
-                goals = goal_configurations(np.asarray(sc.goal), world.colliding)
-                if len(goals):
-                    t, ok = bare_rrtconnect_solve(world, np.zeros(3), goals, p)
-                    floor.append(t)
-                    ok_floor += ok
-    return (
-        statistics.median(ours),
-        statistics.median(floor),
-        ok_ours,
-        ok_floor,
-        statistics.median(checks),
-    )
+def rrtconnect_against_floor() -> dict[str, float]:
+    """On the :func:`floor_scenarios` (analytic world, seed 0): median OMPL solve seconds of
+    our RRT-Connect (``ours``) and of the bare floor (``floor``), their successes, our
+    median checks, and the median whole-plan seconds of RRT-Connect and of the improved
+    planner (``rrt_plan``, ``improved_plan``)."""
+    ours, floor, checks, rrt_plan, imp_plan = [], [], [], [], []
+    ok_ours = ok_floor = 0
+    for sc in floor_scenarios():
+        p = sc.params()
+        with open_world("analytic", sc.balls, p.link_radius) as world:
+            r = OMPL_PLANNERS[0](world, sc.problem, p, 0)
+            ours.append(r.timing["solve_s"])
+            rrt_plan.append(r.timing["plan_s"])
+            ok_ours += r.success
+            checks.append(r.checks)
+            goals = goal_configurations(np.asarray(sc.goal), world.colliding)
+            if len(goals):
+                t, ok = bare_rrtconnect_solve(world, np.zeros(3), goals, p)
+                floor.append(t)
+                ok_floor += ok
+        imp_plan.append(run_plan(sc, "improved", 0, "analytic").timing["plan_s"])
+    med = statistics.median
+    return {
+        "ours": med(ours),
+        "floor": med(floor),
+        "ok_ours": ok_ours,
+        "ok_floor": ok_floor,
+        "checks": med(checks),
+        "rrt_plan": med(rrt_plan),
+        "improved_plan": med(imp_plan),
+    }
 
 
 def profile_plan(top: int = 12) -> str:
@@ -194,19 +199,21 @@ def print_plans(repeat: int, measured: dict[str, float]) -> None:
                 print(f"| {name} {planner} plan, {steps} steps | {backend} | {med * 1e3:.2f} ms |")
 
 
-def print_rrtconnect() -> None:
-    """RRT-Connect beside its bare-OMPL floor."""
+def print_rrtconnect(measured: dict[str, float]) -> None:
+    """RRT-Connect beside its bare-OMPL floor; the improved planner's time over
+    RRT-Connect's goes into ``measured``."""
     try:
-        ours, floor, ok_o, ok_f, checks = rrtconnect_against_floor()
+        m = rrtconnect_against_floor()
     except ImportError:
         print("| RRT-Connect against its floor | analytic | needs repro[ompl] |")
         return
+    measured["improved_over_rrtconnect"] = m["improved_plan"] / m["rrt_plan"]
     print(
-        f"| RRT-Connect solve, 40 generated scenarios ({ok_o} solved, median {checks:.0f} "
-        f"checks) | analytic | {ours * 1e3:.2f} ms |\n"
-        f"| bare OMPL RRT-Connect floor, same scenarios ({ok_f} solved) | analytic | "
-        f"{floor * 1e3:.2f} ms |\n"
-        f"| ratio RRT-Connect / floor | analytic | {ours / floor:.2f} |"
+        f"| RRT-Connect solve, 40 generated scenarios ({m['ok_ours']} solved, median "
+        f"{m['checks']:.0f} checks) | analytic | {m['ours'] * 1e3:.2f} ms |\n"
+        f"| bare OMPL RRT-Connect floor, same scenarios ({m['ok_floor']} solved) | analytic | "
+        f"{m['floor'] * 1e3:.2f} ms |\n"
+        f"| ratio RRT-Connect / floor | analytic | {m['ours'] / m['floor']:.2f} |"
     )
 
 
@@ -233,7 +240,7 @@ def main(argv: list[str] | None = None) -> int:
         for name, t in check_costs(backend, n).items():
             what = f"one single-configuration check, {name}'s checker"
             print(f"| {what} | {backend} | {t * 1e6:.2f} µs |")
-    print_rrtconnect()
+    print_rrtconnect(measured)
     for workers in (1, 2):
         rate, ok = sweep_throughput(workers)
         measured[f"plans_per_min_{workers}"] = rate
