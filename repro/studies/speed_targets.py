@@ -9,6 +9,7 @@ collision pass for 27 arm copies (pose, ``performCollisionDetection``, contacts)
 
 from __future__ import annotations
 
+import functools
 import statistics
 import time
 from collections.abc import Callable, Iterator
@@ -62,7 +63,9 @@ def _median_time(fn: Callable[[], object], repeat: int) -> float:
     return statistics.median(times)
 
 
+@functools.lru_cache(maxsize=2)
 def _path_states(name: str = "paper-5.1"):
+    """The scenario, its parameters and its improved plan (analytic), planned once."""
     s = load_scenario(name)
     p = s.params()
     r = run_plan(s, "improved", 0, "analytic")
