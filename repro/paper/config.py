@@ -12,6 +12,8 @@ from pathlib import Path
 from ..planners.registry import PAPER_PLANNERS
 from ..runs.record import Record
 from ..runs.task import Task
+from ..scenarios.families import FAMILIES, TABLE_FAMILY
+from ..scenarios.generator import set_name
 from ..studies.sensitivity import grid_tasks
 
 SEEDS = tuple(range(10))
@@ -28,6 +30,13 @@ SWEEP_GRID = {"b": [0.5, 0.75, 1.0, 1.5, 2.0], "link_radius": [0.03, 0.05, 0.07]
 """The sensitivity sweep over the two physical parameters the paper leaves unstated."""
 SWEEP_SEEDS = (0, 1, 2)
 SWEEP_BACKEND = "analytic"
+FAMILY_NAMES = tuple(FAMILIES)
+"""The generated scenario families the report evaluates the paper's claims on."""
+
+
+def scenario_name(table: int, index: int, family: str = TABLE_FAMILY) -> str:
+    """The name of scenario ``index`` (1-6) of a table's set in ``family``."""
+    return f"{set_name(f'table{table}', family)}-s{index}"
 
 
 @dataclass
@@ -46,9 +55,21 @@ class PaperConfig:
         """A run of the reproduction on this config's backend."""
         return Task.make(scenario, planner, seed, self.backend, over)
 
-    def table_scenarios(self, table: int) -> list[str]:
-        """The six scenario files of Table 5, 6 or 7."""
-        return [str(self.scenarios / f"table{table}" / f"s{i}.toml") for i in range(1, 7)]
+    def table_scenarios(self, table: int, family: str = TABLE_FAMILY) -> list[str]:
+        """The six scenario files of Table 5, 6 or 7 in a family (``scenarios/table5/``
+        for the tables' own family, ``scenarios/head-on/table5/`` for the other)."""
+        root = self.scenarios if family == TABLE_FAMILY else self.scenarios / family
+        return [str(root / f"table{table}" / f"s{i}.toml") for i in range(1, 7)]
+
+    def family_tasks(self, family: str) -> list[Task]:
+        """Both paper planners on every table scenario of ``family``, every seed."""
+        return [
+            self.task(s, p, seed)
+            for t in TABLES
+            for s in self.table_scenarios(t, family)
+            for p in PAPER_PLANNERS
+            for seed in SEEDS
+        ]
 
     def table_tasks(self, table: int, seed: int = 0) -> list[Task]:
         """Each scenario of a table with the improved planner, then the baseline."""

@@ -24,10 +24,12 @@ from ..runs.execute import execute
 from ..runs.record import Record
 from ..runs.store import ResultDir
 from ..runs.task import Task
+from ..scenarios.families import TABLE_FAMILY
 from ..studies.sensitivity import write_heatmap, write_sweep_markdown
 from ..viz.animate import animate
 from .config import (
     EQ17_SEEDS,
+    FAMILY_NAMES,
     OMPL_COMPARED,
     PAPER_SCENARIOS,
     SEEDS,
@@ -148,9 +150,10 @@ def draw_sweep(c: PaperConfig, records: list[Record]) -> list[Path]:
 
 def report_runs(c: PaperConfig) -> list[Task]:
     """Every plan the report needs: both paper scenarios and all table scenarios, both
-    planners, every seed, with both selection rules; RRT-Connect with and without
-    simplification on the same scenarios and seeds (when OMPL is installed); then the
-    sensitivity sweep."""
+    planners, every seed, with both selection rules; both planners on the table scenarios
+    of the other scenario families; RRT-Connect with and without simplification on the
+    paper's and the tables' scenarios (when OMPL is installed); then the sensitivity
+    sweep."""
     tasks = []
     for scenario in PAPER_SCENARIOS:
         for p in PAPER_PLANNERS:
@@ -162,6 +165,9 @@ def report_runs(c: PaperConfig) -> list[Task]:
             tasks += [
                 c.task(scenario, p, s, selection="eq17") for p in PAPER_PLANNERS for s in EQ17_SEEDS
             ]
+    for family in FAMILY_NAMES:
+        if family != TABLE_FAMILY:  # the tables' own family is planned above
+            tasks += c.family_tasks(family)
     if importlib.util.find_spec("ompl") is not None:  # the comparison with RRT-Connect
         for scenario in [*PAPER_SCENARIOS, *(s for t in TABLES for s in c.table_scenarios(t))]:
             tasks += [c.task(scenario, p, s) for p in OMPL_COMPARED for s in SEEDS]

@@ -194,5 +194,3 @@ def _boxes(source: str, data: dict) -> tuple[Box, ...]:
             raise ReproError(f"{where}: 'size': {exc}; split it into several boxes") from None
         boxes.append(box)
     return tuple(boxes)
-
-

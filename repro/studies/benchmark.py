@@ -46,7 +46,7 @@ def suite_tasks(
     for c in counts:
         for i, ss in enumerate(np.random.SeedSequence([seed, c]).spawn(n)):
             name = f"bench-{c}b-{i}"
-            sc, _ = generate(c, np.random.default_rng(ss), name)
+            sc, _ = generate(c, np.random.default_rng(ss), name, "head-on")
             text = to_toml(sc)
             for p in planners:
                 over = dict(rrt or {}) if PLANNERS[p].extra == "ompl" else {}

@@ -159,7 +159,7 @@ def floor_scenarios(n_per_count: int = 8) -> Iterator[Scenario]:
     against its floor and against the improved planner."""
     for c in (1, 2, 3, 4, 5):
         for i, ss in enumerate(np.random.SeedSequence([2026, c]).spawn(n_per_count)):
-            yield generate(c, np.random.default_rng(ss), f"floor-{c}-{i}")[0]
+            yield generate(c, np.random.default_rng(ss), f"floor-{c}-{i}", "head-on")[0]
 
 
 def targets(measured: dict[str, float]) -> list[Target]:

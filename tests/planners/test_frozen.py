@@ -2,7 +2,7 @@
 
 Before the exact motion validation, an arm within about 1.4 mm of a ball could not pass
 any motion check, and spent its whole jump-out budget at one configuration
-(``scenarios/table5/s2.toml``, improved, seed 0, froze at step 31)."""
+(``scenarios/head-on/table5/s2.toml``, improved, seed 0, froze at step 31)."""
 
 from collections import Counter
 from pathlib import Path
@@ -19,14 +19,14 @@ from repro.scenarios.load import load_scenario
 from repro.world import AnalyticWorld
 
 ROOT = Path(__file__).resolve().parents[2]
-COMMITTED = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "scenarios").glob("table*/*.toml"))
+COMMITTED = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "scenarios").glob("**/table*/*.toml"))
 
 
 def generated(n: int = 20):
     """Scenarios from the seeded generator that no planner was tuned on."""
     out = []
     for i, ss in enumerate(np.random.SeedSequence(909).spawn(n)):
-        sc, _ = generate(1 + i % 5, np.random.default_rng(ss), f"frozen-{i}")
+        sc, _ = generate(1 + i % 5, np.random.default_rng(ss), f"frozen-{i}", "head-on")
         out.append(sc)
     return out
 
@@ -56,7 +56,7 @@ def free_neighbour_exists(scenario, record, step: int) -> bool:
 
 
 def test_table5_s2_is_no_longer_frozen():
-    r = run_plan(load_scenario("scenarios/table5/s2.toml"), "improved", 0, "analytic")
+    r = run_plan(load_scenario("scenarios/head-on/table5/s2.toml"), "improved", 0, "analytic")
     assert frozen_at(r) is None and max(Counter(r.extreme_points).values(), default=0) < 5
     assert r.extra["motion_unproven"] == 0
 

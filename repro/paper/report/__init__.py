@@ -26,6 +26,7 @@ from ..config import (
 )
 from ..tables import comparison_markdown
 from .comparison import comparison_section
+from .families import families_section
 from .sections import (
     TOLERANCE,
     b_goal_inside,
@@ -63,6 +64,7 @@ def write_report(c: PaperConfig, records: list[Record]) -> list[Path]:
     L += paper_section("paper-5.2", paper.SEC52, r52)
     L += _table4_rows(imp52, group(r52, planner="improved", seed=0, selection="eq17")[0])
     L += _tables_section(c, results) + _eq17_section(results) + _headline_section(c, results)
+    L += families_section(c, results)
     L += comparison_section(results)
     L += sweep_section(c, sweep)
     L += _closing(r51, imp52)
@@ -112,10 +114,12 @@ def _tables_section(c: PaperConfig, results: list[Record]) -> list[str]:
         "## Tables 5–7: the two methods on six scenarios each (Figs. 6–14)",
         "",
         "The paper never gives the scenarios of Tables 5–7. Ours come from the seeded "
-        "generator `repro scenarios` (seed 2020; `scenarios/table5/` … `scenarios/table7/`, "
-        "Table 7 alternating three and four balls), so only the *pattern* can be compared, "
-        "not the individual rows. Improved outside the parentheses, baseline inside, ∞ for "
-        "a failed plan; ours at seed 0.",
+        "generator `repro scenarios` in its `paper-like` family, whose balls are placed by "
+        "the features of the two published scenarios (seed 2020; `scenarios/table5/` … "
+        "`scenarios/table7/`, Table 7 alternating three and four balls; the section on the "
+        "two scenario families below sets them beside the harder `head-on` family), so only "
+        "the *pattern* can be compared, not the individual rows. Improved outside the "
+        "parentheses, baseline inside, ∞ for a failed plan; ours at seed 0.",
         "",
     ]
     for t in TABLES:

@@ -100,7 +100,7 @@ def _motion_note(results: list[Record]) -> list[str]:
         "Schwarzer, Saha & Latombe (free when the two ends' clearances exceed the sweep "
         "bound, else bisected). It replaced a λ/10-sampled test whose uniform bound refused "
         "every motion once a link came within about 1.4 mm of a ball, so that "
-        "`scenarios/table5/s2.toml` (improved, seed 0) froze at step 31; "
+        "`scenarios/head-on/table5/s2.toml` (improved, seed 0) froze at step 31; "
         "`tests/planners/test_frozen.py` checks that no planner ends frozen while a provably "
         "free move exists."
     ]

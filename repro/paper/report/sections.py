@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import statistics
 from collections.abc import Sequence
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -12,11 +11,12 @@ import numpy as np
 from ...planners.params import PlannerParams
 from ...planners.registry import PAPER_PLANNERS
 from ...runs.record import Record
+from ...scenarios.families import TABLE_FAMILY
 from ...scenarios.load import load_scenario
 from ...studies.sensitivity import column_labels, grid_table, sweep_markdown
 from ...studies.stats import wilson
 from .. import data as paper
-from ..config import SEEDS, SWEEP_GRID, TABLES, PaperConfig
+from ..config import SEEDS, SWEEP_GRID, TABLES, PaperConfig, scenario_name
 from ..headline import headline, run_from_result
 
 TOLERANCE = 0.15
@@ -152,15 +152,19 @@ def paper_table_md(table: int) -> list[str]:
     return out
 
 
-def headline_rows(c: PaperConfig, results: list[Record]) -> tuple[dict, dict, list[dict]]:
+def headline_rows(
+    c: PaperConfig, results: list[Record], family: str = TABLE_FAMILY
+) -> tuple[dict, dict, list[dict]]:
+    """The five headline figures of the paper's own tables, and ours on the table
+    scenarios of ``family`` at seed 0 and at every seed."""
     theirs = headline(paper.TABLES)
     by_seed = []
     for seed in SEEDS:
         tables = {}
         for t in TABLES:
             pairs = []
-            for scen in c.table_scenarios(t):
-                name = f"table{t}-s{Path(scen).stem[1:]}"
+            for i in range(1, len(c.table_scenarios(t, family)) + 1):
+                name = scenario_name(t, i, family)
                 imp, base = (
                     group(results, scenario=name, planner=p, seed=seed, selection="min_force")[0]
                     for p in PAPER_PLANNERS
