@@ -14,7 +14,8 @@ from typing import Any
 from ..errors import ReproError
 from ..robot.model import DEFAULT_LINK_RADIUS
 
-SELECTIONS = ("min_force", "eq17")
+SELECTIONS = ("min_force", "eq17", "potential")
+RHO0_FROM = ("surface", "centre")
 
 
 @dataclass(frozen=True)
@@ -33,19 +34,37 @@ class PlannerParams:
     eta: float = 1.0
     """eta: repulsion gain, Eq. (12) (Table 3)."""
     b: float = 1.0
-    """Sec. 4.2.2: influence distance rho0_i = b * r_i, measured from the ball's surface."""
+    """Sec. 4.2.2: influence distance rho0_i = b * r_i (from where: ``rho0_from``)."""
+    rho0_from: str = "surface"
+    """Sec. 4.2.2 does not say from where rho0_i = b r_i is measured: 'surface' (the zone
+    reaches b r_i beyond the ball's surface) or 'centre' (it reaches b r_i from the centre,
+    so the rho0 of Eqs. (12)-(13), measured from the surface point X_ij, is (b - 1) r_i;
+    needs b > 1).  The invisible obstacle of Sec. 4.2.3 follows the same rule."""
     link_radius: float = DEFAULT_LINK_RADIUS
     """Radius of the links' enveloping cylinders, m (Sec. 3.2)."""
     goal_tolerance: float = 0.03
     """Sec. 4.3 step (8): the end 'reaches the vicinity' of X_g0 within this distance, m."""
     selection: str = "min_force"
-    """Sec. 4.3 step (7): 'min_force' (smallest |F|, literal) or 'eq17' (nearest Eq. 17 point)."""
+    """Sec. 4.3 step (7): 'min_force' (smallest |F|, literal), 'eq17' (nearest Eq. 17 point)
+    or 'potential' (smallest U_att + sum U_rep of Eqs. 6 and 12)."""
     eq17_step: float = 0.025
     """l of Eq. (17) for ``selection = "eq17"``, m (about one step's end displacement)."""
     max_steps: int = 400
     """Budget of executed steps before a plan fails."""
     repeat_tolerance: float = 1e-6
     """Sec. 4.3 step (9): an end position within this distance of a passed one repeats it, m."""
+    goal_snap: bool = False
+    """Table 4's last row is X_g0 itself: when true, a lattice plan that reaches the goal
+    tolerance ends with one more step, to the nearest (L1 in joints 1-3) closed-form IK
+    solution of X_g0 whose motion is provably free (none free: no snap)."""
+    record_repeat: bool = False
+    """Table 4's rows 20-21 and 24-25 repeat: when true, the improved planner records a
+    detected repeat (Sec. 4.3 step 9) as a step where the arm stays, before the jump-out's
+    move."""
+    count_jumpouts: bool = True
+    """Sec. 5.2, 'the adjusted information covers the repeated information': when false,
+    s_sum, Delta-theta_sum and Delta-X_sum (Eqs. 18-21) leave out the jump-out moves and the
+    recorded repeats (the executed path keeps them)."""
     # Sec. 4.2.1, dynamic virtual target
     vt_point_step: float = 0.02
     """l of Eq. (17) for the point APF path that picks X_gg, m."""
@@ -73,6 +92,10 @@ class PlannerParams:
     """BQGA: rotation angle step towards the global best, rad."""
     bqga_mutation: float = 0.1
     """BQGA: probability of a qubit's mutation per generation."""
+    bqga_quantum: float = 0.0
+    """Sec. 5.2's jump-outs were lattice moves: when > 0, BQGA's (lambda_1, lambda_2,
+    lambda_3) are rounded to whole multiples of this before they are evaluated or tried
+    (a zero displacement is infeasible), rad; 0 leaves them continuous."""
     rrt_step: float = 0.05
     """Delta l of the workspace RRT, m."""
     rrt_iterations: int = 60
@@ -129,7 +152,13 @@ class PlannerParams:
         for name in positive:
             if getattr(self, name) <= 0:
                 raise ReproError(f"{where}: '{name}' must be positive, got {getattr(self, name)}")
-        for name in ("vt_threshold", "vt_range_min", "max_jumpouts", "bqga_mutation"):
+        for name in (
+            "vt_threshold",
+            "vt_range_min",
+            "max_jumpouts",
+            "bqga_mutation",
+            "bqga_quantum",
+        ):
             if getattr(self, name) < 0:
                 raise ReproError(f"{where}: '{name}' must be >= 0, got {getattr(self, name)}")
         if not 1e-4 <= self.step <= 0.5:
@@ -140,12 +169,25 @@ class PlannerParams:
             raise ReproError(f"{where}: 'vt_range_max' must be >= 'vt_range_min'")
         if self.bqga_mutation > 1:
             raise ReproError(f"{where}: 'bqga_mutation' is a probability, got {self.bqga_mutation}")
-        if self.selection not in SELECTIONS:
-            raise ReproError(
-                f"{where}: 'selection' must be one of {', '.join(SELECTIONS)}, "
-                f"got {self.selection!r}"
-            )
+        self._check_readings(where)
         return self
+
+    def _check_readings(self, where: str) -> None:
+        """The readings given by name and the ranges they need."""
+        for name, allowed in (("selection", SELECTIONS), ("rho0_from", RHO0_FROM)):
+            if getattr(self, name) not in allowed:
+                raise ReproError(
+                    f"{where}: '{name}' must be one of {', '.join(allowed)}, "
+                    f"got {getattr(self, name)!r}"
+                )
+        if self.rho0_from == "centre" and self.b <= 1:
+            raise ReproError(
+                f"{where}: 'rho0_from' = 'centre' needs 'b' > 1 (the zone must reach beyond "
+                f"the ball's surface), got b = {self.b}"
+            )
+        for name in ("goal_snap", "record_repeat", "count_jumpouts"):
+            if not isinstance(getattr(self, name), bool):
+                raise ReproError(f"{where}: '{name}' must be true or false")
 
     def as_dict(self) -> dict[str, Any]:
         """Every parameter by name, defaults included."""
