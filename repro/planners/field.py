@@ -9,7 +9,8 @@ run (batched for the 27 candidates, plain floats for one point), tested against 
   that is a copy of the repulsion's wording (Eq. 14) and is read as the target.
 * Repulsion, Eqs. (9)-(14): from the closest point X_ij of each ball's surface (Eq. 10),
   U_rep = eta (1/rho - 1/rho0)^2 / 2 and F_rep = eta (1/rho - 1/rho0) / rho^2 within the
-  influence distance rho0_i = b r_i (Sec. 4.2.2), measured from the surface, else 0.  The
+  influence distance rho0_i (Sec. 4.2.2: b r_i from the surface, or (b - 1) r_i when b r_i
+  is read from the centre), measured from the surface, else 0.  The
   direction is e_i (Eq. 9), from the centre through X, so inside a ball it points outwards.
 * Resultant, Eqs. (15)-(16): F is the vector sum and |F| its magnitude (Eq. 15 writes the
   scalar sum of the components, which is not a magnitude and can vanish for a large force).
@@ -84,9 +85,18 @@ def eq17_step(X: Array, F: Array, l: float) -> Array:
     return np.asarray(X) + l * np.where(mag > EPS, F / np.maximum(mag, EPS), 0.0)
 
 
-def influence_distances(radii: Array, b: float) -> Array:
-    """Sec. 4.2.2: rho0_i = b r_i, m."""
-    return b * np.asarray(radii, dtype=float)
+def influence_distances(radii: Array, b: float, rho0_from: str = "surface") -> Array:
+    """Sec. 4.2.2: the rho0_i of Eqs. (12)-(13), measured from the ball's surface, m.
+
+    ``rho0_from = "surface"``: rho0_i = b r_i beyond the surface.  ``"centre"``: the zone is
+    the points within b r_i of the centre, so beyond the surface it reaches (b - 1) r_i.
+    The one place where rho0_i is computed; every user calls it.
+    """
+    if rho0_from == "surface":
+        return b * np.asarray(radii, dtype=float)
+    if rho0_from == "centre":
+        return (b - 1.0) * np.asarray(radii, dtype=float)
+    raise ValueError(f"rho0_from must be 'surface' or 'centre', got {rho0_from!r}")
 
 
 def inside_influence(X: Array, centers: Array, radii: Array, rho0: Array) -> Array:
@@ -97,12 +107,12 @@ def inside_influence(X: Array, centers: Array, radii: Array, rho0: Array) -> Arr
 
 class Field:
     """The obstacles as the potential sees them: balls plus any invisible obstacle, with
-    their influence distances rho0_i = b r_i (Sec. 4.2.2)."""
+    their influence distances rho0_i (Sec. 4.2.2, :func:`influence_distances`)."""
 
     def __init__(self, balls: tuple[Ball, ...], params: PlannerParams, invisible: Ball | None):
         extra = (invisible,) if invisible is not None else ()
         self.centers, self.radii = ball_arrays(tuple(balls) + extra)
-        self.rho0 = influence_distances(self.radii, params.b)
+        self.rho0 = influence_distances(self.radii, params.b, params.rho0_from)
         self.inv_rho0 = 1.0 / self.rho0
         self.k_att = params.k_att
         self.eta = params.eta
@@ -144,12 +154,14 @@ class Field:
 def goal_warnings(balls: tuple[Ball, ...], goal: Array, params: PlannerParams) -> list[str]:
     """Sec. 4.2.2 check: a goal inside an influence zone is no longer the potential's minimum."""
     out = []
+    rho0s = influence_distances([b.radius for b in balls], params.b, params.rho0_from)
+    label = "b*r" if params.rho0_from == "surface" else "(b-1)*r"
     for i, b in enumerate(balls):
         gap = float(np.linalg.norm(goal - b.c)) - b.radius
-        rho0 = params.b * b.radius
+        rho0 = float(rho0s[i])
         if gap <= rho0:
             out.append(
                 f"goal lies inside the influence zone of ball {i} ({gap:.3f} m from its surface, "
-                f"rho0 = b*r = {rho0:.3f} m): the goal is not the potential's minimum there"
+                f"rho0 = {label} = {rho0:.3f} m): the goal is not the potential's minimum there"
             )
     return out
