@@ -1,4 +1,5 @@
-"""The resultant force of Eq. (16) and the point-APF path of Sec. 4.2.1, compiled.
+"""The resultant force of Eq. (16), the potential of Eqs. (6) and (12) and the point-APF
+path of Sec. 4.2.1, compiled.
 
 The field is ``centers`` (m, 3), ``radii`` (m,) and influence distances ``rho0`` (m,) with
 gains ``k_att`` and ``eta`` (:class:`repro.planners.field.Field`).  The operations run in
@@ -28,6 +29,22 @@ def force(x, y, z, gx, gy, gz, centers, radii, rho0, k_att, eta):
             fy += mag * dy
             fz += mag * dz
     return fx, fy, fz
+
+
+@njit(cache=True)
+def potential(x, y, z, gx, gy, gz, centers, radii, rho0, k_att, eta):
+    """U_att + sum_i U_rep of Eqs. (6) and (12) at one point towards (gx, gy, gz)
+    (reference: :func:`repro.planners.field.potential`)."""
+    ex, ey, ez = x - gx, y - gy, z - gz
+    u = 0.5 * k_att * (ex * ex + ey * ey + ez * ez)
+    for j in range(centers.shape[0]):
+        dx, dy, dz = x - centers[j, 0], y - centers[j, 1], z - centers[j, 2]
+        dist = math.sqrt(dx * dx + dy * dy + dz * dz)
+        rho = max(abs(dist - radii[j]), 1e-12)
+        if rho <= rho0[j]:
+            d = 1.0 / rho - 1.0 / rho0[j]
+            u += 0.5 * eta * d * d
+    return u
 
 
 @njit(cache=True)

@@ -9,10 +9,10 @@ import math
 import numpy as np
 from numba import njit
 
-from .field import force
+from .field import force, potential
 from .geometry import arms_hit, neighbour_points
 
-MIN_FORCE, EQ17 = 0, 1
+MIN_FORCE, EQ17, POTENTIAL = 0, 1, 2
 """The selection rules of Sec. 4.3 step (7), as kernel codes."""
 
 
@@ -31,9 +31,10 @@ def rank_neighbours(valid, pts, f_centers, f_radii, f_rho0, k_att, eta, Xg, x_no
     """The valid neighbours ranked by the selection rule of Sec. 4.3 step (7): indices in
     order of preference, given every neighbour's arm points (n, 4, 3).
 
-    Keys are |F|^2 at the candidate's end point (``MIN_FORCE``) or its squared distance to
-    the Eq. (17) point from ``x_now`` (``EQ17``), scaled by the power of ten below the
-    largest and rounded to ``digits`` decimals; ties go to the lower index.
+    Keys are |F|^2 at the candidate's end point (``MIN_FORCE``), its squared distance to
+    the Eq. (17) point from ``x_now`` (``EQ17``) or the potential U_att + sum U_rep at it
+    (``POTENTIAL``), scaled by the power of ten below the largest and rounded to ``digits``
+    decimals; ties go to the lower index.
     """
     idx = np.flatnonzero(valid)
     if len(idx) == 0:
@@ -54,6 +55,8 @@ def rank_neighbours(valid, pts, f_centers, f_radii, f_rho0, k_att, eta, Xg, x_no
         if rule == EQ17:
             dx, dy, dz = p[0] - tx, p[1] - ty, p[2] - tz
             key[j] = dx * dx + dy * dy + dz * dz
+        elif rule == POTENTIAL:
+            key[j] = potential(p[0], p[1], p[2], gx, gy, gz, f_centers, f_radii, f_rho0, k_att, eta)
         else:
             fx, fy, fz = force(p[0], p[1], p[2], gx, gy, gz, f_centers, f_radii, f_rho0, k_att, eta)
             key[j] = fx * fx + fy * fy + fz * fz

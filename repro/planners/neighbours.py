@@ -11,12 +11,12 @@ import numpy as np
 import numpy.typing as npt
 
 from ..kernels.geometry import arm_constants, neighbour_points, offset_trig
-from ..kernels.step import EQ17, MIN_FORCE, analytic_step, rank_neighbours, within
+from ..kernels.step import EQ17, MIN_FORCE, POTENTIAL, analytic_step, rank_neighbours, within
 from ..robot.kinematics import is_puma_structure
 from ..robot.model import PUMA560, Robot
 from ..world.analytic import AnalyticWorld
 from ..world.base import World
-from .field import Field
+from .field import Field, potential
 from .motion import Checker
 from .params import PlannerParams
 
@@ -26,6 +26,9 @@ OFFSETS = np.array(list(itertools.product((-1.0, 0.0, 1.0), repeat=3)))
 """Sec. 4.3 step (4): the 27 combinations of (theta_i - lambda, theta_i, theta_i + lambda),
 as multiples of lambda, shape (27, 3).  Index 13 is the current configuration."""
 CURRENT = 13
+
+RULES = {"min_force": MIN_FORCE, "eq17": EQ17, "potential": POTENTIAL}
+"""The selection rules of Sec. 4.3 step (7) by name, as kernel codes."""
 
 FORCE_DIGITS = 12
 """|F| is compared after rounding to this many significant digits, and ties go to the
@@ -39,12 +42,16 @@ def select(
 
     ``min_force``: smallest |F| at the candidate's end point (the literal step 7).
     ``eq17``: nearest to the point of Eq. (17), x_now + l F/|F| with F at the current end.
+    ``potential``: smallest U_att + sum U_rep (Eqs. 6, 12) at the candidate's end point.
     Keys are rounded to :data:`FORCE_DIGITS` significant digits and ties go to the lower
     index, so that last-bit differences cannot flip a choice.
     """
     if rule == "min_force":
         F = field_.forces(X, Xg)
         key = (F * F).sum(axis=1)
+    elif rule == "potential":
+        f = field_
+        key = potential(X, Xg, f.centers, f.radii, f.rho0, f.k_att, f.eta)
     else:
         f_now = field_.forces(x_now[None, :], Xg)[0]
         norm = math.sqrt(float(f_now @ f_now))
@@ -79,7 +86,7 @@ class NeighbourSearch:
         self.checker = Checker(world, robot)
         self._consts = arm_constants(robot)
         self._trig = offset_trig(self.offsets)
-        self._rule = EQ17 if params.selection == "eq17" else MIN_FORCE
+        self._rule = RULES[params.selection]
         self._pts = np.empty((len(OFFSETS), 4, 3))
         compiled = isinstance(world, AnalyticWorld) and type(world).in_collision is (
             AnalyticWorld.in_collision
