@@ -18,15 +18,22 @@ Array = npt.NDArray[np.float64]
 
 
 class Trace:
-    """The path as it is executed: joints (3 arm joints) and wrist-centre points."""
+    """The path as it is executed: joints (3 arm joints) and wrist-centre points, and which
+    moves were the jump-out's (``jumpout_moves``: the s of each move joints[s-1] ->
+    joints[s] added with ``jumpout=True``)."""
 
     def __init__(self, robot: Robot = PUMA560) -> None:
         self.robot = robot
         self.joints: list[Array] = []
         self.points: list[Array] = []
+        self.jumpout_moves: list[int] = []
         self._pts = np.empty((64, 3))
 
-    def add(self, q: Array, x: Array | None = None) -> None:
+    def add(self, q: Array, x: Array | None = None, jumpout: bool = False) -> None:
+        """Append joints q and their end point x (the reference kinematics when None);
+        ``jumpout`` marks the move to them as a jump-out move (Sec. 4.2.4)."""
+        if jumpout:
+            self.jumpout_moves.append(len(self.joints))
         x = wrist_centre(q, self.robot) if x is None else np.array(x, dtype=float)
         n = len(self.points)
         if n == len(self._pts):
@@ -48,8 +55,11 @@ class Trace:
 
 @dataclass
 class PlanResult:
-    """What a planner returns.  ``joints`` (s_sum + 1, 6) rad and ``end_points``
-    (s_sum + 1, 3) m start with the start configuration."""
+    """What a planner returns.  ``joints`` (n + 1, 6) rad and ``end_points`` (n + 1, 3) m
+    are the n executed moves' path from the start configuration; ``jumpout_moves`` are the
+    s of the moves joints[s-1] -> joints[s] made by the jump-out of Sec. 4.2.4 (its BQGA
+    moves and recorded repeats).  The metrics count every move (n = s_sum) unless
+    ``params.count_jumpouts`` is false, when they leave the jump-out moves out."""
 
     success: bool
     reason: str
@@ -67,21 +77,35 @@ class PlanResult:
     motion_checks: int = 0
     extra: dict[str, Any] = field(default_factory=dict)
     timing: dict[str, float] = field(default_factory=dict)
+    jumpout_moves: list[int] = field(default_factory=list)
+
+    def _counted(self) -> npt.NDArray[np.bool_] | None:
+        """Which moves the metrics count, or None for all of them."""
+        if self.params.count_jumpouts or not self.jumpout_moves:
+            return None
+        keep = np.ones(len(self.joints) - 1, dtype=bool)
+        keep[np.asarray(self.jumpout_moves, dtype=int) - 1] = False
+        return keep
 
     @property
     def s_sum(self) -> int:
-        """Steps executed (Sec. 5)."""
-        return len(self.joints) - 1
+        """Steps executed (Sec. 5), without the jump-out moves unless they count."""
+        keep = self._counted()
+        return len(self.joints) - 1 if keep is None else int(keep.sum())
 
     @property
     def dtheta_sum(self) -> float:
-        """Eqs. (18)-(19): summed absolute changes of joints 1-3, rad."""
-        return float(np.sum(np.abs(np.diff(self.joints[:, :3], axis=0))))
+        """Eqs. (18)-(19): summed absolute changes of joints 1-3 over the counted moves, rad."""
+        moves = np.abs(np.diff(self.joints[:, :3], axis=0))
+        keep = self._counted()
+        return float(np.sum(moves if keep is None else moves[keep]))
 
     @property
     def dx_sum(self) -> float:
-        """Eqs. (20)-(21): summed end-point displacements, m."""
-        return float(np.sum(np.linalg.norm(np.diff(self.end_points, axis=0), axis=1)))
+        """Eqs. (20)-(21): summed end-point displacements over the counted moves, m."""
+        moves = np.linalg.norm(np.diff(self.end_points, axis=0), axis=1)
+        keep = self._counted()
+        return float(np.sum(moves if keep is None else moves[keep]))
 
     def to_json(self) -> dict[str, Any]:
         """A JSON-ready dict; everything but ``timing`` is a function of the inputs."""
@@ -96,6 +120,7 @@ class PlanResult:
             "dtheta_sum": self.dtheta_sum,
             "dx_sum": self.dx_sum,
             "extreme_points": list(self.extreme_points),
+            "jumpout_moves": list(self.jumpout_moves),
             "link_radius": self.params.link_radius,
             "goal_tolerance": self.params.goal_tolerance,
             "final_distance": self.final_distance,
@@ -144,4 +169,5 @@ def finish(
         params=params,
         warnings=warnings,
         final_distance=float(np.linalg.norm(pts[-1] - goal)),
+        jumpout_moves=list(trace.jumpout_moves),
     )

@@ -53,8 +53,10 @@ class ScenarioData:
 
 @dataclass(frozen=True, eq=False)
 class Record:
-    """One finished plan.  ``joints`` (s_sum + 1, 6) rad and ``end_points`` (s_sum + 1, 3) m
-    start with the start configuration; ``None`` where a store left them out."""
+    """One finished plan.  ``joints`` (n + 1, 6) rad and ``end_points`` (n + 1, 3) m are the
+    n executed moves' path from the start configuration (n = s_sum unless the metrics leave
+    out the ``jumpout_moves``, ``params.count_jumpouts`` false); ``None`` where a store left
+    them out."""
 
     success: bool
     reason: str
@@ -77,6 +79,7 @@ class Record:
     end_points: Array | None
     extra: dict[str, Any] = field(default_factory=dict)
     timing: dict[str, float] = field(default_factory=dict)
+    jumpout_moves: tuple[int, ...] = ()
     scenario_data: ScenarioData | None = None
     task_id: str = ""
     tags: dict[str, Any] = field(default_factory=dict)
@@ -147,7 +150,7 @@ class Record:
                 v = None if v is None else ScenarioData.from_json(v)
             elif f.name in ("joints", "end_points"):
                 v = None if v is None else np.asarray(v, dtype=float)
-            elif f.name in ("extreme_points", "warnings"):
+            elif f.name in ("extreme_points", "warnings", "jumpout_moves"):
                 v = tuple(v)
             kw[f.name] = v
         return cls(**kw)
