@@ -18,7 +18,10 @@ The rooms of this package, one per mechanism: :mod:`.virtual_target` (Sec. 4.2.1
 joints (executed as one step, its motion validated) followed by a workspace RRT from the new
 end point whose chosen node X_ggg directs the next action only.  ``extreme_points`` lists
 the step number at which each repeat was detected (the BQGA move, when one is found, is that
-step; when no feasible move exists only the RRT's direction is used).
+step; when no feasible move exists only the RRT's direction is used).  With
+``record_repeat`` the repeat itself is recorded first, as a step where the arm stays (Table
+4's rows 20-21 and 24-25), and that is the step ``extreme_points`` names; the BQGA move is
+the step after it.  The BQGA moves and recorded repeats are the result's ``jumpout_moves``.
 """
 
 from __future__ import annotations
@@ -78,10 +81,12 @@ def _walk(st: Setup) -> tuple[bool, str, list[int]]:
             if len(extreme) >= params.max_jumpouts:
                 return False, f"jump-out budget of {params.max_jumpouts} spent", extreme
             extreme.append(trace.steps + 1)
+            if params.record_repeat:  # the repeat as a step where the arm stays (Table 4)
+                trace.add(T, x, jumpout=True)
             jump = jump_out(st, T, Xg, x)
             if jump.q is not None:
                 T = jump.q
-                trace.add(T)
+                trace.add(T, jumpout=True)
             x_ggg = jump.target
             continue
         T = q_next
