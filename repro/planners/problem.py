@@ -3,7 +3,8 @@
 :class:`Problem` is what a planner is asked: the start configuration, the wrist-centre goal
 X_g0 and a name for the record.  :func:`setup` builds the pieces the improved planner and
 the baseline share: the field, the neighbour search, the trace holding the start and the
-goal warnings of Sec. 4.2.2.
+goal warnings of Sec. 4.2.2.  :func:`plan_on_lattice` runs such a planner's walk and, with
+``goal_snap``, ends a successful plan on the goal itself (:func:`snap_to_goal`).
 """
 
 from __future__ import annotations
@@ -15,6 +16,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from ..robot.ik import solutions
 from ..robot.model import Robot
 from ..world.base import World
 from ..world.obstacles import Ball, ball_arrays
@@ -102,6 +104,7 @@ def plan_on_lattice(
     t0 = time.perf_counter()
     st = setup(world, problem, params, seed, robot, invisible)
     success, reason, extreme = walk(st)
+    snap = snap_to_goal(st) if params.goal_snap and success else None
     result = finish(
         st.trace,
         success,
@@ -119,4 +122,27 @@ def plan_on_lattice(
     counts = st.search.checker.counts()
     result.checks, result.motion_checks = counts["checks"], counts["motion_checks"]
     result.extra["motion_unproven"] = counts["motion_unproven"]
+    if params.goal_snap:
+        result.extra["goal_snap"] = "not reached" if snap is None else snap
     return result
+
+
+SNAPPED = "snapped"
+"""``extra["goal_snap"]`` when the plan ended on X_g0 itself."""
+
+
+def snap_to_goal(st: Setup) -> str:
+    """Table 4's last row, the goal X_g0 itself: from the arm joints T where the walk
+    reached the goal tolerance, one more step to the closed-form IK solution of X_g0
+    (:func:`repro.robot.ik.solutions`) nearest T in L1 joint distance among those whose
+    motion from T is provably free.  Returns what happened, for ``extra["goal_snap"]``."""
+    T = st.trace.joints[-1]
+    sols = solutions(st.goal, st.robot)
+    if len(sols) == 0:
+        return "no IK solution"
+    order = np.argsort(np.abs(sols - T).sum(axis=1), kind="stable")
+    for i in order:
+        if st.search.checker.free(T, sols[i]):
+            st.trace.add(sols[i])
+            return SNAPPED
+    return "no free IK motion"
