@@ -6,8 +6,9 @@ extreme point (a local minimum of the field).  The jump-out then
 1. moves the arm by BQGA's small displacement (:mod:`.bqga`): the best
    (lambda_1, lambda_2, lambda_3) in a box of +-``bqga_box`` about the current joints whose
    configuration is within the limits and out of collision, minimising |F| at its end point,
-   executed as one step whose motion is validated; when no such move is found, the arm
-   stays;
+   executed as one step whose motion is validated (when no such move is found, the arm
+   stays); with ``bqga_quantum`` > 0 the displacements are rounded to whole multiples of
+   it (the lattice moves of Sec. 5.2's two jump-outs) before they are evaluated or tried;
 2. grows a workspace RRT (:mod:`.rrt`) from the (new) end point, whose chosen node X_ggg
    directs the next action only (sg = 1 in the flow chart of Fig. 1).
 """
@@ -74,12 +75,17 @@ def bqga_move(
     hi = np.minimum(T + params.bqga_box, search.upper) - T
 
     f = field_
+    quantum = params.bqga_quantum
 
     def fitness(lam: Array) -> Array:
         """|F| at the end of each displaced configuration (inf where it leaves the limits
         or collides); compiled limits, kinematics and forces, the world's verdicts."""
         fit = np.full(len(lam), np.inf)
+        if quantum > 0:
+            lam = quantised(lam, quantum)
         ok, pts = bqga_points(T, lam, search.lower, search.upper, consts, 1e-12)
+        if quantum > 0:
+            ok &= np.any(lam != 0.0, axis=1)  # a zero displacement does not jump out
         if not ok.any():
             return fit
         idx = np.flatnonzero(ok)
@@ -99,9 +105,35 @@ def bqga_move(
         params.bqga_mutation,
         rng,
     )
+    if quantum > 0:
+        return _lattice_move(search, T, res.solutions, res.fitness, quantum)
     for lam, fit in zip(res.solutions[:BQGA_MOTION_TRIES], res.fitness, strict=False):
         if not np.isfinite(fit):
             break
+        q = T + lam
+        if search.checker.free(T, q):
+            return q
+    return None
+
+
+def quantised(lam: Array, quantum: float) -> Array:
+    """BQGA's displacements (n, 3) rounded to whole multiples of ``quantum``, rad."""
+    return np.round(lam / quantum) * quantum + 0.0  # + 0.0: no negative zeros
+
+
+def _lattice_move(
+    search: NeighbourSearch, T: Array, solutions: Array, fitness: Array, quantum: float
+) -> Array | None:
+    """The first of BQGA's best solutions, rounded to multiples of ``quantum``, whose motion
+    from T is free; the rounded solutions repeat, so each is tried once."""
+    tried: set[bytes] = set()
+    for lam, fit in zip(quantised(solutions, quantum), fitness, strict=True):
+        if not np.isfinite(fit) or len(tried) >= BQGA_MOTION_TRIES:
+            break
+        key = lam.tobytes()
+        if key in tried:
+            continue
+        tried.add(key)
         q = T + lam
         if search.checker.free(T, q):
             return q
