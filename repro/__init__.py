@@ -23,6 +23,7 @@ Paper index:
     Sec. 3.2           repro.world.collision:arm_hits_balls
     Eqs. 3-5           repro.world.collision:segment_hits_ball
     Table 2            repro.world.collision:segment_hits_ball
+    Eqs. 6, 12         repro.planners.field:potential
     Eqs. 6-8           repro.planners.field:attraction
     Eqs. 9-14          repro.planners.field:repulsion
     Eqs. 15-16         repro.planners.field:resultant
@@ -44,6 +45,7 @@ Paper index:
     Sec. 5.1           repro.scenarios.builtin:paper-5.1.toml
     Sec. 5.2           repro.scenarios.builtin:paper-5.2.toml
     Table 4            repro.paper.tables:table4_markdown
+    Table 4, last row  repro.planners.problem:snap_to_goal
     Tables 5-7         repro.paper.tables:comparison_markdown
     Tables 5-7, data   repro.scenarios.generator:write_set
     Sec. 5.3           repro.planners.baseline:plan_baseline
