@@ -9,7 +9,7 @@ FIGS    := fig02 fig03 fig04 fig05 fig06 fig07 fig08 fig09 fig10 fig11 fig12 fig
 TABS    := table4 table5 table6 table7
 
 .DEFAULT_GOAL := help
-.PHONY: help install test lint reproduce figures tables report urdf bench benchmark benchmark-full sweep clean $(FIGS) $(TABS)
+.PHONY: help install test lint reproduce figures tables report calibrate urdf bench benchmark benchmark-full sweep clean $(FIGS) $(TABS)
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z0-9_-]+:.*## ' $(MAKEFILE_LIST) | \
@@ -75,6 +75,9 @@ table6: $(STAMP) ## Table 6: two obstacles
 	$(REPRO) tables $@
 table7: $(STAMP) ## Table 7: three or more obstacles
 	$(REPRO) tables $@
+
+calibrate: $(STAMP) ## fit the paper's open choices to its published runs (720 readings, about 1 min): figures/calibration.md, .csv
+	$(REPRO) calibrate
 
 urdf: $(STAMP) ## regenerate urdf/puma560.urdf from the DH table
 	$(REPRO) urdf

@@ -14,6 +14,7 @@ GROUPS = {
     "figures": FIGURES,
     "tables": TABLE_TARGETS,
     "report": ("report",),
+    "calibrate": ("calibration",),
     "reproduce": tuple(TARGETS),
 }
 """The targets each command builds when none are named."""
@@ -21,6 +22,8 @@ HELP = {
     "figures": "regenerate Figures 2-14 (figures/figNN.png and .pdf)",
     "tables": "regenerate Tables 4-7 (figures/tableN.md and .csv)",
     "report": "regenerate REPORT.md (the paper's numbers beside ours)",
+    "calibrate": "search the readings of the paper's open choices against its published "
+    "runs (figures/calibration.md and .csv)",
     "reproduce": "all figures, tables, animations, the sweep and REPORT.md",
 }
 

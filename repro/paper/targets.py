@@ -27,6 +27,7 @@ from ..runs.task import Task
 from ..scenarios.families import TABLE_FAMILY
 from ..studies.sensitivity import write_heatmap, write_sweep_markdown
 from ..viz.animate import animate
+from .calibrate import Calibration, calibrate, fit_tasks, readings
 from .config import (
     EQ17_SEEDS,
     FAMILY_NAMES,
@@ -41,6 +42,7 @@ from .config import (
 )
 from .figures import METRICS, fig_arm, fig_bars, fig_bullet, fig_joints
 from .report import write_report
+from .report.identifiability import calibration_csv, calibration_lines
 from .tables import comparison_csv, comparison_markdown, table4_csv, table4_markdown, write_table
 
 Draw = Callable[[PaperConfig, list[Record]], list[Path]]
@@ -148,12 +150,32 @@ def draw_sweep(c: PaperConfig, records: list[Record]) -> list[Path]:
     return figs + [md]
 
 
+def calibration_runs(c: PaperConfig) -> list[Task]:
+    """The calibration's fit: Sec. 5.1 and 5.2 under every reading (:mod:`.calibrate`)."""
+    return fit_tasks(readings())
+
+
+def run_calibration(c: PaperConfig, fit_records: list[Record]) -> Calibration:
+    """Rank the readings and plan their held-out runs on the tables' scenarios (cached)."""
+    files = [s for t in TABLES for s in c.table_scenarios(t)]
+    return calibrate(fit_records, files, ResultDir(c.results), c.workers, c.progress)
+
+
+def draw_calibration(c: PaperConfig, records: list[Record]) -> list[Path]:
+    cal = run_calibration(c, records)
+    md, csv = c.figures / "calibration.md", c.figures / "calibration.csv"
+    head = "# Calibration: the paper's open choices against its published runs\n\n"
+    write_text_atomic(md, head + "\n".join(calibration_lines(cal)) + "\n")
+    write_text_atomic(csv, calibration_csv(cal))
+    return [md, csv]
+
+
 def report_runs(c: PaperConfig) -> list[Task]:
     """Every plan the report needs: both paper scenarios and all table scenarios, both
     planners, every seed, with both selection rules; both planners on the table scenarios
     of the other scenario families; RRT-Connect with and without simplification on the
     paper's and the tables' scenarios (when OMPL is installed); then the sensitivity
-    sweep."""
+    sweep; then the calibration's fit."""
     tasks = []
     for scenario in PAPER_SCENARIOS:
         for p in PAPER_PLANNERS:
@@ -171,7 +193,7 @@ def report_runs(c: PaperConfig) -> list[Task]:
     if importlib.util.find_spec("ompl") is not None:  # the comparison with RRT-Connect
         for scenario in [*PAPER_SCENARIOS, *(s for t in TABLES for s in c.table_scenarios(t))]:
             tasks += [c.task(scenario, p, s) for p in OMPL_COMPARED for s in SEEDS]
-    return tasks + c.sweep_tasks()
+    return tasks + c.sweep_tasks() + calibration_runs(c)
 
 
 def _targets() -> Iterator[Target]:
@@ -201,6 +223,12 @@ def _targets() -> Iterator[Target]:
         "the arm moving along the 5.1 and 5.2 paths (GIF)",
     )
     yield Target("sweep", PaperConfig.sweep_tasks, draw_sweep, "success against b and link radius")
+    yield Target(
+        "calibration",
+        calibration_runs,
+        draw_calibration,
+        "the paper's open choices fitted to its published runs (figures/calibration.md)",
+    )
     yield Target("report", report_runs, write_report, "REPORT.md, the paper's numbers beside ours")
 
 

@@ -106,7 +106,7 @@ def common_problems(
         problems.append("start clearance below margin")
     if q_goal is not None and float(world.clearance(q_goal)) < s.margin:
         problems.append("goal configuration clearance below margin")
-    rho0 = influence_distances(np.array([b.radius for b in balls]), params.b)
+    rho0 = influence_distances([b.radius for b in balls], params.b, params.rho0_from)
     for i, b in enumerate(balls):
         c = b.c
         if np.linalg.norm(goal - c) - b.radius <= rho0[i] + s.margin:
@@ -126,6 +126,7 @@ def head_on_problems(
     problems = common_problems(scenario, q_goal, s, params)
     x0 = wrist_centre(np.asarray(scenario.start)[:3])
     goal = np.asarray(scenario.goal)
+    rho0 = influence_distances([b.radius for b in scenario.balls], params.b, params.rho0_from)
     for i, b in enumerate(scenario.balls):
         c = b.c
         # between start and goal: the projection on the start-goal line lies inside it
@@ -134,7 +135,7 @@ def head_on_problems(
             problems.append(f"ball {i} is not between start and goal")
         # it matters: the straight start-goal line crosses its influence zone
         line = float(segment_ball_distance(x0, goal, c[None])[0])
-        if line - b.radius > params.b * b.radius:
+        if line - b.radius > rho0[i]:
             problems.append(f"ball {i} is too far from the straight start-goal line to matter")
     return problems
 

@@ -64,7 +64,7 @@ def features(scenario: Scenario, params: PlannerParams | None = None) -> Feature
         radius.append(float(b.radius))
         ratio.append(dist / b.radius)
         along.append(t)
-        rho0 = float(influence_distances(np.array([b.radius]), p.b)[0])
+        rho0 = float(influence_distances([b.radius], p.b, p.rho0_from)[0])
         gaps.append(float(np.linalg.norm(goal - c)) - b.radius - rho0)
     return Features(
         scenario.name,

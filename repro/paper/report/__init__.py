@@ -27,6 +27,7 @@ from ..config import (
 from ..tables import comparison_markdown
 from .comparison import comparison_section
 from .families import families_section
+from .identifiability import identifiability_section
 from .sections import (
     TOLERANCE,
     b_goal_inside,
@@ -51,7 +52,13 @@ def sweep_size(c: PaperConfig) -> int:
 
 
 def write_report(c: PaperConfig, records: list[Record]) -> list[Path]:
-    """Write REPORT.md from the report target's records; returns its path."""
+    """Write REPORT.md from the report target's records; returns its path.  (The
+    calibration's held-out plans are run, or read from the cache, by
+    :func:`repro.paper.targets.run_calibration`.)"""
+    from ..targets import calibration_runs, run_calibration
+
+    n_fit = len(calibration_runs(c))
+    records, fit = records[:-n_fit], records[-n_fit:]
     n_sweep = sweep_size(c)
     results, sweep = records[:-n_sweep], records[-n_sweep:]
     r51 = group(results, scenario="paper-5.1")
@@ -67,6 +74,7 @@ def write_report(c: PaperConfig, records: list[Record]) -> list[Path]:
     L += families_section(c, results)
     L += comparison_section(results)
     L += sweep_section(c, sweep)
+    L += identifiability_section(run_calibration(c, fit))
     L += _closing(r51, imp52)
     path = Path(c.report)
     write_text_atomic(path, "\n".join(L) + "\n")

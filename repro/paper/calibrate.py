@@ -1,0 +1,222 @@
+"""``repro calibrate``: which readings of the paper's open choices fit what it publishes?
+
+The paper leaves open how step (7) ranks the candidates, from where rho0 = b r is
+measured, the virtual target's settings, the goal tolerance, whether the path ends on the
+goal, how jump-out steps are recorded and counted, and whether BQGA's move is continuous.
+Each is a named planner parameter (:mod:`repro.planners.params`); :data:`GRID` is the full
+factorial of the values searched (720 readings).  Every reading plans Sec. 5.1 and 5.2 with
+the improved planner at :data:`SEEDS` (analytic backend: its verdicts are PyBullet's, tested).
+
+Fit (what the ranking uses), on 5.1 and Table 4:
+    ``t4_cm``: the RMS distance, cm, between our wrist centre and Table 4's known rows
+    (1-3, 19-26, 64, 65; row 66 is the goal with a typo in x, left out) at the same row
+    number of our executed 5.2 path (its last point past its end);
+    ``e51``: the mean |relative error| of 5.1's s_sum, Delta-theta_sum, Delta-X_sum, %
+    (100 % each for a failed plan);
+    ``loss`` = (t4_cm + e51) / 2, the median over seeds.
+Held out (reported, never used to rank), for the best :data:`TOP` readings and the defaults:
+    ``e52``: the same error for 5.2's sums; the jump-out steps against 21 and 24;
+    the lattice structure of Tables 5-7: the share of successful runs of both planners on
+    the tables' scenarios (seed 0) whose Delta-theta_sum is a whole multiple of lambda,
+    among runs without and with extreme points, against the paper's 18/19 and 10/11.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..planners.params import PlannerParams
+from ..planners.registry import PAPER_PLANNERS
+from ..runs.record import Record
+from ..runs.task import Task
+from . import data as paper
+
+LAMBDA = PlannerParams().step
+GRID: dict[str, list[tuple[str, dict[str, Any]]]] = {
+    "selection": [
+        ("min_force", {}),
+        ("eq17", {"selection": "eq17"}),
+        ("potential", {"selection": "potential"}),
+    ],
+    "influence zone": [
+        ("b=1 from surface", {}),
+        ("b=0.5 from surface", {"b": 0.5}),
+        ("b=2 from surface", {"b": 2.0}),
+        ("b=2 from centre", {"b": 2.0, "rho0_from": "centre"}),
+        ("b=3 from centre", {"b": 3.0, "rho0_from": "centre"}),
+    ],
+    "virtual target": [
+        ("dynamic", {}),
+        ("off (the goal)", {"vt_threshold": 10.0, "vt_max_points": 1000}),
+    ],
+    "BQGA move": [("continuous", {}), ("on the lattice", {"bqga_quantum": LAMBDA})],
+    "goal tolerance": [("0.03 m", {}), ("0.02 m", {"goal_tolerance": 0.02})],
+    "goal snap": [("no", {}), ("yes", {"goal_snap": True})],
+    "jump-out steps": [
+        ("move counted", {}),
+        ("repeat and move counted", {"record_repeat": True}),
+        ("repeat and move not counted", {"record_repeat": True, "count_jumpouts": False}),
+    ],
+}
+"""Each open choice with the values searched: (label, planner-parameter overrides)."""
+SEEDS = (0, 1, 2)
+TOP = 10
+BACKEND = "analytic"
+T4_ROWS = [(k, xyz) for k, xyz in paper.TABLE4 if k != 66]
+LATTICE_PAPER = {"no": (18, 19), "yes": (10, 11)}
+"""Successful runs of Tables 5-7 (both methods) with Delta-theta_sum a whole multiple of
+lambda, (whole, all), among runs without and with extreme points (from repro.paper.data)."""
+
+
+@dataclass(frozen=True)
+class Reading:
+    """One combination of the open choices: a label per choice and the overrides."""
+
+    labels: tuple[str, ...]
+    overrides: tuple[tuple[str, Any], ...]
+
+    @property
+    def text(self) -> str:
+        """The choices that differ from the defaults, or "defaults"."""
+        parts = [
+            f"{name}: {label}"
+            for name, label in zip(GRID, self.labels, strict=True)
+            if label != GRID[name][0][0]
+        ]
+        return "; ".join(parts) or "defaults"
+
+
+def readings() -> list[Reading]:
+    """The full factorial of :data:`GRID`, the defaults first."""
+    out = []
+    for combo in itertools.product(*GRID.values()):
+        over: dict[str, Any] = {}
+        for _, o in combo:
+            over.update(o)
+        out.append(Reading(tuple(lab for lab, _ in combo), tuple(sorted(over.items()))))
+    return out
+
+
+def fit_tasks(rs: list[Reading]) -> list[Task]:
+    """Sec. 5.1 and 5.2 for every reading and seed."""
+    return [
+        Task.make(sc, "improved", s, BACKEND, dict(r.overrides))
+        for r in rs
+        for sc in ("paper-5.1", "paper-5.2")
+        for s in SEEDS
+    ]
+
+
+def sums_error(rec: Record, ref: dict) -> float:
+    """Mean |relative error| of the three sums against ``ref``, % (300/3 when failed)."""
+    if not rec.success:
+        return 100.0
+    keys = ("s_sum", "dtheta_sum", "dx_sum")
+    return 100.0 * float(np.mean([abs(getattr(rec, k) / ref[k] - 1) for k in keys]))
+
+
+def row_residuals(rec: Record) -> np.ndarray:
+    """Distance, m, from each known Table 4 row to our point with the same row number."""
+    pts = np.asarray(rec.end_points)
+    return np.array([np.linalg.norm(pts[min(k, len(pts) - 1)] - xyz) for k, xyz in T4_ROWS])
+
+
+@dataclass(frozen=True)
+class Fit:
+    """A reading's fit (medians over seeds) and its seed-0 records."""
+
+    reading: Reading
+    t4_cm: float
+    e51: float
+    loss: float
+    r51: tuple[Record, ...]
+    r52: tuple[Record, ...]
+
+    @property
+    def e52(self) -> float:
+        """Held out: the median error of 5.2's sums over seeds, %."""
+        return float(np.median([sums_error(x, paper.SEC52) for x in self.r52]))
+
+    @property
+    def jumpouts(self) -> int:
+        """Held out: seeds whose jump-outs are exactly the paper's (steps 21 and 24)."""
+        return sum(list(x.extreme_points) == paper.SEC52["extreme_points"] for x in self.r52)
+
+
+def fits(rs: list[Reading], records: list[Record]) -> list[Fit]:
+    """Every reading's fit, best first (ties keep the grid's order)."""
+    n = len(SEEDS)
+    out = []
+    for i, r in enumerate(rs):
+        recs = records[2 * n * i : 2 * n * (i + 1)]
+        r51, r52 = recs[:n], recs[n:]
+        t4 = [100.0 * math.sqrt(float(np.mean(row_residuals(x) ** 2))) for x in r52]
+        e51 = [sums_error(x, paper.SEC51) for x in r51]
+        loss = [(a + b) / 2 for a, b in zip(t4, e51, strict=True)]
+        med = [float(np.median(v)) for v in (t4, e51, loss)]
+        out.append(Fit(r, *med, tuple(r51), tuple(r52)))
+    order = sorted(range(len(out)), key=lambda j: (round(out[j].loss, 9), j))
+    return [out[j] for j in order]
+
+
+def lattice_tasks(reading: Reading, table_files: list[str]) -> list[Task]:
+    """Both planners on the tables' scenarios at seed 0 under ``reading``."""
+    over = dict(reading.overrides)
+    return [Task.make(f, p, 0, BACKEND, over) for f in table_files for p in PAPER_PLANNERS]
+
+
+def lattice_share(records: list[Record]) -> dict[str, tuple[int, int]]:
+    """(whole multiples of lambda, successful runs) without and with extreme points."""
+    out = {"no": [0, 0], "yes": [0, 0]}
+    for r in records:
+        if not r.success:
+            continue
+        q = r.dtheta_sum / r.params.step
+        key = "yes" if r.extreme_points else "no"
+        out[key][1] += 1
+        out[key][0] += abs(q - round(q)) < 1e-3
+    return {k: (a, b) for k, (a, b) in out.items()}
+
+
+@dataclass(frozen=True)
+class Calibration:
+    """The search's outcome: every reading's fit (best first), and for the best
+    :data:`TOP` and the defaults their held-out lattice shares."""
+
+    fits: list[Fit]
+    lattice: dict[Reading, dict[str, tuple[int, int]]]
+
+    @property
+    def defaults(self) -> Fit:
+        return next(f for f in self.fits if not f.reading.overrides)
+
+    @property
+    def shown(self) -> list[Fit]:
+        """The best :data:`TOP` readings, then the defaults if they are not among them."""
+        top = self.fits[:TOP]
+        return top if self.defaults in top else [*top, self.defaults]
+
+
+def calibrate(
+    fit_records: list[Record], table_files: list[str], store, workers: int | None, progress: bool
+) -> Calibration:
+    """Rank every reading by its fit (``fit_records``: the records of :func:`fit_tasks`
+    for :func:`readings`, in order), then plan the held-out tables for the shown ones
+    (cached in ``store``)."""
+    from ..runs.execute import execute
+
+    ranked = fits(readings(), fit_records)
+    shown = ranked[:TOP] + [f for f in ranked[TOP:] if not f.reading.overrides]
+    tasks = [lattice_tasks(f.reading, table_files) for f in shown]
+    flat = [t for ts in tasks for t in ts]
+    held = execute(flat, store, workers, progress=progress, desc="calibrate: held out")
+    lattice, i = {}, 0
+    for f, ts in zip(shown, tasks, strict=True):
+        lattice[f.reading] = lattice_share(held[i : i + len(ts)])
+        i += len(ts)
+    return Calibration(ranked, lattice)
