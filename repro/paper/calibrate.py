@@ -32,6 +32,7 @@ import numpy as np
 
 from ..planners.params import PlannerParams
 from ..planners.registry import PAPER_PLANNERS
+from ..runs.execute import execute
 from ..runs.record import Record
 from ..runs.task import Task
 from . import data as paper
@@ -197,9 +198,30 @@ class Calibration:
 
     @property
     def shown(self) -> list[Fit]:
-        """The best :data:`TOP` readings, then the defaults if they are not among them."""
-        top = self.fits[:TOP]
-        return top if self.defaults in top else [*top, self.defaults]
+        """The best :data:`TOP` distinct fits, then the defaults if not among them."""
+        return shown_fits(self.fits)
+
+    def ties(self, fit: Fit) -> int:
+        """How many readings share ``fit``'s scores (choices that do not act on 5.1, 5.2)."""
+        return sum(_key(f) == _key(fit) for f in self.fits)
+
+
+def _key(f: Fit) -> tuple[float, float]:
+    return (round(f.t4_cm, 6), round(f.e51, 6))
+
+
+def shown_fits(ranked: list[Fit]) -> list[Fit]:
+    """The first reading of each of the :data:`TOP` best distinct scores (readings that
+    differ only in choices that do not act on 5.1 and 5.2 tie), then the defaults."""
+    out, seen = [], set()
+    for f in ranked:
+        if len(out) == TOP:
+            break
+        if _key(f) not in seen:
+            seen.add(_key(f))
+            out.append(f)
+    defaults = next(f for f in ranked if not f.reading.overrides)
+    return out if defaults in out else [*out, defaults]
 
 
 def calibrate(
@@ -208,10 +230,8 @@ def calibrate(
     """Rank every reading by its fit (``fit_records``: the records of :func:`fit_tasks`
     for :func:`readings`, in order), then plan the held-out tables for the shown ones
     (cached in ``store``)."""
-    from ..runs.execute import execute
-
     ranked = fits(readings(), fit_records)
-    shown = ranked[:TOP] + [f for f in ranked[TOP:] if not f.reading.overrides]
+    shown = shown_fits(ranked)
     tasks = [lattice_tasks(f.reading, table_files) for f in shown]
     flat = [t for ts in tasks for t in ts]
     held = execute(flat, store, workers, progress=progress, desc="calibrate: held out")

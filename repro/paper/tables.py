@@ -86,8 +86,9 @@ def comparison_csv(pairs: Sequence[tuple[Result, Result]]) -> str:
 
 def table4_rows(result: Result, head: int = 3, around: int = 2, tail: int = 3) -> list[int | None]:
     """Steps to show: the first ``head``, ``around`` either side of each jump-out, the last
-    ``tail``; ``None`` marks an elision ("...")."""
-    n = result.s_sum
+    ``tail``; ``None`` marks an elision ("...").  Steps are rows of the executed path
+    (which keeps the jump-out moves that ``count_jumpouts = false`` leaves out of s_sum)."""
+    n = len(result.end_points) - 1
     keep = set(range(1, min(head, n) + 1)) | set(range(max(1, n - tail + 1), n + 1))
     for e in result.extreme_points:
         keep |= {s for s in range(e - around, e + around + 1) if 1 <= s <= n}

@@ -170,6 +170,11 @@ def draw_calibration(c: PaperConfig, records: list[Record]) -> list[Path]:
     return [md, csv]
 
 
+def draw_report(c: PaperConfig, records: list[Record]) -> list[Path]:
+    n_fit = len(calibration_runs(c))
+    return write_report(c, records[:-n_fit], run_calibration(c, records[-n_fit:]))
+
+
 def report_runs(c: PaperConfig) -> list[Task]:
     """Every plan the report needs: both paper scenarios and all table scenarios, both
     planners, every seed, with both selection rules; both planners on the table scenarios
@@ -229,7 +234,7 @@ def _targets() -> Iterator[Target]:
         draw_calibration,
         "the paper's open choices fitted to its published runs (figures/calibration.md)",
     )
-    yield Target("report", report_runs, write_report, "REPORT.md, the paper's numbers beside ours")
+    yield Target("report", report_runs, draw_report, "REPORT.md, the paper's numbers beside ours")
 
 
 TARGETS: dict[str, Target] = {t.name: t for t in _targets()}

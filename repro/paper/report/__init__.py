@@ -14,6 +14,7 @@ from ...planners.registry import PAPER_PLANNERS
 from ...runs.record import Record
 from ...scenarios.load import load_scenario
 from .. import data as paper
+from ..calibrate import Calibration
 from ..config import (
     EQ17_SEEDS,
     SWEEP_GRID,
@@ -51,14 +52,9 @@ def sweep_size(c: PaperConfig) -> int:
     return cells * sum(len(c.table_scenarios(t)) for t in TABLES) * len(SWEEP_SEEDS)
 
 
-def write_report(c: PaperConfig, records: list[Record]) -> list[Path]:
-    """Write REPORT.md from the report target's records; returns its path.  (The
-    calibration's held-out plans are run, or read from the cache, by
-    :func:`repro.paper.targets.run_calibration`.)"""
-    from ..targets import calibration_runs, run_calibration
-
-    n_fit = len(calibration_runs(c))
-    records, fit = records[:-n_fit], records[-n_fit:]
+def write_report(c: PaperConfig, records: list[Record], cal: Calibration) -> list[Path]:
+    """Write REPORT.md from the report target's records (without the calibration's) and
+    the calibration's outcome; returns its path."""
     n_sweep = sweep_size(c)
     results, sweep = records[:-n_sweep], records[-n_sweep:]
     r51 = group(results, scenario="paper-5.1")
@@ -74,7 +70,7 @@ def write_report(c: PaperConfig, records: list[Record]) -> list[Path]:
     L += families_section(c, results)
     L += comparison_section(results)
     L += sweep_section(c, sweep)
-    L += identifiability_section(run_calibration(c, fit))
+    L += identifiability_section(cal)
     L += _closing(r51, imp52)
     path = Path(c.report)
     write_text_atomic(path, "\n".join(L) + "\n")

@@ -32,18 +32,18 @@ def ranking_table(cal: Calibration) -> list[str]:
     """The best readings and the defaults: fit, held-out targets."""
     n = len(SEEDS)
     L = [
-        "| rank | reading (what differs from the defaults) | Table 4 RMS, cm | 5.1 sums, % "
+        "| rank | reading (what differs from the defaults) | tied | Table 4 RMS, cm | 5.1 sums, % "
         "| fit loss | held out: 5.2 sums, % | jump-outs at 21, 24 | Δθ on the lattice, "
         "no extreme point | Δθ on the lattice, extreme points |",
-        "|---|---|---|---|---|---|---|---|---|",
-        f"| paper | – | 0 | 0 | 0 | 0 | {n}/{n} | {_share(LATTICE_PAPER['no'])} | "
+        "|---|---|---|---|---|---|---|---|---|---|",
+        f"| paper | – | – | 0 | 0 | 0 | 0 | {n}/{n} | {_share(LATTICE_PAPER['no'])} | "
         f"{_share(LATTICE_PAPER['yes'])} |",
     ]
     for f in cal.shown:
         rank = cal.fits.index(f) + 1
         lat = cal.lattice[f.reading]
         L.append(
-            f"| {rank} | {f.reading.text} | {f.t4_cm:.2f} | {f.e51:.1f} | {f.loss:.2f} | "
+            f"| {rank} | {f.reading.text} | {cal.ties(f)} | {f.t4_cm:.2f} | {f.e51:.1f} | {f.loss:.2f} | "
             f"{f.e52:.1f} | {f.jumpouts}/{n} | {_share(lat['no'])} | {_share(lat['yes'])} |"
         )
     return L
@@ -122,8 +122,10 @@ def calibration_lines(cal: Calibration) -> list[str]:
     best = cal.fits[0]
     gone = unreached(cal)
     return [
-        f"The best {TOP} of {len(cal.fits)} readings by fit loss, and the defaults "
-        f"(medians over seeds {SEEDS[0]}-{SEEDS[-1]}):",
+        f"The {TOP} best distinct fits of {len(cal.fits)} readings, and the defaults "
+        f"(medians over seeds {SEEDS[0]}-{SEEDS[-1]}; *tied*: readings with the same "
+        "scores, which differ only in choices that do not act on these runs; the first in "
+        "the grid's order is shown):",
         "",
         *ranking_table(cal),
         "",
@@ -172,10 +174,9 @@ fraction of theirs; only then would it become a named ``paper`` preset."""
 def verdict(cal: Calibration) -> str:
     """What the search says about the best fit, the defaults and the goal snap."""
     best, d = cal.fits[0], cal.defaults
-    ties = sum(abs(f.loss - best.loss) < 1e-9 for f in cal.fits)
     text = (
-        f"The best fit (fit loss {best.loss:.2f}, tied by {ties} readings that differ only in "
-        f"choices that do not act on these runs, against the defaults' {d.loss:.2f}) is: "
+        f"The best fit (fit loss {best.loss:.2f}, {cal.ties(best)} readings tied, against the "
+        f"defaults' {d.loss:.2f}) is: "
         f"{best.reading.text}. On the held-out 5.2 sums it is {best.e52:.1f} % off (the "
         f"defaults {d.e52:.1f} %). "
     )
@@ -188,9 +189,17 @@ def verdict(cal: Calibration) -> str:
         )
     snap = [cal.lattice[f.reading] for f in cal.shown if "goal snap: yes" in f.reading.text]
     rest = [cal.lattice[f.reading] for f in cal.shown if "goal snap: yes" not in f.reading.text]
-    for name, group in (("with", snap), ("without", rest)):
+    shares = []
+    for group in (snap, rest):
         k = sum(x["no"][0] + x["yes"][0] for x in group)
-        n = sum(x["no"][1] + x["yes"][1] for x in group)
-        text += f"Shown readings {name} the goal snap keep Δθ_sum on the lattice in {k}/{n} runs"
-        text += "; " if name == "with" else " (the paper: 28/30). "
+        shares.append(f"{k}/{sum(x['no'][1] + x['yes'][1] for x in group)}")
+    pk = sum(v[0] for v in LATTICE_PAPER.values())
+    pn = sum(v[1] for v in LATTICE_PAPER.values())
+    text += (
+        f"Shown readings with the goal snap keep Δθ_sum on the lattice in {shares[0]} runs, "
+        f"those without it in {shares[1]} (the paper: {pk}/{pn}): the snap contradicts "
+        "Tables 5–7 wherever it acts."
+        if snap
+        else ""
+    )
     return text

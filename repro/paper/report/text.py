@@ -22,7 +22,10 @@ AMBIGUITIES = """## The paper's ambiguities and inconsistencies, and the reading
 | Table 4, rows 20/21 and 24/25 | identical rows, although the text says repeated positions are not shown | the jump-out step is recorded as a step of its own | the table contradicts the text |
 | Table 5 vs Sec. 5.1 | the 5.1 run (52 steps) is in no row of Table 5 | Tables 5–7 use generated scenarios | the paper's comparison scenarios are not given |
 | Tables 5, 6 | Δθ 4.0527 appears twice in Table 5, ΔX 1.3254 in both Table 5 and Table 6 | noted | coincidences or copy errors |
-| Tables 5–7 | scenarios never given | seeded generator, seed 2020, constraints in `repro/scenarios/generator.py` | a first draw with goals anywhere in the joint range put several goals behind the robot, which neither planner reached in a trial run of both; the goal configurations were then restricted to the region of the paper's own goals (in front of and above the start, no elbow flip), keeping the seed |
+| Tables 5–7 | scenarios never given | the seeded `paper-like` family (seed 2020), its balls placed by the features of the two published scenarios (`repro/scenarios/families.py`); the former generator kept as the `head-on` family | the first generator put many balls on the straight start–goal line, which neither published scenario does |
+| Sec. 4.2.2 | from where ρ0,i = b·r_i is measured | the surface (`rho0_from = "surface"`); `"centre"` offered | searched by `repro calibrate`; see the identifiability section |
+| Sec. 4.3 step (7) | "the resultant force is the smallest" | `min_force`; `eq17` and `potential` (the smallest U_att + ΣU_rep) offered | searched by `repro calibrate` |
+| Table 4, last row; Sec. 5.2 | the path seems to end on the goal itself; "the adjusted information covers the repeated information" | no snap (`goal_snap`), jump-out moves counted (`count_jumpouts`), repeats not recorded (`record_repeat`), BQGA continuous (`bqga_quantum = 0`); each alternative offered | searched by `repro calibrate` |
 """
 
 FIGURES_SECTION = """## Figures
