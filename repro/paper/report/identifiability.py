@@ -61,7 +61,12 @@ def rows_table(best: Fit, defaults: Fit) -> list[str]:
         pb = np.asarray(b.end_points)[min(k, len(b.end_points) - 1)]
         pd = np.asarray(d.end_points)[min(k, len(d.end_points) - 1)]
         L.append(f"| {k} | {_xyz(xyz)} | {_xyz(pb)} | {rb[i]:.3f} | {_xyz(pd)} | {rd[i]:.3f} |")
-    return L
+    goal = np.array(paper.TABLE4[-1][1]) + [0.1, 0.0, 0.0]  # x printed 0.2000 for 0.3000
+    eb, ed = np.asarray(b.end_points)[-1], np.asarray(d.end_points)[-1]
+    return L + [
+        f"| 66 (the goal; its x printed as 0.2000) | {_xyz(goal)} | {_xyz(eb)} (last) | "
+        f"{np.linalg.norm(eb - goal):.3f} | {_xyz(ed)} (last) | {np.linalg.norm(ed - goal):.3f} |"
+    ]
 
 
 def _xyz(v) -> str:
