@@ -57,16 +57,12 @@ GOAL_JOINT_RANGES = ((-1.4, 1.4), (-2.4, -0.6), (-0.8, 0.8))
 
 
 @dataclass(frozen=True)
-class HeadOnSettings:
-    """Constraints of the ``head-on`` family (m)."""
+class SharedSettings:
+    """The constraints both families share (m); goals at a start-goal distance in
+    [min_goal_distance, max_goal_distance]."""
 
-    radius_min: float = 0.08
-    radius_max: float = 0.20
-    along_min: float = 0.3
-    along_max: float = 0.7
-    max_offset: float = 0.12
-    min_goal_distance: float = 0.6
-    max_goal_distance: float = 1.2
+    min_goal_distance: float
+    max_goal_distance: float
     margin: float = 0.03
     base_clearance: float = 0.15
     goal_joint_ranges: tuple[tuple[float, float], ...] = GOAL_JOINT_RANGES
@@ -74,21 +70,30 @@ class HeadOnSettings:
 
 
 @dataclass(frozen=True)
-class PaperLikeSettings:
+class HeadOnSettings(SharedSettings):
+    """Constraints of the ``head-on`` family (m)."""
+
+    min_goal_distance: float = 0.6
+    max_goal_distance: float = 1.2
+    radius_min: float = 0.08
+    radius_max: float = 0.20
+    along_min: float = 0.3
+    along_max: float = 0.7
+    max_offset: float = 0.12
+
+
+@dataclass(frozen=True)
+class PaperLikeSettings(SharedSettings):
     """Feature ranges of the ``paper-like`` family (the table in the module docstring)."""
 
+    min_goal_distance: float = 0.85
+    max_goal_distance: float = 1.30
     radius_min: float = 0.10
     radius_max: float = 0.28
     ratio_min: float = 1.05
     ratio_max: float = 2.80
     along_min: float = 0.12
     along_max: float = 0.72
-    min_goal_distance: float = 0.85
-    max_goal_distance: float = 1.30
-    margin: float = 0.03
-    base_clearance: float = 0.15
-    goal_joint_ranges: tuple[tuple[float, float], ...] = GOAL_JOINT_RANGES
-    max_tries: int = 2000
 
 
 Settings = HeadOnSettings | PaperLikeSettings
