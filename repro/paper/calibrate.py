@@ -9,8 +9,9 @@ the improved planner at :data:`SEEDS` (analytic backend: its verdicts are PyBull
 
 Fit (what the ranking uses), on 5.1 and Table 4:
     ``t4_cm``: the RMS distance, cm, between our wrist centre and Table 4's known rows
-    (1-3, 19-26, 64, 65; row 66 is the goal with a typo in x, left out) at the same row
-    number of our executed 5.2 path (its last point past its end);
+    (1-3, 19-26, 64, 65; row 66 is the goal with a typo in x, left out): rows 1-26 at the
+    same row number of our executed 5.2 path, rows 64-65 the last two points before it
+    stopped (:func:`row_points`);
     ``e51``: the mean |relative error| of 5.1's s_sum, Delta-theta_sum, Delta-X_sum, %
     (100 % each for a failed plan);
     ``loss`` = (t4_cm + e51) / 2, the median over seeds.
@@ -121,15 +122,29 @@ def sums_error(rec: Record, ref: dict) -> float:
     return 100.0 * float(np.mean([abs(getattr(rec, k) / ref[k] - 1) for k in keys]))
 
 
-def row_residuals(rec: Record) -> np.ndarray:
-    """Distance, m, from each known Table 4 row to our point with the same row number."""
+LAST_ROW = 65
+"""Table 4's last step before the goal row 66: where the paper's path stopped."""
+
+
+def row_points(rec: Record) -> np.ndarray:
+    """Our points matched to Table 4's known rows (T4_ROWS order), m: rows 1-26 by their
+    number from the start (our last point past the end), rows 64-65 from the end of the
+    path, row 65 being the point where the plan stopped (before a goal snap), so that a
+    path shorter or longer than the paper's is not scored against the wrong phase."""
     pts = np.asarray(rec.end_points)
-    return np.array([np.linalg.norm(pts[min(k, len(pts) - 1)] - xyz) for k, xyz in T4_ROWS])
+    stop = len(pts) - 1 - (rec.extra.get("goal_snap") == "snapped")
+    idx = [stop - (LAST_ROW - k) if k >= 64 else min(k, len(pts) - 1) for k, _ in T4_ROWS]
+    return pts[np.clip(idx, 0, len(pts) - 1)]
+
+
+def row_residuals(rec: Record) -> np.ndarray:
+    """Distance, m, from each known Table 4 row to our matched point (:func:`row_points`)."""
+    return np.linalg.norm(row_points(rec) - np.array([xyz for _, xyz in T4_ROWS]), axis=1)
 
 
 @dataclass(frozen=True)
 class Fit:
-    """A reading's fit (medians over seeds) and its seed-0 records."""
+    """A reading's fit (medians over seeds) and its records, one per seed."""
 
     reading: Reading
     t4_cm: float

@@ -31,18 +31,46 @@ def test_the_grid_is_a_full_factorial_of_valid_readings_with_the_defaults_first(
 class Rec:
     """The fields of a record the scoring reads."""
 
-    def __init__(self, end_points=None, sums=(52, 4.1783, 1.2232), success=True, ext=()):
+    def __init__(
+        self, end_points=None, sums=(52, 4.1783, 1.2232), success=True, ext=(), extra=None
+    ):
         self.end_points = end_points
+        self.extra = extra or {}
         self.s_sum, self.dtheta_sum, self.dx_sum = sums
         self.success = success
         self.extreme_points = ext
         self.params = PlannerParams()
 
 
-def test_scores_are_zero_on_the_papers_own_numbers_and_grow_away_from_them():
-    path = np.zeros((70, 3))
+def paper_path(n: int = 66) -> np.ndarray:
+    """A path through Table 4's known rows that stops at row 65 (n = 66 points)."""
+    path = np.zeros((n, 3))
     for k, xyz in T4_ROWS:
-        path[k] = xyz
+        path[k if k < 64 else n - 1 - (65 - k)] = xyz
+    return path
+
+
+def test_rows_64_65_are_matched_from_where_the_plan_stopped():
+    longer = paper_path(90)
+    assert np.allclose(row_residuals(Rec(longer)), 0)
+    snapped = np.vstack([paper_path(), [[0.3, -0.15, 0.72]]])
+    assert np.allclose(row_residuals(Rec(snapped, extra={"goal_snap": "snapped"})), 0)
+    assert row_residuals(Rec(snapped))[-1] > 0.01  # unsnapped, the goal is row 65
+
+
+def test_fit_tasks_come_in_the_order_fits_reads_them():
+    rs = readings()[:2]
+    tasks = fit_tasks(rs)
+    n = len(SEEDS)
+    for i, r in enumerate(rs):
+        block = tasks[2 * n * i : 2 * n * (i + 1)]
+        assert [t.scenario_name for t in block] == ["paper-5.1"] * n + ["paper-5.2"] * n
+        assert [t.seed for t in block] == [*SEEDS, *SEEDS]
+        assert all(dict(t.overrides) == dict(r.overrides) for t in block)
+
+
+def test_scores_are_zero_on_the_papers_own_numbers_and_grow_away_from_them():
+    path = paper_path()
     assert np.allclose(row_residuals(Rec(path)), 0)
     path[20] += [0.0, 0.03, 0.04]
     assert np.isclose(row_residuals(Rec(path)).max(), 0.05)
@@ -55,9 +83,7 @@ def test_scores_are_zero_on_the_papers_own_numbers_and_grow_away_from_them():
 
 def test_fits_rank_by_the_fit_loss_only():
     rs = readings()[:3]
-    good = np.zeros((70, 3))
-    for k, xyz in T4_ROWS:
-        good[k] = xyz
+    good = paper_path()
     n = len(SEEDS)
 
     def block(offset, sums52):
@@ -90,3 +116,11 @@ def test_lattice_share_counts_whole_multiples_of_lambda():
             whole[key][1] += 1
             whole[key][0] += abs(q - round(q)) < 0.01
     assert {k: tuple(v) for k, v in whole.items()} == LATTICE_PAPER
+
+
+def test_rates_are_compared_by_their_wilson_intervals():
+    from repro.paper.report.families import _compare
+
+    assert _compare((0, 180), (11, 180)) == "holds"
+    assert _compare((11, 180), (0, 180)) == "reversed"
+    assert _compare((33, 180), (45, 180)).startswith("not resolved")

@@ -149,7 +149,15 @@ def families_section(c: PaperConfig, results: list[Record]) -> list[str]:
             v = verdicts[fam]
             cells.append(v[key] + (f": {v[key + '_text']}" if key + "_text" in v else ""))
         L.append(f"| {label} | " + " | ".join(cells) + " |")
-    return L + ["", _dependence(verdicts), ""]
+    return L + [
+        "",
+        _dependence(verdicts),
+        "The verdicts hold for these 18 scenarios of each family: the runs of one scenario "
+        "share its geometry (a scenario that traps one seed tends to trap them all), so "
+        "the intervals, which count runs as independent, are optimistic about the family "
+        "as a whole.",
+        "",
+    ]
 
 
 def _dependence(verdicts: dict[str, dict[str, str]]) -> str:

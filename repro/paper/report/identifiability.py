@@ -16,6 +16,7 @@ from ..calibrate import (
     TOP,
     Calibration,
     Fit,
+    row_points,
     row_residuals,
 )
 from .sections import TOLERANCE
@@ -33,7 +34,7 @@ def ranking_table(cal: Calibration) -> list[str]:
     n = len(SEEDS)
     L = [
         "| rank | reading (what differs from the defaults) | tied | Table 4 RMS, cm | 5.1 sums, % "
-        "| fit loss | held out: 5.2 sums, % | jump-outs at 21, 24 | Δθ on the lattice, "
+        "| fit loss (median over seeds) | held out: 5.2 sums, % | jump-outs at 21, 24 | Δθ on the lattice, "
         "no extreme point | Δθ on the lattice, extreme points |",
         "|---|---|---|---|---|---|---|---|---|---|",
         f"| paper | – | – | 0 | 0 | 0 | 0 | {n}/{n} | {_share(LATTICE_PAPER['no'])} | "
@@ -58,8 +59,7 @@ def rows_table(best: Fit, defaults: Fit) -> list[str]:
     b, d = best.r52[0], defaults.r52[0]
     rb, rd = row_residuals(b), row_residuals(d)
     for i, (k, xyz) in enumerate(T4_ROWS):
-        pb = np.asarray(b.end_points)[min(k, len(b.end_points) - 1)]
-        pd = np.asarray(d.end_points)[min(k, len(d.end_points) - 1)]
+        pb, pd = row_points(b)[i], row_points(d)[i]
         L.append(f"| {k} | {_xyz(xyz)} | {_xyz(pb)} | {rb[i]:.3f} | {_xyz(pd)} | {rd[i]:.3f} |")
     goal = np.array(paper.TABLE4[-1][1]) + [0.1, 0.0, 0.0]  # x printed 0.2000 for 0.3000
     eb, ed = np.asarray(b.end_points)[-1], np.asarray(d.end_points)[-1]
@@ -130,7 +130,7 @@ def calibration_lines(cal: Calibration) -> list[str]:
         f"The {TOP} best distinct fits of {len(cal.fits)} readings, and the defaults "
         f"(medians over seeds {SEEDS[0]}-{SEEDS[-1]}; *tied*: readings with the same "
         "scores, which differ only in choices that do not act on these runs; the first in "
-        "the grid's order is shown):",
+        "the grid's order is shown; the held-out lattice columns are that reading's):",
         "",
         *ranking_table(cal),
         "",
@@ -200,11 +200,11 @@ def verdict(cal: Calibration) -> str:
         shares.append(f"{k}/{sum(x['no'][1] + x['yes'][1] for x in group)}")
     pk = sum(v[0] for v in LATTICE_PAPER.values())
     pn = sum(v[1] for v in LATTICE_PAPER.values())
-    text += (
-        f"Shown readings with the goal snap keep Δθ_sum on the lattice in {shares[0]} runs, "
-        f"those without it in {shares[1]} (the paper: {pk}/{pn}): the snap contradicts "
-        "Tables 5–7 wherever it acts."
-        if snap
-        else ""
-    )
+    if snap:
+        ks = sum(x["no"][0] + x["yes"][0] for x in snap)
+        text += (
+            f"Shown readings with the goal snap keep Δθ_sum on the lattice in {shares[0]} runs, "
+            f"those without it in {shares[1]} (the paper: {pk}/{pn})"
+            + (": the snap contradicts Tables 5–7 wherever it acts." if ks == 0 else ".")
+        )
     return text
