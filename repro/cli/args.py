@@ -21,26 +21,24 @@ class Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
-def seed(text: str) -> int:
-    """A seed: an integer >= 0."""
+def _integer_at_least(text: str, lo: int) -> int:
     try:
         value = int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
+    if value < lo:
+        raise argparse.ArgumentTypeError(f"must be >= {lo}, got {value}")
     return value
+
+
+def seed(text: str) -> int:
+    """A seed: an integer >= 0."""
+    return _integer_at_least(text, 0)
 
 
 def positive_int(text: str) -> int:
     """An integer >= 1."""
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
-    return value
+    return _integer_at_least(text, 1)
 
 
 def positive_float(text: str) -> float:

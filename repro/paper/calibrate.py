@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 from ..planners.params import PlannerParams
+from ..planners.problem import SNAPPED
 from ..planners.registry import PAPER_PLANNERS
 from ..runs.execute import execute
 from ..runs.record import Record
@@ -70,9 +71,8 @@ SEEDS = (0, 1, 2)
 TOP = 10
 BACKEND = "analytic"
 T4_ROWS = [(k, xyz) for k, xyz in paper.TABLE4 if k != 66]
-LATTICE_PAPER = {"no": (18, 19), "yes": (10, 11)}
-"""Successful runs of Tables 5-7 (both methods) with Delta-theta_sum a whole multiple of
-lambda, (whole, all), among runs without and with extreme points (from repro.paper.data)."""
+FIT_SCENARIOS = ("paper-5.1", "paper-5.2")
+"""The runs each reading plans, at every seed, in this order."""
 
 
 @dataclass(frozen=True)
@@ -109,9 +109,14 @@ def fit_tasks(rs: list[Reading]) -> list[Task]:
     return [
         Task.make(sc, "improved", s, BACKEND, dict(r.overrides))
         for r in rs
-        for sc in ("paper-5.1", "paper-5.2")
+        for sc in FIT_SCENARIOS
         for s in SEEDS
     ]
+
+
+def fit_size() -> int:
+    """How many tasks :func:`fit_tasks` makes for all :func:`readings`."""
+    return len(readings()) * len(FIT_SCENARIOS) * len(SEEDS)
 
 
 def sums_error(rec: Record, ref: dict) -> float:
@@ -132,7 +137,7 @@ def row_points(rec: Record) -> np.ndarray:
     path, row 65 being the point where the plan stopped (before a goal snap), so that a
     path shorter or longer than the paper's is not scored against the wrong phase."""
     pts = np.asarray(rec.end_points)
-    stop = len(pts) - 1 - (rec.extra.get("goal_snap") == "snapped")
+    stop = len(pts) - 1 - (rec.extra.get("goal_snap") == SNAPPED)
     idx = [stop - (LAST_ROW - k) if k >= 64 else min(k, len(pts) - 1) for k, _ in T4_ROWS]
     return pts[np.clip(idx, 0, len(pts) - 1)]
 
@@ -169,7 +174,8 @@ def fits(rs: list[Reading], records: list[Record]) -> list[Fit]:
     n = len(SEEDS)
     out = []
     for i, r in enumerate(rs):
-        recs = records[2 * n * i : 2 * n * (i + 1)]
+        k = len(FIT_SCENARIOS) * n
+        recs = records[k * i : k * (i + 1)]
         r51, r52 = recs[:n], recs[n:]
         t4 = [100.0 * math.sqrt(float(np.mean(row_residuals(x) ** 2))) for x in r52]
         e51 = [sums_error(x, paper.SEC51) for x in r51]
@@ -186,17 +192,34 @@ def lattice_tasks(reading: Reading, table_files: list[str]) -> list[Task]:
     return [Task.make(f, p, 0, BACKEND, over) for f in table_files for p in PAPER_PLANNERS]
 
 
+def whole_share(runs, tol: float) -> dict[str, tuple[int, int]]:
+    """(whole multiples, runs) among runs without ("no") and with ("yes") extreme points,
+    from (Delta-theta_sum / lambda, met an extreme point) pairs; whole within ``tol``."""
+    out = {"no": [0, 0], "yes": [0, 0]}
+    for q, extreme in runs:
+        key = "yes" if extreme else "no"
+        out[key][1] += 1
+        out[key][0] += abs(q - round(q)) < tol
+    return {k: (a, b) for k, (a, b) in out.items()}
+
+
 def lattice_share(records: list[Record]) -> dict[str, tuple[int, int]]:
     """(whole multiples of lambda, successful runs) without and with extreme points."""
-    out = {"no": [0, 0], "yes": [0, 0]}
-    for r in records:
-        if not r.success:
-            continue
-        q = r.dtheta_sum / r.params.step
-        key = "yes" if r.extreme_points else "no"
-        out[key][1] += 1
-        out[key][0] += abs(q - round(q)) < 1e-3
-    return {k: (a, b) for k, (a, b) in out.items()}
+    runs = [(r.dtheta_sum / r.params.step, bool(r.extreme_points)) for r in records if r.success]
+    return whole_share(runs, 1e-3)
+
+
+LATTICE_PAPER = whole_share(
+    [
+        (run["dtheta_sum"] / LAMBDA, bool(run["extreme"]))
+        for rows in paper.TABLES.values()
+        for pair in rows
+        for run in pair
+        if run["s_sum"] is not None
+    ],
+    0.01,  # the paper prints 4 decimals of a rad: 5e-5 rad is 0.0016 lambda
+)
+"""The same shares of the paper's Tables 5-7, both methods (successful runs)."""
 
 
 @dataclass(frozen=True)

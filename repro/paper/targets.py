@@ -27,7 +27,7 @@ from ..runs.task import Task
 from ..scenarios.families import TABLE_FAMILY
 from ..studies.sensitivity import write_heatmap, write_sweep_markdown
 from ..viz.animate import animate
-from .calibrate import Calibration, calibrate, fit_tasks, readings
+from .calibrate import Calibration, calibrate, fit_size, fit_tasks, readings
 from .config import (
     EQ17_SEEDS,
     FAMILY_NAMES,
@@ -171,7 +171,7 @@ def draw_calibration(c: PaperConfig, records: list[Record]) -> list[Path]:
 
 
 def draw_report(c: PaperConfig, records: list[Record]) -> list[Path]:
-    n_fit = len(calibration_runs(c))
+    n_fit = fit_size()
     return write_report(c, records[:-n_fit], run_calibration(c, records[-n_fit:]))
 
 

@@ -237,17 +237,24 @@ def params_from_mapping(
     return dataclasses.replace(base or PlannerParams(), **clean).validated(where)
 
 
+def split_assignment(item: str, flag: str, form: str) -> tuple[str, str]:
+    """``KEY=RAW`` of option ``flag`` split into (KEY, RAW); raises :class:`ReproError`
+    without a ``=`` (expected ``form``) or for a KEY that is no planner parameter."""
+    if "=" not in item:
+        raise ReproError(f"{flag} {item!r}: expected {form}")
+    key, raw = item.split("=", 1)
+    key = key.strip()
+    if key not in field_types():
+        raise ReproError(f"{flag}: unknown planner parameter '{key}'")
+    return key, raw
+
+
 def parse_set_option(items: list[str]) -> dict[str, Any]:
     """Parse ``--set KEY=VALUE`` strings to typed values using the parameter types."""
     types = field_types()
     out: dict[str, Any] = {}
     for item in items:
-        if "=" not in item:
-            raise ReproError(f"--set {item!r}: expected KEY=VALUE")
-        key, raw = item.split("=", 1)
-        key = key.strip()
-        if key not in types:
-            raise ReproError(f"--set: unknown planner parameter '{key}'")
+        key, raw = split_assignment(item, "--set", "KEY=VALUE")
         if key in out:
             raise ReproError(f"--set: '{key}' given twice")
         kind = types[key]

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..atomic import write_text_atomic
 from ..errors import ReproError
-from ..planners.params import field_types, parse_set_option
+from ..planners.params import parse_set_option, split_assignment
 from ..runs.record import Record
 from ..runs.task import Task
 from ..viz.style import pyplot, save
@@ -22,14 +22,8 @@ from ..viz.style import pyplot, save
 def parse_grid(items: list[str]) -> dict[str, list[Any]]:
     """``KEY=V1,V2,...`` strings to typed value lists (types from PlannerParams)."""
     grid: dict[str, list[Any]] = {}
-    types = field_types()
     for item in items:
-        if "=" not in item:
-            raise ReproError(f"--param {item!r}: expected KEY=V1,V2,...")
-        key, raw = item.split("=", 1)
-        key = key.strip()
-        if key not in types:
-            raise ReproError(f"--param: unknown planner parameter '{key}'")
+        key, raw = split_assignment(item, "--param", "KEY=V1,V2,...")
         values = [v for v in raw.split(",") if v.strip()]
         if not values:
             raise ReproError(f"--param {key}: no values")

@@ -77,40 +77,9 @@ def test_committed_scenario_sets_are_the_generators_output(tmp_path, fam):
 def test_cli_scenarios_is_deterministic_and_rejects_bad_targets(tmp_path, capsys):
     from repro.cli import main
 
-    assert (
-        main(
-            [
-                "scenarios",
-                "random",
-                "--balls",
-                "2",
-                "--count",
-                "2",
-                "--seed",
-                "5",
-                "--out",
-                str(tmp_path / "a"),
-            ]
-        )
-        == 0
-    )
-    assert (
-        main(
-            [
-                "scenarios",
-                "random",
-                "--balls",
-                "2",
-                "--count",
-                "2",
-                "--seed",
-                "5",
-                "--out",
-                str(tmp_path / "b"),
-            ]
-        )
-        == 0
-    )
+    for out in ("a", "b"):
+        args = ["scenarios", "random", "--balls", "2", "--count", "2", "--seed", "5"]
+        assert main([*args, "--out", str(tmp_path / out)]) == 0
     a = sorted((tmp_path / "a").iterdir())
     b = sorted((tmp_path / "b").iterdir())
     assert [p.read_bytes() for p in a] == [p.read_bytes() for p in b] and len(a) == 2

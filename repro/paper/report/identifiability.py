@@ -58,14 +58,13 @@ def rows_table(best: Fit, defaults: Fit) -> list[str]:
     ]
     b, d = best.r52[0], defaults.r52[0]
     rb, rd = row_residuals(b), row_residuals(d)
-    for i, (k, xyz) in enumerate(T4_ROWS):
-        pb, pd = row_points(b)[i], row_points(d)[i]
-        L.append(f"| {k} | {_xyz(xyz)} | {_xyz(pb)} | {rb[i]:.3f} | {_xyz(pd)} | {rd[i]:.3f} |")
+    for (k, xyz), pb, pd, eb, ed in zip(T4_ROWS, row_points(b), row_points(d), rb, rd, strict=True):
+        L.append(f"| {k} | {_xyz(xyz)} | {_xyz(pb)} | {eb:.3f} | {_xyz(pd)} | {ed:.3f} |")
     goal = np.array(paper.TABLE4[-1][1]) + [0.1, 0.0, 0.0]  # x printed 0.2000 for 0.3000
-    eb, ed = np.asarray(b.end_points)[-1], np.asarray(d.end_points)[-1]
+    lb, ld = np.asarray(b.end_points)[-1], np.asarray(d.end_points)[-1]
     return L + [
-        f"| 66 (the goal; its x printed as 0.2000) | {_xyz(goal)} | {_xyz(eb)} (last) | "
-        f"{np.linalg.norm(eb - goal):.3f} | {_xyz(ed)} (last) | {np.linalg.norm(ed - goal):.3f} |"
+        f"| 66 (the goal; its x printed as 0.2000) | {_xyz(goal)} | {_xyz(lb)} (last) | "
+        f"{np.linalg.norm(lb - goal):.3f} | {_xyz(ld)} (last) | {np.linalg.norm(ld - goal):.3f} |"
     ]
 
 
@@ -87,9 +86,10 @@ def factor_table(cal: Calibration) -> list[str]:
 def unreached(cal: Calibration) -> list[str]:
     """The published numbers that no reading (median over seeds) reaches."""
     out = []
+    rows = [_median_rows(f.r52) for f in cal.fits]
     for lo, hi, what in ((1, 3, "rows 1-3"), (19, 26, "rows 19-26"), (64, 65, "rows 64-65")):
         idx = [i for i, (k, _) in enumerate(T4_ROWS) if lo <= k <= hi]
-        best = min(_median_rows(f.r52)[idx].max() for f in cal.fits)
+        best = min(r[idx].max() for r in rows)
         if best > ROW_REACH:
             out.append(f"Table 4 {what} (closest: every row within {best:.3f} m)")
     for sec, ref, key in (("5.1", paper.SEC51, "r51"), ("5.2", paper.SEC52, "r52")):
