@@ -23,6 +23,7 @@ import numpy as np
 from ..planners.field import influence_distances
 from ..planners.params import PlannerParams
 from ..robot.kinematics import wrist_centre
+from ..world.collision import segment_closest
 from .model import Scenario
 
 
@@ -46,9 +47,8 @@ class Features:
 def closest_approach(x0: np.ndarray, goal: np.ndarray, c: np.ndarray) -> tuple[float, float]:
     """(distance, along): the segment x0-goal's closest approach to the point c, m, and
     the fraction of the way from x0 where it lies."""
-    d = goal - x0
-    t = float(np.clip((c - x0) @ d / (d @ d), 0.0, 1.0))
-    return float(np.linalg.norm(x0 + t * d - c)), t
+    dist, t = segment_closest(x0, goal, np.asarray(c, dtype=float)[None])
+    return float(dist[0]), float(t[0])
 
 
 def features(scenario: Scenario, params: PlannerParams | None = None) -> Features:

@@ -52,13 +52,19 @@ def segment_hits_ball(
     return real & (t1 <= 1.0) & (t2 >= 0.0)
 
 
-def segment_ball_distance(seg_start: Array, seg_end: Array, centers: Array) -> Array:
-    """Distance from each segment to each ball centre, m, shape (..., m)."""
+def segment_closest(seg_start: Array, seg_end: Array, centers: Array) -> tuple[Array, Array]:
+    """Distance from each segment to each ball centre, m, and where along the segment
+    (0 at its start, 1 at its end) that closest approach lies; both shape (..., m)."""
     d = (seg_end - seg_start)[..., None, :]
     w = centers - seg_start[..., None, :]
     t = np.clip((w * d).sum(axis=-1) / (d * d).sum(axis=-1), 0.0, 1.0)
     gap = w - t[..., None] * d
-    return np.sqrt((gap * gap).sum(axis=-1))
+    return np.sqrt((gap * gap).sum(axis=-1)), t
+
+
+def segment_ball_distance(seg_start: Array, seg_end: Array, centers: Array) -> Array:
+    """Distance from each segment to each ball centre, m, shape (..., m)."""
+    return segment_closest(seg_start, seg_end, centers)[0]
 
 
 def arm_segments(points: Array) -> tuple[Array, Array]:
