@@ -24,7 +24,7 @@ CLAIMS = (
 
 
 def family_features(c: PaperConfig, family: str) -> list[Features]:
-    """The features of the 18 table scenarios of ``family``."""
+    """The features of the table scenarios of ``family``."""
     return [features(load_scenario(s)) for t in TABLES for s in c.table_scenarios(t, family)]
 
 
@@ -60,7 +60,11 @@ def feature_table(c: PaperConfig) -> list[str]:
 def _runs(
     c: PaperConfig, results: list[Record], family: str, planner: str, tables=TABLES
 ) -> list[Record]:
-    names = {scenario_name(t, i + 1, family) for t in tables for i in range(6)}
+    names = {
+        scenario_name(t, i, family)
+        for t in tables
+        for i in range(1, len(c.table_scenarios(t, family)) + 1)
+    }
     return [
         r
         for r in results
@@ -118,7 +122,8 @@ def claims_table(c: PaperConfig, results: list[Record]) -> tuple[list[str], dict
 
 def families_section(c: PaperConfig, results: list[Record]) -> list[str]:
     """The section: features, rates, the claims on each family and how they depend on it."""
-    n = len(SEEDS) * 18
+    m = sum(len(c.table_scenarios(t)) for t in TABLES)  # scenarios per family
+    n = len(SEEDS) * m
     L = [
         "## The paper's claims on two scenario families",
         "",
@@ -126,13 +131,13 @@ def families_section(c: PaperConfig, results: list[Record]) -> list[str]:
         "for them (`repro/scenarios/families.py`; neither selects a scenario by any planner's "
         "outcome): " + "; ".join(f"**{k}**: {f.summary}" for k, f in FAMILIES.items()) + ". "
         f"Tables 5–7 above come from `{TABLE_FAMILY}`. Their planner-independent features "
-        "beside the two published scenarios (min – max (median) over the 18 scenarios of each "
-        "family):",
+        f"beside the two published scenarios (min – max (median) over the {m} scenarios of "
+        "each family):",
         "",
     ]
     L += feature_table(c)
     rates, verdicts = claims_table(c, results)
-    L += ["", f"Both methods on each family's 18 scenarios × {len(SEEDS)} seeds ({n} runs):", ""]
+    L += ["", f"Both methods on each family's {m} scenarios × {len(SEEDS)} seeds ({n} runs):", ""]
     L += rates
     L += [
         "",
@@ -152,7 +157,7 @@ def families_section(c: PaperConfig, results: list[Record]) -> list[str]:
     return L + [
         "",
         _dependence(verdicts),
-        "The verdicts hold for these 18 scenarios of each family: the runs of one scenario "
+        f"The verdicts hold for these {m} scenarios of each family: the runs of one scenario "
         "share its geometry (a scenario that traps one seed tends to trap them all), so "
         "the intervals, which count runs as independent, are optimistic about the family "
         "as a whole.",
