@@ -9,6 +9,7 @@ from pathlib import Path
 
 from ..errors import ReproError
 from ..planners.params import PlannerParams
+from ..planners.registry import require
 from ..runs.execute import execute
 from ..runs.store import ResultLines
 from ..studies.benchmark import BENCH_PLANNERS, suite_tasks
@@ -22,6 +23,7 @@ from .args import (
     positive_int,
     seed,
 )
+from .outdir import add_out_dir, enter_out_dir
 
 DEFAULTS = PlannerParams()
 
@@ -71,6 +73,7 @@ def register(sub) -> None:
         "--report", default="BENCHMARK.md", help="Markdown output (default BENCHMARK.md)"
     )
     p.add_argument("--figures", default="figures", help="figure folder (default figures)")
+    add_out_dir(p)
     p.set_defaults(func=run)
 
 
@@ -82,6 +85,8 @@ def run(args: argparse.Namespace) -> int:
     for p in planners:
         if p not in BENCH_PLANNERS:
             raise ReproError(f"--planners: unknown planner {p!r}; use {', '.join(BENCH_PLANNERS)}")
+    require(planners)  # an OMPL planner without OMPL is refused before any work
+    enter_out_dir(args.out_dir)
     output_path(args.report)
     output_folder(args.figures)
     rrt = {

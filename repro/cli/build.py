@@ -9,6 +9,7 @@ from pathlib import Path
 from ..paper.config import PaperConfig
 from ..paper.targets import FIGURES, TABLE_TARGETS, TARGETS, build
 from .args import add_backend, add_pool
+from .outdir import add_out_dir, enter_out_dir
 
 GROUPS = {
     "figures": FIGURES,
@@ -41,12 +42,14 @@ def register(sub) -> None:
             f"stderr).  Targets:\n\n{targets}",
         )
         p.add_argument("names", nargs="*", metavar="TARGET", help="only these targets")
+        add_out_dir(p)
         p.add_argument("--results", default="results", help="result cache folder (default results)")
         p.add_argument("--out", default="figures", help="figure and table folder (default figures)")
         p.add_argument(
             "--scenarios",
             default="scenarios",
-            help="folder of the table5/6/7 scenario sets (default scenarios)",
+            help="folder of the table5/6/7 scenario sets (default scenarios; missing sets "
+            "are generated there first, as `repro scenarios` writes them)",
         )
         p.add_argument("--report", default="REPORT.md", help="report path (default REPORT.md)")
         add_backend(p, "bullet", "collision world for the plans (default bullet)")
@@ -55,6 +58,7 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    enter_out_dir(args.out_dir)
     config = PaperConfig(
         results=Path(args.results),
         figures=Path(args.out),

@@ -6,14 +6,16 @@ Seeds, the table scenarios and the parameter sweep are fixed here, once: the tar
 
 from __future__ import annotations
 
+import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..atomic import write_text_atomic
 from ..planners.registry import PAPER_PLANNERS
 from ..runs.record import Record
 from ..runs.task import Task
 from ..scenarios.families import FAMILIES, TABLE_FAMILY
-from ..scenarios.generator import set_name
+from ..scenarios.generator import set_name, write_set
 from ..studies.sensitivity import grid_tasks
 
 SEEDS = tuple(range(10))
@@ -25,6 +27,10 @@ OMPL_COMPARED = ("rrtconnect", "rrtconnect-simplify")
 PAPER_SCENARIOS = ("paper-5.1", "paper-5.2")
 """The built-in scenarios of Sec. 5.1 and 5.2."""
 TABLES = (5, 6, 7)
+TABLE_SEED = 2020
+"""The generator seed of the committed Tables 5-7 scenario sets (``repro scenarios``)."""
+TABLE_COUNT = 6
+"""Scenarios per table set (the paper's Figs. 6-14 show six)."""
 TABLE_OBSTACLES = {5: "an obstacle", 6: "two obstacles", 7: "3 or more obstacles"}
 SWEEP_GRID = {"b": [0.5, 0.75, 1.0, 1.5, 2.0], "link_radius": [0.03, 0.05, 0.07]}
 """The sensitivity sweep over the two physical parameters the paper leaves unstated."""
@@ -55,11 +61,35 @@ class PaperConfig:
         """A run of the reproduction on this config's backend."""
         return Task.make(scenario, planner, seed, self.backend, over)
 
-    def table_scenarios(self, table: int, family: str = TABLE_FAMILY) -> list[str]:
-        """The six scenario files of Table 5, 6 or 7 in a family (``scenarios/table5/``
-        for the tables' own family, ``scenarios/head-on/table5/`` for the other)."""
+    def set_folder(self, table: int, family: str = TABLE_FAMILY) -> Path:
+        """The folder of a table's set in a family (``scenarios/table5/`` for the tables'
+        own family, ``scenarios/head-on/table5/`` for the other)."""
         root = self.scenarios if family == TABLE_FAMILY else self.scenarios / family
-        return [str(root / f"table{table}" / f"s{i}.toml") for i in range(1, 7)]
+        return root / f"table{table}"
+
+    def table_scenarios(self, table: int, family: str = TABLE_FAMILY) -> list[str]:
+        """The six scenario files of Table 5, 6 or 7 in a family."""
+        folder = self.set_folder(table, family)
+        return [str(folder / f"s{i}.toml") for i in range(1, TABLE_COUNT + 1)]
+
+    def ensure_scenarios(self) -> list[Path]:
+        """Write the table scenario files that are missing, as ``repro scenarios SET
+        --family F --seed 2020`` writes them (byte for byte the committed ones; a test
+        checks it), so a reproduction can start in an empty folder.  Files that exist are
+        left alone: they are the user's.  Returns the files written."""
+        written = []
+        for family in FAMILY_NAMES:
+            for table in TABLES:
+                wanted = [Path(s) for s in self.table_scenarios(table, family)]
+                if all(p.is_file() for p in wanted):
+                    continue
+                with tempfile.TemporaryDirectory() as tmp:
+                    fresh = write_set(Path(tmp), f"table{table}", TABLE_COUNT, TABLE_SEED, family)
+                    for src, dst in zip(fresh, wanted, strict=True):
+                        if not dst.is_file():
+                            write_text_atomic(dst, src.read_text(encoding="utf-8"))
+                            written.append(dst)
+        return written
 
     def family_tasks(self, family: str) -> list[Task]:
         """Both paper planners on every table scenario of ``family``, every seed."""

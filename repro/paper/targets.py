@@ -248,6 +248,7 @@ def build(config: PaperConfig, names: list[str]) -> Iterator[Path]:
     for name in names:
         if name not in TARGETS:
             raise ReproError(f"unknown target {name!r}; known: {', '.join(TARGETS)}")
+    yield from config.ensure_scenarios()  # an empty folder gets the committed sets
     needs = [TARGETS[name].needs(config) for name in names]
     every = [t for tasks in needs for t in tasks]
     records = execute(every, ResultDir(config.results), config.workers, progress=config.progress)

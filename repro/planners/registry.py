@@ -8,7 +8,8 @@ The command line's choices, the runs, the sweeps, the benchmark and the report a
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import importlib.util
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 from ..errors import ReproError
@@ -65,3 +66,20 @@ def planner(name: str) -> PlannerSpec:
     if name not in PLANNERS:
         raise ReproError(f"unknown planner {name!r}; use one of {', '.join(PLANNERS)}")
     return PLANNERS[name]
+
+
+EXTRA_MODULES = {"ompl": "ompl"}
+"""The module each optional extra installs, by extra."""
+
+
+def require(names: Iterable[str]) -> None:
+    """Check, before any work, that every planner in ``names`` exists and that the
+    optional extras they need are installed; :class:`ReproError` naming the first missing
+    extra and how to install it otherwise."""
+    for name in dict.fromkeys(names):
+        extra = planner(name).extra
+        if extra and importlib.util.find_spec(EXTRA_MODULES[extra]) is None:
+            raise ReproError(
+                f"planner {name!r} needs the optional extra [{extra}]: "
+                f"pip install 'repro[{extra}]' (package {EXTRA_MODULES[extra]})"
+            )

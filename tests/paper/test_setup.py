@@ -1,0 +1,62 @@
+"""What a reproduction sets up before it plans: the scenario sets, the output root, and
+the optional extras its planners need."""
+
+import importlib.util
+from pathlib import Path
+
+import pytest
+
+from repro.cli import main
+from repro.errors import ReproError
+from repro.paper.config import PaperConfig
+from repro.planners import registry
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def test_missing_scenario_sets_are_generated_as_committed(tmp_path):
+    config = PaperConfig(scenarios=tmp_path / "scenarios")
+    written = config.ensure_scenarios()
+    assert len(written) == 36  # 2 families x 3 tables x 6 scenarios
+    for path in written:
+        rel = path.relative_to(tmp_path)
+        assert path.read_bytes() == (ROOT / rel).read_bytes(), rel
+    assert config.ensure_scenarios() == []
+
+
+def test_existing_scenario_files_are_left_alone(tmp_path):
+    config = PaperConfig(scenarios=tmp_path)
+    mine = Path(config.table_scenarios(6)[2])
+    mine.parent.mkdir(parents=True)
+    mine.write_text("# my own scenario\n")
+    written = config.ensure_scenarios()
+    assert mine not in written and len(written) == 35
+    assert mine.read_text() == "# my own scenario\n"
+
+
+def test_a_planner_without_its_extra_is_refused_before_any_work(monkeypatch):
+    registry.require(["improved", "baseline"])
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name: None if name == "ompl" else real(name)
+    )
+    with pytest.raises(ReproError, match=r"'rrtconnect' needs the optional extra \[ompl\]"):
+        registry.require(["improved", "rrtconnect"])
+
+
+def test_bench_refuses_a_missing_extra_before_generating_scenarios(monkeypatch, capsys, tmp_path):
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name: None if name == "ompl" else real(name)
+    )
+    code = main(["bench", "obstacles", "--quick", "--out-dir", str(tmp_path / "b")])
+    assert code == 2
+    assert "pip install 'repro[ompl]'" in capsys.readouterr().err
+    assert not (tmp_path / "b").exists()
+
+
+def test_out_dir_that_is_a_file_is_refused(tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "f").write_text("")
+    assert main(["tables", "table5", "--out-dir", "f"]) == 2
+    assert "--out-dir f: is a file" in capsys.readouterr().err
