@@ -73,30 +73,41 @@ def _circumscribed(center: np.ndarray, size: np.ndarray) -> Ball:
     return Ball(tuple(float(v) for v in center), float(0.5 * np.linalg.norm(size)))
 
 
+def _halvings(size: np.ndarray) -> int:
+    """How many times Sec. 3.1 halves a box of ``size`` along some branch (every part of
+    one depth has the same size, so one branch tells)."""
+    size = size.copy()
+    n = 0
+    while size.max() >= SPLIT_RATIO * size.min():
+        size[int(np.argmax(size))] /= 2.0
+        n += 1
+    return n
+
+
 def box_to_balls(box: Box, max_depth: int = 16) -> list[Ball]:
     """Sec. 3.1 applied to a box: one circumscribed ball, or the balls of its two halves.
 
-    Raises ``ValueError`` when the box is so elongated that ``max_depth`` halvings (at most
-    2**max_depth balls) do not bring every part below the ratio of Sec. 3.1 (ii).
+    Raises ``ValueError``, naming the box's size as given, when the box is so elongated
+    that ``max_depth`` halvings (at most 2**max_depth balls) do not bring every part below
+    the ratio of Sec. 3.1 (ii).
     """
-    center = np.asarray(box.center, dtype=float)
     size = np.asarray(box.size, dtype=float)
-    if size.max() < SPLIT_RATIO * size.min():
-        return [_circumscribed(center, size)]
-    if max_depth <= 0:
+    if size.min() <= 0 or _halvings(size) > max_depth:
         raise ValueError(
-            f"box of size {size.tolist()} needs more than the allowed halvings to reach "
+            f"box of size {size.tolist()} needs more than {max_depth} halvings to reach "
             f"a side ratio below {SPLIT_RATIO:g} (Sec. 3.1)"
         )
+    return _split(np.asarray(box.center, dtype=float), size, box)
+
+
+def _split(center: np.ndarray, size: np.ndarray, box: Box) -> list[Ball]:
+    if size.max() < SPLIT_RATIO * size.min():
+        return [_circumscribed(center, size)]
     axis = int(np.argmax(size))
     half = size.copy()
     half[axis] /= 2.0
     offset = box.R[:, axis] * size[axis] / 4.0
-    balls: list[Ball] = []
-    for sign in (-1.0, 1.0):
-        sub = Box(tuple(center + sign * offset), tuple(half), box.rotation)
-        balls.extend(box_to_balls(sub, max_depth - 1))
-    return balls
+    return _split(center - offset, half, box) + _split(center + offset, half, box)
 
 
 def points_to_balls(
