@@ -24,10 +24,12 @@ from __future__ import annotations
 import functools
 import math
 import tomllib
+import unicodedata
 from importlib import resources
 from pathlib import Path
 from typing import Any
 
+from ..atomic import shown
 from ..errors import ReproError
 from ..robot.model import PUMA560, Robot
 from ..world.obstacles import Ball, Box, box_to_balls, rotation_from_rpy
@@ -39,6 +41,8 @@ BALL_KEYS = {"center", "radius"}
 BOX_KEYS = {"center", "size", "rpy"}
 MAX_ABS = 1000.0
 """No coordinate or size in a scenario may exceed this (m or rad): a sanity bound."""
+MAX_NAME = 100
+"""Longest scenario name, in characters (a name heads summaries, tables and plots)."""
 BUILTIN = "repro.scenarios.builtin"
 """The package folder of the built-in scenarios."""
 
@@ -51,22 +55,32 @@ def builtin_names() -> list[str]:
 
 def load_scenario(spec: str | Path, robot: Robot = PUMA560) -> Scenario:
     """Load a scenario from a path, or a built-in one by name, and validate it."""
-    return parse_scenario(read_spec(spec), str(spec), robot)
+    return parse_scenario(read_spec(spec), shown(spec), robot)
 
 
 def read_spec(spec: str | Path) -> str:
-    """The TOML text of a scenario file, or of a built-in scenario named ``spec``."""
+    """The TOML text of a scenario file (a UTF-8 byte-order mark is dropped), or of a
+    built-in scenario named ``spec``."""
     spec_str = str(spec)
     if spec_str in builtin_names() and not Path(spec_str).exists():
-        return (resources.files(BUILTIN) / f"{spec_str}.toml").read_text()
+        return (resources.files(BUILTIN) / f"{spec_str}.toml").read_text(encoding="utf-8")
     path = Path(spec_str)
+    if path.is_dir():
+        raise ReproError(
+            f"{shown(spec_str)}: is a folder, not a scenario file; give one .toml file "
+            "(`repro sweep` takes a folder of them)"
+        )
     if not path.is_file():
         known = ", ".join(builtin_names())
-        raise ReproError(f"{spec_str}: no such scenario file (built-in scenarios: {known})")
+        raise ReproError(f"{shown(spec_str)}: no such scenario file (built-in scenarios: {known})")
     try:
-        return path.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise ReproError(f"{spec_str}: cannot read: {exc}") from None
+        return path.read_text(encoding="utf-8-sig")
+    except OSError as exc:
+        raise ReproError(f"{shown(spec_str)}: cannot read: {exc.strerror or exc}") from None
+    except UnicodeDecodeError as exc:
+        raise ReproError(
+            f"{shown(spec_str)}: not UTF-8 text (byte {exc.start}); save it as UTF-8"
+        ) from None
 
 
 @functools.lru_cache(maxsize=256)
@@ -84,10 +98,10 @@ def expand_specs(specs: list[str]) -> list[tuple[str, str, str]]:
         p = Path(spec)
         files = sorted(p.glob("*.toml")) if p.is_dir() else [p]
         if p.is_dir() and not files:
-            raise ReproError(f"{spec}: no .toml files in this folder")
+            raise ReproError(f"{shown(spec)}: no .toml files in this folder")
         for f in files:
             text = read_spec(f)
-            out.append((str(f), parse_cached(text, str(f)).name, text))
+            out.append((str(f), parse_cached(text, shown(f)).name, text))
     return out
 
 
@@ -120,7 +134,7 @@ def _unknown(where: str, data: dict, allowed: set[str]) -> None:
     extra = sorted(set(data) - allowed)
     if extra:
         raise ReproError(
-            f"{where}: unknown key '{extra[0]}' (allowed: {', '.join(sorted(allowed))})"
+            f"{where}: unknown key {extra[0]!r} (allowed: {', '.join(sorted(allowed))})"
         )
 
 
@@ -132,18 +146,18 @@ def _tables(src: str, data: dict, key: str) -> list[dict]:
 
 
 def parse_scenario(text: str, source: str = "<memory>", robot: Robot = PUMA560) -> Scenario:
-    """Parse and validate scenario TOML text; ``source`` names it in error messages."""
+    """Parse and validate scenario TOML text; ``source`` names it in error messages (as
+    its ``repr`` when it holds unprintable characters)."""
+    source = shown(source)
     try:
-        data = tomllib.loads(text)
+        data = tomllib.loads(text.removeprefix("\ufeff"))
     except tomllib.TOMLDecodeError as exc:
         raise ReproError(f"{source}: not valid TOML: {exc}") from None
     _unknown(source, data, TOP_KEYS)
     for key in ("name", "goal"):
         if key not in data:
             raise ReproError(f"{source}: missing key '{key}'")
-    name = data["name"]
-    if not isinstance(name, str) or not name:
-        raise ReproError(f"{source}: 'name' must be a non-empty string, got {name!r}")
+    name = _name(source, data["name"])
     planner = data.get("planner", {})
     if not isinstance(planner, dict):
         raise ReproError(f"{source}: 'planner' must be a table ([planner])")
@@ -158,6 +172,23 @@ def parse_scenario(text: str, source: str = "<memory>", robot: Robot = PUMA560) 
     )
     validate(scenario, robot)
     return scenario
+
+
+def _name(source: str, name: Any) -> str:
+    """The scenario's name: a non-empty one-line string of printable characters."""
+    if not isinstance(name, str) or not name.strip():
+        raise ReproError(
+            f"{source}: 'name' must be a non-empty string (not only spaces), got {name!r}"
+        )
+    if len(name) > MAX_NAME:
+        raise ReproError(f"{source}: 'name' is {len(name)} characters long; use at most {MAX_NAME}")
+    bad = [c for c in name if unicodedata.category(c) in {"Cc", "Cf", "Cs", "Zl", "Zp"}]
+    if bad:
+        raise ReproError(
+            f"{source}: 'name' holds the control character {bad[0]!r} (in {name!r}); use "
+            "printable characters only"
+        )
+    return name
 
 
 def _balls(source: str, data: dict) -> tuple[Ball, ...]:
