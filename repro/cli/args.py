@@ -4,11 +4,15 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import shlex
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
+from ..atomic import shown
 from ..errors import ReproError
+from ..numbers import read_float, read_int
 from ..planners.registry import PAPER_PLANNERS, PLANNERS
 from ..world import BACKENDS
 
@@ -21,13 +25,15 @@ class Parser(argparse.ArgumentParser):
         sys.exit(2)
 
 
-def _integer_at_least(text: str, lo: int) -> int:
+def _integer_at_least(text: str, lo: int, hi: int | None = None) -> int:
     try:
-        value = int(text)
+        value = read_int(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"not an integer: {text!r}") from None
     if value < lo:
         raise argparse.ArgumentTypeError(f"must be >= {lo}, got {value}")
+    if hi is not None and value > hi:
+        raise argparse.ArgumentTypeError(f"must be <= {hi}, got {value}")
     return value
 
 
@@ -41,32 +47,74 @@ def positive_int(text: str) -> int:
     return _integer_at_least(text, 1)
 
 
-def positive_float(text: str) -> float:
-    """A positive finite number."""
+def int_in(lo: int, hi: int) -> Callable[[str], int]:
+    """The argument type of an integer in [lo, hi]."""
+
+    def read(text: str) -> int:
+        return _integer_at_least(text, lo, hi)
+
+    read.__name__ = f"integer in [{lo}, {hi}]"
+    return read
+
+
+def positive_float(text: str, hi: float = math.inf) -> float:
+    """A positive finite number (at most ``hi``)."""
     try:
-        value = float(text)
+        value = read_float(text)
     except ValueError:
         raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
     if not math.isfinite(value) or value <= 0:
         raise argparse.ArgumentTypeError(f"must be a positive finite number, got {text}")
+    if value > hi:
+        raise argparse.ArgumentTypeError(f"must be at most {hi:g}, got {text}")
     return value
 
 
+def float_up_to(hi: float) -> Callable[[str], float]:
+    """The argument type of a positive finite number at most ``hi``."""
+
+    def read(text: str) -> float:
+        return positive_float(text, hi)
+
+    read.__name__ = f"number in (0, {hi:g}]"
+    return read
+
+
+def _nearest_existing(p: Path) -> Path:
+    """``p`` itself or its nearest ancestor that exists (``.`` for a relative path)."""
+    for q in (p, *p.parents):
+        if q.exists():
+            return q
+    return Path(".")
+
+
+def _writable_folder(path: str, folder: Path, what: str) -> None:
+    """Refuse when ``folder`` cannot be made or written: its nearest existing ancestor
+    must be a writable folder (missing folders are created when the output is written)."""
+    base = _nearest_existing(folder)
+    if not base.is_dir():
+        raise ReproError(f"{shown(path)}: {shown(base)} is a file, not a folder; {what}")
+    if not os.access(base, os.W_OK | os.X_OK):
+        raise ReproError(f"{shown(path)}: the folder {shown(base)} is not writable; {what}")
+
+
 def output_folder(path: str) -> None:
-    """Refuse a missing output folder before any work is done."""
-    if not Path(path).is_dir():
-        raise ReproError(f"{path}: no such folder; create it first")
+    """Refuse an output folder that cannot be written or created, before any work is done
+    (a missing one is created, with its parents, when the first file is written)."""
+    _writable_folder(path, Path(path), "give another output folder")
 
 
 def output_path(path: str | None) -> None:
-    """Refuse an output path that cannot be written, before any work is done."""
+    """Refuse an output path that cannot be written, before any work is done (missing
+    folders on the way are created when the file is written)."""
     if path is None:
         return
     p = Path(path)
     if p.is_dir():
-        raise ReproError(f"{path}: is a folder; give a file name")
-    if not p.parent.is_dir():
-        raise ReproError(f"{path}: the folder {p.parent} does not exist")
+        raise ReproError(f"{shown(path)}: is a folder; give a file name")
+    if p.exists() and not os.access(p, os.W_OK):
+        raise ReproError(f"{shown(path)}: the file is read-only; give another output file")
+    _writable_folder(path, p.parent, "give another output file")
 
 
 def add_planner(p: argparse.ArgumentParser, paper_only: bool = True) -> None:
