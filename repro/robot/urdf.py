@@ -10,15 +10,28 @@ visual only, so it never collides with an obstacle.
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import numpy as np
 
-from ..atomic import write_text_atomic
+from ..atomic import shown, write_text_atomic
+from ..errors import ReproError
 from .model import DEFAULT_LINK_RADIUS, PUMA560, Robot
 
 URDF_PATH = Path(__file__).resolve().parents[2] / "urdf" / "puma560.urdf"
-"""The committed, generated URDF."""
+"""The committed, generated URDF of a source checkout (the PyBullet world loads it when it
+exists; an installed package builds the same text from :func:`urdf_text` instead)."""
+
+DEFAULT_OUT = Path("urdf") / "puma560.urdf"
+"""Where ``repro urdf`` writes by default: relative to the current folder, so that it
+regenerates the committed file when run at the top of a checkout and never writes into an
+installed package."""
+
+MAX_LINK_RADIUS = 0.15
+"""Largest link radius a URDF is written with, m: about the shoulder offset d2 (0.149 m,
+the shortest arm segment) and three times the default; a fatter capsule swallows the
+shoulder and makes the arm's collision shape meaningless."""
 
 PEDESTAL_HEIGHT = 0.62
 """Height of the visual pedestal below the shoulder, m."""
@@ -139,7 +152,25 @@ def urdf_text(robot: Robot = PUMA560, link_radius: float = DEFAULT_LINK_RADIUS) 
     return "".join(out)
 
 
-def write_urdf(path: Path = URDF_PATH, link_radius: float = DEFAULT_LINK_RADIUS) -> Path:
-    """Write the URDF atomically to ``path`` and return it."""
-    write_text_atomic(Path(path), urdf_text(link_radius=link_radius))
-    return Path(path)
+def check_link_radius(link_radius: float, where: str = "link radius") -> float:
+    """``link_radius`` when it is a finite number in (0, MAX_LINK_RADIUS] m; otherwise a
+    :class:`ReproError` naming ``where``."""
+    if isinstance(link_radius, bool) or not isinstance(link_radius, int | float):
+        raise ReproError(f"{where}: must be a number, got {link_radius!r}")
+    if not math.isfinite(link_radius) or not 0 < link_radius <= MAX_LINK_RADIUS:
+        raise ReproError(
+            f"{where}: must be a positive finite number of at most {MAX_LINK_RADIUS:g} m, "
+            f"got {link_radius!r}"
+        )
+    return float(link_radius)
+
+
+def write_urdf(path: Path = DEFAULT_OUT, link_radius: float = DEFAULT_LINK_RADIUS) -> Path:
+    """Write the URDF atomically to ``path`` (missing folders are created) and return it;
+    a link radius outside (0, MAX_LINK_RADIUS] m is a :class:`ReproError`."""
+    link_radius = check_link_radius(link_radius)
+    path = Path(path)
+    if path.is_dir():
+        raise ReproError(f"{shown(path)}: is a folder; give a file name for the URDF")
+    write_text_atomic(path, urdf_text(link_radius=link_radius))
+    return path
