@@ -6,12 +6,25 @@ import argparse
 import sys
 from pathlib import Path
 
+from tqdm import tqdm
+
+from ..atomic import shown
 from ..errors import ReproError
 from ..robot.model import DEFAULT_LINK_RADIUS
-from ..robot.urdf import URDF_PATH, write_urdf
+from ..robot.urdf import DEFAULT_OUT, MAX_LINK_RADIUS, write_urdf
 from ..scenarios.families import FAMILIES, TABLE_FAMILY
-from ..scenarios.generator import TABLE_SETS, write_random, write_set
-from .args import seed
+from ..scenarios.generator import (
+    MAX_BALLS,
+    MAX_COUNT,
+    TABLE_SETS,
+    check_request,
+    write_random,
+    write_set,
+)
+from .args import float_up_to, int_in, output_folder, output_path, positive_int, seed
+
+LIST_UP_TO = 20
+"""Up to this many scenarios each written file is listed; more get a progress bar."""
 
 
 def register(sub) -> None:
@@ -41,50 +54,114 @@ def register(sub) -> None:
         help=f"scenario family (default {TABLE_FAMILY})",
     )
     p.add_argument("--seed", type=seed, default=2020, help="generator seed (default 2020)")
-    p.add_argument("--count", type=int, default=6, help="how many scenarios (default 6)")
-    p.add_argument("--balls", type=int, default=None, help="balls per scenario (random only)")
+    p.add_argument(
+        "--count",
+        type=int_in(1, MAX_COUNT),
+        default=6,
+        help=f"how many scenarios, 1 to {MAX_COUNT} (default 6)",
+    )
+    most = ", ".join(f"{n} for {f}" for f, n in MAX_BALLS.items())
+    p.add_argument(
+        "--balls",
+        type=positive_int,
+        default=None,
+        help=f"balls per scenario (random only): 1 to {most}",
+    )
     p.add_argument(
         "--out",
         default="scenarios",
         help="output folder (default scenarios; table sets go in OUT/SET/, or "
         "OUT/FAMILY/SET/ for a family other than paper-like)",
     )
-    p.add_argument("--prefix", default="random", help="name prefix of random scenarios")
+    p.add_argument(
+        "--prefix",
+        default=None,
+        help="name prefix of random scenarios: letters, digits, '.', '_', '-' (default random)",
+    )
     p.set_defaults(func=run_scenarios)
+    _register_urdf(sub)
 
+
+def _register_urdf(sub) -> None:
     p = sub.add_parser(
         "urdf",
         help="regenerate urdf/puma560.urdf from the DH table",
         description="Write the PUMA560 URDF generated from Table 1 (repro/robot/model.py). "
         "The committed file uses the default link radius; a test fails when it is stale.",
     )
-    p.add_argument("--out", default=None, help="output path (default: urdf/puma560.urdf)")
+    p.add_argument(
+        "--out",
+        default=str(DEFAULT_OUT),
+        help=f"output path, folders created if missing (default: {DEFAULT_OUT} "
+        "under the current folder)",
+    )
     p.add_argument(
         "--link-radius",
-        type=float,
+        type=float_up_to(MAX_LINK_RADIUS),
         default=DEFAULT_LINK_RADIUS,
-        help=f"capsule radius of the links, m (default {DEFAULT_LINK_RADIUS})",
+        help=f"capsule radius of the links, m, at most {MAX_LINK_RADIUS:g} "
+        f"(default {DEFAULT_LINK_RADIUS})",
     )
     p.set_defaults(func=run_urdf)
 
 
 def run_scenarios(args: argparse.Namespace) -> int:
+    output_folder(args.out)
     if args.set in TABLE_SETS:
+        for flag, value in (("--balls", args.balls), ("--prefix", args.prefix)):
+            if value is not None:
+                raise ReproError(f"{flag} applies to `repro scenarios random` only; drop it")
+        check_request(args.count, args.family)
         out = Path(args.out)
         folder = out / args.set if args.family == TABLE_FAMILY else out / args.family / args.set
-        paths = write_set(folder, args.set, args.count, args.seed, args.family)
+        with _Progress(args.count) as report:
+            write_set(folder, args.set, args.count, args.seed, args.family, report)
     else:
-        if args.balls is None or args.balls < 1:
-            raise ReproError("repro scenarios random: give --balls N (N >= 1)")
-        paths = write_random(
-            Path(args.out), args.balls, args.count, args.seed, args.prefix, args.family
-        )
-    for p in paths:
-        print(f"wrote {p}", file=sys.stderr)
+        if args.balls is None:
+            raise ReproError("repro scenarios random: give --balls N (how many per scenario)")
+        check_request(args.count, args.family, args.balls)
+        with _Progress(args.count) as report:
+            write_random(
+                Path(args.out),
+                args.balls,
+                args.count,
+                args.seed,
+                args.prefix or "random",
+                args.family,
+                report,
+            )
     return 0
 
 
+class _Progress:
+    """Lists each written file, or for many a progress bar on stderr and one line at the end."""
+
+    def __init__(self, count: int) -> None:
+        self.count, self.last, self.bar = count, None, None
+
+    def __enter__(self):
+        if self.count > LIST_UP_TO:
+            self.bar = tqdm(total=self.count, desc="scenarios", unit="file", file=sys.stderr)
+        return self
+
+    def __call__(self, path: Path) -> None:
+        self.last = path
+        if self.bar is None:
+            print(f"wrote {shown(path)}", file=sys.stderr)
+        else:
+            self.bar.update()
+
+    def __exit__(self, *exc) -> None:
+        if self.bar is not None:
+            self.bar.close()
+            if self.last is not None:
+                print(
+                    f"wrote {self.bar.n} scenarios into {shown(self.last.parent)}", file=sys.stderr
+                )
+
+
 def run_urdf(args: argparse.Namespace) -> int:
-    path = write_urdf(args.out or URDF_PATH, link_radius=args.link_radius)
-    print(f"wrote {path}", file=sys.stderr)
+    output_path(args.out)
+    path = write_urdf(args.out, link_radius=args.link_radius)
+    print(f"wrote {shown(path)}", file=sys.stderr)
     return 0

@@ -7,6 +7,8 @@ Scenario i of a table's set gets its own stream ``SeedSequence([seed, lo, hi]).s
 
 from __future__ import annotations
 
+import re
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -20,6 +22,21 @@ from ..world.obstacles import Ball
 from .families import FAMILIES, TABLE_FAMILY, Family, Settings
 from .load import parse_scenario
 from .model import T0, Scenario
+
+MAX_COUNT = 1000
+"""Most scenarios one call writes (``--count``): a set for a study, written in minutes at
+worst; more is almost surely a typo."""
+
+MAX_BALLS = {"paper-like": 12, "head-on": 5}
+"""Most balls per generated scenario (``--balls``), by family: the counts the generator
+meets quickly.  Measured on one core, a paper-like scenario of 12 balls takes 0.2 s
+(median; at most 1.5 s over 40 seeds) and one of 15 up to 4 s; a head-on one of 5 balls
+0.6 s (at most 1.5 s over 20 seeds, the benchmark's largest count) and one of 6 up to 23 s,
+with a retry budget (``max_tries`` goals times 50 proposals per ball) that grows to many
+minutes before it gives up."""
+
+NAME_PREFIX = re.compile(r"[A-Za-z0-9][A-Za-z0-9._-]{0,63}")
+"""A name prefix of random scenarios: it starts their names and their file names."""
 
 
 def family(name: str) -> Family:
@@ -93,6 +110,22 @@ TABLE_SETS = {"table5": (1, 1), "table6": (2, 2), "table7": (3, 4)}
 """Balls per scenario for each table: (fewest, most); Table 7 alternates 3 and 4."""
 
 
+def check_request(count: int, fam: str, n_balls: int | None = None) -> None:
+    """Refuse, before any work, a count of scenarios or of balls outside the documented
+    ranges (:data:`MAX_COUNT`, :data:`MAX_BALLS`), naming the option to change."""
+    family(fam)
+    if isinstance(count, bool) or not isinstance(count, int) or not 1 <= count <= MAX_COUNT:
+        raise ReproError(f"--count: give a whole number from 1 to {MAX_COUNT}, got {count!r}")
+    top = MAX_BALLS[fam]
+    if n_balls is not None and (
+        isinstance(n_balls, bool) or not isinstance(n_balls, int) or not 1 <= n_balls <= top
+    ):
+        raise ReproError(
+            f"--balls: the {fam} family takes 1 to {top} balls per scenario (more cannot be "
+            f"placed quickly), got {n_balls!r}"
+        )
+
+
 def set_name(table: str, fam: str) -> str:
     """The scenario-name prefix of a table's set: ``table5`` for the tables' own family,
     ``head-on-table5`` for another."""
@@ -100,12 +133,18 @@ def set_name(table: str, fam: str) -> str:
 
 
 def write_set(
-    folder: Path, table: str, count: int, seed: int, fam: str = TABLE_FAMILY
+    folder: Path,
+    table: str,
+    count: int,
+    seed: int,
+    fam: str = TABLE_FAMILY,
+    on_write: Callable[[Path], None] | None = None,
 ) -> list[Path]:
     """Write ``count`` scenarios of family ``fam`` for ``table`` (table5/6/7) into
-    ``folder``; return paths."""
+    ``folder``; return paths (``on_write`` is called with each as it is written)."""
     if table not in TABLE_SETS:
         raise ReproError(f"unknown set {table!r}; use one of {', '.join(TABLE_SETS)}")
+    check_request(count, fam)
     lo, hi = TABLE_SETS[table]
     # each table gets its own entropy, each scenario its own spawned stream
     streams = np.random.SeedSequence([seed, lo, hi]).spawn(count)
@@ -120,14 +159,28 @@ def write_set(
         path = Path(folder) / f"s{i}.toml"
         write_text_atomic(path, text)
         paths.append(path)
+        if on_write:
+            on_write(path)
     return paths
 
 
 def write_random(
-    folder: Path, n_balls: int, count: int, seed: int, prefix: str, fam: str = TABLE_FAMILY
+    folder: Path,
+    n_balls: int,
+    count: int,
+    seed: int,
+    prefix: str,
+    fam: str = TABLE_FAMILY,
+    on_write: Callable[[Path], None] | None = None,
 ) -> list[Path]:
     """``count`` scenarios of family ``fam`` with ``n_balls`` balls each, for users' own
-    studies."""
+    studies (``on_write`` is called with each path as it is written)."""
+    check_request(count, fam, n_balls)
+    if not isinstance(prefix, str) or not NAME_PREFIX.fullmatch(prefix):
+        raise ReproError(
+            f"--prefix {prefix!r}: use 1 to 64 letters, digits, '.', '_' or '-', starting "
+            "with a letter or digit"
+        )
     streams = np.random.SeedSequence(seed).spawn(count)
     paths = []
     for i, ss in enumerate(streams, start=1):
@@ -137,4 +190,6 @@ def write_random(
         comment = f"family {fam}, generated with seed {seed}, scenario {i}"
         write_text_atomic(path, to_toml(sc, comment))
         paths.append(path)
+        if on_write:
+            on_write(path)
     return paths

@@ -6,10 +6,19 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from numpy.testing import assert_allclose
 
+from repro.errors import ReproError
 from repro.robot.kinematics import wrist_centre
 from repro.scenarios.families import FAMILIES, PaperLikeSettings
 from repro.scenarios.features import features
-from repro.scenarios.generator import TABLE_SETS, generate, satisfies, write_set
+from repro.scenarios.generator import (
+    MAX_BALLS,
+    MAX_COUNT,
+    TABLE_SETS,
+    generate,
+    satisfies,
+    write_random,
+    write_set,
+)
 from repro.scenarios.load import load_scenario
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -86,3 +95,20 @@ def test_cli_scenarios_is_deterministic_and_rejects_bad_targets(tmp_path, capsys
     assert main(["scenarios", "random", "--out", str(tmp_path)]) == 2
     assert main(["figures", "fig99", "--results", str(tmp_path / "r")]) == 2
     assert "unknown target 'fig99'" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "call,message",
+    [
+        (lambda d: write_set(d, "table5", 0, 1), "--count"),
+        (lambda d: write_set(d, "table5", MAX_COUNT + 1, 1), "--count"),
+        (lambda d: write_random(d, 0, 1, 1, "r"), "--balls"),
+        (lambda d: write_random(d, MAX_BALLS["head-on"] + 1, 1, 1, "r", "head-on"), "--balls"),
+        (lambda d: write_random(d, 2, 1, 1, "a/b"), "--prefix"),
+        (lambda d: write_random(d, 2, -1, 1, "r"), "--count"),
+    ],
+)
+def test_writers_refuse_counts_outside_the_documented_ranges(call, message, tmp_path):
+    with pytest.raises(ReproError, match=message):
+        call(tmp_path)
+    assert list(tmp_path.iterdir()) == []
