@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..atomic import write_json_atomic
+from ..atomic import shown, write_json_atomic
 from ..planners.params import parse_set_option
 from ..planners.registry import PLANNERS
 from ..runs.execute import run_plan
@@ -91,5 +91,5 @@ def run_animate(args: argparse.Namespace) -> int:
     data = {**result.to_json(), "scenario_data": ScenarioData.of(scenario).to_json()}
     path = animate(Record.from_json(data), args.out, fps=args.fps, max_frames=args.frames)
     status = "reached the goal" if result.success else f"failed: {result.reason}"
-    print(f"wrote {path} ({scenario.name}, {result.planner}, {status})", file=sys.stderr)
+    print(f"wrote {shown(path)} ({scenario.name}, {result.planner}, {status})", file=sys.stderr)
     return 0

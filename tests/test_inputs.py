@@ -1,0 +1,195 @@
+"""Bad command-line input is refused with one line on stderr and exit code 2, before any
+work and without writing anything; nothing is silently accepted."""
+
+import errno
+import os
+from pathlib import Path
+
+import pytest
+
+from repro import atomic
+from repro.cli import args as cli_args
+from repro.cli import main, plan
+from repro.robot.urdf import urdf_text
+from repro.scenarios.generator import MAX_BALLS, MAX_COUNT
+
+GOOD = 'name = "t"\ngoal = [0.35, -0.25, 0.40]\n'
+
+
+def refused(capsys, argv, *wanted):
+    """Run ``repro argv``: exit 2, one line on stderr holding every ``wanted`` piece."""
+    try:
+        code = main(list(argv))
+    except SystemExit as exc:  # argparse's refusals
+        code = exc.code
+    out, err = capsys.readouterr()
+    assert code == 2, err
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in err, err
+    assert "\x1b" not in err
+    for piece in wanted:
+        assert piece in lines[0], lines[0]
+    return lines[0]
+
+
+def files(folder: Path) -> list[Path]:
+    return sorted(p for p in folder.rglob("*") if p.is_file())
+
+
+@pytest.mark.parametrize("radius", ["nan", "-1", "0", "inf", "0.2", "1_0", "abc"])
+def test_urdf_refuses_a_bad_link_radius(radius, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    refused(capsys, ["urdf", "--link-radius", radius], "--link-radius")
+    assert files(tmp_path) == []
+
+
+def test_urdf_writes_under_the_current_folder_by_default(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert main(["urdf"]) == 0
+    assert (tmp_path / "urdf" / "puma560.urdf").read_text() == urdf_text()
+    assert main(["urdf", "--out", "a/b/arm.urdf", "--link-radius", "0.08"]) == 0
+    assert 'radius="0.08"' in (tmp_path / "a" / "b" / "arm.urdf").read_text()
+
+
+@pytest.mark.parametrize(
+    "argv,flag",
+    [
+        (["table5", "--count", "-3"], "--count"),
+        (["table5", "--count", "0"], "--count"),
+        (["table5", "--count", str(MAX_COUNT + 1)], "--count"),
+        (["table5", "--count", "10" * 60], "--count"),
+        (["random", "--balls", "0"], "--balls"),
+        (["random", "--balls", str(MAX_BALLS["paper-like"] + 1)], "--balls"),
+        (["random", "--balls", "10", "--family", "head-on"], "--balls"),
+        (["random", "--balls", "1_0"], "--balls"),
+        (["random", "--balls", "２"], "--balls"),
+        (["random"], "--balls"),
+        (["table5", "--balls", "2"], "--balls"),
+        (["table5", "--prefix", "x"], "--prefix"),
+        (["random", "--balls", "2", "--prefix", "../up"], "--prefix"),
+        (["random", "--balls", "2", "--prefix", 'a"b'], "--prefix"),
+        (["table5", "--seed", "1_000"], "--seed"),
+        (["table5", "--seed", "１２"], "--seed"),
+        (["table5", "--seed", " 12"], "--seed"),
+    ],
+)
+def test_scenarios_refuses_bad_numbers_and_flags(argv, flag, tmp_path, capsys):
+    refused(capsys, ["scenarios", *argv, "--out", str(tmp_path / "out")], flag)
+    assert files(tmp_path) == []
+
+
+def test_scenarios_maxima_are_met(tmp_path, capsys):
+    for fam, most in MAX_BALLS.items():
+        argv = ["scenarios", "random", "--balls", str(most), "--count", "1", "--family", fam]
+        assert main([*argv, "--out", str(tmp_path / fam)]) == 0
+        assert len(files(tmp_path / fam)) == 1
+    assert set(MAX_BALLS) == {"paper-like", "head-on"}
+
+
+def test_many_scenarios_get_a_progress_bar(tmp_path, capsys):
+    assert main(["scenarios", "table5", "--count", "21", "--out", str(tmp_path)]) == 0
+    err = capsys.readouterr().err
+    assert "scenarios:" in err and err.strip().endswith(
+        f"wrote 21 scenarios into {tmp_path / 'table5'}"
+    )
+    assert len(files(tmp_path)) == 21
+
+
+def scenario(tmp_path: Path, text: str, name: str = "s.toml") -> str:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return str(path)
+
+
+@pytest.mark.parametrize(
+    "name,why",
+    [
+        ("a\\u001b[31mred", "control character '\\x1b'"),
+        ("two\\nlines", "control character '\\n'"),
+        ("bidi\\u202e", "control character '\\u202e'"),
+        ("x" * 101, "use at most 100"),
+        ("   ", "non-empty"),
+    ],
+)
+def test_scenario_names_must_be_printable(name, why, tmp_path, capsys):
+    path = scenario(tmp_path, GOOD.replace('"t"', f'"{name}"'))
+    refused(capsys, ["check", path], path, "'name'", why)
+
+
+def test_unprintable_paths_are_quoted(tmp_path, capsys):
+    path = str(tmp_path / "no\x1b[31m.toml")
+    refused(capsys, ["check", path], repr(path))
+    good = scenario(tmp_path, GOOD, "ok\x1b[0m.toml")
+    assert main(["check", good]) == 0
+    assert repr(good) in capsys.readouterr().out
+
+
+def test_a_folder_is_not_a_scenario_file(tmp_path, capsys):
+    refused(capsys, ["check", str(tmp_path)], "is a folder", "repro sweep")
+
+
+def test_a_byte_order_mark_is_accepted(tmp_path, capsys):
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + GOOD.encode())
+    assert main(["check", str(path)]) == 0
+    assert "scenario t " in capsys.readouterr().out
+
+
+def test_not_utf8_is_named(tmp_path, capsys):
+    path = tmp_path / "latin.toml"
+    path.write_bytes(b'name = "caf\xe9"\n')
+    refused(capsys, ["check", str(path)], str(path), "not UTF-8")
+
+
+def test_an_oversized_box_is_reported_as_given(tmp_path, capsys):
+    box = "[[boxes]]\ncenter = [0.6, 0.5, 0.5]\nsize = [2e-9, 1e-9, 0.5]\n"
+    path = scenario(tmp_path, GOOD + box)
+    refused(capsys, ["check", path], "boxes[0]: 'size'", "[2e-09, 1e-09, 0.5]")
+
+
+def test_write_errors_name_the_output_not_the_temporary_file(tmp_path, monkeypatch):
+    def full(fd):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(atomic.os, "fsync", full)
+    out = tmp_path / "out.json"
+    with pytest.raises(OSError) as info:
+        atomic.write_text_atomic(out, "{}")
+    assert info.value.filename == str(out) and info.value.errno == errno.ENOSPC
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_write_errors_are_one_line(tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(atomic.os, "replace", lambda a, b: (_ for _ in ()).throw(OSError(5, "I/O")))
+    out = tmp_path / "arm.urdf"
+    line = refused(capsys, ["urdf", "--out", str(out)], str(out), "I/O")
+    assert ".tmp" not in line and list(tmp_path.iterdir()) == []
+
+
+def never_plan(*a, **k):
+    raise AssertionError("planned before the output was checked")
+
+
+@pytest.mark.parametrize("command", ["plan", "animate"])
+def test_an_unwritable_folder_is_refused_before_planning(command, tmp_path, monkeypatch, capsys):
+    monkeypatch.setattr(plan, "run_plan", never_plan)
+    monkeypatch.setattr(cli_args.os, "access", lambda p, mode: Path(p) != tmp_path)
+    out = tmp_path / "new" / "x.gif"
+    refused(capsys, [command, "paper-5.1", "--out", str(out)], str(out), "not writable")
+    (tmp_path / "f").write_text("")
+    out = tmp_path / "f" / "x.gif"
+    refused(capsys, [command, "paper-5.1", "--out", str(out)], "is a file, not a folder")
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root may write anywhere")
+def test_a_read_only_folder_is_refused(tmp_path, capsys):
+    (tmp_path / "ro").mkdir(mode=0o555)
+    refused(capsys, ["urdf", "--out", str(tmp_path / "ro" / "a" / "x.urdf")], "not writable")
+
+
+def test_output_folders_are_created_for_every_command(tmp_path):
+    out = tmp_path / "a" / "b" / "plan.json"
+    assert main(["plan", "paper-5.1", "--backend", "analytic", "--out", str(out)]) == 0
+    assert out.is_file()
+    cli_args.output_folder(str(tmp_path / "c" / "d"))  # missing: accepted, made on writing
+    cli_args.output_path(str(tmp_path / "e" / "f.md"))
