@@ -12,10 +12,53 @@ from dataclasses import dataclass, fields
 from typing import Any
 
 from ..errors import ReproError
+from ..numbers import read_float, read_int
 from ..robot.model import DEFAULT_LINK_RADIUS
 
 SELECTIONS = ("min_force", "eq17", "potential")
 RHO0_FROM = ("surface", "centre")
+
+RANGES: dict[str, tuple[float, float, str]] = {
+    # physical magnitudes first, then the budgets (bounded products: see PlannerParams)
+    "step": (1e-4, 0.5, "rad; a lattice finer than 1e-4 rad cannot leave a trap in budget"),
+    "k_att": (1e-6, 1e6, "gain; |F|^2 stays below ~1e110 with eta's maximum"),
+    "eta": (1e-6, 1e6, "gain; rho >= 1e-12 bounds the repulsion by eta * 1e48 per ball"),
+    "b": (1e-3, 100.0, "multiple of the ball radius"),
+    "link_radius": (1e-3, 0.5, "m; the arm's links are 0.43 m long"),
+    "goal_tolerance": (1e-6, 2.0, "m; the arm reaches about 0.9 m"),
+    "eq17_step": (1e-6, 1.0, "m"),
+    "repeat_tolerance": (1e-12, 0.1, "m"),
+    "vt_point_step": (1e-3, 1.0, "m; the point path then has at most 10 m / 1e-3 m points"),
+    "vt_threshold": (0.0, 10.0, "m"),
+    "vt_range_min": (0.0, 10.0, "m"),
+    "vt_range_max": (0.0, 10.0, "m"),
+    "invisible_factor": (1e-3, 100.0, "multiple of the link radius"),
+    "bqga_box": (1e-6, math.pi, "rad"),
+    "bqga_rotation": (1e-6, math.pi, "rad"),
+    "bqga_mutation": (0.0, 1.0, "probability"),
+    "bqga_quantum": (1e-6, math.pi, "rad, or 0 (off); lambda / quantum stays below 4e6"),
+    "rrt_step": (1e-4, 2.0, "m"),
+    "baseline_vt_tolerance": (1e-6, 2.0, "m"),
+    "max_steps": (1, 10_000, "steps"),
+    "vt_max_points": (1, 10_000, "points; a (n + 1, 3) array per step, 240 kB at most"),
+    "max_jumpouts": (0, 100, "jump-outs or traps"),
+    "bqga_population": (1, 100, "chromosomes"),
+    "bqga_generations": (1, 100, "generations"),
+    "rrt_iterations": (1, 5_000, "samples; the tree's growth is quadratic in them"),
+    "baseline_vt_steps": (1, 10_000, "steps"),
+    "ompl_iterations": (1, 100_000, "polls"),
+    "ompl_time_guard": (1e-3, 15.0, "s; the query and the simplification have one each"),
+    "ompl_simplify_checks": (1, 100_000, "polls"),
+}
+"""The valid range [lo, hi] of every numeric parameter with its unit and reason, checked by
+:meth:`PlannerParams.validated` and listed in its docstring.  Within it Eqs. (6)-(17) stay
+finite without numpy warnings, and a plan's work and memory are bounded (tested)."""
+ZERO_ALLOWED = frozenset({"bqga_quantum"})  # 0 (off) is valid besides the range
+
+
+def _num(x: float) -> str:
+    """A bound or value as typed: ``1e-6``, ``1e6``, ``3.14159``, ``10000``."""
+    return f"{x:.6g}".replace("e-0", "e-").replace("e+0", "e").replace("e+", "e")
 
 
 @dataclass(frozen=True)
@@ -23,7 +66,17 @@ class PlannerParams:
     """Parameters of every planner.  Lengths in m, angles in rad.
 
     Table 3: ``step`` (lambda = 0.01 pi), ``k_att`` (k = 10), ``eta`` (1).  The rest are not
-    given by the paper; the defaults and the reasons for them are in REPORT.md.
+    given by the paper; the defaults and the reasons for them are in REPORT.md.  Every
+    numeric field has a valid range (:data:`RANGES`, listed below); the defaults lie in it.
+
+    The budgets have individual maxima that bound their products too: a plan runs at most
+    max_steps + max_jumpouts iterations; a jump-out evaluates at most 3 bqga_population
+    (bqga_generations + 1) = 30,300 displacements and grows a tree of at most 5,000 nodes
+    (1.25e7 distance tests); a step traces at most min(vt_max_points, 10 m / vt_point_step +
+    2) points.  Memory: under 10 MB per jump-out.  Measured at every budget maximal on a
+    trapping scenario (paper-5.2, goal_tolerance 1e-6; 2 shared cores): the improved planner
+    5-10 s (100 jump-outs, 3e6 checks), the baseline 5-6 s, peak RSS 180 MB.  The OMPL
+    planners stop after ompl_time_guard (at most 15 s) per query and simplification.
     """
 
     # Table 3 and Sec. 4.1
@@ -119,60 +172,20 @@ class PlannerParams:
         return dataclasses.replace(self, **changes).validated()
 
     def validated(self, where: str = "planner parameters") -> PlannerParams:
-        """Check ranges; raise :class:`ReproError` naming the field."""
-        for f in fields(self):
-            v = getattr(self, f.name)
-            if isinstance(v, float) and not math.isfinite(v):
-                raise ReproError(f"{where}: '{f.name}' must be finite, got {v}")
-        positive = [
-            "step",
-            "k_att",
-            "eta",
-            "b",
-            "link_radius",
-            "goal_tolerance",
-            "eq17_step",
-            "max_steps",
-            "repeat_tolerance",
-            "vt_point_step",
-            "vt_max_points",
-            "invisible_factor",
-            "bqga_population",
-            "bqga_generations",
-            "bqga_box",
-            "bqga_rotation",
-            "rrt_step",
-            "rrt_iterations",
-            "baseline_vt_tolerance",
-            "baseline_vt_steps",
-            "ompl_iterations",
-            "ompl_time_guard",
-            "ompl_simplify_checks",
-        ]
-        for name in positive:
-            if getattr(self, name) <= 0:
-                raise ReproError(f"{where}: '{name}' must be positive, got {getattr(self, name)}")
-        for name in (
-            "vt_threshold",
-            "vt_range_min",
-            "max_jumpouts",
-            "bqga_mutation",
-            "bqga_quantum",
-        ):
-            if getattr(self, name) < 0:
-                raise ReproError(f"{where}: '{name}' must be >= 0, got {getattr(self, name)}")
-        if not 1e-4 <= self.step <= 0.5:
-            raise ReproError(f"{where}: 'step' must lie in [1e-4, 0.5] rad, got {self.step}")
-        if self.bqga_box > math.pi:
-            raise ReproError(f"{where}: 'bqga_box' must be at most pi rad, got {self.bqga_box}")
+        """Check every field against :data:`RANGES`; raise :class:`ReproError` naming the
+        field and its allowed range."""
+        for name, (lo, hi, _) in RANGES.items():
+            v = getattr(self, name)
+            if not lo <= v <= hi and not (name in ZERO_ALLOWED and v == 0):
+                zero = "be 0 or " if name in ZERO_ALLOWED else ""
+                raise ReproError(
+                    f"{where}: '{name}' must {zero}lie in [{_num(lo)}, {_num(hi)}], got {v!r}"
+                )
         if self.vt_range_max < self.vt_range_min:
             raise ReproError(f"{where}: 'vt_range_max' must be >= 'vt_range_min'")
-        if self.bqga_mutation > 1:
-            raise ReproError(f"{where}: 'bqga_mutation' is a probability, got {self.bqga_mutation}")
-        self._check_readings(where)
-        return self
+        return self._check_readings(where)
 
-    def _check_readings(self, where: str) -> None:
+    def _check_readings(self, where: str) -> PlannerParams:
         """The readings given by name and the ranges they need."""
         for name, allowed in (("selection", SELECTIONS), ("rho0_from", RHO0_FROM)):
             if getattr(self, name) not in allowed:
@@ -188,6 +201,7 @@ class PlannerParams:
         for name in ("goal_snap", "record_repeat", "count_jumpouts"):
             if not isinstance(getattr(self, name), bool):
                 raise ReproError(f"{where}: '{name}' must be true or false")
+        return self
 
     def as_dict(self) -> dict[str, Any]:
         """Every parameter by name, defaults included."""
@@ -250,7 +264,8 @@ def split_assignment(item: str, flag: str, form: str) -> tuple[str, str]:
 
 
 def parse_set_option(items: list[str]) -> dict[str, Any]:
-    """Parse ``--set KEY=VALUE`` strings to typed values using the parameter types."""
+    """Parse ``--set KEY=VALUE`` strings to typed values using the parameter types; numbers
+    are read strictly (:mod:`repro.numbers`: plain ASCII, no ``1_0``, no spaces)."""
     types = field_types()
     out: dict[str, Any] = {}
     for item in items:
@@ -260,9 +275,9 @@ def parse_set_option(items: list[str]) -> dict[str, Any]:
         kind = types[key]
         try:
             if kind is float:
-                out[key] = float(raw)
+                out[key] = read_float(raw)
             elif kind is int:
-                out[key] = int(raw)
+                out[key] = read_int(raw)
             elif kind is bool:
                 if raw.lower() not in ("true", "false"):
                     raise ValueError
@@ -272,3 +287,14 @@ def parse_set_option(items: list[str]) -> dict[str, Any]:
         except ValueError:
             raise ReproError(f"--set {key}: cannot read {raw!r} as {kind.__name__}") from None
     return out
+
+
+def _ranges_doc() -> str:  # the valid ranges as docstring lines, from RANGES
+    lines = ["", "    Valid ranges (name: [lo, hi] unit or reason):", ""]
+    for name, (lo, hi, why) in RANGES.items():
+        zero = " or 0" * (name in ZERO_ALLOWED)
+        lines.append(f"    * ``{name}``: [{_num(lo)}, {_num(hi)}]{zero}, {why}")
+    return "\n".join(lines) + "\n"
+
+
+PlannerParams.__doc__ = (PlannerParams.__doc__ or "") + _ranges_doc()
