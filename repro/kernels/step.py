@@ -61,7 +61,9 @@ def rank_neighbours(valid, pts, f_centers, f_radii, f_rho0, k_att, eta, Xg, x_no
             fx, fy, fz = force(p[0], p[1], p[2], gx, gy, gz, f_centers, f_radii, f_rho0, k_att, eta)
             key[j] = fx * fx + fy * fy + fz * fz
     top = key.max()
-    scale = 10.0 ** math.floor(math.log10(top)) if top > 0 else 1.0
+    scale = 1.0  # a key that is not a positive finite number is not scaled (no overflow)
+    if 0.0 < top < np.inf:
+        scale = 10.0 ** max(-300, math.floor(math.log10(top)))
     rounded = np.rint((key / scale) * 10.0**digits)
     return idx[np.argsort(rounded, kind="mergesort")]
 

@@ -59,7 +59,9 @@ def select(
         d = X - target
         key = (d * d).sum(axis=1)
     top = float(key.max())
-    scale = 10.0 ** math.floor(math.log10(top)) if top > 0 else 1.0
+    scale = 1.0  # a key that is not a positive finite number is not scaled (no overflow)
+    if 0.0 < top < math.inf:
+        scale = 10.0 ** max(-300, math.floor(math.log10(top)))
     return np.argsort(np.round(key / scale, FORCE_DIGITS), kind="stable")
 
 
