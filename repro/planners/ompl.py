@@ -154,15 +154,31 @@ def plan_ompl(
     return result
 
 
+DENSE_CHUNK = 1 << 16
+"""Configurations whose wrist centres :func:`dense_dx_sum` computes at a time."""
+DENSE_SUM_AT = 1 << 22
+"""Step lengths :func:`dense_dx_sum` holds before it adds them up (a sum in one array below
+that, so the result does not depend on the chunking)."""
+
+
 def dense_dx_sum(path: np.ndarray, max_joint_step: float, robot: Robot = PUMA560) -> float:
     """The wrist centre's path length along the executed joint-space segments of ``path``
     (k, 3), sampled at most ``max_joint_step`` apart, m: the Delta-X_sum comparable with the
-    lattice planners' (whose steps are short)."""
-    dense = [path[:1]] + [
-        motion_steps(a, b, max_joint_step) for a, b in zip(path, path[1:], strict=False)
-    ]
-    pts = wrist_centre(np.vstack(dense), robot)
-    return float(np.sum(np.linalg.norm(np.diff(pts, axis=0), axis=1)))
+    lattice planners' (whose steps are short).  Computed a chunk at a time, so a fine
+    ``step`` takes time but not memory."""
+    prev = wrist_centre(path[:1], robot)
+    lengths: list[np.ndarray] = []
+    held, total = 0, 0.0
+    for a, b in zip(path, path[1:], strict=False):
+        qs = motion_steps(a, b, max_joint_step)
+        for i in range(0, len(qs), DENSE_CHUNK):
+            pts = np.concatenate([prev, wrist_centre(qs[i : i + DENSE_CHUNK], robot)])
+            lengths.append(np.linalg.norm(np.diff(pts, axis=0), axis=1))
+            held += len(pts) - 1
+            prev = pts[-1:]
+            if held > DENSE_SUM_AT:
+                total, lengths, held = total + float(np.sum(np.concatenate(lengths))), [], 0
+    return total + float(np.sum(np.concatenate(lengths))) if lengths else total
 
 
 def _budget(ob, iterations: int, guard: float, hit: list[bool]):
