@@ -1,0 +1,297 @@
+"""The optimal path on the paper's own lambda-lattice (Sec. 4.3), by A*.
+
+The improved planner and the baseline walk the lattice of Sec. 4.3 step (4): joints 1-3
+move by -lambda, 0 or +lambda each, within Table 1's limits, a move taken only when its
+target is out of collision (step (6)) and its straight joint motion is proved free.  This
+module searches that same graph exhaustively: nodes are q = q_start[:3] + lambda k,
+k in Z^3 within the limits; moves the 26 non-zero d in {-1, 0, 1}^3; a move is an edge when
+its target passes the Table 2 test and the exact motion test of
+:class:`~repro.planners.motion.Checker` says FREE; goals are the nodes whose wrist centre is
+within ``goal_tolerance`` of X_g0 (distance <= tolerance, as the improved planner's test).
+The cost of a path is one of the paper's metrics: ``"dtheta"`` (Eqs. 18-19, Sum |dtheta_i|:
+lambda times the number of joints a move changes), ``"steps"`` (s_sum) or ``"dx"``
+(Eqs. 20-21, the wrist centres' displacements).  The result is the optimum, a proof that
+there is none on the lattice (the reachable set exhausted), or the expansion budget spent.
+
+Heuristics (each zero on goal nodes and consistent, h(u) <= c(u, v) + h(v) for every move,
+hence admissible, so A* with settled nodes never reopened returns the optimum):
+
+* ``dtheta``: the L1 index distance D1(k) = min over goal nodes k' of |k - k'|_1 (in units
+  of lambda), by breadth-first search over the whole box, obstacles ignored.  Any path from
+  k to a goal k' with moves d_s costs Sum_s |d_s|_1 >= |k' - k|_1 >= D1(k): the obstacle-free
+  lattice's exact cost-to-go, a relaxation.  D1 is 1-Lipschitz in |.|_1, and a move d
+  costs |d|_1, so it is consistent.  It dominates the workspace bound
+  max(0, |x(q) - X_g0| - tol) / R_max, R_max = max_i R_i with R_i the largest distance of
+  the wrist centre from joint i's axis (row 3 of
+  :func:`~repro.robot.kinematics.link_sweep_bounds`: the reach, a2 + |(a3, d4)|,
+  |(a3, d4)|; the wrist centre is a point of the forearm), because along a straight move
+  |x(a) - x(b)| <= Sum_i R_i |a_i - b_i| <= R_max |a - b|_1 (tested).
+* ``steps``: the L-infinity index distance Dinf(k) = min over goal nodes of |k - k'|_inf,
+  over the whole box (a two-pass chamfer transform): every move changes each index by at most 1, so
+  s_sum >= Dinf; consistent since Dinf changes by at most 1 per move.  It dominates
+  max(0, |x(q) - X_g0| - tol) / (lambda Sum_i R_i).
+* ``dx``: h = max(0, |x(q) - X_g0| - tol) (times 1 - 1e-12 against rounding): the wrist
+  centre's path is at least as long as the straight line to the tolerance ball, and
+  consistency is the triangle inequality.
+
+The brief's suggested IK term, the L1 joint distance to the nearest closed-form IK
+solution of X_g0 less what the tolerance allows, is not used: its subtraction would need a
+bound on how far in joint space the tolerance ball's preimage reaches from the IK
+solutions, which is unbounded in general near the shoulder and elbow singularities (and
+no such bound is proved here).  D1 needs no such bound: it enumerates the goal nodes of the
+lattice themselves, so it is at least as strong wherever the IK term would be valid.
+
+Memory: 26 bytes per node of the box of lattice points within the limits (flags 1, g 8,
+h 8, parent 1, heap 4, heap slot 4; :mod:`repro.kernels.astar`), 178 x 151 x 151 =
+4.06e6 nodes and 106 MB at lambda = 0.01 pi.  Boxes above ``max_nodes`` are refused.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+from ..kernels import astar as K
+from ..kernels.geometry import arm_constants
+from ..robot.kinematics import is_puma_structure, link_sweep_bounds
+from ..robot.model import PUMA560, Robot
+from ..world.base import World
+from ..world.obstacles import ball_arrays
+from .field import goal_warnings
+from .motion import MAX_EVALUATIONS, MIN_RESOLUTION
+from .params import PlannerParams
+from .problem import Problem
+from .result import PlanResult, Trace, finish
+
+Array = npt.NDArray[np.float64]
+
+COSTS = {"dtheta": K.DTHETA, "steps": K.STEPS, "dx": K.DX}
+"""The selectable path costs, Eqs. (18)-(19), s_sum and Eqs. (20)-(21)."""
+DEFAULT_EXPANSIONS = 5_000_000
+"""The default node budget: more than the 4.06e6 nodes of the lattice at lambda = 0.01 pi,
+so at Table 3's step the search always ends with the optimum or a proof of none."""
+MAX_NODES = 20_000_000
+"""The largest box searched (520 MB at 26 bytes per node)."""
+BYTES_PER_NODE = 26
+STATUS = {
+    K.FOUND: "optimal path on the lattice",
+    K.EXHAUSTED: "no path on the lattice",
+    K.BUDGET: "expansion budget spent",
+    K.START_COLLIDES: "start in collision",
+}
+
+
+@dataclass(frozen=True)
+class Lattice:
+    """The lattice q = origin + step * (kmin + i), 0 <= i < shape, of joints 1-3."""
+
+    origin: Array
+    step: float
+    kmin: npt.NDArray[np.int64]
+    shape: npt.NDArray[np.int64]
+
+    @property
+    def size(self) -> int:
+        return int(np.prod(self.shape))
+
+    def config(self, nodes: npt.ArrayLike) -> Array:
+        """Joints 1-3 (n, 3) of nodes (n,), computed as the kernel does."""
+        idx = np.stack(np.unravel_index(np.asarray(nodes, dtype=np.int64), self.shape), -1)
+        return self.origin + self.step * (self.kmin + idx)
+
+    def node(self, k: npt.ArrayLike) -> int:
+        """The node of the integer offsets k (3,) from the origin."""
+        return int(np.ravel_multi_index(tuple(np.asarray(k) - self.kmin), self.shape))
+
+    def kernel(self) -> tuple:
+        return (self.origin, float(self.step), self.kmin, self.shape)
+
+
+def make_lattice(start: npt.ArrayLike, step: float, robot: Robot = PUMA560) -> Lattice:
+    """The lattice through the start's joints 1-3 with spacing ``step`` over the points
+    within ``robot``'s limits (lower <= q <= upper, as the neighbour search tests)."""
+    s = np.asarray(start, dtype=float)[:3].copy()
+    lo, hi = robot.lower[:3], robot.upper[:3]
+    if np.any(s < lo) or np.any(s > hi):
+        raise ValueError(f"start joints {s.tolist()} are outside the joint limits")
+    kmin, kmax = np.empty(3, dtype=np.int64), np.empty(3, dtype=np.int64)
+    for i in range(3):
+        a, b = math.ceil((lo[i] - s[i]) / step), math.floor((hi[i] - s[i]) / step)
+        while s[i] + step * a < lo[i]:
+            a += 1
+        while s[i] + step * (a - 1) >= lo[i]:
+            a -= 1
+        while s[i] + step * b > hi[i]:
+            b -= 1
+        while s[i] + step * (b + 1) <= hi[i]:
+            b += 1
+        kmin[i], kmax[i] = a, b
+    return Lattice(s, float(step), kmin, kmax - kmin + 1)
+
+
+@dataclass
+class Search:
+    """A search's outcome: ``status`` (:data:`STATUS`), the path's nodes and joints (n + 1, 3)
+    (the start alone when none was found), its cost in the searched metric (``cost``'s
+    units: rad, steps or m) and the counts.  With ``keep`` the dense arrays stay for tests."""
+
+    status: str
+    lattice: Lattice
+    cost: str
+    nodes: npt.NDArray[np.int64]
+    joints: Array
+    optimal_cost: float
+    counts: dict[str, int]
+    goal_nodes: int
+    arrays: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+def _world_arrays(world: World, robot: Robot) -> tuple:
+    centers, radii = ball_arrays(tuple(world.balls))
+    lr = float(world.link_radius)
+    bounds = link_sweep_bounds(robot)
+    return (arm_constants(robot), centers, radii, radii + lr, lr, bounds, MIN_RESOLUTION,
+            MAX_EVALUATIONS)  # fmt: skip
+
+
+class Workspace:
+    """The dense arrays of one box size, kept between searches: on this kind of machine
+    mapping 100 MB of fresh pages costs seconds, filling mapped ones milliseconds.  One
+    workspace (the last size searched) is kept per process; :func:`release` drops it."""
+
+    _kept: Workspace | None = None
+
+    def __init__(self, n: int) -> None:
+        self.n = n
+        self.flags, self.h, self.g = np.empty(n, np.uint8), np.empty(n), np.empty(n)
+        self.parent, self.pos = np.empty(n, np.int8), np.empty(n, np.int32)
+        self.heap = np.empty(n, np.int32)  # also the breadth-first queue of the heuristic
+
+    @classmethod
+    def get(cls, n: int) -> Workspace:
+        """The kept workspace for n nodes, reset (flags 0, g inf), or a new one kept."""
+        ws = cls._kept if cls._kept is not None and cls._kept.n == n else None
+        if ws is None:
+            cls._kept = None
+            ws = cls._kept = cls(n)
+        ws.flags[:] = 0
+        ws.g[:] = np.inf
+        return ws
+
+
+def release() -> None:
+    """Drop the kept workspace (its 26 bytes per node)."""
+    Workspace._kept = None
+
+
+def heuristic(ws: Workspace, lat: Lattice, goal: Array, tol: float, cost: str, robot: Robot):
+    """Fill ``ws.h`` with the heuristic for ``cost`` and ``ws.flags`` with the goal bits;
+    returns the number of goal nodes.  The module docstring proves each admissible and
+    consistent."""
+    h = ws.h
+    found = K.goal_nodes(lat.kernel(), arm_constants(robot), goal, float(tol), ws.flags, h)
+    if cost == "dx":
+        np.maximum(h - tol, 0.0, out=h)
+        h *= 1.0 - 1e-12
+    elif cost == "dtheta":
+        K.l1_distance(ws.flags, lat.shape, h)
+    else:
+        K.linf_distance(ws.flags, lat.shape, h)
+    return found
+
+
+def _path(goal: int, parent: npt.NDArray[np.int8], lat: Lattice) -> npt.NDArray[np.int64]:
+    """The nodes from the start to ``goal`` by the recorded moves."""
+    stride = K.MOVES @ np.array([lat.shape[1] * lat.shape[2], lat.shape[2], 1])
+    nodes = [goal]
+    while parent[nodes[-1]] >= 0:
+        nodes.append(nodes[-1] - int(stride[parent[nodes[-1]]]))
+    return np.array(nodes[::-1], dtype=np.int64)
+
+
+def search_lattice(
+    world: World,
+    lat: Lattice,
+    goal: npt.ArrayLike,
+    tol: float,
+    cost: str = "dtheta",
+    start: int | None = None,
+    informed: bool = True,
+    max_expansions: int = DEFAULT_EXPANSIONS,
+    robot: Robot = PUMA560,
+    keep: bool = False,
+) -> Search:
+    """A* (Dijkstra when not ``informed``) on ``lat`` from node ``start`` (the lattice's
+    origin when None) to the nearest node within ``tol`` of ``goal`` under ``cost``."""
+    if cost not in COSTS:
+        raise ValueError(f"unknown cost {cost!r}; use one of {sorted(COSTS)}")
+    if not is_puma_structure(robot):
+        raise ValueError("the lattice search needs the PUMA560 structure of Table 1")
+    if lat.size > MAX_NODES:
+        raise ValueError(f"{lat.size} lattice nodes exceed {MAX_NODES} ({BYTES_PER_NODE} B each)")
+    goal = np.asarray(goal, dtype=float)
+    start = lat.node((0, 0, 0)) if start is None else int(start)
+    ws = Workspace.get(lat.size)
+    found = heuristic(ws, lat, goal, tol, cost, robot)
+    if not informed:
+        ws.h[:] = 0.0
+    counts = np.zeros(5, dtype=np.int64)
+    state = (ws.flags, ws.g, ws.h, ws.parent, ws.heap, ws.pos, counts)
+    world_ = _world_arrays(world, robot)
+    outcome, reached = K.search(start, lat.kernel(), world_, state, COSTS[cost], max_expansions)
+    nodes = np.array([start], dtype=np.int64)
+    best = math.nan
+    if outcome == K.FOUND:
+        nodes = _path(reached, ws.parent, lat)
+        best = float(ws.g[reached]) * (lat.step if cost == "dtheta" else 1.0)
+    names = ("expanded", "generated", "checks", "motion_checks", "motion_unproven")
+    arrays = {"flags": ws.flags.copy(), "g": ws.g.copy(), "h": ws.h.copy()} if keep else {}
+    return Search(STATUS[outcome], lat, cost, nodes, lat.config(nodes), best,
+                  dict(zip(names, map(int, counts), strict=True)), found, arrays)  # fmt: skip
+
+
+def plan_lattice_astar(
+    world: World,
+    problem: Problem,
+    params: PlannerParams,
+    seed: int,
+    robot: Robot = PUMA560,
+    cost: str = "dtheta",
+    max_expansions: int = DEFAULT_EXPANSIONS,
+) -> PlanResult:
+    """The optimal path under ``cost`` on the lambda-lattice (lambda = ``params.step``) from
+    ``problem.start`` to ``params.goal_tolerance`` of ``problem.goal``, as a
+    :class:`PlanResult` (``seed`` is recorded only: the search is deterministic)."""
+    t0 = time.perf_counter()
+    lat = make_lattice(problem.start, params.step, robot)
+    goal = np.asarray(problem.goal, dtype=float)
+    found = search_lattice(
+        world, lat, goal, params.goal_tolerance, cost, max_expansions=max_expansions, robot=robot
+    )
+    trace = Trace(robot)
+    for q in found.joints:
+        trace.add(q)
+    reason = found.status
+    if found.status == STATUS[K.EXHAUSTED] and found.goal_nodes == 0:
+        reason += ": no lattice node lies within the goal tolerance"
+    ok = found.status == STATUS[K.FOUND]
+    warnings = goal_warnings(tuple(world.balls), goal, params)
+    result = finish(trace, ok, reason, "lattice_astar", seed, world.name, problem.name, goal,
+                    [], params, warnings)  # fmt: skip
+    result.checks, result.motion_checks = found.counts["checks"], found.counts["motion_checks"]
+    result.extra.update(
+        cost=cost,
+        optimal_cost=found.optimal_cost,
+        status=found.status,
+        expanded=found.counts["expanded"],
+        generated=found.counts["generated"],
+        motion_unproven=found.counts["motion_unproven"],
+        lattice_nodes=lat.size,
+        goal_nodes=found.goal_nodes,
+    )
+    result.timing["plan_s"] = time.perf_counter() - t0
+    return result

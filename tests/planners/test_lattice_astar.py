@@ -1,0 +1,197 @@
+"""The optimal path on the lambda-lattice of Sec. 4.3 (A*): optimality against Dijkstra, the
+heuristics' admissibility and consistency, proofs of no path, and the returned path."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+
+from repro.kernels import astar as K
+from repro.planners.improved import plan_improved
+from repro.planners.lattice_astar import (
+    make_lattice,
+    plan_lattice_astar,
+    search_lattice,
+)
+from repro.planners.params import PlannerParams
+from repro.planners.problem import Problem
+from repro.robot.kinematics import link_sweep_bounds, wrist_centre
+from repro.robot.model import PUMA560
+from repro.scenarios.load import load_scenario
+from repro.world import AnalyticWorld
+from repro.world.obstacles import Ball
+
+COARSE = 0.2  # rad: a box of 28 x 24 x 24 nodes
+TOL = 0.1  # m, large enough for goal nodes on the coarse lattice
+GOAL = np.array([0.35, -0.25, 0.40])  # Sec. 5.1's X_g0
+BALL = Ball((0.40, -0.30, -0.15), 0.25)  # Sec. 5.1's obstacle
+COSTS = ("dtheta", "steps", "dx")
+UNIT = {"dtheta": COARSE, "steps": 1.0, "dx": 1.0}
+
+
+def coarse(balls=()):
+    world = AnalyticWorld(balls, 0.05)
+    return world, make_lattice(np.zeros(3), COARSE)
+
+
+@pytest.mark.parametrize("balls", [(), (BALL,)], ids=["free", "ball"])
+@pytest.mark.parametrize("cost", COSTS)
+def test_astar_finds_dijkstras_optimum(cost, balls):
+    world, lat = coarse(balls)
+    a = search_lattice(world, lat, GOAL, TOL, cost)
+    d = search_lattice(world, lat, GOAL, TOL, cost, informed=False)
+    assert a.status == d.status == "optimal path on the lattice"
+    assert a.optimal_cost == pytest.approx(d.optimal_cost, rel=1e-12, abs=1e-12)
+    assert a.counts["expanded"] <= d.counts["expanded"]
+
+
+@pytest.mark.parametrize("cost", COSTS)
+def test_heuristic_never_exceeds_the_cost_to_go(cost):
+    world, lat = coarse((BALL,))
+    a = search_lattice(world, lat, GOAL, TOL, cost, keep=True)
+    settled = np.flatnonzero(a.arrays["flags"] & K.CLOSED)
+    rng = np.random.default_rng(5)
+    for n in rng.choice(settled, size=min(12, len(settled)), replace=False):
+        togo = search_lattice(world, lat, GOAL, TOL, cost, start=int(n), informed=False)
+        assert togo.status == "optimal path on the lattice"
+        assert a.arrays["h"][n] * UNIT[cost] <= togo.optimal_cost + 1e-12
+
+
+@pytest.mark.parametrize("cost", COSTS)
+def test_heuristic_is_consistent_and_dominates_the_workspace_bound(cost):
+    world, lat = coarse()
+    a = search_lattice(world, lat, GOAL, TOL, cost, keep=True, max_expansions=0)
+    h = a.arrays["h"].reshape(tuple(lat.shape))
+    x = wrist_centre(lat.config(np.arange(lat.size)), PUMA560).reshape(tuple(lat.shape) + (3,))
+    s = tuple(lat.shape)
+    for d in K.MOVES:
+        src = tuple(slice(max(0, -c), s[i] - max(0, c)) for i, c in enumerate(d))
+        dst = tuple(slice(max(0, c), s[i] - max(0, -c)) for i, c in enumerate(d))
+        step = {"dtheta": np.abs(d).sum(), "steps": 1.0}.get(cost)
+        if step is None:
+            step = np.linalg.norm(x[src] - x[dst], axis=-1)
+        assert np.all(h[src] <= step + h[dst] + 1e-12)
+    assert np.all(h[(a.arrays["flags"].reshape(s) & K.GOAL) > 0] == 0.0)
+    R = link_sweep_bounds(PUMA560)[2]  # the wrist centre's distances from the joint axes
+    gap = np.maximum(np.linalg.norm(x - GOAL, axis=-1) - TOL, 0.0)
+    if cost == "dtheta":
+        assert np.all(h * COARSE >= gap / R.max() - 1e-12)
+    elif cost == "steps":
+        assert np.all(h >= gap / (COARSE * R.sum()) - 1e-12)
+
+
+def test_the_workspace_bound_holds_along_moves():
+    """|x(a) - x(b)| <= sum_i R_i |a_i - b_i| for straight joint motions (the wrist-centre
+    rows of the sweep bounds), on random pairs and their midpoints."""
+    rng = np.random.default_rng(3)
+    R = link_sweep_bounds(PUMA560)[2]
+    a = rng.uniform(PUMA560.lower[:3], PUMA560.upper[:3], (2000, 3))
+    b = a + rng.uniform(-0.05, 0.05, a.shape)
+    for lo, hi in ((a, b), (a, 0.5 * (a + b))):
+        moved = np.linalg.norm(wrist_centre(lo) - wrist_centre(hi), axis=1)
+        assert np.all(moved <= np.abs(lo - hi) @ R + 1e-15)
+
+
+def test_the_distance_transforms_equal_the_brute_force_minimum():
+    _, lat = coarse()
+    flags, dist = np.zeros(lat.size, np.uint8), np.empty(lat.size)
+    consts = np.array([0.4318, 0.02032, 0.14909, 0.43307])  # Table 1's a2, a3, d2, d4
+    K.goal_nodes(lat.kernel(), consts, GOAL, TOL, flags, dist)
+    idx = np.stack(np.unravel_index(np.arange(lat.size), tuple(lat.shape)), -1)
+    goals = idx[(flags & K.GOAL) > 0]
+    assert 0 < len(goals) < lat.size
+    gap = np.abs(idx[:, None, :] - goals[None, :, :])
+    out = np.empty(lat.size)
+    K.l1_distance(flags, lat.shape, out)
+    assert np.array_equal(out, gap.sum(axis=2).min(axis=1))
+    K.linf_distance(flags, lat.shape, out)
+    assert np.array_equal(out, gap.max(axis=2).min(axis=1))
+    x = wrist_centre(lat.config(np.arange(lat.size)), PUMA560)
+    assert np.allclose(dist, np.linalg.norm(x - GOAL, axis=1), rtol=0, atol=1e-12)
+
+
+@pytest.mark.parametrize("shape", [(5, 5, 5), (3, 4, 2), (7, 1, 3), (1, 1, 1), (9, 8, 7)])
+def test_the_distance_transforms_on_odd_and_flat_boxes(shape):
+    rng = np.random.default_rng(sum(shape))
+    n = int(np.prod(shape))
+    idx = np.stack(np.unravel_index(np.arange(n), shape), -1)
+    for _ in range(5):
+        flags = np.zeros(n, np.uint8)
+        flags[rng.choice(n, rng.integers(1, 4))] = K.GOAL
+        gap = np.abs(idx[:, None, :] - idx[flags > 0][None, :, :])
+        out = np.empty(n)
+        K.l1_distance(flags, np.array(shape), out)
+        assert np.array_equal(out, gap.sum(axis=2).min(axis=1))
+        K.linf_distance(flags, np.array(shape), out)
+        assert np.array_equal(out, gap.max(axis=2).min(axis=1))
+
+
+def shell(centre, radius, n=60, ball=0.06):
+    """n balls on a sphere about ``centre`` (a Fibonacci lattice)."""
+    i = np.arange(n) + 0.5
+    z, phi = 1 - 2 * i / n, np.pi * (1 + 5**0.5) * i
+    r = np.sqrt(1 - z * z)
+    pts = np.asarray(centre) + radius * np.stack([r * np.cos(phi), r * np.sin(phi), z], 1)
+    return tuple(Ball(tuple(p), ball) for p in pts)
+
+
+def test_a_walled_off_goal_has_no_path_on_the_lattice():
+    params = dataclasses.replace(PlannerParams(), step=COARSE, goal_tolerance=TOL)
+    problem = Problem(tuple(GOAL), name="walled")
+    world = AnalyticWorld(shell(GOAL, 0.2), params.link_radius)
+    r = plan_lattice_astar(world, problem, params, 0)
+    assert not r.success and r.reason == "no path on the lattice"
+    assert r.extra["status"] == "no path on the lattice"
+    assert r.extra["goal_nodes"] > 0 and r.extra["expanded"] > 100
+    assert r.joints.shape == (1, 6)
+    d = search_lattice(world, make_lattice(np.zeros(3), COARSE), GOAL, TOL, informed=False)
+    assert d.status == "no path on the lattice" and d.counts["expanded"] == r.extra["expanded"]
+    free = plan_lattice_astar(AnalyticWorld((), params.link_radius), problem, params, 0)
+    assert free.success
+
+
+def test_budget_and_start_in_collision():
+    world, lat = coarse((BALL,))
+    assert search_lattice(world, lat, GOAL, TOL, max_expansions=3).status == (
+        "expansion budget spent"
+    )
+    inside = AnalyticWorld((Ball((0.0, 0.1, 0.0), 0.1),), 0.05)
+    assert search_lattice(inside, lat, GOAL, TOL).status == "start in collision"
+
+
+@pytest.fixture(scope="module")
+def paper51():
+    sc = load_scenario("paper-5.1")
+    params = sc.params()
+    return sc, params, AnalyticWorld(sc.balls, params.link_radius)
+
+
+@pytest.mark.parametrize("cost", COSTS)
+def test_the_path_is_lattice_moves_free_and_ends_at_the_goal(paper51, cost):
+    sc, params, world = paper51
+    r = plan_lattice_astar(world, sc.problem, params, 0, cost=cost)
+    assert r.success and r.extra["status"] == "optimal path on the lattice"
+    q = r.joints[:, :3]
+    assert np.all(r.joints[:, 3:] == 0.0) and np.all(q[0] == np.asarray(sc.problem.start)[:3])
+    d = np.diff(q, axis=0) / params.step
+    assert np.all(np.abs(d - np.round(d)) < 1e-9) and np.all(np.abs(np.round(d)) <= 1)
+    assert np.all(np.abs(np.round(d)).sum(axis=1) >= 1)
+    assert np.all((q >= PUMA560.lower[:3]) & (q <= PUMA560.upper[:3]))
+    for qa, qb in zip(q[:-1], q[1:], strict=True):
+        n = int(np.ceil(np.abs(qb - qa).max() / 1e-3))
+        dense = qa + np.linspace(0.0, 1.0, n + 1)[:, None] * (qb - qa)
+        assert not world.in_collision(dense).any()
+    assert r.final_distance <= params.goal_tolerance
+    metric = {"dtheta": r.dtheta_sum, "steps": r.s_sum, "dx": r.dx_sum}[cost]
+    assert r.extra["optimal_cost"] == pytest.approx(metric, rel=1e-9)
+    assert r.checks > 0 and r.motion_checks >= r.s_sum
+
+
+def test_the_optimum_is_no_worse_than_the_improved_planner(paper51):
+    sc, params, world = paper51
+    improved = plan_improved(world, sc.problem, params, 0)
+    assert improved.success
+    best = plan_lattice_astar(world, sc.problem, params, 0)
+    assert best.dtheta_sum <= improved.dtheta_sum + 1e-9
