@@ -5,7 +5,10 @@ process pool or on a Dask cluster (``distributed.Client``'s ``concurrent.futures
 executor); the results do not depend on where a task ran.  Every finished task is put into
 the store as soon as it arrives, so a run killed at any moment loses only the tasks in
 flight, and running it again resumes.  A failing task stops the run with its name, keeping
-everything already finished.
+everything already finished; so does an interrupt (``KeyboardInterrupt``): queued tasks are
+cancelled and the local workers stopped at once (:func:`repro.runs.workers.stop`).  The
+store is held for the whole run (:meth:`Store.hold`), so that two runs cannot write one
+results file at once.
 """
 
 from __future__ import annotations
@@ -13,7 +16,7 @@ from __future__ import annotations
 import os
 import sys
 from collections.abc import Iterable
-from concurrent.futures import FIRST_COMPLETED, Executor, Future, ProcessPoolExecutor, wait
+from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from typing import Any
 
 from ..errors import ReproError
@@ -24,6 +27,7 @@ from ..world import BACKENDS, open_world
 from .record import Record
 from .store import Store
 from .task import Task, code_hash, resolve_params
+from .workers import process_pool, stop
 
 
 def run_plan(
@@ -68,7 +72,7 @@ def executor(workers: int | None, scheduler: str | None) -> tuple[Executor, Any]
         except (OSError, ValueError, TypeError) as exc:
             raise ReproError(f"--scheduler {scheduler}: cannot connect: {exc}") from None
         return client.get_executor(), client
-    return ProcessPoolExecutor(max_workers=workers or os.cpu_count() or 1), None
+    return process_pool(workers or os.cpu_count() or 1), None
 
 
 def execute(
@@ -82,39 +86,42 @@ def execute(
     """Every task's record in task order, planning only those ``store`` lacks."""
     tasks = list(tasks)
     unique = list(dict.fromkeys(tasks))  # targets may share runs
-    done = store.load(unique)
-    todo = [t for t in unique if t.task_id not in done]
-    bar = None
-    if progress and todo:
-        from tqdm import tqdm
+    with store.hold():
+        done = store.load(unique)
+        todo = [t for t in unique if t.task_id not in done]
+        bar = None
 
-        bar = tqdm(
-            total=len(unique), initial=len(unique) - len(todo), desc=desc, unit="plan",
-            file=sys.stderr,
-        )  # fmt: skip
+        def keep(record: Record) -> None:
+            done[record.task_id] = store.put(record)
+            if bar:
+                bar.update()
 
-    def keep(record: Record) -> None:
-        done[record.task_id] = store.put(record)
-        if bar:
-            bar.update()
+        try:
+            if progress and todo:
+                from tqdm import tqdm
 
-    try:
-        if not scheduler and (workers == 1 or len(todo) == 1):
-            for t in todo:
-                keep(run_task(t))
-        elif todo:
-            _in_pool(todo, keep, workers, scheduler)
-    finally:
-        if bar:
-            bar.close()
+                bar = tqdm(
+                    total=len(unique), initial=len(unique) - len(todo), desc=desc,
+                    unit="plan", file=sys.stderr,
+                )  # fmt: skip
+            if not scheduler and (workers == 1 or len(todo) == 1):
+                for t in todo:
+                    keep(run_task(t))
+            elif todo:
+                _in_pool(todo, keep, workers, scheduler)
+        finally:
+            if bar:
+                bar.close()  # before anyone prints why the run stopped
     return [done[t.task_id] for t in tasks]
 
 
 def _in_pool(todo: list[Task], keep, workers: int | None, scheduler: str | None) -> None:
     ex, client = executor(workers, scheduler)
     failure = None
+    pending: dict[Future, Task] = {}
+    complete = False
     try:
-        pending: dict[Future, Task] = {ex.submit(run_task, t): t for t in todo}
+        pending = {ex.submit(run_task, t): t for t in todo}
         while pending and failure is None:
             finished, _ = wait(pending, return_when=FIRST_COMPLETED)
             for f in finished:
@@ -123,10 +130,14 @@ def _in_pool(todo: list[Task], keep, workers: int | None, scheduler: str | None)
                     failure = (task, f.exception())
                     continue
                 keep(f.result())  # finished work is kept
+        complete = not pending
     finally:
         for f in pending:
             f.cancel()
-        ex.shutdown(wait=True)  # pending futures were cancelled above
+        if complete:
+            ex.shutdown(wait=True)
+        else:  # failed or interrupted: what is queued or running now is not kept
+            stop(ex)
         if client is not None:
             client.close()
     if failure is not None:

@@ -7,19 +7,29 @@ at any moment:
   written atomically (a reproduction's cache; figures and tables read it);
 * :class:`ResultLines`: one JSON line per task in a single file, flushed and fsync'ed at
   once (a sweep's or benchmark's results, without the path arrays).  A line cut short by a
-  kill is dropped (the file is truncated back to its last complete line).
+  kill is dropped (the file is truncated back to its last complete line), and so is a
+  first line cut short (the file is emptied).  While a run holds the file
+  (:meth:`ResultLines.hold`, an advisory lock), another run is refused it.
 
-A file that cannot be read back as a record counts as missing: its task runs again.
+A file that cannot be read back as a record counts as missing: its task runs again (a
+damaged one of :class:`ResultDir` is named on stderr).
 """
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import sys
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
+from contextlib import AbstractContextManager
 from pathlib import Path
 from typing import Protocol
+
+try:
+    import fcntl
+except ImportError:  # not POSIX: results files are not locked
+    fcntl = None  # type: ignore[assignment]
 
 from ..atomic import write_json_atomic
 from ..errors import ReproError
@@ -36,6 +46,11 @@ class Store(Protocol):
         """Keep ``record``; returns it as the store will give it back."""
         ...
 
+    def hold(self) -> AbstractContextManager[object]:
+        """Hold the store for one run (:func:`repro.runs.execute.execute` loads and puts
+        inside it); raises :class:`ReproError` when another run holds it."""
+        ...
+
 
 class ResultDir:
     """One JSON file per task under ``root``."""
@@ -49,20 +64,33 @@ class ResultDir:
         return self.root / task.scenario_name / f"{task.label()}-{task.task_id[:16]}.json"
 
     def load(self, tasks: Iterable[Task]) -> dict[str, Record]:
+        """The records of ``tasks`` that have a readable file; a damaged file (cut short,
+        or not the record of its task) is named on stderr and its task planned again."""
         done = {}
         for task in tasks:
             path = self.path(task)
             self._paths[task.task_id] = path
             if path.is_file():
                 try:
-                    done[task.task_id] = Record.from_json(json.loads(path.read_text()))
-                except (ValueError, KeyError, TypeError):
-                    pass  # damaged: planned again
+                    rec = Record.from_json(json.loads(path.read_bytes()))
+                    if rec.task_id != task.task_id:
+                        raise ValueError("the record of another task")
+                    done[task.task_id] = rec
+                except (ValueError, KeyError, TypeError, AttributeError, RecursionError):
+                    print(f"repro: warning: {path}: damaged, planned again", file=sys.stderr)
         return done
+
+    def hold(self) -> AbstractContextManager[object]:
+        """Nothing to hold: each file is written atomically (two runs write the same)."""
+        return contextlib.nullcontext()
 
     def put(self, record: Record) -> Record:
         write_json_atomic(self._paths[record.task_id], record.to_json())
         return record
+
+
+RECORD_START = b'{"success": '
+"""How every line of a results file begins (:meth:`Record.to_json` in ``json.dumps``)."""
 
 
 class ResultLines:
@@ -75,10 +103,11 @@ class ResultLines:
     def load(self, tasks: Iterable[Task] = ()) -> dict[str, Record]:
         """The complete records in the file by task id (all of them, not only ``tasks``'s).
 
-        A last line without its newline is cut off the file; an unreadable line elsewhere
-        is skipped (its task runs again), and so are records written by another version of
-        repro (a note on stderr counts them).  A file that does not start with a record of
-        some version is refused rather than touched.
+        A last line without its newline is cut off the file (when it is the only line, the
+        first write of a killed run, only if it begins like a record); an unreadable line
+        elsewhere is skipped (its task runs again), and so are records written by another
+        version of repro (a note on stderr counts them).  A file that does not start with
+        a record of some version is refused rather than touched.
         """
         path = self.path
         if not path.exists() or path.stat().st_size == 0:
@@ -112,11 +141,35 @@ class ResultLines:
                 file=sys.stderr,
             )
         if torn:
-            if not lines:
+            if not lines and not (torn.startswith(RECORD_START) or RECORD_START.startswith(torn)):
                 raise ReproError(f"{path}: not a results file; give another output file")
             with open(path, "r+b") as fh:
                 fh.truncate(len(data) - len(torn))
         return done
+
+    @contextlib.contextmanager
+    def hold(self) -> Iterator[None]:
+        """Lock the file for one run (an advisory ``flock``, released when the run ends or
+        dies; the file is created empty if need be); raises :class:`ReproError` while
+        another run holds it."""
+        if fcntl is None:
+            yield
+            return
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        fd = os.open(self.path, os.O_RDONLY | os.O_CREAT, 0o666)
+        try:
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except BlockingIOError:
+                raise ReproError(
+                    f"{self.path}: in use by another run writing to it now; wait for it to "
+                    "end or give another output file"
+                ) from None
+            except OSError:
+                pass  # a file system without locks: run unlocked
+            yield
+        finally:
+            os.close(fd)
 
     def put(self, record: Record) -> Record:
         self.path.parent.mkdir(parents=True, exist_ok=True)

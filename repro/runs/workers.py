@@ -1,0 +1,84 @@
+"""Local worker processes that live no longer than the run that started them.
+
+A worker of :func:`process_pool` ignores SIGINT (the run decides when to stop; a Ctrl-C at
+the terminal reaches the whole process group) and dies with its parent: on Linux the kernel
+sends it SIGKILL when the parent dies (``prctl(PR_SET_PDEATHSIG)``), and everywhere a
+watchdog thread ends it once its parent has changed (the parent died and it was reparented).
+:func:`stop` ends a pool at once: queued tasks are cancelled, workers still busy after a
+short grace are terminated.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import multiprocessing
+import os
+import signal
+import sys
+import threading
+import time
+from concurrent.futures import Executor, ProcessPoolExecutor
+
+PR_SET_PDEATHSIG = 1
+"""Linux's prctl option: the signal a process gets when its parent dies."""
+WATCH_INTERVAL = 0.5
+"""How often a worker's watchdog looks at its parent, s."""
+STOP_GRACE = 1.0
+"""How long :func:`stop` lets busy workers finish before it terminates them, s."""
+
+
+def process_pool(workers: int) -> ProcessPoolExecutor:
+    """A pool of ``workers`` local processes that die with this one."""
+    ctx = multiprocessing.get_context()
+    # fork and spawn make the workers this process's children; a forkserver is their parent
+    parent = os.getpid() if ctx.get_start_method() in ("fork", "spawn") else 0
+    return ProcessPoolExecutor(
+        max_workers=workers, mp_context=ctx, initializer=init_worker, initargs=(parent,)
+    )
+
+
+def init_worker(parent: int = 0) -> None:
+    """Set up a worker process: SIGINT ignored, SIGTERM fatal, tied to its parent's life.
+    ``parent`` is the pid the worker's parent must have (0: whatever it is now)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the run's handler, inherited by fork
+    die_with_parent()
+    watched = os.getppid()
+    if parent and watched != parent:  # the parent died before the signal was asked for
+        os._exit(1)
+    threading.Thread(target=_watch, args=(watched,), name="parent-watch", daemon=True).start()
+
+
+def die_with_parent() -> bool:
+    """Ask the kernel for SIGKILL when the parent dies (Linux); whether that was set."""
+    if not sys.platform.startswith("linux"):
+        return False
+    try:
+        libc = ctypes.CDLL(None, use_errno=True)
+        return libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0) == 0
+    except (OSError, AttributeError):
+        return False
+
+
+def _watch(parent: int) -> None:
+    while os.getppid() == parent:
+        time.sleep(WATCH_INTERVAL)
+    os._exit(1)  # orphaned: nobody will read this worker's results
+
+
+def stop(ex: Executor, grace: float = STOP_GRACE) -> None:
+    """Shut ``ex`` down without waiting for its queued tasks: they are cancelled, and local
+    workers still running after ``grace`` seconds are terminated (then killed)."""
+    procs = list((getattr(ex, "_processes", None) or {}).values())
+    try:
+        ex.shutdown(wait=False, cancel_futures=True)
+    except TypeError:  # an executor without cancel_futures (its futures were cancelled)
+        ex.shutdown(wait=False)
+    for end in (None, "terminate", "kill"):
+        if end is not None:
+            for p in procs:
+                if p.is_alive():
+                    getattr(p, end)()
+        deadline = time.monotonic() + grace
+        while any(p.is_alive() for p in procs) and time.monotonic() < deadline:
+            time.sleep(0.02)
