@@ -30,9 +30,10 @@ def register(sub) -> None:
         "        --param link_radius=0.03,0.05 --seeds 0-2 --figure figures/sweep\n\n"
         "Each finished plan is appended to --out (JSON lines, flushed at once); running\n"
         "the same command again skips what is done, so a killed sweep resumes where it\n"
-        "stopped.  --workers N runs N local processes; --scheduler ADDRESS sends the same\n"
-        "tasks to a Dask cluster (start one with `dask scheduler` and `dask worker ADDRESS`\n"
-        "on each machine; needs repro[dask]).  Results do not depend on where tasks ran.",
+        "stopped (SIGINT or SIGTERM: exit 130); one sweep at a time may write --out.\n"
+        "--workers N runs N local processes; --scheduler ADDRESS sends the same tasks to\n"
+        "a Dask cluster (start one with `dask scheduler` and `dask worker ADDRESS` on\n"
+        "each machine; needs repro[dask]).  Results do not depend on where tasks ran.",
     )
     p.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="names, files or folders")
     p.add_argument(
@@ -52,13 +53,14 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    grid = parse_grid(args.param or [])
+    grid = parse_grid(args.param or [])  # the whole grid is checked before any file is made
+    seeds = parse_seeds(args.seeds)
     output_path(args.out)
     output_path(args.markdown)
     output_path(f"{args.figure}.png" if args.figure else None)
     scenarios = expand_specs(args.scenarios)
-    tasks = grid_tasks(scenarios, grid, parse_seeds(args.seeds), args.planner, args.backend)
-    store = ResultLines(args.out)
+    tasks = grid_tasks(scenarios, grid, seeds, args.planner, args.backend)
+    store = ResultLines(args.out)  # held by execute: a second sweep on it is refused
     records = execute(tasks, store, args.workers, args.scheduler, not args.no_progress, "sweep")
     print(f"wrote {args.out} ({len(records)} tasks)", file=sys.stderr)
     if args.figure:

@@ -46,13 +46,15 @@ def code_hash() -> str:
     return h.hexdigest()
 
 
-def resolve_params(scenario: Scenario, overrides: dict[str, Any] | None = None) -> PlannerParams:
-    """Defaults, then the scenario's [planner] table, then command-line overrides; the
-    scenario is validated again with the result (a larger link radius can put the start in
-    collision)."""
+def resolve_params(
+    scenario: Scenario, overrides: dict[str, Any] | None = None, where: str = "--set"
+) -> PlannerParams:
+    """Defaults, then the scenario's [planner] table, then command-line overrides (named
+    ``where`` in errors); the scenario is validated again with the result (a larger link
+    radius can put the start in collision)."""
     params = scenario.params()
     if overrides:
-        params = params_from_mapping(overrides, params, where="--set")
+        params = params_from_mapping(overrides, params, where=where)
         validate(scenario, params=params, check_reach=False)  # reach was checked on load
     return params
 
@@ -82,15 +84,17 @@ class Task:
         overrides: dict[str, Any] | None = None,
         tags: dict[str, Any] | None = None,
         text: str | None = None,
+        where: str = "--set",
     ) -> Task:
         """A task for the scenario file or built-in name ``spec`` (or its TOML ``text``),
-        validated now: the scenario, the planner, the backend and the overrides."""
+        validated now: the scenario, the planner, the backend and the overrides (the
+        option they came from named ``where`` in errors)."""
         text = read_spec(spec) if text is None else text
         scenario = parse_cached(text, spec)
         planner(planner_name)
         if backend not in BACKENDS:
             raise ReproError(f"unknown backend {backend!r}; use {' or '.join(BACKENDS)}")
-        resolve_params(scenario, overrides)
+        resolve_params(scenario, overrides, where)
         return cls(
             text,
             scenario.name,

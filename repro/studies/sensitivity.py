@@ -13,38 +13,104 @@ import numpy as np
 
 from ..atomic import write_text_atomic
 from ..errors import ReproError
-from ..planners.params import parse_set_option, split_assignment
+from ..numbers import read_float, read_int
+from ..planners.params import field_types, params_from_mapping, split_assignment
 from ..runs.record import Record
 from ..runs.task import Task
 from ..viz.style import pyplot, save
 
+MAX_SEEDS = 1_000_000
+"""The most seeds one ``--seeds`` may give."""
+
 
 def parse_grid(items: list[str]) -> dict[str, list[Any]]:
-    """``KEY=V1,V2,...`` strings to typed value lists (types from PlannerParams)."""
+    """``KEY=V1,V2,...`` strings to typed value lists (types from PlannerParams), each
+    value and each combination validated as planner parameters, so that a bad grid is
+    refused before any work; a KEY given twice, or a value given twice, is refused too."""
+    types = field_types()
     grid: dict[str, list[Any]] = {}
     for item in items:
         key, raw = split_assignment(item, "--param", "KEY=V1,V2,...")
-        values = [v for v in raw.split(",") if v.strip()]
+        where = f"--param {key}"
+        if key in grid:
+            raise ReproError(f"{where}: given twice; give all its values in one --param {key}=...")
+        values = [read_value(v.strip(), types[key], where) for v in raw.split(",") if v.strip()]
         if not values:
-            raise ReproError(f"--param {key}: no values")
-        grid[key] = [parse_set_option([f"{key}={v.strip()}"])[key] for v in values]
+            raise ReproError(f"{where}: no values")
+        for v in values:
+            if values.count(v) > 1:
+                raise ReproError(f"{where}: the value {v} is given twice")
+        grid[key] = values
     if not grid:
         raise ReproError("repro sweep: give at least one --param KEY=V1,V2,...")
+    check_grid(grid)
     return grid
 
 
+def setting(over: dict[str, Any]) -> str:
+    """A grid setting as the ``--param`` values that make it: ``--param b=1.0, eta=2.0``."""
+    return "--param " + ", ".join(f"{k}={v}" for k, v in over.items())
+
+
+def check_grid(grid: dict[str, list[Any]]) -> None:
+    """Raise :class:`ReproError` unless every setting of ``grid`` is valid planner
+    parameters.  A value that fails in every setting is named as ``--param KEY``; a
+    setting whose values only clash together is named with all of them."""
+    keys = list(grid)
+    cells = list(itertools.product(*(range(len(grid[k])) for k in keys)))  # value indices
+
+    def over(cell: tuple[int, ...]) -> dict[str, Any]:
+        return {k: grid[k][i] for k, i in zip(keys, cell, strict=True)}
+
+    failed: dict[tuple[int, ...], None] = {}  # an ordered set
+    for cell in cells:
+        try:
+            params_from_mapping(over(cell), where=setting(over(cell)))
+        except ReproError:
+            failed[cell] = None
+    if not failed:
+        return
+    for n, key in enumerate(keys):
+        for i in range(len(grid[key])):
+            if all(cell in failed for cell in cells if cell[n] == i):
+                first = next(cell for cell in failed if cell[n] == i)
+                params_from_mapping(over(first), where=f"--param {key}")
+    first = next(iter(failed))
+    params_from_mapping(over(first), where=setting(over(first)))
+
+
+def read_value(raw: str, kind: type, where: str) -> Any:
+    """One typed value of a planner parameter, numbers read strictly (:mod:`repro.numbers`)."""
+    try:
+        if kind is float:
+            return read_float(raw)
+        if kind is int:
+            return read_int(raw)
+        if kind is bool:
+            if raw.lower() not in ("true", "false"):
+                raise ValueError(raw)
+            return raw.lower() == "true"
+        return raw
+    except ValueError:
+        raise ReproError(f"{where}: cannot read {raw!r} as {kind.__name__}") from None
+
+
 def parse_seeds(text: str) -> list[int]:
-    """``0-9`` or ``0,3,5`` to a list of seeds."""
+    """``0-9`` or ``0,3,5`` to a list of seeds (integers >= 0, plain ASCII digits)."""
     try:
         if "-" in text:
-            lo, hi = text.split("-", 1)
-            seeds = list(range(int(lo), int(hi) + 1))
+            lo, hi = (read_int(v.strip()) for v in text.split("-", 1))
+            if hi - lo >= MAX_SEEDS:
+                raise ReproError(f"--seeds {text!r}: more than {MAX_SEEDS} seeds")
+            seeds = list(range(lo, hi + 1))
         else:
-            seeds = [int(v) for v in text.split(",")]
+            seeds = [read_int(v.strip()) for v in text.split(",")]
     except ValueError:
-        raise ReproError(f"--seeds {text!r}: expected A-B or A,B,C") from None
+        raise ReproError(f"--seeds {text!r}: expected A-B or A,B,C (integers >= 0)") from None
     if not seeds:
         raise ReproError(f"--seeds {text!r}: empty")
+    if min(seeds) < 0:
+        raise ReproError(f"--seeds {text!r}: a seed is an integer >= 0")
     return seeds
 
 
@@ -61,9 +127,10 @@ def grid_tasks(
     tasks = []
     for combo in itertools.product(*(grid[k] for k in keys)):
         over = dict(zip(keys, combo, strict=True))
+        where = setting(over)
         for spec, _, text in scenarios:
             for s in seeds:
-                tasks.append(Task.make(spec, planner, s, backend, over, text=text))
+                tasks.append(Task.make(spec, planner, s, backend, over, text=text, where=where))
     return tasks
 
 
