@@ -1,13 +1,16 @@
 """The ``repro`` command line.  Library code raises; this package prints and picks exit
 codes.  Each command group lives in its own module and registers its own subparser.
 
-Exit codes: 0 success, 1 planning failed (the result is still written), 2 bad input.
+Exit codes: 0 success, 1 planning failed (the result is still written), 2 bad input,
+130 interrupted (SIGINT or SIGTERM; finished plans are kept).
 """
 
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
+import threading
 from collections.abc import Sequence
 
 from ..errors import ReproError
@@ -38,10 +41,22 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def _interrupted(signum, frame) -> None:
+    raise KeyboardInterrupt
+
+
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+"""The signals that stop a command with exit code 130, keeping finished work."""
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Entry point of the ``repro`` console script."""
+    """Entry point of the ``repro`` console script.  SIGINT and SIGTERM stop a command
+    (also when it was started with SIGINT ignored, as a shell script's ``&`` starts it):
+    finished work is kept, the exit code is 130."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    here = threading.current_thread() is threading.main_thread()
+    before = {s: signal.signal(s, _interrupted) for s in STOP_SIGNALS} if here else {}
     try:
         return int(args.func(args))
     except ReproError as exc:
@@ -53,6 +68,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("repro: interrupted", file=sys.stderr)
         return 130
+    finally:
+        for s, handler in before.items():
+            signal.signal(s, signal.SIG_DFL if handler is None else handler)
 
 
 def entry() -> None:
