@@ -1,0 +1,205 @@
+"""A real ``repro sweep`` with two workers, stopped by a signal to its main process alone:
+no worker outlives it, SIGINT and SIGTERM exit 130 within seconds keeping finished lines
+(SIGINT also when the sweep was started with it ignored, as a shell script's ``&`` starts
+it), a second sweep on the same file is refused while the first runs, and a re-run
+resumes."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+import repro.runs.execute as ex
+from repro.runs.store import ResultLines
+from repro.runs.task import Task
+
+pytestmark = pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc")
+
+REPRO = [sys.executable, "-m", "repro.cli"]
+IN_BACKGROUND = [
+    sys.executable,
+    "-c",
+    "import signal, runpy\n"
+    "signal.signal(signal.SIGINT, signal.SIG_IGN)\n"  # what `repro sweep ... &` inherits
+    "runpy.run_module('repro.cli', run_name='__main__', alter_sys=True)\n",
+]
+"""``repro`` started with SIGINT ignored."""
+SWEEP = ["sweep", "paper-5.1", "paper-5.2", "--param", "b=0.5,1,1.5,2", "--seeds", "0-199"]
+"""1600 small tasks: far more than the seconds each test lets the sweep run."""
+START_TIMEOUT = 40.0
+"""How long the sweep may take to start its workers and write a line, s (a loaded
+machine)."""
+WORKER_GRACE = 5.0
+"""Every worker must be gone this long after its parent was killed, s."""
+
+
+def state(pid: int) -> tuple[str, int] | None:
+    """(state, parent pid) of a live process, None once it is gone or a zombie."""
+    try:
+        text = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return None
+    fields = text.rsplit(")", 1)[1].split()
+    return None if fields[0] in "ZXx" else (fields[0], int(fields[1]))
+
+
+def children(pid: int) -> list[int]:
+    out = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit() and (s := state(int(entry.name))) and s[1] == pid:
+            out.append(int(entry.name))
+    return out
+
+
+def lines(out: Path) -> list[bytes]:
+    return out.read_bytes().splitlines() if out.exists() else []
+
+
+def wait_until(condition, timeout: float, what: str) -> None:
+    deadline = time.monotonic() + timeout
+    while not condition():
+        if time.monotonic() > deadline:
+            raise AssertionError(f"timed out after {timeout} s waiting for {what}")
+        time.sleep(0.05)
+
+
+class Sweep:
+    """A ``repro sweep`` subprocess in its own session, its stderr in a file."""
+
+    def __init__(self, tmp: Path, out: Path, progress: bool = False, repro=REPRO) -> None:
+        self.err = tmp / f"stderr-{time.monotonic_ns()}.txt"
+        args = [*SWEEP, "--backend", "analytic", "--workers", "2", "--out", str(out)]
+        with open(self.err, "wb") as err:
+            self.proc = subprocess.Popen(
+                [*repro, *args, *([] if progress else ["--no-progress"])],
+                stdin=subprocess.DEVNULL,
+                stdout=subprocess.DEVNULL,
+                stderr=err,
+                start_new_session=True,
+            )
+        self.workers: list[int] = []
+
+    def wait_for_work(self, out: Path, more_than: int = 0) -> int:
+        """Wait until both workers run and the file has grown; the number of lines."""
+
+        def running() -> bool:
+            assert self.proc.poll() is None, self.stderr()
+            self.workers = sorted(set(self.workers) | set(children(self.proc.pid)))
+            return len(self.workers) >= 2 and len(lines(out)) > more_than
+
+        wait_until(running, START_TIMEOUT, "two workers and a finished line")
+        return len(lines(out))
+
+    def stderr(self) -> str:
+        return self.err.read_text(errors="replace")
+
+    def assert_workers_gone(self) -> None:
+        wait_until(lambda: not any(state(w) for w in self.workers), WORKER_GRACE, "workers to die")
+
+    def cleanup(self) -> None:
+        for pid in [*self.workers, self.proc.pid]:
+            if state(pid):
+                os.kill(pid, signal.SIGKILL)
+        self.proc.wait(timeout=10)
+
+
+@pytest.fixture
+def sweeps():
+    started: list[Sweep] = []
+    yield started
+    for s in started:
+        s.cleanup()
+
+
+def complete_records(out: Path) -> list[dict]:
+    data = out.read_bytes()
+    assert data.endswith(b"\n")
+    return [json.loads(line) for line in data.splitlines()]
+
+
+def test_sigkill_of_the_parent_takes_the_workers(tmp_path, sweeps):
+    out = tmp_path / "k.jsonl"
+    sweeps.append(s := Sweep(tmp_path, out))
+    s.wait_for_work(out)
+    os.kill(s.proc.pid, signal.SIGKILL)
+    assert s.proc.wait(timeout=10) == -signal.SIGKILL
+    s.assert_workers_gone()
+
+
+def test_sigterm_exits_130_keeps_finished_lines_and_resumes(tmp_path, sweeps):
+    out = tmp_path / "t.jsonl"
+    sweeps.append(s := Sweep(tmp_path, out))
+    seen = s.wait_for_work(out)
+    os.kill(s.proc.pid, signal.SIGTERM)
+    assert s.proc.wait(timeout=20) == 130, s.stderr()
+    s.assert_workers_gone()
+    assert s.stderr().rstrip().splitlines()[-1] == "repro: interrupted"
+    kept = complete_records(out)
+    assert len(kept) >= seen
+    sweeps.append(again := Sweep(tmp_path, out))  # resumes: adds lines, repeats none
+    again.wait_for_work(out, more_than=len(kept))
+    os.kill(again.proc.pid, signal.SIGTERM)
+    assert again.proc.wait(timeout=20) == 130, again.stderr()
+    records = complete_records(out)
+    assert records[: len(kept)] == kept
+    assert len(records) > len(kept)
+    assert len({r["task_id"] for r in records}) == len(records)
+
+
+def test_sigint_to_the_parent_alone_stops_within_seconds(tmp_path, sweeps):
+    out = tmp_path / "i.jsonl"
+    sweeps.append(s := Sweep(tmp_path, out, progress=True, repro=IN_BACKGROUND))
+    s.wait_for_work(out)
+    second = subprocess.run(  # a second sweep on the same file, while the first runs
+        [*REPRO, "sweep", "paper-5.1", "--param", "b=1", "--out", str(out)],
+        capture_output=True,
+        text=True,
+        timeout=60,
+    )
+    assert second.returncode == 2
+    assert second.stderr.strip().splitlines() == [
+        f"repro: error: {out}: in use by another run writing to it now; wait for it to end "
+        "or give another output file"
+    ]
+    seen = len(lines(out))
+    t0 = time.monotonic()
+    os.kill(s.proc.pid, signal.SIGINT)
+    assert s.proc.wait(timeout=20) == 130, s.stderr()
+    assert time.monotonic() - t0 < 10
+    s.assert_workers_gone()
+    # the bar is closed before the message: nothing is drawn after it
+    assert s.stderr().rstrip().splitlines()[-1] == "repro: interrupted"
+    kept = complete_records(out)
+    assert seen <= len(kept) < 1600
+    assert len({r["task_id"] for r in kept}) == len(kept)
+
+
+def sleeper(task):
+    time.sleep(60)
+
+
+def test_an_interrupt_cancels_queued_tasks_and_stops_busy_workers(tmp_path, monkeypatch):
+    monkeypatch.setattr(ex, "run_task", sleeper)  # the forked workers inherit it
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    timer = None
+    try:
+        main = threading.main_thread().ident
+        timer = threading.Timer(1.5, signal.pthread_kill, (main, signal.SIGINT))
+        ts = [Task.make("paper-5.1", "improved", s, "analytic") for s in range(6)]
+        others = set(children(os.getpid()))  # e.g. what earlier tests started
+        t0 = time.monotonic()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            ex.execute(ts, ResultLines(tmp_path / "s.jsonl"), workers=2, progress=False)
+        assert time.monotonic() - t0 < 10  # not the 60 s the busy workers would sleep
+        assert set(children(os.getpid())) <= others  # the workers are gone
+    finally:
+        if timer is not None:
+            timer.cancel()
+        signal.signal(signal.SIGINT, signal.SIG_DFL if before is None else before)

@@ -1,0 +1,102 @@
+"""The stores against kills and concurrent use: a torn first line, a second run on one
+results file, a damaged cache file of the reproduction."""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from repro.cli import main
+from repro.errors import ReproError
+from repro.runs.execute import execute
+from repro.runs.store import RECORD_START, ResultDir, ResultLines
+from repro.runs.task import Task
+
+ROOT = Path(__file__).resolve().parents[2]
+
+
+def tasks(n=2):
+    return [Task.make("paper-5.1", "improved", s, "analytic") for s in range(n)]
+
+
+@pytest.mark.parametrize("torn", [b"{", b'{"suc', RECORD_START + b'true, "reason": "goal rea'])
+def test_a_torn_first_line_is_a_killed_first_write_and_resumes(tmp_path, torn):
+    out = tmp_path / "s.jsonl"
+    out.write_bytes(torn)
+    assert ResultLines(out).load() == {}
+    assert out.read_bytes() == b""
+    assert len(execute(tasks(), ResultLines(out), workers=1, progress=False)) == 2
+    assert len(ResultLines(out).load()) == 2
+
+
+@pytest.mark.parametrize(
+    "text",
+    [
+        "just some words",  # one line, no newline: not the start of a record
+        "# my notes\nkeep me\n",  # a first line that is no record
+        '{"success": true}\n',  # a complete first line that is no record
+        "a,b\n1,2",  # not JSON, with newlines
+    ],
+)
+def test_files_that_are_something_else_are_refused_untouched(tmp_path, text):
+    other = tmp_path / "other.txt"
+    other.write_text(text)
+    with pytest.raises(ReproError, match="not a results file"):
+        execute(tasks(1), ResultLines(other), workers=1, progress=False)
+    assert other.read_text() == text
+
+
+def test_a_held_results_file_is_refused_to_a_second_run(tmp_path):
+    out = tmp_path / "s.jsonl"
+    with ResultLines(out).hold():
+        with pytest.raises(ReproError, match="in use by another run") as exc:
+            execute(tasks(), ResultLines(out), workers=1, progress=False)
+        assert str(out) in str(exc.value)
+        assert out.read_bytes() == b""
+    assert len(execute(tasks(), ResultLines(out), workers=1, progress=False)) == 2
+    with ResultLines(out).hold():  # released when the run ended
+        pass
+
+
+def test_a_second_sweep_on_one_file_exits_2_naming_it(tmp_path, capsys):
+    out = tmp_path / "s.jsonl"
+    args = ["sweep", "paper-5.1", "--param", "b=1", "--backend", "analytic", "--no-progress"]
+    with ResultLines(out).hold():
+        assert main([*args, "--out", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and str(out) in err[0] and "in use by another run" in err[0]
+    assert main([*args, "--out", str(out)]) == 0
+    assert len(out.read_text().splitlines()) == 1
+
+
+def test_a_damaged_cache_file_is_named_and_planned_again(tmp_path, capsys):
+    ts = tasks()
+    store = ResultDir(tmp_path)
+    first = execute(ts, store, workers=1, progress=False)
+    cut, other = store.path(ts[0]), store.path(ts[1])
+    cut.write_bytes(cut.read_bytes()[:500])  # a write cut short
+    other.write_text(json.dumps({**first[0].to_json()}))  # another task's record
+    capsys.readouterr()
+    again = execute(ts, ResultDir(tmp_path), workers=1, progress=False)
+    err = capsys.readouterr().err.splitlines()
+    assert [line for line in err if "damaged" in line] == [
+        f"repro: warning: {cut}: damaged, planned again",
+        f"repro: warning: {other}: damaged, planned again",
+    ]
+    assert [r.task_id for r in again] == [t.task_id for t in ts]
+    assert all(r.s_sum == f.s_sum for r, f in zip(again, first, strict=True))
+    assert ResultDir(tmp_path).load(ts).keys() == {t.task_id for t in ts}
+
+
+def test_figures_replan_a_truncated_cache_file(tmp_path, capsys):
+    args = ["figures", "fig03", "--backend", "analytic", "--no-progress"]
+    args += ["--results", str(tmp_path / "r"), "--out", str(tmp_path / "f")]
+    args += ["--scenarios", str(ROOT / "scenarios")]
+    (tmp_path / "f").mkdir()
+    assert main(args) == 0
+    (cached,) = (tmp_path / "r").rglob("*.json")
+    cached.write_bytes(cached.read_bytes()[:-40])
+    capsys.readouterr()
+    assert main(args) == 0
+    assert f"repro: warning: {cached}: damaged, planned again" in capsys.readouterr().err
+    assert json.loads(cached.read_text())["success"] is True
