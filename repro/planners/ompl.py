@@ -102,6 +102,28 @@ def _ompl():
     return ob, og, ou
 
 
+def _seeded(seed: int):
+    """OMPL's modules (base, geometric) with its seed generator reset for a new query."""
+    ob, og, ou = _ompl()
+    ou.setLogLevel(ou.LOG_NONE)  # setSeed complains once sampling has started; it still works
+    ou.RNG.setSeed(int(seed) + 1)  # 0 would mean "random"
+    return ob, og
+
+
+def connect(
+    checker: Checker, q_from: Array, goals: Array, params: PlannerParams, seed: int
+) -> Array | None:
+    """One ``rrtconnect`` query, seeded from ``seed`` as every query, from joints ``q_from``
+    (3,) to any goal configuration (k, 3), every state and motion answered by ``checker``:
+    the path (n, 3) or None (no goal, or no solution in ``params.ompl_iterations`` polls)."""
+    if len(goals) == 0:
+        return None
+    ob, og = _seeded(seed)
+    q0 = np.asarray(q_from, dtype=float)[:3]
+    path, ok, _, _ = _solve(ob, og, checker, q0, goals, params, OMPL_PLANNERS[0])
+    return path if ok else None
+
+
 def plan_ompl(
     world: World,
     problem: Problem,
@@ -112,9 +134,7 @@ def plan_ompl(
 ) -> PlanResult:
     """One query of ``planner`` from ``problem.start`` to any goal configuration."""
     t0 = time.perf_counter()
-    ob, og, ou = _ompl()
-    ou.setLogLevel(ou.LOG_NONE)  # setSeed complains once sampling has started; it still works
-    ou.RNG.setSeed(int(seed) + 1)  # 0 would mean "random"
+    ob, og = _seeded(seed)
     checker = Checker(world, robot)
     q0 = np.asarray(problem.start, dtype=float)[:3]
     goal = np.asarray(problem.goal, dtype=float)

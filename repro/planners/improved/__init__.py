@@ -22,9 +22,15 @@ step; when no feasible move exists only the RRT's direction is used).  With
 ``record_repeat`` the repeat itself is recorded first, as a step where the arm stays (Table
 4's rows 20-21 and 24-25), and that is the step ``extreme_points`` names; the BQGA move is
 the step after it.  The BQGA moves and recorded repeats are the result's ``jumpout_moves``.
+
+The loop (:func:`walk`) takes what it does at an extreme point as a hook (:data:`Escape`):
+the paper's jump-out (:func:`jump_escape`) here, and in :mod:`.complete` the same jump-out
+until it fails to escape, then a complete joint-space search.
 """
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 import numpy as np
 import numpy.typing as npt
@@ -41,6 +47,11 @@ from .virtual_target import virtual_target
 
 Array = npt.NDArray[np.float64]
 
+Escape = Callable[[Setup, Array, Array, Array], tuple[Array, Array | None]]
+"""What the walk does at an extreme point, after recording it: from joints T at end point
+x, trapped while heading for X_g, move (adding every move to ``st.trace``) and return the
+joints then reached with the next step's target (X_ggg, or None for a fresh X_gg)."""
+
 
 def plan_improved(
     world: World, problem: Problem, params: PlannerParams, seed: int, robot: Robot = PUMA560
@@ -52,7 +63,22 @@ def plan_improved(
 
 
 def _walk(st: Setup) -> tuple[bool, str, list[int]]:
-    """The loop of Fig. 1, steps (3)-(9); returns (success, reason, extreme-point steps)."""
+    return walk(st, jump_escape)
+
+
+def jump_escape(st: Setup, T: Array, Xg: Array, x: Array) -> tuple[Array, Array | None]:
+    """The paper's :data:`Escape`, the jump-out of Sec. 4.2.4: BQGA's move (when one is
+    found), executed, then the RRT's X_ggg as the next step's target."""
+    jump = jump_out(st, T, Xg, x)
+    if jump.q is not None:
+        T = jump.q
+        st.trace.add(T, jumpout=True)
+    return T, jump.target
+
+
+def walk(st: Setup, escape: Escape) -> tuple[bool, str, list[int]]:
+    """The loop of Fig. 1, steps (3)-(9), with ``escape`` at each extreme point (the
+    paper's: :func:`jump_escape`); returns (success, reason, extreme-point steps)."""
     params, goal, search, trace = st.params, st.goal, st.search, st.trace
     T = trace.joints[0].copy()
     extreme: list[int] = []
@@ -83,11 +109,7 @@ def _walk(st: Setup) -> tuple[bool, str, list[int]]:
             extreme.append(trace.steps + 1)
             if params.record_repeat:  # the repeat as a step where the arm stays (Table 4)
                 trace.add(T, x, jumpout=True)
-            jump = jump_out(st, T, Xg, x)
-            if jump.q is not None:
-                T = jump.q
-                trace.add(T, jumpout=True)
-            x_ggg = jump.target
+            T, x_ggg = escape(st, T, Xg, x)
             continue
         T = q_next
         trace.add(T, x_next)
