@@ -242,7 +242,9 @@ def search_lattice(
     counts = np.zeros(5, dtype=np.int64)
     state = (ws.flags, ws.g, ws.h, ws.parent, ws.heap, ws.pos, counts)
     world_ = _world_arrays(world, robot)
-    outcome, reached = K.search(start, lat.kernel(), world_, state, COSTS[cost], max_expansions)
+    outcome, reached = K.EXHAUSTED, -1  # without goal nodes there is nothing to search
+    if found:
+        outcome, reached = K.search(start, lat.kernel(), world_, state, COSTS[cost], max_expansions)
     nodes = np.array([start], dtype=np.int64)
     best = math.nan
     if outcome == K.FOUND:

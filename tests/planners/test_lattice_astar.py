@@ -15,6 +15,7 @@ from repro.planners.lattice_astar import (
     plan_lattice_astar,
     search_lattice,
 )
+from repro.planners.motion import Checker
 from repro.planners.params import PlannerParams
 from repro.planners.problem import Problem
 from repro.robot.kinematics import link_sweep_bounds, wrist_centre
@@ -152,6 +153,13 @@ def test_a_walled_off_goal_has_no_path_on_the_lattice():
     assert free.success
 
 
+def test_a_goal_off_the_lattice_is_no_path_without_a_search():
+    world, lat = coarse()
+    s = search_lattice(world, lat, GOAL, 1e-6)
+    assert s.status == "no path on the lattice" and s.goal_nodes == 0
+    assert s.counts["expanded"] == 0 and len(s.joints) == 1
+
+
 def test_budget_and_start_in_collision():
     world, lat = coarse((BALL,))
     assert search_lattice(world, lat, GOAL, TOL, max_expansions=3).status == (
@@ -179,7 +187,9 @@ def test_the_path_is_lattice_moves_free_and_ends_at_the_goal(paper51, cost):
     assert np.all(np.abs(d - np.round(d)) < 1e-9) and np.all(np.abs(np.round(d)) <= 1)
     assert np.all(np.abs(np.round(d)).sum(axis=1) >= 1)
     assert np.all((q >= PUMA560.lower[:3]) & (q <= PUMA560.upper[:3]))
+    checker = Checker(world)
     for qa, qb in zip(q[:-1], q[1:], strict=True):
+        assert checker.free(qa, qb)
         n = int(np.ceil(np.abs(qb - qa).max() / 1e-3))
         dense = qa + np.linspace(0.0, 1.0, n + 1)[:, None] * (qb - qa)
         assert not world.in_collision(dense).any()
