@@ -14,51 +14,10 @@ from typing import Any
 from ..errors import ReproError
 from ..numbers import read_float, read_int
 from ..robot.model import DEFAULT_LINK_RADIUS
+from .ranges import RANGES, ZERO_ALLOWED, number_text, ranges_doc
 
 SELECTIONS = ("min_force", "eq17", "potential")
 RHO0_FROM = ("surface", "centre")
-
-RANGES: dict[str, tuple[float, float, str]] = {
-    # physical magnitudes first, then the budgets (bounded products: see PlannerParams)
-    "step": (1e-4, 0.5, "rad; a lattice finer than 1e-4 rad cannot leave a trap in budget"),
-    "k_att": (1e-6, 1e6, "gain; |F|^2 stays below ~1e110 with eta's maximum"),
-    "eta": (1e-6, 1e6, "gain; rho >= 1e-12 bounds the repulsion by eta * 1e48 per ball"),
-    "b": (1e-3, 100.0, "multiple of the ball radius"),
-    "link_radius": (1e-3, 0.5, "m; the arm's links are 0.43 m long"),
-    "goal_tolerance": (1e-6, 2.0, "m; the arm reaches about 0.9 m"),
-    "eq17_step": (1e-6, 1.0, "m"),
-    "repeat_tolerance": (1e-12, 0.1, "m"),
-    "vt_point_step": (1e-3, 1.0, "m; the point path then has at most 10 m / 1e-3 m points"),
-    "vt_threshold": (0.0, 10.0, "m"),
-    "vt_range_min": (0.0, 10.0, "m"),
-    "vt_range_max": (0.0, 10.0, "m"),
-    "invisible_factor": (1e-3, 100.0, "multiple of the link radius"),
-    "bqga_box": (1e-6, math.pi, "rad"),
-    "bqga_rotation": (1e-6, math.pi, "rad"),
-    "bqga_mutation": (0.0, 1.0, "probability"),
-    "bqga_quantum": (1e-6, math.pi, "rad, or 0 (off); lambda / quantum stays below 4e6"),
-    "rrt_step": (1e-4, 2.0, "m"),
-    "baseline_vt_tolerance": (1e-6, 2.0, "m"),
-    "max_steps": (1, 10_000, "steps"),
-    "vt_max_points": (1, 10_000, "points; a (n + 1, 3) array per step, 240 kB at most"),
-    "max_jumpouts": (0, 100, "jump-outs or traps"),
-    "bqga_population": (1, 100, "chromosomes"),
-    "bqga_generations": (1, 100, "generations"),
-    "rrt_iterations": (1, 5_000, "samples; the tree's growth is quadratic in them"),
-    "baseline_vt_steps": (1, 10_000, "steps"),
-    "ompl_iterations": (1, 100_000, "polls"),
-    "ompl_time_guard": (1e-3, 15.0, "s; the query and the simplification have one each"),
-    "ompl_simplify_checks": (1, 100_000, "polls"),
-}
-"""The valid range [lo, hi] of every numeric parameter with its unit and reason, checked by
-:meth:`PlannerParams.validated` and listed in its docstring.  Within it Eqs. (6)-(17) stay
-finite without numpy warnings, and a plan's work and memory are bounded (tested)."""
-ZERO_ALLOWED = frozenset({"bqga_quantum"})  # 0 (off) is valid besides the range
-
-
-def _num(x: float) -> str:
-    """A bound or value as typed: ``1e-6``, ``1e6``, ``3.14159``, ``10000``."""
-    return f"{x:.6g}".replace("e-0", "e-").replace("e+0", "e").replace("e+", "e")
 
 
 @dataclass(frozen=True)
@@ -166,6 +125,20 @@ class PlannerParams:
     """OMPL planners: seconds after which a runaway query stops whatever its poll count."""
     ompl_simplify_checks: int = 500
     """rrtconnect-simplify: termination polls allowed to OMPL's path simplification."""
+    # improved-complete (not in the paper): the improved planner with a complete fallback
+    complete_escapes: int = 3
+    """improved-complete: k, the jump-outs in a row that must fail to escape (each followed
+    by an extreme point within ``complete_escape_distance`` of the first one's) before the
+    fallback search replaces the next.  3: measured with the improved planner on 354 head-on
+    runs (Tables 5-7 and 100 generated, seeds 0-2), 286 of the 304 successful ones never had
+    3 failures in a row at one place (they escape at the first to third try), and all 50
+    failed ones had 4 or more."""
+    complete_escape_distance: float = 0.05
+    """improved-complete: a jump-out fails to escape when the next extreme point is within
+    this of the trap's first one, m; also the radius of the trap region the fallback path
+    must leave before the walk resumes.  0.05 m: about 4 of the wrist's lambda-steps at
+    Table 3's lambda (median 0.013 m), and above the 0.01-0.04 m over which the extreme
+    points of one trap were measured to spread."""
 
     def replace(self, **changes: Any) -> PlannerParams:
         """A copy with some fields changed (validated)."""
@@ -178,9 +151,8 @@ class PlannerParams:
             v = getattr(self, name)
             if not lo <= v <= hi and not (name in ZERO_ALLOWED and v == 0):
                 zero = "be 0 or " if name in ZERO_ALLOWED else ""
-                raise ReproError(
-                    f"{where}: '{name}' must {zero}lie in [{_num(lo)}, {_num(hi)}], got {v!r}"
-                )
+                span = f"[{number_text(lo)}, {number_text(hi)}]"
+                raise ReproError(f"{where}: '{name}' must {zero}lie in {span}, got {v!r}")
         if self.vt_range_max < self.vt_range_min:
             raise ReproError(f"{where}: 'vt_range_max' must be >= 'vt_range_min'")
         return self._check_readings(where)
@@ -289,12 +261,4 @@ def parse_set_option(items: list[str]) -> dict[str, Any]:
     return out
 
 
-def _ranges_doc() -> str:  # the valid ranges as docstring lines, from RANGES
-    lines = ["", "    Valid ranges (name: [lo, hi] unit or reason):", ""]
-    for name, (lo, hi, why) in RANGES.items():
-        zero = " or 0" * (name in ZERO_ALLOWED)
-        lines.append(f"    * ``{name}``: [{_num(lo)}, {_num(hi)}]{zero}, {why}")
-    return "\n".join(lines) + "\n"
-
-
-PlannerParams.__doc__ = (PlannerParams.__doc__ or "") + _ranges_doc()
+PlannerParams.__doc__ = (PlannerParams.__doc__ or "") + ranges_doc()

@@ -16,6 +16,7 @@ from ..errors import ReproError
 from ..world.base import World
 from .baseline import plan_baseline
 from .improved import plan_improved
+from .improved.complete import plan_improved_complete
 from .ompl import OMPL_PLANNERS
 from .params import PlannerParams
 from .problem import Problem
@@ -52,10 +53,18 @@ PLANNERS: dict[str, PlannerSpec] = {
             "the commonly used APF+RRT method (Sec. 5.3)",
             paper=True,
         ),
+        PlannerSpec(
+            "improved-complete",
+            plan_improved_complete,
+            "the improved method, and RRT-Connect from where its jump-out fails to escape "
+            "(not in the paper)",
+            extra="ompl",
+        ),
         *(PlannerSpec(p.name, p, p.description, extra="ompl") for p in OMPL_PLANNERS),
     )
 }
-"""Every planner by name: the paper's two first, then OMPL's (RRT-Connect first)."""
+"""Every planner by name: the paper's two first, the improved one with its complete fallback,
+then OMPL's (RRT-Connect first)."""
 
 PAPER_PLANNERS = tuple(name for name, spec in PLANNERS.items() if spec.paper)
 """The paper's two methods, improved first: ("improved", "baseline")."""

@@ -1,0 +1,197 @@
+"""``improved-complete``: the improved planner with a complete fallback (not in the paper).
+
+The walk is the paper's (:func:`repro.planners.improved.walk`, Sec. 4.3) with the same
+jump-out (Sec. 4.2.4) while it escapes; only its action at an extreme point differs, so a
+plan that never needs the fallback is the improved planner's, move for move and check for
+check.  The fallback steps in when the jump-out fails to escape:
+
+* **Trap.**  The trap's anchor is the end point of an extreme point not within
+  ``complete_escape_distance`` (d) of the current anchor.  A jump-out *fails to escape*
+  when the next extreme point is again within d of the anchor.  After
+  ``complete_escapes`` (k) failures in a row, the next extreme point starts the fallback
+  instead of a jump-out.  The *trap region* is the ball of radius d about the anchor.
+* **Fallback.**  A bidirectional joint-space search from the current joints: OMPL's
+  RRT-Connect (:func:`repro.planners.ompl.connect`) to the collision-free closed-form IK
+  solutions of X_g0 when the ``ompl`` extra is installed, otherwise the lattice A* (not yet
+  available: :class:`ReproError`).  Its seed is drawn from the planner's rng, so the same
+  seed gives the same plan.  Its path is shortcut greedily: from each kept state, the
+  farthest later state whose straight joint motion the planner's own
+  :class:`~repro.planners.motion.Checker` proves FREE (so every fallback move is proved
+  free, and counted, by the same exact validator as the walk's).
+* **Resume.**  The fallback's moves are executed (continuous straight joint motions, not
+  lambda-lattice steps) until the wrist centre leaves the trap region: the move that
+  leaves it is cut at the first point (sampled every lambda / 10 in joints) outside it,
+  the cut motion checked again.  The walk then resumes with a fresh dynamic virtual
+  target (Sec. 4.2.1).  When the fallback is started again at the anchor of an earlier
+  fallback (within d of it: the walk came back and failed k times again), or when the walk
+  ends without the goal (its step or jump-out budget spent, or no valid candidate), the
+  fallback's path is followed to the goal.  When a query finds no path, the jump-out is
+  made instead (a failure in the walk) or the plan fails (at the end).
+
+Guarantee: the planner terminates (at most max_steps + max_jumpouts iterations of the walk,
+each starting at most one fallback query of at most ``ompl_iterations`` polls, plus one
+final query).  It reaches the goal whenever the last query finds a path; RRT-Connect is
+probabilistically complete (for a goal configuration reachable through free space with
+some clearance, the chance that a query fails tends to 0 as ``ompl_iterations`` grows), not
+complete at a finite budget.  Every executed move is proved free.
+
+``extra`` records ``fallbacks`` (the step of each fallback's first move), ``fallback_moves``
+(the s of every move joints[s-1] -> joints[s] the fallback made), ``fallback_failed`` (the
+steps at which a query found no path), ``fallback_planner`` and, when a fallback moved,
+``dense_dx_sum`` (the wrist's path length sampled every lambda / 10, as for OMPL's paths).
+"""
+
+from __future__ import annotations
+
+import importlib.util
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+from ...errors import ReproError
+from ...kernels.geometry import distance
+from ...robot.ik import goal_configurations
+from ...robot.kinematics import wrist_centre
+from ...robot.model import PUMA560, Robot
+from ...world.base import World
+from ..motion import Checker, motion_steps
+from ..ompl import connect, dense_dx_sum
+from ..params import PlannerParams
+from ..problem import Problem, Setup, plan_on_lattice
+from ..result import PlanResult
+from . import jump_escape, walk
+from .invisible import invisible_obstacle
+
+Array = npt.NDArray[np.float64]
+
+RRTCONNECT, LATTICE_ASTAR = "rrtconnect", "lattice-astar"
+"""The fallback planners' names, as ``extra["fallback_planner"]`` records them."""
+SEED_SPAN = 2**31 - 2
+"""Fallback queries' seeds are drawn from [0, SEED_SPAN) (OMPL's seeds are 32-bit)."""
+
+
+def ompl_installed() -> bool:
+    """Is the ``ompl`` extra importable?"""
+    return importlib.util.find_spec("ompl") is not None
+
+
+def fallback_planner() -> str:
+    """RRT-Connect when OMPL is installed, else the lattice A*."""
+    return RRTCONNECT if ompl_installed() else LATTICE_ASTAR
+
+
+def plan_improved_complete(
+    world: World, problem: Problem, params: PlannerParams, seed: int, robot: Robot = PUMA560
+) -> PlanResult:
+    """Plan as :func:`repro.planners.improved.plan_improved`, with the fallback of the
+    module docstring when the jump-out fails to escape."""
+    watch = TrapWatch(fallback_planner())
+    if watch.planner == LATTICE_ASTAR:
+        raise ReproError("improved-complete without OMPL needs the lattice A*")
+    invisible = invisible_obstacle(params, robot)
+    result = plan_on_lattice(
+        "improved-complete", watch.walk, world, problem, params, seed, robot, invisible
+    )
+    result.extra.update(
+        fallbacks=list(watch.started),
+        fallback_moves=list(watch.moves),
+        fallback_failed=list(watch.failed),
+        fallback_planner=watch.planner,
+    )
+    if watch.moves:
+        result.extra["dense_dx_sum"] = dense_dx_sum(result.joints[:, :3], params.step / 10, robot)
+    return result
+
+
+@dataclass
+class TrapWatch:
+    """The trap bookkeeping of one plan and its fallbacks (see the module docstring)."""
+
+    planner: str
+    anchor: Array | None = None
+    failures: int = 0
+    places: list[Array] = field(default_factory=list)
+    started: list[int] = field(default_factory=list)
+    moves: list[int] = field(default_factory=list)
+    failed: list[int] = field(default_factory=list)
+    goals: Array | None = None
+
+    def walk(self, st: Setup) -> tuple[bool, str, list[int]]:
+        """The improved walk with :meth:`escape`; when it ends without the goal, the
+        fallback followed to the goal."""
+        ok, reason, extreme = walk(st, self.escape)
+        if ok:
+            return ok, reason, extreme
+        if self.follow(st, None) is None:
+            return False, f"{reason}; the fallback found no path", extreme
+        return True, "reached the goal", extreme
+
+    def escape(self, st: Setup, T: Array, Xg: Array, x: Array) -> tuple[Array, Array | None]:
+        """The :data:`~repro.planners.improved.Escape` of improved-complete."""
+        d = st.params.complete_escape_distance
+        if self.anchor is not None and distance(x, self.anchor) <= d:
+            self.failures += 1
+        else:
+            self.anchor, self.failures = np.array(x, dtype=float), 0
+        if self.failures < st.params.complete_escapes:
+            return jump_escape(st, T, Xg, x)
+        anchor = self.anchor
+        again = any(distance(anchor, a) <= d for a in self.places)
+        q = self.follow(st, None if again else anchor)
+        if q is None:
+            return jump_escape(st, T, Xg, x)
+        self.places.append(anchor)
+        self.anchor, self.failures = None, 0
+        return q, None
+
+    def follow(self, st: Setup, anchor: Array | None) -> Array | None:
+        """Query the fallback from the current joints and execute its shortcut path, up to
+        where the wrist leaves the trap region about ``anchor`` (to the goal when None).
+        Returns the joints reached, or None (no path; nothing executed)."""
+        T = st.trace.joints[-1]
+        step = st.trace.steps + 1
+        path = self.query(st, T)
+        if path is None:
+            self.failed.append(step)
+            return None
+        self.started.append(step)
+        d = st.params.complete_escape_distance
+        checker = st.search.checker
+        for a, b in zip(path, path[1:], strict=False):
+            if anchor is not None:
+                qs = motion_steps(a, b, st.params.step / 10)
+                out = np.linalg.norm(wrist_centre(qs, st.robot) - anchor, axis=1) > d
+                if out.any():
+                    cut = qs[int(np.argmax(out))]
+                    self._move(st, cut if checker.free(a, cut) else b)
+                    return st.trace.joints[-1]
+            self._move(st, b)
+        return st.trace.joints[-1]
+
+    def _move(self, st: Setup, q: Array) -> None:
+        st.trace.add(q)
+        self.moves.append(st.trace.steps)
+
+    def query(self, st: Setup, T: Array) -> Array | None:
+        """The fallback's shortcut path (n, 3) from T, or None."""
+        checker = st.search.checker
+        seed = int(st.rng.integers(SEED_SPAN))
+        if self.goals is None:
+            self.goals = goal_configurations(st.goal, checker.colliding, st.robot)
+        raw = connect(checker, T, self.goals, st.params, seed)
+        return None if raw is None else shortcut(checker, raw)
+
+
+def shortcut(checker: Checker, path: Array) -> Array | None:
+    """Greedy shortcut of ``path`` (n, 3): from each kept state, the farthest later state
+    whose straight motion ``checker`` proves FREE.  None when some state's next motion is
+    not provably free (the path cannot be executed)."""
+    kept, i = [0], 0
+    while i < len(path) - 1:
+        j = next((j for j in range(len(path) - 1, i, -1) if checker.free(path[i], path[j])), i)
+        if j == i:
+            return None
+        kept.append(j)
+        i = j
+    return path[kept]
