@@ -18,6 +18,7 @@ from .ranges import RANGES, ZERO_ALLOWED, number_text, ranges_doc
 
 SELECTIONS = ("min_force", "eq17", "potential")
 RHO0_FROM = ("surface", "centre")
+ASTAR_COSTS = ("dtheta", "steps", "dx")
 
 
 @dataclass(frozen=True)
@@ -125,6 +126,14 @@ class PlannerParams:
     """OMPL planners: seconds after which a runaway query stops whatever its poll count."""
     ompl_simplify_checks: int = 500
     """rrtconnect-simplify: termination polls allowed to OMPL's path simplification."""
+    # the lattice A* (not in the paper): the optimum on the lambda-lattice, the yardstick
+    astar_cost: str = "dtheta"
+    """lattice-astar: the path cost minimised, 'dtheta' (Eqs. 18-19), 'steps' (s_sum) or
+    'dx' (Eqs. 20-21); also improved-complete's fallback without OMPL."""
+    astar_max_expansions: int = 5_000_000
+    """lattice-astar: node expansions before the search gives up; the default exceeds the
+    4.06e6 nodes of the lattice at Table 3's lambda, so there it ends with the optimum or a
+    proof that there is none."""
     # improved-complete (not in the paper): the improved planner with a complete fallback
     complete_escapes: int = 3
     """improved-complete: k, the jump-outs in a row that must fail to escape (each followed
@@ -159,7 +168,11 @@ class PlannerParams:
 
     def _check_readings(self, where: str) -> PlannerParams:
         """The readings given by name and the ranges they need."""
-        for name, allowed in (("selection", SELECTIONS), ("rho0_from", RHO0_FROM)):
+        for name, allowed in (
+            ("selection", SELECTIONS),
+            ("rho0_from", RHO0_FROM),
+            ("astar_cost", ASTAR_COSTS),
+        ):
             if getattr(self, name) not in allowed:
                 raise ReproError(
                     f"{where}: '{name}' must be one of {', '.join(allowed)}, "

@@ -41,6 +41,7 @@ RANGES: dict[str, tuple[float, float, str]] = {
     "ompl_time_guard": (1e-3, 15.0, "s; the query and the simplification have one each"),
     "ompl_simplify_checks": (1, 100_000, "polls"),
     "complete_escapes": (1, 100, "jump-outs; max_jumpouts bounds the fallbacks they start"),
+    "astar_max_expansions": (1, 20_000_000, "expansions; the largest lattice searched"),
 }
 """The valid range [lo, hi] of every numeric parameter with its unit and reason, checked by
 :meth:`PlannerParams.validated` and listed in its docstring.  Within it Eqs. (6)-(17) stay

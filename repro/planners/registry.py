@@ -17,6 +17,7 @@ from ..world.base import World
 from .baseline import plan_baseline
 from .improved import plan_improved
 from .improved.complete import plan_improved_complete
+from .lattice_astar import plan_lattice_astar
 from .ompl import OMPL_PLANNERS
 from .params import PlannerParams
 from .problem import Problem
@@ -35,6 +36,22 @@ class PlannerSpec:
     description: str
     paper: bool = False
     extra: str | None = None
+
+
+def solve_lattice_astar(
+    world: World, problem: Problem, params: PlannerParams, seed: int
+) -> PlanResult:
+    """:func:`~repro.planners.lattice_astar.plan_lattice_astar` with the cost and budget of
+    ``params`` (``astar_cost``, ``astar_max_expansions``), under its registry name."""
+    try:
+        result = plan_lattice_astar(
+            world, problem, params, seed, cost=params.astar_cost,
+            max_expansions=params.astar_max_expansions,
+        )  # fmt: skip
+    except ValueError as exc:  # a lattice too large for the memory bound
+        raise ReproError(f"lattice-astar: {exc}") from None
+    result.planner = "lattice-astar"
+    return result
 
 
 PLANNERS: dict[str, PlannerSpec] = {
@@ -56,15 +73,20 @@ PLANNERS: dict[str, PlannerSpec] = {
         PlannerSpec(
             "improved-complete",
             plan_improved_complete,
-            "the improved method, and RRT-Connect from where its jump-out fails to escape "
-            "(not in the paper)",
-            extra="ompl",
+            "the improved method, and RRT-Connect (without OMPL: the lattice A*) from where "
+            "its jump-out fails to escape (not in the paper)",
+        ),
+        PlannerSpec(
+            "lattice-astar",
+            solve_lattice_astar,
+            "the optimal path on the paper's λ-lattice (A*), the yardstick",
         ),
         *(PlannerSpec(p.name, p, p.description, extra="ompl") for p in OMPL_PLANNERS),
     )
 }
 """Every planner by name: the paper's two first, the improved one with its complete fallback,
-then OMPL's (RRT-Connect first)."""
+the lattice A*, then OMPL's (RRT-Connect first)."""
+
 
 PAPER_PLANNERS = tuple(name for name, spec in PLANNERS.items() if spec.paper)
 """The paper's two methods, improved first: ("improved", "baseline")."""

@@ -12,9 +12,11 @@ check.  The fallback steps in when the jump-out fails to escape:
   instead of a jump-out.  The *trap region* is the ball of radius d about the anchor.
 * **Fallback.**  A bidirectional joint-space search from the current joints: OMPL's
   RRT-Connect (:func:`repro.planners.ompl.connect`) to the collision-free closed-form IK
-  solutions of X_g0 when the ``ompl`` extra is installed, otherwise the lattice A* (not yet
-  available: :class:`ReproError`).  Its seed is drawn from the planner's rng, so the same
-  seed gives the same plan.  Its path is shortcut greedily: from each kept state, the
+  solutions of X_g0 when the ``ompl`` extra is installed, seeded from the planner's rng
+  (so the same seed gives the same plan); otherwise the lattice A*
+  (:func:`repro.planners.lattice_astar.search_lattice`, cost ``astar_cost``) on the
+  lambda-lattice through the current joints to the goal tolerance, whose lattice path
+  only seeds the shortcut.  Its path is shortcut greedily: from each kept state, the
   farthest later state whose straight joint motion the planner's own
   :class:`~repro.planners.motion.Checker` proves FREE (so every fallback move is proved
   free, and counted, by the same exact validator as the walk's).
@@ -33,7 +35,11 @@ each starting at most one fallback query of at most ``ompl_iterations`` polls, p
 final query).  It reaches the goal whenever the last query finds a path; RRT-Connect is
 probabilistically complete (for a goal configuration reachable through free space with
 some clearance, the chance that a query fails tends to 0 as ``ompl_iterations`` grows), not
-complete at a finite budget.  Every executed move is proved free.
+complete at a finite budget.  The lattice A* is resolution complete: with the default
+``astar_max_expansions`` (above the lattice's node count at Table 3's lambda) a query finds
+a path whenever the lambda-lattice through the joints it starts from holds one to the goal
+tolerance, so without OMPL the plan fails only when the last query's lattice holds none.
+Every executed move is proved free.
 
 ``extra`` records ``fallbacks`` (the step of each fallback's first move), ``fallback_moves``
 (the s of every move joints[s-1] -> joints[s] the fallback made), ``fallback_failed`` (the
@@ -50,11 +56,13 @@ import numpy as np
 import numpy.typing as npt
 
 from ...errors import ReproError
+from ...kernels.astar import FOUND
 from ...kernels.geometry import distance
 from ...robot.ik import goal_configurations
 from ...robot.kinematics import wrist_centre
 from ...robot.model import PUMA560, Robot
 from ...world.base import World
+from ..lattice_astar import STATUS, make_lattice, search_lattice
 from ..motion import Checker, motion_steps
 from ..ompl import connect, dense_dx_sum
 from ..params import PlannerParams
@@ -87,8 +95,6 @@ def plan_improved_complete(
     """Plan as :func:`repro.planners.improved.plan_improved`, with the fallback of the
     module docstring when the jump-out fails to escape."""
     watch = TrapWatch(fallback_planner())
-    if watch.planner == LATTICE_ASTAR:
-        raise ReproError("improved-complete without OMPL needs the lattice A*")
     invisible = invisible_obstacle(params, robot)
     result = plan_on_lattice(
         "improved-complete", watch.walk, world, problem, params, seed, robot, invisible
@@ -176,11 +182,32 @@ class TrapWatch:
     def query(self, st: Setup, T: Array) -> Array | None:
         """The fallback's shortcut path (n, 3) from T, or None."""
         checker = st.search.checker
-        seed = int(st.rng.integers(SEED_SPAN))
-        if self.goals is None:
-            self.goals = goal_configurations(st.goal, checker.colliding, st.robot)
-        raw = connect(checker, T, self.goals, st.params, seed)
+        if self.planner == LATTICE_ASTAR:
+            raw = lattice_path(checker, T, st)
+        else:
+            if self.goals is None:
+                self.goals = goal_configurations(st.goal, checker.colliding, st.robot)
+            raw = connect(checker, T, self.goals, st.params, int(st.rng.integers(SEED_SPAN)))
         return None if raw is None else shortcut(checker, raw)
+
+
+def lattice_path(checker: Checker, T: Array, st: Setup) -> Array | None:
+    """The lattice A*'s path (n, 3) from T (the lambda-lattice through T, cost
+    ``astar_cost``) to the goal tolerance, or None; its checks are added to ``checker``'s
+    counts (its motions are checked again, by ``checker``, when they are shortcut)."""
+    p = st.params
+    try:
+        lat = make_lattice(T, p.step, st.robot)
+        found = search_lattice(
+            checker.world, lat, st.goal, p.goal_tolerance, p.astar_cost,
+            max_expansions=p.astar_max_expansions, robot=st.robot,
+        )  # fmt: skip
+    except ValueError as exc:
+        raise ReproError(f"improved-complete's lattice A* fallback: {exc}") from None
+    checker.checks += found.counts["checks"]
+    checker.motion_checks += found.counts["motion_checks"]
+    checker.unproven += found.counts["motion_unproven"]
+    return found.joints if found.status == STATUS[FOUND] else None
 
 
 def shortcut(checker: Checker, path: Array) -> Array | None:
