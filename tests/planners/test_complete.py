@@ -1,0 +1,147 @@
+"""improved-complete: the improved planner unchanged while it escapes, a complete fallback
+where its jump-out does not."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import repro.planners.improved.complete as complete
+from repro.planners.motion import motion_steps
+from repro.planners.registry import PLANNERS
+from repro.runs.execute import run_plan
+from repro.scenarios.generator import generate
+from repro.scenarios.load import load_scenario
+from repro.world import AnalyticWorld
+
+OWN = {"fallbacks", "fallback_moves", "fallback_failed", "fallback_planner", "dense_dx_sum"}
+"""The keys of ``extra`` only improved-complete writes."""
+TRAPPED = [("table5/s4", 0), ("table5/s4", 1), ("table7/s2", 0), ("table7/s3", 0),
+           ("table7/s5", 0), ("table7/s5", 1)]  # fmt: skip
+"""Head-on table scenarios and seeds where the improved planner spends its jump-outs."""
+GENERATED = [(7, 0), (36, 0), (80, 1)]
+"""Generated head-on scenarios (stream 2024, scenario i of 100) where it does too."""
+
+
+def table(name: str):
+    return load_scenario(f"scenarios/head-on/{name}.toml")
+
+
+def generated(i: int):
+    ss = np.random.SeedSequence(2024).spawn(100)[i]
+    return generate(1 + i % 5, np.random.default_rng(ss), f"gen-{i}", "head-on")[0]
+
+
+def json_of(result) -> dict:
+    out = result.to_json()
+    out.pop("timing")
+    out.pop("planner")
+    out["extra"] = {k: v for k, v in out["extra"].items() if k not in OWN}
+    return out
+
+
+def assert_executed_path_free(scenario, result, step: float = 1e-3) -> None:
+    """Every move of the executed path, sampled every ``step`` rad, out of collision by the
+    world's own check, and the end within the goal tolerance."""
+    world = AnalyticWorld(scenario.balls, result.params.link_radius)
+    q = np.asarray(result.joints)[:, :3]
+    assert not world.in_collision(q[:1]).any()
+    for a, b in zip(q, q[1:], strict=False):
+        if np.any(a != b):
+            assert not np.any(world.in_collision(motion_steps(a, b, step))), (a, b)
+    assert result.final_distance <= result.params.goal_tolerance
+
+
+def check_solved(scenario, seed: int, fallback: str) -> None:
+    before = run_plan(scenario, "improved", seed, "analytic")
+    assert not before.success
+    r = run_plan(scenario, "improved-complete", seed, "analytic")
+    assert r.success and r.reason == "reached the goal"
+    assert r.extra["fallbacks"] and r.extra["fallback_planner"] == fallback
+    assert set(r.extra["fallbacks"]) <= set(r.extra["fallback_moves"])
+    assert r.extra["dense_dx_sum"] >= r.dx_sum - 1e-12
+    first = r.extra["fallbacks"][0]  # the same plan up to the first fallback's move
+    assert np.array_equal(r.joints[:first], before.joints[:first])
+    same = [s for s in before.extreme_points if s <= first]
+    assert r.extreme_points[: len(same)] == same
+    assert_executed_path_free(scenario, r)
+
+
+def test_registered_without_an_extra():
+    assert PLANNERS["improved-complete"].extra is None
+    assert PLANNERS["lattice-astar"].extra is None
+
+
+def test_solves_the_known_trap_s2():
+    sc = table("table5/s2")
+    for seed in range(3):
+        r = run_plan(sc, "improved-complete", seed, "analytic")
+        assert r.success
+        assert_executed_path_free(sc, r)
+
+
+@pytest.mark.parametrize("name,seed", TRAPPED)
+def test_solves_the_trapped_table_scenarios(name, seed):
+    check_solved(table(name), seed, "rrtconnect")
+
+
+@pytest.mark.parametrize("i,seed", GENERATED)
+def test_solves_the_trapped_generated_scenarios(i, seed):
+    check_solved(generated(i), seed, "rrtconnect")
+
+
+@pytest.mark.parametrize("name,seed", [("table7/s2", 0), ("table7/s3", 0), ("table7/s5", 1)])
+def test_the_lattice_astar_fallback_without_ompl(monkeypatch, name, seed):
+    monkeypatch.setattr(complete, "ompl_installed", lambda: False)
+    check_solved(table(name), seed, "lattice-astar")
+
+
+@pytest.mark.parametrize("name", ["paper-5.1", "paper-5.2", "table5/s1", "table6/s3"])
+def test_identical_to_improved_without_a_fallback(name):
+    sc = load_scenario(name) if name.startswith("paper") else table(name)
+    a = run_plan(sc, "improved", 0, "analytic")
+    b = run_plan(sc, "improved-complete", 0, "analytic")
+    assert b.planner == "improved-complete"
+    assert b.extra["fallbacks"] == [] and b.extra["fallback_failed"] == []
+    assert json_of(a) == json_of(b)
+
+
+def test_the_same_seed_gives_the_same_plan():
+    sc = table("table7/s5")
+    a, b = (run_plan(sc, "improved-complete", 1, "analytic").to_json() for _ in range(2))
+    a.pop("timing")
+    b.pop("timing")
+    assert a["extra"]["fallbacks"] and a == b
+
+
+def test_every_fallback_move_is_counted_by_the_planners_checker(monkeypatch):
+    """The fallback's checks are the plan's: more than the walk alone up to the fallback."""
+    sc = table("table7/s2")
+    calls = []
+    real = complete.shortcut
+
+    def spy(checker, path):
+        calls.append(checker)
+        return real(checker, path)
+
+    monkeypatch.setattr(complete, "shortcut", spy)
+    r = run_plan(sc, "improved-complete", 0, "analytic")
+    assert r.success and len(calls) == len(r.extra["fallbacks"])
+    assert all(c is calls[0] for c in calls)
+    assert r.checks == calls[0].checks and r.motion_checks == calls[0].motion_checks
+
+
+def test_shortcut_keeps_only_provably_free_motions():
+    sc = load_scenario("paper-5.1")
+    r = run_plan(sc, "improved", 0, "analytic")
+    world = AnalyticWorld(sc.balls, r.params.link_radius)
+    path = np.asarray(r.joints)[:, :3]
+    out = complete.shortcut(complete.Checker(world), path)
+    assert out is not None and 2 <= len(out) < len(path)
+    assert np.array_equal(out[0], path[0]) and np.array_equal(out[-1], path[-1])
+    fresh = complete.Checker(world)
+    assert all(fresh.free(a, b) for a, b in zip(out, out[1:], strict=False))
+    rng = np.random.default_rng(0)
+    qs = rng.uniform(-2.0, 2.0, (2000, 3))
+    hit = qs[np.asarray(world.in_collision(qs), dtype=bool)][0]
+    assert complete.shortcut(complete.Checker(world), np.stack([path[0], hit])) is None
