@@ -5,15 +5,16 @@ jump-out (Sec. 4.2.4) while it escapes; only its action at an extreme point diff
 plan that never needs the fallback is the improved planner's, move for move and check for
 check.  The fallback steps in when the jump-out fails to escape:
 
-* **Trap.**  The trap's anchor is the end point of an extreme point not within
-  ``complete_escape_distance`` (d) of the current anchor.  A jump-out *fails to escape*
-  when the next extreme point is again within d of the anchor.  After
+* **Trap.**  An extreme point farther than ``complete_escape_distance`` (d) from the
+  current trap's anchor starts a new trap, anchored at its end point.  A jump-out *fails
+  to escape* when the next extreme point is again within d of the anchor.  After
   ``complete_escapes`` (k) failures in a row, the next extreme point starts the fallback
   instead of a jump-out.  The *trap region* is the ball of radius d about the anchor.
 * **Fallback.**  A bidirectional joint-space search from the current joints: OMPL's
   RRT-Connect (:func:`repro.planners.ompl.connect`) to the collision-free closed-form IK
   solutions of X_g0 when the ``ompl`` extra is installed, seeded from the planner's rng
-  (so the same seed gives the same plan); otherwise the lattice A*
+  (so the same seed gives the same plan, as long as ``ompl_time_guard`` is not what ends
+  a query); otherwise the lattice A*
   (:func:`repro.planners.lattice_astar.search_lattice`, cost ``astar_cost``) on the
   lambda-lattice through the current joints to the goal tolerance, whose lattice path
   only seeds the shortcut.  Its path is shortcut greedily: from each kept state, the
@@ -24,11 +25,12 @@ check.  The fallback steps in when the jump-out fails to escape:
   lambda-lattice steps) until the wrist centre leaves the trap region: the move that
   leaves it is cut at the first point (sampled every lambda / 10 in joints) outside it,
   the cut motion checked again.  The walk then resumes with a fresh dynamic virtual
-  target (Sec. 4.2.1).  When the fallback is started again at the anchor of an earlier
-  fallback (within d of it: the walk came back and failed k times again), or when the walk
-  ends without the goal (its step or jump-out budget spent, or no valid candidate), the
-  fallback's path is followed to the goal.  When a query finds no path, the jump-out is
-  made instead (a failure in the walk) or the plan fails (at the end).
+  target (Sec. 4.2.1); the fallback's moves count in its ``max_steps``.  When the
+  fallback is started again at the anchor of an earlier fallback (within d of it: the
+  walk came back and failed k times again), or when the walk ends without the goal (its
+  step or jump-out budget spent, or no valid candidate), the fallback's path is followed
+  to the goal.  When a query finds no path, the jump-out is made instead (in the walk) or
+  the plan fails (at its end).
 
 Guarantee: the planner terminates (at most max_steps + max_jumpouts iterations of the walk,
 each starting at most one fallback query of at most ``ompl_iterations`` polls, plus one
@@ -38,8 +40,8 @@ some clearance, the chance that a query fails tends to 0 as ``ompl_iterations`` 
 complete at a finite budget.  The lattice A* is resolution complete: with the default
 ``astar_max_expansions`` (above the lattice's node count at Table 3's lambda) a query finds
 a path whenever the lambda-lattice through the joints it starts from holds one to the goal
-tolerance, so without OMPL the plan fails only when the last query's lattice holds none.
-Every executed move is proved free.
+tolerance, so at Table 3's lambda without OMPL the plan fails only when the last query's
+lattice holds no such path.  Every executed move is proved free.
 
 ``extra`` records ``fallbacks`` (the step of each fallback's first move), ``fallback_moves``
 (the s of every move joints[s-1] -> joints[s] the fallback made), ``fallback_failed`` (the
