@@ -126,6 +126,14 @@ def plan_digest(record: Record) -> str:
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 
 
+def _read_key(path: Path) -> str | None:
+    """The digest kept beside a GIF, or None when it is missing or damaged (redrawn)."""
+    try:
+        return path.read_bytes().decode("ascii").strip()
+    except (OSError, UnicodeDecodeError):
+        return None
+
+
 def draw_animations(c: PaperConfig, records: list[Record]) -> list[Path]:
     """figures/anim_paper-5.1.gif and anim_paper-5.2.gif, redrawn only when the plan changed
     (a digest of the plan is kept beside each GIF)."""
@@ -134,7 +142,7 @@ def draw_animations(c: PaperConfig, records: list[Record]) -> list[Path]:
         gif = c.figures / f"anim_{result.scenario}.gif"
         key_file = c.figures / f".anim_{result.scenario}.key"
         digest = plan_digest(result)
-        if gif.is_file() and key_file.is_file() and key_file.read_text().strip() == digest:
+        if gif.is_file() and _read_key(key_file) == digest:
             continue
         animate(result, gif, max_frames=30)
         write_text_atomic(key_file, digest + "\n")

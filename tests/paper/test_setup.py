@@ -60,3 +60,14 @@ def test_out_dir_that_is_a_file_is_refused(tmp_path, capsys, monkeypatch):
     (tmp_path / "f").write_text("")
     assert main(["tables", "table5", "--out-dir", "f"]) == 2
     assert "--out-dir f: is a file" in capsys.readouterr().err
+
+
+def test_a_damaged_animation_key_means_redraw(tmp_path):
+    from repro.paper.targets import _read_key
+
+    key = tmp_path / ".anim_paper-5.1.key"
+    assert _read_key(key) is None
+    key.write_bytes(b"\xff\xfe garbage")
+    assert _read_key(key) is None
+    key.write_text("0123abcd\n")
+    assert _read_key(key) == "0123abcd"
