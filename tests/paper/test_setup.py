@@ -9,6 +9,7 @@ import pytest
 from repro.cli import main
 from repro.errors import ReproError
 from repro.paper.config import PaperConfig
+from repro.paper.targets import _read_key
 from repro.planners import registry
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -63,8 +64,6 @@ def test_out_dir_that_is_a_file_is_refused(tmp_path, capsys, monkeypatch):
 
 
 def test_a_damaged_animation_key_means_redraw(tmp_path):
-    from repro.paper.targets import _read_key
-
     key = tmp_path / ".anim_paper-5.1.key"
     assert _read_key(key) is None
     key.write_bytes(b"\xff\xfe garbage")
