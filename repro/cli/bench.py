@@ -13,7 +13,8 @@ from ..planners.registry import require
 from ..runs.execute import execute
 from ..runs.store import ResultLines
 from ..studies.benchmark import BENCH_PLANNERS, suite_tasks
-from ..studies.benchmark_report import write_figures, write_markdown
+from ..studies.benchmark_figures import write_figures
+from ..studies.benchmark_report import write_markdown
 from .args import (
     add_pool,
     command_line,

@@ -43,6 +43,7 @@ from .config import (
 from .figures import METRICS, fig_arm, fig_bars, fig_bullet, fig_joints
 from .report import write_report
 from .report.identifiability import calibration_csv, calibration_lines
+from .report.optimum import optimum_tasks
 from .tables import comparison_csv, comparison_markdown, table4_csv, table4_markdown, write_table
 
 Draw = Callable[[PaperConfig, list[Record]], list[Path]]
@@ -187,8 +188,9 @@ def report_runs(c: PaperConfig) -> list[Task]:
     """Every plan the report needs: both paper scenarios and all table scenarios, both
     planners, every seed, with both selection rules; both planners on the table scenarios
     of the other scenario families; RRT-Connect with and without simplification on the
-    paper's and the tables' scenarios (when OMPL is installed); then the sensitivity
-    sweep; then the calibration's fit."""
+    paper's and the tables' scenarios (when OMPL is installed); the lattice optimum of each
+    metric on the paper's and the tables' scenarios; then the sensitivity sweep; then the
+    calibration's fit."""
     tasks = []
     for scenario in PAPER_SCENARIOS:
         for p in PAPER_PLANNERS:
@@ -206,7 +208,7 @@ def report_runs(c: PaperConfig) -> list[Task]:
     if importlib.util.find_spec("ompl") is not None:  # the comparison with RRT-Connect
         for scenario in [*PAPER_SCENARIOS, *(s for t in TABLES for s in c.table_scenarios(t))]:
             tasks += [c.task(scenario, p, s) for p in OMPL_COMPARED for s in SEEDS]
-    return tasks + c.sweep_tasks() + calibration_runs(c)
+    return tasks + optimum_tasks(c) + c.sweep_tasks() + calibration_runs(c)
 
 
 def _targets() -> Iterator[Target]:

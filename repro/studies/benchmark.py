@@ -74,6 +74,28 @@ def metric(r: Record, name: str) -> float:
     return float(getattr(r, name))
 
 
+OPTIMUM = "lattice-astar"
+"""The yardstick: the optimal path on the paper's lambda-lattice (least Delta-theta_sum)."""
+
+
+def optima(records: list[Record]) -> dict[str, float]:
+    """The lattice optimum of Delta-theta_sum (Eqs. 18-19) of each scenario that has one."""
+    return {
+        r.scenario: r.dtheta_sum
+        for r in records
+        if r.planner == OPTIMUM and r.success and r.params.astar_cost == "dtheta"
+    }
+
+
+def gap(r: Record, best: dict[str, float]) -> float:
+    """How much more a successful plan turns the joints than the lattice optimum, percent
+    (nan without an optimum).  Continuous paths (OMPL's) can undercut it: negative."""
+    opt = best.get(r.scenario)
+    if opt is None or opt <= 0:
+        return float("nan")
+    return 100.0 * (r.dtheta_sum - opt) / opt
+
+
 def solved_within(records: list[Record], name: str, budgets: Sequence[float]) -> list[float]:
     """The fraction of ``records`` solved within each budget of metric ``name`` (``plan_s``
     or ``checks``).  Each plan runs once with the full budget; since no planner here

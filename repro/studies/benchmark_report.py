@@ -13,11 +13,20 @@ from ..atomic import write_text_atomic
 from ..planners.params import PlannerParams
 from ..planners.registry import PLANNERS
 from ..runs.record import Record
-from ..viz.style import PLANNER_COLOURS, pyplot, save
-from .benchmark import BENCH_PLANNERS, PAIRS, group, metric, paired, solved_within, versions
+from .benchmark import (
+    BENCH_PLANNERS,
+    PAIRS,
+    gap,
+    group,
+    metric,
+    optima,
+    paired,
+    solved_within,
+    versions,
+)
 from .stats import quartiles, success_text, t_interval, wilson
 
-MAIN = ("improved", "baseline", "rrtconnect", "rrtconnect-simplify")
+MAIN = ("improved", "baseline", "improved-complete", "rrtconnect", "rrtconnect-simplify")
 """The planners with a table per obstacle count; the others appear pooled."""
 TIME_BUDGETS = np.geomspace(1e-4, 1.0, 81)
 """Planning-time budgets of the success curves, s (0.1 ms to 1 s)."""
@@ -97,28 +106,38 @@ QUALITY = (
     ("motion_checks", 1),
 )
 QUALITY_HEAD = (
-    "| planner | s_sum | Δθ_sum [rad] | ΔX_sum [m] | time [ms] | checks | motions | "
-    "runs with extreme points |"
+    "| planner | s_sum | Δθ_sum [rad] | Δθ gap to the optimum [%] | ΔX_sum [m] | time [ms] | "
+    "checks | motions | runs with extreme points |"
 )
 
 
-def _row(p: str, rs: list[Record]) -> str:
+def _row(p: str, rs: list[Record], best: dict[str, float]) -> str:
     ok = [r for r in rs if r.success]
     ext = sum(bool(r.extreme_points) for r in rs)
     ext_txt = f"{ext}/{len(rs)}" if PLANNERS[p].paper else "–"
     cells = [quartiles([metric(o, m) * scale for o in ok]) for m, scale in QUALITY]
+    gaps = [v for v in (gap(o, best) for o in ok) if np.isfinite(v)]
+    cells.insert(2, quartiles(gaps) if gaps else "–")
     return f"| {p} | " + " | ".join(cells) + f" | {ext_txt} |"
 
 
 def _quality(g, planners: list[str], counts: list[int]) -> list[str]:
+    best = optima([r for v in g.values() for r in v])
     L = ["", "## Path quality and cost of successful plans: median [IQR]", ""]
-    L += ["### All obstacle counts pooled", "", QUALITY_HEAD, "|---|" + "---|" * 7]
+    L += [
+        "The gap is each plan's Δθ_sum over the optimum of its scenario on the paper's "
+        "λ-lattice (`lattice-astar`, least Δθ_sum, every move proved free by the same "
+        "validator), in percent. OMPL's paths are continuous, not lattice paths, and can "
+        "undercut it.",
+        "",
+    ]
+    L += ["### All obstacle counts pooled", "", QUALITY_HEAD, "|---|" + "---|" * 8]
     for p in planners:
-        L.append(_row(p, [r for (q, _), v in g.items() if q == p for r in v]))
+        L.append(_row(p, [r for (q, _), v in g.items() if q == p for r in v], best))
     L.append("")
     for c in counts:
-        L += [f"### {_balls(c)}", "", QUALITY_HEAD, "|---|" + "---|" * 7]
-        L += [_row(p, g.get((p, c), [])) for p in planners if p in MAIN]
+        L += [f"### {_balls(c)}", "", QUALITY_HEAD, "|---|" + "---|" * 8]
+        L += [_row(p, g.get((p, c), []), best) for p in planners if p in MAIN]
         L.append("")
     return L
 
@@ -179,7 +198,7 @@ def write_markdown(
     full = total * 200 / n / (os.cpu_count() or 1)
     L = _header(records, command, wall_s, n, new) + _success(g, planners, counts)
     L += _quality(g, planners, counts) + _pairs(records, planners, counts)
-    L += _budgets(records, planners)
+    L += _budgets(records, planners) + _complete_goals(records)
     L += [
         "",
         f"The full run (`repro bench obstacles`, 200 scenarios per count, "
@@ -197,88 +216,52 @@ def write_markdown(
     return Path(path)
 
 
-def write_figures(records: list[Record], folder: Path) -> list[Path]:
-    """Success against the obstacle count, success against time and check budgets, and the
-    distributions of path length and time."""
-    g = group(records)
-    planners = [p for p in BENCH_PLANNERS if any(k[0] == p for k in g)]
-    counts = sorted({k[1] for k in g})
-    out = _success_figure(g, planners, counts, folder)
-    out += _budget_figure(records, planners, folder)
-    return out + _distribution_figure(g, planners, folder)
+COMPLETE_GOALS = 0.99
+"""improved-complete's goal: at least this share of queries solved."""
 
 
-def _style(p: str) -> dict:
-    main = p in MAIN
-    return {"color": PLANNER_COLOURS[p], "lw": 2.0 if main else 1.0, "ls": "-" if main else "--"}
+def _median_of(records: list[Record], planner: str, name: str) -> float:
+    ok = [metric(r, name) for r in records if r.planner == planner and r.success]
+    return float(np.median(ok)) if ok else float("nan")
 
 
-def _success_figure(g, planners, counts, folder: Path) -> list[Path]:
-    plt = pyplot()
-    fig, ax = plt.subplots(figsize=(7.5, 4.2))
-    for j, p in enumerate(planners):
-        rates = [
-            wilson(sum(r.success for r in g.get((p, c), [])), len(g.get((p, c), [])))
-            for c in counts
-        ]
-        x = np.array(counts) + (j - (len(planners) - 1) / 2) * 0.03
-        y = np.array([r[0] for r in rates])
-        err = np.clip(np.array([[r[0] - r[1] for r in rates], [r[2] - r[0] for r in rates]]), 0, 1)
-        ax.errorbar(x, 100 * y, yerr=100 * err, marker="o", ms=3, capsize=2, label=p, **_style(p))
-    ax.set_xlabel("number of balls")
-    ax.set_ylabel("success rate [%] (Wilson 95 % CI)")
-    ax.set_xticks(counts)
-    ax.set_ylim(0, 105)
-    ax.set_title("Success against the number of obstacles", fontsize=10)
-    ax.legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
-    return save(fig, folder / "benchmark_success")
-
-
-def _budget_figure(records, planners, folder: Path) -> list[Path]:
-    plt = pyplot()
-    fig, axs = plt.subplots(1, 2, figsize=(10, 4.2), sharey=True)
-    for ax, (name, budgets, label) in zip(
-        axs,
+def _complete_goals(records: list[Record]) -> list[str]:
+    """improved-complete against its three goals, measured in this run."""
+    mine = [r for r in records if r.planner == "improved-complete"]
+    if not mine or not {"rrtconnect", "rrtconnect-simplify"} <= {r.planner for r in records}:
+        return []
+    k = sum(r.success for r in mine)
+    rate, lo, _ = wilson(k, len(mine))
+    th, th_s = (
+        _median_of(records, p, "dtheta_sum") for p in ("improved-complete", "rrtconnect-simplify")
+    )
+    t, t_r = (1e3 * _median_of(records, p, "plan_s") for p in ("improved-complete", "rrtconnect"))
+    fallbacks = sum(bool(r.extra.get("fallbacks")) for r in mine)
+    rows = (
+        (f"success ≥ {COMPLETE_GOALS:.0%}", success_text(k, len(mine)), rate >= COMPLETE_GOALS),
         (
-            ("plan_s", TIME_BUDGETS, "planning-time budget [s]"),
-            ("checks", CHECK_BUDGETS, "budget of configuration checks"),
+            "median Δθ_sum ≤ rrtconnect-simplify's",
+            f"{th:.3f} rad against {th_s:.3f} rad",
+            th <= th_s,
         ),
-        strict=True,
-    ):
-        for p in planners:
-            rs = [r for r in records if r.planner == p]
-            share = solved_within(rs, name, budgets)
-            ax.step(budgets, 100 * np.array(share), where="post", label=p, **_style(p))
-        ax.set_xscale("log")
-        ax.set_xlabel(label)
-        ax.grid(True, which="both", alpha=0.3)
-    axs[0].set_ylabel("queries solved within the budget [%]")
-    axs[0].set_ylim(0, 102)
-    axs[1].legend(fontsize=7, loc="center left", bbox_to_anchor=(1.01, 0.5))
-    fig.suptitle("Success against a budget, all obstacle counts pooled", fontsize=10)
-    return save(fig, folder / "benchmark_budget")
-
-
-def _distribution_figure(g, planners, folder: Path) -> list[Path]:
-    plt = pyplot()
-    fig, axs = plt.subplots(1, 3, figsize=(12, 0.35 * len(planners) + 1.6), sharey=True)
-    for ax, (name, label, scale) in zip(
-        axs,
-        (
-            ("dx_sum", "end-point path length ΔX_sum [m]", 1.0),
-            ("plan_s", "planning time [ms]", 1e3),
-            ("checks", "configurations checked", 1.0),
-        ),
-        strict=True,
-    ):
-        data = [
-            [scale * metric(r, name) for k, rs in g.items() if k[0] == p for r in rs if r.success]
-            for p in planners
+        ("median time ≤ rrtconnect's", f"{t:.2f} ms against {t_r:.2f} ms", t <= t_r),
+    )
+    L = [
+        "",
+        "## improved-complete against its goals",
+        "",
+        "The improved planner with a complete fallback (RRT-Connect on the same checker, or "
+        "the lattice A* without OMPL) where its jump-out fails to escape; "
+        f"{fallbacks} of its {len(mine)} plans used the fallback. Medians over successful "
+        "plans, all obstacle counts pooled, measured in this run.",
+        "",
+        "| goal | measured | |",
+        "|---|---|---|",
+    ]
+    L += [f"| {g} | {m} | {'met' if ok else 'not met'} |" for g, m, ok in rows]
+    if rate >= COMPLETE_GOALS > lo:
+        L += [
+            "",
+            f"The success rate meets the goal, but its Wilson interval reaches down to {lo:.0%}.",
         ]
-        ax.boxplot(data, orientation="horizontal", tick_labels=planners, widths=0.6)
-        ax.invert_yaxis()
-        ax.set_xlabel(label)
-        if name != "dx_sum":
-            ax.set_xscale("log")
-    fig.suptitle("Successful plans, all obstacle counts pooled", fontsize=10)
-    return save(fig, folder / "benchmark_distributions")
+    return L

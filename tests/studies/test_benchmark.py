@@ -3,8 +3,9 @@ from numpy.testing import assert_allclose
 
 from repro.runs.execute import execute
 from repro.runs.store import ResultLines
-from repro.studies.benchmark import paired, suite_tasks
-from repro.studies.benchmark_report import write_figures, write_markdown
+from repro.studies.benchmark import gap, optima, paired, suite_tasks
+from repro.studies.benchmark_figures import write_figures
+from repro.studies.benchmark_report import write_markdown
 from repro.studies.stats import t_interval, wilson
 
 
@@ -31,6 +32,12 @@ def test_benchmark_outputs_on_a_small_suite(tmp_path):
     assert len(d) <= 2
     assert "| ompl-bitstar |" in text and "Success against a budget" in text
     assert all(r.checks > 0 for r in records)
+    assert "Δθ gap to the optimum" in text and "## improved-complete against its goals" in text
+    best = optima(records)
+    assert len(best) == 4  # every scenario has its lattice optimum
+    for r in records:
+        if r.success and r.planner in ("improved", "baseline"):
+            assert gap(r, best) >= -1e-9  # no lattice plan beats the lattice optimum
 
 
 def test_solved_within_counts_successes_at_or_below_the_budget():

@@ -29,6 +29,7 @@ from ..tables import comparison_markdown
 from .comparison import comparison_section
 from .families import families_section
 from .identifiability import identifiability_section
+from .optimum import optimum_section
 from .sections import (
     TOLERANCE,
     b_goal_inside,
@@ -69,6 +70,7 @@ def write_report(c: PaperConfig, records: list[Record], cal: Calibration) -> lis
     L += _tables_section(c, results) + _eq17_section(results) + _headline_section(c, results)
     L += families_section(c, results)
     L += comparison_section(results)
+    L += optimum_section(results)
     L += sweep_section(c, sweep)
     L += identifiability_section(cal)
     L += _closing(r51, imp52)
