@@ -70,6 +70,7 @@ PLANNERS: dict[str, PlannerSpec] = {
             "the commonly used APF+RRT method (Sec. 5.3)",
             paper=True,
         ),
+        *(PlannerSpec(p.name, p, p.description, extra="ompl") for p in OMPL_PLANNERS),
         PlannerSpec(
             "improved-complete",
             plan_improved_complete,
@@ -81,11 +82,11 @@ PLANNERS: dict[str, PlannerSpec] = {
             solve_lattice_astar,
             "the optimal path on the paper's λ-lattice (A*), the yardstick",
         ),
-        *(PlannerSpec(p.name, p, p.description, extra="ompl") for p in OMPL_PLANNERS),
     )
 }
-"""Every planner by name: the paper's two first, the improved one with its complete fallback,
-the lattice A*, then OMPL's (RRT-Connect first)."""
+"""Every planner by name: the paper's two first, OMPL's (RRT-Connect first), then the improved
+one with its complete fallback and the lattice A* (last, so that the planners before them
+keep their figure colours, :data:`repro.viz.style.PLANNER_COLOURS`)."""
 
 
 PAPER_PLANNERS = tuple(name for name, spec in PLANNERS.items() if spec.paper)
