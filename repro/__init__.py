@@ -54,4 +54,6 @@ Paper index:
     Figs. 3, 5         repro.paper.figures:fig_joints
     Figs. 6-14         repro.paper.figures:fig_bars
     the paper's data   repro.paper.data:TABLES
+    beyond: optimum    repro.planners.lattice_astar:plan_lattice_astar
+    beyond: complete   repro.planners.improved.complete:plan_improved_complete
 """

@@ -282,7 +282,7 @@ def plan_lattice_astar(
         reason += ": no lattice node lies within the goal tolerance"
     ok = found.status == STATUS[K.FOUND]
     warnings = goal_warnings(tuple(world.balls), goal, params)
-    result = finish(trace, ok, reason, "lattice_astar", seed, world.name, problem.name, goal,
+    result = finish(trace, ok, reason, "lattice-astar", seed, world.name, problem.name, goal,
                     [], params, warnings)  # fmt: skip
     result.checks, result.motion_checks = found.counts["checks"], found.counts["motion_checks"]
     result.extra.update(

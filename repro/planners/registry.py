@@ -42,7 +42,7 @@ def solve_lattice_astar(
     world: World, problem: Problem, params: PlannerParams, seed: int
 ) -> PlanResult:
     """:func:`~repro.planners.lattice_astar.plan_lattice_astar` with the cost and budget of
-    ``params`` (``astar_cost``, ``astar_max_expansions``), under its registry name."""
+    ``params`` (``astar_cost``, ``astar_max_expansions``)."""
     try:
         result = plan_lattice_astar(
             world, problem, params, seed, cost=params.astar_cost,
@@ -50,7 +50,6 @@ def solve_lattice_astar(
         )  # fmt: skip
     except ValueError as exc:  # a lattice too large for the memory bound
         raise ReproError(f"lattice-astar: {exc}") from None
-    result.planner = "lattice-astar"
     return result
 
 

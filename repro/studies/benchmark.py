@@ -29,6 +29,9 @@ from ..scenarios.generator import generate, to_toml
 COUNTS = (1, 2, 3, 4, 5)
 BENCH_PLANNERS = tuple(PLANNERS)
 """Every registered planner."""
+RRT_BUDGETED = (*(n for n, s in PLANNERS.items() if s.extra == "ompl"), "improved-complete")
+"""The planners that run OMPL's RRT-Connect (improved-complete as its fallback): the
+suite's ``rrt`` budget applies to them."""
 PAIRS = (("improved", "baseline"), ("improved", "rrtconnect-simplify"), ("improved", "rrtconnect"))
 
 
@@ -41,7 +44,7 @@ def suite_tasks(
     rrt: dict[str, float] | None = None,
 ) -> list[Task]:
     """The ``obstacles`` suite; ``rrt`` overrides the OMPL planners' parameters
-    (``ompl_iterations``, ``ompl_time_guard``) for their tasks only."""
+    (``ompl_iterations``, ``ompl_time_guard``) for the tasks of :data:`RRT_BUDGETED` only."""
     tasks = []
     for c in counts:
         for i, ss in enumerate(np.random.SeedSequence([seed, c]).spawn(n)):
@@ -49,7 +52,7 @@ def suite_tasks(
             sc, _ = generate(c, np.random.default_rng(ss), name, "head-on")
             text = to_toml(sc)
             for p in planners:
-                over = dict(rrt or {}) if PLANNERS[p].extra == "ompl" else {}
+                over = dict(rrt or {}) if p in RRT_BUDGETED else {}
                 tags = {"obstacles": c}
                 tasks.append(Task.make(name, p, i, backend, over, tags, text=text))
     return tasks

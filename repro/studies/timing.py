@@ -45,7 +45,7 @@ from ..runs.execute import execute, run_plan
 from ..runs.store import ResultLines
 from ..scenarios.load import load_scenario
 from ..world import open_world
-from .benchmark import suite_tasks
+from .benchmark import OPTIMUM, suite_tasks
 from .speed_targets import TABLE_HEAD, floor_scenarios, targets
 
 
@@ -67,6 +67,11 @@ def bench_step(backend: str, repeat: int) -> float:
     return statistics.median(times)
 
 
+CHECKED = tuple(name for name in PLANNERS if name != OPTIMUM)
+"""The planners that ask a :class:`Checker` per configuration; ``lattice-astar`` runs the
+same Table 2 test inside its compiled search (its counts still reach the result)."""
+
+
 def planner_checker(name: str, world, scenario) -> Checker:
     """The checker planner ``name`` builds on ``world``: the neighbour search's for the
     lattice planners (:func:`repro.planners.problem.setup`), a fresh one for OMPL's (as
@@ -84,9 +89,9 @@ def check_costs(backend: str, n: int = 4000) -> dict[str, float]:
     s = load_scenario("paper-5.2")
     rng = np.random.default_rng(5)
     qs = rng.uniform(PUMA560.lower[:3], PUMA560.upper[:3], (n, 3))
-    times: dict[str, list[float]] = {name: [] for name in PLANNERS}
+    times: dict[str, list[float]] = {name: [] for name in CHECKED}
     with open_world(backend, s.balls, s.params().link_radius) as world:
-        checkers = {name: planner_checker(name, world, s) for name in PLANNERS}
+        checkers = {name: planner_checker(name, world, s) for name in CHECKED}
         for block in qs.reshape(-1, 100, 3):
             for name, checker in checkers.items():
                 t = time.perf_counter()
