@@ -15,6 +15,7 @@ from ..planners.registry import PLANNERS
 from ..runs.record import Record
 from .benchmark import (
     BENCH_PLANNERS,
+    OPTIMUM,
     PAIRS,
     gap,
     group,
@@ -114,7 +115,8 @@ QUALITY_HEAD = (
 def _row(p: str, rs: list[Record], best: dict[str, float]) -> str:
     ok = [r for r in rs if r.success]
     ext = sum(bool(r.extreme_points) for r in rs)
-    ext_txt = f"{ext}/{len(rs)}" if PLANNERS[p].paper else "–"
+    apf = PLANNERS[p].extra != "ompl" and p != OPTIMUM  # the planners that can be trapped
+    ext_txt = f"{ext}/{len(rs)}" if apf else "–"
     cells = [quartiles([metric(o, m) * scale for o in ok]) for m, scale in QUALITY]
     gaps = [v for v in (gap(o, best) for o in ok) if np.isfinite(v)]
     cells.insert(2, quartiles(gaps) if gaps else "–")
