@@ -5,9 +5,12 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from conftest import shell
 
 import repro.planners.improved.complete as complete
 from repro.planners.motion import motion_steps
+from repro.planners.params import PlannerParams
+from repro.planners.problem import Problem
 from repro.planners.registry import PLANNERS
 from repro.runs.execute import run_plan
 from repro.scenarios.generator import generate
@@ -72,12 +75,37 @@ def test_registered_without_an_extra():
     assert PLANNERS["lattice-astar"].extra is None
 
 
-def test_solves_the_known_trap_s2():
+def test_the_former_trap_s2_needs_no_fallback():
+    """``head-on/table5/s2`` froze the improved planner only under the old sampled motion
+    test; with the exact one the improved planner solves it, so improved-complete must
+    solve it without a fallback, as the improved planner does."""
     sc = table("table5/s2")
     for seed in range(3):
+        before = run_plan(sc, "improved", seed, "analytic")
         r = run_plan(sc, "improved-complete", seed, "analytic")
-        assert r.success
+        assert before.success and r.success and r.extra["fallbacks"] == []
+        assert json_of(before) == json_of(r)
         assert_executed_path_free(sc, r)
+
+
+def test_a_goal_with_no_way_to_it_costs_one_exhaustive_search(monkeypatch):
+    """Without OMPL, a walled-off goal: the lattice A* proves no path once, and no further
+    query is made at later extreme points (each would search the lattice again)."""
+    monkeypatch.setattr(complete, "ompl_installed", lambda: False)
+    calls = []
+    real = complete.lattice_path
+
+    def spy(checker, T, st):
+        calls.append(T.copy())
+        return real(checker, T, st)
+
+    monkeypatch.setattr(complete, "lattice_path", spy)
+    goal = (0.35, -0.25, 0.40)
+    params = PlannerParams().replace(step=0.2, goal_tolerance=0.1, complete_escapes=1)
+    world = AnalyticWorld(shell(goal, 0.2), params.link_radius)
+    r = complete.plan_improved_complete(world, Problem(goal, name="walled"), params, 0)
+    assert not r.success and "the fallback found no path" in r.reason
+    assert len(calls) == 1 and len(r.extra["fallback_failed"]) == 1
 
 
 @pytest.mark.parametrize("name,seed", TRAPPED)

@@ -7,6 +7,7 @@ import dataclasses
 
 import numpy as np
 import pytest
+from conftest import shell
 
 from repro.kernels import astar as K
 from repro.planners.improved import plan_improved
@@ -127,15 +128,6 @@ def test_the_distance_transforms_on_odd_and_flat_boxes(shape):
         assert np.array_equal(out, gap.sum(axis=2).min(axis=1))
         K.linf_distance(flags, np.array(shape), out)
         assert np.array_equal(out, gap.max(axis=2).min(axis=1))
-
-
-def shell(centre, radius, n=60, ball=0.06):
-    """n balls on a sphere about ``centre`` (a Fibonacci lattice)."""
-    i = np.arange(n) + 0.5
-    z, phi = 1 - 2 * i / n, np.pi * (1 + 5**0.5) * i
-    r = np.sqrt(1 - z * z)
-    pts = np.asarray(centre) + radius * np.stack([r * np.cos(phi), r * np.sin(phi), z], 1)
-    return tuple(Ball(tuple(p), ball) for p in pts)
 
 
 def test_a_walled_off_goal_has_no_path_on_the_lattice():

@@ -30,7 +30,10 @@ check.  The fallback steps in when the jump-out fails to escape:
   walk came back and failed k times again), or when the walk ends without the goal (its
   step or jump-out budget spent, or no valid candidate), the fallback's path is followed
   to the goal.  When a query finds no path, the jump-out is made instead (in the walk) or
-  the plan fails (at its end).
+  the plan fails (at its end); no query is made again within d of where one found
+  nothing, and none at all after the lattice A* found none (its search of the lattice
+  was exhaustive), so a goal with no way to it costs one exhaustive search, not one per
+  extreme point.
 
 Guarantee: the planner terminates (at most max_steps + max_jumpouts iterations of the walk,
 each starting at most one fallback query of at most ``ompl_iterations`` polls, plus one
@@ -123,6 +126,8 @@ class TrapWatch:
     started: list[int] = field(default_factory=list)
     moves: list[int] = field(default_factory=list)
     failed: list[int] = field(default_factory=list)
+    dead: list[Array] = field(default_factory=list)
+    exhausted: bool = False
     goals: Array | None = None
 
     def walk(self, st: Setup) -> tuple[bool, str, list[int]]:
@@ -131,7 +136,7 @@ class TrapWatch:
         ok, reason, extreme = walk(st, self.escape)
         if ok:
             return ok, reason, extreme
-        if self.follow(st, None) is None:
+        if not self.may_query(st) or self.follow(st, None) is None:
             return False, f"{reason}; the fallback found no path", extreme
         return True, "reached the goal", extreme
 
@@ -142,7 +147,7 @@ class TrapWatch:
             self.failures += 1
         else:
             self.anchor, self.failures = np.array(x, dtype=float), 0
-        if self.failures < st.params.complete_escapes:
+        if self.failures < st.params.complete_escapes or not self.may_query(st):
             return jump_escape(st, T, Xg, x)
         anchor = self.anchor
         again = any(distance(anchor, a) <= d for a in self.places)
@@ -153,6 +158,15 @@ class TrapWatch:
         self.anchor, self.failures = None, 0
         return q, None
 
+    def may_query(self, st: Setup) -> bool:
+        """Is a fallback query worth making here?  Not after the lattice A* proved that its
+        lattice holds no path (it is resolution complete: asking again from a nearby
+        lattice would search the same region again, up to minutes), and not within
+        ``complete_escape_distance`` of where a query already found nothing."""
+        x = st.trace.points[-1]
+        d = st.params.complete_escape_distance
+        return not self.exhausted and not any(distance(x, p) <= d for p in self.dead)
+
     def follow(self, st: Setup, anchor: Array | None) -> Array | None:
         """Query the fallback from the current joints and execute its shortcut path, up to
         where the wrist leaves the trap region about ``anchor`` (to the goal when None).
@@ -162,6 +176,8 @@ class TrapWatch:
         path = self.query(st, T)
         if path is None:
             self.failed.append(step)
+            self.dead.append(np.array(st.trace.points[-1], dtype=float))
+            self.exhausted = self.planner == LATTICE_ASTAR
             return None
         self.started.append(step)
         d = st.params.complete_escape_distance
