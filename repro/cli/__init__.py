@@ -8,6 +8,7 @@ Exit codes: 0 success, 1 planning failed (the result is still written), 2 bad in
 from __future__ import annotations
 
 import argparse
+import os
 import signal
 import sys
 import threading
@@ -57,6 +58,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(argv)
     here = threading.current_thread() is threading.main_thread()
     before = {s: signal.signal(s, _interrupted) for s in STOP_SIGNALS} if here else {}
+    cwd = os.getcwd()  # --out-dir moves into its folder for the command's duration
     try:
         return int(args.func(args))
     except ReproError as exc:
@@ -69,6 +71,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("repro: interrupted", file=sys.stderr)
         return 130
     finally:
+        os.chdir(cwd)
         for s, handler in before.items():
             signal.signal(s, signal.SIG_DFL if handler is None else handler)
 

@@ -27,8 +27,8 @@ def add_out_dir(p: argparse.ArgumentParser) -> None:
 
 
 def enter_out_dir(path: str) -> None:
-    """Create ``path`` if needed and make it the working folder; :class:`ReproError` when
-    it cannot be made or written."""
+    """Create ``path`` if needed and make it the working folder (``repro.cli.main`` moves
+    back when the command ends); :class:`ReproError` when it cannot be made or written."""
     root = Path(path)
     if root.exists() and not root.is_dir():
         raise ReproError(f"--out-dir {path}: is a file, not a folder")

@@ -42,6 +42,7 @@ from .config import (
 )
 from .figures import METRICS, fig_arm, fig_bars, fig_bullet, fig_joints
 from .report import write_report
+from .report.complete import complete_tasks
 from .report.identifiability import calibration_csv, calibration_lines
 from .report.optimum import optimum_tasks
 from .tables import comparison_csv, comparison_markdown, table4_csv, table4_markdown, write_table
@@ -187,8 +188,9 @@ def draw_report(c: PaperConfig, records: list[Record]) -> list[Path]:
 def report_runs(c: PaperConfig) -> list[Task]:
     """Every plan the report needs: both paper scenarios and all table scenarios, both
     planners, every seed, with both selection rules; both planners on the table scenarios
-    of the other scenario families; RRT-Connect with and without simplification on the
-    paper's and the tables' scenarios (when OMPL is installed); the lattice optimum of each
+    of the other scenario families; improved-complete on every family's table scenarios
+    (and RRT-Connect on the other family's); RRT-Connect with and without simplification on
+    the paper's and the tables' scenarios (when OMPL is installed); the lattice optimum of each
     metric on the paper's and the tables' scenarios; then the sensitivity sweep; then the
     calibration's fit."""
     tasks = []
@@ -205,6 +207,7 @@ def report_runs(c: PaperConfig) -> list[Task]:
     for family in FAMILY_NAMES:
         if family != TABLE_FAMILY:  # the tables' own family is planned above
             tasks += c.family_tasks(family)
+    tasks += complete_tasks(c)
     if importlib.util.find_spec("ompl") is not None:  # the comparison with RRT-Connect
         for scenario in [*PAPER_SCENARIOS, *(s for t in TABLES for s in c.table_scenarios(t))]:
             tasks += [c.task(scenario, p, s) for p in OMPL_COMPARED for s in SEEDS]

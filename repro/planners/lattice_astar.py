@@ -34,7 +34,7 @@ hence admissible, so A* with settled nodes never reopened returns the optimum):
   centre's path is at least as long as the straight line to the tolerance ball, and
   consistency is the triangle inequality.
 
-The brief's suggested IK term, the L1 joint distance to the nearest closed-form IK
+An inverse-kinematics heuristic, the L1 joint distance to the nearest closed-form IK
 solution of X_g0 less what the tolerance allows, is not used: its subtraction would need a
 bound on how far in joint space the tolerance ball's preimage reaches from the IK
 solutions, which is unbounded in general near the shoulder and elbow singularities (and

@@ -32,7 +32,13 @@ BENCH_PLANNERS = tuple(PLANNERS)
 RRT_BUDGETED = (*(n for n, s in PLANNERS.items() if s.extra == "ompl"), "improved-complete")
 """The planners that run OMPL's RRT-Connect (improved-complete as its fallback): the
 suite's ``rrt`` budget applies to them."""
-PAIRS = (("improved", "baseline"), ("improved", "rrtconnect-simplify"), ("improved", "rrtconnect"))
+PAIRS = (
+    ("improved", "baseline"),
+    ("improved", "rrtconnect-simplify"),
+    ("improved", "rrtconnect"),
+    ("improved-complete", "rrtconnect-simplify"),
+    ("improved-complete", "rrtconnect"),
+)
 
 
 def suite_tasks(

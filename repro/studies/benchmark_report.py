@@ -64,7 +64,11 @@ def _header(records: list[Record], command: str, wall_s: float, n: int, new: int
         "(plain floats, a few µs; `make bench` prints its cost) and the same exact adaptive "
         "motion validation (Schwarzer, Saha & Latombe), which OMPL calls through a Python "
         "`MotionValidator`. `checks` counts configurations whose verdict or clearance was "
-        "computed, `motions` the motion validations: machine-independent costs.",
+        "computed, `motions` the motion validations: machine-independent costs. One "
+        "exception, the yardstick `lattice-astar`, runs the same Table 2 test and the same "
+        "exact motion test inside its compiled search loop, counting each configuration once "
+        "and each tried move once, without the checker's per-call cost: its time and counts "
+        "are not comparable with the others', only its path is.",
         "",
         f"OMPL planners ({', '.join(ompl)}): goal configurations from closed-form inverse "
         "kinematics (every collision-free solution within the limits; its time, "
@@ -233,14 +237,15 @@ def _complete_goals(records: list[Record]) -> list[str]:
     if not mine or not {"rrtconnect", "rrtconnect-simplify"} <= {r.planner for r in records}:
         return []
     k = sum(r.success for r in mine)
-    rate, lo, _ = wilson(k, len(mine))
+    rate, lo, hi = wilson(k, len(mine))
     th, th_s = (
         _median_of(records, p, "dtheta_sum") for p in ("improved-complete", "rrtconnect-simplify")
     )
     t, t_r = (1e3 * _median_of(records, p, "plan_s") for p in ("improved-complete", "rrtconnect"))
     fallbacks = sum(bool(r.extra.get("fallbacks")) for r in mine)
     rows = (
-        (f"success ≥ {COMPLETE_GOALS:.0%}", success_text(k, len(mine)), rate >= COMPLETE_GOALS),
+        (f"success ≥ {COMPLETE_GOALS:.0%}", f"{k}/{len(mine)} = {rate:.1%} [{lo:.1%}, {hi:.1%}]",
+         rate >= COMPLETE_GOALS),  # fmt: skip
         (
             "median Δθ_sum ≤ rrtconnect-simplify's",
             f"{th:.3f} rad against {th_s:.3f} rad",
@@ -261,6 +266,12 @@ def _complete_goals(records: list[Record]) -> list[str]:
         "|---|---|---|",
     ]
     L += [f"| {g} | {m} | {'met' if ok else 'not met'} |" for g, m, ok in rows]
+    L += [
+        "",
+        "The paired comparisons above (improved-complete − rrtconnect-simplify, "
+        "− rrtconnect) give the same differences per obstacle count with their t intervals, "
+        "on the scenarios both solved.",
+    ]
     if rate >= COMPLETE_GOALS > lo:
         L += [
             "",

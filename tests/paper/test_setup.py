@@ -70,3 +70,11 @@ def test_a_damaged_animation_key_means_redraw(tmp_path):
     assert _read_key(key) is None
     key.write_text("0123abcd\n")
     assert _read_key(key) == "0123abcd"
+
+
+def test_out_dir_is_left_when_the_command_ends(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    out = tmp_path / "made"
+    assert main(["tables", "table5", "--out-dir", str(out), "--backend", "analytic",
+                 "--workers", "1", "--no-progress"]) == 0  # fmt: skip
+    assert Path.cwd() == tmp_path and (out / "figures" / "table5.md").is_file()

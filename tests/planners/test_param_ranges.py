@@ -24,6 +24,7 @@ from repro.planners.params import (
     params_from_mapping,
     parse_set_option,
 )
+from repro.planners.ranges import number_text
 from repro.runs.execute import run_plan
 from repro.scenarios.load import load_scenario
 
@@ -182,3 +183,12 @@ def test_a_plan_at_the_maximal_budgets_is_bounded() -> None:
     steps = (r.s_sum + 1) * 27 + r.motion_checks * 20_000  # candidates and motion tests
     assert r.checks <= MAXIMAL["max_jumpouts"] * bqga + steps
     assert elapsed < 300
+
+
+def test_the_readme_lists_every_parameter_with_its_range() -> None:
+    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    for name in NAMES:
+        assert f"| `{name}` |" in readme, name
+    for name, (lo, hi, _) in RANGES.items():
+        row = next(ln for ln in readme.splitlines() if ln.startswith(f"| `{name}` |"))
+        assert f"[{number_text(lo)}, {number_text(hi)}]" in row, name

@@ -27,6 +27,7 @@ from ..config import (
 )
 from ..tables import comparison_markdown
 from .comparison import comparison_section
+from .complete import complete_section
 from .families import families_section
 from .identifiability import identifiability_section
 from .optimum import optimum_section
@@ -71,6 +72,7 @@ def write_report(c: PaperConfig, records: list[Record], cal: Calibration) -> lis
     L += families_section(c, results)
     L += comparison_section(results)
     L += optimum_section(results)
+    L += complete_section(c, results)
     L += sweep_section(c, sweep)
     L += identifiability_section(cal)
     L += _closing(r51, imp52)

@@ -6,6 +6,7 @@ from __future__ import annotations
 import statistics
 
 from ...runs.record import Record
+from ...studies.benchmark import metric
 from .. import data as paper
 from ..config import OMPL_COMPARED, PAPER_SCENARIOS, SEEDS, TABLES, PaperConfig
 
@@ -13,7 +14,7 @@ ASTAR = "lattice-astar"
 COSTS = {"dtheta": "dtheta_sum", "steps": "s_sum", "dx": "dx_sum"}
 """The A* cost of each of the paper's metrics (Eqs. 18-21), by cost name."""
 LABELS = {"dtheta": "Δθ_sum [rad]", "steps": "s_sum", "dx": "ΔX_sum [m]"}
-GAP_PLANNERS = ("improved", "baseline", *OMPL_COMPARED)
+GAP_PLANNERS = ("improved", "baseline", "improved-complete", *OMPL_COMPARED)
 """The planners whose excess over the optimum the summary lists."""
 PAPER_RUNS = {"paper-5.1": paper.SEC51, "paper-5.2": paper.SEC52}
 
@@ -34,11 +35,11 @@ def excess(value: float, best: float) -> float:
     return 100.0 * (value - best) / best
 
 
-def _cell(r: Record | None, metric: str, best: Record, digits: int) -> str:
+def _cell(r: Record | None, name: str, best: Record, digits: int) -> str:
     if r is None or not r.success:
         return "failed | –"
-    v = float(getattr(r, metric))
-    return f"{v:.{digits}f} | {excess(v, float(getattr(best, metric))):+.0f} %"
+    v = metric(r, name)
+    return f"{v:.{digits}f} | {excess(v, metric(best, name)):+.0f} %"
 
 
 def _seed0(results: list[Record], scenario: str, planner: str) -> Record | None:
@@ -70,7 +71,7 @@ def _scenario_rows(results: list[Record], best: dict) -> list[str]:
 
 
 def _median_excess(results: list[Record], best: dict, planner: str, cost: str) -> str:
-    metric = COSTS[cost]
+    name = COSTS[cost]
     if planner in OMPL_COMPARED and cost == "steps":
         return "not comparable"
     gaps = []
@@ -84,10 +85,25 @@ def _median_excess(results: list[Record], best: dict, planner: str, cost: str) -
             and opt.success
             and r.scenario not in PAPER_SCENARIOS
         ):
-            gaps.append(excess(float(getattr(r, metric)), float(getattr(opt, metric))))
+            gaps.append(excess(metric(r, name), metric(opt, name)))
     if not gaps:
         return "–"
     return f"{statistics.median(gaps):+.0f} % ({len(gaps)})"
+
+
+def _question(o51: Record, o52: Record, ours51: Record | None) -> list[str]:
+    """The paper's question: is Sec. 5.1's Delta-theta_sum close to the best possible?"""
+    e51 = excess(paper.SEC51["dtheta_sum"], o51.dtheta_sum)
+    answer = "Yes" if abs(e51) <= 10 else "No"
+    ours = "" if ours51 is None else f" (ours: {excess(ours51.dtheta_sum, o51.dtheta_sum):.0f} %)"
+    return [
+        f"**Is Sec. 5.1's {paper.SEC51['dtheta_sum']} rad close to the best possible?** "
+        f"{answer} (within 10 % counts as close): the lattice optimum of Δθ_sum for 5.1 is "
+        f"{o51.dtheta_sum:.4f} rad in {o51.s_sum} steps, so the paper's path turns the "
+        f"joints {e51:.0f} % more than needed{ours}. For 5.2 the optimum is "
+        f"{o52.dtheta_sum:.4f} rad in {o52.s_sum} steps against the paper's "
+        f"{paper.SEC52['dtheta_sum']} rad ({excess(paper.SEC52['dtheta_sum'], o52.dtheta_sum):+.0f} %)."
+    ]
 
 
 def optimum_section(results: list[Record]) -> list[str]:
@@ -97,6 +113,9 @@ def optimum_section(results: list[Record]) -> list[str]:
         return []
     o51, o52 = best[("paper-5.1", "dtheta")], best[("paper-5.2", "dtheta")]
     expanded = [int(r.extra.get("expanded", 0)) for r in best.values()]
+    nodes = max(int(r.extra.get("lattice_nodes", 0)) for r in best.values())
+    n_tables = len({s for s, _ in best} - set(PAPER_SCENARIOS))
+    ours51 = _seed0(results, "paper-5.1", "improved")
     L = [
         "## How far from the best path: the optimum on the paper's own lattice",
         "",
@@ -107,15 +126,9 @@ def optimum_section(results: list[Record]) -> list[str]:
         "validator) with an admissible, consistent heuristic, so it returns the path of least "
         "Δθ_sum (Eqs. 18–19), least s_sum or least ΔX_sum (Eqs. 20–21) at resolution λ, or a "
         "proof that none exists. Each metric is optimised on its own (three searches per "
-        f"scenario; at most {max(expanded)} nodes expanded of the lattice's 3.9 million).",
+        f"scenario; at most {max(expanded)} nodes expanded of the lattice's {nodes}).",
         "",
-        "**Is Sec. 5.1's 4.1783 rad close to the best possible?** No: the lattice optimum "
-        f"of Δθ_sum for 5.1 is {o51.dtheta_sum:.4f} rad in {o51.s_sum} steps, so the paper's "
-        f"path turns the joints {excess(paper.SEC51['dtheta_sum'], o51.dtheta_sum):.0f} % "
-        f"more than needed (ours: {excess(_seed0(results, 'paper-5.1', 'improved').dtheta_sum, o51.dtheta_sum):.0f} %). "
-        f"For 5.2 the optimum is {o52.dtheta_sum:.4f} rad in {o52.s_sum} steps against the "
-        f"paper's {paper.SEC52['dtheta_sum']} rad "
-        f"({excess(paper.SEC52['dtheta_sum'], o52.dtheta_sum):+.0f} %).",
+        *_question(o51, o52, ours51),
         "",
         "Δθ_sum per scenario, seed 0 (excess over the optimum in percent; the paper's "
         "planner only on its own two scenarios, since Tables 5–7's scenarios are not "
@@ -126,7 +139,7 @@ def optimum_section(results: list[Record]) -> list[str]:
         "|---|---|---|---|---|---|---|---|---|",
         *_scenario_rows(results, best),
         "",
-        f"Median excess over the optimum of each metric on the 18 table scenarios, every "
+        f"Median excess over the optimum of each metric on the {n_tables} table scenarios, every "
         f"seed ({len(SEEDS)}) of every successful plan (how many in parentheses):",
         "",
         "| planner | " + " | ".join(LABELS[c] for c in COSTS) + " |",
