@@ -10,9 +10,11 @@ from ..runs.execute import execute
 from ..runs.store import ResultLines
 from ..scenarios.load import expand_specs
 from ..studies.sensitivity import (
+    check_size,
     grid_tasks,
     parse_grid,
     parse_seeds,
+    settings,
     write_heatmap,
     write_sweep_markdown,
 )
@@ -59,6 +61,7 @@ def run(args: argparse.Namespace) -> int:
     output_path(args.markdown)
     output_path(f"{args.figure}.png" if args.figure else None)
     scenarios = expand_specs(args.scenarios)
+    check_size(settings(grid), len(scenarios), len(seeds))
     tasks = grid_tasks(scenarios, grid, seeds, args.planner, args.backend)
     store = ResultLines(args.out)  # held by execute: a second sweep on it is refused
     records = execute(tasks, store, args.workers, args.scheduler, not args.no_progress, "sweep")

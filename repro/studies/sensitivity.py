@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import itertools
 import json
+import math
 from pathlib import Path
 from typing import Any
 
@@ -19,8 +20,22 @@ from ..runs.record import Record
 from ..runs.task import Task
 from ..viz.style import pyplot, save
 
-MAX_SEEDS = 1_000_000
+MAX_TASKS = 100_000
+"""The most plans one sweep may make (settings x scenarios x seeds): about 7 minutes of
+planning on two cores at a few ms a plan, and a task list of a few hundred MB at most;
+larger studies are several sweeps into one results file."""
+MAX_SEEDS = MAX_TASKS
 """The most seeds one ``--seeds`` may give."""
+
+
+def check_size(n_settings: int, n_scenarios: int, n_seeds: int) -> None:
+    """Refuse a sweep of more than :data:`MAX_TASKS` plans, before any of it is built."""
+    n = n_settings * n_scenarios * n_seeds
+    if n > MAX_TASKS:
+        raise ReproError(
+            f"repro sweep: {n_settings} settings x {n_scenarios} scenarios x {n_seeds} seeds "
+            f"= {n} plans, more than {MAX_TASKS}; split it into several sweeps on one --out"
+        )
 
 
 def parse_grid(items: list[str]) -> dict[str, list[Any]]:
@@ -43,8 +58,14 @@ def parse_grid(items: list[str]) -> dict[str, list[Any]]:
         grid[key] = values
     if not grid:
         raise ReproError("repro sweep: give at least one --param KEY=V1,V2,...")
+    check_size(settings(grid), 1, 1)  # before the settings are listed and checked
     check_grid(grid)
     return grid
+
+
+def settings(grid: dict[str, list[Any]]) -> int:
+    """How many settings (combinations of values) ``grid`` has."""
+    return math.prod(len(v) for v in grid.values())
 
 
 def setting(over: dict[str, Any]) -> str:
