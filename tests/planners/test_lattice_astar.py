@@ -4,6 +4,7 @@ heuristics' admissibility and consistency, proofs of no path, and the returned p
 from __future__ import annotations
 
 import dataclasses
+import heapq
 
 import numpy as np
 import pytest
@@ -197,3 +198,43 @@ def test_the_optimum_is_no_worse_than_the_improved_planner(paper51):
     assert improved.success
     best = plan_lattice_astar(world, sc.problem, params, 0)
     assert best.dtheta_sum <= improved.dtheta_sum + 1e-9
+
+
+def _reference_dijkstra(world, lat, cost):
+    """Dijkstra in plain Python over the coarse lattice, on the planners' own Checker (its
+    configuration verdict and exact motion test), independent of the compiled search."""
+    checker = Checker(world)
+    moves = [np.array(d) - 1 for d in np.ndindex(3, 3, 3) if d != (1, 1, 1)]
+    start = np.zeros(3, dtype=int) - lat.kmin
+    best = {tuple(start): 0.0}
+    heap = [(0.0, tuple(start))]
+    done = set()
+    while heap:
+        g, i = heapq.heappop(heap)
+        if i in done:
+            continue
+        done.add(i)
+        q = lat.origin + lat.step * (lat.kmin + np.array(i))
+        x = wrist_centre(q)
+        if np.linalg.norm(x - GOAL) <= TOL:
+            return g
+        for d in moves:
+            j = tuple(np.array(i) + d)
+            if any(not 0 <= j[a] < lat.shape[a] for a in range(3)) or j in done:
+                continue
+            qj = lat.origin + lat.step * (lat.kmin + np.array(j))
+            if checker.colliding(qj) or not checker.free(q, qj):
+                continue
+            step = {"dtheta": lat.step * np.abs(d).sum(), "steps": 1.0,
+                    "dx": float(np.linalg.norm(wrist_centre(qj) - x))}[cost]  # fmt: skip
+            if g + step < best.get(j, np.inf):
+                best[j] = g + step
+                heapq.heappush(heap, (g + step, j))
+    return None
+
+
+@pytest.mark.parametrize("cost", COSTS)
+def test_astar_equals_an_independent_dijkstra(cost):
+    world, lat = coarse((BALL,))
+    a = search_lattice(world, lat, GOAL, TOL, cost)
+    assert a.optimal_cost == pytest.approx(_reference_dijkstra(world, lat, cost), abs=1e-9)
