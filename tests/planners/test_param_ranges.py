@@ -34,8 +34,12 @@ LIMIT = 1 << 30
 """The property test's memory bound above what the process holds after its imports."""
 
 
-def _cli(items: list[str]) -> int:
-    argv = ["plan", "paper-5.1", "--backend", "analytic"]
+FUZZED = ("improved", "baseline", "improved-complete", "lattice-astar")
+"""The planners the property test plans with (OMPL's own are bounded by their guard)."""
+
+
+def _cli(items: list[str], planner: str = "improved") -> int:
+    argv = ["plan", "paper-5.1", "--backend", "analytic", "--planner", planner]
     for item in items:
         argv += ["--set", item]
     try:
@@ -66,10 +70,10 @@ ITEMS = st.lists(
 
 @pytest.mark.skipif(INNER not in os.environ, reason="run by test_set_never_tracebacks")
 @settings(max_examples=40, deadline=None, derandomize=True, suppress_health_check=list(HealthCheck))
-@given(ITEMS)
-def test_set_fuzz_inner(items: list[str]) -> None:
+@given(ITEMS, st.sampled_from(FUZZED))
+def test_set_fuzz_inner(items: list[str], planner: str) -> None:
     t0 = time.perf_counter()
-    assert _cli(items) in (0, 1, 2), items
+    assert _cli(items, planner) in (0, 1, 2), (planner, items)
     assert time.perf_counter() - t0 < 60, items
 
 
