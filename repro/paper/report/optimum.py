@@ -126,7 +126,7 @@ def optimum_section(results: list[Record]) -> list[str]:
         "validator) with an admissible, consistent heuristic, so it returns the path of least "
         "Δθ_sum (Eqs. 18–19), least s_sum or least ΔX_sum (Eqs. 20–21) at resolution λ, or a "
         "proof that none exists. Each metric is optimised on its own (three searches per "
-        f"scenario; at most {max(expanded)} nodes expanded of the lattice's {nodes}).",
+        f"scenario; at most {max(expanded)} nodes expanded of the lattice's {nodes:,}).",
         "",
         *_question(o51, o52, ours51),
         "",
