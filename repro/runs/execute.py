@@ -20,7 +20,7 @@ from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from typing import Any
 
 from ..errors import ReproError
-from ..planners.registry import planner
+from ..planners.registry import planner, require
 from ..planners.result import PlanResult
 from ..scenarios.model import Scenario
 from ..world import BACKENDS, open_world
@@ -86,6 +86,7 @@ def execute(
     """Every task's record in task order, planning only those ``store`` lacks."""
     tasks = list(tasks)
     unique = list(dict.fromkeys(tasks))  # targets may share runs
+    require(t.planner for t in unique)  # a missing extra is refused before any work
     with store.hold():
         done = store.load(unique)
         todo = [t for t in unique if t.task_id not in done]

@@ -78,3 +78,15 @@ def test_out_dir_is_left_when_the_command_ends(tmp_path, monkeypatch):
     assert main(["tables", "table5", "--out-dir", str(out), "--backend", "analytic",
                  "--workers", "1", "--no-progress"]) == 0  # fmt: skip
     assert Path.cwd() == tmp_path and (out / "figures" / "table5.md").is_file()
+
+
+def test_a_sweep_with_a_missing_extra_is_refused_before_any_file(monkeypatch, capsys, tmp_path):
+    real = importlib.util.find_spec
+    monkeypatch.setattr(
+        importlib.util, "find_spec", lambda name: None if name == "ompl" else real(name)
+    )
+    out = tmp_path / "s.jsonl"
+    argv = ["sweep", "paper-5.1", "--planner", "rrtconnect", "--param", "b=1", "--out", str(out)]
+    assert main(argv) == 2
+    assert "needs the optional extra [ompl]" in capsys.readouterr().err
+    assert not out.exists()
