@@ -10,7 +10,8 @@ from ...runs.record import Record
 from ...runs.task import Task
 from ...scenarios.families import TABLE_FAMILY
 from ...studies.stats import success_text, t_interval, wilson
-from ..config import FAMILY_NAMES, OMPL_COMPARED, SEEDS, TABLES, PaperConfig, scenario_name
+from ..config import FAMILY_NAMES, OMPL_COMPARED, SEEDS, TABLES, PaperConfig
+from .families import family_runs
 
 COMPLETE = "improved-complete"
 SUCCESS_GOAL = 0.99
@@ -29,20 +30,6 @@ def complete_tasks(c: PaperConfig) -> list[Task]:
             for s in c.table_scenarios(t, fam):
                 tasks += [c.task(s, p, seed) for p in planners for seed in SEEDS]
     return tasks
-
-
-def family_runs(c: PaperConfig, results: list[Record], fam: str, planner: str) -> list[Record]:
-    """One planner's runs (default selection rule) on a family's table scenarios."""
-    names = {
-        scenario_name(t, i, fam)
-        for t in TABLES
-        for i in range(1, len(c.table_scenarios(t, fam)) + 1)
-    }
-    return [
-        r
-        for r in results
-        if r.scenario in names and r.planner == planner and r.selection == "min_force"
-    ]
 
 
 def _paired_dtheta(a: list[Record], b: list[Record]) -> str:

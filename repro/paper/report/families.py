@@ -57,9 +57,10 @@ def feature_table(c: PaperConfig) -> list[str]:
     return L + ["| balls the straight line passes through | " + " | ".join(thr) + " |"]
 
 
-def _runs(
+def family_runs(
     c: PaperConfig, results: list[Record], family: str, planner: str, tables=TABLES
 ) -> list[Record]:
+    """One planner's runs (default selection rule) on a family's table scenarios."""
     names = {
         scenario_name(t, i, family)
         for t in tables
@@ -100,11 +101,11 @@ def claims_table(c: PaperConfig, results: list[Record]) -> tuple[list[str], dict
     for fam in FAMILY_NAMES:
         counts = {}
         for p in PAPER_PLANNERS:
-            rs = _runs(c, results, fam, p)
+            rs = family_runs(c, results, fam, p)
             ok = sum(r.success for r in rs)
             trapped = sum((not r.success) or bool(r.extreme_points) for r in rs)
             counts[p] = (len(rs) - ok, trapped, len(rs))
-            per = [_runs(c, results, fam, p, (t,)) for t in TABLES]
+            per = [family_runs(c, results, fam, p, (t,)) for t in TABLES]
             cells = [_rate(sum(r.success for r in x), len(x)) for x in per]
             cells += [_rate(ok, len(rs)), _rate(trapped, len(rs))]
             L.append(f"| {fam} | {p} | " + " | ".join(cells) + " |")
