@@ -104,11 +104,12 @@ EXTRA_MODULES = {"ompl": "ompl"}
 
 
 def require(names: Iterable[str]) -> None:
-    """Check, before any work, that every planner in ``names`` exists and that the
-    optional extras they need are installed; :class:`ReproError` naming the first missing
-    extra and how to install it otherwise."""
+    """Check, before any work, that the optional extras the planners ``names`` need are
+    installed; :class:`ReproError` naming the first missing extra and how to install it
+    otherwise.  Unknown names are left to :func:`planner` (a task names one when it runs)."""
     for name in dict.fromkeys(names):
-        extra = planner(name).extra
+        spec = PLANNERS.get(name)
+        extra = spec.extra if spec else None
         if extra and importlib.util.find_spec(EXTRA_MODULES[extra]) is None:
             raise ReproError(
                 f"planner {name!r} needs the optional extra [{extra}]: "
