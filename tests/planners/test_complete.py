@@ -143,7 +143,8 @@ def test_the_same_seed_gives_the_same_plan():
 
 
 def test_every_fallback_move_is_counted_by_the_planners_checker(monkeypatch):
-    """The fallback's checks are the plan's: more than the walk alone up to the fallback."""
+    """The fallback's checks are the plan's: every shortcut asks the planner's own checker,
+    whose counts are the result's."""
     sc = table("table7/s2")
     calls = []
     real = complete.shortcut
