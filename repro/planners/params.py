@@ -138,16 +138,16 @@ class PlannerParams:
     complete_escapes: int = 3
     """improved-complete: k, the jump-outs in a row that must fail to escape (each followed
     by an extreme point within ``complete_escape_distance`` of the first one's) before the
-    fallback search replaces the next.  3: measured with the improved planner on 354 head-on
-    runs (Tables 5-7 and 100 generated, seeds 0-2), 286 of the 304 successful ones never had
-    3 failures in a row at one place (they escape at the first to third try), and all 50
-    failed ones had 4 or more."""
+    fallback search replaces the next.  3: in a one-off count when the default was chosen
+    (the improved planner on 354 head-on runs, Tables 5-7 and 100 generated, seeds 0-2; not
+    re-run by the suite), 286 of the 304 successful ones never had 3 failures in a row at
+    one place, and all 50 failed ones had 4 or more."""
     complete_escape_distance: float = 0.05
     """improved-complete: a jump-out fails to escape when the next extreme point is within
     this of the trap's first one, m; also the radius of the trap region the fallback path
     must leave before the walk resumes.  0.05 m: about 4 of the wrist's lambda-steps at
     Table 3's lambda (median 0.013 m), and above the 0.01-0.04 m over which the extreme
-    points of one trap were measured to spread."""
+    points of one trap spread in the same one-off count."""
 
     def replace(self, **changes: Any) -> PlannerParams:
         """A copy with some fields changed (validated)."""
