@@ -11,7 +11,6 @@ table7, animations, sweep, report.
 from __future__ import annotations
 
 import hashlib
-import importlib.util
 import json
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
@@ -19,6 +18,7 @@ from pathlib import Path
 
 from ..atomic import write_text_atomic
 from ..errors import ReproError
+from ..planners.extras import ompl_installed
 from ..planners.registry import PAPER_PLANNERS
 from ..runs.execute import execute
 from ..runs.record import Record
@@ -208,7 +208,7 @@ def report_runs(c: PaperConfig) -> list[Task]:
         if family != TABLE_FAMILY:  # the tables' own family is planned above
             tasks += c.family_tasks(family)
     tasks += complete_tasks(c)
-    if importlib.util.find_spec("ompl") is not None:  # the comparison with RRT-Connect
+    if ompl_installed():  # the comparison with RRT-Connect
         for scenario in [*PAPER_SCENARIOS, *(s for t in TABLES for s in c.table_scenarios(t))]:
             tasks += [c.task(scenario, p, s) for p in OMPL_COMPARED for s in SEEDS]
     return tasks + optimum_tasks(c) + c.sweep_tasks() + calibration_runs(c)

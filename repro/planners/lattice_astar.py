@@ -74,6 +74,7 @@ COSTS = {"dtheta": K.DTHETA, "steps": K.STEPS, "dx": K.DX}
 DEFAULT_EXPANSIONS = 5_000_000
 """The default node budget: more than the 4.06e6 nodes of the lattice at lambda = 0.01 pi,
 so at Table 3's step the search always ends with the optimum or a proof of none."""
+NAME = "lattice-astar"  # the planner's name in the registry and in its results
 MAX_NODES = 20_000_000
 """The largest box searched (520 MB at 26 bytes per node)."""
 BYTES_PER_NODE = 26
@@ -282,7 +283,7 @@ def plan_lattice_astar(
         reason += ": no lattice node lies within the goal tolerance"
     ok = found.status == STATUS[K.FOUND]
     warnings = goal_warnings(tuple(world.balls), goal, params)
-    result = finish(trace, ok, reason, "lattice-astar", seed, world.name, problem.name, goal,
+    result = finish(trace, ok, reason, NAME, seed, world.name, problem.name, goal,
                     [], params, warnings)  # fmt: skip
     result.checks, result.motion_checks = found.counts["checks"], found.counts["motion_checks"]
     result.extra.update(

@@ -8,15 +8,16 @@ The command line's choices, the runs, the sweeps, the benchmark and the report a
 
 from __future__ import annotations
 
-import importlib.util
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 
 from ..errors import ReproError
 from ..world.base import World
 from .baseline import plan_baseline
+from .extras import EXTRAS, installed
 from .improved import plan_improved
 from .improved.complete import plan_improved_complete
+from .lattice_astar import NAME as LATTICE_ASTAR
 from .lattice_astar import plan_lattice_astar
 from .ompl import OMPL_PLANNERS
 from .params import PlannerParams
@@ -77,7 +78,7 @@ PLANNERS: dict[str, PlannerSpec] = {
             "its jump-out fails to escape (not in the paper)",
         ),
         PlannerSpec(
-            "lattice-astar",
+            LATTICE_ASTAR,
             solve_lattice_astar,
             "the optimal path on the paper's λ-lattice (A*), the yardstick",
         ),
@@ -99,10 +100,6 @@ def planner(name: str) -> PlannerSpec:
     return PLANNERS[name]
 
 
-EXTRA_MODULES = {"ompl": "ompl"}
-"""The module each optional extra installs, by extra."""
-
-
 def require(names: Iterable[str]) -> None:
     """Check, before any work, that the optional extras the planners ``names`` need are
     installed; :class:`ReproError` naming the first missing extra and how to install it
@@ -110,8 +107,8 @@ def require(names: Iterable[str]) -> None:
     for name in dict.fromkeys(names):
         spec = PLANNERS.get(name)
         extra = spec.extra if spec else None
-        if extra and importlib.util.find_spec(EXTRA_MODULES[extra]) is None:
+        if extra and not installed(extra):
             raise ReproError(
                 f"planner {name!r} needs the optional extra [{extra}]: "
-                f"pip install 'repro[{extra}]' (package {EXTRA_MODULES[extra]})"
+                f"pip install 'repro[{extra}]' (package {EXTRAS[extra]})"
             )

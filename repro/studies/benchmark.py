@@ -21,6 +21,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from ..planners.lattice_astar import NAME as LATTICE_ASTAR
 from ..planners.registry import PLANNERS
 from ..runs.record import Record
 from ..runs.task import Task
@@ -83,7 +84,7 @@ def metric(r: Record, name: str) -> float:
     return float(getattr(r, name))
 
 
-OPTIMUM = "lattice-astar"
+OPTIMUM = LATTICE_ASTAR
 """The yardstick: the optimal path on the paper's lambda-lattice (least Delta-theta_sum)."""
 
 
@@ -102,7 +103,12 @@ def gap(r: Record, best: dict[str, float]) -> float:
     opt = best.get(r.scenario)
     if opt is None or opt <= 0:
         return float("nan")
-    return 100.0 * (r.dtheta_sum - opt) / opt
+    return excess(r.dtheta_sum, opt)
+
+
+def excess(value: float, best: float) -> float:
+    """How much longer than the optimum ``best``, in percent."""
+    return 100.0 * (value - best) / best
 
 
 def solved_within(records: list[Record], name: str, budgets: Sequence[float]) -> list[float]:

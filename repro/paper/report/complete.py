@@ -3,9 +3,9 @@ with a complete fallback, on both generated families' table scenarios, against i
 
 from __future__ import annotations
 
-import importlib.util
 import statistics
 
+from ...planners.extras import ompl_installed
 from ...runs.record import Record
 from ...runs.task import Task
 from ...scenarios.families import TABLE_FAMILY
@@ -22,7 +22,7 @@ def complete_tasks(c: PaperConfig) -> list[Task]:
     """improved-complete on every family's table scenarios and seeds; RRT-Connect (with and
     without simplification) on those of the families other than the tables' own, whose
     runs the comparison with RRT-Connect already has (when OMPL is installed)."""
-    ompl = importlib.util.find_spec("ompl") is not None
+    ompl = ompl_installed()
     tasks = []
     for fam in FAMILY_NAMES:
         planners = [COMPLETE, *(OMPL_COMPARED if ompl and fam != TABLE_FAMILY else ())]

@@ -6,11 +6,10 @@ from __future__ import annotations
 import statistics
 
 from ...runs.record import Record
-from ...studies.benchmark import metric
+from ...studies.benchmark import OPTIMUM, excess, metric
 from .. import data as paper
 from ..config import OMPL_COMPARED, PAPER_SCENARIOS, SEEDS, TABLES, PaperConfig
 
-ASTAR = "lattice-astar"
 COSTS = {"dtheta": "dtheta_sum", "steps": "s_sum", "dx": "dx_sum"}
 """The A* cost of each of the paper's metrics (Eqs. 18-21), by cost name."""
 LABELS = {"dtheta": "Δθ_sum [rad]", "steps": "s_sum", "dx": "ΔX_sum [m]"}
@@ -22,17 +21,12 @@ PAPER_RUNS = {"paper-5.1": paper.SEC51, "paper-5.2": paper.SEC52}
 def optimum_tasks(c: PaperConfig) -> list:
     """A* under each cost on the paper's scenarios and the tables' (deterministic: seed 0)."""
     scenarios = [*PAPER_SCENARIOS, *(s for t in TABLES for s in c.table_scenarios(t))]
-    return [c.task(s, ASTAR, 0, astar_cost=cost) for s in scenarios for cost in COSTS]
+    return [c.task(s, OPTIMUM, 0, astar_cost=cost) for s in scenarios for cost in COSTS]
 
 
 def optima(results: list[Record]) -> dict[tuple[str, str], Record]:
     """The A* record of each (scenario, cost)."""
-    return {(r.scenario, r.params.astar_cost): r for r in results if r.planner == ASTAR}
-
-
-def excess(value: float, best: float) -> float:
-    """How much longer than the optimum, in percent."""
-    return 100.0 * (value - best) / best
+    return {(r.scenario, r.params.astar_cost): r for r in results if r.planner == OPTIMUM}
 
 
 def _cell(r: Record | None, name: str, best: Record, digits: int) -> str:

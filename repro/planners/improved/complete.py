@@ -54,7 +54,6 @@ steps at which a query found no path), ``fallback_planner`` and, when a fallback
 
 from __future__ import annotations
 
-import importlib.util
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -67,6 +66,8 @@ from ...robot.ik import goal_configurations
 from ...robot.kinematics import wrist_centre
 from ...robot.model import PUMA560, Robot
 from ...world.base import World
+from ..extras import ompl_installed
+from ..lattice_astar import NAME as LATTICE_ASTAR
 from ..lattice_astar import STATUS, make_lattice, search_lattice
 from ..motion import Checker, motion_steps
 from ..ompl import connect, dense_dx_sum
@@ -78,15 +79,10 @@ from .invisible import invisible_obstacle
 
 Array = npt.NDArray[np.float64]
 
-RRTCONNECT, LATTICE_ASTAR = "rrtconnect", "lattice-astar"
+RRTCONNECT = "rrtconnect"
 """The fallback planners' names, as ``extra["fallback_planner"]`` records them."""
 SEED_SPAN = 2**31 - 2
 """Fallback queries' seeds are drawn from [0, SEED_SPAN) (OMPL's seeds are 32-bit)."""
-
-
-def ompl_installed() -> bool:
-    """Is the ``ompl`` extra importable?"""
-    return importlib.util.find_spec("ompl") is not None
 
 
 def fallback_planner() -> str:
