@@ -15,6 +15,7 @@ import threading
 from collections.abc import Sequence
 
 from ..errors import ReproError
+from ..runs.workers import STOP_SIGNALS
 from . import bench, build, check, plan, scenarios, sweep
 from .args import Parser
 
@@ -44,10 +45,6 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _interrupted(signum, frame) -> None:
     raise KeyboardInterrupt
-
-
-STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
-"""The signals that stop a command with exit code 130, keeping finished work."""
 
 
 def main(argv: Sequence[str] | None = None) -> int:

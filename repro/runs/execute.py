@@ -27,7 +27,7 @@ from ..world import BACKENDS, open_world
 from .record import Record
 from .store import Store
 from .task import Task, code_hash, resolve_params
-from .workers import process_pool, stop
+from .workers import POLL, DeferredStop, process_pool, stop
 
 
 def run_plan(
@@ -122,15 +122,17 @@ def _in_pool(todo: list[Task], keep, workers: int | None, scheduler: str | None)
     pending: dict[Future, Task] = {}
     complete = False
     try:
-        pending = {ex.submit(run_task, t): t for t in todo}
-        while pending and failure is None:
-            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-            for f in finished:
-                task = pending.pop(f)
-                if f.exception() is not None:
-                    failure = (task, f.exception())
-                    continue
-                keep(f.result())  # finished work is kept
+        with DeferredStop() as stop_asked:
+            pending = {ex.submit(run_task, t): t for t in todo}
+            while pending and failure is None:
+                stop_asked.check()
+                finished, _ = wait(pending, timeout=POLL, return_when=FIRST_COMPLETED)
+                for f in finished:
+                    task = pending.pop(f)
+                    if f.exception() is not None:
+                        failure = (task, f.exception())
+                        continue
+                    keep(f.result())  # finished work is kept
         complete = not pending
     finally:
         for f in pending:

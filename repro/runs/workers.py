@@ -25,6 +25,39 @@ WATCH_INTERVAL = 0.5
 """How often a worker's watchdog looks at its parent, s."""
 STOP_GRACE = 1.0
 """How long :func:`stop` lets busy workers finish before it terminates them, s."""
+POLL = 0.2
+"""How often a run waiting on its pool looks for a deferred interrupt, s."""
+STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
+"""The signals that stop a run (:class:`DeferredStop` holds them back while it waits)."""
+
+
+class DeferredStop:
+    """While a run waits on its pool, SIGINT and SIGTERM only set :attr:`asked`; the run
+    raises ``KeyboardInterrupt`` itself between waits (:meth:`check`).  Raised by a signal
+    handler inside ``concurrent.futures.wait``, the interrupt can leave the futures' locks
+    held, and the pool's manager thread then deadlocks when the pool shuts down (the
+    process never exits).  Outside the main thread it changes nothing."""
+
+    def __init__(self) -> None:
+        self.asked = False
+        self._before: dict[int, object] = {}
+
+    def __enter__(self) -> DeferredStop:
+        if threading.current_thread() is threading.main_thread():
+            self._before = {s: signal.signal(s, self._ask) for s in STOP_SIGNALS}
+        return self
+
+    def _ask(self, signum, frame) -> None:
+        self.asked = True
+
+    def check(self) -> None:
+        """Raise the interrupt a signal asked for, at a point where no lock is held."""
+        if self.asked:
+            raise KeyboardInterrupt
+
+    def __exit__(self, *exc) -> None:
+        for s, handler in self._before.items():
+            signal.signal(s, signal.SIG_DFL if handler is None else handler)
 
 
 def process_pool(workers: int) -> ProcessPoolExecutor:
