@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
+from pathlib import Path
 
 from ..errors import ReproError
 from ..world.base import World
@@ -30,13 +31,17 @@ Solve = Callable[[World, Problem, PlannerParams, int], PlanResult]
 @dataclass(frozen=True)
 class PlannerSpec:
     """A planner: its name, solve function, one-line description, whether it is one of the
-    paper's two methods, and the optional extra it needs (``None``: none)."""
+    paper's two methods, the optional extra it needs (``None``: none) and the source files
+    outside this package that its plans depend on (``sources``: a plug-in's modules; the
+    package's own planning sources key every task already,
+    :func:`repro.runs.task.code_hash`)."""
 
     name: str
     solve: Solve
     description: str
     paper: bool = False
     extra: str | None = None
+    sources: tuple[Path, ...] = ()
 
 
 def solve_lattice_astar(

@@ -48,7 +48,7 @@ def run_plan(
 
 def run_task(task: Task) -> Record:
     """Run one task (in whatever process) and return its record."""
-    if task.code and task.code != code_hash():
+    if task.code and task.code != code_hash(planner(task.planner).sources):
         raise ReproError(
             f"{task.describe()}: this worker runs other planning code than the run was "
             "made with; install the same version of repro on every worker"

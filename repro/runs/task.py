@@ -10,6 +10,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -22,28 +23,48 @@ from ..scenarios.model import Scenario
 from ..scenarios.validate import validate
 from ..world import BACKENDS
 
-CODE_FILES = (
-    "errors.py",
-    "robot/*.py",
-    "world/*.py",
-    "planners/*.py",
-    "planners/improved/*.py",
-    "scenarios/*.py",
-    "runs/*.py",
-)
-"""Sources, relative to the package, whose change invalidates finished plans."""
+PRESENTATION = ("paper", "studies", "viz", "cli")
+"""The layers above the runs (:mod:`repro`'s docstring lists the order): they read finished
+plans and draw or report them, so no change to them can change a plan."""
 
 
-@functools.lru_cache(maxsize=1)
-def code_hash() -> str:
-    """SHA-256 over the planning code, so that changing it re-plans what depends on it."""
-    root = Path(__file__).resolve().parents[1]
+def planning_sources(root: Path) -> list[Path]:
+    """Every module under the package folder ``root`` that can change a plan: all of its
+    ``.py`` files but those of the :data:`PRESENTATION` layers, kernels and top-level modules
+    included, in a fixed order.  Derived from the layers, not kept by hand, so that a new
+    module is keyed as soon as it exists."""
+    return sorted(
+        p
+        for p in root.rglob("*.py")
+        if "__pycache__" not in p.parts and p.relative_to(root).parts[0] not in PRESENTATION
+    )
+
+
+def source_hash(root: Path, extra: Iterable[Path] = ()) -> str:
+    """SHA-256 over :func:`planning_sources` of ``root`` (each file's path relative to it
+    and its bytes) and then over the ``extra`` files outside the package (a plug-in
+    planner's modules, by absolute path)."""
     h = hashlib.sha256()
-    for pattern in CODE_FILES:
-        for path in sorted(root.glob(pattern)):
-            h.update(path.relative_to(root).as_posix().encode())
-            h.update(path.read_bytes())
+    for path in planning_sources(root):
+        h.update(path.relative_to(root).as_posix().encode())
+        h.update(path.read_bytes())
+    for path in extra:
+        h.update(Path(path).resolve().as_posix().encode())
+        h.update(Path(path).read_bytes())
     return h.hexdigest()
+
+
+PACKAGE = Path(__file__).resolve().parents[1]
+"""The installed package folder, whose planning sources key every task."""
+
+
+@functools.lru_cache(maxsize=64)
+def code_hash(extra: tuple[Path, ...] = ()) -> str:
+    """The hash of this installation's planning code (:func:`source_hash` of the package)
+    and of the ``extra`` sources a planner from outside the package names
+    (:attr:`~repro.planners.registry.PlannerSpec.sources`), so that changing any of them
+    re-plans what depends on it."""
+    return source_hash(PACKAGE, extra)
 
 
 def resolve_params(
@@ -63,7 +84,8 @@ def resolve_params(
 class Task:
     """One plan: scenario (TOML text and name), planner, seed, backend, parameter overrides
     as sorted (key, value) pairs, free tags for grouping (e.g. the obstacle count) and the
-    planning code's hash (empty for ad-hoc tasks)."""
+    hash of the planning code with the planner's own sources (:func:`code_hash`; empty for
+    ad-hoc tasks)."""
 
     scenario_toml: str
     scenario_name: str
@@ -91,7 +113,7 @@ class Task:
         option they came from named ``where`` in errors)."""
         text = read_spec(spec) if text is None else text
         scenario = parse_cached(text, spec)
-        planner(planner_name)
+        solver = planner(planner_name)
         if backend not in BACKENDS:
             raise ReproError(f"unknown backend {backend!r}; use {' or '.join(BACKENDS)}")
         resolve_params(scenario, overrides, where)
@@ -103,7 +125,7 @@ class Task:
             backend,
             tuple(sorted((overrides or {}).items())),
             tuple(sorted((tags or {}).items())),
-            code_hash(),
+            code_hash(solver.sources),
         )
 
     @property

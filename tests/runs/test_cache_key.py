@@ -1,0 +1,62 @@
+"""The cache key sees every planning source: a change to any module below the presentation
+layers (the kernels and top-level modules included) changes it; a change to a figure,
+report or command-line module does not; a plug-in's own sources join it."""
+
+import shutil
+
+import pytest
+
+from repro.planners.registry import PLANNERS, PlannerSpec
+from repro.runs.task import PACKAGE, PRESENTATION, Task, code_hash, planning_sources, source_hash
+
+
+@pytest.fixture(scope="module")
+def copy(tmp_path_factory):
+    root = tmp_path_factory.mktemp("pkg") / "repro"
+    shutil.copytree(PACKAGE, root, ignore=shutil.ignore_patterns("__pycache__"))
+    return root
+
+
+def _touched(path, root):
+    before = path.read_bytes()
+    path.write_bytes(before + b"\n# touched\n")
+    try:
+        return source_hash(root)
+    finally:
+        path.write_bytes(before)
+
+
+def test_the_planning_sources_are_everything_below_the_presentation_layers(copy):
+    sources = {p.relative_to(copy).as_posix() for p in planning_sources(copy)}
+    every = {p.relative_to(copy).as_posix() for p in copy.rglob("*.py")}
+    must = {"kernels/step.py", "kernels/motion.py", "numbers.py", "errors.py"}
+    must |= {"planners/field.py", "world/analytic.py", "robot/kinematics.py"}
+    assert must <= sources
+    assert every - sources == {s for s in every if s.split("/")[0] in PRESENTATION}
+
+
+def test_touching_any_planning_source_changes_the_key(copy):
+    base = source_hash(copy)
+    unchanged = [p for p in planning_sources(copy) if _touched(p, copy) == base]
+    assert unchanged == []
+    assert source_hash(copy) == base  # every file restored
+
+
+@pytest.mark.parametrize("layer", PRESENTATION)
+def test_touching_a_presentation_module_keeps_the_key(copy, layer):
+    base = source_hash(copy)
+    for path in sorted((copy / layer).rglob("*.py")):
+        assert _touched(path, copy) == base, path
+
+
+def test_a_plug_in_planners_sources_key_its_tasks(tmp_path, monkeypatch):
+    module = tmp_path / "my_planner.py"
+    module.write_text("STEP = 1\n")
+    spec = PlannerSpec("plug-in", PLANNERS["improved"].solve, "a plug-in", sources=(module,))
+    monkeypatch.setitem(PLANNERS, "plug-in", spec)
+    first = Task.make("paper-5.1", "plug-in", 0, "analytic")
+    assert first.code != code_hash()
+    module.write_text("STEP = 2\n")
+    code_hash.cache_clear()
+    assert Task.make("paper-5.1", "plug-in", 0, "analytic").task_id != first.task_id
+    assert Task.make("paper-5.1", "improved", 0, "analytic").code == code_hash()
