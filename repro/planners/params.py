@@ -1,24 +1,31 @@
 """Planner parameters: Table 3's values and every setting the paper leaves unstated.
 
-One frozen dataclass holds them all with their defaults; a scenario's ``[planner]`` table
-and ``repro plan --set KEY=VALUE`` override fields by name, and unknown names are errors.
+One frozen dataclass holds them all with their defaults, and each numeric field its valid
+range (:func:`valid`, beside the field); a scenario's ``[planner]`` table and ``repro plan
+--set KEY=VALUE`` override fields by name, and unknown names and values out of range are
+errors.
 """
 
 from __future__ import annotations
 
 import dataclasses
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass, field, fields
 from typing import Any
 
 from ..errors import ReproError
 from ..numbers import read_float, read_int
 from ..robot.model import DEFAULT_LINK_RADIUS
-from .ranges import RANGES, ZERO_ALLOWED, number_text, ranges_doc
 
 SELECTIONS = ("min_force", "eq17", "potential")
 RHO0_FROM = ("surface", "centre")
 ASTAR_COSTS = ("dtheta", "steps", "dx")
+
+
+def valid(lo: float, hi: float, why: str, or_zero: bool = False) -> dict[str, Any]:
+    """A numeric field's metadata: its valid range [lo, hi] with its unit or the reason for
+    the bounds, and ``or_zero`` when 0 (off) is valid besides the range."""
+    return {"valid": (lo, hi, why), "or_zero": or_zero}
 
 
 @dataclass(frozen=True)
@@ -40,31 +47,47 @@ class PlannerParams:
     """
 
     # Table 3 and Sec. 4.1
-    step: float = 0.01 * math.pi
+    step: float = field(
+        default=0.01 * math.pi,
+        metadata=valid(
+            1e-4, 0.5, "rad; a lattice finer than 1e-4 rad cannot leave a trap in budget"
+        ),
+    )
     """lambda: the joint increment of the neighbour search, rad (Table 3)."""
-    k_att: float = 10.0
+    k_att: float = field(
+        default=10.0,
+        metadata=valid(1e-6, 1e6, "gain; |F|^2 stays below ~1e110 with eta's maximum"),
+    )
     """k: attraction gain, Eq. (6) (Table 3)."""
-    eta: float = 1.0
+    eta: float = field(
+        default=1.0,
+        metadata=valid(1e-6, 1e6, "gain; rho >= 1e-12 bounds the repulsion by eta * 1e48 per ball"),
+    )
     """eta: repulsion gain, Eq. (12) (Table 3)."""
-    b: float = 1.0
+    b: float = field(default=1.0, metadata=valid(1e-3, 100.0, "multiple of the ball radius"))
     """Sec. 4.2.2: influence distance rho0_i = b * r_i (from where: ``rho0_from``)."""
     rho0_from: str = "surface"
     """Sec. 4.2.2 does not say from where rho0_i = b r_i is measured: 'surface' (the zone
     reaches b r_i beyond the ball's surface) or 'centre' (it reaches b r_i from the centre,
     so the rho0 of Eqs. (12)-(13), measured from the surface point X_ij, is (b - 1) r_i;
     needs b > 1).  The invisible obstacle of Sec. 4.2.3 follows the same rule."""
-    link_radius: float = DEFAULT_LINK_RADIUS
+    link_radius: float = field(
+        default=DEFAULT_LINK_RADIUS,
+        metadata=valid(1e-3, 0.5, "m; the arm's links are 0.43 m long"),
+    )
     """Radius of the links' enveloping cylinders, m (Sec. 3.2)."""
-    goal_tolerance: float = 0.03
+    goal_tolerance: float = field(
+        default=0.03, metadata=valid(1e-6, 2.0, "m; the arm reaches about 0.9 m")
+    )
     """Sec. 4.3 step (8): the end 'reaches the vicinity' of X_g0 within this distance, m."""
     selection: str = "min_force"
     """Sec. 4.3 step (7): 'min_force' (smallest |F|, literal), 'eq17' (nearest Eq. 17 point)
     or 'potential' (smallest U_att + sum U_rep of Eqs. 6 and 12)."""
-    eq17_step: float = 0.025
+    eq17_step: float = field(default=0.025, metadata=valid(1e-6, 1.0, "m"))
     """l of Eq. (17) for ``selection = "eq17"``, m (about one step's end displacement)."""
-    max_steps: int = 400
+    max_steps: int = field(default=400, metadata=valid(1, 10_000, "steps"))
     """Budget of executed steps before a plan fails."""
-    repeat_tolerance: float = 1e-6
+    repeat_tolerance: float = field(default=1e-6, metadata=valid(1e-12, 0.1, "m"))
     """Sec. 4.3 step (9): an end position within this distance of a passed one repeats it, m."""
     goal_snap: bool = False
     """Table 4's last row is X_g0 itself: when true, a lattice plan that reaches the goal
@@ -79,70 +102,94 @@ class PlannerParams:
     s_sum, Delta-theta_sum and Delta-X_sum (Eqs. 18-21) leave out the jump-out moves and the
     recorded repeats (the executed path keeps them)."""
     # Sec. 4.2.1, dynamic virtual target
-    vt_point_step: float = 0.02
+    vt_point_step: float = field(
+        default=0.02,
+        metadata=valid(1e-3, 1.0, "m; the point path then has at most 10 m / 1e-3 m points"),
+    )
     """l of Eq. (17) for the point APF path that picks X_gg, m."""
-    vt_max_points: int = 200
+    vt_max_points: int = field(
+        default=200,
+        metadata=valid(1, 10_000, "points; a (n + 1, 3) array per step, 240 kB at most"),
+    )
     """Length budget of that point path, in points."""
-    vt_threshold: float = 0.15
+    vt_threshold: float = field(default=0.15, metadata=valid(0.0, 10.0, "m"))
     """When the point path is shorter than this, X_gg is the goal itself, m."""
-    vt_range_min: float = 0.05
+    vt_range_min: float = field(default=0.05, metadata=valid(0.0, 10.0, "m"))
     """X_gg is a random point of the point path at arc length in [vt_range_min, vt_range_max], m."""
-    vt_range_max: float = 0.15
+    vt_range_max: float = field(default=0.15, metadata=valid(0.0, 10.0, "m"))
     """Upper end of that arc-length range, m."""
     # Sec. 4.2.3, invisible obstacle
-    invisible_factor: float = 1.5
+    invisible_factor: float = field(
+        default=1.5, metadata=valid(1e-3, 100.0, "multiple of the link radius")
+    )
     """Radius of the invisible obstacle as a multiple of the link radius."""
     # Sec. 4.2.4, extreme-point jump-out
-    max_jumpouts: int = 20
+    max_jumpouts: int = field(default=20, metadata=valid(0, 100, "jump-outs or traps"))
     """Budget of jump-outs (improved) or traps (baseline) before a plan fails."""
-    bqga_population: int = 10
+    bqga_population: int = field(default=10, metadata=valid(1, 100, "chromosomes"))
     """BQGA: chromosomes in the population."""
-    bqga_generations: int = 20
+    bqga_generations: int = field(default=20, metadata=valid(1, 100, "generations"))
     """BQGA: generations (M_g of step 8)."""
-    bqga_box: float = 0.05 * math.pi
+    bqga_box: float = field(default=0.05 * math.pi, metadata=valid(1e-6, math.pi, "rad"))
     """BQGA: each of lambda_1..lambda_3 lies in [-bqga_box, +bqga_box], rad."""
-    bqga_rotation: float = 0.05 * math.pi
+    bqga_rotation: float = field(default=0.05 * math.pi, metadata=valid(1e-6, math.pi, "rad"))
     """BQGA: rotation angle step towards the global best, rad."""
-    bqga_mutation: float = 0.1
+    bqga_mutation: float = field(default=0.1, metadata=valid(0.0, 1.0, "probability"))
     """BQGA: probability of a qubit's mutation per generation."""
-    bqga_quantum: float = 0.0
+    bqga_quantum: float = field(
+        default=0.0,
+        metadata=valid(
+            1e-6, math.pi, "rad, or 0 (off); lambda / quantum stays below 4e6", or_zero=True
+        ),
+    )
     """Sec. 5.2's jump-outs were lattice moves: when > 0, BQGA's (lambda_1, lambda_2,
     lambda_3) are rounded to whole multiples of this before they are evaluated or tried
     (a zero displacement is infeasible), rad; 0 leaves them continuous."""
-    rrt_step: float = 0.05
+    rrt_step: float = field(default=0.05, metadata=valid(1e-4, 2.0, "m"))
     """Delta l of the workspace RRT, m."""
-    rrt_iterations: int = 60
+    rrt_iterations: int = field(
+        default=60, metadata=valid(1, 5_000, "samples; the tree's growth is quadratic in them")
+    )
     """Iteration budget of the workspace RRT."""
     # Sec. 5.3, the commonly used method
-    baseline_vt_tolerance: float = 0.03
+    baseline_vt_tolerance: float = field(default=0.03, metadata=valid(1e-6, 2.0, "m"))
     """Baseline: the RRT virtual target counts as reached within this distance, m."""
-    baseline_vt_steps: int = 40
+    baseline_vt_steps: int = field(default=40, metadata=valid(1, 10_000, "steps"))
     """Baseline: steps allowed to reach one RRT virtual target before it is dropped."""
     # OMPL's planners (not in the paper; the benchmark's standard planners)
-    ompl_iterations: int = 5000
+    ompl_iterations: int = field(default=5000, metadata=valid(1, 100_000, "polls"))
     """OMPL planners: termination-condition polls per query (about one per iteration), the
     budget."""
-    ompl_time_guard: float = 10.0
+    ompl_time_guard: float = field(
+        default=10.0,
+        metadata=valid(1e-3, 15.0, "s; the query and the simplification have one each"),
+    )
     """OMPL planners: seconds after which a runaway query stops whatever its poll count."""
-    ompl_simplify_checks: int = 500
+    ompl_simplify_checks: int = field(default=500, metadata=valid(1, 100_000, "polls"))
     """rrtconnect-simplify: termination polls allowed to OMPL's path simplification."""
     # the lattice A* (not in the paper): the optimum on the lambda-lattice, the yardstick
     astar_cost: str = "dtheta"
     """lattice-astar: the path cost minimised, 'dtheta' (Eqs. 18-19), 'steps' (s_sum) or
     'dx' (Eqs. 20-21); also improved-complete's fallback without OMPL."""
-    astar_max_expansions: int = 5_000_000
+    astar_max_expansions: int = field(
+        default=5_000_000, metadata=valid(1, 20_000_000, "expansions; the largest lattice searched")
+    )
     """lattice-astar: node expansions before the search gives up; the default exceeds the
     4.06e6 nodes of the lattice at Table 3's lambda, so there it ends with the optimum or a
     proof that there is none."""
     # improved-complete (not in the paper): the improved planner with a complete fallback
-    complete_escapes: int = 3
+    complete_escapes: int = field(
+        default=3, metadata=valid(1, 100, "jump-outs; max_jumpouts bounds the fallbacks they start")
+    )
     """improved-complete: k, the jump-outs in a row that must fail to escape (each followed
     by an extreme point within ``complete_escape_distance`` of the first one's) before the
     fallback search replaces the next.  3: in a one-off count when the default was chosen
     (the improved planner on 354 head-on runs, Tables 5-7 and 100 generated, seeds 0-2; not
     re-run by the suite), 286 of the 304 successful ones never had 3 failures in a row at
     one place, and all 50 failed ones had 4 or more."""
-    complete_escape_distance: float = 0.05
+    complete_escape_distance: float = field(
+        default=0.05, metadata=valid(1e-4, 2.0, "m; the arm reaches about 0.9 m")
+    )
     """improved-complete: a jump-out fails to escape when the next extreme point is within
     this of the trap's first one, m; also the radius of the trap region the fallback path
     must leave before the walk resumes.  0.05 m: about 4 of the wrist's lambda-steps at
@@ -191,6 +238,34 @@ class PlannerParams:
     def as_dict(self) -> dict[str, Any]:
         """Every parameter by name, defaults included."""
         return dataclasses.asdict(self)
+
+
+RANGES: dict[str, tuple[float, float, str]] = {
+    f.name: f.metadata["valid"] for f in fields(PlannerParams) if "valid" in f.metadata
+}
+"""The valid range [lo, hi] of every numeric parameter with its unit and reason, in field
+order, read from the fields' :func:`valid` metadata; checked by
+:meth:`PlannerParams.validated` and listed in its docstring.  Within it Eqs. (6)-(17) stay
+finite without numpy warnings, and a plan's work and memory are bounded (tested)."""
+ZERO_ALLOWED = frozenset(f.name for f in fields(PlannerParams) if f.metadata.get("or_zero"))
+"""The parameters for which 0 (off) is valid besides their range."""
+
+
+def number_text(x: float) -> str:
+    """A bound or value as typed: ``1e-6``, ``1e6``, ``3.14159``, ``10000``."""
+    return f"{x:.6g}".replace("e-0", "e-").replace("e+0", "e").replace("e+", "e")
+
+
+def ranges_doc() -> str:
+    """The valid ranges as docstring lines, from :data:`RANGES`."""
+    lines = ["", "    Valid ranges (name: [lo, hi] unit or reason):", ""]
+    for name, (lo, hi, why) in RANGES.items():
+        zero = " or 0" * (name in ZERO_ALLOWED)
+        lines.append(f"    * ``{name}``: [{number_text(lo)}, {number_text(hi)}]{zero}, {why}")
+    return "\n".join(lines) + "\n"
+
+
+PlannerParams.__doc__ = (PlannerParams.__doc__ or "") + ranges_doc()
 
 
 def _coerce(name: str, value: Any, kind: type, where: str) -> Any:
@@ -272,6 +347,3 @@ def parse_set_option(items: list[str]) -> dict[str, Any]:
         except ValueError:
             raise ReproError(f"--set {key}: cannot read {raw!r} as {kind.__name__}") from None
     return out
-
-
-PlannerParams.__doc__ = (PlannerParams.__doc__ or "") + ranges_doc()

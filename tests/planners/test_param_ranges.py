@@ -21,10 +21,10 @@ from repro.planners.params import (
     RANGES,
     ZERO_ALLOWED,
     PlannerParams,
+    number_text,
     params_from_mapping,
     parse_set_option,
 )
-from repro.planners.ranges import number_text
 from repro.runs.execute import run_plan
 from repro.scenarios.load import load_scenario
 
