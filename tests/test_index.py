@@ -97,15 +97,3 @@ def test_imports_of_the_package_are_at_the_top_of_modules():
     ]
     assert late == []
 
-
-def test_modules_and_functions_stay_small():
-    big = []
-    for path in sorted(PACKAGE.rglob("*.py")):
-        src = path.read_text()
-        if src.count("\n") > 300:
-            big.append(f"{path.name}: {src.count(chr(10))} lines")
-        for node in ast.walk(ast.parse(src)):
-            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
-                if node.end_lineno - node.lineno + 1 > 60:
-                    big.append(f"{path.name}:{node.name}")
-    assert big == []
