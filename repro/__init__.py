@@ -1,13 +1,16 @@
 """repro: a reproduction of Zhao & Lv (2020), "Improved Manipulator Obstacle Avoidance Path
 Planning Based on Potential Field Method", Mathematical Problems in Engineering.
 
-Layers, each importing only those above it in this list: ``kernels`` (the compiled hot
-loops, importing nothing of the package), ``robot`` (Table 1 as data, kinematics, inverse
-kinematics, URDF), ``world`` (obstacles, collision, the analytic and PyBullet worlds),
-``planners`` (one registry; one module per paper mechanism; the one counted checker),
-``scenarios``, ``runs`` (one task type, one runner, the stores, the typed record), ``viz``,
-``studies`` (benchmark, sensitivity, timing), ``paper`` (the reproduction: data, targets,
-figures, tables, report) and ``cli``.
+Layers, each importing only from itself and those above it in this list: ``kernels``
+(the compiled hot loops, importing nothing of the package), the top level (``__init__``,
+``errors``, ``numbers``, ``atomic``: this index, the errors the command line reports,
+strict number reading, atomic file writes), ``robot`` (Table 1 as data, kinematics,
+inverse kinematics, URDF), ``world`` (obstacles, collision, the analytic and PyBullet
+worlds), ``planners`` (one registry; one module per paper mechanism; the one counted
+checker), ``scenarios``, ``runs`` (one task type, one runner, the stores, the typed
+record), ``viz``, ``studies`` (benchmark, sensitivity, timing), ``paper`` (the
+reproduction: data, targets, figures, tables, report) and ``cli``.  A test reads this list
+and checks every import of the package against it.
 
 Index of the paper: where each section, equation and table is implemented.  Every entry
 names a ``module:object``; a test imports each, so the index cannot rot.

@@ -1,5 +1,6 @@
-"""The package docstring's index of the paper: every entry resolves, and the import graph
-of the package has no cycle and no import of another module's private name."""
+"""The package docstring's index of the paper: every entry resolves; the import graph of the
+package has no cycle and no import of another module's private name, and follows the layers
+that the docstring lists."""
 
 import ast
 import importlib
@@ -53,6 +54,8 @@ def _imports(path: Path) -> list[tuple[str, list[str], bool]]:
             out.append((target, [a.name for a in node.names], id(node) in top))
         elif isinstance(node, ast.ImportFrom) and (node.module or "").startswith("repro"):
             out.append((node.module, [a.name for a in node.names], id(node) in top))
+        elif isinstance(node, ast.Import):
+            out += [(a.name, [], id(node) in top) for a in node.names if a.name.startswith("repro")]
     return out
 
 
@@ -97,3 +100,41 @@ def test_imports_of_the_package_are_at_the_top_of_modules():
     ]
     assert late == []
 
+
+def layers() -> list[set[str]]:
+    """The layers of the package docstring, in order, each as the names it gives: a
+    subpackage, or the top-level modules (``__init__`` for the package itself)."""
+    text = repro.__doc__.split("in this list:", 1)[1]
+    # a parenthesis keeps only the ``names`` it gives; the list ends at the first full stop
+    flat = re.sub(r"\(([^()]*)\)", lambda m: " ".join(re.findall(r"``\w+``", m[1])), text)
+    items = re.split(r",|\band\b", flat.split(".", 1)[0])
+    return [set(names) for item in items if (names := re.findall(r"``(\w+)``", item))]
+
+
+def _layer_name(module: str) -> str:
+    """The subpackage a module is in, or the top-level module it is (``__init__`` for
+    ``repro`` itself)."""
+    parts = module.split(".")
+    return parts[1] if len(parts) > 1 else "__init__"
+
+
+def test_the_layers_are_the_package():
+    named = [name for layer in layers() for name in layer]
+    assert len(named) == len(set(named)), named
+    tree = {p.name for p in PACKAGE.iterdir() if (p / "__init__.py").is_file()}
+    tree |= {p.stem for p in PACKAGE.glob("*.py")}
+    assert set(named) == tree
+    assert layers()[0] == {"kernels"}, "kernels imports nothing of the package: it comes first"
+
+
+def test_every_import_goes_to_its_own_layer_or_one_above():
+    rank = {name: i for i, layer in enumerate(layers()) for name in layer}
+    wrong = []
+    for path in sorted(PACKAGE.rglob("*.py")):
+        mod = ".".join(path.relative_to(PACKAGE.parent).with_suffix("").parts)
+        mine = rank[_layer_name(mod.removesuffix(".__init__"))]
+        for target, names, _ in _imports(path):
+            for full in {_module_of(f"{target}.{n}") for n in names} or {target}:
+                if rank[_layer_name(full)] > mine:
+                    wrong.append(f"{mod} imports {full}")
+    assert wrong == []
