@@ -37,7 +37,7 @@ Paper index:
     Sec. 4.2.3         repro.planners.improved.invisible:invisible_obstacle
     Sec. 4.2.4         repro.planners.improved.jump_out:jump_out
     Sec. 4.2.4, BQGA   repro.planners.improved.bqga:bqga_minimise
-    Sec. 4.2.4, RRT    repro.planners.improved.rrt:grow_tree
+    Sec. 4.2.4, RRT    repro.planners.rrt:grow_tree
     Sec. 4.3           repro.planners.improved:plan_improved
     Sec. 4.3 (4)-(7)   repro.planners.neighbours:NeighbourSearch
     Sec. 4.3 (7)       repro.planners.neighbours:select
@@ -48,7 +48,7 @@ Paper index:
     Sec. 5.1           repro.scenarios.builtin:paper-5.1.toml
     Sec. 5.2           repro.scenarios.builtin:paper-5.2.toml
     Table 4            repro.paper.tables:table4_markdown
-    Table 4, last row  repro.planners.problem:snap_to_goal
+    Table 4, last row  repro.planners.lattice_walk:snap_to_goal
     Tables 5-7         repro.paper.tables:comparison_markdown
     Tables 5-7, data   repro.scenarios.generator:write_set
     Sec. 5.3           repro.planners.baseline:plan_baseline
@@ -58,5 +58,5 @@ Paper index:
     Figs. 6-14         repro.paper.figures:fig_bars
     the paper's data   repro.paper.data:TABLES
     beyond: optimum    repro.planners.lattice_astar:plan_lattice_astar
-    beyond: complete   repro.planners.improved.complete:plan_improved_complete
+    beyond: complete   repro.planners.complete:plan_improved_complete
 """

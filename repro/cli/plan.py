@@ -9,7 +9,7 @@ from ..atomic import shown, write_json_atomic
 from ..planners.params import parse_set_option
 from ..planners.registry import PLANNERS
 from ..runs.execute import run_plan
-from ..runs.record import Record, ScenarioData
+from ..runs.record import Record
 from ..scenarios.load import load_scenario
 from ..viz.animate import animate
 from .args import add_backend, add_planner, output_path, positive_int, seed
@@ -88,8 +88,8 @@ def run_animate(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     overrides = parse_set_option(args.set or [])
     result = run_plan(scenario, args.planner, args.seed, args.backend, overrides)
-    data = {**result.to_json(), "scenario_data": ScenarioData.of(scenario).to_json()}
-    path = animate(Record.from_json(data), args.out, fps=args.fps, max_frames=args.frames)
+    path = animate(Record.of(result, scenario=scenario), args.out, fps=args.fps,
+                   max_frames=args.frames)
     status = "reached the goal" if result.success else f"failed: {result.reason}"
     print(f"wrote {shown(path)} ({scenario.name}, {result.planner}, {status})", file=sys.stderr)
     return 0

@@ -1,23 +1,38 @@
 """The resultant force of Eq. (16), the potential of Eqs. (6) and (12) and the point-APF
 path of Sec. 4.2.1, compiled.
 
-The field is ``centers`` (m, 3), ``radii`` (m,) and influence distances ``rho0`` (m,) with
-gains ``k_att`` and ``eta`` (:class:`repro.planners.field.Field`).  The operations run in
-the order of ``Field.force_py`` and ``point_path``, so the point path is the same to the
-last bit as the plain-float reference.
+The field is :class:`FieldArrays`: ``centers`` (m, 3), ``radii`` (m,) and influence
+distances ``rho0`` (m,) with gains ``k_att`` and ``eta`` (:class:`repro.planners.field.Field`).
+The operations run in the order of ``Field.force_py`` and ``point_path``, so the point path
+is the same to the last bit as the plain-float reference.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
 
 
+class FieldArrays(NamedTuple):
+    """The potential field of Sec. 4.1 as the kernels take it: the repelling balls'
+    ``centers`` (m, 3), ``radii`` (m,) and influence distances ``rho0`` (m,), m, and the
+    gains ``k_att`` of Eq. (6) and ``eta`` of Eq. (12)."""
+
+    centers: np.ndarray
+    radii: np.ndarray
+    rho0: np.ndarray
+    k_att: float
+    eta: float
+
+
 @njit(cache=True)
-def force(x, y, z, gx, gy, gz, centers, radii, rho0, k_att, eta):
-    """Eq. (16) at one point towards the target (gx, gy, gz): (fx, fy, fz)."""
+def force(x, y, z, gx, gy, gz, f):
+    """Eq. (16) of the field ``f`` at one point towards the target (gx, gy, gz):
+    (fx, fy, fz)."""
+    centers, radii, rho0, k_att, eta = f.centers, f.radii, f.rho0, f.k_att, f.eta
     fx, fy, fz = k_att * (gx - x), k_att * (gy - y), k_att * (gz - z)
     for j in range(centers.shape[0]):
         dx, dy, dz = x - centers[j, 0], y - centers[j, 1], z - centers[j, 2]
@@ -32,9 +47,10 @@ def force(x, y, z, gx, gy, gz, centers, radii, rho0, k_att, eta):
 
 
 @njit(cache=True)
-def potential(x, y, z, gx, gy, gz, centers, radii, rho0, k_att, eta):
-    """U_att + sum_i U_rep of Eqs. (6) and (12) at one point towards (gx, gy, gz)
-    (reference: :func:`repro.planners.field.potential`)."""
+def potential(x, y, z, gx, gy, gz, f):
+    """U_att + sum_i U_rep of Eqs. (6) and (12) of the field ``f`` at one point towards
+    (gx, gy, gz) (reference: :func:`repro.planners.field.potential`)."""
+    centers, radii, rho0, k_att, eta = f.centers, f.radii, f.rho0, f.k_att, f.eta
     ex, ey, ez = x - gx, y - gy, z - gz
     u = 0.5 * k_att * (ex * ex + ey * ey + ez * ez)
     for j in range(centers.shape[0]):
@@ -48,9 +64,10 @@ def potential(x, y, z, gx, gy, gz, centers, radii, rho0, k_att, eta):
 
 
 @njit(cache=True)
-def point_path(x, goal, centers, radii, rho0, k_att, eta, l, max_length, max_points):
-    """The point APF path from x towards goal (Eq. 17 with step l) until it reaches the goal
-    (within l), passes ``max_length`` of arc length, or has ``max_points`` points.
+def point_path(x, goal, f, l, max_length, max_points):
+    """The point APF path of the field ``f`` from x towards goal (Eq. 17 with step l) until
+    it reaches the goal (within l), passes ``max_length`` of arc length, or has
+    ``max_points`` points.
 
     Returns (points (max_points + 1, 3), how many are filled, whether the goal was reached).
     """
@@ -65,7 +82,7 @@ def point_path(x, goal, centers, radii, rho0, k_att, eta, l, max_length, max_poi
         if math.sqrt(ex * ex + ey * ey + ez * ez) <= l:
             pts[n, 0], pts[n, 1], pts[n, 2] = gx, gy, gz
             return pts, n + 1, True
-        fx, fy, fz = force(px, py, pz, gx, gy, gz, centers, radii, rho0, k_att, eta)
+        fx, fy, fz = force(px, py, pz, gx, gy, gz, f)
         norm = math.sqrt(fx * fx + fy * fy + fz * fz)
         if norm < 1e-12:
             break

@@ -1,15 +1,46 @@
 """Arm points, the Table 2 test and capsule clearances, compiled.
 
 ``consts`` is (a2, a3, d2, d4) of Table 1 (:func:`arm_constants`); balls are ``centers``
-(m, 3) with ``radii`` (m,) already inflated by the link radius.
+(m, 3) with ``radii`` (m,) already inflated by the link radius.  The kernels that take the
+arm or the balls whole take them bundled: :class:`Arm` and :class:`Balls`.
 """
 
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
+
+
+class Arm(NamedTuple):
+    """The arm as the kernels take it: ``consts`` (a2, a3, d2, d4) of Table 1, m; the lever
+    arms ``bounds`` (3, 3) of the exact motion test (row k: how far link k's points can
+    travel per radian of joints 1-3, m/rad); the joint limits ``lower``, ``upper`` (3,) rad."""
+
+    consts: np.ndarray
+    bounds: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+
+
+class Balls(NamedTuple):
+    """The obstacle balls as the kernels take them: ``centers`` (m, 3) and ``radii`` (m,),
+    m; ``inflated`` (m,), the radii plus the link radius (the Table 2 test's balls); and
+    ``link_radius``, m (the clearances' capsules)."""
+
+    centers: np.ndarray
+    radii: np.ndarray
+    inflated: np.ndarray
+    link_radius: float
+
+
+def make_balls(centers: np.ndarray, radii: np.ndarray, link_radius: float) -> Balls:
+    """:class:`Balls` from centres (m, 3), radii (m,) and the link radius, m."""
+    centers = np.ascontiguousarray(centers, dtype=float).reshape(-1, 3)
+    radii = np.ascontiguousarray(radii, dtype=float).reshape(-1)
+    return Balls(centers, radii, radii + float(link_radius), float(link_radius))
 
 
 @njit(cache=True)

@@ -31,14 +31,11 @@ def bqga_points(T, lam, lower, upper, consts, tol):
 
 
 @njit(cache=True)
-def force_norms(ends, Xg, centers, radii, rho0, k_att, eta):
-    """|F| of Eq. (16) at the end points (n, 3) towards Xg."""
+def force_norms(ends, Xg, f):
+    """|F| of Eq. (16) of the field ``f`` at the end points (n, 3) towards Xg."""
     out = np.empty(ends.shape[0])
     for i in range(ends.shape[0]):
-        fx, fy, fz = force(
-            ends[i, 0], ends[i, 1], ends[i, 2], Xg[0], Xg[1], Xg[2], centers, radii, rho0,
-            k_att, eta,
-        )  # fmt: skip
+        fx, fy, fz = force(ends[i, 0], ends[i, 1], ends[i, 2], Xg[0], Xg[1], Xg[2], f)
         out[i] = math.sqrt(fx * fx + fy * fy + fz * fz)
     return out
 

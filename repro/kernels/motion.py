@@ -18,9 +18,13 @@ FREE, COLLIDES, UNPROVEN = 0, 1, 2
 
 
 @njit(cache=True)
-def certify(qa, qb, ca, cb, bounds, consts, centers, radii, link_radius, min_res, max_eval):
+def certify(qa, qb, ca, cb, arm, balls, min_res, max_eval):
     """(verdict code, clearances computed) for the motion qa -> qb (3,) with end clearances
-    ``ca``, ``cb`` (3, m), lever arms ``bounds`` (3, 3) and the balls (radii not inflated)."""
+    ``ca``, ``cb`` (3, m), the :class:`~.geometry.Arm` (its lever arms bound the sweep) and
+    the :class:`~.geometry.Balls`; halves shorter than ``min_res`` rad, or more than
+    ``max_eval`` clearances, are UNPROVEN."""
+    bounds, consts = arm.bounds, arm.consts
+    centers, radii, link_radius = balls.centers, balls.radii, balls.link_radius
     m = centers.shape[0]
     for k in range(3):
         for j in range(m):

@@ -31,8 +31,8 @@ from typing import Any
 
 import numpy as np
 
+from ..planners.lattice_walk import SNAPPED
 from ..planners.params import PlannerParams
-from ..planners.problem import SNAPPED
 from ..planners.registry import PAPER_PLANNERS
 from ..runs.execute import execute
 from ..runs.record import Record
@@ -137,7 +137,7 @@ def row_points(rec: Record) -> np.ndarray:
     path, row 65 being the point where the plan stopped (before a goal snap), so that a
     path shorter or longer than the paper's is not scored against the wrong phase."""
     pts = np.asarray(rec.end_points)
-    stop = len(pts) - 1 - (rec.extra.get("goal_snap") == SNAPPED)
+    stop = len(pts) - 1 - (rec.goal_snap == SNAPPED)
     idx = [stop - (LAST_ROW - k) if k >= 64 else min(k, len(pts) - 1) for k, _ in T4_ROWS]
     return pts[np.clip(idx, 0, len(pts) - 1)]
 

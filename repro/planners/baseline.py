@@ -16,11 +16,11 @@ import numpy as np
 from ..kernels.geometry import distance
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
-from .improved.jump_out import workspace_tree
-from .improved.rrt import Tree
+from .lattice_walk import Setup, plan_on_lattice
 from .params import PlannerParams
-from .problem import Problem, Setup, plan_on_lattice
+from .problem import Problem
 from .result import PlanResult
+from .rrt import Tree, workspace_tree
 
 
 def baseline_target(tree: Tree, rng: np.random.Generator) -> np.ndarray:

@@ -24,6 +24,7 @@ import math
 import numpy as np
 import numpy.typing as npt
 
+from ..kernels.field import FieldArrays
 from ..world.obstacles import Ball, ball_arrays
 from .params import PlannerParams
 
@@ -116,6 +117,10 @@ class Field:
         self.inv_rho0 = 1.0 / self.rho0
         self.k_att = params.k_att
         self.eta = params.eta
+        self.arrays = FieldArrays(
+            self.centers, self.radii, self.rho0, float(self.k_att), float(self.eta)
+        )
+        """The field as the compiled kernels take it."""
         # plain-float copies for the one-point-at-a-time path of Sec. 4.2.1
         self._py = [
             (float(c[0]), float(c[1]), float(c[2]), float(r), float(r0))

@@ -41,6 +41,12 @@ solutions, which is unbounded in general near the shoulder and elbow singulariti
 no such bound is proved here).  D1 needs no such bound: it enumerates the goal nodes of the
 lattice themselves, so it is at least as strong wherever the IK term would be valid.
 
+Every verdict is the checker's (:class:`~repro.planners.motion.Checker`): the compiled
+search is handed its geometry and its counts array, so the A*'s checks are counted by the
+same kernels (:mod:`repro.kernels.checks`) and in the same place as every other planner's.
+Configuration verdicts and motions are both the analytic Table 2 geometry, on either
+backend (the search is compiled; PyBullet cannot answer inside it).
+
 Memory: 26 bytes per node of the box of lattice points within the limits (flags 1, g 8,
 h 8, parent 1, heap 4, heap slot 4; :mod:`repro.kernels.astar`), 178 x 151 x 151 =
 4.06e6 nodes and 106 MB at lambda = 0.01 pi.  Boxes above ``max_nodes`` are refused.
@@ -56,13 +62,13 @@ import numpy as np
 import numpy.typing as npt
 
 from ..kernels import astar as K
-from ..kernels.geometry import arm_constants
-from ..robot.kinematics import is_puma_structure, link_sweep_bounds
+from ..kernels import lattice as L
+from ..kernels.checks import CHECKS, MOTIONS, UNPROVEN_MOTIONS
+from ..robot.kinematics import arm_arrays, is_puma_structure
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
-from ..world.obstacles import ball_arrays
 from .field import goal_warnings
-from .motion import MAX_EVALUATIONS, MIN_RESOLUTION
+from .motion import Checker
 from .params import PlannerParams
 from .problem import Problem
 from .result import PlanResult, Trace, finish
@@ -78,6 +84,8 @@ NAME = "lattice-astar"  # the planner's name in the registry and in its results
 MAX_NODES = 20_000_000
 """The largest box searched (520 MB at 26 bytes per node)."""
 BYTES_PER_NODE = 26
+ANALYTIC = "configurations and motions: analytic (exact, inside the compiled search)"
+"""What answers the A*'s checks on either backend (``PlanResult.checked_by``)."""
 STATUS = {
     K.FOUND: "optimal path on the lattice",
     K.EXHAUSTED: "no path on the lattice",
@@ -108,8 +116,9 @@ class Lattice:
         """The node of the integer offsets k (3,) from the origin."""
         return int(np.ravel_multi_index(tuple(np.asarray(k) - self.kmin), self.shape))
 
-    def kernel(self) -> tuple:
-        return (self.origin, float(self.step), self.kmin, self.shape)
+    def kernel(self) -> L.Grid:
+        """The lattice as the compiled search takes it."""
+        return L.Grid(self.origin, float(self.step), self.kmin, self.shape)
 
 
 def make_lattice(start: npt.ArrayLike, step: float, robot: Robot = PUMA560) -> Lattice:
@@ -151,14 +160,6 @@ class Search:
     arrays: dict[str, np.ndarray] = field(default_factory=dict)
 
 
-def _world_arrays(world: World, robot: Robot) -> tuple:
-    centers, radii = ball_arrays(tuple(world.balls))
-    lr = float(world.link_radius)
-    bounds = link_sweep_bounds(robot)
-    return (arm_constants(robot), centers, radii, radii + lr, lr, bounds, MIN_RESOLUTION,
-            MAX_EVALUATIONS)  # fmt: skip
-
-
 class Workspace:
     """The dense arrays of one box size, kept between searches: on this kind of machine
     mapping 100 MB of fresh pages costs seconds, filling mapped ones milliseconds.  One
@@ -194,20 +195,20 @@ def heuristic(ws: Workspace, lat: Lattice, goal: Array, tol: float, cost: str, r
     returns the number of goal nodes.  The module docstring proves each admissible and
     consistent."""
     h = ws.h
-    found = K.goal_nodes(lat.kernel(), arm_constants(robot), goal, float(tol), ws.flags, h)
+    found = L.goal_nodes(lat.kernel(), arm_arrays(robot).consts, goal, float(tol), ws.flags, h)
     if cost == "dx":
         np.maximum(h - tol, 0.0, out=h)
         h *= 1.0 - 1e-12
     elif cost == "dtheta":
-        K.l1_distance(ws.flags, lat.shape, h)
+        L.l1_distance(ws.flags, lat.shape, h)
     else:
-        K.linf_distance(ws.flags, lat.shape, h)
+        L.linf_distance(ws.flags, lat.shape, h)
     return found
 
 
 def _path(goal: int, parent: npt.NDArray[np.int8], lat: Lattice) -> npt.NDArray[np.int64]:
     """The nodes from the start to ``goal`` by the recorded moves."""
-    stride = K.MOVES @ np.array([lat.shape[1] * lat.shape[2], lat.shape[2], 1])
+    stride = L.MOVES @ np.array([lat.shape[1] * lat.shape[2], lat.shape[2], 1])
     nodes = [goal]
     while parent[nodes[-1]] >= 0:
         nodes.append(nodes[-1] - int(stride[parent[nodes[-1]]]))
@@ -215,7 +216,7 @@ def _path(goal: int, parent: npt.NDArray[np.int8], lat: Lattice) -> npt.NDArray[
 
 
 def search_lattice(
-    world: World,
+    checker: Checker,
     lat: Lattice,
     goal: npt.ArrayLike,
     tol: float,
@@ -223,13 +224,15 @@ def search_lattice(
     start: int | None = None,
     informed: bool = True,
     max_expansions: int = DEFAULT_EXPANSIONS,
-    robot: Robot = PUMA560,
     keep: bool = False,
 ) -> Search:
     """A* (Dijkstra when not ``informed``) on ``lat`` from node ``start`` (the lattice's
-    origin when None) to the nearest node within ``tol`` of ``goal`` under ``cost``."""
+    origin when None) to the nearest node within ``tol`` of ``goal`` under ``cost``, every
+    verdict the ``checker``'s and counted in its counts (the search's ``counts`` are what
+    this search added to them)."""
     if cost not in COSTS:
         raise ValueError(f"unknown cost {cost!r}; use one of {sorted(COSTS)}")
+    robot = checker.robot
     if not is_puma_structure(robot):
         raise ValueError("the lattice search needs the PUMA560 structure of Table 1")
     if lat.size > MAX_NODES:
@@ -240,21 +243,32 @@ def search_lattice(
     found = heuristic(ws, lat, goal, tol, cost, robot)
     if not informed:
         ws.h[:] = 0.0
-    counts = np.zeros(5, dtype=np.int64)
-    state = (ws.flags, ws.g, ws.h, ws.parent, ws.heap, ws.pos, counts)
-    world_ = _world_arrays(world, robot)
+    tally = np.zeros(2, dtype=np.int64)
+    state = K.SearchState(ws.flags, ws.g, ws.h, ws.parent, ws.heap, ws.pos, tally)
+    before = checker.counts.copy()
     outcome, reached = K.EXHAUSTED, -1  # without goal nodes there is nothing to search
     if found:
-        outcome, reached = K.search(start, lat.kernel(), world_, state, COSTS[cost], max_expansions)
+        outcome, reached = K.search(
+            start, lat.kernel(), checker.geometry, state, checker.counts, COSTS[cost],
+            max_expansions,
+        )
     nodes = np.array([start], dtype=np.int64)
     best = math.nan
     if outcome == K.FOUND:
         nodes = _path(reached, ws.parent, lat)
         best = float(ws.g[reached]) * (lat.step if cost == "dtheta" else 1.0)
-    names = ("expanded", "generated", "checks", "motion_checks", "motion_unproven")
+    added = checker.counts - before
+    counts = {
+        "expanded": int(tally[K.EXPANDED]),
+        "generated": int(tally[K.GENERATED]),
+        "checks": int(added[CHECKS]),
+        "motion_checks": int(added[MOTIONS]),
+        "motion_unproven": int(added[UNPROVEN_MOTIONS]),
+    }
     arrays = {"flags": ws.flags.copy(), "g": ws.g.copy(), "h": ws.h.copy()} if keep else {}
-    return Search(STATUS[outcome], lat, cost, nodes, lat.config(nodes), best,
-                  dict(zip(names, map(int, counts), strict=True)), found, arrays)  # fmt: skip
+    return Search(
+        STATUS[outcome], lat, cost, nodes, lat.config(nodes), best, counts, found, arrays
+    )
 
 
 def plan_lattice_astar(
@@ -270,10 +284,11 @@ def plan_lattice_astar(
     ``problem.start`` to ``params.goal_tolerance`` of ``problem.goal``, as a
     :class:`PlanResult` (``seed`` is recorded only: the search is deterministic)."""
     t0 = time.perf_counter()
+    checker = Checker(world, robot)
     lat = make_lattice(problem.start, params.step, robot)
     goal = np.asarray(problem.goal, dtype=float)
     found = search_lattice(
-        world, lat, goal, params.goal_tolerance, cost, max_expansions=max_expansions, robot=robot
+        checker, lat, goal, params.goal_tolerance, cost, max_expansions=max_expansions
     )
     trace = Trace(robot)
     for q in found.joints:
@@ -283,16 +298,16 @@ def plan_lattice_astar(
         reason += ": no lattice node lies within the goal tolerance"
     ok = found.status == STATUS[K.FOUND]
     warnings = goal_warnings(tuple(world.balls), goal, params)
-    result = finish(trace, ok, reason, NAME, seed, world.name, problem.name, goal,
-                    [], params, warnings)  # fmt: skip
-    result.checks, result.motion_checks = found.counts["checks"], found.counts["motion_checks"]
+    result = finish(
+        trace, ok, reason, NAME, seed, world.name, problem.name, goal, [], params, warnings
+    )
+    result.counted(checker, ANALYTIC)
     result.extra.update(
         cost=cost,
         optimal_cost=found.optimal_cost,
         status=found.status,
         expanded=found.counts["expanded"],
         generated=found.counts["generated"],
-        motion_unproven=found.counts["motion_unproven"],
         lattice_nodes=lat.size,
         goal_nodes=found.goal_nodes,
     )

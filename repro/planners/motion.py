@@ -28,16 +28,16 @@ from collections.abc import Callable
 import numpy as np
 import numpy.typing as npt
 
-from ..kernels.geometry import arm_constants, arm_points_one, pair_clearances
+from ..kernels import checks as K
+from ..kernels.geometry import Balls, arm_points_one
 from ..kernels.motion import COLLIDES as COLLIDES_CODE
 from ..kernels.motion import FREE as FREE_CODE
 from ..kernels.motion import UNPROVEN as UNPROVEN_CODE
-from ..kernels.motion import certify as certify_compiled
-from ..robot.kinematics import arm_points, is_puma_structure, link_sweep_bounds
+from ..robot.kinematics import arm_arrays, arm_points, is_puma_structure
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
 from ..world.collision import pair_clearance
-from ..world.obstacles import ball_arrays
+from ..world.obstacles import kernel_balls
 
 Array = npt.NDArray[np.float64]
 
@@ -50,6 +50,10 @@ MIN_RESOLUTION = 1e-9
 
 MAX_EVALUATIONS = 20_000
 """A validation computes at most this many intermediate clearances, then says UNPROVEN."""
+
+MOTION_BACKEND = "analytic"
+"""What answers every motion validation, on either backend: the exact capsule clearances of
+the Table 2 geometry (PyBullet has no exact swept test)."""
 
 
 def motion_steps(qa: Array, qb: Array, max_joint_step: float) -> Array:
@@ -97,9 +101,15 @@ class Checker:
     """Every question a planner asks about collisions on one world, counted.
 
     ``checks`` counts configurations whose verdict or clearance was computed (the batches of
-    the lattice planners and BQGA count each configuration); ``motion_checks`` counts
-    motion validations and ``unproven`` those that ended :data:`UNPROVEN`.  These are the
-    machine-independent costs every result reports.
+    the lattice planners and BQGA count each configuration; a clearance the checker still
+    remembers is not computed again and not counted); ``motion_checks`` counts motion
+    validations and ``unproven`` those that ended :data:`UNPROVEN`.  These are the
+    machine-independent costs every result reports, kept in one array, :attr:`counts`
+    (:mod:`repro.kernels.checks`'s slots), that the compiled searches add to directly.
+
+    :attr:`geometry` is the analytic geometry of the world's balls (the motion test's, on
+    either backend); :attr:`compiled` the world's compiled balls when the world offers its
+    configuration verdicts as the compiled Table 2 test, else None.
     """
 
     def __init__(self, world: World, robot: Robot = PUMA560) -> None:
@@ -107,44 +117,51 @@ class Checker:
             raise ValueError("the checker's compiled motion test needs the PUMA560 structure")
         self.world = world
         self.robot = robot
-        self.bounds = link_sweep_bounds(robot)
-        self.centers, self.radii = ball_arrays(world.balls)
-        self.link_radius = world.link_radius
-        self.checks = 0
-        self.motion_checks = 0
-        self.unproven = 0
+        balls = kernel_balls(world.balls, world.link_radius)
+        self.geometry = K.Geometry(arm_arrays(robot), balls, MIN_RESOLUTION, MAX_EVALUATIONS)
+        self.compiled: Balls | None = world.compiled_balls()
+        self.counts = K.new_counts()
         self._memo: dict[bytes, Array] = {}
-        self._consts = arm_constants(robot)
+
+    @property
+    def checks(self) -> int:
+        return int(self.counts[K.CHECKS])
+
+    @property
+    def motion_checks(self) -> int:
+        return int(self.counts[K.MOTIONS])
+
+    @property
+    def unproven(self) -> int:
+        return int(self.counts[K.UNPROVEN_MOTIONS])
+
+    def describe(self) -> str:
+        """Which geometry answered what, for the result: the world's name for the
+        configurations, :data:`MOTION_BACKEND` for the motions."""
+        return f"configurations: {self.world.name}; motions: {MOTION_BACKEND} (exact)"
 
     def forget(self) -> None:
         """Drop the remembered clearances (as at a fresh start)."""
         self._memo.clear()
 
-    def counts(self) -> dict[str, int]:
-        """The counters as a dict."""
-        return {
-            "checks": self.checks,
-            "motion_checks": self.motion_checks,
-            "motion_unproven": self.unproven,
-        }
-
     def in_collision(self, q: Array, points: Array | None = None) -> npt.NDArray[np.bool_]:
         """The world's verdicts for configurations (n, 3) (``points``: their arm points)."""
         out = np.asarray(self.world.in_collision(q, points), dtype=bool).reshape(-1)
-        self.checks += len(out)
+        self.counts[K.CHECKS] += len(out)
         return out
 
     def colliding(self, q: Array) -> bool:
         """The world's verdict for one configuration, by its fastest single path."""
-        self.checks += 1
+        self.counts[K.CHECKS] += 1
         return self.world.colliding(q)
 
     def clearances(self, q: Array, points: Array | None = None) -> Array:
         """Link-ball clearances (n, 3, m) of configurations (n, 3), m (the numpy reference;
         the motion test itself runs compiled)."""
         pts = arm_points(q, self.robot) if points is None else points
-        self.checks += len(pts)
-        return pair_clearance(pts, self.centers, self.radii, self.link_radius)
+        self.counts[K.CHECKS] += len(pts)
+        b = self.geometry.balls
+        return pair_clearance(pts, b.centers, b.radii, b.link_radius)
 
     def _at(self, q: Array, points: Array | None) -> Array:
         """Clearances (3, m) of one configuration, remembering the last few (a planner's
@@ -156,10 +173,9 @@ class Checker:
                 self._memo.pop(next(iter(self._memo)))
             if points is None:
                 points = np.empty((4, 3))
-                arm_points_one(q, self._consts, points)
-            c = np.empty((3, len(self.radii)))
-            pair_clearances(points, self.centers, self.radii, self.link_radius, c)
-            self.checks += 1
+                arm_points_one(q, self.geometry.arm.consts, points)
+            c = np.empty((3, len(self.geometry.balls.radii)))
+            K.clearances(points, self.geometry.balls, c, self.counts)
             self._memo[key] = c
         return c
 
@@ -168,19 +184,10 @@ class Checker:
     ) -> str:
         """The verdict on the straight joint motion qa -> qb (arm points of the ends
         optional): :data:`FREE`, :data:`COLLIDES` or :data:`UNPROVEN`."""
-        self.motion_checks += 1
         qa = np.ascontiguousarray(qa, dtype=float)[:3]
         qb = np.ascontiguousarray(qb, dtype=float)[:3]
         ca, cb = self._at(qa, pts_a), self._at(qb, pts_b)
-        code, used = certify_compiled(
-            qa, qb, ca, cb, self.bounds, self._consts, self.centers, self.radii,
-            self.link_radius, MIN_RESOLUTION, MAX_EVALUATIONS,
-        )  # fmt: skip
-        self.checks += used
-        verdict = _VERDICTS[code]
-        if verdict == UNPROVEN:
-            self.unproven += 1
-        return verdict
+        return _VERDICTS[K.motion(qa, qb, ca, cb, self.geometry, self.counts)]
 
     def free(
         self, qa: Array, qb: Array, pts_a: Array | None = None, pts_b: Array | None = None

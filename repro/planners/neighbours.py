@@ -10,11 +10,19 @@ import math
 import numpy as np
 import numpy.typing as npt
 
-from ..kernels.geometry import arm_constants, neighbour_points, offset_trig
-from ..kernels.step import EQ17, MIN_FORCE, POTENTIAL, analytic_step, rank_neighbours, within
+from ..kernels.geometry import neighbour_points, offset_trig
+from ..kernels.step import (
+    EQ17,
+    MIN_FORCE,
+    POTENTIAL,
+    Neighbours,
+    Rule,
+    compiled_step,
+    rank_neighbours,
+    within,
+)
 from ..robot.kinematics import is_puma_structure
 from ..robot.model import PUMA560, Robot
-from ..world.analytic import AnalyticWorld
 from ..world.base import World
 from .field import Field, potential
 from .motion import Checker
@@ -70,15 +78,15 @@ class NeighbourSearch:
     the limits and out of collision, ranked by the force at their end points.
 
     The arm points, the limits and the ranking are the compiled kernels
-    (:mod:`repro.kernels`); the verdicts are the world's; :func:`select` and
-    :class:`~repro.robot.kinematics.NeighbourKinematics` are their reference."""
+    (:mod:`repro.kernels`); the verdicts are the checker's (:class:`Checker`);
+    :func:`select` and :class:`~repro.robot.kinematics.NeighbourKinematics` are their
+    reference."""
 
     def __init__(
         self, world: World, field_: Field, params: PlannerParams, robot: Robot = PUMA560
     ) -> None:
         if not is_puma_structure(robot):
             raise ValueError("NeighbourSearch needs the PUMA560 structure of Table 1")
-        self.world = world
         self.field = field_
         self.params = params
         self.robot = robot
@@ -86,45 +94,35 @@ class NeighbourSearch:
         self.lower = robot.lower[:3]
         self.upper = robot.upper[:3]
         self.checker = Checker(world, robot)
-        self._consts = arm_constants(robot)
-        self._trig = offset_trig(self.offsets)
-        self._rule = RULES[params.selection]
+        self._arm = self.checker.geometry.arm
+        self._nb = Neighbours(self.offsets, offset_trig(self.offsets))
+        self._rule = Rule(RULES[params.selection], float(params.eq17_step), FORCE_DIGITS)
         self._pts = np.empty((len(OFFSETS), 4, 3))
-        compiled = isinstance(world, AnalyticWorld) and type(world).in_collision is (
-            AnalyticWorld.in_collision
-        )
-        self._fused = world if compiled and is_puma_structure(world.robot) else None
 
     def best(self, T: Array, x_now: Array, Xg: Array) -> tuple[Array, Array] | None:
         """The chosen neighbour (joints (3,), end point (3,)), or None when none is valid.
 
         Candidates are ranked by the selection rule; the first whose motion from T is
         provably free (:class:`~repro.planners.motion.Checker`) is taken, so no step passes
-        through an obstacle.
+        through an obstacle.  Where the checker has the world's compiled balls the whole
+        step is one kernel; otherwise the world decides the verdicts (PyBullet).
         """
         cand = T + self.offsets
-        pts = self._pts
-        f, p = self.field, self.params
-        if self._fused is not None:  # the analytic world: the whole step in one kernel
-            w = self._fused
-            order = analytic_step(
-                T, self.offsets, self._trig, self._consts, self.lower, self.upper,
-                w.centers, w.inflated, f.centers, f.radii, f.rho0, f.k_att, f.eta, Xg, x_now,
-                self._rule, p.eq17_step, FORCE_DIGITS, pts,
-            )  # fmt: skip
-            self.checker.checks += len(cand)
-        else:  # the world decides the verdicts (PyBullet)
-            neighbour_points(T, self._trig, self._consts, pts)
-            valid = ~self.checker.in_collision(cand, pts)
+        pts, f, checker = self._pts, self.field.arrays, self.checker
+        if checker.compiled is not None:
+            order = compiled_step(
+                T, self._nb, self._arm, checker.compiled, f, Xg, x_now, self._rule, pts,
+                checker.counts,
+            )
+        else:
+            neighbour_points(T, self._nb.trig, self._arm.consts, pts)
+            valid = ~checker.in_collision(cand, pts)
             within(T, self.offsets, self.lower, self.upper, valid)  # clears those outside
-            order = rank_neighbours(
-                valid, pts, f.centers, f.radii, f.rho0, f.k_att, f.eta, Xg, x_now, self._rule,
-                p.eq17_step, FORCE_DIGITS,
-            )  # fmt: skip
+            order = rank_neighbours(valid, pts, f, Xg, x_now, self._rule)
         if len(order) == 0:
             return None
         pts_T = pts[CURRENT]
         for i in order:
-            if i == CURRENT or self.checker.free(T, cand[i], pts_T, pts[i]):
+            if i == CURRENT or checker.free(T, cand[i], pts_T, pts[i]):
                 return cand[i], pts[i, 3].copy()
         return None

@@ -40,10 +40,10 @@ from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
 from .field import goal_warnings
-from .motion import Checker, motion_steps
+from .motion import Checker
 from .params import PlannerParams
 from .problem import Problem
-from .result import PlanResult
+from .result import PlanResult, dense_dx_sum
 
 Array = np.ndarray
 
@@ -148,7 +148,6 @@ def plan_ompl(
     else:
         path, ok, reason, clock = _solve(ob, og, checker, q0, goals, params, planner)
     solve_s = time.perf_counter() - t_solve
-    counts = checker.counts()
     result = PlanResult(
         success=ok,
         reason=reason,
@@ -162,43 +161,13 @@ def plan_ompl(
         params=params,
         warnings=warnings,
         final_distance=float(np.linalg.norm(wrist_centre(path[-1], robot) - goal)),
-        checks=counts["checks"],
-        motion_checks=counts["motion_checks"],
-    )
+        dense_dx_sum=dense_dx_sum(path, params.step / 10, robot),
+    ).counted(checker)
     result.extra["path_states"] = len(path)
-    result.extra["dense_dx_sum"] = dense_dx_sum(path, params.step / 10, robot)
     result.extra["goal_configurations"] = len(goals)
-    result.extra["motion_unproven"] = counts["motion_unproven"]
     result.extra["time_guard_hit"] = clock  # results are reproducible only when False
     result.timing.update(plan_s=time.perf_counter() - t0, ik_s=ik_s, solve_s=solve_s)
     return result
-
-
-DENSE_CHUNK = 1 << 16
-"""Configurations whose wrist centres :func:`dense_dx_sum` computes at a time."""
-DENSE_SUM_AT = 1 << 22
-"""Step lengths :func:`dense_dx_sum` holds before it adds them up (a sum in one array below
-that, so the result does not depend on the chunking)."""
-
-
-def dense_dx_sum(path: np.ndarray, max_joint_step: float, robot: Robot = PUMA560) -> float:
-    """The wrist centre's path length along the executed joint-space segments of ``path``
-    (k, 3), sampled at most ``max_joint_step`` apart, m: the Delta-X_sum comparable with the
-    lattice planners' (whose steps are short).  Computed a chunk at a time, so a fine
-    ``step`` takes time but not memory."""
-    prev = wrist_centre(path[:1], robot)
-    lengths: list[np.ndarray] = []
-    held, total = 0, 0.0
-    for a, b in zip(path, path[1:], strict=False):
-        qs = motion_steps(a, b, max_joint_step)
-        for i in range(0, len(qs), DENSE_CHUNK):
-            pts = np.concatenate([prev, wrist_centre(qs[i : i + DENSE_CHUNK], robot)])
-            lengths.append(np.linalg.norm(np.diff(pts, axis=0), axis=1))
-            held += len(pts) - 1
-            prev = pts[-1:]
-            if held > DENSE_SUM_AT:
-                total, lengths, held = total + float(np.sum(np.concatenate(lengths))), [], 0
-    return total + float(np.sum(np.concatenate(lengths))) if lengths else total
 
 
 def _budget(ob, iterations: int, guard: float, hit: list[bool]):

@@ -1,31 +1,13 @@
-"""A planning problem and what every lattice planner starts from.
+"""A planning problem: what every planner is asked.
 
-:class:`Problem` is what a planner is asked: the start configuration, the wrist-centre goal
-X_g0 and a name for the record.  :func:`setup` builds the pieces the improved planner and
-the baseline share: the field, the neighbour search, the trace holding the start and the
-goal warnings of Sec. 4.2.2.  :func:`plan_on_lattice` runs such a planner's walk and, with
-``goal_snap``, ends a successful plan on the goal itself (:func:`snap_to_goal`).
+:class:`Problem` is the start configuration, the wrist-centre goal X_g0 and a name for the
+record; every planner's ``solve(world, problem, params, seed)`` takes one
+(:mod:`repro.planners.registry`).
 """
 
 from __future__ import annotations
 
-import time
-from collections.abc import Callable
 from dataclasses import dataclass
-
-import numpy as np
-import numpy.typing as npt
-
-from ..robot.ik import solutions
-from ..robot.model import Robot
-from ..world.base import World
-from ..world.obstacles import Ball, ball_arrays
-from .field import Field, goal_warnings
-from .neighbours import NeighbourSearch
-from .params import PlannerParams
-from .result import PlanResult, Trace, finish
-
-Array = npt.NDArray[np.float64]
 
 T0 = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 """Table 3's initial joint angles, rad."""
@@ -38,111 +20,3 @@ class Problem:
     goal: tuple[float, float, float]
     start: tuple[float, ...] = T0
     name: str = ""
-
-
-@dataclass
-class Setup:
-    """What both planners start from: parameters, rng, goal, the neighbour search, the
-    trace holding the start, the goal warnings, and the balls as arrays (centres and radii
-    inflated by the link radius) for the workspace RRT."""
-
-    params: PlannerParams
-    rng: np.random.Generator
-    goal: Array
-    search: NeighbourSearch
-    trace: Trace
-    warnings: list[str]
-    centers: Array
-    inflated: Array
-    robot: Robot
-
-
-def setup(
-    world: World,
-    problem: Problem,
-    params: PlannerParams,
-    seed: int,
-    robot: Robot,
-    invisible: Ball | None,
-) -> Setup:
-    """Build a :class:`Setup` (the repulsion includes ``invisible`` when given)."""
-    goal = np.asarray(problem.goal, dtype=float)
-    balls = tuple(world.balls)
-    centers, radii = ball_arrays(balls)
-    search = NeighbourSearch(world, Field(balls, params, invisible), params, robot)
-    trace = Trace(robot)
-    trace.add(np.asarray(problem.start, dtype=float)[:3].copy())
-    return Setup(
-        params=params,
-        rng=np.random.default_rng(seed),
-        goal=goal,
-        search=search,
-        trace=trace,
-        warnings=goal_warnings(balls, goal, params),
-        centers=centers,
-        inflated=radii + params.link_radius,
-        robot=robot,
-    )
-
-
-Walk = Callable[[Setup], tuple[bool, str, list[int]]]
-"""A lattice planner's loop: (success, reason, steps of extreme points) from a setup."""
-
-
-def plan_on_lattice(
-    name: str,
-    walk: Walk,
-    world: World,
-    problem: Problem,
-    params: PlannerParams,
-    seed: int,
-    robot: Robot,
-    invisible: Ball | None,
-) -> PlanResult:
-    """Set up, ``walk`` and package the result of a planner that walks the lambda-lattice
-    of Sec. 4.3 (the improved planner and the baseline), timed."""
-    t0 = time.perf_counter()
-    st = setup(world, problem, params, seed, robot, invisible)
-    success, reason, extreme = walk(st)
-    snap = snap_to_goal(st) if params.goal_snap and success else None
-    result = finish(
-        st.trace,
-        success,
-        reason,
-        name,
-        seed,
-        world.name,
-        problem.name,
-        st.goal,
-        extreme,
-        params,
-        st.warnings,
-    )
-    result.timing["plan_s"] = time.perf_counter() - t0
-    counts = st.search.checker.counts()
-    result.checks, result.motion_checks = counts["checks"], counts["motion_checks"]
-    result.extra["motion_unproven"] = counts["motion_unproven"]
-    if params.goal_snap:
-        result.extra["goal_snap"] = "not reached" if snap is None else snap
-    return result
-
-
-SNAPPED = "snapped"
-"""``extra["goal_snap"]`` when the plan ended on X_g0 itself."""
-
-
-def snap_to_goal(st: Setup) -> str:
-    """Table 4's last row, the goal X_g0 itself: from the arm joints T where the walk
-    reached the goal tolerance, one more step to the closed-form IK solution of X_g0
-    (:func:`repro.robot.ik.solutions`) nearest T in L1 joint distance among those whose
-    motion from T is provably free.  Returns what happened, for ``extra["goal_snap"]``."""
-    T = st.trace.joints[-1]
-    sols = solutions(st.goal, st.robot)
-    if len(sols) == 0:
-        return "no IK solution"
-    order = np.argsort(np.abs(sols - T).sum(axis=1), kind="stable")
-    for i in order:
-        if st.search.checker.free(T, sols[i]):
-            st.trace.add(sols[i])
-            return SNAPPED
-    return "no free IK motion"

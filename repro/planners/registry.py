@@ -15,9 +15,9 @@ from pathlib import Path
 from ..errors import ReproError
 from ..world.base import World
 from .baseline import plan_baseline
+from .complete import plan_improved_complete
 from .extras import EXTRAS, installed
 from .improved import plan_improved
-from .improved.complete import plan_improved_complete
 from .lattice_astar import NAME as LATTICE_ASTAR
 from .lattice_astar import plan_lattice_astar
 from .ompl import OMPL_PLANNERS

@@ -1,5 +1,6 @@
 """What a plan returns: the executed trace and the result record with the path metrics of
-Sec. 5, Eqs. (18)-(21)."""
+Sec. 5, Eqs. (18)-(21), and the densely sampled Delta-X_sum of continuous paths beside
+them (:func:`dense_dx_sum`)."""
 
 from __future__ import annotations
 
@@ -12,6 +13,7 @@ import numpy.typing as npt
 from ..kernels.geometry import any_within
 from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560, Robot
+from .motion import Checker, motion_steps
 from .params import PlannerParams
 
 Array = npt.NDArray[np.float64]
@@ -53,13 +55,75 @@ class Trace:
         return bool(any_within(self._pts, len(self.points), x, tol * tol))
 
 
+DENSE_CHUNK = 1 << 16
+"""Configurations whose wrist centres :func:`dense_dx_sum` computes at a time."""
+DENSE_SUM_AT = 1 << 22
+"""Step lengths :func:`dense_dx_sum` holds before it adds them up (a sum in one array below
+that, so the result does not depend on the chunking)."""
+
+
+def dense_dx_sum(path: Array, max_joint_step: float, robot: Robot = PUMA560) -> float:
+    """The wrist centre's path length along the executed joint-space segments of ``path``
+    (k, 3), sampled at most ``max_joint_step`` apart, m: the Delta-X_sum of Eqs. (20)-(21)
+    comparable with the lattice planners' (whose steps are short) for paths whose states
+    are far apart.  Computed a chunk at a time, so a fine ``step`` takes time but not
+    memory."""
+    prev = wrist_centre(path[:1], robot)
+    lengths: list[Array] = []
+    held, total = 0, 0.0
+    for a, b in zip(path, path[1:], strict=False):
+        qs = motion_steps(a, b, max_joint_step)
+        for i in range(0, len(qs), DENSE_CHUNK):
+            pts = np.concatenate([prev, wrist_centre(qs[i : i + DENSE_CHUNK], robot)])
+            lengths.append(np.linalg.norm(np.diff(pts, axis=0), axis=1))
+            held += len(pts) - 1
+            prev = pts[-1:]
+            if held > DENSE_SUM_AT:
+                total, lengths, held = total + float(np.sum(np.concatenate(lengths))), [], 0
+    return total + float(np.sum(np.concatenate(lengths))) if lengths else total
+
+
+@dataclass(frozen=True)
+class Fallbacks:
+    """What ``improved-complete``'s fallback did (not in the paper): the ``planner`` it
+    queried, the step of each fallback's first move (``started``), the s of every move
+    joints[s-1] -> joints[s] it made (``moves``) and the steps at which a query found no
+    path (``failed``)."""
+
+    planner: str
+    started: tuple[int, ...] = ()
+    moves: tuple[int, ...] = ()
+    failed: tuple[int, ...] = ()
+
+    def to_json(self) -> dict[str, Any]:
+        return {
+            "planner": self.planner,
+            "started": list(self.started),
+            "moves": list(self.moves),
+            "failed": list(self.failed),
+        }
+
+    @classmethod
+    def from_json(cls, d: dict[str, Any]) -> Fallbacks:
+        return cls(d["planner"], tuple(d["started"]), tuple(d["moves"]), tuple(d["failed"]))
+
+
 @dataclass
 class PlanResult:
     """What a planner returns.  ``joints`` (n + 1, 6) rad and ``end_points`` (n + 1, 3) m
     are the n executed moves' path from the start configuration; ``jumpout_moves`` are the
     s of the moves joints[s-1] -> joints[s] made by the jump-out of Sec. 4.2.4 (its BQGA
     moves and recorded repeats).  The metrics count every move (n = s_sum) unless
-    ``params.count_jumpouts`` is false, when they leave the jump-out moves out."""
+    ``params.count_jumpouts`` is false, when they leave the jump-out moves out.
+
+    Every planner fills ``checks``, ``motion_checks`` and ``motion_unproven`` from its
+    :class:`~repro.planners.motion.Checker` (:meth:`counted`), with ``checked_by`` saying
+    which geometry answered the configurations and which the motions.  ``goal_snap`` is
+    what Table 4's last row did (None: not asked for, ``params.goal_snap`` false, or not a
+    lattice walk); ``dense_dx_sum`` the densely sampled Delta-X_sum of a path with
+    continuous moves (None where the lattice steps are the path); ``fallback`` what
+    improved-complete's fallback did (None for every other planner).  ``extra`` holds what
+    only one planner reports (OMPL's path states, the A*'s expansions)."""
 
     success: bool
     reason: str
@@ -75,9 +139,23 @@ class PlanResult:
     final_distance: float = float("nan")
     checks: int = 0
     motion_checks: int = 0
+    motion_unproven: int = 0
+    checked_by: str = ""
+    goal_snap: str | None = None
+    dense_dx_sum: float | None = None
+    fallback: Fallbacks | None = None
     extra: dict[str, Any] = field(default_factory=dict)
     timing: dict[str, float] = field(default_factory=dict)
     jumpout_moves: list[int] = field(default_factory=list)
+
+    def counted(self, checker: Checker, what: str | None = None) -> PlanResult:
+        """Take the checks, motion checks and unproven motions of ``checker`` and its
+        description (``what`` instead, where the planner used its geometry otherwise);
+        returns self."""
+        self.checks, self.motion_checks = checker.checks, checker.motion_checks
+        self.motion_unproven = checker.unproven
+        self.checked_by = checker.describe() if what is None else what
+        return self
 
     def _counted(self) -> npt.NDArray[np.bool_] | None:
         """Which moves the metrics count, or None for all of them."""
@@ -126,6 +204,11 @@ class PlanResult:
             "final_distance": self.final_distance,
             "checks": self.checks,
             "motion_checks": self.motion_checks,
+            "motion_unproven": self.motion_unproven,
+            "checked_by": self.checked_by,
+            "goal_snap": self.goal_snap,
+            "dense_dx_sum": self.dense_dx_sum,
+            "fallback": None if self.fallback is None else self.fallback.to_json(),
             "warnings": list(self.warnings),
             "params": self.params.as_dict(),
             "joints": self.joints.tolist(),

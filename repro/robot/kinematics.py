@@ -11,6 +11,7 @@ import math
 import numpy as np
 import numpy.typing as npt
 
+from ..kernels.geometry import Arm, arm_constants
 from .model import PUMA560, DHLink, Point, Robot, as_batch
 
 
@@ -210,3 +211,15 @@ class NeighbourKinematics:
         pts[:, 1:, 1] = S1 * R + self.d2 * C1
         pts[:, 1:, 2] = G[:, 5:8]
         return pts
+
+
+def arm_arrays(robot: Robot = PUMA560) -> Arm:
+    """The arm as the compiled kernels take it (:class:`repro.kernels.geometry.Arm`): Table
+    1's (a2, a3, d2, d4), the lever arms of :func:`link_sweep_bounds` and the limits of
+    joints 1-3."""
+    return Arm(
+        arm_constants(robot),
+        link_sweep_bounds(robot),
+        np.ascontiguousarray(robot.lower[:3], dtype=float),
+        np.ascontiguousarray(robot.upper[:3], dtype=float),
+    )

@@ -2,8 +2,10 @@
 
 One record type serves every consumer (figures, tables, the report, sweeps, the benchmark).
 It is a :class:`~repro.planners.result.PlanResult` flattened with its metrics of
-Eqs. (18)-(21), the scenario it was planned on and the task's id, tags and overrides.
-Stores may leave out the path arrays (``joints``, ``end_points``) to stay small.
+Eqs. (18)-(21), the scenario it was planned on and the task's id, tags and overrides, built
+from the result directly (:meth:`Record.of`) and read back from JSON
+(:meth:`Record.from_json`).  Stores may leave out the path arrays (``joints``,
+``end_points``) to stay small.
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..planners.params import PlannerParams
-from ..planners.result import PlanResult
+from ..planners.result import Fallbacks, PlanResult
 from ..scenarios.model import Scenario
 from ..world.obstacles import Ball
 from .task import Task
@@ -77,6 +79,11 @@ class Record:
     motion_checks: int
     joints: Array | None
     end_points: Array | None
+    motion_unproven: int = 0
+    checked_by: str = ""
+    goal_snap: str | None = None
+    dense_dx_sum: float | None = None
+    fallback: Fallbacks | None = None
     extra: dict[str, Any] = field(default_factory=dict)
     timing: dict[str, float] = field(default_factory=dict)
     jumpout_moves: tuple[int, ...] = ()
@@ -86,16 +93,45 @@ class Record:
     overrides: dict[str, Any] = field(default_factory=dict)
 
     @classmethod
-    def of(cls, result: PlanResult, task: Task) -> Record:
-        """The record of ``result``, the answer to ``task``."""
-        return cls.from_json(
-            {
-                **result.to_json(),
-                "scenario_data": ScenarioData.of(task.scenario()).to_json(),
-                "task_id": task.task_id,
-                "tags": dict(task.tags),
-                "overrides": dict(task.overrides),
-            }
+    def of(
+        cls, result: PlanResult, task: Task | None = None, scenario: Scenario | None = None
+    ) -> Record:
+        """The record of ``result``, the answer to ``task`` (its scenario, id, tags and
+        overrides), or to an ad-hoc plan of ``scenario`` (no task)."""
+        if scenario is None and task is not None:
+            scenario = task.scenario()
+        return cls(
+            success=result.success,
+            reason=result.reason,
+            planner=result.planner,
+            scenario=result.scenario,
+            seed=result.seed,
+            backend=result.backend,
+            s_sum=result.s_sum,
+            dtheta_sum=result.dtheta_sum,
+            dx_sum=result.dx_sum,
+            extreme_points=tuple(result.extreme_points),
+            link_radius=result.params.link_radius,
+            goal_tolerance=result.params.goal_tolerance,
+            final_distance=result.final_distance,
+            warnings=tuple(result.warnings),
+            params=result.params,
+            checks=result.checks,
+            motion_checks=result.motion_checks,
+            joints=np.array(result.joints, dtype=float),
+            end_points=np.array(result.end_points, dtype=float),
+            motion_unproven=result.motion_unproven,
+            checked_by=result.checked_by,
+            goal_snap=result.goal_snap,
+            dense_dx_sum=result.dense_dx_sum,
+            fallback=result.fallback,
+            extra=dict(result.extra),
+            timing=dict(result.timing),
+            jumpout_moves=tuple(result.jumpout_moves),
+            scenario_data=None if scenario is None else ScenarioData.of(scenario),
+            task_id="" if task is None else task.task_id,
+            tags={} if task is None else dict(task.tags),
+            overrides={} if task is None else dict(task.overrides),
         )
 
     @property
@@ -113,7 +149,7 @@ class Record:
         """The wrist's path length along the executed joint-space motion, m: Delta-X_sum of
         Eqs. (20)-(21) for the lattice planners, whose steps are short; the densely sampled
         length for RRT-Connect, whose path states are far apart."""
-        return float(self.extra.get("dense_dx_sum", self.dx_sum))
+        return self.dx_sum if self.dense_dx_sum is None else self.dense_dx_sum
 
     def to_json(self, with_path: bool = True) -> dict[str, Any]:
         """A JSON-ready dict (without the path arrays unless ``with_path``)."""
@@ -122,7 +158,7 @@ class Record:
             v = getattr(self, f.name)
             if f.name == "params":
                 v = v.as_dict()
-            elif f.name == "scenario_data":
+            elif f.name in ("scenario_data", "fallback"):
                 v = None if v is None else v.to_json()
             elif f.name in ("joints", "end_points"):
                 v = None if v is None or not with_path else v.tolist()
@@ -148,6 +184,8 @@ class Record:
                 v = PlannerParams(**v)
             elif f.name == "scenario_data":
                 v = None if v is None else ScenarioData.from_json(v)
+            elif f.name == "fallback":
+                v = None if v is None else Fallbacks.from_json(v)
             elif f.name in ("joints", "end_points"):
                 v = None if v is None else np.asarray(v, dtype=float)
             elif f.name in ("extreme_points", "warnings", "jumpout_moves"):

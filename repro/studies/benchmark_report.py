@@ -242,7 +242,7 @@ def _complete_goals(records: list[Record]) -> list[str]:
         _median_of(records, p, "dtheta_sum") for p in ("improved-complete", "rrtconnect-simplify")
     )
     t, t_r = (1e3 * _median_of(records, p, "plan_s") for p in ("improved-complete", "rrtconnect"))
-    fallbacks = sum(bool(r.extra.get("fallbacks")) for r in mine)
+    fallbacks = sum(bool(r.fallback and r.fallback.started) for r in mine)
     rows = (
         (f"success ≥ {COMPLETE_GOALS:.0%}", f"{k}/{len(mine)} = {rate:.1%} [{lo:.1%}, {hi:.1%}]",
          rate >= COMPLETE_GOALS),  # fmt: skip

@@ -105,17 +105,8 @@ def point_path_times(repeat: int = 20) -> tuple[float, float]:
         ours.append(
             _median_time(
                 lambda x=x: compiled_point_path(
-                    x,
-                    goal,
-                    f.centers,
-                    f.radii,
-                    f.rho0,
-                    f.k_att,
-                    f.eta,
-                    p.vt_point_step,
-                    limit,
-                    p.vt_max_points,
-                ),  # fmt: skip
+                    x, goal, f.arrays, p.vt_point_step, limit, p.vt_max_points
+                ),
                 repeat,
             )
         )

@@ -33,11 +33,11 @@ import numpy as np
 
 from ..planners.field import Field
 from ..planners.improved.invisible import invisible_obstacle
+from ..planners.lattice_walk import setup
 from ..planners.motion import Checker
 from ..planners.neighbours import NeighbourSearch
 from ..planners.ompl import OMPL_PLANNERS, goal_states, joint_space, state
 from ..planners.params import PlannerParams
-from ..planners.problem import setup
 from ..planners.registry import PLANNERS
 from ..robot.ik import goal_configurations
 from ..robot.model import PUMA560
@@ -74,7 +74,7 @@ same Table 2 test inside its compiled search (its counts still reach the result)
 
 def planner_checker(name: str, world, scenario) -> Checker:
     """The checker planner ``name`` builds on ``world``: the neighbour search's for the
-    lattice planners (:func:`repro.planners.problem.setup`), a fresh one for OMPL's (as
+    lattice planners (:func:`repro.planners.lattice_walk.setup`), a fresh one for OMPL's (as
     :func:`repro.planners.ompl.plan_ompl` does)."""
     if PLANNERS[name].extra == "ompl":
         return Checker(world)

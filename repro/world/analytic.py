@@ -13,7 +13,8 @@ from collections.abc import Sequence
 import numpy as np
 import numpy.typing as npt
 
-from ..kernels.geometry import arm_constants, arms_hit, config_hits, configs_hit
+from ..kernels.geometry import Balls as KernelBalls
+from ..kernels.geometry import arm_constants, arms_hit, config_hits, configs_hit, make_balls
 from ..robot.kinematics import arm_points, is_puma_structure
 from ..robot.model import DEFAULT_LINK_RADIUS, PUMA560, Robot
 from .collision import arm_clearance, arm_hits_balls
@@ -38,6 +39,7 @@ class AnalyticWorld:
         self.inflated = self.radii + self.link_radius
         self._compiled = is_puma_structure(robot)
         self._consts = arm_constants(robot)
+        self._kernel_balls = make_balls(self.centers, self.radii, self.link_radius)
 
     def link_points(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Base, shoulder-offset end, elbow and wrist centre, m, shape (..., 4, 3)."""
@@ -73,3 +75,10 @@ class AnalyticWorld:
     def clearance(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]:
         """Signed distance from the link capsules to the nearest ball surface, m."""
         return arm_clearance(self.link_points(q), self.centers, self.radii, self.link_radius)
+
+    def compiled_balls(self) -> KernelBalls | None:
+        """The balls for the compiled Table 2 test, which is this world's verdict, unless a
+        subclass answers :meth:`in_collision` itself or the arm is not Table 1's
+        structure."""
+        own = type(self).in_collision is AnalyticWorld.in_collision
+        return self._kernel_balls if own and self._compiled else None

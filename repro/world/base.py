@@ -14,6 +14,7 @@ from typing import Protocol
 import numpy as np
 import numpy.typing as npt
 
+from ..kernels.geometry import Balls as KernelBalls
 from ..robot.model import Robot
 from .obstacles import Ball
 
@@ -35,3 +36,9 @@ class World(Protocol):
         ...
 
     def clearance(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
+
+    def compiled_balls(self) -> KernelBalls | None:
+        """A capability: the balls as the compiled kernels take them, when this world's
+        configuration verdicts are exactly the compiled Table 2 test of them (so a checker
+        may compute them in its compiled searches); None when they are not (PyBullet)."""
+        ...

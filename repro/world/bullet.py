@@ -263,6 +263,10 @@ class BulletWorld:
         self._batch_joints = list(range(3 * k))
         return self._batch
 
+    def compiled_balls(self) -> None:
+        """None: PyBullet's verdicts are its own, not the compiled Table 2 test."""
+        return None
+
     def clearance(self, q: npt.ArrayLike, max_distance: float = 10.0) -> npt.NDArray[np.float64]:
         """Signed capsule-to-ball distance from ``getClosestPoints``, m (inf beyond max)."""
         return self._for_each(q, lambda: self._current_clearance(max_distance))

@@ -14,6 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from ..kernels.geometry import Balls as KernelBalls
+from ..kernels.geometry import make_balls
+
 SPLIT_RATIO = 3.0
 """Sec. 3.1 (ii): a box is split while its long side is at least this many times its short side."""
 
@@ -57,6 +60,12 @@ def ball_arrays(balls: Sequence[Ball]) -> tuple[npt.NDArray[np.float64], npt.NDA
     centers = np.array([b.center for b in balls], dtype=float).reshape(-1, 3)
     radii = np.array([b.radius for b in balls], dtype=float)
     return centers, radii
+
+
+def kernel_balls(balls: Sequence[Ball], link_radius: float) -> KernelBalls:
+    """The balls as the compiled kernels take them (:class:`repro.kernels.geometry.Balls`:
+    centres, radii, radii inflated by ``link_radius``, m)."""
+    return make_balls(*ball_arrays(balls), link_radius)
 
 
 def rotation_from_rpy(rpy: npt.ArrayLike) -> npt.NDArray[np.float64]:

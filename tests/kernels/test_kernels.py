@@ -15,7 +15,7 @@ from repro.kernels.geometry import (
     pair_clearances,
 )
 from repro.kernels.motion import certify as compiled_certify
-from repro.kernels.step import EQ17, MIN_FORCE, rank_neighbours
+from repro.kernels.step import EQ17, MIN_FORCE, Rule, rank_neighbours
 from repro.planners.field import Field
 from repro.planners.improved.virtual_target import point_path
 from repro.planners.motion import (
@@ -83,10 +83,7 @@ def test_point_path_is_bit_identical_to_the_plain_float_reference(rng):
         field_ = Field(tuple(random_balls(rng, int(rng.integers(0, 5)))), params, None)
         x, goal = rng.uniform(-0.5, 0.5, 3), rng.uniform(-0.5, 0.5, 3)
         want, reached = point_path(x, goal, field_, 0.02, 0.6, 150)
-        got, n, r = compiled_point_path(
-            x, goal, field_.centers, field_.radii, field_.rho0, field_.k_att, field_.eta,
-            0.02, 0.6, 150,
-        )  # fmt: skip
+        got, n, r = compiled_point_path(x, goal, field_.arrays, 0.02, 0.6, 150)
         assert r == reached and n == len(want)
         assert got[:n].tolist() == [list(p) for p in want]
 
@@ -104,10 +101,8 @@ def test_ranking_matches_select(rng, rule):
         Xg, x_now = rng.uniform(-0.5, 0.5, 3), pts[13, 3]
         idx = np.flatnonzero(valid)
         want = idx[select(f, pts[idx, 3], x_now, Xg, rule, params.eq17_step)]
-        got = rank_neighbours(
-            valid, pts, f.centers, f.radii, f.rho0, f.k_att, f.eta, Xg, x_now, code,
-            params.eq17_step, FORCE_DIGITS,
-        )  # fmt: skip
+        rule_ = Rule(code, params.eq17_step, FORCE_DIGITS)
+        got = rank_neighbours(valid, pts, f.arrays, Xg, x_now, rule_)
         assert got.tolist() == want.tolist()
 
 
@@ -122,10 +117,8 @@ def test_compiled_motion_test_gives_the_reference_verdict_and_count(rng):
         qb = qa + rng.uniform(-1, 1, 3) * 10 ** rng.uniform(-3, 0)
         ca, cb = checker.clearances(np.vstack([qa, qb]))
         want = certify(qa, qb, ca, cb, bounds, checker.clearances)
-        got = compiled_certify(
-            qa, qb, ca, cb, bounds, CONSTS, world.centers, world.radii, world.link_radius,
-            MIN_RESOLUTION, MAX_EVALUATIONS,
-        )  # fmt: skip
+        geo = checker.geometry
+        got = compiled_certify(qa, qb, ca, cb, geo.arm, geo.balls, MIN_RESOLUTION, MAX_EVALUATIONS)
         assert (codes[got[0]], got[1]) == want
         seen.add(want[0])
     assert {FREE, COLLIDES} <= seen
@@ -133,7 +126,7 @@ def test_compiled_motion_test_gives_the_reference_verdict_and_count(rng):
 
 def test_workspace_rrt_growth_matches_the_numpy_reference(rng):
     from repro.kernels.jump import grow_tree as compiled_grow_tree
-    from repro.planners.improved.rrt import grow_tree_reference, sample_workspace
+    from repro.planners.rrt import grow_tree_reference, sample_workspace
 
     for _ in range(50):
         balls = random_balls(rng, int(rng.integers(0, 5)))
@@ -161,7 +154,7 @@ def test_bqga_fitness_pieces_match_the_reference(rng):
     Xg = rng.uniform(-0.5, 0.5, 3)
     ends = np.ascontiguousarray(pts[:, 3])
     want = np.sqrt((f.forces(ends, Xg) ** 2).sum(axis=1))
-    got = force_norms(ends, Xg, f.centers, f.radii, f.rho0, f.k_att, f.eta)
+    got = force_norms(ends, Xg, f.arrays)
     assert np.allclose(got, want, rtol=1e-13, atol=0)
     centers, radii = ball_arrays(random_balls(rng, 4))
     for p, q in rng.uniform(-0.6, 0.6, (500, 2, 3)):

@@ -15,6 +15,7 @@ from repro.paper.calibrate import (
     row_residuals,
     sums_error,
 )
+from repro.planners.lattice_walk import SNAPPED
 from repro.planners.params import PlannerParams, params_from_mapping
 
 
@@ -32,10 +33,10 @@ class Rec:
     """The fields of a record the scoring reads."""
 
     def __init__(
-        self, end_points=None, sums=(52, 4.1783, 1.2232), success=True, ext=(), extra=None
+        self, end_points=None, sums=(52, 4.1783, 1.2232), success=True, ext=(), goal_snap=None
     ):
         self.end_points = end_points
-        self.extra = extra or {}
+        self.goal_snap = goal_snap
         self.s_sum, self.dtheta_sum, self.dx_sum = sums
         self.success = success
         self.extreme_points = ext
@@ -54,7 +55,7 @@ def test_rows_64_65_are_matched_from_where_the_plan_stopped():
     longer = paper_path(90)
     assert np.allclose(row_residuals(Rec(longer)), 0)
     snapped = np.vstack([paper_path(), [[0.3, -0.15, 0.72]]])
-    assert np.allclose(row_residuals(Rec(snapped, extra={"goal_snap": "snapped"})), 0)
+    assert np.allclose(row_residuals(Rec(snapped, goal_snap=SNAPPED)), 0)
     assert row_residuals(Rec(snapped))[-1] > 0.01  # unsnapped, the goal is row 65
 
 

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from conftest import shell
 
-import repro.planners.improved.complete as complete
+import repro.planners.complete as complete
 from repro.planners.motion import motion_steps
 from repro.planners.params import PlannerParams
 from repro.planners.problem import Problem
@@ -17,8 +17,8 @@ from repro.scenarios.generator import generate
 from repro.scenarios.load import load_scenario
 from repro.world import AnalyticWorld
 
-OWN = {"fallbacks", "fallback_moves", "fallback_failed", "fallback_planner", "dense_dx_sum"}
-"""The keys of ``extra`` only improved-complete writes."""
+OWN = {"fallback", "dense_dx_sum"}
+"""The fields only improved-complete fills."""
 TRAPPED = [("table5/s4", 0), ("table5/s4", 1), ("table7/s2", 0), ("table7/s3", 0),
            ("table7/s5", 0), ("table7/s5", 1)]  # fmt: skip
 """Head-on table scenarios and seeds where the improved planner spends its jump-outs."""
@@ -39,8 +39,7 @@ def json_of(result) -> dict:
     out = result.to_json()
     out.pop("timing")
     out.pop("planner")
-    out["extra"] = {k: v for k, v in out["extra"].items() if k not in OWN}
-    return out
+    return {k: v for k, v in out.items() if k not in OWN}
 
 
 def assert_executed_path_free(scenario, result, step: float = 1e-3) -> None:
@@ -60,10 +59,10 @@ def check_solved(scenario, seed: int, fallback: str) -> None:
     assert not before.success
     r = run_plan(scenario, "improved-complete", seed, "analytic")
     assert r.success and r.reason == "reached the goal"
-    assert r.extra["fallbacks"] and r.extra["fallback_planner"] == fallback
-    assert set(r.extra["fallbacks"]) <= set(r.extra["fallback_moves"])
-    assert r.extra["dense_dx_sum"] >= r.dx_sum - 1e-12
-    first = r.extra["fallbacks"][0]  # the same plan up to the first fallback's move
+    assert r.fallback.started and r.fallback.planner == fallback
+    assert set(r.fallback.started) <= set(r.fallback.moves)
+    assert r.dense_dx_sum >= r.dx_sum - 1e-12
+    first = r.fallback.started[0]  # the same plan up to the first fallback's move
     assert np.array_equal(r.joints[:first], before.joints[:first])
     same = [s for s in before.extreme_points if s <= first]
     assert r.extreme_points[: len(same)] == same
@@ -83,7 +82,7 @@ def test_the_former_trap_s2_needs_no_fallback():
     for seed in range(3):
         before = run_plan(sc, "improved", seed, "analytic")
         r = run_plan(sc, "improved-complete", seed, "analytic")
-        assert before.success and r.success and r.extra["fallbacks"] == []
+        assert before.success and r.success and r.fallback.started == ()
         assert json_of(before) == json_of(r)
         assert_executed_path_free(sc, r)
 
@@ -105,7 +104,7 @@ def test_a_goal_with_no_way_to_it_costs_one_exhaustive_search(monkeypatch):
     world = AnalyticWorld(shell(goal, 0.2), params.link_radius)
     r = complete.plan_improved_complete(world, Problem(goal, name="walled"), params, 0)
     assert not r.success and "the fallback found no path" in r.reason
-    assert len(calls) == 1 and len(r.extra["fallback_failed"]) == 1
+    assert len(calls) == 1 and len(r.fallback.failed) == 1
 
 
 @pytest.mark.parametrize("name,seed", TRAPPED)
@@ -130,7 +129,7 @@ def test_identical_to_improved_without_a_fallback(name):
     a = run_plan(sc, "improved", 0, "analytic")
     b = run_plan(sc, "improved-complete", 0, "analytic")
     assert b.planner == "improved-complete"
-    assert b.extra["fallbacks"] == [] and b.extra["fallback_failed"] == []
+    assert b.fallback.started == () and b.fallback.failed == ()
     assert json_of(a) == json_of(b)
 
 
@@ -139,7 +138,7 @@ def test_the_same_seed_gives_the_same_plan():
     a, b = (run_plan(sc, "improved-complete", 1, "analytic").to_json() for _ in range(2))
     a.pop("timing")
     b.pop("timing")
-    assert a["extra"]["fallbacks"] and a == b
+    assert a["fallback"]["started"] and a == b
 
 
 def test_every_fallback_move_is_counted_by_the_planners_checker(monkeypatch):
@@ -155,7 +154,7 @@ def test_every_fallback_move_is_counted_by_the_planners_checker(monkeypatch):
 
     monkeypatch.setattr(complete, "shortcut", spy)
     r = run_plan(sc, "improved-complete", 0, "analytic")
-    assert r.success and len(calls) == len(r.extra["fallbacks"])
+    assert r.success and len(calls) == len(r.fallback.started)
     assert all(c is calls[0] for c in calls)
     assert r.checks == calls[0].checks and r.motion_checks == calls[0].motion_checks
 

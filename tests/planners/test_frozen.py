@@ -58,7 +58,7 @@ def free_neighbour_exists(scenario, record, step: int) -> bool:
 def test_table5_s2_is_no_longer_frozen():
     r = run_plan(load_scenario("scenarios/head-on/table5/s2.toml"), "improved", 0, "analytic")
     assert frozen_at(r) is None and max(Counter(r.extreme_points).values(), default=0) < 5
-    assert r.extra["motion_unproven"] == 0
+    assert r.motion_unproven == 0
 
 
 @pytest.mark.parametrize("planner", ["improved", "baseline"])

@@ -6,11 +6,11 @@ from numpy.testing import assert_allclose
 
 from repro.planners.field import Field
 from repro.planners.improved.bqga import bqga_minimise
-from repro.planners.improved.rrt import grow_tree
 from repro.planners.improved.virtual_target import point_path, virtual_target
 from repro.planners.params import PlannerParams
 from repro.planners.problem import Problem
 from repro.planners.registry import PLANNERS
+from repro.planners.rrt import grow_tree
 from repro.world import AnalyticWorld
 from repro.world.collision import segment_hits_ball
 from repro.world.obstacles import Ball

@@ -11,13 +11,17 @@ import pytest
 from conftest import shell
 
 from repro.kernels import astar as K
+from repro.kernels import checks as C
+from repro.kernels import lattice as L
+from repro.kernels.geometry import arm_points_one
+from repro.planners import lattice_astar
 from repro.planners.improved import plan_improved
 from repro.planners.lattice_astar import (
     make_lattice,
     plan_lattice_astar,
     search_lattice,
 )
-from repro.planners.motion import Checker
+from repro.planners.motion import COLLIDES, FREE, UNPROVEN, Checker
 from repro.planners.params import PlannerParams
 from repro.planners.problem import Problem
 from repro.robot.kinematics import link_sweep_bounds, wrist_centre
@@ -43,8 +47,8 @@ def coarse(balls=()):
 @pytest.mark.parametrize("cost", COSTS)
 def test_astar_finds_dijkstras_optimum(cost, balls):
     world, lat = coarse(balls)
-    a = search_lattice(world, lat, GOAL, TOL, cost)
-    d = search_lattice(world, lat, GOAL, TOL, cost, informed=False)
+    a = search_lattice(Checker(world), lat, GOAL, TOL, cost)
+    d = search_lattice(Checker(world), lat, GOAL, TOL, cost, informed=False)
     assert a.status == d.status == "optimal path on the lattice"
     assert a.optimal_cost == pytest.approx(d.optimal_cost, rel=1e-12, abs=1e-12)
     assert a.counts["expanded"] <= d.counts["expanded"]
@@ -53,11 +57,11 @@ def test_astar_finds_dijkstras_optimum(cost, balls):
 @pytest.mark.parametrize("cost", COSTS)
 def test_heuristic_never_exceeds_the_cost_to_go(cost):
     world, lat = coarse((BALL,))
-    a = search_lattice(world, lat, GOAL, TOL, cost, keep=True)
-    settled = np.flatnonzero(a.arrays["flags"] & K.CLOSED)
+    a = search_lattice(Checker(world), lat, GOAL, TOL, cost, keep=True)
+    settled = np.flatnonzero(a.arrays["flags"] & L.CLOSED)
     rng = np.random.default_rng(5)
     for n in rng.choice(settled, size=min(12, len(settled)), replace=False):
-        togo = search_lattice(world, lat, GOAL, TOL, cost, start=int(n), informed=False)
+        togo = search_lattice(Checker(world), lat, GOAL, TOL, cost, start=int(n), informed=False)
         assert togo.status == "optimal path on the lattice"
         assert a.arrays["h"][n] * UNIT[cost] <= togo.optimal_cost + 1e-12
 
@@ -65,18 +69,18 @@ def test_heuristic_never_exceeds_the_cost_to_go(cost):
 @pytest.mark.parametrize("cost", COSTS)
 def test_heuristic_is_consistent_and_dominates_the_workspace_bound(cost):
     world, lat = coarse()
-    a = search_lattice(world, lat, GOAL, TOL, cost, keep=True, max_expansions=0)
+    a = search_lattice(Checker(world), lat, GOAL, TOL, cost, keep=True, max_expansions=0)
     h = a.arrays["h"].reshape(tuple(lat.shape))
     x = wrist_centre(lat.config(np.arange(lat.size)), PUMA560).reshape(tuple(lat.shape) + (3,))
     s = tuple(lat.shape)
-    for d in K.MOVES:
+    for d in L.MOVES:
         src = tuple(slice(max(0, -c), s[i] - max(0, c)) for i, c in enumerate(d))
         dst = tuple(slice(max(0, c), s[i] - max(0, -c)) for i, c in enumerate(d))
         step = {"dtheta": np.abs(d).sum(), "steps": 1.0}.get(cost)
         if step is None:
             step = np.linalg.norm(x[src] - x[dst], axis=-1)
         assert np.all(h[src] <= step + h[dst] + 1e-12)
-    assert np.all(h[(a.arrays["flags"].reshape(s) & K.GOAL) > 0] == 0.0)
+    assert np.all(h[(a.arrays["flags"].reshape(s) & L.GOAL) > 0] == 0.0)
     R = link_sweep_bounds(PUMA560)[2]  # the wrist centre's distances from the joint axes
     gap = np.maximum(np.linalg.norm(x - GOAL, axis=-1) - TOL, 0.0)
     if cost == "dtheta":
@@ -101,15 +105,15 @@ def test_the_distance_transforms_equal_the_brute_force_minimum():
     _, lat = coarse()
     flags, dist = np.zeros(lat.size, np.uint8), np.empty(lat.size)
     consts = np.array([0.4318, 0.02032, 0.14909, 0.43307])  # Table 1's a2, a3, d2, d4
-    K.goal_nodes(lat.kernel(), consts, GOAL, TOL, flags, dist)
+    L.goal_nodes(lat.kernel(), consts, GOAL, TOL, flags, dist)
     idx = np.stack(np.unravel_index(np.arange(lat.size), tuple(lat.shape)), -1)
-    goals = idx[(flags & K.GOAL) > 0]
+    goals = idx[(flags & L.GOAL) > 0]
     assert 0 < len(goals) < lat.size
     gap = np.abs(idx[:, None, :] - goals[None, :, :])
     out = np.empty(lat.size)
-    K.l1_distance(flags, lat.shape, out)
+    L.l1_distance(flags, lat.shape, out)
     assert np.array_equal(out, gap.sum(axis=2).min(axis=1))
-    K.linf_distance(flags, lat.shape, out)
+    L.linf_distance(flags, lat.shape, out)
     assert np.array_equal(out, gap.max(axis=2).min(axis=1))
     x = wrist_centre(lat.config(np.arange(lat.size)), PUMA560)
     assert np.allclose(dist, np.linalg.norm(x - GOAL, axis=1), rtol=0, atol=1e-12)
@@ -122,12 +126,12 @@ def test_the_distance_transforms_on_odd_and_flat_boxes(shape):
     idx = np.stack(np.unravel_index(np.arange(n), shape), -1)
     for _ in range(5):
         flags = np.zeros(n, np.uint8)
-        flags[rng.choice(n, rng.integers(1, 4))] = K.GOAL
+        flags[rng.choice(n, rng.integers(1, 4))] = L.GOAL
         gap = np.abs(idx[:, None, :] - idx[flags > 0][None, :, :])
         out = np.empty(n)
-        K.l1_distance(flags, np.array(shape), out)
+        L.l1_distance(flags, np.array(shape), out)
         assert np.array_equal(out, gap.sum(axis=2).min(axis=1))
-        K.linf_distance(flags, np.array(shape), out)
+        L.linf_distance(flags, np.array(shape), out)
         assert np.array_equal(out, gap.max(axis=2).min(axis=1))
 
 
@@ -140,7 +144,7 @@ def test_a_walled_off_goal_has_no_path_on_the_lattice():
     assert r.extra["status"] == "no path on the lattice"
     assert r.extra["goal_nodes"] > 0 and r.extra["expanded"] > 100
     assert r.joints.shape == (1, 6)
-    d = search_lattice(world, make_lattice(np.zeros(3), COARSE), GOAL, TOL, informed=False)
+    d = search_lattice(Checker(world), make_lattice(np.zeros(3), COARSE), GOAL, TOL, informed=False)
     assert d.status == "no path on the lattice" and d.counts["expanded"] == r.extra["expanded"]
     free = plan_lattice_astar(AnalyticWorld((), params.link_radius), problem, params, 0)
     assert free.success
@@ -148,18 +152,18 @@ def test_a_walled_off_goal_has_no_path_on_the_lattice():
 
 def test_a_goal_off_the_lattice_is_no_path_without_a_search():
     world, lat = coarse()
-    s = search_lattice(world, lat, GOAL, 1e-6)
+    s = search_lattice(Checker(world), lat, GOAL, 1e-6)
     assert s.status == "no path on the lattice" and s.goal_nodes == 0
     assert s.counts["expanded"] == 0 and len(s.joints) == 1
 
 
 def test_budget_and_start_in_collision():
     world, lat = coarse((BALL,))
-    assert search_lattice(world, lat, GOAL, TOL, max_expansions=3).status == (
+    assert search_lattice(Checker(world), lat, GOAL, TOL, max_expansions=3).status == (
         "expansion budget spent"
     )
     inside = AnalyticWorld((Ball((0.0, 0.1, 0.0), 0.1),), 0.05)
-    assert search_lattice(inside, lat, GOAL, TOL).status == "start in collision"
+    assert search_lattice(Checker(inside), lat, GOAL, TOL).status == "start in collision"
 
 
 @pytest.fixture(scope="module")
@@ -236,5 +240,60 @@ def _reference_dijkstra(world, lat, cost):
 @pytest.mark.parametrize("cost", COSTS)
 def test_astar_equals_an_independent_dijkstra(cost):
     world, lat = coarse((BALL,))
-    a = search_lattice(world, lat, GOAL, TOL, cost)
+    a = search_lattice(Checker(world), lat, GOAL, TOL, cost)
     assert a.optimal_cost == pytest.approx(_reference_dijkstra(world, lat, cost), abs=1e-9)
+
+
+def test_the_searchs_verdicts_and_counts_are_the_checkers_on_the_same_queries(rng):
+    """The compiled search asks what the checker's Python methods ask, through the same
+    kernels: for lattice moves u -> v, its node verdict, its two end clearances and its
+    motion test give the checker's verdicts and add to a counts array exactly what the
+    checker adds for the same queries (a motion asked of a checker that remembers no
+    clearance)."""
+    world, lat = coarse((BALL, Ball((0.2, 0.4, 0.3), 0.2)))
+    checker, counts = Checker(world), C.new_counts()
+    geo = checker.geometry
+    nodes = rng.integers(0, lat.size, 400)
+    moves = L.MOVES[rng.integers(0, 26, 400)]
+    seen = set()
+    for n, d in zip(nodes, moves, strict=True):
+        qu = lat.config([n])[0]
+        qv = qu + lat.step * d
+        pu, pv = np.empty((4, 3)), np.empty((4, 3))
+        arm_points_one(qu, geo.arm.consts, pu)
+        arm_points_one(qv, geo.arm.consts, pv)
+        flags = np.zeros(1, dtype=np.uint8)
+        free = K.node_free(0, pv, geo, flags, counts)
+        assert free == (not checker.colliding(qv))
+        if not free:
+            continue
+        cu, cv = np.empty((3, 2)), np.empty((3, 2))
+        C.clearances(pu, geo.balls, cu, counts)
+        C.clearances(pv, geo.balls, cv, counts)
+        code = C.motion(qu, qv, cu, cv, geo, counts)
+        checker.forget()
+        verdict = checker.motion(qu, qv)
+        assert {0: FREE, 1: COLLIDES, 2: UNPROVEN}[code] == verdict
+        seen.add(verdict)
+        assert counts.tolist() == checker.counts.tolist()
+    assert {FREE, COLLIDES} <= seen and counts[C.CHECKS] > 3 * counts[C.MOTIONS] > 0
+
+
+def test_a_plans_checks_are_its_checkers_counts(paper51, monkeypatch):
+    """plan_lattice_astar reports what the search added to its checker's counts, and the
+    search adds them to the checker it is given (improved-complete's fallback)."""
+    sc, params, world = paper51
+    made = []
+    real = lattice_astar.Checker
+
+    def spy(*a, **k):
+        made.append(real(*a, **k))
+        return made[-1]
+
+    monkeypatch.setattr(lattice_astar, "Checker", spy)
+    r = plan_lattice_astar(world, sc.problem, params, 0)
+    (checker,) = made
+    assert (r.checks, r.motion_checks, r.motion_unproven) == (
+        checker.checks, checker.motion_checks, checker.unproven
+    )
+    assert r.checks > r.extra["expanded"] and r.motion_checks > 0

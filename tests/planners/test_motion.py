@@ -94,7 +94,7 @@ def test_the_evaluation_budget_ends_in_unproven(monkeypatch):
     world, qa, qb = away_from_a_ball(0.0005)
     monkeypatch.setattr(motion, "MAX_EVALUATIONS", 1)
     checker = Checker(world)
-    assert checker.motion(qa, qb) == UNPROVEN and checker.counts()["motion_unproven"] == 1
+    assert checker.motion(qa, qb) == UNPROVEN and checker.unproven == 1
 
 
 def test_counts_and_the_single_configuration_path_agree_with_the_batch(rng):
@@ -104,7 +104,7 @@ def test_counts_and_the_single_configuration_path_agree_with_the_batch(rng):
     batch = checker.in_collision(q)
     single = np.array([checker.colliding(x) for x in q])
     assert np.array_equal(batch, single) and 0.05 < batch.mean() < 0.95
-    assert checker.counts() == {"checks": 4000, "motion_checks": 0, "motion_unproven": 0}
+    assert (checker.checks, checker.motion_checks, checker.unproven) == (4000, 0, 0)
 
 
 @pytest.mark.parametrize("link", [0, 1, 2])

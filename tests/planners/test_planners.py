@@ -130,6 +130,8 @@ def test_same_seed_same_result(s52):
 def test_bullet_and_analytic_give_the_same_path(s51, planner):
     a = run_plan(s51, planner, seed=0, backend="analytic").to_json()
     b = run_plan(s51, planner, seed=0, backend="bullet").to_json()
+    assert a.pop("checked_by") == "configurations: analytic; motions: analytic (exact)"
+    assert b.pop("checked_by") == "configurations: bullet; motions: analytic (exact)"
     for d in (a, b):
         d.pop("timing"), d.pop("backend")
     assert json.dumps(a) == json.dumps(b)
@@ -204,7 +206,7 @@ def test_ompl_paths_are_valid_and_counted(name, s52):
     assert r.checks > 0 and r.motion_checks > 0
     assert set(r.timing) == {"plan_s", "ik_s", "solve_s"}
     assert (
-        r.extra["dense_dx_sum"]
+        r.dense_dx_sum
         >= np.sum(np.linalg.norm(np.diff(r.end_points, axis=0), axis=1)) - 1e-9
     )
 

@@ -13,16 +13,17 @@ from numpy.testing import assert_allclose, assert_array_equal
 from repro.errors import ReproError
 from repro.kernels.field import potential as compiled_potential
 from repro.kernels.geometry import arm_constants, neighbour_points, offset_trig
-from repro.kernels.step import POTENTIAL, rank_neighbours
+from repro.kernels.step import POTENTIAL, Rule, rank_neighbours
 from repro.planners.baseline import plan_baseline
 from repro.planners.field import Field, goal_warnings, influence_distances, potential
 from repro.planners.improved import plan_improved
 from repro.planners.improved.invisible import invisible_obstacle
 from repro.planners.improved.jump_out import bqga_move
+from repro.planners.lattice_walk import NOT_REACHED, SNAPPED, setup, snap_to_goal
 from repro.planners.motion import Checker
 from repro.planners.neighbours import CURRENT, FORCE_DIGITS, OFFSETS, NeighbourSearch, select
 from repro.planners.params import PlannerParams, params_from_mapping, parse_set_option
-from repro.planners.problem import SNAPPED, Problem, setup, snap_to_goal
+from repro.planners.problem import Problem
 from repro.robot.ik import solutions
 from repro.robot.kinematics import arm_points, wrist_centre
 from repro.robot.model import PUMA560, within_limits
@@ -75,7 +76,7 @@ def test_default_plans_are_unchanged(planner, seed, s_sum, dtheta, dx, extreme):
     r = plan(S66, planner, seed)
     assert (r.s_sum, r.extreme_points) == (s_sum, extreme)
     assert_allclose([r.dtheta_sum, r.dx_sum], [dtheta, dx], rtol=1e-12)
-    assert "goal_snap" not in r.extra
+    assert r.goal_snap is None
     assert r.to_json()["jumpout_moves"] == (r.extreme_points if planner == "improved" else [])
 
 
@@ -123,7 +124,7 @@ def test_compiled_potential_matches_eqs_6_and_12(rng):
     f = Field(random_balls(rng, 4), PlannerParams(b=2.0), invisible_obstacle(PlannerParams()))
     X, Xg = rng.uniform(-0.7, 0.7, (500, 3)), rng.uniform(-0.5, 0.5, 3)
     want = potential(X, Xg, f.centers, f.radii, f.rho0, f.k_att, f.eta)
-    got = [compiled_potential(*x, *Xg, f.centers, f.radii, f.rho0, f.k_att, f.eta) for x in X]
+    got = [compiled_potential(*x, *Xg, f.arrays) for x in X]
     assert_allclose(got, want, rtol=1e-12)
     assert (want > 0.5 * f.k_att * np.sum((X - Xg) ** 2, axis=1)).any()  # repulsion counts
 
@@ -139,10 +140,8 @@ def test_potential_ranking_matches_select(rng):
         Xg, x_now = rng.uniform(-0.5, 0.5, 3), pts[CURRENT, 3]
         idx = np.flatnonzero(valid)
         want = idx[select(f, pts[idx, 3], x_now, Xg, "potential", params.eq17_step)]
-        got = rank_neighbours(
-            valid, pts, f.centers, f.radii, f.rho0, f.k_att, f.eta, Xg, x_now, POTENTIAL,
-            params.eq17_step, FORCE_DIGITS,
-        )  # fmt: skip
+        rule = Rule(POTENTIAL, params.eq17_step, FORCE_DIGITS)
+        got = rank_neighbours(valid, pts, f.arrays, Xg, x_now, rule)
         assert got.tolist() == want.tolist()
 
 
@@ -215,7 +214,7 @@ def test_rho0_from_centre_plans_as_surface_with_b_minus_one(planner):
 def test_goal_snap_ends_on_a_free_ik_solution_of_the_goal(planner):
     goal, balls = S66
     r, plain = plan(S66, planner, goal_snap=True), plan(S66, planner)
-    assert r.success and r.extra["goal_snap"] == SNAPPED
+    assert r.success and r.goal_snap == SNAPPED
     assert_array_equal(r.joints[:-1], plain.joints)  # the walk itself is unchanged
     q_prev, q = r.joints[-2, :3], r.joints[-1, :3]
     assert np.max(np.abs(r.end_points[-1] - goal)) < 1e-9 and r.final_distance < 1e-9
@@ -233,7 +232,7 @@ def test_goal_snap_ends_on_a_free_ik_solution_of_the_goal(planner):
 
 def test_goal_snap_only_after_reaching_the_tolerance():
     r = plan(S72, goal_snap=True)
-    assert not r.success and r.extra["goal_snap"] == "not reached"
+    assert not r.success and r.goal_snap == NOT_REACHED
     assert_array_equal(r.joints, plan(S72).joints)
 
 

@@ -91,7 +91,7 @@ def _verdict(rs: list[Record]) -> str:
 
 def _motion_note(results: list[Record]) -> list[str]:
     motions = sum(r.motion_checks for r in results)
-    unproven = sum(int(r.extra.get("motion_unproven", 0)) for r in results)
+    unproven = sum(r.motion_unproven for r in results)
     return [
         f"Motion validation in all {len(results)} plans of this report: {motions} motions "
         f'validated, {unproven} of them ended "not provably free" (a half-motion shorter '

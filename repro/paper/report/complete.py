@@ -57,7 +57,7 @@ def complete_section(c: PaperConfig, results: list[Record]) -> list[str]:
         "`complete_escape_distance` of the first); then a bidirectional search from the "
         "current joints to the goal's inverse-kinematics solutions (RRT-Connect on the same "
         "checker, or the lattice A* without OMPL), shortcut with the exact validator and "
-        "followed until the wrist leaves the trap (`repro/planners/improved/complete.py`). "
+        "followed until the wrist leaves the trap (`repro/planners/complete.py`). "
         f"Its goals: at least {SUCCESS_GOAL:.0%} success on every generated family, and a "
         "median Δθ_sum no worse than simplified RRT-Connect's (its time goal is measured in "
         "`BENCHMARK.md`). Each family's 18 table scenarios × "
@@ -74,7 +74,7 @@ def complete_section(c: PaperConfig, results: list[Record]) -> list[str]:
         rrt = family_runs(c, results, fam, "rrtconnect-simplify")
         k = sum(r.success for r in mine)
         rate = wilson(k, len(mine))[0]
-        used = sum(bool(r.extra.get("fallbacks")) for r in mine)
+        used = sum(bool(r.fallback and r.fallback.started) for r in mine)
         med = [statistics.median(x) if x else float("nan") for x in (
             [r.dtheta_sum for r in mine if r.success], [r.dtheta_sum for r in rrt if r.success])]  # fmt: skip
         L.append(

@@ -11,10 +11,12 @@ The repulsion includes the invisible obstacle of Sec. 4.2.3: a ball of radius
 which takes part in every repulsion and in no collision check.  Balls' influence distances
 are rho0_i = b r_i (Sec. 4.2.2).
 
-The rooms of this package, one per mechanism: :mod:`.virtual_target` (Sec. 4.2.1),
-:mod:`.invisible` (Sec. 4.2.3) and :mod:`.jump_out` (Sec. 4.2.4, with :mod:`.bqga` and
-:mod:`.rrt`); the neighbour search of steps (4)-(7) is shared with the baseline
-(:mod:`repro.planners.neighbours`).  The jump-out is BQGA's small displacement of the arm
+This package is exactly Sec. 4.2, one room per mechanism: :mod:`.virtual_target`
+(Sec. 4.2.1), :mod:`.invisible` (Sec. 4.2.3) and :mod:`.jump_out` (Sec. 4.2.4, with
+:mod:`.bqga`); what it shares with the baseline lives beside it in :mod:`repro.planners`:
+the lattice walk (:mod:`~repro.planners.lattice_walk`), the neighbour search of steps
+(4)-(7) (:mod:`~repro.planners.neighbours`) and the workspace RRT
+(:mod:`~repro.planners.rrt`).  The jump-out is BQGA's small displacement of the arm
 joints (executed as one step, its motion validated) followed by a workspace RRT from the new
 end point whose chosen node X_ggg directs the next action only.  ``extreme_points`` lists
 the step number at which each repeat was detected (the BQGA move, when one is found, is that
@@ -24,8 +26,8 @@ step; when no feasible move exists only the RRT's direction is used).  With
 the step after it.  The BQGA moves and recorded repeats are the result's ``jumpout_moves``.
 
 The loop (:func:`walk`) takes what it does at an extreme point as a hook (:data:`Escape`):
-the paper's jump-out (:func:`jump_escape`) here, and in :mod:`.complete` the same jump-out
-until it fails to escape, then a complete joint-space search.
+the paper's jump-out (:func:`jump_escape`) here, and in :mod:`repro.planners.complete` the
+same jump-out until it fails to escape, then a complete joint-space search.
 """
 
 from __future__ import annotations
@@ -38,8 +40,9 @@ import numpy.typing as npt
 from ...kernels.geometry import distance
 from ...robot.model import PUMA560, Robot
 from ...world.base import World
+from ..lattice_walk import Setup, plan_on_lattice
 from ..params import PlannerParams
-from ..problem import Problem, Setup, plan_on_lattice
+from ..problem import Problem
 from ..result import PlanResult
 from .invisible import invisible_obstacle
 from .jump_out import jump_out

@@ -9,8 +9,8 @@ extreme point (a local minimum of the field).  The jump-out then
    executed as one step whose motion is validated (when no such move is found, the arm
    stays); with ``bqga_quantum`` > 0 the displacements are rounded to whole multiples of
    it (the lattice moves of Sec. 5.2's two jump-outs) before they are evaluated or tried;
-2. grows a workspace RRT (:mod:`.rrt`) from the (new) end point, whose chosen node X_ggg
-   directs the next action only (sg = 1 in the flow chart of Fig. 1).
+2. grows a workspace RRT (:mod:`repro.planners.rrt`) from the (new) end point, whose
+   chosen node X_ggg directs the next action only (sg = 1 in the flow chart of Fig. 1).
 """
 
 from __future__ import annotations
@@ -20,14 +20,13 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ...kernels.geometry import arm_constants
 from ...kernels.jump import bqga_points, force_norms
 from ...robot.kinematics import wrist_centre
+from ..lattice_walk import Setup
 from ..neighbours import NeighbourSearch
 from ..params import PlannerParams
-from ..problem import Setup
+from ..rrt import Tree, workspace_tree
 from .bqga import bqga_minimise
-from .rrt import Tree, grow_tree
 
 Array = npt.NDArray[np.float64]
 
@@ -56,25 +55,15 @@ def jump_out(st: Setup, T: Array, Xg: Array, x_now: Array) -> JumpOut:
     return JumpOut(q, workspace_tree(st, x))
 
 
-def workspace_tree(st: Setup, x: Array) -> Tree:
-    """The workspace RRT of Sec. 4.2.4 from end point x towards the goal X_g0."""
-    p = st.params
-    return grow_tree(
-        x, st.goal, st.centers, st.inflated, st.robot.reach, p.rrt_step, p.rrt_iterations, st.rng
-    )
-
-
 def bqga_move(
     search: NeighbourSearch, T: Array, Xg: Array, params: PlannerParams, rng: np.random.Generator
 ) -> Array | None:
     """BQGA's small displacement from T: the best (lambda_1, lambda_2, lambda_3) in the box
     whose end is out of collision, minimising |F| there.  Returns new joints or None."""
-    field_ = search.field
-    consts = arm_constants(search.robot)
+    field_ = search.field.arrays
+    consts = search.checker.geometry.arm.consts
     lo = np.maximum(T - params.bqga_box, search.lower) - T
     hi = np.minimum(T + params.bqga_box, search.upper) - T
-
-    f = field_
     quantum = params.bqga_quantum
 
     def fitness(lam: Array) -> Array:
@@ -92,7 +81,7 @@ def bqga_move(
         free = ~search.checker.in_collision(T + lam[idx], pts[idx])
         if free.any():
             ends = np.ascontiguousarray(pts[idx[free], 3])
-            fit[idx[free]] = force_norms(ends, Xg, f.centers, f.radii, f.rho0, f.k_att, f.eta)
+            fit[idx[free]] = force_norms(ends, Xg, field_)
         return fit
 
     res = bqga_minimise(

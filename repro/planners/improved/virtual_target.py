@@ -71,11 +71,11 @@ def virtual_target(
 ) -> Array:
     """X_gg for the current end point x (m)."""
     limit = max(params.vt_threshold, params.vt_range_max)
-    f = field_
+    step = params.vt_point_step
     arr, n, reached = compiled_point_path(
-        np.asarray(x, dtype=float), np.asarray(goal, dtype=float), f.centers, f.radii, f.rho0,
-        f.k_att, f.eta, params.vt_point_step, limit + params.vt_point_step, params.vt_max_points,
-    )  # fmt: skip
+        np.asarray(x, dtype=float), np.asarray(goal, dtype=float), field_.arrays, step,
+        limit + step, params.vt_max_points,
+    )
     s = rng.uniform(params.vt_range_min, params.vt_range_max)
     length, point = compiled_arc_point(arr, n, s)
     if reached and (length <= params.vt_threshold or s >= length):

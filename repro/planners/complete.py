@@ -46,10 +46,11 @@ a path whenever the lambda-lattice through the joints it starts from holds one t
 tolerance, so at Table 3's lambda without OMPL the plan fails only when the last query's
 lattice holds no such path.  Every executed move is proved free.
 
-``extra`` records ``fallbacks`` (the step of each fallback's first move), ``fallback_moves``
-(the s of every move joints[s-1] -> joints[s] the fallback made), ``fallback_failed`` (the
-steps at which a query found no path), ``fallback_planner`` and, when a fallback moved,
-``dense_dx_sum`` (the wrist's path length sampled every lambda / 10, as for OMPL's paths).
+The result's ``fallback`` (:class:`~repro.planners.result.Fallbacks`) records the planner
+queried, the step of each fallback's first move, the s of every move joints[s-1] ->
+joints[s] the fallback made and the steps at which a query found no path; when a fallback
+moved, ``dense_dx_sum`` is the wrist's path length sampled every lambda / 10, as for OMPL's
+paths.
 """
 
 from __future__ import annotations
@@ -59,28 +60,29 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
-from ...errors import ReproError
-from ...kernels.astar import FOUND
-from ...kernels.geometry import distance
-from ...robot.ik import goal_configurations
-from ...robot.kinematics import wrist_centre
-from ...robot.model import PUMA560, Robot
-from ...world.base import World
-from ..extras import ompl_installed
-from ..lattice_astar import NAME as LATTICE_ASTAR
-from ..lattice_astar import STATUS, make_lattice, search_lattice
-from ..motion import Checker, motion_steps
-from ..ompl import connect, dense_dx_sum
-from ..params import PlannerParams
-from ..problem import Problem, Setup, plan_on_lattice
-from ..result import PlanResult
-from . import jump_escape, walk
-from .invisible import invisible_obstacle
+from ..errors import ReproError
+from ..kernels.astar import FOUND
+from ..kernels.geometry import distance
+from ..robot.ik import goal_configurations
+from ..robot.kinematics import wrist_centre
+from ..robot.model import PUMA560, Robot
+from ..world.base import World
+from .extras import ompl_installed
+from .improved import jump_escape, walk
+from .improved.invisible import invisible_obstacle
+from .lattice_astar import NAME as LATTICE_ASTAR
+from .lattice_astar import STATUS, make_lattice, search_lattice
+from .lattice_walk import Setup, plan_on_lattice
+from .motion import Checker, motion_steps
+from .ompl import connect
+from .params import PlannerParams
+from .problem import Problem
+from .result import Fallbacks, PlanResult, dense_dx_sum
 
 Array = npt.NDArray[np.float64]
 
 RRTCONNECT = "rrtconnect"
-"""The fallback planners' names, as ``extra["fallback_planner"]`` records them."""
+"""The fallback planners' names, as ``Fallbacks.planner`` records them."""
 SEED_SPAN = 2**31 - 2
 """Fallback queries' seeds are drawn from [0, SEED_SPAN) (OMPL's seeds are 32-bit)."""
 
@@ -100,14 +102,11 @@ def plan_improved_complete(
     result = plan_on_lattice(
         "improved-complete", watch.walk, world, problem, params, seed, robot, invisible
     )
-    result.extra.update(
-        fallbacks=list(watch.started),
-        fallback_moves=list(watch.moves),
-        fallback_failed=list(watch.failed),
-        fallback_planner=watch.planner,
+    result.fallback = Fallbacks(
+        watch.planner, tuple(watch.started), tuple(watch.moves), tuple(watch.failed)
     )
     if watch.moves:
-        result.extra["dense_dx_sum"] = dense_dx_sum(result.joints[:, :3], params.step / 10, robot)
+        result.dense_dx_sum = dense_dx_sum(result.joints[:, :3], params.step / 10, robot)
     return result
 
 
@@ -207,20 +206,17 @@ class TrapWatch:
 
 def lattice_path(checker: Checker, T: Array, st: Setup) -> Array | None:
     """The lattice A*'s path (n, 3) from T (the lambda-lattice through T, cost
-    ``astar_cost``) to the goal tolerance, or None; its checks are added to ``checker``'s
-    counts (its motions are checked again, by ``checker``, when they are shortcut)."""
+    ``astar_cost``) to the goal tolerance, or None; its verdicts are ``checker``'s and
+    counted there (its motions are checked again, by ``checker``, when they are shortcut)."""
     p = st.params
     try:
         lat = make_lattice(T, p.step, st.robot)
         found = search_lattice(
-            checker.world, lat, st.goal, p.goal_tolerance, p.astar_cost,
-            max_expansions=p.astar_max_expansions, robot=st.robot,
-        )  # fmt: skip
+            checker, lat, st.goal, p.goal_tolerance, p.astar_cost,
+            max_expansions=p.astar_max_expansions,
+        )
     except ValueError as exc:
         raise ReproError(f"improved-complete's lattice A* fallback: {exc}") from None
-    checker.checks += found.counts["checks"]
-    checker.motion_checks += found.counts["motion_checks"]
-    checker.unproven += found.counts["motion_unproven"]
     return found.joints if found.status == STATUS[FOUND] else None
 
 

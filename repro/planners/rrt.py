@@ -1,5 +1,8 @@
 """Workspace RRT of Sec. 4.2.4 (refs. 5, 15, 16): grow a tree of end-point positions.
 
+Both of the paper's planners grow it: the improved one in its jump-out (X_ggg, Sec. 4.2.4)
+and the commonly used method of Sec. 5.3 for its virtual target (:func:`workspace_tree`).
+
 (1) start at the current end point q_start with separation distance Delta l; (2) sample
 q_rand in the arm's workspace (uniform in the ball of its reach); (3) extend the nearest
 node by at most Delta l towards it; (4) keep q_new only if the segment q_near -> q_new
@@ -15,8 +18,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ...kernels.jump import grow_tree as compiled_grow_tree
-from ...world.collision import segment_hits_ball
+from ..kernels.jump import grow_tree as compiled_grow_tree
+from ..world.collision import segment_hits_ball
+from .lattice_walk import Setup
 
 Array = npt.NDArray[np.float64]
 
@@ -101,3 +105,12 @@ def grow_tree_reference(
         parents[k] = near
         k += 1
     return nodes[:k], parents[:k]
+
+
+def workspace_tree(st: Setup, x: Array) -> Tree:
+    """The workspace RRT of Sec. 4.2.4 from end point x towards the goal X_g0, with the
+    walk's parameters, balls and rng."""
+    p = st.params
+    return grow_tree(
+        x, st.goal, st.centers, st.inflated, st.robot.reach, p.rrt_step, p.rrt_iterations, st.rng
+    )

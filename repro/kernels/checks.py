@@ -1,0 +1,96 @@
+"""The checker's verdicts, compiled, each counted where it is computed.
+
+Every kernel here adds what it computes to a ``counts`` array (int64, 3), the counters of
+one :class:`repro.planners.motion.Checker`: slot :data:`CHECKS` counts configurations whose
+Table 2 verdict or link-ball clearances were computed, :data:`MOTIONS` the motion
+validations, :data:`UNPROVEN` those that ended UNPROVEN.  The checker's Python methods and
+the compiled searches (the neighbour step, the lattice A*) call these same kernels with
+the checker's own array, so a check means the same thing for every planner and is counted
+in one place.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from .geometry import Arm, Balls, arm_hits, pair_clearances
+from .motion import FREE, UNPROVEN, certify
+
+CHECKS, MOTIONS, UNPROVEN_MOTIONS = 0, 1, 2
+"""The slots of a checker's ``counts`` array."""
+
+
+class Geometry(NamedTuple):
+    """What the compiled checker needs: the :class:`~.geometry.Arm`, the
+    :class:`~.geometry.Balls` and the motion test's limits (``min_res`` rad, ``max_eval``
+    clearances; :data:`repro.planners.motion.MIN_RESOLUTION`, ``MAX_EVALUATIONS``)."""
+
+    arm: Arm
+    balls: Balls
+    min_res: float
+    max_eval: int
+
+
+def new_counts() -> np.ndarray:
+    """A checker's zeroed counters."""
+    return np.zeros(3, dtype=np.int64)
+
+
+@njit(cache=True)
+def config_free(pts, balls, counts):
+    """The Table 2 verdict on one configuration's arm points (4, 3): is it free?  One
+    check."""
+    counts[CHECKS] += 1
+    return not arm_hits(pts, balls.centers, balls.inflated)
+
+
+@njit(cache=True)
+def configs_free(pts, balls, counts):
+    """The Table 2 verdicts on many configurations' arm points (n, 4, 3): (n,) free.  n
+    checks."""
+    out = np.empty(pts.shape[0], dtype=np.bool_)
+    for i in range(pts.shape[0]):
+        out[i] = not arm_hits(pts[i], balls.centers, balls.inflated)
+    counts[CHECKS] += pts.shape[0]
+    return out
+
+
+@njit(cache=True)
+def clearances(pts, balls, out, counts):
+    """The link-ball clearances (3, m) of one configuration's arm points (4, 3) into
+    ``out``, m.  One check."""
+    pair_clearances(pts, balls.centers, balls.radii, balls.link_radius, out)
+    counts[CHECKS] += 1
+
+
+@njit(cache=True)
+def ends_decide(qa, qb, ca, cb, bounds):
+    """The first level of :func:`~.motion.certify` without its allocations: are the end
+    clearances ``ca``, ``cb`` (3, m), all positive, larger in sum than every link's sweep
+    bound?  Then ``certify`` returns FREE having computed no clearance."""
+    for k in range(3):
+        need = 0.0
+        for i in range(3):
+            need += abs(qb[i] - qa[i]) * bounds[k, i]
+        for j in range(ca.shape[1]):
+            if ca[k, j] <= 0.0 or cb[k, j] <= 0.0 or not ca[k, j] + cb[k, j] > need:
+                return False
+    return True
+
+
+@njit(cache=True)
+def motion(qa, qb, ca, cb, geo, counts):
+    """The exact motion test of qa -> qb (3,) given its ends' clearances ``ca``, ``cb``
+    (3, m) (computed and counted by the caller): the verdict code of
+    :mod:`~.motion`.  One motion validation, one check per clearance computed in between."""
+    counts[MOTIONS] += 1
+    if ends_decide(qa, qb, ca, cb, geo.arm.bounds):
+        return FREE
+    code, used = certify(qa, qb, ca, cb, geo.arm, geo.balls, geo.min_res, geo.max_eval)
+    counts[CHECKS] += used
+    if code == UNPROVEN:
+        counts[UNPROVEN_MOTIONS] += 1
+    return code
