@@ -138,3 +138,19 @@ def test_every_import_goes_to_its_own_layer_or_one_above():
                 if rank[_layer_name(full)] > mine:
                     wrong.append(f"{mod} imports {full}")
     assert wrong == []
+
+
+def test_planners_never_name_a_world_class():
+    """The checker is the seam: planners ask it (and it asks the world's capabilities),
+    never which world they were given."""
+    named = [
+        str(path.relative_to(PACKAGE))
+        for path in sorted((PACKAGE / "planners").rglob("*.py"))
+        if "AnalyticWorld" in path.read_text() or "BulletWorld" in path.read_text()
+    ]
+    assert named == []
+
+
+def test_the_baseline_borrows_nothing_from_the_improved_planner():
+    targets = [t for t, _, _ in _imports(PACKAGE / "planners" / "baseline.py")]
+    assert targets and not [t for t in targets if t.startswith("repro.planners.improved")]

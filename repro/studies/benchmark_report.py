@@ -64,11 +64,12 @@ def _header(records: list[Record], command: str, wall_s: float, n: int, new: int
         "(plain floats, a few µs; `make bench` prints its cost) and the same exact adaptive "
         "motion validation (Schwarzer, Saha & Latombe), which OMPL calls through a Python "
         "`MotionValidator`. `checks` counts configurations whose verdict or clearance was "
-        "computed, `motions` the motion validations: machine-independent costs. One "
-        "exception, the yardstick `lattice-astar`, runs the same Table 2 test and the same "
-        "exact motion test inside its compiled search loop, counting each configuration once "
-        "and each tried move once, without the checker's per-call cost: its time and counts "
-        "are not comparable with the others', only its path is.",
+        "computed, `motions` the motion validations: machine-independent costs, counted for "
+        "every planner by the same compiled kernels into its checker's one counts array "
+        "(`repro.kernels.checks`). The yardstick `lattice-astar` runs those kernels inside "
+        "its compiled search loop (configuration verdicts analytic there, as every motion "
+        "is), so its counts mean what the others' mean (tested on the same queries), but its "
+        "time, free of the checker's per-call cost, is not comparable with theirs.",
         "",
         f"OMPL planners ({', '.join(ompl)}): goal configurations from closed-form inverse "
         "kinematics (every collision-free solution within the limits; its time, "
