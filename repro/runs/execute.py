@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import os
 import sys
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from typing import Any
 
@@ -27,6 +27,7 @@ from ..world import BACKENDS, open_world
 from .record import Record
 from .store import Store
 from .task import Task, code_hash, resolve_params
+from .warm import warm
 from .workers import POLL, DeferredStop, process_pool, stop
 
 
@@ -37,11 +38,13 @@ def run_plan(
     backend: str = "bullet",
     overrides: dict[str, Any] | None = None,
 ) -> PlanResult:
-    """Plan ``scenario`` with the registry's ``planner_name`` on a fresh world."""
+    """Plan ``scenario`` with the registry's ``planner_name`` on a fresh world (the
+    kernels compiled first, :func:`repro.runs.warm.warm`, so its time holds no compile)."""
     spec = planner(planner_name)
     if backend not in BACKENDS:
         raise ReproError(f"unknown backend {backend!r}; use {' or '.join(BACKENDS)}")
     params = resolve_params(scenario, overrides)
+    warm()
     with open_world(backend, scenario.balls, params.link_radius) as world:
         return spec.solve(world, scenario.problem, params, seed)
 
@@ -82,14 +85,21 @@ def execute(
     scheduler: str | None = None,
     progress: bool = True,
     desc: str = "planning",
+    notify: Callable[[], None] | None = None,
 ) -> list[Record]:
-    """Every task's record in task order, planning only those ``store`` lacks."""
+    """Every task's record in task order, planning only those ``store`` lacks.
+
+    With tasks to plan here or in a local pool, the kernels are compiled first, in this
+    process (:func:`repro.runs.warm.warm`, ``notify`` called if that compiles), so that no
+    record's time holds a compile and forked workers start with them compiled."""
     tasks = list(tasks)
     unique = list(dict.fromkeys(tasks))  # targets may share runs
     require(t.planner for t in unique)  # a missing extra is refused before any work
     with store.hold():
         done = store.load(unique)
         todo = [t for t in unique if t.task_id not in done]
+        if todo and not scheduler:
+            warm(notify)
         bar = None
 
         def keep(record: Record) -> None:

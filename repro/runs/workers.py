@@ -19,6 +19,8 @@ import threading
 import time
 from concurrent.futures import Executor, ProcessPoolExecutor
 
+from .warm import warm
+
 PR_SET_PDEATHSIG = 1
 """Linux's prctl option: the signal a process gets when its parent dies."""
 WATCH_INTERVAL = 0.5
@@ -71,8 +73,10 @@ def process_pool(workers: int) -> ProcessPoolExecutor:
 
 
 def init_worker(parent: int = 0) -> None:
-    """Set up a worker process: SIGINT ignored, SIGTERM fatal, tied to its parent's life.
-    ``parent`` is the pid the worker's parent must have (0: whatever it is now)."""
+    """Set up a worker process: SIGINT ignored, SIGTERM fatal, tied to its parent's life,
+    its kernels compiled (:func:`repro.runs.warm.warm`: a forked worker of a warm parent
+    inherits them, another loads them from the cache).  ``parent`` is the pid the worker's
+    parent must have (0: whatever it is now)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     signal.signal(signal.SIGTERM, signal.SIG_DFL)  # not the run's handler, inherited by fork
     die_with_parent()
@@ -80,6 +84,7 @@ def init_worker(parent: int = 0) -> None:
     if parent and watched != parent:  # the parent died before the signal was asked for
         os._exit(1)
     threading.Thread(target=_watch, args=(watched,), name="parent-watch", daemon=True).start()
+    warm()
 
 
 def die_with_parent() -> bool:

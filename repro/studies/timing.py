@@ -14,6 +14,8 @@ Measures and prints; asserts nothing.
   over that of a bare OMPL RRT-Connect with the same scalar state checker, OMPL's own
   discrete motion validator at lambda / 10 and the same closed-form goal states;
 * where a ``paper-5.1`` plan spends its time (cProfile, cumulative).
+
+The kernels are compiled (:func:`repro.runs.warm.warm`) before anything is timed.
 """
 
 from __future__ import annotations
@@ -43,6 +45,7 @@ from ..robot.ik import goal_configurations
 from ..robot.model import PUMA560
 from ..runs.execute import execute, run_plan
 from ..runs.store import ResultLines
+from ..runs.warm import COMPILE_SECONDS, warm
 from ..scenarios.load import load_scenario
 from ..world import open_world
 from .benchmark import OPTIMUM, suite_tasks
@@ -222,6 +225,14 @@ def print_rrtconnect(measured: dict[str, float]) -> None:
     )
 
 
+def _say_compiling() -> None:
+    print(
+        f"repro bench: compiling the planning kernels first, about {COMPILE_SECONDS} s",
+        file=sys.stderr,
+        flush=True,
+    )
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(
         prog="python -m repro.studies.timing",
@@ -231,6 +242,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeat", type=int, default=15, help="runs per plan measurement")
     ap.add_argument("--no-profile", action="store_true", help="skip the cProfile breakdown")
     args = ap.parse_args(argv)
+    warm(notify=_say_compiling)  # no measurement below times a compile
     print(
         f"# repro bench: {platform.machine()}, {platform.python_version()}, "
         f"numpy {np.__version__}, {time.strftime('%Y-%m-%d')}"
