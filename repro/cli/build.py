@@ -10,6 +10,7 @@ from ..paper.config import PaperConfig
 from ..paper.targets import FIGURES, TABLE_TARGETS, TARGETS, build
 from .args import add_backend, add_pool
 from .outdir import add_out_dir, enter_out_dir
+from .warmup import say_compiling
 
 GROUPS = {
     "figures": FIGURES,
@@ -67,6 +68,7 @@ def run(args: argparse.Namespace) -> int:
         backend=args.backend,
         workers=args.workers,
         progress=not args.no_progress,
+        notify=say_compiling,
     )
     for path in build(config, list(args.names or GROUPS[args.command])):
         print(f"wrote {path}", file=sys.stderr)

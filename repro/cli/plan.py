@@ -13,6 +13,7 @@ from ..runs.record import Record, ScenarioData
 from ..scenarios.load import load_scenario
 from ..viz.animate import animate
 from .args import add_backend, add_planner, output_path, positive_int, seed
+from .warmup import warm_kernels
 
 _WIDTH = max(len(name) for name in PLANNERS) + 2
 _PLANNER_LINES = "\n".join(
@@ -67,6 +68,7 @@ def run_plan_command(args: argparse.Namespace) -> int:
     output_path(args.out)
     scenario = load_scenario(args.scenario)
     overrides = parse_set_option(args.set or [])
+    warm_kernels()
     result = run_plan(scenario, args.planner, args.seed, args.backend, overrides)
     for w in result.warnings:
         print(f"repro: warning: {w}", file=sys.stderr)
@@ -87,6 +89,7 @@ def run_animate(args: argparse.Namespace) -> int:
     output_path(args.out)
     scenario = load_scenario(args.scenario)
     overrides = parse_set_option(args.set or [])
+    warm_kernels()
     result = run_plan(scenario, args.planner, args.seed, args.backend, overrides)
     data = {**result.to_json(), "scenario_data": ScenarioData.of(scenario).to_json()}
     path = animate(Record.from_json(data), args.out, fps=args.fps, max_frames=args.frames)

@@ -19,6 +19,7 @@ from ..studies.sensitivity import (
     write_sweep_markdown,
 )
 from .args import add_backend, add_planner, add_pool, command_line, output_path
+from .warmup import say_compiling
 
 
 def register(sub) -> None:
@@ -64,7 +65,10 @@ def run(args: argparse.Namespace) -> int:
     check_size(settings(grid), len(scenarios), len(seeds))
     tasks = grid_tasks(scenarios, grid, seeds, args.planner, args.backend)
     store = ResultLines(args.out)  # held by execute: a second sweep on it is refused
-    records = execute(tasks, store, args.workers, args.scheduler, not args.no_progress, "sweep")
+    progress = not args.no_progress
+    records = execute(
+        tasks, store, args.workers, args.scheduler, progress, "sweep", notify=say_compiling
+    )
     print(f"wrote {args.out} ({len(records)} tasks)", file=sys.stderr)
     if args.figure:
         title = f"{args.planner}: success rate over {len(scenarios)} scenarios"

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
@@ -263,16 +264,23 @@ def shown_fits(ranked: list[Fit]) -> list[Fit]:
 
 
 def calibrate(
-    fit_records: list[Record], table_files: list[str], store, workers: int | None, progress: bool
+    fit_records: list[Record],
+    table_files: list[str],
+    store,
+    workers: int | None,
+    progress: bool,
+    notify: Callable[[], None] | None = None,
 ) -> Calibration:
     """Rank every reading by its fit (``fit_records``: the records of :func:`fit_tasks`
     for :func:`readings`, in order), then plan the held-out tables for the shown ones
-    (cached in ``store``)."""
+    (cached in ``store``; ``notify`` as for :func:`repro.runs.execute.execute`)."""
     ranked = fits(readings(), fit_records)
     shown = shown_fits(ranked)
     tasks = [lattice_tasks(f.reading, table_files) for f in shown]
     flat = [t for ts in tasks for t in ts]
-    held = execute(flat, store, workers, progress=progress, desc="calibrate: held out")
+    held = execute(
+        flat, store, workers, progress=progress, desc="calibrate: held out", notify=notify
+    )
     lattice, i = {}, 0
     for f, ts in zip(shown, tasks, strict=True):
         lattice[f.reading] = lattice_share(held[i : i + len(ts)])

@@ -7,6 +7,7 @@ Seeds, the table scenarios and the parameter sweep are fixed here, once: the tar
 from __future__ import annotations
 
 import tempfile
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -56,6 +57,8 @@ class PaperConfig:
     backend: str = "bullet"
     workers: int | None = None
     progress: bool = True
+    notify: Callable[[], None] | None = None
+    """Called when the run compiles the planning kernels (:func:`repro.runs.warm.warm`)."""
 
     def task(self, scenario: str, planner: str = "improved", seed: int = 0, **over) -> Task:
         """A run of the reproduction on this config's backend."""

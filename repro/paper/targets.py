@@ -168,7 +168,7 @@ def calibration_runs(c: PaperConfig) -> list[Task]:
 def run_calibration(c: PaperConfig, fit_records: list[Record]) -> Calibration:
     """Rank the readings and plan their held-out runs on the tables' scenarios (cached)."""
     files = [s for t in TABLES for s in c.table_scenarios(t)]
-    return calibrate(fit_records, files, ResultDir(c.results), c.workers, c.progress)
+    return calibrate(fit_records, files, ResultDir(c.results), c.workers, c.progress, c.notify)
 
 
 def draw_calibration(c: PaperConfig, records: list[Record]) -> list[Path]:
@@ -264,7 +264,8 @@ def build(config: PaperConfig, names: list[str]) -> Iterator[Path]:
     yield from config.ensure_scenarios()  # an empty folder gets the committed sets
     needs = [TARGETS[name].needs(config) for name in names]
     every = [t for tasks in needs for t in tasks]
-    records = execute(every, ResultDir(config.results), config.workers, progress=config.progress)
+    store = ResultDir(config.results)
+    records = execute(every, store, config.workers, progress=config.progress, notify=config.notify)
     by_id = {r.task_id: r for r in records}
     for name, tasks in zip(names, needs, strict=True):
         yield from TARGETS[name].draw(config, [by_id[t.task_id] for t in tasks])

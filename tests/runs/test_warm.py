@@ -1,13 +1,17 @@
 """The warm-up compiles every kernel production uses, with the argument types production
 passes: after it, real plans (jump-outs, fallbacks, both backends) compile and load
-nothing."""
+nothing; and no record's time holds a compile."""
 
 import json
 import os
+import statistics
 import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
+from repro.cli.warmup import NOTICE
 from repro.planners.extras import ompl_installed
 from repro.runs.warm import dispatchers, warm
 
@@ -87,3 +91,45 @@ def test_every_kernel_module_is_searched():
     kernels = ROOT / "repro" / "kernels"
     files = {f"repro.kernels.{p.stem}" for p in kernels.glob("*.py") if p.stem != "__init__"}
     assert modules == files
+
+
+SWEEP = ["sweep", "paper-5.1", "paper-5.2", "--param", "b=1", "--seeds", "0-4"]
+PLAN_COUNTING = """
+import sys
+from repro.cli import main
+from repro.runs.warm import cache_misses
+code = main(sys.argv[1:])
+print(cache_misses())
+sys.exit(code)
+"""
+"""Run ``repro ARGS`` in this process, then print how many kernels it compiled."""
+
+
+@pytest.mark.slow
+def test_on_a_cold_cache_the_compile_is_in_no_record_and_in_no_later_process(tmp_path):
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    out = tmp_path / "sweep.jsonl"
+    args = ["--backend", "analytic", "--workers", "1", "--out", str(out), "--no-progress"]
+    cold = subprocess.run(
+        [sys.executable, "-m", "repro.cli", *SWEEP, *args],
+        capture_output=True, text=True, timeout=900, env=env,
+    )  # fmt: skip
+    assert cold.returncode == 0, cold.stderr
+    assert cold.stderr.count(NOTICE) == 1  # it compiled, and said so once
+    times = [json.loads(line)["timing"]["plan_s"] for line in out.read_text().splitlines()]
+    assert len(times) == 10
+    assert max(times) <= 5 * statistics.median(times), times
+
+    again = subprocess.run(  # as `repro plan` after `make install`
+        [sys.executable, "-c", PLAN_COUNTING, "plan", "paper-5.1", "--backend", "analytic"],
+        capture_output=True, text=True, timeout=300, env=env,
+    )  # fmt: skip
+    assert again.returncode == 0, again.stderr
+    assert again.stdout.split() == ["0"]  # no kernel missed the cache
+    assert NOTICE not in again.stderr
+    warmed = subprocess.run(
+        [sys.executable, "-m", "repro.runs.warm"],
+        capture_output=True, text=True, timeout=300, env=env,
+    )  # fmt: skip
+    assert warmed.returncode == 0, warmed.stderr
+    assert "loaded from the cache" in warmed.stderr
