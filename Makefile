@@ -19,9 +19,10 @@ $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
 	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(BIN)/python -m repro.runs.warm
 	@touch $(STAMP)
 
-install: $(STAMP) ## create .venv and install the package with its dev extra (re-runs only when pyproject.toml changes)
+install: $(STAMP) ## create .venv, install the package with its dev extra and compile its kernels (re-runs only when pyproject.toml changes)
 
 lint: $(STAMP) ## ruff over the package and the tests
 	$(BIN)/ruff check repro tests
