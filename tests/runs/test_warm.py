@@ -1,0 +1,136 @@
+"""The warm-up compiles every kernel production uses, with the argument types production
+passes: after it, real plans (jump-outs, fallbacks, both backends) compile and load
+nothing; and no record's time holds a compile."""
+
+import json
+import os
+import statistics
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from repro.cli.warmup import NOTICE
+from repro.planners.extras import ompl_installed
+from repro.runs.warm import dispatchers, warm
+
+ROOT = Path(__file__).resolve().parents[2]
+TRAP = str(ROOT / "scenarios/head-on/table7/s2.toml")
+"""A generated scenario on which the improved planner jumps out and improved-complete
+falls back (checked below, so the test cannot silently lose them)."""
+
+PRODUCTION = """
+import json, sys
+import repro.planners.complete as complete
+from repro.runs.execute import run_plan
+from repro.runs.warm import dispatchers, warm
+from repro.scenarios.load import load_scenario
+
+warm()
+kernels = dispatchers()
+before = {name: set(map(str, d.signatures)) for name, d in kernels.items()}
+with_ompl = complete.ompl_installed
+plans = []
+for spec, planner, backend, overrides, no_ompl in json.loads(sys.argv[1]):
+    complete.ompl_installed = (lambda: False) if no_ompl else with_ompl
+    r = run_plan(load_scenario(spec), planner, 0, backend, overrides)
+    fallbacks = len(r.fallback.started) if r.fallback else 0
+    plans.append([planner, backend, len(r.extreme_points), fallbacks])
+gained = {n: sorted(set(map(str, d.signatures)) - before[n]) for n, d in kernels.items()}
+print(json.dumps({"gained": {n: s for n, s in gained.items() if s}, "plans": plans}))
+"""
+"""Warm up, then plan the tasks of argv[1] as production does; print what each kernel
+gained (compiled or loaded) during the plans, and what the plans did."""
+
+
+def production_tasks() -> list:
+    """(scenario, planner, backend, overrides, without OMPL) of the plans checked."""
+    tasks = []
+    for backend in ("analytic", "bullet"):
+        for planner in ("improved", "baseline", "improved-complete"):
+            for spec in ("paper-5.2", TRAP):
+                tasks.append((spec, planner, backend, {}, False))
+        tasks.append((TRAP, "improved-complete", backend, {}, True))  # the lattice A* fallback
+        tasks.append(("paper-5.2", "lattice-astar", backend, {}, False))
+        tasks.append(("paper-5.1", "improved", backend, {"selection": "eq17"}, False))
+        tasks.append(("paper-5.1", "baseline", backend, {"selection": "potential"}, False))
+        tasks.append((TRAP, "improved", backend, {"bqga_quantum": 0.0314159}, False))
+        tasks.append(("paper-5.1", "improved", backend, {"goal_snap": True}, False))
+        if ompl_installed():
+            tasks.append((TRAP, "rrtconnect", backend, {}, False))
+    for cost in ("steps", "dx"):
+        tasks.append(("paper-5.1", "lattice-astar", "analytic", {"astar_cost": cost}, False))
+    return tasks
+
+
+def test_after_the_warm_up_production_compiles_nothing():
+    tasks = production_tasks()
+    out = subprocess.run(
+        [sys.executable, "-c", PRODUCTION, json.dumps(tasks)],
+        capture_output=True, text=True, timeout=900, env=os.environ,
+    )  # fmt: skip
+    assert out.returncode == 0, out.stderr
+    report = json.loads(out.stdout.splitlines()[-1])
+    assert report["gained"] == {}, "compiled after the warm-up: " + ", ".join(report["gained"])
+    plans = report["plans"]
+    for backend in ("analytic", "bullet"):  # the trap was met: jump-outs and fallbacks ran
+        assert any(p[0] == "improved" and p[1] == backend and p[2] for p in plans)
+        assert any(p[0] == "baseline" and p[1] == backend and p[2] for p in plans)
+        assert sum(p[0] == "improved-complete" and p[1] == backend and p[3] > 0 for p in plans) >= 2
+
+
+def test_the_warm_up_runs_once_per_process():
+    warm()
+    before = {name: len(d.signatures) for name, d in dispatchers().items()}
+    assert warm() == 0.0
+    assert {name: len(d.signatures) for name, d in dispatchers().items()} == before
+
+
+def test_every_kernel_module_is_searched():
+    modules = {name.rsplit(".", 1)[0] for name in dispatchers()}
+    kernels = ROOT / "repro" / "kernels"
+    files = {f"repro.kernels.{p.stem}" for p in kernels.glob("*.py") if p.stem != "__init__"}
+    assert modules == files
+
+
+SWEEP = ["sweep", "paper-5.1", "paper-5.2", "--param", "b=1", "--seeds", "0-4"]
+PLAN_COUNTING = """
+import sys
+from repro.cli import main
+from repro.runs.warm import cache_misses
+code = main(sys.argv[1:])
+print(cache_misses())
+sys.exit(code)
+"""
+"""Run ``repro ARGS`` in this process, then print how many kernels it compiled."""
+
+
+@pytest.mark.slow
+def test_on_a_cold_cache_the_compile_is_in_no_record_and_in_no_later_process(tmp_path):
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    out = tmp_path / "sweep.jsonl"
+    args = ["--backend", "analytic", "--workers", "1", "--out", str(out), "--no-progress"]
+    cold = subprocess.run(
+        [sys.executable, "-m", "repro.cli", *SWEEP, *args],
+        capture_output=True, text=True, timeout=900, env=env,
+    )  # fmt: skip
+    assert cold.returncode == 0, cold.stderr
+    assert cold.stderr.count(NOTICE) == 1  # it compiled, and said so once
+    times = [json.loads(line)["timing"]["plan_s"] for line in out.read_text().splitlines()]
+    assert len(times) == 10
+    assert max(times) <= 5 * statistics.median(times), times
+
+    again = subprocess.run(  # as `repro plan` after `make install`
+        [sys.executable, "-c", PLAN_COUNTING, "plan", "paper-5.1", "--backend", "analytic"],
+        capture_output=True, text=True, timeout=300, env=env,
+    )  # fmt: skip
+    assert again.returncode == 0, again.stderr
+    assert again.stdout.split() == ["0"]  # no kernel missed the cache
+    assert NOTICE not in again.stderr
+    warmed = subprocess.run(
+        [sys.executable, "-m", "repro.runs.warm"],
+        capture_output=True, text=True, timeout=300, env=env,
+    )  # fmt: skip
+    assert warmed.returncode == 0, warmed.stderr
+    assert "loaded from the cache" in warmed.stderr
