@@ -86,11 +86,13 @@ def test_the_warm_up_runs_once_per_process():
     assert {name: len(d.signatures) for name, d in dispatchers().items()} == before
 
 
-def test_every_kernel_module_is_searched():
-    modules = {name.rsplit(".", 1)[0] for name in dispatchers()}
+def test_every_compiled_kernel_is_searched():
+    found = dispatchers()
     kernels = ROOT / "repro" / "kernels"
-    files = {f"repro.kernels.{p.stem}" for p in kernels.glob("*.py") if p.stem != "__init__"}
-    assert modules == files
+    for path in kernels.glob("*.py"):
+        compiled = path.read_text().count("@njit")
+        module = f"repro.kernels.{path.stem}"
+        assert sum(name.rsplit(".", 1)[0] == module for name in found) == compiled, module
 
 
 SWEEP = ["sweep", "paper-5.1", "paper-5.2", "--param", "b=1", "--seeds", "0-4"]
