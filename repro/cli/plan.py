@@ -64,6 +64,11 @@ def register(sub) -> None:
     p.set_defaults(func=run_animate)
 
 
+def clearance_text(c: float | None) -> str:
+    """The summary's "min clearance" part (no balls: none to keep)."""
+    return "no balls" if c is None else f"min clearance {c * 1e3:.1f} mm"
+
+
 def run_plan_command(args: argparse.Namespace) -> int:
     output_path(args.out)
     scenario = load_scenario(args.scenario)
@@ -79,7 +84,8 @@ def run_plan_command(args: argparse.Namespace) -> int:
         f"{scenario.name} {result.planner} seed {result.seed} ({result.backend}): {status}; "
         f"s_sum {result.s_sum}, dtheta_sum {result.dtheta_sum:.4f} rad, "
         f"dx_sum {result.dx_sum:.4f} m, extreme points {result.extreme_points or 'none'}, "
-        f"final distance {result.final_distance:.4f} m, {result.timing['plan_s'] * 1e3:.1f} ms",
+        f"final distance {result.final_distance:.4f} m, {clearance_text(result.min_clearance)}, "
+        f"{result.timing['plan_s'] * 1e3:.1f} ms",
         file=sys.stderr,
     )
     return 0 if result.success else 1

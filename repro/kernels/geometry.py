@@ -221,3 +221,36 @@ def distance(a, b):
 def arm_constants(robot) -> np.ndarray:
     """(a2, a3, d2, d4) of Table 1's structure, m."""
     return np.array([robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d])
+
+
+@njit(cache=True)
+def path_clearance(path, max_step, consts, balls):
+    """The smallest link-ball clearance, m, along the straight joint motions between the
+    configurations of ``path`` (n, 3), sampled at most ``max_step`` rad apart in every joint
+    (the samples of ``repro.planners.motion.motion_steps``, the start included); inf
+    without balls.  Not a planning check: a measure of the executed path."""
+    m = balls.centers.shape[0]
+    best = np.inf
+    if m == 0:
+        return best
+    pts, c, q = np.empty((4, 3)), np.empty((3, m)), np.empty(3)
+    for s in range(path.shape[0]):
+        a = path[s]
+        if s == 0:
+            n, b = 1, a
+        else:
+            a, b = path[s - 1], path[s]
+            span = 0.0
+            for i in range(3):
+                span = max(span, abs(b[i] - a[i]))
+            n = max(1, math.ceil(span / max_step - 1e-9))
+        for k in range(1, n + 1):
+            t = k / n
+            for i in range(3):
+                q[i] = a[i] + t * (b[i] - a[i])
+            arm_points_one(q, consts, pts)
+            pair_clearances(pts, balls.centers, balls.radii, balls.link_radius, c)
+            for kk in range(3):
+                for j in range(m):
+                    best = min(best, c[kk, j])
+    return best

@@ -301,6 +301,7 @@ def plan_lattice_astar(
     result = finish(
         trace, ok, reason, NAME, seed, world.name, problem.name, goal, [], params, warnings
     )
+    result.timing["plan_s"] = time.perf_counter() - t0
     result.counted(checker, ANALYTIC)
     result.extra.update(
         cost=cost,
@@ -311,5 +312,4 @@ def plan_lattice_astar(
         lattice_nodes=lat.size,
         goal_nodes=found.goal_nodes,
     )
-    result.timing["plan_s"] = time.perf_counter() - t0
     return result

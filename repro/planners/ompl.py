@@ -148,6 +148,7 @@ def plan_ompl(
     else:
         path, ok, reason, clock = _solve(ob, og, checker, q0, goals, params, planner)
     solve_s = time.perf_counter() - t_solve
+    plan_s = time.perf_counter() - t0  # what follows measures the path, it does not plan
     result = PlanResult(
         success=ok,
         reason=reason,
@@ -166,7 +167,7 @@ def plan_ompl(
     result.extra["path_states"] = len(path)
     result.extra["goal_configurations"] = len(goals)
     result.extra["time_guard_hit"] = clock  # results are reproducible only when False
-    result.timing.update(plan_s=time.perf_counter() - t0, ik_s=ik_s, solve_s=solve_s)
+    result.timing.update(plan_s=plan_s, ik_s=ik_s, solve_s=solve_s)
     return result
 
 

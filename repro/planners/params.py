@@ -102,6 +102,10 @@ class PlannerParams:
     s_sum, Delta-theta_sum and Delta-X_sum (Eqs. 18-21) leave out the jump-out moves and the
     recorded repeats (the executed path keeps them)."""
     # Sec. 4.2.1, dynamic virtual target
+    virtual_target: bool = True
+    """Sec. 4.2.1's dynamic virtual target X_gg; when false (an ablation, not in the
+    paper) every step of the improved planner heads for X_g0 itself, except the one step
+    after a jump-out, which heads for the RRT's X_ggg."""
     vt_point_step: float = field(
         default=0.02,
         metadata=valid(1e-3, 1.0, "m; the point path then has at most 10 m / 1e-3 m points"),

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ..kernels.geometry import any_within
+from ..kernels.geometry import any_within, path_clearance
 from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560, Robot
 from .motion import Checker, motion_steps
@@ -83,6 +83,21 @@ def dense_dx_sum(path: Array, max_joint_step: float, robot: Robot = PUMA560) -> 
     return total + float(np.sum(np.concatenate(lengths))) if lengths else total
 
 
+CLEARANCE_STEP = 1e-3
+"""The joint spacing, rad, at which :func:`min_clearance` samples an executed path: the
+clearance changes by at most 1.1 mm between samples (half the sweep bound of a 1e-3 rad
+move, Sec. 3.2's geometry), so the sampled minimum is within about 1 mm of the true one."""
+
+
+def min_clearance(joints: Array, checker: Checker) -> float | None:
+    """The smallest link-ball clearance along the executed path ``joints`` (n, >= 3), m,
+    on the checker's analytic geometry (None without balls): how close the arm passes."""
+    geo = checker.geometry
+    q = np.ascontiguousarray(np.asarray(joints, dtype=float)[:, :3])
+    c = path_clearance(q, CLEARANCE_STEP, geo.arm.consts, geo.balls)
+    return None if not np.isfinite(c) else float(c)
+
+
 @dataclass(frozen=True)
 class Fallbacks:
     """What ``improved-complete``'s fallback did (not in the paper): the ``planner`` it
@@ -118,7 +133,9 @@ class PlanResult:
 
     Every planner fills ``checks``, ``motion_checks`` and ``motion_unproven`` from its
     :class:`~repro.planners.motion.Checker` (:meth:`counted`), with ``checked_by`` saying
-    which geometry answered the configurations and which the motions.  ``goal_snap`` is
+    which geometry answered the configurations and which the motions, and
+    ``min_clearance`` the smallest link-ball clearance along the executed path, m (None
+    without balls).  ``goal_snap`` is
     what Table 4's last row did (None: not asked for, ``params.goal_snap`` false, or not a
     lattice walk); ``dense_dx_sum`` the densely sampled Delta-X_sum of a path with
     continuous moves (None where the lattice steps are the path); ``fallback`` what
@@ -141,6 +158,7 @@ class PlanResult:
     motion_checks: int = 0
     motion_unproven: int = 0
     checked_by: str = ""
+    min_clearance: float | None = None
     goal_snap: str | None = None
     dense_dx_sum: float | None = None
     fallback: Fallbacks | None = None
@@ -150,11 +168,13 @@ class PlanResult:
 
     def counted(self, checker: Checker, what: str | None = None) -> PlanResult:
         """Take the checks, motion checks and unproven motions of ``checker`` and its
-        description (``what`` instead, where the planner used its geometry otherwise);
-        returns self."""
+        description (``what`` instead, where the planner used its geometry otherwise), and
+        measure the executed path's :func:`min_clearance` on its geometry; returns self.
+        Planners call it after their clock stops."""
         self.checks, self.motion_checks = checker.checks, checker.motion_checks
         self.motion_unproven = checker.unproven
         self.checked_by = checker.describe() if what is None else what
+        self.min_clearance = min_clearance(self.joints, checker)
         return self
 
     def _counted(self) -> npt.NDArray[np.bool_] | None:
@@ -206,6 +226,7 @@ class PlanResult:
             "motion_checks": self.motion_checks,
             "motion_unproven": self.motion_unproven,
             "checked_by": self.checked_by,
+            "min_clearance": self.min_clearance,
             "goal_snap": self.goal_snap,
             "dense_dx_sum": self.dense_dx_sum,
             "fallback": None if self.fallback is None else self.fallback.to_json(),

@@ -81,6 +81,7 @@ class Record:
     end_points: Array | None
     motion_unproven: int = 0
     checked_by: str = ""
+    min_clearance: float | None = None
     goal_snap: str | None = None
     dense_dx_sum: float | None = None
     fallback: Fallbacks | None = None
@@ -122,6 +123,7 @@ class Record:
             end_points=np.array(result.end_points, dtype=float),
             motion_unproven=result.motion_unproven,
             checked_by=result.checked_by,
+            min_clearance=result.min_clearance,
             goal_snap=result.goal_snap,
             dense_dx_sum=result.dense_dx_sum,
             fallback=result.fallback,

@@ -211,3 +211,40 @@ def test_ompl_paths_are_valid_and_counted(name, s52):
     )
 
 
+
+
+@pytest.mark.parametrize(
+    "spec,planner",
+    [
+        ("paper-5.1", "improved"),
+        ("paper-5.2", "improved"),
+        ("paper-5.2", "baseline"),
+        ("scenarios/head-on/table7/s2.toml", "improved"),
+        ("scenarios/table6/s3.toml", "baseline"),
+        ("paper-5.2", "rrtconnect"),
+        ("paper-5.1", "lattice-astar"),
+    ],
+)
+def test_min_clearance_agrees_with_a_dense_recheck(spec, planner):
+    """Every result's min_clearance is within 1 mm of the smallest clearance along its
+    executed path re-checked every 1e-4 rad by the world's numpy clearance (and never
+    below it: a sampled minimum can only overstate the true one, by at most 1.1 mm)."""
+    if planner == "rrtconnect":
+        pytest.importorskip("ompl")
+    sc = load_scenario(spec)
+    r = run_plan(sc, planner, 0, "analytic")
+    world = AnalyticWorld(sc.balls, r.params.link_radius)
+    q = np.asarray(r.joints)[:, :3]
+    dense = [world.clearance(q[:1]).min()]
+    for a, b in zip(q, q[1:], strict=False):
+        dense.append(world.clearance(motion_steps(a, b, 1e-4)).min())
+    true = float(min(dense))
+    assert -1e-12 <= r.min_clearance - true <= 1e-3, (r.min_clearance, true)
+    assert r.to_json()["min_clearance"] == r.min_clearance
+
+
+def test_min_clearance_without_balls_is_none():
+    sc = load_scenario("paper-5.1")
+    world = AnalyticWorld((), 0.05)
+    r = PLANNERS["improved"].solve(world, sc.problem, PlannerParams(), 0)
+    assert r.min_clearance is None and json.loads(json.dumps(r.to_json()))["min_clearance"] is None

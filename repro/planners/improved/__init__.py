@@ -86,6 +86,7 @@ def walk(st: Setup, escape: Escape) -> tuple[bool, str, list[int]]:
     T = trace.joints[0].copy()
     extreme: list[int] = []
     x_ggg = None  # sg = 1 while set
+    vt = params.virtual_target
     while True:
         x = trace.points[-1]
         if distance(x, goal) <= params.goal_tolerance:
@@ -94,7 +95,7 @@ def walk(st: Setup, escape: Escape) -> tuple[bool, str, list[int]]:
             return False, f"step budget of {params.max_steps} spent", extreme
         # step (3)
         if x_ggg is None:
-            Xg = virtual_target(x, goal, search.field, params, st.rng)
+            Xg = virtual_target(x, goal, search.field, params, st.rng) if vt else goal
         else:
             Xg, x_ggg = x_ggg, None
         # steps (4)-(7)
