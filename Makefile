@@ -86,10 +86,10 @@ urdf: $(STAMP) ## regenerate urdf/puma560.urdf from the DH table
 bench: $(STAMP) ## time the hot paths and print each speed target beside its value and its floor; asserts nothing
 	$(BIN)/python -m repro.studies.timing
 
-benchmark: $(STAMP) ## every planner on 200 generated scenarios (40 per obstacle count, about 2 min): BENCHMARK.md, figures/benchmark_*.png
+benchmark: $(STAMP) ## every planner on 400 generated scenarios (40 per obstacle count and family, about 4 min): BENCHMARK.md, figures/benchmark_*.png
 	$(REPRO) bench obstacles --quick
 
-benchmark-full: $(STAMP) ## the full benchmark (200 scenarios per obstacle count, about 10 min)
+benchmark-full: $(STAMP) ## the full benchmark (200 scenarios per obstacle count and family, about 20 min)
 	$(REPRO) bench obstacles
 
 sweep: $(STAMP) ## sensitivity of success to b and the link radius: figures/sweep.png, sweep.md

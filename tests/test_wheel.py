@@ -17,7 +17,13 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
-TEXT_OUTPUTS = ("REPORT.md", "figures/*.md", "figures/*.csv", "scenarios/**/*.toml")
+TEXT_OUTPUTS = (
+    "REPORT.md",
+    "figures/*.md",
+    "figures/*.csv",
+    "figures/*.json",
+    "scenarios/**/*.toml",
+)
 """Outputs that must come out byte for byte as committed."""
 
 

@@ -36,7 +36,8 @@ def register(sub) -> None:
         help="benchmark the paper's planners against OMPL's (BENCHMARK.md)",
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Run a benchmark SUITE and write BENCHMARK.md and its figures.\n\n"
-        "  obstacles  1-5 balls, N generated scenarios each, solved by every planner:\n"
+        "  obstacles  1-5 balls, N generated scenarios each in both families (head-on and\n"
+        "             paper-like), solved by every planner:\n"
         "             the improved planner, the baseline and OMPL's (RRT-Connect with and\n"
         "             without simplification, RRT, RRT*, BIT*, KPIECE, FMT*, ...)\n\n"
         "All planners share one checker and its exact motion validation, and every result\n"
@@ -47,8 +48,12 @@ def register(sub) -> None:
         "planners need repro[ompl].",
     )
     p.add_argument("suite", metavar="SUITE", help="obstacles")
-    p.add_argument("--quick", action="store_true", help="40 scenarios per count (default 200)")
-    p.add_argument("--n", type=positive_int, default=None, help="scenarios per obstacle count")
+    p.add_argument(
+        "--quick", action="store_true", help="40 scenarios per count and family (default 200)"
+    )
+    p.add_argument(
+        "--n", type=positive_int, default=None, help="scenarios per obstacle count and family"
+    )
     p.add_argument("--seed", type=seed, default=2020, help="scenario generator seed (default 2020)")
     p.add_argument(
         "--planners",

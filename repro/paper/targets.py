@@ -46,6 +46,7 @@ from .report.complete import complete_tasks
 from .report.identifiability import calibration_csv, calibration_lines
 from .report.optimum import optimum_tasks
 from .tables import comparison_csv, comparison_markdown, table4_csv, table4_markdown, write_table
+from .verdicts import ensure_verdict_scenarios, verdict_size, verdict_tasks, write_all
 
 Draw = Callable[[PaperConfig, list[Record]], list[Path]]
 
@@ -180,9 +181,15 @@ def draw_calibration(c: PaperConfig, records: list[Record]) -> list[Path]:
     return [md, csv]
 
 
+def draw_verdicts(c: PaperConfig, records: list[Record]) -> list[Path]:
+    return write_all(c, records)[1]
+
+
 def draw_report(c: PaperConfig, records: list[Record]) -> list[Path]:
-    n_fit = fit_size()
-    return write_report(c, records[:-n_fit], run_calibration(c, records[-n_fit:]))
+    n_fit, n_verdicts = fit_size(), verdict_size(c)
+    verdicts, written = write_all(c, records[:n_verdicts])
+    cal = run_calibration(c, records[-n_fit:])
+    return written + write_report(c, records[n_verdicts:-n_fit], cal, verdicts)
 
 
 def report_runs(c: PaperConfig) -> list[Task]:
@@ -192,8 +199,8 @@ def report_runs(c: PaperConfig) -> list[Task]:
     (and RRT-Connect on the other family's); RRT-Connect with and without simplification on
     the paper's and the tables' scenarios (when OMPL is installed); the lattice optimum of each
     metric on the paper's and the tables' scenarios; then the sensitivity sweep; then the
-    calibration's fit."""
-    tasks = []
+    calibration's fit; all after the verdicts' runs (:func:`.verdicts.verdict_tasks`)."""
+    tasks = verdict_tasks(c)
     for scenario in PAPER_SCENARIOS:
         for p in PAPER_PLANNERS:
             tasks += [c.task(scenario, p, s) for s in SEEDS]
@@ -247,6 +254,12 @@ def _targets() -> Iterator[Target]:
         draw_calibration,
         "the paper's open choices fitted to its published runs (figures/calibration.md)",
     )
+    yield Target(
+        "verdicts",
+        verdict_tasks,
+        draw_verdicts,
+        "figures/verdicts.json: every verdict over seeds, readings and scenarios, with figures",
+    )
     yield Target("report", report_runs, draw_report, "REPORT.md, the paper's numbers beside ours")
 
 
@@ -262,6 +275,7 @@ def build(config: PaperConfig, names: list[str]) -> Iterator[Path]:
         if name not in TARGETS:
             raise ReproError(f"unknown target {name!r}; known: {', '.join(TARGETS)}")
     yield from config.ensure_scenarios()  # an empty folder gets the committed sets
+    yield from ensure_verdict_scenarios(config)
     needs = [TARGETS[name].needs(config) for name in names]
     every = [t for tasks in needs for t in tasks]
     store = ResultDir(config.results)

@@ -28,6 +28,10 @@ from ..runs.task import Task
 from ..scenarios.generator import generate, to_toml
 
 COUNTS = (1, 2, 3, 4, 5)
+BENCH_FAMILIES = ("head-on", "paper-like")
+"""The generated scenario families the suite runs on (:mod:`repro.scenarios.families`):
+head-on's scenarios keep their names and streams; paper-like's are named
+``bench-paper-like-...`` and drawn from ``SeedSequence([seed, c, 1])``."""
 BENCH_PLANNERS = tuple(PLANNERS)
 """Every registered planner."""
 RRT_BUDGETED = (*(n for n, s in PLANNERS.items() if s.extra == "ompl"), "improved-complete")
@@ -49,19 +53,24 @@ def suite_tasks(
     planners: Sequence[str] = BENCH_PLANNERS,
     backend: str = "analytic",
     rrt: dict[str, float] | None = None,
+    families: Sequence[str] = BENCH_FAMILIES,
 ) -> list[Task]:
-    """The ``obstacles`` suite; ``rrt`` overrides the OMPL planners' parameters
-    (``ompl_iterations``, ``ompl_time_guard``) for the tasks of :data:`RRT_BUDGETED` only."""
+    """The ``obstacles`` suite on each of ``families``; ``rrt`` overrides the OMPL planners'
+    parameters (``ompl_iterations``, ``ompl_time_guard``) for the tasks of
+    :data:`RRT_BUDGETED` only.  Tags: the obstacle count and the family."""
     tasks = []
-    for c in counts:
-        for i, ss in enumerate(np.random.SeedSequence([seed, c]).spawn(n)):
-            name = f"bench-{c}b-{i}"
-            sc, _ = generate(c, np.random.default_rng(ss), name, "head-on")
-            text = to_toml(sc)
-            for p in planners:
-                over = dict(rrt or {}) if p in RRT_BUDGETED else {}
-                tags = {"obstacles": c}
-                tasks.append(Task.make(name, p, i, backend, over, tags, text=text))
+    for fam in families:
+        for c in counts:
+            head = "bench" if fam == "head-on" else f"bench-{fam}"
+            entropy = [seed, c] if fam == "head-on" else [seed, c, 1]
+            for i, ss in enumerate(np.random.SeedSequence(entropy).spawn(n)):
+                name = f"{head}-{c}b-{i}"
+                sc, _ = generate(c, np.random.default_rng(ss), name, fam)
+                text = to_toml(sc)
+                for p in planners:
+                    over = dict(rrt or {}) if p in RRT_BUDGETED else {}
+                    tags = {"obstacles": c, "family": fam}
+                    tasks.append(Task.make(name, p, i, backend, over, tags, text=text))
     return tasks
 
 
@@ -129,6 +138,16 @@ def paired(records: list[Record], a: str, b: str, name: str, count: int) -> list
             by[(r.planner, r.scenario)] = metric(r, name)
     names = sorted({n for p, n in by if p == a} & {n for p, n in by if p == b})
     return [by[(a, n)] - by[(b, n)] for n in names]
+
+
+def unpaired(records: list[Record], a: str, b: str, count: int) -> int:
+    """How many scenarios of ``count`` balls that both planners ran a paired comparison of
+    them leaves out, because one of the two (or both) did not solve it."""
+    ran: dict[str, dict[str, bool]] = {}
+    for r in records:
+        if r.tags["obstacles"] == count and r.planner in (a, b):
+            ran.setdefault(r.scenario, {})[r.planner] = r.success
+    return sum(len(v) == 2 and not all(v.values()) for v in ran.values())
 
 
 def versions() -> str:

@@ -23,6 +23,7 @@ from .benchmark import (
     optima,
     paired,
     solved_within,
+    unpaired,
     versions,
 )
 from .stats import quartiles, success_text, t_interval, wilson
@@ -50,15 +51,17 @@ def _header(records: list[Record], command: str, wall_s: float, n: int, new: int
     return [
         "# Benchmark: the paper's planners and OMPL's on one checker",
         "",
-        f"Command: `{command}` ({n} scenarios per obstacle count, {len(records)} plans whose "
+        f"Command: `{command}` ({n} scenarios per obstacle count and family, {len(records)} plans whose "
         f"planning times add up to {sum(r.plan_s for r in records):.0f} s; this run "
         f"planned {new} of them in {wall_s:.0f} s of wall clock, the rest came from the "
         f"results file). Date {time.strftime('%Y-%m-%d')}. Machine: "
         f"{platform.machine()}, {os.cpu_count()} cores, Python {platform.python_version()}; "
         f"{versions()}.",
         "",
-        "Scenarios from `repro.scenarios.generator` (goals in front of and above the start, "
-        "balls between start and goal), never chosen or dropped by any planner's outcome; "
+        "Scenarios from `repro.scenarios.generator` in both generated families (`head-on`: "
+        "balls on or near the straight start–goal line; `paper-like`: placed by the features "
+        "of the paper's two published scenarios), never chosen or dropped by any planner's "
+        "outcome; "
         "every planner on the analytic backend with its default parameters and on the same "
         "checker (`repro.planners.motion.Checker`): the same single-configuration verdict "
         "(plain floats, a few µs; `make bench` prints its cost) and the same exact adaptive "
@@ -113,8 +116,9 @@ QUALITY = (
 )
 QUALITY_HEAD = (
     "| planner | s_sum | Δθ_sum [rad] | Δθ gap to the optimum [%] | ΔX_sum [m] | time [ms] | "
-    "checks | motions | runs with extreme points |"
+    "checks | motions | min clearance [mm] | passes within 1 cm | runs with extreme points |"
 )
+QUALITY_RULE = "|---|" + "---|" * 10
 
 
 def _row(p: str, rs: list[Record], best: dict[str, float]) -> str:
@@ -125,6 +129,9 @@ def _row(p: str, rs: list[Record], best: dict[str, float]) -> str:
     cells = [quartiles([metric(o, m) * scale for o in ok]) for m, scale in QUALITY]
     gaps = [v for v in (gap(o, best) for o in ok) if np.isfinite(v)]
     cells.insert(2, quartiles(gaps) if gaps else "–")
+    clear = [1e3 * o.min_clearance for o in ok if o.min_clearance is not None]
+    near = sum(c < 10.0 for c in clear)
+    cells += [quartiles(clear), f"{near}/{len(clear)}" if clear else "–"]
     return f"| {p} | " + " | ".join(cells) + f" | {ext_txt} |"
 
 
@@ -135,15 +142,17 @@ def _quality(g, planners: list[str], counts: list[int]) -> list[str]:
         "The gap is each plan's Δθ_sum over the optimum of its scenario on the paper's "
         "λ-lattice (`lattice-astar`, least Δθ_sum, every move proved free by the same "
         "validator), in percent. OMPL's paths are continuous, not lattice paths, and can "
-        "undercut it.",
+        "undercut it. The clearance is each plan's smallest link-ball clearance along its "
+        "executed path (`min_clearance`, sampled every 10⁻³ rad, within 1 mm of the true "
+        "minimum).",
         "",
     ]
-    L += ["### All obstacle counts pooled", "", QUALITY_HEAD, "|---|" + "---|" * 8]
+    L += ["### All obstacle counts pooled", "", QUALITY_HEAD, QUALITY_RULE]
     for p in planners:
         L.append(_row(p, [r for (q, _), v in g.items() if q == p for r in v], best))
     L.append("")
     for c in counts:
-        L += [f"### {_balls(c)}", "", QUALITY_HEAD, "|---|" + "---|" * 8]
+        L += [f"### {_balls(c)}", "", QUALITY_HEAD, QUALITY_RULE]
         L += [_row(p, g.get((p, c), []), best) for p in planners if p in MAIN]
         L.append("")
     return L
@@ -153,11 +162,14 @@ def _pairs(records: list[Record], planners: list[str], counts: list[int]) -> lis
     L = [
         "## Paired comparisons on scenarios both planners solved",
         "",
-        "Mean difference (first − second) with its 95 % t interval; negative means the first "
-        "is shorter, faster or cheaper.",
+        "Mean difference (first − second) with its 95 % t interval over the scenarios both "
+        "planners solved (n; each scenario is planned once per planner, so the scenario is the "
+        "unit); negative means the first is shorter, faster or cheaper. `dropped` counts the "
+        "scenarios the comparison leaves out because one of the two failed: a planner that "
+        "fails more often is compared on the easier scenarios only.",
         "",
-        "| pair | balls | n | Δθ_sum [rad] | ΔX_sum [m] | time [ms] | checks |",
-        "|---|---|---|---|---|---|---|",
+        "| pair | balls | n | dropped | Δθ_sum [rad] | ΔX_sum [m] | time [ms] | checks |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for a, b in PAIRS:
         if a not in planners or b not in planners:
@@ -170,7 +182,8 @@ def _pairs(records: list[Record], planners: list[str], counts: list[int]) -> lis
                 n_pair = len(d)
                 m, lo, hi = t_interval(d)
                 cells.append(f"{m:+.4g} [{lo:+.4g}, {hi:+.4g}]" if n_pair > 1 else "–")
-            L.append(f"| {a} − {b} | {c} | {n_pair} | " + " | ".join(cells) + " |")
+            drop = unpaired(records, a, b, c)
+            L.append(f"| {a} − {b} | {c} | {n_pair} | {drop} | " + " | ".join(cells) + " |")
     return L
 
 
@@ -198,19 +211,28 @@ def write_markdown(
 ) -> Path:
     """BENCHMARK.md: success with Wilson intervals, quality and costs, success against
     budgets, paired differences."""
-    g = group(records)
-    planners = [p for p in BENCH_PLANNERS if any(k[0] == p for k in g)]
-    counts = sorted({k[1] for k in g})
     total = sum(r.plan_s for r in records)
     full = total * 200 / n / (os.cpu_count() or 1)
-    L = _header(records, command, wall_s, n, new) + _success(g, planners, counts)
-    L += _quality(g, planners, counts) + _pairs(records, planners, counts)
+    L = _header(records, command, wall_s, n, new)
+    families = list(dict.fromkeys(r.tags.get("family", "head-on") for r in records))
+    for fam in families:
+        mine = [r for r in records if r.tags.get("family", "head-on") == fam]
+        g = group(mine)
+        planners = [p for p in BENCH_PLANNERS if any(k[0] == p for k in g)]
+        counts = sorted({k[1] for k in g})
+        block = _success(g, planners, counts) + _quality(g, planners, counts)
+        block += _pairs(mine, planners, counts)
+        L += [f"# Family `{fam}`", ""] + block + [""]
+    planners = [p for p in BENCH_PLANNERS if any(r.planner == p for r in records)]
+    L += ["# Both families", ""]
     L += _budgets(records, planners) + _complete_goals(records)
     L += [
         "",
         f"The full run (`repro bench obstacles`, 200 scenarios per count, "
         f"{len(records) * 200 // n} plans) costs about {full / 60:.0f} minutes of wall clock on "
         "this machine, scaled from these planning times.",
+        "",
+        "The figures pool both families.",
         "",
         "![success](figures/benchmark_success.png)",
         "",
@@ -244,15 +266,28 @@ def _complete_goals(records: list[Record]) -> list[str]:
     )
     t, t_r = (1e3 * _median_of(records, p, "plan_s") for p in ("improved-complete", "rrtconnect"))
     fallbacks = sum(bool(r.fallback and r.fallback.started) for r in mine)
+    if lo >= COMPLETE_GOALS:
+        success = "met"
+    elif rate >= COMPLETE_GOALS:
+        success = "not shown: the point estimate meets it, the interval reaches below"
+    else:
+        success = "not met"
     rows = (
-        (f"success ≥ {COMPLETE_GOALS:.0%}", f"{k}/{len(mine)} = {rate:.1%} [{lo:.1%}, {hi:.1%}]",
-         rate >= COMPLETE_GOALS),  # fmt: skip
+        (
+            f"success ≥ {COMPLETE_GOALS:.0%}",
+            f"{k}/{len(mine)} = {rate:.1%} [Wilson {lo:.1%}, {hi:.1%}]",
+            success,
+        ),
         (
             "median Δθ_sum ≤ rrtconnect-simplify's",
             f"{th:.3f} rad against {th_s:.3f} rad",
-            th <= th_s,
+            "met" if th <= th_s else "not met",
         ),
-        ("median time ≤ rrtconnect's", f"{t:.2f} ms against {t_r:.2f} ms", t <= t_r),
+        (
+            "median time ≤ rrtconnect's",
+            f"{t:.2f} ms against {t_r:.2f} ms",
+            "met" if t <= t_r else "not met",
+        ),
     )
     L = [
         "",
@@ -266,16 +301,11 @@ def _complete_goals(records: list[Record]) -> list[str]:
         "| goal | measured | |",
         "|---|---|---|",
     ]
-    L += [f"| {g} | {m} | {'met' if ok else 'not met'} |" for g, m, ok in rows]
+    L += [f"| {g} | {m} | {status} |" for g, m, status in rows]
     L += [
         "",
         "The paired comparisons above (improved-complete − rrtconnect-simplify, "
         "− rrtconnect) give the same differences per obstacle count with their t intervals, "
         "on the scenarios both solved.",
     ]
-    if rate >= COMPLETE_GOALS > lo:
-        L += [
-            "",
-            f"The success rate meets the goal, but its Wilson interval reaches down to {lo:.0%}.",
-        ]
     return L

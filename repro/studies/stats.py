@@ -44,3 +44,42 @@ def success_text(k: int, n: int) -> str:
     """ "k/n = rate [lo, hi]" with the Wilson 95 % interval, in whole percent."""
     rate, lo, hi = wilson(k, n)
     return f"{k}/{n} = {rate:.0%} [{lo:.0%}, {hi:.0%}]"
+
+
+BOOTSTRAP_REPS = 4000
+"""Resamples of every bootstrap interval."""
+BOOTSTRAP_SEED = 2020
+"""Every bootstrap draws from ``default_rng(BOOTSTRAP_SEED)``: the same data give the same
+interval."""
+
+
+def cluster_bootstrap(
+    clusters: Sequence[Sequence[float]], reps: int = BOOTSTRAP_REPS
+) -> tuple[float, float, float]:
+    """The mean of the cluster means (each cluster, e.g. a scenario's runs, weighs one)
+    and its 95 % percentile interval by resampling whole clusters with replacement
+    (nan without clusters)."""
+    means = np.array([float(np.mean(c)) for c in clusters if len(c)], dtype=float)
+    if len(means) == 0:
+        return (math.nan, math.nan, math.nan)
+    rng = np.random.default_rng(BOOTSTRAP_SEED)
+    draws = means[rng.integers(0, len(means), (reps, len(means)))].mean(axis=1)
+    lo, hi = np.percentile(draws, [2.5, 97.5])
+    return float(means.mean()), float(lo), float(hi)
+
+
+def sign_test(differences: Sequence[float]) -> tuple[int, int, float]:
+    """The paired sign test over clusters: (how many differences are positive, how many
+    negative, the two-sided binomial p-value; zeros are left out)."""
+    d = np.asarray(differences, dtype=float)
+    up, down = int((d > 0).sum()), int((d < 0).sum())
+    if up + down == 0:
+        return up, down, 1.0
+    return up, down, float(stats.binomtest(up, up + down, 0.5).pvalue)
+
+
+def percentile_of(values: Sequence[float], x: float) -> float:
+    """Where x lies among ``values``, percent: the share below it plus half the share equal
+    to it (0: below all, 100: above all)."""
+    v = np.asarray(values, dtype=float)
+    return float(100.0 * ((v < x).sum() + 0.5 * (v == x).sum()) / len(v))

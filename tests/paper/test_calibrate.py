@@ -111,11 +111,3 @@ def test_lattice_share_counts_whole_multiples_of_lambda():
     # the paper's own shares, from its tables: all but one improved "No" row and one of
     # its five "Yes" rows (Table 6 row 2) are whole multiples; every baseline row is
     assert LATTICE_PAPER == {"no": (18, 19), "yes": (10, 11)}
-
-
-def test_rates_are_compared_by_their_wilson_intervals():
-    from repro.paper.report.families import _compare
-
-    assert _compare((0, 180), (11, 180)) == "holds"
-    assert _compare((11, 180), (0, 180)) == "reversed"
-    assert _compare((33, 180), (45, 180)).startswith("not resolved")

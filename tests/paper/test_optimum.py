@@ -4,7 +4,7 @@ import pytest
 
 from repro.paper.config import FAMILY_NAMES, SEEDS, PaperConfig
 from repro.paper.report.complete import complete_section, complete_tasks
-from repro.paper.report.optimum import COSTS, excess, optima, optimum_section
+from repro.paper.report.optimum import COSTS, excess, free_twin, optima, optimum_section
 from repro.runs.execute import execute
 from repro.runs.store import ResultDir
 from repro.runs.task import Task
@@ -17,8 +17,14 @@ def records(tmp_path_factory):
         for s in ("paper-5.1", "paper-5.2")
         for cost in COSTS
     ]
-    tasks += [Task.make(s, p, 0, "analytic") for s in ("paper-5.1", "paper-5.2")
-              for p in ("improved", "baseline", "improved-complete")]  # fmt: skip
+    for s in ("paper-5.1", "paper-5.2"):
+        planners = ("improved", "baseline", "improved-complete")
+        tasks += [Task.make(s, p, 0, "analytic") for p in planners]
+        name, text = free_twin(s)
+        tasks += [
+            Task.make(name, "lattice-astar", 0, "analytic", {"astar_cost": cost}, text=text)
+            for cost in COSTS
+        ]
     return execute(tasks, ResultDir(tmp_path_factory.mktemp("r")), workers=2, progress=False)
 
 
@@ -33,6 +39,23 @@ def test_the_optimum_section_answers_the_papers_question(records):
         if r.planner in ("improved", "baseline") and r.success:
             best = optima(records)[(r.scenario, "dtheta")]
             assert r.dtheta_sum >= best.dtheta_sum - 1e-9
+
+
+def test_the_obstacle_free_optimum_stands_beside_the_optimum(records):
+    """On Sec. 5.1 and 5.2 the balls change no metric's optimum (the same lattice path
+    costs the same with and without them); the report's table says so per metric, and the
+    free twins are kept apart from the scenarios' own optima."""
+    best, free = optima(records), optima(records, free=True)
+    assert set(best) == set(free) == {(s, c) for s in ("paper-5.1", "paper-5.2") for c in COSTS}
+    assert all(not r.scenario_data.balls for r in free.values())
+    for key, r in best.items():
+        name = COSTS[key[1]]
+        assert abs(getattr(r, name) - getattr(free[key], name)) < 1e-9, key
+    text = "\n".join(optimum_section(records))
+    assert "What the obstacles cost" in text
+    for label in ("Δθ_sum [rad]", "s_sum", "ΔX_sum [m]"):
+        row = next(ln for ln in text.splitlines() if ln.startswith(f"| {label} | 0/2 | "))
+        assert row.count(" / ") == 2
 
 
 def test_no_optimum_records_no_section(records):

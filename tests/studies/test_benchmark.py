@@ -29,12 +29,15 @@ def test_benchmark_outputs_on_a_small_suite(tmp_path):
     for p in write_figures(records, tmp_path):
         assert p.stat().st_size > 1000
     d = paired(records, "improved", "rrtconnect", "dx_sum", 1)
-    assert len(d) <= 2
+    assert len(d) <= 4  # two scenarios of one ball in each family
+    assert "# Family `head-on`" in text and "# Family `paper-like`" in text
+    assert "| pair | balls | n | dropped |" in text and "min clearance [mm]" in text
+    assert {r.tags["family"] for r in records} == {"head-on", "paper-like"}
     assert "| ompl-bitstar |" in text and "Success against a budget" in text
     assert all(r.checks > 0 for r in records)
     assert "Δθ gap to the optimum" in text and "## improved-complete against its goals" in text
     best = optima(records)
-    assert len(best) == 4  # every scenario has its lattice optimum
+    assert len(best) == 8  # every scenario has its lattice optimum
     for r in records:
         if r.success and r.planner in ("improved", "baseline"):
             assert gap(r, best) >= -1e-9  # no lattice plan beats the lattice optimum

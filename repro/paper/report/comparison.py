@@ -8,7 +8,7 @@ import statistics
 from ...planners.motion import MAX_EVALUATIONS, MIN_RESOLUTION
 from ...planners.registry import PAPER_PLANNERS
 from ...runs.record import Record
-from ...studies.stats import success_text
+from ...studies.stats import cluster_bootstrap
 from ..config import OMPL_COMPARED
 
 COMPARED = (*PAPER_PLANNERS, *OMPL_COMPARED)
@@ -45,18 +45,24 @@ def comparison_section(results: list[Record]) -> list[str]:
         "joint-space motion.  Only seeded, machine-independent quantities appear here, so "
         "this report stays byte-identical between runs.",
         "",
-        "| planner | success (Wilson 95 %) | ΔX_sum [m] | Δθ_sum [rad] | checks | motions |",
-        "|---|---|---|---|---|---|",
+        "| planner | solved | ΔX_sum [m] | Δθ_sum [rad] | checks | motions | min clearance "
+        "[mm]: median (10th percentile) | solved runs passing within 1 cm |",
+        "|---|---|---|---|---|---|---|---|",
     ]
     for p in COMPARED:
         mine = [r for r in rs if r.planner == p]
         ok = [r for r in mine if r.success]
+        clear = [1e3 * r.min_clearance for r in ok if r.min_clearance is not None]
+        near = sum(c < 10.0 for c in clear)
+        low = f"{statistics.quantiles(clear, n=10)[0]:.1f}" if len(clear) > 1 else "–"
         L.append(
-            f"| {p} | {success_text(len(ok), len(mine))} | "
+            f"| {p} | {len(ok)}/{len(mine)} | "
             f"{_median([r.dx_executed for r in ok], '.3f')} | "
             f"{_median([r.dtheta_sum for r in ok], '.3f')} | "
             f"{_median([float(r.checks) for r in ok], '.0f')} | "
-            f"{_median([float(r.motion_checks) for r in ok], '.0f')} |"
+            f"{_median([float(r.motion_checks) for r in ok], '.0f')} | "
+            f"{_median(clear, '.1f')} ({low}) | {near}/{len(clear)} = "
+            f"{near / max(1, len(clear)):.0%} |"
         )
     L += ["", _verdict(rs), "", *_motion_note(results), ""]
     return L
@@ -74,19 +80,47 @@ def _verdict(rs: list[Record]) -> str:
         return sum(r.success for r in mine) / max(1, len(mine))
 
     imp_c, rrt_c = med("improved", lambda r: r.checks), med("rrtconnect", lambda r: r.checks)
-    imp_x = med("improved", lambda r: r.dx_executed)
-    sim_x = med("rrtconnect-simplify", lambda r: r.dx_executed)
     ratio = imp_c / rrt_c if rrt_c < imp_c else rrt_c / imp_c
     fewer = "fewer" if rrt_c < imp_c else "more"
-    shorter = "shorter" if sim_x < imp_x else "longer"
+    est, lo, hi, used, dropped = paired_by_scenario(
+        rs, "rrtconnect-simplify", "improved", lambda r: r.dx_executed
+    )
+    if lo > 0:
+        word = "longer than"
+    elif hi < 0:
+        word = "shorter than"
+    else:
+        word = "not shown to differ from"
     return (
         f"RRT-Connect solved {rate('rrtconnect'):.0%} of these queries and the improved "
         f"planner {rate('improved'):.0%}. RRT-Connect's median plan checks {ratio:.0f} times "
-        f"{fewer} configurations ({rrt_c:.0f} against {imp_c:.0f}); after simplification its wrist path is {shorter} than the improved "
-        f"planner's ({sim_x:.3f} m against {imp_x:.3f} m). Planning times depend on the "
-        "machine and are left to `BENCHMARK.md`, which extends this comparison to generated "
-        "scenarios and more of OMPL's planners."
+        f"{fewer} configurations ({rrt_c:.0f} against {imp_c:.0f}). After simplification its "
+        f"wrist path is {word} the improved planner's: paired by scenario over {used} "
+        f"scenarios, simplified minus improved ΔX_sum {est:+.3f} m (95 % cluster bootstrap "
+        f"[{lo:+.3f}, {hi:+.3f}]; {dropped} runs that not both solved left out). Planning "
+        "times depend on the machine and are left to `BENCHMARK.md`, which extends this "
+        "comparison to generated scenarios and more of OMPL's planners."
     )
+
+
+def paired_by_scenario(
+    rs: list[Record], a: str, b: str, metric
+) -> tuple[float, float, float, int, int]:
+    """Planner ``a`` minus planner ``b`` in ``metric``, paired by (scenario, seed) over the
+    runs both solved, each scenario's mean difference one cluster: (mean, 95 % cluster
+    bootstrap lo, hi, scenarios used, runs left out because not both solved)."""
+    runs = {(r.planner, r.scenario, r.seed): r for r in rs}
+    keys = sorted({(s, seed) for p, s, seed in runs if p == a} & {(s, seed) for p, s, seed in runs if p == b})
+    by: dict[str, list[float]] = {}
+    dropped = 0
+    for s, seed in keys:
+        ra, rb = runs[(a, s, seed)], runs[(b, s, seed)]
+        if ra.success and rb.success:
+            by.setdefault(s, []).append(metric(ra) - metric(rb))
+        else:
+            dropped += 1
+    est, lo, hi = cluster_bootstrap(list(by.values()))
+    return est, lo, hi, len(by), dropped
 
 
 def _motion_note(results: list[Record]) -> list[str]:

@@ -6,6 +6,10 @@ from __future__ import annotations
 import statistics
 
 from ...runs.record import Record
+from ...runs.task import Task
+from ...scenarios.generator import to_toml
+from ...scenarios.load import load_scenario
+from ...scenarios.model import Scenario
 from ...studies.benchmark import OPTIMUM, excess, metric
 from .. import data as paper
 from ..config import OMPL_COMPARED, PAPER_SCENARIOS, SEEDS, TABLES, PaperConfig
@@ -18,15 +22,68 @@ GAP_PLANNERS = ("improved", "baseline", "improved-complete", *OMPL_COMPARED)
 PAPER_RUNS = {"paper-5.1": paper.SEC51, "paper-5.2": paper.SEC52}
 
 
+FREE = "-no-balls"
+"""The suffix of a scenario's obstacle-free twin (the same start and goal, no ball)."""
+
+
+def free_twin(spec: str) -> tuple[str, str]:
+    """The name and TOML text of scenario ``spec`` without its balls (the planner table and
+    start kept): the yardstick that shows what the obstacles cost."""
+    sc = load_scenario(spec)
+    twin = Scenario(sc.name + FREE, sc.goal, sc.start, planner=dict(sc.planner))
+    return twin.name, to_toml(twin, f"{sc.name} without its balls")
+
+
 def optimum_tasks(c: PaperConfig) -> list:
-    """A* under each cost on the paper's scenarios and the tables' (deterministic: seed 0)."""
+    """A* under each cost on the paper's scenarios and the tables' (deterministic: seed 0),
+    then on each one's obstacle-free twin (:func:`free_twin`)."""
     scenarios = [*PAPER_SCENARIOS, *(s for t in TABLES for s in c.table_scenarios(t))]
-    return [c.task(s, OPTIMUM, 0, astar_cost=cost) for s in scenarios for cost in COSTS]
+    tasks = [c.task(s, OPTIMUM, 0, astar_cost=cost) for s in scenarios for cost in COSTS]
+    for s in scenarios:
+        name, text = free_twin(s)
+        tasks += [
+            Task.make(name, OPTIMUM, 0, c.backend, {"astar_cost": cost}, text=text)
+            for cost in COSTS
+        ]
+    return tasks
 
 
-def optima(results: list[Record]) -> dict[tuple[str, str], Record]:
-    """The A* record of each (scenario, cost)."""
-    return {(r.scenario, r.params.astar_cost): r for r in results if r.planner == OPTIMUM}
+def optima(results: list[Record], free: bool = False) -> dict[tuple[str, str], Record]:
+    """The A* record of each (scenario, cost); with ``free``, of each scenario's
+    obstacle-free twin, keyed by the scenario's own name."""
+    return {
+        (r.scenario.removesuffix(FREE), r.params.astar_cost): r
+        for r in results
+        if r.planner == OPTIMUM and r.scenario.endswith(FREE) == free
+    }
+
+
+def obstacle_rows(best: dict, free: dict) -> list[str]:
+    """Per metric: the share of scenarios whose optimum the obstacles change, and the
+    median of how much they lengthen it."""
+    L = [
+        "| metric | scenarios where the obstacles change the optimum | median lengthening "
+        "(where they do) | Sec. 5.1 with / without | Sec. 5.2 with / without |",
+        "|---|---|---|---|---|",
+    ]
+    for cost, name in COSTS.items():
+        pairs = [
+            (best[k], free[k])
+            for k in sorted(best)
+            if k[1] == cost and k in free and best[k].success and free[k].success
+        ]
+        changed = [excess(metric(b, name), metric(f, name)) for b, f in pairs
+                   if abs(metric(b, name) - metric(f, name)) > 1e-9]
+        med = f"{statistics.median(changed):+.0f} %" if changed else "–"
+        cells = []
+        for sc in PAPER_SCENARIOS:
+            b, f = best.get((sc, cost)), free.get((sc, cost))
+            ok = b is not None and f is not None and b.success and f.success
+            cells.append(f"{metric(b, name):.4g} / {metric(f, name):.4g}" if ok else "–")
+        L.append(
+            f"| {LABELS[cost]} | {len(changed)}/{len(pairs)} | {med} | " + " | ".join(cells) + " |"
+        )
+    return L
 
 
 def _cell(r: Record | None, name: str, best: Record, digits: int) -> str:
@@ -85,19 +142,34 @@ def _median_excess(results: list[Record], best: dict, planner: str, cost: str) -
     return f"{statistics.median(gaps):+.0f} % ({len(gaps)})"
 
 
-def _question(o51: Record, o52: Record, ours51: Record | None) -> list[str]:
-    """The paper's question: is Sec. 5.1's Delta-theta_sum close to the best possible?"""
+def _question(best: dict, ours51: Record | None) -> list[str]:
+    """The paper's question: are Sec. 5.1's and 5.2's sums close to the best possible?  In
+    every metric, each against its own optimum."""
+    o51 = best[("paper-5.1", "dtheta")]
     e51 = excess(paper.SEC51["dtheta_sum"], o51.dtheta_sum)
     answer = "Yes" if abs(e51) <= 10 else "No"
     ours = "" if ours51 is None else f" (ours: {excess(ours51.dtheta_sum, o51.dtheta_sum):.0f} %)"
-    return [
+    L = [
         f"**Is Sec. 5.1's {paper.SEC51['dtheta_sum']} rad close to the best possible?** "
         f"{answer} (within 10 % counts as close): the lattice optimum of Δθ_sum for 5.1 is "
         f"{o51.dtheta_sum:.4f} rad in {o51.s_sum} steps, so the paper's path turns the "
-        f"joints {e51:.0f} % more than needed{ours}. For 5.2 the optimum is "
-        f"{o52.dtheta_sum:.4f} rad in {o52.s_sum} steps against the paper's "
-        f"{paper.SEC52['dtheta_sum']} rad ({excess(paper.SEC52['dtheta_sum'], o52.dtheta_sum):+.0f} %)."
+        f"joints {e51:.0f} % more than needed{ours}. The paper's sums against the optimum of "
+        "each metric (Δθ is the metric least favourable to the paper):",
+        "",
+        "| scenario | " + " | ".join(f"{LABELS[c]}: paper / optimum / excess" for c in COSTS) + " |",
+        "|---|---|---|---|",
     ]
+    for sc, ref in PAPER_RUNS.items():
+        cells = []
+        for cost, name in COSTS.items():
+            o = best.get((sc, cost))
+            if o is None or not o.success:
+                cells.append("–")
+                continue
+            v, b = float(ref[name]), metric(o, name)
+            cells.append(f"{v:.4g} / {b:.4g} / {excess(v, b):+.0f} %")
+        L.append(f"| {sc} | " + " | ".join(cells) + " |")
+    return L
 
 
 def optimum_section(results: list[Record]) -> list[str]:
@@ -105,7 +177,6 @@ def optimum_section(results: list[Record]) -> list[str]:
     best = optima(results)
     if not best:
         return []
-    o51, o52 = best[("paper-5.1", "dtheta")], best[("paper-5.2", "dtheta")]
     expanded = [int(r.extra.get("expanded", 0)) for r in best.values()]
     nodes = max(int(r.extra.get("lattice_nodes", 0)) for r in best.values())
     n_tables = len({s for s, _ in best} - set(PAPER_SCENARIOS))
@@ -122,7 +193,7 @@ def optimum_section(results: list[Record]) -> list[str]:
         "proof that none exists. Each metric is optimised on its own (three searches per "
         f"scenario; at most {max(expanded)} nodes expanded of the lattice's {nodes:,}).",
         "",
-        *_question(o51, o52, ours51),
+        *_question(best, ours51),
         "",
         "Δθ_sum per scenario, seed 0 (excess over the optimum in percent; the paper's "
         "planner only on its own two scenarios, since Tables 5–7's scenarios are not "
@@ -132,6 +203,13 @@ def optimum_section(results: list[Record]) -> list[str]:
         "baseline | excess |",
         "|---|---|---|---|---|---|---|---|---|",
         *_scenario_rows(results, best),
+        "",
+        "What the obstacles cost: the optimum of each metric beside the optimum of the same "
+        "start and goal without any ball (the lattice's distance to the goal tolerance). "
+        "Where the two coincide, the obstacles play no part in the best path, and an excess "
+        "over the optimum measures only the planner's detour in free space:",
+        "",
+        *obstacle_rows(best, optima(results, free=True)),
         "",
         f"Median excess over the optimum of each metric on the {n_tables} table scenarios, every "
         f"seed ({len(SEEDS)}) of every successful plan (how many in parentheses):",

@@ -20,17 +20,8 @@ from ..config import SEEDS, SWEEP_GRID, TABLES, PaperConfig, scenario_name
 from ..headline import headline, run_from_result
 
 TOLERANCE = 0.15
-"""Relative tolerance of a 'reproduced' verdict for a single number."""
-
-
-def _rel(ours: float, theirs: float) -> float:
-    return (ours - theirs) / theirs
-
-
-def verdict(ours: float, theirs: float, tol: float = TOLERANCE) -> str:
-    d = _rel(ours, theirs)
-    word = "reproduced" if abs(d) <= tol else "not reproduced"
-    return f"{word} ({d:+.1%})"
+"""Relative tolerance the calibration's fit reports a published sum within (a summary of
+the fit, not a verdict: verdicts are :mod:`repro.paper.verdicts`')."""
 
 
 def ms(values: Sequence[float], digits: int = 4) -> str:
@@ -80,8 +71,11 @@ def paper_section(name: str, ref: dict, results: list[Record]) -> list[str]:
     imp = seed0[("improved", "min_force")]
     ext_txt = ", ".join(map(str, ref["extreme_points"])) or "none"
     out += [
-        "| quantity | paper | ours, seed 0 | ours, 10 seeds (mean ± sd of successes) | verdict (seed 0) |",
-        "|---|---|---|---|---|",
+        "The verdict on each published number, over 100 seeds, is in the Verdicts section "
+        "above; seed 0 and the first 10 seeds here describe the runs the figures show.",
+        "",
+        "| quantity | paper | ours, seed 0 | ours, 10 seeds (mean ± sd of successes) |",
+        "|---|---|---|---|",
     ]
     summ = seed_summary(group(results, planner="improved", selection="min_force"))
     for key, label, short in (
@@ -92,19 +86,14 @@ def paper_section(name: str, ref: dict, results: list[Record]) -> list[str]:
         digits = 1 if key == "s_sum" else 4
         mine = getattr(imp, key)
         mine_txt = f"{mine}" if key == "s_sum" else f"{mine:.4f}"
-        out.append(
-            f"| {label} | {ref[key]} | {mine_txt} | {ms(summ[short], digits)} | "
-            f"{verdict(mine, ref[key])} |"
-        )
+        out.append(f"| {label} | {ref[key]} | {mine_txt} | {ms(summ[short], digits)} |")
     ours_ext = ", ".join(map(str, imp.extreme_points)) or "none"
-    same = bool(ref["extreme_points"]) == bool(imp.extreme_points)
     out.append(
         f"| jump-out steps | {ext_txt} | {ours_ext} | {summ['extreme']}/{summ['n']} runs "
-        f"with any | {'same qualitative result' if same else 'not reproduced'} |"
+        "with any |"
     )
     out.append(
-        f"| success | yes | {'yes' if imp.success else 'no'} | {summ['success']}/"
-        f"{summ['n']} | {'reproduced' if imp.success else 'not reproduced'} |"
+        f"| success | yes | {'yes' if imp.success else 'no'} | {summ['success']}/{summ['n']} |"
     )
     out.append("")
     out.append(f"Both selection rules and both planners on `{name}` (10 seeds each):")
