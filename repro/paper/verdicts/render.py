@@ -144,7 +144,7 @@ def _paper(verdicts: Sequence[Verdict], claim: str) -> str:
     return f"{v['paper']:g} %"
 
 
-def _what(v: Verdict) -> str:
+def _subject(v: Verdict) -> str:
     """A published verdict's subject: ``s_sum``, ``any jump-out``, ..."""
     return v["claim"].split(": ", 1)[-1].replace(f"Sec. {v['section']}'s published ", "")
 
@@ -160,8 +160,8 @@ def readme_block(verdicts: Sequence[Verdict]) -> list[str]:
     ]
     for section in ("5.1", "5.2"):
         mine = [v for v in pub if v["section"] == section]
-        ok = [_what(v) for v in mine if v["verdict"] == REPRODUCED]
-        bad = [_what(v) for v in mine if v["verdict"] != REPRODUCED]
+        ok = [_subject(v) for v in mine if v["verdict"] == REPRODUCED]
+        bad = [_subject(v) for v in mine if v["verdict"] != REPRODUCED]
         L.append(
             f"- Sec. {section}: reproduced: {', '.join(ok) or 'nothing'}; not reproduced: "
             f"{', '.join(bad) or 'nothing'}."
