@@ -42,20 +42,28 @@ def test_the_optimum_section_answers_the_papers_question(records):
 
 
 def test_the_obstacle_free_optimum_stands_beside_the_optimum(records):
-    """On Sec. 5.1 and 5.2 the balls change no metric's optimum (the same lattice path
-    costs the same with and without them); the report's table says so per metric, and the
-    free twins are kept apart from the scenarios' own optima."""
+    """On Sec. 5.1 and 5.2 the balls change neither the optimum of Δθ_sum nor of s_sum, and
+    lengthen the ΔX_sum optimum of 5.1 by half a millimetre (0.05 %) only; the report's
+    table counts exactly the changed ones per metric, and the free twins are kept apart
+    from the scenarios' own optima."""
     best, free = optima(records), optima(records, free=True)
     assert set(best) == set(free) == {(s, c) for s in ("paper-5.1", "paper-5.2") for c in COSTS}
     assert all(not r.scenario_data.balls for r in free.values())
+    changed = {}
     for key, r in best.items():
         name = COSTS[key[1]]
-        assert abs(getattr(r, name) - getattr(free[key], name)) < 1e-9, key
+        a, b = getattr(r, name), getattr(free[key], name)
+        assert b <= a + 1e-9 and a <= 1.001 * b, key  # balls never shorten the optimum
+        changed[key[1]] = changed.get(key[1], 0) + (abs(a - b) > 1e-9)
+    assert changed["dtheta"] == changed["steps"] == 0
     text = "\n".join(optimum_section(records))
     assert "What the obstacles cost" in text
-    for label in ("Δθ_sum [rad]", "s_sum", "ΔX_sum [m]"):
-        row = next(ln for ln in text.splitlines() if ln.startswith(f"| {label} | 0/2 | "))
-        assert row.count(" / ") == 2
+    for cost, label in LABEL.items():
+        prefix = f"| {label} | {changed[cost]}/2 | "
+        assert any(ln.startswith(prefix) for ln in text.splitlines()), prefix
+
+
+LABEL = {"dtheta": "Δθ_sum [rad]", "steps": "s_sum", "dx": "ΔX_sum [m]"}
 
 
 def test_no_optimum_records_no_section(records):

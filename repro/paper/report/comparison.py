@@ -64,8 +64,33 @@ def comparison_section(results: list[Record]) -> list[str]:
             f"{_median(clear, '.1f')} ({low}) | {near}/{len(clear)} = "
             f"{near / max(1, len(clear)):.0%} |"
         )
-    L += ["", _verdict(rs), "", *_motion_note(results), ""]
+    L += ["", _verdict(rs), "", _clearance_text(rs), "", *_motion_note(results), ""]
     return L
+
+
+def _clearance_text(rs: list[Record]) -> str:
+    """How close each planner passes, in words, from the same runs."""
+    parts, med = [], {}
+    for p in COMPARED:
+        clear = [1e3 * r.min_clearance for r in rs
+                 if r.planner == p and r.success and r.min_clearance is not None]
+        if clear:
+            near = sum(c < 10.0 for c in clear) / len(clear)
+            med[p] = statistics.median(clear)
+            parts.append(f"{p} {med[p]:.1f} mm ({near:.0%} within 1 cm)")
+    closer = [p for p in PAPER_PLANNERS if p in med and med[p] < med.get("rrtconnect", 0.0)]
+    tail = (
+        f" The {' and the '.join(closer)} planner{'s' * (len(closer) > 1)} of the paper "
+        f"pass{'es' * (len(closer) == 1)} closer to the balls than RRT-Connect: nothing in "
+        "the method keeps a margin beyond the link radius."
+        if closer
+        else ""
+    )
+    return (
+        "How close they pass (`min_clearance`, the smallest link-ball clearance along the "
+        "executed path, within 1 mm of a dense re-check): the median solved run of "
+        + "; ".join(parts) + "." + tail
+    )
 
 
 def _verdict(rs: list[Record]) -> str:
