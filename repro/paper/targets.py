@@ -4,12 +4,15 @@ drawn.
 A :class:`Target` names the runs it needs and a ``draw`` function of exactly those runs'
 records; :func:`build` collects the runs of every target asked for, plans the missing ones
 once with the one runner (:func:`repro.runs.execute.execute`, cached in ``results/``), then
-draws each target.  Nothing here plans on its own.  Targets: fig02 ... fig14, table4 ...
-table7, animations, sweep, report.
+draws each target, unless an earlier build drew it from the same runs with the same code
+and its files are still as it wrote them (:func:`drawn_already`).  Nothing here plans on its
+own.  Targets: fig02 ... fig14, table4 ... table7, animations, sweep, calibration, verdicts,
+report.
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import json
 from collections.abc import Callable, Iterator
@@ -23,7 +26,7 @@ from ..planners.registry import PAPER_PLANNERS
 from ..runs.execute import execute
 from ..runs.record import Record
 from ..runs.store import ResultDir
-from ..runs.task import Task
+from ..runs.task import PACKAGE, Task
 from ..scenarios.families import TABLE_FAMILY
 from ..studies.sensitivity import write_heatmap, write_sweep_markdown
 from ..viz.animate import animate
@@ -187,7 +190,7 @@ def draw_verdicts(c: PaperConfig, records: list[Record]) -> list[Path]:
 
 def draw_report(c: PaperConfig, records: list[Record]) -> list[Path]:
     n_fit, n_verdicts = fit_size(), verdict_size(c)
-    verdicts, written = write_all(c, records[:n_verdicts])
+    verdicts, written = write_all(c, records[:n_verdicts], figures=False)  # the target's
     cal = run_calibration(c, records[-n_fit:])
     return written + write_report(c, records[n_verdicts:-n_fit], cal, verdicts)
 
@@ -282,4 +285,58 @@ def build(config: PaperConfig, names: list[str]) -> Iterator[Path]:
     records = execute(every, store, config.workers, progress=config.progress, notify=config.notify)
     by_id = {r.task_id: r for r in records}
     for name, tasks in zip(names, needs, strict=True):
-        yield from TARGETS[name].draw(config, [by_id[t.task_id] for t in tasks])
+        key = draw_key(config, name, tasks)
+        if not drawn_already(config, name, key):
+            out = list(TARGETS[name].draw(config, [by_id[t.task_id] for t in tasks]))
+            remember_drawn(config, name, key, out)
+            yield from out
+
+
+def draw_key(config: PaperConfig, name: str, tasks: list[Task]) -> str:
+    """What a target's outputs depend on: its name, its runs (their ids key the planning
+    code), the whole package's sources (the drawing code included) and where it writes."""
+    h = hashlib.sha256(name.encode())
+    for t in tasks:
+        h.update(t.task_id.encode())
+    h.update(package_hash().encode())
+    for part in (config.figures, config.report, config.scenarios, config.backend):
+        h.update(str(part).encode())
+    return h.hexdigest()
+
+
+@functools.lru_cache(maxsize=1)
+def package_hash() -> str:
+    """SHA-256 over every module of the package, the presentation layers included."""
+    h = hashlib.sha256()
+    for path in sorted(PACKAGE.rglob("*.py")):
+        if "__pycache__" not in path.parts:
+            h.update(path.relative_to(PACKAGE).as_posix().encode())
+            h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def _drawn_file(config: PaperConfig, name: str) -> Path:
+    return Path(config.results) / ".drawn" / f"{name}.json"
+
+
+def _digest(path: Path) -> str:
+    return hashlib.sha256(path.read_bytes()).hexdigest()
+
+
+def drawn_already(config: PaperConfig, name: str, key: str) -> bool:
+    """Did an earlier build draw target ``name`` with this ``key``, and is every file it
+    wrote still there as it wrote it?  (Kept with the results, so ``make clean`` forgets
+    it, and a fresh clone draws everything.)"""
+    try:
+        done = json.loads(_drawn_file(config, name).read_text(encoding="utf-8"))
+        return done["key"] == key and all(
+            Path(p).is_file() and _digest(Path(p)) == d for p, d in done["outputs"].items()
+        )
+    except (OSError, ValueError, KeyError, TypeError, AttributeError):
+        return False
+
+
+def remember_drawn(config: PaperConfig, name: str, key: str, outputs: list[Path]) -> None:
+    """Keep ``key`` and the digest of every file target ``name`` just wrote."""
+    done = {"key": key, "outputs": {str(p): _digest(Path(p)) for p in outputs}}
+    write_text_atomic(_drawn_file(config, name), json.dumps(done, sort_keys=True) + "\n")

@@ -128,9 +128,9 @@ class Task:
             code_hash(solver.sources),
         )
 
-    @property
+    @functools.cached_property
     def task_id(self) -> str:
-        """A hash of everything the plan depends on."""
+        """A hash of everything the plan depends on (computed once per task object)."""
         blob = json.dumps(asdict(self), sort_keys=True, default=list)
         return hashlib.sha256(blob.encode()).hexdigest()[:20]
 

@@ -180,3 +180,36 @@ def test_animation_mp4_needs_ffmpeg(tmp_path):
     )
     with pytest.raises(ReproError, match="needs ffmpeg"):
         animate(record, tmp_path / "a.mp4")
+
+
+def test_a_target_drawn_from_the_same_runs_is_not_drawn_again(tmp_path, monkeypatch):
+    """The second build of a target with the same runs and code draws nothing; a changed
+    or deleted output, or other runs, draw it again."""
+    config = PaperConfig(
+        results=tmp_path / "r",
+        figures=tmp_path / "f",
+        backend="analytic",
+        workers=1,
+        progress=False,
+    )
+    calls = []
+
+    def draw(c, records):
+        calls.append(len(records))
+        out = c.figures / "x.txt"
+        out.parent.mkdir(parents=True, exist_ok=True)
+        out.write_text(f"{len(records)}\n")
+        return [out]
+
+    monkeypatch.setattr(targets, "TARGETS", {**targets.TARGETS})
+    target = dataclasses.replace(targets.TARGETS["fig02"], draw=draw)
+    targets.TARGETS["fig02"] = target
+    assert len(list(targets.build(config, ["fig02"]))) == 1 and calls == [1]
+    assert list(targets.build(config, ["fig02"])) == [] and calls == [1]
+    (config.figures / "x.txt").write_text("edited\n")
+    assert len(list(targets.build(config, ["fig02"]))) == 1 and calls == [1, 1]
+    (config.figures / "x.txt").unlink()
+    assert len(list(targets.build(config, ["fig02"]))) == 1 and calls == [1, 1, 1]
+    two = dataclasses.replace(target, needs=lambda c: [c.task("paper-5.1"), c.task("paper-5.2")])
+    targets.TARGETS["fig02"] = two
+    assert len(list(targets.build(config, ["fig02"]))) == 1 and calls == [1, 1, 1, 2]

@@ -50,15 +50,20 @@ def judge(c: PaperConfig, records: Sequence[Record]) -> list[Verdict]:
     return out
 
 
-def write_all(c: PaperConfig, records: Sequence[Record]) -> tuple[list[Verdict], list]:
-    """Judge the records of :func:`~.runs.verdict_tasks`, write ``verdicts.json`` and the
-    figures into the config's figures folder; returns the verdicts as read back from the
-    file (what every rendering shows) and the paths written."""
+def write_all(
+    c: PaperConfig, records: Sequence[Record], figures: bool = True
+) -> tuple[list[Verdict], list]:
+    """Judge the records of :func:`~.runs.verdict_tasks`, write ``verdicts.json`` and (with
+    ``figures``) its figures into the config's figures folder; returns the verdicts as read
+    back from the file (what every rendering shows) and the paths written."""
     n = len(SEED_STUDY)
     path = write_verdicts(c.figures, judge(c, records))
     verdicts = read_verdicts(c.figures)
-    seeds = {"5.1": records[:n], "5.2": records[n : 2 * n]}
-    return verdicts, [path, *draw_verdict_figures(c.figures, seeds, verdicts)]
+    out = [path]
+    if figures:
+        seeds = {"5.1": records[:n], "5.2": records[n : 2 * n]}
+        out += draw_verdict_figures(c.figures, seeds, verdicts)
+    return verdicts, out
 
 
 __all__ = [
