@@ -94,7 +94,7 @@ def test_figures_replan_a_truncated_cache_file(tmp_path, capsys):
     args += ["--scenarios", str(ROOT / "scenarios")]
     (tmp_path / "f").mkdir()
     assert main(args) == 0
-    (cached,) = (tmp_path / "r").rglob("*.json")
+    (cached,) = [p for p in (tmp_path / "r").rglob("*.json") if ".drawn" not in p.parts]
     cached.write_bytes(cached.read_bytes()[:-40])
     capsys.readouterr()
     assert main(args) == 0
