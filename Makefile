@@ -9,7 +9,7 @@ FIGS    := fig02 fig03 fig04 fig05 fig06 fig07 fig08 fig09 fig10 fig11 fig12 fig
 TABS    := table4 table5 table6 table7
 
 .DEFAULT_GOAL := help
-.PHONY: help install test lint reproduce figures tables report calibrate urdf bench benchmark benchmark-full sweep clean $(FIGS) $(TABS)
+.PHONY: help install test test-all lint reproduce figures tables report calibrate urdf bench benchmark benchmark-full sweep clean $(FIGS) $(TABS)
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z0-9_-]+:.*## ' $(MAKEFILE_LIST) | \
@@ -27,7 +27,10 @@ install: $(STAMP) ## create .venv, install the package with its dev extra and co
 lint: $(STAMP) ## ruff over the package and the tests
 	$(BIN)/ruff check repro tests
 
-test: lint ## ruff, then the test suite
+test: lint ## ruff, then the fast tier: unit and property tests (not the slow end-to-end runs)
+	$(BIN)/pytest -m "not slow"
+
+test-all: lint ## ruff, then every test: the fast tier and the slow one (the wheel, end-to-end reproduction, signals); what CI runs
 	$(BIN)/pytest
 
 reproduce: $(STAMP) ## every figure, table, animation and the sweep, then REPORT.md (plans cached in results/)

@@ -81,6 +81,7 @@ def test_reproduce_from_a_wheel_in_an_empty_folder(installed, tmp_path):
         assert path.read_bytes() == committed.read_bytes(), f"{rel} differs from the committed one"
 
 
+@pytest.mark.slow
 def test_wheel_commands_write_only_where_told(installed, tmp_path):
     """``repro urdf`` with no ``--out`` writes under the current folder, and a builder's
     ``--out-dir`` takes all its outputs there, the scenario sets it generates included."""

@@ -72,6 +72,7 @@ def test_a_damaged_animation_key_means_redraw(tmp_path):
     assert _read_key(key) == "0123abcd"
 
 
+@pytest.mark.slow
 def test_out_dir_is_left_when_the_command_ends(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     out = tmp_path / "made"

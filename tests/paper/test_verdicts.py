@@ -118,6 +118,7 @@ def test_the_file_round_trips_and_the_readme_block_is_rewritten(tmp_path):
     assert update_readme(tmp_path / "missing.md", back) is None
 
 
+@pytest.mark.slow
 def test_the_committed_verdict_scenarios_are_regenerated_byte_for_byte(tmp_path):
     committed = PaperConfig()
     fresh = PaperConfig(scenarios=tmp_path)

@@ -102,6 +102,7 @@ def test_torn_last_line_is_dropped(tmp_path):
     assert [json.loads(line)["task_id"] for line in out.read_text().splitlines()]
 
 
+@pytest.mark.slow
 def test_kill_minus_nine_loses_only_tasks_in_flight(tmp_path):
     out = tmp_path / "k.jsonl"
     code = (
@@ -128,6 +129,7 @@ def test_kill_minus_nine_loses_only_tasks_in_flight(tmp_path):
     assert len({json.loads(line)["task_id"] for line in lines}) == 32
 
 
+@pytest.mark.slow
 def test_same_results_with_one_two_workers_and_dask(tmp_path):
     distributed = pytest.importorskip("distributed")
     ts = tasks(2)

@@ -19,7 +19,10 @@ import repro.runs.execute as ex
 from repro.runs.store import ResultLines
 from repro.runs.task import Task
 
-pytestmark = pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc")
+pytestmark = [
+    pytest.mark.slow,
+    pytest.mark.skipif(not Path("/proc/self/stat").exists(), reason="needs /proc"),
+]
 
 REPRO = [sys.executable, "-m", "repro.cli"]
 IN_BACKGROUND = [

@@ -19,6 +19,7 @@ def test_wilson_and_t_interval():
     assert m == 2.0 and abs(hi - m - 2.4841) < 1e-3
 
 
+@pytest.mark.slow
 def test_benchmark_outputs_on_a_small_suite(tmp_path):
     pytest.importorskip("ompl")
     ts = suite_tasks(2, seed=3, counts=(1, 2), rrt={"ompl_iterations": 2000})
