@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 import tempfile
 from pathlib import Path
@@ -58,6 +59,25 @@ def write_text_atomic(path: Path, text: str) -> None:
     write_bytes_atomic(path, text.encode("utf-8"))
 
 
+def finite_json(obj: Any) -> Any:
+    """``obj`` with every non-finite float (NaN, +-inf) replaced by ``None``, in dicts,
+    lists and tuples at any depth: strict JSON has no such numbers, a missing one is
+    ``null``.  Everything else is returned as it is."""
+    if isinstance(obj, float):
+        return obj if math.isfinite(obj) else None
+    if isinstance(obj, dict):
+        return {k: finite_json(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [finite_json(v) for v in obj]
+    return obj
+
+
+def json_text(obj: Any, indent: int | None = None) -> str:
+    """``obj`` as strict JSON (non-finite floats as ``null``, :func:`finite_json`)."""
+    return json.dumps(finite_json(obj), indent=indent, allow_nan=False)
+
+
 def write_json_atomic(path: Path, obj: Any) -> None:
-    """Atomic JSON write, indented, keys in insertion order, trailing newline."""
-    write_text_atomic(path, json.dumps(obj, indent=1, allow_nan=False) + "\n")
+    """Atomic JSON write, indented, keys in insertion order, trailing newline; a
+    non-finite float is written as ``null``."""
+    write_text_atomic(path, json_text(obj, indent=1) + "\n")

@@ -10,6 +10,7 @@ from the result directly (:meth:`Record.of`) and read back from JSON
 
 from __future__ import annotations
 
+import math
 from dataclasses import MISSING, dataclass, field, fields
 from typing import Any
 
@@ -174,7 +175,10 @@ class Record:
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> Record:
         """Read a record back; raises ``KeyError``, ``TypeError`` or ``ValueError`` when
-        ``d`` is not one."""
+        ``d`` is not one.  A ``null`` where a number was (how a non-finite float is
+        written, :func:`repro.atomic.finite_json`) reads as NaN: in a float field, in
+        ``timing`` and ``extra``, and in the path arrays; an optional field
+        (``min_clearance``, ...) keeps ``None``."""
         kw: dict[str, Any] = {}
         for f in fields(cls):
             if f.name not in d:
@@ -192,5 +196,9 @@ class Record:
                 v = None if v is None else np.asarray(v, dtype=float)
             elif f.name in ("extreme_points", "warnings", "jumpout_moves"):
                 v = tuple(v)
+            elif f.name in ("timing", "extra"):
+                v = {k: math.nan if x is None else x for k, x in v.items()}
+            elif f.type == "float" and v is None:
+                v = math.nan
             kw[f.name] = v
         return cls(**kw)

@@ -31,7 +31,7 @@ try:
 except ImportError:  # not POSIX: results files are not locked
     fcntl = None  # type: ignore[assignment]
 
-from ..atomic import write_json_atomic
+from ..atomic import finite_json, json_text, write_json_atomic
 from ..errors import ReproError
 from .record import Record
 from .task import Task
@@ -175,7 +175,7 @@ class ResultLines:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         data = record.to_json(with_path=False)
         with open(self.path, "ab") as fh:
-            fh.write((json.dumps(data, allow_nan=True) + "\n").encode())
+            fh.write((json_text(data) + "\n").encode())
             fh.flush()
             os.fsync(fh.fileno())
-        return Record.from_json(data)  # without the path, as a resumed run reads it
+        return Record.from_json(finite_json(data))  # without the path, as a resumed run reads it
