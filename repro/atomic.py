@@ -1,10 +1,19 @@
-"""Atomic file output: a file is either absent, the old version, or complete."""
+"""Atomic file output: a file is either absent, the old version, or complete.
+
+Only a regular file is replaced: a symbolic link is followed and its target replaced (the
+link stays), and anything else (a device such as ``/dev/null``, a FIFO, the caller's open
+files ``/dev/stdout`` and ``/proc/self/fd/N``, ``-`` for standard output) is written
+through, as it stands.
+"""
 
 from __future__ import annotations
 
 import json
 import math
 import os
+import re
+import stat
+import sys
 import tempfile
 from pathlib import Path
 from typing import Any
@@ -24,17 +33,56 @@ def _umask() -> int:
     return mask
 
 
-def write_bytes_atomic(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename.
+STDOUT = "-"
+"""The output path that means standard output."""
+
+_OPEN_FILE = re.compile(r"/dev/(stdout|stderr|fd/\d+)|/proc/(self|\d+)/fd/\d+")
+
+
+def written_through(path: str | Path) -> bool:
+    """Whether ``path`` is written as it stands, not replaced by a rename: ``-``, a path
+    that names an open file of the process (``/dev/stdout``, ``/dev/fd/N``,
+    ``/proc/self/fd/N``), or anything that exists and is neither a regular file nor a
+    folder (a device, a FIFO, a socket)."""
+    if str(path) == STDOUT or _OPEN_FILE.fullmatch(str(path)):
+        return True
+    try:
+        mode = os.stat(path).st_mode
+    except OSError:
+        return False
+    return not (stat.S_ISREG(mode) or stat.S_ISDIR(mode))
+
+
+def _write_through(path: str | Path, data: bytes) -> None:
+    try:
+        if str(path) == STDOUT:
+            sys.stdout.flush()
+            sys.stdout.buffer.write(data)
+            sys.stdout.buffer.flush()
+            return
+        with open(path, "wb") as fh:
+            fh.write(data)
+    except OSError as exc:
+        raise OSError(exc.errno, exc.strerror or str(exc), shown(path)) from None
+
+
+def write_bytes_atomic(path: str | Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file in the same folder and a rename
+    (at the target of a symbolic link); what is not a regular file is written through
+    (:func:`written_through`).
 
     An ``OSError`` (no space, no permission, a file where a folder should be) names
     ``path`` itself, not the temporary file."""
-    path = Path(path)
+    if written_through(path):
+        _write_through(path, data)
+        return
+    given = path
+    path = Path(os.path.realpath(path)) if Path(path).is_symlink() else Path(path)
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         why = f"cannot create its folder {shown(path.parent)}: {exc.strerror or exc}"
-        raise OSError(exc.errno, why, shown(path)) from None
+        raise OSError(exc.errno, why, shown(given)) from None
     tmp = None
     try:
         fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
@@ -47,14 +95,14 @@ def write_bytes_atomic(path: Path, data: bytes) -> None:
     except OSError as exc:
         if tmp is not None:
             Path(tmp).unlink(missing_ok=True)
-        raise OSError(exc.errno, exc.strerror or str(exc), shown(path)) from None
+        raise OSError(exc.errno, exc.strerror or str(exc), shown(given)) from None
     except BaseException:
         if tmp is not None:
             Path(tmp).unlink(missing_ok=True)
         raise
 
 
-def write_text_atomic(path: Path, text: str) -> None:
+def write_text_atomic(path: str | Path, text: str) -> None:
     """Atomic text write (UTF-8)."""
     write_bytes_atomic(path, text.encode("utf-8"))
 
@@ -77,7 +125,7 @@ def json_text(obj: Any, indent: int | None = None) -> str:
     return json.dumps(finite_json(obj), indent=indent, allow_nan=False)
 
 
-def write_json_atomic(path: Path, obj: Any) -> None:
+def write_json_atomic(path: str | Path, obj: Any) -> None:
     """Atomic JSON write, indented, keys in insertion order, trailing newline; a
     non-finite float is written as ``null``."""
     write_text_atomic(path, json_text(obj, indent=1) + "\n")

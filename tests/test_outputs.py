@@ -4,6 +4,9 @@ NaN."""
 import dataclasses
 import json
 import math
+import os
+import stat
+import threading
 
 import pytest
 
@@ -73,3 +76,52 @@ def test_a_record_with_nan_round_trips_through_a_result_folder(tmp_path, record)
     store.put(rec)
     strict(store.path(task).read_text())
     same_with_nans(store.load([task])[rec.task_id], rec)
+
+
+def plan_to(out: str) -> int:
+    return main(["plan", "paper-5.1", "--backend", "analytic", "--out", out])
+
+
+def test_a_symlink_stays_a_symlink_and_its_target_gets_the_plan(tmp_path, capsys):
+    target = tmp_path / "real" / "plan.json"
+    target.parent.mkdir()
+    target.write_text("old")
+    link = tmp_path / "link.json"
+    link.symlink_to(target)
+    assert plan_to(str(link)) == 0
+    assert link.is_symlink() and link.resolve() == target
+    assert strict(target.read_text())["scenario"] == "paper-5.1"
+    dangling = tmp_path / "to-be.json"
+    dangling.symlink_to(tmp_path / "real" / "new.json")
+    assert plan_to(str(dangling)) == 0
+    assert dangling.is_symlink() and strict(dangling.read_text())["success"] is True
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link.json", "real", "to-be.json"]
+
+
+def test_a_device_is_written_through(tmp_path, capsys):
+    link = tmp_path / "null"  # first through a link: a writer that renames replaces the link
+    link.symlink_to(os.devnull)
+    assert plan_to(str(link)) == 0
+    assert link.is_symlink() and stat.S_ISCHR(os.stat(link).st_mode)
+    assert plan_to(os.devnull) == 0
+    assert stat.S_ISCHR(os.stat(os.devnull).st_mode)
+    assert "Traceback" not in capsys.readouterr().err
+
+
+def test_a_fifo_is_written_through(tmp_path):
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    got = []
+    reader = threading.Thread(target=lambda: got.append(fifo.read_text()), daemon=True)
+    reader.start()
+    assert plan_to(str(fifo)) == 0
+    reader.join(timeout=30)
+    assert stat.S_ISFIFO(os.stat(fifo).st_mode) and strict(got[0])["success"] is True
+
+
+def test_a_dash_prints_the_json_on_stdout(tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    assert plan_to("-") == 0
+    out, err = capsys.readouterr()
+    assert strict(out)["scenario"] == "paper-5.1" and "paper-5.1 improved" in err
+    assert list(tmp_path.iterdir()) == []

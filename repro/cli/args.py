@@ -10,7 +10,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
-from ..atomic import shown
+from ..atomic import STDOUT, shown, written_through
 from ..errors import ReproError
 from ..numbers import read_float, read_int
 from ..planners.registry import PAPER_PLANNERS, PLANNERS
@@ -106,10 +106,16 @@ def output_folder(path: str) -> None:
 
 def output_path(path: str | None) -> None:
     """Refuse an output path that cannot be written, before any work is done (missing
-    folders on the way are created when the file is written)."""
-    if path is None:
+    folders on the way are created when the file is written).  What is written through
+    (``-``, a device, a FIFO) needs only to be writable; a symbolic link is judged by its
+    target."""
+    if path is None or path == STDOUT:
         return
-    p = Path(path)
+    if written_through(path):
+        if not os.access(path, os.W_OK):
+            raise ReproError(f"{shown(path)}: not writable; give another output file")
+        return
+    p = Path(os.path.realpath(path)) if Path(path).is_symlink() else Path(path)
     if p.is_dir():
         raise ReproError(f"{shown(path)}: is a folder; give a file name")
     if p.exists() and not os.access(p, os.W_OK):
