@@ -3,7 +3,8 @@
 Two stores, one interface (``load(tasks)`` and ``put(record)``), both safe against a kill
 at any moment:
 
-* :class:`ResultDir`: one JSON file per task, ``ROOT/<scenario>/<label>-<id>.json``,
+* :class:`ResultDir`: one JSON file per task, ``ROOT/<scenario folder>/<label>-<id>.json``
+  (the folder is :func:`folder_name` of the scenario's name, never the name itself),
   written atomically (a reproduction's cache; figures and tables read it);
 * :class:`ResultLines`: one JSON line per task in a single file, flushed and fsync'ed at
   once (a sweep's or benchmark's results, without the path arrays).  A line cut short by a
@@ -18,8 +19,10 @@ damaged one of :class:`ResultDir` is named on stderr).
 from __future__ import annotations
 
 import contextlib
+import hashlib
 import json
 import os
+import re
 import sys
 from collections.abc import Iterable, Iterator
 from contextlib import AbstractContextManager
@@ -52,6 +55,22 @@ class Store(Protocol):
         ...
 
 
+SLUG_CHARS = 40
+"""At most this many characters of a scenario's name in its folder's name."""
+
+
+def folder_name(scenario_name: str) -> str:
+    """The results folder of a scenario named ``scenario_name``: the name's ASCII letters,
+    digits and ``-_.`` (each run of other characters one ``_``, no leading or trailing
+    ``._-``, at most :data:`SLUG_CHARS` of them), then ``-`` and 8 hex digits of the
+    SHA-256 of the whole name.  It is one path component whatever the name (``..``, an
+    absolute path, 100 "あ"), at most 49 characters, and distinct names get distinct
+    folders (up to the hash)."""
+    slug = re.sub(r"[^A-Za-z0-9._-]+", "_", scenario_name).strip("._-")[:SLUG_CHARS]
+    digest = hashlib.sha256(scenario_name.encode("utf-8", "surrogatepass")).hexdigest()[:8]
+    return f"{slug.rstrip('._-') or 'scenario'}-{digest}"
+
+
 class ResultDir:
     """One JSON file per task under ``root``."""
 
@@ -61,7 +80,8 @@ class ResultDir:
 
     def path(self, task: Task) -> Path:
         """Where ``task``'s record lives."""
-        return self.root / task.scenario_name / f"{task.label()}-{task.task_id[:16]}.json"
+        folder = folder_name(task.scenario_name)
+        return self.root / folder / f"{task.label()}-{task.task_id[:16]}.json"
 
     def load(self, tasks: Iterable[Task]) -> dict[str, Record]:
         """The records of ``tasks`` that have a readable file; a damaged file (cut short,

@@ -100,3 +100,23 @@ def test_figures_replan_a_truncated_cache_file(tmp_path, capsys):
     assert main(args) == 0
     assert f"repro: warning: {cached}: damaged, planned again" in capsys.readouterr().err
     assert json.loads(cached.read_text())["success"] is True
+
+
+@pytest.mark.parametrize(
+    "name",
+    ["../../../x", "/tmp/abs", "あ" * 100, "..", ".drawn", "a/b"],
+    ids=["up", "absolute", "long", "dotdot", "dot-drawn", "slash"],
+)
+def test_a_result_folder_stays_inside_the_root_whatever_the_scenario_name(name, tmp_path):
+    text = (ROOT / "repro" / "scenarios" / "builtin" / "paper-5.1.toml").read_text()
+    text = text.replace('name = "paper-5.1"', f"name = {json.dumps(name, ensure_ascii=False)}")
+    assert f"name = {json.dumps(name, ensure_ascii=False)}" in text
+    task = Task.make("hostile.toml", "improved", 0, "analytic", text=text)
+    root = tmp_path / "deep" / "results"
+    store = ResultDir(root)
+    path = store.path(task)
+    assert path.parent.parent == root and len(path.parent.name.encode()) < 60
+    (record,) = execute([task], store, workers=1, progress=False)
+    assert path.is_file() and record.scenario == name
+    assert [p for p in tmp_path.rglob("*") if p.is_file()] == [path]
+    assert ResultDir(root).load([task])[task.task_id].to_json() == record.to_json()
