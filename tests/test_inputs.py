@@ -193,3 +193,10 @@ def test_output_folders_are_created_for_every_command(tmp_path):
     assert out.is_file()
     cli_args.output_folder(str(tmp_path / "c" / "d"))  # missing: accepted, made on writing
     cli_args.output_path(str(tmp_path / "e" / "f.md"))
+
+
+@pytest.mark.parametrize("planners", [",", "", " , ,"])
+def test_bench_refuses_an_empty_planner_list_before_writing(planners, tmp_path, capsys):
+    argv = ["bench", "obstacles", "--quick", "--planners", planners, "--out-dir", str(tmp_path)]
+    refused(capsys, argv, "--planners", "names no planner")
+    assert files(tmp_path) == []

@@ -89,6 +89,11 @@ def run(args: argparse.Namespace) -> int:
         raise ReproError(f"unknown suite {args.suite!r}; use obstacles")
     n = args.n if args.n is not None else (40 if args.quick else 200)
     planners = [p.strip() for p in args.planners.split(",") if p.strip()]
+    if not planners:
+        raise ReproError(
+            f"--planners {args.planners!r}: names no planner; give one or more of "
+            f"{', '.join(BENCH_PLANNERS)}, comma-separated"
+        )
     for p in planners:
         if p not in BENCH_PLANNERS:
             raise ReproError(f"--planners: unknown planner {p!r}; use {', '.join(BENCH_PLANNERS)}")
