@@ -200,3 +200,32 @@ def test_bench_refuses_an_empty_planner_list_before_writing(planners, tmp_path, 
     argv = ["bench", "obstacles", "--quick", "--planners", planners, "--out-dir", str(tmp_path)]
     refused(capsys, argv, "--planners", "names no planner")
     assert files(tmp_path) == []
+
+
+BIG = str(2**64 - 1)
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["plan", "paper-5.1", "--planner", "rrtconnect", "--seed", BIG],
+        ["plan", "paper-5.1", "--seed", str(2**31 - 1)],
+        ["scenarios", "--seed", BIG],
+        ["sweep", "paper-5.1", "--param", "b=1.0", "--seeds", BIG],
+    ],
+)
+def test_a_seed_outside_the_one_range_is_refused(argv, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(plan, "run_plan", never_plan)
+    refused(capsys, argv, "seed", str(2**31 - 2))
+    assert files(tmp_path) == []
+
+
+def test_a_task_refuses_a_seed_outside_the_range():
+    from repro.errors import ReproError
+    from repro.runs.task import Task
+
+    assert Task.make("paper-5.1", "improved", 2**31 - 2, "analytic").seed == 2**31 - 2
+    for bad in (-1, 2**31 - 1, 2**64 - 1, 1.5, True):
+        with pytest.raises(ReproError, match="seed"):
+            Task.make("paper-5.1", "improved", bad, "analytic")

@@ -14,6 +14,7 @@ from ..atomic import STDOUT, shown, written_through
 from ..errors import ReproError
 from ..numbers import read_float, read_int
 from ..planners.registry import PAPER_PLANNERS, PLANNERS
+from ..runs.task import SEED_END
 from ..world import BACKENDS
 
 
@@ -38,8 +39,8 @@ def _integer_at_least(text: str, lo: int, hi: int | None = None) -> int:
 
 
 def seed(text: str) -> int:
-    """A seed: an integer >= 0."""
-    return _integer_at_least(text, 0)
+    """A seed: an integer in [0, 2**31 - 2] (:data:`repro.runs.task.SEED_END`)."""
+    return _integer_at_least(text, 0, SEED_END - 1)
 
 
 def positive_int(text: str) -> int:

@@ -10,6 +10,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+import numbers
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -22,6 +23,20 @@ from ..scenarios.load import parse_cached, read_spec
 from ..scenarios.model import Scenario
 from ..scenarios.validate import validate
 from ..world import BACKENDS
+
+SEED_END = 2**31 - 1
+"""Every planner takes a seed in ``range(SEED_END)``, 0 <= seed < 2**31 - 1 (one range for
+all: OMPL's generator is seeded with seed + 1, a 32-bit integer)."""
+
+
+def check_seed(seed: Any, where: str = "seed") -> None:
+    """Refuse (:class:`ReproError`, naming ``where``) a seed that is not an integer in
+    ``range(SEED_END)``."""
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral):
+        raise ReproError(f"{where} {seed!r}: not an integer")
+    if not 0 <= seed < SEED_END:
+        raise ReproError(f"{where} {seed}: must be in [0, {SEED_END - 1}]")
+
 
 PRESENTATION = ("paper", "studies", "viz", "cli")
 """The layers above the runs (:mod:`repro`'s docstring lists the order): they read finished
@@ -114,6 +129,7 @@ class Task:
         text = read_spec(spec) if text is None else text
         scenario = parse_cached(text, spec)
         solver = planner(planner_name)
+        check_seed(seed)
         if backend not in BACKENDS:
             raise ReproError(f"unknown backend {backend!r}; use {' or '.join(BACKENDS)}")
         resolve_params(scenario, overrides, where)

@@ -17,7 +17,7 @@ from ..errors import ReproError
 from ..numbers import read_float, read_int
 from ..planners.params import field_types, params_from_mapping, split_assignment
 from ..runs.record import Record
-from ..runs.task import Task
+from ..runs.task import SEED_END, Task
 from ..viz.style import pyplot, save
 
 MAX_TASKS = 100_000
@@ -130,8 +130,8 @@ def parse_seeds(text: str) -> list[int]:
         raise ReproError(f"--seeds {text!r}: expected A-B or A,B,C (integers >= 0)") from None
     if not seeds:
         raise ReproError(f"--seeds {text!r}: empty")
-    if min(seeds) < 0:
-        raise ReproError(f"--seeds {text!r}: a seed is an integer >= 0")
+    if min(seeds) < 0 or max(seeds) >= SEED_END:
+        raise ReproError(f"--seeds {text!r}: a seed is an integer in [0, {SEED_END - 1}]")
     return seeds
 
 
