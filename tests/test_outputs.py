@@ -2,6 +2,7 @@
 NaN."""
 
 import dataclasses
+import errno
 import json
 import math
 import os
@@ -10,6 +11,7 @@ import threading
 
 import pytest
 
+from repro import atomic
 from repro.cli import main
 from repro.runs.record import Record
 from repro.runs.store import ResultDir, ResultLines
@@ -125,3 +127,39 @@ def test_a_dash_prints_the_json_on_stdout(tmp_path, monkeypatch, capsys):
     out, err = capsys.readouterr()
     assert strict(out)["scenario"] == "paper-5.1" and "paper-5.1 improved" in err
     assert list(tmp_path.iterdir()) == []
+
+
+FULL = "/dev/full"
+
+
+@pytest.fixture
+def full_disk(tmp_path, monkeypatch) -> str:
+    """A results file on a full disk: ``/dev/full`` where it can be written, else a file
+    whose writes fail with ENOSPC."""
+    if os.path.exists(FULL) and os.access(FULL, os.W_OK):
+        return FULL
+    from repro.runs import store
+
+    def no_space(fd):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(store.os, "fsync", no_space)
+    return str(tmp_path / "full.jsonl")
+
+
+def test_a_full_disk_is_named(full_disk, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    argv = ["sweep", "paper-5.1", "--param", "b=1.0", "--backend", "analytic",
+            "--no-progress", "--out", full_disk]
+    assert main(argv) == 2
+    err = capsys.readouterr().err.strip()
+    assert err == f"repro: error: {full_disk}: {os.strerror(errno.ENOSPC)}", err
+
+
+def test_a_plan_written_to_a_full_disk_is_named(tmp_path, capsys):
+    if not os.access(FULL, os.W_OK):
+        pytest.skip(f"no writable {FULL}")
+    assert atomic.written_through(FULL)  # not replaced by a file
+    assert plan_to(FULL) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err[-1] == f"repro: error: {FULL}: {os.strerror(errno.ENOSPC)}", err

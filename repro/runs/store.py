@@ -34,7 +34,7 @@ try:
 except ImportError:  # not POSIX: results files are not locked
     fcntl = None  # type: ignore[assignment]
 
-from ..atomic import finite_json, json_text, write_json_atomic
+from ..atomic import finite_json, json_text, shown, write_json_atomic
 from ..errors import ReproError
 from .record import Record
 from .task import Task
@@ -192,10 +192,14 @@ class ResultLines:
             os.close(fd)
 
     def put(self, record: Record) -> Record:
-        self.path.parent.mkdir(parents=True, exist_ok=True)
+        """Append ``record``'s line; an ``OSError`` (a full disk, ...) names the file."""
         data = record.to_json(with_path=False)
-        with open(self.path, "ab") as fh:
-            fh.write((json_text(data) + "\n").encode())
-            fh.flush()
-            os.fsync(fh.fileno())
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            with open(self.path, "ab") as fh:
+                fh.write((json_text(data) + "\n").encode())
+                fh.flush()
+                os.fsync(fh.fileno())
+        except OSError as exc:
+            raise OSError(exc.errno, exc.strerror or str(exc), shown(self.path)) from None
         return Record.from_json(finite_json(data))  # without the path, as a resumed run reads it
