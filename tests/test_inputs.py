@@ -128,6 +128,15 @@ def test_a_folder_is_not_a_scenario_file(tmp_path, capsys):
     refused(capsys, ["check", str(tmp_path)], "is a folder", "repro sweep")
 
 
+@pytest.mark.parametrize("command", [["check"], ["plan"], ["sweep", "--param", "b=1.0"]])
+@pytest.mark.parametrize("path", [""])
+def test_an_empty_scenario_path_is_named_as_such(command, path, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "here.toml").write_text(GOOD)  # "" is not the current folder
+    refused(capsys, [command[0], path, *command[1:]], "the scenario path is empty")
+    assert files(tmp_path) == [tmp_path / "here.toml"]
+
+
 def test_a_byte_order_mark_is_accepted(tmp_path, capsys):
     path = tmp_path / "bom.toml"
     path.write_bytes(b"\xef\xbb\xbf" + GOOD.encode())

@@ -62,6 +62,11 @@ def read_spec(spec: str | Path) -> str:
     """The TOML text of a scenario file (a UTF-8 byte-order mark is dropped), or of a
     built-in scenario named ``spec``."""
     spec_str = str(spec)
+    if spec_str == "":
+        raise ReproError(
+            f"{spec_str!r}: the scenario path is empty; give a .toml file or a built-in "
+            "scenario name"
+        )
     if spec_str in builtin_names() and not Path(spec_str).exists():
         return (resources.files(BUILTIN) / f"{spec_str}.toml").read_text(encoding="utf-8")
     path = Path(spec_str)
@@ -95,6 +100,8 @@ def expand_specs(specs: list[str]) -> list[tuple[str, str, str]]:
     validated with its file named in errors."""
     out = []
     for spec in specs:
+        if str(spec) == "":
+            read_spec(spec)  # refused: an empty path is no folder either
         p = Path(spec)
         files = sorted(p.glob("*.toml")) if p.is_dir() else [p]
         if p.is_dir() and not files:
