@@ -137,6 +137,15 @@ def test_an_empty_scenario_path_is_named_as_such(command, path, tmp_path, monkey
     assert files(tmp_path) == [tmp_path / "here.toml"]
 
 
+@pytest.mark.parametrize("command", [["check"], ["plan"], ["sweep", "--param", "b=1.0"]])
+@pytest.mark.parametrize("depth", [9, 100_000])
+def test_a_deeply_nested_value_is_refused(command, depth, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    path = scenario(tmp_path, GOOD + "x = " + "[" * depth + "]" * depth + "\n")
+    refused(capsys, [command[0], path, *command[1:]], path, "nests too deeply")
+    assert files(tmp_path) == [Path(path)]
+
+
 def test_a_byte_order_mark_is_accepted(tmp_path, capsys):
     path = tmp_path / "bom.toml"
     path.write_bytes(b"\xef\xbb\xbf" + GOOD.encode())

@@ -41,6 +41,9 @@ BALL_KEYS = {"center", "radius"}
 BOX_KEYS = {"center", "size", "rpy"}
 MAX_ABS = 1000.0
 """No coordinate or size in a scenario may exceed this (m or rad): a sanity bound."""
+MAX_DEPTH = 8
+"""Most lists and tables inside each other in a scenario file (its own need at most 4:
+the file, ``[[boxes]]``, one box, its ``center``)."""
 MAX_NAME = 100
 """Longest scenario name, in characters (a name heads summaries, tables and plots)."""
 BUILTIN = "repro.scenarios.builtin"
@@ -145,6 +148,18 @@ def _unknown(where: str, data: dict, allowed: set[str]) -> None:
         )
 
 
+def _depth(value: Any) -> int:
+    """How many lists and tables ``value`` holds inside each other (counted without
+    recursion, so any depth is measured)."""
+    deepest, stack = 0, [(value, 1)]
+    while stack:
+        v, d = stack.pop()
+        if isinstance(v, dict | list):
+            deepest = max(deepest, d)
+            stack.extend((x, d + 1) for x in (v.values() if isinstance(v, dict) else v))
+    return deepest
+
+
 def _tables(src: str, data: dict, key: str) -> list[dict]:
     items = data.get(key, [])
     if not isinstance(items, list) or not all(isinstance(t, dict) for t in items):
@@ -156,10 +171,15 @@ def parse_scenario(text: str, source: str = "<memory>", robot: Robot = PUMA560) 
     """Parse and validate scenario TOML text; ``source`` names it in error messages (as
     its ``repr`` when it holds unprintable characters)."""
     source = shown(source)
+    deep = f"{source}: nests too deeply (arrays or tables more than {MAX_DEPTH} levels inside "
     try:
         data = tomllib.loads(text.removeprefix("\ufeff"))
     except tomllib.TOMLDecodeError as exc:
         raise ReproError(f"{source}: not valid TOML: {exc}") from None
+    except RecursionError:
+        raise ReproError(deep + "each other); no scenario key takes that") from None
+    if _depth(data) > MAX_DEPTH:
+        raise ReproError(deep + "each other); no scenario key takes that")
     _unknown(source, data, TOP_KEYS)
     for key in ("name", "goal"):
         if key not in data:
