@@ -128,6 +128,24 @@ def test_a_folder_is_not_a_scenario_file(tmp_path, capsys):
     refused(capsys, ["check", str(tmp_path)], "is a folder", "repro sweep")
 
 
+@pytest.mark.parametrize("command", [["check"], ["plan"], ["sweep", "--param", "b=1.0"]])
+@pytest.mark.parametrize("path", [""])
+def test_an_empty_scenario_path_is_named_as_such(command, path, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "here.toml").write_text(GOOD)  # "" is not the current folder
+    refused(capsys, [command[0], path, *command[1:]], "the scenario path is empty")
+    assert files(tmp_path) == [tmp_path / "here.toml"]
+
+
+@pytest.mark.parametrize("command", [["check"], ["plan"], ["sweep", "--param", "b=1.0"]])
+@pytest.mark.parametrize("depth", [9, 100_000])
+def test_a_deeply_nested_value_is_refused(command, depth, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    path = scenario(tmp_path, GOOD + "x = " + "[" * depth + "]" * depth + "\n")
+    refused(capsys, [command[0], path, *command[1:]], path, "nests too deeply")
+    assert files(tmp_path) == [Path(path)]
+
+
 def test_a_byte_order_mark_is_accepted(tmp_path, capsys):
     path = tmp_path / "bom.toml"
     path.write_bytes(b"\xef\xbb\xbf" + GOOD.encode())
@@ -193,3 +211,39 @@ def test_output_folders_are_created_for_every_command(tmp_path):
     assert out.is_file()
     cli_args.output_folder(str(tmp_path / "c" / "d"))  # missing: accepted, made on writing
     cli_args.output_path(str(tmp_path / "e" / "f.md"))
+
+
+@pytest.mark.parametrize("planners", [",", "", " , ,"])
+def test_bench_refuses_an_empty_planner_list_before_writing(planners, tmp_path, capsys):
+    argv = ["bench", "obstacles", "--quick", "--planners", planners, "--out-dir", str(tmp_path)]
+    refused(capsys, argv, "--planners", "names no planner")
+    assert files(tmp_path) == []
+
+
+BIG = str(2**64 - 1)
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["plan", "paper-5.1", "--planner", "rrtconnect", "--seed", BIG],
+        ["plan", "paper-5.1", "--seed", str(2**31 - 1)],
+        ["scenarios", "--seed", BIG],
+        ["sweep", "paper-5.1", "--param", "b=1.0", "--seeds", BIG],
+    ],
+)
+def test_a_seed_outside_the_one_range_is_refused(argv, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    monkeypatch.setattr(plan, "run_plan", never_plan)
+    refused(capsys, argv, "seed", str(2**31 - 2))
+    assert files(tmp_path) == []
+
+
+def test_a_task_refuses_a_seed_outside_the_range():
+    from repro.errors import ReproError
+    from repro.runs.task import Task
+
+    assert Task.make("paper-5.1", "improved", 2**31 - 2, "analytic").seed == 2**31 - 2
+    for bad in (-1, 2**31 - 1, 2**64 - 1, 1.5, True):
+        with pytest.raises(ReproError, match="seed"):
+            Task.make("paper-5.1", "improved", bad, "analytic")
