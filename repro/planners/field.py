@@ -114,6 +114,8 @@ class Field:
         extra = (invisible,) if invisible is not None else ()
         self.centers, self.radii = ball_arrays(tuple(balls) + extra)
         self.rho0 = influence_distances(self.radii, params.b, params.rho0_from)
+        if invisible is not None and params.invisible_rho0 > 0:  # its own reach (Sec. 4.2.3)
+            self.rho0[-1] = params.invisible_rho0
         self.inv_rho0 = 1.0 / self.rho0
         self.k_att = params.k_att
         self.eta = params.eta

@@ -127,6 +127,13 @@ class PlannerParams:
         default=1.5, metadata=valid(1e-3, 100.0, "multiple of the link radius")
     )
     """Radius of the invisible obstacle as a multiple of the link radius."""
+    invisible_rho0: float = field(
+        default=0.0,
+        metadata=valid(1e-3, 2.0, "m, or 0 (b's rule); the arm reaches about 0.9 m", or_zero=True),
+    )
+    """Sec. 4.2.3 gives the invisible obstacle no influence distance of its own: when > 0,
+    its rho0 (from its surface), m, independent of ``b``; 0 gives it the balls' rule
+    (``b`` and ``rho0_from``)."""
     # Sec. 4.2.4, extreme-point jump-out
     max_jumpouts: int = field(default=20, metadata=valid(0, 100, "jump-outs or traps"))
     """Budget of jump-outs (improved) or traps (baseline) before a plan fails."""
