@@ -1,0 +1,71 @@
+"""``repro identify``: one-step likelihoods of the paper's moves at Table 4's states under
+each reading of its open choices, the most likely readings planned forward
+(:mod:`repro.paper.identify`)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+from ..atomic import write_text_atomic
+from ..paper.identify.figure import heatmap
+from ..paper.identify.forward import plan_forward
+from ..paper.identify.run import identify
+from ..paper.identify.scoring import DRAWS, SEED
+from ..paper.identify.space import readings
+from ..paper.report.identify import identify_csv, identify_lines
+from .args import add_pool, command_line, positive_int
+from .outdir import add_out_dir, enter_out_dir
+from .warmup import say_compiling, warm_kernels
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "identify",
+        help="score the readings of the paper's open choices on Table 4's own steps "
+        "(figures/identify.md, .csv, .png)",
+        description="Put the arm at each known state of Table 4 and ask every reading for its "
+        "next move (teacher-forced, DRAWS draws of the virtual target); plan the 10 most "
+        "likely readings forward on Sec. 5.1 and 5.2 (cached in the results folder).",
+    )
+    add_out_dir(p)
+    p.add_argument("--out", default="figures", help="output folder (default figures)")
+    p.add_argument("--results", default="results", help="result cache folder (default results)")
+    p.add_argument(
+        "--draws", type=positive_int, default=DRAWS, help=f"draws per transition (default {DRAWS})"
+    )
+    p.add_argument("--seed", type=positive_int, default=SEED, help=f"root seed (default {SEED})")
+    p.add_argument("--no-forward", action="store_true", help="skip the forward check")
+    add_pool(p, dask=False)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    enter_out_dir(args.out_dir)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    warm_kernels()
+    t0 = time.perf_counter()
+    space = readings()
+    done = [0]
+
+    def tick() -> None:
+        done[0] += 1
+        if not args.no_progress and done[0] % 50 == 0:
+            print(f"identify: {done[0]}/{len(space)} readings", file=sys.stderr, flush=True)
+
+    forward = None
+    if not args.no_forward:
+        forward = plan_forward(args.results, args.workers, not args.no_progress, say_compiling)
+    ident = identify(args.draws, args.seed, space, forward, tick)
+    head = f"# One-step identification on Table 4\n\n_Written by `{command_line('identify')}`._\n\n"
+    md, csv = out / "identify.md", out / "identify.csv"
+    write_text_atomic(md, head + "\n".join(identify_lines(ident)) + "\n")
+    write_text_atomic(csv, identify_csv(ident))
+    paths = [md, csv, *heatmap(ident, out / "identify")]
+    for path in paths:
+        print(f"wrote {path}", file=sys.stderr)
+    print(f"identify: {time.perf_counter() - t0:.0f} s", file=sys.stderr)
+    return 0

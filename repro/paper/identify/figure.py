@@ -1,0 +1,33 @@
+"""The heat map of ``repro identify``: the most likely readings against the transitions, the
+probability of the paper's move in each cell."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from ...viz.style import pyplot, save
+from .run import RANKED, Identification
+from .space import text
+
+SHOWN = 30
+"""Readings shown, best first."""
+
+
+def heatmap(ident: Identification, stem: Path) -> list[Path]:
+    """``stem``.png and .pdf: the best :data:`SHOWN` readings x the ranked transitions."""
+    plt = pyplot()
+    rows = ident.ranked[:SHOWN]
+    names = [t.name for t in RANKED]
+    P = np.array([[s.outcomes[n].probability for n in names] for s in rows])
+    fig, ax = plt.subplots(figsize=(9.5, 0.28 * len(rows) + 1.8))
+    im = ax.imshow(P, vmin=0.0, vmax=1.0, cmap="viridis", aspect="auto")
+    ax.set_xticks(range(len(names)), names, rotation=45, ha="right")
+    ax.set_yticks(range(len(rows)), [text(s.overrides) for s in rows], fontsize=6)
+    ax.grid(False)
+    ax.set_xlabel("transition (Table 4 rows)")
+    ax.set_title("probability of the paper's move, teacher-forced at Table 4's states")
+    fig.colorbar(im, ax=ax, fraction=0.03, pad=0.02)
+    fig.tight_layout()
+    return save(fig, stem)

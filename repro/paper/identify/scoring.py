@@ -1,0 +1,223 @@
+"""Teacher-forced scoring: the arm put exactly at each known state of Table 4, each reading
+asked for its next move.
+
+For one reading (a :class:`~repro.planners.params.PlannerParams`), :func:`score_reading`
+builds the planner's own set-up on Sec. 5.2's world (:func:`repro.planners.lattice_walk.setup`
+with the invisible obstacle of Sec. 4.2.3), and at each transition of
+:mod:`.states` draws the virtual target of Sec. 4.2.1 (random: ``draws`` times, each draw
+its own stream of ``SeedSequence(seed).spawn``; the same streams for every reading) and
+records the neighbour that Sec. 4.3 steps (4)-(7) choose (:meth:`NeighbourSearch.best`), or
+for the jump-outs BQGA's move (:func:`repro.planners.improved.jump_out.bqga_move`).  Without
+the virtual target a step is deterministic and is evaluated once.
+
+A reading's score (:func:`log_score`) is the sum of log-probabilities of the paper's moves,
+each probability floored at 1 / (2 draws) so that one impossible move does not hide the rest.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+from ...planners.improved.invisible import invisible_obstacle
+from ...planners.improved.jump_out import bqga_move
+from ...planners.improved.virtual_target import virtual_target
+from ...planners.lattice_walk import Setup, setup
+from ...planners.params import PlannerParams
+from ...robot.kinematics import wrist_centre
+from ...robot.model import PUMA560
+from ...scenarios.load import load_scenario
+from ...studies.stats import wilson
+from ...world.analytic import AnalyticWorld
+from .states import (
+    JUMP,
+    REPEAT,
+    STATES,
+    TRANSITIONS,
+    TUBE,
+    Transition,
+    in_tube,
+    joints,
+    position,
+)
+
+Array = npt.NDArray[np.float64]
+DRAWS = 200
+"""Draws of the virtual target (and of BQGA) per transition."""
+SEED = 2020
+"""The root of every draw's stream."""
+SCENARIO = "paper-5.2"
+"""Table 4 is the path of Sec. 5.2."""
+JUMP_TOLERANCE = 2e-3
+"""A continuous BQGA move counts as the paper's when its wrist centre is within this of the
+next row's, m (Table 4 prints 0.1 mm; one lambda-step moves the wrist about 13 mm)."""
+
+
+def floor(draws: int = DRAWS) -> float:
+    """The probability floor of :func:`log_score`: 1 / (2 draws)."""
+    return 1.0 / (2 * draws)
+
+
+@dataclass
+class Outcome:
+    """One transition under one reading: how often the paper's move was taken (``hits``)
+    of ``draws``, and what was chosen (lattice moves in lambda, or "repeat", counted)."""
+
+    hits: int = 0
+    draws: int = 0
+    chosen: Counter = field(default_factory=Counter)
+
+    @property
+    def probability(self) -> float:
+        return self.hits / self.draws if self.draws else math.nan
+
+    def interval(self) -> tuple[float, float, float]:
+        """The probability with its Wilson 95 % interval."""
+        return wilson(self.hits, self.draws)
+
+
+def log_score(probabilities: list[float], draws: int = DRAWS) -> float:
+    """Sum of log(max(p, floor)) over the transitions (:func:`floor`)."""
+    lo = floor(draws)
+    return float(sum(math.log(max(p, lo)) for p in probabilities))
+
+
+class Probe:
+    """Sec. 5.2's scenario on the analytic world, and the planner's set-up per reading."""
+
+    def __init__(self, robot=PUMA560) -> None:
+        self.scenario = load_scenario(SCENARIO)
+        self.robot = robot
+        self._worlds: dict[float, AnalyticWorld] = {}
+
+    def setup(self, params: PlannerParams) -> Setup:
+        """The improved planner's set-up for ``params`` (seed 0; draws bring their own)."""
+        r = params.link_radius
+        if r not in self._worlds:
+            self._worlds[r] = AnalyticWorld(self.scenario.balls, r)
+        invisible = invisible_obstacle(params, self.robot)
+        return setup(self._worlds[r], self.scenario.problem, params, 0, self.robot, invisible)
+
+
+def _target(st: Setup, x: Array, rng: np.random.Generator) -> Array:
+    """Step (3)'s target X_g: the dynamic virtual target, or the goal without it."""
+    if st.params.virtual_target:
+        return virtual_target(x, st.goal, st.search.field, st.params, rng)
+    return st.goal
+
+
+def _lattice(q: Array, T: Array, step: float) -> tuple[int, int, int] | None:
+    """The move q - T in whole multiples of ``step``, or None when it is not on the lattice."""
+    m = (np.asarray(q) - T) / step
+    r = np.rint(m)
+    return tuple(int(v) for v in r) if np.all(np.abs(m - r) < 1e-6) else None  # type: ignore[return-value]
+
+
+def _streams(draws: int, seed: int, tag: int) -> list[np.random.Generator]:
+    return [np.random.default_rng(s) for s in np.random.SeedSequence([seed, tag]).spawn(draws)]
+
+
+def one_step(st: Setup, tr: Transition, rng: np.random.Generator) -> tuple[bool, object]:
+    """One draw of a MOVE or REPEAT transition: (the paper's move taken, what was chosen)."""
+    T, x = joints(tr.a), position(tr.a, st.robot)
+    choice = st.search.best(T, x, _target(st, x, rng))
+    if choice is None:
+        return False, "none"
+    q, x_next = choice
+    repeat = any(
+        np.linalg.norm(x_next - position(v, st.robot)) <= st.params.repeat_tolerance
+        for v in tr.visited
+    ) and np.linalg.norm(x_next - st.goal) > st.params.goal_tolerance
+    move = _lattice(q, T, st.params.step)
+    what = "repeat" if repeat else move
+    if tr.kind == REPEAT:
+        return repeat, what
+    return (not repeat and move == tr.move), what
+
+
+def tube_walk(st: Setup, rng: np.random.Generator) -> tuple[bool, object]:
+    """One forward walk of 16 steps from row 3 (steps 3-9 of Sec. 4.3, without jump-outs):
+    whether it stays in the tube of rows 3 -> 19 (:func:`.states.in_tube`), and the step at
+    which it left it."""
+    T = joints(3)
+    x = position(3, st.robot)
+    passed = [position(k, st.robot) for k in (0, 1, 2, 3)]
+    walk: list[tuple[int, int, int]] = []
+    for i in range(16):
+        choice = st.search.best(T, x, _target(st, x, rng))
+        if choice is None:
+            return False, f"stuck@{i + 1}"
+        q, x_next = choice
+        if any(np.linalg.norm(x_next - p) <= st.params.repeat_tolerance for p in passed):
+            return False, f"repeat@{i + 1}"
+        s = _lattice(q, np.zeros(3), st.params.step)
+        walk.append(s)  # type: ignore[arg-type]
+        if not in_tube_prefix(walk, STATES[3]):
+            return False, f"left@{i + 1}"
+        T, x = q, x_next
+        passed.append(x_next)
+    return in_tube(walk), "tube" if in_tube(walk) else "end"
+
+
+def in_tube_prefix(walk: list, start: tuple[int, int, int]) -> bool:
+    """Whether the walk so far can still be the tube's (theta_2 -lambda a step, theta_1 in
+    {0, -1} and not increasing)."""
+    prev = start
+    for s in walk:
+        if s is None or s[1] - prev[1] != -1 or s[0] not in (0, -1) or s[0] > prev[0]:
+            return False
+        prev = s
+    return True
+
+
+def jump(st: Setup, tr: Transition, rng: np.random.Generator) -> tuple[bool, object]:
+    """One draw of a jump-out (Sec. 4.2.4) at row ``tr.a``: the target that the trapped
+    step drew, then BQGA's move; the paper's when it is the lattice move to row ``tr.b``
+    (``bqga_quantum`` > 0) or lands within :data:`JUMP_TOLERANCE` of it (continuous)."""
+    T, x = joints(tr.a), position(tr.a, st.robot)
+    Xg = _target(st, x, rng)
+    q = bqga_move(st.search, T, Xg, st.params, rng)
+    if q is None:
+        return False, "none"
+    move = _lattice(q, T, st.params.step)
+    q6 = np.zeros(6)
+    q6[:3] = q
+    near = np.linalg.norm(wrist_centre(q6, st.robot) - position(tr.b, st.robot)) <= JUMP_TOLERANCE
+    return bool(move == tr.move or near), move if move is not None else "off-lattice"
+
+
+def score_transition(
+    probe: Probe, params: PlannerParams, tr: Transition, draws: int = DRAWS, seed: int = SEED
+) -> Outcome:
+    """The paper's move's frequency at ``tr`` under ``params``."""
+    st = probe.setup(params)
+    deterministic = not params.virtual_target and tr.kind != JUMP
+    n = 1 if deterministic else draws
+    tag = [t.name for t in TRANSITIONS].index(tr.name)  # the draw streams' tag
+    out = Outcome()
+    for rng in _streams(n, seed, tag):
+        if tr.kind == TUBE:
+            hit, what = tube_walk(st, rng)
+        elif tr.kind == JUMP:
+            hit, what = jump(st, tr, rng)
+        else:
+            hit, what = one_step(st, tr, rng)
+        out.hits += hit
+        out.draws += 1
+        out.chosen[str(what)] += 1
+    return out
+
+
+def score_reading(
+    probe: Probe,
+    params: PlannerParams,
+    transitions: tuple[Transition, ...],
+    draws: int = DRAWS,
+    seed: int = SEED,
+) -> dict[str, Outcome]:
+    """Every transition's :class:`Outcome` under ``params``, by name."""
+    return {tr.name: score_transition(probe, params, tr, draws, seed) for tr in transitions}

@@ -1,0 +1,106 @@
+"""The reading space of ``repro identify``: what the paper leaves open, as planner parameters.
+
+A reading is a set of :class:`~repro.planners.params.PlannerParams` overrides.  It varies
+b (Sec. 4.2.2) on a grid from 0.3 to 3 from the surface and from the centre, the selection
+rule of Sec. 4.3 step (7) (``min_force``, ``eq17`` with its step l, ``potential``), the
+invisible obstacle of Sec. 4.2.3 (its own influence distance ``invisible_rho0`` and its radius
+``invisible_factor``), eta / k, the virtual target of Sec. 4.2.1 on or off and its arc-length
+range.  Without the virtual target a step is deterministic and costs one evaluation, so that
+half of the space is the finer one.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from typing import Any
+
+from ...planners.params import PlannerParams
+
+Overrides = tuple[tuple[str, Any], ...]
+
+B_SURFACE = (0.3, 0.4, 0.5, 0.6, 2 / 3, 0.8, 1.0, 1.5, 2.0, 3.0)
+"""b from the surface (rho0 = b r)."""
+B_CENTRE = (1.5, 5 / 3, 2.0, 3.0)
+"""b from the centre (rho0 = (b - 1) r)."""
+RULES: tuple[dict[str, Any], ...] = (
+    {},
+    {"selection": "potential"},
+    {"selection": "eq17", "eq17_step": 0.0125},
+    {"selection": "eq17"},
+    {"selection": "eq17", "eq17_step": 0.05},
+)
+"""Step (7)'s rules: smallest |F|, the potential, Eq. (17)'s point at l = 12.5, 25, 50 mm."""
+INVISIBLE_FINE: tuple[dict[str, Any], ...] = (
+    {},
+    {"invisible_rho0": 0.3},
+    {"invisible_rho0": 0.5},
+    {"invisible_rho0": 0.75},
+    {"invisible_rho0": 1.0},
+    {"invisible_rho0": 0.5, "invisible_factor": 3.0},
+)
+"""The invisible ball: b's rule (today), or its own reach, m, and a larger radius."""
+GAINS: tuple[dict[str, Any], ...] = ({}, {"eta": 10.0})
+"""eta / k: Table 3's 1 / 10, and 10 / 10."""
+VT_OFF = {"virtual_target": False}
+
+
+def zones() -> list[dict[str, Any]]:
+    """The influence zones: b from the surface, then from the centre."""
+    out: list[dict[str, Any]] = [{} if b == 1.0 else {"b": b} for b in B_SURFACE]
+    out += [{"b": b, "rho0_from": "centre"} for b in B_CENTRE]
+    return out
+
+
+def _merge(*parts: dict[str, Any]) -> Overrides:
+    over: dict[str, Any] = {}
+    for p in parts:
+        over.update(p)
+    return tuple(sorted(over.items()))
+
+
+def readings() -> list[Overrides]:
+    """Every reading, the defaults first, no reading twice.
+
+    Without the virtual target (deterministic, cheap): zones x rules x invisible ball x
+    gains (14 x 5 x 6 x 2 = 840).  With it (200 draws a transition): b in {0.5, 2/3, 1, 2}
+    from the surface and 5/3 from the centre x rules x the invisible ball's reach in
+    {b's rule, 0.5 m, 1 m}, and for Eq. (17) at 25 mm the shorter arc-length range
+    [0.02, 0.06] m as well.
+    """
+    out: list[Overrides] = [()]
+    vt_zones = [{"b": 0.5}, {"b": 2 / 3}, {}, {"b": 2.0}, {"b": 5 / 3, "rho0_from": "centre"}]
+    vt_inv = [{}, {"invisible_rho0": 0.5}, {"invisible_rho0": 1.0}]
+    for z, r, i in itertools.product(vt_zones, RULES, vt_inv):
+        out.append(_merge(z, r, i))
+        if r == {"selection": "eq17"}:
+            out.append(_merge(z, r, i, {"vt_range_min": 0.02, "vt_range_max": 0.06}))
+    for z, r, i, g in itertools.product(zones(), RULES, INVISIBLE_FINE, GAINS):
+        out.append(_merge(z, r, i, g, VT_OFF))
+    seen: set[Overrides] = set()
+    unique = []
+    for o in out:
+        if o not in seen:
+            seen.add(o)
+            unique.append(o)
+    return unique
+
+
+def params_of(over: Overrides) -> PlannerParams:
+    """The reading's planner parameters (validated)."""
+    return PlannerParams().replace(**dict(over))
+
+
+def _value(v: Any) -> str:
+    if isinstance(v, bool):
+        return str(v).lower()
+    if isinstance(v, float):
+        return f"{v:.4g}" if not math.isclose(v, round(v, 4)) else f"{round(v, 4):g}"
+    return str(v)
+
+
+def text(over: Overrides) -> str:
+    """``key=value;key=value`` for what differs from the defaults, or ``defaults``."""
+    base = PlannerParams()
+    parts = [f"{k}={_value(v)}" for k, v in over if getattr(base, k) != v]
+    return ";".join(parts) or "defaults"

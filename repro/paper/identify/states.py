@@ -1,0 +1,121 @@
+"""Table 4's rows as lattice states, and the transitions between them that the paper shows.
+
+Inverted with the path's elbow branch, every known row of Table 4 is a node of the
+lambda-lattice of Sec. 4.3 step (4) (lambda = 0.01 pi, Table 3) from the start joints
+(0, 0, 0): :data:`STATES` gives them as whole multiples of lambda.  Rows 20 = 21 and 24 = 25
+repeat (Sec. 4.3 step 9 fires there), and the jump-outs of Sec. 4.2.4 at steps 21 and 24
+move the arm by the lattice moves 21 -> 22 and 25 -> 26.  Rows 3 -> 19 are 16 steps in which
+theta_2 moves -lambda every step, theta_3 gains +10 lambda net and theta_1 turns once (the
+"tube").
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from ...robot.kinematics import wrist_centre
+from ...robot.model import PUMA560, Robot
+from .. import data as paper
+
+Array = npt.NDArray[np.float64]
+LAMBDA = 0.01 * np.pi
+"""Table 3's lambda, rad."""
+
+STATES: dict[int, tuple[int, int, int]] = {
+    0: (0, 0, 0),
+    1: (0, -1, 1),
+    2: (0, -2, 2),
+    3: (0, -3, 3),
+    19: (-1, -19, 13),
+    20: (-1, -20, 12),
+    21: (-1, -20, 12),
+    22: (-1, -20, 14),
+    23: (-1, -21, 13),
+    24: (-1, -22, 13),
+    25: (-1, -22, 13),
+    26: (-1, -21, 15),
+    64: (-26, -51, -20),
+    65: (-27, -51, -21),
+}
+"""Table 4's known rows (and the start, row 0) as lattice joints (theta_1..3) / lambda."""
+
+MOVE, REPEAT, JUMP, TUBE = "move", "repeat", "jump", "tube"
+"""What counts as the paper's move: the lattice move to the next row, the repeat test of
+Sec. 4.3 step (9) firing, the jump-out's move (Sec. 4.2.4), a 16-step walk in the tube."""
+
+
+@dataclass(frozen=True)
+class Transition:
+    """One step of the paper's run to score: from row ``a`` to row ``b``, of ``kind``; the
+    rows before it that the arm has passed are ``visited`` (for the repeat test)."""
+
+    a: int
+    b: int
+    kind: str
+
+    @property
+    def name(self) -> str:
+        """As written in ``figures/identify.csv``: ``19->20``."""
+        return f"{self.a}->{self.b}"
+
+    @property
+    def move(self) -> tuple[int, int, int]:
+        """The paper's lattice move, in lambda."""
+        return tuple(int(v) for v in np.subtract(STATES[self.b], STATES[self.a]))  # type: ignore[return-value]
+
+    @property
+    def visited(self) -> tuple[int, ...]:
+        """The known rows up to and including ``a`` (the paper's positions passed)."""
+        return tuple(k for k in STATES if k <= self.a)
+
+
+SINGLE = (
+    Transition(0, 1, MOVE),
+    Transition(1, 2, MOVE),
+    Transition(2, 3, MOVE),
+    Transition(19, 20, MOVE),
+    Transition(20, 20, REPEAT),
+    Transition(22, 23, MOVE),
+    Transition(23, 24, MOVE),
+    Transition(24, 24, REPEAT),
+    Transition(64, 65, MOVE),
+)
+"""The nine single-step transitions of Sec. 4.3 (4)-(9)."""
+JUMPS = (Transition(21, 22, JUMP), Transition(25, 26, JUMP))
+"""The two jump-outs of Sec. 4.2.4 (steps 21 and 24)."""
+TUBE_WALK = Transition(3, 19, TUBE)
+"""The 16 steps from row 3 to row 19."""
+TRANSITIONS = (*SINGLE, TUBE_WALK, *JUMPS)
+"""Every transition scored, in the order of the outputs."""
+
+
+def joints(row: int) -> Array:
+    """Row ``row``'s arm joints (theta_1..3), rad."""
+    return LAMBDA * np.asarray(STATES[row], dtype=float)
+
+
+def position(row: int, robot: Robot = PUMA560) -> Array:
+    """Row ``row``'s wrist centre from the kinematics, m, shape (3,)."""
+    q = np.zeros(6)
+    q[:3] = joints(row)
+    return np.asarray(wrist_centre(q, robot), dtype=float)
+
+
+def table_positions() -> dict[int, Array]:
+    """Table 4's printed positions of the rows in :data:`STATES` (row 0: none), m."""
+    return {k: np.asarray(xyz, dtype=float) for k, xyz in paper.TABLE4 if k in STATES}
+
+
+def in_tube(walk: list[tuple[int, int, int]]) -> bool:
+    """Whether a walk of lattice states from row 3 follows the paper's rows 3 -> 19: each
+    step moves theta_2 by -lambda, theta_1 turns at most once (0 -> -1), and it ends on row
+    19."""
+    prev = STATES[3]
+    for s in walk:
+        if s[1] - prev[1] != -1 or s[0] not in (0, -1) or s[0] > prev[0]:
+            return False
+        prev = s
+    return len(walk) == 16 and tuple(walk[-1]) == STATES[19]
