@@ -9,7 +9,7 @@ FIGS    := fig02 fig03 fig04 fig05 fig06 fig07 fig08 fig09 fig10 fig11 fig12 fig
 TABS    := table4 table5 table6 table7
 
 .DEFAULT_GOAL := help
-.PHONY: help install test lint reproduce figures tables report calibrate urdf bench benchmark benchmark-full sweep clean $(FIGS) $(TABS)
+.PHONY: help install test lint reproduce figures tables report calibrate identify urdf bench benchmark benchmark-full sweep clean $(FIGS) $(TABS)
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z0-9_-]+:.*## ' $(MAKEFILE_LIST) | \
@@ -79,6 +79,9 @@ table7: $(STAMP) ## Table 7: three or more obstacles
 
 calibrate: $(STAMP) ## fit the paper's open choices to its published runs (720 readings, about 1 min): figures/calibration.md, .csv
 	$(REPRO) calibrate
+
+identify: $(STAMP) ## score 930 readings of the paper's open choices on Table 4's own steps and plan the 10 most likely forward (about 3 min; not part of reproduce): figures/identify.md, .csv, .png
+	$(REPRO) identify
 
 urdf: $(STAMP) ## regenerate urdf/puma560.urdf from the DH table
 	$(REPRO) urdf

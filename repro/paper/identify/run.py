@@ -79,7 +79,9 @@ def explain(probe: Probe, ranked: list[Scored]) -> dict[str, list[tuple[str, Sco
     for tr in unexplained(ranked):
         rows = []
         for rule in RULE_NAMES:
-            s = next(x for x in ranked if params_of(x.overrides).selection == rule)
+            s = next((x for x in ranked if params_of(x.overrides).selection == rule), None)
+            if s is None:
+                continue
             rows.append((rule, s, preference(probe.setup(params_of(s.overrides)), tr)))
         out[tr.name] = rows
     return out

@@ -37,7 +37,6 @@ from .states import (
     JUMP,
     REPEAT,
     STATES,
-    TRANSITIONS,
     TUBE,
     Transition,
     in_tube,
@@ -117,8 +116,8 @@ def _lattice(q: Array, T: Array, step: float) -> tuple[int, int, int] | None:
     return tuple(int(v) for v in r) if np.all(np.abs(m - r) < 1e-6) else None  # type: ignore[return-value]
 
 
-def _streams(draws: int, seed: int, tag: int) -> list[np.random.Generator]:
-    return [np.random.default_rng(s) for s in np.random.SeedSequence([seed, tag]).spawn(draws)]
+def _streams(draws: int, seed: int, tag: list[int]) -> list[np.random.Generator]:
+    return [np.random.default_rng(s) for s in np.random.SeedSequence([seed, *tag]).spawn(draws)]
 
 
 def one_step(st: Setup, tr: Transition, rng: np.random.Generator) -> tuple[bool, object]:
@@ -197,7 +196,7 @@ def score_transition(
     st = probe.setup(params)
     deterministic = not params.virtual_target and tr.kind != JUMP
     n = 1 if deterministic else draws
-    tag = [t.name for t in TRANSITIONS].index(tr.name)  # the draw streams' tag
+    tag = [tr.a, tr.b]  # the draw streams' tag: the same for every reading
     out = Outcome()
     for rng in _streams(n, seed, tag):
         if tr.kind == TUBE:

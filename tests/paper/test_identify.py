@@ -1,0 +1,115 @@
+"""repro identify: Table 4's states, the teacher-forced scorer, its floor, its CSV, its
+determinism."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from repro.cli import main
+from repro.paper import data as paper
+from repro.paper.identify.run import RANKED, identify
+from repro.paper.identify.scoring import Probe, floor, log_score, score_transition
+from repro.paper.identify.space import params_of, readings, text
+from repro.paper.identify.states import (
+    STATES,
+    TRANSITIONS,
+    Transition,
+    in_tube,
+    joints,
+    position,
+)
+from repro.paper.report.identify import identify_csv
+from repro.planners.params import PlannerParams
+from repro.robot.ik import solutions
+
+DETERMINISTIC = (
+    ("b", 0.3),
+    ("invisible_rho0", 1.0),
+    ("selection", "eq17"),
+    ("virtual_target", False),
+)
+
+
+@pytest.fixture(scope="module")
+def probe() -> Probe:
+    return Probe()
+
+
+def test_states_decode_to_table4() -> None:
+    """Every known row's lattice joints give its printed wrist centre within 1e-3 m (the
+    table prints 0.1 mm), and the closed-form IK of the decoded point returns the joints
+    (the inverse's residual is below 1e-8 rad)."""
+    for row, xyz in paper.TABLE4:
+        if row not in STATES:
+            continue
+        x = position(row)
+        assert np.linalg.norm(x - np.asarray(xyz)) < 1e-3, row
+        sols = np.asarray(solutions(x))
+        assert np.abs(sols[:, :3] - joints(row)).sum(axis=1).min() < 1e-8, row
+
+
+def test_scorer_deterministic_move_is_one_and_impossible_is_zero(probe: Probe) -> None:
+    """Without the virtual target a reading's move is certain: p = 1 for the move it
+    makes, p = 0 for a move it cannot make (a 2-lambda move is no neighbour)."""
+    p = params_of(DETERMINISTIC)
+    made = score_transition(probe, p, Transition(0, 1, "move"))
+    assert made.draws == 1 and made.probability == 1.0
+    assert made.chosen.most_common(1)[0][0] == str((0, -1, 1))
+    impossible = score_transition(probe, p, Transition(0, 2, "move"))
+    assert impossible.probability == 0.0
+
+
+def test_floor() -> None:
+    assert floor(200) == 1 / 400
+    assert log_score([1.0, 0.0], 200) == pytest.approx(math.log(1 / 400))
+    assert log_score([0.5], 200) == pytest.approx(math.log(0.5))
+
+
+def test_tube_rule() -> None:
+    """The paper's tube: theta_2 -1 a step, theta_1 turning once, ending on row 19."""
+    walk = [(0 if i < 5 else -1, -4 - i, 3 + (10 * (i + 1)) // 16) for i in range(16)]
+    assert in_tube(walk)
+    assert not in_tube([*walk[:-1], (-1, -19, 12)])
+    assert not in_tube([(-1, -4, 3), (0, -5, 3), *walk[2:]])  # theta_1 back
+
+
+def test_space_and_defaults() -> None:
+    space = readings()
+    assert len(space) >= 300 and len(set(space)) == len(space)
+    assert space[0] == () and text(()) == "defaults"
+    assert text((("b", 0.5), ("virtual_target", False))) == "b=0.5;virtual_target=false"
+    assert params_of(()) == PlannerParams()
+
+
+def _small(seed: int):
+    space = [(), DETERMINISTIC]
+    return identify(draws=3, seed=seed, space=space)
+
+
+def test_csv_format_and_determinism() -> None:
+    a, b = _small(7), _small(7)
+    csv = identify_csv(a)
+    assert csv == identify_csv(b)
+    lines = csv.splitlines()
+    assert lines[0] == "reading,transition,probability,draws"
+    names = {t.name for t in TRANSITIONS}
+    for line in lines[1:]:
+        reading, tr, p, n = line.split(",")
+        assert reading == "defaults" or "=" in reading
+        assert tr in names and 0.0 <= float(p) <= 1.0 and int(n) >= 1
+    assert {ln.split(",")[1] for ln in lines[1:]} == names
+    assert len(lines) == 1 + 2 * len(RANKED) + 2 * 2 * 2  # two readings, their jump-outs
+
+
+def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys) -> None:
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    assert main(["identify", "--no-forward", "--out", str(blocker / "sub")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("repro: error:")
+    with pytest.raises(SystemExit) as exc:
+        main(["identify", "--draws", "0"])
+    assert exc.value.code == 2
