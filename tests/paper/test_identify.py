@@ -113,3 +113,13 @@ def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys) -> None:
     with pytest.raises(SystemExit) as exc:
         main(["identify", "--draws", "0"])
     assert exc.value.code == 2
+
+
+def test_invisible_rho0_sets_only_the_invisible_balls_reach(probe: Probe) -> None:
+    """invisible_rho0 > 0 gives the invisible ball (last in the field) that reach, m; the
+    balls keep b r; 0 (the default) keeps b's rule for it too."""
+    base = probe.setup(PlannerParams()).search.field
+    own = probe.setup(PlannerParams(invisible_rho0=0.7)).search.field
+    assert own.rho0[-1] == 0.7
+    assert np.array_equal(own.rho0[:-1], base.rho0[:-1])
+    assert base.rho0[-1] == PlannerParams().b * base.radii[-1]
