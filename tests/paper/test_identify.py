@@ -21,7 +21,7 @@ from repro.paper.identify.states import (
     joints,
     position,
 )
-from repro.paper.report.identify import identify_csv
+from repro.paper.report.identify import identify_csv, identify_lines
 from repro.planners.params import PlannerParams
 from repro.robot.ik import solutions
 
@@ -102,6 +102,8 @@ def test_csv_format_and_determinism() -> None:
         assert tr in names and 0.0 <= float(p) <= 1.0 and int(n) >= 1
     assert {ln.split(",")[1] for ln in lines[1:]} == names
     assert len(lines) == 1 + 2 * len(RANKED) + 2 * 2 * 2  # two readings, their jump-outs
+    md = "\n".join(identify_lines(a))
+    assert md == "\n".join(identify_lines(b)) and "Transition by transition" in md
 
 
 def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys) -> None:

@@ -10,7 +10,7 @@ from ..identify.forward import SEEDS, summary
 from ..identify.run import RANKED, Identification, Scored
 from ..identify.scoring import floor
 from ..identify.space import text
-from ..identify.states import JUMPS, position, table_positions
+from ..identify.states import JUMPS, TRANSITIONS, position, table_positions
 
 GOAL_TAKEN = 8
 """The goal: a reading taking at least this many of the nine single steps with p >= 0.5."""
@@ -30,6 +30,28 @@ def _p(s: Scored, name: str) -> str:
     o = s.outcomes[name]
     p, lo, hi = o.interval()
     return f"{p:.2f}" if o.draws == 1 else f"{p:.2f} [{lo:.2f}, {hi:.2f}]"
+
+
+def _per_transition(ident: Identification) -> list[str]:
+    """Each transition: the highest probability any reading gives the paper's move, and how
+    many readings give it >= 0.5 (the jump-outs: among the top readings' jump-out readings)."""
+    out = [
+        "| transition | readings scored | highest p | readings with p ≥ 0.5 | the best one "
+        "| what the best-scored reading chose most often |",
+        "|---|---|---|---|---|---|",
+    ]
+    for tr in TRANSITIONS:
+        pool = ident.jumps if tr in JUMPS else ident.ranked
+        best = max(pool, key=lambda x: x.outcomes[tr.name].probability)
+        hi = best.outcomes[tr.name].probability
+        n = sum(x.outcomes[tr.name].probability >= 0.5 for x in pool)
+        first = pool[0].outcomes[tr.name].chosen.most_common(1)[0]
+        who = f"`{text(best.overrides)}`" if hi > 0 else "–"
+        out.append(
+            f"| {tr.name} | {len(pool)} | {hi:.2f} | {n} | {who} | {first[0]} "
+            f"({first[1]}/{pool[0].outcomes[tr.name].draws}) |"
+        )
+    return out
 
 
 def _top_table(ident: Identification) -> list[str]:
@@ -139,6 +161,10 @@ def identify_lines(ident: Identification) -> list[str]:
         "All readings are in `figures/identify.csv`.",
         "",
         verdict,
+        "",
+        "### Transition by transition",
+        "",
+        *_per_transition(ident),
         "",
         "### The most likely readings",
         "",
