@@ -49,6 +49,8 @@ Paper index:
     Sec. 5.2           repro.scenarios.builtin:paper-5.2.toml
     Table 4            repro.paper.tables:table4_markdown
     Table 4, last row  repro.planners.lattice_walk:snap_to_goal
+    Table 4, states    repro.paper.identify.states:STATES
+    Table 4, one step  repro.paper.identify.scoring:score_transition
     Tables 5-7         repro.paper.tables:comparison_markdown
     Tables 5-7, data   repro.scenarios.generator:write_set
     Sec. 5.3           repro.planners.baseline:plan_baseline
