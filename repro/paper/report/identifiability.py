@@ -19,6 +19,7 @@ from ..calibrate import (
     row_points,
     row_residuals,
 )
+from .identify import report_lines
 from .sections import TOLERANCE
 
 ROW_REACH = 0.01
@@ -167,6 +168,8 @@ def identifiability_section(cal: Calibration) -> list[str]:
         *calibration_lines(cal),
         "",
         verdict(cal),
+        "",
+        *report_lines(),
         "",
     ]
 
