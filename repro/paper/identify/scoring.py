@@ -159,7 +159,7 @@ def tube_walk(st: Setup, rng: np.random.Generator) -> tuple[bool, object]:
             return False, f"left@{i + 1}"
         T, x = q, x_next
         passed.append(x_next)
-    return in_tube(walk), "tube" if in_tube(walk) else "end"
+    return in_tube(walk), "tube" if in_tube(walk) else f"ended at {walk[-1]}"
 
 
 def in_tube_prefix(walk: list, start: tuple[int, int, int]) -> bool:

@@ -102,6 +102,22 @@ def _forward_table(ident: Identification) -> list[str]:
     return out
 
 
+def _forward_verdict(ident: Identification) -> str:
+    """What the forward runs show, in one paragraph."""
+    ms = [summary(*ident.forward[s.overrides]) for s in ident.top if s.overrides in ident.forward]
+    if not ms:
+        return "No forward check was run (`--no-forward`)."
+    n = sum(int(m["runs"]) for m in ms)  # type: ignore[call-overload]
+    paper_jumps = sum(int(m["paper_jumps"]) for m in ms)  # type: ignore[call-overload]
+    trap = sum(int(m["trap20"]) for m in ms)  # type: ignore[call-overload]
+    ok51 = sum(int(m["ok51"]) > 0 for m in ms)  # type: ignore[call-overload]
+    return (
+        f"Of the {n} forward runs of 5.2 under these {len(ms)} readings, {paper_jumps} have "
+        f"the paper's jump-outs at steps 21 and 24 and {trap} a trap near row 20; "
+        f"{len(ms) - ok51} of the readings fail 5.1 in every seed."
+    )
+
+
 def _why(ident: Identification) -> list[str]:
     if not ident.why:
         return ["Every single-step transition is taken with probability >= 0.5 by some reading."]
@@ -152,6 +168,15 @@ def identify_lines(ident: Identification) -> list[str]:
         for pos, ref in [(position(k), table_positions()[k]) for k in table_positions()]
     )
     return [
+        "The class searched (`repro/paper/identify/space.py`): the improved planner of "
+        "Sec. 4.3 with the force at the wrist centre only, the repeat test on the exact "
+        "position, the invisible ball at the base; b from 0.3 to 3 from the surface and 1.5 "
+        "to 3 from the centre; step (7) by |F|, by the potential or by Eq. 17's point (l = "
+        "12.5, 25, 50 mm); the invisible ball's reach by b's rule or 0.3-1 m, its radius 1.5 "
+        "or 3 link radii; eta/k = 0.1 or 1; the virtual target on (two arc-length ranges) or "
+        "off.  Not searched: Eq. 15's scalar sum as a rule, forces on the elbow or along "
+        "the links, a repeat tolerance or window, the invisible ball elsewhere.",
+        "",
         f"{len(ident.ranked)} readings ({n_vt} with the virtual target, {ident.draws} draws "
         "of it per transition; the rest deterministic, evaluated once), each put at Table 4's "
         f"states (decoded from the lattice joints; largest coordinate difference to the printed "
@@ -181,6 +206,8 @@ def identify_lines(ident: Identification) -> list[str]:
         "a trap near row 20 is an extreme point within 5 cm of row 20's wrist centre.",
         "",
         *_forward_table(ident),
+        "",
+        _forward_verdict(ident),
         "",
         "### Transitions no reading explains",
         "",
