@@ -16,7 +16,7 @@ from ..paper.identify.run import identify
 from ..paper.identify.scoring import DRAWS, SEED
 from ..paper.identify.space import readings
 from ..paper.report.identify import identify_csv, identify_lines
-from .args import add_pool, command_line, positive_int
+from .args import add_pool, command_line, positive_int, seed
 from .outdir import add_out_dir, enter_out_dir
 from .warmup import say_compiling, warm_kernels
 
@@ -36,7 +36,7 @@ def register(sub) -> None:
     p.add_argument(
         "--draws", type=positive_int, default=DRAWS, help=f"draws per transition (default {DRAWS})"
     )
-    p.add_argument("--seed", type=positive_int, default=SEED, help=f"root seed (default {SEED})")
+    p.add_argument("--seed", type=seed, default=SEED, help=f"root seed (default {SEED})")
     p.add_argument("--no-forward", action="store_true", help="skip the forward check")
     add_pool(p, dask=False)
     p.set_defaults(func=run)

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ...atomic import write_text_atomic
+from ...atomic import finite_json, write_text_atomic
 from ...runs.record import Record
 from ...viz.style import IMPROVED_COLOUR, pyplot, save
 from ..config import FAMILY_NAMES
@@ -34,7 +34,8 @@ def write_verdicts(folder: Path, verdicts: Sequence[Verdict]) -> Path:
         return v
 
     path = Path(folder) / VERDICTS_FILE
-    text = json.dumps([clean(v) for v in verdicts], indent=1, ensure_ascii=False)
+    rows = finite_json([clean(v) for v in verdicts])  # a missing number is null
+    text = json.dumps(rows, indent=1, ensure_ascii=False, allow_nan=False)
     write_text_atomic(path, text + "\n")
     return path
 
