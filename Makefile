@@ -80,7 +80,7 @@ table6: $(STAMP) ## Table 6: two obstacles
 table7: $(STAMP) ## Table 7: three or more obstacles
 	$(REPRO) tables $@
 
-calibrate: $(STAMP) ## fit the paper's open choices to its published runs (720 readings, about 1 min): figures/calibration.md, .csv
+calibrate: $(STAMP) ## fit the paper's open choices to its published runs (864 readings, about 1 min): figures/calibration.md, .csv
 	$(REPRO) calibrate
 
 identify: $(STAMP) ## score 930 readings of the paper's open choices on Table 4's own steps and plan the 10 most likely forward (about 3 min; not part of reproduce): figures/identify.md, .csv, .png

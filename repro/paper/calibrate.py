@@ -4,8 +4,10 @@ The paper leaves open how step (7) ranks the candidates, from where rho0 = b r i
 measured, the virtual target's settings, the goal tolerance, whether the path ends on the
 goal, how jump-out steps are recorded and counted, and whether BQGA's move is continuous.
 Each is a named planner parameter (:mod:`repro.planners.params`); :data:`GRID` is the full
-factorial of the values searched (720 readings).  Every reading plans Sec. 5.1 and 5.2 with
-the improved planner at :data:`SEEDS` (analytic backend: its verdicts are PyBullet's, tested).
+factorial of the values searched (864 readings; b = 0.3 from the surface joined the grid
+after the one-step identification of ``repro identify`` ranked it first).  Every reading
+plans Sec. 5.1 and 5.2 with the improved planner at :data:`SEEDS` (analytic backend: its
+verdicts are PyBullet's, tested).
 
 Fit (what the ranking uses), on 5.1 and Table 4:
     ``t4_cm``: the RMS distance, cm, between our wrist centre and Table 4's known rows
@@ -49,6 +51,7 @@ GRID: dict[str, list[tuple[str, dict[str, Any]]]] = {
     ],
     "influence zone": [
         ("b=1 from surface", {}),
+        ("b=0.3 from surface", {"b": 0.3}),
         ("b=0.5 from surface", {"b": 0.5}),
         ("b=2 from surface", {"b": 2.0}),
         ("b=2 from centre", {"b": 2.0, "rho0_from": "centre"}),
