@@ -16,18 +16,24 @@ from .checks import configs_free
 from .field import force, potential
 from .geometry import neighbour_points
 
-MIN_FORCE, EQ17, POTENTIAL = 0, 1, 2
+MIN_FORCE, EQ17, POTENTIAL, SCALAR_SUM, SCALAR_ABS = 0, 1, 2, 3, 4
 """The selection rules of Sec. 4.3 step (7), as kernel codes."""
+AT_WRIST, AT_ELBOW, AT_LINKS = 0, 1, 2
+"""Where the rules evaluate the force: the end; also the elbow's repulsion; also the
+elbow's and the two links' midpoints' (``PlannerParams.force_at``)."""
 
 
 class Rule(NamedTuple):
     """A selection rule of Sec. 4.3 step (7) as the ranking takes it: its ``code``
-    (:data:`MIN_FORCE`, :data:`EQ17`, :data:`POTENTIAL`), the Eq. (17) step ``l``, m, and the
-    significant ``digits`` its keys are rounded to."""
+    (:data:`MIN_FORCE`, :data:`EQ17`, :data:`POTENTIAL`, :data:`SCALAR_SUM`,
+    :data:`SCALAR_ABS`), the Eq. (17) step ``l``, m, the significant ``digits`` its keys are
+    rounded to, and where it evaluates the force (``at``: :data:`AT_WRIST`,
+    :data:`AT_ELBOW`, :data:`AT_LINKS`)."""
 
     code: int
     l: float
     digits: int
+    at: int
 
 
 class Neighbours(NamedTuple):
@@ -50,15 +56,50 @@ def within(T, offsets, lower, upper, valid):
 
 
 @njit(cache=True)
+def point_key(x, y, z, gx, gy, gz, f, code):
+    """One point's key under the rule ``code`` towards (gx, gy, gz): |F|^2, the potential,
+    F_x + F_y + F_z or its absolute value (Eqs. 15-16, 6 and 12).  A control point off the
+    end takes its own position as the target, so only its repulsion counts."""
+    if code == POTENTIAL:
+        return potential(x, y, z, gx, gy, gz, f)
+    fx, fy, fz = force(x, y, z, gx, gy, gz, f)
+    if code == SCALAR_SUM:
+        return fx + fy + fz
+    if code == SCALAR_ABS:
+        return abs(fx + fy + fz)
+    return fx * fx + fy * fy + fz * fz
+
+
+@njit(cache=True)
+def control_key(arm, f, code, at, k):
+    """The end's key ``k`` plus, in order, the repulsion keys of the control points off the
+    end of one candidate's arm points ``arm`` (4, 3): the elbow (``AT_ELBOW``), and then
+    the upper arm's and forearm's midpoints (``AT_LINKS``); ``k`` itself at ``AT_WRIST``."""
+    if at == AT_WRIST:
+        return k
+    e = arm[2]
+    k += point_key(e[0], e[1], e[2], e[0], e[1], e[2], f, code)
+    if at == AT_LINKS:
+        for a, b in ((1, 2), (2, 3)):
+            mx = 0.5 * (arm[a, 0] + arm[b, 0])
+            my = 0.5 * (arm[a, 1] + arm[b, 1])
+            mz = 0.5 * (arm[a, 2] + arm[b, 2])
+            k += point_key(mx, my, mz, mx, my, mz, f, code)
+    return k
+
+
+@njit(cache=True)
 def rank_neighbours(valid, pts, f, Xg, x_now, rule):
     """The valid neighbours ranked by the selection ``rule`` of Sec. 4.3 step (7) in the
     field ``f``: indices in order of preference, given every neighbour's arm points
     (n, 4, 3).
 
     Keys are |F|^2 at the candidate's end point (``MIN_FORCE``), its squared distance to
-    the Eq. (17) point from ``x_now`` (``EQ17``) or the potential U_att + sum U_rep at it
-    (``POTENTIAL``), scaled by the power of ten below the largest and rounded to
-    ``rule.digits`` decimals; ties go to the lower index.
+    the Eq. (17) point from ``x_now`` (``EQ17``), the potential U_att + sum U_rep at it
+    (``POTENTIAL``) or Eq. (15)'s scalar F_x + F_y + F_z, signed (``SCALAR_SUM``) or
+    absolute (``SCALAR_ABS``), plus the control points' repulsion keys (``rule.at``,
+    :func:`control_key`); scaled by the power of ten below the largest magnitude and
+    rounded to ``rule.digits`` decimals; ties go to the lower index.
     """
     idx = np.flatnonzero(valid)
     if len(idx) == 0:
@@ -78,12 +119,10 @@ def rank_neighbours(valid, pts, f, Xg, x_now, rule):
         if code == EQ17:
             dx, dy, dz = p[0] - tx, p[1] - ty, p[2] - tz
             key[j] = dx * dx + dy * dy + dz * dz
-        elif code == POTENTIAL:
-            key[j] = potential(p[0], p[1], p[2], gx, gy, gz, f)
         else:
-            fx, fy, fz = force(p[0], p[1], p[2], gx, gy, gz, f)
-            key[j] = fx * fx + fy * fy + fz * fz
-    top = key.max()
+            k = point_key(p[0], p[1], p[2], gx, gy, gz, f, code)
+            key[j] = k if rule.at == AT_WRIST else control_key(pts[idx[j]], f, code, rule.at, k)
+    top = np.abs(key).max()
     scale = 1.0  # a key that is not a positive finite number is not scaled (no overflow)
     if 0.0 < top < np.inf:
         scale = 10.0 ** max(-300, math.floor(math.log10(top)))

@@ -58,7 +58,7 @@ def _walk(st: Setup) -> tuple[bool, str, list[int]]:
         if choice is None:
             return False, f"no valid candidate at step {trace.steps + 1}", traps
         q_next, x_next = choice
-        stuck = trace.repeats(x_next, params.repeat_tolerance) and not (
+        stuck = trace.repeats(x_next, params.repeat_tolerance, params.repeat_window) and not (
             distance(x_next, goal) <= params.goal_tolerance
         )
         overdue = x_vt is not None and vt_steps >= params.baseline_vt_steps

@@ -98,7 +98,7 @@ def plan_improved_complete(
     """Plan as :func:`repro.planners.improved.plan_improved`, with the fallback of the
     module docstring when the jump-out fails to escape."""
     watch = TrapWatch(fallback_planner())
-    invisible = invisible_obstacle(params, robot)
+    invisible = invisible_obstacle(params, robot, problem.start)
     result = plan_on_lattice(
         "improved-complete", watch.walk, world, problem, params, seed, robot, invisible
     )

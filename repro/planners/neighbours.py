@@ -12,9 +12,14 @@ import numpy.typing as npt
 
 from ..kernels.geometry import neighbour_points, offset_trig
 from ..kernels.step import (
+    AT_ELBOW,
+    AT_LINKS,
+    AT_WRIST,
     EQ17,
     MIN_FORCE,
     POTENTIAL,
+    SCALAR_ABS,
+    SCALAR_SUM,
     Neighbours,
     Rule,
     compiled_step,
@@ -35,38 +40,83 @@ OFFSETS = np.array(list(itertools.product((-1.0, 0.0, 1.0), repeat=3)))
 as multiples of lambda, shape (27, 3).  Index 13 is the current configuration."""
 CURRENT = 13
 
-RULES = {"min_force": MIN_FORCE, "eq17": EQ17, "potential": POTENTIAL}
+RULES = {
+    "min_force": MIN_FORCE,
+    "eq17": EQ17,
+    "potential": POTENTIAL,
+    "scalar_sum": SCALAR_SUM,
+    "scalar_abs": SCALAR_ABS,
+}
 """The selection rules of Sec. 4.3 step (7) by name, as kernel codes."""
+FORCE_AT = {"wrist": AT_WRIST, "wrist_elbow": AT_ELBOW, "links": AT_LINKS}
+"""Where the rules evaluate the force, by name (``PlannerParams.force_at``), as kernel codes."""
 
 FORCE_DIGITS = 12
 """|F| is compared after rounding to this many significant digits, and ties go to the
 lower candidate index, so that a difference in the last bits cannot flip a choice."""
 
 
+def control_points(arm: Array, force_at: str) -> Array:
+    """The control points off the end of candidates' arm points ``arm`` (n, 4, 3) for
+    ``force_at``: none, the elbow, or the elbow and the upper arm's and forearm's midpoints
+    (n, k, 3)."""
+    elbow = arm[:, 2:3]
+    if force_at == "wrist":
+        return arm[:, :0]
+    if force_at == "wrist_elbow":
+        return elbow
+    mids = [0.5 * (arm[:, 1:2] + arm[:, 2:3]), 0.5 * (arm[:, 2:3] + arm[:, 3:4])]
+    return np.concatenate([elbow, mids[0], mids[1]], axis=1)
+
+
+def _keys(field_: Field, X: Array, Xg: Array, rule: str) -> Array:
+    """Each point's key of X (n, 3) towards Xg ((3,), or (n, 3): a target per point; a
+    point that is its own target feels only the repulsion)."""
+    if rule == "potential":
+        f = field_
+        return potential(X, Xg, f.centers, f.radii, f.rho0, f.k_att, f.eta)
+    F = field_.forces(X, Xg)
+    if rule == "scalar_sum":
+        return F[:, 0] + F[:, 1] + F[:, 2]
+    if rule == "scalar_abs":
+        return np.abs(F[:, 0] + F[:, 1] + F[:, 2])
+    return (F * F).sum(axis=1)
+
+
 def select(
-    field_: Field, X: Array, x_now: Array, Xg: Array, rule: str, l: float
+    field_: Field,
+    X: Array,
+    x_now: Array,
+    Xg: Array,
+    rule: str,
+    l: float,
+    arm: Array | None = None,
+    force_at: str = "wrist",
 ) -> npt.NDArray[np.intp]:
     """Sec. 4.3 step (7): indices of the candidate end points X (n, 3) in order of preference.
 
     ``min_force``: smallest |F| at the candidate's end point (the literal step 7).
     ``eq17``: nearest to the point of Eq. (17), x_now + l F/|F| with F at the current end.
     ``potential``: smallest U_att + sum U_rep (Eqs. 6, 12) at the candidate's end point.
-    Keys are rounded to :data:`FORCE_DIGITS` significant digits and ties go to the lower
-    index, so that last-bit differences cannot flip a choice.
+    ``scalar_sum`` / ``scalar_abs``: smallest F_x + F_y + F_z (Eq. 15 read as a scalar),
+    signed / absolute.  With ``force_at`` other than the wrist, the control points of the
+    candidates' arm points ``arm`` (n, 4, 3) add their repulsion's keys
+    (:func:`control_points`).  Keys are rounded to :data:`FORCE_DIGITS` significant digits
+    and ties go to the lower index, so that last-bit differences cannot flip a choice.
     """
-    if rule == "min_force":
-        F = field_.forces(X, Xg)
-        key = (F * F).sum(axis=1)
-    elif rule == "potential":
-        f = field_
-        key = potential(X, Xg, f.centers, f.radii, f.rho0, f.k_att, f.eta)
-    else:
+    if rule == "eq17":
         f_now = field_.forces(x_now[None, :], Xg)[0]
         norm = math.sqrt(float(f_now @ f_now))
         target = x_now + (l * f_now / norm if norm > 1e-12 else 0.0)
         d = X - target
         key = (d * d).sum(axis=1)
-    top = float(key.max())
+    else:
+        key = _keys(field_, X, Xg, rule)
+        if force_at != "wrist" and arm is not None:
+            c = control_points(arm, force_at)
+            for j in range(c.shape[1]):
+                key = key + _keys(field_, c[:, j], c[:, j], rule)
+    top = float(np.abs(key).max())
     scale = 1.0  # a key that is not a positive finite number is not scaled (no overflow)
     if 0.0 < top < math.inf:
         scale = 10.0 ** max(-300, math.floor(math.log10(top)))
@@ -96,7 +146,12 @@ class NeighbourSearch:
         self.checker = Checker(world, robot)
         self._arm = self.checker.geometry.arm
         self._nb = Neighbours(self.offsets, offset_trig(self.offsets))
-        self._rule = Rule(RULES[params.selection], float(params.eq17_step), FORCE_DIGITS)
+        self._rule = Rule(
+            RULES[params.selection],
+            float(params.eq17_step),
+            FORCE_DIGITS,
+            FORCE_AT[params.force_at],
+        )
         self._pts = np.empty((len(OFFSETS), 4, 3))
 
     def best(self, T: Array, x_now: Array, Xg: Array) -> tuple[Array, Array] | None:
@@ -111,7 +166,15 @@ class NeighbourSearch:
         pts, f, checker = self._pts, self.field.arrays, self.checker
         if checker.compiled is not None:
             order = compiled_step(
-                T, self._nb, self._arm, checker.compiled, f, Xg, x_now, self._rule, pts,
+                T,
+                self._nb,
+                self._arm,
+                checker.compiled,
+                f,
+                Xg,
+                x_now,
+                self._rule,
+                pts,
                 checker.counts,
             )
         else:

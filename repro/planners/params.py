@@ -17,7 +17,9 @@ from ..errors import ReproError
 from ..numbers import read_float, read_int
 from ..robot.model import DEFAULT_LINK_RADIUS
 
-SELECTIONS = ("min_force", "eq17", "potential")
+SELECTIONS = ("min_force", "eq17", "potential", "scalar_sum", "scalar_abs")
+FORCE_AT = ("wrist", "wrist_elbow", "links")
+INVISIBLE_AT = ("base", "start_end", "off")
 RHO0_FROM = ("surface", "centre")
 ASTAR_COSTS = ("dtheta", "steps", "dx")
 
@@ -81,14 +83,27 @@ class PlannerParams:
     )
     """Sec. 4.3 step (8): the end 'reaches the vicinity' of X_g0 within this distance, m."""
     selection: str = "min_force"
-    """Sec. 4.3 step (7): 'min_force' (smallest |F|, literal), 'eq17' (nearest Eq. 17 point)
-    or 'potential' (smallest U_att + sum U_rep of Eqs. 6 and 12)."""
+    """Sec. 4.3 step (7): 'min_force' (smallest |F|, literal), 'eq17' (nearest Eq. 17 point),
+    'potential' (smallest U_att + sum U_rep of Eqs. 6 and 12), or Eq. (15) read literally as
+    the scalar F_x + F_y + F_z: 'scalar_sum' (smallest signed sum) or 'scalar_abs' (smallest
+    |F_x + F_y + F_z|)."""
+    force_at: str = "wrist"
+    """Where step (7) evaluates the force: 'wrist' (the end, as the paper says), or also the
+    repulsion at the elbow ('wrist_elbow') or at the elbow and the two links' midpoints
+    ('links', the control points of the manipulator APF literature the paper cites).  The
+    keys add up: |F|^2 of each point, the potentials, or the scalar sums.  Not with 'eq17',
+    whose point is the end's alone."""
     eq17_step: float = field(default=0.025, metadata=valid(1e-6, 1.0, "m"))
     """l of Eq. (17) for ``selection = "eq17"``, m (about one step's end displacement)."""
     max_steps: int = field(default=400, metadata=valid(1, 10_000, "steps"))
     """Budget of executed steps before a plan fails."""
     repeat_tolerance: float = field(default=1e-6, metadata=valid(1e-12, 0.1, "m"))
     """Sec. 4.3 step (9): an end position within this distance of a passed one repeats it, m."""
+    repeat_window: int = field(
+        default=0, metadata=valid(1, 10_000, "positions, or 0 (all)", or_zero=True)
+    )
+    """Sec. 4.3 step (9)'s 'a position that has passed before': 0 compares with every
+    position passed; k > 0 with the last k only (k = 1: the current position)."""
     goal_snap: bool = False
     """Table 4's last row is X_g0 itself: when true, a lattice plan that reaches the goal
     tolerance ends with one more step, to the nearest (L1 in joints 1-3) closed-form IK
@@ -127,6 +142,10 @@ class PlannerParams:
         default=1.5, metadata=valid(1e-3, 100.0, "multiple of the link radius")
     )
     """Radius of the invisible obstacle as a multiple of the link radius."""
+    invisible_at: str = "base"
+    """Where Sec. 4.3's 'initial joint angle portion' puts the invisible obstacle: 'base'
+    (the arm's first joint, the base origin), 'start_end' (the start's end point, the
+    literal alternative) or 'off' (no invisible obstacle: an ablation)."""
     invisible_rho0: float = field(
         default=0.0,
         metadata=valid(1e-3, 2.0, "m, or 0 (b's rule); the arm reaches about 0.9 m", or_zero=True),
@@ -228,6 +247,8 @@ class PlannerParams:
         """The readings given by name and the ranges they need."""
         for name, allowed in (
             ("selection", SELECTIONS),
+            ("force_at", FORCE_AT),
+            ("invisible_at", INVISIBLE_AT),
             ("rho0_from", RHO0_FROM),
             ("astar_cost", ASTAR_COSTS),
         ):
@@ -240,6 +261,12 @@ class PlannerParams:
             raise ReproError(
                 f"{where}: 'rho0_from' = 'centre' needs 'b' > 1 (the zone must reach beyond "
                 f"the ball's surface), got b = {self.b}"
+            )
+        if self.force_at != "wrist" and self.selection == "eq17":
+            raise ReproError(
+                f"{where}: 'force_at' = {self.force_at!r} needs a 'selection' that evaluates the "
+                "candidates (min_force, potential, scalar_sum or scalar_abs); Eq. (17)'s point is "
+                "the end's alone"
             )
         for name in ("goal_snap", "record_repeat", "count_jumpouts"):
             if not isinstance(getattr(self, name), bool):

@@ -49,10 +49,13 @@ class Trace:
         """Steps executed so far."""
         return len(self.joints) - 1
 
-    def repeats(self, x: Array, tol: float) -> bool:
-        """Sec. 4.3 step (9): is x within tol of a position passed before?  (Compiled; the
-        reference is ``((points - x) ** 2).sum(axis=1) <= tol ** 2``.)"""
-        return bool(any_within(self._pts, len(self.points), x, tol * tol))
+    def repeats(self, x: Array, tol: float, window: int = 0) -> bool:
+        """Sec. 4.3 step (9): is x within tol of a position passed before (of the last
+        ``window`` ones; 0: of all)?  (Compiled; the reference is
+        ``((points[-window:] - x) ** 2).sum(axis=1) <= tol ** 2``.)"""
+        n = len(self.points)
+        first = max(0, n - window) if window > 0 else 0
+        return bool(any_within(self._pts[first:], n - first, x, tol * tol))
 
 
 DENSE_CHUNK = 1 << 16

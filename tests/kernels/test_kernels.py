@@ -15,7 +15,7 @@ from repro.kernels.geometry import (
     pair_clearances,
 )
 from repro.kernels.motion import certify as compiled_certify
-from repro.kernels.step import EQ17, MIN_FORCE, Rule, rank_neighbours
+from repro.kernels.step import AT_ELBOW, AT_WRIST, MIN_FORCE, Rule, rank_neighbours
 from repro.planners.field import Field
 from repro.planners.improved.virtual_target import point_path
 from repro.planners.motion import (
@@ -27,7 +27,7 @@ from repro.planners.motion import (
     Checker,
     certify,
 )
-from repro.planners.neighbours import FORCE_DIGITS, OFFSETS, select
+from repro.planners.neighbours import FORCE_AT, FORCE_DIGITS, OFFSETS, RULES, select
 from repro.planners.params import PlannerParams
 from repro.robot.kinematics import NeighbourKinematics, arm_points, link_sweep_bounds
 from repro.robot.model import PUMA560
@@ -88,22 +88,55 @@ def test_point_path_is_bit_identical_to_the_plain_float_reference(rng):
         assert got[:n].tolist() == [list(p) for p in want]
 
 
-@pytest.mark.parametrize("rule", ["min_force", "eq17"])
-def test_ranking_matches_select(rng, rule):
-    params = PlannerParams(selection=rule)
+RULE_CASES = [
+    (rule, at)
+    for rule in RULES
+    for at in FORCE_AT
+    if at == "wrist" or rule != "eq17"
+]
+
+
+@pytest.mark.parametrize(("rule", "at"), RULE_CASES)
+def test_ranking_matches_select(rng, rule, at):
+    params = PlannerParams(selection=rule, force_at=at)
     offsets = LAM * OFFSETS
     pts = np.empty((27, 4, 3))
-    code = EQ17 if rule == "eq17" else MIN_FORCE
     for T in random_joints(rng, 300, 3):
         f = Field(tuple(random_balls(rng, 3)), params, None)
         neighbour_points(T, offset_trig(offsets), CONSTS, pts)
         valid = rng.random(27) < 0.8
         Xg, x_now = rng.uniform(-0.5, 0.5, 3), pts[13, 3]
         idx = np.flatnonzero(valid)
-        want = idx[select(f, pts[idx, 3], x_now, Xg, rule, params.eq17_step)]
-        rule_ = Rule(code, params.eq17_step, FORCE_DIGITS)
+        want = idx[select(f, pts[idx, 3], x_now, Xg, rule, params.eq17_step, pts[idx], at)]
+        rule_ = Rule(RULES[rule], params.eq17_step, FORCE_DIGITS, FORCE_AT[at])
         got = rank_neighbours(valid, pts, f.arrays, Xg, x_now, rule_)
         assert got.tolist() == want.tolist()
+
+
+def test_control_points_add_only_their_repulsion():
+    """Off the balls' zones the elbow and the links add nothing: the ranking is the end's."""
+    params = PlannerParams()
+    f = Field((Ball((5.0, 5.0, 5.0), 0.1),), params, None)
+    offsets = LAM * OFFSETS
+    pts = np.empty((27, 4, 3))
+    neighbour_points(np.array([0.1, -0.4, 0.3]), offset_trig(offsets), CONSTS, pts)
+    valid = np.ones(27, dtype=bool)
+    Xg = np.array([0.3, -0.1, 0.5])
+    ranks = {
+        at: rank_neighbours(
+            valid, pts, f.arrays, Xg, pts[13, 3], Rule(MIN_FORCE, 0.025, FORCE_DIGITS, code)
+        ).tolist()
+        for at, code in FORCE_AT.items()
+    }
+    assert ranks["wrist"] == ranks["wrist_elbow"] == ranks["links"]
+    near = Field((Ball(tuple(pts[13, 2] + [0.0, 0.0, 0.08]), 0.05),), params, None)
+    elbow = rank_neighbours(
+        valid, pts, near.arrays, Xg, pts[13, 3], Rule(MIN_FORCE, 0.025, FORCE_DIGITS, AT_ELBOW)
+    )
+    wrist = rank_neighbours(
+        valid, pts, near.arrays, Xg, pts[13, 3], Rule(MIN_FORCE, 0.025, FORCE_DIGITS, AT_WRIST)
+    )
+    assert elbow.tolist() != wrist.tolist()
 
 
 def test_compiled_motion_test_gives_the_reference_verdict_and_count(rng):

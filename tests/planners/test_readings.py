@@ -140,7 +140,7 @@ def test_potential_ranking_matches_select(rng):
         Xg, x_now = rng.uniform(-0.5, 0.5, 3), pts[CURRENT, 3]
         idx = np.flatnonzero(valid)
         want = idx[select(f, pts[idx, 3], x_now, Xg, "potential", params.eq17_step)]
-        rule = Rule(POTENTIAL, params.eq17_step, FORCE_DIGITS)
+        rule = Rule(POTENTIAL, params.eq17_step, FORCE_DIGITS, 0)
         got = rank_neighbours(valid, pts, f.arrays, Xg, x_now, rule)
         assert got.tolist() == want.tolist()
 
@@ -328,3 +328,77 @@ def test_bqga_quantum_rounding_to_zero_is_infeasible():
     search = NeighbourSearch(world, Field(balls, params, invisible_obstacle(params)), params)
     T = np.array([0.15, -0.25, 0.14])
     assert bqga_move(search, T, np.asarray(goal), params, np.random.default_rng(0)) is None
+
+
+# -- the identification's readings: Eq. (15) as a scalar, control points, the invisible
+# obstacle's place, the repeat window ----------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "changes,key",
+    [
+        ({"force_at": "elbow"}, "'force_at'"),
+        ({"invisible_at": "shoulder"}, "'invisible_at'"),
+        ({"repeat_window": -1}, "'repeat_window'"),
+        ({"selection": "eq17", "force_at": "links"}, "'force_at'.*Eq. \\(17\\)"),
+    ],
+)
+def test_identification_readings_are_checked(changes, key):
+    with pytest.raises(ReproError, match=key):
+        PlannerParams().replace(**changes)
+
+
+@pytest.mark.parametrize("selection", ["scalar_sum", "scalar_abs"])
+def test_scalar_rules_step_to_the_smallest_scalar_sum(selection):
+    """Eq. (15) read as F_x + F_y + F_z: the step taken has the smallest (signed or
+    absolute) scalar sum of the neighbours within the limits and out of collision."""
+    goal, balls = S66
+    params = PlannerParams(selection=selection)
+    world = AnalyticWorld(balls, params.link_radius)
+    f = Field(balls, params, invisible_obstacle(params))
+    search = NeighbourSearch(world, f, params)
+    T, Xg = np.array([0.15, -0.25, 0.14]), np.asarray(goal)
+    q, x = search.best(T, wrist_centre(T), Xg)
+    cand = T + params.step * OFFSETS
+    ok = np.array([within_limits(c) and not world.colliding(c) for c in cand])
+    s = f.forces(arm_points(cand)[:, 3], Xg).sum(axis=1)
+    key = s if selection == "scalar_sum" else np.abs(s)
+    assert_allclose(q, cand[ok][np.argmin(key[ok])])
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"selection": "scalar_sum"},
+        {"selection": "scalar_abs"},
+        {"force_at": "wrist_elbow"},
+        {"force_at": "links", "selection": "potential"},
+        {"invisible_at": "start_end"},
+        {"invisible_at": "off"},
+        {"repeat_window": 2},
+    ],
+)
+def test_identification_readings_plan(changes):
+    r = plan(S66, **changes)
+    assert r.s_sum > 0 and all(getattr(r.params, k) == v for k, v in changes.items())
+
+
+def test_invisible_obstacle_places():
+    start = np.array([0.0, -0.3, 0.4])
+    base = invisible_obstacle(PlannerParams())
+    assert base.center == (0.0, 0.0, 0.0) and base.radius == 1.5 * PlannerParams().link_radius
+    end = invisible_obstacle(PlannerParams(invisible_at="start_end"), PUMA560, start)
+    assert_allclose(end.center, wrist_centre(np.r_[start, 0, 0, 0]), atol=1e-15)
+    assert invisible_obstacle(PlannerParams(invisible_at="off"), PUMA560, start) is None
+
+
+def test_repeat_window_looks_at_the_last_positions_only():
+    from repro.planners.result import Trace
+
+    trace = Trace()
+    for q in (np.zeros(3), np.array([0.0, -LAM, LAM]), np.array([0.0, -2 * LAM, 2 * LAM])):
+        trace.add(q)
+    first = trace.points[0]
+    assert trace.repeats(first, 1e-9) and trace.repeats(first, 1e-9, 0)
+    assert trace.repeats(first, 1e-9, 3) and not trace.repeats(first, 1e-9, 2)
+    assert trace.repeats(trace.points[-1], 1e-9, 1)

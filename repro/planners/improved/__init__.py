@@ -61,7 +61,7 @@ def plan_improved(
 ) -> PlanResult:
     """Plan with the improved method on ``world`` from ``problem.start`` (rad) to
     ``problem.goal`` (m); the planner's rng is ``default_rng(seed)``."""
-    invisible = invisible_obstacle(params, robot)
+    invisible = invisible_obstacle(params, robot, problem.start)
     return plan_on_lattice("improved", _walk, world, problem, params, seed, robot, invisible)
 
 
@@ -106,7 +106,7 @@ def walk(st: Setup, escape: Escape) -> tuple[bool, str, list[int]]:
         # step (8): the goal's vicinity ends the plan at the next pass
         # step (9): a repeated end position is an extreme point
         if distance(x_next, goal) > params.goal_tolerance and trace.repeats(
-            x_next, params.repeat_tolerance
+            x_next, params.repeat_tolerance, params.repeat_window
         ):
             if len(extreme) >= params.max_jumpouts:
                 return False, f"jump-out budget of {params.max_jumpouts} spent", extreme

@@ -5,16 +5,35 @@ is pushed away from its own base.  It is read as the arm's first joint: a ball a
 origin (frame 1) of radius ``invisible_factor`` x the link radius, which takes part in every
 repulsion and in no collision check.  (The literal alternative, a ball at the start end
 point, puts the end at the ball's centre, makes the arm flee its start and contradicts
-Table 4.)
+Table 4.)  ``invisible_at`` names the reading: ``"base"`` (this one), ``"start_end"`` (the
+literal alternative, a ball centred on the start's end point) or ``"off"`` (none: an
+ablation).
 """
 
 from __future__ import annotations
 
+import numpy as np
+import numpy.typing as npt
+
+from ...robot.kinematics import wrist_centre
 from ...robot.model import PUMA560, Robot
 from ...world.obstacles import Ball
 from ..params import PlannerParams
 
 
-def invisible_obstacle(params: PlannerParams, robot: Robot = PUMA560) -> Ball:
-    """Sec. 4.2.3 read as the arm's first joint: a ball at the base origin (frame 1)."""
-    return Ball((0.0, 0.0, 0.0), params.invisible_factor * params.link_radius)
+def invisible_obstacle(
+    params: PlannerParams, robot: Robot = PUMA560, start: npt.ArrayLike | None = None
+) -> Ball | None:
+    """Sec. 4.2.3's invisible obstacle under ``params.invisible_at``: a ball of radius
+    ``invisible_factor`` x the link radius at the base origin (frame 1), or at the end point
+    of the ``start`` joints (rad, 3 or 6), or None (``"off"``)."""
+    radius = params.invisible_factor * params.link_radius
+    if params.invisible_at == "off":
+        return None
+    if params.invisible_at == "start_end":
+        if start is None:
+            raise ValueError("invisible_at = 'start_end' needs the start joints")
+        q = np.zeros(6)
+        q[: len(np.ravel(start))] = np.ravel(start)
+        return Ball(tuple(float(v) for v in wrist_centre(q, robot)), radius)
+    return Ball((0.0, 0.0, 0.0), radius)
