@@ -99,9 +99,7 @@ class PlannerParams:
     """Budget of executed steps before a plan fails."""
     repeat_tolerance: float = field(default=1e-6, metadata=valid(1e-12, 0.1, "m"))
     """Sec. 4.3 step (9): an end position within this distance of a passed one repeats it, m."""
-    repeat_window: int = field(
-        default=0, metadata=valid(1, 10_000, "positions, or 0 (all)", or_zero=True)
-    )
+    repeat_window: int = field(default=0, metadata=valid(0, 10_000, "positions; 0: all"))
     """Sec. 4.3 step (9)'s 'a position that has passed before': 0 compares with every
     position passed; k > 0 with the last k only (k = 1: the current position)."""
     goal_snap: bool = False
