@@ -5,18 +5,17 @@ each reading of its open choices, the most likely readings planned forward
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
 
-from ..atomic import write_text_atomic
-from ..paper.identify.figure import heatmap
 from ..paper.identify.forward import plan_forward
-from ..paper.identify.run import identify
+from ..paper.identify.run import identify, with_forward
 from ..paper.identify.scoring import DRAWS, SEED
 from ..paper.identify.space import readings
-from ..paper.report.identify import identify_csv, identify_lines
-from .args import add_pool, command_line, positive_int, seed
+from ..paper.report.identify import write_identification
+from .args import add_pool, positive_int, seed
 from .outdir import add_out_dir, enter_out_dir
 from .warmup import say_compiling, warm_kernels
 
@@ -51,20 +50,17 @@ def run(args: argparse.Namespace) -> int:
     space = readings()
     done = [0]
 
-    def tick() -> None:
-        done[0] += 1
-        if not args.no_progress and done[0] % 50 == 0:
+    def tick(n: int) -> None:
+        done[0] += n
+        if not args.no_progress and (done[0] % 1000 < n or done[0] == len(space)):
             print(f"identify: {done[0]}/{len(space)} readings", file=sys.stderr, flush=True)
 
-    forward = None
+    workers = args.workers or os.cpu_count() or 1
+    ident = identify(args.draws, args.seed, space, tick, workers)
     if not args.no_forward:
         forward = plan_forward(args.results, args.workers, not args.no_progress, say_compiling)
-    ident = identify(args.draws, args.seed, space, forward, tick)
-    head = f"# One-step identification on Table 4\n\n_Written by `{command_line('identify')}`._\n\n"
-    md, csv = out / "identify.md", out / "identify.csv"
-    write_text_atomic(md, head + "\n".join(identify_lines(ident)) + "\n")
-    write_text_atomic(csv, identify_csv(ident))
-    paths = [md, csv, *heatmap(ident, out / "identify")]
+        ident = with_forward(ident, forward)
+    paths = write_identification(ident, out)
     for path in paths:
         print(f"wrote {path}", file=sys.stderr)
     print(f"identify: {time.perf_counter() - t0:.0f} s", file=sys.stderr)

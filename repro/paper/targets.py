@@ -15,6 +15,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+import os
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -44,9 +45,13 @@ from .config import (
     pairs,
 )
 from .figures import METRICS, fig_arm, fig_bars, fig_bullet, fig_joints
+from .identify.forward import plan_forward
+from .identify.run import Identification, paper_identification, with_forward
+from .identify.space import readings as identify_space
 from .report import write_report
 from .report.complete import complete_tasks
 from .report.identifiability import calibration_csv, calibration_lines
+from .report.identify import write_identification
 from .report.optimum import optimum_tasks
 from .tables import comparison_csv, comparison_markdown, table4_csv, table4_markdown, write_table
 from .verdicts import ensure_verdict_scenarios, verdict_size, verdict_tasks, write_all
@@ -188,11 +193,28 @@ def draw_verdicts(c: PaperConfig, records: list[Record]) -> list[Path]:
     return write_all(c, records)[1]
 
 
+def identification(c: PaperConfig) -> Identification:
+    """The one-step identification of :mod:`.identify` (computed once per process, with a
+    progress bar when ``c.progress``)."""
+    from tqdm import tqdm
+
+    n = len(identify_space())
+    with tqdm(total=n, desc="identify: readings", disable=not c.progress, unit="reading") as bar:
+        return paper_identification(c.workers or os.cpu_count() or 1, tick=bar.update)
+
+
+def draw_identify(c: PaperConfig, records: list[Record]) -> list[Path]:
+    """``identify.md``, ``.csv`` and the heat map, the top readings planned forward (cached)."""
+    forward = plan_forward(str(c.results), c.workers, c.progress, c.notify)
+    return write_identification(with_forward(identification(c), forward), c.figures)
+
+
 def draw_report(c: PaperConfig, records: list[Record]) -> list[Path]:
     n_fit, n_verdicts = fit_size(), verdict_size(c)
     verdicts, written = write_all(c, records[:n_verdicts], figures=False)  # the target's
     cal = run_calibration(c, records[-n_fit:])
-    return written + write_report(c, records[n_verdicts:-n_fit], cal, verdicts)
+    ident = identification(c)
+    return written + write_report(c, records[n_verdicts:-n_fit], cal, verdicts, ident)
 
 
 def report_runs(c: PaperConfig) -> list[Task]:
@@ -262,6 +284,12 @@ def _targets() -> Iterator[Target]:
         verdict_tasks,
         draw_verdicts,
         "figures/verdicts.json: every verdict over seeds, readings and scenarios, with figures",
+    )
+    yield Target(
+        "identify",
+        lambda c: [],
+        draw_identify,
+        "one-step likelihoods of Table 4's states under every reading (figures/identify.md)",
     )
     yield Target("report", report_runs, draw_report, "REPORT.md, the paper's numbers beside ours")
 

@@ -83,6 +83,41 @@ def _keys(field_: Field, X: Array, Xg: Array, rule: str) -> Array:
     return (F * F).sum(axis=1)
 
 
+def selection_keys(
+    field_: Field,
+    X: Array,
+    x_now: Array,
+    Xg: Array,
+    rule: str,
+    l: float,
+    arm: Array | None = None,
+    force_at: str = "wrist",
+) -> Array:
+    """Sec. 4.3 step (7)'s key of each candidate end point X (n, 3), smallest preferred.
+
+    ``min_force``: |F|^2 at the candidate's end point (the literal step 7).
+    ``eq17``: the squared distance to the point of Eq. (17), x_now + l F/|F| with F at the
+    current end.
+    ``potential``: U_att + sum U_rep (Eqs. 6, 12) at the candidate's end point.
+    ``scalar_sum`` / ``scalar_abs``: F_x + F_y + F_z (Eq. 15 read as a scalar), signed /
+    absolute.
+    With ``force_at`` other than the wrist, the control points of the candidates' arm
+    points ``arm`` (n, 4, 3) add their repulsion's keys (:func:`control_points`).
+    """
+    if rule == "eq17":
+        f_now = field_.forces(x_now[None, :], Xg)[0]
+        norm = math.sqrt(float(f_now @ f_now))
+        target = x_now + (l * f_now / norm if norm > 1e-12 else 0.0)
+        d = X - target
+        return (d * d).sum(axis=1)
+    key = _keys(field_, X, Xg, rule)
+    if force_at != "wrist" and arm is not None:
+        c = control_points(arm, force_at)
+        for j in range(c.shape[1]):
+            key = key + _keys(field_, c[:, j], c[:, j], rule)
+    return key
+
+
 def select(
     field_: Field,
     X: Array,
@@ -93,29 +128,10 @@ def select(
     arm: Array | None = None,
     force_at: str = "wrist",
 ) -> npt.NDArray[np.intp]:
-    """Sec. 4.3 step (7): indices of the candidate end points X (n, 3) in order of preference.
-
-    ``min_force``: smallest |F| at the candidate's end point (the literal step 7).
-    ``eq17``: nearest to the point of Eq. (17), x_now + l F/|F| with F at the current end.
-    ``potential``: smallest U_att + sum U_rep (Eqs. 6, 12) at the candidate's end point.
-    ``scalar_sum`` / ``scalar_abs``: smallest F_x + F_y + F_z (Eq. 15 read as a scalar),
-    signed / absolute.  With ``force_at`` other than the wrist, the control points of the
-    candidates' arm points ``arm`` (n, 4, 3) add their repulsion's keys
-    (:func:`control_points`).  Keys are rounded to :data:`FORCE_DIGITS` significant digits
-    and ties go to the lower index, so that last-bit differences cannot flip a choice.
-    """
-    if rule == "eq17":
-        f_now = field_.forces(x_now[None, :], Xg)[0]
-        norm = math.sqrt(float(f_now @ f_now))
-        target = x_now + (l * f_now / norm if norm > 1e-12 else 0.0)
-        d = X - target
-        key = (d * d).sum(axis=1)
-    else:
-        key = _keys(field_, X, Xg, rule)
-        if force_at != "wrist" and arm is not None:
-            c = control_points(arm, force_at)
-            for j in range(c.shape[1]):
-                key = key + _keys(field_, c[:, j], c[:, j], rule)
+    """Sec. 4.3 step (7): indices of the candidate end points X (n, 3) in order of preference
+    by :func:`selection_keys`.  Keys are rounded to :data:`FORCE_DIGITS` significant digits
+    and ties go to the lower index, so that last-bit differences cannot flip a choice."""
+    key = selection_keys(field_, X, x_now, Xg, rule, l, arm, force_at)
     top = float(np.abs(key).max())
     scale = 1.0  # a key that is not a positive finite number is not scaled (no overflow)
     if 0.0 < top < math.inf:

@@ -3,6 +3,7 @@ determinism."""
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -10,10 +11,12 @@ import pytest
 
 from repro.cli import main
 from repro.paper import data as paper
+from repro.paper.identify.jumps import lattice_jump, valid_box
 from repro.paper.identify.run import RANKED, identify
 from repro.paper.identify.scoring import Probe, floor, log_score, score_transition
 from repro.paper.identify.space import params_of, readings, text
 from repro.paper.identify.states import (
+    JUMPS,
     STATES,
     TRANSITIONS,
     Transition,
@@ -24,6 +27,9 @@ from repro.paper.identify.states import (
 from repro.paper.report.identify import identify_csv, identify_lines
 from repro.planners.params import PlannerParams
 from repro.robot.ik import solutions
+from repro.robot.kinematics import wrist_centre
+from repro.robot.model import within_limits
+from repro.world import AnalyticWorld
 
 DETERMINISTIC = (
     ("b", 0.3),
@@ -95,13 +101,14 @@ def test_csv_format_and_determinism() -> None:
     assert csv == identify_csv(b)
     lines = csv.splitlines()
     assert lines[0] == "reading,transition,probability,draws"
-    names = {t.name for t in TRANSITIONS}
+    names = {t.name for t in TRANSITIONS} | {f"{t.name} lattice-optimum" for t in JUMPS}
     for line in lines[1:]:
         reading, tr, p, n = line.split(",")
         assert reading == "defaults" or "=" in reading
         assert tr in names and 0.0 <= float(p) <= 1.0 and int(n) >= 1
     assert {ln.split(",")[1] for ln in lines[1:]} == names
-    assert len(lines) == 1 + 2 * len(RANKED) + 2 * 2 * 2  # two readings, their jump-outs
+    # two readings, the deterministic one's lattice optima, their jump-outs
+    assert len(lines) == 1 + 2 * len(RANKED) + 2 + 2 * 2 * 2
     md = "\n".join(identify_lines(a))
     assert md == "\n".join(identify_lines(b)) and "Transition by transition" in md
 
@@ -125,3 +132,36 @@ def test_invisible_rho0_sets_only_the_invisible_balls_reach(probe: Probe) -> Non
     assert own.rho0[-1] == 0.7
     assert np.array_equal(own.rho0[:-1], base.rho0[:-1])
     assert base.rho0[-1] == PlannerParams().b * base.radii[-1]
+
+
+def test_workers_do_not_change_the_identification() -> None:
+    space = readings()
+    sample = [space[0], space[1], *space[-3:], DETERMINISTIC]
+    one = identify(draws=3, seed=5, space=sample, workers=1)
+    two = identify(draws=3, seed=5, space=sample, workers=2)
+    assert identify_csv(one) == identify_csv(two)
+
+
+def test_lattice_jump_is_the_brute_force_optimum(probe: Probe) -> None:
+    """The box optimum against an independent sweep: every move of the box, its wrist
+    centre by the reference kinematics, the world's own collision verdict, |F| by the
+    reference field."""
+    params = params_of(DETERMINISTIC)
+    st = probe.setup(params)
+    world = AnalyticWorld(probe.scenario.balls, params.link_radius)
+    tr = JUMPS[0]
+    got = lattice_jump(st, tr, valid_box(st, tr.a))
+    T, best, best_f, n = joints(tr.a), None, np.inf, 0
+    for m in itertools.product(range(-5, 6), repeat=3):
+        if m == (0, 0, 0):
+            continue
+        q = T + params.step * np.array(m, dtype=float)
+        if not within_limits(np.r_[q, 0, 0, 0]) or world.colliding(q):
+            continue
+        n += 1
+        x = wrist_centre(np.r_[q, 0, 0, 0])
+        F = st.search.field.forces(x[None, :], st.goal)[0]
+        if np.linalg.norm(F) < best_f:
+            best, best_f = m, np.linalg.norm(F)
+    assert got.valid == n and got.best_force == best
+    assert (got.rank_force == 1) == (best == tr.move)

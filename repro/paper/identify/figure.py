@@ -10,6 +10,7 @@ import numpy as np
 from ...viz.style import pyplot, save
 from .run import RANKED, Identification
 from .space import text
+from .states import JUMPS
 
 SHOWN = 30
 """Readings shown, best first."""
@@ -21,13 +22,24 @@ def heatmap(ident: Identification, stem: Path) -> list[Path]:
     rows = ident.ranked[:SHOWN]
     names = [t.name for t in RANKED]
     P = np.array([[s.outcomes[n].probability for n in names] for s in rows])
+    lattice = [t.name for t in JUMPS]
+    J = np.array(
+        [[float(s.lattice[n].hit) if s.lattice else np.nan for n in lattice] for s in rows]
+    )
+    P = np.ma.masked_invalid(np.hstack([P, J]))
+    names = names + [f"{n} (lattice optimum)" for n in lattice]
     fig, ax = plt.subplots(figsize=(9.5, 0.28 * len(rows) + 1.8))
     im = ax.imshow(P, vmin=0.0, vmax=1.0, cmap="viridis", aspect="auto")
     ax.set_xticks(range(len(names)), names, rotation=45, ha="right")
     ax.set_yticks(range(len(rows)), [text(s.overrides) for s in rows], fontsize=6)
     ax.grid(False)
     ax.set_xlabel("transition (Table 4 rows)")
-    ax.set_title("probability of the paper's move, teacher-forced at Table 4's states")
-    fig.colorbar(im, ax=ax, fraction=0.03, pad=0.02)
+    ax.set_title(
+        "probability of the paper's move, teacher-forced at Table 4's states\n"
+        "(jump-out columns: 1 if the paper's move is BQGA's optimum on the lattice; blank: "
+        "virtual target on)",
+        fontsize=9,
+    )
+    fig.colorbar(im, ax=ax, fraction=0.03, pad=0.02, label="probability")
     fig.tight_layout()
     return save(fig, stem)

@@ -9,10 +9,14 @@ are planned forward on Sec. 5.1 and 5.2 (:mod:`.forward`).
 
 from __future__ import annotations
 
-from collections.abc import Callable
-from dataclasses import dataclass
+import dataclasses
+import multiprocessing
+from collections.abc import Callable, Iterator
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
 
 from ...runs.record import Record
+from .jumps import LatticeJump, lattice_jump, valid_box
 from .scoring import DRAWS, SEED, Outcome, Probe, log_score, score_reading
 from .space import Overrides, params_of, readings
 from .states import JUMPS, LAMBDA, SINGLE, TUBE_WALK, Transition
@@ -33,6 +37,9 @@ class Scored:
 
     overrides: Overrides
     outcomes: dict[str, Outcome]
+    lattice: dict[str, LatticeJump] = field(default_factory=dict)
+    """The jump-outs' box optimum on the lattice (:mod:`.jumps`), for the readings without
+    the virtual target (deterministic), by transition name."""
 
     @property
     def score(self) -> float:
@@ -64,7 +71,7 @@ class Identification:
     the goal)."""
 
 
-RULE_NAMES = ("min_force", "potential", "eq17")
+RULE_NAMES = ("min_force", "potential", "eq17", "scalar_sum", "scalar_abs")
 """The selection rules compared in :attr:`Identification.why`."""
 
 
@@ -105,22 +112,65 @@ def distinct_top(ranked: list[Scored], n: int = TOP) -> list[Scored]:
     return out
 
 
+CHUNK = 40
+"""Readings scored per task of the worker pool."""
+_PROBE: list[Probe] = []
+
+
+def score_one(probe: Probe, over: Overrides, draws: int, seed: int) -> Scored:
+    """One reading on :data:`RANKED`, and (without the virtual target) its jump-outs' box
+    optimum on the lattice."""
+    params = params_of(over)
+    outcomes = score_reading(probe, params, RANKED, draws, seed)
+    lattice = {}
+    if not params.virtual_target:
+        st = probe.setup(params)
+        for tr in JUMPS:
+            key = (tr.a, params.step, params.bqga_box, params.link_radius)
+            if key not in probe.boxes:
+                probe.boxes[key] = valid_box(st, tr.a)
+            lattice[tr.name] = lattice_jump(st, tr, probe.boxes[key])
+    return Scored(over, outcomes, lattice)
+
+
+def _score_chunk(job: tuple[list[Overrides], int, int]) -> list[Scored]:
+    space, draws, seed = job
+    if not _PROBE:
+        _PROBE.append(Probe())
+    return [score_one(_PROBE[0], over, draws, seed) for over in space]
+
+
+def score_space(
+    space: list[Overrides], draws: int, seed: int, workers: int = 1
+) -> Iterator[list[Scored]]:
+    """Every reading of ``space`` scored, in order, in chunks of :data:`CHUNK` (``workers``
+    forked processes; each reading's draws are its own streams, so the result does not
+    depend on the split)."""
+    jobs = [(space[i : i + CHUNK], draws, seed) for i in range(0, len(space), CHUNK)]
+    if workers <= 1:
+        yield from map(_score_chunk, jobs)
+        return
+    ctx = multiprocessing.get_context("fork")
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        yield from pool.map(_score_chunk, jobs)
+
+
 def identify(
     draws: int = DRAWS,
     seed: int = SEED,
     space: list[Overrides] | None = None,
-    forward: Callable[[list[Overrides]], dict] | None = None,
-    tick: Callable[[], None] | None = None,
+    tick: Callable[[int], None] | None = None,
+    workers: int = 1,
 ) -> Identification:
     """Score every reading of ``space`` (default :func:`.space.readings`), then the top
-    ones' jump-outs; ``forward`` plans the top readings (none when not given); ``tick`` is
-    called after each reading (progress)."""
+    ones' jump-outs (no forward runs: :func:`with_forward`); ``tick`` is called with the
+    number of readings scored after each chunk (progress)."""
     probe = Probe()
-    scored = []
-    for over in space if space is not None else readings():
-        scored.append(Scored(over, score_reading(probe, params_of(over), RANKED, draws, seed)))
+    scored: list[Scored] = []
+    for chunk in score_space(space if space is not None else readings(), draws, seed, workers):
+        scored.extend(chunk)
         if tick:
-            tick()
+            tick(len(chunk))
     ranked = rank(scored)
     top = distinct_top(ranked)
     jumps = []
@@ -128,5 +178,28 @@ def identify(
         for extra in JUMP_READINGS:
             over = tuple(sorted({**dict(s.overrides), **dict(extra)}.items()))
             jumps.append(Scored(over, score_reading(probe, params_of(over), JUMPS, draws, seed)))
-    runs = forward([s.overrides for s in top]) if forward else {}
-    return Identification(ranked, top, jumps, runs, draws, explain(probe, ranked))
+    return Identification(ranked, top, jumps, {}, draws, explain(probe, ranked))
+
+
+def with_forward(
+    ident: Identification, forward: Callable[[list[Overrides]], dict]
+) -> Identification:
+    """The identification with its top readings planned forward by ``forward``."""
+    return dataclasses.replace(ident, forward=forward([s.overrides for s in ident.top]))
+
+
+_COMPUTED: dict[tuple[int, int], Identification] = {}
+
+
+def paper_identification(
+    workers: int = 1,
+    draws: int = DRAWS,
+    seed: int = SEED,
+    tick: Callable[[int], None] | None = None,
+) -> Identification:
+    """The whole space's identification, computed once per process (the ``identify``
+    target and the report share it; ``workers`` does not change it; ``tick`` as for
+    :func:`identify`)."""
+    if (draws, seed) not in _COMPUTED:
+        _COMPUTED[(draws, seed)] = identify(draws, seed, None, tick, workers)
+    return _COMPUTED[(draws, seed)]

@@ -16,6 +16,7 @@ each probability floored at 1 / (2 draws) so that one impossible move does not h
 
 from __future__ import annotations
 
+import functools
 import math
 from collections import Counter
 from dataclasses import dataclass, field
@@ -92,14 +93,24 @@ class Probe:
         self.scenario = load_scenario(SCENARIO)
         self.robot = robot
         self._worlds: dict[float, AnalyticWorld] = {}
+        self._last: tuple[PlannerParams, Setup] | None = None
+        self.boxes: dict[tuple, tuple] = {}
+        """The jump-outs' valid lattice boxes (:func:`.jumps.valid_box`), by (row, lambda,
+        box, link radius)."""
 
     def setup(self, params: PlannerParams) -> Setup:
-        """The improved planner's set-up for ``params`` (seed 0; draws bring their own)."""
+        """The improved planner's set-up for ``params`` (seed 0; draws bring their own
+        streams, and no transition changes the set-up, so the last one is reused)."""
+        if self._last is not None and self._last[0] == params:
+            return self._last[1]
         r = params.link_radius
         if r not in self._worlds:
             self._worlds[r] = AnalyticWorld(self.scenario.balls, r)
-        invisible = invisible_obstacle(params, self.robot)
-        return setup(self._worlds[r], self.scenario.problem, params, 0, self.robot, invisible)
+        problem = self.scenario.problem
+        invisible = invisible_obstacle(params, self.robot, problem.start)
+        st = setup(self._worlds[r], problem, params, 0, self.robot, invisible)
+        self._last = (params, st)
+        return st
 
 
 def _target(st: Setup, x: Array, rng: np.random.Generator) -> Array:
@@ -116,8 +127,20 @@ def _lattice(q: Array, T: Array, step: float) -> tuple[int, int, int] | None:
     return tuple(int(v) for v in r) if np.all(np.abs(m - r) < 1e-6) else None  # type: ignore[return-value]
 
 
+@functools.lru_cache(maxsize=64)
+def _children(draws: int, seed: int, tag: tuple[int, ...]) -> tuple[np.random.SeedSequence, ...]:
+    return tuple(np.random.SeedSequence([seed, *tag]).spawn(draws))
+
+
 def _streams(draws: int, seed: int, tag: list[int]) -> list[np.random.Generator]:
-    return [np.random.default_rng(s) for s in np.random.SeedSequence([seed, *tag]).spawn(draws)]
+    """Each draw's own stream (``SeedSequence([seed, *tag]).spawn(draws)``), fresh."""
+    return [np.random.default_rng(s) for s in _children(draws, seed, tuple(tag))]
+
+
+def passed(tr: Transition, window: int) -> tuple[int, ...]:
+    """The known rows that step (9) compares with at ``tr``: all passed (``window`` 0) or
+    those among the last ``window`` positions (rows a - window + 1 .. a)."""
+    return tuple(v for v in tr.visited if window == 0 or v > tr.a - window)
 
 
 def one_step(st: Setup, tr: Transition, rng: np.random.Generator) -> tuple[bool, object]:
@@ -129,7 +152,7 @@ def one_step(st: Setup, tr: Transition, rng: np.random.Generator) -> tuple[bool,
     q, x_next = choice
     repeat = any(
         np.linalg.norm(x_next - position(v, st.robot)) <= st.params.repeat_tolerance
-        for v in tr.visited
+        for v in passed(tr, st.params.repeat_window)
     ) and np.linalg.norm(x_next - st.goal) > st.params.goal_tolerance
     move = _lattice(q, T, st.params.step)
     what = "repeat" if repeat else move
@@ -144,21 +167,23 @@ def tube_walk(st: Setup, rng: np.random.Generator) -> tuple[bool, object]:
     which it left it."""
     T = joints(3)
     x = position(3, st.robot)
-    passed = [position(k, st.robot) for k in (0, 1, 2, 3)]
+    passed_walk = [position(k, st.robot) for k in (0, 1, 2, 3)]
     walk: list[tuple[int, int, int]] = []
     for i in range(16):
         choice = st.search.best(T, x, _target(st, x, rng))
         if choice is None:
             return False, f"stuck@{i + 1}"
         q, x_next = choice
-        if any(np.linalg.norm(x_next - p) <= st.params.repeat_tolerance for p in passed):
+        window = st.params.repeat_window
+        recent = passed_walk[-window:] if window else passed_walk
+        if any(np.linalg.norm(x_next - p) <= st.params.repeat_tolerance for p in recent):
             return False, f"repeat@{i + 1}"
         s = _lattice(q, np.zeros(3), st.params.step)
         walk.append(s)  # type: ignore[arg-type]
         if not in_tube_prefix(walk, STATES[3]):
             return False, f"left@{i + 1}"
         T, x = q, x_next
-        passed.append(x_next)
+        passed_walk.append(x_next)
     return in_tube(walk), "tube" if in_tube(walk) else f"ended at {walk[-1]}"
 
 

@@ -1,12 +1,16 @@
 """The reading space of ``repro identify``: what the paper leaves open, as planner parameters.
 
 A reading is a set of :class:`~repro.planners.params.PlannerParams` overrides.  It varies
-b (Sec. 4.2.2) on a grid from 0.3 to 3 from the surface and from the centre, the selection
-rule of Sec. 4.3 step (7) (``min_force``, ``eq17`` with its step l, ``potential``), the
-invisible obstacle of Sec. 4.2.3 (its own influence distance ``invisible_rho0`` and its radius
-``invisible_factor``), eta / k, the virtual target of Sec. 4.2.1 on or off and its arc-length
-range.  Without the virtual target a step is deterministic and costs one evaluation, so that
-half of the space is the finer one.
+b (Sec. 4.2.2) on a grid from 0.3 to 3 from the surface and from the centre; the selection
+rule of Sec. 4.3 step (7) (``min_force``, ``eq17`` with its step l, ``potential``, and Eq.
+(15) read as the scalar F_x + F_y + F_z, signed ``scalar_sum`` and absolute ``scalar_abs``);
+where the force acts (``force_at``: the wrist, also the elbow, also the links' midpoints);
+the invisible obstacle of Sec. 4.2.3 (at the base with its own influence distance
+``invisible_rho0`` and radius ``invisible_factor``, at the start's end point, or off); eta /
+k; the repeat test of step (9) (the exact position, a 5 mm tolerance, or only the last two
+positions); the virtual target of Sec. 4.2.1 on or off and its arc-length range.  Without
+the virtual target a step is deterministic and costs one evaluation, so that half of the
+space is the finer one.
 """
 
 from __future__ import annotations
@@ -29,8 +33,27 @@ RULES: tuple[dict[str, Any], ...] = (
     {"selection": "eq17", "eq17_step": 0.0125},
     {"selection": "eq17"},
     {"selection": "eq17", "eq17_step": 0.05},
+    {"selection": "scalar_sum"},
+    {"selection": "scalar_abs"},
 )
-"""Step (7)'s rules: smallest |F|, the potential, Eq. (17)'s point at l = 12.5, 25, 50 mm."""
+"""Step (7)'s rules: smallest |F|, the potential, Eq. (17)'s point at l = 12.5, 25, 50 mm,
+Eq. (15)'s scalar sum signed and absolute."""
+FORCE_AT: tuple[dict[str, Any], ...] = ({}, {"force_at": "wrist_elbow"}, {"force_at": "links"})
+"""Where the force acts: the wrist, also the elbow, also the links' midpoints (not with Eq.
+17, whose point is the end's)."""
+PLACES: tuple[dict[str, Any], ...] = (
+    {"invisible_at": "start_end"},
+    {"invisible_at": "start_end", "invisible_rho0": 0.5},
+    {"invisible_at": "off"},
+)
+"""The invisible ball elsewhere than at the base: at the start's end point (b's rule, or a
+0.5 m reach), or no invisible ball."""
+REPEATS: tuple[dict[str, Any], ...] = (
+    {},
+    {"repeat_tolerance": 0.005},
+    {"repeat_window": 2},
+)
+"""Step (9)'s repeat test: the exact position, within 5 mm, or the last two positions only."""
 INVISIBLE_FINE: tuple[dict[str, Any], ...] = (
     {},
     {"invisible_rho0": 0.3},
@@ -59,14 +82,24 @@ def _merge(*parts: dict[str, Any]) -> Overrides:
     return tuple(sorted(over.items()))
 
 
+def rules_and_points() -> list[dict[str, Any]]:
+    """Every selection rule with every place the force acts that it allows."""
+    return [
+        {**r, **a}
+        for r in RULES
+        for a in FORCE_AT
+        if not a or r.get("selection") != "eq17"
+    ]
+
+
 def readings() -> list[Overrides]:
     """Every reading, the defaults first, no reading twice.
 
-    Without the virtual target (deterministic, cheap): zones x rules x invisible ball x
-    gains (14 x 5 x 6 x 2 = 840).  With it (200 draws a transition): b in {0.5, 2/3, 1, 2}
-    from the surface and 5/3 from the centre x rules x the invisible ball's reach in
-    {b's rule, 0.5 m, 1 m}, and for Eq. (17) at 25 mm the shorter arc-length range
-    [0.02, 0.06] m as well.
+    Without the virtual target (deterministic, cheap): zones x rules with their force
+    points x the invisible ball x gains x repeat tests (14 x 15 x 9 x 2 x 3 = 11,340).
+    With it (200 draws a transition): b in {0.5, 2/3, 1, 2} from the surface and 5/3 from
+    the centre x rules at the wrist x the invisible ball's reach in {b's rule, 0.5 m, 1 m},
+    and for Eq. (17) at 25 mm the shorter arc-length range [0.02, 0.06] m as well.
     """
     out: list[Overrides] = [()]
     vt_zones = [{"b": 0.5}, {"b": 2 / 3}, {}, {"b": 2.0}, {"b": 5 / 3, "rho0_from": "centre"}]
@@ -75,8 +108,11 @@ def readings() -> list[Overrides]:
         out.append(_merge(z, r, i))
         if r == {"selection": "eq17"}:
             out.append(_merge(z, r, i, {"vt_range_min": 0.02, "vt_range_max": 0.06}))
-    for z, r, i, g in itertools.product(zones(), RULES, INVISIBLE_FINE, GAINS):
-        out.append(_merge(z, r, i, g, VT_OFF))
+    invisible = (*INVISIBLE_FINE, *PLACES)
+    for z, r, i, g, rep in itertools.product(
+        zones(), rules_and_points(), invisible, GAINS, REPEATS
+    ):
+        out.append(_merge(z, r, i, g, rep, VT_OFF))
     seen: set[Overrides] = set()
     unique = []
     for o in out:
@@ -104,3 +140,22 @@ def text(over: Overrides) -> str:
     base = PlannerParams()
     parts = [f"{k}={_value(v)}" for k, v in over if getattr(base, k) != v]
     return ";".join(parts) or "defaults"
+
+
+def class_text() -> str:
+    """The class searched, in words (for ``identify.md`` and REPORT.md)."""
+    bs = ", ".join(f"{b:.3g}" for b in B_SURFACE)
+    bc = ", ".join(f"{b:.3g}" for b in B_CENTRE)
+    return (
+        "the improved planner of Sec. 4.3 with, as step (7)'s rule, the smallest |F|, the "
+        "potential, Eq. (17)'s point (l = 12.5, 25, 50 mm) or Eq. (15)'s scalar F_x + F_y + "
+        "F_z (signed or absolute); the force at the wrist centre, or also at the elbow, or "
+        "also at the elbow and the links' midpoints (not with Eq. 17); b from the surface in "
+        f"{{{bs}}} and from the centre in {{{bc}}}; the invisible ball at the base (its reach "
+        "by b's rule or 0.3-1 m, its radius 1.5 or 3 link radii), at the start's end point "
+        "(b's rule or 0.5 m), or none; eta/k = 0.1 or 1; step (9)'s repeat test on the exact "
+        "position, within 5 mm, or against the last two positions only; the virtual target "
+        "off (every combination above) or on (b in {0.5, 2/3, 1, 2} from the surface and 5/3 "
+        "from the centre, every rule at the wrist, the base ball's reach by b's rule, 0.5 or "
+        "1 m, two arc-length ranges for Eq. 17 at 25 mm)"
+    )

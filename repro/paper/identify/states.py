@@ -11,6 +11,7 @@ theta_2 moves -lambda every step, theta_3 gains +10 lambda net and theta_1 turns
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -97,11 +98,15 @@ def joints(row: int) -> Array:
     return LAMBDA * np.asarray(STATES[row], dtype=float)
 
 
+@functools.lru_cache(maxsize=256)
 def position(row: int, robot: Robot = PUMA560) -> Array:
-    """Row ``row``'s wrist centre from the kinematics, m, shape (3,)."""
+    """Row ``row``'s wrist centre from the kinematics, m, shape (3,) (computed once;
+    read-only)."""
     q = np.zeros(6)
     q[:3] = joints(row)
-    return np.asarray(wrist_centre(q, robot), dtype=float)
+    x = np.asarray(wrist_centre(q, robot), dtype=float)
+    x.setflags(write=False)
+    return x
 
 
 def table_positions() -> dict[int, Array]:

@@ -10,9 +10,8 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ...planners.field import potential
 from ...planners.lattice_walk import Setup
-from ...planners.neighbours import OFFSETS
+from ...planners.neighbours import OFFSETS, selection_keys
 from ...robot.kinematics import arm_points
 from .states import REPEAT, STATES, Transition, joints, position
 
@@ -25,7 +24,7 @@ class Preference:
     the paper's (in lambda; for a repeat the best-ranked neighbour whose end is a passed row's,
     (0, 0, 0) being the arm staying), the paper's rank among
     the ``valid`` neighbours (1 = preferred; 0 when it is not valid) and the keys of both
-    (|F|^2, squared distance to Eq. 17's point, m^2, or the potential)."""
+    (:func:`repro.planners.neighbours.selection_keys`)."""
 
     preferred: tuple[int, int, int]
     paper: tuple[int, int, int]
@@ -36,24 +35,15 @@ class Preference:
 
 
 def keys(st: Setup, T: Array, x: Array, Xg: Array) -> dict[tuple[int, int, int], float]:
-    """Each valid neighbour's key under ``st.params.selection``, by its move in lambda."""
+    """Each valid neighbour's key under ``st.params.selection`` and ``force_at``, by its move
+    in lambda."""
     p, f = st.params, st.search.field
     q = np.zeros((len(OFFSETS), 6))
     q[:, :3] = T + p.step * OFFSETS
     pts = np.asarray(arm_points(q, st.robot))
     ok = ~st.search.checker.in_collision(q[:, :3], pts)
     ok &= np.all((q[:, :3] >= st.search.lower) & (q[:, :3] <= st.search.upper), axis=1)
-    X = pts[:, 3]
-    if p.selection == "min_force":
-        F = f.forces(X, Xg)
-        key = (F * F).sum(axis=1)
-    elif p.selection == "potential":
-        key = potential(X, Xg, f.centers, f.radii, f.rho0, f.k_att, f.eta)
-    else:
-        F0 = f.forces(x[None, :], Xg)[0]
-        n = float(np.linalg.norm(F0))
-        aim = x + (p.eq17_step * F0 / n if n > 1e-12 else 0.0)
-        key = ((X - aim) ** 2).sum(axis=1)
+    key = selection_keys(f, pts[:, 3], x, Xg, p.selection, p.eq17_step, pts, p.force_at)
     return {
         tuple(int(v) for v in OFFSETS[i]): float(key[i])  # type: ignore[misc]
         for i in range(len(OFFSETS))

@@ -25,6 +25,7 @@ from ..config import (
     pairs,
     select,
 )
+from ..identify.run import Identification
 from ..tables import comparison_markdown
 from ..verdicts.judge import Verdict
 from ..verdicts.render import report_section, update_readme
@@ -56,7 +57,11 @@ def sweep_size(c: PaperConfig) -> int:
 
 
 def write_report(
-    c: PaperConfig, records: list[Record], cal: Calibration, verdicts: list[Verdict]
+    c: PaperConfig,
+    records: list[Record],
+    cal: Calibration,
+    verdicts: list[Verdict],
+    ident: Identification,
 ) -> list[Path]:
     """Write REPORT.md from the report target's records (without the verdicts' and the
     calibration's), the calibration's outcome and the verdicts (as read back from
@@ -80,7 +85,7 @@ def write_report(
     L += optimum_section(results)
     L += complete_section(c, results)
     L += sweep_section(c, sweep)
-    L += identifiability_section(cal)
+    L += identifiability_section(cal, ident)
     L += _closing(r51, imp52)
     path = Path(c.report)
     write_text_atomic(path, "\n".join(L) + "\n")

@@ -19,6 +19,7 @@ from ..calibrate import (
     row_points,
     row_residuals,
 )
+from ..identify.run import Identification
 from .identify import report_lines
 from .sections import TOLERANCE
 
@@ -150,8 +151,9 @@ def calibration_lines(cal: Calibration) -> list[str]:
     ]
 
 
-def identifiability_section(cal: Calibration) -> list[str]:
-    """REPORT.md's section on what the published runs pin down (``make calibrate``)."""
+def identifiability_section(cal: Calibration, ident: Identification) -> list[str]:
+    """REPORT.md's section on what the published runs pin down: the calibration (``make
+    calibrate``) and the one-step identification (``make identify``)."""
     return [
         "## Identifiability: the paper's open choices against its published runs",
         "",
@@ -169,7 +171,7 @@ def identifiability_section(cal: Calibration) -> list[str]:
         "",
         verdict(cal),
         "",
-        *report_lines(),
+        *report_lines(ident),
         "",
     ]
 

@@ -1,28 +1,49 @@
-"""The identification's tables (``figures/identify.md``, ``.csv``) and REPORT.md's pointer
-to them (:mod:`repro.paper.identify`; too costly to run with every report)."""
+"""The identification's tables (``figures/identify.md``, ``.csv``) and REPORT.md's section
+on them (:mod:`repro.paper.identify`)."""
 
 from __future__ import annotations
 
 import math
+from collections import Counter
+from pathlib import Path
 
+import numpy as np
+
+from ...atomic import write_text_atomic
+from ...studies.stats import wilson
 from ..calibrate import T4_ROWS
+from ..identify.figure import heatmap
 from ..identify.forward import SEEDS, summary
 from ..identify.run import RANKED, Identification, Scored
 from ..identify.scoring import floor
-from ..identify.space import text
+from ..identify.space import class_text, text
 from ..identify.states import JUMPS, TRANSITIONS, position, table_positions
 
 GOAL_TAKEN = 8
 """The goal: a reading taking at least this many of the nine single steps with p >= 0.5."""
+LATTICE_SUFFIX = "lattice-optimum"
+"""The CSV's transition suffix for the jump-outs' box optimum (``21->22 lattice-optimum``)."""
+LATTICE_NOTE = (
+    "BQGA draws continuous displacements, which land on a lattice node with probability 0, "
+    "yet the paper's jump-out moves are lattice moves; only a BQGA quantised to λ can make "
+    "them, and one that converges returns the box's optimum.  For every reading without the "
+    "virtual target (the target is then the goal), every lattice move of BQGA's box (±5λ per "
+    "joint) within the limits and out of collision is ranked by the fitness of Sec. 4.2.4 "
+    "step (3), |F| at the end, and by the reading's own step-(7) key "
+    "(`repro/paper/identify/jumps.py`)."
+)
 
 
 def identify_csv(ident: Identification) -> str:
-    """``reading,transition,probability,draws``: every reading on the ranked transitions,
-    then the top readings' jump-outs."""
+    """``reading,transition,probability,draws``: every reading on the ranked transitions
+    (and, without the virtual target, whether each jump-out's lattice move is the box
+    optimum: ``21->22 lattice-optimum``, 1 or 0), then the top readings' jump-outs."""
     lines = ["reading,transition,probability,draws"]
     for s in [*ident.ranked, *ident.jumps]:
         for name, o in s.outcomes.items():
             lines.append(f"{text(s.overrides)},{name},{o.probability:.6g},{o.draws}")
+        for name, j in s.lattice.items():
+            lines.append(f"{text(s.overrides)},{name} {LATTICE_SUFFIX},{float(j.hit):.6g},1")
     return "\n".join(lines) + "\n"
 
 
@@ -50,6 +71,37 @@ def _per_transition(ident: Identification) -> list[str]:
         out.append(
             f"| {tr.name} | {len(pool)} | {hi:.2f} | {n} | {who} | {first[0]} "
             f"({first[1]}/{pool[0].outcomes[tr.name].draws}) |"
+        )
+    for tr in JUMPS:
+        pool = [x for x in ident.ranked if x.lattice]
+        hits = sum(x.lattice[tr.name].hit for x in pool)
+        first = ident.ranked[0].lattice.get(tr.name)
+        chose = f"{first.best_force} (box optimum)" if first else "–"
+        out.append(
+            f"| {tr.name} on the lattice (box optimum) | {len(pool)} | "
+            f"{1.0 if hits else 0.0:.2f} | {hits} | – | {chose} |"
+        )
+    return out
+
+
+def _lattice_table(ident: Identification) -> list[str]:
+    """The jump-outs' box optimum over every deterministic reading (:mod:`..identify.jumps`)."""
+    out = [
+        "| jump-out | paper's move, λ | readings | paper's move the optimum (‖F‖ / own key) "
+        "| paper's rank under ‖F‖: best, median | valid moves in the box | most common optimum |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for tr in JUMPS:
+        js = [x.lattice[tr.name] for x in ident.ranked if x.lattice]
+        if not js:
+            continue
+        ranks = [j.rank_force for j in js if j.rank_force > 0]
+        best = Counter(j.best_force for j in js).most_common(1)[0]
+        out.append(
+            f"| {tr.name} | {tr.move} | {len(js)} | {sum(j.rank_force == 1 for j in js)} / "
+            f"{sum(j.rank_rule == 1 for j in js)} | {min(ranks) if ranks else '–'}, "
+            f"{int(np.median(ranks)) if ranks else '–'} | {int(np.median([j.valid for j in js]))} "
+            f"| {best[0]} ({best[1]}) |"
         )
     return out
 
@@ -152,30 +204,14 @@ def _why(ident: Identification) -> list[str]:
 
 def identify_lines(ident: Identification) -> list[str]:
     """The tables of ``figures/identify.md``."""
-    best = ident.ranked[0]
-    goal = [s for s in ident.ranked if s.taken >= GOAL_TAKEN]
     n_vt = sum(1 for s in ident.ranked if dict(s.overrides).get("virtual_target", True))
-    verdict = (
-        f"{len(goal)} readings take at least {GOAL_TAKEN} of the nine single steps with "
-        f"probability ≥ 0.5; the best is `{text(goal[0].overrides)}`."
-        if goal
-        else f"No reading takes {GOAL_TAKEN} of the nine single steps with probability ≥ 0.5: "
-        f"the most any takes is {max(s.taken for s in ident.ranked)} "
-        f"(the best-scored, `{text(best.overrides)}`, takes {best.taken})."
-    )
+    verdict = class_verdict(ident)
     check = max(
         max(abs(float(v)) for v in (pos - ref))
         for pos, ref in [(position(k), table_positions()[k]) for k in table_positions()]
     )
     return [
-        "The class searched (`repro/paper/identify/space.py`): the improved planner of "
-        "Sec. 4.3 with the force at the wrist centre only, the repeat test on the exact "
-        "position, the invisible ball at the base; b from 0.3 to 3 from the surface and 1.5 "
-        "to 3 from the centre; step (7) by |F|, by the potential or by Eq. 17's point (l = "
-        "12.5, 25, 50 mm); the invisible ball's reach by b's rule or 0.3-1 m, its radius 1.5 "
-        "or 3 link radii; eta/k = 0.1 or 1; the virtual target on (two arc-length ranges) or "
-        "off.  Not searched: Eq. 15's scalar sum as a rule, forces on the elbow or along "
-        "the links, a repeat tolerance or window, the invisible ball elsewhere.",
+        f"The class searched (`repro/paper/identify/space.py`): {class_text()}.",
         "",
         f"{len(ident.ranked)} readings ({n_vt} with the virtual target, {ident.draws} draws "
         "of it per transition; the rest deterministic, evaluated once), each put at Table 4's "
@@ -195,7 +231,13 @@ def identify_lines(ident: Identification) -> list[str]:
         "",
         *_top_table(ident),
         "",
-        "### Their jump-outs (Sec. 4.2.4), BQGA continuous and on the lattice",
+        "### The jump-outs on the lattice, every reading without the virtual target",
+        "",
+        LATTICE_NOTE,
+        "",
+        *_lattice_table(ident),
+        "",
+        "### The most likely readings' jump-outs (Sec. 4.2.4), BQGA continuous and on the lattice",
         "",
         *_jump_table(ident),
         "",
@@ -215,11 +257,88 @@ def identify_lines(ident: Identification) -> list[str]:
     ]
 
 
-def report_lines() -> list[str]:
-    """REPORT.md's pointer to the identification (``make identify``)."""
+def never_taken(ident: Identification) -> list[str]:
+    """The transitions no reading takes with probability >= 0.5: single steps, the tube,
+    and the jump-outs (on the lattice as the box optimum of any deterministic reading, or by
+    the top readings' BQGA draws)."""
+    out = [t.name for t in RANKED if max(x.outcomes[t.name].probability for x in ident.ranked) < 0.5]
+    for tr in JUMPS:
+        lattice = any(x.lattice[tr.name].hit for x in ident.ranked if x.lattice)
+        drawn = any(x.outcomes[tr.name].probability >= 0.5 for x in ident.jumps)
+        if not lattice and not drawn:
+            out.append(tr.name)
+    return out
+
+
+def class_verdict(ident: Identification) -> str:
+    """The identification's finding for the class searched, in one paragraph."""
+    goal = [s for s in ident.ranked if s.taken >= GOAL_TAKEN]
+    most = max(s.taken for s in ident.ranked)
+    missed = never_taken(ident)
+    if goal:
+        return (
+            f"{len(goal)} readings take at least {GOAL_TAKEN} of the nine single steps with "
+            f"probability ≥ 0.5; the best is `{text(goal[0].overrides)}`; see its forward "
+            "check in `figures/identify.md` before it is called the paper's."
+        )
+    n_vt = sum(1 for s in ident.ranked if not s.lattice)
+    return (
+        f"**Within this class the paper's description cannot produce its Sec. 5.2 run.** Of "
+        f"{len(ident.ranked)} readings, none takes more than {most} of the nine single steps "
+        f"(the goal was {GOAL_TAKEN}); the transitions no reading takes with probability ≥ 0.5 "
+        f"are {', '.join(missed)}. For the {len(ident.ranked) - n_vt} readings without the "
+        "virtual target each step is deterministic, so these are exact; for the "
+        f"{n_vt} with it, a probability of 0 of {ident.draws} draws bounds the true one below "
+        f"{wilson(0, ident.draws)[2]:.3f} (Wilson, 95 %). The stays at rows 20 and 24 are the "
+        "repeat test firing, which is what triggers the paper's two jump-outs: no rule of the "
+        "class, at any b, ranks a passed position first there, so the jump-outs at steps 21 and "
+        "24 cannot be reached from rows 19-20 and 23-24, and the jump-out moves themselves are "
+        "never the optimum of BQGA's fitness. Outside this class (forces mapped through the "
+        "Jacobian, a repeat test on joint angles, other targets for the attraction) the question "
+        "stays open."
+    )
+
+
+def report_lines(ident: Identification) -> list[str]:
+    """REPORT.md's section on the one-step identification (the ``identify`` target)."""
     return [
-        "`repro identify` (`make identify`, about 3 min; `repro/paper/identify/`) puts the arm "
-        "at Table 4's own states and asks each of several hundred readings for its next "
-        "move; its findings are in `figures/identify.md` and `figures/identify.csv`, the heat "
-        "map in `figures/identify.png`.",
+        "### One-step identification on Table 4's own states",
+        "",
+        "`repro identify` (`make identify`, part of `make reproduce`; "
+        "`repro/paper/identify/`) puts the arm exactly at each known state of Table 4 "
+        "(decoded as lattice nodes) and asks every reading of a stated class for its next "
+        f"move. The class: {class_text()}.",
+        "",
+        *_per_transition(ident),
+        "",
+        "The most likely readings (score: the sum of log max(p, "
+        f"{floor(ident.draws):.4g}) over the nine single steps and the tube):",
+        "",
+        *_top_table(ident),
+        "",
+        LATTICE_NOTE,
+        "",
+        *_lattice_table(ident),
+        "",
+        *_why(ident),
+        "",
+        "![The 30 most likely readings against the transitions](figures/identify.png)",
+        "",
+        class_verdict(ident),
+        "",
+        "Every reading's probabilities are in `figures/identify.csv`; the 10 most likely "
+        "readings planned forward on 5.1 and 5.2 (10 seeds) are in `figures/identify.md`.",
     ]
+
+
+def write_identification(ident: Identification, out: Path) -> list[Path]:
+    """``out``/identify.md, identify.csv and the heat map (png, pdf); returns the paths."""
+    out.mkdir(parents=True, exist_ok=True)
+    head = (
+        "# One-step identification on Table 4\n\n"
+        "_Written by `repro identify` (`make identify`; also a target of `make reproduce`)._\n\n"
+    )
+    md, csv = out / "identify.md", out / "identify.csv"
+    write_text_atomic(md, head + "\n".join(identify_lines(ident)) + "\n")
+    write_text_atomic(csv, identify_csv(ident))
+    return [md, csv, *heatmap(ident, out / "identify")]
