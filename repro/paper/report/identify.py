@@ -177,27 +177,31 @@ def _why(ident: Identification) -> list[str]:
         "For each single-step transition that no reading takes with probability ≥ 0.5, each "
         "rule's best-ranked reading, at the paper's state heading for the goal: the neighbour "
         "the rule prefers, the paper's (for a repeat: the best-ranked neighbour back on a "
-        "passed row, `(0, 0, 0)` staying), the paper's rank among the valid neighbours and its "
-        "key over the preferred one's (|F|² for `min_force`, the potential, the squared "
-        "distance to Eq. 17's point); the last column is what the draws chose most often.",
+        "passed row, `(0, 0, 0)` staying), the paper's rank among the valid neighbours and how "
+        "far its key lies above the preferred one's, relative to that key's size (keys: |F|² "
+        "for `min_force`, the potential, the squared distance to Eq. 17's point, Eq. 15's "
+        "scalar sum or its absolute value, plus the control points' when the force acts "
+        "beyond the wrist); the last column is what the draws chose most often.",
         "",
-        "| transition | rule | reading | preferred | paper's | rank | key ratio | chosen most often |",
+        "| transition | rule | reading | preferred | paper's | rank | key gap | chosen most often |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for name, rows in ident.why.items():
         for rule, s, pref in rows:
-            ratio = pref.key_paper / pref.key_preferred if pref.key_preferred > 0 else math.inf
+            size = abs(pref.key_preferred)
+            gap = (pref.key_paper - pref.key_preferred) / size if size > 0 else math.inf
             chosen, k = s.outcomes[name].chosen.most_common(1)[0]
             out.append(
                 f"| {name} | {rule} | `{text(s.overrides)}` | {pref.preferred} | {pref.paper} "
-                f"| {pref.rank}/{pref.valid} | {ratio:.3g} | {chosen} ({k}/{s.outcomes[name].draws}) |"
+                f"| {pref.rank}/{pref.valid} | {100 * gap:+.3g} % | {chosen} "
+                f"({k}/{s.outcomes[name].draws}) |"
             )
     out += [
         "",
         "What would have to differ: at each of these states the paper's neighbour would "
-        "have to rank first, i.e. its key fall by the ratio shown relative to the preferred "
-        "one; within the space searched no b, rule, invisible ball, gain or virtual target "
-        "does that.",
+        "have to rank first, i.e. its key fall by the gap shown below the preferred one's; "
+        "within the space searched no b, rule, force point, invisible ball, gain, repeat test "
+        "or virtual target does that.",
     ]
     return out
 
