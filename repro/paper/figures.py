@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 
 from ..atomic import write_bytes_atomic
-from ..robot.kinematics import arm_points
 from ..runs.record import Record
-from ..viz.style import BASELINE_COLOUR, IMPROVED_COLOUR, arm_axes, pyplot, save, sphere
+from ..viz.plan import plan_figure, snapshot_indices
+from ..viz.style import BASELINE_COLOUR, IMPROVED_COLOUR, pyplot, save
 from ..world.render import add_ghost, add_marker, render
 from ..world.sessions import bullet_world
 
@@ -26,57 +26,9 @@ METRICS = {
 }
 
 
-def snapshot_indices(n: int, k: int = 6) -> list[int]:
-    """k configuration indices spread over a path of n, first and last included."""
-    return sorted(set(np.linspace(0, n - 1, k).round().astype(int).tolist()))
-
-
 def fig_arm(result: Record, stem: Path, title: str, view=(22, -58)) -> list[Path]:
-    """Figs. 2 and 4: the arm at the start, intermediate steps and the end, the balls,
-    the end point's path, start and goal, axes in metres."""
-    plt = pyplot()
-    joints, ends, sd = result.joints, result.end_points, result.scenario_data
-    fig = plt.figure(figsize=(7.2, 6.2))
-    ax = fig.add_subplot(projection="3d")
-    for ball in sd.balls:
-        sphere(ax, ball.center, ball.radius)
-    idx = snapshot_indices(len(joints))
-    cmap = plt.get_cmap("Greys")
-    for n, i in enumerate(idx):
-        pts = arm_points(joints[i])
-        shade = cmap(0.45 + 0.5 * n / max(1, len(idx) - 1))
-        ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], "-", color=shade, lw=5, solid_capstyle="round")
-        ax.plot(pts[1:3, 0], pts[1:3, 1], pts[1:3, 2], "o", color=shade, ms=4)
-        ax.text(*(pts[3] + [0.0, 0.0, 0.03]), f"{i}", fontsize=7, color="0.3")
-    ax.plot(
-        ends[:, 0], ends[:, 1], ends[:, 2], "-", color="#d62728", lw=1.8, label="end-point path"
-    )
-    ax.scatter(*ends[0], color="#2ca02c", s=50, marker="o", label="start $X_0$", depthshade=False)
-    goal = sd.goal
-    ax.scatter(*goal, color="#d62728", s=120, marker="*", label="goal $X_{g0}$", depthshade=False)
-    ext = result.extreme_points
-    if ext:
-        pts = ends[[min(e, len(ends) - 1) for e in ext]]
-        ax.scatter(
-            pts[:, 0],
-            pts[:, 1],
-            pts[:, 2],
-            color="k",
-            marker="x",
-            s=50,
-            label="jump-out steps",
-            depthshade=False,
-        )
-    ax.plot([0, 0], [0, 0], [-0.7, 0], color="0.55", lw=8, alpha=0.6)  # the pedestal
-    arm_axes(ax, view=view)
-    status = "reached" if result.success else "FAILED"
-    ax.set_title(
-        f"{title}\n{result.planner} planner, seed {result.seed}: {status}, "
-        f"$s_{{sum}}$ = {result.s_sum}, arm drawn at steps {', '.join(map(str, idx))}",
-        fontsize=9,
-    )
-    ax.legend(loc="upper left", fontsize=8)
-    return save(fig, stem)
+    """Figs. 2 and 4 (:func:`repro.viz.plan.plan_figure`), as ``stem``.png and .pdf."""
+    return save(plan_figure(result, title, view), stem)
 
 
 def fig_bullet(result: Record, stem: Path, title: str) -> Path:
