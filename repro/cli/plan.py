@@ -10,6 +10,7 @@ from ..planners.params import parse_set_option
 from ..planners.registry import PLANNERS
 from ..runs.execute import run_plan
 from ..runs.record import Record
+from ..runs.saved import plan_json
 from ..scenarios.load import load_scenario
 from ..viz.animate import animate
 from .args import add_backend, add_planner, output_path, positive_int, seed
@@ -42,7 +43,12 @@ def register(sub) -> None:
         metavar="KEY=VALUE",
         help="override a planner parameter (repeatable)",
     )
-    p.add_argument("--out", metavar="FILE.json", help="write the full result as JSON")
+    p.add_argument(
+        "--out",
+        metavar="FILE.json",
+        help="write the full result as JSON, with the scenario it was planned on "
+        "(`repro show FILE.json --out FILE.png` draws it)",
+    )
     p.set_defaults(func=run_plan_command)
 
     p = sub.add_parser(
@@ -78,7 +84,7 @@ def run_plan_command(args: argparse.Namespace) -> int:
     for w in result.warnings:
         print(f"repro: warning: {w}", file=sys.stderr)
     if args.out:
-        write_json_atomic(args.out, result.to_json())
+        write_json_atomic(args.out, plan_json(result, scenario))
     status = "reached the goal" if result.success else f"FAILED: {result.reason}"
     print(
         f"{scenario.name} {result.planner} seed {result.seed} ({result.backend}): {status}; "

@@ -51,6 +51,13 @@ def register(sub) -> None:
     p.add_argument("--out", default="results/sweep.jsonl", help="JSON-lines results file")
     p.add_argument("--figure", default=None, metavar="STEM", help="write STEM.png and STEM.pdf")
     p.add_argument("--markdown", default=None, metavar="FILE.md", help="write a Markdown table")
+    p.add_argument(
+        "--keep-paths",
+        action="store_true",
+        help="also store each plan's path (joints, wrist points) in --out, so that "
+        "`repro show RESULTS.jsonl --index N --out FILE.png` can draw it (records "
+        "already in --out from a run without it keep none)",
+    )
     add_pool(p)
     p.set_defaults(func=run)
 
@@ -64,7 +71,8 @@ def run(args: argparse.Namespace) -> int:
     scenarios = expand_specs(args.scenarios)
     check_size(settings(grid), len(scenarios), len(seeds))
     tasks = grid_tasks(scenarios, grid, seeds, args.planner, args.backend)
-    store = ResultLines(args.out)  # held by execute: a second sweep on it is refused
+    # held by execute: a second sweep on it is refused
+    store = ResultLines(args.out, keep_paths=args.keep_paths)
     progress = not args.no_progress
     records = execute(
         tasks, store, args.workers, args.scheduler, progress, "sweep", notify=say_compiling

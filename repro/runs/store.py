@@ -7,7 +7,8 @@ at any moment:
   (the folder is :func:`folder_name` of the scenario's name, never the name itself),
   written atomically (a reproduction's cache; figures and tables read it);
 * :class:`ResultLines`: one JSON line per task in a single file, flushed and fsync'ed at
-  once (a sweep's or benchmark's results, without the path arrays).  A line cut short by a
+  once (a sweep's or benchmark's results, without the path arrays unless asked to keep
+  them, ``repro sweep --keep-paths``).  A line cut short by a
   kill is dropped (the file is truncated back to its last complete line), and so is a
   first line cut short (the file is emptied).  While a run holds the file
   (:meth:`ResultLines.hold`, an advisory lock), another run is refused it.
@@ -114,10 +115,12 @@ RECORD_START = b'{"success": '
 
 
 class ResultLines:
-    """One JSON line per task in the file ``path``."""
+    """One JSON line per task in the file ``path``; each record's path arrays (``joints``,
+    ``end_points``) are written only with ``keep_paths`` (else ``null``)."""
 
-    def __init__(self, path: str | Path) -> None:
+    def __init__(self, path: str | Path, keep_paths: bool = False) -> None:
         self.path = Path(path)
+        self.keep_paths = keep_paths
         self._noted = False  # the note on other versions' records is printed once
 
     def load(self, tasks: Iterable[Task] = ()) -> dict[str, Record]:
@@ -193,7 +196,7 @@ class ResultLines:
 
     def put(self, record: Record) -> Record:
         """Append ``record``'s line; an ``OSError`` (a full disk, ...) names the file."""
-        data = record.to_json(with_path=False)
+        data = record.to_json(with_path=self.keep_paths)
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             with open(self.path, "ab") as fh:
@@ -202,4 +205,4 @@ class ResultLines:
                 os.fsync(fh.fileno())
         except OSError as exc:
             raise OSError(exc.errno, exc.strerror or str(exc), shown(self.path)) from None
-        return Record.from_json(finite_json(data))  # without the path, as a resumed run reads it
+        return Record.from_json(finite_json(data))  # as a resumed run reads it

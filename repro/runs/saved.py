@@ -1,0 +1,96 @@
+"""Saved plans read back to be drawn (``repro show``): the plan file ``repro plan --out``
+writes (one JSON object) or a results file of ``repro sweep`` or ``repro bench`` (one
+record a line), one record picked by its index in the file.
+
+Drawing needs what the record keeps of its scenario (``scenario_data``) and its path
+(``joints`` and ``end_points``): a plan file has both, a sweep's records have their path
+only when it ran with ``--keep-paths``.
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from ..atomic import shown
+from ..errors import ReproError
+from ..planners.result import PlanResult
+from ..scenarios.model import Scenario
+from .record import Record, ScenarioData
+
+PLAN_FILE = "a plan file of `repro plan --out` or a results file of `repro sweep`"
+
+
+def plan_json(result: PlanResult, scenario: Scenario) -> dict[str, Any]:
+    """What ``repro plan --out`` writes: the result's JSON and the scenario it was planned
+    on (``scenario_data``, :class:`ScenarioData`), so that the file can be drawn alone."""
+    return {**result.to_json(), "scenario_data": ScenarioData.of(scenario).to_json()}
+
+
+def _objects(path: Path) -> list[Any]:
+    """The JSON values of a plan file (one) or a results file (one a line; an unfinished
+    last line, the write of a killed run, is left out)."""
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ReproError(f"{shown(path)}: no such file; give {PLAN_FILE}") from None
+    except IsADirectoryError:
+        raise ReproError(f"{shown(path)}: is a folder; give {PLAN_FILE}") from None
+    except UnicodeDecodeError:
+        raise ReproError(f"{shown(path)}: not UTF-8 text; give {PLAN_FILE}") from None
+    try:
+        return [json.loads(text)]
+    except ValueError:
+        pass
+    lines = text.split("\n")
+    torn = lines.pop()  # "" when the file ends with a newline
+    out = []
+    for n, line in enumerate(lines, 1):
+        if not line.strip():
+            continue
+        try:
+            out.append(json.loads(line))
+        except ValueError:
+            raise ReproError(f"{shown(path)} line {n}: not JSON; give {PLAN_FILE}") from None
+    if not out and not torn.strip():
+        raise ReproError(f"{shown(path)}: empty; give {PLAN_FILE}")
+    if not out:
+        raise ReproError(f"{shown(path)}: not JSON; give {PLAN_FILE}")
+    return out
+
+
+def saved_plan(path: str | Path, index: int | None = None) -> Record:
+    """Record ``index`` (0 first) of the plan or results file ``path``, with its scenario and
+    its path; ``index`` may be left out when the file holds one record.  Raises
+    :class:`ReproError` naming the file, the record and the fix."""
+    path = Path(path)
+    objects = _objects(path)
+    n = len(objects)
+    if index is None:
+        if n > 1:
+            raise ReproError(
+                f"{shown(path)}: holds {n} records; pick one with --index N (0 to {n - 1})"
+            )
+        index = 0
+    if not 0 <= index < n:
+        held = "one record (--index 0)" if n == 1 else f"{n} records (--index 0 to {n - 1})"
+        raise ReproError(f"{shown(path)}: no record {index}; the file holds {held}")
+    where = f"{shown(path)}" if n == 1 else f"{shown(path)} record {index}"
+    try:
+        record = Record.from_json(objects[index])
+    except KeyError as exc:
+        raise ReproError(f"{where}: not a plan record (no {exc}); give {PLAN_FILE}") from None
+    except (TypeError, ValueError, AttributeError) as exc:
+        raise ReproError(f"{where}: not a plan record ({exc}); give {PLAN_FILE}") from None
+    if record.scenario_data is None:
+        raise ReproError(
+            f"{where}: holds no scenario_data (written by an older repro); plan it again "
+            "with `repro plan SCENARIO --out FILE.json`"
+        )
+    if record.joints is None or record.end_points is None or len(record.joints) == 0:
+        raise ReproError(
+            f"{where}: holds no path (joints null); run the sweep again with --keep-paths "
+            "on a new --out, or plan it with `repro plan SCENARIO --out FILE.json`"
+        )
+    return record
