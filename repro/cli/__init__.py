@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 from ..errors import ReproError
 from ..runs.workers import STOP_SIGNALS
-from . import bench, build, check, identify, plan, scenarios, sweep
+from . import bench, build, check, identify, plan, scenarios, show, sweep
 from .args import Parser
 
 DESCRIPTION = """\
@@ -27,7 +27,7 @@ improved APF planner and the commonly used APF+RRT method.
 SCENARIO is a TOML file or the name of a built-in scenario (paper-5.1, paper-5.2).
 Run `repro COMMAND --help` for the options of each command."""
 
-COMMANDS = (check, plan, build, identify, bench, sweep, scenarios)
+COMMANDS = (check, plan, show, build, identify, bench, sweep, scenarios)
 """The modules that register commands, in the order ``repro --help`` lists them."""
 
 

@@ -54,16 +54,22 @@ def pyplot():
 def save(fig, stem: Path, formats: Sequence[str] = ("png", "pdf")) -> list[Path]:
     """Write ``stem``.png and ``stem``.pdf atomically and close the figure."""
     plt = pyplot()
-    out = []
-    for ext in formats:
-        buf = io.BytesIO()
-        meta = {"CreationDate": None} if ext == "pdf" else {}
-        fig.savefig(buf, format=ext, bbox_inches="tight", metadata=meta)
-        path = Path(f"{stem}.{ext}")
-        write_bytes_atomic(path, buf.getvalue())
-        out.append(path)
+    out = [save_file(fig, Path(f"{stem}.{ext}"), ext, close=False) for ext in formats]
     plt.close(fig)
     return out
+
+
+def save_file(fig, path: Path, fmt: str, close: bool = True) -> Path:
+    """Write ``fig`` to ``path`` in format ``fmt`` (``png``, ``pdf``) atomically, tightly
+    cropped, without a creation date; close the figure unless ``close`` is false."""
+    plt = pyplot()
+    buf = io.BytesIO()
+    meta = {"CreationDate": None} if fmt == "pdf" else {}
+    fig.savefig(buf, format=fmt, bbox_inches="tight", metadata=meta)
+    write_bytes_atomic(path, buf.getvalue())
+    if close:
+        plt.close(fig)
+    return path
 
 
 def sphere(ax, center, radius, colour="#4a78c2", alpha=0.25) -> None:

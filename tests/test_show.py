@@ -1,0 +1,116 @@
+"""``repro show``: a saved plan drawn without planning; ``repro plan --out`` and
+``repro sweep --keep-paths`` keep what it needs."""
+
+import json
+
+import pytest
+from PIL import Image
+
+from repro.cli import main
+from repro.runs import execute
+from repro.runs.record import Record
+from repro.runs.store import ResultLines
+
+
+def no_planning(monkeypatch):
+    """Make every way of planning fail the test."""
+
+    def refuse(*args, **kw):
+        raise AssertionError("repro show planned")
+
+    for name in ("run_plan", "run_task"):
+        monkeypatch.setattr(execute, name, refuse)
+    monkeypatch.setattr("repro.cli.plan.run_plan", refuse)
+
+
+def refused(capsys, argv, *wanted):
+    assert main(argv) == 2
+    lines = capsys.readouterr().err.strip().splitlines()
+    assert len(lines) == 1 and "Traceback" not in lines[0], lines
+    for piece in wanted:
+        assert piece in lines[0], lines[0]
+
+
+@pytest.fixture(scope="module")
+def plan_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("plan") / "p.json"
+    assert main(["plan", "paper-5.2", "--backend", "analytic", "--out", str(path)]) == 0
+    return path
+
+
+@pytest.fixture(scope="module")
+def results_file(tmp_path_factory):
+    path = tmp_path_factory.mktemp("sweep") / "s.jsonl"
+    argv = ["sweep", "paper-5.1", "--param", "b=1,1.5", "--keep-paths", "--workers", "1",
+            "--no-progress", "--out", str(path)]  # fmt: skip
+    assert main(argv) == 0
+    return path
+
+
+def is_png(path) -> bool:
+    with Image.open(path) as im:
+        return im.format == "PNG" and im.size[0] > 300
+
+
+def test_the_plan_file_carries_its_scenario(plan_file):
+    data = json.loads(plan_file.read_text())
+    rec = Record.from_json(data)
+    assert rec.scenario_data.name == "paper-5.2" and len(rec.scenario_data.balls) == 3
+    assert rec.joints.shape == (rec.s_sum + 1, 6)
+
+
+def test_show_draws_a_plan_file_without_planning(plan_file, tmp_path, monkeypatch, capsys):
+    no_planning(monkeypatch)
+    out = tmp_path / "p.png"
+    assert main(["show", str(plan_file), "--out", str(out)]) == 0
+    assert is_png(out)
+    assert "wrote" in capsys.readouterr().err
+
+
+def test_show_draws_a_gif_without_planning(plan_file, tmp_path, monkeypatch):
+    no_planning(monkeypatch)
+    out = tmp_path / "p.gif"
+    assert main(["show", str(plan_file), "--frames", "5", "--out", str(out)]) == 0
+    with Image.open(out) as im:
+        assert im.n_frames == 5
+
+
+def test_a_sweep_keeps_paths_when_asked(results_file, tmp_path):
+    records = list(ResultLines(results_file).load().values())
+    assert len(records) == 2
+    assert all(r.joints is not None and r.scenario_data is not None for r in records)
+    plain = tmp_path / "n.jsonl"
+    argv = ["sweep", "paper-5.1", "--param", "b=1", "--workers", "1", "--no-progress",
+            "--out", str(plain)]  # fmt: skip
+    assert main(argv) == 0
+    (rec,) = ResultLines(plain).load().values()
+    assert rec.joints is None  # the default stays small
+    same = next(r for r in records if r.overrides == {"b": 1.0})
+    assert rec.s_sum == same.s_sum and rec.dx_sum == same.dx_sum
+
+
+def test_show_draws_one_record_of_a_results_file(results_file, tmp_path, monkeypatch):
+    no_planning(monkeypatch)
+    out = tmp_path / "s.png"
+    assert main(["show", str(results_file), "--index", "1", "--out", str(out)]) == 0
+    assert is_png(out)
+
+
+def test_show_refuses_what_it_cannot_draw(results_file, plan_file, tmp_path, capsys):
+    png = str(tmp_path / "x.png")
+    refused(capsys, ["show", str(results_file), "--out", png], "holds 2 records", "--index N")
+    refused(capsys, ["show", str(results_file), "--index", "2", "--out", png], "no record 2")
+    refused(capsys, ["show", str(plan_file), "--index", "1", "--out", png], "no record 1")
+    old = tmp_path / "old.json"
+    old.write_text(json.dumps({**json.loads(plan_file.read_text()), "scenario_data": None}))
+    refused(capsys, ["show", str(old), "--out", png], "old.json", "no scenario_data", "repro plan")
+    lines = results_file.read_text().splitlines()
+    bare = tmp_path / "bare.jsonl"
+    bare.write_text("".join(
+        json.dumps({**json.loads(line), "joints": None, "end_points": None}) + "\n"
+        for line in lines
+    ))  # fmt: skip
+    refused(capsys, ["show", str(bare), "--index", "0", "--out", png], "record 0", "--keep-paths")
+    refused(capsys, ["show", str(tmp_path / "none.json"), "--out", png], "no such file")
+    refused(capsys, ["show", str(plan_file), "--out", str(tmp_path / "x.jpg")], ".png, .gif")
+    assert not (tmp_path / "x.png").exists()
