@@ -7,10 +7,11 @@ import math
 
 import numpy as np
 
-from ..robot.kinematics import wrist_centre
+from ..robot.kinematics import reach_shell, wrist_centre
 from ..scenarios.load import load_scenario
 from ..scenarios.model import Scenario
 from ..world.analytic import AnalyticWorld
+from ..world.collision import segment_closest
 from ..world.obstacles import box_to_balls
 
 
@@ -20,7 +21,10 @@ def register(sub) -> None:
         help="validate a scenario and print a summary",
         description="Load and validate a scenario (TOML file or built-in name) and print its "
         "balls (including those made from boxes by Sec. 3.1), the start wrist-centre position, "
-        "the goal, their distance and the start's clearance.  Exit 0 when valid, 2 otherwise.",
+        "the goal, the arm's reach shell (the least and greatest distance of the wrist centre "
+        "from the shoulder), their distance, each ball's distance from the straight "
+        "start-goal segment and the start's clearance.  Exit 0 when valid, 2 otherwise; a "
+        "start or goal in collision names the ball and the link.",
     )
     p.add_argument("scenario", metavar="SCENARIO", help="TOML file or built-in scenario name")
     p.set_defaults(func=run)
@@ -33,6 +37,29 @@ def run(args: argparse.Namespace) -> int:
 
 def _fmt(v) -> str:
     return "(" + ", ".join(f"{x:+.4f}" for x in v) + ")"
+
+
+def _from_base(x: np.ndarray) -> str:
+    return f"{np.linalg.norm(x):.4f} m from the shoulder"
+
+
+def _line_distances(scenario: Scenario, x0: np.ndarray, goal: np.ndarray, link_radius: float):
+    """Each ball's distance from the straight start-goal segment of the wrist centre: where
+    the straight path would pass, and how deep a ball blocks it."""
+    if not scenario.balls:
+        return []
+    centers = np.array([b.center for b in scenario.balls])
+    dist, where = segment_closest(x0, goal, centers)
+    out = [f"  each ball from the straight start-goal segment (gap: to its surface, less the "
+           f"link radius {link_radius} m)"]  # fmt: skip
+    for i, ball in enumerate(scenario.balls):
+        gap = dist[i] - ball.radius - link_radius
+        note = ": blocks the straight path" if gap <= 0 else ""
+        out.append(
+            f"    {scenario.ball_name(i):<22} centre {dist[i]:.4f} m away, at {where[i]:.2f} of "
+            f"the way; gap {gap:+.4f} m{note}"
+        )
+    return out
 
 
 def summary(scenario: Scenario) -> str:
@@ -53,9 +80,15 @@ def summary(scenario: Scenario) -> str:
         for b in made:
             lines.append(f"        centre {_fmt(b.center)} m, radius {b.radius:.4f} m")
     lines.append(f"  start joints   {_fmt(scenario.start)} rad")
-    lines.append(f"  start X0       {_fmt(x0)} m (wrist centre)")
-    lines.append(f"  goal  Xg0      {_fmt(goal)} m")
+    lines.append(f"  start X0       {_fmt(x0)} m (wrist centre), {_from_base(x0)}")
+    lines.append(f"  goal  Xg0      {_fmt(goal)} m, {_from_base(goal)}")
+    lo, hi = reach_shell()
+    lines.append(
+        f"  reach shell    {lo:.4f} m to {hi:.4f} m from the shoulder (the wrist centre over "
+        "joint 3's range)"
+    )
     lines.append(f"  start-goal     {np.linalg.norm(goal - x0):.4f} m")
+    lines += _line_distances(scenario, x0, goal, params.link_radius)
     clear = float(world.clearance(np.asarray(scenario.start)))
     clear_txt = "no obstacles" if math.isinf(clear) else f"{clear:.4f} m"
     lines.append(f"  start clearance {clear_txt} (link radius {params.link_radius} m)")

@@ -119,6 +119,27 @@ def wrist_centre(q: npt.ArrayLike, robot: Robot = PUMA560) -> Point:
     return arm_points(q, robot)[..., 3, :]
 
 
+def reach_shell(robot: Robot = PUMA560, samples: int = 3601) -> tuple[float, float]:
+    """The least and greatest distance of the wrist centre from the base origin (the
+    shoulder), m, over joint 3's range of Table 1 (``samples`` angles, its limits included,
+    then as many about the nearest and the farthest).  Joints 1 and 2 turn the wrist centre
+    about axes through the origin, so only joint 3 changes that distance: every reachable
+    goal lies in this shell."""
+
+    def radii(q3: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+        q = np.zeros((len(q3), 6))
+        q[:, 2] = q3
+        return np.linalg.norm(wrist_centre(q, robot), axis=1)
+
+    q3 = np.linspace(robot.lower[2], robot.upper[2], samples)
+    r = radii(q3)
+    out = []
+    for i in (int(np.argmin(r)), int(np.argmax(r))):  # refined about the best sample
+        near = np.linspace(q3[max(i - 1, 0)], q3[min(i + 1, samples - 1)], samples)
+        out.append(radii(near))
+    return float(out[0].min()), float(out[1].max())
+
+
 def link_sweep_bounds(robot: Robot = PUMA560) -> npt.NDArray[np.float64]:
     """Per-link lever arms L_ki, m, shape (3 links, 3 joints): no point of link k (shoulder
     offset, upper arm, forearm) is farther than L_ki from the axis of joint i while joint i

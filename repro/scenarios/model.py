@@ -34,6 +34,19 @@ class Scenario:
         """Every obstacle ball: the given ones, then those made from boxes."""
         return self.obstacles + self.box_balls
 
+    def ball_name(self, i: int) -> str:
+        """Ball ``i`` of :attr:`balls` as the scenario file gives it: ``obstacles[i]``, or
+        ``boxes[k] ball j of n`` for one made from a box (Sec. 3.1)."""
+        if i < len(self.obstacles):
+            return f"obstacles[{i}]"
+        j = i - len(self.obstacles)
+        for k, box in enumerate(self.boxes):
+            n = len(box_to_balls(box))
+            if j < n:
+                return f"boxes[{k}] ball {j + 1} of {n}"
+            j -= n
+        raise IndexError(i)
+
     def params(self, base: PlannerParams | None = None) -> PlannerParams:
         """The planner parameters with this scenario's overrides applied."""
         return params_from_mapping(self.planner, base, where=f"{self.source}: [planner]")

@@ -9,7 +9,14 @@ from ..planners.params import PlannerParams
 from ..robot.ik import reach
 from ..robot.model import PUMA560, Robot, within_limits
 from ..world.analytic import AnalyticWorld
+from ..world.collision import LINK_NAMES, closest_pair
+from ..world.obstacles import Ball
 from .model import Scenario
+
+
+def _ball(ball: Ball) -> str:
+    centre = ", ".join(f"{x:.4f}" for x in ball.center)
+    return f"centre ({centre}) m, radius {ball.radius:.4f} m"
 
 
 def validate(
@@ -38,18 +45,24 @@ def validate(
         )
     world = AnalyticWorld(scenario.balls, params.link_radius, robot)
     if scenario.balls and world.in_collision(start):
+        link, i, clear = closest_pair(
+            world.link_points(start), world.centers, world.radii, params.link_radius
+        )
+        ball = scenario.balls[i]
         raise ReproError(
-            f"{src}: 'start' puts the arm in collision "
-            f"(clearance {float(world.clearance(start)):.4f} m with link radius "
-            f"{params.link_radius} m)"
+            f"{src}: 'start' puts the arm in collision: its {LINK_NAMES[link]} enters "
+            f"{scenario.ball_name(i)} ({_ball(ball)}), "
+            f"clearance {clear:.4f} m with link radius {params.link_radius} m; move the "
+            "start or that ball"
         )
     goal = np.asarray(scenario.goal)
     for i, ball in enumerate(scenario.balls):
-        if np.linalg.norm(goal - ball.c) <= ball.radius + params.link_radius:
-            kind = f"obstacles[{i}]" if i < len(scenario.obstacles) else "a ball made from boxes"
+        clear = float(np.linalg.norm(goal - ball.c)) - ball.radius - params.link_radius
+        if clear <= 0.0:
             raise ReproError(
-                f"{src}: 'goal' lies inside {kind} (centre {list(ball.center)}, "
-                f"radius {ball.radius} + link radius {params.link_radius})"
+                f"{src}: 'goal' lies inside {scenario.ball_name(i)} ({_ball(ball)}, plus the "
+                f"link radius {params.link_radius} m): the wrist centre, the forearm's end, "
+                f"would have clearance {clear:.4f} m; move the goal or that ball"
             )
     if not check_reach:
         return

@@ -76,6 +76,25 @@ def arm_segments(points: Array) -> tuple[Array, Array]:
     return points[..., :-1, :], points[..., 1:, :]
 
 
+LINK_NAMES = (
+    "shoulder offset (frame 1 to 2)",
+    "upper arm (frame 2 to the elbow)",
+    "forearm (elbow to the wrist centre)",
+)
+"""The three link segments of :func:`arm_segments`, in order, as messages name them."""
+
+
+def closest_pair(
+    points: Array, centers: Array, radii: Array, link_radius: float
+) -> tuple[int, int, float]:
+    """The link (index into :data:`LINK_NAMES`) and ball nearest to each other for one
+    configuration's arm ``points`` (4, 3), with their signed clearance, m (negative: the
+    link's capsule enters the ball).  Needs at least one ball."""
+    c = pair_clearance(points, centers, radii, link_radius)  # (3, m)
+    link, ball = np.unravel_index(int(np.argmin(c)), c.shape)
+    return int(link), int(ball), float(c[link, ball])
+
+
 def arm_hits_balls(points: Array, centers: Array, radii: Array, link_radius: float) -> Array:
     """Table 2 for the whole arm: True where any link meets any ball, shape (...)."""
     if len(radii) == 0:

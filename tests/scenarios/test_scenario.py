@@ -1,6 +1,7 @@
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 
 from repro.errors import ReproError
@@ -45,6 +46,23 @@ def test_check_prints_summary(capsys):
     assert "(+0.3500, -0.2500, +0.4000)" in out  # goal
     assert "start-goal     0.9294 m" in out
     assert "start clearance" in out and "radius 0.2500 m" in out
+    assert "0.6436 m from the shoulder" in out  # the start's wrist centre
+    assert "reach shell    0.1491 m to 0.8207 m from the shoulder" in out
+    assert "obstacles[0]           centre 0.2827 m away, at 0.49 of the way; gap -0.0173 m: " \
+        "blocks the straight path" in out
+
+
+def test_the_reach_shell_holds_every_wrist_centre(rng):
+    from conftest import random_joints
+
+    from repro.robot.kinematics import reach_shell, wrist_centre
+    from repro.robot.model import PUMA560
+
+    lo, hi = reach_shell()
+    r = np.linalg.norm(wrist_centre(random_joints(rng, 20000)), axis=1)
+    assert lo - 1e-9 <= r.min() and r.max() <= hi + 1e-9
+    assert r.max() > hi - 0.01 and r.min() < lo + 0.02  # and it is tight
+    assert hi <= PUMA560.reach
 
 
 def test_boxes_become_balls(tmp_path, capsys):
@@ -75,7 +93,13 @@ BAD = {
         GOOD.replace("[0.40, -0.30, -0.15]", "[0.45, 0.15, -0.43]").replace(
             "0.35, -0.25", "0.1, -0.5"
         ),
-        "'start' puts the arm in collision",
+        "'start' puts the arm in collision: its forearm (elbow to the wrist centre) enters "
+        "obstacles[0] (centre (0.4500, 0.1500, -0.4300) m, radius 0.2500 m), clearance -0.2978 m",
+    ),
+    "goal in a box's ball": (
+        GOOD.replace("0.35, -0.25, 0.40", "0.6, 0.5, 0.45")
+        + "[[boxes]]\ncenter = [0.6, 0.5, 0.5]\nsize = [0.1, 0.1, 0.5]\n",
+        "'goal' lies inside boxes[0] ball 1 of 2 (centre (0.6000, 0.5000, 0.3750) m",
     ),
     "goal out of reach": (
         GOOD.replace("0.35, -0.25, 0.40", "1.5, 0.0, 0.0"),
