@@ -45,7 +45,7 @@ def installed(tmp_path_factory) -> Path:
     shutil.copytree(ROOT / "repro", src / "repro", ignore=ignore)
     pip = [sys.executable, "-m", "pip"]
     _run([*pip, "wheel", "--no-deps", "-q", "-w", str(tmp / "dist"), str(src)], tmp, 600)
-    (wheel,) = (tmp / "dist").glob("repro-*.whl")
+    (wheel,) = (tmp / "dist").glob("zhaolv_apf-*.whl")  # the distribution's own name
     env = tmp / "env"
     venv.create(env, with_pip=False)
     python = env / "bin" / "python"
@@ -57,6 +57,8 @@ def installed(tmp_path_factory) -> Path:
     _run([*pip, "--python", str(python), "install", "--no-deps", "-q", str(wheel)], tmp, 600)
     where = _run([str(python), "-c", "import repro; print(repro.__file__)"], tmp, 60).stdout
     assert Path(where.strip()).is_relative_to(purelib), where
+    name = "import importlib.metadata as m; print(m.distribution('zhaolv-apf').entry_points)"
+    assert "repro.cli:entry" in _run([str(python), "-c", name], tmp, 60).stdout
     return env / "bin"
 
 

@@ -45,7 +45,7 @@ def register(sub) -> None:
         "Wilson 95 % intervals; paired differences are taken on the scenarios both planners\n"
         "solved; success is also drawn against time and check budgets.  Plans stream to a\n"
         "JSON-lines file in --results and a re-run resumes where it stopped.  The OMPL\n"
-        "planners need repro[ompl].",
+        "planners need the [ompl] extra.",
     )
     p.add_argument("suite", metavar="SUITE", help="obstacles")
     p.add_argument(

@@ -36,7 +36,7 @@ def register(sub) -> None:
         "stopped (SIGINT or SIGTERM: exit 130); one sweep at a time may write --out.\n"
         "--workers N runs N local processes; --scheduler ADDRESS sends the same tasks to\n"
         "a Dask cluster (start one with `dask scheduler` and `dask worker ADDRESS` on\n"
-        "each machine; needs repro[dask]).  Results do not depend on where tasks ran.",
+        "each machine; needs the [dask] extra).  Results do not depend on where tasks ran.",
     )
     p.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="names, files or folders")
     p.add_argument(

@@ -22,7 +22,7 @@ from which each new planner, sampler and simplifier draws its seed), and it stop
 fixed number of polls of its termination condition (``ompl_iterations``), not on the wall
 clock, so the same seed gives the same path in any process and in any order.  A
 wall-clock guard (``ompl_time_guard``) ends only runaway queries.  Needs the optional
-extra ``repro[ompl]``.
+extra ``[ompl]``.
 """
 
 from __future__ import annotations
@@ -39,6 +39,7 @@ from ..robot.ik import goal_configurations
 from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
+from .extras import install_command
 from .field import goal_warnings
 from .motion import Checker
 from .params import PlannerParams
@@ -97,7 +98,7 @@ def _ompl():
         from ompl import util as ou
     except ImportError:
         raise ReproError(
-            "the OMPL planners need OMPL: pip install 'repro[ompl]' (PyPI package ompl)"
+            f"the OMPL planners need OMPL: {install_command('ompl')} (PyPI package ompl)"
         ) from None
     return ob, og, ou
 

@@ -20,6 +20,7 @@ from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from typing import Any
 
 from ..errors import ReproError
+from ..planners.extras import install_command
 from ..planners.registry import planner, require
 from ..planners.result import PlanResult
 from ..scenarios.model import Scenario
@@ -68,7 +69,7 @@ def executor(workers: int | None, scheduler: str | None) -> tuple[Executor, Any]
             from distributed import Client
         except ImportError:
             raise ReproError(
-                "--scheduler needs Dask: pip install 'repro[dask]' (package distributed)"
+                f"--scheduler needs Dask: {install_command('dask')} (package distributed)"
             ) from None
         try:
             client = Client(scheduler, timeout=10)

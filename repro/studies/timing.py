@@ -213,7 +213,7 @@ def print_rrtconnect(measured: dict[str, float]) -> None:
     try:
         m = rrtconnect_against_floor()
     except ImportError:
-        print("| RRT-Connect against its floor | analytic | needs repro[ompl] |")
+        print("| RRT-Connect against its floor | analytic | needs the [ompl] extra |")
         return
     measured["improved_over_rrtconnect"] = m["improved_plan"] / m["rrt_plan"]
     print(

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import statistics
 
+from ...planners.extras import install_command
 from ...planners.motion import MAX_EVALUATIONS, MIN_RESOLUTION
 from ...planners.registry import PAPER_PLANNERS
 from ...runs.record import Record
@@ -27,7 +28,7 @@ def comparison_section(results: list[Record]) -> list[str]:
         return [
             "## Against RRT-Connect on the paper's scenarios",
             "",
-            "Not made: OMPL is not installed (`pip install 'repro[ompl]'`).",
+            f"Not made: OMPL is not installed (`{install_command('ompl')}`).",
             "",
         ]
     n_scen = len({r.scenario for r in rs})
