@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from ..errors import ReproError
 from ..paper.config import PaperConfig
 from ..paper.targets import FIGURES, TABLE_TARGETS, TARGETS, build
 from .args import add_backend, add_pool
@@ -19,7 +20,8 @@ GROUPS = {
     "calibrate": ("calibration",),
     "reproduce": tuple(TARGETS),
 }
-"""The targets each command builds when none are named."""
+"""The targets each command builds when none are named, and the only ones it takes
+(``reproduce`` takes every target)."""
 HELP = {
     "figures": "regenerate Figures 2-14 (figures/figNN.png and .pdf)",
     "tables": "regenerate Tables 4-7 (figures/tableN.md and .csv)",
@@ -31,8 +33,8 @@ HELP = {
 
 
 def register(sub) -> None:
-    targets = "\n".join(f"  {t.name:<11} {t.caption}" for t in TARGETS.values())
     for name, text in HELP.items():
+        targets = "\n".join(f"  {t:<11} {TARGETS[t].caption}" for t in GROUPS[name])
         p = sub.add_parser(
             name,
             help=text,
@@ -58,7 +60,26 @@ def register(sub) -> None:
         p.set_defaults(func=run)
 
 
+def check_targets(command: str, names: list[str]) -> None:
+    """Refuse a target that ``repro COMMAND`` does not build, naming the command that does."""
+    for name in names:
+        if name in GROUPS[command]:
+            continue
+        if name not in TARGETS:
+            raise ReproError(
+                f"repro {command}: unknown target {name!r}; it builds "
+                f"{', '.join(GROUPS[command])} (repro reproduce --help lists every target)"
+            )
+        owner = next(c for c, group in GROUPS.items() if name in group)
+        how = f"repro {owner}" if GROUPS[owner] == (name,) else f"repro {owner} {name}"
+        raise ReproError(
+            f"repro {command}: {name!r} is not one of its targets; build it with `{how}` "
+            f"(`repro {command}` builds {', '.join(GROUPS[command])})"
+        )
+
+
 def run(args: argparse.Namespace) -> int:
+    check_targets(args.command, list(args.names))
     enter_out_dir(args.out_dir)
     config = PaperConfig(
         results=Path(args.results),

@@ -7,7 +7,7 @@ Seeds, the table scenarios and the parameter sweep are fixed here, once: the tar
 from __future__ import annotations
 
 import tempfile
-from collections.abc import Callable
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -75,23 +75,25 @@ class PaperConfig:
         folder = self.set_folder(table, family)
         return [str(folder / f"s{i}.toml") for i in range(1, TABLE_COUNT + 1)]
 
-    def ensure_scenarios(self) -> list[Path]:
+    def ensure_scenarios(self, sets: Iterable[tuple[str, int]] | None = None) -> list[Path]:
         """Write the table scenario files that are missing, as ``repro scenarios SET
         --family F --seed 2020`` writes them (byte for byte the committed ones; a test
-        checks it), so a reproduction can start in an empty folder.  Files that exist are
-        left alone: they are the user's.  Returns the files written."""
+        checks it), so a reproduction can start in an empty folder: those of the (family,
+        table) ``sets``, or of every set.  Files that exist are left alone: they are the
+        user's.  Returns the files written."""
         written = []
-        for family in FAMILY_NAMES:
-            for table in TABLES:
-                wanted = [Path(s) for s in self.table_scenarios(table, family)]
-                if all(p.is_file() for p in wanted):
-                    continue
-                with tempfile.TemporaryDirectory() as tmp:
-                    fresh = write_set(Path(tmp), f"table{table}", TABLE_COUNT, TABLE_SEED, family)
-                    for src, dst in zip(fresh, wanted, strict=True):
-                        if not dst.is_file():
-                            write_text_atomic(dst, src.read_text(encoding="utf-8"))
-                            written.append(dst)
+        every = [(family, table) for family in FAMILY_NAMES for table in TABLES]
+        asked = set(every if sets is None else sets)
+        for family, table in (s for s in every if s in asked):
+            wanted = [Path(s) for s in self.table_scenarios(table, family)]
+            if all(p.is_file() for p in wanted):
+                continue
+            with tempfile.TemporaryDirectory() as tmp:
+                fresh = write_set(Path(tmp), f"table{table}", TABLE_COUNT, TABLE_SEED, family)
+                for src, dst in zip(fresh, wanted, strict=True):
+                    if not dst.is_file():
+                        write_text_atomic(dst, src.read_text(encoding="utf-8"))
+                        written.append(dst)
         return written
 
     def family_tasks(self, family: str) -> list[Task]:

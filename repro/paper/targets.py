@@ -54,14 +54,24 @@ from .verdicts import ensure_verdict_scenarios, verdict_size, verdict_tasks, wri
 Draw = Callable[[PaperConfig, list[Record]], list[Path]]
 
 
+Sets = tuple[tuple[str, int], ...]
+"""Generated Tables 5-7 scenario sets, as (family, table)."""
+TABLE_SETS: Sets = tuple((TABLE_FAMILY, t) for t in TABLES)
+EVERY_SET: Sets = tuple((f, t) for f in FAMILY_NAMES for t in TABLES)
+
+
 @dataclass(frozen=True)
 class Target:
-    """One output of the reproduction: the runs it needs and how it is drawn from them."""
+    """One output of the reproduction: the runs it needs and how it is drawn from them,
+    and the generated scenario files those runs read (``sets``, and the verdicts' set when
+    ``verdict_scenarios``), which a build writes first where they are missing."""
 
     name: str
     needs: Callable[[PaperConfig], list[Task]]
     draw: Draw
     caption: str
+    sets: Sets = ()
+    verdict_scenarios: bool = False
 
 
 def paper_run(scenario: str) -> Callable[[PaperConfig], list[Task]]:
@@ -239,31 +249,45 @@ def _targets() -> Iterator[Target]:
         for j, metric in enumerate(METRICS):
             n = 6 + 3 * i + j
             cap = f"Fig. {n}: {metric} with {TABLE_OBSTACLES[table]} (Table {table})"
-            yield Target(f"fig{n:02d}", table_runs(table), draw_bars(n, table, metric), cap)
+            yield Target(
+                f"fig{n:02d}", table_runs(table), draw_bars(n, table, metric), cap,
+                sets=((TABLE_FAMILY, table),),
+            )  # fmt: skip
     yield Target("table4", paper_run("paper-5.2"), draw_table4, "Table 4: the 5.2 path")
     for table in TABLES:
         cap = f"Table {table}: the methods compared with {TABLE_OBSTACLES[table]}"
-        yield Target(f"table{table}", table_runs(table), draw_table(table), cap)
+        yield Target(
+            f"table{table}", table_runs(table), draw_table(table), cap,
+            sets=((TABLE_FAMILY, table),),
+        )  # fmt: skip
     yield Target(
         "animations",
         lambda c: [c.task(s) for s in PAPER_SCENARIOS],
         draw_animations,
         "the arm moving along the 5.1 and 5.2 paths (GIF)",
     )
-    yield Target("sweep", PaperConfig.sweep_tasks, draw_sweep, "success against b and link radius")
+    yield Target(
+        "sweep", PaperConfig.sweep_tasks, draw_sweep, "success against b and link radius",
+        sets=TABLE_SETS,
+    )  # fmt: skip
     yield Target(
         "calibration",
         calibration_runs,
         draw_calibration,
         "the paper's open choices fitted to its published runs (figures/calibration.md)",
+        sets=TABLE_SETS,  # the held-out runs
     )
     yield Target(
         "verdicts",
         verdict_tasks,
         draw_verdicts,
         "figures/verdicts.json: every verdict over seeds, readings and scenarios, with figures",
+        verdict_scenarios=True,
     )
-    yield Target("report", report_runs, draw_report, "REPORT.md, the paper's numbers beside ours")
+    yield Target(
+        "report", report_runs, draw_report, "REPORT.md, the paper's numbers beside ours",
+        sets=EVERY_SET, verdict_scenarios=True,
+    )  # fmt: skip
 
 
 TARGETS: dict[str, Target] = {t.name: t for t in _targets()}
@@ -277,8 +301,10 @@ def build(config: PaperConfig, names: list[str]) -> Iterator[Path]:
     for name in names:
         if name not in TARGETS:
             raise ReproError(f"unknown target {name!r}; known: {', '.join(TARGETS)}")
-    yield from config.ensure_scenarios()  # an empty folder gets the committed sets
-    yield from ensure_verdict_scenarios(config)
+    wanted = [TARGETS[name] for name in names]  # an empty folder gets the sets they read
+    yield from config.ensure_scenarios(s for t in wanted for s in t.sets)
+    if any(t.verdict_scenarios for t in wanted):
+        yield from ensure_verdict_scenarios(config)
     needs = [TARGETS[name].needs(config) for name in names]
     every = [t for tasks in needs for t in tasks]
     store = ResultDir(config.results)

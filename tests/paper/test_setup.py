@@ -2,6 +2,7 @@
 the optional extras its planners need."""
 
 import importlib.util
+import shutil
 from pathlib import Path
 
 import pytest
@@ -9,7 +10,7 @@ import pytest
 from repro.cli import main
 from repro.errors import ReproError
 from repro.paper.config import PaperConfig
-from repro.paper.targets import _read_key
+from repro.paper.targets import TARGETS, _read_key, build
 from repro.planners import registry
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -33,6 +34,55 @@ def test_existing_scenario_files_are_left_alone(tmp_path):
     written = config.ensure_scenarios()
     assert mine not in written and len(written) == 35
     assert mine.read_text() == "# my own scenario\n"
+
+
+def test_each_target_declares_the_scenario_files_its_runs_read(tmp_path):
+    """Each target's runs can be listed from its declared sets alone (copied from the
+    committed ones, which the tests above show the build writes).  Left out, for time:
+    the report, which declares every set, and the calibration, whose fit plans only the
+    built-in scenarios (its held-out runs read the declared table sets when it draws)."""
+    for name, target in TARGETS.items():
+        if name in ("report", "calibration"):
+            assert target.sets and (name == "calibration" or target.verdict_scenarios)
+            continue
+        config = PaperConfig(scenarios=tmp_path / name, backend="analytic")
+        folders = [config.set_folder(table, family) for family, table in target.sets]
+        if target.verdict_scenarios:
+            folders.append(config.scenarios / "verdicts")
+        for folder in folders:
+            shutil.copytree(ROOT / "scenarios" / folder.relative_to(config.scenarios), folder)
+        target.needs(config)  # raises if a run reads a file that is not there
+
+
+def test_a_build_writes_only_the_scenario_files_it_needs(tmp_path, monkeypatch):
+    monkeypatch.setattr("repro.paper.targets.execute", lambda *a, **kw: [])
+    config = PaperConfig(scenarios=tmp_path / "s", results=tmp_path / "r", figures=tmp_path / "f")
+    for name in ("animations", "fig02"):
+        with pytest.raises(KeyError):  # no records: the draw fails after the sets are written
+            list(build(config, [name]))
+    assert not (tmp_path / "s").exists()
+    with pytest.raises(KeyError):
+        list(build(config, ["table6"]))
+    made = sorted(p.relative_to(tmp_path / "s").as_posix() for p in (tmp_path / "s").rglob("*"))
+    assert made == ["table6", *(f"table6/s{i}.toml" for i in range(1, 7))]
+
+
+@pytest.mark.parametrize(
+    ("argv", "wanted"),
+    [
+        (["tables", "fig02"], "build it with `repro figures fig02`"),
+        (["figures", "table5"], "build it with `repro tables table5`"),
+        (["figures", "animations"], "build it with `repro reproduce animations`"),
+        (["calibrate", "report"], "build it with `repro report`"),
+        (["report", "calibration"], "build it with `repro calibrate`"),
+        (["figures", "fig99"], "unknown target 'fig99'"),
+    ],
+)
+def test_a_target_given_to_another_command_is_refused(argv, wanted, tmp_path, capsys):
+    assert main([*argv, "--out-dir", str(tmp_path / "x")]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert wanted in line and "Traceback" not in line
+    assert not (tmp_path / "x").exists()
 
 
 def test_a_planner_without_its_extra_is_refused_before_any_work(monkeypatch):
