@@ -36,7 +36,13 @@ def register(sub) -> None:
     p.add_argument("scenario", metavar="SCENARIO", help="TOML file or built-in scenario name")
     add_planner(p, paper_only=False)
     p.add_argument("--seed", type=seed, default=0, help="seed of the planner's rng (default 0)")
-    add_backend(p, "bullet", "collision world: PyBullet DIRECT (default) or the numpy one")
+    add_backend(
+        p,
+        "bullet",
+        "collision world: bullet, PyBullet DIRECT (default: the reproduction's world, as "
+        "figures and tables use it), or analytic, the compiled Table 2 test (the same plan, "
+        "tested, about 8x faster; repro sweep's default)",
+    )
     p.add_argument(
         "--set",
         action="append",

@@ -47,7 +47,13 @@ def register(sub) -> None:
     )
     p.add_argument("--seeds", default="0", help="seeds, A-B or A,B,C (default 0)")
     add_planner(p, paper_only=False)
-    add_backend(p, "analytic", "collision world (default analytic)")
+    add_backend(
+        p,
+        "analytic",
+        "collision world (default analytic: the same plans as bullet, tested, about 8x "
+        "faster over a sweep's many plans; repro plan defaults to bullet, the reproduction's "
+        "world)",
+    )
     p.add_argument("--out", default="results/sweep.jsonl", help="JSON-lines results file")
     p.add_argument("--figure", default=None, metavar="STEM", help="write STEM.png and STEM.pdf")
     p.add_argument("--markdown", default=None, metavar="FILE.md", help="write a Markdown table")
