@@ -163,3 +163,14 @@ def test_a_plan_written_to_a_full_disk_is_named(tmp_path, capsys):
     assert plan_to(FULL) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert err[-1] == f"repro: error: {FULL}: {os.strerror(errno.ENOSPC)}", err
+
+
+def test_the_summary_says_ompl_steps_are_path_segments(capsys):
+    pytest.importorskip("ompl")
+    assert main(["plan", "paper-5.1", "--planner", "rrtconnect", "--backend", "analytic"]) == 0
+    err = capsys.readouterr().err
+    assert "path segments (between" in err and "OMPL path states" in err
+    assert "densely sampled" in err
+    assert main(["plan", "paper-5.1", "--backend", "analytic"]) == 0
+    err = capsys.readouterr().err
+    assert "s_sum 56," in err and "segments" not in err and "densely" not in err

@@ -8,6 +8,7 @@ import sys
 from ..atomic import shown, write_json_atomic
 from ..planners.params import parse_set_option
 from ..planners.registry import PLANNERS
+from ..planners.result import PlanResult
 from ..runs.execute import run_plan
 from ..runs.record import Record
 from ..runs.saved import plan_json
@@ -81,6 +82,22 @@ def clearance_text(c: float | None) -> str:
     return "no balls" if c is None else f"min clearance {c * 1e3:.1f} mm"
 
 
+def steps_text(result: PlanResult) -> str:
+    """The summary's s_sum part: lattice steps, or for OMPL's planners, whose path is a few
+    states joined by straight joint-space segments, those segments."""
+    states = result.extra.get("path_states")
+    if states is None:
+        return f"s_sum {result.s_sum}"
+    return f"s_sum {result.s_sum} path segments (between {states} OMPL path states)"
+
+
+def dx_text(result: PlanResult) -> str:
+    """The summary's dx_sum part, with the densely sampled length where moves are long."""
+    dense = result.dense_dx_sum
+    more = "" if dense is None else f" (point to point; densely sampled {dense:.4f} m)"
+    return f"dx_sum {result.dx_sum:.4f} m{more}"
+
+
 def run_plan_command(args: argparse.Namespace) -> int:
     output_path(args.out)
     scenario = load_scenario(args.scenario)
@@ -94,8 +111,8 @@ def run_plan_command(args: argparse.Namespace) -> int:
     status = "reached the goal" if result.success else f"FAILED: {result.reason}"
     print(
         f"{scenario.name} {result.planner} seed {result.seed} ({result.backend}): {status}; "
-        f"s_sum {result.s_sum}, dtheta_sum {result.dtheta_sum:.4f} rad, "
-        f"dx_sum {result.dx_sum:.4f} m, extreme points {result.extreme_points or 'none'}, "
+        f"{steps_text(result)}, dtheta_sum {result.dtheta_sum:.4f} rad, "
+        f"{dx_text(result)}, extreme points {result.extreme_points or 'none'}, "
         f"final distance {result.final_distance:.4f} m, {clearance_text(result.min_clearance)}, "
         f"{result.timing['plan_s'] * 1e3:.1f} ms",
         file=sys.stderr,
