@@ -30,7 +30,8 @@ def register(sub) -> None:
         "  repro plan paper-5.2 --out plan.json && repro show plan.json --out plan.png\n"
         "  repro sweep scenarios/table6 --param b=1 --keep-paths --out s.jsonl\n"
         "  repro show s.jsonl --index 3 --out s3.gif\n\n"
-        "A results file holds a path only when its sweep ran with --keep-paths.",
+        "A cached plan of a reproduction (results/*/*.json) is a plan file too.  A results\n"
+        "file holds a path only when its sweep ran with --keep-paths.",
     )
     p.add_argument(
         "file", metavar="RESULT.json|RESULTS.jsonl", help="a plan file or a results file"

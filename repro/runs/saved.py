@@ -1,6 +1,7 @@
 """Saved plans read back to be drawn (``repro show``): the plan file ``repro plan --out``
-writes (one JSON object) or a results file of ``repro sweep`` or ``repro bench`` (one
-record a line), one record picked by its index in the file.
+writes or a cached plan of a reproduction (``results/**/*.json``; one JSON object each),
+or a results file of ``repro sweep`` or ``repro bench`` (one record a line), one record
+picked by its index in the file.
 
 Drawing needs what the record keeps of its scenario (``scenario_data``) and its path
 (``joints`` and ``end_points``): a plan file has both, a sweep's records have their path
@@ -90,7 +91,8 @@ def saved_plan(path: str | Path, index: int | None = None) -> Record:
         )
     if record.joints is None or record.end_points is None or len(record.joints) == 0:
         raise ReproError(
-            f"{where}: holds no path (joints null); run the sweep again with --keep-paths "
-            "on a new --out, or plan it with `repro plan SCENARIO --out FILE.json`"
+            f"{where}: holds no path (joints null: repro sweep keeps paths only with "
+            "--keep-paths, repro bench never); run the sweep again with --keep-paths on a "
+            "new --out, or plan it with `repro plan SCENARIO --out FILE.json`"
         )
     return record
