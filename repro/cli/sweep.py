@@ -36,7 +36,7 @@ def register(sub) -> None:
         "stopped (SIGINT or SIGTERM: exit 130); one sweep at a time may write --out.\n"
         "--workers N runs N local processes; --scheduler ADDRESS sends the same tasks to\n"
         "a Dask cluster (start one with `dask scheduler` and `dask worker ADDRESS` on\n"
-        "each machine; needs repro[dask]).  Results do not depend on where tasks ran.",
+        "each machine; needs the [dask] extra).  Results do not depend on where tasks ran.",
     )
     p.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="names, files or folders")
     p.add_argument(
@@ -47,10 +47,23 @@ def register(sub) -> None:
     )
     p.add_argument("--seeds", default="0", help="seeds, A-B or A,B,C (default 0)")
     add_planner(p, paper_only=False)
-    add_backend(p, "analytic", "collision world (default analytic)")
+    add_backend(
+        p,
+        "analytic",
+        "collision world (default analytic: the same plans as bullet, tested, about 8x "
+        "faster over a sweep's many plans; repro plan defaults to bullet, the reproduction's "
+        "world)",
+    )
     p.add_argument("--out", default="results/sweep.jsonl", help="JSON-lines results file")
     p.add_argument("--figure", default=None, metavar="STEM", help="write STEM.png and STEM.pdf")
     p.add_argument("--markdown", default=None, metavar="FILE.md", help="write a Markdown table")
+    p.add_argument(
+        "--keep-paths",
+        action="store_true",
+        help="also store each plan's path (joints, wrist points) in --out, so that "
+        "`repro show RESULTS.jsonl --index N --out FILE.png` can draw it (records "
+        "already in --out from a run without it keep none)",
+    )
     add_pool(p)
     p.set_defaults(func=run)
 
@@ -64,7 +77,8 @@ def run(args: argparse.Namespace) -> int:
     scenarios = expand_specs(args.scenarios)
     check_size(settings(grid), len(scenarios), len(seeds))
     tasks = grid_tasks(scenarios, grid, seeds, args.planner, args.backend)
-    store = ResultLines(args.out)  # held by execute: a second sweep on it is refused
+    # held by execute: a second sweep on it is refused
+    store = ResultLines(args.out, keep_paths=args.keep_paths)
     progress = not args.no_progress
     records = execute(
         tasks, store, args.workers, args.scheduler, progress, "sweep", notify=say_compiling
