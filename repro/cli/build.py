@@ -28,7 +28,8 @@ HELP = {
     "report": "regenerate REPORT.md (the paper's numbers beside ours)",
     "calibrate": "search the readings of the paper's open choices against its published "
     "runs (figures/calibration.md and .csv)",
-    "reproduce": "all figures, tables, animations, the sweep and REPORT.md",
+    "reproduce": "every target: the figures, tables, animations, the sweep, the calibration, "
+    "the verdicts, the identification and REPORT.md",
 }
 
 
