@@ -18,5 +18,6 @@ Each kernel is the runtime form of a reference implementation elsewhere in the p
 
 The kernels take arrays and floats only.  They are compiled at first use and cached on disk
 next to the module (numba's ``cache=True``), so only the first run of a fresh install pays
-the compile time.
+the compile time.  When numba's cache cannot be used (no writable folder, a damaged or
+unwritable entry) they compile without it, saying so once on stderr (:mod:`.jit`).
 """

@@ -15,10 +15,10 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from .checks import clearances, config_free, motion
 from .geometry import arm_points_one, distance
+from .jit import kernel
 from .lattice import CLOSED, COLLIDES, GOAL, KNOWN, MOVES, NONZERO, OPEN, decode, node_config
 from .motion import FREE
 
@@ -42,7 +42,7 @@ class SearchState(NamedTuple):
     tally: np.ndarray
 
 
-@njit(cache=True)
+@kernel
 def before(a, b, g, h):
     """Heap order: smaller f = g + h first, ties to the larger g (the deeper node)."""
     fa, fb = g[a] + h[a], g[b] + h[b]
@@ -51,7 +51,7 @@ def before(a, b, g, h):
     return g[a] > g[b]
 
 
-@njit(cache=True)
+@kernel
 def sift_up(heap, pos, i, g, h):
     """Move heap slot i up to its place."""
     n = heap[i]
@@ -66,7 +66,7 @@ def sift_up(heap, pos, i, g, h):
     pos[n] = i
 
 
-@njit(cache=True)
+@kernel
 def pop(heap, pos, size, g, h):
     """Remove and return the heap's first node; ``size`` is the size before."""
     top = heap[0]
@@ -91,7 +91,7 @@ def pop(heap, pos, size, g, h):
     return top
 
 
-@njit(cache=True)
+@kernel
 def node_free(v, pv, geo, flags, counts):
     """The checker's Table 2 verdict on node v (arm points pv), computed once per node."""
     if not flags[v] & KNOWN:
@@ -101,7 +101,7 @@ def node_free(v, pv, geo, flags, counts):
     return not flags[v] & COLLIDES
 
 
-@njit(cache=True)
+@kernel
 def expand(u, size, lat, geo, state, counts, cost):
     """Relax the 26 moves from node u; returns the new heap size.  A move is tested (its
     target's verdict, then its motion) only when it would lower the target's g-cost; u's
@@ -147,7 +147,7 @@ def expand(u, size, lat, geo, state, counts, cost):
     return size
 
 
-@njit(cache=True)
+@kernel
 def search(start, lat, geo, state, counts, cost, max_expansions):
     """A* from node ``start`` to the nearest :data:`~.lattice.GOAL` node (Dijkstra when
     h = 0), every verdict counted in the checker's ``counts``.  ``g`` must be inf and

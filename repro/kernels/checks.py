@@ -14,9 +14,9 @@ from __future__ import annotations
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from .geometry import Arm, Balls, arm_hits, pair_clearances
+from .jit import kernel
 from .motion import FREE, UNPROVEN, certify
 
 CHECKS, MOTIONS, UNPROVEN_MOTIONS = 0, 1, 2
@@ -39,7 +39,7 @@ def new_counts() -> np.ndarray:
     return np.zeros(3, dtype=np.int64)
 
 
-@njit(cache=True)
+@kernel
 def config_free(pts, balls, counts):
     """The Table 2 verdict on one configuration's arm points (4, 3): is it free?  One
     check."""
@@ -47,7 +47,7 @@ def config_free(pts, balls, counts):
     return not arm_hits(pts, balls.centers, balls.inflated)
 
 
-@njit(cache=True)
+@kernel
 def configs_free(pts, balls, counts):
     """The Table 2 verdicts on many configurations' arm points (n, 4, 3): (n,) free.  n
     checks."""
@@ -58,7 +58,7 @@ def configs_free(pts, balls, counts):
     return out
 
 
-@njit(cache=True)
+@kernel
 def clearances(pts, balls, out, counts):
     """The link-ball clearances (3, m) of one configuration's arm points (4, 3) into
     ``out``, m.  One check."""
@@ -66,7 +66,7 @@ def clearances(pts, balls, out, counts):
     counts[CHECKS] += 1
 
 
-@njit(cache=True)
+@kernel
 def ends_decide(qa, qb, ca, cb, bounds):
     """The first level of :func:`~.motion.certify` without its allocations: are the end
     clearances ``ca``, ``cb`` (3, m), all positive, larger in sum than every link's sweep
@@ -81,7 +81,7 @@ def ends_decide(qa, qb, ca, cb, bounds):
     return True
 
 
-@njit(cache=True)
+@kernel
 def motion(qa, qb, ca, cb, geo, counts):
     """The exact motion test of qa -> qb (3,) given its ends' clearances ``ca``, ``cb``
     (3, m) (computed and counted by the caller): the verdict code of

@@ -13,7 +13,8 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+
+from .jit import kernel
 
 
 class FieldArrays(NamedTuple):
@@ -28,7 +29,7 @@ class FieldArrays(NamedTuple):
     eta: float
 
 
-@njit(cache=True)
+@kernel
 def force(x, y, z, gx, gy, gz, f):
     """Eq. (16) of the field ``f`` at one point towards the target (gx, gy, gz):
     (fx, fy, fz)."""
@@ -46,7 +47,7 @@ def force(x, y, z, gx, gy, gz, f):
     return fx, fy, fz
 
 
-@njit(cache=True)
+@kernel
 def potential(x, y, z, gx, gy, gz, f):
     """U_att + sum_i U_rep of Eqs. (6) and (12) of the field ``f`` at one point towards
     (gx, gy, gz) (reference: :func:`repro.planners.field.potential`)."""
@@ -63,7 +64,7 @@ def potential(x, y, z, gx, gy, gz, f):
     return u
 
 
-@njit(cache=True)
+@kernel
 def point_path(x, goal, f, l, max_length, max_points):
     """The point APF path of the field ``f`` from x towards goal (Eq. 17 with step l) until
     it reaches the goal (within l), passes ``max_length`` of arc length, or has
@@ -93,7 +94,7 @@ def point_path(x, goal, f, l, max_length, max_points):
     return pts, n, False
 
 
-@njit(cache=True)
+@kernel
 def arc_point(pts, n, s):
     """The length of the polyline of the first n points (k, 3), and its point at arc length
     min(s, length) (the last point when no segment reaches it).  Segment lengths are

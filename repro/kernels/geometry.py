@@ -11,7 +11,8 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+
+from .jit import kernel
 
 
 class Arm(NamedTuple):
@@ -43,7 +44,7 @@ def make_balls(centers: np.ndarray, radii: np.ndarray, link_radius: float) -> Ba
     return Balls(centers, radii, radii + float(link_radius), float(link_radius))
 
 
-@njit(cache=True)
+@kernel
 def arm_points_one(q, consts, out):
     """The four arm points of joints q (3,) into ``out`` (4, 3): base, shoulder-offset end,
     elbow, wrist centre (the closed form of ``arm_points``)."""
@@ -80,7 +81,7 @@ def offset_trig(offsets):
     return out
 
 
-@njit(cache=True)
+@kernel
 def neighbour_points(T, trig, consts, out):
     """Arm points (n, 4, 3) of the neighbours T + offsets into ``out``, by angle addition
     from the cosines and sines of T and of the offsets (``trig``, :func:`offset_trig`), as
@@ -118,7 +119,7 @@ def neighbour_points(T, trig, consts, out):
         out[n, 3, 2] = z_w
 
 
-@njit(cache=True)
+@kernel
 def segment_ball_gap(p, q, c):
     """Distance from the segment p -> q (3,) to the point c (3,), m."""
     dx, dy, dz = q[0] - p[0], q[1] - p[1], q[2] - p[2]
@@ -130,7 +131,7 @@ def segment_ball_gap(p, q, c):
     return math.sqrt(gx * gx + gy * gy + gz * gz)
 
 
-@njit(cache=True)
+@kernel
 def segment_hits(p, q, centers, radii):
     """Table 2 for the segment p -> q (3,) against the (inflated) balls, in the quadratic
     form of ``repro.world.collision.segment_hits_ball``: a root of a t^2 + b t + c = 0 in
@@ -153,7 +154,7 @@ def segment_hits(p, q, centers, radii):
     return False
 
 
-@njit(cache=True)
+@kernel
 def arm_hits(pts, centers, radii):
     """Table 2 for one configuration's arm points (4, 3): does a link segment meet a ball
     inflated by the link radius?"""
@@ -163,7 +164,7 @@ def arm_hits(pts, centers, radii):
     return False
 
 
-@njit(cache=True)
+@kernel
 def config_hits(q, consts, centers, radii):
     """The single-configuration check: Table 2 for joints q (3,)."""
     pts = np.empty((4, 3))
@@ -171,7 +172,7 @@ def config_hits(q, consts, centers, radii):
     return arm_hits(pts, centers, radii)
 
 
-@njit(cache=True)
+@kernel
 def arms_hit(pts, centers, radii):
     """Table 2 for many configurations' arm points (n, 4, 3): (n,) bool."""
     out = np.empty(pts.shape[0], dtype=np.bool_)
@@ -180,7 +181,7 @@ def arms_hit(pts, centers, radii):
     return out
 
 
-@njit(cache=True)
+@kernel
 def configs_hit(q, consts, centers, radii):
     """Table 2 for many configurations q (n, >= 3): (n,) bool."""
     out = np.empty(q.shape[0], dtype=np.bool_)
@@ -191,7 +192,7 @@ def configs_hit(q, consts, centers, radii):
     return out
 
 
-@njit(cache=True)
+@kernel
 def pair_clearances(pts, centers, radii, link_radius, out):
     """Capsule-ball clearances (3, m) of arm points (4, 3) into ``out``: the segment's
     distance to the centre, minus the ball's radius (``radii``, not inflated), minus the
@@ -201,7 +202,7 @@ def pair_clearances(pts, centers, radii, link_radius, out):
             out[k, j] = segment_ball_gap(pts[k], pts[k + 1], centers[j]) - radii[j] - link_radius
 
 
-@njit(cache=True)
+@kernel
 def any_within(points, n, x, tol2):
     """Is any of the first n points (k, 3) within squared distance ``tol2`` of x (3,)?"""
     for i in range(n):
@@ -211,7 +212,7 @@ def any_within(points, n, x, tol2):
     return False
 
 
-@njit(cache=True)
+@kernel
 def distance(a, b):
     """|a - b| of two points (3,), m."""
     dx, dy, dz = a[0] - b[0], a[1] - b[1], a[2] - b[2]
@@ -223,7 +224,7 @@ def arm_constants(robot) -> np.ndarray:
     return np.array([robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d])
 
 
-@njit(cache=True)
+@kernel
 def path_clearance(path, max_step, consts, balls):
     """The smallest link-ball clearance, m, along the straight joint motions between the
     configurations of ``path`` (n, 3), sampled at most ``max_step`` rad apart in every joint

@@ -7,13 +7,13 @@ from __future__ import annotations
 import math
 
 import numpy as np
-from numba import njit
 
 from .field import force
 from .geometry import arm_points_one, segment_hits
+from .jit import kernel
 
 
-@njit(cache=True)
+@kernel
 def bqga_points(T, lam, lower, upper, consts, tol):
     """For the BQGA displacements ``lam`` (n, 3) from T: which stay within the limits
     (``tol`` of slack) and the arm points (n, 4, 3) of every one."""
@@ -30,7 +30,7 @@ def bqga_points(T, lam, lower, upper, consts, tol):
     return ok, pts
 
 
-@njit(cache=True)
+@kernel
 def force_norms(ends, Xg, f):
     """|F| of Eq. (16) of the field ``f`` at the end points (n, 3) towards Xg."""
     out = np.empty(ends.shape[0])
@@ -40,7 +40,7 @@ def force_norms(ends, Xg, f):
     return out
 
 
-@njit(cache=True)
+@kernel
 def grow_tree(start, samples, centers, radii, step):
     """The workspace RRT from ``start`` through the drawn ``samples`` (n, 3): (nodes,
     parents, how many nodes)."""
@@ -77,7 +77,7 @@ def grow_tree(start, samples, centers, radii, step):
     return nodes, parents, k
 
 
-@njit(cache=True)
+@kernel
 def bloch_solutions(phi, theta, lower, upper):
     """BQGA's step (2)/(6): the three solutions (3P, n) of each chromosome's Bloch
     coordinates (cos phi sin theta, sin phi sin theta, cos theta), mapped to the box."""
@@ -96,7 +96,7 @@ def bloch_solutions(phi, theta, lower, upper):
     return x
 
 
-@njit(cache=True)
+@kernel
 def rotate_and_mutate(phi, theta, g_phi, g_theta, rotation, flip):
     """BQGA's step (5): turn every qubit by ``rotation`` towards the global best chromosome
     (the shortest way round for phi), then apply the quantum NOT where ``flip``."""

@@ -14,7 +14,8 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
+
+from .jit import kernel
 
 MOVES = np.array([d for d in itertools.product((-1, 0, 1), repeat=3) if any(d)], dtype=np.int64)
 """Sec. 4.3 step (4) less "stay": the 26 moves, shape (26, 3)."""
@@ -34,13 +35,13 @@ class Grid(NamedTuple):
     shape: np.ndarray
 
 
-@njit(cache=True)
+@kernel
 def decode(n, shape):
     """The box indices (i0, i1, i2) of node n."""
     return n // (shape[2] * shape[1]), (n // shape[2]) % shape[1], n % shape[2]
 
 
-@njit(cache=True)
+@kernel
 def node_config(n, lat, q):
     """Joints 1-3 of node n into q (3,)."""
     i0, i1, i2 = decode(n, lat.shape)
@@ -49,7 +50,7 @@ def node_config(n, lat, q):
     q[2] = lat.origin[2] + lat.step * (lat.kmin[2] + i2)
 
 
-@njit(cache=True)
+@kernel
 def goal_nodes(lat, consts, goal, tol, flags, dist):
     """Mark :data:`GOAL` on the nodes whose wrist centre (:func:`arm_points_one`'s
     expressions, each sine once) is within ``tol`` of ``goal`` (distance <= tol), each
@@ -87,7 +88,7 @@ def goal_nodes(lat, consts, goal, tol, flags, dist):
     return found
 
 
-@njit(cache=True)
+@kernel
 def l1_distance(flags, shape, out):
     """The L1 index distance to the nearest :data:`GOAL` node over the whole box,
     obstacles ignored, into ``out`` (inf when there is none): separable, two sweeps of
@@ -110,7 +111,7 @@ def l1_distance(flags, shape, out):
         d[:, :, j] = np.minimum(d[:, :, j], d[:, :, j + 1] + 1.0)
 
 
-@njit(cache=True)
+@kernel
 def linf_distance(flags, shape, out):
     """The L-infinity index distance to the nearest :data:`GOAL` node over the whole box,
     obstacles ignored, into ``out`` (inf when there is none): the two raster passes of the

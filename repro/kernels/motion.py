@@ -9,15 +9,15 @@ reference sums the bound with a matrix product, the kernel in order).
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
 from .geometry import arm_points_one, pair_clearances
+from .jit import kernel
 
 FREE, COLLIDES, UNPROVEN = 0, 1, 2
 """The verdicts as kernel codes."""
 
 
-@njit(cache=True)
+@kernel
 def certify(qa, qb, ca, cb, arm, balls, min_res, max_eval):
     """(verdict code, clearances computed) for the motion qa -> qb (3,) with end clearances
     ``ca``, ``cb`` (3, m), the :class:`~.geometry.Arm` (its lever arms bound the sweep) and

@@ -10,11 +10,11 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from .checks import configs_free
 from .field import force, potential
 from .geometry import neighbour_points
+from .jit import kernel
 
 MIN_FORCE, EQ17, POTENTIAL = 0, 1, 2
 """The selection rules of Sec. 4.3 step (7), as kernel codes."""
@@ -39,7 +39,7 @@ class Neighbours(NamedTuple):
     trig: np.ndarray
 
 
-@njit(cache=True)
+@kernel
 def within(T, offsets, lower, upper, valid):
     """Clear ``valid`` where a neighbour T + offsets leaves the joint limits."""
     for i in range(offsets.shape[0]):
@@ -49,7 +49,7 @@ def within(T, offsets, lower, upper, valid):
                 valid[i] = False
 
 
-@njit(cache=True)
+@kernel
 def rank_neighbours(valid, pts, f, Xg, x_now, rule):
     """The valid neighbours ranked by the selection ``rule`` of Sec. 4.3 step (7) in the
     field ``f``: indices in order of preference, given every neighbour's arm points
@@ -91,7 +91,7 @@ def rank_neighbours(valid, pts, f, Xg, x_now, rule):
     return idx[np.argsort(rounded, kind="mergesort")]
 
 
-@njit(cache=True)
+@kernel
 def compiled_step(T, nb, arm, balls, f, Xg, x_now, rule, pts, counts):
     """One whole step in one call, for a checker whose world offers its compiled
     ``balls``: the neighbours' arm points into ``pts``, their Table 2 verdicts (counted in

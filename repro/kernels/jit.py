@@ -1,0 +1,65 @@
+"""The kernels' decorator: numba's ``njit(cache=True)``, compiling without the on-disk
+cache when it cannot be used.
+
+numba refuses to decorate a ``cache=True`` function when it finds no writable cache folder
+(``HOME`` unset or ``/``, a read-only ``NUMBA_CACHE_DIR`` or installation), fails a
+compile whose cache entry it cannot write (a full disk) and fails every call whose cache
+entry is damaged (a truncated ``.nbc`` file).  :func:`kernel` compiles such a kernel
+without the cache instead, and recompiles a damaged entry (writing it again), saying why
+once per process on stderr.  Imports nothing from the rest of the package.
+"""
+
+from __future__ import annotations
+
+import sys
+from collections.abc import Callable
+
+from numba import njit
+from numba.core.caching import FunctionCache
+from numba.core.dispatcher import Dispatcher
+
+_said = False
+
+
+def say(why: str) -> None:
+    """One line on stderr, the first time numba's cache cannot be used in this process."""
+    global _said
+    if not _said:
+        _said = True
+        print(f"repro: {why}; compiling the planning kernels without it", file=sys.stderr)
+
+
+class ForgivingCache(FunctionCache):
+    """numba's per-function cache, with a damaged entry treated as a miss and an entry that
+    cannot be written as no cache."""
+
+    def load_overload(self, sig, target_context):
+        try:
+            return super().load_overload(sig, target_context)
+        except Exception as exc:  # unpickling a truncated file raises anything
+            say(f"numba's cache entry of {self._py_func.__name__} in {self.cache_path} is "
+                f"damaged ({type(exc).__name__}), it is recompiled; the cache")  # fmt: skip
+            return None
+
+    def save_overload(self, sig, data):
+        try:
+            super().save_overload(sig, data)
+        except OSError as exc:  # read-only or full: numba's error names no file
+            self.disable()
+            say(f"numba's cache {self.cache_path} cannot be written ({exc.strerror or exc})")
+        except Exception:  # a damaged index: start it again
+            self.flush()
+            self.save_overload(sig, data)
+
+
+def kernel(fn: Callable) -> Callable:
+    """``numba.njit(fn, cache=True)``, with a :class:`ForgivingCache`; without a cache
+    (after one line on stderr) when no folder numba looks in is writable; ``fn`` itself
+    under ``NUMBA_DISABLE_JIT=1``."""
+    compiled = njit(fn)
+    if isinstance(compiled, Dispatcher):
+        try:
+            compiled._cache = ForgivingCache(fn)  # what enable_caching() sets, forgiving
+        except RuntimeError:  # numba: "cannot cache function ...: no locator available"
+            say("no writable folder for numba's cache (set NUMBA_CACHE_DIR to one)")
+    return compiled
