@@ -28,6 +28,9 @@ FOUND, EXHAUSTED, BUDGET, START_COLLIDES = 0, 1, 2, 3
 """Search outcomes."""
 EXPANDED, GENERATED = 0, 1
 """Slots of ``tally``."""
+NOT_OPEN = 0xFF ^ OPEN
+"""The flags but :data:`~.lattice.OPEN`, as a uint8 mask (``~OPEN`` is negative, which a
+plain-Python run, ``NUMBA_DISABLE_JIT=1``, cannot and into uint8)."""
 
 
 class SearchState(NamedTuple):
@@ -165,7 +168,7 @@ def search(start, lat, geo, state, counts, cost, max_expansions):
     while size > 0:
         u = pop(heap, pos, size, g, h)
         size -= 1
-        flags[u] = (flags[u] | CLOSED) & ~OPEN
+        flags[u] = (flags[u] | CLOSED) & NOT_OPEN
         if flags[u] & GOAL:
             return FOUND, u
         if tally[EXPANDED] >= max_expansions:
