@@ -15,7 +15,7 @@ from pathlib import Path
 from ..errors import ReproError
 from ..world.base import World
 from .baseline import plan_baseline
-from .complete import plan_improved_complete
+from .complete import fallback_planner, plan_improved_complete
 from .extras import EXTRAS, installed
 from .improved import plan_improved
 from .lattice_astar import NAME as LATTICE_ASTAR
@@ -34,7 +34,8 @@ class PlannerSpec:
     paper's two methods, the optional extra it needs (``None``: none) and the source files
     outside this package that its plans depend on (``sources``: a plug-in's modules; the
     package's own planning sources key every task already,
-    :func:`repro.runs.task.code_hash`)."""
+    :func:`repro.runs.task.code_hash`) and, when its plans depend on which extras are
+    installed, ``variant``: what it will run in this installation, keying its tasks."""
 
     name: str
     solve: Solve
@@ -42,6 +43,7 @@ class PlannerSpec:
     paper: bool = False
     extra: str | None = None
     sources: tuple[Path, ...] = ()
+    variant: Callable[[], str] | None = None
 
 
 def solve_lattice_astar(
@@ -57,6 +59,12 @@ def solve_lattice_astar(
     except ValueError as exc:  # a lattice too large for the memory bound
         raise ReproError(f"lattice-astar: {exc}") from None
     return result
+
+
+def fallback_variant() -> str:
+    """``improved-complete``'s variant: the fallback it queries here
+    (:func:`~repro.planners.complete.fallback_planner`)."""
+    return f"fallback={fallback_planner()}"
 
 
 PLANNERS: dict[str, PlannerSpec] = {
@@ -81,6 +89,7 @@ PLANNERS: dict[str, PlannerSpec] = {
             plan_improved_complete,
             "the improved method, and RRT-Connect (without OMPL: the lattice A*) from where "
             "its jump-out fails to escape (not in the paper)",
+            variant=fallback_variant,
         ),
         PlannerSpec(
             LATTICE_ASTAR,

@@ -100,7 +100,8 @@ class Task:
     """One plan: scenario (TOML text and name), planner, seed, backend, parameter overrides
     as sorted (key, value) pairs, free tags for grouping (e.g. the obstacle count) and the
     hash of the planning code with the planner's own sources (:func:`code_hash`; empty for
-    ad-hoc tasks)."""
+    ad-hoc tasks) and the planner's variant in this installation
+    (:attr:`~repro.planners.registry.PlannerSpec.variant`; empty for most planners)."""
 
     scenario_toml: str
     scenario_name: str
@@ -110,6 +111,7 @@ class Task:
     overrides: tuple[tuple[str, Any], ...] = ()
     tags: tuple[tuple[str, Any], ...] = ()
     code: str = ""
+    variant: str = ""
 
     @classmethod
     def make(
@@ -142,12 +144,17 @@ class Task:
             tuple(sorted((overrides or {}).items())),
             tuple(sorted((tags or {}).items())),
             code_hash(solver.sources),
+            solver.variant() if solver.variant else "",
         )
 
     @functools.cached_property
     def task_id(self) -> str:
-        """A hash of everything the plan depends on (computed once per task object)."""
-        blob = json.dumps(asdict(self), sort_keys=True, default=list)
+        """A hash of everything the plan depends on (computed once per task object); an
+        empty ``variant`` is left out, so the planners without one keep their ids."""
+        fields = asdict(self)
+        if not fields["variant"]:
+            del fields["variant"]
+        blob = json.dumps(fields, sort_keys=True, default=list)
         return hashlib.sha256(blob.encode()).hexdigest()[:20]
 
     def scenario(self) -> Scenario:

@@ -60,3 +60,23 @@ def test_a_plug_in_planners_sources_key_its_tasks(tmp_path, monkeypatch):
     code_hash.cache_clear()
     assert Task.make("paper-5.1", "plug-in", 0, "analytic").task_id != first.task_id
     assert Task.make("paper-5.1", "improved", 0, "analytic").code == code_hash()
+
+
+def test_the_fallback_installed_keys_improved_complete_only(monkeypatch):
+    import repro.planners.complete as complete
+
+    ids = {}
+    for ompl in (True, False):
+        monkeypatch.setattr(complete, "ompl_installed", lambda ompl=ompl: ompl)
+        ids[ompl] = {p: Task.make("paper-5.1", p).task_id for p in ("improved", "baseline")}
+        ids[ompl]["complete"] = Task.make("paper-5.1", "improved-complete").task_id
+    assert ids[True]["complete"] != ids[False]["complete"]
+    assert ids[True]["improved"] == ids[False]["improved"]
+    assert ids[True]["baseline"] == ids[False]["baseline"]
+
+
+def test_a_task_without_a_variant_keeps_its_id():
+    """The ids of tasks before planners had variants (committed results are keyed by them)."""
+    assert Task("t", "n").task_id == "cc5635e6c9bf3aaa64e5"
+    task = Task("t", "n", "improved-complete", 3, "analytic", (("b", 1.0),), (), "abc")
+    assert task.task_id == "984b20b5a8b6a0ff7793"
