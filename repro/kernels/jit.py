@@ -47,9 +47,13 @@ class ForgivingCache(FunctionCache):
         except OSError as exc:  # read-only or full: numba's error names no file
             self.disable()
             say(f"numba's cache {self.cache_path} cannot be written ({exc.strerror or exc})")
-        except Exception:  # a damaged index: start it again
-            self.flush()
-            self.save_overload(sig, data)
+        except Exception:  # a damaged index: start it again, once
+            try:
+                self.flush()
+                super().save_overload(sig, data)
+            except Exception as exc:
+                self.disable()
+                say(f"numba's cache {self.cache_path} cannot be written ({type(exc).__name__})")
 
 
 def kernel(fn: Callable) -> Callable:
