@@ -7,7 +7,9 @@ its :class:`~.checks.Geometry` (the arm, the balls and the motion test's limits)
 The search keeps dense arrays over the box, a :class:`SearchState`: flags (uint8), g, h
 (float64), the move that reached the node (int8), the binary heap (int32) and each node's
 slot in it (int32), 26 bytes per node; ``tally`` (int64) holds the search's own counts
-(:data:`EXPANDED`, :data:`GENERATED`).  Imports nothing from the rest of the package.
+(:data:`EXPANDED`, :data:`GENERATED`) and the heap's size, so that the search runs in
+chunks (:func:`begin`, then :func:`resume` until it ends) with the same result as one
+call.  Imports nothing from the rest of the package.
 """
 
 from __future__ import annotations
@@ -24,10 +26,14 @@ from .motion import FREE
 
 DTHETA, STEPS, DX = 0, 1, 2
 """Move costs: Eqs. (18)-(19) (in units of lambda), s_sum, Eqs. (20)-(21) (m)."""
-FOUND, EXHAUSTED, BUDGET, START_COLLIDES = 0, 1, 2, 3
-"""Search outcomes."""
-EXPANDED, GENERATED = 0, 1
-"""Slots of ``tally``."""
+FOUND, EXHAUSTED, BUDGET, START_COLLIDES, PAUSED = 0, 1, 2, 3, 4
+"""Search outcomes (:data:`PAUSED`: a chunk of expansions done, :func:`resume` goes on)."""
+EXPANDED, GENERATED, SIZE = 0, 1, 2
+"""Slots of ``tally`` (:data:`SIZE`: the heap's size between chunks)."""
+CHUNK = 5_000
+"""Expansions per call of :func:`resume`, about 0.1 s on a loaded two-core machine (the
+walled-off goal of the tests at Table 3's lambda: 3.3 million in 84 s): between calls
+Python runs, so Ctrl-C and SIGTERM stop a long search within a fraction of a second."""
 NOT_OPEN = 0xFF ^ OPEN
 """The flags but :data:`~.lattice.OPEN`, as a uint8 mask (``~OPEN`` is negative, which a
 plain-Python run, ``NUMBA_DISABLE_JIT=1``, cannot and into uint8)."""
@@ -151,21 +157,33 @@ def expand(u, size, lat, geo, state, counts, cost):
 
 
 @kernel
-def search(start, lat, geo, state, counts, cost, max_expansions):
-    """A* from node ``start`` to the nearest :data:`~.lattice.GOAL` node (Dijkstra when
-    h = 0), every verdict counted in the checker's ``counts``.  ``g`` must be inf and
-    ``flags`` hold only the goal bits.  Returns (outcome, the goal node reached or -1)."""
+def begin(start, lat, geo, state, counts):
+    """Open node ``start`` of an A* to the nearest :data:`~.lattice.GOAL` node, its verdict
+    counted in the checker's ``counts``.  ``g`` must be inf and ``flags`` hold only the goal
+    bits.  Returns :data:`PAUSED` (go on with :func:`resume`) or :data:`START_COLLIDES`."""
     flags, g, h, parent, heap, pos, tally = state
     q, pts = np.empty(3), np.empty((4, 3))
     node_config(start, lat, q)
     arm_points_one(q, geo.arm.consts, pts)
     if not node_free(start, pts, geo, flags, counts):
-        return START_COLLIDES, -1
+        return START_COLLIDES
     g[start], parent[start], heap[0], pos[start] = 0.0, -1, start, 0
     flags[start] |= OPEN
     tally[GENERATED] += 1
-    size = 1
-    while size > 0:
+    tally[SIZE] = 1
+    return PAUSED
+
+
+@kernel
+def resume(lat, geo, state, counts, cost, max_expansions, chunk):
+    """Go on with the A* :func:`begin` started (Dijkstra when h = 0) for at most ``chunk``
+    settled nodes, every verdict counted in the checker's ``counts``.  Returns (outcome,
+    the goal node reached or -1); :data:`PAUSED` when the chunk is done."""
+    flags, g, h, parent, heap, pos, tally = state
+    size = tally[SIZE]
+    for _ in range(chunk):
+        if size == 0:
+            return EXHAUSTED, -1
         u = pop(heap, pos, size, g, h)
         size -= 1
         flags[u] = (flags[u] | CLOSED) & NOT_OPEN
@@ -175,4 +193,17 @@ def search(start, lat, geo, state, counts, cost, max_expansions):
             return BUDGET, -1
         tally[EXPANDED] += 1
         size = expand(u, size, lat, geo, state, counts, cost)
-    return EXHAUSTED, -1
+        tally[SIZE] = size
+    return PAUSED, -1
+
+
+def search(start, lat, geo, state, counts, cost, max_expansions, chunk=CHUNK):
+    """A* from node ``start`` (:func:`begin`), then :func:`resume` in chunks of ``chunk``
+    settled nodes until it ends (Python runs between chunks: a signal stops it there).
+    Returns (outcome, the goal node reached or -1)."""
+    if begin(start, lat, geo, state, counts) == START_COLLIDES:
+        return START_COLLIDES, -1
+    outcome, reached = PAUSED, -1
+    while outcome == PAUSED:
+        outcome, reached = resume(lat, geo, state, counts, cost, max_expansions, chunk)
+    return outcome, reached

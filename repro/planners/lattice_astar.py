@@ -11,7 +11,9 @@ within ``goal_tolerance`` of X_g0 (distance <= tolerance, as the improved planne
 The cost of a path is one of the paper's metrics: ``"dtheta"`` (Eqs. 18-19, Sum |dtheta_i|:
 lambda times the number of joints a move changes), ``"steps"`` (s_sum) or ``"dx"``
 (Eqs. 20-21, the wrist centres' displacements).  The result is the optimum, a proof that
-there is none on the lattice (the reachable set exhausted), or the expansion budget spent.
+there is none on the lattice (the reachable set exhausted with every motion tested proved
+free or in collision), no path found (exhausted, but some motions were neither: the
+reason says how many) or the expansion budget spent.
 
 Heuristics (each zero on goal nodes and consistent, h(u) <= c(u, v) + h(v) for every move,
 hence admissible, so A* with settled nodes never reopened returns the optimum):
@@ -225,11 +227,13 @@ def search_lattice(
     informed: bool = True,
     max_expansions: int = DEFAULT_EXPANSIONS,
     keep: bool = False,
+    chunk: int = K.CHUNK,
 ) -> Search:
     """A* (Dijkstra when not ``informed``) on ``lat`` from node ``start`` (the lattice's
     origin when None) to the nearest node within ``tol`` of ``goal`` under ``cost``, every
     verdict the ``checker``'s and counted in its counts (the search's ``counts`` are what
-    this search added to them)."""
+    this search added to them).  The compiled search returns to Python every ``chunk``
+    expansions (so that a signal stops it), with the same result for any ``chunk``."""
     if cost not in COSTS:
         raise ValueError(f"unknown cost {cost!r}; use one of {sorted(COSTS)}")
     robot = checker.robot
@@ -243,14 +247,14 @@ def search_lattice(
     found = heuristic(ws, lat, goal, tol, cost, robot)
     if not informed:
         ws.h[:] = 0.0
-    tally = np.zeros(2, dtype=np.int64)
+    tally = np.zeros(3, dtype=np.int64)
     state = K.SearchState(ws.flags, ws.g, ws.h, ws.parent, ws.heap, ws.pos, tally)
     before = checker.counts.copy()
     outcome, reached = K.EXHAUSTED, -1  # without goal nodes there is nothing to search
     if found:
         outcome, reached = K.search(
             start, lat.kernel(), checker.geometry, state, checker.counts, COSTS[cost],
-            max_expansions,
+            max_expansions, chunk,
         )
     nodes = np.array([start], dtype=np.int64)
     best = math.nan
@@ -296,6 +300,11 @@ def plan_lattice_astar(
     reason = found.status
     if found.status == STATUS[K.EXHAUSTED] and found.goal_nodes == 0:
         reason += ": no lattice node lies within the goal tolerance"
+    elif found.status == STATUS[K.EXHAUSTED] and found.counts["motion_unproven"]:
+        reason = (
+            f"no path found on the lattice, but {found.counts['motion_unproven']} motions "
+            "were not provably free, so the search proves nothing"
+        )
     ok = found.status == STATUS[K.FOUND]
     warnings = goal_warnings(tuple(world.balls), goal, params)
     result = finish(

@@ -297,3 +297,47 @@ def test_a_plans_checks_are_its_checkers_counts(paper51, monkeypatch):
         checker.checks, checker.motion_checks, checker.unproven
     )
     assert r.checks > r.extra["expanded"] and r.motion_checks > 0
+
+
+def _same_search(a, b):
+    assert (a.status, a.goal_nodes, a.counts) == (b.status, b.goal_nodes, b.counts)
+    np.testing.assert_array_equal(a.nodes, b.nodes)
+    assert a.optimal_cost == b.optimal_cost or (
+        np.isnan(a.optimal_cost) and np.isnan(b.optimal_cost)
+    )
+    for name in ("flags", "g", "h"):
+        np.testing.assert_array_equal(a.arrays[name], b.arrays[name])
+
+
+@pytest.mark.parametrize("cost", COSTS)
+def test_a_search_in_chunks_is_the_search_in_one(cost):
+    """The compiled search returns to Python every ``chunk`` expansions (a signal stops it
+    there); its path, counts and arrays are those of one uninterrupted call."""
+    walled = AnalyticWorld(shell(GOAL, 0.2), 0.05)
+    queries = [(coarse((BALL,))[0], {}), (walled, {}), (coarse((BALL,))[0], {"max_expansions": 50})]
+    lat = make_lattice(np.zeros(3), COARSE)
+    for world, kw in queries:
+        one = search_lattice(Checker(world), lat, GOAL, TOL, cost, keep=True, chunk=10**9, **kw)
+        assert one.counts["expanded"] > 7
+        for chunk in (1, 7):
+            _same_search(
+                search_lattice(Checker(world), lat, GOAL, TOL, cost, keep=True, chunk=chunk, **kw),
+                one,
+            )
+
+
+def test_no_path_with_unproven_motions_is_not_called_a_proof():
+    """A start 1e-13 m from a ball passes the check, but no motion from it is provably free:
+    the search finds nothing and says it proved nothing."""
+    params = dataclasses.replace(PlannerParams(), step=COARSE, goal_tolerance=TOL)
+    start = np.zeros(6)
+    probe = AnalyticWorld((Ball((0.3, 0.3, 0.3), 0.05),), params.link_radius)
+    gap = float(np.min(probe.clearance(start)))
+    world = AnalyticWorld((Ball((0.3, 0.3, 0.3), 0.05 + gap - 1e-13),), params.link_radius)
+    assert not world.colliding(start)
+    r = plan_lattice_astar(world, Problem(tuple(GOAL), name="grazing"), params, 0)
+    assert not r.success and r.motion_unproven > 0
+    assert r.reason == (
+        f"no path found on the lattice, but {r.motion_unproven} motions were not provably "
+        "free, so the search proves nothing"
+    )
