@@ -5,9 +5,9 @@ process pool or on a Dask cluster (``distributed.Client``'s ``concurrent.futures
 executor); the results do not depend on where a task ran.  Every finished task is put into
 the store as soon as it arrives, so a run killed at any moment loses only the tasks in
 flight, and running it again resumes.  A failing task stops the run with its name, keeping
-everything already finished; so does an interrupt (``KeyboardInterrupt``): queued tasks are
-cancelled and the local workers stopped at once (:func:`repro.runs.workers.stop`).  The
-store is held for the whole run (:meth:`Store.hold`), so that two runs cannot write one
+everything already finished; so does an interrupt (``KeyboardInterrupt``, also when a
+SIGTERM to the whole process group broke the pool first): queued tasks are cancelled and
+the local workers stopped at once (:func:`repro.runs.workers.stop`).  The store is held for the whole run (:meth:`Store.hold`), so that two runs cannot write one
 results file at once.
 """
 
@@ -17,6 +17,7 @@ import os
 import sys
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from ..errors import ReproError
@@ -28,7 +29,7 @@ from .record import Record
 from .store import Store
 from .task import Task, code_hash, resolve_params
 from .warm import warm
-from .workers import POLL, DeferredStop, process_pool, stop
+from .workers import BROKEN_GRACE, POLL, DeferredStop, process_pool, stop
 
 
 def run_plan(
@@ -139,6 +140,8 @@ def _in_pool(todo: list[Task], keep, workers: int | None, scheduler: str | None)
                 finished, _ = wait(pending, timeout=POLL, return_when=FIRST_COMPLETED)
                 for f in finished:
                     task = pending.pop(f)
+                    if isinstance(f.exception(), BrokenProcessPool):
+                        stop_asked.check_within(BROKEN_GRACE)  # a signal to the group
                     if f.exception() is not None:
                         failure = (task, f.exception())
                         continue

@@ -29,6 +29,8 @@ STOP_GRACE = 1.0
 """How long :func:`stop` lets busy workers finish before it terminates them, s."""
 POLL = 0.2
 """How often a run waiting on its pool looks for a deferred interrupt, s."""
+BROKEN_GRACE = 1.0
+"""How long a run whose pool broke waits for the stop signal that may have broken it, s."""
 STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 """The signals that stop a run (:class:`DeferredStop` holds them back while it waits)."""
 
@@ -56,6 +58,15 @@ class DeferredStop:
         """Raise the interrupt a signal asked for, at a point where no lock is held."""
         if self.asked:
             raise KeyboardInterrupt
+
+    def check_within(self, seconds: float) -> None:
+        """:meth:`check`, after waiting up to ``seconds`` for a signal to ask: a SIGTERM to
+        the whole process group ends the workers as it reaches this process, so the pool
+        can break before this process's handler has run."""
+        deadline = time.monotonic() + seconds
+        while not self.asked and time.monotonic() < deadline:
+            time.sleep(0.01)
+        self.check()
 
     def __exit__(self, *exc) -> None:
         for s, handler in self._before.items():

@@ -206,3 +206,16 @@ def test_an_interrupt_cancels_queued_tasks_and_stops_busy_workers(tmp_path, monk
         if timer is not None:
             timer.cancel()
         signal.signal(signal.SIGINT, signal.SIG_DFL if before is None else before)
+
+
+@pytest.mark.parametrize("attempt", range(8))
+def test_sigterm_to_the_process_group_exits_130_keeping_finished_lines(tmp_path, sweeps, attempt):
+    """What ``timeout``, CI and SLURM send: the workers get the SIGTERM with the run, and
+    the pool they leave broken is an interrupt, not a failed task."""
+    out = tmp_path / "g.jsonl"
+    sweeps.append(s := Sweep(tmp_path, out))
+    seen = s.wait_for_work(out)
+    os.killpg(s.proc.pid, signal.SIGTERM)
+    assert s.proc.wait(timeout=20) == 130, s.stderr()
+    assert s.stderr().rstrip().splitlines()[-1] == "repro: interrupted", s.stderr()
+    assert len(complete_records(out)) >= seen
