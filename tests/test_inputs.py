@@ -247,3 +247,28 @@ def test_a_task_refuses_a_seed_outside_the_range():
     for bad in (-1, 2**31 - 1, 2**64 - 1, 1.5, True):
         with pytest.raises(ReproError, match="seed"):
             Task.make("paper-5.1", "improved", bad, "analytic")
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["reproduce"],
+        ["tables", "table5"],
+        ["calibrate"],
+        ["identify", "--draws", "10"],
+        ["bench", "obstacles", "--quick"],
+    ],
+)
+def test_a_results_folder_that_is_a_file_is_refused_before_planning(
+    argv, tmp_path, monkeypatch, capsys
+):
+    import repro.cli.bench as bench
+    import repro.paper.calibrate as calibrate
+    import repro.paper.identify.forward as forward
+    import repro.paper.targets as targets
+
+    for module in (bench, calibrate, forward, targets):
+        monkeypatch.setattr(module, "execute", never_plan)
+    (tmp_path / "results").write_text("")
+    refused(capsys, [*argv, "--out-dir", str(tmp_path), "--results", "results"],
+            "results", "is a file, not a folder")  # fmt: skip

@@ -101,6 +101,7 @@ def run(args: argparse.Namespace) -> int:
     enter_out_dir(args.out_dir)
     output_path(args.report)
     output_folder(args.figures)
+    output_folder(args.results)
     rrt = {
         "ompl_iterations": args.ompl_iterations,
         "ompl_time_guard": args.ompl_time_guard,

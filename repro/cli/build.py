@@ -8,7 +8,7 @@ from pathlib import Path
 
 from ..paper.config import PaperConfig
 from ..paper.targets import FIGURES, TABLE_TARGETS, TARGETS, build
-from .args import add_backend, add_pool
+from .args import add_backend, add_pool, output_folder
 from .outdir import add_out_dir, enter_out_dir
 from .warmup import say_compiling
 
@@ -60,6 +60,7 @@ def register(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     enter_out_dir(args.out_dir)
+    output_folder(args.results)  # before the first plan
     config = PaperConfig(
         results=Path(args.results),
         figures=Path(args.out),

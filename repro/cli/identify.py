@@ -16,7 +16,7 @@ from ..paper.identify.run import identify
 from ..paper.identify.scoring import DRAWS, SEED
 from ..paper.identify.space import readings
 from ..paper.report.identify import identify_csv, identify_lines
-from .args import add_pool, command_line, positive_int, seed
+from .args import add_pool, command_line, output_folder, positive_int, seed
 from .outdir import add_out_dir, enter_out_dir
 from .warmup import say_compiling, warm_kernels
 
@@ -44,6 +44,8 @@ def register(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     enter_out_dir(args.out_dir)
+    if not args.no_forward:
+        output_folder(args.results)  # before the first plan
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     warm_kernels()
