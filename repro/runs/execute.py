@@ -7,8 +7,9 @@ the store as soon as it arrives, so a run killed at any moment loses only the ta
 flight, and running it again resumes.  A failing task stops the run with its name, keeping
 everything already finished; so does an interrupt (``KeyboardInterrupt``, also when a
 SIGTERM to the whole process group broke the pool first): queued tasks are cancelled and
-the local workers stopped at once (:func:`repro.runs.workers.stop`).  The store is held for the whole run (:meth:`Store.hold`), so that two runs cannot write one
-results file at once.
+the local workers stopped at once (:func:`repro.runs.workers.stop`).  The store is held
+for the whole run (:meth:`Store.hold`), so that two runs cannot write one results file at
+once.
 """
 
 from __future__ import annotations
