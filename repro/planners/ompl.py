@@ -132,7 +132,9 @@ def plan_ompl(
     planner: OmplPlanner,
     robot: Robot = PUMA560,
 ) -> PlanResult:
-    """One query of ``planner`` from ``problem.start`` to any goal configuration."""
+    """One query of ``planner`` from ``problem.start`` to any goal configuration; none
+    when the start is within the goal tolerance already (the path is the start, as every
+    planner's)."""
     t0 = time.perf_counter()
     ob, og = _seeded(seed)
     checker = Checker(world, robot)
@@ -143,7 +145,9 @@ def plan_ompl(
     ik_s = time.perf_counter() - t_ik
     warnings = goal_warnings(tuple(world.balls), goal, params)
     t_solve = time.perf_counter()
-    if len(goals) == 0:
+    if np.linalg.norm(wrist_centre(q0, robot) - goal) <= params.goal_tolerance:
+        path, ok, reason, clock = q0[None], True, "reached the goal", False  # no move, as all
+    elif len(goals) == 0:
         path, ok, reason, clock = q0[None], False, "no collision-free goal configuration", False
     else:
         path, ok, reason, clock = _solve(ob, og, checker, q0, goals, params, planner)

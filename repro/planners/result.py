@@ -260,7 +260,7 @@ def finish(
     q = np.asarray(trace.joints)
     joints = np.concatenate([q, np.zeros((len(q), 3))], axis=1)
     pts = wrist_centre(q, trace.robot)
-    return PlanResult(
+    result = PlanResult(
         success=success,
         reason=reason,
         planner=planner,
@@ -275,3 +275,18 @@ def finish(
         final_distance=float(np.linalg.norm(pts[-1] - goal)),
         jumpout_moves=list(trace.jumpout_moves),
     )
+    result.warnings = [*warnings, *uncounted_warnings(result)]
+    return result
+
+
+def uncounted_warnings(result: PlanResult) -> list[str]:
+    """A warning when the metrics leave out most of the executed moves (``count_jumpouts``
+    false on a path made mostly of jump-out moves and recorded repeats): s_sum 0 is then
+    no short path."""
+    n, counted = len(result.joints) - 1, result.s_sum
+    if 2 * counted >= n:
+        return []
+    return [
+        f"the metrics count {counted} of the {n} executed moves: count_jumpouts = false "
+        f"leaves out the {n - counted} jump-out moves and recorded repeats"
+    ]
