@@ -91,7 +91,7 @@ def test_every_compiled_kernel_is_searched():
     found = dispatchers()
     kernels = ROOT / "repro" / "kernels"
     for path in kernels.glob("*.py"):
-        compiled = path.read_text().count("@njit")
+        compiled = path.read_text().count("\n@kernel\n")
         module = f"repro.kernels.{path.stem}"
         assert sum(name.rsplit(".", 1)[0] == module for name in found) == compiled, module
 
