@@ -9,7 +9,7 @@ from pathlib import Path
 from ..errors import ReproError
 from ..paper.config import PaperConfig
 from ..paper.targets import FIGURES, TABLE_TARGETS, TARGETS, build
-from .args import add_backend, add_pool
+from .args import add_backend, add_pool, output_folder
 from .outdir import add_out_dir, enter_out_dir
 from .warmup import say_compiling
 
@@ -82,6 +82,7 @@ def check_targets(command: str, names: list[str]) -> None:
 def run(args: argparse.Namespace) -> int:
     check_targets(args.command, list(args.names))
     enter_out_dir(args.out_dir)
+    output_folder(args.results)  # before the first plan
     config = PaperConfig(
         results=Path(args.results),
         figures=Path(args.out),
