@@ -9,6 +9,7 @@ errors.
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import math
 from dataclasses import dataclass, field, fields
 from typing import Any
@@ -307,6 +308,16 @@ def field_types() -> dict[str, type]:
     }
 
 
+def unknown_parameter(name: str) -> str:
+    """The message for a parameter ``name`` that :class:`PlannerParams` lacks: the closest
+    names first (when some are close), then every valid name."""
+    names = list(field_types())
+    close = difflib.get_close_matches(name, names, n=3, cutoff=0.6)
+    close += [n for n in names if n.startswith(name[:3]) and n not in close and len(name) >= 3]
+    hint = f"did you mean {', '.join(close)}? " if close else ""
+    return f"unknown planner parameter '{name}'; {hint}valid names: {', '.join(names)}"
+
+
 def params_from_mapping(
     overrides: dict[str, Any], base: PlannerParams | None = None, where: str = "[planner]"
 ) -> PlannerParams:
@@ -315,9 +326,7 @@ def params_from_mapping(
     clean = {}
     for name, value in overrides.items():
         if name not in types:
-            close = [n for n in types if n.startswith(name[:3])]
-            hint = f" (did you mean {', '.join(close)}?)" if close else ""
-            raise ReproError(f"{where}: unknown planner parameter '{name}'{hint}")
+            raise ReproError(f"{where}: {unknown_parameter(name)}")
         clean[name] = _coerce(name, value, types[name], where)
     return dataclasses.replace(base or PlannerParams(), **clean).validated(where)
 
@@ -330,7 +339,7 @@ def split_assignment(item: str, flag: str, form: str) -> tuple[str, str]:
     key, raw = item.split("=", 1)
     key = key.strip()
     if key not in field_types():
-        raise ReproError(f"{flag}: unknown planner parameter '{key}'")
+        raise ReproError(f"{flag}: {unknown_parameter(key)}")
     return key, raw
 
 
