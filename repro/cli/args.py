@@ -13,7 +13,7 @@ from pathlib import Path
 from ..atomic import STDOUT, shown, written_through
 from ..errors import ReproError
 from ..numbers import read_float, read_int
-from ..planners.registry import PAPER_PLANNERS, PLANNERS
+from ..planners.registry import PAPER_PLANNERS, planner_names
 from ..runs.task import SEED_END
 from ..world import BACKENDS
 
@@ -124,12 +124,51 @@ def output_path(path: str | None) -> None:
     _writable_folder(path, p.parent, "give another output file")
 
 
-def add_planner(p: argparse.ArgumentParser, paper_only: bool = True) -> None:
-    """--planner with the registry's names (the paper's two, or every planner)."""
-    names = PAPER_PLANNERS if paper_only else tuple(PLANNERS)
+class Once(argparse.Action):
+    """An option that may be given once: a second one is refused with ``hint``."""
+
+    def __init__(self, *args, hint: str = "", **kwargs) -> None:
+        self.hint = hint
+        super().__init__(*args, **kwargs)
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        if getattr(namespace, f"_{self.dest}_given", False):
+            parser.error(f"{option_string} given twice{self.hint}")
+        setattr(namespace, f"_{self.dest}_given", True)
+        setattr(namespace, self.dest, values)
+
+
+def add_planner(p: argparse.ArgumentParser, paper_only: bool = True, twice: str = "") -> None:
+    """--planner with the registry's names (the paper's two, or every planner, plug-ins
+    included, as installed when the parser is built); ``twice``: the hint of the error
+    when it is given twice (empty: the last one given counts)."""
+    names = PAPER_PLANNERS if paper_only else planner_names()
+    extra = {"action": Once, "hint": twice} if twice else {}
     p.add_argument(
-        "--planner", choices=names, default="improved", help="which method (default improved)"
+        "--planner",
+        choices=names,
+        default="improved",
+        help="which method (default improved)",
+        **extra,
     )
+
+
+def planner_list(text: str, option: str = "--planners") -> list[str]:
+    """Comma-separated planner names, each known (built in or plug-in) and given once;
+    :class:`ReproError` otherwise."""
+    names = [p.strip() for p in text.split(",") if p.strip()]
+    known = planner_names()
+    if not names:
+        raise ReproError(
+            f"{option} {text!r}: names no planner; give one or more of {', '.join(known)}, "
+            "comma-separated"
+        )
+    for name in names:
+        if name not in known:
+            raise ReproError(f"{option}: unknown planner {name!r}; use {', '.join(known)}")
+        if names.count(name) > 1:
+            raise ReproError(f"{option}: {name!r} is given twice")
+    return names
 
 
 def add_backend(p: argparse.ArgumentParser, default: str, text: str) -> None:

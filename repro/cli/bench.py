@@ -9,7 +9,7 @@ from pathlib import Path
 
 from ..errors import ReproError
 from ..planners.params import PlannerParams
-from ..planners.registry import require
+from ..planners.registry import plugin_names, require
 from ..runs.execute import execute
 from ..runs.store import ResultLines
 from ..studies.benchmark import BENCH_PLANNERS, suite_tasks
@@ -20,6 +20,7 @@ from .args import (
     command_line,
     output_folder,
     output_path,
+    planner_list,
     positive_float,
     positive_int,
     seed,
@@ -58,7 +59,9 @@ def register(sub) -> None:
     p.add_argument(
         "--planners",
         default=",".join(BENCH_PLANNERS),
-        help=f"comma-separated planners (default all: {', '.join(BENCH_PLANNERS)})",
+        help=f"comma-separated planners (default every built-in one: "
+        f"{', '.join(BENCH_PLANNERS)}; installed plug-ins: "
+        f"{', '.join(plugin_names()) or 'none'})",
     )
     p.add_argument(
         "--ompl-time-guard",
@@ -88,15 +91,7 @@ def run(args: argparse.Namespace) -> int:
     if args.suite != "obstacles":
         raise ReproError(f"unknown suite {args.suite!r}; use obstacles")
     n = args.n if args.n is not None else (40 if args.quick else 200)
-    planners = [p.strip() for p in args.planners.split(",") if p.strip()]
-    if not planners:
-        raise ReproError(
-            f"--planners {args.planners!r}: names no planner; give one or more of "
-            f"{', '.join(BENCH_PLANNERS)}, comma-separated"
-        )
-    for p in planners:
-        if p not in BENCH_PLANNERS:
-            raise ReproError(f"--planners: unknown planner {p!r}; use {', '.join(BENCH_PLANNERS)}")
+    planners = planner_list(args.planners)
     require(planners)  # an OMPL planner without OMPL is refused before any work
     enter_out_dir(args.out_dir)
     output_path(args.report)

@@ -3,11 +3,17 @@
 Every planner has one signature, ``solve(world, problem, params, seed) -> PlanResult``
 (:class:`~repro.planners.problem.Problem`, :class:`~repro.planners.params.PlannerParams`).
 The command line's choices, the runs, the sweeps, the benchmark and the report all read
-:data:`PLANNERS`.
+this registry: the built-in planners of :data:`PLANNERS`, then those other distributions
+register under the entry-point group ``repro.planners`` (:mod:`repro.planners.plugins`),
+found by :func:`planner_names` and loaded by :func:`planner` in whatever process asks for
+them (a Dask worker from its own installed distributions).
 """
 
 from __future__ import annotations
 
+import functools
+import importlib.metadata as md
+import sys
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
@@ -22,6 +28,7 @@ from .lattice_astar import NAME as LATTICE_ASTAR
 from .lattice_astar import plan_lattice_astar
 from .ompl import OMPL_PLANNERS
 from .params import PlannerParams
+from .plugins import GROUP, plugin_solve
 from .problem import Problem
 from .result import PlanResult
 
@@ -34,7 +41,9 @@ class PlannerSpec:
     paper's two methods, the optional extra it needs (``None``: none) and the source files
     outside this package that its plans depend on (``sources``: a plug-in's modules; the
     package's own planning sources key every task already,
-    :func:`repro.runs.task.code_hash`)."""
+    :func:`repro.runs.task.code_hash`) and, for a plug-in, the distribution it comes from
+    with its version (``version``, e.g. ``"my-planners 1.2"``; empty for the built-ins),
+    which keys its tasks too."""
 
     name: str
     solve: Solve
@@ -42,6 +51,7 @@ class PlannerSpec:
     paper: bool = False
     extra: str | None = None
     sources: tuple[Path, ...] = ()
+    version: str = ""
 
 
 def solve_lattice_astar(
@@ -99,10 +109,91 @@ PAPER_PLANNERS = tuple(name for name, spec in PLANNERS.items() if spec.paper)
 
 
 def planner(name: str) -> PlannerSpec:
-    """The planner called ``name``; :class:`ReproError` naming the known ones otherwise."""
-    if name not in PLANNERS:
-        raise ReproError(f"unknown planner {name!r}; use one of {', '.join(PLANNERS)}")
-    return PLANNERS[name]
+    """The planner called ``name``, built in or a plug-in (loaded from its entry point the
+    first time it is asked for); :class:`ReproError` naming the known ones otherwise."""
+    if name in PLANNERS:
+        return PLANNERS[name]
+    points = _plugin_points()
+    if name not in points:
+        raise ReproError(f"unknown planner {name!r}; use one of {', '.join(planner_names())}")
+    return _load_plugin(points[name])
+
+
+def planner_names() -> tuple[str, ...]:
+    """Every planner's name: the built-in ones of :data:`PLANNERS`, then the plug-ins'
+    (entry-point group ``repro.planners``) in the order of their names."""
+    return (*PLANNERS, *_plugin_points())
+
+
+def plugin_names() -> tuple[str, ...]:
+    """The names of the plug-in planners installed in this environment."""
+    return tuple(_plugin_points())
+
+
+@functools.cache
+def _plugin_points() -> dict[str, md.EntryPoint]:
+    """The installed entry points of group ``repro.planners`` by name (the first one found
+    where a distribution is seen twice on the path); :class:`ReproError` for a plug-in that
+    takes a built-in planner's name."""
+    out: dict[str, md.EntryPoint] = {}
+    for ep in sorted(md.entry_points(group=GROUP), key=lambda e: e.name):
+        if ep.name in PLANNERS:
+            raise ReproError(
+                f"the plug-in planner {ep.name!r} ({ep.value}, distribution "
+                f"{_distribution(ep)}) takes the name of a built-in planner; rename its "
+                f"entry point in group {GROUP}"
+            )
+        out.setdefault(ep.name, ep)
+    return out
+
+
+def _distribution(ep: md.EntryPoint) -> str:
+    """The name and version of the distribution that registers ``ep``."""
+    dist = ep.dist
+    if dist is None:
+        return "unknown 0"
+    return f"{dist.metadata['Name'] or dist.name} {dist.version}"
+
+
+def _module_sources(module: str) -> tuple[Path, ...]:
+    """The source files of the (imported) ``module``'s top-level package: every ``.py``
+    file under its folder, or the module's own file."""
+    top = sys.modules.get(module.split(".")[0]) or sys.modules.get(module)
+    folders = list(getattr(top, "__path__", ()) or ())
+    if folders:
+        files = {p.resolve() for f in folders for p in Path(f).rglob("*.py")}
+        return tuple(sorted(p for p in files if "__pycache__" not in p.parts))
+    file = getattr(top, "__file__", None)
+    return (Path(file).resolve(),) if file else ()
+
+
+@functools.cache
+def _load_plugin(ep: md.EntryPoint) -> PlannerSpec:
+    """The :class:`PlannerSpec` of the plug-in registered by ``ep``: its object (a solve
+    callable or a PlannerSpec) wrapped by :func:`~repro.planners.plugins.plugin_solve`,
+    keyed by its package's source files and its distribution's version."""
+    where = f"plug-in planner {ep.name!r} ({ep.value}, distribution {_distribution(ep)})"
+    try:
+        obj = ep.load()
+    except Exception as exc:  # whatever the plug-in's import raises
+        raise ReproError(f"{where}: cannot load: {type(exc).__name__}: {exc}") from None
+    sources = _module_sources(ep.module)
+    if isinstance(obj, PlannerSpec):
+        solve, text, extra = obj.solve, obj.description, obj.extra
+        sources = tuple(dict.fromkeys((*sources, *(Path(p).resolve() for p in obj.sources))))
+    elif callable(obj):
+        doc = (getattr(obj, "__doc__", None) or "").strip()
+        solve, text, extra = obj, doc.splitlines()[0] if doc else "", None
+    else:
+        raise ReproError(f"{where}: is a {type(obj).__name__}, not a solve function or PlannerSpec")
+    return PlannerSpec(
+        ep.name,
+        plugin_solve(ep.name, solve),
+        text or f"plug-in from {_distribution(ep)}",
+        extra=extra if extra in EXTRAS else None,
+        sources=sources,
+        version=_distribution(ep),
+    )
 
 
 def require(names: Iterable[str]) -> None:
@@ -110,7 +201,7 @@ def require(names: Iterable[str]) -> None:
     installed; :class:`ReproError` naming the first missing extra and how to install it
     otherwise.  Unknown names are left to :func:`planner` (a task names one when it runs)."""
     for name in dict.fromkeys(names):
-        spec = PLANNERS.get(name)
+        spec = PLANNERS.get(name) or (planner(name) if name in _plugin_points() else None)
         extra = spec.extra if spec else None
         if extra and not installed(extra):
             raise ReproError(

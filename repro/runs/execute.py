@@ -51,7 +51,8 @@ def run_plan(
 
 def run_task(task: Task) -> Record:
     """Run one task (in whatever process) and return its record."""
-    if task.code and task.code != code_hash(planner(task.planner).sources):
+    spec = planner(task.planner)
+    if task.code and task.code != code_hash(spec.sources, spec.version):
         raise ReproError(
             f"{task.describe()}: this worker runs other planning code than the run was "
             "made with; install the same version of repro on every worker"

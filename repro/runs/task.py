@@ -74,12 +74,17 @@ PACKAGE = Path(__file__).resolve().parents[1]
 
 
 @functools.lru_cache(maxsize=64)
-def code_hash(extra: tuple[Path, ...] = ()) -> str:
+def code_hash(extra: tuple[Path, ...] = (), version: str = "") -> str:
     """The hash of this installation's planning code (:func:`source_hash` of the package)
     and of the ``extra`` sources a planner from outside the package names
-    (:attr:`~repro.planners.registry.PlannerSpec.sources`), so that changing any of them
+    (:attr:`~repro.planners.registry.PlannerSpec.sources`) and its distribution's
+    ``version`` (:attr:`~repro.planners.registry.PlannerSpec.version`; empty for the
+    built-in planners, whose hash it leaves as it was), so that changing any of them
     re-plans what depends on it."""
-    return source_hash(PACKAGE, extra)
+    code = source_hash(PACKAGE, extra)
+    if not version:
+        return code
+    return hashlib.sha256(f"{code}\n{version}".encode()).hexdigest()
 
 
 def resolve_params(
@@ -141,7 +146,7 @@ class Task:
             backend,
             tuple(sorted((overrides or {}).items())),
             tuple(sorted((tags or {}).items())),
-            code_hash(solver.sources),
+            code_hash(solver.sources, solver.version),
         )
 
     @functools.cached_property

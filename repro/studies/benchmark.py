@@ -26,6 +26,7 @@ from ..planners.registry import PLANNERS
 from ..runs.record import Record
 from ..runs.task import Task
 from ..scenarios.generator import generate, to_toml
+from .tables import pair_runs
 
 COUNTS = (1, 2, 3, 4, 5)
 BENCH_FAMILIES = ("head-on", "paper-like")
@@ -33,17 +34,35 @@ BENCH_FAMILIES = ("head-on", "paper-like")
 head-on's scenarios keep their names and streams; paper-like's are named
 ``bench-paper-like-...`` and drawn from ``SeedSequence([seed, c, 1])``."""
 BENCH_PLANNERS = tuple(PLANNERS)
-"""Every registered planner."""
+"""Every built-in planner: the suite's default (an installed plug-in runs when named)."""
 RRT_BUDGETED = (*(n for n, s in PLANNERS.items() if s.extra == "ompl"), "improved-complete")
 """The planners that run OMPL's RRT-Connect (improved-complete as its fallback): the
 suite's ``rrt`` budget applies to them."""
-PAIRS = (
+PAIRS: tuple[tuple[str, str], ...] = (
     ("improved", "baseline"),
     ("improved", "rrtconnect-simplify"),
     ("improved", "rrtconnect"),
     ("improved-complete", "rrtconnect-simplify"),
     ("improved-complete", "rrtconnect"),
 )
+"""The built-in pairs of planners compared scenario by scenario; :func:`pairs_of` adds
+the improved planner against each plug-in that ran."""
+
+
+def ran(records: list[Record]) -> list[str]:
+    """Every planner that ran: the built-in ones in the registry's order, then the others
+    (plug-ins) in the order they first appear."""
+    seen = dict.fromkeys(r.planner for r in records)
+    return [p for p in BENCH_PLANNERS if p in seen] + [p for p in seen if p not in PLANNERS]
+
+
+def pairs_of(planners: Sequence[str]) -> list[tuple[str, str]]:
+    """The pairs of :data:`PAIRS` among ``planners``, then (improved, plug-in) for each
+    plug-in among them."""
+    out = [(a, b) for a, b in PAIRS if a in planners and b in planners]
+    if "improved" in planners:
+        out += [("improved", p) for p in planners if p not in PLANNERS]
+    return out
 
 
 def suite_tasks(
@@ -132,22 +151,19 @@ def solved_within(records: list[Record], name: str, budgets: Sequence[float]) ->
 
 def paired(records: list[Record], a: str, b: str, name: str, count: int) -> list[float]:
     """Differences a - b of metric ``name`` on scenarios of ``count`` balls both solved."""
-    by = {}
-    for r in records:
-        if r.tags["obstacles"] == count and r.success:
-            by[(r.planner, r.scenario)] = metric(r, name)
-    names = sorted({n for p, n in by if p == a} & {n for p, n in by if p == b})
-    return [by[(a, n)] - by[(b, n)] for n in names]
+    mine = [r for r in records if r.tags["obstacles"] == count]
+    return pair_runs(mine, a, b, lambda r: metric(r, name), _scenario)[0]
+
+
+def _scenario(r: Record) -> str:
+    return r.scenario
 
 
 def unpaired(records: list[Record], a: str, b: str, count: int) -> int:
     """How many scenarios of ``count`` balls that both planners ran a paired comparison of
     them leaves out, because one of the two (or both) did not solve it."""
-    ran: dict[str, dict[str, bool]] = {}
-    for r in records:
-        if r.tags["obstacles"] == count and r.planner in (a, b):
-            ran.setdefault(r.scenario, {})[r.planner] = r.success
-    return sum(len(v) == 2 and not all(v.values()) for v in ran.values())
+    mine = [r for r in records if r.tags["obstacles"] == count]
+    return pair_runs(mine, a, b, lambda r: 0.0, _scenario)[1]
 
 
 def versions() -> str:

@@ -8,9 +8,9 @@ from pathlib import Path
 import numpy as np
 
 from ..runs.record import Record
-from ..viz.style import PLANNER_COLOURS, pyplot, save
-from .benchmark import BENCH_PLANNERS, group, metric, solved_within
-from .benchmark_report import CHECK_BUDGETS, MAIN, TIME_BUDGETS
+from ..viz.style import planner_colour, pyplot, save
+from .benchmark import group, metric, ran, solved_within
+from .benchmark_report import CHECK_BUDGETS, TIME_BUDGETS, main_planners
 from .stats import wilson
 
 
@@ -18,7 +18,7 @@ def write_figures(records: list[Record], folder: Path) -> list[Path]:
     """Success against the obstacle count, success against time and check budgets, and the
     distributions of path length and time."""
     g = group(records)
-    planners = [p for p in BENCH_PLANNERS if any(k[0] == p for k in g)]
+    planners = ran(records)
     counts = sorted({k[1] for k in g})
     out = _success_figure(g, planners, counts, folder)
     out += _budget_figure(records, planners, folder)
@@ -26,8 +26,8 @@ def write_figures(records: list[Record], folder: Path) -> list[Path]:
 
 
 def _style(p: str) -> dict:
-    main = p in MAIN
-    return {"color": PLANNER_COLOURS[p], "lw": 2.0 if main else 1.0, "ls": "-" if main else "--"}
+    main = bool(main_planners([p]))
+    return {"color": planner_colour(p), "lw": 2.0 if main else 1.0, "ls": "-" if main else "--"}
 
 
 def _success_figure(g, planners, counts, folder: Path) -> list[Path]:

@@ -16,20 +16,40 @@ from ..runs.record import Record
 from .benchmark import (
     BENCH_PLANNERS,
     OPTIMUM,
-    PAIRS,
     gap,
     group,
     metric,
     optima,
     paired,
+    pairs_of,
+    ran,
     solved_within,
     unpaired,
     versions,
 )
-from .stats import quartiles, success_text, t_interval, wilson
+from .stats import quartiles, success_text, wilson
+from .tables import difference_cell, markdown_table
 
-MAIN = ("improved", "baseline", "improved-complete", "rrtconnect", "rrtconnect-simplify")
-"""The planners with a table per obstacle count; the others appear pooled."""
+MAIN: tuple[str, ...] = (
+    "improved",
+    "baseline",
+    "improved-complete",
+    "rrtconnect",
+    "rrtconnect-simplify",
+)
+"""The built-in planners with a table per obstacle count; the other built-in ones appear
+pooled (:func:`main_planners`: every plug-in that ran has its tables too)."""
+
+
+def main_planners(planners: list[str]) -> list[str]:
+    """Those of ``planners`` with a table per obstacle count: :data:`MAIN` and plug-ins."""
+    return [p for p in planners if p in MAIN or p not in PLANNERS]
+
+
+def _extra(name: str) -> str | None:
+    """The optional extra planner ``name`` needs (None for a plug-in)."""
+    spec = PLANNERS.get(name)
+    return spec.extra if spec else None
 TIME_BUDGETS = np.geomspace(1e-4, 1.0, 81)
 """Planning-time budgets of the success curves, s (0.1 ms to 1 s)."""
 CHECK_BUDGETS = np.geomspace(10, 1e5, 61)
@@ -41,7 +61,7 @@ def _balls(c: int) -> str:
 
 
 def _ompl_params(records: list[Record]) -> PlannerParams:
-    ompl = [r for r in records if PLANNERS[r.planner].extra == "ompl"]
+    ompl = [r for r in records if _extra(r.planner) == "ompl"]
     return ompl[0].params if ompl else PlannerParams()
 
 
@@ -91,19 +111,15 @@ def _header(records: list[Record], command: str, wall_s: float, n: int, new: int
 
 
 def _success(g, planners: list[str], counts: list[int]) -> list[str]:
-    L = [
-        "## Success rate (Wilson 95 % interval)",
-        "",
-        "| planner | " + " | ".join(_balls(c) for c in counts) + " | all |",
-        "|---|" + "---|" * (len(counts) + 1),
-    ]
+    rows = []
     for p in planners:
-        cells = []
+        cells = [p]
         for c in [*counts, None]:
             rs = [r for (q, k), v in g.items() if q == p and c in (None, k) for r in v]
             cells.append(success_text(sum(r.success for r in rs), len(rs)))
-        L.append(f"| {p} | " + " | ".join(cells) + " |")
-    return L
+        rows.append(cells)
+    head = ["planner", *(_balls(c) for c in counts), "all"]
+    return ["## Success rate (Wilson 95 % interval)", "", *markdown_table(head, rows)]
 
 
 QUALITY = (
@@ -124,7 +140,7 @@ QUALITY_RULE = "|---|" + "---|" * 10
 def _row(p: str, rs: list[Record], best: dict[str, float]) -> str:
     ok = [r for r in rs if r.success]
     ext = sum(bool(r.extreme_points) for r in rs)
-    apf = PLANNERS[p].extra != "ompl" and p != OPTIMUM  # the planners that can be trapped
+    apf = p in PLANNERS and _extra(p) != "ompl" and p != OPTIMUM  # can be trapped
     ext_txt = f"{ext}/{len(rs)}" if apf else "–"
     cells = [quartiles([metric(o, m) * scale for o in ok]) for m, scale in QUALITY]
     gaps = [v for v in (gap(o, best) for o in ok) if np.isfinite(v)]
@@ -153,7 +169,7 @@ def _quality(g, planners: list[str], counts: list[int]) -> list[str]:
     L.append("")
     for c in counts:
         L += [f"### {_balls(c)}", "", QUALITY_HEAD, QUALITY_RULE]
-        L += [_row(p, g.get((p, c), []), best) for p in planners if p in MAIN]
+        L += [_row(p, g.get((p, c), []), best) for p in main_planners(planners)]
         L.append("")
     return L
 
@@ -171,17 +187,14 @@ def _pairs(records: list[Record], planners: list[str], counts: list[int]) -> lis
         "| pair | balls | n | dropped | Δθ_sum [rad] | ΔX_sum [m] | time [ms] | checks |",
         "|---|---|---|---|---|---|---|---|",
     ]
-    for a, b in PAIRS:
-        if a not in planners or b not in planners:
-            continue
+    for a, b in pairs_of(planners):
         for c in counts:
             cells = []
             n_pair = 0
             for name, scale in (("dtheta_sum", 1), ("dx_sum", 1), ("plan_s", 1e3), ("checks", 1)):
                 d = [scale * v for v in paired(records, a, b, name, c)]
                 n_pair = len(d)
-                m, lo, hi = t_interval(d)
-                cells.append(f"{m:+.4g} [{lo:+.4g}, {hi:+.4g}]" if n_pair > 1 else "–")
+                cells.append(difference_cell(d))
             drop = unpaired(records, a, b, c)
             L.append(f"| {a} − {b} | {c} | {n_pair} | {drop} | " + " | ".join(cells) + " |")
     return L
@@ -218,12 +231,12 @@ def write_markdown(
     for fam in families:
         mine = [r for r in records if r.tags.get("family", "head-on") == fam]
         g = group(mine)
-        planners = [p for p in BENCH_PLANNERS if any(k[0] == p for k in g)]
+        planners = ran(mine)
         counts = sorted({k[1] for k in g})
         block = _success(g, planners, counts) + _quality(g, planners, counts)
         block += _pairs(mine, planners, counts)
         L += [f"# Family `{fam}`", ""] + block + [""]
-    planners = [p for p in BENCH_PLANNERS if any(r.planner == p for r in records)]
+    planners = ran(records)
     L += ["# Both families", ""]
     L += _budgets(records, planners) + _complete_goals(records)
     L += [

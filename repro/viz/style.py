@@ -4,6 +4,7 @@ colours, deterministic PNG and PDF output written atomically."""
 from __future__ import annotations
 
 import io
+import zlib
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -26,7 +27,15 @@ PLANNER_COLOURS = {
         for i, name in enumerate(n for n in PLANNERS if n not in ("improved", "baseline"))
     },
 }
-"""A planner's colour in every figure."""
+"""A built-in planner's colour in every figure."""
+
+
+def planner_colour(name: str) -> str:
+    """The colour of planner ``name`` (:data:`PLANNER_COLOURS`; a plug-in's from the same
+    palette, chosen by its name, so it keeps its colour in every figure)."""
+    if name in PLANNER_COLOURS:
+        return PLANNER_COLOURS[name]
+    return _OTHER_COLOURS[zlib.crc32(name.encode()) % len(_OTHER_COLOURS)]
 ARM_LIMITS = np.array([[-0.3, 0.9], [-0.7, 0.6], [-0.7, 0.9]])
 """The x, y, z ranges of the arm's 3-D views, m."""
 

@@ -1,0 +1,176 @@
+"""Planners from other distributions: the entry-point group ``repro.planners``.
+
+A distribution registers a planner in its metadata,
+
+    [project.entry-points."repro.planners"]
+    my-planner = "my_package.planner:solve"
+
+where the object is a callable ``solve(world, query, params, seed)`` (or a
+:class:`~repro.planners.registry.PlannerSpec` whose ``solve`` is one).  ``query`` is a
+:class:`Query`: the start, the wrist-centre goal, the goal configurations of closed-form
+inverse kinematics within the limits and free of the balls, the balls and the one counted
+:class:`~repro.planners.motion.Checker`.  ``solve`` returns a
+:class:`~repro.planners.result.PlanResult`, or simply a joint path: a sequence of 3- or
+6-joint configurations from the start (prepended when the path does not begin there).
+A path is judged here (:func:`judge_path`), never trusted: a state outside Table 1's limits
+or a move that the exact motion validation does not prove free is a failure with that
+reason; a path that ends farther than ``goal_tolerance`` from the goal failed too.  Its
+metrics (Eqs. 18-21) and clearance are measured as for every other planner.
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from ..errors import ReproError
+from ..robot.ik import goal_configurations
+from ..robot.kinematics import wrist_centre
+from ..robot.model import PUMA560, Robot, within_limits
+from ..world.base import World
+from ..world.obstacles import Ball
+from .field import goal_warnings
+from .motion import FREE, UNPROVEN, Checker
+from .params import PlannerParams
+from .problem import Problem
+from .result import PlanResult, dense_dx_sum
+
+Array = npt.NDArray[np.float64]
+
+GROUP = "repro.planners"
+"""The entry-point group other distributions register planners under."""
+
+
+@dataclass(frozen=True, eq=False)
+class Query(Problem):
+    """What a plug-in planner is asked: the :class:`Problem` (``start`` 6 joints, rad;
+    ``goal`` the wrist centre, m; ``name``) with ``goal_configurations`` (k, 3) rad, every
+    closed-form inverse-kinematics solution within the limits whose arm is free of the
+    balls, the ``balls`` (m) and the ``checker`` that answers and counts every collision
+    question (its counts are the plan's ``checks`` and ``motion_checks``)."""
+
+    goal_configurations: Array = field(default_factory=lambda: np.empty((0, 3)))
+    balls: tuple[Ball, ...] = ()
+    checker: Checker | None = None
+    robot: Robot = PUMA560
+
+
+PluginSolve = Callable[[World, Query, PlannerParams, int], "PlanResult | Sequence[Any] | None"]
+
+
+def plugin_solve(name: str, solve: PluginSolve) -> Callable[..., PlanResult]:
+    """``solve`` as a registry solve function: it is given a :class:`Query` and what it
+    returns becomes a :class:`PlanResult` of planner ``name``."""
+
+    def run(world: World, problem: Problem, params: PlannerParams, seed: int) -> PlanResult:
+        t0 = time.perf_counter()
+        checker = Checker(world)
+        goal = np.asarray(problem.goal, dtype=float)
+        goals = goal_configurations(goal, checker.colliding)
+        query = Query(
+            problem.goal, problem.start, problem.name, goals, tuple(world.balls), checker
+        )
+        out = solve(world, query, params, seed)
+        plan_s = time.perf_counter() - t0
+        if isinstance(out, PlanResult):
+            out.timing.setdefault("plan_s", plan_s)
+            return out
+        result = judge_path(out, name, world, problem, params, seed, checker)
+        result.extra["goal_configurations"] = len(goals)
+        result.timing.update(plan_s=plan_s)
+        return result
+
+    run.__name__ = run.__qualname__ = f"solve_{name}"
+    return run
+
+
+def as_path(out: Any, start: Array, name: str) -> Array:
+    """A plug-in's returned path as (n, 6) joints, rad, beginning at ``start``; None or an
+    empty path is the start alone.  :class:`ReproError` for anything that is not a
+    sequence of 3- or 6-joint configurations of finite numbers."""
+    if out is None or (hasattr(out, "__len__") and len(out) == 0):
+        return start[None].copy()
+    try:
+        q = np.asarray(out, dtype=float)
+    except (TypeError, ValueError):
+        raise ReproError(
+            f"planner {name!r} returned {type(out).__name__}, not a PlanResult or a joint path"
+        ) from None
+    if q.ndim != 2 or q.shape[1] not in (3, 6):
+        raise ReproError(
+            f"planner {name!r} returned a path of shape {q.shape}; give (n, 3) or (n, 6) joints"
+        )
+    if not np.all(np.isfinite(q)):
+        raise ReproError(f"planner {name!r} returned a path with a non-finite joint angle")
+    if q.shape[1] == 3:
+        q = np.concatenate([q, np.zeros((len(q), 3))], axis=1)
+    if not np.allclose(q[0], start, rtol=0.0, atol=1e-9):
+        q = np.concatenate([start[None], q])
+    return q
+
+
+def first_fault(q: Array, checker: Checker, robot: Robot = PUMA560) -> str | None:
+    """Why the path ``q`` (n, 6) is not a valid plan, or None: the first state outside
+    Table 1's limits, or the first move the exact motion validation does not prove free
+    (it passes through a ball, or grazes one too closely to be proved)."""
+    inside = within_limits(q, robot)
+    if not np.all(inside):
+        i = int(np.argmin(inside))
+        j = int(np.argmax((q[i] < robot.lower) | (q[i] > robot.upper)))
+        return (
+            f"state {i} leaves joint {j + 1}'s range: {q[i, j]:.4f} rad outside "
+            f"[{robot.lower[j]:.4f}, {robot.upper[j]:.4f}]"
+        )
+    for s in range(1, len(q)):
+        verdict = checker.motion(q[s - 1, :3], q[s, :3])
+        if verdict != FREE:
+            what = "passes through a ball" if verdict != UNPROVEN else f"is {UNPROVEN}"
+            return f"move {s} (state {s - 1} -> {s}) {what}"
+    return None
+
+
+def judge_path(
+    out: Any,
+    name: str,
+    world: World,
+    problem: Problem,
+    params: PlannerParams,
+    seed: int,
+    used: Checker,
+    robot: Robot = PUMA560,
+) -> PlanResult:
+    """The :class:`PlanResult` of a joint path a plug-in returned: validated on a checker
+    of its own (so that the plan's counts are the plug-in's, ``used``), its metrics and
+    clearance measured as every planner's are."""
+    start = np.asarray(problem.start, dtype=float)
+    q = as_path(out, start, name)
+    goal = np.asarray(problem.goal, dtype=float)
+    end_points = wrist_centre(q[:, :3], robot)
+    final = float(np.linalg.norm(end_points[-1] - goal))
+    fault = first_fault(q, Checker(world, robot), robot) if len(q) > 1 else None
+    if len(q) == 1 and final > params.goal_tolerance:
+        fault = "returned no path"
+    elif fault is None and final > params.goal_tolerance:
+        fault = f"ends {final:.4f} m from the goal (tolerance {params.goal_tolerance} m)"
+    result = PlanResult(
+        success=fault is None,
+        reason="reached the goal" if fault is None else fault,
+        planner=name,
+        seed=seed,
+        backend=world.name,
+        scenario=problem.name,
+        joints=q,
+        end_points=end_points,
+        extreme_points=[],
+        params=params,
+        warnings=goal_warnings(tuple(world.balls), goal, params),
+        final_distance=final,
+        dense_dx_sum=dense_dx_sum(q[:, :3], params.step / 10, robot),
+    ).counted(used)
+    result.extra["path_states"] = len(q)
+    return result

@@ -1,0 +1,46 @@
+"""Markdown table pieces shared by the benchmark report and ``repro compare``: the table
+itself, a success cell with its Wilson interval, a paired-difference cell, and the pairing
+of two planners' runs."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Hashable, Sequence
+
+from ..runs.record import Record
+from .stats import t_interval
+
+
+def markdown_table(head: Sequence[str], rows: Sequence[Sequence[str]]) -> list[str]:
+    """The lines of a Markdown table: the header ``head``, its rule, then ``rows``."""
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    return lines + ["| " + " | ".join(row) + " |" for row in rows]
+
+
+def difference_cell(d: Sequence[float]) -> str:
+    """A mean paired difference with its 95 % t interval, "+m [+lo, +hi]" ("–" for fewer
+    than two differences)."""
+    m, lo, hi = t_interval(d)
+    return f"{m:+.4g} [{lo:+.4g}, {hi:+.4g}]" if len(d) > 1 else "–"
+
+
+def pair_runs(
+    records: Sequence[Record],
+    a: str,
+    b: str,
+    value: Callable[[Record], float],
+    unit: Callable[[Record], Hashable],
+) -> tuple[list[float], int]:
+    """The differences a - b of ``value`` over the units (``unit`` of a record: a scenario,
+    or a scenario and seed) that both planners solved, in the units' sorted order, and how
+    many units both ran that the comparison drops because one of the two (or both) failed."""
+    solved: dict[tuple[str, Hashable], float] = {}
+    ran: dict[Hashable, dict[str, bool]] = {}
+    for r in records:
+        if r.planner not in (a, b):
+            continue
+        ran.setdefault(unit(r), {})[r.planner] = r.success
+        if r.success:
+            solved[(r.planner, unit(r))] = value(r)
+    both = sorted({u for p, u in solved if p == a} & {u for p, u in solved if p == b})
+    dropped = sum(len(v) == 2 and not all(v.values()) for v in ran.values())
+    return [solved[(a, u)] - solved[(b, u)] for u in both], dropped
