@@ -16,7 +16,7 @@ from collections.abc import Sequence
 
 from ..errors import ReproError
 from ..runs.workers import STOP_SIGNALS
-from . import bench, build, check, identify, plan, scenarios, sweep
+from . import bench, build, check, compare, identify, plan, scenarios, sweep
 from .args import Parser
 
 DESCRIPTION = """\
@@ -27,7 +27,7 @@ improved APF planner and the commonly used APF+RRT method.
 SCENARIO is a TOML file or the name of a built-in scenario (paper-5.1, paper-5.2).
 Run `repro COMMAND --help` for the options of each command."""
 
-COMMANDS = (check, plan, build, identify, bench, sweep, scenarios)
+COMMANDS = (check, plan, build, identify, bench, sweep, compare, scenarios)
 """The modules that register commands, in the order ``repro --help`` lists them."""
 
 
@@ -51,7 +51,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``repro`` console script.  SIGINT and SIGTERM stop a command
     (also when it was started with SIGINT ignored, as a shell script's ``&`` starts it):
     finished work is kept, the exit code is 130."""
-    parser = build_parser()
+    try:
+        parser = build_parser()  # reads the installed plug-in planners
+    except ReproError as exc:
+        print(f"repro: error: {exc}", file=sys.stderr)
+        return 2
     args = parser.parse_args(argv)
     here = threading.current_thread() is threading.main_thread()
     before = {s: signal.signal(s, _interrupted) for s in STOP_SIGNALS} if here else {}

@@ -1,0 +1,87 @@
+"""``repro compare``: several planners on the same scenarios and seeds, side by side."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..planners.params import parse_set_option
+from ..runs.store import ResultLines
+from ..studies.compare import MAX_PLANS, run_comparison, write_figure, write_markdown
+from ..studies.sensitivity import parse_seeds
+from .args import add_backend, add_pool, command_line, output_folder, planner_list
+from .warmup import say_compiling
+
+RESULTS = "compare.jsonl"
+"""The results file in the output folder (one JSON line per plan; a re-run resumes)."""
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "compare",
+        help="compare planners on the same scenarios and seeds (compare.md, compare.png)",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Plan every SCENARIO (built-in names, .toml files or folders of them) with\n"
+        "every planner of --planners for every seed of --seeds, then write into --out:\n\n"
+        "  compare.md     per scenario and pooled: success with its Wilson 95 % interval;\n"
+        "                 medians [IQR] of s_sum, Δθ_sum, ΔX_sum, clearance, time, checks\n"
+        "                 and motions; paired differences against the first planner over\n"
+        "                 the runs both solved, with how many runs each comparison dropped\n"
+        "  compare.png    one panel per quantity (and compare.pdf)\n"
+        f"  {RESULTS}  every plan, one JSON line each\n\n"
+        "  repro compare paper-5.1 paper-5.2 --planners improved,baseline,rrtconnect \\\n"
+        "        --seeds 0-4 --out results/compare\n\n"
+        "Plans are cached in the results file: running the command again plans only\n"
+        "what is missing (a killed run resumes; SIGINT or SIGTERM: exit 130).\n"
+        f"At most {MAX_PLANS} plans (scenarios x planners x seeds).  Exit 0 when the files\n"
+        "are written (also when plans failed), 2 for bad input.",
+    )
+    p.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="names, files or folders")
+    p.add_argument(
+        "--planners",
+        default="improved,baseline",
+        metavar="A,B,...",
+        help="comma-separated planners, built in or plug-ins, each once; the first is the "
+        "reference of the paired differences (default improved,baseline)",
+    )
+    p.add_argument(
+        "--seeds",
+        default="0",
+        metavar="A-B|A,B,...",
+        help="planner seeds, integers in [0, 2147483646] (default 0)",
+    )
+    add_backend(p, "analytic", "collision world (default analytic)")
+    p.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a planner parameter for every plan (repeatable)",
+    )
+    p.add_argument("--out", required=True, metavar="DIR", help="output folder (created)")
+    add_pool(p)
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    planners = planner_list(args.planners)
+    seeds = parse_seeds(args.seeds)
+    overrides = parse_set_option(args.set or [])
+    output_folder(args.out)
+    out = Path(args.out)
+    comparison = run_comparison(
+        args.scenarios,
+        planners,
+        seeds,
+        ResultLines(out / RESULTS),
+        args.backend,
+        overrides,
+        args.workers,
+        args.scheduler,
+        not args.no_progress,
+        say_compiling,
+    )
+    md = write_markdown(comparison, out / "compare.md", command_line("compare").strip())
+    for path in [out / RESULTS, md, *write_figure(comparison, out / "compare")]:
+        print(f"wrote {path}", file=sys.stderr)
+    return 0

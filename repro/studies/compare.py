@@ -1,0 +1,335 @@
+"""``repro compare``: several planners on the same scenarios and seeds, side by side.
+
+Every (scenario, planner, seed) is one :class:`~repro.runs.task.Task` run by the one runner
+(cached, parallel, resumable).  :class:`Comparison` summarises the records per scenario and
+pooled: success with its Wilson 95 % interval; the medians [IQR] over successful runs of
+s_sum, Delta-theta_sum (Eqs. 18-19), Delta-X_sum (Eqs. 20-21, along the executed motion:
+:attr:`~repro.runs.record.Record.dx_executed`), the smallest clearance, the planning time
+and the configuration checks and motion validations; and every planner's paired
+differences against the first one over the runs (scenario, seed) both solved, with a 95 %
+t interval, the sign test and how many runs each comparison dropped.
+:func:`write_markdown` and :func:`write_figure` write them as ``compare.md`` and
+``compare.png``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..atomic import write_text_atomic
+from ..errors import ReproError
+from ..planners.registry import require
+from ..runs.execute import execute
+from ..runs.record import Record
+from ..runs.store import Store
+from ..runs.task import Task
+from ..scenarios.load import expand_specs
+from ..viz.style import planner_colour, pyplot, save
+from .benchmark import metric
+from .stats import quartiles, sign_test, success_text, wilson
+from .tables import difference_cell, markdown_table, pair_runs
+
+MAX_PLANS = 100_000
+"""The most plans one comparison may make (scenarios x planners x seeds)."""
+
+POOLED = "pooled"
+"""The name of the group of every scenario's runs together."""
+
+
+@dataclass(frozen=True)
+class Metric:
+    """A compared quantity: its record field (:func:`repro.studies.benchmark.metric`, or
+    ``min_clearance``), its label with the unit, and the factor to that unit."""
+
+    name: str
+    label: str
+    scale: float = 1.0
+
+    def of(self, r: Record) -> float:
+        """The quantity of record ``r`` in the label's unit (nan where it has none)."""
+        if self.name == "min_clearance":
+            return np.nan if r.min_clearance is None else self.scale * r.min_clearance
+        return self.scale * metric(r, self.name)
+
+
+METRICS: tuple[Metric, ...] = (
+    Metric("s_sum", "s_sum [steps]"),
+    Metric("dtheta_sum", "Δθ_sum [rad]"),
+    Metric("dx_sum", "ΔX_sum [m]"),
+    Metric("min_clearance", "min clearance [mm]", 1e3),
+    Metric("plan_s", "time [ms]", 1e3),
+    Metric("checks", "checks [configurations]"),
+    Metric("motion_checks", "motions [validations]"),
+)
+"""The quantities of every table and panel, in order."""
+PAIRED: tuple[Metric, ...] = tuple(m for m in METRICS if m.name != "motion_checks")
+"""The quantities of the paired differences."""
+
+
+def compare_tasks(
+    scenarios: Sequence[tuple[str, str, str]],
+    planners: Sequence[str],
+    seeds: Sequence[int],
+    backend: str = "analytic",
+    overrides: dict[str, Any] | None = None,
+) -> list[Task]:
+    """Every (scenario, planner, seed) as a task, ``scenarios`` as
+    :func:`repro.scenarios.load.expand_specs` gives them; two scenarios of one name are
+    refused (the name pairs the runs), as is a comparison of more than :data:`MAX_PLANS`."""
+    n = len(scenarios) * len(planners) * len(seeds)
+    if n > MAX_PLANS:
+        raise ReproError(
+            f"repro compare: {len(scenarios)} scenarios x {len(planners)} planners x "
+            f"{len(seeds)} seeds = {n} plans, more than {MAX_PLANS}; compare fewer"
+        )
+    names: dict[str, str] = {}
+    for spec, name, _ in scenarios:
+        if name in names:
+            raise ReproError(
+                f"{spec}: its scenario name {name!r} is also {names[name]}'s; the name pairs "
+                "the runs, give each scenario its own"
+            )
+        names[name] = spec
+    return [
+        Task.make(spec, p, s, backend, overrides, text=text)
+        for spec, _, text in scenarios
+        for p in planners
+        for s in seeds
+    ]
+
+
+@dataclass(frozen=True)
+class Row:
+    """One planner in one group (a scenario, or :data:`POOLED`): its runs, how many
+    succeeded, and the values (:data:`METRICS` order, in their units) of the successful
+    runs."""
+
+    planner: str
+    runs: int
+    successes: int
+    values: tuple[tuple[float, ...], ...]
+
+    @property
+    def rate(self) -> tuple[float, float, float]:
+        """The success rate and its Wilson 95 % interval."""
+        return wilson(self.successes, self.runs)
+
+
+@dataclass(frozen=True)
+class Difference:
+    """``planner`` minus the first planner on one quantity over ``n`` runs both solved;
+    ``dropped`` runs both ran but one (or both) failed.  ``mean``, ``lo``, ``hi``: the mean
+    difference and its 95 % t interval; ``up``, ``down``, ``p``: the sign test."""
+
+    planner: str
+    against: str
+    metric: Metric
+    n: int
+    dropped: int
+    differences: tuple[float, ...]
+
+    @property
+    def sign(self) -> tuple[int, int, float]:
+        return sign_test(self.differences)
+
+
+def _run(r: Record) -> tuple[str, int]:
+    return (r.scenario, r.seed)
+
+
+@dataclass(frozen=True)
+class Comparison:
+    """The records of a comparison with the planners (the first is the reference of the
+    paired differences) and scenarios in the order given."""
+
+    records: tuple[Record, ...]
+    planners: tuple[str, ...]
+    scenarios: tuple[str, ...]
+
+    def groups(self) -> list[str]:
+        """Every scenario, then :data:`POOLED` when there are several."""
+        return [*self.scenarios, POOLED] if len(self.scenarios) > 1 else list(self.scenarios)
+
+    def _of(self, group: str) -> list[Record]:
+        return [r for r in self.records if group in (POOLED, r.scenario)]
+
+    def rows(self, group: str) -> list[Row]:
+        """Each planner's :class:`Row` in ``group``."""
+        mine = self._of(group)
+        out = []
+        for p in self.planners:
+            rs = [r for r in mine if r.planner == p]
+            ok = [r for r in rs if r.success]
+            values = tuple(tuple(m.of(r) for r in ok) for m in METRICS)
+            out.append(Row(p, len(rs), len(ok), values))
+        return out
+
+    def differences(self, group: str) -> list[Difference]:
+        """Every other planner against the first on each of :data:`PAIRED` in ``group``."""
+        mine, first = self._of(group), self.planners[0]
+        out = []
+        for p in self.planners[1:]:
+            for m in PAIRED:
+                d, dropped = pair_runs(mine, p, first, m.of, _run)
+                d = [v for v in d if np.isfinite(v)]
+                out.append(Difference(p, first, m, len(d), dropped, tuple(d)))
+        return out
+
+
+def _median_cell(values: Sequence[float]) -> str:
+    v = [x for x in values if np.isfinite(x)]
+    return quartiles(v) if v else "–"
+
+
+def group_lines(c: Comparison, group: str) -> list[str]:
+    """The Markdown of one group: success and medians, then the paired differences."""
+    head = ["planner", "success [Wilson 95 %]", *(m.label for m in METRICS)]
+    rows = [
+        [r.planner, success_text(r.successes, r.runs), *map(_median_cell, r.values)]
+        for r in c.rows(group)
+    ]
+    title = "All scenarios pooled" if group == POOLED else f"Scenario `{group}`"
+    L = [f"## {title}", "", *markdown_table(head, rows), ""]
+    diffs = c.differences(group)
+    if not diffs:
+        return L
+    first = c.planners[0]
+    by: dict[str, list[Difference]] = {}
+    for d in diffs:
+        by.setdefault(d.planner, []).append(d)
+    head = ["pair", "n", "dropped", *(m.label for m in PAIRED), "sign test Δθ_sum (+/−, p)"]
+    rows = []
+    for p, ds in by.items():
+        up, down, pv = next(d for d in ds if d.metric.name == "dtheta_sum").sign
+        rows.append(
+            [
+                f"{p} − {first}",
+                str(max(d.n for d in ds)),
+                str(ds[0].dropped),
+                *(difference_cell(d.differences) for d in ds),
+                f"{up}/{down}, p = {pv:.3g}",
+            ]
+        )
+    L += [
+        f"Paired differences against `{first}` over the runs (scenario, seed) both solved:",
+        "",
+        *markdown_table(head, rows),
+        "",
+    ]
+    return L
+
+
+def markdown(c: Comparison, command: str) -> list[str]:
+    """compare.md's lines: how it was made, what the columns mean, then every group."""
+    n = len(c.records)
+    seeds = sorted({r.seed for r in c.records})
+    L = [
+        f"# Comparison of {', '.join(c.planners)}",
+        "",
+        f"Command: `{command}`: {len(c.scenarios)} scenario(s), {len(c.planners)} planners, "
+        f"{len(seeds)} seed(s) ({seeds[0]}–{seeds[-1]}), {n} plans on the "
+        f"{c.records[0].backend if n else '?'} backend.",
+        "",
+        "Success is the share of runs that reached the goal, with its Wilson 95 % interval. "
+        "The other columns are medians [interquartile range] over the successful runs: "
+        "s_sum the steps (path segments for continuous planners), Δθ_sum the summed joint "
+        "changes of joints 1–3 (Eqs. 18–19), ΔX_sum the wrist centre's path length along the "
+        "executed motion (Eqs. 20–21), the smallest link-ball clearance along the path, "
+        "the planning time, and the configurations checked and motions validated by the one "
+        "checker. A paired difference is the mean of (planner − "
+        f"`{c.planners[0]}`) over the runs both solved, with its 95 % t interval; "
+        "`dropped` counts the runs both made that the comparison leaves out because one of "
+        "the two failed (a planner that fails more often is compared on the easier runs).",
+        "",
+        "![comparison](compare.png)",
+        "",
+    ]
+    for g in c.groups():
+        L += group_lines(c, g)
+    return L
+
+
+def write_markdown(c: Comparison, path: Path, command: str) -> Path:
+    """compare.md at ``path``."""
+    write_text_atomic(Path(path), "\n".join(markdown(c, command)) + "\n")
+    return Path(path)
+
+
+def write_figure(c: Comparison, stem: Path) -> list[Path]:
+    """compare.png and .pdf at ``stem``: one panel per quantity (success with its Wilson
+    interval, the others' medians with their interquartile ranges), one group of bars per
+    scenario (and pooled), one colour per planner."""
+    plt = pyplot()
+    groups = c.groups()
+    panels = 1 + len(METRICS)
+    cols = 3
+    rows = panels // cols + 1  # a free panel for the legend
+    fig, axs = plt.subplots(rows, cols, figsize=(3.6 * cols, 2.9 * rows))
+    axs = axs.ravel()
+    width = 0.8 / len(c.planners)
+    x = np.arange(len(groups))
+    table = {g: c.rows(g) for g in groups}
+    for j, p in enumerate(c.planners):
+        off = x + (j - (len(c.planners) - 1) / 2) * width
+        rates = np.array([table[g][j].rate for g in groups])
+        err = np.clip([rates[:, 0] - rates[:, 1], rates[:, 2] - rates[:, 0]], 0, 1)
+        axs[0].bar(off, 100 * rates[:, 0], width, yerr=100 * err, capsize=2,
+                   color=planner_colour(p), label=p)  # fmt: skip
+        for k, m in enumerate(METRICS):
+            q = np.array([_iqr(table[g][j].values[k]) for g in groups])
+            axs[k + 1].bar(off, q[:, 1], width, color=planner_colour(p),
+                           yerr=[q[:, 1] - q[:, 0], q[:, 2] - q[:, 1]], capsize=2)  # fmt: skip
+    axs[0].set_ylabel("success rate [%]")
+    axs[0].set_ylim(0, 105)
+    axs[0].set_title("success (Wilson 95 % CI)", fontsize=9)
+    for k, m in enumerate(METRICS):
+        axs[k + 1].set_ylabel(m.label)
+        axs[k + 1].set_title(f"{m.label.split(' [')[0]}: median [IQR], successful runs", fontsize=9)
+    for ax in axs[:panels]:
+        ax.set_xticks(x, groups, rotation=20 if len(groups) > 2 else 0, fontsize=8)
+    for ax in axs[panels:]:
+        ax.axis("off")
+    handles, labels = axs[0].get_legend_handles_labels()
+    axs[panels].legend(handles, labels, title="planner", loc="center", fontsize=9)
+    fig.suptitle(f"{', '.join(c.planners)} on {len(c.scenarios)} scenario(s)", fontsize=10)
+    fig.tight_layout()
+    return save(fig, Path(stem))
+
+
+def _iqr(values: Sequence[float]) -> tuple[float, float, float]:
+    """First quartile, median, third quartile (nan without values)."""
+    v = [x for x in values if np.isfinite(x)]
+    if not v:
+        return (np.nan, np.nan, np.nan)
+    q1, med, q3 = np.percentile(v, [25, 50, 75])
+    return float(q1), float(med), float(q3)
+
+
+def run_comparison(
+    specs: Sequence[str],
+    planners: Sequence[str],
+    seeds: Sequence[int],
+    store: Store,
+    backend: str = "analytic",
+    overrides: dict[str, Any] | None = None,
+    workers: int | None = None,
+    scheduler: str | None = None,
+    progress: bool = False,
+    notify: Callable[[], None] | None = None,
+) -> Comparison:
+    """Plan every (scenario, planner, seed) of the scenario names, files or folders
+    ``specs`` through the one runner (:func:`repro.runs.execute.execute`: what ``store``
+    holds is not planned again) and return the :class:`Comparison`."""
+    if not planners:
+        raise ReproError("repro compare: give at least one planner")
+    require(planners)  # an OMPL planner without OMPL is refused before any work
+    scenarios = expand_specs(list(specs))
+    tasks = compare_tasks(scenarios, planners, seeds, backend, overrides)
+    records = execute(tasks, store, workers, scheduler, progress, "compare", notify=notify)
+    names = tuple(dict.fromkeys(name for _, name, _ in scenarios))
+    return Comparison(tuple(records), tuple(planners), names)
