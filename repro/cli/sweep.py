@@ -43,10 +43,16 @@ def register(sub) -> None:
         "--param",
         action="append",
         metavar="KEY=V1,V2,...",
-        help="a planner parameter and its values (repeatable); first = heatmap rows",
+        help="a planner parameter and its values (repeatable); first = heatmap rows; "
+        "none: one setting, the scenarios' own parameters",
     )
     p.add_argument("--seeds", default="0", help="seeds, A-B or A,B,C (default 0)")
-    add_planner(p, paper_only=False)
+    add_planner(
+        p,
+        paper_only=False,
+        twice="; a sweep plans one planner: compare planners with "
+        "`repro compare SCENARIO... --planners A,B,...`",
+    )
     add_backend(p, "analytic", "collision world (default analytic)")
     p.add_argument("--out", default="results/sweep.jsonl", help="JSON-lines results file")
     p.add_argument("--figure", default=None, metavar="STEM", help="write STEM.png and STEM.pdf")

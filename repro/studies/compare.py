@@ -280,7 +280,7 @@ def write_figure(c: Comparison, stem: Path) -> list[Path]:
         err = np.clip([rates[:, 0] - rates[:, 1], rates[:, 2] - rates[:, 0]], 0, 1)
         axs[0].bar(off, 100 * rates[:, 0], width, yerr=100 * err, capsize=2,
                    color=planner_colour(p), label=p)  # fmt: skip
-        for k, m in enumerate(METRICS):
+        for k in range(len(METRICS)):
             q = np.array([_iqr(table[g][j].values[k]) for g in groups])
             axs[k + 1].bar(off, q[:, 1], width, color=planner_colour(p),
                            yerr=[q[:, 1] - q[:, 0], q[:, 2] - q[:, 1]], capsize=2)  # fmt: skip

@@ -28,6 +28,10 @@ MAX_SEEDS = MAX_TASKS
 """The most seeds one ``--seeds`` may give."""
 
 
+DEFAULTS = "defaults"
+"""The one row of a sweep without ``--param``: the scenarios' own parameters."""
+
+
 def check_size(n_settings: int, n_scenarios: int, n_seeds: int) -> None:
     """Refuse a sweep of more than :data:`MAX_TASKS` plans, before any of it is built."""
     n = n_settings * n_scenarios * n_seeds
@@ -41,7 +45,8 @@ def check_size(n_settings: int, n_scenarios: int, n_seeds: int) -> None:
 def parse_grid(items: list[str]) -> dict[str, list[Any]]:
     """``KEY=V1,V2,...`` strings to typed value lists (types from PlannerParams), each
     value and each combination validated as planner parameters, so that a bad grid is
-    refused before any work; a KEY given twice, or a value given twice, is refused too."""
+    refused before any work; a KEY given twice, or a value given twice, is refused too.
+    No items: the empty grid, whose one setting is the scenarios' own parameters."""
     types = field_types()
     grid: dict[str, list[Any]] = {}
     for item in items:
@@ -56,8 +61,6 @@ def parse_grid(items: list[str]) -> dict[str, list[Any]]:
             if values.count(v) > 1:
                 raise ReproError(f"{where}: the value {v} is given twice")
         grid[key] = values
-    if not grid:
-        raise ReproError("repro sweep: give at least one --param KEY=V1,V2,...")
     check_size(settings(grid), 1, 1)  # before the settings are listed and checked
     check_grid(grid)
     return grid
@@ -70,6 +73,8 @@ def settings(grid: dict[str, list[Any]]) -> int:
 
 def setting(over: dict[str, Any]) -> str:
     """A grid setting as the ``--param`` values that make it: ``--param b=1.0, eta=2.0``."""
+    if not over:
+        return "the scenarios' own parameters"
     return "--param " + ", ".join(f"{k}={v}" for k, v in over.items())
 
 
@@ -158,7 +163,11 @@ def grid_tasks(
 def grid_table(
     records: list[Record], grid: dict[str, list[Any]]
 ) -> tuple[list, list, np.ndarray, np.ndarray]:
-    """Success rate per grid cell: rows = first parameter, columns = the others' combos."""
+    """Success rate per grid cell: rows = first parameter, columns = the others' combos
+    (the empty grid: one cell, row :data:`DEFAULTS`)."""
+    if not grid:
+        rate = np.array([[np.mean([r.success for r in records]) if records else np.nan]])
+        return [DEFAULTS], [()], rate, np.array([[len(records)]])
     keys = list(grid)
     rows = grid[keys[0]]
     cols = list(itertools.product(*(grid[k] for k in keys[1:]))) or [()]
@@ -177,7 +186,7 @@ def grid_table(
 def write_heatmap(records: list[Record], grid: dict, stem: Path, title: str) -> list[Path]:
     """The success rate of every setting as a heatmap, ``stem``.png and .pdf."""
     plt = pyplot()
-    keys = list(grid)
+    keys = list(grid) or [DEFAULTS]
     rows, cols, rate, count = grid_table(records, grid)
     fig, ax = plt.subplots(figsize=(1.6 + 1.1 * len(cols), 1.4 + 0.6 * len(rows)))
     im = ax.imshow(100 * rate, vmin=0, vmax=100, cmap="viridis", aspect="auto")
@@ -193,7 +202,7 @@ def write_heatmap(records: list[Record], grid: dict, stem: Path, title: str) -> 
                 color="white" if v < 0.6 else "black",
                 fontsize=8,
             )
-    ax.set_yticks(range(len(rows)), [f"{keys[0]}={v}" for v in rows])
+    ax.set_yticks(range(len(rows)), [f"{keys[0]}={v}" for v in rows] if grid else rows)
     ax.set_xticks(range(len(cols)), column_labels(grid), rotation=30, ha="right")
     ax.grid(False)
     fig.colorbar(im, ax=ax, label="success rate [%]")
@@ -210,7 +219,7 @@ def column_labels(grid: dict[str, list[Any]]) -> list[str]:
 
 def sweep_markdown(records: list[Record], grid: dict[str, list[Any]], command: str) -> list[str]:
     """The success rates as the lines of a Markdown table, headed by ``command``."""
-    keys = list(grid)
+    keys = list(grid) or ["setting"]
     rows, cols, rate, count = grid_table(records, grid)
     L = [
         f"Sweep `{command}`: success rate of each setting ({len(records)} plans; each cell "

@@ -56,8 +56,7 @@ def test_a_good_grid_reads_typed_values():
         "selection": ["eq17"],
     }
     assert parse_seeds("0-3") == [0, 1, 2, 3] and parse_seeds("5, 7") == [5, 7]
-    with pytest.raises(ReproError, match="at least one --param"):
-        parse_grid([])
+    assert parse_grid([]) == {}  # one setting: the scenarios' own parameters
 
 
 def test_a_sweep_larger_than_its_bound_is_refused_before_any_work(tmp_path, capsys):

@@ -85,5 +85,14 @@ def test_sweep_cli_heatmap_and_errors(tmp_path, capsys):
     assert "| b | selection=min_force | selection=eq17 |" in md and "| 0.5 | 100 % | 100 % |" in md
     assert main(["sweep", "paper-5.1", "--param", "bb=1", "--out", str(out)]) == 2
     assert main(["sweep", "paper-5.1", "--param", "b=x", "--out", str(out)]) == 2
-    assert main(["sweep", "paper-5.1", "--out", str(out)]) == 2
-    assert "at least one --param" in capsys.readouterr().err
+    capsys.readouterr()
+    twice = ["sweep", "paper-5.1", "--planner", "improved", "--planner", "baseline"]
+    with pytest.raises(SystemExit) as stop:
+        main([*twice, "--out", str(out)])
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and "--planner given twice" in err and "repro compare" in err
+    plain = tmp_path / "plain.jsonl"  # no --param: one setting, the scenario's parameters
+    argv = ["sweep", "paper-5.1", "--out", str(plain), "--markdown", str(tmp_path / "p.md")]
+    assert main([*argv, "--workers", "1", "--no-progress"]) == 0
+    assert len(plain.read_text().splitlines()) == 1
+    assert "| defaults | 100 % |" in (tmp_path / "p.md").read_text()
