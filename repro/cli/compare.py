@@ -8,7 +8,8 @@ from pathlib import Path
 
 from ..planners.params import parse_set_option
 from ..runs.store import ResultLines
-from ..studies.compare import MAX_PLANS, run_comparison, write_figure, write_markdown
+from ..studies.compare import MAX_PLANS, run_comparison, write_markdown
+from ..studies.compare_figure import write_figure
 from ..studies.sensitivity import parse_seeds
 from .args import add_backend, add_pool, command_line, output_folder, planner_list
 from .warmup import say_compiling

@@ -8,8 +8,8 @@ s_sum, Delta-theta_sum (Eqs. 18-19), Delta-X_sum (Eqs. 20-21, along the executed
 and the configuration checks and motion validations; and every planner's paired
 differences against the first one over the runs (scenario, seed) both solved, with a 95 %
 t interval, the sign test and how many runs each comparison dropped.
-:func:`write_markdown` and :func:`write_figure` write them as ``compare.md`` and
-``compare.png``.
+:func:`write_markdown` writes them as ``compare.md``
+(:func:`repro.studies.compare_figure.write_figure`: ``compare.png``).
 """
 
 from __future__ import annotations
@@ -29,7 +29,6 @@ from ..runs.record import Record
 from ..runs.store import Store
 from ..runs.task import Task
 from ..scenarios.load import expand_specs
-from ..viz.style import planner_colour, pyplot, save
 from .benchmark import metric
 from .stats import quartiles, sign_test, success_text, wilson
 from .tables import difference_cell, markdown_table, pair_runs
@@ -258,56 +257,6 @@ def write_markdown(c: Comparison, path: Path, command: str) -> Path:
     """compare.md at ``path``."""
     write_text_atomic(Path(path), "\n".join(markdown(c, command)) + "\n")
     return Path(path)
-
-
-def write_figure(c: Comparison, stem: Path) -> list[Path]:
-    """compare.png and .pdf at ``stem``: one panel per quantity (success with its Wilson
-    interval, the others' medians with their interquartile ranges), one group of bars per
-    scenario (and pooled), one colour per planner."""
-    plt = pyplot()
-    groups = c.groups()
-    panels = 1 + len(METRICS)
-    cols = 3
-    rows = panels // cols + 1  # a free panel for the legend
-    fig, axs = plt.subplots(rows, cols, figsize=(3.6 * cols, 2.9 * rows))
-    axs = axs.ravel()
-    width = 0.8 / len(c.planners)
-    x = np.arange(len(groups))
-    table = {g: c.rows(g) for g in groups}
-    for j, p in enumerate(c.planners):
-        off = x + (j - (len(c.planners) - 1) / 2) * width
-        rates = np.array([table[g][j].rate for g in groups])
-        err = np.clip([rates[:, 0] - rates[:, 1], rates[:, 2] - rates[:, 0]], 0, 1)
-        axs[0].bar(off, 100 * rates[:, 0], width, yerr=100 * err, capsize=2,
-                   color=planner_colour(p), label=p)  # fmt: skip
-        for k in range(len(METRICS)):
-            q = np.array([_iqr(table[g][j].values[k]) for g in groups])
-            axs[k + 1].bar(off, q[:, 1], width, color=planner_colour(p),
-                           yerr=[q[:, 1] - q[:, 0], q[:, 2] - q[:, 1]], capsize=2)  # fmt: skip
-    axs[0].set_ylabel("success rate [%]")
-    axs[0].set_ylim(0, 105)
-    axs[0].set_title("success (Wilson 95 % CI)", fontsize=9)
-    for k, m in enumerate(METRICS):
-        axs[k + 1].set_ylabel(m.label)
-        axs[k + 1].set_title(f"{m.label.split(' [')[0]}: median [IQR], successful runs", fontsize=9)
-    for ax in axs[:panels]:
-        ax.set_xticks(x, groups, rotation=20 if len(groups) > 2 else 0, fontsize=8)
-    for ax in axs[panels:]:
-        ax.axis("off")
-    handles, labels = axs[0].get_legend_handles_labels()
-    axs[panels].legend(handles, labels, title="planner", loc="center", fontsize=9)
-    fig.suptitle(f"{', '.join(c.planners)} on {len(c.scenarios)} scenario(s)", fontsize=10)
-    fig.tight_layout()
-    return save(fig, Path(stem))
-
-
-def _iqr(values: Sequence[float]) -> tuple[float, float, float]:
-    """First quartile, median, third quartile (nan without values)."""
-    v = [x for x in values if np.isfinite(x)]
-    if not v:
-        return (np.nan, np.nan, np.nan)
-    q1, med, q3 = np.percentile(v, [25, 50, 75])
-    return float(q1), float(med), float(q3)
 
 
 def run_comparison(

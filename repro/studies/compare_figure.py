@@ -1,0 +1,62 @@
+"""``compare.png``: a :class:`~repro.studies.compare.Comparison` drawn, one panel per
+quantity."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from ..viz.style import planner_colour, pyplot, save
+from .compare import METRICS, Comparison
+
+
+def write_figure(c: Comparison, stem: Path) -> list[Path]:
+    """compare.png and .pdf at ``stem``: one panel per quantity (success with its Wilson
+    interval, the others' medians with their interquartile ranges), one group of bars per
+    scenario (and pooled), one colour per planner."""
+    plt = pyplot()
+    groups = c.groups()
+    panels = 1 + len(METRICS)
+    cols = 3
+    rows = panels // cols + 1  # a free panel for the legend
+    fig, axs = plt.subplots(rows, cols, figsize=(3.6 * cols, 2.9 * rows))
+    axs = axs.ravel()
+    width = 0.8 / len(c.planners)
+    x = np.arange(len(groups))
+    table = {g: c.rows(g) for g in groups}
+    for j, p in enumerate(c.planners):
+        off = x + (j - (len(c.planners) - 1) / 2) * width
+        rates = np.array([table[g][j].rate for g in groups])
+        err = np.clip([rates[:, 0] - rates[:, 1], rates[:, 2] - rates[:, 0]], 0, 1)
+        axs[0].bar(off, 100 * rates[:, 0], width, yerr=100 * err, capsize=2,
+                   color=planner_colour(p), label=p)  # fmt: skip
+        for k in range(len(METRICS)):
+            q = np.array([_iqr(table[g][j].values[k]) for g in groups])
+            axs[k + 1].bar(off, q[:, 1], width, color=planner_colour(p),
+                           yerr=[q[:, 1] - q[:, 0], q[:, 2] - q[:, 1]], capsize=2)  # fmt: skip
+    axs[0].set_ylabel("success rate [%]")
+    axs[0].set_ylim(0, 105)
+    axs[0].set_title("success (Wilson 95 % CI)", fontsize=9)
+    for k, m in enumerate(METRICS):
+        axs[k + 1].set_ylabel(m.label)
+        axs[k + 1].set_title(f"{m.label.split(' [')[0]}: median [IQR], successful runs", fontsize=9)
+    for ax in axs[:panels]:
+        ax.set_xticks(x, groups, rotation=20 if len(groups) > 2 else 0, fontsize=8)
+    for ax in axs[panels:]:
+        ax.axis("off")
+    handles, labels = axs[0].get_legend_handles_labels()
+    axs[panels].legend(handles, labels, title="planner", loc="center", fontsize=9)
+    fig.suptitle(f"{', '.join(c.planners)} on {len(c.scenarios)} scenario(s)", fontsize=10)
+    fig.tight_layout()
+    return save(fig, Path(stem))
+
+
+def _iqr(values: Sequence[float]) -> tuple[float, float, float]:
+    """First quartile, median, third quartile (nan without values)."""
+    v = [x for x in values if np.isfinite(x)]
+    if not v:
+        return (np.nan, np.nan, np.nan)
+    q1, med, q3 = np.percentile(v, [25, 50, 75])
+    return float(q1), float(med), float(q3)
