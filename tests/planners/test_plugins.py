@@ -1,0 +1,149 @@
+"""Planner plug-ins: a throw-away distribution (a module and a hand-written ``*.dist-info``
+on PYTHONPATH) registers planners under ``repro.planners``; subprocesses find them, run
+them in ``repro plan`` and ``repro compare``, judge and score their joint paths, and plan
+again when their code changes."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from repro.planners.extras import ompl_installed
+
+REPO = Path(__file__).resolve().parents[2]
+
+MODULE = '''"""A throw-away planner plug-in: straight to a goal configuration, or via one waypoint."""
+
+import itertools
+
+import numpy as np
+
+
+def solve(world, problem, params, seed):
+    """Straight joint motion to a goal configuration, or through one waypoint of a grid."""
+    free = problem.checker.free
+    q0 = np.asarray(problem.start, dtype=float)[:3]
+    for g in problem.goal_configurations:
+        if free(q0, g):
+            return [q0, g]
+    lo, hi = problem.robot.lower[:3], problem.robot.upper[:3]
+    axes = [np.linspace(a + 0.1, b - 0.1, 7) for a, b in zip(lo, hi)]
+    for g in problem.goal_configurations:
+        for w in itertools.product(*axes):
+            w = np.array(w)
+            if free(q0, w) and free(w, g):
+                return [q0, w, g]
+    return None
+
+
+def through_ball(world, problem, params, seed):
+    """Straight to the first goal configuration, whatever lies between."""
+    g = problem.goal_configurations[0]
+    return [problem.start, np.concatenate([g, np.zeros(3)])]
+
+
+def out_of_range(world, problem, params, seed):
+    """A path with a state past joint 2's limit."""
+    return [problem.start[:3], (0.0, 9.0, 0.0)]
+'''
+
+
+@pytest.fixture(scope="module")
+def plugin(tmp_path_factory):
+    """The folder holding the plug-in distribution ``toy-planner`` 0.1."""
+    root = tmp_path_factory.mktemp("site")
+    (root / "toy_planner.py").write_text(MODULE)
+    info = root / "toy_planner-0.1.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: toy-planner\nVersion: 0.1\n")
+    (info / "entry_points.txt").write_text(
+        "[repro.planners]\ntoy = toy_planner:solve\ntoy-bad = toy_planner:through_ball\n"
+        "toy-wild = toy_planner:out_of_range\n"
+    )
+    return root
+
+
+def repro(plugin: Path, *args: str) -> subprocess.CompletedProcess:
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), str(plugin)]))
+    return subprocess.run(
+        [sys.executable, "-m", "repro.cli", *args],
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+
+
+def test_a_plug_in_runs_in_repro_plan_and_its_path_is_judged_and_scored(plugin, tmp_path):
+    out = tmp_path / "toy.json"
+    done = repro(plugin, "plan", "paper-5.1", "--planner", "toy", "--backend", "analytic",
+                 "--out", str(out))  # fmt: skip
+    assert done.returncode == 0, done.stderr
+    r = json.loads(out.read_text())
+    assert r["success"] and r["planner"] == "toy" and r["reason"] == "reached the goal"
+    q = np.asarray(r["joints"])
+    assert q.shape[1] == 6 and np.all(q[0] == 0.0)  # from the start, 3 joints widened to 6
+    assert r["s_sum"] == len(q) - 1
+    np.testing.assert_allclose(r["dtheta_sum"], np.abs(np.diff(q[:, :3], axis=0)).sum())
+    pts = np.asarray(r["end_points"])
+    np.testing.assert_allclose(r["dx_sum"], np.linalg.norm(np.diff(pts, axis=0), axis=1).sum())
+    assert r["min_clearance"] > 0 and r["motion_checks"] > 0 and r["final_distance"] < 1e-6
+    assert r["dense_dx_sum"] >= r["dx_sum"] - 1e-12
+
+
+def test_a_path_through_a_ball_or_out_of_range_fails_with_that_reason(plugin, tmp_path):
+    bad = repro(plugin, "plan", "paper-5.1", "--planner", "toy-bad", "--backend", "analytic",
+                "--out", str(tmp_path / "bad.json"))  # fmt: skip
+    assert bad.returncode == 1, bad.stderr
+    r = json.loads((tmp_path / "bad.json").read_text())
+    assert not r["success"] and r["reason"] == "move 1 (state 0 -> 1) passes through a ball"
+    assert r["min_clearance"] < 0
+    wild = repro(plugin, "plan", "paper-5.1", "--planner", "toy-wild", "--backend", "analytic")
+    assert wild.returncode == 1
+    assert "FAILED: state 1 leaves joint 2's range" in wild.stderr
+
+
+def test_an_unknown_planner_lists_the_plug_ins(plugin):
+    done = repro(plugin, "plan", "paper-5.1", "--planner", "nope")
+    assert done.returncode == 2 and "'toy'" in done.stderr and "Traceback" not in done.stderr
+    assert len(done.stderr.strip().splitlines()) == 1
+
+
+def test_a_plug_in_in_repro_compare_is_tabled_drawn_and_replanned_after_a_change(
+    plugin, tmp_path
+):
+    planners = "improved,toy,rrtconnect" if ompl_installed() else "improved,toy"
+    out = tmp_path / "cmp"
+    argv = ["compare", "paper-5.1", "paper-5.2", "--planners", planners, "--seeds", "0-1",
+            "--out", str(out), "--workers", "1", "--no-progress"]  # fmt: skip
+    done = repro(plugin, *argv)
+    assert done.returncode == 0, done.stderr
+    md = (out / "compare.md").read_text()
+    for p in planners.split(","):
+        assert f"| {p} | " in md
+    assert "| toy − improved |" in md and "## All scenarios pooled" in md
+    png = (out / "compare.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n" and len(png) > 20_000
+    lines = (out / "compare.jsonl").read_text().splitlines()
+    assert len(lines) == 4 * len(planners.split(","))
+    toy = [json.loads(x) for x in lines if json.loads(x)["planner"] == "toy"]
+    assert all(r["success"] for r in toy) and len(toy) == 4
+    # the same command again plans nothing; a change of the plug-in's code plans its runs
+    # again, and only those
+    assert repro(plugin, *argv).returncode == 0
+    assert len((out / "compare.jsonl").read_text().splitlines()) == len(lines)
+    module = plugin / "toy_planner.py"
+    module.write_text(module.read_text() + "\n# changed\n")
+    assert repro(plugin, *argv).returncode == 0
+    again = (out / "compare.jsonl").read_text().splitlines()
+    assert len(again) == len(lines) + 4
+    assert {json.loads(x)["planner"] for x in again[len(lines) :]} == {"toy"}
+    # so does a new version of its distribution
+    meta = plugin / "toy_planner-0.1.dist-info" / "METADATA"
+    meta.write_text(meta.read_text().replace("Version: 0.1", "Version: 0.2"))
+    assert repro(plugin, *argv).returncode == 0
+    assert len((out / "compare.jsonl").read_text().splitlines()) == len(lines) + 8
