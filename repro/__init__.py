@@ -8,9 +8,13 @@ strict number reading, atomic file writes), ``robot`` (Table 1 as data, kinemati
 inverse kinematics, URDF), ``world`` (obstacles, collision, the analytic and PyBullet
 worlds), ``planners`` (one registry; one module per paper mechanism; the one counted
 checker), ``scenarios``, ``runs`` (one task type, one runner, the stores, the typed
-record), ``viz``, ``studies`` (benchmark, sensitivity, timing), ``paper`` (the
-reproduction: data, targets, figures, tables, report) and ``cli``.  A test reads this list
+record), ``viz``, ``studies`` (benchmark, sensitivity, timing, comparison), ``paper`` (the
+reproduction: data, targets, figures, tables, report), ``api`` (the Python front door:
+load_scenario, plan, sweep, compare) and ``cli``.  A test reads this list
 and checks every import of the package against it.
+
+The names of :mod:`repro.api` (:data:`API`) are offered here as ``repro.plan`` and so on,
+imported on first use, so that ``import repro`` itself loads nothing heavy.
 
 Index of the paper: where each section, equation and table is implemented.  Every entry
 names a ``module:object``; a test imports each, so the index cannot rot.
@@ -62,3 +66,30 @@ Paper index:
     beyond: optimum    repro.planners.lattice_astar:plan_lattice_astar
     beyond: complete   repro.planners.complete:plan_improved_complete
 """
+
+from __future__ import annotations
+
+import importlib
+
+API = (
+    "load_scenario", "plan", "sweep", "compare", "planner_names",
+    "PlanResult", "Record", "Scenario", "Ball", "Box", "PlannerParams", "Problem", "Query",
+    "PlannerSpec", "Comparison", "MemoryStore", "Task", "ReproError",
+)  # fmt: skip
+"""The names of :mod:`repro.api` that ``repro.NAME`` gives."""
+
+__all__ = list(API)
+
+
+def __getattr__(name: str):
+    """``repro.plan`` and the other :data:`API` names, imported from :mod:`repro.api` the
+    first time one is asked for."""
+    if name in API:
+        value = getattr(importlib.import_module("repro.api"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'repro' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *API})

@@ -38,7 +38,7 @@ def check_seed(seed: Any, where: str = "seed") -> None:
         raise ReproError(f"{where} {seed}: must be in [0, {SEED_END - 1}]")
 
 
-PRESENTATION = ("paper", "studies", "viz", "cli")
+PRESENTATION = ("paper", "studies", "viz", "api", "cli")
 """The layers above the runs (:mod:`repro`'s docstring lists the order): they read finished
 plans and draw or report them, so no change to them can change a plan."""
 

@@ -29,6 +29,8 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
 from ..atomic import shown
 from ..errors import ReproError
 from ..robot.model import PUMA560, Robot
@@ -252,3 +254,62 @@ def _boxes(source: str, data: dict) -> tuple[Box, ...]:
             raise ReproError(f"{where}: 'size': {exc}; split it into several boxes") from None
         boxes.append(box)
     return tuple(boxes)
+
+
+def _plain(value: Any) -> Any:
+    """A tuple or array of numbers as the list a scenario file would give (numpy scalars
+    as Python numbers); anything else as it is, for the checks to name."""
+    if isinstance(value, tuple | list) or hasattr(value, "tolist"):
+        items = value.tolist() if hasattr(value, "tolist") else list(value)
+        return [v.item() if hasattr(v, "item") else v for v in items]
+    return value
+
+
+def check_scenario(scenario: Scenario, robot: Robot = PUMA560) -> Scenario:
+    """A scenario built in Python checked as a scenario file is (its name, every vector
+    and radius, its boxes, its ``planner`` overrides, then :func:`validate`: limits,
+    collisions, reach), with its numbers as plain float tuples; :class:`ReproError`
+    naming the field otherwise."""
+    if not isinstance(scenario, Scenario):
+        raise ReproError(f"not a Scenario: {type(scenario).__name__}")
+    src = shown(scenario.source)
+    balls = []
+    for i, b in enumerate(scenario.obstacles):
+        where = f"{src}: obstacles[{i}]"
+        if not isinstance(b, Ball):
+            raise ReproError(f"{where}: must be a Ball, got {type(b).__name__}")
+        center = _vector(where, "center", _plain(b.center), 3)
+        balls.append(Ball(center, _positive(where, "radius", b.radius)))
+    boxes = []
+    for i, box in enumerate(scenario.boxes):
+        where = f"{src}: boxes[{i}]"
+        if not isinstance(box, Box):
+            raise ReproError(f"{where}: must be a Box, got {type(box).__name__}")
+        size = _vector(where, "size", _plain(box.size), 3)
+        if min(size) <= 0:
+            raise ReproError(f"{where}: 'size' must be positive, got {list(size)}")
+        rows = _plain(box.rotation)
+        if not isinstance(rows, list) or len(rows) != 3:
+            raise ReproError(f"{where}: 'rotation' must be 3 rows of 3 numbers")
+        R = tuple(_vector(where, "rotation", _plain(r), 3) for r in rows)
+        if not math.isclose(abs(float(np.linalg.det(R))), 1.0, abs_tol=1e-6):
+            raise ReproError(f"{where}: 'rotation' is not a rotation matrix")
+        checked = Box(_vector(where, "center", _plain(box.center), 3), size, R)
+        try:
+            box_to_balls(checked)
+        except ValueError as exc:
+            raise ReproError(f"{where}: 'size': {exc}; split it into several boxes") from None
+        boxes.append(checked)
+    if not isinstance(scenario.planner, dict):
+        raise ReproError(f"{src}: 'planner' must be a dict of parameter overrides")
+    out = Scenario(
+        name=_name(src, scenario.name),
+        goal=_vector(src, "goal", _plain(scenario.goal), 3),
+        start=_vector(src, "start", _plain(scenario.start), 6),
+        obstacles=tuple(balls),
+        boxes=tuple(boxes),
+        planner=dict(scenario.planner),
+        source=src,
+    )
+    validate(out, robot)
+    return out
