@@ -37,7 +37,8 @@ def test_every_api_name_resolves():
 
 def test_plan_gives_the_numbers_of_repro_plan(tmp_path):
     out = tmp_path / "x.json"
-    assert main(["plan", "paper-5.1", "--backend", "analytic", "--seed", "0", "--out", str(out)]) == 0
+    argv = ["plan", "paper-5.1", "--backend", "analytic", "--seed", "0", "--out", str(out)]
+    assert main(argv) == 0
     cli = json.loads(out.read_text())
     r = repro.plan(repro.load_scenario("paper-5.1"), planner="improved", backend="analytic", seed=0)
     assert (r.success, r.s_sum, r.dtheta_sum, r.dx_sum) == (
@@ -59,19 +60,23 @@ GOAL = (0.35, -0.25, 0.40)
 ELBOW = tuple(float(v) for v in wrist_centre([0.0, 0.0, 0.0]))
 
 
+def _one(ball):
+    return repro.Scenario("s", GOAL, obstacles=(ball,))
+
+
 @pytest.mark.parametrize(
     "scenario,message",
     [
-        (repro.Scenario("s", GOAL, obstacles=(repro.Ball(ELBOW, 0.1),)), "'start' puts the arm in collision"),
+        (_one(repro.Ball(ELBOW, 0.1)), "'start' puts the arm in collision"),
         (repro.Scenario("s", (3.0, 0.0, 0.0)), "cannot be reached"),
-        (repro.Scenario("s", GOAL, start=(0, 9, 0, 0, 0, 0)), "'start' joint 2 = 9.0000 rad is outside"),
-        (repro.Scenario("s", GOAL, obstacles=(repro.Ball(GOAL, 0.1),)), "'goal' lies inside obstacles[0]"),
+        (repro.Scenario("s", GOAL, start=(0, 9, 0, 0, 0, 0)), "'start' joint 2 = 9.0000 rad"),
+        (_one(repro.Ball(GOAL, 0.1)), "'goal' lies inside obstacles[0]"),
         (repro.Scenario("s", (0.35, -0.25)), "'goal' must be a list of 3 numbers"),
-        (repro.Scenario("s", GOAL, obstacles=(repro.Ball((0, 0, 1), -1.0),)), "'radius' must be a positive"),
+        (_one(repro.Ball((0, 0, 1), -1.0)), "'radius' must be a positive"),
         (repro.Scenario("", GOAL), "'name' must be a non-empty string"),
         (repro.Scenario("s", GOAL, planner={"bb": 1}), "unknown planner parameter 'bb'"),
     ],
-)  # fmt: skip
+)
 def test_a_scenario_built_in_python_is_checked_as_a_file_is(scenario, message):
     with pytest.raises(repro.ReproError, match=re.escape(message)):
         repro.plan(scenario)
@@ -99,7 +104,9 @@ def test_sweep_and_compare_run_through_the_runner(tmp_path):
     assert {d.planner for d in c.differences("paper-5.1")} == {"baseline"}
 
 
-README_EXAMPLE = re.compile(r"<!-- api-example -->\s*```python\n(.*?)```\s*<!-- /api-example -->", re.S)
+README_EXAMPLE = re.compile(
+    r"<!-- api-example -->\s*```python\n(.*?)```\s*<!-- /api-example -->", re.S
+)
 
 
 def test_the_readme_example_runs(tmp_path):

@@ -16,7 +16,8 @@ from repro.planners.extras import ompl_installed
 
 REPO = Path(__file__).resolve().parents[2]
 
-MODULE = '''"""A throw-away planner plug-in: straight to a goal configuration, or via one waypoint."""
+MODULE = '''"""A throw-away planner plug-in: straight to a goal configuration, or via a
+waypoint."""
 
 import itertools
 
