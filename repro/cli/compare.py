@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from ..planners.params import parse_set_option
+from ..planners.registry import planner_names
 from ..runs.store import ResultLines
 from ..studies.compare import MAX_PLANS, run_comparison, write_markdown
 from ..studies.compare_figure import write_figure
@@ -44,7 +45,8 @@ def register(sub) -> None:
         default="improved,baseline",
         metavar="A,B,...",
         help="comma-separated planners, built in or plug-ins, each once; the first is the "
-        "reference of the paired differences (default improved,baseline)",
+        f"reference of the paired differences (default improved,baseline; installed: "
+        f"{', '.join(planner_names())})",
     )
     p.add_argument(
         "--seeds",

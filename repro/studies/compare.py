@@ -88,6 +88,8 @@ def compare_tasks(
         )
     names: dict[str, str] = {}
     for spec, name, _ in scenarios:
+        if names.get(name) == spec:
+            raise ReproError(f"{spec}: given twice; give each scenario once")
         if name in names:
             raise ReproError(
                 f"{spec}: its scenario name {name!r} is also {names[name]}'s; the name pairs "
