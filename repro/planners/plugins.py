@@ -75,7 +75,12 @@ def plugin_solve(name: str, solve: PluginSolve) -> Callable[..., PlanResult]:
         query = Query(
             problem.goal, problem.start, problem.name, goals, tuple(world.balls), checker
         )
-        out = solve(world, query, params, seed)
+        try:
+            out = solve(world, query, params, seed)
+        except ReproError:
+            raise
+        except Exception as exc:  # a plug-in's bug: one line, naming the planner
+            raise ReproError(f"planner {name!r} raised {type(exc).__name__}: {exc}") from exc
         plan_s = time.perf_counter() - t0
         if isinstance(out, PlanResult):
             out.timing.setdefault("plan_s", plan_s)

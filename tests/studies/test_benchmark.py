@@ -1,3 +1,5 @@
+import dataclasses
+
 import pytest
 from numpy.testing import assert_allclose
 
@@ -42,6 +44,19 @@ def test_benchmark_outputs_on_a_small_suite(tmp_path):
     for r in records:
         if r.success and r.planner in ("improved", "baseline"):
             assert gap(r, best) >= -1e-9  # no lattice plan beats the lattice optimum
+
+
+def test_the_benchmark_tables_list_every_planner_that_ran(tmp_path):
+    ts = suite_tasks(1, seed=3, counts=(1,), planners=("improved", "baseline"))
+    records = execute(ts, ResultLines(tmp_path / "b.jsonl"), workers=1, progress=False)
+    toy = [dataclasses.replace(r, planner="toy") for r in records if r.planner == "baseline"]
+    md = write_markdown([*records, *toy], tmp_path / "B.md", "repro bench test", 1.0, 1, 0)
+    text = md.read_text()
+    per_count = text.split("### 1 ball")[1].split("## Paired")[0]
+    assert "| toy | " in per_count and "| baseline | " in per_count
+    assert "| improved − toy | 1 | 1 | 0 |" in text and "| toy | 1/1 = 100%" in text
+    for p in write_figures([*records, *toy], tmp_path):
+        assert p.stat().st_size > 1000
 
 
 def test_solved_within_counts_successes_at_or_below_the_budget():
