@@ -101,19 +101,20 @@ def as_path(out: Any, start: Array, name: str) -> Array:
     if out is None or (hasattr(out, "__len__") and len(out) == 0):
         return start[None].copy()
     try:
-        q = np.asarray(out, dtype=float)
+        states = [np.asarray(s, dtype=float).reshape(-1) for s in out]
     except (TypeError, ValueError):
         raise ReproError(
             f"planner {name!r} returned {type(out).__name__}, not a PlanResult or a joint path"
         ) from None
-    if q.ndim != 2 or q.shape[1] not in (3, 6):
+    sizes = sorted({len(s) for s in states} - {3, 6})
+    if sizes:
         raise ReproError(
-            f"planner {name!r} returned a path of shape {q.shape}; give (n, 3) or (n, 6) joints"
+            f"planner {name!r} returned a state of {sizes[0]} joints; give states of 3 or 6 "
+            "joints (rad)"
         )
+    q = np.array([s if len(s) == 6 else np.concatenate([s, np.zeros(3)]) for s in states])
     if not np.all(np.isfinite(q)):
         raise ReproError(f"planner {name!r} returned a path with a non-finite joint angle")
-    if q.shape[1] == 3:
-        q = np.concatenate([q, np.zeros((len(q), 3))], axis=1)
     if not np.allclose(q[0], start, rtol=0.0, atol=1e-9):
         q = np.concatenate([start[None], q])
     return q

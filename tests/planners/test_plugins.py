@@ -5,6 +5,7 @@ again when their code changes."""
 
 import json
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -148,3 +149,43 @@ def test_a_plug_in_in_repro_compare_is_tabled_drawn_and_replanned_after_a_change
     meta.write_text(meta.read_text().replace("Version: 0.1", "Version: 0.2"))
     assert repro(plugin, *argv).returncode == 0
     assert len((out / "compare.jsonl").read_text().splitlines()) == len(lines) + 8
+
+
+def _plan_with(solve, scenario="paper-5.2"):
+    """Plan ``scenario`` with ``solve`` wrapped as a plug-in is, in this process."""
+    from repro.planners.plugins import plugin_solve
+    from repro.scenarios.load import load_scenario
+    from repro.world import open_world
+
+    sc = load_scenario(scenario)
+    params = sc.params()
+    with open_world("analytic", sc.balls, params.link_radius) as world:
+        return plugin_solve("mine", solve)(world, sc.problem, params, 0)
+
+
+def test_what_a_plug_in_is_asked_and_how_its_answers_are_read():
+    from repro.errors import ReproError
+
+    asked = {}
+
+    def straight(world, problem, params, seed):
+        asked.update(goals=problem.goal_configurations, balls=problem.balls, seed=seed)
+        free = [g for g in problem.goal_configurations if problem.checker.free(problem.start, g)]
+        return [free[0]]  # without the start: it is put first
+
+    r = _plan_with(straight)
+    assert r.success and r.s_sum == 1 and np.all(r.joints[0] == 0.0)
+    assert asked["goals"].shape == (2, 3) and len(asked["balls"]) == 3 and asked["seed"] == 0
+    assert r.motion_checks >= 1 and r.extra["goal_configurations"] == 2
+    nothing = _plan_with(lambda w, p, params, s: None)
+    assert not nothing.success and nothing.reason == "returned no path"
+    short = _plan_with(lambda w, p, params, s: [p.start, (0.1, 0.0, 0.0)])
+    assert not short.success and re.match(r"ends \S+ m from the goal", short.reason)
+    for bad, message in (
+        (lambda w, p, params, s: [[0.0, 1.0]], "a state of 2 joints"),
+        (lambda w, p, params, s: "path", "returned str"),
+        (lambda w, p, params, s: [[0.0, float("nan"), 0.0]], "non-finite"),
+        (lambda w, p, params, s: 1 / 0, "raised ZeroDivisionError"),
+    ):
+        with pytest.raises(ReproError, match=message):
+            _plan_with(bad)
