@@ -4,7 +4,6 @@ made; an error names the ``--param`` it is about."""
 import pytest
 
 from repro.cli import main
-from repro.errors import ReproError
 from repro.studies.sensitivity import parse_grid, parse_seeds
 
 
