@@ -11,6 +11,7 @@ import functools
 import hashlib
 import json
 import numbers
+import os
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -58,14 +59,19 @@ def planning_sources(root: Path) -> list[Path]:
 def source_hash(root: Path, extra: Iterable[Path] = ()) -> str:
     """SHA-256 over :func:`planning_sources` of ``root`` (each file's path relative to it
     and its bytes) and then over the ``extra`` files outside the package (a plug-in
-    planner's modules, by absolute path)."""
+    planner's modules, each by its path relative to the folder that holds them all, so
+    that the key does not depend on where the plug-in is installed: a Dask worker with
+    the same plug-in elsewhere computes the same key)."""
     h = hashlib.sha256()
     for path in planning_sources(root):
         h.update(path.relative_to(root).as_posix().encode())
         h.update(path.read_bytes())
-    for path in extra:
-        h.update(Path(path).resolve().as_posix().encode())
-        h.update(Path(path).read_bytes())
+    files = [Path(p).resolve() for p in extra]
+    if files:
+        base = Path(os.path.commonpath([f.parent for f in files]))
+        for path in files:
+            h.update(path.relative_to(base).as_posix().encode())
+            h.update(path.read_bytes())
     return h.hexdigest()
 
 

@@ -60,3 +60,16 @@ def test_a_plug_in_planners_sources_key_its_tasks(tmp_path, monkeypatch):
     code_hash.cache_clear()
     assert Task.make("paper-5.1", "plug-in", 0, "analytic").task_id != first.task_id
     assert Task.make("paper-5.1", "improved", 0, "analytic").code == code_hash()
+
+
+def test_a_plug_in_keys_the_same_wherever_it_is_installed(tmp_path):
+    here, there = tmp_path / "a" / "site", tmp_path / "b" / "other" / "site"
+    for root in (here, there):
+        (root / "pkg" / "sub").mkdir(parents=True)
+        (root / "pkg" / "__init__.py").write_text("X = 1\n")
+        (root / "pkg" / "sub" / "m.py").write_text("Y = 2\n")
+    files = ("pkg/__init__.py", "pkg/sub/m.py")
+    keys = [source_hash(PACKAGE, tuple(root / f for f in files)) for root in (here, there)]
+    assert keys[0] == keys[1] != source_hash(PACKAGE)
+    (there / "pkg" / "sub" / "m.py").write_text("Y = 3\n")
+    assert source_hash(PACKAGE, tuple(there / f for f in files)) != keys[0]
