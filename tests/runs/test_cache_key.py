@@ -80,3 +80,16 @@ def test_a_task_without_a_variant_keeps_its_id():
     assert Task("t", "n").task_id == "cc5635e6c9bf3aaa64e5"
     task = Task("t", "n", "improved-complete", 3, "analytic", (("b", 1.0),), (), "abc")
     assert task.task_id == "984b20b5a8b6a0ff7793"
+
+
+def test_a_plug_in_keys_the_same_wherever_it_is_installed(tmp_path):
+    here, there = tmp_path / "a" / "site", tmp_path / "b" / "other" / "site"
+    for root in (here, there):
+        (root / "pkg" / "sub").mkdir(parents=True)
+        (root / "pkg" / "__init__.py").write_text("X = 1\n")
+        (root / "pkg" / "sub" / "m.py").write_text("Y = 2\n")
+    files = ("pkg/__init__.py", "pkg/sub/m.py")
+    keys = [source_hash(PACKAGE, tuple(root / f for f in files)) for root in (here, there)]
+    assert keys[0] == keys[1] != source_hash(PACKAGE)
+    (there / "pkg" / "sub" / "m.py").write_text("Y = 3\n")
+    assert source_hash(PACKAGE, tuple(there / f for f in files)) != keys[0]
