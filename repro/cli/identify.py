@@ -15,7 +15,7 @@ from ..paper.identify.run import identify, with_forward
 from ..paper.identify.scoring import DRAWS, SEED
 from ..paper.identify.space import readings
 from ..paper.report.identify import write_identification
-from .args import add_pool, positive_int, seed
+from .args import add_pool, output_folder, positive_int, seed
 from .outdir import add_out_dir, enter_out_dir
 from .warmup import say_compiling, warm_kernels
 
@@ -43,6 +43,8 @@ def register(sub) -> None:
 
 def run(args: argparse.Namespace) -> int:
     enter_out_dir(args.out_dir)
+    if not args.no_forward:
+        output_folder(args.results)  # before the first plan
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     warm_kernels()

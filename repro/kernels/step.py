@@ -10,11 +10,11 @@ import math
 from typing import NamedTuple
 
 import numpy as np
-from numba import njit
 
 from .checks import configs_free
 from .field import force, potential
 from .geometry import neighbour_points
+from .jit import kernel
 
 MIN_FORCE, EQ17, POTENTIAL, SCALAR_SUM, SCALAR_ABS = 0, 1, 2, 3, 4
 """The selection rules of Sec. 4.3 step (7), as kernel codes."""
@@ -45,7 +45,7 @@ class Neighbours(NamedTuple):
     trig: np.ndarray
 
 
-@njit(cache=True)
+@kernel
 def within(T, offsets, lower, upper, valid):
     """Clear ``valid`` where a neighbour T + offsets leaves the joint limits."""
     for i in range(offsets.shape[0]):
@@ -55,7 +55,7 @@ def within(T, offsets, lower, upper, valid):
                 valid[i] = False
 
 
-@njit(cache=True)
+@kernel
 def point_key(x, y, z, gx, gy, gz, f, code):
     """One point's key under the rule ``code`` towards (gx, gy, gz): |F|^2, the potential,
     F_x + F_y + F_z or its absolute value (Eqs. 15-16, 6 and 12).  A control point off the
@@ -70,7 +70,7 @@ def point_key(x, y, z, gx, gy, gz, f, code):
     return fx * fx + fy * fy + fz * fz
 
 
-@njit(cache=True)
+@kernel
 def control_key(arm, f, code, at, k):
     """The end's key ``k`` plus, in order, the repulsion keys of the control points off the
     end of one candidate's arm points ``arm`` (4, 3): the elbow (``AT_ELBOW``), and then
@@ -88,7 +88,7 @@ def control_key(arm, f, code, at, k):
     return k
 
 
-@njit(cache=True)
+@kernel
 def rank_neighbours(valid, pts, f, Xg, x_now, rule):
     """The valid neighbours ranked by the selection ``rule`` of Sec. 4.3 step (7) in the
     field ``f``: indices in order of preference, given every neighbour's arm points
@@ -130,7 +130,7 @@ def rank_neighbours(valid, pts, f, Xg, x_now, rule):
     return idx[np.argsort(rounded, kind="mergesort")]
 
 
-@njit(cache=True)
+@kernel
 def compiled_step(T, nb, arm, balls, f, Xg, x_now, rule, pts, counts):
     """One whole step in one call, for a checker whose world offers its compiled
     ``balls``: the neighbours' arm points into ``pts``, their Table 2 verdicts (counted in

@@ -11,6 +11,7 @@ import functools
 import hashlib
 import json
 import numbers
+import os
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -38,7 +39,7 @@ def check_seed(seed: Any, where: str = "seed") -> None:
         raise ReproError(f"{where} {seed}: must be in [0, {SEED_END - 1}]")
 
 
-PRESENTATION = ("paper", "studies", "viz", "cli")
+PRESENTATION = ("paper", "studies", "viz", "api", "cli")
 """The layers above the runs (:mod:`repro`'s docstring lists the order): they read finished
 plans and draw or report them, so no change to them can change a plan."""
 
@@ -58,14 +59,19 @@ def planning_sources(root: Path) -> list[Path]:
 def source_hash(root: Path, extra: Iterable[Path] = ()) -> str:
     """SHA-256 over :func:`planning_sources` of ``root`` (each file's path relative to it
     and its bytes) and then over the ``extra`` files outside the package (a plug-in
-    planner's modules, by absolute path)."""
+    planner's modules, each by its path relative to the folder that holds them all, so
+    that the key does not depend on where the plug-in is installed: a Dask worker with
+    the same plug-in elsewhere computes the same key)."""
     h = hashlib.sha256()
     for path in planning_sources(root):
         h.update(path.relative_to(root).as_posix().encode())
         h.update(path.read_bytes())
-    for path in extra:
-        h.update(Path(path).resolve().as_posix().encode())
-        h.update(Path(path).read_bytes())
+    files = [Path(p).resolve() for p in extra]
+    if files:
+        base = Path(os.path.commonpath([f.parent for f in files]))
+        for path in files:
+            h.update(path.relative_to(base).as_posix().encode())
+            h.update(path.read_bytes())
     return h.hexdigest()
 
 
@@ -74,12 +80,17 @@ PACKAGE = Path(__file__).resolve().parents[1]
 
 
 @functools.lru_cache(maxsize=64)
-def code_hash(extra: tuple[Path, ...] = ()) -> str:
+def code_hash(extra: tuple[Path, ...] = (), version: str = "") -> str:
     """The hash of this installation's planning code (:func:`source_hash` of the package)
     and of the ``extra`` sources a planner from outside the package names
-    (:attr:`~repro.planners.registry.PlannerSpec.sources`), so that changing any of them
+    (:attr:`~repro.planners.registry.PlannerSpec.sources`) and its distribution's
+    ``version`` (:attr:`~repro.planners.registry.PlannerSpec.version`; empty for the
+    built-in planners, whose hash it leaves as it was), so that changing any of them
     re-plans what depends on it."""
-    return source_hash(PACKAGE, extra)
+    code = source_hash(PACKAGE, extra)
+    if not version:
+        return code
+    return hashlib.sha256(f"{code}\n{version}".encode()).hexdigest()
 
 
 def resolve_params(
@@ -100,7 +111,8 @@ class Task:
     """One plan: scenario (TOML text and name), planner, seed, backend, parameter overrides
     as sorted (key, value) pairs, free tags for grouping (e.g. the obstacle count) and the
     hash of the planning code with the planner's own sources (:func:`code_hash`; empty for
-    ad-hoc tasks)."""
+    ad-hoc tasks) and the planner's variant in this installation
+    (:attr:`~repro.planners.registry.PlannerSpec.variant`; empty for most planners)."""
 
     scenario_toml: str
     scenario_name: str
@@ -110,6 +122,7 @@ class Task:
     overrides: tuple[tuple[str, Any], ...] = ()
     tags: tuple[tuple[str, Any], ...] = ()
     code: str = ""
+    variant: str = ""
 
     @classmethod
     def make(
@@ -141,13 +154,18 @@ class Task:
             backend,
             tuple(sorted((overrides or {}).items())),
             tuple(sorted((tags or {}).items())),
-            code_hash(solver.sources),
+            code_hash(solver.sources, solver.version),
+            solver.variant() if solver.variant else "",
         )
 
     @functools.cached_property
     def task_id(self) -> str:
-        """A hash of everything the plan depends on (computed once per task object)."""
-        blob = json.dumps(asdict(self), sort_keys=True, default=list)
+        """A hash of everything the plan depends on (computed once per task object); an
+        empty ``variant`` is left out, so the planners without one keep their ids."""
+        fields = asdict(self)
+        if not fields["variant"]:
+            del fields["variant"]
+        blob = json.dumps(fields, sort_keys=True, default=list)
         return hashlib.sha256(blob.encode()).hexdigest()[:20]
 
     def scenario(self) -> Scenario:

@@ -102,7 +102,7 @@ def test_bench_refuses_a_missing_extra_before_generating_scenarios(monkeypatch, 
     )
     code = main(["bench", "obstacles", "--quick", "--out-dir", str(tmp_path / "b")])
     assert code == 2
-    assert "pip install 'repro[ompl]'" in capsys.readouterr().err
+    assert "pip install 'zhaolv-apf[ompl]'" in capsys.readouterr().err
     assert not (tmp_path / "b").exists()
 
 

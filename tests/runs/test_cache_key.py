@@ -60,3 +60,36 @@ def test_a_plug_in_planners_sources_key_its_tasks(tmp_path, monkeypatch):
     code_hash.cache_clear()
     assert Task.make("paper-5.1", "plug-in", 0, "analytic").task_id != first.task_id
     assert Task.make("paper-5.1", "improved", 0, "analytic").code == code_hash()
+
+
+def test_the_fallback_installed_keys_improved_complete_only(monkeypatch):
+    import repro.planners.complete as complete
+
+    ids = {}
+    for ompl in (True, False):
+        monkeypatch.setattr(complete, "ompl_installed", lambda ompl=ompl: ompl)
+        ids[ompl] = {p: Task.make("paper-5.1", p).task_id for p in ("improved", "baseline")}
+        ids[ompl]["complete"] = Task.make("paper-5.1", "improved-complete").task_id
+    assert ids[True]["complete"] != ids[False]["complete"]
+    assert ids[True]["improved"] == ids[False]["improved"]
+    assert ids[True]["baseline"] == ids[False]["baseline"]
+
+
+def test_a_task_without_a_variant_keeps_its_id():
+    """The ids of tasks before planners had variants (committed results are keyed by them)."""
+    assert Task("t", "n").task_id == "cc5635e6c9bf3aaa64e5"
+    task = Task("t", "n", "improved-complete", 3, "analytic", (("b", 1.0),), (), "abc")
+    assert task.task_id == "984b20b5a8b6a0ff7793"
+
+
+def test_a_plug_in_keys_the_same_wherever_it_is_installed(tmp_path):
+    here, there = tmp_path / "a" / "site", tmp_path / "b" / "other" / "site"
+    for root in (here, there):
+        (root / "pkg" / "sub").mkdir(parents=True)
+        (root / "pkg" / "__init__.py").write_text("X = 1\n")
+        (root / "pkg" / "sub" / "m.py").write_text("Y = 2\n")
+    files = ("pkg/__init__.py", "pkg/sub/m.py")
+    keys = [source_hash(PACKAGE, tuple(root / f for f in files)) for root in (here, there)]
+    assert keys[0] == keys[1] != source_hash(PACKAGE)
+    (there / "pkg" / "sub" / "m.py").write_text("Y = 3\n")
+    assert source_hash(PACKAGE, tuple(there / f for f in files)) != keys[0]

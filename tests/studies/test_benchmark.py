@@ -1,3 +1,5 @@
+import dataclasses
+
 import pytest
 from numpy.testing import assert_allclose
 
@@ -44,6 +46,19 @@ def test_benchmark_outputs_on_a_small_suite(tmp_path):
             assert gap(r, best) >= -1e-9  # no lattice plan beats the lattice optimum
 
 
+def test_the_benchmark_tables_list_every_planner_that_ran(tmp_path):
+    ts = suite_tasks(1, seed=3, counts=(1,), planners=("improved", "baseline"))
+    records = execute(ts, ResultLines(tmp_path / "b.jsonl"), workers=1, progress=False)
+    toy = [dataclasses.replace(r, planner="toy") for r in records if r.planner == "baseline"]
+    md = write_markdown([*records, *toy], tmp_path / "B.md", "repro bench test", 1.0, 1, 0)
+    text = md.read_text()
+    per_count = text.split("### 1 ball")[1].split("## Paired")[0]
+    assert "| toy | " in per_count and "| baseline | " in per_count
+    assert "| improved − toy | 1 | 1 | 0 |" in text and "| toy | 1/1 = 100%" in text
+    for p in write_figures([*records, *toy], tmp_path):
+        assert p.stat().st_size > 1000
+
+
 def test_solved_within_counts_successes_at_or_below_the_budget():
     from repro.studies.benchmark import solved_within
 
@@ -85,5 +100,14 @@ def test_sweep_cli_heatmap_and_errors(tmp_path, capsys):
     assert "| b | selection=min_force | selection=eq17 |" in md and "| 0.5 | 100 % | 100 % |" in md
     assert main(["sweep", "paper-5.1", "--param", "bb=1", "--out", str(out)]) == 2
     assert main(["sweep", "paper-5.1", "--param", "b=x", "--out", str(out)]) == 2
-    assert main(["sweep", "paper-5.1", "--out", str(out)]) == 2
-    assert "at least one --param" in capsys.readouterr().err
+    capsys.readouterr()
+    twice = ["sweep", "paper-5.1", "--planner", "improved", "--planner", "baseline"]
+    with pytest.raises(SystemExit) as stop:
+        main([*twice, "--out", str(out)])
+    err = capsys.readouterr().err
+    assert stop.value.code == 2 and "--planner given twice" in err and "repro compare" in err
+    plain = tmp_path / "plain.jsonl"  # no --param: one setting, the scenario's parameters
+    argv = ["sweep", "paper-5.1", "--out", str(plain), "--markdown", str(tmp_path / "p.md")]
+    assert main([*argv, "--workers", "1", "--no-progress"]) == 0
+    assert len(plain.read_text().splitlines()) == 1
+    assert "| defaults | 100 % |" in (tmp_path / "p.md").read_text()
