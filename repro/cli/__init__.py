@@ -8,6 +8,7 @@ Exit codes: 0 success, 1 planning failed (the result is still written), 2 bad in
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import signal
 import sys
@@ -15,9 +16,8 @@ import threading
 from collections.abc import Sequence
 
 from ..errors import ReproError
-from ..runs.workers import STOP_SIGNALS
-from . import bench, build, check, compare, identify, plan, scenarios, show, sweep
-from .args import Parser
+from ..runs.stop import STOP_SIGNALS
+from .commands import HELP, MODULES, Parser
 
 DESCRIPTION = """\
 Reproduction of Zhao & Lv (2020), "Improved Manipulator Obstacle Avoidance Path Planning
@@ -27,19 +27,35 @@ improved APF planner and the commonly used APF+RRT method.
 SCENARIO is a TOML file or the name of a built-in scenario (paper-5.1, paper-5.2).
 Run `repro COMMAND --help` for the options of each command."""
 
-COMMANDS = (check, plan, show, build, identify, bench, sweep, compare, scenarios)
-"""The modules that register commands, in the order ``repro --help`` lists them."""
+
+def _command(argv: Sequence[str]) -> str | None:
+    """The command named in ``argv``: its first word that is not an option."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word if word in MODULES else None
+    return None
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argument parser with every subcommand."""
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The argument parser.  Only the module of the command named in ``argv`` is imported
+    and registers its full parser (``argv`` None: every command's); the others are listed
+    by name and help alone (:mod:`.commands`), so that ``repro --help`` imports nothing
+    heavy (the commands of the named module come first in its list)."""
     parser = Parser(
         prog="repro", description=DESCRIPTION, formatter_class=argparse.RawDescriptionHelpFormatter
     )
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     sub.required = True
-    for module in COMMANDS:
-        module.register(sub)
+    if argv is None:
+        wanted = list(dict.fromkeys(MODULES.values()))
+    else:
+        name = _command(argv)
+        wanted = [MODULES[name]] if name else []
+    for module in wanted:
+        importlib.import_module(f"{__name__}.{module}").register(sub)
+    for name in MODULES:
+        if name not in sub.choices:
+            sub.add_parser(name, help=HELP[name], add_help=False)
     return parser
 
 
@@ -51,8 +67,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the ``repro`` console script.  SIGINT and SIGTERM stop a command
     (also when it was started with SIGINT ignored, as a shell script's ``&`` starts it):
     finished work is kept, the exit code is 130."""
+    argv = sys.argv[1:] if argv is None else list(argv)
     try:
-        parser = build_parser()  # reads the installed plug-in planners
+        parser = build_parser(argv)  # a command's parser reads the installed plug-ins
     except ReproError as exc:
         print(f"repro: error: {exc}", file=sys.stderr)
         return 2

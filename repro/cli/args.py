@@ -18,14 +18,6 @@ from ..runs.task import SEED_END
 from ..world import BACKENDS
 
 
-class Parser(argparse.ArgumentParser):
-    """argparse with one-line errors (exit 2), like every other bad input."""
-
-    def error(self, message: str):
-        print(f"{self.prog}: error: {message} (see {self.prog} --help)", file=sys.stderr)
-        sys.exit(2)
-
-
 def _integer_at_least(text: str, lo: int, hi: int | None = None) -> int:
     try:
         value = read_int(text)

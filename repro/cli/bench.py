@@ -25,6 +25,7 @@ from .args import (
     positive_int,
     seed,
 )
+from .commands import HELP
 from .outdir import add_out_dir, enter_out_dir
 from .warmup import warm_kernels
 
@@ -34,7 +35,7 @@ DEFAULTS = PlannerParams()
 def register(sub) -> None:
     p = sub.add_parser(
         "bench",
-        help="benchmark the paper's planners against OMPL's (BENCHMARK.md)",
+        help=HELP["bench"],
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Run a benchmark SUITE and write BENCHMARK.md and its figures.\n\n"
         "  obstacles  1-5 balls, N generated scenarios each in both families (head-on and\n"

@@ -10,6 +10,7 @@ from ..errors import ReproError
 from ..paper.config import PaperConfig
 from ..paper.targets import FIGURES, TABLE_TARGETS, TARGETS, build
 from .args import add_backend, add_pool, output_folder
+from .commands import HELP
 from .outdir import add_out_dir, enter_out_dir
 from .warmup import say_compiling
 
@@ -22,19 +23,11 @@ GROUPS = {
 }
 """The targets each command builds when none are named, and the only ones it takes
 (``reproduce`` takes every target)."""
-HELP = {
-    "figures": "regenerate Figures 2-14 (figures/figNN.png and .pdf)",
-    "tables": "regenerate Tables 4-7 (figures/tableN.md and .csv)",
-    "report": "regenerate REPORT.md (the paper's numbers beside ours)",
-    "calibrate": "search the readings of the paper's open choices against its published "
-    "runs (figures/calibration.md and .csv)",
-    "reproduce": "every target: the figures, tables, animations, the sweep, the calibration, "
-    "the verdicts, the identification and REPORT.md",
-}
 
 
 def register(sub) -> None:
-    for name, text in HELP.items():
+    for name in GROUPS:
+        text = HELP[name]
         targets = "\n".join(f"  {t:<11} {TARGETS[t].caption}" for t in GROUPS[name])
         p = sub.add_parser(
             name,

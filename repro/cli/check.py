@@ -13,12 +13,13 @@ from ..scenarios.model import Scenario
 from ..world.analytic import AnalyticWorld
 from ..world.collision import segment_closest
 from ..world.obstacles import box_to_balls
+from .commands import HELP
 
 
 def register(sub) -> None:
     p = sub.add_parser(
         "check",
-        help="validate a scenario and print a summary",
+        help=HELP["check"],
         description="Load and validate a scenario (TOML file or built-in name) and print its "
         "balls (including those made from boxes by Sec. 3.1), the start wrist-centre position, "
         "the goal, the arm's reach shell (the least and greatest distance of the wrist centre "

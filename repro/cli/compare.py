@@ -13,6 +13,7 @@ from ..studies.compare import MAX_PLANS, run_comparison, write_markdown
 from ..studies.compare_figure import write_figure
 from ..studies.sensitivity import parse_seeds
 from .args import add_backend, add_pool, command_line, output_folder, planner_list
+from .commands import HELP
 from .warmup import say_compiling
 
 RESULTS = "compare.jsonl"
@@ -22,7 +23,7 @@ RESULTS = "compare.jsonl"
 def register(sub) -> None:
     p = sub.add_parser(
         "compare",
-        help="compare planners on the same scenarios and seeds (compare.md, compare.png)",
+        help=HELP["compare"],
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Plan every SCENARIO (built-in names, .toml files or folders of them) with\n"
         "every planner of --planners for every seed of --seeds, then write into --out:\n\n"

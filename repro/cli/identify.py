@@ -16,6 +16,7 @@ from ..paper.identify.scoring import DRAWS, SEED
 from ..paper.identify.space import readings
 from ..paper.report.identify import write_identification
 from .args import add_pool, output_folder, positive_int, seed
+from .commands import HELP
 from .outdir import add_out_dir, enter_out_dir
 from .warmup import say_compiling, warm_kernels
 
@@ -23,8 +24,7 @@ from .warmup import say_compiling, warm_kernels
 def register(sub) -> None:
     p = sub.add_parser(
         "identify",
-        help="score the readings of the paper's open choices on Table 4's own steps "
-        "(figures/identify.md, .csv, .png)",
+        help=HELP["identify"],
         description="Put the arm at each known state of Table 4 and ask every reading for its "
         "next move (teacher-forced, DRAWS draws of the virtual target); plan the 10 most "
         "likely readings forward on Sec. 5.1 and 5.2 (cached in the results folder).",

@@ -15,6 +15,7 @@ from ..runs.saved import plan_json
 from ..scenarios.load import load_scenario
 from ..viz.animate import animate
 from .args import add_backend, add_planner, output_path, positive_int, seed
+from .commands import HELP
 from .warmup import warm_kernels
 
 _WIDTH = max(len(name) for name in PLANNERS) + 2
@@ -26,7 +27,7 @@ _PLANNER_LINES = "\n".join(
 def register(sub) -> None:
     p = sub.add_parser(
         "plan",
-        help="plan a path with one of the planners",
+        help=HELP["plan"],
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Plan a path for SCENARIO and print a one-line summary on stderr.\n\n"
         f"{_PLANNER_LINES}\n\n"
@@ -60,7 +61,7 @@ def register(sub) -> None:
 
     p = sub.add_parser(
         "animate",
-        help="animate a planned path (GIF or MP4)",
+        help=HELP["animate"],
         description="Plan SCENARIO and write the arm's motion along the path, with the end "
         "path traced, as a GIF (Pillow) or MP4 (needs ffmpeg).  Headless.",
     )

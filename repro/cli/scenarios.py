@@ -22,6 +22,7 @@ from ..scenarios.generator import (
     write_set,
 )
 from .args import float_up_to, int_in, output_folder, output_path, positive_int, seed
+from .commands import HELP
 
 LIST_UP_TO = 20
 """Up to this many scenarios each written file is listed; more get a progress bar."""
@@ -30,7 +31,7 @@ LIST_UP_TO = 20
 def register(sub) -> None:
     p = sub.add_parser(
         "scenarios",
-        help="generate comparison scenarios (Tables 5-7 sets or random ones)",
+        help=HELP["scenarios"],
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Write seeded scenarios of one of two families (see "
         "repro/scenarios/families.py for their documented ranges):\n\n"
@@ -85,7 +86,7 @@ def register(sub) -> None:
 def _register_urdf(sub) -> None:
     p = sub.add_parser(
         "urdf",
-        help="regenerate urdf/puma560.urdf from the DH table",
+        help=HELP["urdf"],
         description="Write the PUMA560 URDF generated from Table 1 (repro/robot/model.py). "
         "The committed file uses the default link radius; a test fails when it is stale.",
     )

@@ -14,6 +14,7 @@ from ..viz.animate import animate
 from ..viz.plan import plan_figure
 from ..viz.style import save_file
 from .args import output_path, positive_int
+from .commands import HELP
 
 KINDS = (".png", ".gif", ".mp4")
 """What ``--out`` may be: a picture, or an animation (``.mp4`` needs ffmpeg)."""
@@ -22,7 +23,7 @@ KINDS = (".png", ".gif", ".mp4")
 def register(sub) -> None:
     p = sub.add_parser(
         "show",
-        help="draw a saved plan (PNG, GIF or MP4) without planning",
+        help=HELP["show"],
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Draw a plan that was saved: the balls of its scenario, the wrist\n"
         "centre's path and the arm, as a picture (.png: the arm at six steps) or an\n"

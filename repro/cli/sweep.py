@@ -19,13 +19,14 @@ from ..studies.sensitivity import (
     write_sweep_markdown,
 )
 from .args import add_backend, add_planner, add_pool, command_line, output_path
+from .commands import HELP
 from .warmup import say_compiling
 
 
 def register(sub) -> None:
     p = sub.add_parser(
         "sweep",
-        help="parameter-sensitivity sweep with a success-rate heatmap",
+        help=HELP["sweep"],
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Plan every SCENARIO (names, .toml files or folders of them) for every\n"
         "combination of the --param values and every seed, and map the success rate.\n\n"

@@ -19,6 +19,7 @@ import threading
 import time
 from concurrent.futures import Executor, ProcessPoolExecutor
 
+from .stop import STOP_SIGNALS
 from .warm import warm
 
 PR_SET_PDEATHSIG = 1
@@ -31,7 +32,6 @@ POLL = 0.2
 """How often a run waiting on its pool looks for a deferred interrupt, s."""
 BROKEN_GRACE = 1.0
 """How long a run whose pool broke waits for the stop signal that may have broken it, s."""
-STOP_SIGNALS = (signal.SIGINT, signal.SIGTERM)
 """The signals that stop a run (:class:`DeferredStop` holds them back while it waits)."""
 
 
