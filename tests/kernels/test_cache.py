@@ -51,13 +51,12 @@ def test_no_writable_cache_folder_is_one_line_not_an_error(tmp_path):
     site = installed_copy(tmp_path)
     env = {**unwritable(tmp_path), "PYTHONPATH": str(site)}
     help_ = run([sys.executable, "-m", "repro.cli", "--help"], env, cwd=tmp_path)
-    assert help_.returncode == 0, help_.stderr
-    assert help_.stderr.count("\n") == 1
-    assert "no writable folder for numba's cache" in help_.stderr
+    assert (help_.returncode, help_.stderr) == (0, "")  # --help compiles nothing
     (site / "__pycache__").write_text("")
     (site / "tiny.py").write_text(TINY.format(package=str(site)))
     tiny = run([sys.executable, str(site / "tiny.py")], env)
     assert (tiny.returncode, tiny.stdout, tiny.stderr.count("\n")) == (0, "42\n", 1), tiny.stderr
+    assert "no writable folder for numba's cache" in tiny.stderr
 
 
 def test_damaged_entry_is_recompiled_and_rewritten(tmp_path):
