@@ -22,7 +22,14 @@ def plan(out, cost: str, **env) -> dict:
     return result
 
 
-@pytest.mark.parametrize("cost", ["dtheta", "steps", "dx"])
+@pytest.mark.parametrize(
+    "cost",  # one cost in the fast tier; the other two (the same code path) in the slow one
+    [
+        "dtheta",
+        pytest.param("steps", marks=pytest.mark.slow),
+        pytest.param("dx", marks=pytest.mark.slow),
+    ],
+)
 def test_lattice_astar_without_jit_plans_as_compiled(tmp_path, cost):
     compiled = plan(tmp_path / "jit.json", cost)
     plain = plan(tmp_path / "plain.json", cost, NUMBA_DISABLE_JIT="1")

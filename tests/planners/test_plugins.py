@@ -115,6 +115,7 @@ def test_an_unknown_planner_lists_the_plug_ins(plugin):
     assert len(done.stderr.strip().splitlines()) == 1
 
 
+@pytest.mark.slow  # end to end: a compare of 3 planners, run three times
 def test_a_plug_in_in_repro_compare_is_tabled_drawn_and_replanned_after_a_change(
     plugin, tmp_path
 ):
