@@ -6,11 +6,16 @@ from __future__ import annotations
 
 import sys
 
+from ..kernels.jit import cache_off
 from ..runs.warm import COMPILE_SECONDS, warm
 
 NOTICE = (
     f"repro: compiling the planning kernels once, about {COMPILE_SECONDS} s; later runs "
     "load them from the cache"
+)
+NOTICE_NO_CACHE = (
+    f"repro: compiling the planning kernels, about {COMPILE_SECONDS} s; without numba's "
+    "cache every run compiles them"
 )
 
 
@@ -21,5 +26,6 @@ def warm_kernels() -> None:
 
 
 def say_compiling() -> None:
-    """The ``notify`` of :func:`repro.runs.warm.warm`: :data:`NOTICE` on stderr."""
-    print(NOTICE, file=sys.stderr, flush=True)
+    """The ``notify`` of :func:`repro.runs.warm.warm`: :data:`NOTICE` on stderr
+    (:data:`NOTICE_NO_CACHE` when numba's cache cannot be used)."""
+    print(NOTICE_NO_CACHE if cache_off() else NOTICE, file=sys.stderr, flush=True)

@@ -19,14 +19,27 @@ from numba.core.caching import FunctionCache
 from numba.core.dispatcher import Dispatcher
 
 _said = False
+_off = False
 
 
-def say(why: str) -> None:
-    """One line on stderr, the first time numba's cache cannot be used in this process."""
+def say(why: str, then: str = "compiling the planning kernels without it") -> None:
+    """One line on stderr, the first time numba's cache cannot be used in this process:
+    ``why``, then what happens (``then``)."""
     global _said
     if not _said:
         _said = True
-        print(f"repro: {why}; compiling the planning kernels without it", file=sys.stderr)
+        print(f"repro: {why}; {then}", file=sys.stderr)
+
+
+def cache_off() -> bool:
+    """Whether some kernel of this process compiles without numba's cache."""
+    return _off
+
+
+def _give_up(why: str) -> None:
+    global _off
+    _off = True
+    say(why)
 
 
 class ForgivingCache(FunctionCache):
@@ -37,8 +50,9 @@ class ForgivingCache(FunctionCache):
         try:
             return super().load_overload(sig, target_context)
         except Exception as exc:  # unpickling a truncated file raises anything
-            say(f"numba's cache entry of {self._py_func.__name__} in {self.cache_path} is "
-                f"damaged ({type(exc).__name__}), it is recompiled; the cache")  # fmt: skip
+            name = self._py_func.__name__
+            why = f"numba's cache entry of {name} in {self.cache_path} is damaged"
+            say(f"{why} ({type(exc).__name__})", "recompiling it")
             return None
 
     def save_overload(self, sig, data):
@@ -46,14 +60,15 @@ class ForgivingCache(FunctionCache):
             super().save_overload(sig, data)
         except OSError as exc:  # read-only or full: numba's error names no file
             self.disable()
-            say(f"numba's cache {self.cache_path} cannot be written ({exc.strerror or exc})")
+            _give_up(f"numba's cache {self.cache_path} cannot be written ({exc.strerror or exc})")
         except Exception:  # a damaged index: start it again, once
             try:
                 self.flush()
                 super().save_overload(sig, data)
             except Exception as exc:
                 self.disable()
-                say(f"numba's cache {self.cache_path} cannot be written ({type(exc).__name__})")
+                why = f"numba's cache {self.cache_path} cannot be written"
+                _give_up(f"{why} ({type(exc).__name__})")
 
 
 def kernel(fn: Callable) -> Callable:
@@ -65,5 +80,5 @@ def kernel(fn: Callable) -> Callable:
         try:
             compiled._cache = ForgivingCache(fn)  # what enable_caching() sets, forgiving
         except RuntimeError:  # numba: "cannot cache function ...: no locator available"
-            say("no writable folder for numba's cache (set NUMBA_CACHE_DIR to one)")
+            _give_up("no writable folder for numba's cache (set NUMBA_CACHE_DIR to one)")
     return compiled

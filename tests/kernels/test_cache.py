@@ -90,3 +90,13 @@ def test_cache_entry_that_cannot_be_written_is_one_line(tmp_path):
     assert out.stderr.count("\n") == 1
     assert "cannot be written (No space left on device)" in out.stderr
     assert str(tmp_path / "c") in out.stderr
+
+
+def test_the_compile_notice_says_whether_later_runs_load_the_cache(monkeypatch, capsys):
+    import repro.kernels.jit as jit
+    from repro.cli.warmup import NOTICE, NOTICE_NO_CACHE, say_compiling
+
+    say_compiling()
+    monkeypatch.setattr(jit, "_off", True)
+    say_compiling()
+    assert capsys.readouterr().err.splitlines() == [NOTICE, NOTICE_NO_CACHE]
