@@ -83,7 +83,7 @@ table7: $(STAMP) ## Table 7: three or more obstacles
 calibrate: $(STAMP) ## fit the paper's open choices to its published runs (864 readings, about 1 min): figures/calibration.md, .csv
 	$(REPRO) calibrate
 
-identify: $(STAMP) ## score 11,460 readings of the paper's open choices on Table 4's own steps and plan the 10 most likely forward (also part of reproduce): figures/identify.md, .csv, .png
+identify: $(STAMP) ## score 12,720 readings of the paper's open choices on Table 4's own steps and plan the 10 most likely forward (also part of reproduce): figures/identify.md, .csv, .png
 	$(REPRO) identify
 
 urdf: $(STAMP) ## regenerate urdf/puma560.urdf from the DH table

@@ -60,9 +60,12 @@ INVISIBLE_FINE: tuple[dict[str, Any], ...] = (
     {"invisible_rho0": 0.5},
     {"invisible_rho0": 0.75},
     {"invisible_rho0": 1.0},
+    {"invisible_rho0": 1.5},
     {"invisible_rho0": 0.5, "invisible_factor": 3.0},
 )
-"""The invisible ball: b's rule (today), or its own reach, m, and a larger radius."""
+"""The invisible ball at the base: b's rule (the default), or its own reach (0.3-1.5 m),
+and a larger radius.  The base origin is also the shoulder (Table 1's d1 = 0), so "at the
+shoulder" is this reading."""
 GAINS: tuple[dict[str, Any], ...] = ({}, {"eta": 10.0})
 """eta / k: Table 3's 1 / 10, and 10 / 10."""
 VT_OFF = {"virtual_target": False}
@@ -96,7 +99,7 @@ def readings() -> list[Overrides]:
     """Every reading, the defaults first, no reading twice.
 
     Without the virtual target (deterministic, cheap): zones x rules with their force
-    points x the invisible ball x gains x repeat tests (14 x 15 x 9 x 2 x 3 = 11,340).
+    points x the invisible ball x gains x repeat tests (14 x 15 x 10 x 2 x 3 = 12,600).
     With it (200 draws a transition): b in {0.5, 2/3, 1, 2} from the surface and 5/3 from
     the centre x rules at the wrist x the invisible ball's reach in {b's rule, 0.5 m, 1 m},
     and for Eq. (17) at 25 mm the shorter arc-length range [0.02, 0.06] m as well.
@@ -152,7 +155,8 @@ def class_text() -> str:
         "F_z (signed or absolute); the force at the wrist centre, or also at the elbow, or "
         "also at the elbow and the links' midpoints (not with Eq. 17); b from the surface in "
         f"{{{bs}}} and from the centre in {{{bc}}}; the invisible ball at the base (its reach "
-        "by b's rule or 0.3-1 m, its radius 1.5 or 3 link radii), at the start's end point "
+        "by b's rule or 0.3-1.5 m, its radius 1.5 or 3 link radii; the base is also the "
+        "shoulder, Table 1's d1 = 0), at the start's end point "
         "(b's rule or 0.5 m), or none; eta/k = 0.1 or 1; step (9)'s repeat test on the exact "
         "position, within 5 mm, or against the last two positions only; the virtual target "
         "off (every combination above) or on (b in {0.5, 2/3, 1, 2} from the surface and 5/3 "
