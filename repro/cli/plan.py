@@ -7,7 +7,7 @@ import sys
 
 from ..atomic import shown, write_json_atomic
 from ..planners.params import parse_set_option
-from ..planners.registry import PLANNERS
+from ..planners.registry import PLANNERS, plugin_names
 from ..planners.result import PlanResult
 from ..runs.execute import run_plan
 from ..runs.record import Record
@@ -24,13 +24,22 @@ _PLANNER_LINES = "\n".join(
 )
 
 
+def planner_lines() -> str:
+    """The built-in planners with their descriptions, then the installed plug-ins by name
+    (entry-point group ``repro.planners``; not loaded to list them)."""
+    plugins = plugin_names()
+    if not plugins:
+        return _PLANNER_LINES
+    return f"{_PLANNER_LINES}\n  plug-ins (entry point repro.planners): {', '.join(plugins)}"
+
+
 def register(sub) -> None:
     p = sub.add_parser(
         "plan",
         help=HELP["plan"],
         formatter_class=argparse.RawDescriptionHelpFormatter,
         description="Plan a path for SCENARIO and print a one-line summary on stderr.\n\n"
-        f"{_PLANNER_LINES}\n\n"
+        f"{planner_lines()}\n\n"
         "Exit 0 when the goal is reached, 1 when planning failed (the result is still\n"
         "written), 2 for bad input.  Parameters (see repro/planners/params.py and REPORT.md)\n"
         "can be overridden with --set, e.g. --set b=1.2 --set selection=eq17.",

@@ -113,6 +113,8 @@ def test_an_unknown_planner_lists_the_plug_ins(plugin):
     done = repro(plugin, "plan", "paper-5.1", "--planner", "nope")
     assert done.returncode == 2 and "'toy'" in done.stderr and "Traceback" not in done.stderr
     assert len(done.stderr.strip().splitlines()) == 1
+    helped = repro(plugin, "plan", "--help")
+    assert "plug-ins (entry point repro.planners): toy, toy-bad, toy-wild" in helped.stdout
 
 
 @pytest.mark.slow  # end to end: a compare of 3 planners, run three times
