@@ -145,9 +145,27 @@ def test_potential_ranking_matches_select(rng):
         assert got.tolist() == want.tolist()
 
 
-def test_potential_rule_steps_to_the_smallest_potential():
+def _potential(f, ends, Xg):
+    return potential(ends, Xg, f.centers, f.radii, f.rho0, f.k_att, f.eta)
+
+
+def _scalar(f, ends, Xg):
+    return f.forces(ends, Xg).sum(axis=1)
+
+
+@pytest.mark.parametrize(
+    "selection,key",
+    [
+        ("potential", _potential),
+        ("scalar_sum", _scalar),  # Eq. (15) read as F_x + F_y + F_z
+        ("scalar_abs", lambda f, ends, Xg: np.abs(_scalar(f, ends, Xg))),
+    ],
+)
+def test_rule_steps_to_the_smallest_key(selection, key):
+    """The step taken has the smallest key (the potential, Eq. 15's scalar sum signed or
+    absolute) of the neighbours within the limits and out of collision."""
     goal, balls = S66
-    params = PlannerParams(selection="potential")
+    params = PlannerParams(selection=selection)
     world = AnalyticWorld(balls, params.link_radius)
     f = Field(balls, params, invisible_obstacle(params))
     search = NeighbourSearch(world, f, params)
@@ -155,9 +173,8 @@ def test_potential_rule_steps_to_the_smallest_potential():
     q, x = search.best(T, wrist_centre(T), Xg)
     cand = T + params.step * OFFSETS
     ok = np.array([within_limits(c) and not world.colliding(c) for c in cand])
-    ends = arm_points(cand)[:, 3]
-    U = potential(ends, Xg, f.centers, f.radii, f.rho0, f.k_att, f.eta)
-    assert_allclose(q, cand[ok][np.argmin(U[ok])])
+    k = key(f, arm_points(cand)[:, 3], Xg)
+    assert_allclose(q, cand[ok][np.argmin(k[ok])])
 
 
 def test_bqga_fitness_stays_the_force_whatever_the_selection():
@@ -346,24 +363,6 @@ def test_bqga_quantum_rounding_to_zero_is_infeasible():
 def test_identification_readings_are_checked(changes, key):
     with pytest.raises(ReproError, match=key):
         PlannerParams().replace(**changes)
-
-
-@pytest.mark.parametrize("selection", ["scalar_sum", "scalar_abs"])
-def test_scalar_rules_step_to_the_smallest_scalar_sum(selection):
-    """Eq. (15) read as F_x + F_y + F_z: the step taken has the smallest (signed or
-    absolute) scalar sum of the neighbours within the limits and out of collision."""
-    goal, balls = S66
-    params = PlannerParams(selection=selection)
-    world = AnalyticWorld(balls, params.link_radius)
-    f = Field(balls, params, invisible_obstacle(params))
-    search = NeighbourSearch(world, f, params)
-    T, Xg = np.array([0.15, -0.25, 0.14]), np.asarray(goal)
-    q, x = search.best(T, wrist_centre(T), Xg)
-    cand = T + params.step * OFFSETS
-    ok = np.array([within_limits(c) and not world.colliding(c) for c in cand])
-    s = f.forces(arm_points(cand)[:, 3], Xg).sum(axis=1)
-    key = s if selection == "scalar_sum" else np.abs(s)
-    assert_allclose(q, cand[ok][np.argmin(key[ok])])
 
 
 @pytest.mark.parametrize(
