@@ -103,34 +103,9 @@ class Record:
         if scenario is None and task is not None:
             scenario = task.scenario()
         return cls(
-            success=result.success,
-            reason=result.reason,
-            planner=result.planner,
-            scenario=result.scenario,
-            seed=result.seed,
-            backend=result.backend,
-            s_sum=result.s_sum,
-            dtheta_sum=result.dtheta_sum,
-            dx_sum=result.dx_sum,
-            extreme_points=tuple(result.extreme_points),
+            **{name: _frozen(name, getattr(result, name)) for name in _FROM_RESULT},
             link_radius=result.params.link_radius,
             goal_tolerance=result.params.goal_tolerance,
-            final_distance=result.final_distance,
-            warnings=tuple(result.warnings),
-            params=result.params,
-            checks=result.checks,
-            motion_checks=result.motion_checks,
-            joints=np.array(result.joints, dtype=float),
-            end_points=np.array(result.end_points, dtype=float),
-            motion_unproven=result.motion_unproven,
-            checked_by=result.checked_by,
-            min_clearance=result.min_clearance,
-            goal_snap=result.goal_snap,
-            dense_dx_sum=result.dense_dx_sum,
-            fallback=result.fallback,
-            extra=dict(result.extra),
-            timing=dict(result.timing),
-            jumpout_moves=tuple(result.jumpout_moves),
             scenario_data=None if scenario is None else ScenarioData.of(scenario),
             task_id="" if task is None else task.task_id,
             tags={} if task is None else dict(task.tags),
@@ -202,3 +177,24 @@ class Record:
                 v = math.nan
             kw[f.name] = v
         return cls(**kw)
+
+
+_FROM_RESULT = tuple(
+    f.name
+    for f in fields(Record)
+    if f.name in {g.name for g in fields(PlanResult)} | {"s_sum", "dtheta_sum", "dx_sum"}
+)
+"""The record's fields that a :class:`PlanResult` carries (its metrics of Eqs. 18-21
+included), copied by :meth:`Record.of`."""
+
+
+def _frozen(name: str, value: Any) -> Any:
+    """A result's value as a record keeps it: the path (``joints``, ``end_points``) as
+    float arrays, lists as tuples, dicts as copies, the rest as it is."""
+    if name in ("joints", "end_points"):
+        return np.array(value, dtype=float)
+    if isinstance(value, list):
+        return tuple(value)
+    if isinstance(value, dict):
+        return dict(value)
+    return value
