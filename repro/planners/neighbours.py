@@ -205,3 +205,28 @@ class NeighbourSearch:
             if i == CURRENT or checker.free(T, cand[i], pts_T, pts[i]):
                 return cand[i], pts[i, 3].copy()
         return None
+
+    def best_towards(
+        self, T: Array, x_now: Array, targets: list[Array]
+    ) -> list[tuple[Array, Array] | None]:
+        """:meth:`best` from the same joints T towards each of several ``targets``: the
+        neighbours' points, verdicts and motion certificates are computed once (each
+        motion at most once, when a ranking reaches it), only the ranking per target (the
+        same kernel)."""
+        cand = T + self.offsets
+        pts = np.empty((len(OFFSETS), 4, 3))
+        neighbour_points(T, self._nb.trig, self._arm.consts, pts)
+        valid = ~self.checker.in_collision(cand, pts)
+        within(T, self.offsets, self.lower, self.upper, valid)
+        free: dict[int, bool] = {CURRENT: True}
+        out: list[tuple[Array, Array] | None] = []
+        for Xg in targets:
+            choice = None
+            for i in rank_neighbours(valid, pts, self.field.arrays, Xg, x_now, self._rule):
+                if i not in free:
+                    free[i] = self.checker.free(T, cand[i], pts[CURRENT], pts[i])
+                if free[i]:
+                    choice = (cand[i], pts[i, 3].copy())
+                    break
+            out.append(choice)
+        return out

@@ -75,11 +75,13 @@ def test_floor() -> None:
 
 
 def test_tube_rule() -> None:
-    """The paper's tube: theta_2 -1 a step, theta_1 turning once, ending on row 19."""
+    """The paper's tube: theta_2 -1 a step, ending on row 19 (theta_1, theta_3 free)."""
     walk = [(0 if i < 5 else -1, -4 - i, 3 + (10 * (i + 1)) // 16) for i in range(16)]
     assert in_tube(walk)
     assert not in_tube([*walk[:-1], (-1, -19, 12)])
-    assert not in_tube([(-1, -4, 3), (0, -5, 3), *walk[2:]])  # theta_1 back
+    assert in_tube([(-1, -4, 3), (0, -5, 3), *walk[2:]])  # theta_1 back and forth
+    assert not in_tube([(0, -4, 3), (0, -4, 4), *walk[2:]])  # theta_2 stays
+    assert not in_tube(walk[:-1])
 
 
 def test_space_and_defaults() -> None:
@@ -165,3 +167,32 @@ def test_lattice_jump_is_the_brute_force_optimum(probe: Probe) -> None:
             best, best_f = m, np.linalg.norm(F)
     assert got.valid == n and got.best_force == best
     assert (got.rank_force == 1) == (best == tr.move)
+
+
+def test_best_towards_is_best_for_each_target(probe: Probe) -> None:
+    """The many-targets step of the after-jump transition chooses as the planner's step."""
+    st = probe.setup(params_of(DETERMINISTIC))
+    rng = np.random.default_rng(3)
+    for row in (19, 22, 64):
+        T, x = joints(row), position(row)
+        targets = [x + rng.normal(0.0, 0.2, 3) for _ in range(40)]
+        many = st.search.best_towards(T, x, targets)
+        for Xg, got in zip(targets, many, strict=True):
+            want = st.search.best(T, x, Xg)
+            assert (got is None) == (want is None)
+            if got is not None:
+                assert np.array_equal(got[0], want[0]) and np.array_equal(got[1], want[1])
+
+
+def test_the_step_after_a_jump_out_heads_for_the_rrt_node(probe: Probe) -> None:
+    from repro.paper.identify.scoring import after_targets
+    from repro.paper.identify.states import SINGLE
+
+    (tr,) = [t for t in SINGLE if t.name == "22->23"]
+    st = probe.setup(params_of(DETERMINISTIC))
+    targets = after_targets(probe, st, tr, 20, 5)
+    assert len(targets) == 20 and not np.allclose(targets[0], targets[1])
+    again = after_targets(probe, st, tr, 20, 5)
+    assert all(np.array_equal(a, b) for a, b in zip(targets, again, strict=True))
+    o = score_transition(probe, params_of(DETERMINISTIC), tr, draws=20, seed=5)
+    assert o.draws == 20 and 0 <= o.hits <= 20

@@ -29,17 +29,19 @@ from ...planners.improved.jump_out import bqga_move
 from ...planners.improved.virtual_target import virtual_target
 from ...planners.lattice_walk import Setup, setup
 from ...planners.params import PlannerParams
+from ...planners.rrt import grow_tree
 from ...robot.kinematics import wrist_centre
 from ...robot.model import PUMA560
 from ...scenarios.load import load_scenario
 from ...studies.stats import wilson
 from ...world.analytic import AnalyticWorld
 from .states import (
+    AFTER,
     JUMP,
     REPEAT,
-    STATES,
     TUBE,
     Transition,
+    can_reach_row19,
     in_tube,
     joints,
     position,
@@ -95,6 +97,8 @@ class Probe:
         self._worlds: dict[float, AnalyticWorld] = {}
         self._last: tuple[PlannerParams, Setup] | None = None
         self.boxes: dict[tuple, tuple] = {}
+        self.after: dict[tuple, list[Array]] = {}
+        """The X_ggg draws of the step after a jump-out (:func:`after_targets`)."""
         """The jump-outs' valid lattice boxes (:func:`.jumps.valid_box`), by (row, lambda,
         box, link radius)."""
 
@@ -111,6 +115,52 @@ class Probe:
         st = setup(self._worlds[r], problem, params, 0, self.robot, invisible)
         self._last = (params, st)
         return st
+
+
+def after_targets(probe: Probe, st: Setup, tr: Transition, draws: int, seed: int) -> list[Array]:
+    """The targets of the step after a jump-out: ``draws`` of the RRT's X_ggg grown from row
+    ``tr.a`` (Sec. 4.2.4: the tree depends on the balls, the link radius and the RRT's
+    settings, not on the rest of the reading, so every reading sees the same draws, each
+    its own stream)."""
+    p = st.params
+    key = (tr.a, draws, seed, p.link_radius, p.rrt_step, p.rrt_iterations)
+    if key not in probe.after:
+        x, reach = position(tr.a, st.robot), st.robot.reach
+        grow = [st.goal, st.centers, st.inflated, reach, p.rrt_step, p.rrt_iterations]
+        probe.after[key] = [
+            grow_tree(x, *grow, rng).target for rng in _streams(draws, seed, [tr.a, tr.b])
+        ]
+    return probe.after[key]
+
+
+def after_jump(probe: Probe, st: Setup, tr: Transition, draws: int, seed: int) -> Outcome:
+    """The step after a jump-out (sg = 1): heading for each X_ggg draw
+    (:func:`after_targets`), the paper's move taken and no repeat."""
+    T, x = joints(tr.a), position(tr.a, st.robot)
+    out = Outcome()
+    targets = after_targets(probe, st, tr, draws, seed)
+    for choice in st.search.best_towards(T, x, targets):
+        if choice is None:
+            hit, what = False, "none"
+        else:
+            q, x_next = choice
+            repeat = _repeats(st, tr, x_next)
+            move = _lattice(q, T, st.params.step)
+            hit, what = (not repeat and move == tr.move), "repeat" if repeat else move
+        out.hits += hit
+        out.draws += 1
+        out.chosen[str(what)] += 1
+    return out
+
+
+def _repeats(st: Setup, tr: Transition, x_next: Array) -> bool:
+    """Step (9) at ``tr``: ``x_next`` within the repeat tolerance of a passed known row
+    (:func:`passed`), away from the goal."""
+    p = st.params
+    return any(
+        np.linalg.norm(x_next - position(v, st.robot)) <= p.repeat_tolerance
+        for v in passed(tr, p.repeat_window)
+    ) and np.linalg.norm(x_next - st.goal) > p.goal_tolerance
 
 
 def _target(st: Setup, x: Array, rng: np.random.Generator) -> Array:
@@ -150,10 +200,7 @@ def one_step(st: Setup, tr: Transition, rng: np.random.Generator) -> tuple[bool,
     if choice is None:
         return False, "none"
     q, x_next = choice
-    repeat = any(
-        np.linalg.norm(x_next - position(v, st.robot)) <= st.params.repeat_tolerance
-        for v in passed(tr, st.params.repeat_window)
-    ) and np.linalg.norm(x_next - st.goal) > st.params.goal_tolerance
+    repeat = _repeats(st, tr, x_next)
     move = _lattice(q, T, st.params.step)
     what = "repeat" if repeat else move
     if tr.kind == REPEAT:
@@ -180,22 +227,11 @@ def tube_walk(st: Setup, rng: np.random.Generator) -> tuple[bool, object]:
             return False, f"repeat@{i + 1}"
         s = _lattice(q, np.zeros(3), st.params.step)
         walk.append(s)  # type: ignore[arg-type]
-        if not in_tube_prefix(walk, STATES[3]):
+        if not can_reach_row19(walk):
             return False, f"left@{i + 1}"
         T, x = q, x_next
         passed_walk.append(x_next)
     return in_tube(walk), "tube" if in_tube(walk) else f"ended at {walk[-1]}"
-
-
-def in_tube_prefix(walk: list, start: tuple[int, int, int]) -> bool:
-    """Whether the walk so far can still be the tube's (theta_2 -lambda a step, theta_1 in
-    {0, -1} and not increasing)."""
-    prev = start
-    for s in walk:
-        if s is None or s[1] - prev[1] != -1 or s[0] not in (0, -1) or s[0] > prev[0]:
-            return False
-        prev = s
-    return True
 
 
 def jump(st: Setup, tr: Transition, rng: np.random.Generator) -> tuple[bool, object]:
@@ -219,6 +255,8 @@ def score_transition(
 ) -> Outcome:
     """The paper's move's frequency at ``tr`` under ``params``."""
     st = probe.setup(params)
+    if tr.kind == AFTER:
+        return after_jump(probe, st, tr, draws, seed)
     deterministic = not params.virtual_target and tr.kind != JUMP
     n = 1 if deterministic else draws
     tag = [tr.a, tr.b]  # the draw streams' tag: the same for every reading

@@ -27,17 +27,28 @@ B_SURFACE = (0.3, 0.4, 0.5, 0.6, 2 / 3, 0.8, 1.0, 1.5, 2.0, 3.0)
 """b from the surface (rho0 = b r)."""
 B_CENTRE = (1.5, 5 / 3, 2.0, 3.0)
 """b from the centre (rho0 = (b - 1) r)."""
-RULES: tuple[dict[str, Any], ...] = (
-    {},
-    {"selection": "potential"},
-    {"selection": "eq17", "eq17_step": 0.0125},
-    {"selection": "eq17"},
-    {"selection": "eq17", "eq17_step": 0.05},
-    {"selection": "scalar_sum"},
-    {"selection": "scalar_abs"},
-)
-"""Step (7)'s rules: smallest |F|, the potential, Eq. (17)'s point at l = 12.5, 25, 50 mm,
-Eq. (15)'s scalar sum signed and absolute."""
+EQ17_STEPS = (0.0075, 0.0085, 0.0087, 0.01, 0.0125, 0.025, 0.05)
+"""Eq. (17)'s step l, m.  Below about 8.7 mm staying ranks first under Eq. 17 at the rows
+near ball 1 (the current end is l from the Eq. 17 point; a neighbour about 13 mm away must
+come closer), so the short steps are searched finely there."""
+VT_EQ17_STEPS = (0.0125, 0.025, 0.05)
+"""Eq. (17)'s steps searched with the virtual target on (200 draws each transition)."""
+
+
+def _eq17(l: float) -> dict[str, Any]:
+    return {"selection": "eq17"} if l == 0.025 else {"selection": "eq17", "eq17_step": l}
+
+
+def _rules(steps: tuple[float, ...]) -> tuple[dict[str, Any], ...]:
+    ends = ({"selection": "scalar_sum"}, {"selection": "scalar_abs"})
+    return ({}, {"selection": "potential"}, *map(_eq17, steps), *ends)
+
+
+RULES = _rules(EQ17_STEPS)
+"""Step (7)'s rules: smallest |F|, the potential, Eq. (17)'s point at each l of
+:data:`EQ17_STEPS`, Eq. (15)'s scalar sum signed and absolute."""
+VT_RULES = _rules(VT_EQ17_STEPS)
+"""The rules searched with the virtual target on."""
 FORCE_AT: tuple[dict[str, Any], ...] = ({}, {"force_at": "wrist_elbow"}, {"force_at": "links"})
 """Where the force acts: the wrist, also the elbow, also the links' midpoints (not with Eq.
 17, whose point is the end's)."""
@@ -87,19 +98,15 @@ def _merge(*parts: dict[str, Any]) -> Overrides:
 
 def rules_and_points() -> list[dict[str, Any]]:
     """Every selection rule with every place the force acts that it allows."""
-    return [
-        {**r, **a}
-        for r in RULES
-        for a in FORCE_AT
-        if not a or r.get("selection") != "eq17"
-    ]
+    return [{**r, **a} for r in RULES for a in FORCE_AT if not a or r.get("selection") != "eq17"]
 
 
 def readings() -> list[Overrides]:
     """Every reading, the defaults first, no reading twice.
 
-    Without the virtual target (deterministic, cheap): zones x rules with their force
-    points x the invisible ball x gains x repeat tests (14 x 15 x 10 x 2 x 3 = 12,600).
+    Without the virtual target (deterministic but for the step after a jump-out, whose
+    target is the RRT's X_ggg; cheap): zones x rules with their force
+    points x the invisible ball x gains x repeat tests (14 x 19 x 10 x 2 x 3 = 15,960).
     With it (200 draws a transition): b in {0.5, 2/3, 1, 2} from the surface and 5/3 from
     the centre x rules at the wrist x the invisible ball's reach in {b's rule, 0.5 m, 1 m},
     and for Eq. (17) at 25 mm the shorter arc-length range [0.02, 0.06] m as well.
@@ -107,7 +114,7 @@ def readings() -> list[Overrides]:
     out: list[Overrides] = [()]
     vt_zones = [{"b": 0.5}, {"b": 2 / 3}, {}, {"b": 2.0}, {"b": 5 / 3, "rho0_from": "centre"}]
     vt_inv = [{}, {"invisible_rho0": 0.5}, {"invisible_rho0": 1.0}]
-    for z, r, i in itertools.product(vt_zones, RULES, vt_inv):
+    for z, r, i in itertools.product(vt_zones, VT_RULES, vt_inv):
         out.append(_merge(z, r, i))
         if r == {"selection": "eq17"}:
             out.append(_merge(z, r, i, {"vt_range_min": 0.02, "vt_range_max": 0.06}))
@@ -151,8 +158,9 @@ def class_text() -> str:
     bc = ", ".join(f"{b:.3g}" for b in B_CENTRE)
     return (
         "the improved planner of Sec. 4.3 with, as step (7)'s rule, the smallest |F|, the "
-        "potential, Eq. (17)'s point (l = 12.5, 25, 50 mm) or Eq. (15)'s scalar F_x + F_y + "
-        "F_z (signed or absolute); the force at the wrist centre, or also at the elbow, or "
+        "potential, Eq. (17)'s point (l = 7.5, 8.5, 8.7, 10, 12.5, 25, 50 mm; 12.5, 25 and 50 "
+        "mm with the virtual target) or Eq. (15)'s scalar F_x + F_y + F_z (signed or "
+        "absolute); the force at the wrist centre, or also at the elbow, or "
         "also at the elbow and the links' midpoints (not with Eq. 17); b from the surface in "
         f"{{{bs}}} and from the centre in {{{bc}}}; the invisible ball at the base (its reach "
         "by b's rule or 0.3-1.5 m, its radius 1.5 or 3 link radii; the base is also the "

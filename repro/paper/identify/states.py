@@ -5,7 +5,7 @@ lambda-lattice of Sec. 4.3 step (4) (lambda = 0.01 pi, Table 3) from the start j
 (0, 0, 0): :data:`STATES` gives them as whole multiples of lambda.  Rows 20 = 21 and 24 = 25
 repeat (Sec. 4.3 step 9 fires there), and the jump-outs of Sec. 4.2.4 at steps 21 and 24
 move the arm by the lattice moves 21 -> 22 and 25 -> 26.  Rows 3 -> 19 are 16 steps in which
-theta_2 moves -lambda every step, theta_3 gains +10 lambda net and theta_1 turns once (the
+theta_2 moves -lambda every step and theta_3 gains +10 lambda net, theta_1 turning once (the
 "tube").
 """
 
@@ -43,9 +43,10 @@ STATES: dict[int, tuple[int, int, int]] = {
 }
 """Table 4's known rows (and the start, row 0) as lattice joints (theta_1..3) / lambda."""
 
-MOVE, REPEAT, JUMP, TUBE = "move", "repeat", "jump", "tube"
-"""What counts as the paper's move: the lattice move to the next row, the repeat test of
-Sec. 4.3 step (9) firing, the jump-out's move (Sec. 4.2.4), a 16-step walk in the tube."""
+MOVE, AFTER, REPEAT, JUMP, TUBE = "move", "after-jump", "repeat", "jump", "tube"
+"""What counts as the paper's move: the lattice move to the next row (for ``AFTER``, the
+one step after a jump-out, heading for the RRT's X_ggg: sg = 1 in Fig. 1), the repeat test
+of Sec. 4.3 step (9) firing, the jump-out's move (Sec. 4.2.4), a 16-step walk in the tube."""
 
 
 @dataclass(frozen=True)
@@ -79,7 +80,7 @@ SINGLE = (
     Transition(2, 3, MOVE),
     Transition(19, 20, MOVE),
     Transition(20, 20, REPEAT),
-    Transition(22, 23, MOVE),
+    Transition(22, 23, AFTER),  # the step after the jump-out of step 21
     Transition(23, 24, MOVE),
     Transition(24, 24, REPEAT),
     Transition(64, 65, MOVE),
@@ -115,12 +116,20 @@ def table_positions() -> dict[int, Array]:
 
 
 def in_tube(walk: list[tuple[int, int, int]]) -> bool:
-    """Whether a walk of lattice states from row 3 follows the paper's rows 3 -> 19: each
-    step moves theta_2 by -lambda, theta_1 turns at most once (0 -> -1), and it ends on row
-    19."""
+    """Whether a walk of lattice states from row 3 follows the paper's rows 3 -> 19: 16
+    steps, each moving theta_2 by -lambda (forced: row 19 is 16 lambda lower in theta_2),
+    ending on row 19 (theta_1 and theta_3 free in between: Table 4 omits rows 4-18)."""
+    return len(walk) == 16 and can_reach_row19(walk) and tuple(walk[-1]) == STATES[19]
+
+
+def can_reach_row19(walk: list) -> bool:
+    """Whether the walk so far can still be the tube's: theta_2 -lambda every step, and
+    theta_1 and theta_3 within the remaining steps of row 19's."""
     prev = STATES[3]
     for s in walk:
-        if s[1] - prev[1] != -1 or s[0] not in (0, -1) or s[0] > prev[0]:
+        if s is None or s[1] - prev[1] != -1:
             return False
         prev = s
-    return len(walk) == 16 and tuple(walk[-1]) == STATES[19]
+    left = 16 - len(walk)
+    end = STATES[19]
+    return abs(prev[0] - end[0]) <= left and abs(prev[2] - end[2]) <= left

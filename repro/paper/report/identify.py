@@ -16,7 +16,7 @@ from ..identify.figure import heatmap
 from ..identify.forward import SEEDS, summary
 from ..identify.run import RANKED, Identification, Scored
 from ..identify.scoring import floor
-from ..identify.space import class_text, text
+from ..identify.space import class_text, params_of, text
 from ..identify.states import JUMPS, TRANSITIONS, position, table_positions
 
 GOAL_TAKEN = 8
@@ -265,13 +265,38 @@ def never_taken(ident: Identification) -> list[str]:
     """The transitions no reading takes with probability >= 0.5: single steps, the tube,
     and the jump-outs (on the lattice as the box optimum of any deterministic reading, or by
     the top readings' BQGA draws)."""
-    out = [t.name for t in RANKED if max(x.outcomes[t.name].probability for x in ident.ranked) < 0.5]
+    out = [
+        t.name for t in RANKED if max(x.outcomes[t.name].probability for x in ident.ranked) < 0.5
+    ]
     for tr in JUMPS:
         lattice = any(x.lattice[tr.name].hit for x in ident.ranked if x.lattice)
         drawn = any(x.outcomes[tr.name].probability >= 0.5 for x in ident.jumps)
         if not lattice and not drawn:
             out.append(tr.name)
     return out
+
+
+PAIRS = (("19->20", "20->20"), ("23->24", "24->24"))
+"""The moves into the trapped rows and the stays there: the paper's jump-outs at steps 21
+and 24 need both of each pair."""
+
+
+def _taken(s: Scored, name: str) -> bool:
+    return s.outcomes[name].probability >= 0.5
+
+
+def _stayers(ident: Identification, stay: str) -> str:
+    """The rules (Eq. 17 with its steps) of the readings that take ``stay``, in words."""
+    rules: dict[str, set[float]] = {}
+    for s in ident.ranked:
+        if _taken(s, stay):
+            p = params_of(s.overrides)
+            rules.setdefault(p.selection, set()).add(p.eq17_step)
+    words = [
+        f"eq17 at l = {', '.join(f'{1000 * l:g}' for l in sorted(ls))} mm" if r == "eq17" else r
+        for r, ls in sorted(rules.items())
+    ]
+    return "; ".join(words) or "none"
 
 
 def class_verdict(ident: Identification) -> str:
@@ -285,21 +310,42 @@ def class_verdict(ident: Identification) -> str:
             f"probability ≥ 0.5; the best is `{text(goal[0].overrides)}`; see its forward "
             "check in `figures/identify.md` before it is called the paper's."
         )
+    pairs = []
+    for move, stay in PAIRS:
+        stays = sum(_taken(s, stay) for s in ident.ranked)
+        both = sum(_taken(s, move) and _taken(s, stay) for s in ident.ranked)
+        pairs.append(
+            f"{stays} readings stay at row {stay.split('->')[0]} ({_stayers(ident, stay)}) and "
+            f"{both} of them also make the move {move} into it"
+        )
+    joint = all(not any(_taken(s, m) and _taken(s, t) for s in ident.ranked) for m, t in PAIRS)
     n_vt = sum(1 for s in ident.ranked if not s.lattice)
+    head = (
+        "**Within this class the paper's description cannot produce its Sec. 5.2 run.**"
+        if joint
+        else "**Within this class no reading reproduces the paper's Sec. 5.2 run.**"
+    )
+    so = (
+        " So under no reading do the repeats that trigger the paper's jump-outs at steps 21 "
+        "and 24 follow its own path into rows 20 and 24."
+        if joint
+        else ""
+    )
     return (
-        f"**Within this class the paper's description cannot produce its Sec. 5.2 run.** Of "
-        f"{len(ident.ranked)} readings, none takes more than {most} of the nine single steps "
-        f"(the goal was {GOAL_TAKEN}); the transitions no reading takes with probability ≥ 0.5 "
-        f"are {', '.join(missed)}. For the {len(ident.ranked) - n_vt} readings without the "
-        "virtual target each step is deterministic, so these are exact; for the "
-        f"{n_vt} with it, a probability of 0 of {ident.draws} draws bounds the true one below "
-        f"{wilson(0, ident.draws)[2]:.3f} (Wilson, 95 %). The stays at rows 20 and 24 are the "
-        "repeat test firing, which is what triggers the paper's two jump-outs: no rule of the "
-        "class, at any b, ranks a passed position first there, so the jump-outs at steps 21 and "
-        "24 cannot be reached from rows 19-20 and 23-24, and the jump-out moves themselves are "
-        "never the optimum of BQGA's fitness. Outside this class (forces mapped through the "
-        "Jacobian, a repeat test on joint angles, other targets for the attraction) the question "
-        "stays open."
+        f"{head} Of {len(ident.ranked)} readings none takes more than {most} of the nine "
+        f"single steps (a reading that explained the run would take at least {GOAL_TAKEN}). "
+        f"{'; '.join(pairs)}.{so} The transitions no reading takes with probability ≥ 0.5 "
+        f"are {', '.join(missed) or 'none'}. The paper's jump-out moves are never the optimum "
+        "of BQGA's fitness on the lattice for any reading without the virtual target (the "
+        "box is this package's `bqga_box`, ±5λ; the paper gives none), and a continuous BQGA "
+        f"lands on a lattice node with probability 0. The {len(ident.ranked) - n_vt} "
+        "readings without the virtual target are deterministic but for the step after a "
+        f"jump-out (22->23 heads for the RRT's random X_ggg, {ident.draws} draws); for the "
+        f"{n_vt} with it, and for that step, a probability of 0 in {ident.draws} draws "
+        f"bounds the true one below {wilson(0, ident.draws)[2]:.3f} (Wilson, 95 %). Outside "
+        "this class (forces mapped through the Jacobian, a repeat test on joint angles, "
+        "other targets for the attraction, Eq. 17 steps other than those listed) the "
+        "question stays open."
     )
 
 
