@@ -139,14 +139,18 @@ def after_jump(probe: Probe, st: Setup, tr: Transition, draws: int, seed: int) -
     T, x = joints(tr.a), position(tr.a, st.robot)
     out = Outcome()
     targets = after_targets(probe, st, tr, draws, seed)
+    judged: dict[tuple[float, ...] | None, tuple[bool, object]] = {}
     for choice in st.search.best_towards(T, x, targets):
-        if choice is None:
-            hit, what = False, "none"
-        else:
-            q, x_next = choice
-            repeat = _repeats(st, tr, x_next)
-            move = _lattice(q, T, st.params.step)
-            hit, what = (not repeat and move == tr.move), "repeat" if repeat else move
+        key = None if choice is None else tuple(choice[0])
+        if key not in judged:  # a neighbour is judged once, however many draws choose it
+            if choice is None:
+                judged[key] = (False, "none")
+            else:
+                q, x_next = choice
+                repeat = _repeats(st, tr, x_next)
+                move = _lattice(q, T, st.params.step)
+                judged[key] = (not repeat and move == tr.move), "repeat" if repeat else move
+        hit, what = judged[key]
         out.hits += hit
         out.draws += 1
         out.chosen[str(what)] += 1
