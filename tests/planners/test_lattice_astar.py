@@ -208,30 +208,39 @@ def _reference_dijkstra(world, lat, cost):
     """Dijkstra in plain Python over the coarse lattice, on the planners' own Checker (its
     configuration verdict and exact motion test), independent of the compiled search."""
     checker = Checker(world)
-    moves = [np.array(d) - 1 for d in np.ndindex(3, 3, 3) if d != (1, 1, 1)]
-    start = np.zeros(3, dtype=int) - lat.kmin
-    best = {tuple(start): 0.0}
-    heap = [(0.0, tuple(start))]
+    moves = [tuple(int(c) - 1 for c in d) for d in np.ndindex(3, 3, 3) if d != (1, 1, 1)]
+    shape = tuple(int(n) for n in lat.shape)
+    start = tuple(int(-k) for k in lat.kmin)
+    best = {start: 0.0}
+    heap = [(0.0, start)]
     done = set()
+    nodes = {}  # a node's joints, wrist centre and verdict, computed once per node
+
+    def node(i):
+        if i not in nodes:
+            q = lat.origin + lat.step * (lat.kmin + np.array(i))
+            nodes[i] = q, wrist_centre(q), checker.colliding(q)
+        return nodes[i]
+
     while heap:
         g, i = heapq.heappop(heap)
         if i in done:
             continue
         done.add(i)
-        q = lat.origin + lat.step * (lat.kmin + np.array(i))
-        x = wrist_centre(q)
+        q, x, _ = node(i)
         if np.linalg.norm(x - GOAL) <= TOL:
             return g
         for d in moves:
-            j = tuple(np.array(i) + d)
-            if any(not 0 <= j[a] < lat.shape[a] for a in range(3)) or j in done:
+            j = (i[0] + d[0], i[1] + d[1], i[2] + d[2])
+            if not all(0 <= j[a] < shape[a] for a in range(3)) or j in done:
                 continue
-            qj = lat.origin + lat.step * (lat.kmin + np.array(j))
-            if checker.colliding(qj) or not checker.free(q, qj):
-                continue
-            step = {"dtheta": lat.step * np.abs(d).sum(), "steps": 1.0,
-                    "dx": float(np.linalg.norm(wrist_centre(qj) - x))}[cost]  # fmt: skip
-            if g + step < best.get(j, np.inf):
+            qj, xj, hit = node(j)
+            if cost == "dx":
+                step = float(np.linalg.norm(xj - x))
+            else:
+                step = lat.step * sum(map(abs, d)) if cost == "dtheta" else 1.0
+            # the motion is tested only when the move would improve j: the same optimum
+            if not hit and g + step < best.get(j, np.inf) and checker.free(q, qj):
                 best[j] = g + step
                 heapq.heappush(heap, (g + step, j))
     return None
