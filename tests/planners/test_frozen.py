@@ -61,9 +61,15 @@ def test_table5_s2_is_no_longer_frozen():
     assert r.motion_unproven == 0
 
 
+@pytest.fixture(scope="module")
+def scenarios():
+    """The committed scenarios and the generated ones, made once for both planners (the
+    generator takes seconds)."""
+    return [load_scenario(s) for s in COMMITTED] + generated()
+
+
 @pytest.mark.parametrize("planner", ["improved", "baseline"])
-def test_no_planner_freezes_while_a_free_move_exists(planner):
-    scenarios = [load_scenario(s) for s in COMMITTED] + generated()
+def test_no_planner_freezes_while_a_free_move_exists(planner, scenarios):
     frozen = 0
     for sc in scenarios:
         r = run_plan(sc, planner, 0, "analytic")
