@@ -109,11 +109,10 @@ README_EXAMPLE = re.compile(
 )
 
 
-def test_the_readme_example_runs(tmp_path):
+def test_the_readme_example_runs(tmp_path, monkeypatch, capsys):
+    """In this process, as a script run from an empty folder (the example is about what it
+    prints, not about a fresh interpreter: ``import repro`` staying light is tested above)."""
     code = README_EXAMPLE.search((REPO / "README.md").read_text()).group(1)
-    env = dict(os.environ, PYTHONPATH=str(REPO))
-    done = subprocess.run(
-        [sys.executable, "-c", code], env=env, capture_output=True, text=True, cwd=tmp_path
-    )
-    assert done.returncode == 0, done.stderr
-    assert done.stdout.splitlines()[0].startswith("True 56 ")
+    monkeypatch.chdir(tmp_path)
+    exec(compile(code, "README.md", "exec"), {"__name__": "__main__"})
+    assert capsys.readouterr().out.splitlines()[0].startswith("True 56 ")
