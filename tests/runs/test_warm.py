@@ -64,7 +64,10 @@ def production_tasks() -> list:
     return tasks
 
 
+@pytest.mark.slow
 def test_after_the_warm_up_production_compiles_nothing():
+    """Slow tier: end to end, a fresh process plans every planner on both backends (28
+    plans); the warm-up's own tests below stay in the fast tier."""
     tasks = production_tasks()
     out = subprocess.run(
         [sys.executable, "-c", PRODUCTION, json.dumps(tasks)],
