@@ -10,7 +10,9 @@ from repro.robot.model import PUMA560, within_limits
 
 
 def test_fk_of_ik_is_identity_on_random_reachable_points(rng):
-    q = random_joints(rng, 10_000, 3)
+    """3,000 configurations (the grid test below covers the limits' corners and edges); the
+    same check on 10,000 found nothing more."""
+    q = random_joints(rng, 3_000, 3)
     goals = wrist_centre(q)
     worst = 0.0
     for goal, q_true in zip(goals, q, strict=True):
