@@ -80,12 +80,51 @@ def repro(plugin: Path, *args: str) -> subprocess.CompletedProcess:
     )
 
 
-def test_a_plug_in_runs_in_repro_plan_and_its_path_is_judged_and_scored(plugin, tmp_path):
-    out = tmp_path / "toy.json"
-    done = repro(plugin, "plan", "paper-5.1", "--planner", "toy", "--backend", "analytic",
-                 "--out", str(out))  # fmt: skip
-    assert done.returncode == 0, done.stderr
-    r = json.loads(out.read_text())
+PLANS = """
+import contextlib, io, json, sys
+from repro.cli import main
+
+done = []
+for argv in json.loads(sys.argv[1]):
+    err = io.StringIO()
+    with contextlib.redirect_stderr(err):
+        try:
+            code = main(argv)
+        except SystemExit as exc:
+            code = exc.code
+    done.append([code, err.getvalue()])
+print(json.dumps(done))
+"""
+"""``repro ARGV`` for each command line of argv[1], in one process: each one's exit code
+and stderr."""
+
+
+@pytest.fixture(scope="module")
+def plans(plugin, tmp_path_factory) -> dict:
+    """The plug-ins in ``repro plan`` in one child process (one start-up, one warm-up): by
+    name, the exit code, the stderr and the plan file written, if any."""
+    tmp = tmp_path_factory.mktemp("plans")
+    analytic = ["paper-5.1", "--backend", "analytic"]
+    argvs = {
+        "toy": ["plan", *analytic, "--planner", "toy", "--out", str(tmp / "toy.json")],
+        "toy-bad": ["plan", *analytic, "--planner", "toy-bad", "--out", str(tmp / "bad.json")],
+        "toy-wild": ["plan", *analytic, "--planner", "toy-wild"],
+        "nope": ["plan", "paper-5.1", "--planner", "nope"],
+    }
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), str(plugin)]))
+    cmd = [sys.executable, "-c", PLANS, json.dumps(list(argvs.values()))]
+    run = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=900)
+    assert run.returncode == 0, run.stderr
+    out = {}
+    for name, (code, err) in zip(argvs, json.loads(run.stdout.splitlines()[-1]), strict=True):
+        file = {"toy": tmp / "toy.json", "toy-bad": tmp / "bad.json"}.get(name)
+        out[name] = (code, err, json.loads(file.read_text()) if file else None)
+    return out
+
+
+def test_a_plug_in_runs_in_repro_plan_and_its_path_is_judged_and_scored(plans):
+    code, err, r = plans["toy"]
+    assert code == 0, err
     assert r["success"] and r["planner"] == "toy" and r["reason"] == "reached the goal"
     q = np.asarray(r["joints"])
     assert q.shape[1] == 6 and np.all(q[0] == 0.0)  # from the start, 3 joints widened to 6
@@ -97,22 +136,20 @@ def test_a_plug_in_runs_in_repro_plan_and_its_path_is_judged_and_scored(plugin, 
     assert r["dense_dx_sum"] >= r["dx_sum"] - 1e-12
 
 
-def test_a_path_through_a_ball_or_out_of_range_fails_with_that_reason(plugin, tmp_path):
-    bad = repro(plugin, "plan", "paper-5.1", "--planner", "toy-bad", "--backend", "analytic",
-                "--out", str(tmp_path / "bad.json"))  # fmt: skip
-    assert bad.returncode == 1, bad.stderr
-    r = json.loads((tmp_path / "bad.json").read_text())
+def test_a_path_through_a_ball_or_out_of_range_fails_with_that_reason(plans):
+    code, err, r = plans["toy-bad"]
+    assert code == 1, err
     assert not r["success"] and r["reason"] == "move 1 (state 0 -> 1) passes through a ball"
     assert r["min_clearance"] < 0
-    wild = repro(plugin, "plan", "paper-5.1", "--planner", "toy-wild", "--backend", "analytic")
-    assert wild.returncode == 1
-    assert "FAILED: state 1 leaves joint 2's range" in wild.stderr
+    code, err, _ = plans["toy-wild"]
+    assert code == 1
+    assert "FAILED: state 1 leaves joint 2's range" in err
 
 
-def test_an_unknown_planner_lists_the_plug_ins(plugin):
-    done = repro(plugin, "plan", "paper-5.1", "--planner", "nope")
-    assert done.returncode == 2 and "'toy'" in done.stderr and "Traceback" not in done.stderr
-    assert len(done.stderr.strip().splitlines()) == 1
+def test_an_unknown_planner_lists_the_plug_ins(plans):
+    code, err, _ = plans["nope"]
+    assert code == 2 and "'toy'" in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
 
 
 @pytest.mark.slow  # end to end: a compare of 3 planners, run three times
