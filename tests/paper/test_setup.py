@@ -12,6 +12,7 @@ from repro.errors import ReproError
 from repro.paper.config import PaperConfig
 from repro.paper.targets import TARGETS, _read_key, build
 from repro.planners import registry
+from repro.scenarios.families import TABLE_FAMILY
 
 ROOT = Path(__file__).resolve().parents[2]
 
@@ -27,12 +28,15 @@ def test_missing_scenario_sets_are_generated_as_committed(tmp_path):
 
 
 def test_existing_scenario_files_are_left_alone(tmp_path):
+    """Only the set holding the user's file is asked for: the other sets' files are written
+    by the same loop, as the test above shows."""
     config = PaperConfig(scenarios=tmp_path)
     mine = Path(config.table_scenarios(6)[2])
     mine.parent.mkdir(parents=True)
     mine.write_text("# my own scenario\n")
-    written = config.ensure_scenarios()
-    assert mine not in written and len(written) == 35
+    written = config.ensure_scenarios([(TABLE_FAMILY, 6)])
+    assert mine not in written and len(written) == 5
+    assert all(p.parent == mine.parent for p in written)
     assert mine.read_text() == "# my own scenario\n"
 
 
