@@ -93,7 +93,10 @@ def test_bad_arguments_are_refused_with_the_commands_messages():
         repro.plan("paper-5.1", seed=-1)
 
 
+@pytest.mark.slow
 def test_sweep_and_compare_run_through_the_runner(tmp_path):
+    """Slow tier: a sweep and a two-planner compare, end to end with its table and figure;
+    the fast tier runs ``repro.compare`` in the README's example."""
     rs = repro.sweep("paper-5.1", {"b": [1.0, 1.2]}, seeds=[0], out=tmp_path / "s.jsonl")
     assert [r.overrides for r in rs] == [{"b": 1.0}, {"b": 1.2}] and all(r.success for r in rs)
     assert len(repro.sweep("paper-5.1")) == 1  # no grid: the scenario's own parameters
