@@ -93,7 +93,10 @@ def test_bad_arguments_are_refused_with_the_commands_messages():
         repro.plan("paper-5.1", seed=-1)
 
 
+@pytest.mark.slow
 def test_sweep_and_compare_run_through_the_runner(tmp_path):
+    """Slow tier: a sweep and a two-planner compare, end to end with its table and figure;
+    the fast tier runs ``repro.compare`` in the README's example."""
     rs = repro.sweep("paper-5.1", {"b": [1.0, 1.2]}, seeds=[0], out=tmp_path / "s.jsonl")
     assert [r.overrides for r in rs] == [{"b": 1.0}, {"b": 1.2}] and all(r.success for r in rs)
     assert len(repro.sweep("paper-5.1")) == 1  # no grid: the scenario's own parameters
@@ -109,11 +112,10 @@ README_EXAMPLE = re.compile(
 )
 
 
-def test_the_readme_example_runs(tmp_path):
+def test_the_readme_example_runs(tmp_path, monkeypatch, capsys):
+    """In this process, as a script run from an empty folder (the example is about what it
+    prints, not about a fresh interpreter: ``import repro`` staying light is tested above)."""
     code = README_EXAMPLE.search((REPO / "README.md").read_text()).group(1)
-    env = dict(os.environ, PYTHONPATH=str(REPO))
-    done = subprocess.run(
-        [sys.executable, "-c", code], env=env, capture_output=True, text=True, cwd=tmp_path
-    )
-    assert done.returncode == 0, done.stderr
-    assert done.stdout.splitlines()[0].startswith("True 56 ")
+    monkeypatch.chdir(tmp_path)
+    exec(compile(code, "README.md", "exec"), {"__name__": "__main__"})
+    assert capsys.readouterr().out.splitlines()[0].startswith("True 56 ")
