@@ -5,11 +5,11 @@ The parts, each its own time less the wrapped parts it calls: the compiled step 
 Sec. 4.3 (4)-(7) (``compiled_step``); the motion certificate (``Checker.free``, mostly of
 the candidate taken); the rest of ``NeighbourSearch.best`` (the Python hand-off around the
 kernel); the virtual target of Sec. 4.2.1; the jump-out of Sec. 4.2.4 (BQGA and the
-workspace RRT, each apart); the trace's bookkeeping (``Trace.add``, ``Trace.repeats``); the set-up
-(field, checker, trace); the result's packaging (``finish``, ``PlanResult.counted`` with
-the minimum clearance, the goal snap); and what is left of the walk's own Python loop.  The clocks add about a quarter of a
-microsecond per wrapped call, so the shares are of the instrumented time (also printed
-beside the uninstrumented median).
+workspace RRT, each apart); the trace's bookkeeping (``Trace.add``, ``Trace.repeats``); the
+set-up (field, checker, trace); the result's packaging (``finish``, ``PlanResult.counted``
+with the minimum clearance, the goal snap); and what is left of the walk's own Python loop.
+The clocks add about a quarter of a microsecond per wrapped call, so the shares are of the
+instrumented time (printed beside the uninstrumented median).
 """
 
 from __future__ import annotations
@@ -24,8 +24,8 @@ from typing import Any
 
 import numpy as np
 
-from ..planners import lattice_walk, neighbours
 from ..planners import improved as improved_mod
+from ..planners import lattice_walk, neighbours
 from ..planners.motion import Checker
 from ..planners.neighbours import NeighbourSearch
 from ..planners.result import PlanResult, Trace
