@@ -13,7 +13,9 @@ Measures and prints; asserts nothing.
   median OMPL solve time of ``repro plan --planner rrtconnect`` (exact motion validation)
   over that of a bare OMPL RRT-Connect with the same scalar state checker, OMPL's own
   discrete motion validator at lambda / 10 and the same closed-form goal states;
-* where a ``paper-5.1`` plan spends its time (cProfile, cumulative).
+* where an improved plan spends its time, part by part
+  (:func:`repro.studies.breakdown.plan_breakdown`), and where a ``paper-5.1`` plan does by
+  cProfile (cumulative).
 
 The kernels are compiled (:func:`repro.runs.warm.warm`) before anything is timed.
 """
@@ -33,6 +35,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..planners import neighbours
 from ..planners.field import Field
 from ..planners.improved.invisible import invisible_obstacle
 from ..planners.lattice_walk import setup
@@ -49,16 +52,27 @@ from ..runs.warm import COMPILE_SECONDS, warm
 from ..scenarios.load import load_scenario
 from ..world import open_world
 from .benchmark import OPTIMUM, suite_tasks
-from .speed_targets import TABLE_HEAD, floor_scenarios, targets
+from .breakdown import plan_breakdown
+from .speed_targets import TABLE_HEAD, floor_scenarios, reference_step, targets
 
 
-def bench_step(backend: str, repeat: int) -> float:
-    """Median seconds of one neighbour evaluation over the configurations of a 5.1 path."""
+def bench_step(backend: str, repeat: int) -> tuple[float, float]:
+    """Median seconds of one neighbour evaluation over the configurations of a 5.1 path, and
+    of the compiled step kernel alone in the same calls (the floor of the evaluation: what
+    it costs with no Python around the kernel)."""
     s = load_scenario("paper-5.1")
     p = s.params()
     path = run_plan(s, "improved", 0, "analytic")
     goal = np.asarray(s.goal)
-    times = []
+    times, kernel_times = [], []
+    step_kernel = neighbours.compiled_step
+
+    def timed_kernel(*args):
+        t = time.perf_counter()
+        out = step_kernel(*args)
+        kernel_times.append(time.perf_counter() - t)
+        return out
+
     with open_world(backend, s.balls, p.link_radius) as world:
         search = NeighbourSearch(world, Field(s.balls, p, invisible_obstacle(p)), p)
         for q, x in zip(path.joints[:-1, :3], path.end_points[:-1], strict=True):
@@ -67,7 +81,14 @@ def bench_step(backend: str, repeat: int) -> float:
                 t = time.perf_counter()
                 search.best(q, x, goal)
                 times.append(time.perf_counter() - t)
-    return statistics.median(times)
+        neighbours.compiled_step = timed_kernel
+        try:
+            for q, x in zip(path.joints[:-1, :3], path.end_points[:-1], strict=True):
+                for _ in range(repeat):
+                    search.best(q, x, goal)
+        finally:
+            neighbours.compiled_step = step_kernel
+    return statistics.median(times), statistics.median(kernel_times) if kernel_times else 0.0
 
 
 CHECKED = tuple(name for name in PLANNERS if name != OPTIMUM)
@@ -177,16 +198,18 @@ THROUGHPUT_SCENARIOS = 240
 each, mostly loading the compiled kernels) does not dominate it."""
 
 
-def sweep_throughput(workers: int, n: int = THROUGHPUT_SCENARIOS) -> tuple[float, int]:
+def sweep_throughput(workers: int, n: int = THROUGHPUT_SCENARIOS) -> tuple[float, int, float]:
     """Plans per minute of the improved planner on n generated 3-ball scenarios (analytic
     backend) through the sweep machinery with ``workers`` processes, start-up included;
-    and the successes."""
+    the successes; and the ceiling: the plans per minute ``workers`` processes would make
+    doing nothing but those plans (from the plans' own ``plan_s``)."""
     tasks = suite_tasks(n, seed=7, counts=(3,), planners=("improved",))
     with tempfile.TemporaryDirectory() as tmp:
         t = time.perf_counter()
         recs = execute(tasks, ResultLines(Path(tmp) / "s.jsonl"), workers=workers, progress=False)
         wall = time.perf_counter() - t
-    return 60.0 * len(tasks) / wall, sum(r.success for r in recs)
+    ceiling = 60.0 * workers * len(recs) / sum(r.plan_s for r in recs)
+    return 60.0 * len(tasks) / wall, sum(r.success for r in recs), ceiling
 
 
 def print_plans(repeat: int, measured: dict[str, float]) -> None:
@@ -215,13 +238,18 @@ def print_rrtconnect(measured: dict[str, float]) -> None:
     except ImportError:
         print("| RRT-Connect against its floor | analytic | needs the [ompl] extra |")
         return
-    measured["improved_over_rrtconnect"] = m["improved_plan"] / m["rrt_plan"]
+    measured["improved_plan_gen"] = m["improved_plan"]
+    measured["rrtconnect_plan_gen"] = m["rrt_plan"]
     print(
         f"| RRT-Connect solve, 40 generated scenarios ({m['ok_ours']} solved, median "
         f"{m['checks']:.0f} checks) | analytic | {m['ours'] * 1e3:.2f} ms |\n"
         f"| bare OMPL RRT-Connect floor, same scenarios ({m['ok_floor']} solved) | analytic | "
         f"{m['floor'] * 1e3:.2f} ms |\n"
-        f"| ratio RRT-Connect / floor | analytic | {m['ours'] / m['floor']:.2f} |"
+        f"| ratio RRT-Connect / floor | analytic | {m['ours'] / m['floor']:.2f} |\n"
+        f"| RRT-Connect whole plan, same scenarios (median) | analytic | "
+        f"{m['rrt_plan'] * 1e3:.2f} ms |\n"
+        f"| improved whole plan, same scenarios (median) | analytic | "
+        f"{m['improved_plan'] * 1e3:.2f} ms |"
     )
 
 
@@ -250,8 +278,13 @@ def main(argv: list[str] | None = None) -> int:
     print("\n| what | backend | median |\n|---|---|---|")
     measured: dict[str, float] = {}
     for backend, reps in (("analytic", 20), ("bullet", 3)):
-        t = measured[f"step_{backend}"] = bench_step(backend, reps)
+        t, k = bench_step(backend, reps)
+        measured[f"step_{backend}"], measured[f"step_kernel_{backend}"] = t, k
         print(f"| one 27-candidate step (paper-5.1 path) | {backend} | {t * 1e6:.1f} µs |")
+        if k:
+            print(f"| its compiled step kernel alone | {backend} | {k * 1e6:.1f} µs |")
+    ref = reference_step()
+    print(f"| the numpy reference step (the tests' reference) | analytic | {ref * 1e6:.1f} µs |")
     print_plans(args.repeat, measured)
     for backend, n in (("analytic", 4000), ("bullet", 600)):
         for name, t in check_costs(backend, n).items():
@@ -259,8 +292,9 @@ def main(argv: list[str] | None = None) -> int:
             print(f"| {what} | {backend} | {t * 1e6:.2f} µs |")
     print_rrtconnect(measured)
     for workers in (1, 2):
-        rate, ok = sweep_throughput(workers)
+        rate, ok, ceiling = sweep_throughput(workers)
         measured[f"plans_per_min_{workers}"] = rate
+        measured[f"plans_per_min_{workers}_ceiling"] = ceiling
         print(
             f"| sweep throughput, improved, {THROUGHPUT_SCENARIOS} three-ball scenarios "
             f"({ok} solved), "
@@ -270,6 +304,8 @@ def main(argv: list[str] | None = None) -> int:
     for target in targets(measured):
         print(target.row())
     if not args.no_profile:
+        print("\n## Where an improved plan spends its time (analytic; `plan_breakdown()`)\n")
+        print(plan_breakdown().table())
         print("\n## Where a paper-5.1 plan spends its time (10 plans, analytic)\n")
         print("```\n" + profile_plan().strip() + "\n```")
     return 0
