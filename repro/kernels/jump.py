@@ -1,4 +1,5 @@
-"""The extreme-point jump-out of Sec. 4.2.4, compiled: BQGA's fitness pieces and the
+"""The extreme-point jump-out of Sec. 4.2.4, compiled: BQGA's fitness (in pieces, and in one
+pass on a world with compiled balls) and the
 workspace RRT's growth (references: ``bqga_move``'s fitness in
 :mod:`repro.planners.improved.jump_out` and :func:`repro.planners.improved.rrt.grow_tree`)."""
 
@@ -8,8 +9,9 @@ import math
 
 import numpy as np
 
+from .checks import CHECKS
 from .field import force
-from .geometry import arm_points_one, segment_hits
+from .geometry import arm_hits, arm_points_one, segment_hits
 from .jit import kernel
 
 
@@ -38,6 +40,40 @@ def force_norms(ends, Xg, f):
         fx, fy, fz = force(ends[i, 0], ends[i, 1], ends[i, 2], Xg[0], Xg[1], Xg[2], f)
         out[i] = math.sqrt(fx * fx + fy * fy + fz * fz)
     return out
+
+
+@kernel
+def bqga_fitness(T, lam, lower, upper, consts, tol, moved_only, balls, f, Xg, counts):
+    """BQGA's fitness in one pass, for a checker whose world offers its compiled ``balls``:
+    |F| of Eq. (16) towards Xg at the end of each displacement ``lam`` (n, 3) from T, inf
+    where it leaves the limits (``tol`` of slack), is zero (with ``moved_only``) or collides.
+    The same operations as :func:`bqga_points`, the Table 2 verdict
+    (:func:`repro.kernels.checks.configs_free`) and :func:`force_norms`, one check counted
+    per displacement within the limits."""
+    n = lam.shape[0]
+    fit = np.full(n, np.inf)
+    pts = np.empty((4, 3))
+    q = np.empty(3)
+    checked = 0
+    for i in range(n):
+        ok = True
+        moved = False
+        for k in range(3):
+            q[k] = T[k] + lam[i, k]
+            if q[k] < lower[k] - tol or q[k] > upper[k] + tol:
+                ok = False
+            if lam[i, k] != 0.0:
+                moved = True
+        if not ok or (moved_only and not moved):
+            continue
+        checked += 1
+        arm_points_one(q, consts, pts)
+        if arm_hits(pts, balls.centers, balls.inflated):
+            continue
+        fx, fy, fz = force(pts[3, 0], pts[3, 1], pts[3, 2], Xg[0], Xg[1], Xg[2], f)
+        fit[i] = math.sqrt(fx * fx + fy * fy + fz * fz)
+    counts[CHECKS] += checked
+    return fit
 
 
 @kernel

@@ -97,6 +97,13 @@ def certify(
         ca, cb = np.concatenate([ca, cm]), np.concatenate([cm, cb])
 
 
+def _joints3(q: Array) -> Array:
+    """The first three joints of q as a contiguous float array (q itself when it is one)."""
+    if type(q) is np.ndarray and q.shape == (3,) and q.dtype == np.float64 and q.flags.c_contiguous:
+        return q
+    return np.ascontiguousarray(q, dtype=float)[:3]
+
+
 class Checker:
     """Every question a planner asks about collisions on one world, counted.
 
@@ -184,8 +191,7 @@ class Checker:
     ) -> str:
         """The verdict on the straight joint motion qa -> qb (arm points of the ends
         optional): :data:`FREE`, :data:`COLLIDES` or :data:`UNPROVEN`."""
-        qa = np.ascontiguousarray(qa, dtype=float)[:3]
-        qb = np.ascontiguousarray(qb, dtype=float)[:3]
+        qa, qb = _joints3(qa), _joints3(qb)
         ca, cb = self._at(qa, pts_a), self._at(qb, pts_b)
         return _VERDICTS[K.motion(qa, qb, ca, cb, self.geometry, self.counts)]
 

@@ -178,7 +178,6 @@ class NeighbourSearch:
         through an obstacle.  Where the checker has the world's compiled balls the whole
         step is one kernel; otherwise the world decides the verdicts (PyBullet).
         """
-        cand = T + self.offsets
         pts, f, checker = self._pts, self.field.arrays, self.checker
         if checker.compiled is not None:
             order = compiled_step(
@@ -195,13 +194,14 @@ class NeighbourSearch:
             )
         else:
             neighbour_points(T, self._nb.trig, self._arm.consts, pts)
-            valid = ~checker.in_collision(cand, pts)
+            valid = ~checker.in_collision(T + self.offsets, pts)
             within(T, self.offsets, self.lower, self.upper, valid)  # clears those outside
             order = rank_neighbours(valid, pts, f, Xg, x_now, self._rule)
         if len(order) == 0:
             return None
         pts_T = pts[CURRENT]
-        for i in order:
-            if i == CURRENT or checker.free(T, cand[i], pts_T, pts[i]):
-                return cand[i], pts[i, 3].copy()
+        for i in order.tolist():  # the candidate's joints T + offsets[i], made when tried
+            q = T + self.offsets[i]
+            if i == CURRENT or checker.free(T, q, pts_T, pts[i]):
+                return q, pts[i, 3].copy()
         return None

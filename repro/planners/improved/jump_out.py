@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ...kernels.jump import bqga_points, force_norms
+from ...kernels.jump import bqga_fitness, bqga_points, force_norms
 from ...robot.kinematics import wrist_centre
 from ..lattice_walk import Setup
 from ..neighbours import NeighbourSearch
@@ -29,6 +29,10 @@ from ..rrt import Tree, workspace_tree
 from .bqga import bqga_minimise
 
 Array = npt.NDArray[np.float64]
+
+FUSED_FITNESS = True
+"""Whether BQGA's fitness runs as one kernel where the world offers its compiled balls (False:
+the kernels one by one through the checker, its reference; the tests compare the two)."""
 
 BQGA_MOTION_TRIES = 25
 """How many of BQGA's best solutions are tried, best first, for a collision-free motion."""
@@ -66,12 +70,21 @@ def bqga_move(
     hi = np.minimum(T + params.bqga_box, search.upper) - T
     quantum = params.bqga_quantum
 
+    compiled = search.checker.compiled
+
     def fitness(lam: Array) -> Array:
         """|F| at the end of each displaced configuration (inf where it leaves the limits
-        or collides); compiled limits, kinematics and forces, the world's verdicts."""
-        fit = np.full(len(lam), np.inf)
+        or collides); compiled limits, kinematics and forces, the world's verdicts (in one
+        kernel, :func:`~repro.kernels.jump.bqga_fitness`, where the world offers its
+        compiled balls)."""
         if quantum > 0:
             lam = quantised(lam, quantum)
+        if compiled is not None and FUSED_FITNESS:
+            return bqga_fitness(
+                T, lam, search.lower, search.upper, consts, 1e-12, quantum > 0, compiled,
+                field_, Xg, search.checker.counts,
+            )  # fmt: skip
+        fit = np.full(len(lam), np.inf)
         ok, pts = bqga_points(T, lam, search.lower, search.upper, consts, 1e-12)
         if quantum > 0:
             ok &= np.any(lam != 0.0, axis=1)  # a zero displacement does not jump out

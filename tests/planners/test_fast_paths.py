@@ -1,0 +1,47 @@
+"""The planner's fast paths change no result: plans through them and through their
+references are the same, bit for bit, in everything a result records but its timing."""
+
+from __future__ import annotations
+
+import importlib
+import json
+
+import numpy as np
+import pytest
+
+from repro.runs.execute import run_plan
+from repro.scenarios.generator import generate
+from repro.scenarios.load import load_scenario
+
+jump_out = importlib.import_module("repro.planners.improved.jump_out")
+
+
+def scenarios(per_count: int):
+    """The paper's two scenarios and ``per_count`` generated ones per ball count (1-5) of
+    each family."""
+    yield load_scenario("paper-5.1")
+    yield load_scenario("paper-5.2")
+    for fam in ("head-on", "paper-like"):
+        for c in (1, 2, 3, 4, 5):
+            for i, ss in enumerate(np.random.SeedSequence([24, c]).spawn(per_count)):
+                yield generate(c, np.random.default_rng(ss), f"fast-{fam}-{c}-{i}", fam)[0]
+
+
+def result_json(scenario, planner: str, seed: int, backend: str = "analytic") -> str:
+    d = run_plan(scenario, planner, seed, backend).to_json()
+    d.pop("timing")
+    return json.dumps(d, sort_keys=True)
+
+
+@pytest.mark.parametrize("planner", ["improved", "improved-complete"])
+def test_fused_bqga_fitness_gives_the_same_plans(planner, monkeypatch):
+    jumped = 0
+    for sc in scenarios(3):
+        for seed in (0, 1):
+            fast = result_json(sc, planner, seed)
+            monkeypatch.setattr(jump_out, "FUSED_FITNESS", False)
+            ref = result_json(sc, planner, seed)
+            monkeypatch.setattr(jump_out, "FUSED_FITNESS", True)
+            assert fast == ref, (sc.name, planner, seed)
+            jumped += bool(json.loads(fast)["extreme_points"])
+    assert jumped >= 5  # the jump-out, where the fused fitness runs, was exercised
