@@ -149,3 +149,31 @@ def rotate_and_mutate(phi, theta, g_phi, g_theta, rotation, flip):
                 p, t = half_pi - p, half_pi - t
             new_phi[i, j], new_theta[i, j] = p, t
     return new_phi, new_theta
+
+
+@kernel
+def bqga_search(phi, theta, flips, lower, upper, rotation, T, limits, consts, balls, f, Xg, counts):
+    """The generations of :func:`repro.planners.improved.bqga.bqga_minimise` in one call,
+    for the continuous displacement (no quantum) on a world with compiled ``balls``: from
+    the initial Bloch angles ``phi``, ``theta`` (P, n) and each generation's mutation flags
+    ``flips`` (G + 1, P, n) (drawn by the caller, in the reference's order), every solution
+    (3P (G + 1), n) in the box [lower, upper] and its fitness (:func:`bqga_fitness` with
+    the joint ``limits`` (2, 3)), unsorted."""
+    P, n = phi.shape
+    G = flips.shape[0]
+    X = np.empty((3 * P * G, n))
+    F = np.empty(3 * P * G)
+    g_phi, g_theta = phi[0].copy(), theta[0].copy()
+    g_fit = np.inf
+    for g in range(G):
+        x = bloch_solutions(phi, theta, lower, upper)
+        fit = bqga_fitness(T, x, limits[0], limits[1], consts, 1e-12, False, balls, f, Xg, counts)
+        X[3 * P * g : 3 * P * (g + 1)] = x
+        F[3 * P * g : 3 * P * (g + 1)] = fit
+        b = np.argmin(fit)
+        if fit[b] < g_fit or g == 0:
+            g_fit = fit[b]
+            c = b % P
+            g_phi, g_theta = phi[c].copy(), theta[c].copy()
+        phi, theta = rotate_and_mutate(phi, theta, g_phi, g_theta, rotation, flips[g])
+    return X, F

@@ -12,7 +12,8 @@ passes them:
   ``paper-5.1`` on each backend (the analytic world's fused step and the PyBullet world's
   split one are two paths through the neighbour search), the lattice A* on a coarse
   lattice (``step`` 0.3 rad, a box of 4,864 nodes) under each of its costs;
-* the jump-out of Sec. 4.2.4 (BQGA, then the workspace RRT the baseline also grows) from
+* the jump-out of Sec. 4.2.4 (BQGA, continuous and on a quantum, then the workspace RRT the
+  baseline also grows) from
   the start, and the single-configuration check OMPL's planners ask the checker for
   (OMPL itself is not run: it calls the same checker kernels).
 
@@ -133,14 +134,15 @@ def _plan_all() -> None:
                 params = resolve_params(scenario, overrides)
                 with open_world(backend, scenario.balls, params.link_radius) as world:
                     PLANNERS[name].solve(world, scenario.problem, params, 0)
-        params = resolve_params(scenario)
-        with open_world(backend, scenario.balls, params.link_radius) as world:
-            st = setup(world, scenario.problem, params, 0, PUMA560, invisible_obstacle(params))
-            T = np.asarray(scenario.problem.start, dtype=float)[:3].copy()
-            x = wrist_centre(T)
-            jump_out(st, T, st.goal, x)
-            workspace_tree(st, x)
-            st.search.checker.colliding(T)
+        for overrides in ({}, {"bqga_quantum": 0.01}):  # BQGA's continuous and lattice moves
+            params = resolve_params(scenario, overrides)
+            with open_world(backend, scenario.balls, params.link_radius) as world:
+                st = setup(world, scenario.problem, params, 0, PUMA560, invisible_obstacle(params))
+                T = np.asarray(scenario.problem.start, dtype=float)[:3].copy()
+                x = wrist_centre(T)
+                jump_out(st, T, st.goal, x)
+                workspace_tree(st, x)
+                st.search.checker.colliding(T)
 
 
 def _settings(name: str) -> list[dict[str, object]]:

@@ -27,21 +27,24 @@ def scenarios(per_count: int):
                 yield generate(c, np.random.default_rng(ss), f"fast-{fam}-{c}-{i}", fam)[0]
 
 
-def result_json(scenario, planner: str, seed: int, backend: str = "analytic") -> str:
-    d = run_plan(scenario, planner, seed, backend).to_json()
+def result_json(scenario, planner: str, seed: int, overrides=None) -> str:
+    d = run_plan(scenario, planner, seed, "analytic", overrides).to_json()
     d.pop("timing")
     return json.dumps(d, sort_keys=True)
 
 
-@pytest.mark.parametrize("planner", ["improved", "improved-complete"])
-def test_fused_bqga_fitness_gives_the_same_plans(planner, monkeypatch):
+@pytest.mark.parametrize(
+    ("planner", "overrides"),
+    [("improved", None), ("improved-complete", None), ("improved", {"bqga_quantum": 0.01})],
+)
+def test_fused_bqga_gives_the_same_plans(planner, overrides, monkeypatch):
     jumped = 0
     for sc in scenarios(3):
         for seed in (0, 1):
-            fast = result_json(sc, planner, seed)
-            monkeypatch.setattr(jump_out, "FUSED_FITNESS", False)
-            ref = result_json(sc, planner, seed)
-            monkeypatch.setattr(jump_out, "FUSED_FITNESS", True)
+            fast = result_json(sc, planner, seed, overrides)
+            monkeypatch.setattr(jump_out, "FUSED_BQGA", False)
+            ref = result_json(sc, planner, seed, overrides)
+            monkeypatch.setattr(jump_out, "FUSED_BQGA", True)
             assert fast == ref, (sc.name, planner, seed)
             jumped += bool(json.loads(fast)["extreme_points"])
     assert jumped >= 5  # the jump-out, where the fused fitness runs, was exercised

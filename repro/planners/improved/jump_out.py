@@ -20,19 +20,20 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ...kernels.jump import bqga_fitness, bqga_points, force_norms
+from ...kernels.jump import bqga_fitness, bqga_points, bqga_search, force_norms
 from ...robot.kinematics import wrist_centre
 from ..lattice_walk import Setup
 from ..neighbours import NeighbourSearch
 from ..params import PlannerParams
 from ..rrt import Tree, workspace_tree
-from .bqga import bqga_minimise
+from .bqga import BQGAResult, bqga_minimise
 
 Array = npt.NDArray[np.float64]
 
-FUSED_FITNESS = True
-"""Whether BQGA's fitness runs as one kernel where the world offers its compiled balls (False:
-the kernels one by one through the checker, its reference; the tests compare the two)."""
+FUSED_BQGA = True
+"""Whether BQGA runs fused where the world offers its compiled balls: its fitness as one
+kernel and, for the continuous displacement, its generations as one more (False: the
+kernels one by one through the checker, the reference; the tests compare the two)."""
 
 BQGA_MOTION_TRIES = 25
 """How many of BQGA's best solutions are tried, best first, for a collision-free motion."""
@@ -79,7 +80,7 @@ def bqga_move(
         compiled balls)."""
         if quantum > 0:
             lam = quantised(lam, quantum)
-        if compiled is not None and FUSED_FITNESS:
+        if compiled is not None and FUSED_BQGA:
             return bqga_fitness(
                 T, lam, search.lower, search.upper, consts, 1e-12, quantum > 0, compiled,
                 field_, Xg, search.checker.counts,
@@ -97,16 +98,19 @@ def bqga_move(
             fit[idx[free]] = force_norms(ends, Xg, field_)
         return fit
 
-    res = bqga_minimise(
-        fitness,
-        lo,
-        hi,
-        params.bqga_population,
-        params.bqga_generations,
-        params.bqga_rotation,
-        params.bqga_mutation,
-        rng,
-    )
+    if compiled is not None and FUSED_BQGA and quantum == 0:
+        res = _compiled_bqga(search, T, Xg, lo, hi, params, rng)
+    else:
+        res = bqga_minimise(
+            fitness,
+            lo,
+            hi,
+            params.bqga_population,
+            params.bqga_generations,
+            params.bqga_rotation,
+            params.bqga_mutation,
+            rng,
+        )
     if quantum > 0:
         return _lattice_move(search, T, res.solutions, res.fitness, quantum)
     for lam, fit in zip(res.solutions[:BQGA_MOTION_TRIES], res.fitness, strict=False):
@@ -116,6 +120,33 @@ def bqga_move(
         if search.checker.free(T, q):
             return q
     return None
+
+
+def _compiled_bqga(
+    search: NeighbourSearch,
+    T: Array,
+    Xg: Array,
+    lo: Array,
+    hi: Array,
+    params: PlannerParams,
+    rng: np.random.Generator,
+) -> BQGAResult:
+    """:func:`~.bqga.bqga_minimise` with the fused fitness, its generations in one kernel
+    (:func:`repro.kernels.jump.bqga_search`): the same draws from ``rng`` in the same order
+    (the initial angles, then one block of mutation draws per generation), the same
+    solutions, fitness, order and checks."""
+    P, n, G = params.bqga_population, len(lo), params.bqga_generations + 1
+    phi = rng.uniform(0.0, 2.0 * np.pi, (P, n))
+    theta = rng.uniform(0.0, np.pi, (P, n))
+    flips = rng.random((G, P, n)) < params.bqga_mutation
+    limits = np.stack([search.lower, search.upper])
+    X, F = bqga_search(
+        phi, theta, flips, np.asarray(lo, dtype=float), np.asarray(hi, dtype=float),
+        params.bqga_rotation, T, limits, search.checker.geometry.arm.consts,
+        search.checker.compiled, search.field.arrays, Xg, search.checker.counts,
+    )  # fmt: skip
+    order = np.lexsort((np.arange(len(F)), F))
+    return BQGAResult(X[order], F[order], params.bqga_generations)
 
 
 def quantised(lam: Array, quantum: float) -> Array:
