@@ -13,9 +13,8 @@ passes them:
   split one are two paths through the neighbour search), the lattice A* on a coarse
   lattice (``step`` 0.3 rad, a box of 4,864 nodes) under each of its costs;
 * the jump-out of Sec. 4.2.4 (BQGA, continuous and on a quantum, then the workspace RRT the
-  baseline also grows) from
-  the start, and the single-configuration check OMPL's planners ask the checker for
-  (OMPL itself is not run: it calls the same checker kernels).
+  baseline also grows) from the start, and the single-configuration check OMPL's planners
+  ask the checker for (OMPL itself is not run: it calls the same checker kernels).
 
 Once per process (a later call returns at once); a process forked from a warmed one
 inherits the compiled code.  ``python -m repro.runs.warm`` (run by ``make install``) warms
