@@ -15,7 +15,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .geometry import Arm, Balls, arm_hits, pair_clearances
+from .geometry import Arm, Balls, arm_hits, arm_points_one, pair_clearances
 from .jit import kernel
 from .motion import FREE, UNPROVEN, certify
 
@@ -94,3 +94,20 @@ def motion(qa, qb, ca, cb, geo, counts):
     if code == UNPROVEN:
         counts[UNPROVEN_MOTIONS] += 1
     return code
+
+
+@kernel
+def motion_from_ends(qa, qb, pts_a, pts_b, ca, cb, need_a, need_b, geo, counts):
+    """:func:`motion` with its ends' clearances computed first where the caller has none:
+    for each end with ``need`` 1, from its arm points ``pts`` (4, 3); with ``need`` 2, from
+    its joints (the arm points written into ``pts``); each computed one into ``ca`` /
+    ``cb`` (3, m) and counted as :func:`clearances` counts it.  One call instead of three."""
+    if need_a == 2:
+        arm_points_one(qa, geo.arm.consts, pts_a)
+    if need_a:
+        clearances(pts_a, geo.balls, ca, counts)
+    if need_b == 2:
+        arm_points_one(qb, geo.arm.consts, pts_b)
+    if need_b:
+        clearances(pts_b, geo.balls, cb, counts)
+    return motion(qa, qb, ca, cb, geo, counts)

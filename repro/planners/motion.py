@@ -104,6 +104,12 @@ def _joints3(q: Array) -> Array:
     return np.ascontiguousarray(q, dtype=float)[:3]
 
 
+FUSED_MOTION = True
+"""Whether :meth:`Checker.motion` computes the ends' clearances and runs the test in one
+kernel (:func:`repro.kernels.checks.motion_from_ends`; False: three calls, the reference;
+the tests compare the two)."""
+
+
 class Checker:
     """Every question a planner asks about collisions on one world, counted.
 
@@ -129,6 +135,7 @@ class Checker:
         self.compiled: Balls | None = world.compiled_balls()
         self.counts = K.new_counts()
         self._memo: dict[bytes, Array] = {}
+        self._scratch = np.empty((4, 3))
 
     @property
     def checks(self) -> int:
@@ -192,8 +199,33 @@ class Checker:
         """The verdict on the straight joint motion qa -> qb (arm points of the ends
         optional): :data:`FREE`, :data:`COLLIDES` or :data:`UNPROVEN`."""
         qa, qb = _joints3(qa), _joints3(qb)
-        ca, cb = self._at(qa, pts_a), self._at(qb, pts_b)
-        return _VERDICTS[K.motion(qa, qb, ca, cb, self.geometry, self.counts)]
+        if not FUSED_MOTION:
+            ca, cb = self._at(qa, pts_a), self._at(qb, pts_b)
+            return _VERDICTS[K.motion(qa, qb, ca, cb, self.geometry, self.counts)]
+        ca, need_a, pts_a = self._slot(qa, pts_a)
+        cb, need_b, pts_b = self._slot(qb, pts_b)
+        code = K.motion_from_ends(
+            qa, qb, pts_a, pts_b, ca, cb, need_a, need_b, self.geometry, self.counts
+        )
+        return _VERDICTS[code]
+
+    def _slot(self, q: Array, points: Array | None) -> tuple[Array, int, Array]:
+        """What :meth:`_at` does for one end, but leaving the clearances to be computed in
+        the motion kernel: the remembered clearances (3, m) of q, or a new slot for them
+        (remembered at once, the oldest of the last four forgotten, as :meth:`_at` does);
+        whether they are to be computed (0: no, 1: from ``points``, 2: from q); the arm
+        points (4, 3) to compute them from, or to write q's into."""
+        key = q.tobytes()
+        c = self._memo.get(key)
+        if c is not None:
+            return c, 0, self._scratch
+        if len(self._memo) >= 4:
+            self._memo.pop(next(iter(self._memo)))
+        c = np.empty((3, len(self.geometry.balls.radii)))
+        self._memo[key] = c
+        if points is None:
+            return c, 2, np.empty((4, 3))
+        return c, 1, np.ascontiguousarray(points, dtype=float)
 
     def free(
         self, qa: Array, qb: Array, pts_a: Array | None = None, pts_b: Array | None = None

@@ -9,6 +9,7 @@ import json
 import numpy as np
 import pytest
 
+from repro.planners import motion
 from repro.runs.execute import run_plan
 from repro.scenarios.generator import generate
 from repro.scenarios.load import load_scenario
@@ -27,8 +28,8 @@ def scenarios(per_count: int):
                 yield generate(c, np.random.default_rng(ss), f"fast-{fam}-{c}-{i}", fam)[0]
 
 
-def result_json(scenario, planner: str, seed: int, overrides=None) -> str:
-    d = run_plan(scenario, planner, seed, "analytic", overrides).to_json()
+def result_json(scenario, planner: str, seed: int, overrides=None, backend="analytic") -> str:
+    d = run_plan(scenario, planner, seed, backend, overrides).to_json()
     d.pop("timing")
     return json.dumps(d, sort_keys=True)
 
@@ -48,3 +49,18 @@ def test_fused_bqga_gives_the_same_plans(planner, overrides, monkeypatch):
             assert fast == ref, (sc.name, planner, seed)
             jumped += bool(json.loads(fast)["extreme_points"])
     assert jumped >= 5  # the jump-out, where the fused fitness runs, was exercised
+
+
+@pytest.mark.parametrize(
+    ("planner", "backend"),
+    [("improved", "analytic"), ("baseline", "analytic"), ("improved-complete", "analytic"),
+     ("improved", "bullet")],
+)  # fmt: skip
+def test_fused_motion_check_gives_the_same_plans(planner, backend, monkeypatch):
+    for k, sc in enumerate(scenarios(3 if backend == "analytic" else 1)):
+        for seed in (0, 1) if backend == "analytic" else (k % 2,):
+            fast = result_json(sc, planner, seed, backend=backend)
+            monkeypatch.setattr(motion, "FUSED_MOTION", False)
+            ref = result_json(sc, planner, seed, backend=backend)
+            monkeypatch.setattr(motion, "FUSED_MOTION", True)
+            assert fast == ref, (sc.name, planner, seed, backend)
