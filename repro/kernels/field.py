@@ -117,3 +117,12 @@ def arc_point(pts, n, s):
             return length, out
         acc += seg
     return length, out
+
+
+@kernel
+def path_point(x, goal, f, l, max_length, max_points, s):
+    """:func:`point_path` and then :func:`arc_point` at ``s`` in one call: (whether the
+    goal was reached, the path's length, its point at arc length min(s, length))."""
+    pts, n, reached = point_path(x, goal, f, l, max_length, max_points)
+    length, point = arc_point(pts, n, s)
+    return reached, length, point

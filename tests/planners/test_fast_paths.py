@@ -15,6 +15,7 @@ from repro.scenarios.generator import generate
 from repro.scenarios.load import load_scenario
 
 jump_out = importlib.import_module("repro.planners.improved.jump_out")
+virtual_target = importlib.import_module("repro.planners.improved.virtual_target")
 
 
 def scenarios(per_count: int):
@@ -64,3 +65,13 @@ def test_fused_motion_check_gives_the_same_plans(planner, backend, monkeypatch):
             ref = result_json(sc, planner, seed, backend=backend)
             monkeypatch.setattr(motion, "FUSED_MOTION", True)
             assert fast == ref, (sc.name, planner, seed, backend)
+
+
+def test_fused_virtual_target_gives_the_same_plans(monkeypatch):
+    for sc in scenarios(3):
+        for seed in (0, 1):
+            fast = result_json(sc, "improved", seed)
+            monkeypatch.setattr(virtual_target, "FUSED", False)
+            ref = result_json(sc, "improved", seed)
+            monkeypatch.setattr(virtual_target, "FUSED", True)
+            assert fast == ref, (sc.name, seed)

@@ -19,11 +19,17 @@ import numpy as np
 import numpy.typing as npt
 
 from ...kernels.field import arc_point as compiled_arc_point
+from ...kernels.field import path_point as compiled_path_point
 from ...kernels.field import point_path as compiled_point_path
 from ..field import Field
 from ..params import PlannerParams
 
 Array = npt.NDArray[np.float64]
+
+FUSED = True
+"""Whether X_gg's path and point come from one kernel call
+(:func:`repro.kernels.field.path_point`; False: the two calls, the reference; the tests
+compare the two)."""
 
 
 def point_path(
@@ -72,12 +78,18 @@ def virtual_target(
     """X_gg for the current end point x (m)."""
     limit = max(params.vt_threshold, params.vt_range_max)
     step = params.vt_point_step
-    arr, n, reached = compiled_point_path(
-        np.asarray(x, dtype=float), np.asarray(goal, dtype=float), field_.arrays, step,
-        limit + step, params.vt_max_points,
-    )
-    s = rng.uniform(params.vt_range_min, params.vt_range_max)
-    length, point = compiled_arc_point(arr, n, s)
+    x, goal = np.asarray(x, dtype=float), np.asarray(goal, dtype=float)
+    if FUSED:  # the draw does not depend on the path: drawn first, path and point in one call
+        s = rng.uniform(params.vt_range_min, params.vt_range_max)
+        reached, length, point = compiled_path_point(
+            x, goal, field_.arrays, step, limit + step, params.vt_max_points, s
+        )
+    else:
+        arr, n, reached = compiled_point_path(
+            x, goal, field_.arrays, step, limit + step, params.vt_max_points
+        )
+        s = rng.uniform(params.vt_range_min, params.vt_range_max)
+        length, point = compiled_arc_point(arr, n, s)
     if reached and (length <= params.vt_threshold or s >= length):
         return np.asarray(goal, dtype=float)
     return point
