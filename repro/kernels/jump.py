@@ -1,4 +1,5 @@
-"""The extreme-point jump-out of Sec. 4.2.4, compiled: BQGA's fitness pieces and the
+"""The extreme-point jump-out of Sec. 4.2.4, compiled: BQGA's fitness (in pieces, and in one
+pass on a world with compiled balls) and the
 workspace RRT's growth (references: ``bqga_move``'s fitness in
 :mod:`repro.planners.improved.jump_out` and :func:`repro.planners.improved.rrt.grow_tree`)."""
 
@@ -8,8 +9,9 @@ import math
 
 import numpy as np
 
+from .checks import CHECKS
 from .field import force
-from .geometry import arm_points_one, segment_hits
+from .geometry import arm_hits, arm_points_one, segment_hits
 from .jit import kernel
 
 
@@ -38,6 +40,40 @@ def force_norms(ends, Xg, f):
         fx, fy, fz = force(ends[i, 0], ends[i, 1], ends[i, 2], Xg[0], Xg[1], Xg[2], f)
         out[i] = math.sqrt(fx * fx + fy * fy + fz * fz)
     return out
+
+
+@kernel
+def bqga_fitness(T, lam, lower, upper, consts, tol, moved_only, balls, f, Xg, counts):
+    """BQGA's fitness in one pass, for a checker whose world offers its compiled ``balls``:
+    |F| of Eq. (16) towards Xg at the end of each displacement ``lam`` (n, 3) from T, inf
+    where it leaves the limits (``tol`` of slack), is zero (with ``moved_only``) or collides.
+    The same operations as :func:`bqga_points`, the Table 2 verdict
+    (:func:`repro.kernels.checks.configs_free`) and :func:`force_norms`, one check counted
+    per displacement within the limits."""
+    n = lam.shape[0]
+    fit = np.full(n, np.inf)
+    pts = np.empty((4, 3))
+    q = np.empty(3)
+    checked = 0
+    for i in range(n):
+        ok = True
+        moved = False
+        for k in range(3):
+            q[k] = T[k] + lam[i, k]
+            if q[k] < lower[k] - tol or q[k] > upper[k] + tol:
+                ok = False
+            if lam[i, k] != 0.0:
+                moved = True
+        if not ok or (moved_only and not moved):
+            continue
+        checked += 1
+        arm_points_one(q, consts, pts)
+        if arm_hits(pts, balls.centers, balls.inflated):
+            continue
+        fx, fy, fz = force(pts[3, 0], pts[3, 1], pts[3, 2], Xg[0], Xg[1], Xg[2], f)
+        fit[i] = math.sqrt(fx * fx + fy * fy + fz * fz)
+    counts[CHECKS] += checked
+    return fit
 
 
 @kernel
@@ -113,3 +149,31 @@ def rotate_and_mutate(phi, theta, g_phi, g_theta, rotation, flip):
                 p, t = half_pi - p, half_pi - t
             new_phi[i, j], new_theta[i, j] = p, t
     return new_phi, new_theta
+
+
+@kernel
+def bqga_search(phi, theta, flips, lower, upper, rotation, T, limits, consts, balls, f, Xg, counts):
+    """The generations of :func:`repro.planners.improved.bqga.bqga_minimise` in one call,
+    for the continuous displacement (no quantum) on a world with compiled ``balls``: from
+    the initial Bloch angles ``phi``, ``theta`` (P, n) and each generation's mutation flags
+    ``flips`` (G + 1, P, n) (drawn by the caller, in the reference's order), every solution
+    (3P (G + 1), n) in the box [lower, upper] and its fitness (:func:`bqga_fitness` with
+    the joint ``limits`` (2, 3)), unsorted."""
+    P, n = phi.shape
+    G = flips.shape[0]
+    X = np.empty((3 * P * G, n))
+    F = np.empty(3 * P * G)
+    g_phi, g_theta = phi[0].copy(), theta[0].copy()
+    g_fit = np.inf
+    for g in range(G):
+        x = bloch_solutions(phi, theta, lower, upper)
+        fit = bqga_fitness(T, x, limits[0], limits[1], consts, 1e-12, False, balls, f, Xg, counts)
+        X[3 * P * g : 3 * P * (g + 1)] = x
+        F[3 * P * g : 3 * P * (g + 1)] = fit
+        b = np.argmin(fit)
+        if fit[b] < g_fit or g == 0:
+            g_fit = fit[b]
+            c = b % P
+            g_phi, g_theta = phi[c].copy(), theta[c].copy()
+        phi, theta = rotate_and_mutate(phi, theta, g_phi, g_theta, rotation, flips[g])
+    return X, F

@@ -1,0 +1,77 @@
+"""The planner's fast paths change no result: plans through them and through their
+references are the same, bit for bit, in everything a result records but its timing."""
+
+from __future__ import annotations
+
+import importlib
+import json
+
+import numpy as np
+import pytest
+
+from repro.planners import motion
+from repro.runs.execute import run_plan
+from repro.scenarios.generator import generate
+from repro.scenarios.load import load_scenario
+
+jump_out = importlib.import_module("repro.planners.improved.jump_out")
+virtual_target = importlib.import_module("repro.planners.improved.virtual_target")
+
+
+def scenarios(per_count: int):
+    """The paper's two scenarios and ``per_count`` generated ones per ball count (1-5) of
+    each family."""
+    yield load_scenario("paper-5.1")
+    yield load_scenario("paper-5.2")
+    for fam in ("head-on", "paper-like"):
+        for c in (1, 2, 3, 4, 5):
+            for i, ss in enumerate(np.random.SeedSequence([24, c]).spawn(per_count)):
+                yield generate(c, np.random.default_rng(ss), f"fast-{fam}-{c}-{i}", fam)[0]
+
+
+def result_json(scenario, planner: str, seed: int, overrides=None, backend="analytic") -> str:
+    d = run_plan(scenario, planner, seed, backend, overrides).to_json()
+    d.pop("timing")
+    return json.dumps(d, sort_keys=True)
+
+
+@pytest.mark.parametrize(
+    ("planner", "overrides"),
+    [("improved", None), ("improved-complete", None), ("improved", {"bqga_quantum": 0.01})],
+)
+def test_fused_bqga_gives_the_same_plans(planner, overrides, monkeypatch):
+    jumped = 0
+    for sc in scenarios(3):
+        for seed in (0, 1):
+            fast = result_json(sc, planner, seed, overrides)
+            monkeypatch.setattr(jump_out, "FUSED_BQGA", False)
+            ref = result_json(sc, planner, seed, overrides)
+            monkeypatch.setattr(jump_out, "FUSED_BQGA", True)
+            assert fast == ref, (sc.name, planner, seed)
+            jumped += bool(json.loads(fast)["extreme_points"])
+    assert jumped >= 5  # the jump-out, where the fused fitness runs, was exercised
+
+
+@pytest.mark.parametrize(
+    ("planner", "backend"),
+    [("improved", "analytic"), ("baseline", "analytic"), ("improved-complete", "analytic"),
+     ("improved", "bullet")],
+)  # fmt: skip
+def test_fused_motion_check_gives_the_same_plans(planner, backend, monkeypatch):
+    for k, sc in enumerate(scenarios(3 if backend == "analytic" else 1)):
+        for seed in (0, 1) if backend == "analytic" else (k % 2,):
+            fast = result_json(sc, planner, seed, backend=backend)
+            monkeypatch.setattr(motion, "FUSED_MOTION", False)
+            ref = result_json(sc, planner, seed, backend=backend)
+            monkeypatch.setattr(motion, "FUSED_MOTION", True)
+            assert fast == ref, (sc.name, planner, seed, backend)
+
+
+def test_fused_virtual_target_gives_the_same_plans(monkeypatch):
+    for sc in scenarios(3):
+        for seed in (0, 1):
+            fast = result_json(sc, "improved", seed)
+            monkeypatch.setattr(virtual_target, "FUSED", False)
+            ref = result_json(sc, "improved", seed)
+            monkeypatch.setattr(virtual_target, "FUSED", True)
+            assert fast == ref, (sc.name, seed)
