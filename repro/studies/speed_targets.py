@@ -162,7 +162,7 @@ def targets(measured: dict[str, float]) -> list[Target]:
     s; ``plans_per_min_2`` with its ``plans_per_min_2_ceiling``; and, with OMPL,
     ``improved_plan_gen``, ``rrtconnect_plan_gen`` in s) and the floors measured here.
 
-    Issue 24's three: the analytic step at most 5 µs (floor: its compiled kernel alone);
+    The three speed targets: the analytic step at most 5 µs (floor: its compiled kernel alone);
     at least 30,000 plans a minute on 2 workers (floor: the rate of the plans' own time,
     nothing else); the improved planner's median plan time at most twice RRT-Connect's on
     the same generated scenarios (floor: RRT-Connect's)."""
