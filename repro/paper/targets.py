@@ -46,7 +46,7 @@ from .config import (
 )
 from .figures import METRICS, fig_arm, fig_bars, fig_bullet, fig_joints
 from .identify.forward import plan_forward
-from .identify.run import Identification, paper_identification, with_forward
+from .identify.run import Identification, computed, paper_identification, with_forward
 from .identify.space import readings as identify_space
 from .report import write_report
 from .report.complete import complete_tasks
@@ -208,6 +208,8 @@ def identification(c: PaperConfig) -> Identification:
     progress bar when ``c.progress``)."""
     from tqdm import tqdm
 
+    if computed():  # the identify target's, in the same process: no second bar
+        return paper_identification()
     n = len(identify_space())
     with tqdm(total=n, desc="identify: readings", disable=not c.progress, unit="reading") as bar:
         return paper_identification(c.workers or os.cpu_count() or 1, tick=bar.update)

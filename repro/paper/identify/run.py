@@ -191,6 +191,11 @@ def with_forward(
 _COMPUTED: dict[tuple[int, int], Identification] = {}
 
 
+def computed(draws: int = DRAWS, seed: int = SEED) -> bool:
+    """Whether :func:`paper_identification` has this identification already."""
+    return (draws, seed) in _COMPUTED
+
+
 def paper_identification(
     workers: int = 1,
     draws: int = DRAWS,
