@@ -60,13 +60,13 @@ def control_points(arm: Array, force_at: str) -> Array:
     """The control points off the end of candidates' arm points ``arm`` (n, 4, 3) for
     ``force_at``: none, the elbow, or the elbow and the upper arm's and forearm's midpoints
     (n, k, 3)."""
-    elbow = arm[:, 2:3]
     if force_at == "wrist":
         return arm[:, :0]
+    elbow = arm[:, 2:3]
     if force_at == "wrist_elbow":
         return elbow
-    mids = [0.5 * (arm[:, 1:2] + arm[:, 2:3]), 0.5 * (arm[:, 2:3] + arm[:, 3:4])]
-    return np.concatenate([elbow, mids[0], mids[1]], axis=1)
+    upper, fore = 0.5 * (arm[:, 1:2] + elbow), 0.5 * (elbow + arm[:, 3:4])
+    return np.concatenate([elbow, upper, fore], axis=1)
 
 
 def _keys(field_: Field, X: Array, Xg: Array, rule: str) -> Array:
@@ -193,9 +193,7 @@ class NeighbourSearch:
                 checker.counts,
             )
         else:
-            neighbour_points(T, self._nb.trig, self._arm.consts, pts)
-            valid = ~checker.in_collision(T + self.offsets, pts)
-            within(T, self.offsets, self.lower, self.upper, valid)  # clears those outside
+            valid = self._valid(T, T + self.offsets, pts)
             order = rank_neighbours(valid, pts, f, Xg, x_now, self._rule)
         if len(order) == 0:
             return None
@@ -215,9 +213,7 @@ class NeighbourSearch:
         same kernel)."""
         cand = T + self.offsets
         pts = np.empty((len(OFFSETS), 4, 3))
-        neighbour_points(T, self._nb.trig, self._arm.consts, pts)
-        valid = ~self.checker.in_collision(cand, pts)
-        within(T, self.offsets, self.lower, self.upper, valid)
+        valid = self._valid(T, cand, pts)
         free: dict[int, bool] = {CURRENT: True}
         out: list[tuple[Array, Array] | None] = []
         for Xg in targets:
@@ -230,3 +226,11 @@ class NeighbourSearch:
                     break
             out.append(choice)
         return out
+
+    def _valid(self, T: Array, cand: Array, pts: Array) -> npt.NDArray[np.bool_]:
+        """The neighbours' arm points into ``pts`` and which are out of collision (the
+        world's verdicts, counted) and within the limits."""
+        neighbour_points(T, self._nb.trig, self._arm.consts, pts)
+        valid = ~self.checker.in_collision(cand, pts)
+        within(T, self.offsets, self.lower, self.upper, valid)  # clears those outside
+        return valid
