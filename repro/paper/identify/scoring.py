@@ -81,6 +81,12 @@ class Outcome:
         """The probability with its Wilson 95 % interval."""
         return wilson(self.hits, self.draws)
 
+    def add(self, hit: bool, what: object) -> None:
+        """Count one draw: whether the paper's move was taken, and what was chosen."""
+        self.hits += hit
+        self.draws += 1
+        self.chosen[str(what)] += 1
+
 
 def log_score(probabilities: list[float], draws: int = DRAWS) -> float:
     """Sum of log(max(p, floor)) over the transitions (:func:`floor`)."""
@@ -143,18 +149,26 @@ def after_jump(probe: Probe, st: Setup, tr: Transition, draws: int, seed: int) -
     for choice in st.search.best_towards(T, x, targets):
         key = None if choice is None else tuple(choice[0])
         if key not in judged:  # a neighbour is judged once, however many draws choose it
-            if choice is None:
-                judged[key] = (False, "none")
-            else:
-                q, x_next = choice
-                repeat = _repeats(st, tr, x_next)
-                move = _lattice(q, T, st.params.step)
-                judged[key] = (not repeat and move == tr.move), "repeat" if repeat else move
-        hit, what = judged[key]
-        out.hits += hit
-        out.draws += 1
-        out.chosen[str(what)] += 1
+            judged[key] = judge(st, tr, T, choice)
+        out.add(*judged[key])
     return out
+
+
+def judge(
+    st: Setup, tr: Transition, T: Array, choice: tuple[Array, Array] | None
+) -> tuple[bool, object]:
+    """Whether the step from T to ``choice`` (joints, end point; None: no valid neighbour)
+    is the paper's at ``tr`` (for a REPEAT: whether step (9) fires), and what was chosen
+    (the lattice move in lambda, "repeat" or "none")."""
+    if choice is None:
+        return False, "none"
+    q, x_next = choice
+    repeat = _repeats(st, tr, x_next)
+    move = _lattice(q, T, st.params.step)
+    what = "repeat" if repeat else move
+    if tr.kind == REPEAT:
+        return repeat, what
+    return (not repeat and move == tr.move), what
 
 
 def _repeats(st: Setup, tr: Transition, x_next: Array) -> bool:
@@ -200,16 +214,7 @@ def passed(tr: Transition, window: int) -> tuple[int, ...]:
 def one_step(st: Setup, tr: Transition, rng: np.random.Generator) -> tuple[bool, object]:
     """One draw of a MOVE or REPEAT transition: (the paper's move taken, what was chosen)."""
     T, x = joints(tr.a), position(tr.a, st.robot)
-    choice = st.search.best(T, x, _target(st, x, rng))
-    if choice is None:
-        return False, "none"
-    q, x_next = choice
-    repeat = _repeats(st, tr, x_next)
-    move = _lattice(q, T, st.params.step)
-    what = "repeat" if repeat else move
-    if tr.kind == REPEAT:
-        return repeat, what
-    return (not repeat and move == tr.move), what
+    return judge(st, tr, T, st.search.best(T, x, _target(st, x, rng)))
 
 
 def tube_walk(st: Setup, rng: np.random.Generator) -> tuple[bool, object]:
@@ -272,9 +277,7 @@ def score_transition(
             hit, what = jump(st, tr, rng)
         else:
             hit, what = one_step(st, tr, rng)
-        out.hits += hit
-        out.draws += 1
-        out.chosen[str(what)] += 1
+        out.add(hit, what)
     return out
 
 
