@@ -11,6 +11,7 @@ in one place.
 
 from __future__ import annotations
 
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -96,18 +97,75 @@ def motion(qa, qb, ca, cb, geo, counts):
     return code
 
 
+MEMO_SLOTS = 4
+"""How many configurations' clearances a checker remembers (a planner's motions often
+share an end: the walk's current joints are the last motion's far end)."""
+
+
+class Memo(NamedTuple):
+    """A checker's remembered clearances, first in first out: the joints ``keys``
+    (:data:`MEMO_SLOTS`, 3), their link-ball clearances ``clear`` (MEMO_SLOTS, 3, m) and
+    ``state`` (int64, 2): how many slots are filled and which holds the oldest.  A joint
+    vector is remembered by its exact bits (0.0 and -0.0 are two keys); a hit does not make
+    an entry younger."""
+
+    keys: np.ndarray
+    clear: np.ndarray
+    state: np.ndarray
+
+
+def new_memo(m: int) -> Memo:
+    """An empty memo for m balls."""
+    return Memo(
+        np.zeros((MEMO_SLOTS, 3)), np.zeros((MEMO_SLOTS, 3, m)), np.zeros(2, dtype=np.int64)
+    )
+
+
 @kernel
-def motion_from_ends(qa, qb, pts_a, pts_b, ca, cb, need_a, need_b, geo, counts):
-    """:func:`motion` with its ends' clearances computed first where the caller has none:
-    for each end with ``need`` 1, from its arm points ``pts`` (4, 3); with ``need`` 2, from
-    its joints (the arm points written into ``pts``); each computed one into ``ca`` /
-    ``cb`` (3, m) and counted as :func:`clearances` counts it.  One call instead of three."""
-    if need_a == 2:
-        arm_points_one(qa, geo.arm.consts, pts_a)
-    if need_a:
-        clearances(pts_a, geo.balls, ca, counts)
-    if need_b == 2:
-        arm_points_one(qb, geo.arm.consts, pts_b)
-    if need_b:
-        clearances(pts_b, geo.balls, cb, counts)
+def memo_find(memo, q):
+    """The slot remembering joints q (3,) bit for bit, or -1."""
+    for s in range(memo.state[0]):
+        same = True
+        for i in range(3):
+            a, b = memo.keys[s, i], q[i]
+            if not (a == b and math.copysign(1.0, a) == math.copysign(1.0, b)):
+                same = False
+        if same:
+            return s
+    return -1
+
+
+@kernel
+def memo_clearances(q, pts, have_pts, memo, geo, out, counts):
+    """The clearances (3, m) of joints q (3,) into ``out``: the remembered ones, else
+    computed (one check) from its arm points ``pts`` (4, 3) when ``have_pts``, else from q
+    (its points written into ``pts``), and remembered, the oldest entry forgotten when the
+    memo is full."""
+    s = memo_find(memo, q)
+    if s >= 0:
+        out[:, :] = memo.clear[s]
+        return
+    if not have_pts:
+        arm_points_one(q, geo.arm.consts, pts)
+    clearances(pts, geo.balls, out, counts)
+    filled, oldest = memo.state[0], memo.state[1]
+    if filled < memo.keys.shape[0]:
+        s = filled
+        memo.state[0] = filled + 1
+    else:
+        s = oldest
+        memo.state[1] = (oldest + 1) % memo.keys.shape[0]
+    memo.keys[s] = q
+    memo.clear[s] = out
+
+
+@kernel
+def motion_memo(qa, qb, pts_a, pts_b, have_a, have_b, memo, geo, counts):
+    """:func:`motion` with its ends' clearances from the checker's ``memo``
+    (:func:`memo_clearances`, end a first): the verdict code of :mod:`~.motion`."""
+    m = geo.balls.radii.shape[0]
+    ca = np.empty((3, m))
+    cb = np.empty((3, m))
+    memo_clearances(qa, pts_a, have_a, memo, geo, ca, counts)
+    memo_clearances(qb, pts_b, have_b, memo, geo, cb, counts)
     return motion(qa, qb, ca, cb, geo, counts)

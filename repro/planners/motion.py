@@ -105,8 +105,8 @@ def _joints3(q: Array) -> Array:
 
 
 FUSED_MOTION = True
-"""Whether :meth:`Checker.motion` computes the ends' clearances and runs the test in one
-kernel (:func:`repro.kernels.checks.motion_from_ends`; False: three calls, the reference;
+"""Whether :meth:`Checker.motion` looks up or computes the ends' clearances and runs the test
+in one kernel (:func:`repro.kernels.checks.motion_memo`; False: three calls, the reference;
 the tests compare the two)."""
 
 
@@ -134,8 +134,10 @@ class Checker:
         self.geometry = K.Geometry(arm_arrays(robot), balls, MIN_RESOLUTION, MAX_EVALUATIONS)
         self.compiled: Balls | None = world.compiled_balls()
         self.counts = K.new_counts()
-        self._memo: dict[bytes, Array] = {}
-        self._scratch = np.empty((4, 3))
+        self.memo = K.new_memo(len(balls.radii))
+        """The clearances of the last :data:`~repro.kernels.checks.MEMO_SLOTS` motion ends
+        (:class:`~repro.kernels.checks.Memo`), which the compiled walk shares."""
+        self._scratch = (np.empty((4, 3)), np.empty((4, 3)))
 
     @property
     def checks(self) -> int:
@@ -156,7 +158,7 @@ class Checker:
 
     def forget(self) -> None:
         """Drop the remembered clearances (as at a fresh start)."""
-        self._memo.clear()
+        self.memo.state[:] = 0
 
     def in_collision(self, q: Array, points: Array | None = None) -> npt.NDArray[np.bool_]:
         """The world's verdicts for configurations (n, 3) (``points``: their arm points)."""
@@ -178,19 +180,25 @@ class Checker:
         return pair_clearance(pts, b.centers, b.radii, b.link_radius)
 
     def _at(self, q: Array, points: Array | None) -> Array:
-        """Clearances (3, m) of one configuration, remembering the last few (a planner's
-        motions often share an end)."""
+        """Clearances (3, m) of one configuration, remembered as the compiled
+        :func:`~repro.kernels.checks.memo_clearances` remembers them (its reference: keys
+        compared by their bytes)."""
+        memo = self.memo
+        filled, oldest = int(memo.state[0]), int(memo.state[1])
         key = q.tobytes()
-        c = self._memo.get(key)
-        if c is None:
-            if len(self._memo) >= 4:
-                self._memo.pop(next(iter(self._memo)))
-            if points is None:
-                points = np.empty((4, 3))
-                arm_points_one(q, self.geometry.arm.consts, points)
-            c = np.empty((3, len(self.geometry.balls.radii)))
-            K.clearances(points, self.geometry.balls, c, self.counts)
-            self._memo[key] = c
+        for s in range(filled):
+            if memo.keys[s].tobytes() == key:
+                return memo.clear[s].copy()
+        if points is None:
+            points = np.empty((4, 3))
+            arm_points_one(q, self.geometry.arm.consts, points)
+        c = np.empty((3, len(self.geometry.balls.radii)))
+        K.clearances(points, self.geometry.balls, c, self.counts)
+        if filled < K.MEMO_SLOTS:
+            s, memo.state[0] = filled, filled + 1
+        else:
+            s, memo.state[1] = oldest, (oldest + 1) % K.MEMO_SLOTS
+        memo.keys[s], memo.clear[s] = q, c
         return c
 
     def motion(
@@ -202,30 +210,18 @@ class Checker:
         if not FUSED_MOTION:
             ca, cb = self._at(qa, pts_a), self._at(qb, pts_b)
             return _VERDICTS[K.motion(qa, qb, ca, cb, self.geometry, self.counts)]
-        ca, need_a, pts_a = self._slot(qa, pts_a)
-        cb, need_b, pts_b = self._slot(qb, pts_b)
-        code = K.motion_from_ends(
-            qa, qb, pts_a, pts_b, ca, cb, need_a, need_b, self.geometry, self.counts
+        code = K.motion_memo(
+            qa,
+            qb,
+            self._scratch[0] if pts_a is None else np.ascontiguousarray(pts_a, dtype=float),
+            self._scratch[1] if pts_b is None else np.ascontiguousarray(pts_b, dtype=float),
+            pts_a is not None,
+            pts_b is not None,
+            self.memo,
+            self.geometry,
+            self.counts,
         )
         return _VERDICTS[code]
-
-    def _slot(self, q: Array, points: Array | None) -> tuple[Array, int, Array]:
-        """What :meth:`_at` does for one end, but leaving the clearances to be computed in
-        the motion kernel: the remembered clearances (3, m) of q, or a new slot for them
-        (remembered at once, the oldest of the last four forgotten, as :meth:`_at` does);
-        whether they are to be computed (0: no, 1: from ``points``, 2: from q); the arm
-        points (4, 3) to compute them from, or to write q's into."""
-        key = q.tobytes()
-        c = self._memo.get(key)
-        if c is not None:
-            return c, 0, self._scratch
-        if len(self._memo) >= 4:
-            self._memo.pop(next(iter(self._memo)))
-        c = np.empty((3, len(self.geometry.balls.radii)))
-        self._memo[key] = c
-        if points is None:
-            return c, 2, np.empty((4, 3))
-        return c, 1, np.ascontiguousarray(points, dtype=float)
 
     def free(
         self, qa: Array, qb: Array, pts_a: Array | None = None, pts_b: Array | None = None

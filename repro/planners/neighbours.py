@@ -26,6 +26,7 @@ from ..kernels.step import (
     rank_neighbours,
     within,
 )
+from ..kernels.walk import Lattice
 from ..robot.kinematics import is_puma_structure
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
@@ -203,6 +204,22 @@ class NeighbourSearch:
             if i == CURRENT or checker.free(T, q, pts_T, pts[i]):
                 return q, pts[i, 3].copy()
         return None
+
+    def lattice(self) -> Lattice | None:
+        """What the compiled walk's steps need (:class:`~repro.kernels.walk.Lattice`), when
+        the checker has the world's compiled balls; else None."""
+        checker = self.checker
+        if checker.compiled is None:
+            return None
+        return Lattice(
+            self._nb,
+            self._arm,
+            checker.compiled,
+            checker.geometry,
+            checker.memo,
+            self.field.arrays,
+            self._rule,
+        )
 
     def best_towards(
         self, T: Array, x_now: Array, targets: list[Array]

@@ -29,20 +29,39 @@ class Trace:
         self.joints: list[Array] = []
         self.points: list[Array] = []
         self.jumpout_moves: list[int] = []
+        self._q = np.empty((64, 3))
         self._pts = np.empty((64, 3))
 
     def add(self, q: Array, x: Array | None = None, jumpout: bool = False) -> None:
-        """Append joints q and their end point x (the reference kinematics when None);
+        """Append joints q (3,) and their end point x (the reference kinematics when None);
         ``jumpout`` marks the move to them as a jump-out move (Sec. 4.2.4)."""
         if jumpout:
             self.jumpout_moves.append(len(self.joints))
         x = wrist_centre(q, self.robot) if x is None else np.array(x, dtype=float)
         n = len(self.points)
         if n == len(self._pts):
-            self._pts = np.concatenate([self._pts, np.empty_like(self._pts)])
+            self.grow()
+        self._q[n] = q
         self._pts[n] = x
         self.joints.append(np.array(q, dtype=float))
         self.points.append(x)
+
+    def buffers(self) -> tuple[Array, Array]:
+        """The rows behind :attr:`joints` and :attr:`points` (capacity, 3): the first
+        ``len(joints)`` filled, the rest free for a compiled walk to fill before it calls
+        :meth:`filled`."""
+        return self._q, self._pts
+
+    def grow(self) -> None:
+        """Double the capacity of :meth:`buffers`."""
+        self._q = np.concatenate([self._q, np.empty_like(self._q)])
+        self._pts = np.concatenate([self._pts, np.empty_like(self._pts)])
+
+    def filled(self, n: int) -> None:
+        """Take rows up to n of :meth:`buffers`, written by a compiled walk, as executed
+        steps (none of them a jump-out move)."""
+        self.joints.extend(self._q[len(self.joints) : n])
+        self.points.extend(self._pts[len(self.points) : n])
 
     @property
     def steps(self) -> int:

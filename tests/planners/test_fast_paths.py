@@ -14,6 +14,7 @@ from repro.runs.execute import run_plan
 from repro.scenarios.generator import generate
 from repro.scenarios.load import load_scenario
 
+improved = importlib.import_module("repro.planners.improved")
 jump_out = importlib.import_module("repro.planners.improved.jump_out")
 virtual_target = importlib.import_module("repro.planners.improved.virtual_target")
 
@@ -54,9 +55,13 @@ def test_fused_bqga_gives_the_same_plans(planner, overrides, monkeypatch):
 
 @pytest.mark.parametrize(
     ("planner", "backend"),
-    [("improved", "analytic"), ("baseline", "analytic"), ("improved-complete", "analytic"),
-     ("improved", "bullet")],
-)  # fmt: skip
+    [
+        ("improved", "analytic"),
+        ("baseline", "analytic"),
+        ("improved-complete", "analytic"),
+        ("improved", "bullet"),
+    ],
+)
 def test_fused_motion_check_gives_the_same_plans(planner, backend, monkeypatch):
     for k, sc in enumerate(scenarios(3 if backend == "analytic" else 1)):
         for seed in (0, 1) if backend == "analytic" else (k % 2,):
@@ -75,3 +80,39 @@ def test_fused_virtual_target_gives_the_same_plans(monkeypatch):
             ref = result_json(sc, "improved", seed)
             monkeypatch.setattr(virtual_target, "FUSED", True)
             assert fast == ref, (sc.name, seed)
+
+
+WALK_READINGS = [
+    ("improved", None),
+    ("improved-complete", None),
+    ("improved", {"virtual_target": False}),
+    ("improved", {"record_repeat": True, "repeat_window": 6}),
+    ("improved", {"selection": "eq17", "eq17_step": 0.0087}),
+    ("improved", {"selection": "potential", "force_at": "links"}),
+    ("improved", {"selection": "scalar_abs", "force_at": "wrist_elbow"}),
+    ("improved", {"max_steps": 30, "max_jumpouts": 1}),
+]
+
+
+@pytest.mark.parametrize(("planner", "overrides"), WALK_READINGS)
+def test_compiled_walk_gives_the_same_plans(planner, overrides, monkeypatch):
+    reasons, jumped, grew = set(), 0, 0
+    for sc in scenarios(2):
+        for seed in (0, 1):
+            fast = result_json(sc, planner, seed, overrides)
+            monkeypatch.setattr(improved, "FUSED_WALK", False)
+            ref = result_json(sc, planner, seed, overrides)
+            monkeypatch.setattr(improved, "FUSED_WALK", True)
+            assert fast == ref, (sc.name, planner, overrides, seed)
+            d = json.loads(fast)
+            reasons.add(d["reason"].split(" of ")[0])
+            jumped += bool(d["extreme_points"])
+            grew += len(d["joints"]) > 64
+    # the walk met extreme points and ended for the reason its reading makes likely
+    assert jumped
+    if overrides and "max_steps" in overrides:
+        assert "step budget" in reasons
+    else:
+        assert "reached the goal" in reasons
+    if overrides is None:
+        assert grew  # the trace grew past its first buffer

@@ -38,6 +38,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ...kernels.geometry import distance
+from ...kernels.walk import BUDGET, EXTREME, FULL, NO_CANDIDATE, REACHED, WalkParams, walk_steps
 from ...robot.model import PUMA560, Robot
 from ...world.base import World
 from ..lattice_walk import Setup, plan_on_lattice
@@ -79,41 +80,133 @@ def jump_escape(st: Setup, T: Array, Xg: Array, x: Array) -> tuple[Array, Array 
     return T, jump.target
 
 
+FUSED_WALK = True
+"""Whether the walk runs its steps compiled from event to event
+(:func:`repro.kernels.walk.walk_steps`) where the checker has the world's compiled balls
+(False, or on PyBullet: one step at a time in Python, :func:`step_once`, the reference; the
+tests compare the two plan for plan)."""
+
+Steps = Callable[[Setup, Array, Array | None], tuple[int, Array, Array | None]]
+"""Steps (3)-(9) from joints T until an event: given the setup, T and X_ggg for the first
+step (None: a fresh X_gg), add every move to ``st.trace`` and return (the event, one of
+:mod:`repro.kernels.walk`'s codes other than FULL, the joints then reached, the last
+step's target)."""
+
+
 def walk(st: Setup, escape: Escape) -> tuple[bool, str, list[int]]:
     """The loop of Fig. 1, steps (3)-(9), with ``escape`` at each extreme point (the
     paper's: :func:`jump_escape`); returns (success, reason, extreme-point steps)."""
-    params, goal, search, trace = st.params, st.goal, st.search, st.trace
+    params, trace = st.params, st.trace
+    steps: Steps = step_once
+    if FUSED_WALK and st.search.checker.compiled is not None:
+        steps = CompiledSteps(st)
     T = trace.joints[0].copy()
     extreme: list[int] = []
     x_ggg = None  # sg = 1 while set
-    vt = params.virtual_target
     while True:
-        x = trace.points[-1]
-        if distance(x, goal) <= params.goal_tolerance:
+        event, T, Xg = steps(st, T, x_ggg)
+        x_ggg = None
+        if event == REACHED:
             return True, "reached the goal", extreme
-        if trace.steps >= params.max_steps:
+        if event == BUDGET:
             return False, f"step budget of {params.max_steps} spent", extreme
-        # step (3)
-        if x_ggg is None:
-            Xg = virtual_target(x, goal, search.field, params, st.rng) if vt else goal
-        else:
-            Xg, x_ggg = x_ggg, None
-        # steps (4)-(7)
-        choice = search.best(T, x, Xg)
-        if choice is None:
+        if event == NO_CANDIDATE:
             return False, f"no valid candidate at step {trace.steps + 1}", extreme
-        q_next, x_next = choice
-        # step (8): the goal's vicinity ends the plan at the next pass
-        # step (9): a repeated end position is an extreme point
-        if distance(x_next, goal) > params.goal_tolerance and trace.repeats(
-            x_next, params.repeat_tolerance, params.repeat_window
-        ):
+        if event == EXTREME:  # step (9): a repeated end position is an extreme point
             if len(extreme) >= params.max_jumpouts:
                 return False, f"jump-out budget of {params.max_jumpouts} spent", extreme
             extreme.append(trace.steps + 1)
+            x = trace.points[-1]
             if params.record_repeat:  # the repeat as a step where the arm stays (Table 4)
                 trace.add(T, x, jumpout=True)
             T, x_ggg = escape(st, T, Xg, x)
-            continue
-        T = q_next
-        trace.add(T, x_next)
+
+
+MOVED = -1
+"""The event of :func:`step_once` when it made its step."""
+
+
+def step_once(st: Setup, T: Array, x_ggg: Array | None) -> tuple[int, Array, Array | None]:
+    """One pass of the loop of Fig. 1 (the :data:`Steps` of the reference): the event, or
+    :data:`MOVED` with the step made."""
+    params, goal, search, trace = st.params, st.goal, st.search, st.trace
+    x = trace.points[-1]
+    if distance(x, goal) <= params.goal_tolerance:
+        return REACHED, T, None
+    if trace.steps >= params.max_steps:
+        return BUDGET, T, None
+    # step (3)
+    if x_ggg is None:
+        vt = params.virtual_target
+        Xg = virtual_target(x, goal, search.field, params, st.rng) if vt else goal
+    else:
+        Xg = x_ggg
+    # steps (4)-(7)
+    choice = search.best(T, x, Xg)
+    if choice is None:
+        return NO_CANDIDATE, T, Xg
+    q_next, x_next = choice
+    # step (8): the goal's vicinity ends the plan at the next pass
+    # step (9): a repeated end position is an extreme point
+    if distance(x_next, goal) > params.goal_tolerance and trace.repeats(
+        x_next, params.repeat_tolerance, params.repeat_window
+    ):
+        return EXTREME, T, Xg
+    trace.add(q_next, x_next)
+    return MOVED, q_next, Xg
+
+
+def walk_params(params: PlannerParams) -> WalkParams:
+    """The compiled walk's settings from the planner's parameters."""
+    return WalkParams(
+        float(params.goal_tolerance),
+        float(params.repeat_tolerance),
+        int(params.max_steps),
+        int(params.repeat_window),
+        bool(params.virtual_target),
+        float(params.vt_range_min),
+        float(params.vt_range_max),
+        float(params.vt_threshold),
+        float(params.vt_point_step),
+        float(max(params.vt_threshold, params.vt_range_max) + params.vt_point_step),
+        int(params.vt_max_points),
+    )
+
+
+class CompiledSteps:
+    """The :data:`Steps` of :func:`repro.kernels.walk.walk_steps`: every step up to the
+    next event in one call (the trace's buffers grown as they fill)."""
+
+    def __init__(self, st: Setup) -> None:
+        lattice = st.search.lattice()
+        assert lattice is not None, "the compiled walk needs the world's compiled balls"
+        self.lattice = lattice
+        self.wp = walk_params(st.params)
+        self.pts = np.empty((27, 4, 3))
+        self.Xg = np.empty(3)
+
+    def __call__(self, st: Setup, T: Array, x_ggg: Array | None) -> tuple[int, Array, Array]:
+        trace = st.trace
+        pending = x_ggg is not None
+        first = x_ggg if pending else st.goal
+        while True:
+            q, pts = trace.buffers()
+            event, n, T, pending = walk_steps(
+                T,
+                np.asarray(first, dtype=float),
+                pending,
+                st.goal,
+                q,
+                pts,
+                len(trace.joints),
+                self.lattice,
+                self.wp,
+                st.rng,
+                self.pts,
+                self.Xg,
+                st.search.checker.counts,
+            )
+            trace.filled(n)
+            if event != FULL:
+                return event, T, self.Xg.copy()
+            trace.grow()
