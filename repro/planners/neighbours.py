@@ -4,6 +4,7 @@ rule of step (7), the first whose motion is free taken."""
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 
@@ -55,6 +56,15 @@ FORCE_AT = {"wrist": AT_WRIST, "wrist_elbow": AT_ELBOW, "links": AT_LINKS}
 FORCE_DIGITS = 12
 """|F| is compared after rounding to this many significant digits, and ties go to the
 lower candidate index, so that a difference in the last bits cannot flip a choice."""
+
+
+@functools.lru_cache(maxsize=16)
+def neighbours_of(step: float) -> Neighbours:
+    """The :class:`~repro.kernels.step.Neighbours` of the lattice step lambda (rad): the
+    offsets ``step`` x :data:`OFFSETS` and their trigonometry, computed once per step
+    (shared and never written: the kernels only read them)."""
+    offsets = step * OFFSETS
+    return Neighbours(offsets, offset_trig(offsets))
 
 
 def control_points(arm: Array, force_at: str) -> Array:
@@ -157,12 +167,12 @@ class NeighbourSearch:
         self.field = field_
         self.params = params
         self.robot = robot
-        self.offsets = params.step * OFFSETS
         self.lower = robot.lower[:3]
         self.upper = robot.upper[:3]
         self.checker = Checker(world, robot)
         self._arm = self.checker.geometry.arm
-        self._nb = Neighbours(self.offsets, offset_trig(self.offsets))
+        self._nb = neighbours_of(float(params.step))
+        self.offsets = self._nb.offsets
         self._rule = Rule(
             RULES[params.selection],
             float(params.eq17_step),

@@ -52,10 +52,13 @@ class Trace:
         :meth:`filled`."""
         return self._q, self._pts
 
-    def grow(self) -> None:
-        """Double the capacity of :meth:`buffers`."""
-        self._q = np.concatenate([self._q, np.empty_like(self._q)])
-        self._pts = np.concatenate([self._pts, np.empty_like(self._pts)])
+    def grow(self, rows: int = 0) -> None:
+        """Double the capacity of :meth:`buffers` (until it holds ``rows``)."""
+        while True:
+            self._q = np.concatenate([self._q, np.empty_like(self._q)])
+            self._pts = np.concatenate([self._pts, np.empty_like(self._pts)])
+            if len(self._q) >= rows:
+                return
 
     def filled(self, n: int) -> None:
         """Take rows up to n of :meth:`buffers`, written by a compiled walk, as executed
@@ -116,7 +119,7 @@ def min_clearance(joints: Array, checker: Checker) -> float | None:
     on the checker's analytic geometry (None without balls): how close the arm passes."""
     geo = checker.geometry
     q = np.ascontiguousarray(np.asarray(joints, dtype=float)[:, :3])
-    c = path_clearance(q, CLEARANCE_STEP, geo.arm.consts, geo.balls)
+    c = path_clearance(q, CLEARANCE_STEP, geo.arm, geo.balls)
     return None if not np.isfinite(c) else float(c)
 
 

@@ -1,11 +1,12 @@
 """Where an improved plan's time goes (``make bench``): each part of the loop of Fig. 1 timed
 by wrapping the function that does it with a clock, on the analytic backend.
 
-The parts, each its own time less the wrapped parts it calls: the compiled step kernel of
-Sec. 4.3 (4)-(7) (``compiled_step``); the motion certificate (``Checker.free``, mostly of
-the candidate taken); the rest of ``NeighbourSearch.best`` (the Python hand-off around the
-kernel); the virtual target of Sec. 4.2.1; the jump-out of Sec. 4.2.4 (BQGA and the
-workspace RRT, each apart); the trace's bookkeeping (``Trace.add``, ``Trace.repeats``); the
+The parts, each its own time less the wrapped parts it calls: the compiled walk
+(``walk_steps``: steps (3)-(9) from event to event, with the virtual target of Sec. 4.2.1,
+the step kernel, the motion certificates and the repeat test inside it); the motion
+certificate where Python asks for it (``Checker.free``: the jump-out's moves); the jump-out
+of Sec. 4.2.4 (BQGA and the workspace RRT, each apart); the trace's bookkeeping outside the
+compiled walk (``Trace.add``: the start and the jump-out's moves); the
 set-up (field, checker, trace); the result's packaging (``finish``, ``PlanResult.counted``
 with the minimum clearance, the goal snap); and what is left of the walk's own Python loop.
 The clocks add about a quarter of a microsecond per wrapped call, so the shares are of the
@@ -25,9 +26,8 @@ from typing import Any
 import numpy as np
 
 from ..planners import improved as improved_mod
-from ..planners import lattice_walk, neighbours
+from ..planners import lattice_walk
 from ..planners.motion import Checker
-from ..planners.neighbours import NeighbourSearch
 from ..planners.result import PlanResult, Trace
 from ..runs.execute import run_plan
 from ..runs.warm import warm
@@ -39,15 +39,12 @@ jump_out_mod = importlib.import_module("repro.planners.improved.jump_out")
 """The module (``repro.planners.improved.jump_out`` names the function)."""
 
 PARTS = (
-    ("step kernel (compiled_step)", neighbours, "compiled_step"),
+    ("compiled walk (walk_steps), from event to event", improved_mod, "walk_steps"),
     ("motion certificate (Checker.free)", Checker, "free"),
-    ("Python hand-off in NeighbourSearch.best", NeighbourSearch, "best"),
-    ("virtual target (Sec. 4.2.1)", improved_mod, "virtual_target"),
     ("jump-out (Sec. 4.2.4): BQGA", jump_out_mod, "bqga_move"),
     ("jump-out (Sec. 4.2.4): workspace RRT", jump_out_mod, "workspace_tree"),
     ("jump-out (Sec. 4.2.4): the rest", improved_mod, "jump_out"),
     ("Trace.add", Trace, "add"),
-    ("Trace.repeats", Trace, "repeats"),
     ("set-up", lattice_walk, "setup"),
     ("finish", lattice_walk, "finish"),
     ("PlanResult.counted (min clearance)", PlanResult, "counted"),

@@ -115,4 +115,36 @@ def test_compiled_walk_gives_the_same_plans(planner, overrides, monkeypatch):
     else:
         assert "reached the goal" in reasons
     if overrides is None:
-        assert grew  # the trace grew past its first buffer
+        assert grew  # paths longer than the trace's first buffer
+
+
+def test_compiled_walk_grows_a_full_trace(monkeypatch):
+    monkeypatch.setattr(improved.CompiledSteps, "reserve", False)
+    sc = load_scenario("paper-5.2")
+    fast = result_json(sc, "improved", 0)
+    monkeypatch.setattr(improved, "FUSED_WALK", False)
+    assert fast == result_json(sc, "improved", 0)
+    assert len(json.loads(fast)["joints"]) > 64  # past the first buffer: a call ended FULL
+
+
+def test_pruned_path_clearance_is_the_every_sample_minimum():
+    from repro.kernels.geometry import path_clearance, path_clearance_all
+    from repro.planners.motion import Checker
+    from repro.planners.result import CLEARANCE_STEP
+    from repro.world import open_world
+
+    rng = np.random.default_rng(7)
+    compared = 0
+    for sc in scenarios(2):
+        p = sc.params()
+        with open_world("analytic", sc.balls, p.link_radius) as world:
+            geo = Checker(world).geometry
+        r = run_plan(sc, "improved", 0)
+        walks = [np.ascontiguousarray(r.joints[:, :3])]
+        walks.append(np.cumsum(rng.normal(0.0, 0.05, (40, 3)), axis=0) + r.joints[0, :3])
+        for q in walks:
+            fast = path_clearance(q, CLEARANCE_STEP, geo.arm, geo.balls)
+            every = path_clearance_all(q, CLEARANCE_STEP, geo.arm.consts, geo.balls)
+            assert fast == every, sc.name
+            compared += 1
+    assert compared >= 20

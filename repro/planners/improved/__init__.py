@@ -175,7 +175,10 @@ def walk_params(params: PlannerParams) -> WalkParams:
 
 class CompiledSteps:
     """The :data:`Steps` of :func:`repro.kernels.walk.walk_steps`: every step up to the
-    next event in one call (the trace's buffers grown as they fill)."""
+    next event in one call.  With :attr:`reserve` the trace's buffers are first made to
+    hold the step budget, else they grow when a call ends FULL."""
+
+    reserve = True
 
     def __init__(self, st: Setup) -> None:
         lattice = st.search.lattice()
@@ -184,6 +187,9 @@ class CompiledSteps:
         self.wp = walk_params(st.params)
         self.pts = np.empty((27, 4, 3))
         self.Xg = np.empty(3)
+        rows = st.params.max_steps + 2  # the walk's own steps fit: no call ends FULL
+        if self.reserve and len(st.trace.buffers()[0]) < rows:
+            st.trace.grow(rows)
 
     def __call__(self, st: Setup, T: Array, x_ggg: Array | None) -> tuple[int, Array, Array]:
         trace = st.trace
