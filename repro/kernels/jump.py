@@ -6,13 +6,15 @@ workspace RRT's growth (references: ``bqga_move``'s fitness in
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 
-from .checks import CHECKS
+from .checks import CHECKS, motion_memo
 from .field import force
 from .geometry import arm_hits, arm_points_one, segment_hits
 from .jit import kernel
+from .motion import FREE
 
 
 @kernel
@@ -177,3 +179,55 @@ def bqga_search(phi, theta, flips, lower, upper, rotation, T, limits, consts, ba
             g_phi, g_theta = phi[c].copy(), theta[c].copy()
         phi, theta = rotate_and_mutate(phi, theta, g_phi, g_theta, rotation, flips[g])
     return X, F
+
+
+class BQGA(NamedTuple):
+    """BQGA's settings as :func:`bqga_jump` takes them: the box half-width ``box`` and the
+    ``rotation`` step, rad, the ``population``, the ``generations`` after the first, the
+    ``mutation`` probability and how many of the best solutions are ``tries`` for a free
+    motion."""
+
+    box: float
+    population: int
+    generations: int
+    rotation: float
+    mutation: float
+    tries: int
+
+
+@kernel
+def bqga_jump(T, Xg, bq, rng, geo, balls, f, memo, counts):
+    """BQGA's whole move of Sec. 4.2.4 from joints T trapped while heading for Xg, for a
+    checker whose world offers its compiled ``balls``, with the settings ``bq``
+    (:class:`BQGA`): the box of +-``bq.box`` rad within the limits of ``geo.arm``, the draws
+    from ``rng`` in the reference's order (the initial angles, then every generation's
+    mutation flags), :func:`bqga_search`, every solution ranked by fitness (ties to the
+    earlier), and the first of the best ``bq.tries`` with a finite fitness whose motion from
+    T is provably free (:func:`~.checks.motion_memo`, the checker's memo and counts).
+    Returns (whether one was found, its joints (3,), its end point (3,))."""
+    arm = geo.arm
+    lo, hi = np.empty(3), np.empty(3)
+    for k in range(3):
+        lo[k] = max(T[k] - bq.box, arm.lower[k]) - T[k]
+        hi[k] = min(T[k] + bq.box, arm.upper[k]) - T[k]
+    phi = rng.uniform(0.0, 2.0 * np.pi, (bq.population, 3))
+    theta = rng.uniform(0.0, np.pi, (bq.population, 3))
+    flips = rng.random((bq.generations + 1, bq.population, 3)) < bq.mutation
+    limits = np.empty((2, 3))
+    limits[0], limits[1] = arm.lower, arm.upper
+    X, F = bqga_search(
+        phi, theta, flips, lo, hi, bq.rotation, T, limits, arm.consts, balls, f, Xg, counts
+    )
+    order = np.argsort(F, kind="mergesort")
+    q = np.empty(3)
+    pts_a, pts_b = np.empty((4, 3)), np.empty((4, 3))
+    for t in range(min(bq.tries, len(order))):
+        i = order[t]
+        if not np.isfinite(F[i]):
+            break
+        for k in range(3):
+            q[k] = T[k] + X[i, k]
+        if motion_memo(T, q, pts_a, pts_b, False, False, memo, geo, counts) == FREE:
+            arm_points_one(q, arm.consts, pts_b)
+            return True, q, pts_b[3].copy()
+    return False, q, q

@@ -76,7 +76,7 @@ def jump_escape(st: Setup, T: Array, Xg: Array, x: Array) -> tuple[Array, Array 
     jump = jump_out(st, T, Xg, x)
     if jump.q is not None:
         T = jump.q
-        st.trace.add(T, jumpout=True)
+        st.trace.add(T, jump.x, jumpout=True)
     return T, jump.target
 
 

@@ -20,20 +20,21 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from ...kernels.jump import bqga_fitness, bqga_points, bqga_search, force_norms
+from ...kernels.jump import BQGA, bqga_fitness, bqga_jump, bqga_points, force_norms
 from ...robot.kinematics import wrist_centre
 from ..lattice_walk import Setup
 from ..neighbours import NeighbourSearch
 from ..params import PlannerParams
 from ..rrt import Tree, workspace_tree
-from .bqga import BQGAResult, bqga_minimise
+from .bqga import bqga_minimise
 
 Array = npt.NDArray[np.float64]
 
 FUSED_BQGA = True
 """Whether BQGA runs fused where the world offers its compiled balls: its fitness as one
-kernel and, for the continuous displacement, its generations as one more (False: the
-kernels one by one through the checker, the reference; the tests compare the two)."""
+kernel and, for the continuous displacement, the whole move (draws, generations, ranking
+and motion tries) as one more, :func:`~repro.kernels.jump.bqga_jump` (False: the kernels
+one by one through the checker, the reference; the tests compare the two)."""
 
 BQGA_MOTION_TRIES = 25
 """How many of BQGA's best solutions are tried, best first, for a collision-free motion."""
@@ -41,10 +42,12 @@ BQGA_MOTION_TRIES = 25
 
 @dataclass(frozen=True)
 class JumpOut:
-    """What one jump-out does: the BQGA move (joints (3,), or None when the arm stays) and
-    the RRT whose chosen node is the next step's target X_ggg."""
+    """What one jump-out does: the BQGA move (joints (3,), or None when the arm stays), the
+    end point x (3,) it starts the RRT from, and the RRT whose chosen node is the next
+    step's target X_ggg."""
 
     q: Array | None
+    x: Array
     tree: Tree
 
     @property
@@ -55,9 +58,21 @@ class JumpOut:
 
 def jump_out(st: Setup, T: Array, Xg: Array, x_now: Array) -> JumpOut:
     """Sec. 4.2.4 from joints T (end point ``x_now``) trapped while heading for ``Xg``."""
-    q = bqga_move(st.search, T, Xg, st.params, st.rng)
-    x = x_now if q is None else wrist_centre(q, st.robot)
-    return JumpOut(q, workspace_tree(st, x))
+    q, x = bqga_step(st.search, T, Xg, st.params, st.rng)
+    x = x_now if x is None else x
+    return JumpOut(q, x, workspace_tree(st, x))
+
+
+def bqga_settings(params: PlannerParams) -> BQGA:
+    """BQGA's settings from the planner's parameters, as :func:`bqga_jump` takes them."""
+    return BQGA(
+        float(params.bqga_box),
+        int(params.bqga_population),
+        int(params.bqga_generations),
+        float(params.bqga_rotation),
+        float(params.bqga_mutation),
+        BQGA_MOTION_TRIES,
+    )
 
 
 def bqga_move(
@@ -65,6 +80,29 @@ def bqga_move(
 ) -> Array | None:
     """BQGA's small displacement from T: the best (lambda_1, lambda_2, lambda_3) in the box
     whose end is out of collision, minimising |F| there.  Returns new joints or None."""
+    return bqga_step(search, T, Xg, params, rng)[0]
+
+
+def bqga_step(
+    search: NeighbourSearch, T: Array, Xg: Array, params: PlannerParams, rng: np.random.Generator
+) -> tuple[Array | None, Array | None]:
+    """:func:`bqga_move` and the end point (3,) of its move (None, None when the arm stays):
+    the whole move in one kernel (:func:`~repro.kernels.jump.bqga_jump`) where the world
+    offers its compiled balls and the displacement is continuous."""
+    c = search.checker
+    if c.compiled is not None and FUSED_BQGA and params.bqga_quantum == 0:
+        f, settings = search.field.arrays, bqga_settings(params)
+        found, q, x = bqga_jump(T, Xg, settings, rng, c.geometry, c.compiled, f, c.memo, c.counts)
+        return (q, x) if found else (None, None)
+    q = _reference_move(search, T, Xg, params, rng)
+    return q, None if q is None else wrist_centre(q, search.robot)
+
+
+def _reference_move(
+    search: NeighbourSearch, T: Array, Xg: Array, params: PlannerParams, rng: np.random.Generator
+) -> Array | None:
+    """:func:`bqga_move` through :func:`~.bqga.bqga_minimise` (its fitness one kernel per
+    generation, or the kernels one by one through the checker: the reference)."""
     field_ = search.field.arrays
     consts = search.checker.geometry.arm.consts
     lo = np.maximum(T - params.bqga_box, search.lower) - T
@@ -81,10 +119,11 @@ def bqga_move(
         if quantum > 0:
             lam = quantised(lam, quantum)
         if compiled is not None and FUSED_BQGA:
+            lower, upper, counts = search.lower, search.upper, search.checker.counts
+            moved_only = quantum > 0
             return bqga_fitness(
-                T, lam, search.lower, search.upper, consts, 1e-12, quantum > 0, compiled,
-                field_, Xg, search.checker.counts,
-            )  # fmt: skip
+                T, lam, lower, upper, consts, 1e-12, moved_only, compiled, field_, Xg, counts
+            )
         fit = np.full(len(lam), np.inf)
         ok, pts = bqga_points(T, lam, search.lower, search.upper, consts, 1e-12)
         if quantum > 0:
@@ -98,19 +137,16 @@ def bqga_move(
             fit[idx[free]] = force_norms(ends, Xg, field_)
         return fit
 
-    if compiled is not None and FUSED_BQGA and quantum == 0:
-        res = _compiled_bqga(search, T, Xg, lo, hi, params, rng)
-    else:
-        res = bqga_minimise(
-            fitness,
-            lo,
-            hi,
-            params.bqga_population,
-            params.bqga_generations,
-            params.bqga_rotation,
-            params.bqga_mutation,
-            rng,
-        )
+    res = bqga_minimise(
+        fitness,
+        lo,
+        hi,
+        params.bqga_population,
+        params.bqga_generations,
+        params.bqga_rotation,
+        params.bqga_mutation,
+        rng,
+    )
     if quantum > 0:
         return _lattice_move(search, T, res.solutions, res.fitness, quantum)
     for lam, fit in zip(res.solutions[:BQGA_MOTION_TRIES], res.fitness, strict=False):
@@ -120,33 +156,6 @@ def bqga_move(
         if search.checker.free(T, q):
             return q
     return None
-
-
-def _compiled_bqga(
-    search: NeighbourSearch,
-    T: Array,
-    Xg: Array,
-    lo: Array,
-    hi: Array,
-    params: PlannerParams,
-    rng: np.random.Generator,
-) -> BQGAResult:
-    """:func:`~.bqga.bqga_minimise` with the fused fitness, its generations in one kernel
-    (:func:`repro.kernels.jump.bqga_search`): the same draws from ``rng`` in the same order
-    (the initial angles, then one block of mutation draws per generation), the same
-    solutions, fitness, order and checks."""
-    P, n, G = params.bqga_population, len(lo), params.bqga_generations + 1
-    phi = rng.uniform(0.0, 2.0 * np.pi, (P, n))
-    theta = rng.uniform(0.0, np.pi, (P, n))
-    flips = rng.random((G, P, n)) < params.bqga_mutation
-    limits = np.stack([search.lower, search.upper])
-    X, F = bqga_search(
-        phi, theta, flips, np.asarray(lo, dtype=float), np.asarray(hi, dtype=float),
-        params.bqga_rotation, T, limits, search.checker.geometry.arm.consts,
-        search.checker.compiled, search.field.arrays, Xg, search.checker.counts,
-    )  # fmt: skip
-    order = np.lexsort((np.arange(len(F)), F))
-    return BQGAResult(X[order], F[order], params.bqga_generations)
 
 
 def quantised(lam: Array, quantum: float) -> Array:
