@@ -3,11 +3,10 @@ by wrapping the function that does it with a clock, on the analytic backend.
 
 The parts, each its own time less the wrapped parts it calls: the compiled walk
 (``walk_steps``: steps (3)-(9) from event to event, with the virtual target of Sec. 4.2.1,
-the step kernel, the motion certificates and the repeat test inside it); the motion
-certificate where Python asks for it (``Checker.free``: the jump-out's moves); the jump-out
-of Sec. 4.2.4 (BQGA and the workspace RRT, each apart); the trace's bookkeeping outside the
-compiled walk (``Trace.add``: the start and the jump-out's moves); the
-set-up (field, checker, trace); the result's packaging (``finish``, ``PlanResult.counted``
+the step kernel, the motion certificates and the repeat test inside it); the jump-out of
+Sec. 4.2.4 (BQGA's whole move, one kernel, and the workspace RRT, each apart); the trace's
+bookkeeping outside the compiled walk (``Trace.add``: the start and the jump-out's moves);
+the set-up (field, checker, trace); the result's packaging (``finish``, ``PlanResult.counted``
 with the minimum clearance, the goal snap); and what is left of the walk's own Python loop.
 The clocks add about a quarter of a microsecond per wrapped call, so the shares are of the
 instrumented time (printed beside the uninstrumented median).
@@ -27,7 +26,6 @@ import numpy as np
 
 from ..planners import improved as improved_mod
 from ..planners import lattice_walk
-from ..planners.motion import Checker
 from ..planners.result import PlanResult, Trace
 from ..runs.execute import run_plan
 from ..runs.warm import warm
@@ -40,8 +38,7 @@ jump_out_mod = importlib.import_module("repro.planners.improved.jump_out")
 
 PARTS = (
     ("compiled walk (walk_steps), from event to event", improved_mod, "walk_steps"),
-    ("motion certificate (Checker.free)", Checker, "free"),
-    ("jump-out (Sec. 4.2.4): BQGA", jump_out_mod, "bqga_move"),
+    ("jump-out (Sec. 4.2.4): BQGA", jump_out_mod, "bqga_step"),
     ("jump-out (Sec. 4.2.4): workspace RRT", jump_out_mod, "workspace_tree"),
     ("jump-out (Sec. 4.2.4): the rest", improved_mod, "jump_out"),
     ("Trace.add", Trace, "add"),
