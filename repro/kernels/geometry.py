@@ -69,6 +69,18 @@ def arm_points_one(q, consts, out):
     out[3, 2] = z_w
 
 
+@kernel
+def end_points(q, consts):
+    """The wrist centres (n, 3) of configurations q (n, 3): :func:`arm_points_one`'s last
+    point, row by row."""
+    out = np.empty((q.shape[0], 3))
+    pts = np.empty((4, 3))
+    for i in range(q.shape[0]):
+        arm_points_one(q[i], consts, pts)
+        out[i] = pts[3]
+    return out
+
+
 def offset_trig(offsets):
     """cos and sin of the neighbours' offsets of joint 1, joint 2 and joints 2 + 3, (n, 6):
     the fixed half of the angle addition in :func:`neighbour_points`."""

@@ -10,8 +10,8 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ..kernels.geometry import any_within, path_clearance
-from ..robot.kinematics import wrist_centre
+from ..kernels.geometry import any_within, arm_points_one, end_points, path_clearance
+from ..robot.kinematics import arm_arrays, wrist_centre
 from ..robot.model import PUMA560, Robot
 from .motion import Checker, motion_steps
 from .params import PlannerParams
@@ -33,11 +33,17 @@ class Trace:
         self._pts = np.empty((64, 3))
 
     def add(self, q: Array, x: Array | None = None, jumpout: bool = False) -> None:
-        """Append joints q (3,) and their end point x (the reference kinematics when None);
-        ``jumpout`` marks the move to them as a jump-out move (Sec. 4.2.4)."""
+        """Append joints q (3,) and their end point x (when None, the compiled kinematics
+        of one configuration, bit for bit the reference :func:`wrist_centre`); ``jumpout``
+        marks the move to them as a jump-out move (Sec. 4.2.4)."""
         if jumpout:
             self.jumpout_moves.append(len(self.joints))
-        x = wrist_centre(q, self.robot) if x is None else np.array(x, dtype=float)
+        if x is None:
+            pts = np.empty((4, 3))
+            arm_points_one(np.ascontiguousarray(q, dtype=float), arm_arrays(self.robot).consts, pts)
+            x = pts[3]
+        else:
+            x = np.array(x, dtype=float)
         n = len(self.points)
         if n == len(self._pts):
             self.grow()
@@ -279,12 +285,13 @@ def finish(
 ) -> PlanResult:
     """Package a trace as a :class:`PlanResult` (wrist joints appended as zeros).
 
-    The recorded end points are the reference kinematics (:func:`wrist_centre`) of the
-    executed joints, so that what a result says does not depend on how fast the planner
-    computed its candidates (the trace's own points steer the planner only)."""
-    q = np.asarray(trace.joints)
+    The recorded end points are the kinematics of each executed configuration (compiled,
+    :func:`~repro.kernels.geometry.end_points`: bit for bit the reference
+    :func:`wrist_centre`, tested), so that what a result says does not depend on how fast
+    the planner computed its candidates (the trace's own points steer the planner only)."""
+    q = np.asarray(trace.joints, dtype=float)
     joints = np.concatenate([q, np.zeros((len(q), 3))], axis=1)
-    pts = wrist_centre(q, trace.robot)
+    pts = end_points(np.ascontiguousarray(q[:, :3]), arm_arrays(trace.robot).consts)
     result = PlanResult(
         success=success,
         reason=reason,

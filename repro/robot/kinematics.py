@@ -234,10 +234,11 @@ class NeighbourKinematics:
         return pts
 
 
+@functools.lru_cache(maxsize=8)
 def arm_arrays(robot: Robot = PUMA560) -> Arm:
     """The arm as the compiled kernels take it (:class:`repro.kernels.geometry.Arm`): Table
     1's (a2, a3, d2, d4), the lever arms of :func:`link_sweep_bounds` and the limits of
-    joints 1-3."""
+    joints 1-3.  Computed once per robot and shared: the kernels only read it."""
     return Arm(
         arm_constants(robot),
         link_sweep_bounds(robot),

@@ -7,6 +7,7 @@ angles in degrees and lengths in mm.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -46,7 +47,7 @@ class Robot:
         """Upper joint limits, rad, shape (6,)."""
         return np.array([link.upper for link in self.links])
 
-    @property
+    @functools.cached_property
     def reach(self) -> float:
         """Largest distance of the wrist centre from the base origin, m.
 

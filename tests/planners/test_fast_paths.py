@@ -148,3 +148,18 @@ def test_pruned_path_clearance_is_the_every_sample_minimum():
             assert fast == every, sc.name
             compared += 1
     assert compared >= 20
+
+
+def test_compiled_kinematics_of_one_configuration_is_the_reference_bit_for_bit():
+    """The trace takes an end point from :func:`arm_points_one` where the reference
+    :func:`arm_points` would give it; the two must agree to the last bit."""
+    from repro.kernels.geometry import arm_points_one, end_points
+    from repro.robot.kinematics import arm_arrays, arm_points, wrist_centre
+
+    consts = arm_arrays().consts
+    out = np.empty((4, 3))
+    Q = np.random.default_rng(3).uniform(-4.0, 4.0, (5000, 3))
+    for q in Q:
+        arm_points_one(q, consts, out)
+        np.testing.assert_array_equal(out, arm_points(q))
+    np.testing.assert_array_equal(end_points(Q, consts), wrist_centre(Q))  # a whole path
