@@ -101,10 +101,15 @@ def rank_neighbours(valid, pts, f, Xg, x_now, rule):
     :func:`control_key`); scaled by the power of ten below the largest magnitude and
     rounded to ``rule.digits`` decimals; ties go to the lower index.
     """
-    idx = np.flatnonzero(valid)
-    if len(idx) == 0:
-        return idx
-    key = np.empty(len(idx))
+    idx = np.empty(valid.shape[0], dtype=np.intp)
+    n = 0
+    for i in range(valid.shape[0]):
+        if valid[i]:
+            idx[n] = i
+            n += 1
+    if n == 0:
+        return idx[:0]
+    key = np.empty(n)
     gx, gy, gz = Xg[0], Xg[1], Xg[2]
     tx, ty, tz = 0.0, 0.0, 0.0
     l, code = rule.l, rule.code
@@ -114,7 +119,8 @@ def rank_neighbours(valid, pts, f, Xg, x_now, rule):
         tx, ty, tz = x_now[0], x_now[1], x_now[2]
         if norm > 1e-12:
             tx, ty, tz = tx + l * fx / norm, ty + l * fy / norm, tz + l * fz / norm
-    for j in range(len(idx)):
+    top = 0.0
+    for j in range(n):
         p = pts[idx[j], 3]
         if code == EQ17:
             dx, dy, dz = p[0] - tx, p[1] - ty, p[2] - tz
@@ -122,12 +128,40 @@ def rank_neighbours(valid, pts, f, Xg, x_now, rule):
         else:
             k = point_key(p[0], p[1], p[2], gx, gy, gz, f, code)
             key[j] = k if rule.at == AT_WRIST else control_key(pts[idx[j]], f, code, rule.at, k)
-    top = np.abs(key).max()
+        if np.isnan(key[j]) or np.isnan(top):  # as np.abs(key).max(): a NaN wins
+            top = np.nan
+        else:
+            top = max(top, abs(key[j]))
     scale = 1.0  # a key that is not a positive finite number is not scaled (no overflow)
     if 0.0 < top < np.inf:
         scale = 10.0 ** max(-300, math.floor(math.log10(top)))
-    rounded = np.rint((key / scale) * 10.0**rule.digits)
-    return idx[np.argsort(rounded, kind="mergesort")]
+    digits = 10.0**rule.digits
+    for j in range(n):
+        key[j] = np.rint((key[j] / scale) * digits)
+    sort_by(idx[:n], key)
+    return idx[:n]
+
+
+@kernel
+def _before(a, b):
+    """The order of a stable sort: a < b, with NaN after every number (numpy's)."""
+    if np.isnan(b):
+        return not np.isnan(a)
+    return a < b
+
+
+@kernel
+def sort_by(idx, key):
+    """Sort ``idx`` (n,) and ``key`` (n,) together by key, in place, stably (equal keys
+    keep their order; NaN last): the order of ``np.argsort(key, kind="mergesort")``, by
+    insertion, for the few keys of one step."""
+    for j in range(1, key.shape[0]):
+        k, i = key[j], idx[j]
+        m = j - 1
+        while m >= 0 and _before(k, key[m]):
+            key[m + 1], idx[m + 1] = key[m], idx[m]
+            m -= 1
+        key[m + 1], idx[m + 1] = k, i
 
 
 @kernel

@@ -163,3 +163,18 @@ def test_compiled_kinematics_of_one_configuration_is_the_reference_bit_for_bit()
         arm_points_one(q, consts, out)
         np.testing.assert_array_equal(out, arm_points(q))
     np.testing.assert_array_equal(end_points(Q, consts), wrist_centre(Q))  # a whole path
+
+
+def test_the_steps_insertion_sort_is_numpys_stable_argsort():
+    from repro.kernels.step import sort_by
+
+    rng = np.random.default_rng(11)
+    for n in (1, 2, 5, 27):
+        for _ in range(300):
+            key = rng.integers(0, 4, n).astype(float)  # many ties
+            key[rng.random(n) < 0.1] = np.nan
+            key[rng.random(n) < 0.1] = -np.inf
+            idx = np.arange(n, dtype=np.intp)
+            want = np.argsort(key, kind="mergesort")
+            sort_by(idx, key.copy())
+            np.testing.assert_array_equal(idx, want)
