@@ -1,5 +1,5 @@
-"""The reproduction as a table of targets: what each figure and table needs, and how it is
-drawn.
+"""The reproduction as a table of targets: what each figure and table needs, and which
+function of :mod:`.draw` draws it.
 
 A :class:`Target` names the runs it needs and a ``draw`` function of exactly those runs'
 records; :func:`build` collects the runs of every target asked for, plans the missing ones
@@ -7,7 +7,7 @@ once with the one runner (:func:`repro.runs.execute.execute`, cached in ``result
 draws each target, unless an earlier build drew it from the same runs with the same code
 and its files are still as it wrote them (:func:`drawn_already`).  Nothing here plans on its
 own.  Targets: fig02 ... fig14, table4 ... table7, animations, sweep, calibration, verdicts,
-report.
+identify, report.
 """
 
 from __future__ import annotations
@@ -15,7 +15,6 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
-import os
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,39 +24,38 @@ from ..errors import ReproError
 from ..planners.extras import ompl_installed
 from ..planners.registry import PAPER_PLANNERS
 from ..runs.execute import execute
-from ..runs.record import Record
 from ..runs.store import ResultDir
 from ..runs.task import PACKAGE, Task
 from ..scenarios.families import TABLE_FAMILY
-from ..studies.sensitivity import write_heatmap, write_sweep_markdown
-from ..viz.animate import animate
-from .calibrate import Calibration, calibrate, fit_size, fit_tasks, readings
+from .calibrate import fit_tasks, readings
 from .config import (
     EQ17_SEEDS,
     FAMILY_NAMES,
     OMPL_COMPARED,
     PAPER_SCENARIOS,
     SEEDS,
-    SWEEP_GRID,
     TABLE_OBSTACLES,
     TABLES,
     PaperConfig,
-    pairs,
 )
-from .figures import METRICS, fig_arm, fig_bars, fig_bullet, fig_joints
-from .identify.forward import plan_forward
-from .identify.run import Identification, computed, paper_identification, with_forward
-from .identify.space import readings as identify_space
-from .report import write_report
+from .draw import (
+    Draw,
+    draw_animations,
+    draw_arm,
+    draw_bars,
+    draw_calibration,
+    draw_identify,
+    draw_joints,
+    draw_report,
+    draw_sweep,
+    draw_table,
+    draw_table4,
+    draw_verdicts,
+)
+from .figures import METRICS
 from .report.complete import complete_tasks
-from .report.identifiability import calibration_csv, calibration_lines
-from .report.identify import write_identification
 from .report.optimum import optimum_tasks
-from .tables import comparison_csv, comparison_markdown, table4_csv, table4_markdown, write_table
-from .verdicts import ensure_verdict_scenarios, verdict_size, verdict_tasks, write_all
-
-Draw = Callable[[PaperConfig, list[Record]], list[Path]]
-
+from .verdicts import ensure_verdict_scenarios, verdict_tasks
 
 Sets = tuple[tuple[str, int], ...]
 """Generated Tables 5-7 scenario sets, as (family, table)."""
@@ -89,144 +87,9 @@ def table_runs(table: int) -> Callable[[PaperConfig], list[Task]]:
     return lambda c: c.table_tasks(table)
 
 
-def draw_arm(number: int, what: str) -> Draw:
-    def draw(c: PaperConfig, records: list[Record]) -> list[Path]:
-        stem = c.figures / f"fig{number:02d}"
-        title = f"Fig. {number}: path plan of {what}"
-        return fig_arm(records[0], stem, title) + [
-            fig_bullet(records[0], Path(f"{stem}_bullet"), title)
-        ]
-
-    return draw
-
-
-def draw_joints(number: int, section: str) -> Draw:
-    def draw(c: PaperConfig, records: list[Record]) -> list[Path]:
-        return fig_joints(records[0], c.figures / f"fig{number:02d}", f"Fig. {number} ({section})")
-
-    return draw
-
-
-def draw_bars(number: int, table: int, metric: str) -> Draw:
-    def draw(c: PaperConfig, records: list[Record]) -> list[Path]:
-        title = (
-            f"Fig. {number}: comparison of {METRICS[metric][0]} with {TABLE_OBSTACLES[table]} "
-            f"(Table {table}, seed 0)"
-        )
-        return fig_bars(pairs(records), metric, c.figures / f"fig{number:02d}", title)
-
-    return draw
-
-
-def draw_table4(c: PaperConfig, records: list[Record]) -> list[Path]:
-    cap = (
-        f"Table 4: coordinates of the path points of the end (paper-5.2, improved, seed 0, "
-        f"{c.backend}); full path in table4.csv"
-    )
-    (result,) = records
-    return write_table(c.figures / "table4", table4_markdown(result, cap), table4_csv(result))
-
-
-def draw_table(table: int) -> Draw:
-    def draw(c: PaperConfig, records: list[Record]) -> list[Path]:
-        cap = (
-            f"Table {table}: comparison of the two methods with {TABLE_OBSTACLES[table]} "
-            "(improved outside the parentheses, baseline inside; ∞: planning failed; seed 0)"
-        )
-        md, csv = comparison_markdown(pairs(records), cap), comparison_csv(pairs(records))
-        return write_table(c.figures / f"table{table}", md, csv)
-
-    return draw
-
-
-def plan_digest(record: Record) -> str:
-    """A hash of what an animation shows: the scenario and the path."""
-    blob = json.dumps(
-        [record.scenario_data.to_json(), record.planner, record.joints.tolist()], sort_keys=True
-    )
-    return hashlib.sha256(blob.encode()).hexdigest()[:16]
-
-
-def _read_key(path: Path) -> str | None:
-    """The digest kept beside a GIF, or None when it is missing or damaged (redrawn)."""
-    try:
-        return path.read_bytes().decode("ascii").strip()
-    except (OSError, UnicodeDecodeError):
-        return None
-
-
-def draw_animations(c: PaperConfig, records: list[Record]) -> list[Path]:
-    """figures/anim_paper-5.1.gif and anim_paper-5.2.gif, redrawn only when the plan changed
-    (a digest of the plan is kept beside each GIF)."""
-    out = []
-    for result in records:
-        gif = c.figures / f"anim_{result.scenario}.gif"
-        key_file = c.figures / f".anim_{result.scenario}.key"
-        digest = plan_digest(result)
-        if gif.is_file() and _read_key(key_file) == digest:
-            continue
-        animate(result, gif, max_frames=30)
-        write_text_atomic(key_file, digest + "\n")
-        out.append(gif)
-    return out
-
-
-def draw_sweep(c: PaperConfig, records: list[Record]) -> list[Path]:
-    n = sum(len(c.table_scenarios(t)) for t in TABLES)
-    title = f"improved: success rate over {n} scenarios"
-    figs = write_heatmap(records, SWEEP_GRID, c.figures / "sweep", title)
-    md = write_sweep_markdown(records, SWEEP_GRID, c.figures / "sweep.md", c.sweep_command())
-    return figs + [md]
-
-
 def calibration_runs(c: PaperConfig) -> list[Task]:
     """The calibration's fit: Sec. 5.1 and 5.2 under every reading (:mod:`.calibrate`)."""
     return fit_tasks(readings())
-
-
-def run_calibration(c: PaperConfig, fit_records: list[Record]) -> Calibration:
-    """Rank the readings and plan their held-out runs on the tables' scenarios (cached)."""
-    files = [s for t in TABLES for s in c.table_scenarios(t)]
-    return calibrate(fit_records, files, ResultDir(c.results), c.workers, c.progress, c.notify)
-
-
-def draw_calibration(c: PaperConfig, records: list[Record]) -> list[Path]:
-    cal = run_calibration(c, records)
-    md, csv = c.figures / "calibration.md", c.figures / "calibration.csv"
-    head = "# Calibration: the paper's open choices against its published runs\n\n"
-    write_text_atomic(md, head + "\n".join(calibration_lines(cal)) + "\n")
-    write_text_atomic(csv, calibration_csv(cal))
-    return [md, csv]
-
-
-def draw_verdicts(c: PaperConfig, records: list[Record]) -> list[Path]:
-    return write_all(c, records)[1]
-
-
-def identification(c: PaperConfig) -> Identification:
-    """The one-step identification of :mod:`.identify` (computed once per process, with a
-    progress bar when ``c.progress``)."""
-    from tqdm import tqdm
-
-    if computed():  # the identify target's, in the same process: no second bar
-        return paper_identification()
-    n = len(identify_space())
-    with tqdm(total=n, desc="identify: readings", disable=not c.progress, unit="reading") as bar:
-        return paper_identification(c.workers or os.cpu_count() or 1, tick=bar.update)
-
-
-def draw_identify(c: PaperConfig, records: list[Record]) -> list[Path]:
-    """``identify.md``, ``.csv`` and the heat map, the top readings planned forward (cached)."""
-    forward = plan_forward(str(c.results), c.workers, c.progress, c.notify)
-    return write_identification(with_forward(identification(c), forward), c.figures)
-
-
-def draw_report(c: PaperConfig, records: list[Record]) -> list[Path]:
-    n_fit, n_verdicts = fit_size(), verdict_size(c)
-    verdicts, written = write_all(c, records[:n_verdicts], figures=False)  # the target's
-    cal = run_calibration(c, records[-n_fit:])
-    ident = identification(c)
-    return written + write_report(c, records[n_verdicts:-n_fit], cal, verdicts, ident)
 
 
 def report_runs(c: PaperConfig) -> list[Task]:
@@ -258,9 +121,13 @@ def report_runs(c: PaperConfig) -> list[Task]:
     return tasks + optimum_tasks(c) + c.sweep_tasks() + calibration_runs(c)
 
 
-def _targets() -> Iterator[Target]:
-    for n, sc, what in ((2, "paper-5.1", "an obstacle (Sec. 5.1)"),
-                        (4, "paper-5.2", "three obstacles (Sec. 5.2)")):  # fmt: skip
+def _figure_targets() -> Iterator[Target]:
+    """Figs. 2-5 (the paper's two runs: the arm's path, its joint angles), then Figs. 6-14
+    (Tables 5-7's metrics as bars)."""
+    for n, sc, what in (
+        (2, "paper-5.1", "an obstacle (Sec. 5.1)"),
+        (4, "paper-5.2", "three obstacles (Sec. 5.2)"),
+    ):
         yield Target(f"fig{n:02d}", paper_run(sc), draw_arm(n, what), f"Fig. {n}: {what}")
         sec = sc.removeprefix("paper-")
         yield Target(
@@ -274,16 +141,26 @@ def _targets() -> Iterator[Target]:
             n = 6 + 3 * i + j
             cap = f"Fig. {n}: {metric} with {TABLE_OBSTACLES[table]} (Table {table})"
             yield Target(
-                f"fig{n:02d}", table_runs(table), draw_bars(n, table, metric), cap,
+                f"fig{n:02d}",
+                table_runs(table),
+                draw_bars(n, table, metric),
+                cap,
                 sets=((TABLE_FAMILY, table),),
-            )  # fmt: skip
+            )
+
+
+def _table_targets() -> Iterator[Target]:
+    """Table 4 (the 5.2 path), then Tables 5-7 (the methods compared)."""
     yield Target("table4", paper_run("paper-5.2"), draw_table4, "Table 4: the 5.2 path")
     for table in TABLES:
         cap = f"Table {table}: the methods compared with {TABLE_OBSTACLES[table]}"
-        yield Target(
-            f"table{table}", table_runs(table), draw_table(table), cap,
-            sets=((TABLE_FAMILY, table),),
-        )  # fmt: skip
+        sets = ((TABLE_FAMILY, table),)
+        yield Target(f"table{table}", table_runs(table), draw_table(table), cap, sets=sets)
+
+
+def _beyond_targets() -> Iterator[Target]:
+    """What the paper does not print: the animations, the sweep, the calibration, the
+    verdicts, the identification, and the report of them all."""
     yield Target(
         "animations",
         lambda c: [c.task(s) for s in PAPER_SCENARIOS],
@@ -291,9 +168,12 @@ def _targets() -> Iterator[Target]:
         "the arm moving along the 5.1 and 5.2 paths (GIF)",
     )
     yield Target(
-        "sweep", PaperConfig.sweep_tasks, draw_sweep, "success against b and link radius",
+        "sweep",
+        PaperConfig.sweep_tasks,
+        draw_sweep,
+        "success against b and link radius",
         sets=TABLE_SETS,
-    )  # fmt: skip
+    )
     yield Target(
         "calibration",
         calibration_runs,
@@ -324,7 +204,9 @@ def _targets() -> Iterator[Target]:
     )
 
 
-TARGETS: dict[str, Target] = {t.name: t for t in _targets()}
+TARGETS: dict[str, Target] = {
+    t.name: t for t in (*_figure_targets(), *_table_targets(), *_beyond_targets())
+}
 """Every target by name, in the order ``repro reproduce`` builds them."""
 FIGURES = tuple(t for t in TARGETS if t.startswith("fig"))
 TABLE_TARGETS = tuple(t for t in TARGETS if t.startswith("table"))

@@ -4,6 +4,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import repro.paper.draw as paper_draw
 import repro.paper.targets as targets
 from repro.errors import ReproError
 from repro.paper import data as paper_data
@@ -127,7 +128,7 @@ def test_reproduce_includes_animations_and_skips_unchanged(tmp_path, monkeypatch
         Path(out).write_bytes(b"GIF89a")
         return Path(out)
 
-    monkeypatch.setattr(targets, "animate", fake_animate)
+    monkeypatch.setattr(paper_draw, "animate", fake_animate)
     config = PaperConfig(
         results=tmp_path / "r",
         figures=tmp_path / "f",

@@ -10,7 +10,8 @@ import pytest
 from repro.cli import main
 from repro.errors import ReproError
 from repro.paper.config import PaperConfig
-from repro.paper.targets import TARGETS, _read_key, build
+from repro.paper.draw import _read_key
+from repro.paper.targets import TARGETS, build
 from repro.planners import registry
 from repro.scenarios.families import TABLE_FAMILY
 
