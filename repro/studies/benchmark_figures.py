@@ -10,8 +10,13 @@ import numpy as np
 from ..runs.record import Record
 from ..viz.style import planner_colour, pyplot, save
 from .benchmark import group, metric, ran, solved_within
-from .benchmark_report import CHECK_BUDGETS, TIME_BUDGETS, main_planners
+from .benchmark_report import main_planners
 from .stats import wilson
+
+TIME_BUDGETS = np.geomspace(1e-4, 1.0, 81)
+"""Planning-time budgets of the success curves, s (0.1 ms to 1 s)."""
+CHECK_BUDGETS = np.geomspace(10, 1e5, 61)
+"""Check budgets of the success curves, configurations."""
 
 
 def write_figures(records: list[Record], folder: Path) -> list[Path]:
