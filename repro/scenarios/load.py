@@ -41,6 +41,8 @@ from .validate import validate
 TOP_KEYS = {"name", "goal", "start", "obstacles", "boxes", "planner"}
 BALL_KEYS = {"center", "radius"}
 BOX_KEYS = {"center", "size", "rpy"}
+PYTHON_BOX_KEYS = {"center", "size", "rotation"}
+"""A :class:`Box` built in Python, as a table: its rotation matrix in place of ``rpy``."""
 MAX_ABS = 1000.0
 """No coordinate or size in a scenario may exceed this (m or rad): a sanity bound."""
 MAX_DEPTH = 8
@@ -221,39 +223,59 @@ def _name(source: str, name: Any) -> str:
 
 
 def _balls(source: str, data: dict) -> tuple[Ball, ...]:
-    obstacles = []
-    for i, t in enumerate(_tables(source, data, "obstacles")):
-        where = f"{source}: obstacles[{i}]"
-        _unknown(where, t, BALL_KEYS)
-        for key in BALL_KEYS:
-            if key not in t:
-                raise ReproError(f"{where}: missing key '{key}'")
-        obstacles.append(
-            Ball(_vector(where, "center", t["center"], 3), _positive(where, "radius", t["radius"]))
-        )
-    return tuple(obstacles)
+    tables = _tables(source, data, "obstacles")
+    return tuple(_ball(f"{source}: obstacles[{i}]", t) for i, t in enumerate(tables))
+
+
+def _ball(where: str, t: dict) -> Ball:
+    """One ``[[obstacles]]`` table as a :class:`Ball`: its keys, centre and radius checked."""
+    _unknown(where, t, BALL_KEYS)
+    for key in BALL_KEYS:
+        if key not in t:
+            raise ReproError(f"{where}: missing key '{key}'")
+    return Ball(_vector(where, "center", t["center"], 3), _positive(where, "radius", t["radius"]))
 
 
 def _boxes(source: str, data: dict) -> tuple[Box, ...]:
-    boxes = []
-    for i, t in enumerate(_tables(source, data, "boxes")):
-        where = f"{source}: boxes[{i}]"
-        _unknown(where, t, BOX_KEYS)
-        for key in ("center", "size"):
-            if key not in t:
-                raise ReproError(f"{where}: missing key '{key}'")
-        size = _vector(where, "size", t["size"], 3)
-        for s in size:
-            if s <= 0:
-                raise ReproError(f"{where}: 'size' must be positive, got {list(size)}")
-        R = rotation_from_rpy(_vector(where, "rpy", t.get("rpy", [0, 0, 0]), 3))
-        box = Box(_vector(where, "center", t["center"], 3), size, tuple(map(tuple, R)))
-        try:
-            box_to_balls(box)
-        except ValueError as exc:
-            raise ReproError(f"{where}: 'size': {exc}; split it into several boxes") from None
-        boxes.append(box)
-    return tuple(boxes)
+    tables = _tables(source, data, "boxes")
+    return tuple(_box(f"{source}: boxes[{i}]", t) for i, t in enumerate(tables))
+
+
+def _box(where: str, t: dict, allowed: set[str] = BOX_KEYS) -> Box:
+    """One ``[[boxes]]`` table as a :class:`Box`: its keys, size, orientation and centre
+    checked, and that Sec. 3.1 can cover it with balls.  The orientation is ``rpy`` in a
+    file; a box built in Python gives its ``rotation`` matrix instead (``allowed`` holds
+    that key only then)."""
+    _unknown(where, t, allowed)
+    for key in ("center", "size"):
+        if key not in t:
+            raise ReproError(f"{where}: missing key '{key}'")
+    size = _vector(where, "size", t["size"], 3)
+    if min(size) <= 0:
+        raise ReproError(f"{where}: 'size' must be positive, got {list(size)}")
+    R = _rotation(where, t["rotation"]) if "rotation" in t else _rpy(where, t)
+    box = Box(_vector(where, "center", t["center"], 3), size, R)
+    try:
+        box_to_balls(box)
+    except ValueError as exc:
+        raise ReproError(f"{where}: 'size': {exc}; split it into several boxes") from None
+    return box
+
+
+def _rpy(where: str, t: dict) -> tuple[tuple[float, ...], ...]:
+    """A file's box orientation: roll, pitch, yaw (default none) as a rotation matrix."""
+    R = rotation_from_rpy(_vector(where, "rpy", t.get("rpy", [0, 0, 0]), 3))
+    return tuple(map(tuple, R))
+
+
+def _rotation(where: str, rows: Any) -> tuple[tuple[float, ...], ...]:
+    """A Python box's rotation matrix: 3 rows of 3 numbers with determinant ±1."""
+    if not isinstance(rows, list) or len(rows) != 3:
+        raise ReproError(f"{where}: 'rotation' must be 3 rows of 3 numbers")
+    R = tuple(_vector(where, "rotation", _plain(r), 3) for r in rows)
+    if not math.isclose(abs(float(np.linalg.det(R))), 1.0, abs_tol=1e-6):
+        raise ReproError(f"{where}: 'rotation' is not a rotation matrix")
+    return R
 
 
 def _plain(value: Any) -> Any:
@@ -278,28 +300,15 @@ def check_scenario(scenario: Scenario, robot: Robot = PUMA560) -> Scenario:
         where = f"{src}: obstacles[{i}]"
         if not isinstance(b, Ball):
             raise ReproError(f"{where}: must be a Ball, got {type(b).__name__}")
-        center = _vector(where, "center", _plain(b.center), 3)
-        balls.append(Ball(center, _positive(where, "radius", b.radius)))
+        balls.append(_ball(where, {"center": _plain(b.center), "radius": b.radius}))
     boxes = []
     for i, box in enumerate(scenario.boxes):
         where = f"{src}: boxes[{i}]"
         if not isinstance(box, Box):
             raise ReproError(f"{where}: must be a Box, got {type(box).__name__}")
-        size = _vector(where, "size", _plain(box.size), 3)
-        if min(size) <= 0:
-            raise ReproError(f"{where}: 'size' must be positive, got {list(size)}")
         rows = _plain(box.rotation)
-        if not isinstance(rows, list) or len(rows) != 3:
-            raise ReproError(f"{where}: 'rotation' must be 3 rows of 3 numbers")
-        R = tuple(_vector(where, "rotation", _plain(r), 3) for r in rows)
-        if not math.isclose(abs(float(np.linalg.det(R))), 1.0, abs_tol=1e-6):
-            raise ReproError(f"{where}: 'rotation' is not a rotation matrix")
-        checked = Box(_vector(where, "center", _plain(box.center), 3), size, R)
-        try:
-            box_to_balls(checked)
-        except ValueError as exc:
-            raise ReproError(f"{where}: 'size': {exc}; split it into several boxes") from None
-        boxes.append(checked)
+        t = {"center": _plain(box.center), "size": _plain(box.size), "rotation": rows}
+        boxes.append(_box(where, t, PYTHON_BOX_KEYS))
     if not isinstance(scenario.planner, dict):
         raise ReproError(f"{src}: 'planner' must be a dict of parameter overrides")
     out = Scenario(
