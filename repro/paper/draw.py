@@ -162,6 +162,9 @@ def draw_identify(c: PaperConfig, records: list[Record]) -> list[Path]:
 
 
 def draw_report(c: PaperConfig, records: list[Record]) -> list[Path]:
+    """REPORT.md and what it writes beside it, from the report target's records in the
+    order :func:`.targets.report_runs` plans them: the verdicts' runs first, the
+    calibration's fit last, the report's own runs between."""
     n_fit, n_verdicts = fit_size(), verdict_size(c)
     verdicts, written = write_all(c, records[:n_verdicts], figures=False)  # the target's
     cal = run_calibration(c, records[-n_fit:])
