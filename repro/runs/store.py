@@ -6,8 +6,9 @@ at any moment:
 * :class:`ResultDir`: one JSON file per task, ``ROOT/<scenario folder>/<label>-<id>.json``
   (the folder is :func:`folder_name` of the scenario's name, never the name itself),
   written atomically (a reproduction's cache; figures and tables read it);
-* :class:`ResultLines`: one JSON line per task in a single file, flushed and fsync'ed at
-  once (a sweep's or benchmark's results, without the path arrays unless asked to keep
+* :class:`ResultLines`: one JSON line per task in a single file, flushed at once and
+  fsync'ed at most every :data:`SYNC_EVERY` seconds and when the run ends (a sweep's or
+  benchmark's results, without the path arrays unless asked to keep
   them, ``repro sweep --keep-paths``).  A line cut short by a
   kill is dropped (the file is truncated back to its last complete line), and so is a
   first line cut short (the file is emptied).  While a run holds the file
@@ -22,9 +23,11 @@ from __future__ import annotations
 import contextlib
 import hashlib
 import json
+import math
 import os
 import re
 import sys
+import time
 from collections.abc import Iterable, Iterator
 from contextlib import AbstractContextManager
 from pathlib import Path
@@ -114,6 +117,12 @@ RECORD_START = b'{"success": '
 """How every line of a results file begins (:meth:`Record.to_json` in ``json.dumps``)."""
 
 
+SYNC_EVERY = 1.0
+"""s: how long :class:`ResultLines` lets flushed lines wait for an fsync (a line flushed
+survives a kill of the run; one not yet synced can be lost with the machine, and its task
+then runs again)."""
+
+
 class ResultLines:
     """One JSON line per task in the file ``path``; each record's path arrays (``joints``,
     ``end_points``) are written only with ``keep_paths`` (else ``null``)."""
@@ -122,6 +131,8 @@ class ResultLines:
         self.path = Path(path)
         self.keep_paths = keep_paths
         self._noted = False  # the note on other versions' records is printed once
+        self._synced = -math.inf  # when the file was last fsync'ed (time.monotonic)
+        self._unsynced = False
 
     def load(self, tasks: Iterable[Task] = ()) -> dict[str, Record]:
         """The complete records in the file by task id (all of them, not only ``tasks``'s).
@@ -174,9 +185,15 @@ class ResultLines:
     def hold(self) -> Iterator[None]:
         """Lock the file for one run (an advisory ``flock``, released when the run ends or
         dies; the file is created empty if need be); raises :class:`ReproError` while
-        another run holds it."""
+        another run holds it.  The lines the run wrote are fsync'ed when it ends."""
         if fcntl is None:
-            yield
+            try:
+                yield
+                self.sync()
+            finally:
+                if self._unsynced:
+                    with contextlib.suppress(OSError):
+                        self.sync()
             return
         self.path.parent.mkdir(parents=True, exist_ok=True)
         fd = os.open(self.path, os.O_RDONLY | os.O_CREAT, 0o666)
@@ -191,8 +208,12 @@ class ResultLines:
             except OSError:
                 pass  # a file system without locks: run unlocked
             yield
+            self.sync()  # the run's last lines, an error named
         finally:
             os.close(fd)
+            if self._unsynced:  # the run stopped: keep what it wrote, if the disk can
+                with contextlib.suppress(OSError):
+                    self.sync()
 
     def put(self, record: Record) -> Record:
         """Append ``record``'s line; an ``OSError`` (a full disk, ...) names the file."""
@@ -202,7 +223,23 @@ class ResultLines:
             with open(self.path, "ab") as fh:
                 fh.write((json_text(data) + "\n").encode())
                 fh.flush()
-                os.fsync(fh.fileno())
+                self._unsynced = True
+                if time.monotonic() - self._synced >= SYNC_EVERY:
+                    self._sync(fh.fileno())
         except OSError as exc:
             raise OSError(exc.errno, exc.strerror or str(exc), shown(self.path)) from None
         return Record.from_json(finite_json(data))  # as a resumed run reads it
+
+    def sync(self) -> None:
+        """fsync the lines written since the last one; an ``OSError`` names the file."""
+        if not self._unsynced:
+            return
+        try:
+            with open(self.path, "ab") as fh:
+                self._sync(fh.fileno())
+        except OSError as exc:
+            raise OSError(exc.errno, exc.strerror or str(exc), shown(self.path)) from None
+
+    def _sync(self, fd: int) -> None:
+        os.fsync(fd)
+        self._synced, self._unsynced = time.monotonic(), False

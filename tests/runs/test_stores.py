@@ -120,3 +120,22 @@ def test_a_result_folder_stays_inside_the_root_whatever_the_scenario_name(name, 
     assert path.is_file() and record.scenario == name
     assert [p for p in tmp_path.rglob("*") if p.is_file()] == [path]
     assert ResultDir(root).load([task])[task.task_id].to_json() == record.to_json()
+
+
+def test_result_lines_sync_at_most_every_interval_and_at_the_end(tmp_path, monkeypatch):
+    """Flushed lines are fsync'ed at once only when the last fsync is SYNC_EVERY old, and
+    every line is fsync'ed when the run ends."""
+    from repro.runs import store
+
+    synced: list[int] = []
+    real = store.os.fsync
+    monkeypatch.setattr(store.os, "fsync", lambda fd: (synced.append(fd), real(fd)))
+    monkeypatch.setattr(store, "SYNC_EVERY", 3600.0)
+    lines = store.ResultLines(tmp_path / "r.jsonl")
+    seen = []
+    put = lines.put
+    monkeypatch.setattr(lines, "put", lambda r: (seen.append(len(synced)), put(r))[1])
+    recs = execute(tasks(3), lines, workers=1, progress=False)
+    assert seen == [0, 1, 1]  # the first line synced at once, the others waited
+    assert len(synced) == 2  # and were synced when the run ended
+    assert set(lines.load()) == {r.task_id for r in recs}
