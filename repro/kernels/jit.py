@@ -7,12 +7,21 @@ compile whose cache entry it cannot write (a full disk) and fails every call who
 entry is damaged (a truncated ``.nbc`` file).  :func:`kernel` compiles such a kernel
 without the cache instead, and recompiles a damaged entry (writing it again), saying why
 once per process on stderr.  Imports nothing from the rest of the package.
+
+numba keeps a cached kernel while its own file is unchanged, though the kernels it calls,
+compiled into it, may sit in other files: a kernel edited in ``motion.py`` would live on,
+stale, in the cached ``walk_steps``.  So every kernel's cache entry is also keyed by the
+sources of all of this folder's modules (:func:`kernels_digest`): any change to any of them
+recompiles every kernel.
 """
 
 from __future__ import annotations
 
+import functools
+import hashlib
 import sys
 from collections.abc import Callable
+from pathlib import Path
 
 from numba import njit
 from numba.core.caching import FunctionCache
@@ -42,9 +51,24 @@ def _give_up(why: str) -> None:
     say(why)
 
 
+@functools.lru_cache(maxsize=4)
+def kernels_digest(folder: Path = Path(__file__).parent) -> str:
+    """A hash of the sources of every module in ``folder`` (this one: the kernels call only
+    each other, numpy and math)."""
+    h = hashlib.sha256()
+    for path in sorted(folder.glob("*.py")):
+        h.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()
+
+
 class ForgivingCache(FunctionCache):
     """numba's per-function cache, with a damaged entry treated as a miss and an entry that
-    cannot be written as no cache."""
+    cannot be written as no cache, keyed by its file's stamp and :func:`kernels_digest`."""
+
+    def __init__(self, py_func):
+        super().__init__(py_func)
+        file = self._cache_file
+        file._source_stamp = (file._source_stamp, kernels_digest())
 
     def load_overload(self, sig, target_context):
         try:

@@ -2,10 +2,11 @@
 one, the floor measured in the same run (so that the ratio, not the noisy absolute time,
 is what is judged).
 
-Floors: the compiled step kernel alone (what the analytic step would cost with no Python
-around it), the plain-float reference of the point path, PyBullet's own collision pass for
-27 arm copies (pose, ``performCollisionDetection``, contacts), the plans per minute of the
-plans' own time (no process, queue or store), and RRT-Connect's median plan time.  The
+Floors: the compiled 27-candidate step kernel alone (what a step of the compiled walk costs
+without its target, motion certificate and repeat test), the plain-float reference of the
+point path, PyBullet's own collision pass for 27 arm copies (pose,
+``performCollisionDetection``, contacts), the plans per minute of the plans' own time (no
+process, queue or store), and RRT-Connect's median plan time.  The
 numpy reference of the neighbour step (the code the kernels replaced, still the tests'
 reference) is timed beside them (:func:`reference_step`).
 """
@@ -157,12 +158,13 @@ def floor_scenarios(n_per_count: int = 8) -> Iterator[Scenario]:
 
 
 def targets(measured: dict[str, float]) -> list[Target]:
-    """The targets, from what ``make bench`` measured (``step_analytic`` with its kernel's
-    own ``step_kernel_analytic``, ``step_bullet``, ``plan51_analytic``, ``plan51_bullet`` in
+    """The targets, from what ``make bench`` measured (``walk_step`` with its kernel's own
+    ``step_kernel``, ``step_bullet``, ``plan51_analytic``, ``plan51_bullet`` in
     s; ``plans_per_min_2`` with its ``plans_per_min_2_ceiling``; and, with OMPL,
     ``improved_plan_gen``, ``rrtconnect_plan_gen`` in s) and the floors measured here.
 
-    The three speed targets: the analytic step at most 5 µs (floor: its compiled kernel alone);
+    The three speed targets: the analytic step, a step of the compiled walk, at most 5 µs
+    (floor: its compiled step kernel alone);
     at least 30,000 plans a minute on 2 workers (floor: the rate of the plans' own time,
     nothing else); the improved planner's median plan time at most twice RRT-Connect's on
     the same generated scenarios (floor: RRT-Connect's)."""
@@ -170,29 +172,50 @@ def targets(measured: dict[str, float]) -> list[Target]:
     bpass = bullet_pass()
     setup = bullet_setup()
     out = [
-        Target("analytic step (27 candidates; floor: its compiled kernel alone)",
-               measured["step_analytic"] * 1e6, 5.0, "µs",
-               measured["step_kernel_analytic"] * 1e6),
-        Target("point path of Sec. 4.2.1 (floor: its plain-float reference)", path_ours * 1e6,
-               10.0, "µs", path_ref * 1e6),
+        Target(
+            "analytic step, the compiled walk (floor: its 27-candidate step kernel alone)",
+            measured["walk_step"] * 1e6,
+            5.0,
+            "µs",
+            measured["step_kernel"] * 1e6,
+        ),
+        Target(
+            "point path of Sec. 4.2.1 (floor: its plain-float reference)",
+            path_ours * 1e6,
+            10.0,
+            "µs",
+            path_ref * 1e6,
+        ),
         Target("paper-5.1 improved plan, analytic", measured["plan51_analytic"] * 1e3, 1.5, "ms"),
-        Target("bullet step (floor: PyBullet's own pass)", measured["step_bullet"] * 1e6,
-               1.5 * bpass * 1e6, "µs", bpass * 1e6),
+        Target(
+            "bullet step (floor: PyBullet's own pass)",
+            measured["step_bullet"] * 1e6,
+            1.5 * bpass * 1e6,
+            "µs",
+            bpass * 1e6,
+        ),
         Target("bullet set-up per plan", setup * 1e3, 3.0, "ms"),
-        Target("paper-5.1 improved plan, bullet (goal: 3 x analytic + set-up)",
-               measured["plan51_bullet"] * 1e3,
-               (3 * measured["plan51_analytic"] + setup) * 1e3, "ms"),
-        Target("plans per minute, improved, 3 balls, 2 workers (floor: the plans' own time)",
-               measured["plans_per_min_2"], 30000.0, "/min",
-               measured["plans_per_min_2_ceiling"], higher_is_better=True),
-    ]  # fmt: skip
+        Target(
+            "paper-5.1 improved plan, bullet (goal: 3 x analytic + set-up)",
+            measured["plan51_bullet"] * 1e3,
+            (3 * measured["plan51_analytic"] + setup) * 1e3,
+            "ms",
+        ),
+        Target(
+            "plans per minute, improved, 3 balls, 2 workers (floor: the plans' own time)",
+            measured["plans_per_min_2"],
+            30000.0,
+            "/min",
+            measured["plans_per_min_2_ceiling"],
+            higher_is_better=True,
+        ),
+    ]
     if "improved_plan_gen" in measured:
         rrt = measured["rrtconnect_plan_gen"] * 1e3
+        what = "improved median plan, 40 generated scenarios (goal: 2 x RRT-Connect's; floor: "
         out.append(
-            Target("improved median plan, 40 generated scenarios (goal: 2 x RRT-Connect's; "
-                   "floor: RRT-Connect's)", measured["improved_plan_gen"] * 1e3, 2 * rrt, "ms",
-                   rrt)
-        )  # fmt: skip
+            Target(what + "RRT-Connect's)", measured["improved_plan_gen"] * 1e3, 2 * rrt, "ms", rrt)
+        )
     return out
 
 

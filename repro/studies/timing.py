@@ -1,9 +1,11 @@
 """``make bench`` (``python -m repro.studies.timing``): how long the hot paths take.
 Measures and prints; asserts nothing.
 
-* one 27-candidate evaluation (Sec. 4.3 steps 4-7: kinematics, limits, collision, forces,
-  ranking, motion check of the chosen one), median over the configurations of the
-  ``paper-5.1`` path, on each backend;
+* one step of the improved planner's compiled walk, per step over ten ``paper-5.1`` plans,
+  beside the 27-candidate step kernel alone; and one step through the neighbour search
+  (Sec. 4.3 steps 4-7: kinematics, limits, collision, forces, ranking, motion check of the
+  chosen one), median over the configurations of the ``paper-5.1`` path, on each backend
+  (:mod:`repro.studies.step_timing`);
 * the median wall-clock time of whole plans for both paper scenarios, both planners and
   both backends;
 * the cost of one single-configuration check through the checker each planner builds
@@ -35,12 +37,9 @@ from pathlib import Path
 
 import numpy as np
 
-from ..planners import neighbours
-from ..planners.field import Field
 from ..planners.improved.invisible import invisible_obstacle
 from ..planners.lattice_walk import setup
 from ..planners.motion import Checker
-from ..planners.neighbours import NeighbourSearch
 from ..planners.ompl import OMPL_PLANNERS, goal_states, joint_space, state
 from ..planners.params import PlannerParams
 from ..planners.registry import PLANNERS
@@ -54,42 +53,7 @@ from ..world import open_world
 from .benchmark import OPTIMUM, suite_tasks
 from .breakdown import plan_breakdown
 from .speed_targets import TABLE_HEAD, floor_scenarios, reference_step, targets
-
-
-def bench_step(backend: str, repeat: int) -> tuple[float, float]:
-    """Median seconds of one neighbour evaluation over the configurations of a 5.1 path, and
-    of the compiled step kernel alone in the same calls (the floor of the evaluation: what
-    it costs with no Python around the kernel)."""
-    s = load_scenario("paper-5.1")
-    p = s.params()
-    path = run_plan(s, "improved", 0, "analytic")
-    goal = np.asarray(s.goal)
-    times, kernel_times = [], []
-    step_kernel = neighbours.compiled_step
-
-    def timed_kernel(*args):
-        t = time.perf_counter()
-        out = step_kernel(*args)
-        kernel_times.append(time.perf_counter() - t)
-        return out
-
-    with open_world(backend, s.balls, p.link_radius) as world:
-        search = NeighbourSearch(world, Field(s.balls, p, invisible_obstacle(p)), p)
-        for q, x in zip(path.joints[:-1, :3], path.end_points[:-1], strict=True):
-            for _ in range(repeat):
-                search.checker.forget()  # as at a fresh step: nothing remembered
-                t = time.perf_counter()
-                search.best(q, x, goal)
-                times.append(time.perf_counter() - t)
-        neighbours.compiled_step = timed_kernel
-        try:
-            for q, x in zip(path.joints[:-1, :3], path.end_points[:-1], strict=True):
-                for _ in range(repeat):
-                    search.best(q, x, goal)
-        finally:
-            neighbours.compiled_step = step_kernel
-    return statistics.median(times), statistics.median(kernel_times) if kernel_times else 0.0
-
+from .step_timing import search_step, walk_step
 
 CHECKED = tuple(name for name in PLANNERS if name != OPTIMUM)
 """The planners that ask a :class:`Checker` per configuration; ``lattice-astar`` runs the
@@ -277,12 +241,21 @@ def main(argv: list[str] | None = None) -> int:
     )
     print("\n| what | backend | median |\n|---|---|---|")
     measured: dict[str, float] = {}
+    walk, floor = walk_step()
+    measured["walk_step"], measured["step_kernel"] = walk, floor
+    for what, t in (
+        ("one step of the compiled walk (10 paper-5.1 plans)", walk),
+        ("the 27-candidate step kernel alone, compiled loop", floor),
+    ):
+        print(f"| {what} | analytic | {t * 1e6:.1f} µs |")
     for backend, reps in (("analytic", 20), ("bullet", 3)):
-        t, k = bench_step(backend, reps)
-        measured[f"step_{backend}"], measured[f"step_kernel_{backend}"] = t, k
-        print(f"| one 27-candidate step (paper-5.1 path) | {backend} | {t * 1e6:.1f} µs |")
+        t, k = search_step(backend, reps)
+        measured[f"step_{backend}"] = t
+        what = "one step through NeighbourSearch.best (paper-5.1 path)"
+        print(f"| {what} | {backend} | {t * 1e6:.1f} µs |")
         if k:
-            print(f"| its compiled step kernel alone | {backend} | {k * 1e6:.1f} µs |")
+            what = "its compiled step kernel, called from Python"
+            print(f"| {what} | {backend} | {k * 1e6:.1f} µs |")
     ref = reference_step()
     print(f"| the numpy reference step (the tests' reference) | analytic | {ref * 1e6:.1f} µs |")
     print_plans(args.repeat, measured)
