@@ -71,11 +71,10 @@ from __future__ import annotations
 
 import importlib
 
-API = (
-    "load_scenario", "plan", "sweep", "compare", "planner_names",
-    "PlanResult", "Record", "Scenario", "Ball", "Box", "PlannerParams", "Problem", "Query",
-    "PlannerSpec", "Comparison", "MemoryStore", "Task", "ReproError",
-)  # fmt: skip
+API = tuple(
+    "load_scenario plan sweep compare planner_names PlanResult Record Scenario Ball Box "
+    "PlannerParams Problem Query PlannerSpec Comparison MemoryStore Task ReproError".split()
+)
 """The names of :mod:`repro.api` that ``repro.NAME`` gives."""
 
 __all__ = list(API)

@@ -51,8 +51,8 @@ def _line_distances(scenario: Scenario, x0: np.ndarray, goal: np.ndarray, link_r
         return []
     centers = np.array([b.center for b in scenario.balls])
     dist, where = segment_closest(x0, goal, centers)
-    out = [f"  each ball from the straight start-goal segment (gap: to its surface, less the "
-           f"link radius {link_radius} m)"]  # fmt: skip
+    what = "each ball from the straight start-goal segment (gap: to its surface, less the"
+    out = [f"  {what} link radius {link_radius} m)"]
     for i, ball in enumerate(scenario.balls):
         gap = dist[i] - ball.radius - link_radius
         note = ": blocks the straight path" if gap <= 0 else ""

@@ -63,9 +63,13 @@ def solve_lattice_astar(
     ``params`` (``astar_cost``, ``astar_max_expansions``)."""
     try:
         result = plan_lattice_astar(
-            world, problem, params, seed, cost=params.astar_cost,
+            world,
+            problem,
+            params,
+            seed,
+            cost=params.astar_cost,
             max_expansions=params.astar_max_expansions,
-        )  # fmt: skip
+        )
     except ValueError as exc:  # a lattice too large for the memory bound
         raise ReproError(f"lattice-astar: {exc}") from None
     return result

@@ -116,9 +116,12 @@ def execute(
                 from tqdm import tqdm
 
                 bar = tqdm(
-                    total=len(unique), initial=len(unique) - len(todo), desc=desc,
-                    unit="plan", file=sys.stderr,
-                )  # fmt: skip
+                    total=len(unique),
+                    initial=len(unique) - len(todo),
+                    desc=desc,
+                    unit="plan",
+                    file=sys.stderr,
+                )
             if not scheduler and (workers == 1 or len(todo) == 1):
                 for t in todo:
                     keep(run_task(t))

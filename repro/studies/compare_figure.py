@@ -30,12 +30,12 @@ def write_figure(c: Comparison, stem: Path) -> list[Path]:
         off = x + (j - (len(c.planners) - 1) / 2) * width
         rates = np.array([table[g][j].rate for g in groups])
         err = np.clip([rates[:, 0] - rates[:, 1], rates[:, 2] - rates[:, 0]], 0, 1)
-        axs[0].bar(off, 100 * rates[:, 0], width, yerr=100 * err, capsize=2,
-                   color=planner_colour(p), label=p)  # fmt: skip
+        colour = planner_colour(p)
+        axs[0].bar(off, 100 * rates[:, 0], width, yerr=100 * err, capsize=2, color=colour, label=p)
         for k in range(len(METRICS)):
             q = np.array([_iqr(table[g][j].values[k]) for g in groups])
-            axs[k + 1].bar(off, q[:, 1], width, color=planner_colour(p),
-                           yerr=[q[:, 1] - q[:, 0], q[:, 2] - q[:, 1]], capsize=2)  # fmt: skip
+            spread = [q[:, 1] - q[:, 0], q[:, 2] - q[:, 1]]
+            axs[k + 1].bar(off, q[:, 1], width, color=colour, yerr=spread, capsize=2)
     axs[0].set_ylabel("success rate [%]")
     axs[0].set_ylim(0, 105)
     axs[0].set_title("success (Wilson 95 % CI)", fontsize=9)

@@ -31,8 +31,8 @@ def animate(result: Record, out: Path, fps: int = 12, max_frames: int = 60, dpi:
         raise ReproError(f"{out}: .mp4 needs ffmpeg on PATH; install it or write a .gif")
     plt = pyplot()
     joints, ends, sd = result.joints, result.end_points, result.scenario_data
-    frames = np.unique(np.linspace(0, len(joints) - 1, min(max_frames, len(joints))).round()
-                       .astype(int))  # fmt: skip
+    picked = np.linspace(0, len(joints) - 1, min(max_frames, len(joints)))
+    frames = np.unique(picked.round().astype(int))
     fig = plt.figure(figsize=(5.6, 5.0))
     ax = fig.add_subplot(projection="3d")
     for ball in sd.balls:

@@ -15,10 +15,10 @@ from ..planners.registry import PLANNERS
 
 IMPROVED_COLOUR = "#1f77b4"
 BASELINE_COLOUR = "#ff7f0e"
-_OTHER_COLOURS = (
-    "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf",
-    "#d62728", "#98df8a", "#c5b0d5", "#c49c94", "#f7b6d2", "#dbdb8d", "#9edae5",
-)  # fmt: skip
+_OTHER_COLOURS = tuple(
+    "#2ca02c #9467bd #8c564b #e377c2 #7f7f7f #bcbd22 #17becf "
+    "#d62728 #98df8a #c5b0d5 #c49c94 #f7b6d2 #dbdb8d #9edae5".split()
+)
 PLANNER_COLOURS = {
     "improved": IMPROVED_COLOUR,
     "baseline": BASELINE_COLOUR,

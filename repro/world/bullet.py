@@ -94,9 +94,11 @@ class BulletWorld:
         for ball in self.balls:
             shape = p.createCollisionShape(p.GEOM_SPHERE, radius=ball.radius, physicsClientId=cid)
             visual = p.createVisualShape(
-                p.GEOM_SPHERE, radius=ball.radius, rgbaColor=[0.3, 0.5, 0.9, 0.6],
+                p.GEOM_SPHERE,
+                radius=ball.radius,
+                rgbaColor=[0.3, 0.5, 0.9, 0.6],
                 physicsClientId=cid,
-            )  # fmt: skip
+            )
             body = p.createMultiBody(
                 baseMass=0.0,
                 baseCollisionShapeIndex=shape,

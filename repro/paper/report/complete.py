@@ -75,8 +75,11 @@ def complete_section(c: PaperConfig, results: list[Record]) -> list[str]:
         k = sum(r.success for r in mine)
         rate = wilson(k, len(mine))[0]
         used = sum(bool(r.fallback and r.fallback.started) for r in mine)
-        med = [statistics.median(x) if x else float("nan") for x in (
-            [r.dtheta_sum for r in mine if r.success], [r.dtheta_sum for r in rrt if r.success])]  # fmt: skip
+        solved = (
+            [r.dtheta_sum for r in mine if r.success],
+            [r.dtheta_sum for r in rrt if r.success],
+        )
+        med = [statistics.median(x) if x else float("nan") for x in solved]
         L.append(
             f"| {fam} | {success_text(sum(r.success for r in base), len(base))} | "
             f"{success_text(k, len(mine))} | {'met' if rate >= SUCCESS_GOAL else 'not met'} | "
