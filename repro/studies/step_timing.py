@@ -45,11 +45,11 @@ def _step_loop(Q, X, goal, lattice, pts, counts, repeat):
 
 
 def walk_step(repeat: int = 20) -> tuple[float, float]:
-    """Seconds per step of the compiled walk over :data:`PLANS` ``paper-5.1`` plans (the
-    walk's calls only: target, step, motion certificate and repeat test, the calls'
-    hand-off included), and the floor: seconds per call of the step kernel alone in a
-    compiled loop over the configurations of those plans (the median of ``repeat``
-    passes)."""
+    """Seconds per step of the compiled walk, the median over three runs of each of
+    :data:`PLANS` ``paper-5.1`` plans of the time in the walk's calls (target, step, motion
+    certificate and repeat test, the calls' hand-off included) over the steps they made;
+    and the floor: seconds per call of the step kernel alone in a compiled loop over the
+    configurations of those plans (the median of ``repeat`` passes)."""
     s = load_scenario("paper-5.1")
     spent, steps = 0.0, 0
     walk = improved.walk_steps
@@ -62,9 +62,15 @@ def walk_step(repeat: int = 20) -> tuple[float, float]:
         steps += out[1] - n
         return out
 
+    per_step, plans = [], []
     improved.walk_steps = timed
     try:
-        plans = [run_plan(s, "improved", seed, "analytic") for seed in range(PLANS)]
+        for seed in range(PLANS):
+            for _ in range(3):
+                spent, steps = 0.0, 0
+                r = run_plan(s, "improved", seed, "analytic")
+                per_step.append(spent / max(steps, 1))
+            plans.append(r)
     finally:
         improved.walk_steps = walk
     Q = np.ascontiguousarray(np.concatenate([r.joints[:-1, :3] for r in plans]))
@@ -82,7 +88,7 @@ def walk_step(repeat: int = 20) -> tuple[float, float]:
             t = time.perf_counter()
             _step_loop(Q, X, goal, lattice, pts, counts, 1)
             floor.append((time.perf_counter() - t) / len(Q))
-    return spent / steps, statistics.median(floor)
+    return statistics.median(per_step), statistics.median(floor)
 
 
 def search_step(backend: str, repeat: int) -> tuple[float, float]:
