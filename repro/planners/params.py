@@ -273,9 +273,12 @@ class PlannerParams:
         return self
 
     def as_dict(self) -> dict[str, Any]:
-        """Every parameter by name, defaults included."""
-        return dataclasses.asdict(self)
+        """Every parameter by name, defaults included (all are plain numbers, flags and
+        names, so no copy is needed)."""
+        return {f.name: getattr(self, f.name) for f in _FIELDS}
 
+
+_FIELDS = fields(PlannerParams)
 
 RANGES: dict[str, tuple[float, float, str]] = {
     f.name: f.metadata["valid"] for f in fields(PlannerParams) if "valid" in f.metadata

@@ -31,14 +31,14 @@ import time
 from collections.abc import Iterable, Iterator
 from contextlib import AbstractContextManager
 from pathlib import Path
-from typing import Protocol
+from typing import Any, BinaryIO, Protocol
 
 try:
     import fcntl
 except ImportError:  # not POSIX: results files are not locked
     fcntl = None  # type: ignore[assignment]
 
-from ..atomic import finite_json, json_text, shown, write_json_atomic
+from ..atomic import finite_json, shown, write_json_atomic
 from ..errors import ReproError
 from .record import Record
 from .task import Task
@@ -133,6 +133,7 @@ class ResultLines:
         self._noted = False  # the note on other versions' records is printed once
         self._synced = -math.inf  # when the file was last fsync'ed (time.monotonic)
         self._unsynced = False
+        self._fh: BinaryIO | None = None  # open for appending while a run holds the file
 
     def load(self, tasks: Iterable[Task] = ()) -> dict[str, Record]:
         """The complete records in the file by task id (all of them, not only ``tasks``'s).
@@ -185,31 +186,29 @@ class ResultLines:
     def hold(self) -> Iterator[None]:
         """Lock the file for one run (an advisory ``flock``, released when the run ends or
         dies; the file is created empty if need be); raises :class:`ReproError` while
-        another run holds it.  The lines the run wrote are fsync'ed when it ends."""
-        if fcntl is None:
-            try:
-                yield
-                self.sync()
-            finally:
-                if self._unsynced:
-                    with contextlib.suppress(OSError):
-                        self.sync()
-            return
+        another run holds it.  While it is held, the lines go through one open handle; they
+        are fsync'ed when the run ends."""
         self.path.parent.mkdir(parents=True, exist_ok=True)
         fd = os.open(self.path, os.O_RDONLY | os.O_CREAT, 0o666)
         try:
-            try:
-                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except BlockingIOError:
-                raise ReproError(
-                    f"{self.path}: in use by another run writing to it now; wait for it to "
-                    "end or give another output file"
-                ) from None
-            except OSError:
-                pass  # a file system without locks: run unlocked
+            if fcntl is not None:
+                try:
+                    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                except BlockingIOError:
+                    raise ReproError(
+                        f"{self.path}: in use by another run writing to it now; wait for it "
+                        "to end or give another output file"
+                    ) from None
+                except OSError:
+                    pass  # a file system without locks: run unlocked
+            self._fh = open(self.path, "ab")  # closed below, a refused line's error kept out
             yield
             self.sync()  # the run's last lines, an error named
         finally:
+            fh, self._fh = self._fh, None
+            if fh is not None:  # a line a full disk refused is not written again here
+                with contextlib.suppress(OSError):
+                    fh.close()
             os.close(fd)
             if self._unsynced:  # the run stopped: keep what it wrote, if the disk can
                 with contextlib.suppress(OSError):
@@ -217,24 +216,33 @@ class ResultLines:
 
     def put(self, record: Record) -> Record:
         """Append ``record``'s line; an ``OSError`` (a full disk, ...) names the file."""
-        data = record.to_json(with_path=self.keep_paths)
+        data = finite_json(record.to_json(with_path=self.keep_paths))
         try:
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            with open(self.path, "ab") as fh:
-                fh.write((json_text(data) + "\n").encode())
-                fh.flush()
-                self._unsynced = True
-                if time.monotonic() - self._synced >= SYNC_EVERY:
-                    self._sync(fh.fileno())
+            if self._fh is None:
+                self.path.parent.mkdir(parents=True, exist_ok=True)
+                with open(self.path, "ab") as fh:
+                    self._write(fh, data)
+            else:
+                self._write(self._fh, data)
         except OSError as exc:
             raise OSError(exc.errno, exc.strerror or str(exc), shown(self.path)) from None
-        return Record.from_json(finite_json(data))  # as a resumed run reads it
+        return Record.from_json(data)  # as a resumed run reads it
+
+    def _write(self, fh: BinaryIO, data: Any) -> None:
+        fh.write((json.dumps(data, allow_nan=False) + "\n").encode())
+        fh.flush()
+        self._unsynced = True
+        if time.monotonic() - self._synced >= SYNC_EVERY:
+            self._sync(fh.fileno())
 
     def sync(self) -> None:
         """fsync the lines written since the last one; an ``OSError`` names the file."""
         if not self._unsynced:
             return
         try:
+            if self._fh is not None:
+                self._sync(self._fh.fileno())
+                return
             with open(self.path, "ab") as fh:
                 self._sync(fh.fileno())
         except OSError as exc:
