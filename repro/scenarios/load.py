@@ -95,10 +95,11 @@ def read_spec(spec: str | Path) -> str:
         ) from None
 
 
-@functools.lru_cache(maxsize=256)
+@functools.lru_cache(maxsize=4096)
 def parse_cached(text: str, source: str) -> Scenario:
     """:func:`parse_scenario`, once per text and source: a reproduction keys hundreds of
-    runs over a few dozen scenarios, and validation runs inverse kinematics."""
+    runs over a few dozen scenarios, validation runs inverse kinematics, and the workers a
+    run forks inherit the scenarios its tasks parsed (a few megabytes for the 4,096 kept)."""
     return parse_scenario(text, source)
 
 
