@@ -6,7 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from ..planners.params import parse_set_option
+from ..planners.overrides import parse_set_option
 from ..planners.registry import planner_names
 from ..runs.store import ResultLines
 from ..studies.compare import MAX_PLANS, run_comparison, write_markdown

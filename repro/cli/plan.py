@@ -6,7 +6,7 @@ import argparse
 import sys
 
 from ..atomic import shown, write_json_atomic
-from ..planners.params import parse_set_option
+from ..planners.overrides import parse_set_option
 from ..planners.registry import PLANNERS, plugin_names
 from ..planners.result import PlanResult
 from ..runs.execute import run_plan

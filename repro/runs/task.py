@@ -18,7 +18,8 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ReproError
-from ..planners.params import PlannerParams, params_from_mapping
+from ..planners.overrides import params_from_mapping
+from ..planners.params import PlannerParams
 from ..planners.registry import planner
 from ..scenarios.load import parse_cached, read_spec
 from ..scenarios.model import Scenario

@@ -5,7 +5,8 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
-from ..planners.params import PlannerParams, params_from_mapping
+from ..planners.overrides import params_from_mapping
+from ..planners.params import PlannerParams
 from ..planners.problem import T0, Problem
 from ..world.obstacles import Ball, Box, box_to_balls
 

@@ -15,7 +15,7 @@ import numpy as np
 from ..atomic import write_text_atomic
 from ..errors import ReproError
 from ..numbers import read_float, read_int
-from ..planners.params import field_types, params_from_mapping, split_assignment
+from ..planners.overrides import field_types, params_from_mapping, split_assignment
 from ..runs.record import Record
 from ..runs.task import SEED_END, Task
 from ..viz.style import pyplot, save

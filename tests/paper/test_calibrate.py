@@ -16,7 +16,8 @@ from repro.paper.calibrate import (
     sums_error,
 )
 from repro.planners.lattice_walk import SNAPPED
-from repro.planners.params import PlannerParams, params_from_mapping
+from repro.planners.overrides import params_from_mapping
+from repro.planners.params import PlannerParams
 
 
 def test_the_grid_is_a_full_factorial_of_valid_readings_with_the_defaults_first():

@@ -17,14 +17,8 @@ from hypothesis import strategies as st
 
 from repro.cli import main
 from repro.errors import ReproError
-from repro.planners.params import (
-    RANGES,
-    ZERO_ALLOWED,
-    PlannerParams,
-    number_text,
-    params_from_mapping,
-    parse_set_option,
-)
+from repro.planners.overrides import params_from_mapping, parse_set_option
+from repro.planners.params import RANGES, ZERO_ALLOWED, PlannerParams, number_text
 from repro.runs.execute import run_plan
 from repro.scenarios.load import load_scenario
 

@@ -22,7 +22,8 @@ from repro.planners.improved.jump_out import bqga_move
 from repro.planners.lattice_walk import NOT_REACHED, SNAPPED, setup, snap_to_goal
 from repro.planners.motion import Checker
 from repro.planners.neighbours import CURRENT, FORCE_DIGITS, OFFSETS, NeighbourSearch, select
-from repro.planners.params import PlannerParams, params_from_mapping, parse_set_option
+from repro.planners.overrides import params_from_mapping, parse_set_option
+from repro.planners.params import PlannerParams
 from repro.planners.problem import Problem
 from repro.robot.ik import solutions
 from repro.robot.kinematics import arm_points, wrist_centre
