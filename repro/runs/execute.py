@@ -2,14 +2,15 @@
 
 :func:`execute` plans the tasks its store does not hold yet, in this process, in a local
 process pool or on a Dask cluster (``distributed.Client``'s ``concurrent.futures``
-executor); the results do not depend on where a task ran.  Every finished task is put into
-the store as soon as it arrives, so a run killed at any moment loses only the tasks in
-flight, and running it again resumes.  A failing task stops the run with its name, keeping
-everything already finished; so does an interrupt (``KeyboardInterrupt``, also when a
-SIGTERM to the whole process group broke the pool first): queued tasks are cancelled and
-the local workers stopped at once (:func:`repro.runs.workers.stop`).  The store is held
-for the whole run (:meth:`Store.hold`), so that two runs cannot write one results file at
-once.
+executor); the results do not depend on where a task ran.  Tasks go to the workers in
+small chunks (:func:`chunks`), a few per worker queued at a time, and every finished task
+is put into the store as soon as its chunk arrives, so a run killed at any moment loses
+only the tasks in flight, and running it again resumes.  A failing task stops the run with
+its name, keeping everything already finished; so does an interrupt
+(``KeyboardInterrupt``, also when a SIGTERM to the whole process group broke the pool
+first): queued tasks are cancelled and the local workers stopped at once
+(:func:`repro.runs.workers.stop`).  The store is held for the whole run
+(:meth:`Store.hold`), so that two runs cannot write one results file at once.
 """
 
 from __future__ import annotations
@@ -133,26 +134,68 @@ def execute(
     return [done[t.task_id] for t in tasks]
 
 
+def run_tasks(tasks: list[Task]) -> tuple[list[Record], Exception | None]:
+    """:func:`run_task` over a chunk of tasks (one trip to a worker), stopping at the first
+    that fails: the records made, and that task's exception (None when all ran)."""
+    out: list[Record] = []
+    for t in tasks:
+        try:
+            out.append(run_task(t))
+        except Exception as exc:  # reported by the run, with the task's name
+            return out, exc
+    return out, None
+
+
+CHUNK = 8
+"""At most this many tasks go to a worker at a time (fewer when there are few to share)."""
+IN_FLIGHT = 2
+"""Chunks queued per worker: enough to keep every worker busy, few enough that waiting on
+them stays cheap and an interrupt loses little."""
+
+
+def chunks(todo: list[Task], workers: int) -> list[list[Task]]:
+    """``todo`` in order, in chunks of at most :data:`CHUNK`, small enough that each worker
+    gets at least eight of them."""
+    size = max(1, min(CHUNK, len(todo) // (8 * workers)))
+    return [todo[i : i + size] for i in range(0, len(todo), size)]
+
+
 def _in_pool(todo: list[Task], keep, workers: int | None, scheduler: str | None) -> None:
     ex, client = executor(workers, scheduler)
+    n_workers = workers or os.cpu_count() or 1
+    queue = iter(chunks(todo, n_workers))
     failure = None
-    pending: dict[Future, Task] = {}
+    pending: dict[Future, list[Task]] = {}
     complete = False
+
+    def refill() -> None:
+        while len(pending) < IN_FLIGHT * n_workers:
+            chunk = next(queue, None)
+            if chunk is None:
+                return
+            pending[ex.submit(run_tasks, chunk)] = chunk
+
     try:
         with DeferredStop() as stop_asked:
-            pending = {ex.submit(run_task, t): t for t in todo}
+            refill()
             while pending and failure is None:
                 stop_asked.check()
                 finished, _ = wait(pending, timeout=POLL, return_when=FIRST_COMPLETED)
                 for f in finished:
-                    task = pending.pop(f)
+                    chunk = pending.pop(f)
                     if isinstance(f.exception(), BrokenProcessPool):
                         stop_asked.check_within(BROKEN_GRACE)  # a signal to the group
                     if f.exception() is not None:
-                        failure = (task, f.exception())
+                        failure = (chunk[0], f.exception())
                         continue
-                    keep(f.result())  # finished work is kept
-        complete = not pending
+                    records, exc = f.result()
+                    for record in records:
+                        keep(record)  # finished work is kept
+                    if exc is not None:
+                        failure = (chunk[len(records)], exc)
+                if failure is None:
+                    refill()
+        complete = not pending and failure is None
     finally:
         for f in pending:
             f.cancel()

@@ -10,6 +10,7 @@ short grace are terminated.
 
 from __future__ import annotations
 
+import contextlib
 import ctypes
 import multiprocessing
 import os
@@ -131,3 +132,17 @@ def stop(ex: Executor, grace: float = STOP_GRACE) -> None:
         deadline = time.monotonic() + grace
         while any(p.is_alive() for p in procs) and time.monotonic() < deadline:
             time.sleep(0.02)
+    if procs and not any(p.is_alive() for p in procs):
+        _end_result_pipe(ex)
+
+
+def _end_result_pipe(ex: Executor) -> None:
+    """Close this process's end of a stopped pool's result pipe.  A worker killed while it
+    wrote a result leaves half a message in the pipe, and the pool's manager thread then
+    waits for the rest for ever (so does the interpreter's exit, which joins it); with
+    every worker dead, this process holds the pipe's last writing end, and closing it
+    ends that wait."""
+    writer = getattr(getattr(ex, "_result_queue", None), "_writer", None)
+    if writer is not None:
+        with contextlib.suppress(OSError):
+            writer.close()
