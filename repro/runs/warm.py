@@ -14,7 +14,11 @@ passes them:
   lattice (``step`` 0.3 rad, a box of 4,864 nodes) under each of its costs;
 * the jump-out of Sec. 4.2.4 (BQGA, continuous and on a quantum, then the workspace RRT the
   baseline also grows) from the start, and the single-configuration check OMPL's planners
-  ask the checker for (OMPL itself is not run: it calls the same checker kernels).
+  ask the checker for (OMPL itself is not run: it calls the same checker kernels);
+* on the analytic world, the calls ``repro identify`` makes from a known state of Table 4
+  (:mod:`repro.paper.identify.scoring`): one step, one step towards several targets, the
+  virtual target and the RRT's tree, each from a read-only wrist centre, as that module's
+  cached positions are (numba compiles a read-only array as a type of its own).
 
 Once per process (a later call returns at once); a process forked from a warmed one
 inherits the compiled code.  ``python -m repro.runs.warm`` (run by ``make install``) warms
@@ -35,11 +39,12 @@ import numpy as np
 from .. import kernels
 from ..planners.improved.invisible import invisible_obstacle
 from ..planners.improved.jump_out import jump_out
+from ..planners.improved.virtual_target import virtual_target
 from ..planners.lattice_astar import COSTS
 from ..planners.lattice_astar import NAME as LATTICE_ASTAR
-from ..planners.lattice_walk import setup
+from ..planners.lattice_walk import Setup, setup
 from ..planners.registry import PLANNERS
-from ..planners.rrt import workspace_tree
+from ..planners.rrt import grow_tree, workspace_tree
 from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560
 from ..scenarios.load import load_scenario
@@ -142,6 +147,23 @@ def _plan_all() -> None:
                 jump_out(st, T, st.goal, x)
                 workspace_tree(st, x)
                 st.search.checker.colliding(T)
+                if backend == "analytic":  # repro identify's world
+                    _identify_calls(st, T, x)
+
+
+def _identify_calls(st: Setup, T: np.ndarray, x: np.ndarray) -> None:
+    """What ``repro identify`` asks of a setup at a known state: its wrist centres are
+    cached read-only, so the step, the step towards several targets, the virtual target
+    and the RRT's tree each take a read-only ``x``."""
+    fixed = x.copy()
+    fixed.setflags(write=False)
+    rng = np.random.default_rng(0)
+    p = st.params
+    st.search.best(T, fixed, st.goal)
+    st.search.best_towards(T, fixed, [st.goal])
+    virtual_target(fixed, st.goal, st.search.field, p, rng)
+    grow = (st.centers, st.inflated, st.robot.reach, p.rrt_step, p.rrt_iterations, rng)
+    grow_tree(fixed, st.goal, *grow)
 
 
 def _settings(name: str) -> list[dict[str, object]]:
