@@ -39,6 +39,7 @@ at a planner's outcome.
 
 from __future__ import annotations
 
+import functools
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -46,9 +47,9 @@ import numpy as np
 
 from ..planners.field import influence_distances
 from ..planners.params import PlannerParams
-from ..robot.kinematics import wrist_centre
-from ..world.analytic import AnalyticWorld
-from ..world.collision import segment_ball_distance
+from ..robot.kinematics import arm_points
+from ..world.collision import arm_clearance, segment_ball_distance
+from ..world.obstacles import ball_arrays
 from .features import closest_approach
 from .model import Scenario
 
@@ -99,17 +100,32 @@ class PaperLikeSettings(SharedSettings):
 Settings = HeadOnSettings | PaperLikeSettings
 
 
+@functools.lru_cache(maxsize=64)
+def _arm(q: tuple[float, ...]) -> np.ndarray:
+    """The arm points of configuration ``q`` (:func:`repro.robot.kinematics.arm_points`),
+    read-only: the generator checks each candidate ball against the same start and goal
+    configuration, so their points are computed once."""
+    pts = arm_points(np.asarray(q, dtype=float))
+    pts.setflags(write=False)
+    return pts
+
+
 def common_problems(
     scenario: Scenario, q_goal: np.ndarray | None, s: Settings, params: PlannerParams
 ) -> list[str]:
-    """The constraints both families share that ``scenario`` breaks (empty when fine)."""
+    """The constraints both families share that ``scenario`` breaks (empty when fine); the
+    clearances are the analytic world's (:meth:`repro.world.AnalyticWorld.clearance`)."""
     problems = []
     balls = scenario.balls
-    world = AnalyticWorld(balls, params.link_radius)
+    centers, radii = ball_arrays(balls)
     goal = np.asarray(scenario.goal)
-    if float(world.clearance(np.asarray(scenario.start))) < s.margin:
+
+    def clearance(q) -> float:
+        return float(arm_clearance(_arm(tuple(q)), centers, radii, float(params.link_radius)))
+
+    if clearance(scenario.start) < s.margin:
         problems.append("start clearance below margin")
-    if q_goal is not None and float(world.clearance(q_goal)) < s.margin:
+    if q_goal is not None and clearance(q_goal) < s.margin:
         problems.append("goal configuration clearance below margin")
     rho0 = influence_distances([b.radius for b in balls], params.b, params.rho0_from)
     for i, b in enumerate(balls):
@@ -129,9 +145,11 @@ def head_on_problems(
 ) -> list[str]:
     """What ``scenario`` breaks of the ``head-on`` family's constraints."""
     problems = common_problems(scenario, q_goal, s, params)
-    x0 = wrist_centre(np.asarray(scenario.start)[:3])
+    x0 = _arm(tuple(scenario.start[:3]))[3]
     goal = np.asarray(scenario.goal)
     rho0 = influence_distances([b.radius for b in scenario.balls], params.b, params.rho0_from)
+    centers, _ = ball_arrays(scenario.balls)
+    lines = segment_ball_distance(x0, goal, centers)  # each centre's, in one call
     for i, b in enumerate(scenario.balls):
         c = b.c
         # between start and goal: the projection on the start-goal line lies inside it
@@ -139,8 +157,7 @@ def head_on_problems(
         if not 0.0 < u < 1.0:
             problems.append(f"ball {i} is not between start and goal")
         # it matters: the straight start-goal line crosses its influence zone
-        line = float(segment_ball_distance(x0, goal, c[None])[0])
-        if line - b.radius > rho0[i]:
+        if float(lines[i]) - b.radius > rho0[i]:
             problems.append(f"ball {i} is too far from the straight start-goal line to matter")
     return problems
 
@@ -152,7 +169,7 @@ def paper_like_problems(
     constraints.  (Centres are rounded to 0.1 mm when written, so the ranges are checked
     with that much slack.)"""
     problems = common_problems(scenario, q_goal, s, params)
-    x0 = wrist_centre(np.asarray(scenario.start)[:3])
+    x0 = _arm(tuple(scenario.start[:3]))[3]
     goal = np.asarray(scenario.goal)
     length = float(np.linalg.norm(goal - x0))
     if not s.min_goal_distance - 1e-3 <= length <= s.max_goal_distance + 1e-3:
