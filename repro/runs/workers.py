@@ -120,6 +120,7 @@ def stop(ex: Executor, grace: float = STOP_GRACE) -> None:
     """Shut ``ex`` down without waiting for its queued tasks: they are cancelled, and local
     workers still running after ``grace`` seconds are terminated (then killed)."""
     procs = list((getattr(ex, "_processes", None) or {}).values())
+    results = getattr(ex, "_result_queue", None)  # shutdown forgets it
     try:
         ex.shutdown(wait=False, cancel_futures=True)
     except TypeError:  # an executor without cancel_futures (its futures were cancelled)
@@ -133,16 +134,16 @@ def stop(ex: Executor, grace: float = STOP_GRACE) -> None:
         while any(p.is_alive() for p in procs) and time.monotonic() < deadline:
             time.sleep(0.02)
     if procs and not any(p.is_alive() for p in procs):
-        _end_result_pipe(ex)
+        _end_result_pipe(results)
 
 
-def _end_result_pipe(ex: Executor) -> None:
+def _end_result_pipe(results: object) -> None:
     """Close this process's end of a stopped pool's result pipe.  A worker killed while it
     wrote a result leaves half a message in the pipe, and the pool's manager thread then
     waits for the rest for ever (so does the interpreter's exit, which joins it); with
     every worker dead, this process holds the pipe's last writing end, and closing it
     ends that wait."""
-    writer = getattr(getattr(ex, "_result_queue", None), "_writer", None)
+    writer = getattr(results, "_writer", None)
     if writer is not None:
         with contextlib.suppress(OSError):
             writer.close()
