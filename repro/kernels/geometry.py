@@ -237,13 +237,18 @@ def arm_constants(robot) -> np.ndarray:
 
 
 @kernel
-def path_clearance(path, max_step, arm, balls):
-    """:func:`path_clearance_all` (the :class:`Arm`'s constants and lever arms given),
-    computing only the samples that can hold the minimum: a sample is skipped when the
-    lever-arm bound of the exact motion test (link k's points move at most
+def path_clearance(path, max_step, arm, balls, prune):
+    """The smallest link-ball clearance, m, along the straight joint motions between the
+    configurations of ``path`` (n, 3), sampled at most ``max_step`` rad apart in every joint
+    (the samples of ``repro.planners.motion.motion_steps``, the start included), for the
+    :class:`Arm`; inf without balls.  Not a planning check: a measure of the executed path.
+
+    With ``prune``, only the samples that can hold the minimum are computed: a sample is
+    skipped when the lever-arm bound of the exact motion test (link k's points move at most
     sum_i |dq_i| bounds[k, i] from the last computed sample's) puts every clearance of it
-    above the smallest found so far by more than :data:`SKIP_MARGIN`.  The same minimum,
-    bit for bit: a skipped sample's computed clearances are larger than it."""
+    above the smallest found so far by more than :data:`SKIP_MARGIN`.  The same minimum, bit
+    for bit, as every sample computed (``prune`` false, the reference): a skipped sample's
+    computed clearances are larger than it."""
     m = balls.centers.shape[0]
     best = np.inf
     if m == 0:
@@ -271,7 +276,7 @@ def path_clearance(path, max_step, arm, balls):
                 for i in range(3):
                     move += abs(q[i] - anchor[i]) * bounds[kk, i]
                 bound = min(bound, low[kk] - move)
-            if bound > best + SKIP_MARGIN:
+            if prune and bound > best + SKIP_MARGIN:
                 continue
             arm_points_one(q, consts, pts)
             pair_clearances(pts, balls.centers, balls.radii, balls.link_radius, c)
@@ -287,37 +292,3 @@ def path_clearance(path, max_step, arm, balls):
 SKIP_MARGIN = 1e-9
 """m: how far above the smallest clearance found :func:`path_clearance`'s bound must put a
 sample to skip it (far above the clearances' rounding errors)."""
-
-
-@kernel
-def path_clearance_all(path, max_step, consts, balls):
-    """The smallest link-ball clearance, m, along the straight joint motions between the
-    configurations of ``path`` (n, 3), sampled at most ``max_step`` rad apart in every joint
-    (the samples of ``repro.planners.motion.motion_steps``, the start included); inf
-    without balls.  Not a planning check: a measure of the executed path.  Every sample
-    computed: the reference of :func:`path_clearance`."""
-    m = balls.centers.shape[0]
-    best = np.inf
-    if m == 0:
-        return best
-    pts, c, q = np.empty((4, 3)), np.empty((3, m)), np.empty(3)
-    for s in range(path.shape[0]):
-        a = path[s]
-        if s == 0:
-            n, b = 1, a
-        else:
-            a, b = path[s - 1], path[s]
-            span = 0.0
-            for i in range(3):
-                span = max(span, abs(b[i] - a[i]))
-            n = max(1, math.ceil(span / max_step - 1e-9))
-        for k in range(1, n + 1):
-            t = k / n
-            for i in range(3):
-                q[i] = a[i] + t * (b[i] - a[i])
-            arm_points_one(q, consts, pts)
-            pair_clearances(pts, balls.centers, balls.radii, balls.link_radius, c)
-            for kk in range(3):
-                for j in range(m):
-                    best = min(best, c[kk, j])
-    return best

@@ -125,7 +125,7 @@ def min_clearance(joints: Array, checker: Checker) -> float | None:
     on the checker's analytic geometry (None without balls): how close the arm passes."""
     geo = checker.geometry
     q = np.ascontiguousarray(np.asarray(joints, dtype=float)[:, :3])
-    c = path_clearance(q, CLEARANCE_STEP, geo.arm, geo.balls)
+    c = path_clearance(q, CLEARANCE_STEP, geo.arm, geo.balls, True)
     return None if not np.isfinite(c) else float(c)
 
 

@@ -128,7 +128,7 @@ def test_compiled_walk_grows_a_full_trace(monkeypatch):
 
 
 def test_pruned_path_clearance_is_the_every_sample_minimum():
-    from repro.kernels.geometry import path_clearance, path_clearance_all
+    from repro.kernels.geometry import path_clearance
     from repro.planners.motion import Checker
     from repro.planners.result import CLEARANCE_STEP
     from repro.world import open_world
@@ -143,8 +143,8 @@ def test_pruned_path_clearance_is_the_every_sample_minimum():
         walks = [np.ascontiguousarray(r.joints[:, :3])]
         walks.append(np.cumsum(rng.normal(0.0, 0.05, (40, 3)), axis=0) + r.joints[0, :3])
         for q in walks:
-            fast = path_clearance(q, CLEARANCE_STEP, geo.arm, geo.balls)
-            every = path_clearance_all(q, CLEARANCE_STEP, geo.arm.consts, geo.balls)
+            fast = path_clearance(q, CLEARANCE_STEP, geo.arm, geo.balls, True)
+            every = path_clearance(q, CLEARANCE_STEP, geo.arm, geo.balls, False)
             assert fast == every, sc.name
             compared += 1
     assert compared >= 20
