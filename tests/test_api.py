@@ -43,7 +43,7 @@ def test_plan_gives_the_numbers_of_repro_plan(tmp_path):
     r = repro.plan(repro.load_scenario("paper-5.1"), planner="improved", backend="analytic", seed=0)
     assert (r.success, r.s_sum, r.dtheta_sum, r.dx_sum) == (
         cli["success"], cli["s_sum"], cli["dtheta_sum"], cli["dx_sum"]
-    )  # fmt: skip
+    )
     assert r.joints.tolist() == cli["joints"]
 
 

@@ -271,4 +271,4 @@ def test_a_results_folder_that_is_a_file_is_refused_before_planning(
         monkeypatch.setattr(module, "execute", never_plan)
     (tmp_path / "results").write_text("")
     refused(capsys, [*argv, "--out-dir", str(tmp_path), "--results", "results"],
-            "results", "is a file, not a folder")  # fmt: skip
+            "results", "is a file, not a folder")

@@ -42,7 +42,7 @@ def plan_file(tmp_path_factory):
 def results_file(tmp_path_factory):
     path = tmp_path_factory.mktemp("sweep") / "s.jsonl"
     argv = ["sweep", "paper-5.1", "--param", "b=1,1.5", "--keep-paths", "--workers", "1",
-            "--no-progress", "--out", str(path)]  # fmt: skip
+            "--no-progress", "--out", str(path)]
     assert main(argv) == 0
     return path
 
@@ -81,7 +81,7 @@ def test_a_sweep_keeps_paths_when_asked(results_file, tmp_path):
     assert all(r.joints is not None and r.scenario_data is not None for r in records)
     plain = tmp_path / "n.jsonl"
     argv = ["sweep", "paper-5.1", "--param", "b=1", "--workers", "1", "--no-progress",
-            "--out", str(plain)]  # fmt: skip
+            "--out", str(plain)]
     assert main(argv) == 0
     (rec,) = ResultLines(plain).load().values()
     assert rec.joints is None  # the default stays small
@@ -109,7 +109,7 @@ def test_show_refuses_what_it_cannot_draw(results_file, plan_file, tmp_path, cap
     bare.write_text("".join(
         json.dumps({**json.loads(line), "joints": None, "end_points": None}) + "\n"
         for line in lines
-    ))  # fmt: skip
+    ))
     refused(capsys, ["show", str(bare), "--index", "0", "--out", png], "record 0", "--keep-paths")
     refused(capsys, ["show", str(tmp_path / "none.json"), "--out", png], "no such file")
     refused(capsys, ["show", str(plan_file), "--out", str(tmp_path / "x.jpg")], ".png, .gif")

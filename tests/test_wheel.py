@@ -50,7 +50,7 @@ def installed(tmp_path_factory) -> Path:
     venv.create(env, with_pip=False)
     python = env / "bin" / "python"
     purelib = _run([str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
-                   tmp, 60).stdout.strip()  # fmt: skip
+                   tmp, 60).stdout.strip()
     (Path(purelib) / "repro-test-dependencies.pth").write_text(
         sysconfig.get_paths()["purelib"] + "\n"
     )
@@ -93,7 +93,7 @@ def test_wheel_commands_write_only_where_told(installed, tmp_path):
     ).read_text()
     out = tmp_path / "made" / "here"
     _run([str(installed / "repro"), "tables", "table5", "--no-progress", "--out-dir", str(out),
-          "--backend", "analytic", "--workers", "1"], tmp_path, 600)  # fmt: skip
+          "--backend", "analytic", "--workers", "1"], tmp_path, 600)
     assert (out / "figures" / "table5.md").is_file()
     assert (out / "scenarios" / "table5" / "s1.toml").is_file()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["made", "urdf"]

@@ -40,7 +40,7 @@ def installed_copy(tmp_path: Path) -> Path:
     """A copy of the package whose own folders hold no writable ``__pycache__``."""
     root = tmp_path / "site"
     shutil.copytree(Path(repro.__file__).parent, root / "repro",
-                    ignore=shutil.ignore_patterns("__pycache__"))  # fmt: skip
+                    ignore=shutil.ignore_patterns("__pycache__"))
     for folder in [root / "repro", *(root / "repro").rglob("*")]:
         if folder.is_dir():
             (folder / "__pycache__").write_text("")

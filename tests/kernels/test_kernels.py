@@ -204,7 +204,7 @@ def test_bqga_generation_steps_are_bit_identical_to_numpy(rng):
         phi = rng.uniform(0, 2 * np.pi, (10, 3))
         theta = rng.uniform(0, np.pi, (10, 3))
         assert np.array_equal(bloch_solutions(phi, theta, lower, upper),
-                              bloch_reference(phi, theta, lower, upper))  # fmt: skip
+                              bloch_reference(phi, theta, lower, upper))
         g_phi, g_theta = phi[3].copy(), theta[3].copy()
         flip = rng.random((10, 3)) < 0.1
         got = rotate_and_mutate(phi, theta, g_phi, g_theta, 0.05, flip)

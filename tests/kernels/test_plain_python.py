@@ -25,7 +25,7 @@ print(json.dumps([main(argv) for argv in json.loads(sys.argv[1])]))
 
 def argv(out, cost: str) -> list[str]:
     return ["plan", "paper-5.1", "--planner", "lattice-astar", *COARSE,
-            "--set", f"astar_cost={cost}", "--out", str(out)]  # fmt: skip
+            "--set", f"astar_cost={cost}", "--out", str(out)]
 
 
 def result(out) -> dict:
@@ -42,7 +42,7 @@ def plain(tmp_path_factory):
     commands = [argv(tmp / f"{cost}.json", cost) for cost in COSTS]
     cmd = [sys.executable, "-c", PLAIN, json.dumps(commands)]
     run = subprocess.run(cmd, capture_output=True, text=True,
-                         env={**os.environ, "NUMBA_DISABLE_JIT": "1"})  # fmt: skip
+                         env={**os.environ, "NUMBA_DISABLE_JIT": "1"})
     assert run.returncode == 0, run.stderr
     assert json.loads(run.stdout.splitlines()[-1]) == [0, 0, 0], run.stderr
     return {cost: result(tmp / f"{cost}.json") for cost in COSTS}

@@ -132,7 +132,7 @@ def test_out_dir_is_left_when_the_command_ends(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     out = tmp_path / "made"
     assert main(["tables", "table5", "--out-dir", str(out), "--backend", "analytic",
-                 "--workers", "1", "--no-progress"]) == 0  # fmt: skip
+                 "--workers", "1", "--no-progress"]) == 0
     assert Path.cwd() == tmp_path and (out / "figures" / "table5.md").is_file()
 
 

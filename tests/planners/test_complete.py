@@ -20,7 +20,7 @@ from repro.world import AnalyticWorld
 OWN = {"fallback", "dense_dx_sum"}
 """The fields only improved-complete fills."""
 TRAPPED = [("table5/s4", 0), ("table5/s4", 1), ("table7/s2", 0), ("table7/s3", 0),
-           ("table7/s5", 0), ("table7/s5", 1)]  # fmt: skip
+           ("table7/s5", 0), ("table7/s5", 1)]
 """Head-on table scenarios and seeds where the improved planner spends its jump-outs."""
 GENERATED = [(7, 0), (36, 0), (80, 1)]
 """Generated head-on scenarios (stream 2024, scenario i of 100) where it does too."""

@@ -79,7 +79,7 @@ def test_set_never_tracebacks() -> None:
         [sys.executable, "-c", "import repro.cli, repro.runs.execute, hypothesis, pytest;"
          "print(open('/proc/self/status').read())"],
         capture_output=True, text=True, check=True,
-    )  # fmt: skip
+    )
     data_kb = next(int(ln.split()[1]) for ln in warm.stdout.splitlines() if ln.startswith("VmData"))
     limit = data_kb * 1024 + LIMIT
 
@@ -92,7 +92,7 @@ def test_set_never_tracebacks() -> None:
          "error::RuntimeWarning"],
         env={**os.environ, INNER: "1"}, preexec_fn=bound, capture_output=True, text=True,
         timeout=600,
-    )  # fmt: skip
+    )
     assert proc.returncode == 0, proc.stdout[-4000:] + proc.stderr[-2000:]
     assert "1 passed" in proc.stdout
 
@@ -110,7 +110,7 @@ def _below(name: str) -> float | int:
 def test_every_numeric_field_has_a_range_and_the_defaults_lie_in_it() -> None:
     numeric = [n for n in NAMES if isinstance(getattr(PlannerParams(), n), int | float)]
     assert sorted(RANGES) == sorted(n for n in numeric if not isinstance(
-        getattr(PlannerParams(), n), bool))  # fmt: skip
+        getattr(PlannerParams(), n), bool))
     PlannerParams().validated()
     for name, (lo, hi, _) in RANGES.items():
         v = getattr(PlannerParams(), name)

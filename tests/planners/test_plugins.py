@@ -161,7 +161,7 @@ def test_a_plug_in_in_repro_compare_is_tabled_drawn_and_replanned_after_a_change
     planners = "improved,toy,rrtconnect" if ompl_installed() else "improved,toy"
     out = tmp_path / "cmp"
     argv = ["compare", "paper-5.1", "paper-5.2", "--planners", planners, "--seeds", "0-1",
-            "--out", str(out), "--workers", "1", "--no-progress"]  # fmt: skip
+            "--out", str(out), "--workers", "1", "--no-progress"]
     done = repro(plugin, *argv)
     assert done.returncode == 0, done.stderr
     md = (out / "compare.md").read_text()

@@ -62,10 +62,10 @@ def test_a_sweep_larger_than_its_bound_is_refused_before_any_work(tmp_path, caps
     out = tmp_path / "s.jsonl"
     many = ",".join(str(1 + i) for i in range(400))
     code = main(["sweep", "paper-5.1", "--param", f"eta={many}", "--param", f"k_att={many}",
-                 "--out", str(out)])  # fmt: skip
+                 "--out", str(out)])
     err = capsys.readouterr().err.strip().splitlines()
     assert code == 2 and len(err) == 1 and "160000 plans, more than 100000" in err[0]
     code = main(["sweep", "paper-5.1", "paper-5.2", "--param", "b=1,2", "--seeds", "0-29999",
-                 "--out", str(out)])  # fmt: skip
+                 "--out", str(out)])
     assert code == 2 and "120000 plans" in capsys.readouterr().err
     assert not out.exists()

@@ -72,7 +72,7 @@ def test_after_the_warm_up_production_compiles_nothing():
     out = subprocess.run(
         [sys.executable, "-c", PRODUCTION, json.dumps(tasks)],
         capture_output=True, text=True, timeout=900, env=os.environ,
-    )  # fmt: skip
+    )
     assert out.returncode == 0, out.stderr
     report = json.loads(out.stdout.splitlines()[-1])
     assert report["gained"] == {}, "compiled after the warm-up: " + ", ".join(report["gained"])
@@ -119,7 +119,7 @@ def test_on_a_cold_cache_the_compile_is_in_no_record_and_in_no_later_process(tmp
     cold = subprocess.run(
         [sys.executable, "-m", "repro.cli", *SWEEP, *args],
         capture_output=True, text=True, timeout=900, env=env,
-    )  # fmt: skip
+    )
     assert cold.returncode == 0, cold.stderr
     assert cold.stderr.count(NOTICE) == 1  # it compiled, and said so once
     times = [json.loads(line)["timing"]["plan_s"] for line in out.read_text().splitlines()]
@@ -129,13 +129,13 @@ def test_on_a_cold_cache_the_compile_is_in_no_record_and_in_no_later_process(tmp
     again = subprocess.run(  # as `repro plan` after `make install`
         [sys.executable, "-c", PLAN_COUNTING, "plan", "paper-5.1", "--backend", "analytic"],
         capture_output=True, text=True, timeout=300, env=env,
-    )  # fmt: skip
+    )
     assert again.returncode == 0, again.stderr
     assert again.stdout.split() == ["0"]  # no kernel missed the cache
     assert NOTICE not in again.stderr
     warmed = subprocess.run(
         [sys.executable, "-m", "repro.runs.warm"],
         capture_output=True, text=True, timeout=300, env=env,
-    )  # fmt: skip
+    )
     assert warmed.returncode == 0, warmed.stderr
     assert "loaded from the cache" in warmed.stderr
