@@ -3,6 +3,7 @@ references are the same, bit for bit, in everything a result records but its tim
 
 from __future__ import annotations
 
+import functools
 import importlib
 import json
 
@@ -19,15 +20,16 @@ jump_out = importlib.import_module("repro.planners.improved.jump_out")
 virtual_target = importlib.import_module("repro.planners.improved.virtual_target")
 
 
-def scenarios(per_count: int):
+@functools.lru_cache(maxsize=4)
+def scenarios(per_count: int) -> tuple:
     """The paper's two scenarios and ``per_count`` generated ones per ball count (1-5) of
-    each family."""
-    yield load_scenario("paper-5.1")
-    yield load_scenario("paper-5.2")
+    each family (generated once per module: they are the same every time)."""
+    out = [load_scenario("paper-5.1"), load_scenario("paper-5.2")]
     for fam in ("head-on", "paper-like"):
         for c in (1, 2, 3, 4, 5):
             for i, ss in enumerate(np.random.SeedSequence([24, c]).spawn(per_count)):
-                yield generate(c, np.random.default_rng(ss), f"fast-{fam}-{c}-{i}", fam)[0]
+                out.append(generate(c, np.random.default_rng(ss), f"fast-{fam}-{c}-{i}", fam)[0])
+    return tuple(out)
 
 
 def result_json(scenario, planner: str, seed: int, overrides=None, backend="analytic") -> str:
