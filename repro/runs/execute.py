@@ -168,23 +168,27 @@ def _in_pool(todo: list[Task], keep, workers: int | None, scheduler: str | None)
     pending: dict[Future, list[Task]] = {}
     complete = False
 
-    def refill() -> None:
+    def refill() -> tuple[Task, BaseException] | None:
+        """Queue chunks until the pool holds its share; a pool that broke meanwhile is
+        returned with the first task it refused."""
         while len(pending) < IN_FLIGHT * n_workers:
             chunk = next(queue, None)
             if chunk is None:
-                return
-            pending[ex.submit(run_tasks, chunk)] = chunk
+                return None
+            try:
+                pending[ex.submit(run_tasks, chunk)] = chunk
+            except BrokenProcessPool as exc:
+                return chunk[0], exc
+        return None
 
     try:
         with DeferredStop() as stop_asked:
-            refill()
+            failure = refill()
             while pending and failure is None:
                 stop_asked.check()
                 finished, _ = wait(pending, timeout=POLL, return_when=FIRST_COMPLETED)
                 for f in finished:
                     chunk = pending.pop(f)
-                    if isinstance(f.exception(), BrokenProcessPool):
-                        stop_asked.check_within(BROKEN_GRACE)  # a signal to the group
                     if f.exception() is not None:
                         failure = (chunk[0], f.exception())
                         continue
@@ -194,7 +198,9 @@ def _in_pool(todo: list[Task], keep, workers: int | None, scheduler: str | None)
                     if exc is not None:
                         failure = (chunk[len(records)], exc)
                 if failure is None:
-                    refill()
+                    failure = refill()
+            if failure is not None and isinstance(failure[1], BrokenProcessPool):
+                stop_asked.check_within(BROKEN_GRACE)  # a signal to the group may have broken it
         complete = not pending and failure is None
     finally:
         for f in pending:

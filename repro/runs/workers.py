@@ -120,7 +120,8 @@ def stop(ex: Executor, grace: float = STOP_GRACE) -> None:
     """Shut ``ex`` down without waiting for its queued tasks: they are cancelled, and local
     workers still running after ``grace`` seconds are terminated (then killed)."""
     procs = list((getattr(ex, "_processes", None) or {}).values())
-    results = getattr(ex, "_result_queue", None)  # shutdown forgets it
+    results = getattr(ex, "_result_queue", None)  # shutdown forgets these two
+    manager = getattr(ex, "_executor_manager_thread", None)
     try:
         ex.shutdown(wait=False, cancel_futures=True)
     except TypeError:  # an executor without cancel_futures (its futures were cancelled)
@@ -134,15 +135,29 @@ def stop(ex: Executor, grace: float = STOP_GRACE) -> None:
         while any(p.is_alive() for p in procs) and time.monotonic() < deadline:
             time.sleep(0.02)
     if procs and not any(p.is_alive() for p in procs):
-        _end_result_pipe(results)
+        _unstick(manager, results)
 
 
-def _end_result_pipe(results: object) -> None:
-    """Close this process's end of a stopped pool's result pipe.  A worker killed while it
-    wrote a result leaves half a message in the pipe, and the pool's manager thread then
-    waits for the rest for ever (so does the interpreter's exit, which joins it); with
-    every worker dead, this process holds the pipe's last writing end, and closing it
-    ends that wait."""
+UNSTICK_AFTER = 0.5
+"""s: how long a stopped pool's manager thread may take to end once its workers are dead
+before :func:`_unstick` takes it for stuck."""
+
+
+def _unstick(manager: threading.Thread | None, results: object) -> None:
+    """End the wait of a stopped pool's manager thread on a half-written result.  A worker
+    killed while it wrote a result leaves half a message in the result pipe, and the
+    manager thread then waits for the rest for ever (so does the interpreter's exit, which
+    joins it).  With every worker dead, this process holds the pipe's last writing end:
+    closing it ends that wait, after the thread's own list of unfinished tasks, whose
+    futures this run cancelled or gave up, is emptied (it would try to fail them)."""
+    if manager is None:
+        return
+    manager.join(UNSTICK_AFTER)
+    if not manager.is_alive():
+        return
+    items = getattr(manager, "pending_work_items", None)
+    if isinstance(items, dict):
+        items.clear()
     writer = getattr(results, "_writer", None)
     if writer is not None:
         with contextlib.suppress(OSError):
