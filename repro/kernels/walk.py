@@ -87,9 +87,12 @@ def target(x, goal, f, wp, rng):
 @kernel
 def walk_steps(T, first, pending, goal, joints, points, n, lat, wp, rng, pts, Xg, counts):
     """Walk from joints T (3,) at row n - 1 of the trace ``joints`` / ``points`` (rows, 3)
-    until an event, appending each step's joints and end point.  ``first`` is X_ggg for
-    the first step (None: no jump-out before it).  The last step's target is left in
-    ``Xg`` (3,), the neighbours' arm points in ``pts`` (27, 4, 3).
+    until an event, appending each step's joints and end point.  With ``pending``, the
+    first step heads for ``first`` (3,), the RRT's X_ggg after a jump-out (sg = 1); else
+    every step draws its X_gg (Sec. 4.2.1, with ``wp.virtual_target``) or heads for the
+    goal.  The last step's target is left in ``Xg`` (3,), the neighbours' arm points in
+    ``pts`` (27, 4, 3); ``lat`` is the :class:`Lattice`, ``wp`` the :class:`WalkParams`,
+    ``rng`` the planner's generator and ``counts`` the checker's counters.
 
     Returns (event code, rows now filled, the current joints, whether ``first`` is still
     unused)."""
