@@ -106,8 +106,8 @@ class Memo(NamedTuple):
     """A checker's remembered clearances, first in first out: the joints ``keys``
     (:data:`MEMO_SLOTS`, 3), their link-ball clearances ``clear`` (MEMO_SLOTS, 3, m) and
     ``state`` (int64, 2): how many slots are filled and which holds the oldest.  A joint
-    vector is remembered by its exact bits (0.0 and -0.0 are two keys); a hit does not make
-    an entry younger."""
+    vector is remembered by its value and sign (0.0 and -0.0 are two keys; every NaN is
+    one); a hit does not make an entry younger."""
 
     keys: np.ndarray
     clear: np.ndarray
@@ -123,12 +123,16 @@ def new_memo(m: int) -> Memo:
 
 @kernel
 def memo_find(memo, q):
-    """The slot remembering joints q (3,) bit for bit, or -1."""
+    """The slot remembering joints q (3,) (the same values and signs; NaN matches NaN), or
+    -1."""
     for s in range(memo.state[0]):
         same = True
         for i in range(3):
             a, b = memo.keys[s, i], q[i]
-            if not (a == b and math.copysign(1.0, a) == math.copysign(1.0, b)):
+            if a != a or b != b:  # NaN: the same key only as NaN (as bytes compare it)
+                if not (a != a and b != b):
+                    same = False
+            elif not (a == b and math.copysign(1.0, a) == math.copysign(1.0, b)):
                 same = False
         if same:
             return s

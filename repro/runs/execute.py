@@ -5,7 +5,8 @@ process pool or on a Dask cluster (``distributed.Client``'s ``concurrent.futures
 executor); the results do not depend on where a task ran.  Tasks go to the workers in
 small chunks (:func:`chunks`), a few per worker queued at a time, and every finished task
 is put into the store as soon as its chunk arrives, so a run killed at any moment loses
-only the tasks in flight, and running it again resumes.  A failing task stops the run with
+only the chunks in flight (at most :data:`CHUNK` finished plans per worker), and running
+it again resumes.  A failing task stops the run with
 its name, keeping everything already finished; so does an interrupt
 (``KeyboardInterrupt``, also when a SIGTERM to the whole process group broke the pool
 first): queued tasks are cancelled and the local workers stopped at once
@@ -134,16 +135,22 @@ def execute(
     return [done[t.task_id] for t in tasks]
 
 
-def run_tasks(tasks: list[Task]) -> tuple[list[Record], Exception | None]:
+def run_tasks(tasks: list[Task]) -> tuple[list[Record], ReproError | None]:
     """:func:`run_task` over a chunk of tasks (one trip to a worker), stopping at the first
-    that fails: the records made, and that task's exception (None when all ran)."""
+    that fails: the records made, and the failure as a :class:`ReproError` naming that task
+    (None when all ran), which any worker can send back."""
     out: list[Record] = []
     for t in tasks:
         try:
             out.append(run_task(t))
-        except Exception as exc:  # reported by the run, with the task's name
-            return out, exc
+        except (Exception, SystemExit) as exc:
+            return out, exc if isinstance(exc, ReproError) else failed(t, exc)
     return out, None
+
+
+def failed(task: Task, exc: BaseException) -> ReproError:
+    """The run's error for ``task`` failing with ``exc``."""
+    return ReproError(f"{task.describe()} failed: {type(exc).__name__}: {exc}")
 
 
 CHUNK = 8
@@ -215,4 +222,4 @@ def _in_pool(todo: list[Task], keep, workers: int | None, scheduler: str | None)
         task, exc = failure
         if isinstance(exc, ReproError):
             raise exc
-        raise ReproError(f"{task.describe()} failed: {type(exc).__name__}: {exc}") from exc
+        raise failed(task, exc) from exc

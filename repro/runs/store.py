@@ -206,7 +206,7 @@ class ResultLines:
             self.sync()  # the run's last lines, an error named
         finally:
             fh, self._fh = self._fh, None
-            if fh is not None:  # a line a full disk refused is not written again here
+            if fh is not None:  # closing may retry a line a full disk refused: quietly
                 with contextlib.suppress(OSError):
                     fh.close()
             os.close(fd)
@@ -218,21 +218,21 @@ class ResultLines:
         """Append ``record``'s line; an ``OSError`` (a full disk, ...) names the file."""
         data = finite_json(record.to_json(with_path=self.keep_paths))
         try:
-            if self._fh is None:
+            if self._fh is None:  # not held by a run: every line synced at once
                 self.path.parent.mkdir(parents=True, exist_ok=True)
                 with open(self.path, "ab") as fh:
-                    self._write(fh, data)
+                    self._write(fh, data, every=True)
             else:
                 self._write(self._fh, data)
         except OSError as exc:
             raise OSError(exc.errno, exc.strerror or str(exc), shown(self.path)) from None
         return Record.from_json(data)  # as a resumed run reads it
 
-    def _write(self, fh: BinaryIO, data: Any) -> None:
+    def _write(self, fh: BinaryIO, data: Any, every: bool = False) -> None:
         fh.write((json.dumps(data, allow_nan=False) + "\n").encode())
         fh.flush()
         self._unsynced = True
-        if time.monotonic() - self._synced >= SYNC_EVERY:
+        if every or time.monotonic() - self._synced >= SYNC_EVERY:
             self._sync(fh.fileno())
 
     def sync(self) -> None:

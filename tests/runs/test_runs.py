@@ -202,3 +202,22 @@ def test_a_failing_task_keeps_finished_work(tmp_path):
         execute(good + [bad], ResultLines(out), workers=2, progress=False)
     assert len(ResultLines(out).load()) >= 1
     assert len(execute(good, ResultLines(out), workers=1, progress=False)) == 2
+
+
+def test_a_chunk_stops_at_its_failing_task_and_names_it(monkeypatch):
+    """A worker's chunk returns the records made before its failing task and an error
+    that names that task, whatever the task raised (a SystemExit too)."""
+    good = tasks(1)[:2]
+    bad = Task(TOML51, "paper-5.1", "improved", 7, "analytic")
+    real = ex.run_task
+
+    def run(t):
+        if t is bad:
+            raise SystemExit("a plug-in called sys.exit")
+        return real(t)
+
+    monkeypatch.setattr(ex, "run_task", run)
+    records, err = ex.run_tasks([good[0], bad, good[1]])
+    assert [r.task_id for r in records] == [good[0].task_id]
+    assert isinstance(err, ReproError) and bad.describe() in str(err)
+    assert "SystemExit: a plug-in called sys.exit" in str(err)

@@ -139,3 +139,19 @@ def test_result_lines_sync_at_most_every_interval_and_at_the_end(tmp_path, monke
     assert seen == [0, 1, 1]  # the first line synced at once, the others waited
     assert len(synced) == 2  # and were synced when the run ended
     assert set(lines.load()) == {r.task_id for r in recs}
+
+
+def test_result_lines_outside_a_run_sync_every_line(tmp_path, monkeypatch):
+    from repro.runs import store
+
+    synced: list[int] = []
+    real = store.os.fsync
+    monkeypatch.setattr(store.os, "fsync", lambda fd: (synced.append(fd), real(fd)))
+    monkeypatch.setattr(store, "SYNC_EVERY", 3600.0)
+    held = store.ResultLines(tmp_path / "a.jsonl")
+    recs = execute(tasks(2), held, workers=1, progress=False)
+    synced.clear()
+    loose = store.ResultLines(tmp_path / "b.jsonl")
+    for r in recs:
+        loose.put(r)
+    assert len(synced) == len(recs)  # no run holds the file: nothing waits for a later sync
