@@ -38,6 +38,17 @@ def result_json(scenario, planner: str, seed: int, overrides=None, backend="anal
     return json.dumps(d, sort_keys=True)
 
 
+def both_ways(monkeypatch, owner, flag: str, scenario, planner: str, seed: int, **kw) -> dict:
+    """The result of a plan through the fast path (``owner.flag`` true) after asserting it
+    equals the plan through the reference (``owner.flag`` false), timing aside."""
+    fast = result_json(scenario, planner, seed, **kw)
+    monkeypatch.setattr(owner, flag, False)
+    ref = result_json(scenario, planner, seed, **kw)
+    monkeypatch.setattr(owner, flag, True)
+    assert fast == ref, (scenario.name, planner, seed, kw)
+    return json.loads(fast)
+
+
 @pytest.mark.parametrize(
     ("planner", "overrides"),
     [("improved", None), ("improved-complete", None), ("improved", {"bqga_quantum": 0.01})],
@@ -46,12 +57,9 @@ def test_fused_bqga_gives_the_same_plans(planner, overrides, monkeypatch):
     jumped = 0
     for sc in scenarios(3):
         for seed in (0, 1):
-            fast = result_json(sc, planner, seed, overrides)
-            monkeypatch.setattr(jump_out, "FUSED_BQGA", False)
-            ref = result_json(sc, planner, seed, overrides)
-            monkeypatch.setattr(jump_out, "FUSED_BQGA", True)
-            assert fast == ref, (sc.name, planner, seed)
-            jumped += bool(json.loads(fast)["extreme_points"])
+            kw = {"overrides": overrides}
+            d = both_ways(monkeypatch, jump_out, "FUSED_BQGA", sc, planner, seed, **kw)
+            jumped += bool(d["extreme_points"])
     assert jumped >= 5  # the jump-out, where the fused fitness runs, was exercised
 
 
@@ -67,21 +75,13 @@ def test_fused_bqga_gives_the_same_plans(planner, overrides, monkeypatch):
 def test_fused_motion_check_gives_the_same_plans(planner, backend, monkeypatch):
     for k, sc in enumerate(scenarios(3 if backend == "analytic" else 1)):
         for seed in (0, 1) if backend == "analytic" else (k % 2,):
-            fast = result_json(sc, planner, seed, backend=backend)
-            monkeypatch.setattr(motion, "FUSED_MOTION", False)
-            ref = result_json(sc, planner, seed, backend=backend)
-            monkeypatch.setattr(motion, "FUSED_MOTION", True)
-            assert fast == ref, (sc.name, planner, seed, backend)
+            both_ways(monkeypatch, motion, "FUSED_MOTION", sc, planner, seed, backend=backend)
 
 
 def test_fused_virtual_target_gives_the_same_plans(monkeypatch):
     for sc in scenarios(3):
         for seed in (0, 1):
-            fast = result_json(sc, "improved", seed)
-            monkeypatch.setattr(virtual_target, "FUSED", False)
-            ref = result_json(sc, "improved", seed)
-            monkeypatch.setattr(virtual_target, "FUSED", True)
-            assert fast == ref, (sc.name, seed)
+            both_ways(monkeypatch, virtual_target, "FUSED", sc, "improved", seed)
 
 
 WALK_READINGS = [
@@ -101,12 +101,8 @@ def test_compiled_walk_gives_the_same_plans(planner, overrides, monkeypatch):
     reasons, jumped, grew = set(), 0, 0
     for sc in scenarios(2):
         for seed in (0, 1):
-            fast = result_json(sc, planner, seed, overrides)
-            monkeypatch.setattr(improved, "FUSED_WALK", False)
-            ref = result_json(sc, planner, seed, overrides)
-            monkeypatch.setattr(improved, "FUSED_WALK", True)
-            assert fast == ref, (sc.name, planner, overrides, seed)
-            d = json.loads(fast)
+            kw = {"overrides": overrides}
+            d = both_ways(monkeypatch, improved, "FUSED_WALK", sc, planner, seed, **kw)
             reasons.add(d["reason"].split(" of ")[0])
             jumped += bool(d["extreme_points"])
             grew += len(d["joints"]) > 64
@@ -122,11 +118,8 @@ def test_compiled_walk_gives_the_same_plans(planner, overrides, monkeypatch):
 
 def test_compiled_walk_grows_a_full_trace(monkeypatch):
     monkeypatch.setattr(improved.CompiledSteps, "reserve", False)
-    sc = load_scenario("paper-5.2")
-    fast = result_json(sc, "improved", 0)
-    monkeypatch.setattr(improved, "FUSED_WALK", False)
-    assert fast == result_json(sc, "improved", 0)
-    assert len(json.loads(fast)["joints"]) > 64  # past the first buffer: a call ended FULL
+    d = both_ways(monkeypatch, improved, "FUSED_WALK", load_scenario("paper-5.2"), "improved", 0)
+    assert len(d["joints"]) > 64  # past the first buffer: a call ended FULL
 
 
 def test_pruned_path_clearance_is_the_every_sample_minimum():
