@@ -45,7 +45,7 @@ Paper index:
     Sec. 4.3           repro.planners.improved:plan_improved
     Sec. 4.3 (4)-(7)   repro.planners.neighbours:NeighbourSearch
     Sec. 4.3 (7)       repro.planners.neighbours:select
-    Sec. 4.3 (9)       repro.planners.result:Trace.repeats
+    Sec. 4.3 (9)       repro.planners.trace:Trace.repeats
     Table 3            repro.planners.params:PlannerParams
     Eqs. 18-19         repro.planners.result:PlanResult.dtheta_sum
     Eqs. 20-21         repro.planners.result:PlanResult.dx_sum

@@ -72,7 +72,8 @@ from .lattice import BYTES_PER_NODE, MAX_NODES, Lattice, Workspace, make_lattice
 from .motion import Checker
 from .params import PlannerParams
 from .problem import Problem
-from .result import PlanResult, Trace, finish
+from .result import PlanResult, finish
+from .trace import Trace
 
 Array = npt.NDArray[np.float64]
 

@@ -23,7 +23,8 @@ from .field import Field, goal_warnings
 from .neighbours import NeighbourSearch
 from .params import PlannerParams
 from .problem import Problem
-from .result import PlanResult, Trace, finish
+from .result import PlanResult, finish
+from .trace import Trace
 
 Array = npt.NDArray[np.float64]
 

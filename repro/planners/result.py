@@ -1,6 +1,6 @@
-"""What a plan returns: the executed trace and the result record with the path metrics of
-Sec. 5, Eqs. (18)-(21), and the densely sampled Delta-X_sum of continuous paths beside
-them (:func:`dense_dx_sum`)."""
+"""What a plan returns: the result record with the path metrics of Sec. 5, Eqs. (18)-(21),
+and the densely sampled Delta-X_sum of continuous paths beside them (:func:`dense_dx_sum`);
+:func:`finish` packages a lattice planner's :class:`~repro.planners.trace.Trace` as one."""
 
 from __future__ import annotations
 
@@ -10,80 +10,14 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
-from ..kernels.geometry import any_within, arm_points_one, end_points, path_clearance
+from ..kernels.geometry import end_points, path_clearance
 from ..robot.kinematics import arm_arrays, wrist_centre
 from ..robot.model import PUMA560, Robot
 from .motion import Checker, motion_steps
 from .params import PlannerParams
+from .trace import Trace
 
 Array = npt.NDArray[np.float64]
-
-
-class Trace:
-    """The path as it is executed: joints (3 arm joints) and wrist-centre points, and which
-    moves were the jump-out's (``jumpout_moves``: the s of each move joints[s-1] ->
-    joints[s] added with ``jumpout=True``)."""
-
-    def __init__(self, robot: Robot = PUMA560) -> None:
-        self.robot = robot
-        self.joints: list[Array] = []
-        self.points: list[Array] = []
-        self.jumpout_moves: list[int] = []
-        self._q = np.empty((64, 3))
-        self._pts = np.empty((64, 3))
-
-    def add(self, q: Array, x: Array | None = None, jumpout: bool = False) -> None:
-        """Append joints q (3,) and their end point x (when None, the compiled kinematics
-        of one configuration, bit for bit the reference :func:`wrist_centre`); ``jumpout``
-        marks the move to them as a jump-out move (Sec. 4.2.4)."""
-        if jumpout:
-            self.jumpout_moves.append(len(self.joints))
-        if x is None:
-            pts = np.empty((4, 3))
-            arm_points_one(np.ascontiguousarray(q, dtype=float), arm_arrays(self.robot).consts, pts)
-            x = pts[3]
-        else:
-            x = np.array(x, dtype=float)
-        n = len(self.points)
-        if n == len(self._pts):
-            self.grow()
-        self._q[n] = q
-        self._pts[n] = x
-        self.joints.append(np.array(q, dtype=float))
-        self.points.append(x)
-
-    def buffers(self) -> tuple[Array, Array]:
-        """The rows behind :attr:`joints` and :attr:`points` (capacity, 3): the first
-        ``len(joints)`` filled, the rest free for a compiled walk to fill before it calls
-        :meth:`filled`."""
-        return self._q, self._pts
-
-    def grow(self, rows: int = 0) -> None:
-        """Double the capacity of :meth:`buffers` (until it holds ``rows``)."""
-        while True:
-            self._q = np.concatenate([self._q, np.empty_like(self._q)])
-            self._pts = np.concatenate([self._pts, np.empty_like(self._pts)])
-            if len(self._q) >= rows:
-                return
-
-    def filled(self, n: int) -> None:
-        """Take rows up to n of :meth:`buffers`, written by a compiled walk, as executed
-        steps (none of them a jump-out move)."""
-        self.joints.extend(self._q[len(self.joints) : n])
-        self.points.extend(self._pts[len(self.points) : n])
-
-    @property
-    def steps(self) -> int:
-        """Steps executed so far."""
-        return len(self.joints) - 1
-
-    def repeats(self, x: Array, tol: float, window: int = 0) -> bool:
-        """Sec. 4.3 step (9): is x within tol of a position passed before (of the last
-        ``window`` ones; 0: of all)?  (Compiled; the reference is
-        ``((points[-window:] - x) ** 2).sum(axis=1) <= tol ** 2``.)"""
-        n = len(self.points)
-        first = max(0, n - window) if window > 0 else 0
-        return bool(any_within(self._pts[first:], n - first, x, tol * tol))
 
 
 DENSE_CHUNK = 1 << 16

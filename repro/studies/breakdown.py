@@ -26,7 +26,8 @@ import numpy as np
 
 from ..planners import improved as improved_mod
 from ..planners import lattice_walk
-from ..planners.result import PlanResult, Trace
+from ..planners.result import PlanResult
+from ..planners.trace import Trace
 from ..runs.execute import run_plan
 from ..runs.warm import warm
 from ..scenarios.generator import generate

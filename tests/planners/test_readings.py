@@ -393,7 +393,7 @@ def test_invisible_obstacle_places():
 
 
 def test_repeat_window_looks_at_the_last_positions_only():
-    from repro.planners.result import Trace
+    from repro.planners.trace import Trace
 
     trace = Trace()
     for q in (np.zeros(3), np.array([0.0, -LAM, LAM]), np.array([0.0, -2 * LAM, 2 * LAM])):
