@@ -114,6 +114,12 @@ class Field:
         extra = (invisible,) if invisible is not None else ()
         self.centers, self.radii = ball_arrays(tuple(balls) + extra)
         self.rho0 = influence_distances(self.radii, params.b, params.rho0_from)
+        n = len(balls)
+        if not params.rho0_variable and n:  # Sec. 4.2.2's "normal case": one rho0 for all
+            mean = float(np.mean(self.radii[:n]))
+            self.rho0[:] = influence_distances([mean], params.b, params.rho0_from)[0]
+        if params.repulse_inflated:  # Sec. 3.2's inflated balls repel from their surface
+            self.radii[:n] += params.link_radius
         if invisible is not None and params.invisible_rho0 > 0:  # its own reach (Sec. 4.2.3)
             self.rho0[-1] = params.invisible_rho0
         self.inv_rho0 = 1.0 / self.rho0

@@ -67,6 +67,16 @@ class PlannerParams:
     """eta: repulsion gain, Eq. (12) (Table 3)."""
     b: float = field(default=1.0, metadata=valid(1e-3, 100.0, "multiple of the ball radius"))
     """Sec. 4.2.2: influence distance rho0_i = b * r_i (from where: ``rho0_from``)."""
+    rho0_variable: bool = True
+    """Sec. 4.2.2's variable rho0: when true (the paper's improvement), each ball's
+    rho0_i = b r_i; when false (the "normal case" it replaces, an ablation), every obstacle
+    of the field gets the same rho0, that of a ball of the scenario's mean radius (so the
+    zones are as large on average and only their dependence on size is removed)."""
+    repulse_inflated: bool = False
+    """Sec. 3.2 checks collisions against each ball inflated by the link radius; when true,
+    the repulsion of Eqs. (12)-(13) is measured from that inflated surface too (rho is the
+    distance to a ball of radius r_i + link_radius), a reading of the paper; false: from
+    the ball itself.  The invisible obstacle is not inflated."""
     rho0_from: str = "surface"
     """Sec. 4.2.2 does not say from where rho0_i = b r_i is measured: 'surface' (the zone
     reaches b r_i beyond the ball's surface) or 'centre' (it reaches b r_i from the centre,
@@ -265,7 +275,9 @@ class PlannerParams:
                 "candidates (min_force, potential, scalar_sum or scalar_abs); Eq. (17)'s point is "
                 "the end's alone"
             )
-        for name in ("goal_snap", "record_repeat", "count_jumpouts"):
+        for name in (
+            "goal_snap", "record_repeat", "count_jumpouts", "rho0_variable", "repulse_inflated"
+        ):
             if not isinstance(getattr(self, name), bool):
                 raise ReproError(f"{where}: '{name}' must be true or false")
         return self
