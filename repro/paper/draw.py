@@ -13,6 +13,7 @@ from collections.abc import Callable
 from pathlib import Path
 
 from ..atomic import write_text_atomic
+from ..runs.execute import execute
 from ..runs.record import Record
 from ..runs.store import ResultDir
 from ..studies.sensitivity import write_heatmap, write_sweep_markdown
@@ -27,7 +28,7 @@ from .report import write_report
 from .report.identifiability import calibration_csv, calibration_lines
 from .report.identify import write_identification
 from .tables import comparison_csv, comparison_markdown, table4_csv, table4_markdown, write_table
-from .verdicts import verdict_size, write_all
+from .verdicts import best_readings, verdict_size, write_all
 
 Draw = Callable[[PaperConfig, list[Record]], list[Path]]
 """A target's drawing: the configuration and the target's records, in the order of its
@@ -139,8 +140,28 @@ def draw_calibration(c: PaperConfig, records: list[Record]) -> list[Path]:
     return [md, csv]
 
 
+def verdict_inputs(c: PaperConfig, fit_records: list[Record]):
+    """What the verdicts need beyond their own runs: the best readings of the calibration
+    (fitted on ``fit_records``) and of the identification, and a planner of their seed
+    study (cached in the results folder)."""
+    cal = run_calibration(c, fit_records)
+    ident = identification(c)
+    best = best_readings(dict(cal.fits[0].reading.overrides), dict(ident.top[0].overrides))
+
+    def plan(tasks):
+        store = ResultDir(c.results)
+        desc = "verdicts: best readings"
+        return execute(tasks, store, c.workers, progress=c.progress, desc=desc, notify=c.notify)
+
+    return cal, ident, best, plan
+
+
 def draw_verdicts(c: PaperConfig, records: list[Record]) -> list[Path]:
-    return write_all(c, records)[1]
+    """``verdicts.json`` and its figures from the verdicts' runs, then the calibration's
+    fit (the verdicts target's tasks, :func:`.targets.verdict_runs`)."""
+    n_fit = fit_size()
+    _cal, _ident, best, plan = verdict_inputs(c, records[-n_fit:])
+    return write_all(c, records[:-n_fit], best, plan)[1]
 
 
 def identification(c: PaperConfig) -> Identification:
@@ -166,7 +187,6 @@ def draw_report(c: PaperConfig, records: list[Record]) -> list[Path]:
     order :func:`.targets.report_runs` plans them: the verdicts' runs first, the
     calibration's fit last, the report's own runs between."""
     n_fit, n_verdicts = fit_size(), verdict_size(c)
-    verdicts, written = write_all(c, records[:n_verdicts], figures=False)  # the target's
-    cal = run_calibration(c, records[-n_fit:])
-    ident = identification(c)
+    cal, ident, best, plan = verdict_inputs(c, records[-n_fit:])
+    verdicts, written = write_all(c, records[:n_verdicts], best, plan, figures=False)
     return written + write_report(c, records[n_verdicts:-n_fit], cal, verdicts, ident)

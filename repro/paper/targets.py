@@ -92,6 +92,12 @@ def calibration_runs(c: PaperConfig) -> list[Task]:
     return fit_tasks(readings())
 
 
+def verdict_runs(c: PaperConfig) -> list[Task]:
+    """The verdicts' runs (:func:`.verdicts.verdict_tasks`), then the calibration's fit,
+    whose best reading the published numbers are judged under too."""
+    return verdict_tasks(c) + calibration_runs(c)
+
+
 def report_runs(c: PaperConfig) -> list[Task]:
     """Every plan the report needs: both paper scenarios and all table scenarios, both
     planners, every seed, with both selection rules; both planners on the table scenarios
@@ -183,9 +189,10 @@ def _beyond_targets() -> Iterator[Target]:
     )
     yield Target(
         "verdicts",
-        verdict_tasks,
+        verdict_runs,
         draw_verdicts,
         "figures/verdicts.json: every verdict over seeds, readings and scenarios, with figures",
+        sets=TABLE_SETS,  # the calibration's held-out runs
         verdict_scenarios=True,
     )
     yield Target(

@@ -78,8 +78,25 @@ def sign_test(differences: Sequence[float]) -> tuple[int, int, float]:
     return up, down, float(stats.binomtest(up, up + down, 0.5).pvalue)
 
 
-def percentile_of(values: Sequence[float], x: float) -> float:
-    """Where x lies among ``values``, percent: the share below it plus half the share equal
-    to it (0: below all, 100: above all)."""
+def percentile_of(values: Sequence[float], x: float, tol: float = 0.0) -> float:
+    """Where x lies among ``values``, percent: the share below x - tol plus half the share
+    within [x - tol, x + tol] (ties: a value printed to a precision is every value that
+    rounds to it; 0: below all, 100: above all)."""
     v = np.asarray(values, dtype=float)
-    return float(100.0 * ((v < x).sum() + 0.5 * (v == x).sum()) / len(v))
+    below = (v < x - tol).sum()
+    tied = ((v >= x - tol) & (v <= x + tol)).sum()
+    return float(100.0 * (below + 0.5 * tied) / len(v))
+
+
+def holm(p: Sequence[float]) -> list[float]:
+    """Holm's step-down adjusted p-values of the tests ``p`` (in their order): the
+    familywise error rate of rejecting every adjusted p <= alpha is at most alpha."""
+    p = np.asarray(p, dtype=float)
+    m = len(p)
+    order = np.argsort(p, kind="stable")
+    adjusted = np.empty(m)
+    running = 0.0
+    for rank, i in enumerate(order):
+        running = max(running, min(1.0, (m - rank) * p[i]))
+        adjusted[i] = running
+    return [float(a) for a in adjusted]

@@ -12,22 +12,35 @@ import pytest
 from repro.paper.config import FAMILY_NAMES, PaperConfig
 from repro.paper.verdicts.draw import read_verdicts, write_verdicts
 from repro.paper.verdicts.judge import (
+    ABOVE,
+    BELOW,
     HOLDS,
     NOT_REPRODUCED,
     NOT_SHOWN,
     REPRODUCED,
     REVERSED,
+    WITHIN,
+    adjust,
     claim_verdicts,
     published,
 )
 from repro.paper.verdicts.render import BEGIN, END, readme_block, update_readme
-from repro.paper.verdicts.runs import READINGS, ensure_verdict_scenarios, verdict_files
-from repro.studies.stats import cluster_bootstrap, percentile_of, sign_test
+from repro.paper.verdicts.runs import (
+    ABLATIONS,
+    ARMS,
+    COMPARISONS,
+    PUBLISHED_READINGS,
+    READINGS,
+    ensure_verdict_scenarios,
+    verdict_files,
+)
+from repro.studies.stats import cluster_bootstrap, holm, percentile_of, sign_test
 
 KEYS = set(
     "section claim metric reading family n_seeds n_scenarios paper estimate ci percentile "
-    "method verdict".split()
+    "estimand method verdict why".split()
 )
+TEST_KEYS = {"p_raw", "p_adjusted", "adjustment", "size", "distinct_readings", "sign"}
 
 
 @dataclass
@@ -37,6 +50,7 @@ class Run:
     dtheta_sum: float = 4.0
     dx_sum: float = 1.3
     extreme_points: tuple = ()
+    goal_tolerance: float = 0.03
 
 
 def test_cluster_bootstrap_weighs_each_cluster_once_and_is_seeded():
@@ -48,64 +62,154 @@ def test_cluster_bootstrap_weighs_each_cluster_once_and_is_seeded():
     assert all(math.isnan(v) for v in cluster_bootstrap([]))
 
 
-def test_sign_test_and_percentile():
+def test_sign_test_and_percentile_with_ties_within_the_printed_precision():
     assert sign_test([1, 2, 3, 0, 4, 5, 6, 7, 8]) == (8, 0, pytest.approx(2 / 256))
     assert sign_test([0, 0]) == (0, 0, 1.0)
     assert percentile_of([1, 2, 3, 4], 0) == 0 and percentile_of([1, 2, 3, 4], 5) == 100
     assert percentile_of([1, 2, 2, 3], 2) == 50
+    # 133 lambda = 4.178318... is printed 4.1783: a tie, not a value above it
+    runs = [4.0] * 10 + [133 * 0.01 * math.pi] * 4 + [4.3] * 6
+    assert percentile_of(runs, 4.1783) == 50.0  # counted as above the paper's
+    assert percentile_of(runs, 4.1783, tol=5e-5) == 60.0  # half of the four ties below
 
 
-def _pairs(n, imp, base, balls=2):
-    return [(balls, imp(i), base(i)) for i in range(n)]
+def test_holm_against_a_hand_computation():
+    # sorted: 0.005 x 4, 0.01 x 3, 0.03 x 2, 0.04 x 1, each at least the one before
+    assert holm([0.01, 0.04, 0.03, 0.005]) == pytest.approx([0.03, 0.06, 0.06, 0.02])
+    assert holm([0.9, 0.8]) == [1.0, 1.0]
+    assert holm([]) == []
 
 
-def _by_claim(vs):
-    return {v["claim"]: v for v in vs}
+def _scenarios(n, imp, base, balls=2, seeds=10):
+    """n scenarios of ``balls`` balls, each with (improved, baseline) runs over seeds."""
+    return [(balls, [(imp(i, s), base(i, s)) for s in range(seeds)]) for i in range(n)]
+
+
+def _judged(family, reading, scenarios):
+    return {v["claim"]: v for v in adjust(claim_verdicts(family, reading, scenarios))}
 
 
 def test_a_planner_that_never_traps_against_one_that_always_does_holds():
-    good = lambda i: Run(s_sum=50, dtheta_sum=3.0, dx_sum=1.0)  # noqa: E731
-    bad = lambda i: Run(s_sum=100 + i, dtheta_sum=6.0, dx_sum=2.0, extreme_points=(9,))  # noqa: E731
-    vs = _by_claim(claim_verdicts("paper-like", READINGS[0], _pairs(40, good, bad)))
-    assert vs["fewer extreme points"]["verdict"] == HOLDS
-    assert vs["fewer extreme points"]["estimate"] == 100.0
+    good = lambda i, s: Run(s_sum=50, dtheta_sum=3.0, dx_sum=1.0)  # noqa: E731
+    bad = lambda i, s: Run(s_sum=100 + i, dtheta_sum=6.0, dx_sum=2.0, extreme_points=(9,))  # noqa: E731
+    vs = _judged("paper-like", READINGS[0], _scenarios(40, good, bad))
+    ext = vs["fewer extreme points"]
+    assert ext["verdict"] == HOLDS and ext["estimate"] == 100.0 and ext["size"] == BELOW
     assert vs["fewer failures"]["verdict"] == NOT_SHOWN  # nobody failed
-    assert vs["fewer steps"]["verdict"] == HOLDS and vs["fewer steps"]["ci"][0] > 45
-    assert vs["smaller angle change"]["estimate"] == pytest.approx(50.0)
-    for v in vs.values():
-        assert KEYS <= set(v) and v["family"] == "paper-like" and v["reading"] == {}
-
-
-def test_the_reversed_and_the_dropped_are_reported():
-    pairs = _pairs(30, lambda i: Run(success=i % 3 != 0, s_sum=90), lambda i: Run(s_sum=60))
-    pairs += _pairs(10, lambda i: Run(), lambda i: Run(), balls=1)  # not in the reductions
-    vs = _by_claim(claim_verdicts("head-on", READINGS[1], pairs))
-    assert vs["fewer failures"]["verdict"] == REVERSED
     steps = vs["fewer steps"]
-    assert steps["verdict"] == REVERSED and steps["n_dropped"] == 10
-    assert steps["n_scenarios"] == 20 and "10 scenarios not solved" in steps["method"]
-    assert vs["fewer failures"]["reading"] == {"selection": "eq17"}
+    assert steps["verdict"] == HOLDS and steps["estimate"] == 1.0  # always better
+    assert steps["conditional"]["ci"][0] > 45 and steps["conditional"]["n_dropped"] == 0
+    assert steps["untrapped"]["n_pairs"] == 0  # the baseline is always trapped
+    assert vs["smaller angle change"]["conditional"]["estimate"] == pytest.approx(50.0)
+    for v in vs.values():
+        assert KEYS | TEST_KEYS <= set(v) and v["family"] == "paper-like"
+        assert v["n_seeds"] == 10 and v["reading"] == {}
+        assert v["p_adjusted"] >= v["p_raw"] and "Holm" in v["adjustment"]
 
 
-def test_published_numbers_are_judged_by_the_central_95_percent():
+def test_failures_count_against_the_planner_that_fails():
+    """The referee's case: the improved planner fails most scenarios the baseline solves,
+    and is better where both solve: the conditional reduction favours it, the estimate
+    that keeps every run is reversed, and the dropped pairs are counted."""
+    imp = lambda i, s: Run(success=i % 4 == 0, s_sum=40)  # noqa: E731
+    base = lambda i, s: Run(s_sum=60)  # noqa: E731
+    vs = _judged("paper-like", READINGS[5], _scenarios(40, imp, base))
+    steps = vs["fewer steps"]
+    assert steps["verdict"] == REVERSED
+    assert steps["estimate"] == pytest.approx(0.25 - 0.75)
+    c = steps["conditional"]
+    assert c["estimate"] == pytest.approx(100 / 3) and c["n_dropped"] == 300
+    assert c["n_scenarios"] == 10 and steps["size"] == BELOW  # 27.37 below [33.3, 33.3]
+    assert vs["fewer failures"]["verdict"] == REVERSED
+
+
+def test_an_interval_above_zero_is_not_enough_without_the_adjusted_test():
+    better = lambda i, s: Run(s_sum=50)  # noqa: E731
+    worse = lambda i, s: Run(s_sum=60)  # noqa: E731
+    vs = _judged("head-on", READINGS[1], _scenarios(5, better, worse))  # sign p = 1/16
+    steps = vs["fewer steps"]
+    assert steps["ci"][0] > 0 and steps["p_raw"] == pytest.approx(0.0625)
+    assert steps["verdict"] == NOT_SHOWN and "adjusted sign test" in steps["why"]
+    assert steps["reading"] == {"selection": "eq17"}
+
+
+def test_identical_readings_are_one_test_and_the_family_is_corrected():
+    good = lambda i, s: Run(s_sum=50)  # noqa: E731
+    bad = lambda i, s: Run(s_sum=60, extreme_points=(3,))  # noqa: E731
+    data = _scenarios(12, good, bad)
+    vs = claim_verdicts("paper-like", READINGS[0], data)
+    vs += claim_verdicts("paper-like", READINGS[6], data)  # the same runs
+    other = _scenarios(12, good, lambda i, s: Run(s_sum=50 + s % 2))
+    vs += claim_verdicts("paper-like", READINGS[3], other)
+    adjust(vs)
+    ext = [v for v in vs if v["claim"] == "fewer extreme points"]
+    assert ext[0]["distinct_readings"] == ["defaults", "BQGA on the lattice"]
+    assert ext[2]["distinct_readings"] == ["b = 0.5"]
+    distinct = {(v["claim"], v["behaviour"]) for v in vs}
+    m = len(distinct)
+    assert "over the " + str(m) + " distinct" in ext[0]["adjustment"]
+    p = ext[0]["p_raw"]
+    assert ext[0]["p_adjusted"] == pytest.approx(min(1.0, m * p))  # the smallest p
+
+
+def test_size_says_where_the_paper_lies():
+    from repro.paper.verdicts.judge import size_of
+
+    assert size_of(27.78, 10.0, 40.0) == WITHIN
+    assert size_of(27.78, 30.0, 40.0) == BELOW
+    assert size_of(27.78, 0.0, 20.0) == ABOVE
+    assert size_of(None, 0.0, 1.0) is None and size_of(1.0, math.nan, 1.0) is None
+
+
+def test_published_numbers_are_judged_with_their_precision_and_failures():
     runs = [Run(s_sum=50 + i % 11, dtheta_sum=4.0 + 0.01 * i, dx_sum=1.2) for i in range(100)]
     vs = {v["claim"]: v for v in published("5.1", runs)}
     s = vs["Sec. 5.1's published s_sum"]  # the paper's 52 lies inside 50-60
     assert s["verdict"] == REPRODUCED and 0 < s["percentile"] < 100 and s["n_seeds"] == 100
     x = vs["Sec. 5.1's published dx_sum"]  # 1.2232 above every one of ours
     assert x["verdict"] == NOT_REPRODUCED and x["percentile"] == 100
+    assert x["verdict_with_slack"] == REPRODUCED  # within the goal tolerance's 3 cm
+    assert s["joint"] == NOT_REPRODUCED  # not all three
     none = vs["Sec. 5.1: any jump-out"]  # the paper had none, nor do we
     assert none["verdict"] == REPRODUCED and none["paper"] == 0.0
     vs52 = {v["claim"]: v for v in published("5.2", runs)}
     assert vs52["Sec. 5.2: jump-outs at steps 21, 24"]["verdict"] == NOT_REPRODUCED
+    # s_sum 52.4 would print as 52; a run at 51.6 as 52 too: the tolerance decides
+    near = [Run(s_sum=52.6 + 0.01 * i, dtheta_sum=4.1783, dx_sum=1.2232) for i in range(40)]
+    v = {v["claim"]: v for v in published("5.1", near)}
+    assert v["Sec. 5.1's published s_sum"]["verdict"] == NOT_REPRODUCED
+    near = [Run(s_sum=52.4 + 0.01 * i, dtheta_sum=4.1783, dx_sum=1.2232) for i in range(40)]
+    v = {v["claim"]: v for v in published("5.1", near)}
+    assert v["Sec. 5.1's published s_sum"]["verdict"] == REPRODUCED
+    assert v["Sec. 5.1's published s_sum"]["joint"] == REPRODUCED
 
 
-def test_the_file_round_trips_and_the_readme_block_is_rewritten(tmp_path):
+def test_mostly_failed_runs_reproduce_nothing():
+    runs = [Run(success=i < 30, s_sum=52, dtheta_sum=4.1783, dx_sum=1.2232) for i in range(100)]
+    vs = [v for v in published("5.1", runs, "no virtual target") if "tolerance" in v]
+    assert all(v["verdict"] == NOT_REPRODUCED and "70% of the runs failed" in v["why"] for v in vs)
+    assert all(v["failure_share"] == 0.7 and v["reading_name"] == "no virtual target" for v in vs)
+
+
+def test_the_runs_plan_every_arm_once_and_every_comparison_has_its_arms():
+    assert len(ARMS) == len(set(ARMS))
+    for r in COMPARISONS:
+        assert all(a in ARMS for a in r.arms) and r.arms[0] != r.arms[1]
+    assert {r.section for r in ABLATIONS} == {"4.2.1", "4.2.2", "4.2.3", "4.2.4"}
+    assert len(PUBLISHED_READINGS) >= 7
+    assert len({tuple(sorted(o.items())) for _, o in PUBLISHED_READINGS}) == len(PUBLISHED_READINGS)
+
+
+def test_the_file_round_trips_and_the_readme_names_every_reversed_verdict(tmp_path):
     vs = published("5.1", [Run(s_sum=52 + i % 3) for i in range(100)])
+    good = lambda i, s: Run(s_sum=50)  # noqa: E731
+    fails = lambda i, s: Run(success=False)  # noqa: E731
     for fam in FAMILY_NAMES:
-        for r in READINGS:
-            vs += claim_verdicts(fam, r, _pairs(10, lambda i: Run(), lambda i: Run()))
-    write_verdicts(tmp_path, vs)
+        for r in COMPARISONS:
+            bad = r.name == "eq17 selection" and fam == "head-on"
+            data = _scenarios(30, fails if bad else good, good)
+            vs += claim_verdicts(fam, r, data)
+    write_verdicts(tmp_path, adjust(vs))
     back = read_verdicts(tmp_path)
     assert len(back) == len(vs) and json.loads(json.dumps(back)) == back
     readme = tmp_path / "README.md"
@@ -115,6 +219,7 @@ def test_the_file_round_trips_and_the_readme_block_is_rewritten(tmp_path):
     assert "STALE TEXT" not in text and text.endswith("\n\nkept\n")
     assert "\n".join(readme_block(back)) in text
     assert "fewer failures: holds in 0 of" in text
+    assert "**reversed** under eq17 selection on head-on" in text
     assert update_readme(tmp_path / "missing.md", back) is None
 
 

@@ -46,23 +46,50 @@ def read_verdicts(folder: Path) -> list[Verdict]:
 
 
 def fig_seeds(section: str, runs: Sequence[Record], verdicts: Sequence[Verdict], stem: Path):
-    """Our distribution of each published sum of Sec. ``section`` over the seed study, its
-    central 95 % shaded, the paper's value marked."""
+    """Our distribution of each published sum of Sec. ``section`` over the seed study
+    (the defaults), its central 95 % shaded, the paper's value marked."""
     plt = pyplot()
     mine = {
         v["metric"]: v
         for v in verdicts
-        if v["section"] == section and v["percentile"] is not None
+        if v["section"] == section
+        and "tolerance" in v  # a sum, not a yes/no outcome
+        and v["reading_name"] == DEFAULT_READING
     }
-    fig, axes = plt.subplots(1, 3, figsize=(10.5, 3.3))
+    fig, axes = plt.subplots(1, 3, figsize=(10.5, 3.4))
     ok = [r for r in runs if r.success]
-    for ax, (key, label) in zip(axes, SUMS, strict=True):
+    for ax, (key, label, _tol) in zip(axes, SUMS, strict=True):
         v = mine[label]
         vals = np.array([getattr(r, key) for r in ok], dtype=float)
         lo, hi = v["ci"]
-        bins = np.arange(vals.min() - 0.5, vals.max() + 1.5) if key == "s_sum" else 20
-        ax.hist(vals, bins=bins, color=IMPROVED_COLOUR, alpha=0.75, label=f"ours, {len(ok)} seeds")
-        ax.axvspan(lo, hi, color="0.85", zorder=0, label="our central 95 %")
+        ax.axvspan(
+            lo,
+            hi,
+            facecolor="0.88",
+            edgecolor="0.55",
+            hatch="///",
+            lw=0.8,
+            zorder=0,
+            label="our central 95 %",
+        )
+        if key == "s_sum":  # whole steps: one bar per value, all of one width
+            values, counts = np.unique(vals, return_counts=True)
+            ax.bar(
+                values,
+                counts,
+                width=0.8,
+                color=IMPROVED_COLOUR,
+                alpha=0.8,
+                label=f"ours, {len(ok)} of {len(runs)} seeds solved",
+            )
+        else:
+            ax.hist(
+                vals,
+                bins=20,
+                color=IMPROVED_COLOUR,
+                alpha=0.8,
+                label=f"ours, {len(ok)} of {len(runs)} seeds solved",
+            )
         ax.axvline(v["paper"], color="black", lw=2, ls="--", label="paper")
         ax.set_xlabel(label)
         ax.set_ylabel("runs")
@@ -73,49 +100,119 @@ def fig_seeds(section: str, runs: Sequence[Record], verdicts: Sequence[Verdict],
         pad = 0.08 * (right - left or 1.0)
         ax.set_xlim(left - pad, right + pad)
     axes[0].legend(fontsize=8, loc="upper right")
-    fig.suptitle(f"Sec. {section}: the improved planner over {len(runs)} seeds, the paper's values")
+    fig.suptitle(
+        f"Sec. {section}: the improved planner (defaults) over {len(runs)} seeds, "
+        "the paper's values"
+    )
     fig.tight_layout()
     paths = save(fig, stem)
     plt.close(fig)
     return paths
 
 
+VERDICT_COLOURS = {HOLDS: "#2a9d3c", REVERSED: "#c0392b"}
+
+
+def _spec_panel(ax, rows, value, interval, paper, ylabel, title):
+    """One panel of a specification curve: ``rows`` sorted by ``value``, each with its
+    ``interval``, coloured by its verdict, the defaults a diamond."""
+    def key(v):
+        x = value(v)
+        return -np.inf if x is None or x != x else x
+
+    rows = sorted(rows, key=key)
+    for i, v in enumerate(rows):
+        colour = VERDICT_COLOURS.get(v["verdict"], "0.45")
+        est, (lo, hi) = value(v), interval(v)
+        if key(v) == -np.inf or lo is None or hi is None:
+            continue  # no pair to estimate it from
+        marker = "D" if v["reading_name"] == DEFAULT_READING else "o"
+        ax.errorbar(
+            i,
+            est,
+            yerr=[[est - lo], [hi - est]],
+            fmt=marker,
+            color=colour,
+            capsize=3,
+            ms=7 if marker == "D" else 5,
+        )
+    ax.axhline(0.0, color="black", lw=0.8)
+    if paper is not None:
+        ax.axhline(paper, color="black", lw=1.2, ls="--")
+    ax.set_xticks(
+        range(len(rows)), [v["reading_name"] for v in rows], rotation=35, ha="right", fontsize=8
+    )
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize=10)
+    ax.grid(axis="y", alpha=0.3)
+
+
 def fig_spec_curve(claim: str, verdicts: Sequence[Verdict], stem: Path) -> list[Path]:
     """The specification curve of one claim: per family, the effect with its 95 % interval
-    under every reading, sorted by effect, the defaults marked, the paper's value and no
-    effect drawn."""
+    under every reading, sorted by effect, coloured by the (Holm-adjusted) verdict, the
+    defaults marked, no effect and the paper's value drawn.  A path claim gets a second
+    row: the reduction among the runs both planners solved (the paper's estimand), where
+    the paper's number can be read against ours."""
     plt = pyplot()
-    fig, axes = plt.subplots(1, len(FAMILY_NAMES), figsize=(11, 4.2), sharey=True)
-    mine = [v for v in verdicts if v["section"] == "5.3" and v["claim"] == claim]
-    for ax, family in zip(np.atleast_1d(axes), FAMILY_NAMES, strict=True):
-        rows = sorted((v for v in mine if v["family"] == family), key=lambda v: v["estimate"])
-        x = np.arange(len(rows))
-        for i, v in enumerate(rows):
-            colour = {HOLDS: "#2a9d3c", REVERSED: "#c0392b"}.get(v["verdict"], "0.45")
-            lo, hi = v["ci"]
-            marker = "D" if v["reading_name"] == DEFAULT_READING else "o"
-            ax.errorbar(
-                i, v["estimate"], yerr=[[v["estimate"] - lo], [hi - v["estimate"]]],
-                fmt=marker, color=colour, capsize=3, ms=7 if marker == "D" else 5,
-            )
-        ax.axhline(0.0, color="black", lw=0.8)
-        ax.axhline(mine[0]["paper"], color="black", lw=1.2, ls="--")
-        ax.set_xticks(x, [v["reading_name"] for v in rows], rotation=35, ha="right", fontsize=8)
+    mine = [
+        v
+        for v in verdicts
+        if v["section"] == "5.3" and v["claim"] == claim and v["kind"] == "reading"
+    ]
+    path = "conditional" in mine[0]
+    nrows = 2 if path else 1
+    fig, axes = plt.subplots(
+        nrows, len(FAMILY_NAMES), figsize=(11, 4.3 * nrows), sharey="row", squeeze=False
+    )
+    paper = mine[0]["paper"]
+    for j, family in enumerate(FAMILY_NAMES):
+        rows = [v for v in mine if v["family"] == family]
         held = sum(v["verdict"] == HOLDS for v in rows)
-        ax.set_title(f"{family}: holds in {held} of {len(rows)} readings", fontsize=10)
-        ax.grid(axis="y", alpha=0.3)
-    unit = "percentage points" if "points" in mine[0]["metric"] else "reduction, %"
-    np.atleast_1d(axes)[0].set_ylabel(unit)
+        rev = sum(v["verdict"] == REVERSED for v in rows)
+        title = f"{family}: holds in {held}, reversed in {rev} of {len(rows)} readings"
+        if path:
+            _spec_panel(
+                axes[0, j],
+                rows,
+                lambda v: v["estimate"],
+                lambda v: v["ci"],
+                None,
+                "paired score, all runs (-1 to +1)",
+                title,
+            )
+            _spec_panel(
+                axes[1, j],
+                rows,
+                lambda v: v["conditional"]["estimate"],
+                lambda v: v["conditional"]["ci"],
+                paper,
+                "reduction where both solved, %",
+                f"{family}: the paper's estimand",
+            )
+        else:
+            _spec_panel(
+                axes[0, j],
+                rows,
+                lambda v: v["estimate"],
+                lambda v: v["ci"],
+                paper,
+                "percentage points",
+                title,
+            )
     handles = [
-        plt.Line2D([], [], color="#2a9d3c", marker="o", ls="", label="holds (interval above 0)"),
+        plt.Line2D([], [], color="#2a9d3c", marker="o", ls="", label="holds"),
         plt.Line2D([], [], color="0.45", marker="o", ls="", label="not shown"),
         plt.Line2D([], [], color="#c0392b", marker="o", ls="", label="reversed"),
         plt.Line2D([], [], color="0.3", marker="D", ls="", label="the defaults"),
-        plt.Line2D([], [], color="black", ls="--", label="the paper's headline"),
+        plt.Line2D([], [], color="black", ls="--", label=f"the paper's {paper:g} %"),
     ]
     fig.legend(handles=handles, loc="lower center", ncol=5, fontsize=8, frameon=False)
-    fig.suptitle(f"Sec. 5.3, '{claim}': {mine[0]['metric']}, 95 % cluster bootstrap", fontsize=10)
-    fig.tight_layout(rect=(0, 0.07, 1, 1))
+    fig.suptitle(
+        f"Sec. 5.3, '{claim}': {mine[0]['metric']}; 95 % bootstrap over scenarios, "
+        "verdicts Holm-adjusted",
+        fontsize=10,
+    )
+    fig.tight_layout(rect=(0, 0.05 if path else 0.07, 1, 1))
     paths = save(fig, stem)
     plt.close(fig)
     return paths

@@ -1,52 +1,72 @@
 """Every verdict of the reproduction as data: one dict per (claim, metric, reading, family).
 
 Keys of every verdict: ``section`` ("5.1", "5.2", "5.3"), ``claim``, ``metric``,
-``reading`` (the improved planner's parameters that differ from the defaults, ``{}`` for
-none) with its ``reading_name``, ``family`` (None for 5.1 and 5.2), ``n_seeds`` (per
-scenario), ``n_scenarios``, ``paper``, ``estimate``, ``ci`` [lo, hi], ``percentile`` (the
-paper's, for a published number; else None), ``method`` and ``verdict``; a Sec. 5.3
-verdict adds ``n_dropped`` (runs a reduction could not use: not solved by both planners)
-and ``sign`` ([scenarios favouring the improved planner, favouring the baseline, the sign
-test's p]).
+``reading`` (the overrides that differ from the defaults) with its ``reading_name``,
+``kind`` ("reading", "ablation" or "published"), ``family`` (None for 5.1 and 5.2),
+``n_seeds`` (runs per scenario), ``n_scenarios``, ``paper``, ``estimate``, ``ci`` [lo, hi],
+``estimand`` (what was compared, and what a failed run counts as), ``method``,
+``verdict`` and ``why`` (the rule's reason in words).
 
 The rules, stated once:
 
-* **A published number** (Sec. 5.1's and 5.2's sums) is *reproduced* when it lies within
-  the central 95 % of our runs over :data:`~.runs.SEED_STUDY` seeds (between our 2.5th and
-  97.5th percentiles); ``estimate`` is our median and ``ci`` that central range.  A
+* **A published number** (Sec. 5.1's and 5.2's sums) is judged under each reading over
+  :data:`~.runs.SEED_STUDY` seeds.  It is *reproduced* when the paper's value, widened by
+  its printed precision (``tolerance``: half its last printed digit), overlaps the central
+  95 % of our successful runs (our 2.5th to 97.5th percentiles) and at most half our runs
+  failed (a distribution of mostly failed runs reproduces nothing); ``failure_share`` is
+  beside it.  ``percentile`` is the paper's among ours, a value within the tolerance
+  counting as a tie.  ΔX_sum is judged once more with the goal tolerance's slack
+  (``verdict_with_slack``: a plan ends anywhere within ``goal_tolerance`` of X_g0).  The
+  three sums of one reading get a ``joint`` verdict: reproduced when all three are.  A
   published yes/no outcome (a jump-out, jump-outs at steps 21 and 24) is reproduced when at
-  least 2.5 % of our runs share it; ``ci`` is the Wilson interval of our share.
-* **A claim of Sec. 5.3** is judged on each family's scenarios, the scenario the unit, the
-  two planners paired by scenario.  Extreme points and failures: the mean over scenarios of
-  the baseline's rate minus the improved planner's (a failure counts as trapped, the
-  paper's own rule; percentage points, the paper's "reduces by 27.78 %" is 5 of 18
-  scenarios), with a 95 % cluster bootstrap over scenarios and the sign test.  Steps, angle
-  and distance: over the scenarios with two or more balls (the paper's formula, Tables 6
-  and 7), the mean of each scenario's relative reduction 1 - sum(improved) / sum(baseline)
-  over the runs both solved, with the same bootstrap.  It *holds* when the interval lies
-  above zero, is *reversed* when it lies below, and is *not shown* otherwise.
+  least 2.5 % of our runs share it.
+* **A claim of Sec. 5.3** is judged on each family's scenarios, the scenario the unit
+  (its :data:`~.runs.MULTIVERSE_SEEDS` runs within it), the two arms paired by scenario
+  and seed.  Extreme points and failures: the mean over scenarios of the arm judged
+  against's rate minus the judged arm's (percentage points; a failure counts as trapped,
+  the paper's own rule; the paper's "reduces by 27.78 %" is 5 of 18 scenarios).  Steps,
+  angle and distance, over the scenarios of two or more balls (Tables 6 and 7): the
+  primary estimate keeps every run, as a paired score (+1 when the judged arm's run is
+  better, -1 when worse, a failed run worse than any solved one, both failed a tie; the
+  mean is P(better) - P(worse)); beside it, labelled, the paper's own estimand, the mean
+  relative reduction 1 - sum(judged) / sum(against) over the pairs both solved
+  (``conditional``, with the pairs it drops), and the same among pairs where neither was
+  trapped (``untrapped``: what is left of the advantage without the detours of a trap).
+  Every interval is a 95 % bootstrap over scenarios (each resampled with its seeds).
+* **The tests.**  Each claim's paired test is the sign test over scenarios of the
+  scenario means of the primary estimate (zeros left out), two-sided; its ``p_raw`` is
+  adjusted by Holm's rule over every distinct Sec. 5.3 test (``p_adjusted``; readings that
+  give identical runs on a claim are one test, listed together in ``distinct_readings``).
+  A claim *holds* when the interval lies above zero and the adjusted p is at most
+  :data:`ALPHA`; it is *reversed* when the interval lies below zero with the same p; else
+  it is *not shown*, and ``why`` says which of the two disagreed.
+* **Size beside direction.**  ``size`` says where the paper's number lies against our
+  interval of the same estimand: "within", "above" (the paper claims more than we find) or
+  "below"; for the path claims that estimand is the conditional reduction, the paper's.
 """
 
 from __future__ import annotations
 
+import hashlib
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from ...runs.record import Record
-from ...studies.stats import cluster_bootstrap, percentile_of, sign_test, wilson
+from ...studies.stats import cluster_bootstrap, holm, percentile_of, sign_test, wilson
 from .. import data as paper
 from .runs import SEED_STUDY, Reading
 
 Verdict = dict[str, Any]
 
 SUMS = (
-    ("s_sum", "s_sum, steps"),
-    ("dtheta_sum", "Δθ_sum, rad (Eqs. 18-19)"),
-    ("dx_sum", "ΔX_sum, m (Eqs. 20-21)"),
+    ("s_sum", "s_sum, steps", 0.5),
+    ("dtheta_sum", "Δθ_sum, rad (Eqs. 18-19)", 5e-5),
+    ("dx_sum", "ΔX_sum, m (Eqs. 20-21)", 5e-5),
 )
-"""The published sums of Sec. 5.1 and 5.2, with their labels."""
+"""The published sums of Sec. 5.1 and 5.2: key, label and the printed precision's half
+unit (s_sum is a whole number, the others are printed to four decimals)."""
 
 CLAIMS = (
     ("extreme", "fewer extreme points", "runs trapped (extreme point met or failed)", None),
@@ -61,6 +81,11 @@ HOLDS, REVERSED, NOT_SHOWN = "holds", "reversed", "not shown"
 REPRODUCED, NOT_REPRODUCED = "reproduced", "not reproduced"
 CENTRAL = (2.5, 97.5)
 """The central range of our runs a published number must lie in, percentiles."""
+MOSTLY_FAILED = 0.5
+"""A reading whose runs fail more often than this reproduces no published sum."""
+ALPHA = 0.05
+"""The familywise level of the Sec. 5.3 tests (Holm)."""
+WITHIN, ABOVE, BELOW = "within", "above", "below"
 
 
 def _verdict(section: str, claim: str, metric: str, **kw: Any) -> Verdict:
@@ -70,6 +95,7 @@ def _verdict(section: str, claim: str, metric: str, **kw: Any) -> Verdict:
         "metric": metric,
         "reading": {},
         "reading_name": "defaults",
+        "kind": "published",
         "family": None,
         "n_seeds": 0,
         "n_scenarios": 1,
@@ -77,35 +103,86 @@ def _verdict(section: str, claim: str, metric: str, **kw: Any) -> Verdict:
         "estimate": None,
         "ci": None,
         "percentile": None,
+        "estimand": "",
         "method": "",
         "verdict": "",
+        "why": "",
     }
     out.update(kw)
     return out
 
 
-def published(section: str, runs: Sequence[Record]) -> list[Verdict]:
+def size_of(x: float | None, lo: float, hi: float) -> str | None:
+    """Where the paper's ``x`` lies against our interval [lo, hi]."""
+    if x is None or not np.isfinite(lo) or not np.isfinite(hi):
+        return None
+    return WITHIN if lo <= x <= hi else (ABOVE if x > hi else BELOW)
+
+
+def published(
+    section: str, runs: Sequence[Record], name: str = "defaults", over: dict | None = None
+) -> list[Verdict]:
     """The verdicts on the published numbers of Sec. ``section`` ("5.1" or "5.2") from our
-    runs of its scenario over the seed study."""
+    runs of its scenario over the seed study under the reading ``name`` (overrides
+    ``over``)."""
     data = paper.SEC51 if section == "5.1" else paper.SEC52
     ok = [r for r in runs if r.success]
-    failed = len(runs) - len(ok)
-    note = f"; {failed} of {len(runs)} runs failed and are left out" if failed else ""
+    n, failed = len(runs), len(runs) - len(ok)
+    share = failed / n if n else float("nan")
+    mostly = share > MOSTLY_FAILED
+    kw = dict(reading=dict(over or {}), reading_name=name, n_seeds=n, failure_share=share)
     out = []
-    for key, label in SUMS:
-        vals = [float(getattr(r, key)) for r in ok]
-        lo, hi = (float(v) for v in np.percentile(vals, CENTRAL))
+    for key, label, tol in SUMS:
         x = float(data[key])
-        out.append(
-            _verdict(
-                section, f"Sec. {section}'s published {key}", label,
-                n_seeds=len(runs), paper=x, estimate=float(np.median(vals)), ci=[lo, hi],
-                percentile=percentile_of(vals, x),
-                method=f"the paper's value against the central 95 % of our {len(ok)} runs "
-                f"(seeds {SEED_STUDY[0]}-{SEED_STUDY[-1]}){note}",
-                verdict=REPRODUCED if lo <= x <= hi else NOT_REPRODUCED,
-            )
+        vals = [float(getattr(r, key)) for r in ok]
+        if vals:
+            lo, hi = (float(v) for v in np.percentile(vals, CENTRAL))
+            est, pct = float(np.median(vals)), percentile_of(vals, x, tol)
+        else:
+            lo = hi = est = pct = float("nan")
+        inside = bool(vals) and x + tol >= lo and x - tol <= hi
+        v = _verdict(
+            section,
+            f"Sec. {section}'s published {key}",
+            label,
+            **kw,
+            paper=x,
+            estimate=est,
+            ci=[lo, hi],
+            percentile=pct,
+            tolerance=tol,
+            estimand=f"{key} of the successful runs; {failed} of {n} runs failed",
+            method=f"the paper's value ± {tol:g} (its printed precision) against the central "
+            f"95 % of our {len(ok)} successful runs (seeds {SEED_STUDY[0]}-{SEED_STUDY[-1]}); "
+            f"reproduced only when at most {MOSTLY_FAILED:.0%} of the runs failed",
+            verdict=REPRODUCED if inside and not mostly else NOT_REPRODUCED,
+            why=_published_why(inside, mostly, share, x, tol, lo, hi),
         )
+        if key == "dx_sum":
+            slack = float(runs[0].goal_tolerance) if runs else 0.0
+            near = bool(vals) and x + slack >= lo and x - slack <= hi
+            v["slack"] = slack
+            v["verdict_with_slack"] = REPRODUCED if near and not mostly else NOT_REPRODUCED
+        out.append(v)
+    sums = out[:]
+    joint = all(v["verdict"] == REPRODUCED for v in sums)
+    for v in sums:
+        v["joint"] = REPRODUCED if joint else NOT_REPRODUCED
+    out += _outcomes(section, runs, data, kw)
+    return out
+
+
+def _published_why(inside, mostly, share, x, tol, lo, hi) -> str:
+    if mostly:
+        return f"{share:.0%} of the runs failed: more than {MOSTLY_FAILED:.0%}"
+    if inside:
+        return "within our central 95 %"
+    side = "below" if x + tol < lo else "above"
+    return f"{side} our central 95 % [{lo:.5g}, {hi:.5g}]"
+
+
+def _outcomes(section: str, runs: Sequence[Record], data: dict, kw: dict) -> list[Verdict]:
+    """The published yes/no outcomes: a jump-out at all, and at the paper's steps."""
     steps = tuple(data["extreme_points"])
     outcomes = [("any jump-out", lambda r: bool(r.extreme_points), bool(steps))]
     if steps:
@@ -113,17 +190,27 @@ def published(section: str, runs: Sequence[Record]) -> list[Verdict]:
         outcomes.append(
             (f"jump-outs at steps {at}", lambda r: set(steps) <= set(r.extreme_points), True)
         )
+    firsts = [r.extreme_points[0] for r in runs if r.extreme_points]
+    first = f"; our first extreme point at step {int(np.median(firsts))} (median)" if firsts else ""
+    out = []
     for what, has, theirs in outcomes:
         k = sum(has(r) for r in runs)
         share, lo, hi = wilson(k, len(runs))
         same = share if theirs else 1.0 - share
         out.append(
             _verdict(
-                section, f"Sec. {section}: {what}", f"share of runs with {what}",
-                n_seeds=len(runs), paper=1.0 if theirs else 0.0, estimate=share, ci=[lo, hi],
+                section,
+                f"Sec. {section}: {what}",
+                f"share of runs with {what}",
+                **kw,
+                paper=1.0 if theirs else 0.0,
+                estimate=share,
+                ci=[lo, hi],
+                estimand=f"share of all {len(runs)} runs (failed ones included){first}",
                 method=f"the paper's outcome ({'yes' if theirs else 'no'}) against our "
                 f"{len(runs)} runs: reproduced when at least 2.5 % share it (Wilson 95 %)",
                 verdict=REPRODUCED if same >= 0.025 else NOT_REPRODUCED,
+                why=f"{same:.0%} of our runs share it",
             )
         )
     return out
@@ -133,53 +220,164 @@ def _trapped(r: Record) -> bool:
     return (not r.success) or bool(r.extreme_points)
 
 
+def _score(a: Record, b: Record, field_: str) -> int:
+    """+1 when run a is better than b on ``field_`` (smaller), -1 when worse; a failed run
+    is worse than any solved one, two failed runs tie."""
+    if a.success and b.success:
+        return int(np.sign(getattr(b, field_) - getattr(a, field_)))
+    return int(a.success) - int(b.success)
+
+
+Cluster = Sequence[tuple[Record, Record]]
+"""One scenario's runs: (judged arm's record, the other arm's record) per seed."""
+
+
+def _summary(clusters: list[list[float]], n_runs: int) -> dict[str, Any]:
+    kept = [c for c in clusters if c]
+    est, lo, hi = cluster_bootstrap(kept)
+    return {
+        "estimate": est,
+        "ci": [lo, hi],
+        "n_scenarios": len(kept),
+        "n_pairs": sum(map(len, kept)),
+        "n_dropped": n_runs - sum(map(len, kept)),
+    }
+
+
+def _reductions(clusters: Sequence[Cluster], field_: str, keep) -> list[list[float]]:
+    return [
+        [
+            100.0 * (1.0 - getattr(a, field_) / getattr(b, field_))
+            for a, b in c
+            if keep(a, b) and getattr(b, field_) > 0
+        ]
+        for c in clusters
+    ]
+
+
+def _digest(values: list[list[float]]) -> str:
+    text = ";".join(",".join(f"{v:.9g}" for v in c) for c in values)
+    return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
 def claim_verdicts(
-    family: str, reading: Reading, pairs: Sequence[tuple[int, Record, Record]]
+    family: str, reading: Reading, scenarios: Sequence[tuple[int, Cluster]]
 ) -> list[Verdict]:
-    """Sec. 5.3's five claims on one family under one reading, from (ball count, improved
-    run, baseline run) of each scenario (one seed each)."""
+    """Sec. 5.3's five claims on one family under one comparison, from (ball count, the
+    scenario's (judged, against) record pairs over its seeds) of each scenario.  The
+    verdicts carry ``p_raw``; :func:`adjust` sets ``p_adjusted`` and the verdict."""
     out = []
-    n = len(pairs)
+    n_seeds = max((len(c) for _, c in scenarios), default=0)
     base_kw = dict(
-        reading=dict(reading.improved), reading_name=reading.name, family=family, n_seeds=1
+        reading=dict(reading.improved),
+        reading_against=dict(reading.baseline),
+        reading_name=reading.name,
+        kind=reading.kind,
+        mechanism=reading.section or None,
+        arms=[f"{p} {dict(o)}" for p, o in reading.arms],
+        family=family,
+        n_seeds=n_seeds,
     )
+    judged, against = reading.planner, reading.against
     for key, claim, what, field_ in CLAIMS:
-        x = float(paper.HEADLINE[key])
+        x = float(paper.HEADLINE[key]) if reading.kind == "reading" else None
+        extra: dict[str, Any] = {}
         if field_ is None:
             rate = _trapped if key == "extreme" else (lambda r: not r.success)
-            d = [100.0 * (rate(b) - rate(i)) for _, i, b in pairs]
-            used, dropped = n, 0
-            metric = f"{what}: baseline minus improved, percentage points"
+            values = [[100.0 * (rate(b) - rate(a)) for a, b in c] for _, c in scenarios]
+            metric = f"{what}: {against} minus {judged}, percentage points"
+            estimand = (
+                f"share of {what} over all {len(values)} scenarios and their seeds "
+                "(a failure counts as trapped)"
+            )
+            size_basis = "estimate"
         else:
-            multi = [(i, b) for balls, i, b in pairs if balls >= 2]
-            both = [(i, b) for i, b in multi if i.success and b.success]
-            d = [
-                100.0 * (1.0 - getattr(i, field_) / getattr(b, field_))
-                for i, b in both
-                if getattr(b, field_) > 0
-            ]
-            used, dropped = len(d), len(multi) - len(d)
-            metric = f"{what} reduction over scenarios of two or more balls, %"
-        est, lo, hi = cluster_bootstrap([[v] for v in d])
-        up, down, p = sign_test(d)
-        if used and lo > 0:
-            verdict = HOLDS
-        elif used and hi < 0:
-            verdict = REVERSED
+            multi = [c for balls, c in scenarios if balls >= 2]
+            values = [[float(_score(a, b, field_)) for a, b in c] for c in multi]
+            n_runs = sum(map(len, multi))
+            metric = f"{what}: paired score over scenarios of two or more balls, -1 to +1"
+            estimand = (
+                f"P(better) - P(worse) of {judged}'s {what} against {against}'s over all "
+                f"{len(multi)} scenarios of two or more balls and their seeds (a failed run "
+                "is worse than any solved one; both failed: a tie)"
+            )
+            both = _reductions(multi, field_, lambda a, b: a.success and b.success)
+            calm = _reductions(multi, field_, lambda a, b: not _trapped(a) and not _trapped(b))
+            extra["conditional"] = _summary(both, n_runs)
+            extra["untrapped"] = _summary(calm, n_runs)
+            extra["n_dropped"] = extra["conditional"]["n_dropped"]
+            size_basis = "conditional"
+        est, lo, hi = cluster_bootstrap(values)
+        up, down, p = sign_test([float(np.mean(c)) for c in values if c])
+        if size_basis == "conditional":
+            slo, shi = extra["conditional"]["ci"]
         else:
-            verdict = NOT_SHOWN
-        method = (
-            f"paired by scenario over {used} scenarios: mean difference with a 95 % cluster "
-            f"bootstrap over scenarios; sign test {up} for the improved planner, {down} for "
-            f"the baseline, p = {p:.2g}"
-        )
-        if dropped:
-            method += f"; {dropped} scenarios not solved by both planners left out"
+            slo, shi = lo, hi
         out.append(
             _verdict(
-                "5.3", claim, metric, **base_kw, n_scenarios=used, paper=x,
-                estimate=est, ci=[lo, hi], method=method, verdict=verdict,
-                n_dropped=dropped, sign=[up, down, p],
+                "5.3",
+                claim,
+                metric,
+                **base_kw,
+                n_scenarios=len(values),
+                paper=x,
+                estimate=est,
+                ci=[lo, hi],
+                estimand=estimand,
+                method=f"paired by scenario and seed over {len(values)} scenarios x "
+                f"{n_seeds} seeds: mean with a 95 % bootstrap over scenarios (each with its "
+                f"seeds); sign test over scenarios: {up} favour {judged}, {down} {against}",
+                sign=[up, down],
+                p_raw=p,
+                p_adjusted=None,
+                adjustment="",
+                size=size_of(x, slo, shi),
+                size_basis=size_basis if x is not None else None,
+                behaviour=_digest(values),
+                distinct_readings=[reading.name],
+                **extra,
             )
         )
     return out
+
+
+def adjust(verdicts: list[Verdict], alpha: float = ALPHA) -> list[Verdict]:
+    """Merge identical tests, adjust every Sec. 5.3 test by Holm's rule and set each
+    verdict (in place; returns ``verdicts``).
+
+    Comparisons whose runs give the same values on a claim in a family (the same
+    ``behaviour``) are one test: each lists the others in ``distinct_readings``."""
+    tests = [v for v in verdicts if v["section"] == "5.3"]
+    groups: dict[tuple, list[Verdict]] = {}
+    for v in tests:
+        groups.setdefault((v["family"], v["claim"], v["kind"], v["behaviour"]), []).append(v)
+    for members in groups.values():
+        names = [m["reading_name"] for m in members]
+        for m in members:
+            m["distinct_readings"] = names
+    heads = [members[0] for members in groups.values()]
+    adjusted = holm([h["p_raw"] for h in heads])
+    rule = f"Holm over the {len(heads)} distinct Sec. 5.3 tests, familywise {alpha:g}"
+    for h, pa in zip(heads, adjusted, strict=True):
+        for m in groups[(h["family"], h["claim"], h["kind"], h["behaviour"])]:
+            m["p_adjusted"] = pa
+            m["adjustment"] = rule
+            m["verdict"], m["why"] = _direction(m, alpha)
+    return verdicts
+
+
+def _direction(v: Verdict, alpha: float) -> tuple[str, str]:
+    """The verdict of one Sec. 5.3 test and its reason: the interval and the adjusted test
+    must agree."""
+    lo, hi = v["ci"]
+    p = v["p_adjusted"]
+    if not np.isfinite(lo):
+        return NOT_SHOWN, "no scenario to judge"
+    up, down = v["sign"]
+    if lo > 0 or hi < 0:
+        side, sign_ok = (HOLDS, up > down) if lo > 0 else (REVERSED, down > up)
+        if p <= alpha and sign_ok:
+            return side, f"interval {'above' if lo > 0 else 'below'} 0 and adjusted p = {p:.2g}"
+        where = "above" if lo > 0 else "below"
+        return NOT_SHOWN, f"interval {where} 0 but the adjusted sign test gives p = {p:.2g}"
+    return NOT_SHOWN, f"interval [{lo:+.3g}, {hi:+.3g}] contains 0"
