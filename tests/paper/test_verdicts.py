@@ -234,3 +234,24 @@ def test_the_committed_verdict_scenarios_are_regenerated_byte_for_byte(tmp_path)
         for mine, theirs in pairs:
             assert mine.read_bytes() == theirs.read_bytes(), theirs
     assert ensure_verdict_scenarios(fresh) == []  # existing files are left alone
+
+
+def test_the_committed_verdicts_meet_their_own_rules():
+    """``figures/verdicts.json`` as ``make reproduce`` left it: every Sec. 5.3 verdict
+    names its estimand, its seeds, its raw and adjusted p with the rule, the paper's size
+    and the readings it stands for, and no "holds" has an adjusted p above the level."""
+    verdicts = read_verdicts(PaperConfig().figures)
+    tests = [v for v in verdicts if v["section"] == "5.3"]
+    assert tests and {v["kind"] for v in tests} == {"reading", "ablation"}
+    for v in tests:
+        assert TEST_KEYS | {"estimand"} <= set(v), v["claim"]
+        assert v["n_seeds"] >= 10 and "Holm" in v["adjustment"]
+        assert v["p_adjusted"] >= v["p_raw"]
+        if v["verdict"] in (HOLDS, REVERSED):
+            assert v["p_adjusted"] <= 0.05
+        if v["kind"] == "reading":
+            assert v["size"] in (WITHIN, ABOVE, BELOW)
+        assert v["reading_name"] in v["distinct_readings"]
+    published_ = [v for v in verdicts if v["section"] in ("5.1", "5.2")]
+    assert len({v["reading_name"] for v in published_}) >= 7
+    assert all("failure_share" in v and "joint" in v for v in published_ if "tolerance" in v)

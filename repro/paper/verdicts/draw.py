@@ -56,7 +56,7 @@ def fig_seeds(section: str, runs: Sequence[Record], verdicts: Sequence[Verdict],
         and "tolerance" in v  # a sum, not a yes/no outcome
         and v["reading_name"] == DEFAULT_READING
     }
-    fig, axes = plt.subplots(1, 3, figsize=(10.5, 3.4))
+    fig, axes = plt.subplots(1, 3, figsize=(10.5, 3.7))
     ok = [r for r in runs if r.success]
     for ax, (key, label, _tol) in zip(axes, SUMS, strict=True):
         v = mine[label]
@@ -99,12 +99,13 @@ def fig_seeds(section: str, runs: Sequence[Record], verdicts: Sequence[Verdict],
         right = max(vals.max(), v["paper"])
         pad = 0.08 * (right - left or 1.0)
         ax.set_xlim(left - pad, right + pad)
-    axes[0].legend(fontsize=8, loc="upper right")
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="lower center", ncol=3, fontsize=8, frameon=False)
     fig.suptitle(
         f"Sec. {section}: the improved planner (defaults) over {len(runs)} seeds, "
         "the paper's values"
     )
-    fig.tight_layout()
+    fig.tight_layout(rect=(0, 0.08, 1, 1))
     paths = save(fig, stem)
     plt.close(fig)
     return paths
@@ -116,6 +117,7 @@ VERDICT_COLOURS = {HOLDS: "#2a9d3c", REVERSED: "#c0392b"}
 def _spec_panel(ax, rows, value, interval, paper, ylabel, title):
     """One panel of a specification curve: ``rows`` sorted by ``value``, each with its
     ``interval``, coloured by its verdict, the defaults a diamond."""
+
     def key(v):
         x = value(v)
         return -np.inf if x is None or x != x else x

@@ -130,7 +130,17 @@ def published(
     n, failed = len(runs), len(runs) - len(ok)
     share = failed / n if n else float("nan")
     mostly = share > MOSTLY_FAILED
-    kw = dict(reading=dict(over or {}), reading_name=name, n_seeds=n, failure_share=share)
+    runs_text = ";".join(
+        f"{r.success},{r.s_sum},{r.dtheta_sum:.9g},{r.dx_sum:.9g},{tuple(r.extreme_points)}"
+        for r in runs
+    )
+    kw = dict(
+        reading=dict(over or {}),
+        reading_name=name,
+        n_seeds=n,
+        failure_share=share,
+        behaviour=hashlib.sha1(runs_text.encode()).hexdigest()[:16],
+    )
     out = []
     for key, label, tol in SUMS:
         x = float(data[key])
@@ -197,6 +207,7 @@ def _outcomes(section: str, runs: Sequence[Record], data: dict, kw: dict) -> lis
         k = sum(has(r) for r in runs)
         share, lo, hi = wilson(k, len(runs))
         same = share if theirs else 1.0 - share
+        kw["share_as_paper"] = same
         out.append(
             _verdict(
                 section,

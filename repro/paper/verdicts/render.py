@@ -52,6 +52,49 @@ def _readings_in_order(verdicts: Sequence[Verdict]) -> list[str]:
     return list(dict.fromkeys(v["reading_name"] for v in _published(verdicts)))
 
 
+def published_groups(verdicts: Sequence[Verdict]) -> list[list[str]]:
+    """The published readings grouped by identical runs on both scenarios, in order."""
+    runs: dict[str, list[str]] = {}
+    for v in _published(verdicts):
+        runs.setdefault(v["reading_name"], [])
+        if v["behaviour"] not in runs[v["reading_name"]]:
+            runs[v["reading_name"]].append(v["behaviour"])
+    groups: dict[tuple[str, ...], list[str]] = {}
+    for name, behaviours in runs.items():
+        groups.setdefault(tuple(behaviours), []).append(name)
+    return list(groups.values())
+
+
+def contradictions(verdicts: Sequence[Verdict]) -> list[str]:
+    """Two sentences on the published outcomes: the readings that meet an extreme point
+    in most of Sec. 5.1's runs (the paper: none), and those under which any run meets Sec.
+    5.2's jump-outs at the paper's steps."""
+    pub = [v for v in _published(verdicts) if not _is_sum(v)]
+    trapped = [
+        f"{v['reading_name']} ({1 - v['share_as_paper']:.0%}"
+        + (f", {v['failure_share']:.0%} fail)" if v["failure_share"] else ")")
+        for v in pub
+        if v["section"] == "5.1" and v["share_as_paper"] < 0.5
+    ]
+    at = [v for v in pub if v["section"] == "5.2" and v["claim"].startswith("Sec. 5.2: jump-outs")]
+    hits = [f"{v['reading_name']} ({v['share_as_paper']:.0%})" for v in at if v["share_as_paper"]]
+    out = []
+    if trapped:
+        out.append(
+            "Meet an extreme point in most of Sec. 5.1's runs, where the paper has none: "
+            + ", ".join(trapped)
+            + "."
+        )
+    if at:
+        steps = at[0]["claim"].removeprefix("Sec. 5.2: jump-outs at steps ")
+        out.append(
+            f"Meet Sec. 5.2's jump-outs at steps {steps} in any run: "
+            + (", ".join(hits) if hits else "no reading")
+            + f"; under the other readings none of {at[0]['n_seeds']} runs does."
+        )
+    return out
+
+
 def published_rows(verdicts: Sequence[Verdict], reading: str = DEFAULT_READING) -> list[str]:
     """The table of Sec. 5.1's and 5.2's published numbers against our distributions
     under one reading."""
@@ -91,8 +134,8 @@ def _is_sum(v: Verdict) -> bool:
 
 def _mark(v: Verdict) -> str:
     ok = "✓" if v["verdict"] == REPRODUCED else "✗"
-    if not _is_sum(v):
-        return f"{ok} {v['estimate']:.0%}"
+    if not _is_sum(v):  # the share of our runs with the paper's outcome
+        return f"{ok} {v['share_as_paper']:.0%}"
     pct = "–" if _missing(v["percentile"]) else f"p{v['percentile']:.0f}"
     return f"{ok} {pct}"
 
@@ -112,8 +155,10 @@ def reading_matrix(verdicts: Sequence[Verdict]) -> list[str]:
         head += f" {sec} all three | {sec} failed | {sec} jump-outs as the paper |"
     L = [head, "|---" * (1 + 2 * (len(cols) + 3)) + "|"]
     pub = _published(verdicts)
-    for name in _readings_in_order(verdicts):
-        row = f"| {name} |"
+    for names in published_groups(verdicts):
+        name = names[0]
+        same = f" (same runs: {', '.join(names[1:])})" if len(names) > 1 else ""
+        row = f"| {name}{same} |"
         for sec in ("5.1", "5.2"):
             mine = [v for v in pub if v["reading_name"] == name and v["section"] == sec]
             by = {v["claim"]: v for v in mine}
@@ -149,7 +194,7 @@ def _names(vs: Sequence[Verdict]) -> str:
 
 def claim_summary(verdicts: Sequence[Verdict], claim: str) -> str:
     """ "holds in k of n distinct readings" for one claim, per family, every reversed
-    reading named, and where the paper's size lies."""
+    reading named, where the paper's size lies, and the defaults' estimate of it."""
     cells = distinct(_cells(verdicts, claim))
     held = [v for v in cells if v["verdict"] == HOLDS]
     rev = [v for v in cells if v["verdict"] == REVERSED]
@@ -161,10 +206,22 @@ def claim_summary(verdicts: Sequence[Verdict], claim: str) -> str:
     text += f"; **reversed** under {_names(rev)}" if rev else "; reversed under none"
     sizes = [v["size"] for v in cells]
     text += (
-        f"; the paper's {cells[0]['paper']:g} lies within our interval in "
-        f"{sizes.count(WITHIN)}, above it in {sizes.count(ABOVE)} (we find less), below it "
-        f"in {sizes.count(BELOW)} (we find more)"
+        f". Size: the paper's {cells[0]['paper']:g} % lies within our interval in "
+        f"{sizes.count(WITHIN)}, above it (we find less) in {sizes.count(ABOVE)}, below it "
+        f"(we find more) in {sizes.count(BELOW)}"
     )
+    defaults = [v for v in cells if v["reading_name"] == DEFAULT_READING]
+    if defaults:
+        parts = []
+        for v in defaults:
+            est, ci = (
+                (v["conditional"]["estimate"], v["conditional"]["ci"])
+                if v.get("size_basis") == "conditional"
+                else (v["estimate"], v["ci"])
+            )
+            parts.append(f"{_interval(est, ci, '+.0f')} on {v['family']}")
+        unit = "% where both solved" if defaults[0].get("size_basis") == "conditional" else "points"
+        text += f"; under the defaults we find {' and '.join(parts)} ({unit})"
     return text
 
 
@@ -282,6 +339,9 @@ def report_section(verdicts: Sequence[Verdict]) -> list[str]:
         "",
     ]
     L += reading_matrix(verdicts)
+    against = contradictions(verdicts)
+    if against:
+        L += ["", " ".join(against)]
     L += ["", "The defaults in detail:", ""]
     L += published_rows(verdicts)
     L += _slack_note(verdicts)
@@ -373,6 +433,13 @@ def any_readings(verdicts: Sequence[Verdict], section: str, subject: str) -> lis
     ]
 
 
+def _which(names: Sequence[str], most: int = 3) -> str:
+    """ "under a, b" for a few readings, "under k readings" for more, "under no reading"."""
+    if not names:
+        return "under no reading"
+    return f"under {', '.join(names)}" if len(names) <= most else f"under {len(names)} readings"
+
+
 def readme_block(verdicts: Sequence[Verdict]) -> list[str]:
     """The README's "What we find": the verdicts in a few lines, from the same file."""
     pub = _published(verdicts)
@@ -381,20 +448,29 @@ def readme_block(verdicts: Sequence[Verdict]) -> list[str]:
         BEGIN,
         f"From `make reproduce` (`figures/verdicts.json`; the rules and every interval in "
         f"`REPORT.md`). Sec. 5.1 and 5.2's published numbers against {len(SEED_STUDY)} "
-        f"seeded runs under each of {n_read} readings of what the paper leaves open:",
+        f"seeded runs under each of {n_read} readings of what the paper leaves open "
+        "(reproduced: within our central 95 %, at its printed precision):",
         "",
     ]
+    groups = published_groups(verdicts)
+    firsts = {g[0] for g in groups}
     for section in ("5.1", "5.2"):
         mine = [v for v in pub if v["section"] == section and v["reading_name"] == DEFAULT_READING]
         ok = [_subject(v) for v in mine if v["verdict"] == REPRODUCED]
         subjects = dict.fromkeys(_subject(v) for v in pub if v["section"] == section)
-        some = [f"{s} under {len(any_readings(verdicts, section, s))}" for s in subjects]
-        joint = joint_readings(verdicts, section)
+        some = [
+            f"{s} {_which([r for r in any_readings(verdicts, section, s) if r in firsts])}"
+            for s in subjects
+        ]
+        joint = [r for r in joint_readings(verdicts, section) if r in firsts]
         L.append(
-            f"- Sec. {section}: under the defaults reproduced: {', '.join(ok) or 'nothing'}. "
-            f"Reproduced under some reading: {', '.join(some)} of {n_read}. All three sums at "
-            f"once: {', '.join(joint) if joint else 'under no reading'}."
+            f"- Sec. {section}, under the defaults: {', '.join(ok) or 'nothing'} reproduced. "
+            f"Over the {len(groups)} distinct readings: {'; '.join(some)}; all three sums at "
+            f"once {_which(joint)}."
         )
+    against = contradictions(verdicts)
+    if against:
+        L += ["", " ".join(against)]
     L += [
         "",
         f"Sec. 5.3's claims on {MULTIVERSE_SCENARIOS} scenarios of each family x "
@@ -415,13 +491,30 @@ def readme_block(verdicts: Sequence[Verdict]) -> list[str]:
             for v in verdicts
             if v["section"] == "5.3" and v["kind"] == "ablation" and v["reading_name"] == r.name
         ]
-        earns = sorted({f"{v['claim']} ({v['family']})" for v in cells if v["verdict"] == HOLDS})
-        costs = sorted({f"{v['claim']} ({v['family']})" for v in cells if v["verdict"] == REVERSED})
+        earns, costs = _by_claim(cells, HOLDS), _by_claim(cells, REVERSED)
         L.append(
             f"- {r.name} (Sec. {r.section}, {r.planner}): earns "
             f"{', '.join(earns) or 'nothing shown'}; costs {', '.join(costs) or 'nothing shown'}."
         )
     return L + ["", END]
+
+
+def _by_claim(cells: Sequence[Verdict], verdict: str) -> list[str]:
+    """The claims with ``verdict`` in ``cells``, in the paper's order, each with the
+    families it has it in ("both families" when all)."""
+    out = []
+    for _key, claim, _what, _field in CLAIMS:
+        fams = [
+            f
+            for f in FAMILY_NAMES
+            if any(
+                v["claim"] == claim and v["family"] == f and v["verdict"] == verdict for v in cells
+            )
+        ]
+        if fams:
+            where = "both families" if len(fams) == len(FAMILY_NAMES) else " and ".join(fams)
+            out.append(f"{claim} ({where})")
+    return out
 
 
 def update_readme(readme: Path, verdicts: Sequence[Verdict]) -> Path | None:
