@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import argparse
 import sys
+import time
 from pathlib import Path
 
 from ..errors import ReproError
 from ..paper.config import PaperConfig
+from ..paper.resources import resources_text, write_resources
 from ..paper.targets import FIGURES, TABLE_TARGETS, TARGETS, build
 from .args import add_backend, add_pool, output_folder
 from .commands import HELP
@@ -86,6 +88,13 @@ def run(args: argparse.Namespace) -> int:
         progress=not args.no_progress,
         notify=say_compiling,
     )
-    for path in build(config, list(args.names or GROUPS[args.command])):
+    spent: dict[str, float] = {}
+    start = time.perf_counter()
+    for path in build(config, list(args.names or GROUPS[args.command]), spent):
         print(f"wrote {path}", file=sys.stderr)
+    if args.command == "reproduce" and not args.names:  # the whole run: what it cost
+        text = resources_text(
+            "repro reproduce", time.perf_counter() - start, spent, config.results, args.workers
+        )
+        print(f"wrote {write_resources(config.figures, text)}", file=sys.stderr)
     return 0

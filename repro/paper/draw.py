@@ -189,4 +189,6 @@ def draw_report(c: PaperConfig, records: list[Record]) -> list[Path]:
     n_fit, n_verdicts = fit_size(), verdict_size(c)
     cal, ident, best, plan = verdict_inputs(c, records[-n_fit:])
     verdicts, written = write_all(c, records[:n_verdicts], best, plan, figures=False)
-    return written + write_report(c, records[n_verdicts:-n_fit], cal, verdicts, ident)
+    report = records[n_verdicts:-n_fit]
+    n_identify = len(identify_space())
+    return written + write_report(c, report, cal, verdicts, ident, None, n_identify)

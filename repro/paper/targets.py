@@ -15,6 +15,7 @@ from __future__ import annotations
 import functools
 import hashlib
 import json
+import time
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from pathlib import Path
@@ -219,8 +220,14 @@ FIGURES = tuple(t for t in TARGETS if t.startswith("fig"))
 TABLE_TARGETS = tuple(t for t in TARGETS if t.startswith("table"))
 
 
-def build(config: PaperConfig, names: list[str]) -> Iterator[Path]:
-    """Plan what the targets ``names`` need (once, cached), then draw each of them."""
+def build(
+    config: PaperConfig, names: list[str], spent: dict[str, float] | None = None
+) -> Iterator[Path]:
+    """Plan what the targets ``names`` need (once, cached), then draw each of them; with
+    ``spent``, record the seconds the planning and each drawing took (``"planning"``,
+    then each target drawn, by name; its own plans, such as the calibration's held-out
+    runs, included)."""
+    clock = spent if spent is not None else {}
     for name in names:
         if name not in TARGETS:
             raise ReproError(f"unknown target {name!r}; known: {', '.join(TARGETS)}")
@@ -231,12 +238,16 @@ def build(config: PaperConfig, names: list[str]) -> Iterator[Path]:
     needs = [TARGETS[name].needs(config) for name in names]
     every = [t for tasks in needs for t in tasks]
     store = ResultDir(config.results)
+    start = time.perf_counter()
     records = execute(every, store, config.workers, progress=config.progress, notify=config.notify)
+    clock["planning"] = time.perf_counter() - start
     by_id = {r.task_id: r for r in records}
     for name, tasks in zip(names, needs, strict=True):
         key = draw_key(config, name, tasks)
         if not drawn_already(config, name, key):
+            start = time.perf_counter()
             out = list(TARGETS[name].draw(config, [by_id[t.task_id] for t in tasks]))
+            clock[name] = time.perf_counter() - start
             remember_drawn(config, name, key, out)
             yield from out
 

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import pytest
 
 from repro.paper.config import FAMILY_NAMES, PaperConfig
+from repro.paper.verdicts.abstract import abstract
 from repro.paper.verdicts.draw import read_verdicts, write_verdicts
 from repro.paper.verdicts.judge import (
     ABOVE,
@@ -220,6 +221,12 @@ def test_the_file_round_trips_and_the_readme_names_every_reversed_verdict(tmp_pa
     assert "\n".join(readme_block(back)) in text
     assert "fewer failures: holds in 0 of" in text
     assert "**reversed** under eq17 selection on head-on" in text
+    published_ = published("5.2", [Run(s_sum=70) for i in range(100)])
+    lines = abstract(back + published_, "no reading takes every step")
+    assert len(lines) <= 16 and lines[0] == "## Abstract"
+    text = "\n".join(lines)
+    assert "[¬Re] Sec. 5.2" in text and "[¬Re] Table 4**: no reading takes every step" in text
+    assert "Reversed** (the baseline better, significantly) under: eq17 selection" in text
     assert update_readme(tmp_path / "missing.md", back) is None
 
 
@@ -255,3 +262,16 @@ def test_the_committed_verdicts_meet_their_own_rules():
     published_ = [v for v in verdicts if v["section"] in ("5.1", "5.2")]
     assert len({v["reading_name"] for v in published_}) >= 7
     assert all("failure_share" in v and "joint" in v for v in published_ if "tolerance" in v)
+
+
+def test_resources_name_the_machine_and_every_step(tmp_path):
+    from repro.paper.resources import disk_use, resources_text, write_resources
+
+    (tmp_path / "r").mkdir()
+    (tmp_path / "r" / "a.json").write_text("x" * 2048)
+    assert disk_use(tmp_path / "r") == (1, 2048)
+    text = resources_text(
+        "repro reproduce", 75.0, {"planning": 60.5, "fig02": 1.25}, tmp_path / "r", 2
+    )
+    assert "1 min 15 s" in text and "| fig02 | 1.2 |" in text and "cores" in text
+    assert write_resources(tmp_path, text).read_text() == text

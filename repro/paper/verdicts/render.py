@@ -41,22 +41,23 @@ BEGIN = "<!-- verdicts:begin (written by repro report from figures/verdicts.json
 END = "<!-- verdicts:end -->"
 
 
-def report_section(verdicts: Sequence[Verdict]) -> list[str]:
-    """REPORT.md's section "Verdicts"."""
+def rules_section(verdicts: Sequence[Verdict]) -> list[str]:
+    """REPORT.md's "How the verdicts are judged"."""
     n = len(SEED_STUDY)
     tests = [v for v in verdicts if v["section"] == "5.3"]
     rule = tests[0]["adjustment"] if tests else ""
     n_pub = len(reading_names(verdicts))
-    L = [
-        "## Verdicts: over seeds, readings and scenarios",
+    return [
+        "## How the verdicts are judged",
         "",
-        "Every verdict of this report, from `figures/verdicts.json` (written by the same run; "
-        "the rules in full are in `repro/paper/verdicts/judge.py`).",
+        "Every verdict of this report comes from `figures/verdicts.json`, written by the same "
+        "run; the rules in full are in `repro/paper/verdicts/judge.py`.",
         "",
         f"- **A published number** of Sec. 5.1 or 5.2 is judged under each of {n_pub} "
-        f"readings over {n} seeds. It is **reproduced** when the paper's value, widened by "
-        "its printed precision (± 0.5 step, ± 0.00005 rad or m), overlaps the central 95 % "
-        f"of our successful runs, and at most {MOSTLY_FAILED:.0%} of the runs failed.",
+        f"readings of what the paper leaves open, over {n} seeds each. It is **reproduced** "
+        "when the paper's value, widened by its printed precision (± 0.5 step, ± 0.00005 "
+        "rad or m), overlaps the central 95 % of our successful runs, and at most "
+        f"{MOSTLY_FAILED:.0%} of the runs failed.",
         f"- **A claim of Sec. 5.3** is judged on {MULTIVERSE_SCENARIOS} generated scenarios "
         f"of each family, each planned at {len(MULTIVERSE_SEEDS)} seeds by both planners, "
         "paired by scenario and seed; the scenario is the unit, and every interval is a 95 % "
@@ -76,27 +77,37 @@ def report_section(verdicts: Sequence[Verdict]) -> list[str]:
         "within our interval of the same estimand, above it or below it (for the path "
         "claims: the both-solved reduction, the paper's estimand).",
         "",
-        f"### Sec. 5.1 and 5.2 under every reading, {n} seeds each",
+    ]
+
+
+def published_section(verdicts: Sequence[Verdict], section: str) -> list[str]:
+    """Sec. ``section``'s published numbers under every reading, the defaults in detail,
+    and the seed study's figure."""
+    n = len(SEED_STUDY)
+    paper = "none" if section == "5.1" else "at steps 21 and 24"
+    L = [
+        f"### Over {n} seeds under every reading",
         "",
         "✓ reproduced, ✗ not; pNN is the paper's value's percentile among our successful "
-        "runs (a run within the printed precision counts as a tie); *all three* is the "
-        "joint verdict on the three sums; the jump-out column is the share of our runs with "
-        "the paper's outcome (5.1: none; 5.2: at steps 21 and 24).",
+        "runs (a run within the printed precision counts as a tie); *all three* is the joint "
+        "verdict on the three sums; the last column is the share of our runs with the "
+        f"paper's jump-outs ({paper}). Readings whose runs are identical share a row.",
         "",
     ]
-    L += reading_matrix(verdicts)
-    against = contradictions(verdicts)
-    if against:
-        L += ["", " ".join(against)]
+    L += reading_matrix(verdicts, (section,))
+    note = contradictions(verdicts, section)
+    L += ["", note] if note else []
     L += ["", "The defaults in detail:", ""]
-    L += published_rows(verdicts)
-    L += slack_note(verdicts)
-    L += [
-        "",
-        "![Sec. 5.1 over seeds](figures/seeds_5.1.png)",
-        "![Sec. 5.2 over seeds](figures/seeds_5.2.png)",
-        "",
-        f"### Sec. 5.3's claims under {len(READINGS)} readings",
+    L += published_rows(verdicts, DEFAULT_READING, (section,))
+    L += slack_note(verdicts, (section,))
+    return L + ["", f"![Sec. {section} over seeds](figures/seeds_{section}.png)", ""]
+
+
+def claims_section(verdicts: Sequence[Verdict]) -> list[str]:
+    """Sec. 5.3's claims under every reading, then the ablations."""
+    L = [
+        f"### The claims over {MULTIVERSE_SCENARIOS} scenarios per family and "
+        f"{len(MULTIVERSE_SEEDS)} seeds, under {len(READINGS)} readings",
         "",
         f"The readings: {', '.join(r.name for r in READINGS)} (`repro/paper/verdicts/runs.py`; "
         "the baseline shares a reading of the selection rule or of b, and keeps its defaults "
@@ -159,7 +170,7 @@ def readme_block(verdicts: Sequence[Verdict]) -> list[str]:
             f"Over the {len(groups)} distinct readings: {'; '.join(some)}; all three sums at "
             f"once {which(joint)}."
         )
-    against = contradictions(verdicts)
+    against = [t for t in (contradictions(verdicts, sec) for sec in ("5.1", "5.2")) if t]
     if against:
         L += ["", " ".join(against)]
     L += [

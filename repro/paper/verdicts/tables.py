@@ -30,10 +30,13 @@ def reading_names(verdicts: Sequence[Verdict]) -> list[str]:
     return list(dict.fromkeys(v["reading_name"] for v in published_only(verdicts)))
 
 
-def published_groups(verdicts: Sequence[Verdict]) -> list[list[str]]:
-    """The published readings grouped by identical runs on both scenarios, in order."""
+def published_groups(verdicts: Sequence[Verdict], sections=("5.1", "5.2")) -> list[list[str]]:
+    """The published readings grouped by identical runs on the scenarios of ``sections``,
+    in order."""
     runs: dict[str, list[str]] = {}
     for v in published_only(verdicts):
+        if v["section"] not in sections:
+            continue
         runs.setdefault(v["reading_name"], [])
         if v["behaviour"] not in runs[v["reading_name"]]:
             runs[v["reading_name"]].append(v["behaviour"])
@@ -43,38 +46,41 @@ def published_groups(verdicts: Sequence[Verdict]) -> list[list[str]]:
     return list(groups.values())
 
 
-def contradictions(verdicts: Sequence[Verdict]) -> list[str]:
-    """Two sentences on the published outcomes: the readings that meet an extreme point
-    in most of Sec. 5.1's runs (the paper: none), and those under which any run meets Sec.
-    5.2's jump-outs at the paper's steps."""
-    pub = [v for v in published_only(verdicts) if not is_sum(v)]
-    trapped = [
-        f"{v['reading_name']} ({1 - v['share_as_paper']:.0%}"
-        + (f", {v['failure_share']:.0%} fail)" if v["failure_share"] else ")")
-        for v in pub
-        if v["section"] == "5.1" and v["share_as_paper"] < 0.5
-    ]
-    at = [v for v in pub if v["section"] == "5.2" and v["claim"].startswith("Sec. 5.2: jump-outs")]
-    hits = [f"{v['reading_name']} ({v['share_as_paper']:.0%})" for v in at if v["share_as_paper"]]
-    out = []
-    if trapped:
-        out.append(
+def contradictions(verdicts: Sequence[Verdict], section: str) -> str:
+    """A sentence on the published outcome of ``section``: for 5.1, the readings that meet
+    an extreme point in most runs (the paper: none); for 5.2, those under which any run
+    meets the jump-outs at the paper's steps ("" when there is nothing to say)."""
+    pub = [v for v in published_only(verdicts) if not is_sum(v) and v["section"] == section]
+    if section == "5.1":
+        trapped = [
+            f"{v['reading_name']} ({1 - v['share_as_paper']:.0%}"
+            + (f", {v['failure_share']:.0%} fail)" if v["failure_share"] else ")")
+            for v in pub
+            if v["share_as_paper"] < 0.5
+        ]
+        if not trapped:
+            return ""
+        return (
             "Meet an extreme point in most of Sec. 5.1's runs, where the paper has none: "
             + ", ".join(trapped)
             + "."
         )
-    if at:
-        steps = at[0]["claim"].removeprefix("Sec. 5.2: jump-outs at steps ")
-        out.append(
-            f"Meet Sec. 5.2's jump-outs at steps {steps} in any run: "
-            + (", ".join(hits) if hits else "no reading")
-            + f"; under the other readings none of {at[0]['n_seeds']} runs does."
-        )
-    return out
+    at = [v for v in pub if v["claim"].startswith("Sec. 5.2: jump-outs")]
+    if not at:
+        return ""
+    hits = [f"{v['reading_name']} ({v['share_as_paper']:.0%})" for v in at if v["share_as_paper"]]
+    steps = at[0]["claim"].removeprefix("Sec. 5.2: jump-outs at steps ")
+    return (
+        f"Meet Sec. 5.2's jump-outs at steps {steps} in any run: "
+        + (", ".join(hits) if hits else "no reading")
+        + f"; under the other readings none of {at[0]['n_seeds']} runs does."
+    )
 
 
-def published_rows(verdicts: Sequence[Verdict], reading: str = DEFAULT_READING) -> list[str]:
-    """The table of Sec. 5.1's and 5.2's published numbers against our distributions
+def published_rows(
+    verdicts: Sequence[Verdict], reading: str = DEFAULT_READING, sections=("5.1", "5.2")
+) -> list[str]:
+    """The table of the published numbers of ``sections`` against our distributions
     under one reading."""
     L = [
         "| section | what | paper | ours: median [central 95 %] or share [Wilson 95 %] "
@@ -82,7 +88,7 @@ def published_rows(verdicts: Sequence[Verdict], reading: str = DEFAULT_READING) 
         "|---|---|---|---|---|---|---|",
     ]
     for v in published_only(verdicts):
-        if v["reading_name"] != reading:
+        if v["reading_name"] != reading or v["section"] not in sections:
             continue
         lo, hi = v["ci"]
         if not is_sum(v):  # a yes/no outcome
@@ -118,26 +124,24 @@ def mark(v: Verdict) -> str:
     return f"{ok} {pct}"
 
 
-def reading_matrix(verdicts: Sequence[Verdict]) -> list[str]:
-    """One row per reading: which published number it reproduces (✓) and where the
-    paper's value lies among our runs (its percentile), the joint verdict of the three
-    sums, the failure share and the jump-outs."""
-    cols = [
-        ("s_sum", "s_sum"),
-        ("dtheta_sum", "Δθ"),
-        ("dx_sum", "ΔX"),
-    ]
+def reading_matrix(verdicts: Sequence[Verdict], sections=("5.1", "5.2")) -> list[str]:
+    """One row per distinct reading: which published number of ``sections`` it
+    reproduces (✓) and where the paper's value lies among our runs (its percentile), the
+    joint verdict of the three sums, the failure share and the paper's jump-outs."""
+    cols = [("s_sum", "s_sum"), ("dtheta_sum", "Δθ_sum"), ("dx_sum", "ΔX_sum")]
+    one = len(sections) == 1
     head = "| reading |"
-    for sec in ("5.1", "5.2"):
-        head += "".join(f" {sec} {c} |" for _, c in cols)
-        head += f" {sec} all three | {sec} failed | {sec} jump-outs as the paper |"
-    L = [head, "|---" * (1 + 2 * (len(cols) + 3)) + "|"]
+    for sec in sections:
+        pre = "" if one else f"{sec} "
+        head += "".join(f" {pre}{c} |" for _, c in cols)
+        head += f" {pre}all three | {pre}failed | {pre}jump-outs as the paper |"
+    L = [head, "|---" * (1 + len(sections) * (len(cols) + 3)) + "|"]
     pub = published_only(verdicts)
-    for names in published_groups(verdicts):
+    for names in published_groups(verdicts, sections):
         name = names[0]
         same = f" (same runs: {', '.join(names[1:])})" if len(names) > 1 else ""
         row = f"| {name}{same} |"
-        for sec in ("5.1", "5.2"):
+        for sec in sections:
             mine = [v for v in pub if v["reading_name"] == name and v["section"] == sec]
             by = {v["claim"]: v for v in mine}
             sums = [by[f"Sec. {sec}'s published {k}"] for k, _ in cols]
@@ -273,8 +277,13 @@ def ablation_matrix(verdicts: Sequence[Verdict]) -> list[str]:
     return L
 
 
-def slack_note(verdicts: Sequence[Verdict]) -> list[str]:
-    rows = [v for v in published_only(verdicts) if "verdict_with_slack" in v]
+def slack_note(verdicts: Sequence[Verdict], sections=("5.1", "5.2")) -> list[str]:
+    """Whether the goal tolerance's slack would change a ΔX_sum verdict of ``sections``."""
+    rows = [
+        v
+        for v in published_only(verdicts)
+        if "verdict_with_slack" in v and v["section"] in sections
+    ]
     changed = [v for v in rows if v["verdict_with_slack"] != v["verdict"]]
     if not rows:
         return []
