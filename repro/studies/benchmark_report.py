@@ -68,6 +68,10 @@ def _header(records: list[Record], command: str, wall_s: float, n: int, new: int
     return [
         "# Benchmark: the paper's planners and OMPL's on one checker",
         "",
+        "Written by `make benchmark` (or `make benchmark-full`), not by `make reproduce`: its "
+        "numbers, timings included, are those of the run named here, on the machine and date "
+        "it gives.",
+        "",
         f"Command: `{command}` ({n} scenarios per obstacle count and family, {len(records)} plans whose "
         f"planning times add up to {sum(r.plan_s for r in records):.0f} s; this run "
         f"planned {new} of them in {wall_s:.0f} s of wall clock, the rest came from the "
