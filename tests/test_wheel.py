@@ -25,6 +25,8 @@ TEXT_OUTPUTS = (
     "scenarios/**/*.toml",
 )
 """Outputs that must come out byte for byte as committed."""
+PER_RUN = ("figures/resources.md",)
+"""Outputs that say what the run cost on its machine: made, but different every run."""
 
 
 def _run(cmd: list, cwd: Path, timeout: float) -> subprocess.CompletedProcess:
@@ -74,7 +76,14 @@ def test_reproduce_from_a_wheel_in_an_empty_folder(installed, tmp_path):
         assert (run / "figures" / f"{name}.md").is_file(), name
     for gif in ("anim_paper-5.1.gif", "anim_paper-5.2.gif"):
         assert (run / "figures" / gif).is_file(), gif
-    made = [p for pattern in TEXT_OUTPUTS for p in sorted(run.glob(pattern))]
+    for rel in PER_RUN:
+        assert (run / rel).is_file(), rel
+    made = [
+        p
+        for pattern in TEXT_OUTPUTS
+        for p in sorted(run.glob(pattern))
+        if str(p.relative_to(run)) not in PER_RUN
+    ]
     assert len(made) >= 1 + 4 + 36, [str(p) for p in made]
     for path in made:
         rel = path.relative_to(run)
