@@ -270,5 +270,54 @@ def test_a_results_folder_that_is_a_file_is_refused_before_planning(
     for module in (bench, calibrate, forward, targets):
         monkeypatch.setattr(module, "execute", never_plan)
     (tmp_path / "results").write_text("")
-    refused(capsys, [*argv, "--out-dir", str(tmp_path), "--results", "results"],
-            "results", "is a file, not a folder")
+    refused(
+        capsys,
+        [*argv, "--out-dir", str(tmp_path), "--results", "results"],
+        "results",
+        "is a file, not a folder",
+    )
+
+
+@pytest.mark.parametrize(
+    ("argv", "wanted"),
+    [
+        (["compare", "paper-5.1", "--seeds", "0,0,0", "--out", "c"], "0 is given twice"),
+        (["sweep", "paper-5.1", "--param", "b=1.0", "--seeds", "1,1,1,0"], "1 is given twice"),
+        (
+            [
+                "compare",
+                "paper-5.1",
+                "--planners",
+                "improved",
+                "--planners",
+                "baseline",
+                "--out",
+                "c",
+            ],
+            "twice",
+        ),
+        (
+            ["bench", "obstacles", "--quick", "--planners", "improved", "--planners", "rrtconnect"],
+            "twice",
+        ),
+        (["compare", "paper-5.1", "--planners", "improved,improved", "--out", "c"], "given twice"),
+    ],
+)
+def test_duplicates_are_refused_before_any_plan(argv, wanted, tmp_path, monkeypatch, capsys):
+    """A seed or planner given twice would count one plan as several runs."""
+    monkeypatch.chdir(tmp_path)
+    refused(capsys, [*argv, "--out-dir", str(tmp_path)] if argv[0] == "bench" else argv, wanted)
+    assert files(tmp_path) == []
+
+
+def test_the_api_refuses_duplicates_and_a_string_for_a_list():
+    import repro
+
+    with pytest.raises(repro.ReproError, match="'improved' is given twice"):
+        repro.compare("paper-5.1", planners=["improved", "improved"])
+    with pytest.raises(repro.ReproError, match="0 is given twice"):
+        repro.compare("paper-5.1", seeds=[0, 0])
+    with pytest.raises(repro.ReproError, match="1.0 is given twice"):
+        repro.sweep("paper-5.1", grid={"b": [1.0, 1.0]})
+    with pytest.raises(repro.ReproError, match="give a list of values"):
+        repro.sweep("paper-5.1", grid={"b": "12"})

@@ -24,7 +24,7 @@ from ..planners.result import PlanResult
 from ..runs.execute import execute, run_plan
 from ..runs.record import Record
 from ..runs.store import ResultLines, Store
-from ..runs.task import Task, check_seed
+from ..runs.task import Task, check_distinct, check_seed, check_seeds
 from ..scenarios.load import check_scenario, expand_specs
 from ..scenarios.load import load_scenario as load_file
 from ..scenarios.model import Scenario
@@ -133,15 +133,18 @@ def sweep(
     None or empty: the scenarios' own parameters) on every scenario and seed; the
     records in task order, kept in the JSON-lines file ``out`` when given (a re-run plans
     only what it lacks)."""
+    for key, values in (grid or {}).items():
+        if isinstance(values, str | bytes) or not isinstance(values, Iterable):
+            raise ReproError(
+                f"grid {key}: give a list of values, e.g. {{{key!r}: [0.5, 1.0]}}, not {values!r}"
+            )
     grid = {k: list(v) for k, v in (grid or {}).items()}
     for key, values in grid.items():
         if not values:
             raise ReproError(f"grid {key}: no values")
     check_grid(grid)
     specs = expand_specs(_specs(scenarios))
-    seeds = list(seeds)
-    for s in seeds:
-        check_seed(s)
+    seeds = check_seeds(seeds)
     check_size(settings(grid), len(specs), len(seeds))
     tasks = grid_tasks(specs, grid, seeds, planner, backend)
     store: Store = MemoryStore() if out is None else ResultLines(out)
@@ -165,9 +168,8 @@ def compare(
     names = [planners] if isinstance(planners, str) else list(planners)
     for name in names:
         find_planner(name)
-    seeds = list(seeds)
-    for s in seeds:
-        check_seed(s)
+    check_distinct(names, "planners")
+    seeds = check_seeds(seeds)
     store: Store = MemoryStore() if out is None else ResultLines(Path(out) / "compare.jsonl")
     c = run_comparison(_specs(scenarios), names, seeds, store, backend, params, workers)
     if out is not None:

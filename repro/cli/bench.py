@@ -16,6 +16,7 @@ from ..studies.benchmark import BENCH_PLANNERS, suite_tasks
 from ..studies.benchmark_figures import write_figures
 from ..studies.benchmark_report import write_markdown
 from .args import (
+    Once,
     add_pool,
     command_line,
     output_folder,
@@ -59,6 +60,8 @@ def register(sub) -> None:
     p.add_argument("--seed", type=seed, default=2020, help="scenario generator seed (default 2020)")
     p.add_argument(
         "--planners",
+        action=Once,
+        hint="; list every planner in one --planners A,B,...",
         default=",".join(BENCH_PLANNERS),
         help=f"comma-separated planners (default every built-in one: "
         f"{', '.join(BENCH_PLANNERS)}; installed plug-ins: "

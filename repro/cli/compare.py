@@ -12,7 +12,7 @@ from ..runs.store import ResultLines
 from ..studies.compare import MAX_PLANS, run_comparison, write_markdown
 from ..studies.compare_figure import write_figure
 from ..studies.sensitivity import parse_seeds
-from .args import add_backend, add_pool, command_line, output_folder, planner_list
+from .args import Once, add_backend, add_pool, command_line, output_folder, planner_list
 from .commands import HELP
 from .warmup import say_compiling
 
@@ -43,6 +43,8 @@ def register(sub) -> None:
     p.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="names, files or folders")
     p.add_argument(
         "--planners",
+        action=Once,
+        hint="; list every planner in one --planners A,B,...",
         default="improved,baseline",
         metavar="A,B,...",
         help="comma-separated planners, built in or plug-ins, each once; the first is the "

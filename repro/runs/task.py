@@ -12,7 +12,7 @@ import hashlib
 import json
 import numbers
 import os
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -38,6 +38,25 @@ def check_seed(seed: Any, where: str = "seed") -> None:
         raise ReproError(f"{where} {seed!r}: not an integer")
     if not 0 <= seed < SEED_END:
         raise ReproError(f"{where} {seed}: must be in [0, {SEED_END - 1}]")
+
+
+def check_distinct(values: Sequence[Any], where: str) -> None:
+    """Refuse (:class:`ReproError`, naming ``where``) a list that gives a value twice: a
+    repeated seed, planner or grid value would count one plan as several."""
+    seen: list[Any] = []
+    for v in values:
+        if v in seen:
+            raise ReproError(f"{where}: {v!r} is given twice; give each once")
+        seen.append(v)
+
+
+def check_seeds(seeds: Sequence[Any], where: str = "seeds") -> list[int]:
+    """Every seed valid (:func:`check_seed`) and given once; the seeds as a list."""
+    seeds = list(seeds)
+    for s in seeds:
+        check_seed(s, where)
+    check_distinct(seeds, where)
+    return seeds
 
 
 PRESENTATION = ("paper", "studies", "viz", "api", "cli")

@@ -17,7 +17,7 @@ from ..errors import ReproError
 from ..numbers import read_float, read_int
 from ..planners.overrides import field_types, params_from_mapping, split_assignment
 from ..runs.record import Record
-from ..runs.task import SEED_END, Task
+from ..runs.task import SEED_END, Task, check_distinct
 from ..viz.style import pyplot, save
 
 MAX_TASKS = 100_000
@@ -83,6 +83,8 @@ def check_grid(grid: dict[str, list[Any]]) -> None:
     parameters.  A value that fails in every setting is named as ``--param KEY``; a
     setting whose values only clash together is named with all of them."""
     keys = list(grid)
+    for key in keys:
+        check_distinct(grid[key], f"--param {key}")
     cells = list(itertools.product(*(range(len(grid[k])) for k in keys)))  # value indices
 
     def over(cell: tuple[int, ...]) -> dict[str, Any]:
@@ -137,6 +139,7 @@ def parse_seeds(text: str) -> list[int]:
         raise ReproError(f"--seeds {text!r}: empty")
     if min(seeds) < 0 or max(seeds) >= SEED_END:
         raise ReproError(f"--seeds {text!r}: a seed is an integer in [0, {SEED_END - 1}]")
+    check_distinct(seeds, f"--seeds {text!r}")
     return seeds
 
 
