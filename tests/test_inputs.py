@@ -321,3 +321,18 @@ def test_the_api_refuses_duplicates_and_a_string_for_a_list():
         repro.sweep("paper-5.1", grid={"b": [1.0, 1.0]})
     with pytest.raises(repro.ReproError, match="give a list of values"):
         repro.sweep("paper-5.1", grid={"b": "12"})
+
+
+def test_workers_are_capped_with_a_note_and_draws_bounded(tmp_path, monkeypatch, capsys):
+    """``--workers 10000`` once forked thousands of processes on two cores."""
+    from repro.cli.args import workers
+    from repro.runs.execute import WORKERS_PER_CORE, pool_size
+
+    cap = WORKERS_PER_CORE * (os.cpu_count() or 1)
+    assert workers("10000") == cap and "capped at" in capsys.readouterr().err
+    assert workers("1") == 1 and capsys.readouterr().err == ""
+    assert pool_size(10000, 3) == 3 and pool_size(None, 10**6) == (os.cpu_count() or 1)
+    assert pool_size(10**6, 10**6) == cap
+    monkeypatch.chdir(tmp_path)
+    refused(capsys, ["identify", "--draws", "1000000000"], "--draws", "10000")
+    assert files(tmp_path) == []

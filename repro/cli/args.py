@@ -168,13 +168,29 @@ def add_backend(p: argparse.ArgumentParser, default: str, text: str) -> None:
     p.add_argument("--backend", choices=BACKENDS, default=default, help=text)
 
 
+def workers(text: str) -> int:
+    """--workers: an integer >= 1, capped (with a one-line note on stderr) at
+    :data:`repro.runs.execute.WORKERS_PER_CORE` per core."""
+    from ..runs.execute import WORKERS_PER_CORE
+
+    value = positive_int(text)
+    cap = WORKERS_PER_CORE * (os.cpu_count() or 1)
+    if value > cap:
+        print(
+            f"repro: note: --workers {value} capped at {cap} ({WORKERS_PER_CORE} per core)",
+            file=sys.stderr,
+        )
+    return min(value, cap)
+
+
 def add_pool(p: argparse.ArgumentParser, dask: bool = True) -> None:
     """--workers, --scheduler and --no-progress of the runner."""
     p.add_argument(
         "--workers",
-        type=positive_int,
+        type=workers,
         default=None,
-        help="parallel planning processes (default: number of cores)",
+        help="parallel planning processes (default: number of cores; at most 4 per core, "
+        "and never more than there are plans to make)",
     )
     if dask:
         p.add_argument(

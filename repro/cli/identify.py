@@ -15,11 +15,14 @@ from ..paper.identify.run import identify, with_forward
 from ..paper.identify.scoring import DRAWS, SEED
 from ..paper.identify.space import readings
 from ..paper.report.identify import write_identification
-from .args import add_pool, output_folder, positive_int, seed
+from .args import add_pool, int_in, output_folder, seed
 from .commands import HELP
 from .outdir import add_out_dir, enter_out_dir
 from .warmup import say_compiling, warm_kernels
 
+MAX_DRAWS = 10_000
+"""The most draws per transition ``--draws`` takes (a probability resolved to 1e-4; the
+work grows with the draws)."""
 
 def register(sub) -> None:
     p = sub.add_parser(
@@ -33,7 +36,11 @@ def register(sub) -> None:
     p.add_argument("--out", default="figures", help="output folder (default figures)")
     p.add_argument("--results", default="results", help="result cache folder (default results)")
     p.add_argument(
-        "--draws", type=positive_int, default=DRAWS, help=f"draws per transition (default {DRAWS})"
+        "--draws",
+        type=int_in(1, MAX_DRAWS),
+        default=DRAWS,
+        help=f"draws per transition, 1 to {MAX_DRAWS:,} (default {DRAWS}; the time grows "
+        "with it)",
     )
     p.add_argument("--seed", type=seed, default=SEED, help=f"root seed (default {SEED})")
     p.add_argument("--no-forward", action="store_true", help="skip the forward check")

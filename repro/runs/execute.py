@@ -167,7 +167,21 @@ def chunks(todo: list[Task], workers: int) -> list[list[Task]]:
     return [todo[i : i + size] for i in range(0, len(todo), size)]
 
 
+WORKERS_PER_CORE = 4
+"""A local pool has at most this many workers per core (and never more than tasks): more
+only crowd the machine (``--workers`` above it is capped, with a note)."""
+
+
+def pool_size(workers: int | None, tasks: int) -> int:
+    """The local pool's size for ``workers`` asked (None: one per core) and ``tasks`` to
+    plan: at most :data:`WORKERS_PER_CORE` per core and one per task."""
+    cores = os.cpu_count() or 1
+    return max(1, min(workers or cores, WORKERS_PER_CORE * cores, tasks))
+
+
 def _in_pool(todo: list[Task], keep, workers: int | None, scheduler: str | None) -> None:
+    if not scheduler:
+        workers = pool_size(workers, len(todo))
     ex, client = executor(workers, scheduler)
     n_workers = workers or os.cpu_count() or 1
     queue = iter(chunks(todo, n_workers))
