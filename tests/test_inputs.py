@@ -336,3 +336,10 @@ def test_workers_are_capped_with_a_note_and_draws_bounded(tmp_path, monkeypatch,
     monkeypatch.chdir(tmp_path)
     refused(capsys, ["identify", "--draws", "1000000000"], "--draws", "10000")
     assert files(tmp_path) == []
+
+
+def test_a_sweep_refuses_a_fifo_for_its_results_file(tmp_path, monkeypatch, capsys):
+    """``repro sweep --out FIFO`` once blocked for ever in ``open()``."""
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    refused(capsys, ["sweep", "paper-5.1", "--param", "b=1.0", "--out", str(fifo)], "FIFO")

@@ -129,6 +129,12 @@ class ResultLines:
 
     def __init__(self, path: str | Path, keep_paths: bool = False) -> None:
         self.path = Path(path)
+        if self.path.exists() and not self.path.is_file():  # a FIFO or device would block
+            kind = "a folder" if self.path.is_dir() else "not a regular file (a FIFO or device)"
+            raise ReproError(
+                f"{shown(str(path))}: {kind}; the results file is read back, so it must be a "
+                "regular file: give another --out"
+            )
         self.keep_paths = keep_paths
         self._noted = False  # the note on other versions' records is printed once
         self._synced = -math.inf  # when the file was last fsync'ed (time.monotonic)
