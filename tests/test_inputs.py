@@ -343,3 +343,13 @@ def test_a_sweep_refuses_a_fifo_for_its_results_file(tmp_path, monkeypatch, caps
     fifo = tmp_path / "pipe"
     os.mkfifo(fifo)
     refused(capsys, ["sweep", "paper-5.1", "--param", "b=1.0", "--out", str(fifo)], "FIFO")
+
+
+def test_a_box_too_small_for_its_balls_is_refused_like_a_zero_radius(tmp_path, capsys):
+    """A box of side 1e-200 once became a ball of radius 0.0 (a pybullet traceback)."""
+    path = tmp_path / "tiny.toml"
+    path.write_text(
+        'name = "tiny"\ngoal = [0.2, -0.15, 0.72]\n[[boxes]]\ncenter = [0.6, 0.0, 0.3]\n'
+        "size = [1e-200, 1e-200, 1e-200]\n"
+    )
+    refused(capsys, ["check", str(path)], "boxes[0]", "radius 0")

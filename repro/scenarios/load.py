@@ -257,9 +257,14 @@ def _box(where: str, t: dict, allowed: set[str] = BOX_KEYS) -> Box:
     R = _rotation(where, t["rotation"]) if "rotation" in t else _rpy(where, t)
     box = Box(_vector(where, "center", t["center"], 3), size, R)
     try:
-        box_to_balls(box)
+        balls = box_to_balls(box)
     except ValueError as exc:
         raise ReproError(f"{where}: 'size': {exc}; split it into several boxes") from None
+    if any(not b.radius > 0 for b in balls):  # a size whose squares underflow
+        raise ReproError(
+            f"{where}: 'size' {list(size)} is too small: its covering balls (Sec. 3.1) come "
+            "out with radius 0; give a size of at least 1e-150 m"
+        )
     return box
 
 
