@@ -353,3 +353,28 @@ def test_a_box_too_small_for_its_balls_is_refused_like_a_zero_radius(tmp_path, c
         "size = [1e-200, 1e-200, 1e-200]\n"
     )
     refused(capsys, ["check", str(path)], "boxes[0]", "radius 0")
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "wanted"),
+    [
+        ("s_sum", -5, "s_sum -5"),
+        ("dtheta_sum", -1e9, "dtheta_sum"),
+        ("min_clearance", -3.0, "passes through a ball"),
+    ],
+)
+def test_a_hand_edited_cache_line_is_planned_again(field, value, wanted, tmp_path, capsys):
+    """Impossible values in a results file once went straight into compare.md."""
+    import json
+
+    import repro
+
+    out = tmp_path / "sweep.jsonl"
+    (first,) = repro.sweep("paper-5.1", out=out)
+    line = json.loads(out.read_text())
+    line[field] = value
+    out.write_text(json.dumps(line) + "\n")
+    (again,) = repro.sweep("paper-5.1", out=out)
+    assert wanted in capsys.readouterr().err
+    assert again.s_sum == first.s_sum and again.min_clearance == first.min_clearance
+    assert again.dtheta_sum == first.dtheta_sum

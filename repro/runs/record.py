@@ -54,6 +54,10 @@ class ScenarioData:
         return cls(d["name"], tuple(d["goal"]), tuple(d["start"]), balls)
 
 
+class ImpossibleRecord(ValueError):
+    """A stored record whose values no plan can produce (hand-edited or damaged)."""
+
+
 @dataclass(frozen=True, eq=False)
 class Record:
     """One finished plan.  ``joints`` (n + 1, 6) rad and ``end_points`` (n + 1, 3) m are the
@@ -176,7 +180,28 @@ class Record:
             elif f.type == "float" and v is None:
                 v = math.nan
             kw[f.name] = v
-        return cls(**kw)
+        rec = cls(**kw)
+        problem = rec.impossible()
+        if problem:
+            raise ImpossibleRecord(problem)
+        return rec
+
+    def impossible(self) -> str:
+        """What no plan can produce in this record ("" for nothing): a negative or, for a
+        success, non-finite sum; a success with a negative clearance; negative counts.  A
+        store reads such a line as damaged and plans its task again."""
+        if isinstance(self.s_sum, bool) or not isinstance(self.s_sum, int) or self.s_sum < 0:
+            return f"s_sum {self.s_sum!r} is not a count of steps"
+        for name in ("dtheta_sum", "dx_sum"):
+            v = getattr(self, name)
+            if not isinstance(v, int | float) or v < 0 or (self.success and not math.isfinite(v)):
+                return f"{name} {v!r} is impossible for a {'success' if self.success else 'plan'}"
+        if self.success and self.min_clearance is not None and not self.min_clearance >= 0:
+            return f"a success with clearance {self.min_clearance!r} m passes through a ball"
+        for name in ("checks", "motion_checks", "motion_unproven"):
+            if getattr(self, name) < 0:
+                return f"{name} {getattr(self, name)!r} is negative"
+        return ""
 
 
 _FROM_RESULT = tuple(

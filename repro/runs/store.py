@@ -40,7 +40,7 @@ except ImportError:  # not POSIX: results files are not locked
 
 from ..atomic import finite_json, shown, write_json_atomic
 from ..errors import ReproError
-from .record import Record
+from .record import ImpossibleRecord, Record
 from .task import Task
 
 
@@ -100,6 +100,8 @@ class ResultDir:
                     if rec.task_id != task.task_id:
                         raise ValueError("the record of another task")
                     done[task.task_id] = rec
+                except ImpossibleRecord as exc:
+                    print(f"repro: warning: {path}: {exc}; planned again", file=sys.stderr)
                 except (ValueError, KeyError, TypeError, AttributeError, RecursionError):
                     print(f"repro: warning: {path}: damaged, planned again", file=sys.stderr)
         return done
@@ -166,6 +168,10 @@ class ResultLines:
             try:
                 rec = Record.from_json(d)
                 done[rec.task_id] = rec
+            except ImpossibleRecord as exc:
+                print(
+                    f"repro: warning: {path}: line {n + 1}: {exc}; planned again", file=sys.stderr
+                )
             except (ValueError, KeyError, TypeError, AttributeError):
                 if isinstance(d, dict) and "task_id" in d and "planner" in d:
                     stale += 1  # a record of another version: its task runs again
