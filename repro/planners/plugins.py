@@ -20,6 +20,8 @@ metrics (Eqs. 18-21) and clearance are measured as for every other planner.
 
 from __future__ import annotations
 
+import contextlib
+import sys
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -32,13 +34,14 @@ from ..errors import ReproError
 from ..robot.ik import goal_configurations
 from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560, Robot, within_limits
+from ..world.analytic import AnalyticWorld
 from ..world.base import World
 from ..world.obstacles import Ball
 from .field import goal_warnings
 from .motion import FREE, UNPROVEN, Checker
 from .params import PlannerParams
 from .problem import Problem
-from .result import PlanResult, dense_dx_sum
+from .result import PlanResult, dense_dx_sum, min_clearance
 
 Array = npt.NDArray[np.float64]
 
@@ -65,33 +68,77 @@ PluginSolve = Callable[[World, Query, PlannerParams, int], "PlanResult | Sequenc
 
 def plugin_solve(name: str, solve: PluginSolve) -> Callable[..., PlanResult]:
     """``solve`` as a registry solve function: it is given a :class:`Query` and what it
-    returns becomes a :class:`PlanResult` of planner ``name``."""
+    returns is judged as a path of planner ``name`` (a returned :class:`PlanResult` too:
+    its joints, nothing else, are kept).
+
+    The plug-in is trusted with nothing: it gets copies of the balls, prints to stderr
+    while it plans, a world it may change (what it changed in the balls is put back, and
+    the plan fails), and the path is judged on an analytic world rebuilt from the balls as
+    they were before it ran.  An exception or ``sys.exit`` in it makes that plan a failure
+    with the exception as its reason, so a run of many plans goes on."""
 
     def run(world: World, problem: Problem, params: PlannerParams, seed: int) -> PlanResult:
         t0 = time.perf_counter()
+        originals = tuple(world.balls)
+        before = [_ball_values(b) for b in originals]
+        balls = tuple(Ball(c, r) for c, r in before)  # the judge's, and the plug-in's copies
+        judge = AnalyticWorld(balls, world.link_radius)
         checker = Checker(world)
         goal = np.asarray(problem.goal, dtype=float)
-        goals = goal_configurations(goal, checker.colliding)
-        query = Query(
-            problem.goal, problem.start, problem.name, goals, tuple(world.balls), checker
-        )
+        goals = goal_configurations(goal, Checker(judge).colliding)
+        query = Query(problem.goal, problem.start, problem.name, goals, balls, checker)
+        fault = None
         try:
-            out = solve(world, query, params, seed)
-        except ReproError:
-            raise
-        except Exception as exc:  # a plug-in's bug: one line, naming the planner
-            raise ReproError(f"planner {name!r} raised {type(exc).__name__}: {exc}") from exc
+            with contextlib.redirect_stdout(sys.stderr):  # its prints cannot corrupt ours
+                out = solve(world, query, params, seed)
+        except SystemExit as exc:
+            out, fault = None, f"planner {name!r} called sys.exit({exc.code!r})"
+        except Exception as exc:  # a plug-in's bug: this plan fails, the run goes on
+            out, fault = None, f"planner {name!r} raised {type(exc).__name__}: {exc}"
         plan_s = time.perf_counter() - t0
+        if _put_back(world, originals, before) and fault is None:
+            fault = f"planner {name!r} changed the world's balls (put back; the plan fails)"
         if isinstance(out, PlanResult):
-            out.timing.setdefault("plan_s", plan_s)
-            return out
-        result = judge_path(out, name, world, problem, params, seed, checker)
+            out = out.joints
+        try:
+            result = judge_path(out, name, judge, problem, params, seed, checker, world.name)
+        except ReproError as exc:  # not a path at all
+            result, fault = (
+                judge_path(None, name, judge, problem, params, seed, checker, world.name),
+                fault or str(exc),
+            )
+        if fault is not None:
+            result.success, result.reason = False, fault
         result.extra["goal_configurations"] = len(goals)
         result.timing.update(plan_s=plan_s)
         return result
 
     run.__name__ = run.__qualname__ = f"solve_{name}"
     return run
+
+
+def _ball_values(b: Ball) -> tuple[tuple[float, float, float], float]:
+    c = tuple(float(x) for x in b.center)
+    return (c[0], c[1], c[2]), float(b.radius)
+
+
+def _put_back(world: World, originals: tuple[Ball, ...], before: list) -> bool:
+    """Restore the balls a plug-in changed (their values, in place, even past the frozen
+    dataclass: they may be shared with later plans; and the world's list of them); True
+    when it changed any."""
+    changed = False
+    for b, (c, r) in zip(originals, before, strict=True):
+        if _ball_values(b) != (c, r):
+            object.__setattr__(b, "center", c)
+            object.__setattr__(b, "radius", r)
+            changed = True
+    if tuple(world.balls) != originals:
+        changed = True
+        if hasattr(world, "set_balls"):
+            world.set_balls(originals)
+        else:
+            world.balls = originals
+    return changed
 
 
 def as_path(out: Any, start: Array, name: str) -> Array:
@@ -148,11 +195,13 @@ def judge_path(
     params: PlannerParams,
     seed: int,
     used: Checker,
+    backend: str | None = None,
     robot: Robot = PUMA560,
 ) -> PlanResult:
     """The :class:`PlanResult` of a joint path a plug-in returned: validated on a checker
-    of its own (so that the plan's counts are the plug-in's, ``used``), its metrics and
-    clearance measured as every planner's are."""
+    of its own on ``world`` (so that the plan's counts are the plug-in's, ``used``), its
+    metrics and clearance measured on ``world`` as every planner's are; ``backend`` names
+    the world the plug-in planned on (default ``world``'s)."""
     start = np.asarray(problem.start, dtype=float)
     q = as_path(out, start, name)
     goal = np.asarray(problem.goal, dtype=float)
@@ -168,7 +217,7 @@ def judge_path(
         reason="reached the goal" if fault is None else fault,
         planner=name,
         seed=seed,
-        backend=world.name,
+        backend=backend or world.name,
         scenario=problem.name,
         joints=q,
         end_points=end_points,
@@ -178,5 +227,6 @@ def judge_path(
         final_distance=final,
         dense_dx_sum=dense_dx_sum(q[:, :3], params.step / 10, robot),
     ).counted(used)
+    result.min_clearance = min_clearance(q, Checker(world, robot))  # on the judge's world
     result.extra["path_states"] = len(q)
     return result

@@ -106,8 +106,16 @@ class Record:
         overrides), or to an ad-hoc plan of ``scenario`` (no task)."""
         if scenario is None and task is not None:
             scenario = task.scenario()
+        values = {name: _frozen(name, getattr(result, name)) for name in _FROM_RESULT}
+        if task is not None:  # the task decides whose record it is, never the planner
+            values.update(
+                planner=task.planner,
+                seed=task.seed,
+                backend=task.backend,
+                scenario=task.scenario_name,
+            )
         return cls(
-            **{name: _frozen(name, getattr(result, name)) for name in _FROM_RESULT},
+            **values,
             link_radius=result.params.link_radius,
             goal_tolerance=result.params.goal_tolerance,
             scenario_data=None if scenario is None else ScenarioData.of(scenario),

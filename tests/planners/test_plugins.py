@@ -155,13 +155,23 @@ def test_an_unknown_planner_lists_the_plug_ins(plans, plugin):
 
 
 @pytest.mark.slow  # end to end: a compare of 3 planners, run three times
-def test_a_plug_in_in_repro_compare_is_tabled_drawn_and_replanned_after_a_change(
-    plugin, tmp_path
-):
+def test_a_plug_in_in_repro_compare_is_tabled_drawn_and_replanned_after_a_change(plugin, tmp_path):
     planners = "improved,toy,rrtconnect" if ompl_installed() else "improved,toy"
     out = tmp_path / "cmp"
-    argv = ["compare", "paper-5.1", "paper-5.2", "--planners", planners, "--seeds", "0-1",
-            "--out", str(out), "--workers", "1", "--no-progress"]
+    argv = [
+        "compare",
+        "paper-5.1",
+        "paper-5.2",
+        "--planners",
+        planners,
+        "--seeds",
+        "0-1",
+        "--out",
+        str(out),
+        "--workers",
+        "1",
+        "--no-progress",
+    ]
     done = repro(plugin, *argv)
     assert done.returncode == 0, done.stderr
     md = (out / "compare.md").read_text()
@@ -226,6 +236,58 @@ def test_what_a_plug_in_is_asked_and_how_its_answers_are_read():
         (lambda w, p, params, s: "path", "returned str"),
         (lambda w, p, params, s: [[0.0, float("nan"), 0.0]], "non-finite"),
         (lambda w, p, params, s: 1 / 0, "raised ZeroDivisionError"),
-    ):
-        with pytest.raises(ReproError, match=message):
-            _plan_with(bad)
+        (lambda w, p, params, s: sys.exit(0), r"called sys.exit\(0\)"),
+        (lambda w, p, params, s: sys.exit(3), r"called sys.exit\(3\)"),
+    ):  # a failed plan with the reason, not an error that ends a run of many plans
+        r = _plan_with(bad)
+        assert not r.success and re.search(message, r.reason), r.reason
+    assert ReproError  # the plug-in's faults no longer raise it
+
+
+def test_a_returned_plan_result_is_judged_as_its_path_and_filed_under_the_task():
+    """A plug-in wrapping the built-in planner once put its runs into the improved row,
+    and a returned PlanResult's success was never checked."""
+    from repro.planners.improved import plan_improved
+    from repro.runs.record import Record
+    from repro.runs.task import Task
+
+    def wrapper(world, problem, params, seed):
+        return plan_improved(world, problem, params.replace(b=1.5), seed)
+
+    r = _plan_with(wrapper)
+    assert r.planner == "mine" and r.success and r.extreme_points == []
+
+    def liar(world, problem, params, seed):
+        out = plan_improved(world, problem, params, seed)
+        out.joints = np.array([problem.start, (0.9, -0.8, 0.3, 0, 0, 0)])  # through a ball
+        out.success, out.min_clearance = True, 0.5
+        return out
+
+    r = _plan_with(liar)
+    assert not r.success and ("passes through a ball" in r.reason or "ends" in r.reason)
+    task = Task.make("paper-5.2", "baseline", 3, "analytic")
+    assert Record.of(r, task).planner == "baseline" and Record.of(r, task).seed == 3
+
+
+def test_a_plug_in_that_changes_the_world_fails_and_the_balls_are_put_back(capsys):
+    def empties(world, problem, params, seed):
+        world.balls = ()
+        return [problem.start, (0.9, -0.8, 0.3)]
+
+    r = _plan_with(empties)
+    assert not r.success and "changed the world's balls" in r.reason
+
+    from repro.scenarios.load import load_scenario
+
+    radius = load_scenario("paper-5.2").balls[0].radius
+
+    def shrinks(world, problem, params, seed):
+        object.__setattr__(world.balls[0], "radius", 1e-3)  # past the frozen dataclass
+        print("a plug-in's chatter")
+        return None
+
+    r = _plan_with(shrinks)
+    assert not r.success and "changed the world's balls" in r.reason
+    assert load_scenario("paper-5.2").balls[0].radius == radius  # later plans see it whole
+    out, err = capsys.readouterr()
+    assert "chatter" in err and "chatter" not in out
