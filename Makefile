@@ -83,14 +83,14 @@ table7: $(STAMP) ## Table 7: three or more obstacles
 calibrate: $(STAMP) ## fit the paper's open choices to its published runs (864 readings, about 1 min): figures/calibration.md, .csv
 	$(REPRO) calibrate
 
-identify: $(STAMP) ## score 12,720 readings of the paper's open choices on Table 4's own steps and plan the 10 most likely forward (also part of reproduce): figures/identify.md, .csv, .png
+identify: $(STAMP) ## score 96,432 readings of the paper's open choices (the virtual target on and off, the inflated ball, Jacobian rules) on Table 4's own steps, merge them into behaviours and plan the 10 most likely forward (also part of reproduce): figures/identify.md, .csv, .json, .png
 	$(REPRO) identify
 
 urdf: $(STAMP) ## regenerate urdf/puma560.urdf from the DH table
 	$(REPRO) urdf
 
-bench: $(STAMP) ## time the hot paths and print each speed target beside its value and its floor; asserts nothing
-	$(BIN)/python -m repro.studies.timing
+bench: $(STAMP) ## time the hot paths, each speed target beside its value and its floor, into docs/speed.md (with the machine and date); asserts nothing
+	$(BIN)/python -m repro.studies.timing --out docs/speed.md
 
 benchmark: $(STAMP) ## every planner on 400 generated scenarios (40 per obstacle count and family, about 4 min): BENCHMARK.md, figures/benchmark_*.png
 	$(REPRO) bench obstacles --quick

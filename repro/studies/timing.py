@@ -19,7 +19,11 @@ Measures and prints; asserts nothing.
   (:func:`repro.studies.breakdown.plan_breakdown`), and where a ``paper-5.1`` plan does by
   cProfile (cumulative).
 
-The kernels are compiled (:func:`repro.runs.warm.warm`) before anything is timed.
+The kernels are compiled (:func:`repro.runs.warm.warm`) before anything is timed.  With
+``--out PAGE`` (``make bench``: ``docs/speed.md``) the tables, headed by the machine (CPU
+model, cores) and the date, also replace the block between :data:`PAGE_BEGIN` and
+:data:`PAGE_END` of that Markdown page, written atomically; the rest of the page is left as
+it is (a page without the block gets one at its end).  The cProfile listing is printed only.
 """
 
 from __future__ import annotations
@@ -27,6 +31,7 @@ from __future__ import annotations
 import argparse
 import cProfile
 import io
+import os
 import platform
 import pstats
 import statistics
@@ -37,6 +42,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..atomic import write_text_atomic
 from ..planners.improved.invisible import invisible_obstacle
 from ..planners.lattice_walk import setup
 from ..planners.motion import Checker
@@ -162,21 +168,87 @@ THROUGHPUT_SCENARIOS = 240
 each, mostly loading the compiled kernels) does not dominate it."""
 
 
-def sweep_throughput(workers: int, n: int = THROUGHPUT_SCENARIOS) -> tuple[float, int, float]:
-    """Plans per minute of the improved planner on n generated 3-ball scenarios (analytic
-    backend) through the sweep machinery with ``workers`` processes, start-up included;
-    the successes; and the ceiling: the plans per minute ``workers`` processes would make
-    doing nothing but those plans (from the plans' own ``plan_s``)."""
+def sweep_throughput(workers: int, n: int = THROUGHPUT_SCENARIOS) -> tuple[float, int, float, int]:
+    """Plans per minute of the improved planner on n generated 3-ball scenarios of each
+    benchmark family (analytic backend) through the sweep machinery with ``workers``
+    processes, start-up included; the successes; the ceiling: the plans per minute
+    ``workers`` processes would make doing nothing but those plans (from the plans' own
+    ``plan_s``); and the number of plans."""
     tasks = suite_tasks(n, seed=7, counts=(3,), planners=("improved",))
     with tempfile.TemporaryDirectory() as tmp:
         t = time.perf_counter()
         recs = execute(tasks, ResultLines(Path(tmp) / "s.jsonl"), workers=workers, progress=False)
         wall = time.perf_counter() - t
     ceiling = 60.0 * workers * len(recs) / sum(r.plan_s for r in recs)
-    return 60.0 * len(tasks) / wall, sum(r.success for r in recs), ceiling
+    return 60.0 * len(tasks) / wall, sum(r.success for r in recs), ceiling, len(tasks)
 
 
-def print_plans(repeat: int, measured: dict[str, float]) -> None:
+PAGE_BEGIN = "<!-- bench:begin (written by make bench: python -m repro.studies.timing) -->"
+"""Where the generated block of the speed page begins."""
+PAGE_END = "<!-- bench:end -->"
+"""Where it ends."""
+
+
+class Output:
+    """What ``make bench`` prints, line by line as it is measured, and the lines of it that
+    go into the speed page (:attr:`page`)."""
+
+    def __init__(self) -> None:
+        self.page: list[str] = []
+
+    def __call__(self, text: str, page: bool = True) -> None:
+        print(text, flush=True)
+        if page:
+            self.page.append(text)
+
+
+def cpu_model() -> str:
+    """The CPU's model name (``/proc/cpuinfo`` on Linux), else what :mod:`platform` knows."""
+    try:
+        lines = Path("/proc/cpuinfo").read_text(errors="replace").splitlines()
+    except OSError:
+        lines = []
+    for line in lines:
+        key, _, value = line.partition(":")
+        if key.strip() in ("model name", "Model", "Hardware") and value.strip():
+            return value.strip()
+    return platform.processor() or platform.machine() or "unknown CPU"
+
+
+def machine() -> str:
+    """The date, CPU model, cores (and how many this process may use), Python, numpy and
+    the load average when the measurement starts: what every number of the page depends on."""
+    cores = os.cpu_count() or 0
+    usable = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else cores
+    load = ""
+    if hasattr(os, "getloadavg"):
+        load = f", load average {os.getloadavg()[0]:.2f} at the start"
+    return (
+        f"{time.strftime('%Y-%m-%d')}, {cpu_model()} ({platform.machine()}), {cores} cores "
+        f"({usable} usable), Python {platform.python_version()}, numpy {np.__version__}{load}"
+    )
+
+
+def speed_page(old: str | None, block: str) -> str:
+    """The speed page ``old`` (None: there is none yet) with ``block`` between
+    :data:`PAGE_BEGIN` and :data:`PAGE_END`: the old block replaced, the rest kept; a page
+    without the markers gets the block at its end."""
+    generated = f"{PAGE_BEGIN}\n{block.strip()}\n\n{PAGE_END}"
+    if old is None:
+        return f"# Speed\n\n{generated}\n"
+    if PAGE_BEGIN in old and PAGE_END in old.split(PAGE_BEGIN, 1)[1]:
+        head, rest = old.split(PAGE_BEGIN, 1)
+        return head + generated + rest.split(PAGE_END, 1)[1]
+    return old.rstrip("\n") + f"\n\n{generated}\n"
+
+
+def write_speed_page(path: Path, block: str) -> None:
+    """Put ``block`` into the speed page at ``path`` (:func:`speed_page`), atomically."""
+    old = path.read_text(encoding="utf-8") if path.is_file() else None
+    write_text_atomic(path, speed_page(old, block))
+
+
+def print_plans(repeat: int, measured: dict[str, float], say: Output) -> None:
     """Median whole-plan times of both paper scenarios, both planners, both backends."""
     for name in ("paper-5.1", "paper-5.2"):
         s = load_scenario(name)
@@ -191,20 +263,33 @@ def print_plans(repeat: int, measured: dict[str, float]) -> None:
                 med = statistics.median(times)
                 if name == "paper-5.1" and planner == "improved":
                     measured[f"plan51_{backend}"] = med
-                print(f"| {name} {planner} plan, {steps} steps | {backend} | {med * 1e3:.2f} ms |")
+                say(f"| {name} {planner} plan, {steps} steps | {backend} | {med * 1e3:.2f} ms |")
 
 
-def print_rrtconnect(measured: dict[str, float]) -> None:
+def print_checks(say: Output) -> None:
+    """One single-configuration check through each planner's checker, on each backend: a
+    line per checker printed, their range on the page."""
+    for backend, n in (("analytic", 4000), ("bullet", 600)):
+        costs = check_costs(backend, n)
+        for name, t in costs.items():
+            what = f"one single-configuration check, {name}'s checker"
+            say(f"| {what} | {backend} | {t * 1e6:.2f} µs |", page=False)
+        lo, hi = min(costs.values()) * 1e6, max(costs.values()) * 1e6
+        what = f"one single-configuration check, any of the {len(costs)} planners' checkers"
+        say.page.append(f"| {what} | {backend} | {lo:.2f}–{hi:.2f} µs |")
+
+
+def print_rrtconnect(measured: dict[str, float], say: Output) -> None:
     """RRT-Connect beside its bare-OMPL floor; the improved planner's time over
     RRT-Connect's goes into ``measured``."""
     try:
         m = rrtconnect_against_floor()
     except ImportError:
-        print("| RRT-Connect against its floor | analytic | needs the [ompl] extra |")
+        say("| RRT-Connect against its floor | analytic | needs the [ompl] extra |")
         return
     measured["improved_plan_gen"] = m["improved_plan"]
     measured["rrtconnect_plan_gen"] = m["rrt_plan"]
-    print(
+    say(
         f"| RRT-Connect solve, 40 generated scenarios ({m['ok_ours']} solved, median "
         f"{m['checks']:.0f} checks) | analytic | {m['ours'] * 1e3:.2f} ms |\n"
         f"| bare OMPL RRT-Connect floor, same scenarios ({m['ok_floor']} solved) | analytic | "
@@ -225,21 +310,9 @@ def _say_compiling() -> None:
     )
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(
-        prog="python -m repro.studies.timing",
-        description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    ap.add_argument("--repeat", type=int, default=15, help="runs per plan measurement")
-    ap.add_argument("--no-profile", action="store_true", help="skip the cProfile breakdown")
-    args = ap.parse_args(argv)
-    warm(notify=_say_compiling)  # no measurement below times a compile
-    print(
-        f"# repro bench: {platform.machine()}, {platform.python_version()}, "
-        f"numpy {np.__version__}, {time.strftime('%Y-%m-%d')}"
-    )
-    print("\n| what | backend | median |\n|---|---|---|")
+def measure(repeat: int, breakdown: bool, say: Output) -> None:
+    """Every measurement, as Markdown tables through ``say``."""
+    say("| what | backend | median |\n|---|---|---|")
     measured: dict[str, float] = {}
     walk, floor = walk_step()
     measured["walk_step"], measured["step_kernel"] = walk, floor
@@ -247,38 +320,67 @@ def main(argv: list[str] | None = None) -> int:
         ("one step of the compiled walk (10 paper-5.1 plans)", walk),
         ("the 27-candidate step kernel alone, compiled loop", floor),
     ):
-        print(f"| {what} | analytic | {t * 1e6:.1f} µs |")
+        say(f"| {what} | analytic | {t * 1e6:.1f} µs |")
     for backend, reps in (("analytic", 20), ("bullet", 3)):
         t, k = search_step(backend, reps)
         measured[f"step_{backend}"] = t
         what = "one step through NeighbourSearch.best (paper-5.1 path)"
-        print(f"| {what} | {backend} | {t * 1e6:.1f} µs |")
+        say(f"| {what} | {backend} | {t * 1e6:.1f} µs |")
         if k:
             what = "its compiled step kernel, called from Python"
-            print(f"| {what} | {backend} | {k * 1e6:.1f} µs |")
+            say(f"| {what} | {backend} | {k * 1e6:.1f} µs |")
     ref = reference_step()
-    print(f"| the numpy reference step (the tests' reference) | analytic | {ref * 1e6:.1f} µs |")
-    print_plans(args.repeat, measured)
-    for backend, n in (("analytic", 4000), ("bullet", 600)):
-        for name, t in check_costs(backend, n).items():
-            what = f"one single-configuration check, {name}'s checker"
-            print(f"| {what} | {backend} | {t * 1e6:.2f} µs |")
-    print_rrtconnect(measured)
+    say(f"| the numpy reference step (the tests' reference) | analytic | {ref * 1e6:.1f} µs |")
+    print_plans(repeat, measured, say)
+    print_checks(say)
+    print_rrtconnect(measured, say)
     for workers in (1, 2):
-        rate, ok, ceiling = sweep_throughput(workers)
+        rate, ok, ceiling, plans = sweep_throughput(workers)
         measured[f"plans_per_min_{workers}"] = rate
         measured[f"plans_per_min_{workers}_ceiling"] = ceiling
-        print(
-            f"| sweep throughput, improved, {THROUGHPUT_SCENARIOS} three-ball scenarios "
-            f"({ok} solved), "
+        say(
+            f"| sweep throughput, improved, {plans} three-ball plans ({ok} solved), "
             f"{workers} worker{'s' if workers > 1 else ''} | analytic | {rate:.0f} plans/min |"
         )
-    print("\n## Targets\n\n" + TABLE_HEAD)
+    say("\n### Targets\n\n" + TABLE_HEAD)
     for target in targets(measured):
-        print(target.row())
+        say(target.row())
+    if breakdown:
+        say("\n### Where an improved plan spends its time (analytic; `plan_breakdown()`)\n")
+        say(plan_breakdown().table())
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(
+        prog="python -m repro.studies.timing",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    ap.add_argument("--repeat", type=int, default=15, help="runs per plan measurement")
+    ap.add_argument(
+        "--no-profile", action="store_true", help="skip the part breakdown and the cProfile"
+    )
+    ap.add_argument(
+        "--out",
+        type=Path,
+        metavar="PAGE.md",
+        help="also write the tables, with the machine and the date, into this Markdown page "
+        "(between its bench markers; make bench: docs/speed.md)",
+    )
+    args = ap.parse_args(argv)
+    if args.out is not None and args.out.is_dir():
+        ap.error(f"--out {args.out}: is a folder; give a Markdown file")
+    warm(notify=_say_compiling)  # no measurement below times a compile
+    say = Output()
+    say(
+        f"Measured by `make bench` (`python -m repro.studies.timing`) on {machine()}. "
+        "Medians; nothing is asserted.\n"
+    )
+    measure(args.repeat, not args.no_profile, say)
+    if args.out is not None:
+        write_speed_page(args.out, "\n".join(say.page))
+        print(f"\nrepro bench: wrote {args.out}", file=sys.stderr)
     if not args.no_profile:
-        print("\n## Where an improved plan spends its time (analytic; `plan_breakdown()`)\n")
-        print(plan_breakdown().table())
         print("\n## Where a paper-5.1 plan spends its time (10 plans, analytic)\n")
         print("```\n" + profile_plan().strip() + "\n```")
     return 0
