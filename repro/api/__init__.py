@@ -70,16 +70,18 @@ def plan(
     planner: str = "improved",
     backend: str = "analytic",
     seed: int = 0,
+    time_limit: float = 0.0,
     **params: Any,
 ) -> PlanResult:
     """``repro plan``: plan ``scenario`` (a :class:`Scenario`, checked as a file is, or a
     name or file) with ``planner`` (built in or plug-in) on ``backend`` with ``seed``;
-    ``params`` override planner parameters as ``--set`` does (``b=1.2``).  Returns the
+    ``params`` override planner parameters as ``--set`` does (``b=1.2``); ``time_limit``
+    as ``--time-limit`` (s, 0: 60 s for a plug-in, none for the built-ins).  Returns the
     :class:`PlanResult` whose s_sum, dtheta_sum and dx_sum ``repro plan`` reports."""
     sc = check_scenario(scenario) if isinstance(scenario, Scenario) else load_scenario(scenario)
     _check_run(planner, backend, seed)
     require([planner])
-    return run_plan(sc, planner, seed, backend, params)
+    return run_plan(sc, planner, seed, backend, params, time_limit)
 
 
 def _check_run(name: str, backend: str, seed: int) -> None:
@@ -128,6 +130,7 @@ def sweep(
     out: str | Path | None = None,
     workers: int | None = 1,
     progress: bool = False,
+    time_limit: float = 0.0,
 ) -> list[Record]:
     """``repro sweep``: every combination of the ``grid`` values (``{"b": [0.5, 1.0]}``;
     None or empty: the scenarios' own parameters) on every scenario and seed; the
@@ -146,7 +149,7 @@ def sweep(
     specs = expand_specs(_specs(scenarios))
     seeds = check_seeds(seeds)
     check_size(settings(grid), len(specs), len(seeds))
-    tasks = grid_tasks(specs, grid, seeds, planner, backend)
+    tasks = grid_tasks(specs, grid, seeds, planner, backend, time_limit)
     store: Store = MemoryStore() if out is None else ResultLines(out)
     return execute(tasks, store, workers, None, progress, "sweep")
 
@@ -159,6 +162,7 @@ def compare(
     out: str | Path | None = None,
     workers: int | None = 1,
     progress: bool = False,
+    time_limit: float = 0.0,
     **params: Any,
 ) -> Comparison:
     """``repro compare``: every planner on every scenario and seed (``params`` override
@@ -171,7 +175,9 @@ def compare(
     check_distinct(names, "planners")
     seeds = check_seeds(seeds)
     store: Store = MemoryStore() if out is None else ResultLines(Path(out) / "compare.jsonl")
-    c = run_comparison(_specs(scenarios), names, seeds, store, backend, params, workers)
+    c = run_comparison(
+        _specs(scenarios), names, seeds, store, backend, params, workers, time_limit=time_limit
+    )
     if out is not None:
         command = f"repro.compare({_specs(scenarios)!r}, planners={names!r}, seeds={seeds!r})"
         write_markdown(c, Path(out) / "compare.md", command)

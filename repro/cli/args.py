@@ -163,6 +163,27 @@ def planner_list(text: str, option: str = "--planners") -> list[str]:
     return names
 
 
+def time_limit(text: str) -> float:
+    """--time-limit: seconds in (0, 3600]."""
+    from ..runs.task import MAX_TIME_LIMIT
+
+    return positive_float(text, MAX_TIME_LIMIT)
+
+
+def add_time_limit(p: argparse.ArgumentParser) -> None:
+    """--time-limit SECONDS: one plan's limit (a plug-in has 60 s without it)."""
+    p.add_argument(
+        "--time-limit",
+        type=time_limit,
+        default=0.0,
+        metavar="SECONDS",
+        help="stop a plan after this many seconds, in (0, 3600], and record it as failed "
+        "with reason 'time limit' (the run goes on). Default: 60 s for a plug-in planner, "
+        "which plans in a process of its own; none for the built-ins, which their step and "
+        "jump-out budgets bound",
+    )
+
+
 def add_backend(p: argparse.ArgumentParser, default: str, text: str) -> None:
     """--backend, one of the worlds."""
     p.add_argument("--backend", choices=BACKENDS, default=default, help=text)

@@ -18,6 +18,7 @@ from ..studies.benchmark_report import write_markdown
 from .args import (
     Once,
     add_pool,
+    add_time_limit,
     command_line,
     output_folder,
     output_path,
@@ -82,6 +83,7 @@ def register(sub) -> None:
         f"(default {DEFAULTS.ompl_iterations})",
     )
     add_pool(p)
+    add_time_limit(p)
     p.add_argument("--results", default="results", help="folder of the JSON-lines file")
     p.add_argument(
         "--report", default="BENCHMARK.md", help="Markdown output (default BENCHMARK.md)"
@@ -105,7 +107,7 @@ def run(args: argparse.Namespace) -> int:
         "ompl_iterations": args.ompl_iterations,
         "ompl_time_guard": args.ompl_time_guard,
     }
-    tasks = suite_tasks(n, args.seed, planners=planners, rrt=rrt)
+    tasks = suite_tasks(n, args.seed, planners=planners, rrt=rrt, time_limit=args.time_limit)
     store = ResultLines(Path(args.results) / f"bench-{args.suite}-n{n}-seed{args.seed}.jsonl")
     finished = store.load()
     new = sum(t.task_id not in finished for t in tasks)

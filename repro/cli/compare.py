@@ -12,7 +12,15 @@ from ..runs.store import ResultLines
 from ..studies.compare import MAX_PLANS, run_comparison, write_markdown
 from ..studies.compare_figure import write_figure
 from ..studies.sensitivity import parse_seeds
-from .args import Once, add_backend, add_pool, command_line, output_folder, planner_list
+from .args import (
+    Once,
+    add_backend,
+    add_pool,
+    add_time_limit,
+    command_line,
+    output_folder,
+    planner_list,
+)
 from .commands import HELP
 from .warmup import say_compiling
 
@@ -66,6 +74,7 @@ def register(sub) -> None:
     )
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created)")
     add_pool(p)
+    add_time_limit(p)
     p.set_defaults(func=run)
 
 
@@ -86,6 +95,7 @@ def run(args: argparse.Namespace) -> int:
         args.scheduler,
         not args.no_progress,
         say_compiling,
+        args.time_limit,
     )
     md = write_markdown(comparison, out / "compare.md", command_line("compare").strip())
     for path in [out / RESULTS, md, *write_figure(comparison, out / "compare")]:

@@ -24,6 +24,7 @@ MAX_DRAWS = 10_000
 """The most draws per transition ``--draws`` takes (a probability resolved to 1e-4; the
 work grows with the draws)."""
 
+
 def register(sub) -> None:
     p = sub.add_parser(
         "identify",
@@ -39,8 +40,7 @@ def register(sub) -> None:
         "--draws",
         type=int_in(1, MAX_DRAWS),
         default=DRAWS,
-        help=f"draws per transition, 1 to {MAX_DRAWS:,} (default {DRAWS}; the time grows "
-        "with it)",
+        help=f"draws per transition, 1 to {MAX_DRAWS:,} (default {DRAWS}; the time grows with it)",
     )
     p.add_argument("--seed", type=seed, default=SEED, help=f"root seed (default {SEED})")
     p.add_argument("--no-forward", action="store_true", help="skip the forward check")

@@ -14,7 +14,7 @@ from ..runs.record import Record
 from ..runs.saved import plan_json
 from ..scenarios.load import load_scenario
 from ..viz.animate import animate
-from .args import add_backend, add_planner, output_path, positive_int, seed
+from .args import add_backend, add_planner, add_time_limit, output_path, positive_int, seed
 from .commands import HELP
 from .warmup import warm_kernels
 
@@ -66,6 +66,7 @@ def register(sub) -> None:
         help="write the full result as JSON, with the scenario it was planned on "
         "(`repro show FILE.json --out FILE.png` draws it)",
     )
+    add_time_limit(p)
     p.set_defaults(func=run_plan_command)
 
     p = sub.add_parser(
@@ -113,7 +114,7 @@ def run_plan_command(args: argparse.Namespace) -> int:
     scenario = load_scenario(args.scenario)
     overrides = parse_set_option(args.set or [])
     warm_kernels()
-    result = run_plan(scenario, args.planner, args.seed, args.backend, overrides)
+    result = run_plan(scenario, args.planner, args.seed, args.backend, overrides, args.time_limit)
     for w in result.warnings:
         print(f"repro: warning: {w}", file=sys.stderr)
     if args.out:
@@ -136,8 +137,9 @@ def run_animate(args: argparse.Namespace) -> int:
     overrides = parse_set_option(args.set or [])
     warm_kernels()
     result = run_plan(scenario, args.planner, args.seed, args.backend, overrides)
-    path = animate(Record.of(result, scenario=scenario), args.out, fps=args.fps,
-                   max_frames=args.frames)
+    path = animate(
+        Record.of(result, scenario=scenario), args.out, fps=args.fps, max_frames=args.frames
+    )
     status = "reached the goal" if result.success else f"failed: {result.reason}"
     print(f"wrote {shown(path)} ({scenario.name}, {result.planner}, {status})", file=sys.stderr)
     return 0

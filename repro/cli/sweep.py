@@ -18,7 +18,7 @@ from ..studies.sensitivity import (
     write_heatmap,
     write_sweep_markdown,
 )
-from .args import add_backend, add_planner, add_pool, command_line, output_path
+from .args import add_backend, add_planner, add_pool, add_time_limit, command_line, output_path
 from .commands import HELP
 from .warmup import say_compiling
 
@@ -72,6 +72,7 @@ def register(sub) -> None:
         "already in --out from a run without it keep none)",
     )
     add_pool(p)
+    add_time_limit(p)
     p.set_defaults(func=run)
 
 
@@ -83,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
     output_path(f"{args.figure}.png" if args.figure else None)
     scenarios = expand_specs(args.scenarios)
     check_size(settings(grid), len(scenarios), len(seeds))
-    tasks = grid_tasks(scenarios, grid, seeds, args.planner, args.backend)
+    tasks = grid_tasks(scenarios, grid, seeds, args.planner, args.backend, args.time_limit)
     # held by execute: a second sweep on it is refused
     store = ResultLines(args.out, keep_paths=args.keep_paths)
     progress = not args.no_progress

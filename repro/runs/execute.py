@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import os
 import sys
+import time
 from collections.abc import Callable, Iterable
 from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from concurrent.futures.process import BrokenProcessPool
@@ -25,13 +26,14 @@ from typing import Any
 
 from ..errors import ReproError
 from ..planners.extras import install_command
-from ..planners.registry import planner, require
+from ..planners.registry import PLANNERS, planner, require
 from ..planners.result import PlanResult
 from ..scenarios.model import Scenario
 from ..world import BACKENDS, open_world
+from .limit import PLUGIN_TIME_LIMIT, failed_result, run_limited
 from .record import Record
 from .store import Store
-from .task import Task, code_hash, resolve_params
+from .task import Task, check_time_limit, code_hash, resolve_params
 from .warm import warm
 from .workers import BROKEN_GRACE, POLL, DeferredStop, process_pool, stop
 
@@ -42,16 +44,38 @@ def run_plan(
     seed: int = 0,
     backend: str = "bullet",
     overrides: dict[str, Any] | None = None,
+    time_limit: float = 0.0,
 ) -> PlanResult:
     """Plan ``scenario`` with the registry's ``planner_name`` on a fresh world (the
-    kernels compiled first, :func:`repro.runs.warm.warm`, so its time holds no compile)."""
+    kernels compiled first, :func:`repro.runs.warm.warm`, so its time holds no compile).
+
+    With a ``time_limit`` (s; a plug-in always has one, :data:`~.limit.PLUGIN_TIME_LIMIT`
+    by default) the plan runs in a child process of its own and is a failure with reason
+    "time limit" when it takes longer, or with how the process ended when it dies
+    (:func:`~.limit.run_limited`); the built-ins, bounded by their budgets, plan here."""
     spec = planner(planner_name)
     if backend not in BACKENDS:
         raise ReproError(f"unknown backend {backend!r}; use {' or '.join(BACKENDS)}")
+    check_time_limit(time_limit)
     params = resolve_params(scenario, overrides)
     warm()
-    with open_world(backend, scenario.balls, params.link_radius) as world:
-        return spec.solve(world, scenario.problem, params, seed)
+
+    def plan() -> PlanResult:
+        with open_world(backend, scenario.balls, params.link_radius) as world:
+            return spec.solve(world, scenario.problem, params, seed)
+
+    limit = time_limit or (0.0 if planner_name in PLANNERS else PLUGIN_TIME_LIMIT)
+    if not limit:
+        return plan()
+
+    t0 = time.perf_counter()
+
+    def fail(why: str) -> PlanResult:
+        result = failed_result(scenario, planner_name, seed, backend, params, why)
+        result.timing["plan_s"] = time.perf_counter() - t0  # the time it was given
+        return result
+
+    return run_limited(plan, limit, fail)
 
 
 def run_task(task: Task) -> Record:
@@ -62,7 +86,14 @@ def run_task(task: Task) -> Record:
             f"{task.describe()}: this worker runs other planning code than the run was "
             "made with; install the same version of repro on every worker"
         )
-    result = run_plan(task.scenario(), task.planner, task.seed, task.backend, dict(task.overrides))
+    result = run_plan(
+        task.scenario(),
+        task.planner,
+        task.seed,
+        task.backend,
+        dict(task.overrides),
+        task.time_limit,
+    )
     return Record.of(result, task)
 
 

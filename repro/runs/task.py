@@ -40,6 +40,18 @@ def check_seed(seed: Any, where: str = "seed") -> None:
         raise ReproError(f"{where} {seed}: must be in [0, {SEED_END - 1}]")
 
 
+MAX_TIME_LIMIT = 3600.0
+"""The largest time limit of one plan, s."""
+
+
+def check_time_limit(seconds: Any, where: str = "time limit") -> None:
+    """Refuse a time limit that is not 0 (the default) or a number in (0, 3600] s."""
+    if isinstance(seconds, bool) or not isinstance(seconds, numbers.Real):
+        raise ReproError(f"{where} {seconds!r}: not a number of seconds")
+    if not (seconds == 0 or 0 < seconds <= MAX_TIME_LIMIT):
+        raise ReproError(f"{where} {seconds!r}: must lie in (0, {MAX_TIME_LIMIT:g}] s")
+
+
 def check_distinct(values: Sequence[Any], where: str) -> None:
     """Refuse (:class:`ReproError`, naming ``where``) a list that gives a value twice: a
     repeated seed, planner or grid value would count one plan as several."""
@@ -143,6 +155,8 @@ class Task:
     tags: tuple[tuple[str, Any], ...] = ()
     code: str = ""
     variant: str = ""
+    time_limit: float = 0.0
+    """Seconds the plan may take (0: the planner's default, :func:`repro.runs.execute.run_plan`)."""
 
     @classmethod
     def make(
@@ -155,6 +169,7 @@ class Task:
         tags: dict[str, Any] | None = None,
         text: str | None = None,
         where: str = "--set",
+        time_limit: float = 0.0,
     ) -> Task:
         """A task for the scenario file or built-in name ``spec`` (or its TOML ``text``),
         validated now: the scenario, the planner, the backend and the overrides (the
@@ -166,6 +181,7 @@ class Task:
         if backend not in BACKENDS:
             raise ReproError(f"unknown backend {backend!r}; use {' or '.join(BACKENDS)}")
         resolve_params(scenario, overrides, where)
+        check_time_limit(time_limit)
         return cls(
             text,
             scenario.name,
@@ -176,6 +192,7 @@ class Task:
             tuple(sorted((tags or {}).items())),
             code_hash(solver.sources, solver.version),
             solver.variant() if solver.variant else "",
+            float(time_limit),
         )
 
     @functools.cached_property
@@ -183,8 +200,9 @@ class Task:
         """A hash of everything the plan depends on (computed once per task object); an
         empty ``variant`` is left out, so the planners without one keep their ids."""
         fields = asdict(self)
-        if not fields["variant"]:
-            del fields["variant"]
+        for name in ("variant", "time_limit"):  # left out when unset: the ids stay
+            if not fields[name]:
+                del fields[name]
         blob = json.dumps(fields, sort_keys=True, default=list)
         return hashlib.sha256(blob.encode()).hexdigest()[:20]
 

@@ -73,6 +73,7 @@ def suite_tasks(
     backend: str = "analytic",
     rrt: dict[str, float] | None = None,
     families: Sequence[str] = BENCH_FAMILIES,
+    time_limit: float = 0.0,
 ) -> list[Task]:
     """The ``obstacles`` suite on each of ``families``; ``rrt`` overrides the OMPL planners'
     parameters (``ompl_iterations``, ``ompl_time_guard``) for the tasks of
@@ -89,7 +90,9 @@ def suite_tasks(
                 for p in planners:
                     over = dict(rrt or {}) if p in RRT_BUDGETED else {}
                     tags = {"obstacles": c, "family": fam}
-                    tasks.append(Task.make(name, p, i, backend, over, tags, text=text))
+                    tasks.append(
+                        Task.make(name, p, i, backend, over, tags, text=text, time_limit=time_limit)
+                    )
     return tasks
 
 

@@ -76,6 +76,7 @@ def compare_tasks(
     seeds: Sequence[int],
     backend: str = "analytic",
     overrides: dict[str, Any] | None = None,
+    time_limit: float = 0.0,
 ) -> list[Task]:
     """Every (scenario, planner, seed) as a task, ``scenarios`` as
     :func:`repro.scenarios.load.expand_specs` gives them; two scenarios of one name are
@@ -97,7 +98,7 @@ def compare_tasks(
             )
         names[name] = spec
     return [
-        Task.make(spec, p, s, backend, overrides, text=text)
+        Task.make(spec, p, s, backend, overrides, text=text, time_limit=time_limit)
         for spec, _, text in scenarios
         for p in planners
         for s in seeds
@@ -272,6 +273,7 @@ def run_comparison(
     scheduler: str | None = None,
     progress: bool = False,
     notify: Callable[[], None] | None = None,
+    time_limit: float = 0.0,
 ) -> Comparison:
     """Plan every (scenario, planner, seed) of the scenario names, files or folders
     ``specs`` through the one runner (:func:`repro.runs.execute.execute`: what ``store``
@@ -280,7 +282,7 @@ def run_comparison(
         raise ReproError("repro compare: give at least one planner")
     require(planners)  # an OMPL planner without OMPL is refused before any work
     scenarios = expand_specs(list(specs))
-    tasks = compare_tasks(scenarios, planners, seeds, backend, overrides)
+    tasks = compare_tasks(scenarios, planners, seeds, backend, overrides, time_limit)
     records = execute(tasks, store, workers, scheduler, progress, "compare", notify=notify)
     names = tuple(dict.fromkeys(name for _, name, _ in scenarios))
     return Comparison(tuple(records), tuple(planners), names)

@@ -149,6 +149,7 @@ def grid_tasks(
     seeds: list[int],
     planner: str,
     backend: str,
+    time_limit: float = 0.0,
 ) -> list[Task]:
     """Every (setting, scenario, seed) of the grid as a task; ``scenarios`` as given by
     :func:`repro.scenarios.load.expand_specs`."""
@@ -159,7 +160,18 @@ def grid_tasks(
         where = setting(over)
         for spec, _, text in scenarios:
             for s in seeds:
-                tasks.append(Task.make(spec, planner, s, backend, over, text=text, where=where))
+                tasks.append(
+                    Task.make(
+                        spec,
+                        planner,
+                        s,
+                        backend,
+                        over,
+                        text=text,
+                        where=where,
+                        time_limit=time_limit,
+                    )
+                )
     return tasks
 
 

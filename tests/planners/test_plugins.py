@@ -51,6 +51,25 @@ def through_ball(world, problem, params, seed):
 def out_of_range(world, problem, params, seed):
     """A path with a state past joint 2's limit."""
     return [problem.start[:3], (0.0, 9.0, 0.0)]
+
+
+def hangs(world, problem, params, seed):
+    """Never returns."""
+    while True:
+        pass
+
+
+def leaves(world, problem, params, seed):
+    """Ends its process without a word."""
+    import os
+
+    os._exit(0)
+
+
+def chatty(world, problem, params, seed):
+    """Prints while it plans."""
+    print("thinking...")
+    return solve(world, problem, params, seed)
 '''
 
 
@@ -64,7 +83,8 @@ def plugin(tmp_path_factory):
     (info / "METADATA").write_text("Metadata-Version: 2.1\nName: toy-planner\nVersion: 0.1\n")
     (info / "entry_points.txt").write_text(
         "[repro.planners]\ntoy = toy_planner:solve\ntoy-bad = toy_planner:through_ball\n"
-        "toy-wild = toy_planner:out_of_range\n"
+        "toy-wild = toy_planner:out_of_range\ntoy-hang = toy_planner:hangs\n"
+        "toy-leave = toy_planner:leaves\ntoy-chat = toy_planner:chatty\n"
     )
     return root
 
@@ -110,6 +130,8 @@ def plans(plugin, tmp_path_factory) -> dict:
         "toy-bad": ["plan", *analytic, "--planner", "toy-bad", "--out", str(tmp / "bad.json")],
         "toy-wild": ["plan", *analytic, "--planner", "toy-wild"],
         "nope": ["plan", "paper-5.1", "--planner", "nope"],
+        "toy-hang": ["plan", *analytic, "--planner", "toy-hang", "--time-limit", "2"],
+        "toy-leave": ["plan", *analytic, "--planner", "toy-leave"],
     }
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), str(plugin)]))
     cmd = [sys.executable, "-c", PLANS, json.dumps(list(argvs.values()))]
@@ -151,7 +173,10 @@ def test_an_unknown_planner_lists_the_plug_ins(plans, plugin):
     assert code == 2 and "'toy'" in err and "Traceback" not in err
     assert len(err.strip().splitlines()) == 1
     helped = repro(plugin, "plan", "--help")
-    assert "plug-ins (entry point repro.planners): toy, toy-bad, toy-wild" in helped.stdout
+    words = " ".join(helped.stdout.split())  # the help wraps its lines
+    listed = words.split("plug-ins (entry point repro.planners): ", 1)[1]
+    assert all(f"{n}," in listed or f"{n} " in listed for n in ("toy", "toy-bad", "toy-wild"))
+    assert "--time-limit SECONDS" in words
 
 
 @pytest.mark.slow  # end to end: a compare of 3 planners, run three times
@@ -291,3 +316,21 @@ def test_a_plug_in_that_changes_the_world_fails_and_the_balls_are_put_back(capsy
     assert load_scenario("paper-5.2").balls[0].radius == radius  # later plans see it whole
     out, err = capsys.readouterr()
     assert "chatter" in err and "chatter" not in out
+
+
+def test_a_plug_in_that_hangs_or_ends_its_process_fails_that_plan(plans):
+    """A hanging plug-in once blocked repro for ever; one calling os._exit(0) made it exit
+    0 with no word."""
+    code, err, _ = plans["toy-hang"]
+    assert code == 1 and "time limit of 2 s" in err, err
+    code, err, _ = plans["toy-leave"]
+    assert code == 1 and "exited with code 0 before returning a plan" in err, err
+
+
+def test_a_plug_in_that_prints_cannot_corrupt_the_json_on_stdout(plugin):
+    run = repro(
+        plugin, "plan", "paper-5.1", "--backend", "analytic", "--planner", "toy-chat", "--out", "-"
+    )
+    assert run.returncode == 0, run.stderr
+    assert json.loads(run.stdout)["planner"] == "toy-chat"
+    assert "thinking..." in run.stderr
