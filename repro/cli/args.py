@@ -14,7 +14,8 @@ from ..atomic import STDOUT, shown, written_through
 from ..errors import ReproError
 from ..numbers import read_float, read_int
 from ..planners.registry import PAPER_PLANNERS, planner_names
-from ..runs.task import SEED_END
+from ..runs.execute import WORKERS_PER_CORE
+from ..runs.task import MAX_TIME_LIMIT, SEED_END
 from ..world import BACKENDS
 
 
@@ -165,8 +166,6 @@ def planner_list(text: str, option: str = "--planners") -> list[str]:
 
 def time_limit(text: str) -> float:
     """--time-limit: seconds in (0, 3600]."""
-    from ..runs.task import MAX_TIME_LIMIT
-
     return positive_float(text, MAX_TIME_LIMIT)
 
 
@@ -192,8 +191,6 @@ def add_backend(p: argparse.ArgumentParser, default: str, text: str) -> None:
 def workers(text: str) -> int:
     """--workers: an integer >= 1, capped (with a one-line note on stderr) at
     :data:`repro.runs.execute.WORKERS_PER_CORE` per core."""
-    from ..runs.execute import WORKERS_PER_CORE
-
     value = positive_int(text)
     cap = WORKERS_PER_CORE * (os.cpu_count() or 1)
     if value > cap:

@@ -34,7 +34,7 @@ from ..errors import ReproError
 from ..robot.ik import goal_configurations
 from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560, Robot, within_limits
-from ..world.analytic import AnalyticWorld
+from ..world import open_world
 from ..world.base import World
 from ..world.obstacles import Ball
 from .field import goal_warnings
@@ -82,31 +82,22 @@ def plugin_solve(name: str, solve: PluginSolve) -> Callable[..., PlanResult]:
         originals = tuple(world.balls)
         before = [_ball_values(b) for b in originals]
         balls = tuple(Ball(c, r) for c, r in before)  # the judge's, and the plug-in's copies
-        judge = AnalyticWorld(balls, world.link_radius)
-        checker = Checker(world)
-        goal = np.asarray(problem.goal, dtype=float)
-        goals = goal_configurations(goal, Checker(judge).colliding)
-        query = Query(problem.goal, problem.start, problem.name, goals, balls, checker)
-        fault = None
-        try:
-            with contextlib.redirect_stdout(sys.stderr):  # its prints cannot corrupt ours
-                out = solve(world, query, params, seed)
-        except SystemExit as exc:
-            out, fault = None, f"planner {name!r} called sys.exit({exc.code!r})"
-        except Exception as exc:  # a plug-in's bug: this plan fails, the run goes on
-            out, fault = None, f"planner {name!r} raised {type(exc).__name__}: {exc}"
-        plan_s = time.perf_counter() - t0
-        if _put_back(world, originals, before) and fault is None:
-            fault = f"planner {name!r} changed the world's balls (put back; the plan fails)"
-        if isinstance(out, PlanResult):
-            out = out.joints
-        try:
-            result = judge_path(out, name, judge, problem, params, seed, checker, world.name)
-        except ReproError as exc:  # not a path at all
-            result, fault = (
-                judge_path(None, name, judge, problem, params, seed, checker, world.name),
-                fault or str(exc),
-            )
+        with open_world(JUDGE_BACKEND, balls, world.link_radius) as judge:
+            checker = Checker(world)
+            goal = np.asarray(problem.goal, dtype=float)
+            goals = goal_configurations(goal, Checker(judge).colliding)
+            query = Query(problem.goal, problem.start, problem.name, goals, balls, checker)
+            out, fault = _ask(name, solve, world, query, params, seed)
+            plan_s = time.perf_counter() - t0
+            if _put_back(world, originals, before) and fault is None:
+                fault = f"planner {name!r} changed the world's balls (put back; the plan fails)"
+            if isinstance(out, PlanResult):
+                out = out.joints
+            args = (name, judge, problem, params, seed, checker, world.name)
+            try:
+                result = judge_path(out, *args)
+            except ReproError as exc:  # not a path at all
+                result, fault = judge_path(None, *args), fault or str(exc)
         if fault is not None:
             result.success, result.reason = False, fault
         result.extra["goal_configurations"] = len(goals)
@@ -115,6 +106,22 @@ def plugin_solve(name: str, solve: PluginSolve) -> Callable[..., PlanResult]:
 
     run.__name__ = run.__qualname__ = f"solve_{name}"
     return run
+
+
+JUDGE_BACKEND = "analytic"
+"""The world a plug-in's path is judged on, rebuilt from the balls (its verdicts are
+PyBullet's, tested)."""
+
+
+def _ask(name: str, solve: PluginSolve, world: World, query: Query, params, seed: int):
+    """The plug-in's answer and, when it raised or exited, why the plan fails (None)."""
+    try:
+        with contextlib.redirect_stdout(sys.stderr):  # its prints cannot corrupt ours
+            return solve(world, query, params, seed), None
+    except SystemExit as exc:
+        return None, f"planner {name!r} called sys.exit({exc.code!r})"
+    except Exception as exc:  # a plug-in's bug: this plan fails, the run goes on
+        return None, f"planner {name!r} raised {type(exc).__name__}: {exc}"
 
 
 def _ball_values(b: Ball) -> tuple[tuple[float, float, float], float]:
