@@ -186,11 +186,13 @@ def _load_plugin(ep: md.EntryPoint) -> PlannerSpec:
     callable or a PlannerSpec) wrapped by :func:`~repro.planners.plugins.plugin_solve`,
     keyed by its package's source files and its distribution's version."""
     where = f"plug-in planner {ep.name!r} ({ep.value}, distribution {_distribution(ep)})"
+    already = set(sys.modules)
     try:
         obj = ep.load()
     except Exception as exc:  # whatever the plug-in's import raises
         raise ReproError(f"{where}: cannot load: {type(exc).__name__}: {exc}") from None
-    sources = _module_sources(ep.module)
+    imported, versions = _imported_sources(set(sys.modules) - already)
+    sources = tuple(dict.fromkeys((*_module_sources(ep.module), *imported)))
     if isinstance(obj, PlannerSpec):
         solve, text, extra = obj.solve, obj.description, obj.extra
         sources = tuple(dict.fromkeys((*sources, *(Path(p).resolve() for p in obj.sources))))
@@ -205,8 +207,33 @@ def _load_plugin(ep: md.EntryPoint) -> PlannerSpec:
         text or f"plug-in from {_distribution(ep)}",
         extra=extra if extra in EXTRAS else None,
         sources=sources,
-        version=_distribution(ep),
+        version=" ".join((_distribution(ep), ep.value, *versions)),
     )
+
+
+def _imported_sources(names: set[str]) -> tuple[tuple[Path, ...], tuple[str, ...]]:
+    """What the modules a plug-in's import brought in (``names``) contribute to its key:
+    the files of those outside the standard library, this package and any installed
+    distribution (sibling modules on the path), and the name and version of the installed
+    distributions among them."""
+    files: list[Path] = []
+    versions: set[str] = set()
+    dists = md.packages_distributions()
+    for name in sorted(names):
+        top = name.split(".")[0]
+        if top in sys.stdlib_module_names or top == "repro":
+            continue
+        if top in dists:
+            for dist in dists[top]:
+                try:
+                    versions.add(f"{dist}=={md.version(dist)}")
+                except md.PackageNotFoundError:
+                    pass
+            continue
+        file = getattr(sys.modules.get(name), "__file__", None)
+        if file and file.endswith(".py"):
+            files.append(Path(file).resolve())
+    return tuple(files), tuple(sorted(versions))
 
 
 def require(names: Iterable[str]) -> None:

@@ -334,3 +334,40 @@ def test_a_plug_in_that_prints_cannot_corrupt_the_json_on_stdout(plugin):
     assert run.returncode == 0, run.stderr
     assert json.loads(run.stdout)["planner"] == "toy-chat"
     assert "thinking..." in run.stderr
+
+
+TASK_ID = """
+import sys
+from repro.runs.task import Task
+print(Task.make("paper-5.1", sys.argv[1], 0, "analytic").task_id)
+"""
+
+
+def test_a_plug_ins_key_covers_its_sibling_modules_and_its_entry_point(tmp_path):
+    """Editing a module the plug-in imports, or re-pointing its entry point at another
+    function of the same version, once served the old records."""
+    (tmp_path / "helper_mod.py").write_text("STEP = 1\n")
+    (tmp_path / "sib_planner.py").write_text(
+        "import helper_mod\n\ndef solve(world, problem, params, seed):\n    return None\n\n"
+        "def other(world, problem, params, seed):\n    return None\n"
+    )
+    info = tmp_path / "sib_planner-0.1.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: sib-planner\nVersion: 0.1\n")
+    points = info / "entry_points.txt"
+    points.write_text("[repro.planners]\nsib = sib_planner:solve\n")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), str(tmp_path)]))
+
+    def task_id() -> str:
+        cmd = [sys.executable, "-c", TASK_ID, "sib"]
+        run = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
+        assert run.returncode == 0, run.stderr
+        return run.stdout.strip()
+
+    first = task_id()
+    assert task_id() == first  # nothing changed: the same key
+    (tmp_path / "helper_mod.py").write_text("STEP = 2\n")
+    edited = task_id()
+    assert edited != first
+    points.write_text("[repro.planners]\nsib = sib_planner:other\n")
+    assert task_id() not in (first, edited)
