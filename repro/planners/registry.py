@@ -150,14 +150,27 @@ def _plugin_points() -> dict[str, md.EntryPoint]:
     takes a built-in planner's name."""
     out: dict[str, md.EntryPoint] = {}
     for ep in sorted(md.entry_points(group=GROUP), key=lambda e: e.name):
+        what = f"the plug-in planner {ep.name!r} ({ep.value}, distribution {_distribution(ep)})"
         if ep.name in PLANNERS:
-            raise ReproError(
-                f"the plug-in planner {ep.name!r} ({ep.value}, distribution "
-                f"{_distribution(ep)}) takes the name of a built-in planner; rename its "
+            _warn(
+                f"{what} takes the name of a built-in planner and is left out; rename its "
                 f"entry point in group {GROUP}"
             )
-        out.setdefault(ep.name, ep)
+        elif ep.name in out and out[ep.name].value != ep.value:
+            first = out[ep.name]
+            _warn(
+                f"{what} is left out: {first.value} (distribution {_distribution(first)}) "
+                "registers the same name first on the path; rename one of them"
+            )
+        else:
+            out.setdefault(ep.name, ep)
     return out
+
+
+def _warn(text: str) -> None:
+    """A one-line warning on stderr (the entry points are read once per process, so it is
+    given once)."""
+    print(f"repro: warning: {text}", file=sys.stderr)
 
 
 def _distribution(ep: md.EntryPoint) -> str:

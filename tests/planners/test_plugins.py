@@ -371,3 +371,25 @@ def test_a_plug_ins_key_covers_its_sibling_modules_and_its_entry_point(tmp_path)
     assert edited != first
     points.write_text("[repro.planners]\nsib = sib_planner:other\n")
     assert task_id() not in (first, edited)
+
+
+def test_a_plug_in_that_takes_a_built_in_name_or_anothers_is_left_out_with_a_warning(tmp_path):
+    """A plug-in named ``improved`` once broke every command, even ``plan --help``."""
+    (tmp_path / "clash_planner.py").write_text(
+        "def solve(world, problem, params, seed):\n    return None\n\n"
+        "def again(world, problem, params, seed):\n    return None\n"
+    )
+    for dist, points in (
+        ("clash-a", "improved = clash_planner:solve\ntwin = clash_planner:solve"),
+        ("clash-b", "twin = clash_planner:again"),
+    ):
+        info = tmp_path / f"{dist.replace('-', '_')}-0.1.dist-info"
+        info.mkdir()
+        (info / "METADATA").write_text(f"Metadata-Version: 2.1\nName: {dist}\nVersion: 0.1\n")
+        (info / "entry_points.txt").write_text(f"[repro.planners]\n{points}\n")
+    helped = repro(tmp_path, "plan", "--help")
+    assert helped.returncode == 0, helped.stderr
+    assert "takes the name of a built-in planner and is left out" in helped.stderr
+    assert "registers the same name first on the path" in helped.stderr
+    run = repro(tmp_path, "plan", "paper-5.1", "--backend", "analytic")
+    assert run.returncode == 0 and "improved seed 0 (analytic): reached the goal" in run.stderr
