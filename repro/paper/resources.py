@@ -16,27 +16,9 @@ from collections.abc import Mapping
 from pathlib import Path
 
 from ..atomic import write_text_atomic
+from ..machine import cpu_model, memory_gib
 
 RESOURCES_FILE = "resources.md"
-
-
-def cpu_model() -> str:
-    """The CPU's model name (from /proc/cpuinfo where there is one)."""
-    try:
-        for line in Path("/proc/cpuinfo").read_text(encoding="utf-8").splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or platform.machine() or "unknown"
-
-
-def memory_gib() -> float | None:
-    """The machine's memory, GiB (None where it cannot be read)."""
-    try:
-        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30
-    except (ValueError, OSError, AttributeError):
-        return None
 
 
 def disk_use(folder: Path) -> tuple[int, int]:

@@ -43,6 +43,7 @@ from pathlib import Path
 import numpy as np
 
 from ..atomic import write_text_atomic
+from ..machine import cpu_model
 from ..planners.improved.invisible import invisible_obstacle
 from ..planners.lattice_walk import setup
 from ..planners.motion import Checker
@@ -200,19 +201,6 @@ class Output:
         print(text, flush=True)
         if page:
             self.page.append(text)
-
-
-def cpu_model() -> str:
-    """The CPU's model name (``/proc/cpuinfo`` on Linux), else what :mod:`platform` knows."""
-    try:
-        lines = Path("/proc/cpuinfo").read_text(errors="replace").splitlines()
-    except OSError:
-        lines = []
-    for line in lines:
-        key, _, value = line.partition(":")
-        if key.strip() in ("model name", "Model", "Hardware") and value.strip():
-            return value.strip()
-    return platform.processor() or platform.machine() or "unknown CPU"
 
 
 def machine() -> str:
