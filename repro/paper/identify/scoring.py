@@ -10,12 +10,17 @@ records the neighbour that Sec. 4.3 steps (4)-(7) choose (:meth:`NeighbourSearch
 for the jump-outs BQGA's move (:func:`repro.planners.improved.jump_out.bqga_move`).  Without
 the virtual target a step is deterministic and is evaluated once.
 
+A Jacobian reading (:mod:`.jacobian`) is scored the same way with step (7) replaced by
+:class:`.jacobian.JacobianSearch` (``jac``); its jump-outs are the planner's.  This module
+is the reference of the batched scoring of every reading (:mod:`.batch`).
+
 A reading's score (:func:`log_score`) is the sum of log-probabilities of the paper's moves,
 each probability floored at 1 / (2 draws) so that one impossible move does not hide the rest.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 from collections import Counter
@@ -35,6 +40,7 @@ from ...robot.model import PUMA560
 from ...scenarios.load import load_scenario
 from ...studies.stats import wilson
 from ...world.analytic import AnalyticWorld
+from .jacobian import JacobianSearch
 from .states import (
     AFTER,
     JUMP,
@@ -175,10 +181,13 @@ def _repeats(st: Setup, tr: Transition, x_next: Array) -> bool:
     """Step (9) at ``tr``: ``x_next`` within the repeat tolerance of a passed known row
     (:func:`passed`), away from the goal."""
     p = st.params
-    return any(
-        np.linalg.norm(x_next - position(v, st.robot)) <= p.repeat_tolerance
-        for v in passed(tr, p.repeat_window)
-    ) and np.linalg.norm(x_next - st.goal) > p.goal_tolerance
+    return (
+        any(
+            np.linalg.norm(x_next - position(v, st.robot)) <= p.repeat_tolerance
+            for v in passed(tr, p.repeat_window)
+        )
+        and np.linalg.norm(x_next - st.goal) > p.goal_tolerance
+    )
 
 
 def _target(st: Setup, x: Array, rng: np.random.Generator) -> Array:
@@ -203,6 +212,28 @@ def _children(draws: int, seed: int, tag: tuple[int, ...]) -> tuple[np.random.Se
 def _streams(draws: int, seed: int, tag: list[int]) -> list[np.random.Generator]:
     """Each draw's own stream (``SeedSequence([seed, *tag]).spawn(draws)``), fresh."""
     return [np.random.default_rng(s) for s in _children(draws, seed, tuple(tag))]
+
+
+@functools.lru_cache(maxsize=64)
+def _uniforms(draws: int, seed: int, tag: tuple[int, ...], m: int) -> Array:
+    u = np.array([rng.random(m) for rng in _streams(draws, seed, list(tag))]).reshape(draws, m)
+    u.setflags(write=False)
+    return u
+
+
+def stream_uniforms(draws: int, seed: int, tag: list[int], m: int) -> Array:
+    """The first ``m`` uniforms of each draw's stream (:func:`_streams`), (draws, m)
+    (read-only): the virtual target's arc lengths are vt_range_min + (vt_range_max -
+    vt_range_min) u, one u per step, as ``rng.uniform`` draws them."""
+    return _uniforms(draws, seed, tuple(tag), m)
+
+
+def with_jacobian(st: Setup, jac: tuple[str, str] | None) -> Setup:
+    """The set-up with step (7) under the Jacobian reading ``jac`` (rule, force points),
+    or unchanged for None."""
+    if jac is None:
+        return st
+    return dataclasses.replace(st, search=JacobianSearch(st.search, *jac))
 
 
 def passed(tr: Transition, window: int) -> tuple[int, ...]:
@@ -260,10 +291,18 @@ def jump(st: Setup, tr: Transition, rng: np.random.Generator) -> tuple[bool, obj
 
 
 def score_transition(
-    probe: Probe, params: PlannerParams, tr: Transition, draws: int = DRAWS, seed: int = SEED
+    probe: Probe,
+    params: PlannerParams,
+    tr: Transition,
+    draws: int = DRAWS,
+    seed: int = SEED,
+    jac: tuple[str, str] | None = None,
 ) -> Outcome:
-    """The paper's move's frequency at ``tr`` under ``params``."""
+    """The paper's move's frequency at ``tr`` under ``params`` (and the Jacobian rule
+    ``jac`` for step 7, when given; the jump-outs stay the planner's)."""
     st = probe.setup(params)
+    if tr.kind != JUMP:
+        st = with_jacobian(st, jac)
     if tr.kind == AFTER:
         return after_jump(probe, st, tr, draws, seed)
     deterministic = not params.virtual_target and tr.kind != JUMP
@@ -287,6 +326,7 @@ def score_reading(
     transitions: tuple[Transition, ...],
     draws: int = DRAWS,
     seed: int = SEED,
+    jac: tuple[str, str] | None = None,
 ) -> dict[str, Outcome]:
-    """Every transition's :class:`Outcome` under ``params``, by name."""
-    return {tr.name: score_transition(probe, params, tr, draws, seed) for tr in transitions}
+    """Every transition's :class:`Outcome` under ``params`` (and ``jac``), by name."""
+    return {tr.name: score_transition(probe, params, tr, draws, seed, jac) for tr in transitions}
