@@ -9,19 +9,21 @@ lambda) can make them, and a quantised BQGA that converges returns the box's opt
 fitness is "the resultant force at the end of the manipulator" (Sec. 4.2.4 step 3): |F| at
 the end, and, read as consistently as step (7), the reading's own selection key
 (:func:`repro.planners.neighbours.selection_keys`; Eq. (17)'s rule has no key of its own
-there and uses |F|).  The target is the goal (these readings have no virtual target).
+there and uses |F|, as does a Jacobian rule, :mod:`.jacobian`).  The target is the goal
+(these readings have no virtual target).
 """
 
 from __future__ import annotations
 
 import itertools
+from collections.abc import Hashable
 from dataclasses import dataclass
 
 import numpy as np
 
 from ...kernels.jump import force_norms
 from ...planners.lattice_walk import Setup
-from ...planners.neighbours import selection_keys
+from ...planners.neighbours import control_points, selection_keys
 from ...robot.kinematics import arm_points
 from .states import Transition, joints, position
 
@@ -79,14 +81,38 @@ def lattice_jump(st: Setup, tr: Transition, box: Box) -> LatticeJump:
     """The optimum of ``box`` (:func:`valid_box` at ``tr.a``) under the reading ``st`` and
     the paper's rank (``tr.move``)."""
     p = st.params
+    return lattice_jumps(st, tr, box, {0: (p.selection, p.force_at)})[0]
+
+
+def lattice_jumps(
+    st: Setup, tr: Transition, box: Box, rules: dict[Hashable, tuple[str, str]]
+) -> dict[Hashable, LatticeJump]:
+    """:func:`lattice_jump` for several rules (selection, force points) of one field at
+    once: |F| is ranked once.  Eq. (17)'s rule and a Jacobian rule (``"jacobian"``) have no
+    fitness of their own there and use |F|, as does the smallest |F| at the wrist (its key
+    is |F|^2)."""
     moves, pts = box
     if not len(moves):
-        return LatticeJump(None, None, 0, 0, 0)
+        return {r: LatticeJump(None, None, 0, 0, 0) for r in rules}
     x, f = position(tr.a, st.robot), st.search.field
     ends = np.ascontiguousarray(pts[:, 3])
     best_f, rank_f = _rank(force_norms(ends, st.goal, f.arrays), moves, tr.move)
-    if p.selection in ("min_force", "eq17") and p.force_at == "wrist":  # the key is |F|^2
-        return LatticeJump(best_f, best_f, rank_f, rank_f, len(moves))
-    key = selection_keys(f, ends, x, st.goal, p.selection, p.eq17_step, pts, p.force_at)
-    best_r, rank_r = _rank(key, moves, tr.move)
-    return LatticeJump(best_f, best_r, rank_f, rank_r, len(moves))
+    ends_key: dict[str, np.ndarray] = {}
+    ctrl_key: dict[tuple[str, int], np.ndarray] = {}
+    ctrl = control_points(pts, "links")  # elbow, upper arm's and forearm's midpoints
+    out = {}
+    for r, (selection, force_at) in rules.items():
+        if selection == "jacobian" or (selection in ("min_force", "eq17") and force_at == "wrist"):
+            out[r] = LatticeJump(best_f, best_f, rank_f, rank_f, len(moves))
+            continue
+        if selection not in ends_key:
+            ends_key[selection] = selection_keys(f, ends, x, st.goal, selection, 0.0)
+        key = ends_key[selection]
+        for j in range(control_points(pts[:1], force_at).shape[1]):  # as selection_keys adds
+            if (selection, j) not in ctrl_key:
+                c = np.ascontiguousarray(ctrl[:, j])
+                ctrl_key[(selection, j)] = selection_keys(f, c, x, c, selection, 0.0)
+            key = key + ctrl_key[(selection, j)]
+        best_r, rank_r = _rank(key, moves, tr.move)
+        out[r] = LatticeJump(best_f, best_r, rank_f, rank_r, len(moves))
+    return out
