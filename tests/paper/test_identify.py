@@ -1,9 +1,11 @@
-"""repro identify: Table 4's states, the teacher-forced scorer, its floor, its CSV, its
-determinism."""
+"""repro identify: Table 4's states, the teacher-forced scorer, its floor, the reading space,
+its CSV and JSON, its determinism (the batch, the Jacobian readings, the behaviours and the
+verdict: test_identify_batch.py)."""
 
 from __future__ import annotations
 
 import itertools
+import json
 import math
 
 import numpy as np
@@ -14,17 +16,32 @@ from repro.paper import data as paper
 from repro.paper.identify.jumps import lattice_jump, valid_box
 from repro.paper.identify.run import RANKED, identify
 from repro.paper.identify.scoring import Probe, floor, log_score, score_transition
-from repro.paper.identify.space import params_of, readings, text
+from repro.paper.identify.space import (
+    FIXED_RHO0,
+    JACOBIAN_RULES,
+    RULE_POINTS,
+    SHORT_RANGE,
+    params_of,
+    plannable,
+    readings,
+    split,
+    text,
+)
 from repro.paper.identify.states import (
     JUMPS,
     STATES,
-    TRANSITIONS,
     Transition,
     in_tube,
     joints,
     position,
 )
-from repro.paper.report.identify import identify_csv, identify_lines
+from repro.paper.report.identify import (
+    counts,
+    identify_csv,
+    identify_lines,
+    read_counts,
+    write_identification,
+)
 from repro.planners.params import PlannerParams
 from repro.robot.ik import solutions
 from repro.robot.kinematics import wrist_centre
@@ -89,30 +106,89 @@ def test_space_and_defaults() -> None:
     assert len(space) >= 300 and len(set(space)) == len(space)
     assert space[0] == () and text(()) == "defaults"
     assert text((("b", 0.5), ("virtual_target", False))) == "b=0.5;virtual_target=false"
+    assert (
+        text((("jacobian", "work"), ("jacobian_at", "wrist"))) == "jacobian=work;jacobian_at=wrist"
+    )
     assert params_of(()) == PlannerParams()
+    for over in space[:: max(1, len(space) // 2000)]:  # every part is one the batch scores
+        assert split(over) is not None and params_of(over).validated() is not None
+
+
+def _without(over, *keys) -> tuple:
+    return tuple((k, v) for k, v in over if k not in keys)
+
+
+def test_the_space_holds_the_new_readings() -> None:
+    """The virtual target is searched over the same grid as without it, the inflated ball
+    over the same grid as the ball itself, and every Jacobian rule with both force points
+    is in it (scored only: not plannable); the shorter arc range and the fixed rho0 cover
+    every rule."""
+    space = readings()
+    d = [dict(o) for o in space]
+    main = [
+        (o, x)
+        for o, x in zip(space, d, strict=True)
+        if not {"vt_range_min", "rho0_variable"} & x.keys()
+    ]
+    off = {_without(o, "virtual_target") for o, x in main if x.get("virtual_target") is False}
+    on = {o for o, x in main if x.get("virtual_target", True)}
+    assert off == on and len(off) > 40_000
+    plain = {o for o, x in zip(space, d, strict=True) if "repulse_inflated" not in x}
+    inflated = {
+        _without(o, "repulse_inflated")
+        for o, x in zip(space, d, strict=True)
+        if x.get("repulse_inflated")
+    }
+    assert inflated == plain and 2 * len(inflated) == len(space)
+    jac = {(x["jacobian"], x["jacobian_at"]) for x in d if "jacobian" in x}
+    assert jac == {(r["jacobian"], r["jacobian_at"]) for r in JACOBIAN_RULES} and len(jac) == 6
+    assert not plannable(next(o for o, x in zip(space, d, strict=True) if "jacobian" in x))
+    rule_keys = ("selection", "eq17_step", "force_at", "jacobian", "jacobian_at")
+    for extra in (SHORT_RANGE, FIXED_RHO0):
+        rules = {
+            tuple((k, x[k]) for k in rule_keys if k in x) for x in d if extra.items() <= x.items()
+        }
+        assert len(rules) == len(RULE_POINTS)
 
 
 def _small(seed: int):
-    space = [(), DETERMINISTIC]
-    return identify(draws=3, seed=seed, space=space)
+    space = [
+        (),
+        DETERMINISTIC,
+        (*DETERMINISTIC[:-1], ("jacobian", "work"), ("jacobian_at", "wrist"), DETERMINISTIC[-1]),
+    ]
+    return identify(draws=3, seed=seed, space=[tuple(sorted(o)) for o in space])
 
 
-def test_csv_format_and_determinism() -> None:
+def test_csv_json_format_and_determinism(tmp_path) -> None:
     a, b = _small(7), _small(7)
     csv = identify_csv(a)
     assert csv == identify_csv(b)
     lines = csv.splitlines()
-    assert lines[0] == "reading,transition,probability,draws"
-    names = {t.name for t in TRANSITIONS} | {f"{t.name} lattice-optimum" for t in JUMPS}
+    names = [t.name for t in RANKED]
+    lattice = [f"{t.name} lattice-optimum" for t in JUMPS]
+    assert lines[0].split(",") == ["reading", "behaviour", "vt_draws", *names, *lattice]
+    assert len(lines) == 1 + len(a.readings)
     for line in lines[1:]:
-        reading, tr, p, n = line.split(",")
+        reading, beh, draws, *rest = line.split(",")
         assert reading == "defaults" or "=" in reading
-        assert tr in names and 0.0 <= float(p) <= 1.0 and int(n) >= 1
-    assert {ln.split(",")[1] for ln in lines[1:]} == names
-    # two readings, the deterministic one's lattice optima, their jump-outs
-    assert len(lines) == 1 + 2 * len(RANKED) + 2 + 2 * 2 * 2
+        assert 0 <= int(beh) < len(a.behaviours) and int(draws) in (1, 3)
+        p, lat = rest[: len(names)], rest[len(names) :]
+        assert all(0.0 <= float(v) <= 1.0 for v in p)
+        assert all(v in ("0", "1") for v in lat) if int(draws) == 1 else lat == ["", ""]
     md = "\n".join(identify_lines(a))
     assert md == "\n".join(identify_lines(b)) and "Transition by transition" in md
+    assert f"{len(a.behaviours)} distinct behaviours" in md
+    paths = write_identification(a, tmp_path)
+    assert {p.name for p in paths} >= {
+        "identify.md",
+        "identify.csv",
+        "identify.json",
+        "identify.png",
+    }
+    got = read_counts(tmp_path / "identify.json")
+    assert got["readings"] == 3 and got["behaviours"] == len(a.behaviours)
+    assert got == json.loads(json.dumps(counts(a)))
 
 
 def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys) -> None:
@@ -138,7 +214,7 @@ def test_invisible_rho0_sets_only_the_invisible_balls_reach(probe: Probe) -> Non
 
 def test_workers_do_not_change_the_identification() -> None:
     space = readings()
-    sample = [space[0], space[1], *space[-3:], DETERMINISTIC]
+    sample = [space[0], space[1], space[len(space) // 2], *space[-3:], DETERMINISTIC]
     one = identify(draws=3, seed=5, space=sample, workers=1)
     two = identify(draws=3, seed=5, space=sample, workers=2)
     assert identify_csv(one) == identify_csv(two)

@@ -1,10 +1,15 @@
 """The identification as one computation: every reading scored on the single steps and the
-tube, the jump-outs scored for the most likely readings, and those planned forward.
+tube (:mod:`.batch`, field by field), merged into behaviours, the most likely behaviours
+checked against the reference scorer and their jump-outs scored, and planned forward.
 
 Readings are ranked by :func:`.scoring.log_score` over the nine single-step transitions and
-the tube; the :data:`TOP` most likely distinct ones (distinct probabilities) have their two
-jump-outs scored under BQGA continuous and on the lattice (``bqga_quantum`` = lambda), and
-are planned forward on Sec. 5.1 and 5.2 (:mod:`.forward`).
+the tube.  Readings whose probabilities over those ten transitions are identical are one
+*behaviour* (:class:`Behaviour`): they choose alike wherever the paper's run is known, so
+Table 4 cannot tell them apart.  The :data:`TOP` most likely behaviours' first readings
+are scored again by the reference (:func:`.scoring.score_reading`; a difference is an
+error), have their two jump-outs scored under BQGA continuous and on the lattice
+(``bqga_quantum`` = lambda), and (those the planner has) are planned forward on Sec. 5.1
+and 5.2 (:mod:`.forward`).
 """
 
 from __future__ import annotations
@@ -14,145 +19,237 @@ import multiprocessing
 from collections.abc import Callable, Iterator
 from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+import numpy.typing as npt
 
 from ...runs.record import Record
-from .jumps import LatticeJump, lattice_jump, valid_box
-from .scoring import DRAWS, SEED, Outcome, Probe, log_score, score_reading
-from .space import Overrides, params_of, readings
-from .states import JUMPS, LAMBDA, SINGLE, TUBE_WALK, Transition
+from .batch import RANKED, Batch, FieldJob, FieldScores
+from .jumps import LatticeJump
+from .scoring import DRAWS, SEED, Outcome, Probe, floor, score_reading
+from .space import (
+    Overrides,
+    factor_values,
+    factors,
+    jacobian_of,
+    label,
+    params_of,
+    plannable,
+    readings,
+    split,
+)
+from .states import JUMPS, LAMBDA, SINGLE, Transition
 from .why import Preference, preference
 
 TOP = 10
-"""How many of the most likely distinct readings are scored on the jump-outs and planned
-forward."""
-RANKED = (*SINGLE, TUBE_WALK)
-"""The transitions the ranking scores."""
+"""How many of the most likely behaviours are scored on the jump-outs and planned forward."""
 JUMP_READINGS = ((), (("bqga_quantum", LAMBDA),))
 """The jump-out's readings added to each top reading: continuous, on the lattice."""
+SINGLE_INDEX = [RANKED.index(t) for t in SINGLE]
+"""The single steps' columns in :data:`.batch.RANKED`."""
 
 
 @dataclass(frozen=True)
 class Scored:
-    """One reading's outcomes by transition name, and its score over :data:`RANKED`."""
+    """One reading's outcomes by transition name (the reference scorer's, with what was
+    chosen), and its jump-outs' box optimum on the lattice (without the virtual target)."""
 
     overrides: Overrides
     outcomes: dict[str, Outcome]
     lattice: dict[str, LatticeJump] = field(default_factory=dict)
-    """The jump-outs' box optimum on the lattice (:mod:`.jumps`), for the readings without
-    the virtual target (deterministic), by transition name."""
+
+
+@dataclass(frozen=True)
+class Behaviour:
+    """Readings with the same probabilities over :data:`.batch.RANKED`: their indices into
+    the space (in the space's order; the first is the one shown)."""
+
+    members: npt.NDArray[np.intp]
 
     @property
-    def score(self) -> float:
-        return log_score([self.outcomes[t.name].probability for t in RANKED])
-
-    @property
-    def taken(self) -> int:
-        """How many of the nine single-step transitions it takes with probability >= 0.5."""
-        return sum(self.outcomes[t.name].probability >= 0.5 for t in SINGLE)
-
-    def key(self) -> tuple[float, ...]:
-        return tuple(round(self.outcomes[t.name].probability, 6) for t in RANKED)
+    def first(self) -> int:
+        return int(self.members[0])
 
 
 @dataclass(frozen=True)
 class Identification:
-    """Every reading scored (best first), the top ones' jump-outs (one :class:`Scored` per
-    top reading and jump-out reading, holding only the jump transitions) and their forward
-    records (by reading: 5.1's and 5.2's, seed order)."""
+    """Every reading of the space scored (``hits`` of ``trials`` per reading and ranked
+    transition; the jump-outs' box optimum per reading, {} with the virtual target), its
+    behaviours (best first), the top behaviours' readings scored by the reference
+    (``top``), their jump-outs (one :class:`Scored` per top reading and jump-out reading,
+    holding only the jump transitions), their forward records (by reading: 5.1's and
+    5.2's, seed order), and ``why``: for each single step no reading takes with p >= 0.5,
+    per selection rule its best-ranked reading and that rule's preference there."""
 
-    ranked: list[Scored]
+    readings: list[Overrides]
+    hits: npt.NDArray[np.int64]
+    trials: npt.NDArray[np.int64]
+    lattice: list[dict[str, LatticeJump]]
+    behaviours: list[Behaviour]
     top: list[Scored]
     jumps: list[Scored]
     forward: dict[Overrides, tuple[list[Record], list[Record]]]
     draws: int
     why: dict[str, list[tuple[str, Scored, Preference]]]
-    """For each single-step transition that no reading takes with probability >= 0.5: per
-    selection rule, its best-ranked reading and that rule's preference there (heading for
-    the goal)."""
+
+    @cached_property
+    def P(self) -> npt.NDArray[np.float64]:
+        """The probability of the paper's move (n, len(RANKED))."""
+        return self.hits / self.trials
+
+    @cached_property
+    def scores(self) -> npt.NDArray[np.float64]:
+        """Each reading's score: the sum of log max(p, floor) over the ranked transitions
+        (:func:`.scoring.log_score`, its floor at :attr:`draws`)."""
+        return np.log(np.maximum(self.P, floor(self.draws))).sum(axis=1)
+
+    @cached_property
+    def order(self) -> npt.NDArray[np.intp]:
+        """The readings best first; ties keep the space's order."""
+        return np.lexsort((np.arange(len(self.readings)), -np.round(self.scores, 9)))
+
+    @cached_property
+    def possible(self) -> npt.NDArray[np.int64]:
+        """How many of the nine single steps each reading gives a probability above 0."""
+        return (self.P[:, SINGLE_INDEX] > 0).sum(axis=1)
+
+    @cached_property
+    def taken(self) -> npt.NDArray[np.int64]:
+        """How many of the nine single steps each reading takes with probability >= 0.5."""
+        return (self.P[:, SINGLE_INDEX] >= 0.5).sum(axis=1)
+
+    @cached_property
+    def factors(self) -> list[dict[str, str]]:
+        """Each reading's open choices in words (:func:`.space.factors`)."""
+        return [factors(o) for o in self.readings]
+
+    @cached_property
+    def values(self) -> dict[str, list[str]]:
+        """Each open choice's values over the space (:func:`.space.factor_values`)."""
+        return factor_values(self.factors)
+
+    def describe(self, members) -> str:
+        """What the readings ``members`` (indices) share (:func:`.space.label`)."""
+        return label([self.factors[i] for i in members], self.values)
+
+    def column(self, tr: Transition) -> npt.NDArray[np.float64]:
+        """Every reading's probability at the ranked transition ``tr``."""
+        return self.P[:, RANKED.index(tr)]
+
+    def behaviour_of(self) -> npt.NDArray[np.intp]:
+        """Each reading's behaviour (its index in :attr:`behaviours`)."""
+        out = np.empty(len(self.readings), dtype=np.intp)
+        for b, beh in enumerate(self.behaviours):
+            out[beh.members] = b
+        return out
+
+
+def behaviours(P: npt.NDArray[np.float64], order: npt.NDArray[np.intp]) -> list[Behaviour]:
+    """The readings grouped by identical rows of ``P`` (n, T), in the order of their first
+    member in ``order`` (best first); members in the space's order."""
+    _, inverse = np.unique(P, axis=0, return_inverse=True)
+    inverse = inverse.reshape(-1)
+    by_key = np.argsort(inverse, kind="stable")  # each group's members in the space's order
+    cuts = np.flatnonzero(np.diff(inverse[by_key])) + 1
+    groups = np.split(by_key, cuts) if len(P) else []
+    rank = np.empty(len(P), dtype=np.intp)
+    rank[order] = np.arange(len(P))
+    groups.sort(key=lambda m: rank[m].min())
+    return [Behaviour(m.astype(np.intp)) for m in groups]
 
 
 RULE_NAMES = ("min_force", "potential", "eq17", "scalar_sum", "scalar_abs")
 """The selection rules compared in :attr:`Identification.why`."""
 
 
-def unexplained(ranked: list[Scored]) -> list[Transition]:
+def unexplained(ident: Identification) -> list[Transition]:
     """The single-step transitions no reading takes with probability >= 0.5."""
-    return [t for t in SINGLE if max(s.outcomes[t.name].probability for s in ranked) < 0.5]
+    return [t for t in SINGLE if ident.column(t).max() < 0.5]
 
 
-def explain(probe: Probe, ranked: list[Scored]) -> dict[str, list[tuple[str, Scored, Preference]]]:
-    """:attr:`Identification.why` for the ranked readings."""
+def explain(probe: Probe, ident: Identification) -> dict[str, list[tuple[str, Scored, Preference]]]:
+    """:attr:`Identification.why` (the planner's rules; each rule's best-ranked reading
+    scored by the reference)."""
     out: dict[str, list[tuple[str, Scored, Preference]]] = {}
-    for tr in unexplained(ranked):
+    for tr in unexplained(ident):
         rows = []
         for rule in RULE_NAMES:
-            s = next((x for x in ranked if params_of(x.overrides).selection == rule), None)
-            if s is None:
+            i = next(
+                (
+                    int(i)
+                    for i in ident.order
+                    if plannable(ident.readings[i])
+                    and params_of(ident.readings[i]).selection == rule
+                ),
+                None,
+            )
+            if i is None:
                 continue
+            s = reference(probe, ident.readings[i], ident.lattice[i], ident.draws, SEED)
             rows.append((rule, s, preference(probe.setup(params_of(s.overrides)), tr)))
         out[tr.name] = rows
     return out
 
 
-def rank(scored: list[Scored]) -> list[Scored]:
-    """Best score first; ties keep the space's order."""
-    order = sorted(range(len(scored)), key=lambda i: (-round(scored[i].score, 9), i))
-    return [scored[i] for i in order]
-
-
-def distinct_top(ranked: list[Scored], n: int = TOP) -> list[Scored]:
-    """The first reading of each of the ``n`` best distinct probability vectors."""
-    out, seen = [], set()
-    for s in ranked:
-        if len(out) == n:
-            break
-        if s.key() not in seen:
-            seen.add(s.key())
-            out.append(s)
-    return out
-
-
-CHUNK = 40
-"""Readings scored per task of the worker pool."""
-_PROBE: list[Probe] = []
-
-
-def score_one(probe: Probe, over: Overrides, draws: int, seed: int) -> Scored:
-    """One reading on :data:`RANKED`, and (without the virtual target) its jump-outs' box
-    optimum on the lattice."""
-    params = params_of(over)
-    outcomes = score_reading(probe, params, RANKED, draws, seed)
-    lattice = {}
-    if not params.virtual_target:
-        st = probe.setup(params)
-        for tr in JUMPS:
-            key = (tr.a, params.step, params.bqga_box, params.link_radius)
-            if key not in probe.boxes:
-                probe.boxes[key] = valid_box(st, tr.a)
-            lattice[tr.name] = lattice_jump(st, tr, probe.boxes[key])
+def reference(
+    probe: Probe, over: Overrides, lattice: dict[str, LatticeJump], draws: int, seed: int
+) -> Scored:
+    """The reading scored on :data:`.batch.RANKED` by the reference scorer."""
+    outcomes = score_reading(probe, params_of(over), RANKED, draws, seed, jacobian_of(over))
     return Scored(over, outcomes, lattice)
 
 
-def _score_chunk(job: tuple[list[Overrides], int, int]) -> list[Scored]:
-    space, draws, seed = job
-    if not _PROBE:
-        _PROBE.append(Probe())
-    return [score_one(_PROBE[0], over, draws, seed) for over in space]
+def check(s: Scored, hits: npt.NDArray[np.int64], trials: npt.NDArray[np.int64]) -> None:
+    """Raise when the reference's counts of ``s`` differ from the batch's."""
+    got = [(s.outcomes[t.name].hits, s.outcomes[t.name].draws) for t in RANKED]
+    want = list(zip(hits.tolist(), trials.tolist(), strict=True))
+    if got != want:
+        raise AssertionError(
+            f"identify: the batch and the reference disagree on {s.overrides}: {want} != {got}"
+        )
+
+
+FIELDS_PER_JOB = 6
+"""Fields scored per task of the worker pool."""
+_BATCH: list[Batch] = []
+
+
+def field_jobs(space: list[Overrides]) -> list[FieldJob]:
+    """The space's readings grouped by field (:func:`.space.split`), in first-seen order."""
+    groups: dict[Overrides, FieldJob] = {}
+    for i, over in enumerate(space):
+        f = split(over).field
+        if f not in groups:
+            groups[f] = FieldJob(f, [], [])
+        groups[f].index.append(i)
+        groups[f].readings.append(over)
+    return list(groups.values())
+
+
+def _score_jobs(job: tuple[list[FieldJob], int, int]) -> list[FieldScores]:
+    fields, draws, seed = job
+    if not _BATCH or (_BATCH[0].draws, _BATCH[0].seed) != (draws, seed):
+        _BATCH[:] = [Batch(Probe(), draws, seed)]
+    return [_BATCH[0].score(f) for f in fields]
 
 
 def score_space(
     space: list[Overrides], draws: int, seed: int, workers: int = 1
-) -> Iterator[list[Scored]]:
-    """Every reading of ``space`` scored, in order, in chunks of :data:`CHUNK` (``workers``
-    forked processes; each reading's draws are its own streams, so the result does not
-    depend on the split)."""
-    jobs = [(space[i : i + CHUNK], draws, seed) for i in range(0, len(space), CHUNK)]
+) -> Iterator[list[FieldScores]]:
+    """Every reading of ``space`` scored, field by field, :data:`FIELDS_PER_JOB` fields a
+    task (``workers`` forked processes; the draws are the same streams wherever a field is
+    scored, so the result does not depend on the split)."""
+    fields = field_jobs(space)
+    jobs = [
+        (fields[i : i + FIELDS_PER_JOB], draws, seed) for i in range(0, len(fields), FIELDS_PER_JOB)
+    ]
     if workers <= 1:
-        yield from map(_score_chunk, jobs)
+        yield from map(_score_jobs, jobs)
         return
     ctx = multiprocessing.get_context("fork")
     with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
-        yield from pool.map(_score_chunk, jobs)
+        yield from pool.map(_score_jobs, jobs)
 
 
 def identify(
@@ -162,30 +259,55 @@ def identify(
     tick: Callable[[int], None] | None = None,
     workers: int = 1,
 ) -> Identification:
-    """Score every reading of ``space`` (default :func:`.space.readings`), then the top
-    ones' jump-outs (no forward runs: :func:`with_forward`); ``tick`` is called with the
-    number of readings scored after each chunk (progress)."""
+    """Score every reading of ``space`` (default :func:`.space.readings`), group them into
+    behaviours, score the top behaviours' first readings by the reference and their
+    jump-outs (no forward runs: :func:`with_forward`); ``tick`` is called with the number
+    of readings scored after each task (progress)."""
+    space = space if space is not None else readings()
+    n = len(space)
+    hits = np.zeros((n, len(RANKED)), dtype=np.int64)
+    trials = np.zeros((n, len(RANKED)), dtype=np.int64)
+    lattice: list[dict[str, LatticeJump]] = [{} for _ in range(n)]
+    for chunk in score_space(space, draws, seed, workers):
+        for fs in chunk:
+            hits[fs.index], trials[fs.index] = fs.hits, fs.draws
+            for i, lat in zip(fs.index, fs.lattice, strict=True):
+                lattice[i] = lat
+            if tick:
+                tick(len(fs.index))
+    ident = Identification(space, hits, trials, lattice, [], [], [], {}, draws, {})
+    beh = behaviours(ident.P, ident.order)
     probe = Probe()
-    scored: list[Scored] = []
-    for chunk in score_space(space if space is not None else readings(), draws, seed, workers):
-        scored.extend(chunk)
-        if tick:
-            tick(len(chunk))
-    ranked = rank(scored)
-    top = distinct_top(ranked)
+    top = []
+    for b in beh[:TOP]:
+        s = reference(probe, space[b.first], lattice[b.first], draws, seed)
+        check(s, hits[b.first], trials[b.first])
+        top.append(s)
     jumps = []
     for s in top:
         for extra in JUMP_READINGS:
             over = tuple(sorted({**dict(s.overrides), **dict(extra)}.items()))
             jumps.append(Scored(over, score_reading(probe, params_of(over), JUMPS, draws, seed)))
-    return Identification(ranked, top, jumps, {}, draws, explain(probe, ranked))
+    ident = dataclasses.replace(ident, behaviours=beh, top=top, jumps=jumps)
+    return dataclasses.replace(ident, why=explain(probe, ident))
+
+
+def forward_readings(ident: Identification) -> list[Overrides]:
+    """The readings planned forward: for each top behaviour its first reading the planner
+    has (a Jacobian reading is scored only), if any."""
+    out = []
+    for b in ident.behaviours[:TOP]:
+        first = next((ident.readings[i] for i in b.members if plannable(ident.readings[i])), None)
+        if first is not None:
+            out.append(first)
+    return out
 
 
 def with_forward(
     ident: Identification, forward: Callable[[list[Overrides]], dict]
 ) -> Identification:
-    """The identification with its top readings planned forward by ``forward``."""
-    return dataclasses.replace(ident, forward=forward([s.overrides for s in ident.top]))
+    """The identification with its top behaviours planned forward by ``forward``."""
+    return dataclasses.replace(ident, forward=forward(forward_readings(ident)))
 
 
 _COMPUTED: dict[tuple[int, int], Identification] = {}

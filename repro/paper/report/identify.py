@@ -1,51 +1,160 @@
-"""The identification's files (``figures/identify.md``, ``.csv``), its finding in one
-paragraph, and REPORT.md's section on it (:mod:`repro.paper.identify`); the Markdown
-tables both show are in :mod:`.identify_tables`."""
+"""The identification's files (``figures/identify.md``, ``.csv``, ``.json``), its finding in
+one paragraph, and REPORT.md's section on it (:mod:`repro.paper.identify`); the Markdown
+tables both show are in :mod:`.identify_tables`.
+
+The finding is worded as what the data support: a reading gives Table 4 likelihood zero as
+soon as one of the paper's single steps has probability zero under it, and
+:func:`class_verdict` says whether any reading avoids that (:func:`counts` holds the
+numbers it uses, ``figures/identify.json`` for other modules: :func:`read_counts`).
+"""
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 from ...atomic import write_text_atomic
 from ...studies.stats import wilson
+from ..identify.batch import RANKED
 from ..identify.figure import heatmap
 from ..identify.forward import SEEDS, summary
-from ..identify.run import RANKED, Identification, Scored
+from ..identify.run import SINGLE_INDEX, Identification, forward_readings
 from ..identify.scoring import floor
-from ..identify.space import class_text, params_of, text
-from ..identify.states import JUMPS, position, table_positions
+from ..identify.space import DEFAULTS, class_text, text
+from ..identify.states import JUMPS, REPEAT, SINGLE, position, table_positions
+from ..identify.table4 import inconsistencies, table4_check
 from .identify_tables import (
     LATTICE_NOTE,
     forward_table,
     jump_table,
     lattice_table,
     per_transition_table,
+    possible_table,
     top_table,
     unexplained_lines,
 )
 
-GOAL_TAKEN = 8
-"""The goal: a reading taking at least this many of the nine single steps with p >= 0.5."""
 LATTICE_SUFFIX = "lattice-optimum"
-"""The CSV's transition suffix for the jump-outs' box optimum (``21->22 lattice-optimum``)."""
+"""The CSV's column suffix for the jump-outs' box optimum (``21->22 lattice-optimum``)."""
+PAIRS = (("19->20", "20->20"), ("23->24", "24->24"))
+"""The moves into the trapped rows and the stays there: the paper's jump-outs at steps 21
+and 24 need both of each pair."""
+REPEAT_NEAR = 0.005
+"""The repeat test whose tolerance lets a row Table 4 omits add a repeat (m)."""
+
+
+def _col(name: str) -> int:
+    return next(i for i, t in enumerate(RANKED) if t.name == name)
+
+
+def _flags(ident: Identification, key: str, default: Any) -> np.ndarray:
+    return np.array([dict(o).get(key, default) for o in ident.readings])
+
+
+def exact_zero(ident: Identification) -> np.ndarray:
+    """Per reading: whether some single step has probability 0 that is no sample (the
+    step is deterministic under the reading: one evaluation)."""
+    P, n = ident.P[:, SINGLE_INDEX], ident.trials[:, SINGLE_INDEX]
+    return ((P == 0) & (n == 1)).any(axis=1)
+
+
+def robust_zero(ident: Identification) -> np.ndarray:
+    """Per reading: whether some single step has probability 0 that the rows Table 4 omits
+    cannot raise: a move (the paper's own next row is no repeat of them), or a repeat
+    judged by the exact test or against the last positions (the omitted rows 4-18 have
+    theta_2 = -4 ... -18 lambda, no neighbour of rows 19-25), not within 5 mm."""
+    tol = _flags(ident, "repeat_tolerance", DEFAULTS.repeat_tolerance).astype(float)
+    near = tol >= REPEAT_NEAR
+    out = np.zeros(len(ident.readings), dtype=bool)
+    for t, tr in zip(SINGLE_INDEX, SINGLE, strict=True):
+        zero = ident.P[:, t] == 0
+        out |= zero & (~near if tr.kind == REPEAT else True)
+    return out
+
+
+def counts(ident: Identification) -> dict[str, Any]:
+    """The numbers the wording uses, by name (``figures/identify.json``)."""
+    firsts = np.array([b.first for b in ident.behaviours])
+    vt = _flags(ident, "virtual_target", True).astype(bool)
+    pairs = {
+        f"{m} and {s}": int(((ident.P[:, _col(m)] > 0) & (ident.P[:, _col(s)] > 0)).sum())
+        for m, s in PAIRS
+    }
+    best = int(ident.possible.max())
+    c = table4_check()
+    return {
+        "readings": len(ident.readings),
+        "behaviours": len(ident.behaviours),
+        "single_steps": len(SINGLE),
+        "best_possible": best,
+        "readings_at_best": int((ident.possible == best).sum()),
+        "behaviours_at_best": int((ident.possible[firsts] == best).sum()),
+        "zero_likelihood_everywhere": bool(best < len(SINGLE)),
+        "readings_without_an_undrawn_zero": int((~exact_zero(ident)).sum()),
+        "readings_without_a_zero_the_omitted_rows_cannot_raise": int((~robust_zero(ident)).sum()),
+        "most_taken_half": int(ident.taken.max()),
+        "both_moves_into_and_stays": pairs,
+        "readings_with_virtual_target": int(vt.sum()),
+        "readings_jacobian": int(sum("jacobian" in dict(o) for o in ident.readings)),
+        "readings_inflated": int(_flags(ident, "repulse_inflated", False).sum()),
+        "readings_fixed_rho0": int((~_flags(ident, "rho0_variable", True).astype(bool)).sum()),
+        "draws": ident.draws,
+        "zero_bound": wilson(0, ident.draws)[2],
+        "transitions": {
+            t.name: {
+                "readings_p_positive": int((ident.P[:, k] > 0).sum()),
+                "behaviours_p_positive": int((ident.P[firsts, k] > 0).sum()),
+                "readings_p_half": int((ident.P[:, k] >= 0.5).sum()),
+                "highest_p": float(ident.P[:, k].max()),
+            }
+            for k, t in enumerate(RANKED)
+        },
+        "lattice_optimum_hits": {
+            t.name: int(sum(lat[t.name].hit for lat in ident.lattice if lat)) for t in JUMPS
+        },
+        "table4": {
+            "rows": c.rows,
+            "s_sum": c.s_sum,
+            "repeated_rows": [list(p) for p in c.repeats],
+            "extreme_points_text": c.extreme_points,
+            "inconsistencies": len(inconsistencies(c)),
+        },
+    }
+
+
+def read_counts(path: Path) -> dict[str, Any]:
+    """``identify.json`` as :func:`counts` wrote it."""
+    return json.loads(Path(path).read_text())
 
 
 def identify_csv(ident: Identification) -> str:
-    """``reading,transition,probability,draws``: every reading on the ranked transitions
-    (and, without the virtual target, whether each jump-out's lattice move is the box
-    optimum: ``21->22 lattice-optimum``, 1 or 0), then the top readings' jump-outs."""
-    lines = ["reading,transition,probability,draws"]
-    for s in [*ident.ranked, *ident.jumps]:
-        for name, o in s.outcomes.items():
-            lines.append(f"{text(s.overrides)},{name},{o.probability:.6g},{o.draws}")
-        for name, j in s.lattice.items():
-            lines.append(f"{text(s.overrides)},{name} {LATTICE_SUFFIX},{float(j.hit):.6g},1")
+    """One line per reading: its overrides, its behaviour (the index in
+    :attr:`~repro.paper.identify.run.Identification.behaviours`, best first), the draws of
+    the virtual target per transition (1: none, the step is evaluated once; 22->23 always
+    has the draws of X_ggg), the probability of the paper's move at each ranked transition
+    and, without the virtual target, whether each jump-out's lattice move is the box
+    optimum (1 or 0; empty with it)."""
+    names = [t.name for t in RANKED]
+    lattice = [f"{t.name} {LATTICE_SUFFIX}" for t in JUMPS]
+    lines = [",".join(["reading", "behaviour", "vt_draws", *names, *lattice])]
+    beh = ident.behaviour_of()
+    vt = _flags(ident, "virtual_target", True)
+    for i, over in enumerate(ident.readings):
+        p = ",".join(f"{v:.6g}" for v in ident.P[i])
+        lat = ",".join(
+            str(int(ident.lattice[i][t.name].hit)) if ident.lattice[i] else "" for t in JUMPS
+        )
+        d = ident.draws if vt[i] else 1
+        lines.append(f"{text(over)},{beh[i]},{d},{p},{lat}")
     return "\n".join(lines) + "\n"
 
 
 def forward_verdict(ident: Identification) -> str:
     """What the forward runs show, in one paragraph."""
-    ms = [summary(*ident.forward[s.overrides]) for s in ident.top if s.overrides in ident.forward]
+    ms = [summary(*ident.forward[o]) for o in forward_readings(ident) if o in ident.forward]
     if not ms:
         return "No forward check was run (`--no-forward`)."
     n = sum(int(m["runs"]) for m in ms)  # type: ignore[call-overload]
@@ -59,32 +168,142 @@ def forward_verdict(ident: Identification) -> str:
     )
 
 
-def identify_lines(ident: Identification) -> list[str]:
-    """The tables of ``figures/identify.md``."""
-    n_vt = sum(1 for s in ident.ranked if dict(s.overrides).get("virtual_target", True))
-    verdict = class_verdict(ident)
+def _never(ident: Identification) -> list[str]:
+    """The ranked transitions no reading gives a probability above 0, then the jump-outs
+    that neither the box optimum nor the top readings' BQGA draws ever make."""
+    out = [t.name for k, t in enumerate(RANKED) if ident.P[:, k].max() == 0]
+    for tr in JUMPS:
+        lattice = any(lat[tr.name].hit for lat in ident.lattice if lat)
+        drawn = any(x.outcomes[tr.name].probability > 0 for x in ident.jumps)
+        if not lattice and not drawn:
+            out.append(tr.name)
+    return out
+
+
+def class_verdict(ident: Identification) -> str:
+    """The identification's finding for the class searched, in one paragraph."""
+    c = counts(ident)
+    N, k = c["single_steps"], c["best_possible"]
+    n, nb = c["readings"], c["behaviours"]
+    share = (
+        f"The class holds {nb} distinct behaviours among {n:,} readings (readings whose "
+        "probabilities agree at all ten scored transitions, which Table 4 cannot tell apart)"
+    )
+    if k == N:
+        first = ident.readings[int(next(i for i in ident.order if ident.possible[i] == N))]
+        return (
+            f"**{c['readings_at_best']} readings of the class give all {N} single steps of "
+            f"Table 4 a probability above zero**; the best is `{text(first)}`. {share}. See "
+            "its forward check in `figures/identify.md` before it is called the paper's."
+        )
+    both = []
+    for m, st in PAIRS:
+        sel = np.flatnonzero((ident.P[:, _col(m)] > 0) & (ident.P[:, _col(st)] > 0))
+        if not len(sel):
+            both.append(f"no reading gives both {m} and {st} a probability above zero")
+            continue
+        who = ident.describe(sel)
+        both.append(
+            f"{len(sel)} readings give both {m} and {st} a probability above zero ({who}), "
+            f"and they give at most {int(ident.possible[sel].max())} of the {N}"
+        )
+    draws = ident.draws
+    vt_zero = c["readings_without_an_undrawn_zero"]
+    omitted = c["readings_without_a_zero_the_omitted_rows_cannot_raise"]
+    never = _never(ident)
+    no_vt = n - c["readings_with_virtual_target"]
+    points = [
+        "Why zero: Table 4's likelihood under a reading is the product of the probabilities "
+        f"of its steps, each given the run before it; the {N} single steps are {N} of those "
+        "factors, computed at the paper's own states (teacher-forced), so one factor of zero "
+        "makes the product zero.",
+        f"{share}; {c['readings_at_best']:,} readings in {c['behaviours_at_best']} behaviours "
+        f"reach {k} of {N}, and none takes more than {c['most_taken_half']} with probability "
+        "≥ 0.5.",
+        "The moves into the trapped rows and the repeats there that trigger the paper's "
+        f"jump-outs at steps 21 and 24: {'; '.join(both)}.",
+        f"No reading gives a probability above zero to {', '.join(never) or 'none'} (the "
+        "jump-outs: as the box optimum on the lattice for every reading without the virtual "
+        "target, in BQGA's draws for the top readings; a continuous BQGA lands on a lattice "
+        "node with probability 0).",
+        f"Resolution: the {no_vt:,} readings without the virtual target are deterministic but "
+        f"for 22->23, whose target is the RRT's random X_ggg. For the "
+        f"{c['readings_with_virtual_target']:,} with it, and for 22->23, a probability comes "
+        f"from {draws} draws (the same streams for every reading), and a probability below "
+        f"about 1/{draws} cannot be told from zero (0 of {draws} bounds it below "
+        f"{c['zero_bound']:.3f}, Wilson 95 %): for {vt_zero:,} readings the zero likelihood "
+        "holds at that resolution only.",
+        "The rows Table 4 omits cannot raise a factor above zero except, under the 5 mm "
+        "repeat test, a repeat at 20->20 or 24->24 (an omitted row within 5 mm would add "
+        "one): "
+        + (
+            "every reading has a zero elsewhere."
+            if omitted == 0
+            else f"{omitted} readings have no zero elsewhere."
+        ),
+        "Outside this class (a repeat test on joint angles, other targets for the "
+        "attraction, other maps of the force to the joints than J^T F such as the "
+        "pseudo-inverse, another λ, link radius or BQGA box) the question stays open.",
+    ]
+    head = (
+        f"**No reading of the class gives all {N} single steps of Table 4 a probability "
+        f"above zero (the best gives {k}); so Table 4 has likelihood zero under every "
+        "reading: it is not a trajectory of any of them.**"
+    )
+    return "\n".join([head, "", *(f"- {x}" for x in points)])
+
+
+def _head_lines(ident: Identification) -> list[str]:
+    c = counts(ident)
     check = max(
         max(abs(float(v)) for v in (pos - ref))
         for pos, ref in [(position(k), table_positions()[k]) for k in table_positions()]
     )
     return [
+        f"{c['behaviours']} distinct behaviours among {c['readings']:,} readings "
+        f"({c['readings_with_virtual_target']:,} readings with the virtual target, "
+        f"{ident.draws} draws of it per transition; {c['readings_jacobian']:,} Jacobian "
+        f"readings, scored only: the planner has no such rule; {c['readings_inflated']:,} with "
+        f"the repulsion from the inflated ball; {c['readings_fixed_rho0']:,} with one fixed "
+        "rho0), each put at Table 4's states (decoded from the lattice joints; largest "
+        f"coordinate difference to the printed rows {1000 * check:.2f} mm) and asked for its "
+        "next move.  A behaviour is the readings whose probabilities agree at all ten scored "
+        "transitions.  Score: the sum of log max(p, "
+        f"{floor(ident.draws):.4g}) over the nine single steps and the tube 3->19.  "
+        "Probabilities with their Wilson 95 % interval.  Every reading, with its behaviour, "
+        "is in `figures/identify.csv`; the counts below in `figures/identify.json`.",
+    ]
+
+
+def table4_lines() -> list[str]:
+    """Table 4's inconsistencies with the text, as a list (:mod:`..identify.table4`)."""
+    return [f"- {s}" for s in inconsistencies()]
+
+
+def identify_lines(ident: Identification) -> list[str]:
+    """The tables of ``figures/identify.md``."""
+    return [
         f"The class searched (`repro/paper/identify/space.py`): {class_text()}.",
         "",
-        f"{len(ident.ranked)} readings ({n_vt} with the virtual target, {ident.draws} draws "
-        "of it per transition; the rest deterministic, evaluated once), each put at Table 4's "
-        f"states (decoded from the lattice joints; largest coordinate difference to the printed "
-        f"rows {1000 * check:.2f} mm) and asked for its next move.  Score: the sum of "
-        f"log max(p, {floor(ident.draws):.4g}) over the nine single steps and the tube "
-        "3->19.  Probabilities with their Wilson 95 % interval.  "
-        "All readings are in `figures/identify.csv`.",
+        *_head_lines(ident),
         "",
-        verdict,
+        class_verdict(ident),
+        "",
+        "### Table 4 against the text of Sec. 5.2",
+        "",
+        "Computed from the paper's numbers (`repro/paper/identify/table4.py`):",
+        "",
+        *table4_lines(),
         "",
         "### Transition by transition",
         "",
         *per_transition_table(ident),
         "",
-        "### The most likely readings",
+        "### How many single steps each reading makes possible",
+        "",
+        *possible_table(ident),
+        "",
+        "### The most likely behaviours",
         "",
         *top_table(ident),
         "",
@@ -94,15 +313,17 @@ def identify_lines(ident: Identification) -> list[str]:
         "",
         *lattice_table(ident),
         "",
-        "### The most likely readings' jump-outs (Sec. 4.2.4), BQGA continuous and on the lattice",
+        "### The most likely behaviours' jump-outs (Sec. 4.2.4), BQGA continuous and on the lattice",
         "",
         *jump_table(ident),
         "",
         f"### Planned forward (improved, analytic, seeds 0-{len(SEEDS) - 1})",
         "",
-        "Sums are medians over successful seeds; the row columns the median distance, cm, "
-        "from Table 4's row to our matched point (rows 1-26 by step, 64-65 from the end); "
-        "a trap near row 20 is an extreme point within 5 cm of row 20's wrist centre.",
+        "Each behaviour's first reading the planner has (a Jacobian reading cannot be "
+        "planned).  Sums are medians over successful seeds; the row columns the median "
+        "distance, cm, from Table 4's row to our matched point (rows 1-26 by step, 64-65 "
+        "from the end); a trap near row 20 is an extreme point within 5 cm of row 20's "
+        "wrist centre.",
         "",
         *forward_table(ident),
         "",
@@ -112,94 +333,6 @@ def identify_lines(ident: Identification) -> list[str]:
         "",
         *unexplained_lines(ident),
     ]
-
-
-def never_taken(ident: Identification) -> list[str]:
-    """The transitions no reading takes with probability >= 0.5: single steps, the tube,
-    and the jump-outs (on the lattice as the box optimum of any deterministic reading, or by
-    the top readings' BQGA draws)."""
-    out = [
-        t.name for t in RANKED if max(x.outcomes[t.name].probability for x in ident.ranked) < 0.5
-    ]
-    for tr in JUMPS:
-        lattice = any(x.lattice[tr.name].hit for x in ident.ranked if x.lattice)
-        drawn = any(x.outcomes[tr.name].probability >= 0.5 for x in ident.jumps)
-        if not lattice and not drawn:
-            out.append(tr.name)
-    return out
-
-
-PAIRS = (("19->20", "20->20"), ("23->24", "24->24"))
-"""The moves into the trapped rows and the stays there: the paper's jump-outs at steps 21
-and 24 need both of each pair."""
-
-
-def _taken(s: Scored, name: str) -> bool:
-    return s.outcomes[name].probability >= 0.5
-
-
-def _stayers(ident: Identification, stay: str) -> str:
-    """The rules (Eq. 17 with its steps) of the readings that take ``stay``, in words."""
-    rules: dict[str, set[float]] = {}
-    for s in ident.ranked:
-        if _taken(s, stay):
-            p = params_of(s.overrides)
-            rules.setdefault(p.selection, set()).add(p.eq17_step)
-    words = [
-        f"eq17 at l = {', '.join(f'{1000 * l:g}' for l in sorted(ls))} mm" if r == "eq17" else r
-        for r, ls in sorted(rules.items())
-    ]
-    return "; ".join(words) or "none"
-
-
-def class_verdict(ident: Identification) -> str:
-    """The identification's finding for the class searched, in one paragraph."""
-    goal = [s for s in ident.ranked if s.taken >= GOAL_TAKEN]
-    most = max(s.taken for s in ident.ranked)
-    missed = never_taken(ident)
-    if goal:
-        return (
-            f"{len(goal)} readings take at least {GOAL_TAKEN} of the nine single steps with "
-            f"probability ≥ 0.5; the best is `{text(goal[0].overrides)}`; see its forward "
-            "check in `figures/identify.md` before it is called the paper's."
-        )
-    pairs = []
-    for move, stay in PAIRS:
-        stays = sum(_taken(s, stay) for s in ident.ranked)
-        both = sum(_taken(s, move) and _taken(s, stay) for s in ident.ranked)
-        pairs.append(
-            f"{stays} readings stay at row {stay.split('->')[0]} ({_stayers(ident, stay)}) and "
-            f"{both} of them also make the move {move} into it"
-        )
-    joint = all(not any(_taken(s, m) and _taken(s, t) for s in ident.ranked) for m, t in PAIRS)
-    n_vt = sum(1 for s in ident.ranked if not s.lattice)
-    head = (
-        "**Within this class the paper's description cannot produce its Sec. 5.2 run.**"
-        if joint
-        else "**Within this class no reading reproduces the paper's Sec. 5.2 run.**"
-    )
-    so = (
-        " So under no reading do the repeats that trigger the paper's jump-outs at steps 21 "
-        "and 24 follow its own path into rows 20 and 24."
-        if joint
-        else ""
-    )
-    return (
-        f"{head} Of {len(ident.ranked)} readings none takes more than {most} of the nine "
-        f"single steps (a reading that explained the run would take at least {GOAL_TAKEN}). "
-        f"{'; '.join(pairs)}.{so} The transitions no reading takes with probability ≥ 0.5 "
-        f"are {', '.join(missed) or 'none'}. The paper's jump-out moves are never the optimum "
-        "of BQGA's fitness on the lattice for any reading without the virtual target (the "
-        "box is this package's `bqga_box`, ±5λ; the paper gives none), and a continuous BQGA "
-        f"lands on a lattice node with probability 0. The {len(ident.ranked) - n_vt} "
-        "readings without the virtual target are deterministic but for the step after a "
-        f"jump-out (22->23 heads for the RRT's random X_ggg, {ident.draws} draws); for the "
-        f"{n_vt} with it, and for that step, a probability of 0 in {ident.draws} draws "
-        f"bounds the true one below {wilson(0, ident.draws)[2]:.3f} (Wilson, 95 %). Outside "
-        "this class (forces mapped through the Jacobian, a repeat test on joint angles, "
-        "other targets for the attraction, Eq. 17 steps other than those listed) the "
-        "question stays open."
-    )
 
 
 def report_lines(ident: Identification) -> list[str]:
@@ -212,9 +345,19 @@ def report_lines(ident: Identification) -> list[str]:
         "(decoded as lattice nodes) and asks every reading of a stated class for its next "
         f"move. The class: {class_text()}.",
         "",
+        *_head_lines(ident),
+        "",
+        class_verdict(ident),
+        "",
+        "Table 4 itself disagrees with the text of Sec. 5.2 (`repro/paper/identify/table4.py`):",
+        "",
+        *table4_lines(),
+        "",
         *per_transition_table(ident),
         "",
-        "The most likely readings (score: the sum of log max(p, "
+        *possible_table(ident),
+        "",
+        "The most likely behaviours (score: the sum of log max(p, "
         f"{floor(ident.draws):.4g}) over the nine single steps and the tube):",
         "",
         *top_table(ident),
@@ -223,25 +366,23 @@ def report_lines(ident: Identification) -> list[str]:
         "",
         *lattice_table(ident),
         "",
-        *unexplained_lines(ident),
+        "![The most likely behaviours against the transitions](figures/identify.png)",
         "",
-        "![The 30 most likely readings against the transitions](figures/identify.png)",
-        "",
-        class_verdict(ident),
-        "",
-        "Every reading's probabilities are in `figures/identify.csv`; the 10 most likely "
-        "readings planned forward on 5.1 and 5.2 (10 seeds) are in `figures/identify.md`.",
+        "Every reading's probabilities and behaviour are in `figures/identify.csv`, the "
+        "counts in `figures/identify.json`; the most likely behaviours planned forward on "
+        "5.1 and 5.2 (10 seeds) are in `figures/identify.md`.",
     ]
 
 
 def write_identification(ident: Identification, out: Path) -> list[Path]:
-    """``out``/identify.md, identify.csv and the heat map (png, pdf); returns the paths."""
+    """``out``/identify.md, .csv, .json and the heat map (png, pdf); returns the paths."""
     out.mkdir(parents=True, exist_ok=True)
     head = (
         "# One-step identification on Table 4\n\n"
         "_Written by `repro identify` (`make identify`; also a target of `make reproduce`)._\n\n"
     )
-    md, csv = out / "identify.md", out / "identify.csv"
+    md, csv, js = out / "identify.md", out / "identify.csv", out / "identify.json"
     write_text_atomic(md, head + "\n".join(identify_lines(ident)) + "\n")
     write_text_atomic(csv, identify_csv(ident))
-    return [md, csv, *heatmap(ident, out / "identify")]
+    write_text_atomic(js, json.dumps(counts(ident), indent=1, sort_keys=True) + "\n")
+    return [md, csv, js, *heatmap(ident, out / "identify")]

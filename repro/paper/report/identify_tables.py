@@ -1,7 +1,8 @@
 """The identification's Markdown tables (:mod:`repro.paper.identify`): transition by
-transition, the most likely readings, the jump-outs on the lattice and by BQGA, the forward
-runs, and the transitions no reading explains; shared by ``figures/identify.md`` and
-REPORT.md's section (:mod:`.identify`)."""
+transition, the behaviours by how many single steps they make possible, the most likely
+behaviours, the jump-outs on the lattice and by BQGA, the forward runs, and the transitions
+no reading explains; shared by ``figures/identify.md`` and REPORT.md's section
+(:mod:`.identify`)."""
 
 from __future__ import annotations
 
@@ -10,11 +11,13 @@ from collections import Counter
 
 import numpy as np
 
+from ...studies.stats import wilson
 from ..calibrate import T4_ROWS
+from ..identify.batch import RANKED
 from ..identify.forward import summary
-from ..identify.run import RANKED, Identification, Scored
+from ..identify.run import SINGLE_INDEX, TOP, Identification, Scored, forward_readings
 from ..identify.space import text
-from ..identify.states import JUMPS, TRANSITIONS
+from ..identify.states import JUMPS, SINGLE
 
 LATTICE_NOTE = (
     "BQGA draws continuous displacements, which land on a lattice node with probability 0, "
@@ -22,44 +25,106 @@ LATTICE_NOTE = (
     "them, and one that converges returns the box's optimum.  For every reading without the "
     "virtual target (the target is then the goal), every lattice move of BQGA's box (±5λ per "
     "joint) within the limits and out of collision is ranked by the fitness of Sec. 4.2.4 "
-    "step (3), |F| at the end, and by the reading's own step-(7) key "
-    "(`repro/paper/identify/jumps.py`)."
+    "step (3), |F| at the end, and by the reading's own step-(7) key (Eq. 17 and the "
+    "Jacobian rules have none there and use |F|; `repro/paper/identify/jumps.py`)."
 )
 
 
-def _p(s: Scored, name: str) -> str:
-    o = s.outcomes[name]
-    p, lo, hi = o.interval()
-    return f"{p:.2f}" if o.draws == 1 else f"{p:.2f} [{lo:.2f}, {hi:.2f}]"
+def _p(hits: int, n: int) -> str:
+    p, lo, hi = wilson(hits, n)
+    return f"{p:.2f}" if n == 1 else f"{p:.2f} [{lo:.2f}, {hi:.2f}]"
+
+
+def behaviour_labels(ident: Identification, n: int) -> list[str]:
+    """The first ``n`` behaviours in words: what their readings share
+    (:meth:`~repro.paper.identify.run.Identification.describe`)."""
+    return [ident.describe(b.members) for b in ident.behaviours[:n]]
 
 
 def per_transition_table(ident: Identification) -> list[str]:
-    """Each transition: the highest probability any reading gives the paper's move, and how
-    many readings give it >= 0.5 (the jump-outs: among the top readings' jump-out readings)."""
+    """Each ranked transition: how many readings and behaviours give the paper's move a
+    probability above 0 and at least 0.5, the highest probability and the first reading
+    with it, and what the best-scored reading chose most often; then the jump-outs (their
+    BQGA draws for the top readings, their box optimum on the lattice for every reading
+    without the virtual target)."""
     out = [
-        "| transition | readings scored | highest p | readings with p ≥ 0.5 | the best one "
-        "| what the best-scored reading chose most often |",
-        "|---|---|---|---|---|---|",
+        "| transition | readings with p > 0 | behaviours with p > 0 | readings with p ≥ 0.5 "
+        "| highest p | the first reading with it | what the best-scored reading chose most often |",
+        "|---|---|---|---|---|---|---|",
     ]
-    for tr in TRANSITIONS:
-        pool = ident.jumps if tr in JUMPS else ident.ranked
-        best = max(pool, key=lambda x: x.outcomes[tr.name].probability)
-        hi = best.outcomes[tr.name].probability
-        n = sum(x.outcomes[tr.name].probability >= 0.5 for x in pool)
-        first = pool[0].outcomes[tr.name].chosen.most_common(1)[0]
-        who = f"`{text(best.overrides)}`" if hi > 0 else "–"
+    firsts = np.array([b.first for b in ident.behaviours])
+    best = ident.top[0]
+    for tr in RANKED:
+        p = ident.column(tr)
+        hi = float(p.max())
+        who = int(next(i for i in ident.order if p[i] == hi))
+        first = best.outcomes[tr.name].chosen.most_common(1)[0]
         out.append(
-            f"| {tr.name} | {len(pool)} | {hi:.2f} | {n} | {who} | {first[0]} "
-            f"({first[1]}/{pool[0].outcomes[tr.name].draws}) |"
+            f"| {tr.name} | {int((p > 0).sum())} | {int((p[firsts] > 0).sum())} "
+            f"| {int((p >= 0.5).sum())} | {hi:.2f} | "
+            f"{f'`{text(ident.readings[who])}`' if hi > 0 else '–'} "
+            f"| {first[0]} ({first[1]}/{best.outcomes[tr.name].draws}) |"
         )
     for tr in JUMPS:
-        pool = [x for x in ident.ranked if x.lattice]
-        hits = sum(x.lattice[tr.name].hit for x in pool)
-        first = ident.ranked[0].lattice.get(tr.name)
-        chose = f"{first.best_force} (box optimum)" if first else "–"
+        drawn = [x.outcomes[tr.name].probability for x in ident.jumps]
         out.append(
-            f"| {tr.name} on the lattice (box optimum) | {len(pool)} | "
-            f"{1.0 if hits else 0.0:.2f} | {hits} | – | {chose} |"
+            f"| {tr.name} (BQGA, the top readings) | {sum(v > 0 for v in drawn)} of "
+            f"{len(drawn)} | – | {sum(v >= 0.5 for v in drawn)} | {max(drawn):.2f} | – | – |"
+        )
+    for tr in JUMPS:
+        js = [lat[tr.name] for lat in ident.lattice if lat]
+        hits = sum(j.hit for j in js)
+        chose = ident.top[0].lattice.get(tr.name)
+        out.append(
+            f"| {tr.name} on the lattice (box optimum) | {hits} of {len(js)} | – | {hits} | "
+            f"{1.0 if hits else 0.0:.2f} | – | "
+            f"{f'{chose.best_force} (box optimum)' if chose else '–'} |"
+        )
+    return out
+
+
+def possible_table(ident: Identification) -> list[str]:
+    """How many readings and behaviours give k of the nine single steps a probability
+    above 0, for each k."""
+    n = len(SINGLE)
+    firsts = np.array([b.first for b in ident.behaviours])
+    out = [
+        f"| single steps with p > 0 (of {n}) | readings | behaviours | of them with the "
+        "virtual target | Jacobian |",
+        "|---|---|---|---|---|",
+    ]
+    vt = np.array([dict(o).get("virtual_target", True) for o in ident.readings])
+    jac = np.array(["jacobian" in dict(o) for o in ident.readings])
+    for k in range(n, -1, -1):
+        sel = ident.possible == k
+        if not sel.any() and k != n:
+            continue
+        out.append(
+            f"| {k} | {int(sel.sum())} | {int((ident.possible[firsts] == k).sum())} "
+            f"| {int((sel & vt).sum())} | {int((sel & jac).sum())} |"
+        )
+    return out
+
+
+def top_table(ident: Identification) -> list[str]:
+    """The :data:`~repro.paper.identify.run.TOP` most likely behaviours: what their readings
+    share, how many they are, the first one, its score and probabilities (Wilson 95 %
+    intervals for the drawn ones)."""
+    names = [t.name for t in RANKED]
+    out = [
+        "| # | behaviour (what its readings share) | readings | first reading | score "
+        "| p > 0 | " + " | ".join(names) + " |",
+        "|---|---|---|---|---|---|" + "---|" * len(names),
+    ]
+    labels = behaviour_labels(ident, TOP)
+    for k, (b, words) in enumerate(zip(ident.behaviours[:TOP], labels, strict=False), 1):
+        i = b.first
+        cells = " | ".join(
+            _p(int(ident.hits[i, t]), int(ident.trials[i, t])) for t in range(len(names))
+        )
+        out.append(
+            f"| {k} | {words} | {len(b.members)} | `{text(ident.readings[i])}` "
+            f"| {ident.scores[i]:.1f} | {ident.possible[i]}/{len(SINGLE_INDEX)} | {cells} |"
         )
     return out
 
@@ -72,7 +137,7 @@ def lattice_table(ident: Identification) -> list[str]:
         "|---|---|---|---|---|---|---|",
     ]
     for tr in JUMPS:
-        js = [x.lattice[tr.name] for x in ident.ranked if x.lattice]
+        js = [lat[tr.name] for lat in ident.lattice if lat]
         if not js:
             continue
         ranks = [j.rank_force for j in js if j.rank_force > 0]
@@ -86,18 +151,6 @@ def lattice_table(ident: Identification) -> list[str]:
     return out
 
 
-def top_table(ident: Identification) -> list[str]:
-    names = [t.name for t in RANKED]
-    out = [
-        "| # | reading | score | taken | " + " | ".join(names) + " |",
-        "|---|---|---|---|" + "---|" * len(names),
-    ]
-    for i, s in enumerate(ident.top, 1):
-        cells = " | ".join(_p(s, n) for n in names)
-        out.append(f"| {i} | `{text(s.overrides)}` | {s.score:.1f} | {s.taken}/9 | {cells} |")
-    return out
-
-
 def jump_table(ident: Identification) -> list[str]:
     out = ["| reading | " + " | ".join(t.name for t in JUMPS) + " | chosen (most often) |"]
     out.append("|---|" + "---|" * (len(JUMPS) + 1))
@@ -105,38 +158,47 @@ def jump_table(ident: Identification) -> list[str]:
         common = "; ".join(
             f"{t.name}: {s.outcomes[t.name].chosen.most_common(1)[0][0]}" for t in JUMPS
         )
-        cells = " | ".join(_p(s, t.name) for t in JUMPS)
+        cells = " | ".join(_outcome(s, t.name) for t in JUMPS)
         out.append(f"| `{text(s.overrides)}` | {cells} | {common} |")
     return out
+
+
+def _outcome(s: Scored, name: str) -> str:
+    o = s.outcomes[name]
+    return _p(o.hits, o.draws)
 
 
 def forward_table(ident: Identification) -> list[str]:
     rows = [k for k, _ in T4_ROWS]
     out = [
-        "| # | 5.1 ok | 5.1 s, dθ, dX | 5.1 error % | 5.2 ok | 5.2 s, dθ, dX | jump-outs at 21, 24 "
-        "| trap near row 20 | jump-out steps (seeds 0-2) | "
+        "| # | reading | 5.1 ok | 5.1 s, dθ, dX | 5.1 error % | 5.2 ok | 5.2 s, dθ, dX "
+        "| jump-outs at 21, 24 | trap near row 20 | jump-out steps (seeds 0-2) | "
         + " | ".join(f"row {k}" for k in rows)
         + " |",
-        "|---|---|---|---|---|---|---|---|---|" + "---|" * len(rows),
+        "|---|---|---|---|---|---|---|---|---|---|" + "---|" * len(rows),
     ]
-    for i, s in enumerate(ident.top, 1):
-        if s.overrides not in ident.forward:
+    planned = forward_readings(ident)
+    for k, b in enumerate(ident.behaviours[:TOP], 1):
+        over = next((o for o in planned if o in {ident.readings[i] for i in b.members}), None)
+        if over is None or over not in ident.forward:
+            out.append(f"| {k} | – (no reading of it the planner has) |" + " – |" * (8 + len(rows)))
             continue
-        m = summary(*ident.forward[s.overrides])
+        m = summary(*ident.forward[over])
         n = m["runs"]
         dist = " | ".join(f"{100 * d:.1f}" for d in m["rows"])  # type: ignore[union-attr]
         jumps = "; ".join(",".join(map(str, j)) or "–" for j in m["jumps"][:3])  # type: ignore[index]
         out.append(
-            f"| {i} | {m['ok51']}/{n} | {m['s51']:.0f}, {m['th51']:.3f}, {m['dx51']:.3f} "
-            f"| {m['e51']:.1f} | {m['ok52']}/{n} | {m['s52']:.0f}, {m['th52']:.3f}, "
-            f"{m['dx52']:.3f} | {m['paper_jumps']}/{n} | {m['trap20']}/{n} | {jumps} | {dist} |"
+            f"| {k} | `{text(over)}` | {m['ok51']}/{n} | {m['s51']:.0f}, {m['th51']:.3f}, "
+            f"{m['dx51']:.3f} | {m['e51']:.1f} | {m['ok52']}/{n} | {m['s52']:.0f}, "
+            f"{m['th52']:.3f}, {m['dx52']:.3f} | {m['paper_jumps']}/{n} | {m['trap20']}/{n} "
+            f"| {jumps} | {dist} |"
         )
     return out
 
 
 def unexplained_lines(ident: Identification) -> list[str]:
     if not ident.why:
-        return ["Every single-step transition is taken with probability >= 0.5 by some reading."]
+        return ["Every single-step transition is taken with probability ≥ 0.5 by some reading."]
     out = [
         "For each single-step transition that no reading takes with probability ≥ 0.5, each "
         "rule's best-ranked reading, at the paper's state heading for the goal: the neighbour "
