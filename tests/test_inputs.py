@@ -378,3 +378,20 @@ def test_a_hand_edited_cache_line_is_planned_again(field, value, wanted, tmp_pat
     assert wanted in capsys.readouterr().err
     assert again.s_sum == first.s_sum and again.min_clearance == first.min_clearance
     assert again.dtheta_sum == first.dtheta_sum
+
+
+def test_a_start_that_grazes_a_ball_is_named_as_in_contact(tmp_path, capsys):
+    """A start within the checker's tolerance of a ball was once reported as "no path"."""
+    import numpy as np
+
+    wrist, elbow = np.array([0.45212, 0.14909, -0.43307]), np.array([0.4318, 0.14909, 0.0])
+    away = (wrist - elbow) / np.linalg.norm(wrist - elbow)
+    radius = 0.1
+    centre = wrist + away * (radius + 0.05 + 5e-7)  # 0.5 micrometre past the link radius
+    path = tmp_path / "graze.toml"
+    path.write_text(
+        'name = "graze"\ngoal = [0.2, -0.15, 0.72]\n[[obstacles]]\n'
+        f"center = [{float(centre[0])!r}, {float(centre[1])!r}, {float(centre[2])!r}]\n"
+        f"radius = {radius}\n"
+    )
+    refused(capsys, ["check", str(path)], "'start' puts the arm in contact", "forearm")

@@ -13,6 +13,10 @@ from ..world.collision import LINK_NAMES, closest_pair
 from ..world.obstacles import Ball
 from .model import Scenario
 
+CONTACT = 1e-6
+"""A start whose arm is closer than this to a ball (m) touches it: the exact motion
+validation cannot prove a move from there free (its halvings stop at 1e-9 rad)."""
+
 
 def _ball(ball: Ball) -> str:
     centre = ", ".join(f"{x:.4f}" for x in ball.center)
@@ -55,6 +59,17 @@ def validate(
             f"clearance {clear:.4f} m with link radius {params.link_radius} m; move the "
             "start or that ball"
         )
+    if scenario.balls:
+        link, i, clear = closest_pair(
+            world.link_points(start), world.centers, world.radii, params.link_radius
+        )
+        if clear < CONTACT:
+            raise ReproError(
+                f"{src}: 'start' puts the arm in contact with {scenario.ball_name(i)} "
+                f"({_ball(scenario.balls[i])}): its {LINK_NAMES[link]} is {clear:.3g} m from "
+                f"it, less than {CONTACT:g} m, so no motion from the start can be proved "
+                "free; move the start or that ball"
+            )
     goal = np.asarray(scenario.goal)
     for i, ball in enumerate(scenario.balls):
         clear = float(np.linalg.norm(goal - ball.c)) - ball.radius - params.link_radius
