@@ -395,3 +395,9 @@ def test_a_start_that_grazes_a_ball_is_named_as_in_contact(tmp_path, capsys):
         f"radius = {radius}\n"
     )
     refused(capsys, ["check", str(path)], "'start' puts the arm in contact", "forearm")
+
+
+def test_a_fifo_given_as_a_scenario_is_named_as_one(tmp_path, capsys):
+    fifo = tmp_path / "scenario.toml"
+    os.mkfifo(fifo)
+    refused(capsys, ["check", str(fifo)], "not a regular file (a FIFO or device)")

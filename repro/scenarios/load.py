@@ -82,6 +82,10 @@ def read_spec(spec: str | Path) -> str:
             f"{shown(spec_str)}: is a folder, not a scenario file; give one .toml file "
             "(`repro sweep` takes a folder of them)"
         )
+    if path.exists() and not path.is_file():  # a FIFO or device: reading it could block
+        raise ReproError(
+            f"{shown(spec_str)}: not a regular file (a FIFO or device); give a .toml file"
+        )
     if not path.is_file():
         known = ", ".join(builtin_names())
         raise ReproError(f"{shown(spec_str)}: no such scenario file (built-in scenarios: {known})")
