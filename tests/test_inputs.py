@@ -401,3 +401,12 @@ def test_a_fifo_given_as_a_scenario_is_named_as_one(tmp_path, capsys):
     fifo = tmp_path / "scenario.toml"
     os.mkfifo(fifo)
     refused(capsys, ["check", str(fifo)], "not a regular file (a FIFO or device)")
+
+
+@pytest.mark.parametrize("sub", ["", "sub"])
+def test_identify_names_an_output_folder_that_is_a_file(sub, tmp_path, capsys):
+    afile = tmp_path / "afile"
+    afile.write_text("mine\n")
+    out = afile / sub if sub else afile
+    refused(capsys, ["identify", "--out", str(out), "--no-forward"], "is a file, not a folder")
+    assert afile.read_text() == "mine\n"

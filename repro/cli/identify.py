@@ -52,6 +52,7 @@ def run(args: argparse.Namespace) -> int:
     enter_out_dir(args.out_dir)
     if not args.no_forward:
         output_folder(args.results)  # before the first plan
+    output_folder(args.out)  # a file or a path through one is named before any work
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     warm_kernels()
