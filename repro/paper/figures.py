@@ -6,18 +6,15 @@ backend: no display is needed.
 
 from __future__ import annotations
 
-import io
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from ..atomic import write_bytes_atomic
 from ..runs.record import Record
-from ..viz.plan import plan_figure, snapshot_indices
-from ..viz.style import BASELINE_COLOUR, IMPROVED_COLOUR, pyplot, save
-from ..world.render import add_ghost, add_marker, render
-from ..world.sessions import bullet_world
+from ..viz.bullet_figure import bullet_figure
+from ..viz.plan import plan_figure
+from ..viz.style import BASELINE_COLOUR, IMPROVED_COLOUR, pyplot, save, save_file
 
 METRICS = {
     "s_sum": ("$s_{sum}$", "steps"),
@@ -32,43 +29,9 @@ def fig_arm(result: Record, stem: Path, title: str, view=(22, -58)) -> list[Path
 
 
 def fig_bullet(result: Record, stem: Path, title: str) -> Path:
-    """The same scene rendered by PyBullet's TinyRenderer (DIRECT mode), with ghost arms
-    at the snapshot steps and the end path as small markers; writes ``stem``.png."""
-    plt = pyplot()
-    joints, ends, sd = result.joints, result.end_points, result.scenario_data
-    with bullet_world(sd.balls, result.link_radius) as world:
-        idx = snapshot_indices(len(joints))
-        world.set_joints(joints[idx[-1]])
-        for i in idx[:-1]:
-            add_ghost(world, joints[i])
-        for x in ends[:: max(1, len(ends) // 40)]:
-            add_marker(world, x, 0.012, (0.85, 0.15, 0.15, 1.0))
-        add_marker(world, np.asarray(sd.goal), 0.03, (0.1, 0.7, 0.1, 1.0))
-        pts = np.vstack(
-            [ends, [[0.0, 0.0, -0.3]]]
-            + [
-                np.asarray(b.center) + b.radius * np.array([[1, 1, 1], [-1, -1, -1]])
-                for b in sd.balls
-            ]
-        )
-        lo, hi = pts.min(axis=0), pts.max(axis=0)
-        target = (0.5 * (lo + hi)).tolist()
-        distance = 1.45 * float(np.max(hi - lo)) + 0.25
-        img = render(world, 960, 720, target=target, distance=distance, yaw=0.0, pitch=-15.0)
-    fig, ax = plt.subplots(figsize=(8, 6))
-    ax.imshow(img)
-    ax.set_axis_off()
-    ax.set_title(
-        f"{title} (PyBullet TinyRenderer): arm at steps {', '.join(map(str, idx))}, "
-        "end path in red, goal in green",
-        fontsize=9,
-    )
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", bbox_inches="tight")
-    plt.close(fig)
-    path = Path(f"{stem}.png")
-    write_bytes_atomic(path, buf.getvalue())
-    return path
+    """Figs. 2 and 4 rendered by PyBullet (:func:`repro.viz.bullet_figure.bullet_figure`:
+    two camera views, the closest approach with its clearance), as ``stem``.png."""
+    return save_file(bullet_figure(result, title), Path(f"{stem}.png"), "png")
 
 
 def fig_joints(result: Record, stem: Path, title: str) -> list[Path]:

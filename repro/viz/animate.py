@@ -1,26 +1,52 @@
-"""Animations: the arm moving along its planned path among the balls, end path traced.
+"""Animations: the arm moving along its planned path among the balls, rendered by PyBullet.
 
-Headless (Agg) with Matplotlib's animation writers: Pillow for ``.gif``, ffmpeg for
-``.mp4`` (which needs an ``ffmpeg`` on PATH).  The writer renders into a temporary folder and
-the file is then written atomically, so it is either complete or absent.
+Each frame is two TinyRenderer views (:mod:`.bullet_plan`'s cameras: every ball in view,
+90 deg or so apart) of the arm at one step, the balls in their colours, the whole path pale
+and the part travelled in red, the closest approach of the whole path marked; a title gives
+the step and the clearance there.  Headless: PyBullet in DIRECT mode, Matplotlib on Agg.
+A ``.gif`` is written by Pillow with one palette for every frame (the same frames give the
+same bytes); an ``.mp4`` by Matplotlib's ffmpeg writer (which needs an ``ffmpeg`` on
+PATH).  The file is written atomically: complete or absent.
 """
 
 from __future__ import annotations
 
+import io
 import tempfile
 from pathlib import Path
 
 import numpy as np
+import numpy.typing as npt
 
 from ..atomic import write_bytes_atomic
 from ..errors import ReproError
 from ..robot.kinematics import arm_points
 from ..runs.record import Record
-from .style import arm_axes, pyplot, sphere
+from ..world.collision import arm_clearance
+from ..world.obstacles import ball_arrays
+from ..world.sessions import bullet_world
+from .approach import PlanPicture, closest_approach
+from .bullet_plan import PATH_RADIUS, build_scene, cameras, label_scene, supersampled, view_name
+from .scene import add_arm, add_tube, rgba
+from .style import GHOST_RGBA, PATH_COLOUR, pyplot
+
+VIEW_SIZE = (560, 470)
+"""Each view's width and height, px: two side by side make a frame 1120 px wide."""
+TITLE_PX, LEGEND_PX = 44, 30
+"""The bands above and below the views, px."""
+HOLD_S = 1.2
+"""How long the first and the last frame stay, s."""
 
 
-def animate(result: Record, out: Path, fps: int = 12, max_frames: int = 60, dpi: int = 80) -> Path:
-    """Write an animation of ``result`` (a record with its path and scenario) to ``out``."""
+def frame_steps(n: int, max_frames: int) -> list[int]:
+    """At most ``max_frames`` path indices spread over a path of ``n``, first and last in."""
+    return sorted(set(np.linspace(0, n - 1, min(max_frames, n)).round().astype(int).tolist()))
+
+
+def animate(result: Record, out: Path, fps: int = 12, max_frames: int = 60, dpi: int = 100) -> Path:
+    """Write an animation of ``result`` (a record with its path and scenario) to ``out``
+    (``.gif`` or ``.mp4``): at most ``max_frames`` frames at ``fps`` frames per second, the
+    first and the last held :data:`HOLD_S`; ``dpi`` sets the size of the lettering."""
     from matplotlib import animation
 
     out = Path(out)
@@ -29,38 +55,126 @@ def animate(result: Record, out: Path, fps: int = 12, max_frames: int = 60, dpi:
         raise ReproError(f"{out}: the animation file must end in .gif or .mp4")
     if suffix == ".mp4" and not animation.writers.is_available("ffmpeg"):
         raise ReproError(f"{out}: .mp4 needs ffmpeg on PATH; install it or write a .gif")
+    steps = frame_steps(len(result.joints), max_frames)
+    frames = list(_frames(result, steps, dpi))
+    if suffix == ".gif":
+        data = _gif(frames, fps)
+    else:
+        data = _mp4(frames, fps, dpi)
+    write_bytes_atomic(out, data)
+    return out
+
+
+def _frames(result: Record, steps: list[int], dpi: int):
+    """The RGB frames (h, w, 3) of the animation, one per path index of ``steps``."""
     plt = pyplot()
-    joints, ends, sd = result.joints, result.end_points, result.scenario_data
-    picked = np.linspace(0, len(joints) - 1, min(max_frames, len(joints)))
-    frames = np.unique(picked.round().astype(int))
-    fig = plt.figure(figsize=(5.6, 5.0))
-    ax = fig.add_subplot(projection="3d")
-    for ball in sd.balls:
-        sphere(ax, ball.center, ball.radius)
-    ax.scatter(*sd.goal, color="#d62728", s=90, marker="*", depthshade=False, label="goal")
-    ax.scatter(*ends[0], color="#2ca02c", s=30, depthshade=False, label="start")
-    (arm,) = ax.plot([], [], [], "-o", color="0.15", lw=5, ms=4)
-    (trail,) = ax.plot([], [], [], "-", color="#d62728", lw=1.5, label="end path")
-    arm_axes(ax)
-    ax.legend(loc="upper left", fontsize=7)
-    title = ax.set_title("", fontsize=9)
+    rec, sd = result, result.scenario_data
+    ap = closest_approach(rec.joints, sd.balls, rec.link_radius)
+    pic = PlanPicture(rec, steps, ap)
+    centers, radii = ball_arrays(sd.balls)
+    clear = arm_clearance(arm_points(rec.joints[:, :3]), centers, radii, rec.link_radius)
+    w, h = VIEW_SIZE
+    fig = plt.figure(figsize=(2 * w / dpi, (h + TITLE_PX + LEGEND_PX) / dpi), dpi=dpi)
+    total = h + TITLE_PX + LEGEND_PX
+    axes = [fig.add_axes((k / 2, LEGEND_PX / total, 0.5, h / total)) for k in range(2)]
+    title = fig.text(0.5, 1 - 6 / total, "", ha="center", va="top", fontsize=11)
+    fig.text(0.5, 4 / total, _legend_text(ap), ha="center", va="bottom", fontsize=8.5, color="0.25")
+    with bullet_world((), rec.link_radius) as world:
+        build_scene(world, pic, arms=False)
+        add_tube(world, rec.end_points, 0.004, rgba("#f2b8b8"))  # the whole path, pale
+        cams = cameras(pic, w, h)
+        shown = []
+        travelled = 0
+        try:
+            for k, i in enumerate(steps):
+                if k == 1:  # the start, pale, once the arm has left it
+                    add_arm(world, rec.joints[0], GHOST_RGBA)
+                if i > travelled:  # the path travelled since the last frame, in red
+                    add_tube(
+                        world, rec.end_points[travelled : i + 1], PATH_RADIUS, rgba(PATH_COLOUR)
+                    )
+                    travelled = i
+                world.set_joints(rec.joints[i])
+                images = [supersampled(world, cam, 1) for cam in cams]
+                if k == 0:
+                    for ax, cam, img in zip(axes, cams, images, strict=True):
+                        shown.append(ax.imshow(img, interpolation="nearest"))
+                        label_scene(ax, pic, cam, img, fontsize=8)
+                        ax.set_axis_off()
+                        ax.text(
+                            0.5,
+                            0.99,
+                            view_name(cam),
+                            transform=ax.transAxes,
+                            ha="center",
+                            va="top",
+                            fontsize=8,
+                            color="0.35",
+                        )
+                for artist, img in zip(shown, images, strict=True):
+                    artist.set_data(img)
+                now = "" if not np.isfinite(clear[i]) else f", clearance {1e3 * clear[i]:.0f} mm"
+                title.set_text(
+                    f"{sd.name}, {rec.planner} planner: step {i} of {len(rec.joints) - 1}{now}"
+                )
+                fig.canvas.draw()
+                yield np.asarray(fig.canvas.buffer_rgba())[:, :, :3].copy()
+        finally:
+            plt.close(fig)
 
-    def draw(i: int):
-        pts = arm_points(joints[i])
-        arm.set_data_3d(pts[:, 0], pts[:, 1], pts[:, 2])
-        trail.set_data_3d(ends[: i + 1, 0], ends[: i + 1, 1], ends[: i + 1, 2])
-        title.set_text(f"{sd.name}, {result.planner} planner: step {i}/{len(joints) - 1}")
-        return arm, trail, title
 
-    anim = animation.FuncAnimation(fig, draw, frames=list(frames), blit=False)
-    writer = (
-        animation.PillowWriter(fps=fps) if suffix == ".gif" else animation.FFMpegWriter(fps=fps)
+def _legend_text(ap) -> str:
+    near = "" if ap is None else f"; magenta: the closest approach of the path, {ap.text()}"
+    return f"the arm now (orange), at the start (pale), the wrist path travelled (red){near}"
+
+
+def _gif(frames: list[npt.NDArray[np.uint8]], fps: int) -> bytes:
+    """The frames as a looping GIF, quantised to one palette drawn from the first, middle
+    and last frames (without dithering: flat colours stay flat and the file small)."""
+    from PIL import Image
+
+    picks = [frames[0], frames[len(frames) // 2], frames[-1]]
+    palette = Image.fromarray(np.concatenate(picks)).quantize(
+        colors=255, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE
     )
+    images = [
+        Image.fromarray(f).quantize(palette=palette, dither=Image.Dither.NONE) for f in frames
+    ]
+    step_ms = int(round(1000 / fps))
+    hold_ms = max(step_ms, int(1000 * HOLD_S))
+    durations = [step_ms] * len(images)
+    durations[0] = durations[-1] = hold_ms
+    buf = io.BytesIO()
+    images[0].save(
+        buf,
+        format="GIF",
+        save_all=True,
+        append_images=images[1:],
+        duration=durations,
+        loop=0,
+        optimize=False,
+    )
+    return buf.getvalue()
+
+
+def _mp4(frames: list[npt.NDArray[np.uint8]], fps: int, dpi: int) -> bytes:
+    """The frames as an H.264 video through Matplotlib's ffmpeg writer."""
+    from matplotlib import animation
+
+    plt = pyplot()
+    h, w = frames[0].shape[:2]
+    fig = plt.figure(figsize=(w / dpi, h / dpi), dpi=dpi)
+    ax = fig.add_axes((0, 0, 1, 1))
+    ax.set_axis_off()
+    image = ax.imshow(frames[0], interpolation="nearest")
+    writer = animation.FFMpegWriter(fps=fps)
     try:
         with tempfile.TemporaryDirectory() as tmp:
-            frames_file = Path(tmp) / f"animation{suffix}"
-            anim.save(str(frames_file), writer=writer, dpi=dpi)
-            write_bytes_atomic(out, frames_file.read_bytes())
+            path = Path(tmp) / "animation.mp4"
+            with writer.saving(fig, str(path), dpi):
+                for f in frames:
+                    image.set_data(f)
+                    writer.grab_frame()
+            return path.read_bytes()
     finally:
         plt.close(fig)
-    return out

@@ -36,6 +36,31 @@ def planner_colour(name: str) -> str:
     if name in PLANNER_COLOURS:
         return PLANNER_COLOURS[name]
     return _OTHER_COLOURS[zlib.crc32(name.encode()) % len(_OTHER_COLOURS)]
+
+
+BALL_COLOURS = ("#4a78c2", "#2a9d8f", "#9b6bc2", "#c9a227", "#6c8a3c", "#b5651d")
+"""Ball b's colour in every picture of a plan (cycled beyond six)."""
+PATH_COLOUR = "#d62728"
+"""The wrist centre's path."""
+GOAL_COLOUR = "#d62728"
+START_COLOUR = "#2ca02c"
+APPROACH_COLOUR = "#e6007e"
+"""The closest approach's gap and its label."""
+START_POSE_RGBA = (0.24, 0.30, 0.42, 1.0)
+"""The arm at the start: slate."""
+END_POSE_RGBA = (0.95, 0.55, 0.15, 1.0)
+"""The arm at the end: the orange of urdf/puma560.urdf's links."""
+GHOST_RGBA = (0.80, 0.81, 0.84, 1.0)
+"""The arm at intermediate steps: pale grey."""
+APPROACH_POSE_RGBA = (0.96, 0.72, 0.86, 1.0)
+"""The link that passes closest, at its closest approach: pale pink."""
+
+
+def ball_colour(b: int) -> str:
+    """The colour of ball ``b`` (0-based) in every picture of a plan."""
+    return BALL_COLOURS[b % len(BALL_COLOURS)]
+
+
 ARM_LIMITS = np.array([[-0.3, 0.9], [-0.7, 0.6], [-0.7, 0.9]])
 """The x, y, z ranges of the arm's 3-D views, m."""
 
