@@ -410,3 +410,19 @@ def test_identify_names_an_output_folder_that_is_a_file(sub, tmp_path, capsys):
     out = afile / sub if sub else afile
     refused(capsys, ["identify", "--out", str(out), "--no-forward"], "is a file, not a folder")
     assert afile.read_text() == "mine\n"
+
+
+def test_a_run_refused_before_any_plan_leaves_no_empty_results_file(tmp_path):
+    """A refused --scheduler once left an empty results file behind."""
+    from repro.errors import ReproError
+    from repro.runs.store import ResultLines
+
+    out = tmp_path / "sweep.jsonl"
+    with pytest.raises(ReproError, match="cannot connect"):
+        with ResultLines(out).hold():
+            raise ReproError("--scheduler tcp://nowhere: cannot connect")
+    assert not out.exists()
+    out.write_text("")  # the user's own empty file is theirs: kept
+    with ResultLines(out).hold():
+        pass
+    assert out.exists()

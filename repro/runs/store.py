@@ -199,8 +199,10 @@ class ResultLines:
         """Lock the file for one run (an advisory ``flock``, released when the run ends or
         dies; the file is created empty if need be); raises :class:`ReproError` while
         another run holds it.  While it is held, the lines go through one open handle; they
-        are fsync'ed when the run ends."""
+        are fsync'ed when the run ends.  A file it created that is still empty when the
+        run ends (refused before any plan, e.g. by a scheduler it cannot reach) is removed."""
         self.path.parent.mkdir(parents=True, exist_ok=True)
+        created = not self.path.exists()
         fd = os.open(self.path, os.O_RDONLY | os.O_CREAT, 0o666)
         try:
             if fcntl is not None:
@@ -225,6 +227,9 @@ class ResultLines:
             if self._unsynced:  # the run stopped: keep what it wrote, if the disk can
                 with contextlib.suppress(OSError):
                     self.sync()
+            with contextlib.suppress(OSError):
+                if created and self.path.stat().st_size == 0:
+                    self.path.unlink()
 
     def put(self, record: Record) -> Record:
         """Append ``record``'s line; an ``OSError`` (a full disk, ...) names the file."""
