@@ -86,9 +86,13 @@ def draw_table(table: int) -> Draw:
 
 
 def plan_digest(record: Record) -> str:
-    """A hash of what an animation shows: the scenario and the path."""
+    """A hash of what an animation shows and how: the scenario, the path and the drawing
+    code (every module of :mod:`repro.viz`)."""
+    viz = Path(__file__).resolve().parents[1] / "viz"
+    code = [hashlib.sha256(p.read_bytes()).hexdigest() for p in sorted(viz.glob("*.py"))]
     blob = json.dumps(
-        [record.scenario_data.to_json(), record.planner, record.joints.tolist()], sort_keys=True
+        [record.scenario_data.to_json(), record.planner, record.joints.tolist(), code],
+        sort_keys=True,
     )
     return hashlib.sha256(blob.encode()).hexdigest()[:16]
 

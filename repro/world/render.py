@@ -1,4 +1,5 @@
-"""Pictures of a PyBullet world: ghost arms, markers and TinyRenderer images.
+"""Pictures of a PyBullet world: TinyRenderer images (the figures build their scenes in
+:mod:`repro.viz.scene`).
 
 For figures only: nothing here takes part in a collision query.  Every function takes the
 :class:`~repro.world.bullet.BulletWorld` it draws in and passes its client id on each call.
@@ -7,38 +8,8 @@ For figures only: nothing here takes part in a collision query.  Every function 
 from __future__ import annotations
 
 import numpy as np
-import numpy.typing as npt
 
-from ..robot.model import as_batch
-from .bullet import BulletWorld, urdf_file
-
-
-def add_ghost(world: BulletWorld, q: npt.ArrayLike) -> int:
-    """Load another, non-colliding copy of the arm posed at q (for pictures only)."""
-    p, cid = world.pybullet, world.client
-    with urdf_file(world.link_radius) as path:
-        body = p.loadURDF(str(path), useFixedBase=True, physicsClientId=cid)
-    qb, _ = as_batch(q, world.n_joints)
-    for j in range(-1, world.n_joints):
-        p.setCollisionFilterGroupMask(body, j, 0, 0, physicsClientId=cid)
-        p.changeVisualShape(body, j, rgbaColor=[0.7, 0.7, 0.72, 0.45], physicsClientId=cid)
-    for j, angle in enumerate(qb[0]):
-        p.resetJointState(body, j, float(angle), physicsClientId=cid)
-    return body
-
-
-def add_marker(world: BulletWorld, point: npt.ArrayLike, radius: float, rgba) -> int:
-    """A visual-only sphere (no collision shape) at point, for pictures."""
-    p, cid = world.pybullet, world.client
-    vis = p.createVisualShape(
-        p.GEOM_SPHERE, radius=radius, rgbaColor=list(rgba), physicsClientId=cid
-    )
-    return p.createMultiBody(
-        baseMass=0,
-        baseVisualShapeIndex=vis,
-        basePosition=[float(v) for v in point],
-        physicsClientId=cid,
-    )
+from .bullet import BulletWorld
 
 
 def render(world: BulletWorld, width: int = 640, height: int = 480, **camera) -> np.ndarray:
