@@ -22,13 +22,21 @@ from .calibrate import Calibration, calibrate, fit_size
 from .config import SWEEP_GRID, TABLE_OBSTACLES, TABLES, PaperConfig, pairs
 from .figures import METRICS, fig_arm, fig_bars, fig_bullet, fig_joints
 from .identify.forward import plan_forward
-from .identify.run import Identification, computed, paper_identification, with_forward
+from .identify.run import (
+    Identification,
+    computed,
+    forward_readings,
+    paper_identification,
+    with_forward,
+)
 from .identify.space import readings as identify_space
 from .report import write_report
 from .report.identifiability import calibration_csv, calibration_lines
+from .report.identify import counts as identify_counts
 from .report.identify import write_identification
 from .tables import comparison_csv, comparison_markdown, table4_csv, table4_markdown, write_table
 from .verdicts import best_readings, verdict_size, write_all
+from .verdicts.abstract import table4_finding
 
 Draw = Callable[[PaperConfig, list[Record]], list[Path]]
 """A target's drawing: the configuration and the target's records, in the order of its
@@ -150,7 +158,7 @@ def verdict_inputs(c: PaperConfig, fit_records: list[Record]):
     study (cached in the results folder)."""
     cal = run_calibration(c, fit_records)
     ident = identification(c)
-    best = best_readings(dict(cal.fits[0].reading.overrides), dict(ident.top[0].overrides))
+    best = best_readings(dict(cal.fits[0].reading.overrides), dict(forward_readings(ident)[0]))
 
     def plan(tasks):
         store = ResultDir(c.results)
@@ -194,5 +202,6 @@ def draw_report(c: PaperConfig, records: list[Record]) -> list[Path]:
     cal, ident, best, plan = verdict_inputs(c, records[-n_fit:])
     verdicts, written = write_all(c, records[:n_verdicts], best, plan, figures=False)
     report = records[n_verdicts:-n_fit]
-    n_identify = len(identify_space())
-    return written + write_report(c, report, cal, verdicts, ident, None, n_identify)
+    found = identify_counts(ident)
+    sentence = table4_finding(found)
+    return written + write_report(c, report, cal, verdicts, ident, sentence, found["readings"])

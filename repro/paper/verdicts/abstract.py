@@ -8,6 +8,7 @@ families."""
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Any
 
 from ..config import FAMILY_NAMES
 from .judge import ABOVE, BELOW, CLAIMS, HOLDS, REPRODUCED, REVERSED, WITHIN, Verdict
@@ -84,6 +85,26 @@ def _claim_phrase(verdicts: Sequence[Verdict], key: str, claim: str, path: bool)
     return (
         f"  - {claim}: {tag} direction (holds in {where}), {size} "
         f"({' / '.join(ours)}{unit} against the paper's {paper:g} %)"
+    )
+
+
+def table4_finding(counts: dict[str, Any]) -> str:
+    """The identification's finding in one sentence, from its counts
+    (``figures/identify.json``, :func:`repro.paper.report.identify.counts`)."""
+    n, k = counts["single_steps"], counts["best_possible"]
+    t4 = counts["table4"]
+    head = (
+        f"no reading of {counts['readings']:,} ({counts['behaviours']} distinct behaviours) "
+        f"gives all {n} single steps of Table 4 a probability above zero (the best gives "
+        f"{k}), so Table 4 is a trajectory of none of them"
+        if counts["zero_likelihood_everywhere"]
+        else f"{counts['readings_at_best']} readings give all {n} single steps a probability "
+        "above zero"
+    )
+    return (
+        f"{head}; and it disagrees with the text in {t4['inconsistencies']} ways "
+        f"({t4['rows']} rows against s_sum = {t4['s_sum']}, repeated rows the text says "
+        "are absent, ...)."
     )
 
 
