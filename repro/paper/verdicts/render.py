@@ -37,6 +37,20 @@ from .tables import (
     which,
 )
 
+PLAIN = {
+    "s_sum": "the steps (s_sum)",
+    "dtheta_sum": "the joint-angle change (Δθ_sum)",
+    "dx_sum": "the end distance (ΔX_sum)",
+    "any jump-out": "whether a jump-out occurs",
+}
+"""The published numbers in the paper's reader's words."""
+
+
+def plain(what: str) -> str:
+    """A published number's subject in words (:data:`PLAIN`)."""
+    return PLAIN.get(what, f"the {what}")
+
+
 BEGIN = "<!-- verdicts:begin (written by repro report from figures/verdicts.json) -->"
 END = "<!-- verdicts:end -->"
 
@@ -158,10 +172,10 @@ def readme_block(verdicts: Sequence[Verdict]) -> list[str]:
     firsts = {g[0] for g in groups}
     for section in ("5.1", "5.2"):
         mine = [v for v in pub if v["section"] == section and v["reading_name"] == DEFAULT_READING]
-        ok = [subject(v) for v in mine if v["verdict"] == REPRODUCED]
+        ok = [plain(subject(v)) for v in mine if v["verdict"] == REPRODUCED]
         subjects = dict.fromkeys(subject(v) for v in pub if v["section"] == section)
         some = [
-            f"{s} {which([r for r in any_readings(verdicts, section, s) if r in firsts])}"
+            f"{plain(s)} {which([r for r in any_readings(verdicts, section, s) if r in firsts])}"
             for s in subjects
         ]
         joint = [r for r in joint_readings(verdicts, section) if r in firsts]
