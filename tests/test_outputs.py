@@ -48,9 +48,11 @@ def record() -> Record:
 
 
 def with_nans(rec: Record) -> Record:
+    """A failed record with non-finite numbers (a success must have finite sums: a store
+    reads one without them as damaged)."""
     return dataclasses.replace(
-        rec, dx_sum=math.nan, final_distance=math.inf, timing={"plan_s": math.nan},
-        extra={"optimal_cost": -math.inf},
+        rec, success=False, dx_sum=math.nan, final_distance=math.inf,
+        timing={"plan_s": math.nan}, extra={"optimal_cost": -math.inf},
     )
 
 
@@ -134,10 +136,8 @@ FULL = "/dev/full"
 
 @pytest.fixture
 def full_disk(tmp_path, monkeypatch) -> str:
-    """A results file on a full disk: ``/dev/full`` where it can be written, else a file
-    whose writes fail with ENOSPC."""
-    if os.path.exists(FULL) and os.access(FULL, os.W_OK):
-        return FULL
+    """A results file on a full disk: a file whose writes fail with ENOSPC (``/dev/full``
+    itself is refused as a results file: a device is not read back)."""
     from repro.runs import store
 
     def no_space(fd):
