@@ -172,16 +172,13 @@ def fig_spec_curve(claim: str, verdicts: Sequence[Verdict], stem: Path) -> list[
         held = sum(v["verdict"] == HOLDS for v in rows)
         rev = sum(v["verdict"] == REVERSED for v in rows)
         title = f"{family}: holds in {held}, reversed in {rev} of {len(rows)} readings"
-        if path:
-            _spec_panel(
-                axes[0, j],
-                rows,
-                lambda v: v["estimate"],
-                lambda v: v["ci"],
-                None,
-                "paired score, all runs (-1 to +1)",
-                title,
-            )
+        ylabel, line = (
+            ("paired score, all runs (-1 to +1)", None) if path else ("percentage points", paper)
+        )
+        _spec_panel(
+            axes[0, j], rows, lambda v: v["estimate"], lambda v: v["ci"], line, ylabel, title
+        )
+        if path:  # the paper's estimand, where its number can be read against ours
             _spec_panel(
                 axes[1, j],
                 rows,
@@ -190,16 +187,6 @@ def fig_spec_curve(claim: str, verdicts: Sequence[Verdict], stem: Path) -> list[
                 paper,
                 "reduction where both solved, %",
                 f"{family}: the paper's estimand",
-            )
-        else:
-            _spec_panel(
-                axes[0, j],
-                rows,
-                lambda v: v["estimate"],
-                lambda v: v["ci"],
-                paper,
-                "percentage points",
-                title,
             )
     handles = [
         plt.Line2D([], [], color="#2a9d3c", marker="o", ls="", label="holds"),
