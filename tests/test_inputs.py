@@ -426,3 +426,34 @@ def test_a_run_refused_before_any_plan_leaves_no_empty_results_file(tmp_path):
     with ResultLines(out).hold():
         pass
     assert out.exists()
+
+
+@pytest.mark.parametrize(
+    ("kw", "wanted"),
+    [
+        ({"seeds": range(10**8)}, "more than 100,000"),
+        ({"seeds": "012"}, "give a list of integers"),
+        ({"workers": "2"}, "workers '2'"),
+        ({"workers": 0}, "workers 0"),
+        ({"progress": 1}, "progress 1"),
+    ],
+)
+def test_the_api_refuses_wrong_types_with_the_commands_messages(kw, wanted):
+    """Wrong types once raised raw TypeError, ValueError, or MemoryError after 12 s."""
+    import repro
+
+    with pytest.raises(repro.ReproError, match=wanted):
+        repro.compare("paper-5.1", **kw)
+
+
+def test_the_api_refuses_an_out_of_the_wrong_kind(tmp_path):
+    import repro
+
+    afile = tmp_path / "afile"
+    afile.write_text("")
+    with pytest.raises(repro.ReproError, match="is a file, not a folder"):
+        repro.compare("paper-5.1", out=afile)
+    with pytest.raises(repro.ReproError, match="is a folder; give a results file"):
+        repro.sweep("paper-5.1", out=tmp_path)
+    with pytest.raises(repro.ReproError, match="give a path"):
+        repro.sweep("paper-5.1", out=3)

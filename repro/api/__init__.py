@@ -14,6 +14,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from ..atomic import shown
 from ..errors import ReproError
 from ..planners.params import PlannerParams
 from ..planners.plugins import Query
@@ -84,6 +85,25 @@ def plan(
     return run_plan(sc, planner, seed, backend, params, time_limit)
 
 
+def _check_pool(workers: Any, progress: Any, out: Any, folder: bool) -> None:
+    """The runner's arguments as the commands take them; :class:`ReproError` otherwise."""
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, int) or workers < 1
+    ):
+        raise ReproError(f"workers {workers!r}: give an integer >= 1, or None (one per core)")
+    if not isinstance(progress, bool):
+        raise ReproError(f"progress {progress!r}: give True or False")
+    if out is None:
+        return
+    if not isinstance(out, str | Path):
+        raise ReproError(f"out {out!r}: give a path (str or pathlib.Path)")
+    p = Path(out)
+    if folder and p.exists() and not p.is_dir():
+        raise ReproError(f"out {shown(str(out))}: is a file, not a folder; give a folder")
+    if not folder and p.is_dir():
+        raise ReproError(f"out {shown(str(out))}: is a folder; give a results file")
+
+
 def _check_run(name: str, backend: str, seed: int) -> None:
     find_planner(name)  # an unknown name is refused with the known ones
     if backend not in BACKENDS:
@@ -141,6 +161,7 @@ def sweep(
             raise ReproError(
                 f"grid {key}: give a list of values, e.g. {{{key!r}: [0.5, 1.0]}}, not {values!r}"
             )
+    _check_pool(workers, progress, out, folder=False)
     grid = {k: list(v) for k, v in (grid or {}).items()}
     for key, values in grid.items():
         if not values:
@@ -169,6 +190,7 @@ def compare(
     planner parameters for all of them); the :class:`Comparison`, and with ``out`` its
     folder holds compare.jsonl (the cache), compare.md and compare.png as the command
     writes them."""
+    _check_pool(workers, progress, out, folder=True)
     names = [planners] if isinstance(planners, str) else list(planners)
     for name in names:
         find_planner(name)

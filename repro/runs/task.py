@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import functools
 import hashlib
+import itertools
 import json
 import numbers
 import os
@@ -62,9 +63,20 @@ def check_distinct(values: Sequence[Any], where: str) -> None:
         seen.append(v)
 
 
-def check_seeds(seeds: Sequence[Any], where: str = "seeds") -> list[int]:
-    """Every seed valid (:func:`check_seed`) and given once; the seeds as a list."""
-    seeds = list(seeds)
+MAX_SEEDS = 100_000
+"""The most seeds one call takes (more would only build a list too large to plan)."""
+
+
+def check_seeds(seeds: Any, where: str = "seeds") -> list[int]:
+    """Every seed valid (:func:`check_seed`) and given once, at most :data:`MAX_SEEDS` of
+    them; the seeds as a list."""
+    if isinstance(seeds, str | bytes) or not hasattr(seeds, "__iter__"):
+        raise ReproError(f"{where}: give a list of integers, e.g. [0, 1, 2], not {seeds!r}")
+    if hasattr(seeds, "__len__") and len(seeds) > MAX_SEEDS:
+        raise ReproError(f"{where}: {len(seeds):,} seeds, more than {MAX_SEEDS:,}")
+    seeds = list(itertools.islice(seeds, MAX_SEEDS + 1))
+    if len(seeds) > MAX_SEEDS:
+        raise ReproError(f"{where}: more than {MAX_SEEDS:,} seeds")
     for s in seeds:
         check_seed(s, where)
     check_distinct(seeds, where)
