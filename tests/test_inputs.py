@@ -457,3 +457,29 @@ def test_the_api_refuses_an_out_of_the_wrong_kind(tmp_path):
         repro.sweep("paper-5.1", out=tmp_path)
     with pytest.raises(repro.ReproError, match="give a path"):
         repro.sweep("paper-5.1", out=3)
+
+
+def test_names_in_any_encoding_are_printed_and_written(tmp_path):
+    """A non-UTF-8 byte in --out once crashed compare after planning everything; an ASCII
+    terminal once made `repro check` of a non-ASCII name a traceback."""
+    import subprocess
+    import sys
+
+    scenario = tmp_path / "ü.toml"
+    scenario.write_text('name = "tëst ü"\ngoal = [0.2, -0.15, 0.72]\n')
+    env = dict(os.environ, PYTHONIOENCODING="ascii")
+    run = subprocess.run(
+        [sys.executable, "-m", "repro.cli", "check", str(scenario)],
+        env=env,
+        capture_output=True,
+        timeout=120,
+    )
+    assert run.returncode == 0 and b"t\\xebst" in run.stdout, run.stderr
+    out = os.fsencode(tmp_path) + b"/bad\xffname"
+    run = subprocess.run(
+        [sys.executable, "-m", "repro.cli", "compare", "paper-5.1", "--out", out, "--no-progress"],
+        capture_output=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    assert b"bad\\xffname" in open(out + b"/compare.md", "rb").read()

@@ -68,6 +68,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     (also when it was started with SIGINT ignored, as a shell script's ``&`` starts it):
     finished work is kept, the exit code is 130."""
     argv = sys.argv[1:] if argv is None else list(argv)
+    for stream in (sys.stdout, sys.stderr):  # a name in any encoding prints, never raises
+        if hasattr(stream, "reconfigure"):
+            stream.reconfigure(errors="backslashreplace")
     try:
         parser = build_parser(argv)  # a command's parser reads the installed plug-ins
     except ReproError as exc:

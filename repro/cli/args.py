@@ -220,6 +220,13 @@ def add_pool(p: argparse.ArgumentParser, dask: bool = True) -> None:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
+def printable(text: str) -> str:
+    """``text`` with the bytes an argument or file name may hold that are not UTF-8 (a
+    ``surrogateescape``'d byte) shown as ``\\xNN``, so that it can be written anywhere."""
+    return text.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
+
+
 def command_line(name: str) -> str:
-    """The command as typed, for the record in an output file."""
-    return f"repro {name} " + " ".join(shlex.quote(a) for a in sys.argv[2:])
+    """The command as typed, for the record in an output file (bytes that are not UTF-8
+    shown as ``\\xNN``)."""
+    return printable(f"repro {name} " + " ".join(shlex.quote(a) for a in sys.argv[2:]))
