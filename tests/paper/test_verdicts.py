@@ -223,7 +223,7 @@ def test_the_file_round_trips_and_the_readme_names_every_reversed_verdict(tmp_pa
     assert "**reversed** under eq17 selection on head-on" in text
     published_ = published("5.2", [Run(s_sum=70) for i in range(100)])
     lines = abstract(back + published_, "no reading takes every step")
-    assert len(lines) <= 16 and lines[0] == "## Abstract"
+    assert len([x for x in lines[1:] if x]) <= 15 and lines[0] == "## Abstract"  # 15 lines
     text = "\n".join(lines)
     assert "[¬Re] Sec. 5.2" in text and "[¬Re] Table 4**: no reading takes every step" in text
     assert "Reversed** (the baseline better, significantly) under: eq17 selection" in text

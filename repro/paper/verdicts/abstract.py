@@ -108,6 +108,38 @@ def table4_finding(counts: dict[str, Any]) -> str:
     )
 
 
+def _untrapped_line(verdicts: Sequence[Verdict]) -> str:
+    """Where the path claims' advantage comes from: their reduction under the defaults
+    among the pairs where neither planner was trapped, against the reduction where both
+    solved."""
+    parts, pairs, shrinks = [], [], []
+    for _key, claim, _what, field_ in CLAIMS:
+        if field_ is None:
+            continue
+        cells = {
+            v["family"]: v
+            for v in cells_of(verdicts, claim)
+            if v["reading_name"] == DEFAULT_READING
+        }
+        ests = [cells[f]["untrapped"]["estimate"] for f in FAMILY_NAMES]
+        parts.append(f"{claim} {' / '.join('–' if e is None else f'{e:+.0f}' for e in ests)} %")
+        pairs = [cells[f]["untrapped"]["n_pairs"] for f in FAMILY_NAMES]
+        for f, e in zip(FAMILY_NAMES, ests, strict=True):
+            whole = cells[f]["conditional"]["estimate"]
+            if e is not None and whole:
+                shrinks.append(e < 0.5 * whole)
+    where = (
+        "most of the path claims' advantage comes from the baseline's detours after a trap"
+        if shrinks and all(shrinks)
+        else "set them against the reductions where both solved"
+    )
+    return (
+        "  - where neither planner is trapped: "
+        + ", ".join(parts)
+        + f" ({' / '.join(map(str, pairs))} pairs): {where}"
+    )
+
+
 def abstract(verdicts: Sequence[Verdict], table4: str | None = None) -> list[str]:
     """The abstract's lines (at most 15), ``table4`` the identification's finding."""
     n_fam = len(FAMILY_NAMES)
@@ -132,6 +164,7 @@ def abstract(verdicts: Sequence[Verdict], table4: str | None = None) -> list[str
     ]
     L.append(f"- **Sec. 5.3** under the defaults ({' / '.join(FAMILY_NAMES)}):")
     L += phrases
+    L.append(_untrapped_line(verdicts))
     reversed_ = distinct([v for c in CLAIMS for v in cells_of(verdicts, c[1])])
     rev = sorted({v["reading_name"] for v in reversed_ if v["verdict"] == REVERSED})
     if rev:
