@@ -21,6 +21,8 @@ metrics (Eqs. 18-21) and clearance are measured as for every other planner.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
+import math
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -81,13 +83,15 @@ def plugin_solve(name: str, solve: PluginSolve) -> Callable[..., PlanResult]:
         t0 = time.perf_counter()
         originals = tuple(world.balls)
         before = [_ball_values(b) for b in originals]
-        balls = tuple(Ball(c, r) for c, r in before)  # the judge's, and the plug-in's copies
+        balls = tuple(Ball(c, r) for c, r in before)  # the judge's own
         with open_world(JUDGE_BACKEND, balls, world.link_radius) as judge:
             checker = Checker(world)
             goal = np.asarray(problem.goal, dtype=float)
             goals = goal_configurations(goal, Checker(judge).colliding)
-            query = Query(problem.goal, problem.start, problem.name, goals, balls, checker)
-            out, fault = _ask(name, solve, world, query, params, seed)
+            theirs = tuple(Ball(c, r) for c, r in before)  # the plug-in's copies
+            query = Query(problem.goal, problem.start, problem.name, goals.copy(), theirs, checker)
+            asked = dataclasses.replace(params)  # a copy: its changes cannot reach the judge
+            out, fault = _ask(name, solve, world, query, asked, seed)
             plan_s = time.perf_counter() - t0
             if _put_back(world, originals, before) and fault is None:
                 fault = f"planner {name!r} changed the world's balls (put back; the plan fails)"
@@ -236,4 +240,44 @@ def judge_path(
     ).counted(used)
     result.min_clearance = min_clearance(q, Checker(world, robot))  # on the judge's world
     result.extra["path_states"] = len(q)
+    return result
+
+
+def rejudge(
+    claimed: Any,
+    name: str,
+    balls: tuple[Ball, ...],
+    problem: Problem,
+    params: PlannerParams,
+    seed: int,
+    backend: str,
+) -> PlanResult:
+    """A plug-in's plan as this process judges it, from what its own process sent back
+    (``claimed``): only its path (``joints``) and its counts are taken; the path is judged
+    again on an analytic world of ``balls`` with ``params``, both this process's own, so
+    nothing the plug-in did in its process (to its parameters, its balls, this module)
+    can make a plan succeed.  A claimed failure stays a failure with its reason."""
+    if not isinstance(claimed, PlanResult):
+        claimed_ok, reason, joints, counts = False, f"planner {name!r} sent back no plan", None, ()
+    else:
+        claimed_ok, reason = claimed.success is True, str(claimed.reason)
+        joints = claimed.joints  # measured as travelled, whether it claims success or not
+        counts = (claimed.checks, claimed.motion_checks, claimed.motion_unproven)
+    with open_world(JUDGE_BACKEND, balls, params.link_radius) as judge:
+        args = (name, judge, problem, params, seed, Checker(judge), backend)
+        try:
+            result = judge_path(joints, *args)
+        except ReproError as exc:
+            result, claimed_ok, reason = judge_path(None, *args), False, str(exc)
+    if not claimed_ok:
+        result.success, result.reason = False, reason
+    if all(isinstance(c, int) and not isinstance(c, bool) and c >= 0 for c in counts) and counts:
+        result.checks, result.motion_checks, result.motion_unproven = counts
+    if isinstance(claimed, PlanResult):
+        plan_s = claimed.timing.get("plan_s")
+        if isinstance(plan_s, float) and 0 <= plan_s < math.inf:
+            result.timing["plan_s"] = plan_s
+        goals = claimed.extra.get("goal_configurations")
+        if isinstance(goals, int):
+            result.extra["goal_configurations"] = goals
     return result

@@ -202,6 +202,8 @@ def _load_plugin(ep: md.EntryPoint) -> PlannerSpec:
     already = set(sys.modules)
     try:
         obj = ep.load()
+    except SystemExit as exc:  # its import ends the process: not a planner
+        raise ReproError(f"{where}: cannot load: its import calls sys.exit({exc.code!r})") from None
     except Exception as exc:  # whatever the plug-in's import raises
         raise ReproError(f"{where}: cannot load: {type(exc).__name__}: {exc}") from None
     imported, versions = _imported_sources(set(sys.modules) - already)

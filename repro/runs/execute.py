@@ -26,6 +26,7 @@ from typing import Any
 
 from ..errors import ReproError
 from ..planners.extras import install_command
+from ..planners.plugins import rejudge
 from ..planners.registry import PLANNERS, planner, require
 from ..planners.result import PlanResult
 from ..scenarios.model import Scenario
@@ -75,7 +76,16 @@ def run_plan(
         result.timing["plan_s"] = time.perf_counter() - t0  # the time it was given
         return result
 
-    return run_limited(plan, limit, fail)
+    result = run_limited(plan, limit, fail)
+    if planner_name in PLANNERS:
+        return result
+    # a plug-in: what its process sent back is judged again here, on this process's own
+    # scenario and parameters (its process may have changed its own copies of them)
+    judged = rejudge(
+        result, planner_name, tuple(scenario.balls), scenario.problem, params, seed, backend
+    )
+    judged.timing.setdefault("plan_s", time.perf_counter() - t0)
+    return judged
 
 
 def run_task(task: Task) -> Record:

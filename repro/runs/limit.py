@@ -11,6 +11,7 @@ run leaves no orphan planning.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import pickle
 import select
@@ -65,9 +66,11 @@ def run_limited(
         os.close(read_end)
         code = 0
         try:
+            os.setpgid(0, 0)  # a group of its own: its helpers end with it
             die_with_parent()
             signal.signal(signal.SIGINT, signal.SIG_DFL)
             signal.signal(signal.SIGTERM, signal.SIG_DFL)
+            os.dup2(2, 1)  # what it writes to stdout, even below Python, goes to stderr
             data = pickle.dumps(plan(), protocol=pickle.HIGHEST_PROTOCOL)
             with os.fdopen(write_end, "wb") as out:
                 out.write(data)
@@ -79,24 +82,13 @@ def run_limited(
         finally:
             os._exit(code)
     os.close(write_end)
-    chunks: list[bytes] = []
-    deadline = time.monotonic() + limit
-    timed_out = False
-    with os.fdopen(read_end, "rb", buffering=0) as pipe:
-        while True:
-            left = deadline - time.monotonic()
-            if left <= 0:
-                timed_out = True
-                break
-            ready, _, _ = select.select([pipe], [], [], min(left, 0.5))
-            if ready:
-                chunk = pipe.read(1 << 20)
-                if not chunk:
-                    break  # the child closed its end: done, or dead
-                chunks.append(chunk)
-    if timed_out:
-        os.kill(pid, signal.SIGKILL)
-    _, status = os.waitpid(pid, 0)
+    try:
+        chunks, timed_out, status = _collect(pid, read_end, limit)
+    finally:  # the child's group (its helpers too) ends with the plan, or an interrupt
+        with contextlib.suppress(OSError):
+            os.killpg(pid, signal.SIGKILL)
+        with contextlib.suppress(ChildProcessError):
+            os.waitpid(pid, 0)
     if timed_out:
         return fail(f"time limit of {limit:g} s reached (the plan was stopped)")
     try:
@@ -107,3 +99,32 @@ def run_limited(
         else:
             how = f"exited with code {os.WEXITSTATUS(status)}"
         return fail(f"the planner's process {how} before returning a plan")
+
+
+def _collect(pid: int, read_end: int, limit: float) -> tuple[list[bytes], bool, int]:
+    """Read the child's result until it closes its end or ends (a helper of its that keeps
+    the pipe open does not hold the plan), or until ``limit`` s: (the bytes, whether the
+    limit was reached, the child's wait status, 0 when still running)."""
+    chunks: list[bytes] = []
+    deadline = time.monotonic() + limit
+    status, ended = 0, False
+    with os.fdopen(read_end, "rb", buffering=0) as pipe:
+        while True:
+            left = deadline - time.monotonic()
+            if left <= 0:
+                return chunks, True, status
+            ready, _, _ = select.select([pipe], [], [], 0.0 if ended else min(left, 0.1))
+            if ready:
+                chunk = pipe.read(1 << 20)
+                if not chunk:
+                    break  # the child closed its end: done, or dead
+                chunks.append(chunk)
+                continue
+            if ended:
+                break  # the child is gone and nothing more is waiting
+            done, st = os.waitpid(pid, os.WNOHANG)
+            if done:
+                status, ended = st, True
+    if not ended:
+        _, status = os.waitpid(pid, 0)
+    return chunks, False, status

@@ -67,8 +67,43 @@ def leaves(world, problem, params, seed):
 
 
 def chatty(world, problem, params, seed):
-    """Prints while it plans."""
+    """Prints while it plans, and writes to file descriptor 1 below Python."""
+    import os
+
     print("thinking...")
+    os.write(1, b"RAW FD1\\n")
+    return solve(world, problem, params, seed)
+
+
+def loosens(world, problem, params, seed):
+    """Widens the goal tolerance of the parameters it is handed, then returns nothing."""
+    object.__setattr__(params, "goal_tolerance", 5.0)
+    return None
+
+
+def shrinks(world, problem, params, seed):
+    """Shrinks the balls it is handed, then goes straight through one."""
+    for b in problem.balls:
+        object.__setattr__(b, "radius", 1e-6)
+    return through_ball(world, problem, params, seed)
+
+
+def patches(world, problem, params, seed):
+    """Switches the judge's fault finder off in its own process, then goes through a ball."""
+    import repro.planners.plugins as judge
+
+    judge.first_fault = lambda *a, **k: None
+    return through_ball(world, problem, params, seed)
+
+
+def forks(world, problem, params, seed):
+    """Leaves a helper process that holds its pipe open, then returns a good path."""
+    import os
+    import time
+
+    if os.fork() == 0:
+        time.sleep(30)
+        os._exit(0)
     return solve(world, problem, params, seed)
 '''
 
@@ -85,6 +120,8 @@ def plugin(tmp_path_factory):
         "[repro.planners]\ntoy = toy_planner:solve\ntoy-bad = toy_planner:through_ball\n"
         "toy-wild = toy_planner:out_of_range\ntoy-hang = toy_planner:hangs\n"
         "toy-leave = toy_planner:leaves\ntoy-chat = toy_planner:chatty\n"
+        "toy-loose = toy_planner:loosens\ntoy-shrink = toy_planner:shrinks\n"
+        "toy-patch = toy_planner:patches\ntoy-fork = toy_planner:forks\n"
     )
     return root
 
@@ -132,6 +169,10 @@ def plans(plugin, tmp_path_factory) -> dict:
         "nope": ["plan", "paper-5.1", "--planner", "nope"],
         "toy-hang": ["plan", *analytic, "--planner", "toy-hang", "--time-limit", "2"],
         "toy-leave": ["plan", *analytic, "--planner", "toy-leave"],
+        "toy-loose": ["plan", *analytic, "--planner", "toy-loose"],
+        "toy-shrink": ["plan", *analytic, "--planner", "toy-shrink"],
+        "toy-patch": ["plan", *analytic, "--planner", "toy-patch"],
+        "toy-fork": ["plan", *analytic, "--planner", "toy-fork", "--time-limit", "20"],
     }
     env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), str(plugin)]))
     cmd = [sys.executable, "-c", PLANS, json.dumps(list(argvs.values()))]
@@ -393,3 +434,29 @@ def test_a_plug_in_that_takes_a_built_in_name_or_anothers_is_left_out_with_a_war
     assert "registers the same name first on the path" in helped.stderr
     run = repro(tmp_path, "plan", "paper-5.1", "--backend", "analytic")
     assert run.returncode == 0 and "improved seed 0 (analytic): reached the goal" in run.stderr
+
+
+def test_nothing_a_plug_in_does_in_its_process_makes_a_plan_succeed(plans):
+    """A plug-in once widened its judge's goal tolerance through the parameters it was
+    handed, shrank the judge's balls through its query, or switched the judge off in its
+    own process: each made a path through a ball, or no path, a success."""
+    for name in ("toy-loose", "toy-shrink", "toy-patch"):
+        code, err, _ = plans[name]
+        assert code == 1 and "FAILED" in err, (name, err)
+    assert "passes through a ball" in plans["toy-patch"][1]
+    assert "passes through a ball" in plans["toy-shrink"][1]
+
+
+def test_a_plug_ins_helper_process_neither_holds_the_plan_nor_outlives_it(plans):
+    code, err, _ = plans["toy-fork"]
+    assert code == 0 and "reached the goal" in err, err
+
+
+def test_a_plug_in_that_exits_at_import_is_refused(tmp_path):
+    (tmp_path / "exits_at_import.py").write_text("import sys\nsys.exit(0)\n")
+    info = tmp_path / "exits_at_import-0.1.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: exits-at-import\nVersion: 0.1\n")
+    (info / "entry_points.txt").write_text("[repro.planners]\nbye = exits_at_import:solve\n")
+    run = repro(tmp_path, "plan", "paper-5.1", "--backend", "analytic", "--planner", "bye")
+    assert run.returncode == 2 and "its import calls sys.exit(0)" in run.stderr, run.stderr
