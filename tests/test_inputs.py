@@ -483,3 +483,13 @@ def test_names_in_any_encoding_are_printed_and_written(tmp_path):
     )
     assert run.returncode == 0, run.stderr
     assert b"bad\\xffname" in open(out + b"/compare.md", "rb").read()
+
+
+def test_a_box_that_covers_too_many_balls_is_refused_at_once(tmp_path, capsys):
+    """One long thin box once became 32,768 balls and a check that did not end."""
+    path = tmp_path / "long.toml"
+    path.write_text(
+        'name = "long"\ngoal = [0.2, -0.15, 0.72]\n[[boxes]]\ncenter = [0.6, 3.0, 0.3]\n'
+        "size = [0.01, 600, 0.01]\n"
+    )
+    refused(capsys, ["check", str(path)], "32,768 obstacle balls", "more than 10,000")

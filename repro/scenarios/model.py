@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -25,10 +26,15 @@ class Scenario:
     planner: dict[str, Any] = field(default_factory=dict)
     source: str = "<memory>"
 
+    @functools.cached_property
+    def _per_box(self) -> tuple[tuple[Ball, ...], ...]:
+        """Each box's balls by Sec. 3.1, made once."""
+        return tuple(tuple(box_to_balls(box)) for box in self.boxes)
+
     @property
     def box_balls(self) -> tuple[Ball, ...]:
         """Balls made from the boxes by Sec. 3.1."""
-        return tuple(b for box in self.boxes for b in box_to_balls(box))
+        return tuple(b for balls in self._per_box for b in balls)
 
     @property
     def balls(self) -> tuple[Ball, ...]:
@@ -41,8 +47,8 @@ class Scenario:
         if i < len(self.obstacles):
             return f"obstacles[{i}]"
         j = i - len(self.obstacles)
-        for k, box in enumerate(self.boxes):
-            n = len(box_to_balls(box))
+        for k, balls in enumerate(self._per_box):
+            n = len(balls)
             if j < n:
                 return f"boxes[{k}] ball {j + 1} of {n}"
             j -= n

@@ -13,6 +13,9 @@ from ..world.collision import LINK_NAMES, closest_pair
 from ..world.obstacles import Ball
 from .model import Scenario
 
+MAX_BALLS = 10_000
+"""The most obstacle balls a scenario may have, its boxes' balls included (each collision
+check is linear in them; a long thin box alone can cover 65,536)."""
 CONTACT = 1e-6
 """A start whose arm is closer than this to a ball (m) touches it: the exact motion
 validation cannot prove a move from there free (its halvings stop at 1e-9 rad)."""
@@ -34,6 +37,12 @@ def validate(
     The reach check (inverse kinematics) does not depend on ``params``; re-validating a
     loaded scenario with new parameters may skip it with ``check_reach=False``."""
     src = scenario.source
+    n = len(scenario.obstacles) + sum(len(b) for b in scenario._per_box)
+    if n > MAX_BALLS:
+        raise ReproError(
+            f"{src}: {n:,} obstacle balls (its boxes cover {n - len(scenario.obstacles):,} by "
+            f"Sec. 3.1), more than {MAX_BALLS:,}; use fewer boxes, or less elongated ones"
+        )
     params = params or scenario.params()
     start = np.asarray(scenario.start)
     if np.any(start[3:] != 0.0):
