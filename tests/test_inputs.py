@@ -361,6 +361,11 @@ def test_a_box_too_small_for_its_balls_is_refused_like_a_zero_radius(tmp_path, c
         ("s_sum", -5, "s_sum -5"),
         ("dtheta_sum", -1e9, "dtheta_sum"),
         ("min_clearance", -3.0, "passes through a ball"),
+        ("success", "false", "is not true or false"),
+        ("final_distance", 5.0, "past its tolerance"),
+        ("min_clearance", 1e400, "is not a distance"),
+        ("seed", 77, "planned again"),
+        ("planner", "baseline", "planned again"),
     ],
 )
 def test_a_hand_edited_cache_line_is_planned_again(field, value, wanted, tmp_path, capsys):
@@ -493,3 +498,12 @@ def test_a_box_that_covers_too_many_balls_is_refused_at_once(tmp_path, capsys):
         "size = [0.01, 600, 0.01]\n"
     )
     refused(capsys, ["check", str(path)], "32,768 obstacle balls", "more than 10,000")
+
+
+def test_numpy_seeds_are_plain_seeds():
+    import numpy as np
+
+    import repro
+
+    c = repro.compare("paper-5.1", planners=["improved"], seeds=np.array([0, 1]))
+    assert sorted(r.seed for r in c.records) == [0, 1]

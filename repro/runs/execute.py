@@ -144,6 +144,15 @@ def execute(
     require(t.planner for t in unique)  # a missing extra is refused before any work
     with store.hold():
         done = store.load(unique)
+        for t in unique:  # a record is its task's answer, or it is planned again
+            rec = done.get(t.task_id)
+            if rec is not None and not answers(rec, t):
+                del done[t.task_id]
+                print(
+                    f"repro: warning: the stored record of {t.describe()} says it is "
+                    f"{rec.scenario}, {rec.planner}, seed {rec.seed}, {rec.backend}; planned again",
+                    file=sys.stderr,
+                )
         todo = [t for t in unique if t.task_id not in done]
         if todo and not scheduler:
             warm(notify)
@@ -174,6 +183,17 @@ def execute(
             if bar:
                 bar.close()  # before anyone prints why the run stopped
     return [done[t.task_id] for t in tasks]
+
+
+def answers(record: Record, task: Task) -> bool:
+    """Whether ``record`` says it is the plan of ``task`` (its scenario, planner, seed and
+    backend), as every record made since the task decides its identity does."""
+    return (record.scenario, record.planner, record.seed, record.backend) == (
+        task.scenario_name,
+        task.planner,
+        task.seed,
+        task.backend,
+    )
 
 
 def run_tasks(tasks: list[Task]) -> tuple[list[Record], ReproError | None]:

@@ -198,8 +198,19 @@ class Record:
         """What no plan can produce in this record ("" for nothing): a negative or, for a
         success, non-finite sum; a success with a negative clearance; negative counts.  A
         store reads such a line as damaged and plans its task again."""
+        if not isinstance(self.success, bool):
+            return f"success {self.success!r} is not true or false"
         if isinstance(self.s_sum, bool) or not isinstance(self.s_sum, int) or self.s_sum < 0:
             return f"s_sum {self.s_sum!r} is not a count of steps"
+        if self.success and not self.final_distance <= self.goal_tolerance + 1e-9:
+            return (
+                f"a success that ends {self.final_distance!r} m from the goal, past its "
+                f"tolerance of {self.goal_tolerance!r} m"
+            )
+        if self.min_clearance is not None and not math.isfinite(self.min_clearance):
+            return f"clearance {self.min_clearance!r} m is not a distance"
+        if self.timing.get("plan_s", 0.0) < 0:
+            return f"planning time {self.timing['plan_s']!r} s is negative"
         for name in ("dtheta_sum", "dx_sum"):
             v = getattr(self, name)
             if not isinstance(v, int | float) or v < 0 or (self.success and not math.isfinite(v)):
@@ -207,8 +218,9 @@ class Record:
         if self.success and self.min_clearance is not None and not self.min_clearance >= 0:
             return f"a success with clearance {self.min_clearance!r} m passes through a ball"
         for name in ("checks", "motion_checks", "motion_unproven"):
-            if getattr(self, name) < 0:
-                return f"{name} {getattr(self, name)!r} is negative"
+            v = getattr(self, name)
+            if isinstance(v, bool) or not isinstance(v, int) or v < 0:
+                return f"{name} {v!r} is not a count"
         return ""
 
 

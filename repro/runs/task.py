@@ -79,6 +79,7 @@ def check_seeds(seeds: Any, where: str = "seeds") -> list[int]:
         raise ReproError(f"{where}: more than {MAX_SEEDS:,} seeds")
     for s in seeds:
         check_seed(s, where)
+    seeds = [int(s) for s in seeds]  # numpy's integers too, as plain ints
     check_distinct(seeds, where)
     return seeds
 
@@ -190,6 +191,7 @@ class Task:
         scenario = parse_cached(text, spec)
         solver = planner(planner_name)
         check_seed(seed)
+        seed = int(seed)  # a numpy integer as a plain one
         if backend not in BACKENDS:
             raise ReproError(f"unknown backend {backend!r}; use {' or '.join(BACKENDS)}")
         resolve_params(scenario, overrides, where)
