@@ -106,20 +106,6 @@ def save_file(fig, path: Path, fmt: str, close: bool = True) -> Path:
     return path
 
 
-def sphere(ax, center, radius, colour="#4a78c2", alpha=0.25) -> None:
-    """A translucent ball on a 3-D axis."""
-    u, v = np.mgrid[0 : 2 * np.pi : 30j, 0 : np.pi : 16j]
-    ax.plot_surface(
-        center[0] + radius * np.cos(u) * np.sin(v),
-        center[1] + radius * np.sin(u) * np.sin(v),
-        center[2] + radius * np.cos(v),
-        color=colour,
-        alpha=alpha,
-        linewidth=0,
-        shade=True,
-    )
-
-
 def arm_axes(ax, lim: np.ndarray = ARM_LIMITS, view=(22, -58)) -> None:
     """Labels in metres, the arm's ranges at equal scale, and the view of Figs. 2 and 4."""
     ax.set_xlabel("x [m]")
