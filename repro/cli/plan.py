@@ -94,12 +94,14 @@ def clearance_text(c: float | None) -> str:
 
 
 def steps_text(result: PlanResult) -> str:
-    """The summary's s_sum part: lattice steps, or for OMPL's planners, whose path is a few
-    states joined by straight joint-space segments, those segments."""
+    """The summary's s_sum part: lattice steps, or for a planner whose path is a few states
+    joined by straight joint-space segments (OMPL's, a plug-in's), those segments."""
     states = result.extra.get("path_states")
     if states is None:
         return f"s_sum {result.s_sum}"
-    return f"s_sum {result.s_sum} path segments (between {states} OMPL path states)"
+    spec = PLANNERS.get(result.planner)
+    whose = "OMPL path" if spec is not None and spec.extra == "ompl" else "path"
+    return f"s_sum {result.s_sum} path segments (between {states} {whose} states)"
 
 
 def dx_text(result: PlanResult) -> str:

@@ -189,6 +189,7 @@ def test_a_plug_in_runs_in_repro_plan_and_its_path_is_judged_and_scored(plans):
     code, err, r = plans["toy"]
     assert code == 0, err
     assert r["success"] and r["planner"] == "toy" and r["reason"] == "reached the goal"
+    assert "path states)" in err and "OMPL" not in err  # a plug-in's states are its own
     q = np.asarray(r["joints"])
     assert q.shape[1] == 6 and np.all(q[0] == 0.0)  # from the start, 3 joints widened to 6
     assert r["s_sum"] == len(q) - 1
