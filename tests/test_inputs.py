@@ -345,13 +345,19 @@ def test_a_sweep_refuses_a_fifo_for_its_results_file(tmp_path, monkeypatch, caps
     refused(capsys, ["sweep", "paper-5.1", "--param", "b=1.0", "--out", str(fifo)], "FIFO")
 
 
+def box_scenario(folder: Path, centre: tuple[float, float, float], size: str) -> Path:
+    """A scenario file with one box of ``size`` (TOML numbers) at ``centre``."""
+    path = folder / "box.toml"
+    path.write_text(
+        f'name = "box"\ngoal = [0.2, -0.15, 0.72]\n[[boxes]]\ncenter = {list(centre)}\n'
+        f"size = [{size}]\n"
+    )
+    return path
+
+
 def test_a_box_too_small_for_its_balls_is_refused_like_a_zero_radius(tmp_path, capsys):
     """A box of side 1e-200 once became a ball of radius 0.0 (a pybullet traceback)."""
-    path = tmp_path / "tiny.toml"
-    path.write_text(
-        'name = "tiny"\ngoal = [0.2, -0.15, 0.72]\n[[boxes]]\ncenter = [0.6, 0.0, 0.3]\n'
-        "size = [1e-200, 1e-200, 1e-200]\n"
-    )
+    path = box_scenario(tmp_path, (0.6, 0.0, 0.3), "1e-200, 1e-200, 1e-200")
     refused(capsys, ["check", str(path)], "boxes[0]", "radius 0")
 
 
@@ -492,11 +498,7 @@ def test_names_in_any_encoding_are_printed_and_written(tmp_path):
 
 def test_a_box_that_covers_too_many_balls_is_refused_at_once(tmp_path, capsys):
     """One long thin box once became 32,768 balls and a check that did not end."""
-    path = tmp_path / "long.toml"
-    path.write_text(
-        'name = "long"\ngoal = [0.2, -0.15, 0.72]\n[[boxes]]\ncenter = [0.6, 3.0, 0.3]\n'
-        "size = [0.01, 600, 0.01]\n"
-    )
+    path = box_scenario(tmp_path, (0.6, 3.0, 0.3), "0.01, 600, 0.01")
     refused(capsys, ["check", str(path)], "32,768 obstacle balls", "more than 10,000")
 
 
