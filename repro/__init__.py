@@ -3,8 +3,9 @@ Planning Based on Potential Field Method", Mathematical Problems in Engineering.
 
 Layers, each importing only from itself and those above it in this list: ``kernels``
 (the compiled hot loops, importing nothing of the package), the top level (``__init__``,
-``errors``, ``numbers``, ``atomic``, ``machine``: this index, the errors the command line
-reports, strict number reading, atomic file writes, the machine's CPU and memory),
+``errors``, ``numbers``, ``atomic``, ``machine``, ``child``: this index, the errors the
+command line reports, strict number reading, atomic file writes, the machine's CPU and
+memory, work in a child process stopped at a time limit),
 ``robot`` (Table 1 as data, kinematics,
 inverse kinematics, URDF), ``world`` (obstacles, collision, the analytic and PyBullet
 worlds), ``planners`` (one registry; one module per paper mechanism; the one counted

@@ -68,48 +68,111 @@ class Query(Problem):
 PluginSolve = Callable[[World, Query, PlannerParams, int], "PlanResult | Sequence[Any] | None"]
 
 
-def plugin_solve(name: str, solve: PluginSolve) -> Callable[..., PlanResult]:
-    """``solve`` as a registry solve function: it is given a :class:`Query` and what it
-    returns is judged as a path of planner ``name`` (a returned :class:`PlanResult` too:
-    its joints, nothing else, are kept).
+@dataclass(frozen=True)
+class Answer:
+    """What a plug-in's ``solve`` gave back, before it is judged: its ``path`` as (n, 6)
+    joints, rad (None when it gave none that :func:`as_path` reads), why the plan fails
+    whatever the path (``fault``: it raised, exited, changed the balls, returned no path),
+    the counts of the checker it was handed, the number of goal configurations it was
+    offered and its planning time, s."""
 
-    The plug-in is trusted with nothing: it gets copies of the balls, prints to stderr
-    while it plans, a world it may change (what it changed in the balls is put back, and
-    the plan fails), and the path is judged on an analytic world rebuilt from the balls as
-    they were before it ran.  An exception or ``sys.exit`` in it makes that plan a failure
-    with the exception as its reason, so a run of many plans goes on."""
+    path: Array | None
+    fault: str | None
+    checks: int = 0
+    motion_checks: int = 0
+    motion_unproven: int = 0
+    checked_by: str = ""
+    goal_configurations: int = 0
+    plan_s: float = 0.0
 
-    def run(world: World, problem: Problem, params: PlannerParams, seed: int) -> PlanResult:
+
+class PluginPlanner:
+    """A plug-in's ``solve`` as a registry solve function, in two halves: :meth:`ask` runs
+    the plug-in (in whatever process) and :meth:`judge` judges what it gave back as a path
+    is judged, on an analytic world rebuilt from balls its caller kept; calling it does
+    both here.  A child process that plans (:mod:`repro.runs.limit`) sends back only the
+    :class:`Answer`, so the path is judged once, by the parent, on its own scenario and
+    parameters: nothing the plug-in did in its process can make a plan succeed.
+
+    The plug-in is trusted with nothing: it gets copies of the balls and of the
+    parameters, prints to stderr while it plans, and a world it may change (what it
+    changed in the balls is put back, and the plan fails).  An exception or ``sys.exit``
+    in it makes that plan a failure with the exception as its reason, so a run of many
+    plans goes on.  A returned :class:`PlanResult` gives its joints, nothing else."""
+
+    def __init__(self, name: str, solve: PluginSolve) -> None:
+        self.name, self.solve = name, solve
+        self.__name__ = self.__qualname__ = f"solve_{name}"
+
+    def __call__(
+        self, world: World, problem: Problem, params: PlannerParams, seed: int
+    ) -> PlanResult:
+        balls = tuple(Ball(c, r) for c, r in map(_ball_values, world.balls))  # before it ran
+        answer = self.ask(world, problem, params, seed)
+        return self.judge(answer, balls, problem, params, seed, world.name)
+
+    def ask(self, world: World, problem: Problem, params: PlannerParams, seed: int) -> Answer:
+        """Run the plug-in on ``world`` and return its :class:`Answer` (never raises for
+        what the plug-in does)."""
+        name = self.name
         t0 = time.perf_counter()
         originals = tuple(world.balls)
         before = [_ball_values(b) for b in originals]
-        balls = tuple(Ball(c, r) for c, r in before)  # the judge's own
-        with open_world(JUDGE_BACKEND, balls, world.link_radius) as judge:
-            checker = Checker(world)
+        theirs = tuple(Ball(c, r) for c, r in before)  # the plug-in's copies
+        own_balls = tuple(Ball(c, r) for c, r in before)
+        with open_world(JUDGE_BACKEND, own_balls, params.link_radius) as own:
             goal = np.asarray(problem.goal, dtype=float)
-            goals = goal_configurations(goal, Checker(judge).colliding)
-            theirs = tuple(Ball(c, r) for c, r in before)  # the plug-in's copies
-            query = Query(problem.goal, problem.start, problem.name, goals.copy(), theirs, checker)
-            asked = dataclasses.replace(params)  # a copy: its changes cannot reach the judge
-            out, fault = _ask(name, solve, world, query, asked, seed)
-            plan_s = time.perf_counter() - t0
-            if _put_back(world, originals, before) and fault is None:
-                fault = f"planner {name!r} changed the world's balls (put back; the plan fails)"
-            if isinstance(out, PlanResult):
-                out = out.joints
-            args = (name, judge, problem, params, seed, checker, world.name)
-            try:
-                result = judge_path(out, *args)
-            except ReproError as exc:  # not a path at all
-                result, fault = judge_path(None, *args), fault or str(exc)
+            goals = goal_configurations(goal, Checker(own).colliding)
+        checker = Checker(world)
+        query = Query(problem.goal, problem.start, problem.name, goals.copy(), theirs, checker)
+        asked = dataclasses.replace(params)  # a copy: its changes cannot reach the judge
+        out, fault = _ask(name, self.solve, world, query, asked, seed)
+        plan_s = time.perf_counter() - t0
+        if _put_back(world, originals, before) and fault is None:
+            fault = f"planner {name!r} changed the world's balls (put back; the plan fails)"
+        if isinstance(out, PlanResult):
+            out = out.joints
+        try:
+            path = as_path(out, np.asarray(problem.start, dtype=float), name)
+        except ReproError as exc:  # not a path at all
+            path, fault = None, fault or str(exc)
+        counts = (checker.checks, checker.motion_checks, checker.unproven)
+        return Answer(path, fault, *counts, checker.describe(), len(goals), plan_s)
+
+    def judge(
+        self,
+        answer: Any,
+        balls: tuple[Ball, ...],
+        problem: Problem,
+        params: PlannerParams,
+        seed: int,
+        backend: str,
+    ) -> PlanResult:
+        """The :class:`PlanResult` of ``answer`` (anything: what a child process sent back
+        is not trusted to be an :class:`Answer`), judged on an analytic world of ``balls``
+        with ``params``; ``backend`` names the world the plug-in planned on."""
+        name = self.name
+        if not isinstance(answer, Answer):
+            answer = Answer(None, f"planner {name!r} sent back no plan")
+        try:
+            path = None if answer.path is None else as_path(answer.path, problem.start, name)
+            fault = None if answer.fault is None else str(answer.fault)
+        except (ReproError, TypeError, ValueError) as exc:
+            path, fault = None, str(exc)
+        with open_world(JUDGE_BACKEND, balls, params.link_radius) as world:
+            result = judge_path(path, name, world, problem, params, seed, backend=backend)
         if fault is not None:
             result.success, result.reason = False, fault
-        result.extra["goal_configurations"] = len(goals)
-        result.timing.update(plan_s=plan_s)
+        counts = (answer.checks, answer.motion_checks, answer.motion_unproven)
+        if all(isinstance(c, int) and not isinstance(c, bool) and c >= 0 for c in counts):
+            result.checks, result.motion_checks, result.motion_unproven = counts
+        result.checked_by = str(answer.checked_by)
+        if isinstance(answer.goal_configurations, int):
+            result.extra["goal_configurations"] = answer.goal_configurations
+        plan_s = answer.plan_s
+        if isinstance(plan_s, float) and 0 <= plan_s < math.inf:
+            result.timing["plan_s"] = plan_s
         return result
-
-    run.__name__ = run.__qualname__ = f"solve_{name}"
-    return run
 
 
 JUDGE_BACKEND = "analytic"
@@ -205,14 +268,13 @@ def judge_path(
     problem: Problem,
     params: PlannerParams,
     seed: int,
-    used: Checker,
     backend: str | None = None,
     robot: Robot = PUMA560,
 ) -> PlanResult:
-    """The :class:`PlanResult` of a joint path a plug-in returned: validated on a checker
-    of its own on ``world`` (so that the plan's counts are the plug-in's, ``used``), its
-    metrics and clearance measured on ``world`` as every planner's are; ``backend`` names
-    the world the plug-in planned on (default ``world``'s)."""
+    """The :class:`PlanResult` of a joint path a plug-in returned, validated on a checker
+    of its own on ``world`` (:func:`first_fault`), its metrics and clearance measured on
+    ``world`` as every planner's are; ``backend`` names the world the plug-in planned on
+    (default ``world``'s).  Its counts are left to the caller: they are the plug-in's."""
     start = np.asarray(problem.start, dtype=float)
     q = as_path(out, start, name)
     goal = np.asarray(problem.goal, dtype=float)
@@ -237,47 +299,7 @@ def judge_path(
         warnings=goal_warnings(tuple(world.balls), goal, params),
         final_distance=final,
         dense_dx_sum=dense_dx_sum(q[:, :3], params.step / 10, robot),
-    ).counted(used)
+    )
     result.min_clearance = min_clearance(q, Checker(world, robot))  # on the judge's world
     result.extra["path_states"] = len(q)
-    return result
-
-
-def rejudge(
-    claimed: Any,
-    name: str,
-    balls: tuple[Ball, ...],
-    problem: Problem,
-    params: PlannerParams,
-    seed: int,
-    backend: str,
-) -> PlanResult:
-    """A plug-in's plan as this process judges it, from what its own process sent back
-    (``claimed``): only its path (``joints``) and its counts are taken; the path is judged
-    again on an analytic world of ``balls`` with ``params``, both this process's own, so
-    nothing the plug-in did in its process (to its parameters, its balls, this module)
-    can make a plan succeed.  A claimed failure stays a failure with its reason."""
-    if not isinstance(claimed, PlanResult):
-        claimed_ok, reason, joints, counts = False, f"planner {name!r} sent back no plan", None, ()
-    else:
-        claimed_ok, reason = claimed.success is True, str(claimed.reason)
-        joints = claimed.joints  # measured as travelled, whether it claims success or not
-        counts = (claimed.checks, claimed.motion_checks, claimed.motion_unproven)
-    with open_world(JUDGE_BACKEND, balls, params.link_radius) as judge:
-        args = (name, judge, problem, params, seed, Checker(judge), backend)
-        try:
-            result = judge_path(joints, *args)
-        except ReproError as exc:
-            result, claimed_ok, reason = judge_path(None, *args), False, str(exc)
-    if not claimed_ok:
-        result.success, result.reason = False, reason
-    if all(isinstance(c, int) and not isinstance(c, bool) and c >= 0 for c in counts) and counts:
-        result.checks, result.motion_checks, result.motion_unproven = counts
-    if isinstance(claimed, PlanResult):
-        plan_s = claimed.timing.get("plan_s")
-        if isinstance(plan_s, float) and 0 <= plan_s < math.inf:
-            result.timing["plan_s"] = plan_s
-        goals = claimed.extra.get("goal_configurations")
-        if isinstance(goals, int):
-            result.extra["goal_configurations"] = goals
     return result

@@ -18,6 +18,7 @@ from collections.abc import Callable, Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
+from ..child import in_child
 from ..errors import ReproError
 from ..world.base import World
 from .baseline import plan_baseline
@@ -28,7 +29,7 @@ from .lattice_astar import NAME as LATTICE_ASTAR
 from .lattice_astar import plan_lattice_astar
 from .ompl import OMPL_PLANNERS
 from .params import PlannerParams
-from .plugins import GROUP, plugin_solve
+from .plugins import GROUP, PluginPlanner
 from .problem import Problem
 from .result import PlanResult
 
@@ -196,9 +197,16 @@ def _module_sources(module: str) -> tuple[Path, ...]:
 @functools.cache
 def _load_plugin(ep: md.EntryPoint) -> PlannerSpec:
     """The :class:`PlannerSpec` of the plug-in registered by ``ep``: its object (a solve
-    callable or a PlannerSpec) wrapped by :func:`~repro.planners.plugins.plugin_solve`,
+    callable or a PlannerSpec) wrapped as a :class:`~repro.planners.plugins.PluginPlanner`,
     keyed by its package's source files and its distribution's version."""
     where = f"plug-in planner {ep.name!r} ({ep.value}, distribution {_distribution(ep)})"
+    tried = in_child(functools.partial(_try_import, ep), IMPORT_TIME_LIMIT)
+    if not tried.returned:
+        how = "did not finish" if tried.timed_out else f"ended the process ({tried.why})"
+        raise ReproError(
+            f"{where}: cannot load: its import {how} within {IMPORT_TIME_LIMIT:g} s "
+            "(tried in a process of its own)"
+        )
     already = set(sys.modules)
     try:
         obj = ep.load()
@@ -218,12 +226,27 @@ def _load_plugin(ep: md.EntryPoint) -> PlannerSpec:
         raise ReproError(f"{where}: is a {type(obj).__name__}, not a solve function or PlannerSpec")
     return PlannerSpec(
         ep.name,
-        plugin_solve(ep.name, solve),
+        PluginPlanner(ep.name, solve),
         text or f"plug-in from {_distribution(ep)}",
         extra=extra if extra in EXTRAS else None,
         sources=sources,
         version=" ".join((_distribution(ep), ep.value, *versions)),
     )
+
+
+IMPORT_TIME_LIMIT = 60.0
+"""Seconds a plug-in's import may take (it is tried in a child process first, so that one
+that hangs or ends the process names itself instead of taking the run with it)."""
+
+
+def _try_import(ep: md.EntryPoint) -> bool:
+    """Import ``ep``'s object (in a child process): True, or the exception it raised,
+    which the parent then meets again and names."""
+    try:
+        ep.load()
+    except BaseException:  # noqa: BLE001 - the parent's own import reports it
+        return False
+    return True
 
 
 def _imported_sources(names: set[str]) -> tuple[tuple[Path, ...], tuple[str, ...]]:

@@ -26,11 +26,12 @@ from typing import Any
 
 from ..errors import ReproError
 from ..planners.extras import install_command
-from ..planners.plugins import rejudge
-from ..planners.registry import PLANNERS, planner, require
+from ..planners.plugins import PluginPlanner
+from ..planners.registry import planner, require
 from ..planners.result import PlanResult
 from ..scenarios.model import Scenario
 from ..world import BACKENDS, open_world
+from ..world.obstacles import Ball
 from .limit import PLUGIN_TIME_LIMIT, failed_result, run_limited
 from .record import Record
 from .store import Store
@@ -61,29 +62,37 @@ def run_plan(
     params = resolve_params(scenario, overrides)
     warm()
 
-    def plan() -> PlanResult:
+    plugin = spec.solve if isinstance(spec.solve, PluginPlanner) else None
+
+    def plan() -> Any:  # a plug-in's plan sends back only its answer, judged below
         with open_world(backend, scenario.balls, params.link_radius) as world:
+            if plugin is not None:
+                return plugin.ask(world, scenario.problem, params, seed)
             return spec.solve(world, scenario.problem, params, seed)
 
-    limit = time_limit or (0.0 if planner_name in PLANNERS else PLUGIN_TIME_LIMIT)
+    limit = time_limit or (0.0 if plugin is None else PLUGIN_TIME_LIMIT)
+    balls = tuple(Ball(b.center, b.radius) for b in scenario.balls)  # the judge's own
     if not limit:
-        return plan()
+        answer = plan()
+        if plugin is None:
+            return answer
+        return plugin.judge(answer, balls, scenario.problem, params, seed, backend)
 
     t0 = time.perf_counter()
+    failed: list[PlanResult] = []  # this process's own verdicts: the time limit, a death
 
     def fail(why: str) -> PlanResult:
         result = failed_result(scenario, planner_name, seed, backend, params, why)
         result.timing["plan_s"] = time.perf_counter() - t0  # the time it was given
+        failed.append(result)
         return result
 
-    result = run_limited(plan, limit, fail)
-    if planner_name in PLANNERS:
-        return result
-    # a plug-in: what its process sent back is judged again here, on this process's own
-    # scenario and parameters (its process may have changed its own copies of them)
-    judged = rejudge(
-        result, planner_name, tuple(scenario.balls), scenario.problem, params, seed, backend
-    )
+    answer = run_limited(plan, limit, fail)
+    if plugin is None or any(answer is f for f in failed):
+        return answer
+    # a plug-in's answer is judged here, on this process's own scenario and parameters
+    # (its process may have changed its own copies of them, or what it sends back)
+    judged = plugin.judge(answer, balls, scenario.problem, params, seed, backend)
     judged.timing.setdefault("plan_s", time.perf_counter() - t0)
     return judged
 

@@ -11,20 +11,17 @@ short grace are terminated.
 from __future__ import annotations
 
 import contextlib
-import ctypes
 import multiprocessing
 import os
 import signal
-import sys
 import threading
 import time
 from concurrent.futures import Executor, ProcessPoolExecutor
 
+from ..child import die_with_parent
 from .stop import STOP_SIGNALS
 from .warm import warm
 
-PR_SET_PDEATHSIG = 1
-"""Linux's prctl option: the signal a process gets when its parent dies."""
 WATCH_INTERVAL = 0.5
 """How often a worker's watchdog looks at its parent, s."""
 STOP_GRACE = 1.0
@@ -97,17 +94,6 @@ def init_worker(parent: int = 0) -> None:
         os._exit(1)
     threading.Thread(target=_watch, args=(watched,), name="parent-watch", daemon=True).start()
     warm()
-
-
-def die_with_parent() -> bool:
-    """Ask the kernel for SIGKILL when the parent dies (Linux); whether that was set."""
-    if not sys.platform.startswith("linux"):
-        return False
-    try:
-        libc = ctypes.CDLL(None, use_errno=True)
-        return libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0) == 0
-    except (OSError, AttributeError):
-        return False
 
 
 def _watch(parent: int) -> None:

@@ -270,14 +270,14 @@ def test_a_plug_in_in_repro_compare_is_tabled_drawn_and_replanned_after_a_change
 
 def _plan_with(solve, scenario="paper-5.2"):
     """Plan ``scenario`` with ``solve`` wrapped as a plug-in is, in this process."""
-    from repro.planners.plugins import plugin_solve
+    from repro.planners.plugins import PluginPlanner
     from repro.scenarios.load import load_scenario
     from repro.world import open_world
 
     sc = load_scenario(scenario)
     params = sc.params()
     with open_world("analytic", sc.balls, params.link_radius) as world:
-        return plugin_solve("mine", solve)(world, sc.problem, params, 0)
+        return PluginPlanner("mine", solve)(world, sc.problem, params, 0)
 
 
 def test_what_a_plug_in_is_asked_and_how_its_answers_are_read():
@@ -365,8 +365,20 @@ def test_a_plug_in_that_hangs_or_ends_its_process_fails_that_plan(plans):
     0 with no word."""
     code, err, _ = plans["toy-hang"]
     assert code == 1 and "time limit of 2 s" in err, err
+    assert "no balls" not in err and "min clearance" in err, err
     code, err, _ = plans["toy-leave"]
     assert code == 1 and "exited with code 0 before returning a plan" in err, err
+
+
+def test_a_plan_stopped_at_its_time_limit_gives_the_starts_clearance():
+    """A built-in planner stopped at its limit once summed up a scene of two balls as "no
+    balls" (its failure carried no clearance)."""
+    from repro.runs.limit import failed_result
+    from repro.scenarios.load import load_scenario
+
+    sc = load_scenario("paper-5.1")
+    result = failed_result(sc, "improved", 0, "analytic", sc.params(), "time limit")
+    assert result.min_clearance is not None and 0 < result.min_clearance < 1.0
 
 
 def test_a_plug_in_that_prints_cannot_corrupt_the_json_on_stdout(plugin):
@@ -461,3 +473,57 @@ def test_a_plug_in_that_exits_at_import_is_refused(tmp_path):
     (info / "entry_points.txt").write_text("[repro.planners]\nbye = exits_at_import:solve\n")
     run = repro(tmp_path, "plan", "paper-5.1", "--backend", "analytic", "--planner", "bye")
     assert run.returncode == 2 and "its import calls sys.exit(0)" in run.stderr, run.stderr
+
+
+@pytest.mark.parametrize(
+    "body,said",
+    [
+        ("import time\ntime.sleep(120)\n", "did not finish within 2 s"),
+        ("import os\nos._exit(0)\n", "ended the process (exited with code 0) within 2 s"),
+    ],
+)
+def test_a_plug_in_that_hangs_or_ends_the_process_at_import_is_refused_in_time(
+    tmp_path, monkeypatch, body, said
+):
+    """A plug-in hanging at import once hung every command that named it: its import ran
+    in the run's own process, before any time limit."""
+    import importlib.metadata as md
+
+    from repro.errors import ReproError
+    from repro.planners import registry
+
+    (tmp_path / "bad_import.py").write_text(body)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    monkeypatch.setattr(registry, "IMPORT_TIME_LIMIT", 2.0)
+    ep = md.EntryPoint(name="bad", value="bad_import:solve", group=registry.GROUP)
+    with pytest.raises(ReproError, match=re.escape(said)):
+        registry._load_plugin.__wrapped__(ep)
+    assert "bad_import" not in sys.modules
+
+
+def test_a_plug_ins_path_is_judged_once_in_the_parent(tmp_path, monkeypatch):
+    """The plan's child process once judged the path and the parent judged it again (every
+    clearance measured twice); the child now sends back only the plug-in's answer."""
+    from repro.planners import plugins
+    from repro.planners.registry import PlannerSpec
+    from repro.runs import execute
+    from repro.scenarios.load import load_scenario
+
+    log = tmp_path / "judged"
+    judge = plugins.judge_path
+
+    def counted(*args, **kwargs):
+        with log.open("a") as f:
+            f.write(f"{os.getpid()}\n")
+        return judge(*args, **kwargs)
+
+    def straight(world, problem, params, seed):
+        free = [g for g in problem.goal_configurations if problem.checker.free(problem.start, g)]
+        return [problem.start[:3], free[0]]
+
+    spec = PlannerSpec("mine", plugins.PluginPlanner("mine", straight), "a test plug-in")
+    monkeypatch.setattr(plugins, "judge_path", counted)
+    monkeypatch.setattr(execute, "planner", lambda name: spec)
+    result = execute.run_plan(load_scenario("paper-5.2"), "mine", 0, "analytic", time_limit=30)
+    assert result.success and result.planner == "mine" and result.checks > 0
+    assert log.read_text().split() == [str(os.getpid())]
