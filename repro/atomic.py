@@ -8,6 +8,7 @@ through, as it stands.
 
 from __future__ import annotations
 
+import errno
 import json
 import math
 import os
@@ -15,6 +16,7 @@ import re
 import stat
 import sys
 import tempfile
+import time
 from pathlib import Path
 from typing import Any
 
@@ -53,6 +55,31 @@ def written_through(path: str | Path) -> bool:
     return not (stat.S_ISREG(mode) or stat.S_ISDIR(mode))
 
 
+FIFO_WAIT = 10.0
+"""How long a write to a FIFO waits for a process to open it for reading, s."""
+
+
+def _open_fifo(path: str | Path, wait: float | None = None) -> int:
+    """A FIFO opened for writing once a reader holds it open (a plain ``open`` blocks for
+    ever without one); ``OSError`` naming the wait when none came within ``wait`` s
+    (default :data:`FIFO_WAIT`)."""
+    wait = FIFO_WAIT if wait is None else wait
+    deadline = time.monotonic() + wait
+    while True:
+        try:
+            fd = os.open(path, os.O_WRONLY | os.O_NONBLOCK)
+        except OSError as exc:
+            if exc.errno != errno.ENXIO:
+                raise
+            if time.monotonic() >= deadline:
+                why = f"a FIFO that no process opened for reading within {wait:g} s"
+                raise OSError(errno.ENXIO, why) from None
+            time.sleep(0.05)
+            continue
+        os.set_blocking(fd, True)
+        return fd
+
+
 def _write_through(path: str | Path, data: bytes) -> None:
     try:
         if str(path) == STDOUT:
@@ -60,7 +87,8 @@ def _write_through(path: str | Path, data: bytes) -> None:
             sys.stdout.buffer.write(data)
             sys.stdout.buffer.flush()
             return
-        with open(path, "wb") as fh:
+        fifo = stat.S_ISFIFO(os.stat(path).st_mode) if os.path.exists(path) else False
+        with open(_open_fifo(path), "wb") if fifo else open(path, "wb") as fh:
             fh.write(data)
     except OSError as exc:
         raise OSError(exc.errno, exc.strerror or str(exc), shown(path)) from None

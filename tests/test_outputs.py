@@ -123,6 +123,21 @@ def test_a_fifo_is_written_through(tmp_path):
     assert stat.S_ISFIFO(os.stat(fifo).st_mode) and strict(got[0])["success"] is True
 
 
+def test_a_fifo_nobody_reads_is_named_instead_of_blocking(tmp_path, monkeypatch, capsys):
+    """``plan --out FIFO`` and ``sweep --markdown FIFO`` once blocked for ever in
+    ``open()`` when no process read the FIFO."""
+    monkeypatch.setattr(atomic, "FIFO_WAIT", 0.3)
+    fifo = tmp_path / "pipe"
+    os.mkfifo(fifo)
+    assert plan_to(str(fifo)) == 2
+    err = capsys.readouterr().err.strip().splitlines()[-1]
+    assert err == f"repro: error: {fifo}: a FIFO that no process opened for reading within 0.3 s"
+    argv = ["sweep", "paper-5.1", "--param", "b=1.0", "--backend", "analytic", "--no-progress",
+            "--out", str(tmp_path / "s.jsonl"), "--markdown", str(fifo)]
+    assert main(argv) == 2
+    assert "no process opened for reading" in capsys.readouterr().err
+
+
 def test_a_dash_prints_the_json_on_stdout(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     assert plan_to("-") == 0
