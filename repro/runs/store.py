@@ -125,6 +125,14 @@ survives a kill of the run; one not yet synced can be lost with the machine, and
 then runs again)."""
 
 
+def _outcome(record: Record) -> dict[str, Any]:
+    """What two records of one plan must agree on: everything but the time it took and
+    whether the path arrays were kept."""
+    d = record.to_json(with_path=False)
+    d.pop("timing")
+    return d
+
+
 class ResultLines:
     """One JSON line per task in the file ``path``; each record's path arrays (``joints``,
     ``end_points``) are written only with ``keep_paths`` (else ``null``)."""
@@ -147,10 +155,12 @@ class ResultLines:
         """The complete records in the file by task id (all of them, not only ``tasks``'s).
 
         A last line without its newline is cut off the file (when it is the only line, the
-        first write of a killed run, only if it begins like a record); an unreadable line
-        elsewhere is skipped (its task runs again), and so are records written by another
-        version of repro (a note on stderr counts them).  A file that does not start with
-        a record of some version is refused rather than touched.
+        first write of a killed run, only if it begins like a record); an unreadable or
+        impossible line elsewhere is skipped with a warning (its task runs again), and so
+        are records written by another version of repro (a note on stderr counts them).
+        The same plan recorded twice (files joined) is read once; two lines that disagree
+        on one plan's outcome, and a file of which no line is a record, are refused rather
+        than touched.
         """
         path = self.path
         if not path.exists() or path.stat().st_size == 0:
@@ -159,7 +169,8 @@ class ResultLines:
         lines = data.split(b"\n")
         torn = lines.pop()  # b"" when the file ends with a newline
         done: dict[str, Record] = {}
-        stale = 0
+        where: dict[str, int] = {}  # the line each kept record was read from
+        stale, damaged, impossible = 0, [], 0
         for n, line in enumerate(lines):
             try:
                 d = json.loads(line)
@@ -167,19 +178,39 @@ class ResultLines:
                 d = None
             try:
                 rec = Record.from_json(d)
-                done[rec.task_id] = rec
             except ImpossibleRecord as exc:
+                impossible += 1
                 print(
                     f"repro: warning: {path}: line {n + 1}: {exc}; planned again", file=sys.stderr
                 )
+                continue
             except (ValueError, KeyError, TypeError, AttributeError):
                 if isinstance(d, dict) and "task_id" in d and "planner" in d:
                     stale += 1  # a record of another version: its task runs again
-                elif n == 0:
-                    raise ReproError(
-                        f"{path}: not a results file (its first line is no plan record); "
-                        "give another output file"
-                    ) from None
+                else:
+                    damaged.append(n + 1)
+                continue
+            first = done.get(rec.task_id)
+            if first is not None and _outcome(first) != _outcome(rec):
+                raise ReproError(
+                    f"{path}: lines {where[rec.task_id]} and {n + 1} hold different records of "
+                    f"one plan ({rec.scenario}, {rec.planner}, seed {rec.seed}); delete the "
+                    "one not to trust, or give another output file"
+                )
+            if first is None:  # the same plan twice (files joined): the first is kept
+                done[rec.task_id], where[rec.task_id] = rec, n + 1
+        if damaged and not (done or stale or impossible):
+            raise ReproError(
+                f"{path}: not a results file (no line of it is a plan record); "
+                "give another output file"
+            )
+        if damaged:
+            shown_lines = ", ".join(map(str, damaged[:5])) + (", ..." if len(damaged) > 5 else "")
+            print(
+                f"repro: warning: {path}: {len(damaged)} damaged line(s) ({shown_lines}) "
+                "skipped (any plan they held is planned again)",
+                file=sys.stderr,
+            )
         if stale and not self._noted:
             self._noted = True
             print(

@@ -155,3 +155,30 @@ def test_result_lines_outside_a_run_sync_every_line(tmp_path, monkeypatch):
     for r in recs:
         loose.put(r)
     assert len(synced) == len(recs)  # no run holds the file: nothing waits for a later sync
+
+
+def test_a_damaged_first_line_costs_only_its_plan_with_a_warning(tmp_path, capsys):
+    """A damaged first line once refused a whole results file as "not a results file"."""
+    out = tmp_path / "s.jsonl"
+    execute(tasks(), ResultLines(out), workers=1, progress=False)
+    lines = out.read_text().splitlines()
+    out.write_text("\n".join([lines[0][:30], lines[1]]) + "\n")
+    assert list(ResultLines(out).load()) == [tasks()[1].task_id]
+    err = capsys.readouterr().err
+    assert f"{out}: 1 damaged line(s) (1) skipped" in err, err
+    assert len(execute(tasks(), ResultLines(out), workers=1, progress=False)) == 2
+
+
+def test_one_plan_twice_is_read_once_and_two_outcomes_of_it_are_refused(tmp_path):
+    """A duplicated line once won silently, the last one read."""
+    out = tmp_path / "s.jsonl"
+    execute(tasks(1), ResultLines(out), workers=1, progress=False)
+    line = json.loads(out.read_text())
+    again = dict(line, timing={k: v * 2 for k, v in line["timing"].items()})  # joined files
+    out.write_text(json.dumps(line) + "\n" + json.dumps(again) + "\n")
+    loaded = ResultLines(out).load()
+    assert len(loaded) == 1 and next(iter(loaded.values())).timing == line["timing"]
+    other = dict(line, s_sum=line["s_sum"] + 1)
+    out.write_text(json.dumps(line) + "\n" + json.dumps(again) + "\n" + json.dumps(other) + "\n")
+    with pytest.raises(ReproError, match="lines 1 and 3 hold different records of one plan"):
+        ResultLines(out).load()
