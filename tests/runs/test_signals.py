@@ -75,9 +75,11 @@ def wait_until(condition, timeout: float, what: str) -> None:
 class Sweep:
     """A ``repro sweep`` subprocess in its own session, its stderr in a file."""
 
-    def __init__(self, tmp: Path, out: Path, progress: bool = False, repro=REPRO) -> None:
+    def __init__(
+        self, tmp: Path, out: Path, progress: bool = False, repro=REPRO, workers: int = 2
+    ) -> None:
         self.err = tmp / f"stderr-{time.monotonic_ns()}.txt"
-        args = [*SWEEP, "--backend", "analytic", "--workers", "2", "--out", str(out)]
+        args = [*SWEEP, "--backend", "analytic", "--workers", str(workers), "--out", str(out)]
         with open(self.err, "wb") as err:
             self.proc = subprocess.Popen(
                 [*repro, *args, *([] if progress else ["--no-progress"])],
@@ -219,3 +221,25 @@ def test_sigterm_to_the_process_group_exits_130_keeping_finished_lines(tmp_path,
     assert s.proc.wait(timeout=20) == 130, s.stderr()
     assert s.stderr().rstrip().splitlines()[-1] == "repro: interrupted", s.stderr()
     assert len(complete_records(out)) >= seen
+
+
+@pytest.mark.parametrize("stop", [signal.SIGTERM, signal.SIGKILL])
+def test_a_huge_worker_count_is_capped_and_its_pool_ends_with_the_run(tmp_path, sweeps, stop):
+    """``--workers 10000`` once forked about 2,200 workers, ignored SIGTERM for minutes and
+    left about 80 orphans after a SIGKILL of the parent."""
+    from repro.runs.execute import WORKERS_PER_CORE
+
+    out = tmp_path / "w.jsonl"
+    sweeps.append(s := Sweep(tmp_path, out, workers=10000))
+    s.wait_for_work(out)
+    cap = WORKERS_PER_CORE * (os.cpu_count() or 1)
+    assert f"--workers 10000 capped at {cap}" in s.stderr(), s.stderr()
+    time.sleep(1.0)  # let the pool start the rest of its workers
+    s.workers = sorted(set(s.workers) | set(children(s.proc.pid)))
+    assert 2 <= len(s.workers) <= cap, s.workers
+    t0 = time.monotonic()
+    os.kill(s.proc.pid, stop)
+    code = s.proc.wait(timeout=20)
+    assert code == (130 if stop == signal.SIGTERM else -signal.SIGKILL), s.stderr()
+    assert time.monotonic() - t0 < 10
+    s.assert_workers_gone()
