@@ -509,3 +509,40 @@ def test_numpy_seeds_are_plain_seeds():
 
     c = repro.compare("paper-5.1", planners=["improved"], seeds=np.array([0, 1]))
     assert sorted(r.seed for r in c.records) == [0, 1]
+
+
+WRONG = [None, 3.5, "x", [], {}, object(), b"x", -1, True, float("nan"), 10**30, ("improved",)]
+"""Values of every wrong type an API argument may be given."""
+
+
+@pytest.mark.parametrize(
+    "name,base",
+    [
+        ("plan", {"scenario": "paper-5.1"}),
+        ("sweep", {"scenarios": "paper-5.1"}),
+        ("compare", {"scenarios": "paper-5.1", "planners": ("improved",)}),
+        ("load_scenario", {"spec": "paper-5.1"}),
+    ],
+)
+def test_every_api_argument_of_a_wrong_type_is_refused_as_repro_error(
+    name, base, tmp_path, monkeypatch
+):
+    """Wrong types (a list for a planner, a number for scenarios, a float for a grid)
+    once raised raw TypeError or AttributeError from deep inside."""
+    import inspect
+
+    import repro
+
+    monkeypatch.chdir(tmp_path)
+    f = getattr(repro, name)
+    escaped = []
+    for arg, p in inspect.signature(f).parameters.items():
+        for value in WRONG:
+            kw = {**base, ("b" if p.kind is p.VAR_KEYWORD else arg): value}
+            try:
+                f(**kw)
+            except repro.ReproError:
+                pass
+            except Exception as exc:  # noqa: BLE001 - what the test looks for
+                escaped.append(f"{name}({arg}={value!r}): {type(exc).__name__}: {exc}")
+    assert escaped == []

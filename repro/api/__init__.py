@@ -105,6 +105,7 @@ def _check_pool(workers: Any, progress: Any, out: Any, folder: bool) -> None:
 
 
 def _check_run(name: str, backend: str, seed: int) -> None:
+    _check_name(name, "planner")
     find_planner(name)  # an unknown name is refused with the known ones
     if backend not in BACKENDS:
         raise ReproError(f"unknown backend {backend!r}; use {' or '.join(BACKENDS)}")
@@ -130,9 +131,21 @@ class MemoryStore:
         return contextlib.nullcontext()
 
 
+def _check_name(name: Any, what: str) -> None:
+    if not isinstance(name, str):
+        raise ReproError(f"{what} {name!r}: give a planner's name (str), e.g. 'improved'")
+
+
 def _specs(scenarios: Spec | Sequence[Spec]) -> list[str]:
     if isinstance(scenarios, str | Path):
         return [str(scenarios)]
+    if not isinstance(scenarios, Sequence) or not all(
+        isinstance(s, str | Path | Scenario) for s in scenarios
+    ):
+        raise ReproError(
+            f"scenarios {scenarios!r}: give a scenario's name, file or folder (str or "
+            "pathlib.Path), or a list of them"
+        )
     if any(isinstance(s, Scenario) for s in scenarios):
         raise ReproError(
             "sweep and compare take scenario names, files or folders (a plan's task holds "
@@ -156,6 +169,9 @@ def sweep(
     None or empty: the scenarios' own parameters) on every scenario and seed; the
     records in task order, kept in the JSON-lines file ``out`` when given (a re-run plans
     only what it lacks)."""
+    if grid is not None and not isinstance(grid, Mapping):
+        raise ReproError(f"grid {grid!r}: give a dict of lists, e.g. {{'b': [0.5, 1.0]}}")
+    _check_name(planner, "planner")
     for key, values in (grid or {}).items():
         if isinstance(values, str | bytes) or not isinstance(values, Iterable):
             raise ReproError(
@@ -191,8 +207,11 @@ def compare(
     folder holds compare.jsonl (the cache), compare.md and compare.png as the command
     writes them."""
     _check_pool(workers, progress, out, folder=True)
+    if not isinstance(planners, str | Sequence):
+        raise ReproError(f"planners {planners!r}: give a list of planners' names")
     names = [planners] if isinstance(planners, str) else list(planners)
     for name in names:
+        _check_name(name, "planners:")
         find_planner(name)
     check_distinct(names, "planners")
     seeds = check_seeds(seeds)
