@@ -48,6 +48,33 @@ def dense_dx_sum(path: Array, max_joint_step: float, robot: Robot = PUMA560) -> 
     return total + float(np.sum(np.concatenate(lengths))) if lengths else total
 
 
+REPLAY_STEP = 0.01
+"""The joint-angle resolution, rad (0.57 deg), at which a path is replayed and drawn
+(:func:`replay_path`): the wrist centre, at most about 0.9 m from joint 1's axis, moves
+under 1 cm between samples, and the drawn wrist path lies within 0.02 mm of the true
+one."""
+REPLAY_MAX = 200_000
+"""At most this many replayed configurations (a longer path is sampled more coarsely)."""
+
+
+def replay_path(joints: Array, max_joint_step: float = REPLAY_STEP) -> tuple[Array, Array]:
+    """The executed path ``joints`` (n, k) as a robot moves along it: every straight
+    joint-space segment sampled at most ``max_joint_step`` apart in every joint (rad;
+    coarser when that would exceed :data:`REPLAY_MAX` configurations), shape (m, k), and
+    the index in it of each of the n states.  A path of two far-apart states (a sampling
+    planner's) is replayed as the motion it stands for, not as a jump."""
+    q = np.asarray(joints, dtype=float)
+    if len(q) < 2:
+        return q.copy(), np.arange(len(q))
+    spans = np.max(np.abs(np.diff(q, axis=0)), axis=1)
+    step = max(max_joint_step, float(np.sum(spans)) / REPLAY_MAX)
+    parts, where = [q[:1]], [0]
+    for a, b in zip(q, q[1:], strict=False):
+        parts.append(motion_steps(a, b, step))
+        where.append(where[-1] + len(parts[-1]))
+    return np.concatenate(parts), np.asarray(where)
+
+
 CLEARANCE_STEP = 1e-3
 """The joint spacing, rad, at which :func:`min_clearance` samples an executed path: the
 clearance changes by at most 1.1 mm between samples (half the sweep bound of a 1e-3 rad
