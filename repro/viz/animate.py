@@ -25,7 +25,7 @@ from ..runs.record import Record
 from ..world.collision import arm_clearance
 from ..world.obstacles import ball_arrays
 from ..world.sessions import bullet_world
-from .approach import PlanPicture, closest_approach
+from .approach import PlanPicture, closest_approach, position_text
 from .bullet_plan import PATH_RADIUS, build_scene, cameras, label_scene, supersampled, view_name
 from .scene import add_arm, add_tube, rgba
 from .style import GHOST_RGBA, PATH_COLOUR, pyplot
@@ -43,6 +43,14 @@ def frame_steps(n: int, max_frames: int) -> list[int]:
     return sorted(set(np.linspace(0, n - 1, min(max_frames, n)).round().astype(int).tolist()))
 
 
+def frame_positions(pic: PlanPicture, max_frames: int) -> list[float]:
+    """At most ``max_frames`` positions s (steps) along the path, spread evenly over the
+    joint motion (the samples of its replay, :attr:`PlanPicture.replay`), first and last
+    in: a path of two far-apart states moves through its frames, it does not jump."""
+    s = pic.replay[1]
+    return [float(s[k]) for k in frame_steps(len(s), max_frames)]
+
+
 def animate(result: Record, out: Path, fps: int = 12, max_frames: int = 60, dpi: int = 100) -> Path:
     """Write an animation of ``result`` (a record with its path and scenario) to ``out``
     (``.gif`` or ``.mp4``): at most ``max_frames`` frames at ``fps`` frames per second, the
@@ -55,8 +63,7 @@ def animate(result: Record, out: Path, fps: int = 12, max_frames: int = 60, dpi:
         raise ReproError(f"{out}: the animation file must end in .gif or .mp4")
     if suffix == ".mp4" and not animation.writers.is_available("ffmpeg"):
         raise ReproError(f"{out}: .mp4 needs ffmpeg on PATH; install it or write a .gif")
-    steps = frame_steps(len(result.joints), max_frames)
-    frames = list(_frames(result, steps, dpi))
+    frames = list(_frames(result, max_frames, dpi))
     if suffix == ".gif":
         data = _gif(frames, fps)
     else:
@@ -65,14 +72,15 @@ def animate(result: Record, out: Path, fps: int = 12, max_frames: int = 60, dpi:
     return out
 
 
-def _frames(result: Record, steps: list[int], dpi: int):
-    """The RGB frames (h, w, 3) of the animation, one per path index of ``steps``."""
+def _frames(result: Record, max_frames: int, dpi: int):
+    """The RGB frames (h, w, 3) of the animation, at most ``max_frames`` of them spread
+    over the joint motion (:func:`frame_positions`)."""
     plt = pyplot()
     rec, sd = result, result.scenario_data
     ap = closest_approach(rec.joints, sd.balls, rec.link_radius)
-    pic = PlanPicture(rec, steps, ap)
+    pic = PlanPicture(rec, [0.0, float(len(rec.joints) - 1)], ap)
+    steps = frame_positions(pic, max_frames)
     centers, radii = ball_arrays(sd.balls)
-    clear = arm_clearance(arm_points(rec.joints[:, :3]), centers, radii, rec.link_radius)
     w, h = VIEW_SIZE
     fig = plt.figure(figsize=(2 * w / dpi, (h + TITLE_PX + LEGEND_PX) / dpi), dpi=dpi)
     total = h + TITLE_PX + LEGEND_PX
@@ -81,20 +89,21 @@ def _frames(result: Record, steps: list[int], dpi: int):
     fig.text(0.5, 4 / total, _legend_text(ap), ha="center", va="bottom", fontsize=8.5, color="0.25")
     with bullet_world((), rec.link_radius) as world:
         build_scene(world, pic, arms=False)
-        add_tube(world, rec.end_points, 0.004, rgba("#f2b8b8"))  # the whole path, pale
+        add_tube(world, pic.path, 0.004, rgba("#f2b8b8"))  # the whole path, pale
         cams = cameras(pic, w, h)
         shown = []
-        travelled = 0
+        travelled = 0.0
         try:
-            for k, i in enumerate(steps):
+            for k, s in enumerate(steps):
+                q = pic.pose(s)
                 if k == 1:  # the start, pale, once the arm has left it
                     add_arm(world, rec.joints[0], GHOST_RGBA)
-                if i > travelled:  # the path travelled since the last frame, in red
-                    add_tube(
-                        world, rec.end_points[travelled : i + 1], PATH_RADIUS, rgba(PATH_COLOUR)
-                    )
-                    travelled = i
-                world.set_joints(rec.joints[i])
+                if s > travelled:  # the path travelled since the last frame, in red
+                    done = pic.path_to(s)
+                    since = int(np.searchsorted(pic.replay[1], travelled, side="left"))
+                    add_tube(world, done[since:], PATH_RADIUS, rgba(PATH_COLOUR))
+                    travelled = s
+                world.set_joints(q)
                 images = [supersampled(world, cam, 1) for cam in cams]
                 if k == 0:
                     for ax, cam, img in zip(axes, cams, images, strict=True):
@@ -113,9 +122,13 @@ def _frames(result: Record, steps: list[int], dpi: int):
                         )
                 for artist, img in zip(shown, images, strict=True):
                     artist.set_data(img)
-                now = "" if not np.isfinite(clear[i]) else f", clearance {1e3 * clear[i]:.0f} mm"
+                c = float(
+                    arm_clearance(arm_points(q[None, :3]), centers, radii, rec.link_radius)[0]
+                )
+                now = "" if not np.isfinite(c) else f", clearance {1e3 * c:.0f} mm"
                 title.set_text(
-                    f"{sd.name}, {rec.planner} planner: step {i} of {len(rec.joints) - 1}{now}"
+                    f"{sd.name}, {rec.planner} planner: step {position_text(round(s, 1))} of "
+                    f"{len(rec.joints) - 1}{now}"
                 )
                 fig.canvas.draw()
                 yield np.asarray(fig.canvas.buffer_rgba())[:, :, :3].copy()

@@ -9,14 +9,15 @@ approach drawn is the ``min_clearance`` a record carries, measured again, never 
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
 
 from ..planners.motion import motion_steps
-from ..planners.result import CLEARANCE_STEP
-from ..robot.kinematics import arm_points
+from ..planners.result import CLEARANCE_STEP, replay_path
+from ..robot.kinematics import arm_points, wrist_centre
 from ..runs.record import Record
 from ..world.collision import LINK_NAMES, arm_segments, pair_clearance, segment_closest
 from ..world.obstacles import Ball, ball_arrays
@@ -120,14 +121,71 @@ def snapshot_indices(n: int, k: int = 6) -> list[int]:
     return sorted(set(np.linspace(0, n - 1, k).round().astype(int).tolist()))
 
 
+def snapshot_positions(n: int, k: int = 6) -> list[float]:
+    """k positions s (steps) spread over a path of n configurations, first and last
+    included: the configurations themselves (:func:`snapshot_indices`) when there are k or
+    more, else points along the moves between them (a path of two far-apart states is
+    drawn moving, not as its two ends)."""
+    if n >= k or n < 2:
+        return [float(i) for i in snapshot_indices(n, k)]
+    return [round(float(s), 2) for s in np.linspace(0, n - 1, k)]
+
+
+def position_text(s: float) -> str:
+    """A position along a path in steps, as a label gives it: ``41`` at a configuration,
+    ``0.4`` between two."""
+    return f"{round(s)}" if abs(s - round(s)) < 1e-9 else f"{s:.2f}".rstrip("0")
+
+
 @dataclass(frozen=True)
 class PlanPicture:
     """What a rendering of a plan shows, beyond the record: the poses drawn (``poses``,
-    path indices), the closest approach (None without balls) and the goal, m."""
+    positions s along the path in steps: whole numbers are its configurations), the
+    closest approach (None without balls) and the goal, m.
+
+    The path is drawn as the arm moves along it: every straight joint-space move sampled
+    at :data:`~repro.planners.result.REPLAY_STEP` rad (:attr:`replay`), so the wrist
+    centre's drawn path (:attr:`path`) is the one it travels, not the chords between the
+    configurations."""
 
     record: Record
-    poses: list[int]
+    poses: list[float]
     approach: Approach | None
+
+    @functools.cached_property
+    def replay(self) -> tuple[Array, Array]:
+        """The densely sampled path (m, 6), rad, and each sample's position s, steps."""
+        q, where = replay_path(self.record.joints)
+        s = np.zeros(len(q))
+        for j in range(1, len(where)):
+            a, b = where[j - 1], where[j]
+            s[a + 1 : b + 1] = j - 1 + np.arange(1, b - a + 1) / (b - a)
+        return q, s
+
+    @functools.cached_property
+    def path(self) -> Array:
+        """The wrist centre's path as travelled (m, 3), m."""
+        return wrist_centre(self.replay[0][:, :3])
+
+    def pose(self, s: float) -> Array:
+        """The configuration (6,) rad at position ``s`` (steps) along the path."""
+        q = self.record.joints
+        j = int(min(max(np.floor(s), 0), len(q) - 1))
+        f = float(s) - j
+        if j + 1 >= len(q) or f <= 0:
+            return np.asarray(q[j], dtype=float)
+        return q[j] + f * (q[j + 1] - q[j])
+
+    def path_to(self, s: float) -> Array:
+        """The wrist centre's path travelled up to position ``s`` (k, 3), m."""
+        k = int(np.searchsorted(self.replay[1], s, side="right"))
+        return np.vstack([self.path[:k], wrist_centre(self.pose(s)[None, :3])])
+
+    @property
+    def states_marked(self) -> bool:
+        """Whether the path's configurations are marked on it: a path of a few states
+        joined by long straight joint-space moves (a sampling planner's, a plug-in's)."""
+        return "path_states" in self.record.extra and len(self.record.joints) > 1
 
     @property
     def approach_pose(self) -> bool:
@@ -145,7 +203,7 @@ class PlanPicture:
 
     def arm_samples(self) -> Array:
         """Points along the link axes of the drawn arms, m, shape (n, 3)."""
-        qs = [self.record.joints[i] for i in self.poses]
+        qs = [self.pose(s) for s in self.poses]
         if self.approach_pose:
             qs.append(self.approach.q)
         pts = arm_points(np.asarray(qs)[:, :3])  # (k, 4, 3)
@@ -157,9 +215,9 @@ class PlanPicture:
         rec = self.record
         unit = np.array([[1, 0, 0], [-1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [0, 0, -1]])
         ring = np.array([[np.cos(a), np.sin(a), 0] for a in np.linspace(0, 2 * np.pi, 16)])
-        pts = [rec.end_points, self.goal[None], np.array([[0.0, 0.0, PEDESTAL_FOOT]])]
+        pts = [self.path, self.goal[None], np.array([[0.0, 0.0, PEDESTAL_FOOT]])]
         pts += [np.asarray(b.center) + b.radius * np.r_[unit, ring] for b in self.balls]
-        arms = arm_points(rec.joints[self.poses, :3]).reshape(-1, 3)
+        arms = arm_points(np.asarray([self.pose(s) for s in self.poses])[:, :3]).reshape(-1, 3)
         pts.append(np.r_[arms + [0, 0, rec.link_radius], arms - [0, 0, rec.link_radius]])
         return np.vstack(pts)
 
@@ -168,4 +226,4 @@ def picture(record: Record) -> PlanPicture:
     """The poses and the closest approach of ``record`` (a record with its path)."""
     sd = record.scenario_data
     ap = closest_approach(record.joints, sd.balls, record.link_radius)
-    return PlanPicture(record, snapshot_indices(len(record.joints)), ap)
+    return PlanPicture(record, snapshot_positions(len(record.joints)), ap)

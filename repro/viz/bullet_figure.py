@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from ..runs.record import Record
 from ..world.sessions import bullet_world
-from .approach import SHORT_LINK_NAMES, PlanPicture, picture
+from .approach import SHORT_LINK_NAMES, PlanPicture, picture, position_text
 from .bullet_plan import build_scene, cameras, label_scene, supersampled, view_name
 from .style import (
     APPROACH_COLOUR,
@@ -66,12 +66,17 @@ def legend_handles(pic: PlanPicture) -> list:
     from matplotlib.patches import Patch
 
     poses = pic.poses
-    between = ", ".join(map(str, poses[1:-1]))
+    between = ", ".join(map(position_text, poses[1:-1]))
     handles = [
-        Patch(color=START_POSE_RGBA, label=f"arm at the start (step {poses[0]})"),
-        Patch(color=END_POSE_RGBA, label=f"arm at the end (step {poses[-1]})"),
+        Patch(color=START_POSE_RGBA, label="arm at the start (step 0)"),
+        Patch(color=END_POSE_RGBA, label=f"arm at the end (step {position_text(poses[-1])})"),
         Patch(color=GHOST_RGBA, label=f"arm at steps {between}" if between else "arm"),
         Line2D([], [], color=PATH_COLOUR, lw=2.5, label="wrist centre's path"),
+        *(
+            [Line2D([], [], color=PATH_COLOUR, marker="o", ls="", ms=5, label="path states")]
+            if pic.states_marked
+            else []
+        ),
         Line2D([], [], color=GOAL_COLOUR, marker="o", ls="", ms=7, label="goal $X_{g0}$"),
     ]
     ap = pic.approach

@@ -63,7 +63,7 @@ def _view_cost(pic: PlanPicture, cam: Camera) -> float:
             gap = np.hypot(d @ right, d @ up)
             r_i, r_j = balls[i].radius, balls[j].radius
             cost += max(0.0, r_i + r_j - gap) / min(r_i, r_j)
-    cost += _hidden_share(pic.record.end_points, balls, towards)
+    cost += _hidden_share(pic.path, balls, towards)
     return cost + 0.5 * _hidden_share(pic.arm_samples(), balls, towards)
 
 
@@ -104,12 +104,15 @@ def build_scene(world: BulletWorld, pic: PlanPicture, arms: bool = True) -> None
             add_sphere(world, x, 0.009, rgba(APPROACH_COLOUR))
     if not arms:
         return
-    add_tube(world, rec.end_points, PATH_RADIUS, rgba(PATH_COLOUR))
-    world.set_joints(rec.joints[pic.poses[-1]])
+    add_tube(world, pic.path, PATH_RADIUS, rgba(PATH_COLOUR))
+    if pic.states_marked:
+        for x in rec.end_points:
+            add_sphere(world, x, 1.6 * PATH_RADIUS, rgba(PATH_COLOUR))
+    world.set_joints(pic.pose(pic.poses[-1]))
     if len(pic.poses) > 1:
-        add_arm(world, rec.joints[pic.poses[0]], START_POSE_RGBA)
-    for i in pic.poses[1:-1]:
-        add_arm(world, rec.joints[i], GHOST_RGBA)
+        add_arm(world, pic.pose(pic.poses[0]), START_POSE_RGBA)
+    for s in pic.poses[1:-1]:
+        add_arm(world, pic.pose(s), GHOST_RGBA)
     if pic.approach_pose:
         add_arm(world, ap.q, APPROACH_POSE_RGBA, links=[ap.link])
 

@@ -16,7 +16,14 @@ import numpy as np
 
 from ..robot.kinematics import arm_points
 from ..runs.record import Record
-from .approach import SHORT_LINK_NAMES, PlanPicture, picture, profile, snapshot_indices
+from .approach import (
+    SHORT_LINK_NAMES,
+    PlanPicture,
+    picture,
+    position_text,
+    profile,
+    snapshot_indices,
+)
 from .depth import densify, hidden, runs, towards_viewer
 from .style import (
     APPROACH_COLOUR,
@@ -54,9 +61,9 @@ def _line(ax, pts, balls, towards, colour, lw, zorder, dims=None, **kw) -> None:
         ax.plot(*xyz, color=colour, lw=lw, zorder=zorder, solid_capstyle="round", **style)
 
 
-def _arm_colours(pic: PlanPicture) -> list[tuple[int, object]]:
-    """(path index, colour) of the drawn arms: the start slate, the end orange, the others
-    grey."""
+def _arm_colours(pic: PlanPicture) -> list[tuple[float, object]]:
+    """(position along the path, colour) of the drawn arms: the start slate, the end
+    orange, the others grey."""
     p = pic.poses
     return [(p[0], START_POSE_RGBA)] + [(i, GHOST_LINE) for i in p[1:-1]] + [(p[-1], END_POSE_RGBA)]
 
@@ -80,16 +87,16 @@ def _draw_3d(ax, pic: PlanPicture, view) -> None:
     from mpl_toolkits.mplot3d import art3d
 
     rec, balls = pic.record, pic.balls
-    ends, floor = rec.end_points, float(ARM_LIMITS[2, 0])
+    ends, path, floor = rec.end_points, pic.path, float(ARM_LIMITS[2, 0])
     towards = towards_viewer(*view)
     ax.computed_zorder = False
     for i, b in enumerate(balls):  # shadows on the floor, then the balls
         disc = Circle(b.center[:2], b.radius, color=ball_colour(i), alpha=0.18, lw=0)
         ax.add_patch(disc)
         art3d.pathpatch_2d_to_3d(disc, z=floor, zdir="z")
-    ax.plot(ends[:, 0], ends[:, 1], np.full(len(ends), floor), color="0.55", lw=1.2, zorder=1)
-    for i in pic.poses:
-        x, y, z = ends[i]
+    ax.plot(path[:, 0], path[:, 1], np.full(len(path), floor), color="0.55", lw=1.2, zorder=1)
+    for s in pic.poses:
+        x, y, z = arm_points(pic.pose(s)[:3])[3]
         ax.plot([x, x], [y, y], [floor, z], color="0.6", lw=0.7, ls=":", zorder=1)
     for i, b in enumerate(balls):
         _ball_surface(ax, b.center, b.radius, ball_colour(i))
@@ -103,12 +110,14 @@ def _draw_3d(ax, pic: PlanPicture, view) -> None:
             fontweight="bold",
             zorder=7,
         )
-    for i, colour in _arm_colours(pic):
-        pts = arm_points(rec.joints[i, :3])
-        _line(ax, pts, balls, towards, colour, 4.5 if i in pic.poses[1:-1] else 5.5, 3)
-        ax.text(*(pts[3] + [0.0, 0.0, 0.04]), f"{i}", fontsize=7, color="0.3", zorder=6)
+    for s, colour in _arm_colours(pic):
+        pts = arm_points(pic.pose(s)[:3])
+        _line(ax, pts, balls, towards, colour, 4.5 if s in pic.poses[1:-1] else 5.5, 3)
+        ax.text(*(pts[3] + [0.0, 0.0, 0.04]), position_text(s), fontsize=7, color="0.3", zorder=6)
     ax.plot([0, 0], [0, 0], [floor, 0], color="0.55", lw=8, alpha=0.6, zorder=1)  # pedestal
-    _line(ax, ends, balls, towards, PATH_COLOUR, 1.9, 4)
+    _line(ax, path, balls, towards, PATH_COLOUR, 1.9, 4)
+    if pic.states_marked:
+        ax.scatter(*ends.T, color=PATH_COLOUR, s=14, marker="s", depthshade=False, zorder=5)
     _approach_3d(ax, pic, towards)
     ax.scatter(*ends[0], color=START_COLOUR, s=45, depthshade=False, zorder=5)
     ax.scatter(*pic.goal, color=GOAL_COLOUR, s=130, marker="*", depthshade=False, zorder=5)
@@ -143,10 +152,12 @@ def _draw_projection(ax, pic: PlanPicture, title: str, dims, towards) -> None:
         c = np.asarray(b.center)[list(dims)]
         ax.add_patch(Circle(c, b.radius, facecolor=ball_colour(i), alpha=0.22, lw=0))
         ax.add_patch(Circle(c, b.radius, fill=False, edgecolor=ball_colour(i), lw=1.0))
-    for i, colour in _arm_colours(pic):
-        pts = arm_points(rec.joints[i, :3])
-        _line(ax, pts, balls, towards, colour, 3.0 if i in pic.poses[1:-1] else 3.5, 2, dims)
-    _line(ax, ends, balls, towards, PATH_COLOUR, 1.6, 3, dims)
+    for s, colour in _arm_colours(pic):
+        pts = arm_points(pic.pose(s)[:3])
+        _line(ax, pts, balls, towards, colour, 3.0 if s in pic.poses[1:-1] else 3.5, 2, dims)
+    _line(ax, pic.path, balls, towards, PATH_COLOUR, 1.6, 3, dims)
+    if pic.states_marked:
+        ax.plot(*ends[:, list(dims)].T, "s", color=PATH_COLOUR, ms=3.5, zorder=4)
     ap = pic.approach
     if ap is not None:
         if pic.approach_pose:
@@ -222,11 +233,20 @@ def _legend_handles(pic: PlanPicture) -> list:
         Line2D([], [], color=PATH_COLOUR, lw=1.9, label="… where a ball hides it", **HIDDEN),
         Line2D([], [], color=START_COLOUR, marker="o", ls="", label="start $X_0$"),
         Line2D([], [], color=GOAL_COLOUR, marker="*", ms=10, ls="", label="goal $X_{g0}$"),
-        Line2D([], [], color=START_POSE_RGBA, lw=4, label=f"arm at the start (step {poses[0]})"),
+        Line2D([], [], color=START_POSE_RGBA, lw=4, label="arm at the start (step 0)"),
         Line2D([], [], color=GHOST_LINE, lw=4, label="arm at the steps marked"),
-        Line2D([], [], color=END_POSE_RGBA, lw=4, label=f"arm at the end (step {poses[-1]})"),
+        Line2D(
+            [],
+            [],
+            color=END_POSE_RGBA,
+            lw=4,
+            label=f"arm at the end (step {position_text(poses[-1])})",
+        ),
         Line2D([], [], color="0.55", lw=1.2, label="floor shadow of the path, drop lines"),
     ]
+    if pic.states_marked:
+        states = f"its {len(pic.record.joints)} path states (straight joint moves between)"
+        handles.insert(2, Line2D([], [], color=PATH_COLOUR, marker="s", ms=4, ls="", label=states))
     if pic.approach is not None:
         link = SHORT_LINK_NAMES[pic.approach.link]
         gap = f"closest approach ({link} to ball)"
@@ -269,7 +289,8 @@ def plan_figure(result: Record, title: str, view=(22, -58)):
     near = "" if pic.approach is None else f"; closest approach {pic.approach.text()}"
     fig.suptitle(
         f"{title}\n{result.planner} planner, seed {result.seed}: {status}, "
-        f"$s_{{sum}}$ = {result.s_sum}, arm drawn at steps {', '.join(map(str, pic.poses))}"
+        f"$s_{{sum}}$ = {result.s_sum}, arm drawn at steps "
+        f"{', '.join(map(position_text, pic.poses))}"
         f"{near}",
         fontsize=10,
     )
