@@ -96,3 +96,21 @@ def saved_plan(path: str | Path, index: int | None = None) -> Record:
             "new --out, or plan it with `repro plan SCENARIO --out FILE.json`"
         )
     return record
+
+
+def saved_records(path: str | Path) -> list[Record]:
+    """Every record of the plan or results file ``path`` (a result JSON of ``repro plan
+    --out``, or the JSON lines of a sweep, compare or benchmark), paths or not; raises
+    :class:`ReproError` naming the file, the record and the fix."""
+    path = Path(path)
+    objects = _objects(path)
+    out = []
+    for n, obj in enumerate(objects):
+        where = f"{shown(path)}" if len(objects) == 1 else f"{shown(path)} record {n}"
+        try:
+            out.append(Record.from_json(obj))
+        except KeyError as exc:
+            raise ReproError(f"{where}: not a plan record (no {exc}); give {PLAN_FILE}") from None
+        except (TypeError, ValueError, AttributeError) as exc:
+            raise ReproError(f"{where}: not a plan record ({exc}); give {PLAN_FILE}") from None
+    return out

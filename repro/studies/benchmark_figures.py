@@ -9,13 +9,14 @@ Fifteen planners do not fit one legend: every figure draws the planners in group
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
 from ..planners.registry import PLANNERS
 from ..runs.record import Record
-from ..viz.style import planner_colour, pyplot, save
+from ..viz.style import planner_styles, pyplot, save
 from .benchmark import OPTIMUM, metric, ran, solved_within
 from .benchmark_report import main_planners
 from .stats import wilson
@@ -80,9 +81,17 @@ def write_figures(records: list[Record], folder: Path) -> list[Path]:
     return out + _distribution_figure(records, planners, folder)
 
 
-def _style(p: str) -> dict:
+def _style(p: str, planners: Sequence[str] = ()) -> dict:
+    """How planner ``p`` is drawn among ``planners``: its colour and marker
+    (:func:`~repro.viz.style.planner_styles`), solid and thicker for the paper's planners."""
     main = bool(main_planners([p]))
-    return {"color": planner_colour(p), "lw": 2.0 if main else 1.4, "ls": "-" if main else "--"}
+    style = planner_styles([*planners, p])[p]
+    return {
+        "color": style.colour,
+        "marker": style.marker,
+        "lw": 2.0 if main else 1.4,
+        "ls": "-" if main else "--",
+    }
 
 
 def _counted(records: list[Record], n_runs: int) -> str:
@@ -117,12 +126,11 @@ def _success_panel(ax, records: list[Record], shown, rest, counts) -> float:
             x,
             100 * r[:, 0],
             yerr=100 * err,
-            marker="o",
             ms=3.5,
             capsize=2,
             label=p,
             zorder=3,
-            **_style(p),
+            **_style(p, shown),
         )
     ax.set_xlabel("number of balls")
     ax.set_xticks(counts)
@@ -190,7 +198,16 @@ def _budget_figure(records: list[Record], planners: list[str], folder: Path) -> 
                 if p not in members:
                     ax.step(b, curves[p, name], where="post", color=OTHERS, lw=0.8, zorder=1)
             for p in members:
-                ax.step(b, curves[p, name], where="post", label=p, zorder=2, **_style(p))
+                ax.step(
+                    b,
+                    curves[p, name],
+                    where="post",
+                    label=p,
+                    zorder=2,
+                    markevery=0.1,
+                    ms=3.5,
+                    **_style(p, planners),
+                )
             ax.set_xscale("log")
             ax.grid(True, which="both", alpha=0.3)
             ax.set_ylim(0, 102)

@@ -144,6 +144,17 @@ def _run(r: Record) -> tuple[str, int]:
     return (r.scenario, r.seed)
 
 
+LATTICE_STEPS, PATH_SEGMENTS = "lattice steps", "path segments"
+"""What a planner's s_sum counts: moves on the paper's λ-lattice, or the straight
+joint-space segments between a continuous planner's path states (OMPL's, a plug-in's)."""
+
+
+def step_kind(records: Sequence[Record]) -> str:
+    """What the s_sum of a planner's ``records`` counts (:data:`LATTICE_STEPS` or
+    :data:`PATH_SEGMENTS`)."""
+    return PATH_SEGMENTS if any("path_states" in r.extra for r in records) else LATTICE_STEPS
+
+
 @dataclass(frozen=True)
 class Comparison:
     """The records of a comparison with the planners (the first is the reference of the
@@ -171,12 +182,39 @@ class Comparison:
             out.append(Row(p, len(rs), len(ok), values))
         return out
 
+    def step_kinds(self) -> dict[str, str]:
+        """What each planner's s_sum counts (:func:`step_kind`)."""
+        return {p: step_kind([r for r in self.records if r.planner == p]) for p in self.planners}
+
+    def steps_comparable(self, a: str, b: str) -> bool:
+        """Whether planners ``a`` and ``b`` count s_sum in the same unit."""
+        kinds = self.step_kinds()
+        return kinds[a] == kinds[b]
+
+    def steps_note(self) -> str:
+        """Why s_sum is left out of some comparisons ("" when every planner counts it
+        alike)."""
+        by: dict[str, list[str]] = {}
+        for p, kind in self.step_kinds().items():
+            by.setdefault(kind, []).append(p)
+        if len(by) < 2:
+            return ""
+        parts = "; ".join(
+            f"{', '.join(ps)} {'count' if len(ps) > 1 else 'counts'} {kind}"
+            for kind, ps in by.items()
+        )
+        return f"s_sum is compared only between planners whose steps mean the same: {parts}."
+
     def differences(self, group: str) -> list[Difference]:
-        """Every other planner against the first on each of :data:`PAIRED` in ``group``."""
+        """Every other planner against the first on each of :data:`PAIRED` in ``group``
+        (s_sum left empty, n = 0, between planners that count it in different units)."""
         mine, first = self._of(group), self.planners[0]
         out = []
         for p in self.planners[1:]:
             for m in PAIRED:
+                if m.name == "s_sum" and not self.steps_comparable(p, first):
+                    out.append(Difference(p, first, m, 0, 0, ()))
+                    continue
                 d, dropped = pair_runs(mine, p, first, m.of, _run)
                 d = [v for v in d if np.isfinite(v)]
                 out.append(Difference(p, first, m, len(d), dropped, tuple(d)))
@@ -191,10 +229,14 @@ def _median_cell(values: Sequence[float]) -> str:
 def group_lines(c: Comparison, group: str) -> list[str]:
     """The Markdown of one group: success and medians, then the paired differences."""
     head = ["planner", "success [Wilson 95 %]", *(m.label for m in METRICS)]
-    rows = [
-        [r.planner, success_text(r.successes, r.runs), *map(_median_cell, r.values)]
-        for r in c.rows(group)
-    ]
+    kinds = c.step_kinds()
+    mixed = len(set(kinds.values())) > 1
+    rows = []
+    for r in c.rows(group):
+        cells = [*map(_median_cell, r.values)]
+        if mixed and kinds[r.planner] == PATH_SEGMENTS and cells[0] != "–":
+            cells[0] += " segments"
+        rows.append([r.planner, success_text(r.successes, r.runs), *cells])
     title = "All scenarios pooled" if group == POOLED else f"Scenario `{group}`"
     L = [f"## {title}", "", *markdown_table(head, rows), ""]
     diffs = c.differences(group)
@@ -213,7 +255,7 @@ def group_lines(c: Comparison, group: str) -> list[str]:
                 f"{p} − {first}",
                 str(max(d.n for d in ds)),
                 str(ds[0].dropped),
-                *(difference_cell(d.differences) for d in ds),
+                *(_difference(c, d) for d in ds),
                 f"{up}/{down}, p = {pv:.3g}",
             ]
         )
@@ -223,7 +265,15 @@ def group_lines(c: Comparison, group: str) -> list[str]:
         *markdown_table(head, rows),
         "",
     ]
+    if c.steps_note():
+        L += [c.steps_note(), ""]
     return L
+
+
+def _difference(c: Comparison, d: Difference) -> str:
+    if d.metric.name == "s_sum" and not c.steps_comparable(d.planner, d.against):
+        return "not comparable"
+    return difference_cell(d.differences)
 
 
 def markdown(c: Comparison, command: str) -> list[str]:
@@ -239,7 +289,8 @@ def markdown(c: Comparison, command: str) -> list[str]:
         "",
         "Success is the share of runs that reached the goal, with its Wilson 95 % interval. "
         "The other columns are medians [interquartile range] over the successful runs: "
-        "s_sum the steps (path segments for continuous planners), Δθ_sum the summed joint "
+        "s_sum the steps (path segments for continuous planners, which are not lattice steps: "
+        "s_sum is compared only between planners that count the same), Δθ_sum the summed joint "
         "changes of joints 1–3 (Eqs. 18–19), ΔX_sum the wrist centre's path length along the "
         "executed motion (Eqs. 20–21), the smallest link-ball clearance along the path, "
         "the planning time, and the configurations checked and motions validated by the one "

@@ -3,19 +3,21 @@ quantity."""
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
-from ..viz.style import planner_colour, pyplot, save
+from ..viz.style import planner_styles, pyplot, save
 from .compare import METRICS, Comparison
 
 
 def write_figure(c: Comparison, stem: Path) -> list[Path]:
     """compare.png and .pdf at ``stem``: one panel per quantity (success with its Wilson
     interval, the others' medians with their interquartile ranges), one group of bars per
-    scenario (and pooled), one colour per planner."""
+    scenario (and pooled), one style (colour, and a hatch beyond 16) per planner; s_sum
+    left out, with the reason, when the planners count it in different units."""
     plt = pyplot()
     groups = c.groups()
     panels = 1 + len(METRICS)
@@ -26,23 +28,43 @@ def write_figure(c: Comparison, stem: Path) -> list[Path]:
     width = 0.8 / len(c.planners)
     x = np.arange(len(groups))
     table = {g: c.rows(g) for g in groups}
+    styles = planner_styles(c.planners)
+    steps_left_out = bool(c.steps_note())
     for j, p in enumerate(c.planners):
         off = x + (j - (len(c.planners) - 1) / 2) * width
         rates = np.array([table[g][j].rate for g in groups])
         err = np.clip([rates[:, 0] - rates[:, 1], rates[:, 2] - rates[:, 0]], 0, 1)
-        colour = planner_colour(p)
-        axs[0].bar(off, 100 * rates[:, 0], width, yerr=100 * err, capsize=2, color=colour, label=p)
-        for k in range(len(METRICS)):
+        bar = styles[p].bar_kw()
+        axs[0].bar(off, 100 * rates[:, 0], width, yerr=100 * err, capsize=2, label=p, **bar)
+        for k, m in enumerate(METRICS):
+            if m.name == "s_sum" and steps_left_out:
+                continue
             q = np.array([_iqr(table[g][j].values[k]) for g in groups])
             spread = [q[:, 1] - q[:, 0], q[:, 2] - q[:, 1]]
-            axs[k + 1].bar(off, q[:, 1], width, color=colour, yerr=spread, capsize=2)
+            axs[k + 1].bar(off, q[:, 1], width, yerr=spread, capsize=2, **bar)
     axs[0].set_ylabel("success rate [%]")
     axs[0].set_ylim(0, 105)
     axs[0].set_title("success (Wilson 95 % CI)", fontsize=9)
     for k, m in enumerate(METRICS):
         axs[k + 1].set_ylabel(m.label)
         axs[k + 1].set_title(f"{m.label.split(' [')[0]}: median [IQR], successful runs", fontsize=9)
-    for ax in axs[:panels]:
+        if m.name == "s_sum" and steps_left_out:
+            axs[k + 1].text(
+                0.5,
+                0.5,
+                textwrap.fill(f"left out: {c.steps_note()}", 42),
+                transform=axs[k + 1].transAxes,
+                ha="center",
+                va="center",
+                fontsize=7.5,
+                color="0.35",
+            )
+            axs[k + 1].set_yticks([])
+            axs[k + 1].grid(False)
+    for i, ax in enumerate(axs[:panels]):
+        if i and METRICS[i - 1].name == "s_sum" and steps_left_out:
+            ax.set_xticks([])
+            continue
         ax.set_xticks(x, groups, rotation=20 if len(groups) > 2 else 0, fontsize=8)
     for ax in axs[panels:]:
         ax.axis("off")

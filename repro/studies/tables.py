@@ -4,6 +4,7 @@ of two planners' runs."""
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Hashable, Sequence
 
 from ..runs.record import Record
@@ -20,7 +21,21 @@ def difference_cell(d: Sequence[float]) -> str:
     """A mean paired difference with its 95 % t interval, "+m [+lo, +hi]" ("–" for fewer
     than two differences)."""
     m, lo, hi = t_interval(d)
-    return f"{m:+.4g} [{lo:+.4g}, {hi:+.4g}]" if len(d) > 1 else "–"
+    if len(d) < 2:
+        return "–"
+    places = interval_places(hi - lo, m)
+    return f"{m:+.{places}f} [{lo:+.{places}f}, {hi:+.{places}f}]"
+
+
+def interval_places(width: float, value: float = 0.0) -> int:
+    """The decimal places that give an interval of ``width`` two significant digits (a
+    number and its interval printed to the same place); three significant digits of
+    ``value`` when the interval has no width."""
+    scale = abs(width) if width and math.isfinite(width) else abs(value)
+    if not scale or not math.isfinite(scale):
+        return 0
+    digits = 2 if width else 3
+    return max(0, digits - 1 - math.floor(math.log10(scale)))
 
 
 def pair_runs(

@@ -6,36 +6,83 @@ from __future__ import annotations
 import io
 import zlib
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..atomic import write_bytes_atomic
-from ..planners.registry import PLANNERS
+from ..planners.registry import planner_names
 
 IMPROVED_COLOUR = "#1f77b4"
 BASELINE_COLOUR = "#ff7f0e"
-_OTHER_COLOURS = tuple(
+PLANNER_PALETTE = (IMPROVED_COLOUR, BASELINE_COLOUR) + tuple(
     "#2ca02c #9467bd #8c564b #e377c2 #7f7f7f #bcbd22 #17becf "
     "#d62728 #98df8a #c5b0d5 #c49c94 #f7b6d2 #dbdb8d #9edae5".split()
 )
-PLANNER_COLOURS = {
-    "improved": IMPROVED_COLOUR,
-    "baseline": BASELINE_COLOUR,
-    **{
-        name: _OTHER_COLOURS[i % len(_OTHER_COLOURS)]
-        for i, name in enumerate(n for n in PLANNERS if n not in ("improved", "baseline"))
-    },
-}
-"""A built-in planner's colour in every figure."""
+"""The planners' colours: the first 16 planners differ in colour alone."""
+MARKERS = ("o", "s", "^", "D", "v", "P", "X")
+"""The planners' markers in line plots, cycled with the colours (16 and 7 are coprime: the
+pair (colour, marker) differs for the first 112 planners)."""
+LINESTYLES = ("-", "--", ":", "-.")
+"""Line styles: solid for the first 16 planners, then dashed, dotted, dash-dotted."""
+HATCHES = ("", "////", "....", "xxxx")
+"""Bar hatches, as the line styles: none for the first 16 planners."""
+STYLES = len(PLANNER_PALETTE) * len(MARKERS)
+"""How many planners get styles that differ: 112."""
+
+
+@dataclass(frozen=True)
+class PlannerStyle:
+    """How planner number ``index`` is drawn: its colour, marker (line plots), line style
+    and bar hatch."""
+
+    index: int
+    colour: str
+    marker: str
+    line: str
+    hatch: str
+
+    @classmethod
+    def of(cls, index: int) -> PlannerStyle:
+        n = len(PLANNER_PALETTE)
+        tier = (index // n) % len(LINESTYLES)
+        colour = PLANNER_PALETTE[index % n]
+        return cls(index, colour, MARKERS[index % len(MARKERS)], LINESTYLES[tier], HATCHES[tier])
+
+    def line_kw(self) -> dict[str, str]:
+        """Keyword arguments of ``Axes.plot`` or ``errorbar``."""
+        return {"color": self.colour, "marker": self.marker, "ls": self.line}
+
+    def bar_kw(self) -> dict[str, str]:
+        """Keyword arguments of ``Axes.bar``."""
+        return {"color": self.colour, "hatch": self.hatch, "edgecolor": "white"}
+
+
+def planner_styles(names: Sequence[str]) -> dict[str, PlannerStyle]:
+    """The styles of the planners ``names`` in one figure, different for up to
+    :data:`STYLES` of them.  An installed planner (built-in first, then the plug-ins,
+    :func:`~repro.planners.registry.planner_names`) has the style of its place in that
+    list in every figure; a name no longer installed (a plug-in's old results) gets the
+    first style from one chosen by its name that no other planner of the figure has."""
+    known = {n: i for i, n in enumerate(planner_names())}
+    out: dict[str, PlannerStyle] = {}
+    taken = {known[n] % STYLES for n in names if n in known}
+    for name in dict.fromkeys(names):
+        if name in known:
+            out[name] = PlannerStyle.of(known[name] % STYLES)
+            continue
+        i = len(known) + zlib.crc32(name.encode()) % STYLES
+        while i % STYLES in taken and len(taken) < STYLES:
+            i += 1
+        taken.add(i % STYLES)
+        out[name] = PlannerStyle.of(i % STYLES)
+    return out
 
 
 def planner_colour(name: str) -> str:
-    """The colour of planner ``name`` (:data:`PLANNER_COLOURS`; a plug-in's from the same
-    palette, chosen by its name, so it keeps its colour in every figure)."""
-    if name in PLANNER_COLOURS:
-        return PLANNER_COLOURS[name]
-    return _OTHER_COLOURS[zlib.crc32(name.encode()) % len(_OTHER_COLOURS)]
+    """The colour of planner ``name`` (:func:`planner_styles`)."""
+    return planner_styles([name])[name].colour
 
 
 BALL_COLOURS = ("#4a78c2", "#2a9d8f", "#9b6bc2", "#c9a227", "#6c8a3c", "#b5651d")

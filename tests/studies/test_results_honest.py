@@ -1,0 +1,82 @@
+"""Results that cannot mislead: a failed run's sums are never a solution's, s_sum is
+compared only where it means the same, numbers are printed to the digits their interval
+supports, and every planner of a figure is drawn in a style of its own."""
+
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import repro
+from repro.studies.tables import difference_cell
+from repro.viz.style import STYLES, planner_styles
+
+
+@pytest.fixture(scope="module")
+def compared(tmp_path_factory):
+    """improved, baseline and RRT-Connect on paper-5.1, seeds 0-2 (baseline fails one)."""
+    pytest.importorskip("ompl")
+    out = tmp_path_factory.mktemp("compare")
+    c = repro.compare("paper-5.1", ["improved", "baseline", "rrtconnect"], range(3), out=out)
+    assert any(not r.success for r in c.records)
+    return c, out
+
+
+def test_the_csv_export_gives_failed_runs_no_solution_sums(compared, tmp_path):
+    """A pandas user once averaged failed runs' sums with the solutions' (3.19 against a
+    success median of 5.52)."""
+    pandas = pytest.importorskip("pandas")
+    c, out = compared
+    csv = tmp_path / "c.csv"
+    run = subprocess.run(
+        [sys.executable, "-m", "repro.cli", "export", str(out / "compare.jsonl"), "--csv", str(csv)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0, run.stderr
+    assert f"{len(c.records)} plans" in run.stderr
+    df = pandas.read_csv(csv)
+    assert len(df) == len(c.records)
+    failed = df[~df.success]
+    assert len(failed) and failed.dtheta_sum_rad.isna().all() and failed.s_sum.isna().all()
+    assert failed.travelled_dtheta_sum_rad.notna().all()
+    for p in c.planners:
+        ok = [r.dtheta_sum for r in c.records if r.planner == p and r.success]
+        assert df[df.planner == p].dtheta_sum_rad.mean() == pytest.approx(np.mean(ok), rel=1e-9)
+    kinds = df.groupby("planner").steps.first()
+    assert kinds["improved"] == "lattice steps" and kinds["rrtconnect"] == "path segments"
+
+
+def test_s_sum_is_compared_only_between_planners_that_count_alike(compared):
+    """compare.md once set RRT-Connect's path segments beside lattice steps."""
+    c, out = compared
+    md = (out / "compare.md").read_text()
+    line = next(x for x in md.splitlines() if x.startswith("| rrtconnect − improved"))
+    assert line.split(" | ")[3] == "not comparable"
+    baseline = next(x for x in md.splitlines() if x.startswith("| baseline − improved"))
+    assert baseline.split(" | ")[3] != "not comparable"
+    assert "rrtconnect counts path segments" in md
+
+
+def test_a_difference_is_printed_to_the_digits_its_interval_supports():
+    """compare.md once printed -0.007649 [-0.02716, +0.01186]."""
+    assert difference_cell([-0.02, 0.01, -0.005, 0.003, -0.03, 0.0]) == "-0.007 [-0.023, +0.009]"
+    assert difference_cell([10, 20, 33, 40]) == "+26 [+4, +47]"
+    assert difference_cell([5]) == "–"
+
+
+def test_twenty_planners_get_twenty_styles_each_kept_across_figures():
+    """``straight`` and ``rr-straight`` once hashed to one colour, and 13 built-ins on 14
+    colours left plug-ins clashing with them."""
+    names = [*repro.planner_names()[:13], *(f"plug-in-{k}" for k in range(7))]
+    styles = planner_styles(names)
+    looks = {(s.colour, s.marker, s.line, s.hatch) for s in styles.values()}
+    assert len(looks) == 20 and STYLES >= 100
+    bars = {(s.colour, s.hatch) for s in styles.values()}
+    assert len(bars) == 20  # bars too: colour, or a hatch beyond the sixteenth
+    alone = planner_styles(["rrtconnect"])["rrtconnect"]
+    assert alone == styles["rrtconnect"]  # an installed planner keeps its style
+    two = planner_styles(["straight", "rr-straight"])
+    assert two["straight"] != two["rr-straight"]
