@@ -93,7 +93,7 @@ def run(args: argparse.Namespace) -> int:
     )
     print(f"wrote {args.out} ({len(records)} tasks)", file=sys.stderr)
     if args.figure:
-        title = f"{args.planner}: success rate over {len(scenarios)} scenarios"
+        title = f"{args.planner} over {len(scenarios)} scenarios, {len(seeds)} seed(s) each"
         for p in write_heatmap(records, grid, Path(args.figure), title):
             print(f"wrote {p}", file=sys.stderr)
     if args.markdown:

@@ -131,7 +131,7 @@ def draw_animations(c: PaperConfig, records: list[Record]) -> list[Path]:
 
 def draw_sweep(c: PaperConfig, records: list[Record]) -> list[Path]:
     n = sum(len(c.table_scenarios(t)) for t in TABLES)
-    title = f"improved: success rate over {n} scenarios"
+    title = f"improved over {n} scenarios (Tables 5-7)"
     figs = write_heatmap(records, SWEEP_GRID, c.figures / "sweep", title)
     md = write_sweep_markdown(records, SWEEP_GRID, c.figures / "sweep.md", c.sweep_command())
     return figs + [md]

@@ -115,7 +115,7 @@ PLANNERS: dict[str, PlannerSpec] = {
 }
 """Every planner by name: the paper's two first, OMPL's (RRT-Connect first), then the improved
 one with its complete fallback and the lattice A* (last, so that the planners before them
-keep their figure colours, :data:`repro.viz.style.PLANNER_COLOURS`)."""
+keep their figure styles, :func:`repro.viz.style.planner_styles`)."""
 
 
 PAPER_PLANNERS = tuple(name for name, spec in PLANNERS.items() if spec.paper)

@@ -19,6 +19,7 @@ from ..planners.overrides import field_types, params_from_mapping, split_assignm
 from ..runs.record import Record
 from ..runs.task import SEED_END, Task, check_distinct
 from ..viz.style import pyplot, save
+from .stats import wilson
 
 MAX_TASKS = 100_000
 """The most plans one sweep may make (settings x scenarios x seeds): about 7 minutes of
@@ -175,53 +176,98 @@ def grid_tasks(
     return tasks
 
 
-def grid_table(
+def grid_cells(
     records: list[Record], grid: dict[str, list[Any]]
-) -> tuple[list, list, np.ndarray, np.ndarray]:
-    """Success rate per grid cell: rows = first parameter, columns = the others' combos
-    (the empty grid: one cell, row :data:`DEFAULTS`)."""
+) -> tuple[list, list, list[list[list[Record]]]]:
+    """The records of every grid cell: rows = first parameter, columns = the others'
+    combos (the empty grid: one cell, row :data:`DEFAULTS`)."""
     if not grid:
-        rate = np.array([[np.mean([r.success for r in records]) if records else np.nan]])
-        return [DEFAULTS], [()], rate, np.array([[len(records)]])
+        return [DEFAULTS], [()], [[list(records)]]
     keys = list(grid)
     rows = grid[keys[0]]
     cols = list(itertools.product(*(grid[k] for k in keys[1:]))) or [()]
-    rate = np.full((len(rows), len(cols)), np.nan)
-    count = np.zeros((len(rows), len(cols)), dtype=int)
-    for i, rv in enumerate(rows):
-        for j, cv in enumerate(cols):
+    cells = []
+    for rv in rows:
+        line = []
+        for cv in cols:
             want = {keys[0]: rv, **dict(zip(keys[1:], cv, strict=True))}
-            rs = [r for r in records if r.overrides == want]
-            if rs:
-                rate[i, j] = np.mean([r.success for r in rs])
-                count[i, j] = len(rs)
+            line.append([r for r in records if r.overrides == want])
+        cells.append(line)
+    return rows, cols, cells
+
+
+def grid_table(
+    records: list[Record], grid: dict[str, list[Any]]
+) -> tuple[list, list, np.ndarray, np.ndarray]:
+    """Success rate and plan count per grid cell (:func:`grid_cells`; nan where a cell
+    has no plans)."""
+    rows, cols, cells = grid_cells(records, grid)
+    count = np.array([[len(c) for c in line] for line in cells], dtype=int)
+    rate = np.array(
+        [[np.mean([r.success for r in c]) if c else np.nan for c in line] for line in cells]
+    )
     return rows, cols, rate, count
 
 
+def _success_cell(rs: list[Record]) -> str:
+    if not rs:
+        return "–"
+    rate, lo, hi = wilson(sum(r.success for r in rs), len(rs))
+    return f"{100 * rate:.0f}%\n[{100 * lo:.0f}, {100 * hi:.0f}]"
+
+
+def _median_dtheta(rs: list[Record]) -> float:
+    ok = [r.dtheta_sum for r in rs if r.success]
+    return float(np.median(ok)) if ok else np.nan
+
+
 def write_heatmap(records: list[Record], grid: dict, stem: Path, title: str) -> list[Path]:
-    """The success rate of every setting as a heatmap, ``stem``.png and .pdf."""
+    """Every setting's success rate with its Wilson 95 % interval, and beside it the
+    median Δθ_sum (Eq. 19) of its successful plans, as two heatmaps, ``stem``.png and
+    .pdf."""
     plt = pyplot()
     keys = list(grid) or [DEFAULTS]
-    rows, cols, rate, count = grid_table(records, grid)
-    fig, ax = plt.subplots(figsize=(1.6 + 1.1 * len(cols), 1.4 + 0.6 * len(rows)))
-    im = ax.imshow(100 * rate, vmin=0, vmax=100, cmap="viridis", aspect="auto")
-    for i in range(len(rows)):
-        for j in range(len(cols)):
-            v = rate[i, j]
-            ax.text(
-                j,
-                i,
-                "–" if np.isnan(v) else f"{100 * v:.0f}%",
-                ha="center",
-                va="center",
-                color="white" if v < 0.6 else "black",
-                fontsize=8,
-            )
-    ax.set_yticks(range(len(rows)), [f"{keys[0]}={v}" for v in rows] if grid else rows)
-    ax.set_xticks(range(len(cols)), column_labels(grid), rotation=30, ha="right")
-    ax.grid(False)
-    fig.colorbar(im, ax=ax, label="success rate [%]")
-    ax.set_title(title, fontsize=9)
+    rows, cols, cells = grid_cells(records, grid)
+    rate = grid_table(records, grid)[2]
+    dtheta = np.array([[_median_dtheta(c) for c in line] for line in cells])
+    width = 1.6 + 1.15 * len(cols)
+    fig, axs = plt.subplots(
+        1, 2, figsize=(2 * width + 1.6, 1.8 + 0.7 * len(rows)), layout="constrained"
+    )
+    finite = dtheta[np.isfinite(dtheta)]
+    panels = [
+        (100 * rate, (0, 100), "viridis", "success rate [%]", _success_cell),
+        (
+            dtheta,
+            (float(finite.min()), float(finite.max())) if finite.size else (0, 1),
+            "cividis_r",
+            "median Δθ_sum [rad]",
+            lambda rs: "–" if np.isnan(v := _median_dtheta(rs)) else f"{v:.3g}",
+        ),
+    ]
+    for ax, (values, (lo, hi), cmap, label, text) in zip(axs, panels, strict=True):
+        im = ax.imshow(values, vmin=lo, vmax=hi if hi > lo else lo + 1, cmap=cmap, aspect="auto")
+        for i in range(len(rows)):
+            for j in range(len(cols)):
+                v = values[i, j]
+                r, g, b, _ = im.cmap(im.norm(v)) if np.isfinite(v) else (1, 1, 1, 1)
+                dark = 0.299 * r + 0.587 * g + 0.114 * b < 0.5
+                ax.text(
+                    j,
+                    i,
+                    text(cells[i][j]),
+                    ha="center",
+                    va="center",
+                    color="white" if dark else "black",
+                    fontsize=7.5,
+                )
+        ax.set_yticks(range(len(rows)), [f"{keys[0]}={v}" for v in rows] if grid else rows)
+        ax.set_xticks(range(len(cols)), column_labels(grid), rotation=30, ha="right")
+        ax.grid(False)
+        fig.colorbar(im, ax=ax, label=label)
+    axs[0].set_title("success rate [Wilson 95 % interval]", fontsize=9)
+    axs[1].set_title("median Δθ_sum (Eq. 19) of the successful plans", fontsize=9)
+    fig.suptitle(title, fontsize=9.5)
     return save(fig, stem)
 
 
@@ -237,17 +283,16 @@ def sweep_markdown(records: list[Record], grid: dict[str, list[Any]], command: s
     keys = list(grid) or ["setting"]
     rows, cols, rate, count = grid_table(records, grid)
     L = [
-        f"Sweep `{command}`: success rate of each setting ({len(records)} plans; each cell "
-        f"pools {int(count.max())} plans).",
+        f"Sweep `{command}`: success rate of each setting with its Wilson 95 % interval "
+        f"({len(records)} plans; each cell pools {int(count.max())} plans).",
         "",
         f"| {keys[0]} | " + " | ".join(column_labels(grid)) + " |",
         "|---|" + "---|" * len(cols),
     ]
-    for i, rv in enumerate(rows):
+    cells = grid_cells(records, grid)[2]
+    for rv, line in zip(rows, cells, strict=True):
         L.append(
-            f"| {rv} | "
-            + " | ".join("–" if np.isnan(v) else f"{100 * v:.0f} %" for v in rate[i])
-            + " |"
+            f"| {rv} | " + " | ".join(_success_cell(c).replace("\n", " ") for c in line) + " |"
         )
     return L
 

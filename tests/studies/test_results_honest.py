@@ -80,3 +80,23 @@ def test_twenty_planners_get_twenty_styles_each_kept_across_figures():
     assert alone == styles["rrtconnect"]  # an installed planner keeps its style
     two = planner_styles(["straight", "rr-straight"])
     assert two["straight"] != two["rr-straight"]
+
+
+def test_the_sweep_shows_each_rate_with_its_interval_and_a_path_metric(monkeypatch, tmp_path):
+    """The sweep's heat map once showed success alone, with no interval and no path."""
+    from repro.studies import sensitivity
+
+    grid = {"b": [1.0, 1.5]}
+    records = repro.sweep("paper-5.1", grid, seeds=range(4))
+    md = "\n".join(sensitivity.sweep_markdown(records, grid, "repro sweep ..."))
+    assert "| 1.0 | 100% [51, 100] |" in md, md
+    drawn = {}
+    monkeypatch.setattr(sensitivity, "save", lambda fig, stem: drawn.setdefault("fig", fig) and [])
+    sensitivity.write_heatmap(records, grid, tmp_path / "s", "t")
+    heat = [ax for ax in drawn["fig"].axes if ax.images]
+    assert len(heat) == 2 and "Δθ_sum" in heat[1].get_title()
+    texts = [t.get_text() for t in heat[0].texts]
+    assert "100%\n[51, 100]" in texts
+    medians = [float(t.get_text()) for t in heat[1].texts if t.get_text() != "–"]
+    ok = [r.dtheta_sum for r in records if r.success and r.overrides == {"b": 1.0}]
+    assert medians[0] == pytest.approx(np.median(ok), rel=1e-2)
