@@ -9,7 +9,8 @@ memory, work in a child process stopped at a time limit),
 ``robot`` (Table 1 as data, kinematics,
 inverse kinematics, URDF), ``world`` (obstacles, collision, the analytic and PyBullet
 worlds), ``planners`` (one registry; one module per paper mechanism; the one counted
-checker), ``scenarios``, ``runs`` (one task type, one runner, the stores, the typed
+checker), ``toolkit`` (building blocks and a template for plug-in planners),
+``scenarios``, ``runs`` (one task type, one runner, the stores, the typed
 record), ``viz``, ``studies`` (benchmark, sensitivity, timing, comparison), ``paper`` (the
 reproduction: data, targets, figures, tables, report), ``api`` (the Python front door:
 load_scenario, plan, sweep, compare) and ``cli``.  A test reads this list

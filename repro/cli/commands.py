@@ -26,6 +26,7 @@ MODULES: dict[str, str] = {
     "compare": "compare",
     "scenarios": "scenarios",
     "urdf": "scenarios",
+    "plugin": "plugin",
 }
 """The module of :mod:`repro.cli` that registers each command, in the order ``repro --help``
 lists them."""
@@ -55,6 +56,7 @@ HELP: dict[str, str] = {
     "sweep": "parameter-sensitivity sweep with a success-rate heatmap",
     "compare": "compare planners on the same scenarios and seeds (compare.md, compare.png)",
     "scenarios": "generate comparison scenarios (Tables 5-7 sets or random ones)",
+    "plugin": "write a plug-in planner's distribution from a template (repro plugin new NAME)",
     "urdf": "regenerate urdf/puma560.urdf from the DH table",
 }
 """Each command's one-line help (its module registers it with this text)."""
