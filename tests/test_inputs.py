@@ -546,3 +546,23 @@ def test_every_api_argument_of_a_wrong_type_is_refused_as_repro_error(
             except Exception as exc:  # noqa: BLE001 - what the test looks for
                 escaped.append(f"{name}({arg}={value!r}): {type(exc).__name__}: {exc}")
     assert escaped == []
+
+
+@pytest.mark.parametrize(
+    "argv,wanted",
+    [
+        (["plan", "paper-5.1", "--set", "lamda=0.03"], "did you mean step (the paper's λ)?"),
+        (["plan", "paper-5.1", "--set", "lambda=0.03"], "did you mean step (the paper's λ)?"),
+        (["plan", "paper-5.1", "--set", "rho0_from=center"], "did you mean centre"),
+    ],
+)
+def test_british_and_greek_spellings_get_a_did_you_mean(argv, wanted, capsys):
+    """``centre`` once got no "did you mean center?" though the tool writes "centre", and
+    ``lamda`` no hint that the paper's λ is ``step``."""
+    refused(capsys, argv, wanted)
+
+
+def test_a_ball_given_a_centre_is_told_the_keys_spelling(tmp_path, capsys):
+    bad = tmp_path / "c.toml"
+    bad.write_text('name="x"\ngoal=[0.3,-0.15,0.72]\n[[obstacles]]\ncentre=[0.5,0,0]\nradius=0.1\n')
+    refused(capsys, ["check", str(bad)], "unknown key 'centre'; did you mean center")

@@ -78,7 +78,12 @@ def plan(
     name or file) with ``planner`` (built in or plug-in) on ``backend`` with ``seed``;
     ``params`` override planner parameters as ``--set`` does (``b=1.2``); ``time_limit``
     as ``--time-limit`` (s, 0: 60 s for a plug-in, none for the built-ins).  Returns the
-    :class:`PlanResult` whose s_sum, dtheta_sum and dx_sum ``repro plan`` reports."""
+    :class:`PlanResult` whose s_sum, dtheta_sum and dx_sum ``repro plan`` reports.
+
+    ``backend`` defaults to ``"analytic"``, as ``repro sweep``, ``repro compare`` and every
+    function here do: the same plans as ``"bullet"`` (tested), several times faster and
+    with no PyBullet client per plan.  ``repro plan`` alone defaults to ``bullet``, the
+    world the reproduction's figures are planned on; pass ``backend="bullet"`` for it."""
     sc = check_scenario(scenario) if isinstance(scenario, Scenario) else load_scenario(scenario)
     _check_run(planner, backend, seed)
     require([planner])

@@ -6,11 +6,10 @@ valid ones (:func:`unknown_parameter`)."""
 from __future__ import annotations
 
 import dataclasses
-import difflib
 from dataclasses import fields
 from typing import Any
 
-from ..errors import ReproError
+from ..errors import ReproError, did_you_mean
 from ..numbers import read_float, read_int
 from .params import PlannerParams
 
@@ -47,9 +46,10 @@ def unknown_parameter(name: str) -> str:
     """The message for a parameter ``name`` that :class:`PlannerParams` lacks: the closest
     names first (when some are close), then every valid name."""
     names = list(field_types())
-    close = difflib.get_close_matches(name, names, n=3, cutoff=0.6)
-    close += [n for n in names if n.startswith(name[:3]) and n not in close and len(name) >= 3]
-    hint = f"did you mean {', '.join(close)}? " if close else ""
+    hint = did_you_mean(name, names)
+    if not hint and len(name) >= 3:
+        near = [n for n in names if n.startswith(name[:3])]
+        hint = f"did you mean {', '.join(near)}? " if near else ""
     return f"unknown planner parameter '{name}'; {hint}valid names: {', '.join(names)}"
 
 

@@ -13,7 +13,7 @@ import math
 from dataclasses import dataclass, field, fields
 from typing import Any
 
-from ..errors import ReproError
+from ..errors import ReproError, did_you_mean
 from ..robot.model import DEFAULT_LINK_RADIUS
 
 SELECTIONS = ("min_force", "eq17", "potential", "scalar_sum", "scalar_abs")
@@ -260,9 +260,11 @@ class PlannerParams:
             ("astar_cost", ASTAR_COSTS),
         ):
             if getattr(self, name) not in allowed:
+                got = getattr(self, name)
+                hint = did_you_mean(got, allowed) if isinstance(got, str) else ""
                 raise ReproError(
-                    f"{where}: '{name}' must be one of {', '.join(allowed)}, "
-                    f"got {getattr(self, name)!r}"
+                    f"{where}: '{name}' must be one of {', '.join(allowed)}, got {got!r}"
+                    + (f"; {hint.strip()}" if hint else "")
                 )
         if self.rho0_from == "centre" and self.b <= 1:
             raise ReproError(

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
-from .kinematics import is_puma_structure
+from .kinematics import is_puma_structure, reach_shell
 from .model import PUMA560, Joints, Robot
 
 DUPLICATE = 1e-6
@@ -118,19 +118,22 @@ def reach(goal: npt.ArrayLike, robot: Robot = PUMA560) -> Reach:
     if len(sols):
         return Reach(sols, f"{len(sols)} joint solution(s) within the limits")
     n = len(branches(goal, robot))
+    lo, hi = reach_shell(robot)
+    distance = float(np.linalg.norm(np.asarray(goal, dtype=float)))
+    if not lo <= distance <= hi:
+        return Reach(
+            sols,
+            f"out of the arm's reach: it lies {distance:.3f} m from the shoulder, outside the "
+            f"reach shell of {lo:.3f} m to {hi:.3f} m (the wrist centre over joint 3's range, "
+            "as `repro check` gives it)",
+        )
     if n == 0:
-        a2, a3, d2, d4 = _arm_constants(robot)
-        f = math.hypot(a3, d4)
-        x, y, z = (float(v) for v in np.asarray(goal, dtype=float).reshape(3))
-        rr = x * x + y * y - d2 * d2
-        if rr < 0:
-            why = f"it is closer than the shoulder offset d2 = {d2:.3f} m to joint 1's axis"
-        else:
-            why = (
-                f"its distance from joint 2 in the arm plane is {math.hypot(rr**0.5, z):.3f} m, "
-                f"outside the {abs(a2 - f):.3f} m to {a2 + f:.3f} m the arm spans"
-            )
-        return Reach(sols, f"out of the arm's reach: {why}")
+        d2 = _arm_constants(robot)[2]
+        return Reach(
+            sols,
+            f"out of the arm's reach: it is closer than the shoulder offset d2 = {d2:.3f} m "
+            "to joint 1's axis",
+        )
     return Reach(sols, f"all {n} joint solutions leave Table 1's joint limits")
 
 

@@ -119,6 +119,7 @@ def wrist_centre(q: npt.ArrayLike, robot: Robot = PUMA560) -> Point:
     return arm_points(q, robot)[..., 3, :]
 
 
+@functools.lru_cache(maxsize=16)
 def reach_shell(robot: Robot = PUMA560, samples: int = 3601) -> tuple[float, float]:
     """The least and greatest distance of the wrist centre from the base origin (the
     shoulder), m, over joint 3's range of Table 1 (``samples`` angles, its limits included,

@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 from ..atomic import shown
-from ..errors import ReproError
+from ..errors import ReproError, did_you_mean
 from ..robot.model import PUMA560, Robot
 from ..world.obstacles import Ball, Box, box_to_balls, rotation_from_rpy
 from .model import T0, Scenario
@@ -152,8 +152,9 @@ def _positive(where: str, key: str, value: Any) -> float:
 def _unknown(where: str, data: dict, allowed: set[str]) -> None:
     extra = sorted(set(data) - allowed)
     if extra:
+        hint = did_you_mean(str(extra[0]), sorted(allowed))
         raise ReproError(
-            f"{where}: unknown key {extra[0]!r} (allowed: {', '.join(sorted(allowed))})"
+            f"{where}: unknown key {extra[0]!r}; {hint}allowed: {', '.join(sorted(allowed))}"
         )
 
 

@@ -49,7 +49,11 @@ def test_four_branches_in_general_position():
 
 @pytest.mark.parametrize(
     "goal, why",
-    [((1.5, 0.0, 0.0), "out of the arm's reach"), ((0.0, 0.0, 0.05), "shoulder offset")],
+    [
+        ((1.5, 0.0, 0.0), "out of the arm's reach"),
+        ((0.0, 0.0, 0.05), "reach shell"),
+        ((0.0, 0.0, 0.5), "shoulder offset"),
+    ],
 )
 def test_unreachable_points_are_reported(goal, why):
     verdict = reach(goal)
@@ -97,3 +101,15 @@ def test_singular_branches_are_merged():
     d = np.max(np.abs(sols[:, None] - sols[None]), axis=2) + np.eye(len(sols))
     assert len(sols) >= 1 and np.all(d > 1e-6)
     assert np.max(np.abs(wrist_centre(sols) - goal)) < 1e-10
+
+
+def test_an_unreachable_goal_is_named_with_the_reach_shell_repro_check_gives():
+    """Two reach figures once disagreed: the shell 0.149-0.821 m of `repro check`, and an
+    error's 0.002-0.865 m (a distance in the arm plane, without the limits)."""
+    from repro.robot.kinematics import reach_shell
+
+    lo, hi = reach_shell()
+    for goal in ((0.6, 0.4, 0.5), (0.0, 0.0, 0.8651), (0.9, 0.0, 0.0)):
+        why = reach(goal).reason
+        assert f"outside the reach shell of {lo:.3f} m to {hi:.3f} m" in why, why
+        assert "arm spans" not in why
