@@ -3,6 +3,7 @@ and the memory (``figures/resources.md``, ``docs/speed.md``, BENCHMARK.md)."""
 
 from __future__ import annotations
 
+import functools
 import os
 import platform
 from pathlib import Path
@@ -27,3 +28,9 @@ def memory_gib() -> float | None:
         return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 2**30
     except (ValueError, OSError, AttributeError):
         return None
+
+
+@functools.cache
+def machine_line() -> str:
+    """This machine in a few words: the CPU's model and its core count."""
+    return f"{cpu_model()}, {os.cpu_count() or 1} cores"

@@ -3,12 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import importlib.metadata as md
 import sys
 
 from ..atomic import shown
+from ..errors import ReproError
 from ..runs.saved import saved_records
-from ..studies.export import COLUMNS, write_csv
-from .args import output_path
+from ..studies.export import COLUMNS, write_csv, write_ompl_logs
+from .args import output_folder, output_path
 from .commands import HELP
 
 
@@ -29,23 +31,47 @@ def register(sub) -> None:
         "(NaN in pandas), and what it travelled until it failed is in the travelled_*\n"
         "columns.  `steps` says whether s_sum counts lattice steps or path segments, which\n"
         "do not compare.  A sweep's parameters are set_<name> columns, a benchmark's tags\n"
-        f"tag_<name>.  The columns:\n\n{columns}",
+        "tag_<name>.\n\n"
+        "--ompl-log writes OMPL's benchmark log format (one experiment per scenario, one\n"
+        "run per seed, OMPL's time, solved, status and solution length, and ours):\n"
+        "  ompl_benchmark_statistics.py DIR/*.log -d results.db   # then Planner Arena\n\n"
+        f"The CSV columns:\n\n{columns}",
     )
     p.add_argument("results", metavar="RESULTS", help="a plan file or a JSON-lines results file")
+    p.add_argument("--csv", metavar="FILE.csv", help="the CSV file to write (- for stdout)")
     p.add_argument(
-        "--csv", required=True, metavar="FILE.csv", help="the CSV file to write (- for stdout)"
+        "--ompl-log",
+        metavar="FILE.log|DIR",
+        help="OMPL benchmark log(s): one file for one scenario, else a folder with one "
+        "SCENARIO.log each (ompl_benchmark_statistics.py turns them into Planner Arena's "
+        "database)",
     )
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    if not (args.csv or args.ompl_log):
+        raise ReproError("repro export: give --csv FILE, --ompl-log FILE|DIR, or both")
     output_path(args.csv)
     records = saved_records(args.results)
-    write_csv(records, args.csv)
+    several = len({r.scenario for r in records}) > 1
+    if args.ompl_log:
+        (output_folder if several else output_path)(args.ompl_log)
     failed = sum(not r.success for r in records)
-    print(
-        f"wrote {shown(args.csv)}: {len(records)} plans ({failed} failed) from "
-        f"{shown(args.results)}",
-        file=sys.stderr,
-    )
+    what = f"{len(records)} plans ({failed} failed) from {shown(args.results)}"
+    if args.csv:
+        write_csv(records, args.csv)
+        print(f"wrote {shown(args.csv)}: {what}", file=sys.stderr)
+    if args.ompl_log:
+        logs = write_ompl_logs(records, args.ompl_log, version())
+        where = shown(args.ompl_log) + ("/" if several else "")
+        print(f"wrote {where}: {len(logs)} OMPL benchmark log(s) of {what}", file=sys.stderr)
     return 0
+
+
+def version() -> str:
+    """This installation's version, as a log's header names it."""
+    try:
+        return md.version("zhaolv-apf")
+    except md.PackageNotFoundError:
+        return "unknown"

@@ -32,11 +32,11 @@ from ..planners.result import PlanResult
 from ..scenarios.model import Scenario
 from ..world import BACKENDS, open_world
 from ..world.obstacles import Ball
-from .limit import PLUGIN_TIME_LIMIT, failed_result, run_limited
+from .limit import effective_limit, failed_result, run_limited
 from .record import Record
 from .store import Store
 from .task import Task, check_time_limit, code_hash, resolve_params
-from .warm import warm
+from .warm import plan_warm, warm
 from .workers import BROKEN_GRACE, POLL, DeferredStop, process_pool, stop
 
 
@@ -48,8 +48,10 @@ def run_plan(
     overrides: dict[str, Any] | None = None,
     time_limit: float = 0.0,
 ) -> PlanResult:
-    """Plan ``scenario`` with the registry's ``planner_name`` on a fresh world (the
-    kernels compiled first, :func:`repro.runs.warm.warm`, so its time holds no compile).
+    """Plan ``scenario`` with the registry's ``planner_name`` on a fresh world, planned
+    again when that compiled or loaded a kernel (:func:`repro.runs.warm.plan_warm`), so
+    that its time holds no compile; in a child process, after the warm-up here
+    (:func:`repro.runs.warm.warm`), which the child inherits.
 
     With a ``time_limit`` (s; a plug-in always has one, :data:`~.limit.PLUGIN_TIME_LIMIT`
     by default) the plan runs in a child process of its own and is a failure with reason
@@ -60,8 +62,6 @@ def run_plan(
         raise ReproError(f"unknown backend {backend!r}; use {' or '.join(BACKENDS)}")
     check_time_limit(time_limit)
     params = resolve_params(scenario, overrides)
-    warm()
-
     plugin = spec.solve if isinstance(spec.solve, PluginPlanner) else None
 
     def plan() -> Any:  # a plug-in's plan sends back only its answer, judged below
@@ -70,14 +70,15 @@ def run_plan(
                 return plugin.ask(world, scenario.problem, params, seed)
             return spec.solve(world, scenario.problem, params, seed)
 
-    limit = time_limit or (0.0 if plugin is None else PLUGIN_TIME_LIMIT)
+    limit = effective_limit(planner_name, time_limit)
     balls = tuple(Ball(b.center, b.radius) for b in scenario.balls)  # the judge's own
     if not limit:
-        answer = plan()
+        answer = plan_warm(plan)
         if plugin is None:
             return answer
         return plugin.judge(answer, balls, scenario.problem, params, seed, backend)
 
+    warm()  # a plan against the clock is not its own warm-up
     t0 = time.perf_counter()
     failed: list[PlanResult] = []  # this process's own verdicts: the time limit, a death
 

@@ -19,6 +19,7 @@ import numpy as np
 from ..child import in_child
 from ..planners.motion import Checker
 from ..planners.params import PlannerParams
+from ..planners.registry import PLANNERS
 from ..planners.result import PlanResult, min_clearance
 from ..robot.kinematics import wrist_centre
 from ..scenarios.model import Scenario
@@ -26,6 +27,13 @@ from ..world import open_world
 
 PLUGIN_TIME_LIMIT = 60.0
 """Seconds a plug-in's plan may take when no ``--time-limit`` is given."""
+
+
+def effective_limit(planner: str, time_limit: float) -> float:
+    """The time limit a plan of ``planner`` runs under, s, when ``time_limit`` is asked
+    (0: none for a built-in planner, bounded by its own budgets; :data:`PLUGIN_TIME_LIMIT`
+    for a plug-in)."""
+    return time_limit or (0.0 if planner in PLANNERS else PLUGIN_TIME_LIMIT)
 
 
 def failed_result(

@@ -17,10 +17,12 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from ..machine import machine_line
 from ..planners.params import PlannerParams
 from ..planners.result import Fallbacks, PlanResult
 from ..scenarios.model import Scenario
 from ..world.obstacles import Ball
+from .limit import effective_limit
 from .task import Task
 
 Array = npt.NDArray[np.float64]
@@ -63,7 +65,9 @@ class Record:
     """One finished plan.  ``joints`` (n + 1, 6) rad and ``end_points`` (n + 1, 3) m are the
     n executed moves' path from the start configuration (n = s_sum unless the metrics leave
     out the ``jumpout_moves``, ``params.count_jumpouts`` false); ``None`` where a store left
-    them out."""
+    them out.  ``machine`` is the CPU and core count of the machine that planned it
+    (:func:`repro.machine.machine_line`), ``time_limit`` the limit it ran under (s; 0: a
+    built-in planner's own budgets alone)."""
 
     success: bool
     reason: str
@@ -97,6 +101,8 @@ class Record:
     task_id: str = ""
     tags: dict[str, Any] = field(default_factory=dict)
     overrides: dict[str, Any] = field(default_factory=dict)
+    machine: str = ""
+    time_limit: float = 0.0
 
     @classmethod
     def of(
@@ -122,6 +128,8 @@ class Record:
             task_id="" if task is None else task.task_id,
             tags={} if task is None else dict(task.tags),
             overrides={} if task is None else dict(task.overrides),
+            machine=machine_line(),
+            time_limit=0.0 if task is None else effective_limit(task.planner, task.time_limit),
         )
 
     @property

@@ -126,10 +126,11 @@ then runs again)."""
 
 
 def _outcome(record: Record) -> dict[str, Any]:
-    """What two records of one plan must agree on: everything but the time it took and
-    whether the path arrays were kept."""
+    """What two records of one plan must agree on: everything but the time it took, the
+    machine it ran on and whether the path arrays were kept."""
     d = record.to_json(with_path=False)
     d.pop("timing")
+    d.pop("machine")
     return d
 
 

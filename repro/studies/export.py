@@ -46,6 +46,8 @@ COLUMNS: tuple[tuple[str, str], ...] = (
     ("checks", "configurations the one checker was asked about"),
     ("motion_checks", "motions the one checker validated"),
     ("motion_unproven", "motions the checker could not prove free"),
+    ("time_limit_s", "the time limit the plan ran under, s (0: a built-in's own budgets)"),
+    ("machine", "the CPU and core count of the machine that planned it"),
     ("task_id", "the plan's key in the results file"),
 )
 """The fixed columns, in order, with what each holds (``repro export --help`` lists them)."""
@@ -86,6 +88,8 @@ def row(r: Record, steps: str) -> dict[str, str]:
         "checks": str(r.checks),
         "motion_checks": str(r.motion_checks),
         "motion_unproven": str(r.motion_unproven),
+        "time_limit_s": _number(r.time_limit),
+        "machine": r.machine,
         "task_id": r.task_id,
     }
     for k, v in r.overrides.items():
@@ -125,3 +129,142 @@ def write_csv(records: Sequence[Record], path: str | Path) -> Path:
     """The CSV of ``records`` at ``path`` (written atomically; ``-`` for standard output)."""
     write_text_atomic(path, csv_text(records))
     return Path(path)
+
+
+OMPL_STATUS = (
+    "Unknown status",
+    "Invalid start",
+    "Invalid goal",
+    "Unrecognized goal type",
+    "Timeout",
+    "Approximate solution",
+    "Exact solution",
+    "Crash",
+    "Abort",
+    "Infeasible",
+)
+"""OMPL's ``PlannerStatus`` names, in its order: the ``status ENUM`` of a log's runs."""
+
+OMPL_PROPERTIES: tuple[tuple[str, str], ...] = (
+    ("time REAL", "planning time, s"),
+    ("solved BOOLEAN", "reached the goal"),
+    ("status ENUM", "Exact solution; Timeout at the time limit; else Approximate solution"),
+    ("solution length REAL", "Δθ_sum of the solution (Eq. 19, rad; empty when it failed)"),
+    ("seed INTEGER", "the planner's seed"),
+    ("s_sum INTEGER", "Eq. (18), the solution's steps (empty when it failed)"),
+    ("dtheta_sum REAL", "Eq. (19), rad (empty when it failed)"),
+    ("dx_sum REAL", "Eqs. (20)-(21) along the executed motion, m (empty when it failed)"),
+    ("extreme_points INTEGER", "traps met"),
+    ("clearance REAL", "the smallest link-ball clearance along the path, m"),
+    ("checks INTEGER", "configurations checked"),
+    ("motion_checks INTEGER", "motions validated"),
+    ("final_distance REAL", "distance from the goal at the end, m"),
+)
+"""The per-run properties of an exported OMPL benchmark log: OMPL's own four, then ours."""
+
+
+UNRECORDED_DATE = "1970-01-01 00:00:00"
+"""The date a log gives: the runs' own dates are not recorded (so the same records give
+the same bytes)."""
+
+
+def _status(r: Record) -> int:
+    if r.success:
+        return OMPL_STATUS.index("Exact solution")
+    if "time limit" in r.reason:
+        return OMPL_STATUS.index("Timeout")
+    return OMPL_STATUS.index("Approximate solution")
+
+
+def _log_value(x: Any) -> str:
+    if isinstance(x, bool):
+        return "1" if x else "0"
+    if x is None or (isinstance(x, float) and not math.isfinite(x)):
+        return ""
+    return str(x) if isinstance(x, int) else f"{x:.12g}"
+
+
+def _run_values(r: Record) -> list[str]:
+    solved = r.success is True
+    values: list[Any] = [
+        r.plan_s,
+        solved,
+        _status(r),
+        r.dtheta_sum if solved else None,
+        r.seed,
+        r.s_sum if solved else None,
+        r.dtheta_sum if solved else None,
+        r.dx_executed if solved else None,
+        len(r.extreme_points),
+        r.min_clearance,
+        r.checks,
+        r.motion_checks,
+        r.final_distance,
+    ]
+    return [_log_value(v) for v in values]
+
+
+def ompl_log_text(records: Sequence[Record], scenario: str, version: str) -> str:
+    """One scenario's records as an OMPL benchmark log (the format ``ompl.tools``' reader,
+    ``ompl_benchmark_statistics.py``, turns into Planner Arena's database): the scenario
+    is the experiment, each planner a planner, each seed a run."""
+    mine = [r for r in records if r.scenario == scenario]
+    planners = _planners(mine)
+    machines = sorted({r.machine for r in mine if r.machine}) or ["not recorded"]
+    limits = sorted({r.time_limit for r in mine})
+    runs = max((sum(r.planner == p for r in mine) for p in planners), default=0)
+    spent = sum(r.plan_s for r in mine if math.isfinite(r.plan_s))
+    lines = [
+        f"repro version {version}",
+        f"Experiment {scenario}",
+        "0 experiment properties",
+        "Running on unrecorded",  # the runs keep their machine's CPU (below), not its name
+        f"Starting at {UNRECORDED_DATE}",
+        "<<<|",
+        f"repro: {len(mine)} plans of scenario {scenario} by {', '.join(planners)}",
+        "|>>>",
+        "<<<|",
+        *(f"{m}" for m in machines),
+        "|>>>",
+        f"{min((r.seed for r in mine), default=0)} is the random seed",
+        f"{max(limits, default=0.0):g} seconds per run",
+        "0 MB per run",
+        f"{runs} runs per planner",
+        f"{spent:.6g} seconds spent to collect the data",
+        "1 enum types",
+        "status|" + "|".join(OMPL_STATUS),
+        f"{len(planners)} planners",
+    ]
+    for p in planners:
+        rs = [r for r in mine if r.planner == p]
+        settings = sorted(rs[0].params.as_dict().items())
+        lines += [p, f"{len(settings)} common properties"]
+        lines += [f"{k} = {v}" for k, v in settings]
+        lines.append(f"{len(OMPL_PROPERTIES)} properties for each run")
+        lines += [name for name, _ in OMPL_PROPERTIES]
+        lines.append(f"{len(rs)} runs")
+        lines += ["; ".join(_run_values(r)) + "; " for r in rs]
+        lines.append(".")
+    return "\n".join(lines) + "\n"
+
+
+def write_ompl_logs(records: Sequence[Record], out: str | Path, version: str) -> list[Path]:
+    """The OMPL benchmark log of ``records`` at ``out`` when they hold one scenario; else
+    one log per scenario, ``<scenario>.log``, in the folder ``out`` (created)."""
+    scenarios = list(dict.fromkeys(r.scenario for r in records))
+    out = Path(out)
+    if len(scenarios) == 1:
+        write_text_atomic(out, ompl_log_text(records, scenarios[0], version))
+        return [out]
+    paths = []
+    for s in scenarios:
+        path = out / f"{_file_name(s)}.log"
+        write_text_atomic(path, ompl_log_text(records, s, version))
+        paths.append(path)
+    return paths
+
+
+def _file_name(name: str) -> str:
+    """A scenario's name as a file name: what is not a letter, digit, ``-``, ``_`` or
+    ``.`` becomes ``_``."""
+    return "".join(c if c.isalnum() or c in "-_." else "_" for c in name) or "scenario"

@@ -30,7 +30,15 @@ def test_the_csv_export_gives_failed_runs_no_solution_sums(compared, tmp_path):
     c, out = compared
     csv = tmp_path / "c.csv"
     run = subprocess.run(
-        [sys.executable, "-m", "repro.cli", "export", str(out / "compare.jsonl"), "--csv", str(csv)],
+        [
+            sys.executable,
+            "-m",
+            "repro.cli",
+            "export",
+            str(out / "compare.jsonl"),
+            "--csv",
+            str(csv),
+        ],
         capture_output=True,
         text=True,
         timeout=300,
@@ -100,3 +108,50 @@ def test_the_sweep_shows_each_rate_with_its_interval_and_a_path_metric(monkeypat
     medians = [float(t.get_text()) for t in heat[1].texts if t.get_text() != "–"]
     ok = [r.dtheta_sum for r in records if r.success and r.overrides == {"b": 1.0}]
     assert medians[0] == pytest.approx(np.median(ok), rel=1e-2)
+
+
+def test_an_ompl_log_loads_into_planner_arenas_database_with_omplss_reader(compared, tmp_path):
+    """Results leave the suite as OMPL benchmark logs: the reader that builds Planner
+    Arena's SQLite database (OMPL's own ompl_benchmark_statistics) reads them."""
+    import contextlib
+    import io
+    import sqlite3
+
+    stats = pytest.importorskip("ompl._benchmark_statistics")
+    c, out = compared
+    log = tmp_path / "c.log"
+    argv = [sys.executable, "-m", "repro.cli", "export", str(out / "compare.jsonl")]
+    run = subprocess.run([*argv, "--ompl-log", str(log)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    db = tmp_path / "arena.db"
+    with contextlib.redirect_stdout(io.StringIO()):
+        stats.readBenchmarkLog(str(db), [str(log)], False)
+    con = sqlite3.connect(db)
+    ((name, runcount, cpu),) = con.execute("SELECT name, runcount, cpuinfo FROM experiments")
+    assert name == "paper-5.1" and runcount == 3 and "cores" in cpu
+    got = dict(
+        (p, (n, solved, dtheta))
+        for p, n, solved, dtheta in con.execute(
+            "SELECT p.name, COUNT(*), SUM(r.solved), AVG(r.dtheta_sum) FROM runs r "
+            "JOIN plannerConfigs p ON r.plannerid = p.id GROUP BY p.name"
+        )
+    )
+    for p in c.planners:
+        rs = [r for r in c.records if r.planner == p]
+        ok = [r.dtheta_sum for r in rs if r.success]
+        assert got[p][:2] == (len(rs), len(ok))
+        assert got[p][2] == pytest.approx(np.mean(ok), rel=1e-9)  # failures are NULL
+    statuses = {v for (v,) in con.execute("SELECT DISTINCT status FROM runs")}
+    names = dict(con.execute("SELECT value, description FROM enums WHERE name = 'status'"))
+    assert {names[v] for v in statuses} <= {"Exact solution", "Approximate solution", "Timeout"}
+
+
+def test_every_run_records_its_machine_and_time_limit(compared):
+    from repro.machine import machine_line
+    from repro.runs.limit import PLUGIN_TIME_LIMIT, effective_limit
+
+    c, _ = compared
+    assert {r.machine for r in c.records} == {machine_line()}
+    assert {r.time_limit for r in c.records} == {0.0}  # the built-ins: their own budgets
+    assert effective_limit("some-plug-in", 0.0) == PLUGIN_TIME_LIMIT
+    assert effective_limit("improved", 5.0) == 5.0
