@@ -1,5 +1,5 @@
-"""The PyBullet world: a headless client (DIRECT mode) holding the generated URDF and one
-sphere body per ball.
+"""The PyBullet world: a headless client (DIRECT mode, or PyBullet's window with ``gui``)
+holding the generated URDF and one sphere body per ball.
 
 It moves the arm only with ``resetJointState`` (no physics stepping) and answers with
 ``getLinkState``, ``getClosestPoints`` and, for batched collision verdicts, one contact pass
@@ -20,6 +20,7 @@ from pathlib import Path
 import numpy as np
 import numpy.typing as npt
 
+from ..errors import ReproError
 from ..robot.model import DEFAULT_LINK_RADIUS, PUMA560, Joints, Robot, as_batch
 from ..robot.urdf import URDF_PATH, link_segments, rpy_z_to, urdf_text
 from .obstacles import Ball
@@ -36,22 +37,26 @@ ARM_GROUP, BALL_GROUP = 1, 2
 
 
 @contextlib.contextmanager
-def _quiet_stderr() -> Iterator[None]:
-    """Point file descriptor 2 at /dev/null for the duration (C-level writes included)."""
+def _quiet(*fds: int) -> Iterator[None]:
+    """Point file descriptors ``fds`` at /dev/null for the duration (C-level writes too)."""
+    sys.stdout.flush()
     sys.stderr.flush()
-    saved = os.dup(2)
+    saved = [os.dup(fd) for fd in fds]
     null = os.open(os.devnull, os.O_WRONLY)
     try:
-        os.dup2(null, 2)
+        for fd in fds:
+            os.dup2(null, fd)
         yield
     finally:
-        os.dup2(saved, 2)
-        os.close(saved)
+        for fd, old in zip(fds, saved, strict=True):
+            os.dup2(old, fd)
+            os.close(old)
         os.close(null)
 
 
 class BulletWorld:
-    """A PyBullet DIRECT client holding the arm and the balls; use :func:`bullet_world`."""
+    """A PyBullet client holding the arm and the balls; use :func:`bullet_world`.  It is
+    headless (DIRECT) unless ``gui``: PyBullet's window (a display, one a process)."""
 
     name = "bullet"
 
@@ -60,11 +65,21 @@ class BulletWorld:
         balls: Sequence[Ball],
         link_radius: float = DEFAULT_LINK_RADIUS,
         robot: Robot = PUMA560,
+        *,
+        gui: bool = False,
     ) -> None:
-        with _quiet_stderr():  # pybullet writes a build banner when first imported
+        # pybullet writes a build banner when first imported; its GUI, its OpenGL details
+        with _quiet(1, 2) if gui else _quiet(2):
             import pybullet
 
-            self.client = pybullet.connect(pybullet.DIRECT)
+            self.client = pybullet.connect(pybullet.GUI if gui else pybullet.DIRECT)
+        if self.client < 0:
+            self.client = None
+            raise ReproError(
+                "PyBullet could not open its GUI window (a process holds one at a time); "
+                "close the other one, or run the command again"
+            )
+        self.gui = gui
         self.pybullet = pybullet
         """The pybullet module, for callers that pose or draw (see repro.world.render)."""
         self.link_radius = float(link_radius)
@@ -112,7 +127,8 @@ class BulletWorld:
     def close(self) -> None:
         """Disconnect the client (idempotent)."""
         if self.client is not None and self.pybullet.isConnected(physicsClientId=self.client):
-            self.pybullet.disconnect(physicsClientId=self.client)
+            with _quiet(1, 2) if self.gui else contextlib.nullcontext():  # the GUI's goodbyes
+                self.pybullet.disconnect(physicsClientId=self.client)
         self.client = None
 
     def set_joints(self, q: npt.ArrayLike) -> None:

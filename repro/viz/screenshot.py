@@ -1,0 +1,93 @@
+"""What PyBullet's GUI window shows, as a picture (``repro show --gui --screenshot``): the
+scene rendered by OpenGL from the window's camera, with the window's debug lines drawn
+over it where nothing in the scene is nearer, as the window draws them (PyBullet's camera
+images leave debug lines out)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from ..world.bullet import BulletWorld
+
+Array = npt.NDArray[np.float64]
+
+LINE_WIDTH = 3.0
+"""A debug line's width, px."""
+DEPTH_SLACK = 0.005
+"""How far behind the scene's surface a line's point may lie and still be drawn, m."""
+
+
+@dataclass(frozen=True)
+class Line:
+    """A debug line: the polyline ``points`` (n, 3), m, in ``colour`` (RGB, 0 to 1),
+    ``width`` px."""
+
+    points: Array
+    colour: tuple[float, float, float]
+    width: float = LINE_WIDTH
+
+
+def _pixels(points: Array, view: Array, proj: Array, w: int, h: int) -> tuple[Array, Array]:
+    """Where ``points`` (n, 3) fall in a w x h image (column, row from the top; (n, 2)) and
+    their distance in front of the camera, m (n,)."""
+    eye = np.c_[points, np.ones(len(points))] @ view.T
+    clip = eye @ proj.T
+    ndc = clip[:, :2] / clip[:, 3:4]
+    return np.c_[(ndc[:, 0] + 1) / 2 * w, (1 - ndc[:, 1]) / 2 * h], -eye[:, 2]
+
+
+def draw_line(
+    image: npt.NDArray[np.uint8], depth: Array, view: Array, proj: Array, line: Line
+) -> None:
+    """Draw ``line`` into ``image`` (h, w, 3), in place, where the scene's depth buffer
+    ``depth`` (h, w; OpenGL's, 0 near to 1 far) shows nothing nearer; ``view`` and ``proj``
+    are the camera's view and projection matrices (4, 4) that rendered both."""
+    h, w = depth.shape
+    pts = np.asarray(line.points, dtype=float)
+    px, _ = _pixels(pts, view, proj, w, h)
+    dense = [pts[:1]]
+    for i in range(len(pts) - 1):  # samples at most half a pixel apart on the screen
+        k = int(np.clip(np.ceil(2 * np.linalg.norm(px[i + 1] - px[i])), 1, 4 * (w + h)))
+        t = np.arange(1, k + 1)[:, None] / k
+        dense.append(pts[i] + t * (pts[i + 1] - pts[i]))
+    px, dist = _pixels(np.concatenate(dense), view, proj, w, h)
+    col, row = np.floor(px[:, 0]).astype(int), np.floor(px[:, 1]).astype(int)
+    inside = (dist > 0) & (col >= 0) & (col < w) & (row >= 0) & (row < h)
+    col, row, dist = col[inside], row[inside], dist[inside]
+    ndc = 2 * depth[row, col] - 1
+    scene = proj[2, 3] / (ndc + proj[2, 2])  # the distance of what the pixel shows, m
+    seen = dist <= scene + DEPTH_SLACK
+    col, row = col[seen], row[seen]
+    r = line.width / 2
+    colour = np.round(255 * np.asarray(line.colour)).astype(np.uint8)
+    for dy in range(-int(r), int(r) + 1):
+        for dx in range(-int(r), int(r) + 1):
+            if dx * dx + dy * dy <= r * r:
+                y, x = row + dy, col + dx
+                ok = (x >= 0) & (x < w) & (y >= 0) & (y < h)
+                image[y[ok], x[ok]] = colour
+
+
+def screenshot(world: BulletWorld, lines: Sequence[Line]) -> npt.NDArray[np.uint8]:
+    """What the GUI window of ``world`` shows, shape (h, w, 3): the scene rendered by
+    OpenGL with the window camera's view and projection, and ``lines`` over it."""
+    p, cid = world.pybullet, world.client
+    width, height, view, proj = p.getDebugVisualizerCamera(physicsClientId=cid)[:4]
+    img = p.getCameraImage(
+        width,
+        height,
+        viewMatrix=view,
+        projectionMatrix=proj,
+        renderer=p.ER_BULLET_HARDWARE_OPENGL,
+        physicsClientId=cid,
+    )
+    rgb = np.reshape(np.asarray(img[2], dtype=np.uint8), (height, width, 4))[:, :, :3].copy()
+    depth = np.reshape(np.asarray(img[3], dtype=float), (height, width))
+    v, pr = np.reshape(view, (4, 4)).T, np.reshape(proj, (4, 4)).T  # column-major lists
+    for line in lines:
+        draw_line(rgb, depth, v, pr, line)
+    return rgb
