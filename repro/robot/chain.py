@@ -1,0 +1,297 @@
+"""Any serial arm as data: the chain of revolute joints of a URDF, its forward kinematics
+and its collision spheres.
+
+The paper's planner is written for the PUMA560 of Table 1 (:mod:`.model`); an arm of the
+field's benchmarks (MotionBenchMaker's UR5 and Panda, a KUKA iiwa) is read here from its
+URDF: the joints from the root link to a tip link, each a fixed ``origin`` transform from
+its parent link's frame, an axis and limits; fixed joints fold into the next origin.  Its
+collision model is the spheres of a spherized URDF (one ``<sphere>`` per ``<collision>``,
+in its link's frame), as VAMP and MotionBenchMaker use them; an arm without one gets
+spheres along the segments between its joint origins (:func:`segment_spheres`).
+
+Forward kinematics is numpy, batched; a test holds it to PyBullet's on the same URDF.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+
+from ..errors import ReproError
+
+Array = npt.NDArray[np.float64]
+
+
+def transform(xyz: npt.ArrayLike = (0, 0, 0), rpy: npt.ArrayLike = (0, 0, 0)) -> Array:
+    """The 4x4 homogeneous transform of a URDF ``origin``: translation ``xyz`` (m) and
+    fixed-axis roll, pitch, yaw (rad): R = Rz(yaw) Ry(pitch) Rx(roll)."""
+    r, p, y = (float(v) for v in rpy)
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(r),
+        math.sin(r),
+        math.cos(p),
+        math.sin(p),
+        math.cos(y),
+        math.sin(y),
+    )
+    out = np.eye(4)
+    out[:3, :3] = [
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ]
+    out[:3, 3] = np.asarray(xyz, dtype=float)
+    return out
+
+
+def _rotation(axis: Array, q: Array) -> Array:
+    """Rotations (n, 4, 4) by the angles ``q`` (n,) about the unit ``axis`` (Rodrigues)."""
+    x, y, z = axis
+    c, s = np.cos(q), np.sin(q)
+    t = 1.0 - c
+    out = np.zeros((len(q), 4, 4))
+    out[:, 0, 0], out[:, 0, 1], out[:, 0, 2] = t * x * x + c, t * x * y - s * z, t * x * z + s * y
+    out[:, 1, 0], out[:, 1, 1], out[:, 1, 2] = t * x * y + s * z, t * y * y + c, t * y * z - s * x
+    out[:, 2, 0], out[:, 2, 1], out[:, 2, 2] = t * x * z - s * y, t * y * z + s * x, t * z * z + c
+    out[:, 3, 3] = 1.0
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class ChainJoint:
+    """A revolute joint of the chain: its ``name``, the transform from the previous moving
+    frame (its parent link's, fixed joints folded in) to its own frame at zero angle
+    (``origin``, 4x4), its unit ``axis`` in its own frame and its limits (rad); ``link``
+    the link it moves."""
+
+    name: str
+    link: str
+    origin: Array
+    axis: Array
+    lower: float
+    upper: float
+
+
+@dataclass(frozen=True, eq=False)
+class Sphere:
+    """A collision sphere: its centre in the frame of link ``frame`` (0 the base, k the
+    link after joint k), m, and its radius, m."""
+
+    frame: int
+    center: Array
+    radius: float
+
+
+@dataclass(frozen=True, eq=False)
+class Chain:
+    """A serial arm read from a URDF: its ``base`` transform (the world to the root
+    link), the revolute ``joints`` from the root to the ``tip`` link, the fixed transform
+    from the last joint's frame to the tip (``tip_offset``), and its collision
+    ``spheres``."""
+
+    name: str
+    base: Array
+    joints: tuple[ChainJoint, ...]
+    tip: str
+    tip_offset: Array
+    spheres: tuple[Sphere, ...]
+    links: tuple[str, ...]
+    """The frames' link names: the root, then each joint's link."""
+
+    @property
+    def dof(self) -> int:
+        return len(self.joints)
+
+    @property
+    def lower(self) -> Array:
+        return np.array([j.lower for j in self.joints])
+
+    @property
+    def upper(self) -> Array:
+        return np.array([j.upper for j in self.joints])
+
+    def frames(self, q: npt.ArrayLike) -> Array:
+        """The world frames (n, dof + 1, 4, 4) of the root link and of each joint's link
+        at the configurations ``q`` (n, dof) rad (a single (dof,) gives (dof + 1, 4, 4))."""
+        qa = np.asarray(q, dtype=float)
+        single = qa.ndim == 1
+        qb = np.atleast_2d(qa)
+        if qb.shape[1] != self.dof:
+            raise ValueError(
+                f"{self.name}: a configuration has {self.dof} joints, not {qb.shape[1]}"
+            )
+        out = np.empty((len(qb), self.dof + 1, 4, 4))
+        out[:, 0] = self.base
+        current = np.broadcast_to(self.base, (len(qb), 4, 4))
+        for k, joint in enumerate(self.joints):
+            current = current @ joint.origin @ _rotation(joint.axis, qb[:, k])
+            out[:, k + 1] = current
+        return out[0] if single else out
+
+    def tip_frame(self, q: npt.ArrayLike) -> Array:
+        """The tip link's world frame (n, 4, 4) (or (4, 4) for one configuration)."""
+        return self.frames(q)[..., -1, :, :] @ self.tip_offset
+
+    def sphere_centres(self, q: npt.ArrayLike) -> Array:
+        """The collision spheres' world centres (n, m, 3), m (or (m, 3))."""
+        f = self.frames(q)
+        idx = np.array([s.frame for s in self.spheres], dtype=int)
+        local = np.array([[*s.center, 1.0] for s in self.spheres])  # (m, 4)
+        return np.einsum("...mij,mj->...mi", f[..., idx, :, :], local)[..., :3]
+
+    @property
+    def radii(self) -> Array:
+        return np.array([s.radius for s in self.spheres])
+
+    def clearance(self, q: npt.ArrayLike, centers: npt.ArrayLike, radii: npt.ArrayLike) -> Array:
+        """The smallest gap (n,) between the arm's spheres and the balls (``centers``
+        (b, 3), ``radii`` (b,)), m; negative where they overlap (inf with no balls)."""
+        c = np.asarray(centers, dtype=float).reshape(-1, 3)
+        r = np.asarray(radii, dtype=float).reshape(-1)
+        pts = (
+            np.atleast_3d(self.sphere_centres(q))
+            if np.ndim(q) > 1
+            else self.sphere_centres(q)[None]
+        )
+        if not len(r):
+            return np.full(len(pts), np.inf)
+        d = np.linalg.norm(pts[:, :, None, :] - c[None, None], axis=-1)
+        gap = d - self.radii[None, :, None] - r[None, None, :]
+        return gap.min(axis=(1, 2))
+
+
+def _floats(text: str | None, n: int, default: float = 0.0) -> Array:
+    if text is None:
+        return np.full(n, default)
+    values = [float(v) for v in text.split()]
+    if len(values) != n:
+        raise ValueError(f"expected {n} numbers, got {text!r}")
+    return np.array(values)
+
+
+def _origin(element: ET.Element | None) -> Array:
+    if element is None:
+        return np.eye(4)
+    return transform(_floats(element.get("xyz"), 3), _floats(element.get("rpy"), 3))
+
+
+def read_chain(path: str | Path, tip: str | None = None, name: str | None = None) -> Chain:
+    """The chain of revolute joints of the URDF ``path`` from its root link to ``tip`` (a
+    link name; default the end of the longest chain of revolute joints), with the
+    ``<sphere>`` collisions of the chain's links as its spheres.  Continuous joints have
+    limits of -pi..pi; a prismatic or floating joint on the chain is refused, as is a URDF
+    that is not a tree.  :class:`ReproError` names the file and the problem."""
+    path = Path(path)
+    try:
+        root = ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as exc:
+        raise ReproError(f"{path}: cannot read it as a URDF: {exc}") from None
+    links = {link.get("name"): link for link in root.iter("link")}
+    parent_of: dict[str, ET.Element] = {}
+    for joint in root.iter("joint"):
+        child = joint.find("child").get("link")
+        if child in parent_of:
+            raise ReproError(f"{path}: link {child!r} has two parents; a URDF is a tree")
+        parent_of[child] = joint
+    roots = [n for n in links if n not in parent_of]
+    if len(roots) != 1:
+        raise ReproError(f"{path}: {len(roots)} root links ({', '.join(roots)}); give one tree")
+    end = tip or _deepest(links, parent_of)
+    if end not in links:
+        raise ReproError(f"{path}: no link {end!r}; give one of {', '.join(links)}")
+    chain: list[ET.Element] = []
+    link = end
+    while link in parent_of:
+        chain.append(parent_of[link])
+        link = parent_of[link].find("parent").get("link")
+    chain.reverse()
+    joints, names = [], [roots[0]]
+    pending = np.eye(4)  # fixed transforms since the last revolute joint
+    for joint in chain:
+        kind = joint.get("type")
+        origin = _origin(joint.find("origin"))
+        child = joint.find("child").get("link")
+        if kind == "fixed":
+            pending = pending @ origin
+            continue
+        if kind not in ("revolute", "continuous"):
+            raise ReproError(f"{path}: joint {joint.get('name')!r} is {kind}; only revolute arms")
+        axis_el = joint.find("axis")
+        axis = _floats(None if axis_el is None else axis_el.get("xyz"), 3, 0.0)
+        if not np.any(axis):
+            axis = np.array([1.0, 0.0, 0.0])
+        limit = joint.find("limit")
+        if kind == "continuous" or limit is None:
+            lo, hi = -math.pi, math.pi
+        else:
+            lo, hi = float(limit.get("lower", -math.pi)), float(limit.get("upper", math.pi))
+        unit = axis / np.linalg.norm(axis)
+        joints.append(ChainJoint(joint.get("name"), child, pending @ origin, unit, lo, hi))
+        pending = np.eye(4)
+        names.append(child)
+    moving = {j.link: k + 1 for k, j in enumerate(joints)}
+    spheres = []
+    for link_name in links:
+        k, offset = _attached(link_name, parent_of, moving)
+        for col in links[link_name].iter("collision"):
+            sphere = col.find("geometry/sphere")
+            if sphere is None:
+                continue
+            local = offset @ _origin(col.find("origin"))
+            spheres.append(Sphere(k, local[:3, 3].copy(), float(sphere.get("radius"))))
+    return Chain(
+        name or root.get("name") or path.stem,
+        np.eye(4),
+        tuple(joints),
+        end,
+        pending,
+        tuple(spheres),
+        tuple(names),
+    )
+
+
+def _attached(
+    link: str, parent_of: dict[str, ET.Element], moving: dict[str, int]
+) -> tuple[int, Array]:
+    """The moving frame ``link`` is rigidly attached to (0 the root, k the link of chain
+    joint k) and its transform from it: up the tree through fixed joints, and through
+    joints off the chain (a gripper's fingers) taken at zero."""
+    offset = np.eye(4)
+    while link not in moving and link in parent_of:
+        joint = parent_of[link]
+        offset = _origin(joint.find("origin")) @ offset
+        link = joint.find("parent").get("link")
+    return moving.get(link, 0), offset
+
+
+def _deepest(links: dict[str, ET.Element], parent_of: dict[str, ET.Element]) -> str:
+    """The link with the most revolute joints above it (the first such in the file)."""
+
+    def moving(link: str) -> int:
+        n = 0
+        while link in parent_of:
+            n += parent_of[link].get("type") in ("revolute", "continuous")
+            link = parent_of[link].find("parent").get("link")
+        return n
+
+    return max(links, key=moving)
+
+
+def segment_spheres(chain: Chain, radius: float, spacing: float) -> tuple[Sphere, ...]:
+    """Spheres of ``radius`` (m) at most ``spacing`` (m) apart along the segment from each
+    joint's origin to the next's, in the first one's link frame: a collision model for an
+    arm without a spherized URDF (conservative where its links are thinner than
+    ``radius``, not where they are thicker)."""
+    out = []
+    for k in range(chain.dof):
+        start = np.zeros(3)
+        end = chain.joints[k + 1].origin[:3, 3] if k + 1 < chain.dof else chain.tip_offset[:3, 3]
+        n = max(1, math.ceil(np.linalg.norm(end - start) / spacing))
+        for t in np.linspace(0.0, 1.0, n + 1):
+            out.append(Sphere(k + 1, start + t * (end - start), radius))
+    return tuple(out)
