@@ -566,3 +566,16 @@ def test_a_ball_given_a_centre_is_told_the_keys_spelling(tmp_path, capsys):
     bad = tmp_path / "c.toml"
     bad.write_text('name="x"\ngoal=[0.3,-0.15,0.72]\n[[obstacles]]\ncentre=[0.5,0,0]\nradius=0.1\n')
     refused(capsys, ["check", str(bad)], "unknown key 'centre'; did you mean center")
+
+
+def test_a_sweep_refuses_a_scenario_given_twice(tmp_path, monkeypatch, capsys):
+    """``sweep paper-5.1 paper-5.1`` once counted each plan twice ("each cell pools 6
+    plans" with 6 in the file), as did a folder and one of its files."""
+    import repro
+
+    monkeypatch.chdir(tmp_path)
+    argv = ["sweep", "paper-5.1", "paper-5.1", "--param", "b=0.5,1", "--out", "d.jsonl"]
+    refused(capsys, argv, "given twice; give each scenario once")
+    assert files(tmp_path) == []
+    with pytest.raises(repro.ReproError, match="given twice"):
+        repro.sweep(["paper-5.1", "paper-5.1"])

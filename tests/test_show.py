@@ -114,3 +114,19 @@ def test_show_refuses_what_it_cannot_draw(results_file, plan_file, tmp_path, cap
     refused(capsys, ["show", str(tmp_path / "none.json"), "--out", png], "no such file")
     refused(capsys, ["show", str(plan_file), "--out", str(tmp_path / "x.jpg")], ".png, .gif")
     assert not (tmp_path / "x.png").exists()
+
+
+@pytest.mark.parametrize("joint", [None, 1e300])
+def test_a_damaged_path_in_a_plan_file_is_refused_in_one_line(plan_file, tmp_path, capsys, joint):
+    """A null or 1e300 joint in a plan file once ended `repro show` in a traceback."""
+    d = json.loads(plan_file.read_text())
+    d["joints"][3][0] = joint
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(d))
+    refused(capsys, ["show", str(bad), "--out", str(tmp_path / "x.png")], "not a plan record")
+
+
+def test_a_plan_file_nested_too_deep_is_refused_in_one_line(tmp_path, capsys):
+    bad = tmp_path / "deep.json"
+    bad.write_text("[" * 100000 + "]" * 100000)
+    refused(capsys, ["show", str(bad), "--out", str(tmp_path / "x.png")], "nested too deep")

@@ -132,10 +132,15 @@ class PluginPlanner:
             fault = f"planner {name!r} changed the world's balls (put back; the plan fails)"
         if isinstance(out, PlanResult):
             out = out.joints
-        try:
+        try:  # reading its answer runs its code too (__len__, __iter__, __array__)
             path = as_path(out, np.asarray(problem.start, dtype=float), name)
         except ReproError as exc:  # not a path at all
             path, fault = None, fault or str(exc)
+        except SystemExit as exc:
+            path, fault = None, fault or f"planner {name!r}'s answer called sys.exit({exc.code!r})"
+        except (Exception, KeyboardInterrupt) as exc:
+            why = f"planner {name!r}'s answer cannot be read: {type(exc).__name__}: {exc}"
+            path, fault = None, fault or why
         counts = (checker.checks, checker.motion_checks, checker.unproven)
         return Answer(path, fault, *counts, checker.describe(), len(goals), plan_s)
 
@@ -187,7 +192,7 @@ def _ask(name: str, solve: PluginSolve, world: World, query: Query, params, seed
             return solve(world, query, params, seed), None
     except SystemExit as exc:
         return None, f"planner {name!r} called sys.exit({exc.code!r})"
-    except Exception as exc:  # a plug-in's bug: this plan fails, the run goes on
+    except (Exception, KeyboardInterrupt) as exc:  # a plug-in's bug: this plan fails
         return None, f"planner {name!r} raised {type(exc).__name__}: {exc}"
 
 
@@ -219,10 +224,16 @@ def as_path(out: Any, start: Array, name: str) -> Array:
     """A plug-in's returned path as (n, 6) joints, rad, beginning at ``start``; None or an
     empty path is the start alone.  :class:`ReproError` for anything that is not a
     sequence of 3- or 6-joint configurations of finite numbers."""
-    if out is None or (hasattr(out, "__len__") and len(out) == 0):
+    scalar = np.isscalar(out) or (isinstance(out, np.ndarray) and out.ndim == 0)
+    if out is None or (not scalar and hasattr(out, "__len__") and len(out) == 0):
         return start[None].copy()
     try:
-        states = [np.asarray(s, dtype=float).reshape(-1) for s in out]
+        if scalar:
+            raise TypeError("a single number")
+        raw = [np.asarray(s) for s in out]
+        if any(np.iscomplexobj(s) for s in raw):
+            raise ReproError(f"planner {name!r} returned complex joint angles; give real ones")
+        states = [s.astype(float).reshape(-1) for s in raw]
     except (TypeError, ValueError):
         raise ReproError(
             f"planner {name!r} returned {type(out).__name__}, not a PlanResult or a joint path"

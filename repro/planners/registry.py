@@ -11,6 +11,8 @@ them (a Dask worker from its own installed distributions).
 
 from __future__ import annotations
 
+import ast
+import contextlib
 import functools
 import importlib.metadata as md
 import sys
@@ -215,7 +217,10 @@ def _load_plugin(ep: md.EntryPoint) -> PlannerSpec:
     except Exception as exc:  # whatever the plug-in's import raises
         raise ReproError(f"{where}: cannot load: {type(exc).__name__}: {exc}") from None
     imported, versions = _imported_sources(set(sys.modules) - already)
-    sources = tuple(dict.fromkeys((*_module_sources(ep.module), *imported)))
+    own = (*_module_sources(ep.module), *imported)
+    later, later_versions = _lazy_sources(own)  # what its functions import when they run
+    sources = tuple(dict.fromkeys((*own, *later)))
+    versions = tuple(sorted({*versions, *later_versions}))
     if isinstance(obj, PlannerSpec):
         solve, text, extra = obj.solve, obj.description, obj.extra
         sources = tuple(dict.fromkeys((*sources, *(Path(p).resolve() for p in obj.sources))))
@@ -272,6 +277,73 @@ def _imported_sources(names: set[str]) -> tuple[tuple[Path, ...], tuple[str, ...
         if file and file.endswith(".py"):
             files.append(Path(file).resolve())
     return tuple(files), tuple(sorted(versions))
+
+
+LAZY_SCAN_LIMIT = 500
+"""At most this many source files are read for the imports a plug-in makes when it runs."""
+
+
+def _lazy_sources(files: Iterable[Path]) -> tuple[tuple[Path, ...], tuple[str, ...]]:
+    """The files and distribution versions of the modules that ``files`` import anywhere
+    (an ``import`` inside ``solve`` too), found by reading their source, not by running
+    it: a helper module a plug-in imports only when it plans keys its tasks as one it
+    imports at load time does.  Modules that cannot be found without importing them are
+    left to the load-time key; a name built at run time (``importlib.import_module(x)``)
+    cannot be seen."""
+    seen: set[Path] = set()
+    queue = [Path(f) for f in files]
+    out: list[Path] = []
+    versions: set[str] = set()
+    dists = md.packages_distributions()
+    while queue and len(seen) < LAZY_SCAN_LIMIT:
+        file = queue.pop()
+        if file in seen or file.suffix != ".py":
+            continue
+        seen.add(file)
+        for name in _imports_in(file):
+            top = name.split(".")[0]
+            if top in sys.stdlib_module_names or top == "repro" or not top:
+                continue
+            if top in dists:
+                for dist in dists[top]:
+                    with contextlib.suppress(md.PackageNotFoundError):
+                        versions.add(f"{dist}=={md.version(dist)}")
+                continue
+            for origin in _find_sources(name, file.parent):
+                if origin not in seen:
+                    out.append(origin)
+                    queue.append(origin)
+    return tuple(dict.fromkeys(out)), tuple(sorted(versions))
+
+
+def _imports_in(file: Path) -> list[str]:
+    """The module names ``file`` imports, in any scope (absolute imports; a relative one
+    is its package's, already keyed)."""
+    try:
+        tree = ast.parse(file.read_text(encoding="utf-8", errors="replace"))
+    except (OSError, SyntaxError, ValueError, RecursionError):
+        return []
+    names = []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            names += [a.name for a in node.names]
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names.append(node.module)
+    return names
+
+
+def _find_sources(name: str, beside: Path) -> list[Path]:
+    """The source files of module ``name``'s top-level module or package (every ``.py``
+    in it), found beside the importing file or on ``sys.path`` without importing it;
+    none when it is not plain source."""
+    top = name.split(".")[0]
+    for folder in [beside, *map(Path, filter(None, sys.path))]:
+        if (folder / f"{top}.py").is_file():
+            return [(folder / f"{top}.py").resolve()]
+        if (folder / top / "__init__.py").is_file():
+            files = (p.resolve() for p in (folder / top).rglob("*.py"))
+            return sorted(p for p in files if "__pycache__" not in p.parts)
+    return []
 
 
 def require(names: Iterable[str]) -> None:

@@ -17,6 +17,7 @@ from typing import Any
 import numpy as np
 import numpy.typing as npt
 
+from ..errors import ReproError
 from ..machine import machine_line
 from ..planners.params import PlannerParams
 from ..planners.result import Fallbacks, PlanResult
@@ -191,7 +192,7 @@ class Record:
                 v = None if v is None else np.asarray(v, dtype=float)
             elif f.name in ("extreme_points", "warnings", "jumpout_moves"):
                 v = tuple(v)
-            elif f.name in ("timing", "extra"):
+            elif f.name in ("timing", "extra") and isinstance(v, dict):
                 v = {k: math.nan if x is None else x for k, x in v.items()}
             elif f.type == "float" and v is None:
                 v = math.nan
@@ -203,11 +204,16 @@ class Record:
         return rec
 
     def impossible(self) -> str:
-        """What no plan can produce in this record ("" for nothing): a negative or, for a
-        success, non-finite sum; a success with a negative clearance; negative counts.  A
-        store reads such a line as damaged and plans its task again."""
+        """What no plan can produce in this record ("" for nothing): a field of the wrong
+        kind; a negative or, for a success, non-finite sum; a success with a negative
+        clearance; negative counts; parameters outside their ranges; a path with a
+        non-finite or absurd joint angle.  A store reads such a line as damaged and plans
+        its task again."""
         if not isinstance(self.success, bool):
             return f"success {self.success!r} is not true or false"
+        kinds = _kind_faults(self)
+        if kinds:
+            return kinds
         if isinstance(self.s_sum, bool) or not isinstance(self.s_sum, int) or self.s_sum < 0:
             return f"s_sum {self.s_sum!r} is not a count of steps"
         if self.success and not self.final_distance <= self.goal_tolerance + 1e-9:
@@ -217,8 +223,6 @@ class Record:
             )
         if self.min_clearance is not None and not math.isfinite(self.min_clearance):
             return f"clearance {self.min_clearance!r} m is not a distance"
-        if self.timing.get("plan_s", 0.0) < 0:
-            return f"planning time {self.timing['plan_s']!r} s is negative"
         for name in ("dtheta_sum", "dx_sum"):
             v = getattr(self, name)
             if not isinstance(v, int | float) or v < 0 or (self.success and not math.isfinite(v)):
@@ -229,7 +233,68 @@ class Record:
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, int) or v < 0:
                 return f"{name} {v!r} is not a count"
-        return ""
+        return _value_faults(self)
+
+
+MAX_JOINT = 1e3
+"""rad: no path a planner returns holds a joint angle this far out (Table 1's limits are
+within 2 pi; a plug-in's refused path may lie outside them, not this far)."""
+
+
+def _kind_faults(r: Record) -> str:
+    """A field of the wrong kind (a hand edit): text where text belongs, a seed, the
+    tables as tables, the extreme points as step counts."""
+    for name in ("reason", "planner", "scenario", "backend", "task_id", "machine"):
+        if not isinstance(getattr(r, name), str):
+            return f"{name} {getattr(r, name)!r} is not text"
+    if isinstance(r.seed, bool) or not isinstance(r.seed, int) or r.seed < 0:
+        return f"seed {r.seed!r} is not a seed"
+    for name in ("extra", "timing", "tags", "overrides"):
+        if not isinstance(getattr(r, name), dict):
+            return f"{name} {getattr(r, name)!r} is not a table"
+    if not all(isinstance(w, str) for w in r.warnings):
+        return "a warning that is not text"
+    if not all(isinstance(e, int) and not isinstance(e, bool) and e >= 0 for e in r.extreme_points):
+        return f"extreme points {list(r.extreme_points)!r} are not steps"
+    if not isinstance(r.params, PlannerParams):
+        return "params that are no planner parameters"
+    return ""
+
+
+def _finite(v: Any, low: float = 0.0) -> bool:
+    return isinstance(v, int | float) and not isinstance(v, bool) and math.isfinite(v) and v >= low
+
+
+def _value_faults(r: Record) -> str:
+    """A value no plan can produce: a non-positive radius or tolerance, a negative or
+    non-finite distance or time, parameters outside their ranges, a path with a
+    non-finite or absurd joint angle."""
+    for name in ("link_radius", "goal_tolerance"):
+        if not (_finite(getattr(r, name)) and getattr(r, name) > 0):
+            return f"{name} {getattr(r, name)!r} is not a positive length"
+    d = r.final_distance
+    if not isinstance(d, int | float) or isinstance(d, bool) or d < 0:
+        return f"final distance {d!r} m is not a distance"
+    if r.dense_dx_sum is not None and not _finite(r.dense_dx_sum):
+        return f"dense_dx_sum {r.dense_dx_sum!r} m is not a path length"
+    plan_s = r.timing.get("plan_s", math.nan)  # nan: not measured
+    if not isinstance(plan_s, int | float) or plan_s == math.inf:
+        return f"planning time {plan_s!r} s is not a time"
+    if plan_s < 0:
+        return f"planning time {plan_s!r} s is negative"
+    if not _finite(r.time_limit):
+        return f"time limit {r.time_limit!r} s is not a time"
+    try:
+        r.params.validated("params")
+    except ReproError as exc:
+        return str(exc)
+    except (TypeError, ValueError):
+        return "params outside their ranges"
+    if r.joints is not None:
+        q = np.asarray(r.joints)
+        if q.ndim != 2 or not np.all(np.isfinite(q)) or np.any(np.abs(q) > MAX_JOINT):
+            return "a path whose joint angles no planner gives (non-finite or absurd)"
+    return ""
 
 
 _FROM_RESULT = tuple(

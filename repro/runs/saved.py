@@ -42,6 +42,8 @@ def _objects(path: Path) -> list[Any]:
         raise ReproError(f"{shown(path)}: not UTF-8 text; give {PLAN_FILE}") from None
     try:
         return [json.loads(text)]
+    except RecursionError:
+        raise ReproError(f"{shown(path)}: nested too deep to be a plan; give {PLAN_FILE}") from None
     except ValueError:
         pass
     lines = text.split("\n")
@@ -52,7 +54,7 @@ def _objects(path: Path) -> list[Any]:
             continue
         try:
             out.append(json.loads(line))
-        except ValueError:
+        except (ValueError, RecursionError):
             raise ReproError(f"{shown(path)} line {n}: not JSON; give {PLAN_FILE}") from None
     if not out and not torn.strip():
         raise ReproError(f"{shown(path)}: empty; give {PLAN_FILE}")

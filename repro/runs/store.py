@@ -21,6 +21,7 @@ damaged one of :class:`ResultDir` is named on stderr).
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import hashlib
 import json
 import math
@@ -125,6 +126,20 @@ survives a kill of the run; one not yet synced can be lost with the machine, and
 then runs again)."""
 
 
+RECORD_FIELDS = frozenset(f.name for f in dataclasses.fields(Record))
+REQUIRED_FIELDS = frozenset(
+    f.name
+    for f in dataclasses.fields(Record)
+    if f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING
+)
+
+
+def this_version(d: dict[str, Any]) -> bool:
+    """Whether the stored dict ``d`` has this version's record fields (every required one
+    and no other), so that a record it does not give is damaged, not older."""
+    return REQUIRED_FIELDS <= set(d) <= RECORD_FIELDS
+
+
 def _outcome(record: Record) -> dict[str, Any]:
     """What two records of one plan must agree on: everything but the time it took, the
     machine it ran on and whether the path arrays were kept."""
@@ -175,19 +190,23 @@ class ResultLines:
         for n, line in enumerate(lines):
             try:
                 d = json.loads(line)
-            except ValueError:
+            except (ValueError, RecursionError):
                 d = None
             try:
                 rec = Record.from_json(d)
-            except ImpossibleRecord as exc:
-                impossible += 1
-                print(
-                    f"repro: warning: {path}: line {n + 1}: {exc}; planned again", file=sys.stderr
-                )
-                continue
-            except (ValueError, KeyError, TypeError, AttributeError):
+            except (ImpossibleRecord, ValueError, KeyError, TypeError, AttributeError) as exc:
                 if isinstance(d, dict) and "task_id" in d and "planner" in d:
-                    stale += 1  # a record of another version: its task runs again
+                    if isinstance(exc, ImpossibleRecord) or this_version(d):
+                        impossible += 1
+                        why = (
+                            exc if isinstance(exc, ImpossibleRecord) else "a value of a wrong type"
+                        )
+                        print(
+                            f"repro: warning: {path}: line {n + 1}: {why}; planned again",
+                            file=sys.stderr,
+                        )
+                    else:
+                        stale += 1  # a record of another version: its task runs again
                 else:
                     damaged.append(n + 1)
                 continue

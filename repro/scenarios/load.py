@@ -124,6 +124,22 @@ def expand_specs(specs: list[str]) -> list[tuple[str, str, str]]:
     return out
 
 
+def check_distinct_scenarios(scenarios: list[tuple[str, str, str]]) -> None:
+    """Refuse a scenario given twice, or two scenarios of one name (:func:`expand_specs`'s
+    triples): the name pairs a study's runs, and one scenario twice would count its plans
+    twice."""
+    names: dict[str, str] = {}
+    for spec, name, _ in scenarios:
+        if names.get(name) == spec:
+            raise ReproError(f"{shown(spec)}: given twice; give each scenario once")
+        if name in names:
+            raise ReproError(
+                f"{shown(spec)}: its scenario name {name!r} is also {shown(names[name])}'s; "
+                "the name pairs the runs, give each scenario its own"
+            )
+        names[name] = spec
+
+
 def _vector(where: str, key: str, value: Any, n: int) -> tuple[float, ...]:
     if not isinstance(value, list) or len(value) != n:
         raise ReproError(f"{where}: '{key}' must be a list of {n} numbers, got {value!r}")

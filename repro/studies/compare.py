@@ -28,7 +28,7 @@ from ..runs.execute import execute
 from ..runs.record import Record
 from ..runs.store import Store
 from ..runs.task import Task
-from ..scenarios.load import expand_specs
+from ..scenarios.load import check_distinct_scenarios, expand_specs
 from .benchmark import metric
 from .stats import quartiles, sign_test, success_text, wilson
 from .tables import difference_cell, markdown_table, pair_runs
@@ -87,16 +87,7 @@ def compare_tasks(
             f"repro compare: {len(scenarios)} scenarios x {len(planners)} planners x "
             f"{len(seeds)} seeds = {n} plans, more than {MAX_PLANS}; compare fewer"
         )
-    names: dict[str, str] = {}
-    for spec, name, _ in scenarios:
-        if names.get(name) == spec:
-            raise ReproError(f"{spec}: given twice; give each scenario once")
-        if name in names:
-            raise ReproError(
-                f"{spec}: its scenario name {name!r} is also {names[name]}'s; the name pairs "
-                "the runs, give each scenario its own"
-            )
-        names[name] = spec
+    check_distinct_scenarios(list(scenarios))
     return [
         Task.make(spec, p, s, backend, overrides, text=text, time_limit=time_limit)
         for spec, _, text in scenarios

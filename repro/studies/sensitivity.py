@@ -18,6 +18,7 @@ from ..numbers import read_float, read_int
 from ..planners.overrides import field_types, params_from_mapping, split_assignment
 from ..runs.record import Record
 from ..runs.task import SEED_END, Task, check_distinct
+from ..scenarios.load import check_distinct_scenarios
 from ..viz.style import pyplot, save
 from .stats import wilson
 
@@ -153,7 +154,8 @@ def grid_tasks(
     time_limit: float = 0.0,
 ) -> list[Task]:
     """Every (setting, scenario, seed) of the grid as a task; ``scenarios`` as given by
-    :func:`repro.scenarios.load.expand_specs`."""
+    :func:`repro.scenarios.load.expand_specs` (each once)."""
+    check_distinct_scenarios(scenarios)
     keys = list(grid)
     tasks = []
     for combo in itertools.product(*(grid[k] for k in keys)):

@@ -427,6 +427,38 @@ def test_a_plug_ins_key_covers_its_sibling_modules_and_its_entry_point(tmp_path)
     assert task_id() not in (first, edited)
 
 
+def test_a_helper_a_plug_in_imports_only_when_it_plans_keys_its_tasks(tmp_path):
+    """A helper imported inside solve() once escaped the key: after it changed, compare
+    served the old records (0/2) while repro plan now reached the goal."""
+    (tmp_path / "lazy_helper.py").write_text("def path(p):\n    return None\n")
+    (tmp_path / "pkg_helper").mkdir()
+    (tmp_path / "pkg_helper" / "__init__.py").write_text("")
+    (tmp_path / "pkg_helper" / "deep.py").write_text("X = 1\n")
+    (tmp_path / "lazy_planner.py").write_text(
+        "def solve(world, problem, params, seed):\n"
+        "    import lazy_helper\n    from pkg_helper import deep\n"
+        "    return lazy_helper.path(problem)\n"
+    )
+    info = tmp_path / "lazy_planner-0.1.dist-info"
+    info.mkdir()
+    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: lazy-planner\nVersion: 0.1\n")
+    (info / "entry_points.txt").write_text("[repro.planners]\nlazy = lazy_planner:solve\n")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), str(tmp_path)]))
+
+    def task_id() -> str:
+        cmd = [sys.executable, "-c", TASK_ID, "lazy"]
+        run = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
+        assert run.returncode == 0, run.stderr
+        return run.stdout.strip()
+
+    first = task_id()
+    (tmp_path / "lazy_helper.py").write_text("def path(p):\n    return [p.start]\n")
+    second = task_id()
+    assert second != first
+    (tmp_path / "pkg_helper" / "deep.py").write_text("X = 2\n")
+    assert task_id() not in (first, second)
+
+
 def test_a_plug_in_that_takes_a_built_in_name_or_anothers_is_left_out_with_a_warning(tmp_path):
     """A plug-in named ``improved`` once broke every command, even ``plan --help``."""
     (tmp_path / "clash_planner.py").write_text(
@@ -527,3 +559,40 @@ def test_a_plug_ins_path_is_judged_once_in_the_parent(tmp_path, monkeypatch):
     result = execute.run_plan(load_scenario("paper-5.2"), "mine", 0, "analytic", time_limit=30)
     assert result.success and result.planner == "mine" and result.checks > 0
     assert log.read_text().split() == [str(os.getpid())]
+
+
+class _LenRaises:
+    def __len__(self):
+        raise RuntimeError("boom")
+
+
+class _IterExits:
+    def __len__(self):
+        return 2
+
+    def __iter__(self):
+        raise SystemExit(7)
+
+
+@pytest.mark.parametrize(
+    "answer,why",
+    [
+        (lambda p: np.array(1.0), "returned ndarray, not a PlanResult or a joint path"),
+        (lambda p: _LenRaises(), "answer cannot be read: RuntimeError: boom"),
+        (lambda p: _IterExits(), "answer called sys.exit(7)"),
+        (lambda p: [p.start, np.array([0.1 + 1j, 0, 0])], "complex joint angles"),
+    ],
+)
+def test_an_answer_that_cannot_be_read_fails_with_its_reason(answer, why):
+    """Such answers once ended the plan's process, recorded only as "exited with code 1"
+    (the cause on stderr alone), or dropped imaginary parts with a warning."""
+    result = _plan_with(lambda world, problem, params, seed: answer(problem))
+    assert not result.success and why in result.reason, result.reason
+
+
+def test_a_plug_in_raising_keyboard_interrupt_fails_that_plan():
+    def interrupts(world, problem, params, seed):
+        raise KeyboardInterrupt
+
+    result = _plan_with(interrupts)
+    assert not result.success and "raised KeyboardInterrupt" in result.reason

@@ -182,3 +182,42 @@ def test_one_plan_twice_is_read_once_and_two_outcomes_of_it_are_refused(tmp_path
     out.write_text(json.dumps(line) + "\n" + json.dumps(again) + "\n" + json.dumps(other) + "\n")
     with pytest.raises(ReproError, match="lines 1 and 3 hold different records of one plan"):
         ResultLines(out).load()
+
+
+@pytest.mark.parametrize(
+    "edit,why",
+    [
+        ({"dense_dx_sum": -100}, "dense_dx_sum -100 m is not a path length"),
+        ({"dense_dx_sum": "x"}, "dense_dx_sum 'x' m is not a path length"),
+        ({"extreme_points": "abc"}, "extreme points"),
+        ({"reason": 5}, "reason 5 is not text"),
+        ({"link_radius": "x"}, "link_radius 'x' is not a positive length"),
+        ({"tags": 5}, "tags 5 is not a table"),
+        ({"seed": "0"}, "seed '0' is not a seed"),
+        ({"params": {"b": -50}}, "'b'"),
+        ({"timing": {"plan_s": "fast"}}, "planning time 'fast' s is not a time"),
+        ({"extra": [1]}, "extra [1] is not a table"),
+    ],
+)
+def test_a_hand_edited_line_is_named_and_planned_again(tmp_path, capsys, edit, why):
+    """Such lines were once trusted (a negative ΔX_sum median in compare.md), crashed
+    compare with a TypeError, or were blamed on "another version of repro"."""
+    out = tmp_path / "s.jsonl"
+    execute(tasks(1), ResultLines(out), workers=1, progress=False)
+    line = json.loads(out.read_text())
+    if "params" in edit:
+        edit = {"params": {**line["params"], **edit["params"]}}
+    out.write_text(json.dumps({**line, **edit}) + "\n")
+    assert ResultLines(out).load() == {}
+    err = capsys.readouterr().err
+    assert f"{out}: line 1:" in err and why in err and "another version" not in err, err
+    assert len(execute(tasks(1), ResultLines(out), workers=1, progress=False)) == 1
+
+
+def test_a_line_nested_too_deep_for_json_is_damaged_not_a_crash(tmp_path, capsys):
+    out = tmp_path / "s.jsonl"
+    execute(tasks(1), ResultLines(out), workers=1, progress=False)
+    with out.open("a") as f:
+        f.write("[" * 100000 + "]" * 100000 + "\n")
+    assert len(ResultLines(out).load()) == 1
+    assert "1 damaged line(s) (2) skipped" in capsys.readouterr().err
