@@ -34,6 +34,11 @@ from .warmup import warm_kernels
 DEFAULTS = PlannerParams()
 
 
+MAX_N = 1000
+"""The most scenarios per obstacle count and family (``--n``): five times the full
+benchmark, about 100,000 plans; more is almost surely a typo."""
+
+
 def register(sub) -> None:
     p = sub.add_parser(
         "bench",
@@ -56,7 +61,10 @@ def register(sub) -> None:
         "--quick", action="store_true", help="40 scenarios per count and family (default 200)"
     )
     p.add_argument(
-        "--n", type=positive_int, default=None, help="scenarios per obstacle count and family"
+        "--n",
+        type=positive_int,
+        default=None,
+        help=f"scenarios per obstacle count and family, 1 to {MAX_N} (default 200)",
     )
     p.add_argument("--seed", type=seed, default=2020, help="scenario generator seed (default 2020)")
     p.add_argument(
@@ -97,6 +105,8 @@ def run(args: argparse.Namespace) -> int:
     if args.suite != "obstacles":
         raise ReproError(f"unknown suite {args.suite!r}; use obstacles")
     n = args.n if args.n is not None else (40 if args.quick else 200)
+    if n > MAX_N:
+        raise ReproError(f"--n {n}: give at most {MAX_N} scenarios per obstacle count and family")
     planners = planner_list(args.planners)
     require(planners)  # an OMPL planner without OMPL is refused before any work
     enter_out_dir(args.out_dir)

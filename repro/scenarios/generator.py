@@ -16,6 +16,7 @@ import numpy as np
 from ..atomic import write_text_atomic
 from ..errors import ReproError
 from ..planners.params import PlannerParams
+from ..robot.ik import reach
 from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560
 from ..world.obstacles import Ball
@@ -84,7 +85,9 @@ def generate(
                 balls.append(Ball(tuple(float(v) for v in np.round(c, 4)), round(r, 4)))
         if len(balls) == n_balls:
             sc = Scenario(name, tuple(float(v) for v in np.round(goal, 4)), T0, tuple(balls))
-            if not f.problems(sc, q_goal, s, params):
+            # the goal as written, rounded, may have slipped out of reach (inside the
+            # shoulder offset of joint 1's axis): the file's validator would refuse it
+            if not f.problems(sc, q_goal, s, params) and reach(sc.goal).reachable:
                 return sc, q_goal
     raise ReproError(f"generator: could not place {n_balls} balls; relax the settings")
 
