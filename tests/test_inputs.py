@@ -579,3 +579,23 @@ def test_a_sweep_refuses_a_scenario_given_twice(tmp_path, monkeypatch, capsys):
     assert files(tmp_path) == []
     with pytest.raises(repro.ReproError, match="given twice"):
         repro.sweep(["paper-5.1", "paper-5.1"])
+
+
+@pytest.mark.parametrize(
+    "argv,wanted",
+    [
+        (["plan", "paper-5.1", "--out", ""], "an empty output path; give a file name"),
+        (["sweep", "paper-5.1", "--figure", "adir/"], "a folder; give a file stem"),
+        (["scenarios", "random", "--balls", "1", "--prefix", ""], "an empty prefix"),
+    ],
+)
+def test_small_wording_cases_are_named(argv, wanted, tmp_path, monkeypatch, capsys):
+    monkeypatch.chdir(tmp_path)
+    refused(capsys, argv, wanted)
+    assert files(tmp_path) == []
+
+
+def test_a_fifo_given_for_an_output_folder_is_named_as_one(tmp_path, capsys):
+    fifo = tmp_path / "ff"
+    os.mkfifo(fifo)
+    refused(capsys, ["compare", "paper-5.1", "--out", str(fifo)], "is a FIFO or device, not a")

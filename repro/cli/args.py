@@ -87,7 +87,10 @@ def _writable_folder(path: str, folder: Path, what: str) -> None:
     must be a writable folder (missing folders are created when the output is written)."""
     base = _nearest_existing(folder)
     if not base.is_dir():
-        raise ReproError(f"{shown(path)}: {shown(base)} is a file, not a folder; {what}")
+        kind = "a file" if base.is_file() else "a FIFO or device"
+        if base == Path(path):
+            raise ReproError(f"{shown(path)}: is {kind}, not a folder; {what}")
+        raise ReproError(f"{shown(path)}: {shown(base)} is {kind}, not a folder; {what}")
     if not os.access(base, os.W_OK | os.X_OK):
         raise ReproError(f"{shown(path)}: the folder {shown(base)} is not writable; {what}")
 
@@ -105,6 +108,8 @@ def output_path(path: str | None) -> None:
     target."""
     if path is None or path == STDOUT:
         return
+    if str(path) == "":
+        raise ReproError("an empty output path; give a file name")
     if written_through(path):
         if not os.access(path, os.W_OK):
             raise ReproError(f"{shown(path)}: not writable; give another output file")

@@ -120,6 +120,8 @@ def run_scenarios(args: argparse.Namespace) -> int:
     else:
         if args.balls is None:
             raise ReproError("repro scenarios random: give --balls N (how many per scenario)")
+        if args.prefix == "":
+            raise ReproError("--prefix: an empty prefix; give one, or leave it out (random)")
         check_request(args.count, args.family, args.balls)
         with _Progress(args.count) as report:
             write_random(

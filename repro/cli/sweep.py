@@ -3,9 +3,12 @@
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
+from ..atomic import shown
+from ..errors import ReproError
 from ..runs.execute import execute
 from ..runs.store import ResultLines
 from ..scenarios.load import expand_specs
@@ -81,6 +84,10 @@ def run(args: argparse.Namespace) -> int:
     seeds = parse_seeds(args.seeds)
     output_path(args.out)
     output_path(args.markdown)
+    if args.figure is not None and (
+        args.figure.endswith(("/", os.sep)) or Path(args.figure).is_dir()
+    ):
+        raise ReproError(f"--figure {shown(args.figure)}: a folder; give a file stem (STEM.png)")
     output_path(f"{args.figure}.png" if args.figure else None)
     scenarios = expand_specs(args.scenarios)
     check_size(settings(grid), len(scenarios), len(seeds))

@@ -53,8 +53,8 @@ def validate(
     if not within_limits(start, robot):
         bad = int(np.argmax((start < robot.lower) | (start > robot.upper)))
         raise ReproError(
-            f"{src}: 'start' joint {bad + 1} = {start[bad]:.4f} rad is outside its range "
-            f"[{robot.lower[bad]:.4f}, {robot.upper[bad]:.4f}]"
+            f"{src}: 'start' joint {bad + 1} = {start[bad]:.10g} rad is outside its range "
+            f"[{robot.lower[bad]:.10g}, {robot.upper[bad]:.10g}]"
         )
     world = AnalyticWorld(scenario.balls, params.link_radius, robot)
     if scenario.balls and world.in_collision(start):
