@@ -39,10 +39,15 @@ def validate(
     src = scenario.source
     n = len(scenario.obstacles) + sum(len(b) for b in scenario._per_box)
     if n > MAX_BALLS:
-        raise ReproError(
-            f"{src}: {n:,} obstacle balls (its boxes cover {n - len(scenario.obstacles):,} by "
-            f"Sec. 3.1), more than {MAX_BALLS:,}; use fewer boxes, or less elongated ones"
-        )
+        boxed = n - len(scenario.obstacles)
+        if boxed:
+            why = (
+                f"{len(scenario.obstacles):,} balls and {boxed:,} that its boxes cover by "
+                "Sec. 3.1; use fewer balls or boxes, or less elongated boxes"
+            )
+        else:
+            why = "give fewer balls"
+        raise ReproError(f"{src}: {n:,} obstacle balls, more than {MAX_BALLS:,}: {why}")
     params = params or scenario.params()
     start = np.asarray(scenario.start)
     if np.any(start[3:] != 0.0):
