@@ -234,6 +234,8 @@ def read_chain(path: str | Path, tip: str | None = None, name: str | None = None
         joints.append(ChainJoint(joint.get("name"), child, pending @ origin, unit, lo, hi))
         pending = np.eye(4)
         names.append(child)
+    if not joints:
+        raise ReproError(f"{path}: no revolute joint from {roots[0]!r} to {end!r}; not an arm")
     moving = {j.link: k + 1 for k, j in enumerate(joints)}
     spheres = []
     for link_name in links:
@@ -270,12 +272,12 @@ def _attached(
 
 
 def _deepest(links: dict[str, ET.Element], parent_of: dict[str, ET.Element]) -> str:
-    """The link with the most revolute joints above it (the first such in the file)."""
+    """The link with the most moving joints above it (the first such in the file)."""
 
     def moving(link: str) -> int:
         n = 0
         while link in parent_of:
-            n += parent_of[link].get("type") in ("revolute", "continuous")
+            n += parent_of[link].get("type") != "fixed"
             link = parent_of[link].find("parent").get("link")
         return n
 

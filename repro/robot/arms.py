@@ -1,0 +1,63 @@
+"""The serial arms shipped beside the PUMA560, by name, read from their URDFs
+(:mod:`.chain`): MotionBenchMaker's UR5 and Franka Panda (their spherized URDFs from VAMP,
+``urdf/ur5``, ``urdf/panda``, with source and licence) and the KUKA LBR iiwa 14 of
+PyBullet's own data (``pybullet_data/kuka_iiwa/model.urdf``, zlib licence, installed with
+PyBullet).
+
+The UR5's and the Panda's collision models are their URDFs' spheres; the iiwa has no
+spherized URDF, so its model is :data:`IIWA_SPHERE_RADIUS` spheres every
+:data:`IIWA_SPHERE_SPACING` along the segments between its joint origins
+(:func:`~.chain.segment_spheres`), checked against PyBullet's meshes in the tests (93 %
+of 400 near-contact configurations agree).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from pathlib import Path
+
+from ..errors import ReproError
+from .chain import Chain, read_chain, segment_spheres
+
+URDF_DIR = Path(__file__).resolve().parents[2] / "urdf"
+"""The shipped models' folder (``urdf/`` at the top of a checkout)."""
+IIWA_SPHERE_RADIUS = 0.08
+"""m: the iiwa's links are about 0.13-0.16 m across."""
+IIWA_SPHERE_SPACING = 0.04
+"""m: the iiwa's spheres' spacing along each link."""
+
+
+def _pybullet_data(relative: str) -> Path:
+    import pybullet_data
+
+    return Path(pybullet_data.getDataPath()) / relative
+
+
+ARMS: dict[str, tuple[str, str]] = {
+    "ur5": ("ur5/ur5_spherized.urdf", "MotionBenchMaker's UR5 (VAMP's spherized URDF)"),
+    "panda": ("panda/panda_spherized.urdf", "MotionBenchMaker's Franka Panda (VAMP's)"),
+    "iiwa": ("pybullet_data:kuka_iiwa/model.urdf", "KUKA LBR iiwa 14 (PyBullet's data)"),
+}
+"""Each shipped arm: its URDF (under ``urdf/``, or ``pybullet_data:`` for PyBullet's) and
+what it is."""
+
+
+def arm_path(name: str) -> Path:
+    """The URDF file of the shipped arm ``name``."""
+    if name not in ARMS:
+        raise ReproError(f"unknown arm {name!r}; use one of {', '.join(ARMS)}")
+    where = ARMS[name][0]
+    if where.startswith("pybullet_data:"):
+        return _pybullet_data(where.split(":", 1)[1])
+    return URDF_DIR / where
+
+
+@functools.cache
+def arm(name: str) -> Chain:
+    """The shipped arm ``name`` as a :class:`~.chain.Chain` with its collision spheres."""
+    chain = read_chain(arm_path(name), name=name)
+    if not chain.spheres:
+        spheres = segment_spheres(chain, IIWA_SPHERE_RADIUS, IIWA_SPHERE_SPACING)
+        chain = dataclasses.replace(chain, spheres=spheres)
+    return chain
