@@ -7,8 +7,10 @@ PyBullet).
 The UR5's and the Panda's collision models are their URDFs' spheres; the iiwa has no
 spherized URDF, so its model is :data:`IIWA_SPHERE_RADIUS` spheres every
 :data:`IIWA_SPHERE_SPACING` along the segments between its joint origins
-(:func:`~.chain.segment_spheres`), checked against PyBullet's meshes in the tests (93 %
-of 400 near-contact configurations agree).
+(:func:`~.chain.segment_spheres`), checked against PyBullet's meshes in the tests: 377
+of the 400 near-contact configurations of ``tests/robot/test_chain.py`` agree; in 13 the
+spheres touch a ball the meshes clear, in 10 the meshes touch one the spheres clear (so
+this model is not conservative everywhere).
 """
 
 from __future__ import annotations
