@@ -40,25 +40,32 @@ def register(sub) -> None:
         "  repro scenarios table5 --seed 2020        the six one-ball scenarios of Table 5\n"
         "  repro scenarios table7 --family head-on   the head-on set, into scenarios/head-on/\n"
         "  repro scenarios random --balls 3 --count 20 --out my-scenarios\n\n"
-        "The same seed gives the same files, byte for byte.",
+        "The same seed gives the same files, byte for byte.\n\n"
+        "import-mbm converts MotionBenchMaker's problems (a tarball of MoveIt scenes and\n"
+        "requests, as VAMP ships them) into arm scenarios, OUT/SET/SET-NNNN.toml:\n\n"
+        "  repro scenarios import-mbm ur5/problems.tar.bz2 --robot ur5 --out mbm/ur5",
     )
     p.add_argument(
         "set",
-        choices=(*TABLE_SETS, "random"),
+        choices=(*TABLE_SETS, "random", "import-mbm"),
         metavar="SET",
-        help="table5, table6, table7 or random",
+        help="table5, table6, table7, random or import-mbm",
     )
+    p.add_argument(
+        "tarball", nargs="?", default=None, metavar="TARBALL", help="import-mbm: the problems"
+    )
+    p.add_argument("--robot", default=None, help="import-mbm: ur5 or panda")
     p.add_argument(
         "--family",
         choices=tuple(FAMILIES),
-        default=TABLE_FAMILY,
+        default=None,
         help=f"scenario family (default {TABLE_FAMILY})",
     )
-    p.add_argument("--seed", type=seed, default=2020, help="generator seed (default 2020)")
+    p.add_argument("--seed", type=seed, default=None, help="generator seed (default 2020)")
     p.add_argument(
         "--count",
         type=int_in(1, MAX_COUNT),
-        default=6,
+        default=None,
         help=f"how many scenarios, 1 to {MAX_COUNT} (default 6)",
     )
     most = ", ".join(f"{n} for {f}" for f, n in MAX_BALLS.items())
@@ -72,7 +79,8 @@ def register(sub) -> None:
         "--out",
         default="scenarios",
         help="output folder (default scenarios; table sets go in OUT/SET/, or "
-        "OUT/FAMILY/SET/ for a family other than paper-like)",
+        "OUT/FAMILY/SET/ for a family other than paper-like; import-mbm's in "
+        "OUT/mbm/ROBOT/SET/ by default, else OUT/SET/)",
     )
     p.add_argument(
         "--prefix",
@@ -81,6 +89,37 @@ def register(sub) -> None:
     )
     p.set_defaults(func=run_scenarios)
     _register_urdf(sub)
+
+
+def run_import_mbm(args: argparse.Namespace) -> int:
+    """``repro scenarios import-mbm TARBALL --robot R --out DIR``."""
+    from ..scenarios.mbm import read_problems, write_sets
+
+    given = [
+        f
+        for f, v in (
+            ("--family", args.family),
+            ("--seed", args.seed),
+            ("--count", args.count),
+            ("--balls", args.balls),
+            ("--prefix", args.prefix),
+        )
+        if v is not None
+    ]
+    if given:
+        raise ReproError(f"{given[0]} does not apply to import-mbm; drop it")
+    if args.tarball is None or args.robot is None:
+        raise ReproError("repro scenarios import-mbm: give TARBALL and --robot ur5|panda")
+    out = Path(args.out) / "mbm" / args.robot if args.out == "scenarios" else Path(args.out)
+    output_folder(str(out))
+    converted = read_problems(args.tarball, args.robot)
+    paths = write_sets(converted, out)
+    sets = ", ".join(f"{c.name} ({len(c.scenarios)})" for c in converted)
+    print(
+        f"wrote {len(paths)} scenarios of {args.robot} into {shown(str(out))}/: {sets}",
+        file=sys.stderr,
+    )
+    return 0
 
 
 def _register_urdf(sub) -> None:
@@ -108,6 +147,13 @@ def _register_urdf(sub) -> None:
 
 def run_scenarios(args: argparse.Namespace) -> int:
     output_folder(args.out)
+    if args.set == "import-mbm":
+        return run_import_mbm(args)
+    if args.tarball is not None or args.robot is not None:
+        raise ReproError("TARBALL and --robot apply to `repro scenarios import-mbm` only")
+    args.family = TABLE_FAMILY if args.family is None else args.family
+    args.seed = 2020 if args.seed is None else args.seed
+    args.count = 6 if args.count is None else args.count
     if args.set in TABLE_SETS:
         for flag, value in (("--balls", args.balls), ("--prefix", args.prefix)):
             if value is not None:

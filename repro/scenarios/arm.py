@@ -1,0 +1,149 @@
+"""Scenarios of the shipped serial arms (:mod:`repro.robot.arms`): a joint-space start and
+goal and exact obstacle primitives (:mod:`repro.world.primitives`), as the field's
+benchmarks pose their problems (MotionBenchMaker, :mod:`.mbm`).
+
+File format (lengths m, angles rad, the arm's base frame)::
+
+    name = "box-0001"
+    robot = "ur5"                         # a shipped arm
+    start = [1.57, -1.5707, 0, -1.5707, -1.57, 3.14]
+    goal = [-0.597, -0.767, 1.373, -2.185, -1.564, 0.115]
+
+    [[obstacles]]
+    kind = "box"                          # box, cylinder or sphere
+    name = "base"
+    center = [0.425, 0.563, 0.345]
+    quaternion = [0, 0, 0.417, 0.909]     # x, y, z, w
+    dims = [0.7, 0.7, 0.04]               # box: sizes; cylinder: length, radius
+
+    [source]                              # where the problem comes from (free text)
+"""
+
+from __future__ import annotations
+
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..atomic import shown
+from ..errors import ReproError
+from ..robot.arms import ARMS, arm
+from ..world.primitives import Primitive, spheres_clearance
+
+
+@dataclass(frozen=True, eq=False)
+class ArmScenario:
+    """A problem for a shipped arm: its ``start`` and ``goal`` configurations (rad) and
+    its ``obstacles``; ``source`` says where it comes from."""
+
+    name: str
+    robot: str
+    start: tuple[float, ...]
+    goal: tuple[float, ...]
+    obstacles: tuple[Primitive, ...]
+    source: dict[str, Any] = field(default_factory=dict)
+
+    def clearances(self) -> tuple[float, float]:
+        """The start's and the goal's clearance from the obstacles (the arm's collision
+        spheres against the exact primitives), m."""
+        chain = arm(self.robot)
+        return tuple(  # type: ignore[return-value]
+            spheres_clearance(self.obstacles, chain.sphere_centres(np.asarray(q)), chain.radii)
+            for q in (self.start, self.goal)
+        )
+
+
+def _vec(v) -> str:
+    return "[" + ", ".join(f"{float(x):.10g}" for x in v) + "]"
+
+
+def _text(v: Any) -> str:
+    return '"' + str(v).replace("\\", "\\\\").replace('"', '\\"') + '"'
+
+
+def to_toml(sc: ArmScenario) -> str:
+    """The scenario as TOML text in the documented format."""
+    lines = [
+        f"name = {_text(sc.name)}",
+        f"robot = {_text(sc.robot)}",
+        f"start = {_vec(sc.start)}",
+        f"goal = {_vec(sc.goal)}",
+    ]
+    for o in sc.obstacles:
+        lines += [
+            "",
+            "[[obstacles]]",
+            f"kind = {_text(o.kind)}",
+            f"name = {_text(o.name)}",
+            f"center = {_vec(o.center)}",
+            f"quaternion = {_vec(o.quat_xyzw)}",
+            f"dims = {_vec(o.dims)}",
+        ]
+    if sc.source:
+        lines += ["", "[source]"]
+        for k, v in sc.source.items():
+            value = str(v).lower() if isinstance(v, bool) else v
+            lines.append(f"{k} = {value if isinstance(v, int | float) else _text(value)}")
+    return "\n".join(lines) + "\n"
+
+
+def parse_arm_scenario(text: str, where: str = "<memory>") -> ArmScenario:
+    """Parse and validate an arm scenario: a shipped robot, start and goal of its joint
+    count within its limits, well-formed obstacles.  :class:`ReproError` names the file
+    and the key."""
+    try:
+        d = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ReproError(f"{shown(where)}: not TOML: {exc}") from None
+    robot = d.get("robot")
+    if robot not in ARMS:
+        raise ReproError(f"{shown(where)}: 'robot' {robot!r}: use one of {', '.join(ARMS)}")
+    chain = arm(robot)
+    joints = {}
+    for key in ("start", "goal"):
+        q = d.get(key)
+        if not isinstance(q, list) or len(q) != chain.dof:
+            raise ReproError(f"{shown(where)}: '{key}' must be {chain.dof} joint angles (rad)")
+        qa = np.asarray(q, dtype=float)
+        bad = np.flatnonzero((qa < chain.lower - 1e-9) | (qa > chain.upper + 1e-9))
+        if bad.size:
+            j = int(bad[0])
+            raise ReproError(
+                f"{shown(where)}: '{key}' joint {j + 1} = {qa[j]:.10g} rad is outside its "
+                f"range [{chain.lower[j]:.10g}, {chain.upper[j]:.10g}]"
+            )
+        joints[key] = tuple(float(x) for x in qa)
+    obstacles = []
+    for i, o in enumerate(d.get("obstacles", [])):
+        try:
+            obstacles.append(
+                Primitive(
+                    str(o["kind"]),
+                    tuple(float(x) for x in o["center"]),
+                    tuple(float(x) for x in o["quaternion"]),
+                    tuple(float(x) for x in o["dims"]),
+                    str(o.get("name", "")),
+                )
+            )
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ReproError(f"{shown(where)}: obstacles[{i}]: {exc}") from None
+    return ArmScenario(
+        str(d.get("name", Path(where).stem)),
+        robot,
+        joints["start"],
+        joints["goal"],
+        tuple(obstacles),
+        dict(d.get("source", {})),
+    )
+
+
+def load_arm_scenario(path: str | Path) -> ArmScenario:
+    """The arm scenario file ``path``, validated (:func:`parse_arm_scenario`)."""
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ReproError(f"{shown(path)}: cannot read it: {exc}") from None
+    return parse_arm_scenario(text, str(path))
