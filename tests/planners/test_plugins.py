@@ -397,6 +397,16 @@ print(Task.make("paper-5.1", sys.argv[1], 0, "analytic").task_id)
 """
 
 
+def plug_in_task_id(site: Path, planner: str) -> str:
+    """The task id of plug-in ``planner`` (installed in the folder ``site``) on paper-5.1,
+    computed in a fresh process."""
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), str(site)]))
+    cmd = [sys.executable, "-c", TASK_ID, planner]
+    run = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
+    assert run.returncode == 0, run.stderr
+    return run.stdout.strip()
+
+
 def test_a_plug_ins_key_covers_its_sibling_modules_and_its_entry_point(tmp_path):
     """Editing a module the plug-in imports, or re-pointing its entry point at another
     function of the same version, once served the old records."""
@@ -410,13 +420,9 @@ def test_a_plug_ins_key_covers_its_sibling_modules_and_its_entry_point(tmp_path)
     (info / "METADATA").write_text("Metadata-Version: 2.1\nName: sib-planner\nVersion: 0.1\n")
     points = info / "entry_points.txt"
     points.write_text("[repro.planners]\nsib = sib_planner:solve\n")
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), str(tmp_path)]))
 
     def task_id() -> str:
-        cmd = [sys.executable, "-c", TASK_ID, "sib"]
-        run = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
-        assert run.returncode == 0, run.stderr
-        return run.stdout.strip()
+        return plug_in_task_id(tmp_path, "sib")
 
     first = task_id()
     assert task_id() == first  # nothing changed: the same key
@@ -443,13 +449,9 @@ def test_a_helper_a_plug_in_imports_only_when_it_plans_keys_its_tasks(tmp_path):
     info.mkdir()
     (info / "METADATA").write_text("Metadata-Version: 2.1\nName: lazy-planner\nVersion: 0.1\n")
     (info / "entry_points.txt").write_text("[repro.planners]\nlazy = lazy_planner:solve\n")
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join([str(REPO), str(tmp_path)]))
 
     def task_id() -> str:
-        cmd = [sys.executable, "-c", TASK_ID, "lazy"]
-        run = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=300)
-        assert run.returncode == 0, run.stderr
-        return run.stdout.strip()
+        return plug_in_task_id(tmp_path, "lazy")
 
     first = task_id()
     (tmp_path / "lazy_helper.py").write_text("def path(p):\n    return [p.start]\n")
