@@ -16,7 +16,7 @@ from ..scenarios.load import load_scenario
 from ..viz.animate import animate
 from .args import add_backend, add_planner, add_time_limit, output_path, positive_int, seed
 from .commands import HELP
-from .warmup import warm_kernels
+from .warmup import ready_kernels
 
 _WIDTH = max(len(name) for name in PLANNERS) + 2
 _PLANNER_LINES = "\n".join(
@@ -115,7 +115,7 @@ def run_plan_command(args: argparse.Namespace) -> int:
     output_path(args.out)
     scenario = load_scenario(args.scenario)
     overrides = parse_set_option(args.set or [])
-    warm_kernels()
+    ready_kernels()
     result = run_plan(scenario, args.planner, args.seed, args.backend, overrides, args.time_limit)
     for w in result.warnings:
         print(f"repro: warning: {w}", file=sys.stderr)
@@ -137,7 +137,7 @@ def run_animate(args: argparse.Namespace) -> int:
     output_path(args.out)
     scenario = load_scenario(args.scenario)
     overrides = parse_set_option(args.set or [])
-    warm_kernels()
+    ready_kernels()
     result = run_plan(scenario, args.planner, args.seed, args.backend, overrides)
     path = animate(
         Record.of(result, scenario=scenario), args.out, fps=args.fps, max_frames=args.frames

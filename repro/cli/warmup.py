@@ -7,6 +7,7 @@ from __future__ import annotations
 import sys
 
 from ..kernels.jit import cache_off
+from ..runs.kernel_cache import compiled_on_disk
 from ..runs.warm import COMPILE_SECONDS, warm
 
 NOTICE = (
@@ -23,6 +24,16 @@ def warm_kernels() -> None:
     """Compile, or load from the cache, the planning kernels before any plan is timed,
     saying so on stderr (once) when they compile."""
     warm(notify=say_compiling)
+
+
+def ready_kernels() -> None:
+    """Before a command's one plan: nothing when numba's cache holds this code's kernels
+    (:func:`repro.runs.kernel_cache.compiled_on_disk`: each loads at its first call, and the plan
+    during which one did is planned again before its time is kept,
+    :func:`repro.runs.warm.plan_warm`); else :func:`warm_kernels`, which compiles them
+    and says so."""
+    if not compiled_on_disk():
+        warm_kernels()
 
 
 def say_compiling() -> None:

@@ -49,8 +49,9 @@ def run_plan(
     time_limit: float = 0.0,
 ) -> PlanResult:
     """Plan ``scenario`` with the registry's ``planner_name`` on a fresh world, planned
-    again when that compiled or loaded a kernel (:func:`repro.runs.warm.plan_warm`), so
-    that its time holds no compile; in a child process, after the warm-up here
+    again when it was the first of its planner and backend in this process or compiled or
+    loaded a kernel (:func:`repro.runs.warm.plan_warm`), so that its time holds no compile
+    and no start-up; in a child process, after the warm-up's plans here
     (:func:`repro.runs.warm.warm`), which the child inherits.
 
     With a ``time_limit`` (s; a plug-in always has one, :data:`~.limit.PLUGIN_TIME_LIMIT`
@@ -73,12 +74,12 @@ def run_plan(
     limit = effective_limit(planner_name, time_limit)
     balls = tuple(Ball(b.center, b.radius) for b in scenario.balls)  # the judge's own
     if not limit:
-        answer = plan_warm(plan)
+        answer = plan_warm(plan, planner_name, backend)
         if plugin is None:
             return answer
         return plugin.judge(answer, balls, scenario.problem, params, seed, backend)
 
-    warm()  # a plan against the clock is not its own warm-up
+    warm(plans=True)  # forked, against the clock: a plan cannot be its own warm-up
     t0 = time.perf_counter()
     failed: list[PlanResult] = []  # this process's own verdicts: the time limit, a death
 
@@ -164,8 +165,8 @@ def execute(
                     file=sys.stderr,
                 )
         todo = [t for t in unique if t.task_id not in done]
-        if todo and not scheduler:
-            warm(notify)
+        if todo and not scheduler:  # plans against a clock are forked: warmed by plans
+            warm(notify, plans=any(effective_limit(t.planner, t.time_limit) for t in todo))
         bar = None
 
         def keep(record: Record) -> None:

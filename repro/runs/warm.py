@@ -23,20 +23,26 @@ passes them:
 Once per process (a later call returns at once); a process forked from a warmed one
 inherits the compiled code.  ``python -m repro.runs.warm`` (run by ``make install``) warms
 the on-disk cache.
+
+The warm-up leaves a record in numba's cache folder: every kernel's argument types it
+held (:mod:`.kernel_cache`).  A later warm-up of the same code loads those, a few
+milliseconds each, instead of planning; and a process that plans once need not warm up at
+all: each kernel loads at its first call, and a plan that was the first of its planner and
+backend in the process, or during which a kernel loaded, is planned again before its time
+is kept (:func:`plan_warm`).  A plan in a child process, against a time limit, cannot be
+its own warm-up: the warm-up's plans run first in the parent (``warm(plans=True)``).
 """
 
 from __future__ import annotations
 
-import importlib
-import pkgutil
 import sys
 import threading
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable
+from typing import TypeVar
 
 import numpy as np
 
-from .. import kernels
 from ..planners.improved.invisible import invisible_obstacle
 from ..planners.improved.jump_out import jump_out
 from ..planners.improved.virtual_target import virtual_target
@@ -49,6 +55,14 @@ from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560
 from ..scenarios.load import load_scenario
 from ..world import BACKENDS, open_world
+from .kernel_cache import (
+    cache_misses,
+    dispatchers,
+    load_record,
+    loaded,
+    recorded,
+    write_record,
+)
 from .task import resolve_params
 
 SCENARIO = "paper-5.1"
@@ -67,51 +81,71 @@ README gives the numbers)."""
 
 _lock = threading.Lock()
 _warm = False
+_planned: set[tuple[str, str]] = set()
+"""The (planner, backend) pairs this process (or the one it was forked from) has planned."""
+T = TypeVar("T")
 
 
-def dispatchers() -> dict[str, object]:
-    """Every compiled kernel of :mod:`repro.kernels` by ``module.name``: the objects with
-    numba's ``signatures`` (one entry per argument types compiled or loaded so far)."""
-    out = {}
-    for info in pkgutil.iter_modules(kernels.__path__):
-        module = importlib.import_module(f"{kernels.__name__}.{info.name}")
-        for name, obj in vars(module).items():
-            if hasattr(obj, "signatures") and getattr(obj, "__module__", "") == module.__name__:
-                out[f"{module.__name__}.{name}"] = obj
-    return out
+def warm(
+    notify: Callable[[], None] | None = None, after: float = NOTIFY_AFTER, plans: bool = False
+) -> float:
+    """Compile, or load from the cache, every kernel the planners use, once per process:
+    the argument types of the record an earlier warm-up of this code left
+    (:func:`~.kernel_cache.recorded`), else through the warm-up's plans, which leave that
+    record (one made by a compile is planned again once: a compile also adds the types it
+    asked of the kernels a kernel calls, which no later process needs).
 
-
-def warm(notify: Callable[[], None] | None = None, after: float = NOTIFY_AFTER) -> float:
-    """Compile, or load from the cache, every kernel the planners use, once per process.
+    With ``plans`` the warm-up's plans run in any case (once per process): for plans made
+    in processes forked from this one, one at a time, that could not make a first plan
+    of their own (:func:`plan_warm`) without spending their time limit on it.
 
     ``notify`` is called (from another thread, at most once) when the warm-up compiles: a
     kernel missed numba's cache and the warm-up has run for ``after`` seconds (loading
-    from the cache takes about a second, most of it numba's own start-up, so a timer alone
-    cannot tell).  Returns the seconds the warm-up took, 0.0 when this process (or the one
-    it was forked from) was warm already."""
+    from the cache takes most of a second, numba's own start-up, so a timer alone cannot
+    tell).  Returns the seconds the warm-up took, 0.0 when this process (or the one it
+    was forked from) was warm already."""
     global _warm
     with _lock:  # a Dask worker runs its tasks in threads
-        if _warm:
+        planned = set(_planned) >= _warm_up_pairs()
+        if _warm and (planned or not plans):
             return 0.0
         done = threading.Event()
+        compiled = list(dispatchers().values())
+        misses = cache_misses(compiled)
         if notify is not None:
-            compiled = list(dispatchers().values())
-            watch = (done, notify, after, compiled, cache_misses(compiled))
+            watch = (done, notify, after, compiled, misses)
             threading.Thread(target=_watch, args=watch, name="warm-watch", daemon=True).start()
         t0 = time.perf_counter()
         try:
-            _plan_all()
+            record = None if plans else recorded()
+            if record is None or record[1] or not load_record(record[0]):
+                _plan_all()
+                write_record(compiled=cache_misses(compiled) > misses)
         finally:
             done.set()
         _warm = True
         return time.perf_counter() - t0
 
 
-def cache_misses(compiled: Iterable | None = None) -> int:
-    """How many compiles the kernels (default: :func:`dispatchers`) have started in this
-    process: argument types that missed numba's on-disk cache."""
-    compiled = dispatchers().values() if compiled is None else compiled
-    return sum(sum(d.stats.cache_misses.values()) for d in compiled)
+def plan_warm(plan: Callable[[], T], planner: str, backend: str) -> T:
+    """``plan()`` of ``planner`` on ``backend``, planned again when it was the first of
+    that pair in this process or a kernel compiled or loaded while it ran
+    (:func:`~.kernel_cache.loaded`), so that no time it measured holds a compile, a load
+    or the start-up costs of a first call (numba's reading of new argument types, a
+    world's first use): a plan is its own warm-up.  The warm-up's plans count as firsts
+    (:func:`warm` with plans).
+
+    A plan is a function of its task (the same seed gives the same path), so the repeat
+    gives what a warm process gives.  The repeats end: each follows a first plan or a
+    plan that added an argument type to some kernel, and a plan's kernels see finitely
+    many (one repeat, as a rule)."""
+    while True:
+        before = loaded()
+        answer = plan()
+        first = (planner, backend) not in _planned
+        _planned.add((planner, backend))
+        if not first and loaded() == before:
+            return answer
 
 
 def _watch(
@@ -128,6 +162,13 @@ def _watch(
     notify()
 
 
+def _warm_up_pairs() -> set[tuple[str, str]]:
+    """The (planner, backend) pairs the warm-up plans: every planner of the registry that
+    needs no optional extra, on every backend."""
+    plain = [name for name, spec in PLANNERS.items() if spec.extra is None]
+    return {(name, backend) for backend in BACKENDS for name in plain}
+
+
 def _plan_all() -> None:
     """The warm-up's plans, jump-out and checks on :data:`SCENARIO`, on every backend."""
     scenario = load_scenario(SCENARIO)
@@ -138,6 +179,7 @@ def _plan_all() -> None:
                 params = resolve_params(scenario, overrides)
                 with open_world(backend, scenario.balls, params.link_radius) as world:
                     PLANNERS[name].solve(world, scenario.problem, params, 0)
+            _planned.add((name, backend))
         for overrides in ({}, {"bqga_quantum": 0.01}):  # BQGA's continuous and lattice moves
             params = resolve_params(scenario, overrides)
             with open_world(backend, scenario.balls, params.link_radius) as world:

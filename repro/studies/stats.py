@@ -1,4 +1,6 @@
-"""Intervals and summaries for rates and paired differences."""
+"""Intervals and summaries for rates and paired differences.  scipy's statistics (half a
+second to import) are imported by the two functions that use them, so that a module which
+only summarises does not pay for them."""
 
 from __future__ import annotations
 
@@ -6,7 +8,6 @@ import math
 from collections.abc import Sequence
 
 import numpy as np
-from scipy import stats
 
 
 def wilson(k: int, n: int, z: float = 1.959964) -> tuple[float, float, float]:
@@ -25,6 +26,8 @@ def t_interval(x: Sequence[float]) -> tuple[float, float, float]:
     x = np.asarray(x, dtype=float)
     if len(x) < 2:
         return (float(x.mean()) if len(x) else math.nan, math.nan, math.nan)
+    from scipy import stats
+
     m = float(x.mean())
     h = float(stats.t.ppf(0.975, len(x) - 1) * x.std(ddof=1) / math.sqrt(len(x)))
     return m, m - h, m + h
@@ -75,6 +78,8 @@ def sign_test(differences: Sequence[float]) -> tuple[int, int, float]:
     up, down = int((d > 0).sum()), int((d < 0).sum())
     if up + down == 0:
         return up, down, 1.0
+    from scipy import stats
+
     return up, down, float(stats.binomtest(up, up + down, 0.5).pvalue)
 
 

@@ -15,6 +15,8 @@ Measures and prints; asserts nothing.
   median OMPL solve time of ``repro plan --planner rrtconnect`` (exact motion validation)
   over that of a bare OMPL RRT-Connect with the same scalar state checker, OMPL's own
   discrete motion validator at lambda / 10 and the same closed-form goal states;
+* how soon three commands answer with the kernels compiled on disk, each the wall time
+  of a fresh process beside its goal (:mod:`repro.studies.latency`);
 * where an improved plan spends its time, part by part
   (:func:`repro.studies.breakdown.plan_breakdown`), and where a ``paper-5.1`` plan does by
   cProfile (cumulative).
@@ -59,6 +61,8 @@ from ..scenarios.load import load_scenario
 from ..world import open_world
 from .benchmark import OPTIMUM, suite_tasks
 from .breakdown import plan_breakdown
+from .latency import TABLE_HEAD as LATENCY_HEAD
+from .latency import latencies
 from .speed_targets import TABLE_HEAD, floor_scenarios, reference_step, targets
 from .step_timing import search_step, walk_step
 
@@ -333,6 +337,13 @@ def measure(repeat: int, breakdown: bool, say: Output) -> None:
     say("\n### Targets\n\n" + TABLE_HEAD)
     for target in targets(measured):
         say(target.row())
+    say(
+        "\n### How soon a command answers (the kernels compiled in numba's cache)\n\n"
+        "Each the wall time of a fresh process, start-up included, the median of "
+        "three runs after one more (`repro/studies/latency.py`).\n\n" + LATENCY_HEAD
+    )
+    for latency in latencies():
+        say(latency.row())
     if breakdown:
         say("\n### Where an improved plan spends its time (analytic; `plan_breakdown()`)\n")
         say(plan_breakdown().table())
@@ -358,7 +369,7 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     if args.out is not None and args.out.is_dir():
         ap.error(f"--out {args.out}: is a folder; give a Markdown file")
-    warm(notify=_say_compiling)  # no measurement below times a compile
+    warm(notify=_say_compiling, plans=True)  # no measurement below times a compile or a first call
     say = Output()
     say(
         f"Measured by `make bench` (`python -m repro.studies.timing`) on {machine()}. "

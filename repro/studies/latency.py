@@ -1,0 +1,166 @@
+"""How soon a command answers when nothing needs compiling, for ``make bench``: the wall
+time of a fresh process (Python's start-up, the imports, numba's start-up and the kernels
+loaded from its cache all included), the median of :data:`RUNS` runs, beside its goal.
+Measures and reports; asserts nothing.
+
+* ``repro plan paper-5.1 --backend analytic`` with the kernels compiled in numba's cache
+  (it caches no plan): goal at most 1 s;
+* ``repro compare`` of 8 scenarios (the two built-in ones and six generated) x 3 planners
+  x 5 seeds, run again with every plan in its results file: goal at most 2 s;
+* ``python -c "import repro; repro.plan('paper-5.1')"``: goal at most 1 s;
+* beside them the floor none of them can beat: a process that imports numba and calls one
+  kernel from numba's cache.
+
+The scenarios, results and the floor's kernel live in a temporary folder; the commands run
+there.  A run that printed the compile notice is marked: it measured a compile, not a
+cached start.
+"""
+
+from __future__ import annotations
+
+import os
+import resource
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..planners.extras import ompl_installed
+from ..scenarios.generator import generate, to_toml
+
+RUNS = 3
+"""Timed runs per command (after one that is not timed)."""
+SEEDS = "0-4"
+"""The compare's seeds."""
+GENERATED = (1, 1, 2, 2, 3, 3)
+"""Balls of the compare's six generated scenarios (head-on family)."""
+FLOOR = """\
+import numba
+
+@numba.njit(cache=True)
+def twice(x):
+    return 2 * x
+
+twice(21)
+"""
+"""The floor: numba imported, one kernel loaded from its cache and called."""
+
+
+@dataclass(frozen=True)
+class Latency:
+    """One command's median wall time against its goal (None: a floor, no goal), and the
+    median processor time of the same runs (user and system, its children included: on a
+    busy machine the wall time waits for a core, this does not), s; and whether a timed
+    run compiled (printed the compile notice)."""
+
+    what: str
+    seconds: float
+    goal: float | None
+    cpu: float
+    compiled: bool = False
+
+    def row(self) -> str:
+        if self.goal is None:
+            verdict, goal = "floor", "–"
+        else:
+            verdict = "met" if self.seconds <= self.goal else "not met"
+            goal = f"≤ {self.goal:g} s"
+        if self.compiled:
+            verdict += " (a run compiled: not a cached start)"
+        return f"| {self.what} | {self.seconds:.2f} s | {goal} | {verdict} | {self.cpu:.2f} s |"
+
+
+TABLE_HEAD = (
+    "| command (a fresh process) | wall, median | goal | | processor time, median |\n"
+    "|---|---|---|---|---|"
+)
+"""The head of the latency table (:meth:`Latency.row` its lines)."""
+
+
+def repro_command() -> list[str]:
+    """The ``repro`` console script beside this Python (``python -m repro.cli`` when there
+    is none)."""
+    script = Path(sys.executable).with_name("repro")
+    return [str(script)] if script.is_file() else [sys.executable, "-m", "repro.cli"]
+
+
+def wall(argv: list[str], cwd: Path) -> tuple[float, float, bool]:
+    """Seconds ``argv`` took in ``cwd`` from start to exit, its processor seconds, and
+    whether it compiled (said so on stderr); a command that fails raises, naming it."""
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t = time.perf_counter()
+    out = subprocess.run(argv, cwd=cwd, capture_output=True, text=True, env=os.environ)
+    seconds = time.perf_counter() - t
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
+    if out.returncode not in (0, 1):  # 1: a plan that failed, still an answer
+        raise RuntimeError(f"{' '.join(argv)} exited {out.returncode}: {out.stderr[-2000:]}")
+    return seconds, cpu, "compiling the planning kernels" in out.stderr
+
+
+def median_wall(what: str, argv: list[str], cwd: Path, goal: float | None) -> Latency:
+    """:func:`wall` of ``argv``: one run untimed, then the medians of :data:`RUNS`."""
+    wall(argv, cwd)
+    seconds, cpu, compiled = zip(*(wall(argv, cwd) for _ in range(RUNS)), strict=True)
+    return Latency(what, statistics.median(seconds), goal, statistics.median(cpu), any(compiled))
+
+
+def compare_scenarios(folder: Path) -> list[str]:
+    """The compare's eight scenarios: the built-in two and six generated ones written to
+    ``folder`` (the same six every run)."""
+    folder.mkdir(parents=True, exist_ok=True)
+    specs = ["paper-5.1", "paper-5.2"]
+    streams = np.random.SeedSequence(3205).spawn(len(GENERATED))
+    for i, (balls, ss) in enumerate(zip(GENERATED, streams, strict=True)):
+        scenario = generate(balls, np.random.default_rng(ss), f"latency-{i}", "head-on")[0]
+        path = folder / f"latency-{i}.toml"
+        path.write_text(to_toml(scenario), encoding="utf-8")
+        specs.append(str(path))
+    return specs
+
+
+def compare_planners() -> str:
+    """The compare's three planners: RRT-Connect the third when OMPL is installed."""
+    return f"improved,baseline,{'rrtconnect' if ompl_installed() else 'improved-complete'}"
+
+
+def latencies() -> list[Latency]:
+    """The three commands' wall times against their goals, and the floor."""
+    repro = repro_command()
+    with tempfile.TemporaryDirectory(prefix="repro-latency-") as tmp:
+        here = Path(tmp)
+        (here / "floor.py").write_text(FLOOR, encoding="utf-8")
+        wall([sys.executable, "floor.py"], here)  # compiles the floor's kernel once
+        floor = median_wall(
+            "python importing numba, one kernel from its cache",
+            [sys.executable, "floor.py"],
+            here,
+            None,
+        )
+        plan = median_wall(
+            "`repro plan paper-5.1 --backend analytic`",
+            [*repro, "plan", "paper-5.1", "--backend", "analytic"],
+            here,
+            1.0,
+        )
+        specs = compare_scenarios(here / "scenarios")
+        planners = compare_planners()
+        args = ["compare", *specs, "--planners", planners, "--seeds", SEEDS]
+        args += ["--out", str(here / "compare"), "--no-progress"]
+        what = (
+            f"`repro compare` again, {len(specs)} scenarios x {planners.replace(',', ', ')} "
+            f"x seeds {SEEDS}, every plan cached"
+        )
+        compare = median_wall(what, [*repro, *args], here, 2.0)  # the untimed run plans
+        api = median_wall(
+            "`python -c \"import repro; repro.plan('paper-5.1')\"`",
+            [sys.executable, "-c", "import repro; repro.plan('paper-5.1')"],
+            here,
+            1.0,
+        )
+    return [plan, compare, api, floor]
