@@ -21,6 +21,7 @@ from ..scenarios.generator import (
     write_random,
     write_set,
 )
+from ..scenarios.mbm import read_problems, write_sets
 from .args import float_up_to, int_in, output_folder, output_path, positive_int, seed
 from .commands import HELP
 
@@ -93,8 +94,6 @@ def register(sub) -> None:
 
 def run_import_mbm(args: argparse.Namespace) -> int:
     """``repro scenarios import-mbm TARBALL --robot R --out DIR``."""
-    from ..scenarios.mbm import read_problems, write_sets
-
     given = [
         f
         for f, v in (
