@@ -126,12 +126,16 @@ def expand_specs(specs: list[str]) -> list[tuple[str, str, str]]:
 
 def check_distinct_scenarios(scenarios: list[tuple[str, str, str]]) -> None:
     """Refuse a scenario given twice, or two scenarios of one name (:func:`expand_specs`'s
-    triples): the name pairs a study's runs, and one scenario twice would count its plans
-    twice."""
+    triples; an empty name is not checked): the name pairs a study's runs, and one
+    scenario twice would count its plans twice."""
     names: dict[str, str] = {}
+    specs: set[str] = set()
     for spec, name, _ in scenarios:
-        if names.get(name) == spec:
+        if spec in specs:
             raise ReproError(f"{shown(spec)}: given twice; give each scenario once")
+        specs.add(spec)
+        if not name:  # a caller that did not read the names: the files alone are checked
+            continue
         if name in names:
             raise ReproError(
                 f"{shown(spec)}: its scenario name {name!r} is also {shown(names[name])}'s; "
