@@ -69,7 +69,7 @@ def _one(ball):
     [
         (_one(repro.Ball(ELBOW, 0.1)), "'start' puts the arm in collision"),
         (repro.Scenario("s", (3.0, 0.0, 0.0)), "cannot be reached"),
-        (repro.Scenario("s", GOAL, start=(0, 9, 0, 0, 0, 0)), "'start' joint 2 = 9.0000 rad"),
+        (repro.Scenario("s", GOAL, start=(0, 9, 0, 0, 0, 0)), "'start' joint 2 = 9 rad"),
         (_one(repro.Ball(GOAL, 0.1)), "'goal' lies inside obstacles[0]"),
         (repro.Scenario("s", (0.35, -0.25)), "'goal' must be a list of 3 numbers"),
         (_one(repro.Ball((0, 0, 1), -1.0)), "'radius' must be a positive"),

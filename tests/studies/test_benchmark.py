@@ -97,7 +97,7 @@ def test_sweep_cli_heatmap_and_errors(tmp_path, capsys):
     assert len(out.read_text().splitlines()) == 8
     assert (tmp_path / "h.png").stat().st_size > 1000
     md = (tmp_path / "h.md").read_text()
-    assert "| b | selection=min_force | selection=eq17 |" in md and "| 0.5 | 100 % | 100 % |" in md
+    assert "| b | selection=min_force | selection=eq17 |" in md and "| 0.5 | 100% [34, 100] | 100% [34, 100] |" in md
     assert main(["sweep", "paper-5.1", "--param", "bb=1", "--out", str(out)]) == 2
     assert main(["sweep", "paper-5.1", "--param", "b=x", "--out", str(out)]) == 2
     capsys.readouterr()
@@ -110,4 +110,4 @@ def test_sweep_cli_heatmap_and_errors(tmp_path, capsys):
     argv = ["sweep", "paper-5.1", "--out", str(plain), "--markdown", str(tmp_path / "p.md")]
     assert main([*argv, "--workers", "1", "--no-progress"]) == 0
     assert len(plain.read_text().splitlines()) == 1
-    assert "| defaults | 100 % |" in (tmp_path / "p.md").read_text()
+    assert "| defaults | 100% [21, 100] |" in (tmp_path / "p.md").read_text()
