@@ -19,7 +19,9 @@ from repro.scenarios.load import load_scenario
 from repro.world import AnalyticWorld
 
 ROOT = Path(__file__).resolve().parents[2]
-COMMITTED = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "scenarios").glob("**/table[5-7]/*.toml"))
+COMMITTED = sorted(
+    str(p.relative_to(ROOT)) for p in (ROOT / "scenarios").glob("**/table[5-7]/*.toml")
+)
 
 
 def generated(n: int = 20):

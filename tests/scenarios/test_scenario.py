@@ -88,7 +88,10 @@ BAD = {
         GOOD + "[[boxes]]\ncenter = [0.6, 0.5, 0.5]\nsize = [0.1, -0.1, 0.5]\n",
         "'size' must be positive",
     ),
-    "start limits": ("start = [3.0, 0, 0, 0, 0, 0]\n" + GOOD, "joint 1 = 3 rad is outside its range [-2.792526803, 2.792526803]"),
+    "start limits": (
+        "start = [3.0, 0, 0, 0, 0, 0]\n" + GOOD,
+        "joint 1 = 3 rad is outside its range [-2.792526803, 2.792526803]",
+    ),
     "start collision": (
         GOOD.replace("[0.40, -0.30, -0.15]", "[0.45, 0.15, -0.43]").replace(
             "0.35, -0.25", "0.1, -0.5"

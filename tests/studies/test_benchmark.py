@@ -97,7 +97,8 @@ def test_sweep_cli_heatmap_and_errors(tmp_path, capsys):
     assert len(out.read_text().splitlines()) == 8
     assert (tmp_path / "h.png").stat().st_size > 1000
     md = (tmp_path / "h.md").read_text()
-    assert "| b | selection=min_force | selection=eq17 |" in md and "| 0.5 | 100% [34, 100] | 100% [34, 100] |" in md
+    assert "| b | selection=min_force | selection=eq17 |" in md
+    assert "| 0.5 | 100% [34, 100] | 100% [34, 100] |" in md
     assert main(["sweep", "paper-5.1", "--param", "bb=1", "--out", str(out)]) == 2
     assert main(["sweep", "paper-5.1", "--param", "b=x", "--out", str(out)]) == 2
     capsys.readouterr()
