@@ -3,17 +3,63 @@ quantity."""
 
 from __future__ import annotations
 
+import hashlib
+import json
 import textwrap
 from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
 
+from ..atomic import write_text_atomic
 from ..viz.style import planner_styles, pyplot, save
 from .compare import METRICS, Comparison
 
+KEY_SOURCES = (Path(__file__), Path(__file__).parents[1] / "viz" / "style.py")
+"""The code that draws the figure: a change redraws it."""
+
+
+def figure_key(c: Comparison) -> str:
+    """What the figure shows, as a digest: the records (their times too, which a panel
+    draws; not their machine), the planners and scenarios in their order, and the drawing
+    code (:data:`KEY_SOURCES`)."""
+    h = hashlib.sha256()
+    for r in c.records:
+        d = r.to_json(with_path=False)
+        d.pop("machine", None)
+        h.update(json.dumps(d, sort_keys=True, default=str).encode())
+    h.update(json.dumps([list(c.planners), list(c.scenarios)]).encode())
+    for f in KEY_SOURCES:
+        h.update(f.read_bytes())
+    return h.hexdigest()
+
 
 def write_figure(c: Comparison, stem: Path) -> list[Path]:
+    """:func:`draw_figure`, unless ``stem``.png and .pdf exist and were drawn from what
+    ``c`` holds (a key beside them, ``.STEM.key``): a rerun of a cached comparison does
+    not redraw its figure."""
+    stem = Path(stem)
+    if figure_current(c, stem):
+        return [stem.with_suffix(".png"), stem.with_suffix(".pdf")]
+    paths = draw_figure(c, stem)
+    write_text_atomic(_key_file(stem), figure_key(c) + "\n")
+    return paths
+
+
+def _key_file(stem: Path) -> Path:
+    return Path(stem).parent / f".{Path(stem).name}.key"
+
+
+def figure_current(c: Comparison, stem: Path) -> bool:
+    """Whether ``stem``.png and .pdf exist and were drawn from what ``c`` holds."""
+    stem, key_file = Path(stem), _key_file(stem)
+    files = [stem.with_suffix(".png"), stem.with_suffix(".pdf"), key_file]
+    if not all(p.is_file() for p in files):
+        return False
+    return key_file.read_text(encoding="utf-8", errors="replace").strip() == figure_key(c)
+
+
+def draw_figure(c: Comparison, stem: Path) -> list[Path]:
     """compare.png and .pdf at ``stem``: one panel per quantity (success with its Wilson
     interval, the others' medians with their interquartile ranges), one group of bars per
     scenario (and pooled), one style (colour, and a hatch beyond 16) per planner; s_sum

@@ -155,3 +155,19 @@ def test_every_run_records_its_machine_and_time_limit(compared):
     assert {r.time_limit for r in c.records} == {0.0}  # the built-ins: their own budgets
     assert effective_limit("some-plug-in", 0.0) == PLUGIN_TIME_LIMIT
     assert effective_limit("improved", 5.0) == 5.0
+
+
+def test_a_cached_compare_keeps_its_figure_and_a_change_redraws_it(tmp_path):
+    """A fully cached compare rerun once spent about 3 s redrawing an unchanged figure."""
+    out = tmp_path / "c"
+    repro.compare("paper-5.1", ["improved", "baseline"], range(2), out=out)
+    png = out / "compare.png"
+    first = png.stat().st_mtime_ns
+    repro.compare("paper-5.1", ["improved", "baseline"], range(2), out=out)
+    assert png.stat().st_mtime_ns == first  # the same records: kept
+    repro.compare("paper-5.1", ["baseline", "improved"], range(2), out=out)
+    assert png.stat().st_mtime_ns != first  # another order: redrawn
+    (out / ".compare.key").write_text("stale\n")
+    second = png.stat().st_mtime_ns
+    repro.compare("paper-5.1", ["baseline", "improved"], range(2), out=out)
+    assert png.stat().st_mtime_ns != second  # a key that does not match: redrawn
