@@ -10,7 +10,7 @@ from ..planners.overrides import parse_set_option
 from ..planners.registry import planner_names
 from ..runs.store import ResultLines
 from ..studies.compare import MAX_PLANS, run_comparison, write_markdown
-from ..studies.compare_figure import figure_current, write_figure
+from ..studies.compare_figure import update_figure
 from ..studies.sensitivity import parse_seeds
 from .args import (
     Once,
@@ -98,10 +98,10 @@ def run(args: argparse.Namespace) -> int:
         args.time_limit,
     )
     md = write_markdown(comparison, out / "compare.md", command_line("compare").strip())
-    kept = figure_current(comparison, out / "compare")
     for path in [out / RESULTS, md]:
         print(f"wrote {path}", file=sys.stderr)
-    for path in write_figure(comparison, out / "compare"):
+    figure, kept = update_figure(comparison, out / "compare")
+    for path in figure:
         print(
             f"{'kept' if kept else 'wrote'} {path}{' (unchanged)' if kept else ''}", file=sys.stderr
         )

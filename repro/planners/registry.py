@@ -184,14 +184,28 @@ def _distribution(ep: md.EntryPoint) -> str:
     return f"{dist.metadata['Name'] or dist.name} {dist.version}"
 
 
+def _package_files(folder: Path) -> list[Path]:
+    """Every ``.py`` file under the package ``folder`` (caches left out), resolved."""
+    files = {p.resolve() for p in folder.rglob("*.py")}
+    return sorted(p for p in files if "__pycache__" not in p.parts)
+
+
+def _dist_versions(top: str, dists: dict[str, list[str]]) -> set[str]:
+    """``name==version`` of the installed distributions that provide module ``top``."""
+    out = set()
+    for dist in dists.get(top, ()):
+        with contextlib.suppress(md.PackageNotFoundError):
+            out.add(f"{dist}=={md.version(dist)}")
+    return out
+
+
 def _module_sources(module: str) -> tuple[Path, ...]:
     """The source files of the (imported) ``module``'s top-level package: every ``.py``
     file under its folder, or the module's own file."""
     top = sys.modules.get(module.split(".")[0]) or sys.modules.get(module)
     folders = list(getattr(top, "__path__", ()) or ())
     if folders:
-        files = {p.resolve() for f in folders for p in Path(f).rglob("*.py")}
-        return tuple(sorted(p for p in files if "__pycache__" not in p.parts))
+        return tuple(sorted({p for f in folders for p in _package_files(Path(f))}))
     file = getattr(top, "__file__", None)
     return (Path(file).resolve(),) if file else ()
 
@@ -267,11 +281,7 @@ def _imported_sources(names: set[str]) -> tuple[tuple[Path, ...], tuple[str, ...
         if top in sys.stdlib_module_names or top == "repro":
             continue
         if top in dists:
-            for dist in dists[top]:
-                try:
-                    versions.add(f"{dist}=={md.version(dist)}")
-                except md.PackageNotFoundError:
-                    pass
+            versions |= _dist_versions(top, dists)
             continue
         file = getattr(sys.modules.get(name), "__file__", None)
         if file and file.endswith(".py"):
@@ -305,9 +315,7 @@ def _lazy_sources(files: Iterable[Path]) -> tuple[tuple[Path, ...], tuple[str, .
             if top in sys.stdlib_module_names or top == "repro" or not top:
                 continue
             if top in dists:
-                for dist in dists[top]:
-                    with contextlib.suppress(md.PackageNotFoundError):
-                        versions.add(f"{dist}=={md.version(dist)}")
+                versions |= _dist_versions(top, dists)
                 continue
             for origin in _find_sources(name, file.parent):
                 if origin not in seen:
@@ -341,8 +349,7 @@ def _find_sources(name: str, beside: Path) -> list[Path]:
         if (folder / f"{top}.py").is_file():
             return [(folder / f"{top}.py").resolve()]
         if (folder / top / "__init__.py").is_file():
-            files = (p.resolve() for p in (folder / top).rglob("*.py"))
-            return sorted(p for p in files if "__pycache__" not in p.parts)
+            return _package_files(folder / top)
     return []
 
 

@@ -153,11 +153,7 @@ class Chain:
         (b, 3), ``radii`` (b,)), m; negative where they overlap (inf with no balls)."""
         c = np.asarray(centers, dtype=float).reshape(-1, 3)
         r = np.asarray(radii, dtype=float).reshape(-1)
-        pts = (
-            np.atleast_3d(self.sphere_centres(q))
-            if np.ndim(q) > 1
-            else self.sphere_centres(q)[None]
-        )
+        pts = self.sphere_centres(np.atleast_2d(q))  # (n, m, 3)
         if not len(r):
             return np.full(len(pts), np.inf)
         d = np.linalg.norm(pts[:, :, None, :] - c[None, None], axis=-1)

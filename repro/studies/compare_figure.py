@@ -35,28 +35,23 @@ def figure_key(c: Comparison) -> str:
 
 
 def write_figure(c: Comparison, stem: Path) -> list[Path]:
+    """:func:`update_figure`'s paths."""
+    return update_figure(c, stem)[0]
+
+
+def update_figure(c: Comparison, stem: Path) -> tuple[list[Path], bool]:
     """:func:`draw_figure`, unless ``stem``.png and .pdf exist and were drawn from what
     ``c`` holds (a key beside them, ``.STEM.key``): a rerun of a cached comparison does
-    not redraw its figure."""
+    not redraw its figure.  Returns the paths and whether they were kept as they were."""
     stem = Path(stem)
-    if figure_current(c, stem):
-        return [stem.with_suffix(".png"), stem.with_suffix(".pdf")]
+    key, key_file = figure_key(c), stem.parent / f".{stem.name}.key"
+    out = [stem.with_suffix(".png"), stem.with_suffix(".pdf")]
+    if all(p.is_file() for p in (*out, key_file)):
+        if key_file.read_text(encoding="utf-8", errors="replace").strip() == key:
+            return out, True
     paths = draw_figure(c, stem)
-    write_text_atomic(_key_file(stem), figure_key(c) + "\n")
-    return paths
-
-
-def _key_file(stem: Path) -> Path:
-    return Path(stem).parent / f".{Path(stem).name}.key"
-
-
-def figure_current(c: Comparison, stem: Path) -> bool:
-    """Whether ``stem``.png and .pdf exist and were drawn from what ``c`` holds."""
-    stem, key_file = Path(stem), _key_file(stem)
-    files = [stem.with_suffix(".png"), stem.with_suffix(".pdf"), key_file]
-    if not all(p.is_file() for p in files):
-        return False
-    return key_file.read_text(encoding="utf-8", errors="replace").strip() == figure_key(c)
+    write_text_atomic(key_file, key + "\n")
+    return paths, False
 
 
 def draw_figure(c: Comparison, stem: Path) -> list[Path]:
