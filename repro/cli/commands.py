@@ -22,6 +22,7 @@ MODULES: dict[str, str] = {
     "reproduce": "build",
     "identify": "identify",
     "bench": "bench",
+    "benchmark-mbm": "mbm",
     "sweep": "sweep",
     "compare": "compare",
     "scenarios": "scenarios",
@@ -53,6 +54,9 @@ HELP: dict[str, str] = {
         "(figures/identify.md, .csv, .png)"
     ),
     "bench": "benchmark the paper's planners against OMPL's (BENCHMARK.md)",
+    "benchmark-mbm": (
+        "every arm planner on MotionBenchMaker's UR5 and Panda problems (BENCHMARK.md's section)"
+    ),
     "sweep": "parameter-sensitivity sweep with a success-rate heatmap",
     "compare": "compare planners on the same scenarios and seeds (compare.md, compare.png)",
     "scenarios": "generate comparison scenarios (Tables 5-7 sets or random ones)",

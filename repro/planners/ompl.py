@@ -103,7 +103,7 @@ def _ompl():
     return ob, og, ou
 
 
-def _seeded(seed: int):
+def seeded(seed: int):
     """OMPL's modules (base, geometric) with its seed generator reset for a new query."""
     ob, og, ou = _ompl()
     ou.setLogLevel(ou.LOG_NONE)  # setSeed complains once sampling has started; it still works
@@ -119,9 +119,9 @@ def connect(
     the path (n, 3) or None (no goal, or no solution in ``params.ompl_iterations`` polls)."""
     if len(goals) == 0:
         return None
-    ob, og = _seeded(seed)
+    ob, og = seeded(seed)
     q0 = np.asarray(q_from, dtype=float)[:3]
-    path, ok, _, _ = _solve(ob, og, checker, q0, goals, params, OMPL_PLANNERS[0])
+    path, ok, _, _ = solve_query(ob, og, checker, q0, goals, params, OMPL_PLANNERS[0])
     return path if ok else None
 
 
@@ -137,7 +137,7 @@ def plan_ompl(
     when the start is within the goal tolerance already (the path is the start, as every
     planner's)."""
     t0 = time.perf_counter()
-    ob, og = _seeded(seed)
+    ob, og = seeded(seed)
     checker = Checker(world, robot)
     q0 = np.asarray(problem.start, dtype=float)[:3]
     goal = np.asarray(problem.goal, dtype=float)
@@ -151,7 +151,7 @@ def plan_ompl(
     elif len(goals) == 0:
         path, ok, reason, clock = q0[None], False, "no collision-free goal configuration", False
     else:
-        path, ok, reason, clock = _solve(ob, og, checker, q0, goals, params, planner)
+        path, ok, reason, clock = solve_query(ob, og, checker, q0, goals, params, planner)
     solve_s = time.perf_counter() - t_solve
     plan_s = time.perf_counter() - t0  # what follows measures the path, it does not plan
     result = PlanResult(
@@ -199,38 +199,45 @@ def _validator_class(ob) -> type:
     """``ompl.base.MotionValidator`` answered by a :class:`Checker`."""
 
     class CheckerMotionValidator(ob.MotionValidator):
-        def __init__(self, si, checker: Checker) -> None:
+        def __init__(self, si, checker: Checker, dim: int = 3) -> None:
             super().__init__(si)
             self.checker = checker
+            self.dim = dim
 
         def checkMotion(self, s1, s2) -> bool:  # noqa: N802 (OMPL's name)
             # ompl 2.0's binding maps the last-valid-state form onto this one without
             # setting the last valid state, so the KPIECE planners never keep part of a
             # refused motion (safe; they differ there from native OMPL)
-            qa = np.array([s1[0], s1[1], s1[2]])
-            qb = np.array([s2[0], s2[1], s2[2]])
-            return self.checker.free(qa, qb)
+            return self.checker.free(values(s1, self.dim), values(s2, self.dim))
 
     return CheckerMotionValidator
 
 
-def joint_space(ob, robot: Robot = PUMA560):
-    """OMPL's state space of joints 1-3 within Table 1's limits."""
-    space = ob.RealVectorStateSpace(3)
-    bounds = ob.RealVectorBounds(3)
-    for i in range(3):
-        bounds.setLow(i, float(robot.lower[i]))
-        bounds.setHigh(i, float(robot.upper[i]))
+def joint_space(ob, robot: Robot = PUMA560, lower: Array | None = None, upper: Array | None = None):
+    """OMPL's state space of joints 1-3 within Table 1's limits (or of as many joints as
+    ``lower`` and ``upper`` give, within them)."""
+    lo = robot.lower[:3] if lower is None else lower
+    hi = robot.upper[:3] if upper is None else upper
+    space = ob.RealVectorStateSpace(len(lo))
+    bounds = ob.RealVectorBounds(len(lo))
+    for i in range(len(lo)):
+        bounds.setLow(i, float(lo[i]))
+        bounds.setHigh(i, float(hi[i]))
     space.setBounds(bounds)
     return space
 
 
 def state(space, q: Array):
-    """A state of ``space`` holding joints q (3,)."""
+    """A state of ``space`` holding the joints q."""
     s = space.allocState()
-    for i in range(3):
+    for i in range(len(q)):
         s[i] = float(q[i])
     return s
+
+
+def values(s, dim: int) -> Array:
+    """The joints (dim,) an OMPL state holds."""
+    return np.array([s[i] for i in range(dim)])
 
 
 def goal_states(ob, si, space, goals: Array):
@@ -241,14 +248,20 @@ def goal_states(ob, si, space, goals: Array):
     return out
 
 
-def _solve(ob, og, checker: Checker, q0, goals, params: PlannerParams, planner: OmplPlanner):
+def solve_query(
+    ob, og, checker, q0, goals, params: PlannerParams, planner: OmplPlanner, bounds=None
+):
+    """One query of ``planner`` from q0 to any of ``goals`` on ``checker`` (its
+    ``colliding`` and ``free``): joints 1-3 of the PUMA560, or the joints within
+    ``bounds`` (lower, upper).  Returns (path, solved, reason, whether the clock ended it)."""
     iterations, guard = params.ompl_iterations, params.ompl_time_guard
-    space = joint_space(ob, checker.robot)
+    space = joint_space(ob, checker.robot) if bounds is None else joint_space(ob, None, *bounds)
+    dim = len(q0)
     ss = og.SimpleSetup(space)
     colliding: Callable[[Array], bool] = checker.colliding
-    ss.setStateValidityChecker(lambda s: not colliding(np.array([s[0], s[1], s[2]])))
+    ss.setStateValidityChecker(lambda s: not colliding(values(s, dim)))
     si = ss.getSpaceInformation()
-    validator = _validator_class(ob)(si, checker)
+    validator = _validator_class(ob)(si, checker, dim)
     si.setMotionValidator(validator)
     objective = ob.PathLengthOptimizationObjective(si)
     objective.setCostThreshold(ob.Cost(float("inf")))  # the first solution satisfies
@@ -263,7 +276,7 @@ def _solve(ob, og, checker: Checker, q0, goals, params: PlannerParams, planner: 
         ss.simplifySolution(_budget(ob, params.ompl_simplify_checks, guard, hit))
     if ok:
         p = ss.getSolutionPath()
-        path = np.array([[p.getState(i)[j] for j in range(3)] for i in range(p.getStateCount())])
+        path = np.array([values(p.getState(i), dim) for i in range(p.getStateCount())])
     else:
         path = q0[None]
     ss.clear()

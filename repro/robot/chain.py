@@ -23,6 +23,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import ReproError
+from ..kernels.chain import ChainArrays
 
 Array = npt.NDArray[np.float64]
 
@@ -147,6 +148,37 @@ class Chain:
     @property
     def radii(self) -> Array:
         return np.array([s.radius for s in self.spheres])
+
+    def lever_arms(self) -> Array:
+        """Bounds L (m, dof) on each sphere centre's distance from each joint's axis, m:
+        joint k's axis passes through the origin of link k's frame, so a centre in the
+        frame of link f >= k lies at most the lengths of the fixed origins from link k to
+        link f, plus its offset in link f, from it (the triangle inequality); joints after
+        f do not move it (0)."""
+        steps = [float(np.linalg.norm(j.origin[:3, 3])) for j in self.joints]
+        out = np.zeros((len(self.spheres), self.dof))
+        for s, sphere in enumerate(self.spheres):
+            for k in range(sphere.frame):  # joint k (0-based) moves links k + 1 ...
+                out[s, k] = sum(steps[k + 1 : sphere.frame]) + float(
+                    np.linalg.norm(sphere.center)
+                )
+        return out
+
+    def arrays(self) -> ChainArrays:
+        """The arm as the compiled kernels take it (:class:`~repro.kernels.chain.
+        ChainArrays`)."""
+        c = np.ascontiguousarray
+        return ChainArrays(
+            c(self.base, dtype=float),
+            c(np.array([j.origin for j in self.joints]), dtype=float),
+            c(np.array([j.axis for j in self.joints]), dtype=float),
+            np.array([s.frame for s in self.spheres], dtype=np.int64),
+            c(np.array([s.center for s in self.spheres]).reshape(-1, 3), dtype=float),
+            c(self.radii, dtype=float),
+            c(self.lever_arms(), dtype=float),
+            c(self.lower, dtype=float),
+            c(self.upper, dtype=float),
+        )
 
     def clearance(self, q: npt.ArrayLike, centers: npt.ArrayLike, radii: npt.ArrayLike) -> Array:
         """The smallest gap (n,) between the arm's spheres and the balls (``centers``

@@ -28,6 +28,7 @@ from .benchmark import (
     versions,
 )
 from .benchmark_goals import complete_goals
+from .sections import kept_block
 from .stats import quartiles, success_text
 from .tables import difference_cell, markdown_table
 
@@ -255,5 +256,6 @@ def write_markdown(
         "![distributions](figures/benchmark_distributions.png)",
         "",
     ]
-    write_text_atomic(Path(path), "\n".join(L) + "\n")
+    kept = kept_block(Path(path))  # the MotionBenchMaker sections of `repro benchmark-mbm`
+    write_text_atomic(Path(path), "\n".join(L + ([kept] if kept else [])) + "\n")
     return Path(path)

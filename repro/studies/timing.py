@@ -109,7 +109,7 @@ def bare_rrtconnect_solve(world, q0, goals, params: PlannerParams) -> tuple[floa
 
     ou.setLogLevel(ou.LOG_NONE)
     ou.RNG.setSeed(1)
-    space = joint_space(ob, PUMA560)
+    space = joint_space(ob)
     ss = og.SimpleSetup(space)
     ss.setStateValidityChecker(lambda st: not world.colliding((st[0], st[1], st[2])))
     si = ss.getSpaceInformation()

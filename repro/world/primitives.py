@@ -11,6 +11,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from ..kernels.chain import Prims
+from .obstacles import Ball, Box, box_to_balls
+
 Array = npt.NDArray[np.float64]
 
 KINDS = ("box", "cylinder", "sphere")
@@ -78,3 +81,98 @@ def spheres_clearance(
     if not primitives:
         return float("inf")
     return float(min(np.min(p.distance(c) - r) for p in primitives))
+
+
+class PrimitiveSet:
+    """Primitives grouped by kind as arrays, so that the signed distances of many points
+    from all of them are a handful of numpy operations (the same formulas as
+    :meth:`Primitive.distance`, which is their reference)."""
+
+    def __init__(self, primitives: tuple[Primitive, ...]) -> None:
+        self.primitives = tuple(primitives)
+        groups: dict[str, list[Primitive]] = {k: [] for k in KINDS}
+        for p in self.primitives:
+            groups[p.kind].append(p)
+        self._groups = []
+        for kind in KINDS:
+            ps = groups[kind]
+            if not ps:
+                continue
+            centers = np.array([p.center for p in ps], dtype=float)
+            rot = np.array([rotation_of(p.quat_xyzw) for p in ps])  # (k, 3, 3)
+            dims = np.array([p.dims for p in ps], dtype=float)
+            self._groups.append((kind, centers, rot, dims))
+
+    def __len__(self) -> int:
+        return len(self.primitives)
+
+    def distances(self, points: npt.ArrayLike) -> Array:
+        """The signed distance (n, k) of each of ``points`` (n, 3) from each primitive
+        (grouped by kind, boxes first, then cylinders, then spheres), m."""
+        p = np.asarray(points, dtype=float).reshape(-1, 3)
+        out = []
+        for kind, centers, rot, dims in self._groups:
+            # local coordinates R^T (p - c) of every point in every primitive: (n, k, 3)
+            local = np.einsum("nkj,kji->nki", p[:, None, :] - centers[None], rot)
+            if kind == "sphere":
+                out.append(np.linalg.norm(local, axis=2) - dims[None, :, 0])
+                continue
+            if kind == "box":
+                q = np.abs(local) - dims[None] / 2
+            else:
+                radial = np.hypot(local[..., 0], local[..., 1]) - dims[None, :, 1]
+                q = np.stack([radial, np.abs(local[..., 2]) - dims[None, :, 0] / 2], axis=2)
+            outside = np.linalg.norm(np.maximum(q, 0.0), axis=2)
+            out.append(outside + np.minimum(q.max(axis=2), 0.0))
+        if not out:
+            return np.full((len(p), 0), np.inf)
+        return np.concatenate(out, axis=1)
+
+    def nearest(self, points: npt.ArrayLike) -> Array:
+        """The signed distance (n,) of each point from the nearest primitive, m (inf
+        without primitives)."""
+        d = self.distances(points)
+        return d.min(axis=1) if d.shape[1] else np.full(len(d), np.inf)
+
+
+def cover_balls(primitives: tuple[Primitive, ...]) -> list[Ball]:
+    """Sec. 3.1 applied to the primitives, as the paper's planners see obstacles: a box by
+    :func:`~.obstacles.box_to_balls`, a cylinder by the balls of its smallest box (its
+    diameter across, its length along its axis), a sphere as itself."""
+    balls: list[Ball] = []
+    for p in primitives:
+        if p.kind == "sphere":
+            balls.append(Ball(tuple(float(v) for v in p.center), float(p.dims[0])))
+            continue
+        size = p.dims if p.kind == "box" else (2 * p.dims[1], 2 * p.dims[1], p.dims[0])
+        R = rotation_of(p.quat_xyzw)
+        box = Box(p.center, tuple(float(s) for s in size), tuple(map(tuple, R.tolist())))
+        balls.extend(box_to_balls(box))
+    return balls
+
+
+def prims_arrays(primitives: tuple[Primitive, ...]) -> Prims:
+    """The primitives as the compiled kernels take them (:class:`~repro.kernels.chain.
+    Prims`)."""
+
+    def group(kind: str, n_dims: int):
+        ps = [p for p in primitives if p.kind == kind]
+        c = np.array([p.center for p in ps], dtype=float).reshape(-1, 3)
+        r = np.array([rotation_of(p.quat_xyzw) for p in ps]).reshape(-1, 3, 3)
+        d = np.array([p.dims for p in ps], dtype=float).reshape(-1, n_dims)
+        return np.ascontiguousarray(c), np.ascontiguousarray(r), np.ascontiguousarray(d)
+
+    bc, br, bd = group("box", 3)
+    cc, cr, cd = group("cylinder", 2)
+    sc, _, sd = group("sphere", 1)
+    return Prims(
+        bc,
+        br,
+        np.ascontiguousarray(bd / 2),
+        cc,
+        cr,
+        np.ascontiguousarray(cd[:, 0] / 2),
+        np.ascontiguousarray(cd[:, 1]),
+        sc,
+        np.ascontiguousarray(sd[:, 0]),
+    )

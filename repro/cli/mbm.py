@@ -1,0 +1,157 @@
+"""``repro benchmark-mbm``: every arm planner on MotionBenchMaker's problems."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+from tqdm import tqdm
+
+from ..atomic import shown, write_text_atomic
+from ..errors import ReproError
+from ..machine import machine_line
+from ..planners.arm.lattice import MAX_MOVED, WRIST, ArmSettings
+from ..planners.arm.registry import ARM_PLANNERS, PAPER, arm_planners
+from ..planners.params import PlannerParams
+from ..studies.mbm import (
+    DEFAULT_PER_SCENE,
+    DEFAULT_PLANNERS,
+    ROBOTS,
+    SCENES,
+    Task,
+    problem_files,
+    run,
+)
+from ..studies.mbm_report import markdown
+from ..studies.sections import replace_block
+from ..studies.sensitivity import parse_seeds
+from .args import add_pool, command_line, int_in, output_path, positive_float
+from .commands import HELP
+
+
+def register(sub) -> None:
+    p = sub.add_parser(
+        "benchmark-mbm",
+        help=HELP["benchmark-mbm"],
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="Run every arm planner on MotionBenchMaker's problems (the converted\n"
+        "sets of scenarios/mbm/ROBOT: " + ", ".join(SCENES) + ")\n"
+        "and write BENCHMARK.md's MotionBenchMaker section (the rest of the file is kept).\n\n"
+        "  repro benchmark-mbm                      # 10 problems per scene, UR5 and Panda\n"
+        "  repro benchmark-mbm --per-scene 100      # the full sets\n"
+        "  repro benchmark-mbm --robots ur5 --planners improved,rrtconnect --per-scene 5\n\n"
+        "The subset is the first N problems of each scene in file order, fixed before any\n"
+        "run.  One checker for all: the arm's spheres against the exact primitives, exact\n"
+        "motion tests; every path is re-checked densely.  Planners: "
+        + ", ".join(ARM_PLANNERS)
+        + " (OMPL's need the [ompl] extra).",
+    )
+    p.add_argument(
+        "--robots",
+        default=",".join(ROBOTS),
+        help=f"comma-separated robots with converted sets (default: {','.join(ROBOTS)})",
+    )
+    p.add_argument(
+        "--per-scene",
+        type=int_in(1, 100),
+        default=DEFAULT_PER_SCENE,
+        metavar="N",
+        help=f"problems per scene, 1-100 (default {DEFAULT_PER_SCENE}; 100: the full sets)",
+    )
+    p.add_argument(
+        "--planners",
+        default=None,
+        help="comma-separated, or all (default: all installed but OMPL's three RRT* "
+        "variants, about 2.5 s a plan here)",
+    )
+    p.add_argument(
+        "--seeds", default="0", help="seeds, e.g. 0 or 0-4 or 0,3 (default 0; each plan's rng)"
+    )
+    p.add_argument(
+        "--moved-joints",
+        type=int_in(0, MAX_MOVED),
+        default=0,
+        metavar="K",
+        help=f"joints on the paper's lattice, 1-{MAX_MOVED}; 0 (default): the arm's default "
+        "(UR5 3, Panda 4)",
+    )
+    p.add_argument(
+        "--wrist",
+        choices=(*WRIST, "both"),
+        default="both",
+        help="the paper's planners' joints off the lattice: turned to their goal values "
+        "first (goal) or kept at their start values until the last move (start); both "
+        "(default) runs each reading",
+    )
+    p.add_argument(
+        "--time-limit",
+        type=lambda t: positive_float(t, 3600),
+        default=60.0,
+        metavar="SECONDS",
+        help="wall-clock guard of one plan of the paper's planners, in (0, 3600] "
+        "(default 60; their step and jump-out budgets end plans first)",
+    )
+    p.add_argument("--out", default="BENCHMARK.md", help="the file whose section is written")
+    p.add_argument(
+        "--results",
+        default="results/mbm.jsonl",
+        help="every plan's result as JSON lines (default results/mbm.jsonl)",
+    )
+    add_pool(p, dask=False)
+    p.set_defaults(func=run_command)
+
+
+def run_command(args: argparse.Namespace) -> int:
+    robots = [r.strip() for r in args.robots.split(",") if r.strip()]
+    for r in robots:
+        if r not in ROBOTS:
+            raise ReproError(f"--robots: no converted sets for {r!r}; use {', '.join(ROBOTS)}")
+    if not robots:
+        raise ReproError(f"--robots {args.robots!r} names no robot; use {', '.join(ROBOTS)}")
+    if args.planners is None:
+        planners = [n for n in arm_planners() if n in DEFAULT_PLANNERS]
+    elif args.planners.strip() == "all":
+        planners = arm_planners()
+    else:
+        planners = arm_planners([p.strip() for p in args.planners.split(",") if p.strip()])
+    if not planners:
+        raise ReproError(f"--planners {args.planners!r} names no planner")
+    readings = WRIST if args.wrist == "both" else (args.wrist,)
+    seeds = parse_seeds(args.seeds)
+    output_path(args.out)
+    output_path(args.results)
+    settings = ArmSettings(args.moved_joints, "goal", args.time_limit)
+    tasks = []
+    for robot in robots:
+        files = problem_files(robot, args.per_scene)
+        if not files:
+            raise ReproError(f"no problems under scenarios/mbm/{robot}; see its SOURCE.md")
+        for f in files:
+            for name in planners:
+                for w in readings if name in PAPER else ("goal",):
+                    tasks += [Task(robot, str(f), name, s, w) for s in seeds]
+    workers = args.workers or 2
+    t0 = time.perf_counter()
+    with tqdm(total=len(tasks), unit="plan", disable=args.no_progress, file=sys.stderr) as bar:
+        results = run(tasks, PlannerParams(), settings, min(workers, len(tasks)), bar.update)
+    wall = time.perf_counter() - t0
+    write_text_atomic(Path(args.results), "".join(json.dumps(r) + "\n" for r in results))
+    meta = {
+        "command": command_line("benchmark-mbm"),
+        "machine": machine_line(),
+        "plans": len(results),
+        "wall_s": wall,
+        "workers": workers,
+        "per_scene": args.per_scene,
+        "seeds": args.seeds,
+        "moved": args.moved_joints or "the arm's default (UR5 3, Panda 4)",
+        "wrist": " and ".join(readings),
+        "time_limit": args.time_limit,
+    }
+    replace_block(Path(args.out), markdown(results, meta))
+    what = f"{len(results)} plans in {wall:.0f} s"
+    print(f"wrote {shown(args.out)} and {shown(args.results)}: {what}", file=sys.stderr)
+    return 0

@@ -1,0 +1,83 @@
+"""OMPL's geometric planners in an arm's full joint space, on the arm checker.
+
+The same planners, settings and seeding as for the PUMA560 (:mod:`repro.planners.ompl`:
+:data:`~repro.planners.ompl.OMPL_PLANNERS`, the poll budget ``ompl_iterations``, the time
+guard, the seed reset before each query); the state space is every joint within the
+arm's limits, validity is :meth:`~.checker.ArmChecker.colliding` and every motion the exact
+test of :meth:`~.checker.ArmChecker.free`.  The goal is the problem's goal configuration.
+Needs the optional extra ``[ompl]``.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from ...world.arm_world import ArmWorld
+from ..ompl import OmplPlanner, seeded, solve_query
+from ..params import PlannerParams
+from .checker import ArmChecker
+from .lattice import ArmPlan, ArmProblem, ArmSettings, plan_lattice
+
+
+def connect_arm(
+    checker: ArmChecker,
+    q_from: np.ndarray,
+    goal: np.ndarray,
+    params: PlannerParams,
+    seed: int,
+    planner: OmplPlanner,
+) -> tuple[np.ndarray, bool, str, bool]:
+    """One query of ``planner`` from ``q_from`` to ``goal`` on ``checker``: (path (p, dof),
+    solved, reason, whether the time guard ended it)."""
+    ob, og = seeded(seed)
+    bounds = (checker.chain.lower, checker.chain.upper)
+    goals = np.asarray(goal, dtype=float)[None]
+    return solve_query(
+        ob, og, checker, np.asarray(q_from, dtype=float), goals, params, planner, bounds
+    )
+
+
+def plan_ompl_arm(
+    planner: OmplPlanner, world: ArmWorld, problem: ArmProblem, params: PlannerParams, seed: int
+) -> ArmPlan:
+    """One query of ``planner`` from ``problem.start`` to ``problem.goal`` on ``world``."""
+    t0 = time.perf_counter()
+    checker = ArmChecker(world)
+    start, goal = np.asarray(problem.start, dtype=float), np.asarray(problem.goal, dtype=float)
+    if checker.colliding(start) or checker.colliding(goal):
+        which = "start" if checker.colliding(start) else "goal"
+        path, ok, reason, clock = start[None], False, f"the {which} configuration collides", False
+    else:
+        path, ok, reason, clock = connect_arm(checker, start, goal, params, seed, planner)
+    extra = {"path_states": len(path), "time_guard_hit": clock}
+    return ArmPlan(path, ok, reason, [], checker, time.perf_counter() - t0, extra)
+
+
+def plan_complete_arm(
+    world: ArmWorld,
+    problem: ArmProblem,
+    params: PlannerParams,
+    settings: ArmSettings,
+    seed: int,
+    fallback: OmplPlanner,
+) -> ArmPlan:
+    """The improved planner with a complete fallback, on an arm: the improved walk, and
+    where it fails (any reason but the time limit), one query of ``fallback`` from where
+    it stopped to the goal configuration, on the same checker (the PUMA560's
+    ``improved-complete`` calls it when the jump-out fails to escape; here the walk's own
+    end is the hand-over)."""
+    t0 = time.perf_counter()
+    walked = plan_lattice("improved", world, problem, params, settings, seed)
+    walked.extra["fallback"] = False
+    if walked.success or walked.reason.startswith("time limit"):
+        return walked
+    checker = walked.checker
+    goal = np.asarray(problem.goal, dtype=float)
+    path, ok, reason, clock = connect_arm(checker, walked.path[-1], goal, params, seed, fallback)
+    walked.extra.update(fallback=True, walk_reason=walked.reason, time_guard_hit=clock)
+    joined = np.concatenate([walked.path, path[1:]]) if ok else walked.path
+    why = f"the walk failed ({walked.reason}); {fallback.name} {reason}"
+    plan_s = time.perf_counter() - t0
+    return ArmPlan(joined, ok, why, walked.extreme, checker, plan_s, walked.extra)

@@ -1,0 +1,169 @@
+"""BENCHMARK.md's MotionBenchMaker sections, from the results of :mod:`.mbm`, between
+the markers of :mod:`.sections`."""
+
+from __future__ import annotations
+
+import math
+from collections import defaultdict
+
+import numpy as np
+
+from ..planners.arm.registry import COMPLETE
+from .mbm import PAIRS, SCENES, VAMP_ANCHORS
+from .sections import BEGIN, END
+from .stats import cluster_bootstrap, holm, quartiles, sign_test, success_text
+
+
+def _by(results: list[dict], *keys: str) -> dict[tuple, list[dict]]:
+    out: dict[tuple, list[dict]] = defaultdict(list)
+    for r in results:
+        out[tuple(r[k] for k in keys)].append(r)
+    return out
+
+
+def _per_problem(results: list[dict], planner: str, value) -> dict[str, float]:
+    """The mean of ``value(result)`` over the seeds of each problem of ``planner``."""
+    acc: dict[str, list[float]] = defaultdict(list)
+    for r in results:
+        if r["planner"] == planner:
+            acc[r["scenario"]].append(float(value(r)))
+    return {k: float(np.mean(v)) for k, v in acc.items()}
+
+
+def _summary(results: list[dict], planners: list[str]) -> list[str]:
+    L = [
+        "| planner | solved (Wilson 95 %) | reached X_g0 | time s | checks | motion checks "
+        "| path length (L2, rad) | tip travel ΔX (m) | least clearance (m) | dense re-check |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    g = _by(results, "planner")
+    for name in planners:
+        rs = g[(name,)]
+        ok = [r for r in rs if r["success"]]
+        paper = any("reached_point" in r["extra"] for r in rs) and name != COMPLETE
+        reached = str(sum(bool(r["extra"].get("reached_point")) for r in rs)) if paper else "–"
+        valid = sum(r["dense_valid"] for r in ok)
+        L.append(
+            f"| {name} | {success_text(len(ok), len(rs))} | {reached} "
+            f"| {quartiles([r['plan_s'] for r in rs])} | {quartiles([r['checks'] for r in rs])} "
+            f"| {quartiles([r['motion_checks'] for r in rs])} "
+            f"| {quartiles([r['joint_length'] for r in ok])} "
+            f"| {quartiles([r['dx_sum'] for r in ok])} "
+            f"| {quartiles([r['min_clearance'] for r in ok])} | {valid}/{len(ok)} free |"
+        )
+    return L
+
+
+def _scenes(results: list[dict], planners: list[str]) -> list[str]:
+    g = _by(results, "planner", "scene")
+    scenes = [s for s in SCENES if any((p, s) in g for p in planners)]
+    L = ["| planner | " + " | ".join(scenes) + " |", "|---|" + "---|" * len(scenes)]
+    for name in planners:
+        cells = []
+        for s in scenes:
+            rs = g.get((name, s), [])
+            cells.append(f"{sum(r['success'] for r in rs)}/{len(rs)}")
+        L.append(f"| {name} | " + " | ".join(cells) + " |")
+    return L
+
+
+def _pairs(results: list[dict], planners: list[str]) -> list[str]:
+    """Paired by problem: the difference in success (every problem; a failure is 0) and,
+    on the problems both solved, the ratio of checks; sign tests, Holm over the rows."""
+    rows = []
+    for a, b in PAIRS:
+        if a not in planners or b not in planners:
+            continue
+        sa = _per_problem(results, a, lambda r: r["success"])
+        sb = _per_problem(results, b, lambda r: r["success"])
+        common = sorted(set(sa) & set(sb))
+        d = [sa[k] - sb[k] for k in common]
+        mean, lo, hi = cluster_bootstrap([[x] for x in d])
+        up, down, p = sign_test(d)
+        rows.append(
+            (f"{a} − {b}", "success rate", f"{mean:+.2f} [{lo:+.2f}, {hi:+.2f}]", up, down, p)
+        )
+        both = {k for k in common if sa[k] == 1.0 and sb[k] == 1.0}
+        ca = _per_problem(results, a, lambda r: math.log(max(r["checks"], 1)))
+        cb = _per_problem(results, b, lambda r: math.log(max(r["checks"], 1)))
+        lr = [ca[k] - cb[k] for k in sorted(both)]
+        if lr:
+            m, lo2, hi2 = cluster_bootstrap([[x] for x in lr])
+            up2, down2, p2 = sign_test(lr)
+            size = f"×{math.exp(m):.2g} [×{math.exp(lo2):.2g}, ×{math.exp(hi2):.2g}]"
+            rows.append((f"{a} / {b}", f"checks, {len(lr)} both solved", size, up2, down2, p2))
+    if not rows:
+        return []
+    adjusted = holm([r[5] for r in rows])
+    L = [
+        "| comparison | measure | size (95 % bootstrap) | A higher | B higher | p (sign) "
+        "| p (Holm) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for (name, what, size, up, down, p), q in zip(rows, adjusted, strict=True):
+        L.append(f"| {name} | {what} | {size} | {up} | {down} | {p:.2g} | {q:.2g} |")
+    return L
+
+
+def _anchor(robot: str, results: list[dict]) -> list[str]:
+    a = VAMP_ANCHORS.get(robot)
+    if a is None:
+        return []
+    ours = [r for r in results if r["planner"] == "rrtconnect-simplify" and r["success"]]
+    raw = [r for r in results if r["planner"] == "rrtconnect" and r["success"]]
+    cost = quartiles([r["joint_length"] for r in raw]) if raw else "–"
+    simp = quartiles([r["joint_length"] for r in ours]) if ours else "–"
+    med = f"{np.median([r['plan_s'] for r in raw]) * 1e6:.0f}" if raw else "–"
+    return [
+        f"Published anchor, VAMP's RRT-Connect on all 700 {robot} problems (KavrakiLab/vamp "
+        f"`resources/README.md`, AMD Ryzen 9 7950X, SIMD collision checking in C++): solved "
+        f"{a['solved']}; median planning time {a['plan_us']} µs ({a['total_us']} µs with "
+        f"simplification); median initial path length {a['cost']} rad (L2).  Ours, OMPL's "
+        f"RRT-Connect through Python callbacks on this machine and subset: median "
+        f"{med} µs, path length {cost} rad ({simp} after simplification).  The times are "
+        "not comparable (hardware, language, checker); the success and path lengths are "
+        "the like-for-like part.",
+    ]
+
+
+def markdown(results: list[dict], meta: dict) -> str:
+    """The block (markers included) for BENCHMARK.md."""
+    planners = list(dict.fromkeys(r["planner"] for r in results))
+    L = [
+        BEGIN,
+        "",
+        "# MotionBenchMaker problems (UR5, Panda)",
+        "",
+        f"Command: `{meta['command']}`; {meta['machine']}; {meta['plans']} plans in "
+        f"{meta['wall_s']:.0f} s of wall clock on {meta['workers']} worker(s).",
+        "",
+        f"Subset, fixed before any run: the first {meta['per_scene']} problems of each of "
+        f"the seven scenes (file order), seeds {meta['seeds']}; `--per-scene 100` runs the "
+        "full sets.  Every planner plans on one checker: the arm's collision spheres "
+        "(VAMP's spherized URDFs) against the exact boxes, cylinders and spheres, with the "
+        "exact adaptive motion test; the paper's planners see the obstacles in their "
+        "potential only through the Sec. 3.1 ball cover.  Self-collision is not checked "
+        "(the spherized models come without the pairs allowed to touch).  Every path is "
+        "re-checked at 0.01 rad against the exact primitives (last column).  Lattice "
+        f"settings: moved joints {meta['moved']}, wrist joints `{meta['wrist']}`, time "
+        f"limit {meta['time_limit']:g} s per plan.  Medians [IQR]; times, checks and "
+        "motion checks over every plan, path measures over solved plans.",
+        "",
+        "The paper's planners steer one point (the control point, module docstring of "
+        "`repro/planners/arm/lattice.py`); MotionBenchMaker's goals are configurations. "
+        "'reached X_g0' counts the plans whose control point reached the goal "
+        "configuration's; 'solved' those that then also reached the goal configuration "
+        "by a free last move.",
+        "",
+    ]
+    for robot in dict.fromkeys(r["robot"] for r in results):
+        mine = [r for r in results if r["robot"] == robot]
+        L += [f"## {robot}", "", "### Success, costs and path quality", ""]
+        L += _summary(mine, planners) + ["", "### Solved per scene", ""]
+        L += _scenes(mine, planners) + [""]
+        pairs = _pairs(mine, planners)
+        if pairs:
+            L += ["### Paired by problem", ""] + pairs + [""]
+        L += _anchor(robot, mine) + [""]
+    L.append(END)
+    return "\n".join(L)

@@ -1,0 +1,181 @@
+"""The arm planners' geometry and planners: compiled kernels against their numpy
+references, the motion test's soundness, the paper's planners on n joints and OMPL's in
+the full joint space, on MotionBenchMaker's problems."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from repro.errors import ReproError
+from repro.kernels import chain as KC
+from repro.planners.arm.checker import ArmChecker, certify_reference
+from repro.planners.arm.lattice import ArmProblem, ArmSettings, plan_lattice
+from repro.planners.arm.registry import plan_arm
+from repro.planners.arm.result import dense, measure
+from repro.planners.extras import ompl_installed
+from repro.planners.motion import FREE
+from repro.planners.params import PlannerParams
+from repro.robot.arms import arm
+from repro.scenarios.arm import load_arm_scenario
+from repro.studies.mbm import MBM_ROOT
+from repro.world.arm_world import ArmWorld
+from repro.world.primitives import (
+    Primitive,
+    PrimitiveSet,
+    cover_balls,
+    prims_arrays,
+    rotation_of,
+)
+
+BOX = MBM_ROOT / "ur5" / "box" / "box-0001.toml"
+SHELF = MBM_ROOT / "panda" / "bookshelf_small" / "bookshelf_small-0001.toml"
+EXTRA = Primitive("sphere", (0.3, -0.4, 0.5), (0, 0, 0, 1), (0.12,), "ball")
+
+
+def world_of(path, robot=None, extra=()):
+    sc = load_arm_scenario(path)
+    return sc, ArmWorld(arm(robot or sc.robot), sc.obstacles + tuple(extra))
+
+
+@pytest.mark.parametrize("robot", ["ur5", "panda", "iiwa"])
+def test_compiled_clearances_equal_the_numpy_reference(robot):
+    sc, world = world_of(BOX, robot, (EXTRA,))
+    chain = world.chain
+    Q = np.random.default_rng(3).uniform(chain.lower, chain.upper, (300, chain.dof))
+    out = np.empty((300, len(chain.spheres)))
+    KC.clearances_many(Q, chain.arrays(), prims_arrays(world.obstacles), out)
+    assert np.abs(out - world.sphere_clearances(Q)).max() < 1e-12
+    verdicts = ArmChecker(world).in_collision(Q)
+    assert verdicts.any() and not verdicts.all()
+    assert (verdicts == (world.clearance(Q) <= 0)).all()
+
+
+def test_primitive_set_equals_each_primitive():
+    sc, world = world_of(SHELF, extra=(EXTRA,))
+    pts = np.random.default_rng(0).uniform(-1.2, 1.2, (500, 3))
+    ref = np.stack([p.distance(pts) for p in world.obstacles], axis=1)
+    got = PrimitiveSet(world.obstacles).distances(pts)
+    # grouped by kind: compare the sorted rows' minima and the full set of columns
+    assert np.allclose(np.sort(got, axis=1), np.sort(ref, axis=1), atol=1e-12)
+
+
+def test_ball_cover_covers_every_primitive():
+    sc, world = world_of(SHELF, extra=(EXTRA,))
+    balls = cover_balls(world.obstacles)
+    c = np.array([b.center for b in balls])
+    r = np.array([b.radius for b in balls])
+    rng = np.random.default_rng(1)
+    for p in world.obstacles:
+        if p.kind == "cylinder":
+            half = np.array([p.dims[1], p.dims[1], p.dims[0] / 2])
+        else:
+            half = np.asarray(p.dims) / 2 if p.kind == "box" else np.full(3, p.dims[0])
+        local = rng.uniform(-1, 1, (3000, 3)) * half
+        pts = local @ rotation_of(p.quat_xyzw).T + np.asarray(p.center)
+        inside = pts[p.distance(pts) < 0]
+        assert len(inside) > 1000
+        d = np.linalg.norm(inside[:, None] - c[None], axis=2) - r[None]
+        assert (d.min(axis=1) <= 1e-9).all(), p.name
+
+
+def test_lever_arms_bound_the_spheres_speed():
+    chain = arm("panda")
+    L = chain.lever_arms()
+    rng = np.random.default_rng(2)
+    for _ in range(50):
+        q = rng.uniform(chain.lower, chain.upper)
+        dq = rng.normal(size=chain.dof) * 1e-6
+        moved = np.linalg.norm(chain.sphere_centres(q + dq) - chain.sphere_centres(q), axis=1)
+        assert (moved <= np.abs(dq) @ L.T + 1e-12).all()
+
+
+def test_compiled_motion_test_equals_its_reference():
+    sc, world = world_of(BOX)
+    checker = ArmChecker(world)
+    rng = np.random.default_rng(4)
+    verdicts = set()
+    for _ in range(150):
+        qa = np.asarray(sc.start) + rng.normal(0, 0.4, 6)
+        qb = qa + rng.normal(0, 0.4, 6)
+        before = checker.checks
+        verdict = checker.motion(qa, qb)
+        assert (verdict, checker.checks - before) == certify_reference(world, qa, qb)
+        verdicts.add(verdict)
+    assert len(verdicts) >= 2
+
+
+def test_a_free_motion_is_free_when_sampled_densely():
+    sc, world = world_of(SHELF)
+    checker = ArmChecker(world)
+    rng = np.random.default_rng(5)
+    free = 0
+    for _ in range(120):
+        qa = np.asarray(sc.goal) + rng.normal(0, 0.3, 7)
+        qb = qa + rng.normal(0, 0.3, 7)
+        if checker.motion(qa, qb) == FREE:
+            free += 1
+            assert (world.clearance(dense(np.stack([qa, qb]), 0.002)) > 0).all()
+    assert free > 10
+
+
+def test_control_point_is_the_first_frame_joints_beyond_k_do_not_move():
+    chain = arm("ur5")
+    q = np.random.default_rng(6).uniform(chain.lower, chain.upper, (20, 6))
+    out = np.empty((20, 3))
+    KC.frame_origins(q, chain.arrays(), 4, out)
+    assert np.allclose(out, chain.frames(q)[:, 4, :3, 3], atol=1e-12)
+    q2 = q.copy()
+    q2[:, 3:] += 1.0
+    KC.frame_origins(q2, chain.arrays(), 4, out2 := np.empty((20, 3)))
+    assert np.allclose(out, out2, atol=1e-12)
+
+
+@pytest.mark.parametrize("name", ["improved", "baseline"])
+@pytest.mark.parametrize("wrist", ["goal", "start"])
+def test_paper_planners_on_an_arm_give_valid_reproducible_paths(name, wrist):
+    sc, world = world_of(MBM_ROOT / "ur5" / "table_pick" / "table_pick-0001.toml")
+    problem = ArmProblem(sc.start, sc.goal, sc.name)
+    settings = ArmSettings(wrist=wrist)
+    a = plan_lattice(name, world, problem, PlannerParams(), settings, 7)
+    b = plan_lattice(name, world, problem, PlannerParams(), settings, 7)
+    assert a.path.tobytes() == b.path.tobytes() and a.reason == b.reason
+    assert (world.clearance(dense(a.path)) > 0).all()
+    assert a.checker.checks > 0 and a.checker.motion_checks > 0
+    r = measure(a, world, name, sc.name, 7, sc.goal)
+    assert r.dense_valid and r.success == (a.success and r.at_goal)
+    if a.success:
+        assert np.allclose(a.path[-1], sc.goal, atol=0)
+    if wrist == "start":  # the joints off the lattice stay until the last move
+        assert np.all(a.path[:-1, 3:] == np.asarray(sc.start)[3:]) or not a.success
+
+
+def test_arm_settings_are_validated():
+    with pytest.raises(ReproError, match="moved_joints = 7"):
+        ArmSettings(moved_joints=7).moved("panda", 7)
+    with pytest.raises(ReproError, match="wrist"):
+        ArmSettings(wrist="end")
+    with pytest.raises(ReproError, match="time_limit"):
+        ArmSettings(time_limit=0)
+    assert ArmSettings().moved("panda", 7) == 4 and ArmSettings().moved("ur5", 6) == 3
+
+
+def test_a_colliding_start_fails_every_planner_alike():
+    sc, world = world_of(BOX)
+    shoulder = tuple(world.chain.sphere_centres(np.asarray(sc.start))[1])
+    blob = Primitive("sphere", shoulder, (0, 0, 0, 1), (0.2,), "blob")  # around the shoulder
+    world = ArmWorld(world.chain, world.obstacles + (blob,))
+    problem = ArmProblem(sc.start, sc.goal)
+    for name in ("improved", "baseline"):
+        r = plan_lattice(name, world, problem, PlannerParams(), ArmSettings(), 0)
+        assert not r.success and len(r.path) == 1, r.reason
+
+
+@pytest.mark.skipif(not ompl_installed(), reason="needs the [ompl] extra")
+def test_ompl_on_an_arm_reaches_the_goal_configuration():
+    sc, world = world_of(BOX)
+    problem = ArmProblem(sc.start, sc.goal, sc.name)
+    for name in ("rrtconnect", "improved-complete"):
+        plan = plan_arm(name, world, problem, PlannerParams(), ArmSettings(), 1)
+        r = measure(plan, world, name, sc.name, 1, sc.goal)
+        assert r.success and r.at_goal and r.dense_valid, (name, r.reason)

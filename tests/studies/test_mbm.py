@@ -1,0 +1,118 @@
+"""``repro benchmark-mbm``: its subset, its report section and its errors."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from repro.studies.mbm import SCENES, problem_files
+from repro.studies.mbm_report import markdown
+from repro.studies.sections import BEGIN, END, kept_block, replace_block
+
+REPRO = [sys.executable, "-m", "repro.cli"]
+
+
+def test_the_subset_is_the_first_problems_of_each_scene_in_file_order():
+    files = problem_files("ur5", 3)
+    assert len(files) == 3 * len(SCENES)
+    assert [f.name for f in files[:3]] == [f"table_pick-000{i}.toml" for i in (1, 2, 3)]
+    assert len(problem_files("panda", 100)) == 700
+
+
+def test_the_section_replaces_only_itself(tmp_path):
+    f = tmp_path / "B.md"
+    f.write_text("# Benchmark\n\nkept text\n")
+    replace_block(f, f"{BEGIN}\none\n{END}")
+    replace_block(f, f"{BEGIN}\ntwo\n{END}")
+    text = f.read_text()
+    assert text.count(BEGIN) == 1 and "two" in text and "one" not in text
+    assert text.startswith("# Benchmark\n\nkept text\n") and kept_block(f).endswith(END)
+
+
+def _result(planner, scenario, success, checks=100, robot="ur5"):
+    return {
+        "planner": planner,
+        "robot": robot,
+        "scenario": scenario,
+        "scene": "box",
+        "seed": 0,
+        "success": success,
+        "plan_s": 0.1,
+        "checks": checks,
+        "motion_checks": 10,
+        "joint_length": 5.0,
+        "dx_sum": 1.0,
+        "min_clearance": 0.01,
+        "dense_valid": True,
+        "extra": {"reached_point": success},
+    }
+
+
+def test_the_report_counts_failures_and_pairs_by_problem():
+    rs = []
+    for i in range(12):
+        rs.append(_result("improved", f"p{i}", i < 3, checks=400))
+        rs.append(_result("baseline", f"p{i}", i < 2))
+        rs.append(_result("rrtconnect", f"p{i}", True))
+    meta = dict(
+        command="repro benchmark-mbm",
+        machine="m",
+        plans=len(rs),
+        wall_s=1.0,
+        workers=1,
+        per_scene=12,
+        seeds="0",
+        moved=3,
+        wrist="goal",
+        time_limit=60.0,
+    )
+    text = markdown(rs, meta)
+    assert text.startswith(BEGIN) and text.endswith(END)
+    assert "| improved | 3/12 = 25%" in text and "| rrtconnect | 12/12 = 100%" in text
+    assert "| improved − rrtconnect | success rate | -0.75" in text
+    assert "| improved / rrtconnect | checks, 3 both solved | ×4" in text
+    assert "p (Holm)" in text and "608 / 608 valid / 700" in text
+
+
+def test_bad_input_is_one_line_and_exit_2(tmp_path):
+    for args in (["--robots", "puma560"], ["--per-scene", "0"], ["--planners", "rtt"]):
+        p = subprocess.run(REPRO + ["benchmark-mbm", *args], capture_output=True, text=True)
+        assert p.returncode == 2 and p.stderr.count("\n") == 1, (args, p.stderr)
+        assert "Traceback" not in p.stderr
+
+
+@pytest.mark.slow
+def test_a_small_run_writes_its_section_and_results(tmp_path):
+    out, results = tmp_path / "B.md", tmp_path / "r.jsonl"
+    out.write_text("# Benchmark\n")
+    args = [
+        "--robots",
+        "ur5",
+        "--per-scene",
+        "1",
+        "--planners",
+        "improved,baseline",
+        "--out",
+        str(out),
+        "--results",
+        str(results),
+        "--no-progress",
+        "--workers",
+        "1",
+    ]
+    p = subprocess.run(REPRO + ["benchmark-mbm", *args], capture_output=True, text=True)
+    assert p.returncode == 0, p.stderr
+    rows = [json.loads(line) for line in results.read_text().splitlines()]
+    assert len(rows) == 7 * 2 * 2  # scenes x planners x the two wrist readings
+    assert {r["planner"] for r in rows} == {
+        "improved",
+        "baseline",
+        "improved (wrist at start)",
+        "baseline (wrist at start)",
+    }
+    assert all(r["dense_valid"] for r in rows)
+    text = out.read_text()
+    assert text.startswith("# Benchmark\n") and "## ur5" in text and "Solved per scene" in text
