@@ -6,16 +6,28 @@ import argparse
 import sys
 
 from ..atomic import shown, write_json_atomic
+from ..errors import ReproError
+from ..planners.arm.lattice import MAX_MOVED, WRIST
 from ..planners.overrides import parse_set_option
 from ..planners.registry import PLANNERS, plugin_names
 from ..planners.result import PlanResult
 from ..runs.execute import run_plan
 from ..runs.record import Record
 from ..runs.saved import plan_json
-from ..scenarios.load import load_scenario
+from ..scenarios.arm import is_arm_scenario
+from ..scenarios.load import load_scenario, read_spec
 from ..viz.animate import animate
-from .args import add_backend, add_planner, add_time_limit, output_path, positive_int, seed
+from .args import (
+    add_backend,
+    add_planner,
+    add_time_limit,
+    int_in,
+    output_path,
+    positive_int,
+    seed,
+)
 from .commands import HELP
+from .plan_arm import run_arm_plan
 from .warmup import ready_kernels
 
 _WIDTH = max(len(name) for name in PLANNERS) + 2
@@ -67,6 +79,30 @@ def register(sub) -> None:
         "(`repro show FILE.json --out FILE.png` draws it)",
     )
     add_time_limit(p)
+    p.add_argument(
+        "--robot",
+        default=None,
+        metavar="ARM|FILE.urdf",
+        help="the arm: puma560 (Table 1, the paper's scenarios), ur5, panda, iiwa, or a URDF "
+        "of revolute joints (its <sphere> collisions, else spheres along its links). An arm "
+        "other than the PUMA560 plans an arm scenario (robot, joint start and goal, "
+        "primitives; scenarios/mbm/ROBOT/...); default: the scenario's own arm",
+    )
+    p.add_argument(
+        "--moved-joints",
+        type=int_in(0, MAX_MOVED),
+        default=0,
+        metavar="K",
+        help=f"arm scenarios: the joints the paper's lattice moves, 1-{MAX_MOVED} (default 0: "
+        "the arm's default, UR5 3, Panda and iiwa 4, else 3)",
+    )
+    p.add_argument(
+        "--wrist",
+        choices=WRIST,
+        default="goal",
+        help="arm scenarios: the joints off the lattice turn to their goal values first "
+        "(goal, default) or stay at their start values until the last move (start)",
+    )
     p.set_defaults(func=run_plan_command)
 
     p = sub.add_parser(
@@ -113,6 +149,15 @@ def dx_text(result: PlanResult) -> str:
 
 def run_plan_command(args: argparse.Namespace) -> int:
     output_path(args.out)
+    text = read_spec(args.scenario)
+    if is_arm_scenario(text) or args.robot not in (None, "puma560"):
+        if not is_arm_scenario(text):
+            raise ReproError(
+                f"--robot {args.robot}: {shown(args.scenario)} is a PUMA560 scenario (balls "
+                "and a wrist-centre goal); another arm plans an arm scenario (a joint start "
+                "and goal among primitives, e.g. scenarios/mbm/ur5/box/box-0001.toml)"
+            )
+        return run_arm_plan(args, text)
     scenario = load_scenario(args.scenario)
     overrides = parse_set_option(args.set or [])
     ready_kernels()

@@ -63,3 +63,29 @@ def arm(name: str) -> Chain:
         spheres = segment_spheres(chain, IIWA_SPHERE_RADIUS, IIWA_SPHERE_SPACING)
         chain = dataclasses.replace(chain, spheres=spheres)
     return chain
+
+
+URDF_SPHERE_RADIUS = 0.05
+"""m: the spheres given an arm whose URDF has none (:func:`robot_of`)."""
+URDF_SPHERE_SPACING = 0.04
+"""m: their spacing along each link."""
+
+
+def robot_of(text: str) -> Chain:
+    """The arm ``text`` names: a shipped arm (:data:`ARMS`) or a URDF file, read by
+    :func:`~.chain.read_chain`; a URDF without ``<sphere>`` collisions gets spheres of
+    :data:`URDF_SPHERE_RADIUS` every :data:`URDF_SPHERE_SPACING` along its links
+    (:func:`~.chain.segment_spheres`, a rough model: say so where it matters)."""
+    if text in ARMS:
+        return arm(text)
+    path = Path(text)
+    if path.suffix.lower() != ".urdf" or not path.is_file():
+        raise ReproError(
+            f"--robot {text!r}: not a shipped arm ({', '.join(['puma560', *ARMS])}) nor a "
+            "URDF file (FILE.urdf)"
+        )
+    chain = read_chain(path)
+    if not chain.spheres:
+        spheres = segment_spheres(chain, URDF_SPHERE_RADIUS, URDF_SPHERE_SPACING)
+        chain = dataclasses.replace(chain, spheres=spheres)
+    return chain

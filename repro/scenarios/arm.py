@@ -31,6 +31,7 @@ import numpy as np
 from ..atomic import shown
 from ..errors import ReproError
 from ..robot.arms import ARMS, arm
+from ..robot.chain import Chain
 from ..world.primitives import Primitive, spheres_clearance
 
 
@@ -90,23 +91,39 @@ def to_toml(sc: ArmScenario) -> str:
     return "\n".join(lines) + "\n"
 
 
-def parse_arm_scenario(text: str, where: str = "<memory>") -> ArmScenario:
+def is_arm_scenario(text: str) -> bool:
+    """Is ``text`` an arm scenario (TOML with a ``robot`` key), not one of the PUMA560's?"""
+    try:
+        return "robot" in tomllib.loads(text)
+    except tomllib.TOMLDecodeError:
+        return False
+
+
+def parse_arm_scenario(
+    text: str, where: str = "<memory>", chain: Chain | None = None
+) -> ArmScenario:
     """Parse and validate an arm scenario: a shipped robot, start and goal of its joint
-    count within its limits, well-formed obstacles.  :class:`ReproError` names the file
-    and the key."""
+    count within its limits, well-formed obstacles; with ``chain``, for that arm instead
+    of the file's (``repro plan --robot``).  :class:`ReproError` names the file and the
+    key."""
     try:
         d = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ReproError(f"{shown(where)}: not TOML: {exc}") from None
     robot = d.get("robot")
-    if robot not in ARMS:
-        raise ReproError(f"{shown(where)}: 'robot' {robot!r}: use one of {', '.join(ARMS)}")
-    chain = arm(robot)
+    if chain is None:
+        if robot not in ARMS:
+            raise ReproError(f"{shown(where)}: 'robot' {robot!r}: use one of {', '.join(ARMS)}")
+        chain = arm(robot)
+    robot = chain.name
     joints = {}
     for key in ("start", "goal"):
         q = d.get(key)
         if not isinstance(q, list) or len(q) != chain.dof:
-            raise ReproError(f"{shown(where)}: '{key}' must be {chain.dof} joint angles (rad)")
+            raise ReproError(
+                f"{shown(where)}: '{key}' must be {chain.dof} joint angles (rad) for the arm "
+                f"{chain.name}"
+            )
         qa = np.asarray(q, dtype=float)
         bad = np.flatnonzero((qa < chain.lower - 1e-9) | (qa > chain.upper + 1e-9))
         if bad.size:
@@ -140,10 +157,10 @@ def parse_arm_scenario(text: str, where: str = "<memory>") -> ArmScenario:
     )
 
 
-def load_arm_scenario(path: str | Path) -> ArmScenario:
+def load_arm_scenario(path: str | Path, chain: Chain | None = None) -> ArmScenario:
     """The arm scenario file ``path``, validated (:func:`parse_arm_scenario`)."""
     try:
         text = Path(path).read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as exc:
         raise ReproError(f"{shown(path)}: cannot read it: {exc}") from None
-    return parse_arm_scenario(text, str(path))
+    return parse_arm_scenario(text, str(path), chain)
