@@ -19,6 +19,7 @@ from ..planners.params import PlannerParams
 from ..studies.mbm import (
     DEFAULT_PER_SCENE,
     DEFAULT_PLANNERS,
+    IK,
     ROBOTS,
     SCENES,
     Task,
@@ -100,6 +101,11 @@ def register(sub) -> None:
         default="results/mbm.jsonl",
         help="every plan's result as JSON lines (default results/mbm.jsonl)",
     )
+    p.add_argument(
+        "--no-ik",
+        action="store_true",
+        help="leave out the numeric IK's table (one IK of each goal's tip pose)",
+    )
     add_pool(p, dask=False)
     p.set_defaults(func=run_command)
 
@@ -133,6 +139,8 @@ def run_command(args: argparse.Namespace) -> int:
             for name in planners:
                 for w in readings if name in PAPER else ("goal",):
                     tasks += [Task(robot, str(f), name, s, w) for s in seeds]
+            if not args.no_ik:
+                tasks.append(Task(robot, str(f), IK, seeds[0]))
     workers = args.workers or 2
     t0 = time.perf_counter()
     with tqdm(total=len(tasks), unit="plan", disable=args.no_progress, file=sys.stderr) as bar:

@@ -6,7 +6,6 @@ import argparse
 import sys
 
 from ..atomic import shown, write_json_atomic
-from ..errors import ReproError
 from ..planners.arm.lattice import MAX_MOVED, WRIST
 from ..planners.overrides import parse_set_option
 from ..planners.registry import PLANNERS, plugin_names
@@ -27,7 +26,7 @@ from .args import (
     seed,
 )
 from .commands import HELP
-from .plan_arm import run_arm_plan
+from .plan_arm import run_arm_plan, run_paper_scene
 from .warmup import ready_kernels
 
 _WIDTH = max(len(name) for name in PLANNERS) + 2
@@ -83,10 +82,11 @@ def register(sub) -> None:
         "--robot",
         default=None,
         metavar="ARM|FILE.urdf",
-        help="the arm: puma560 (Table 1, the paper's scenarios), ur5, panda, iiwa, or a URDF "
-        "of revolute joints (its <sphere> collisions, else spheres along its links). An arm "
-        "other than the PUMA560 plans an arm scenario (robot, joint start and goal, "
-        "primitives; scenarios/mbm/ROBOT/...); default: the scenario's own arm",
+        help="the arm: puma560 (Table 1), ur5, panda, iiwa, or a URDF of revolute joints (its "
+        "<sphere> collisions, else spheres along its links). Default: the scenario's own "
+        "arm. Another arm plans an arm scenario (robot, joint start and goal, primitives: "
+        "scenarios/mbm/ROBOT/...) or one of the PUMA's: its scene placed at the arm's joint 1, "
+        "its goal for the arm's control point, from the arm's zero configuration",
     )
     p.add_argument(
         "--moved-joints",
@@ -150,15 +150,11 @@ def dx_text(result: PlanResult) -> str:
 def run_plan_command(args: argparse.Namespace) -> int:
     output_path(args.out)
     text = read_spec(args.scenario)
-    if is_arm_scenario(text) or args.robot not in (None, "puma560"):
-        if not is_arm_scenario(text):
-            raise ReproError(
-                f"--robot {args.robot}: {shown(args.scenario)} is a PUMA560 scenario (balls "
-                "and a wrist-centre goal); another arm plans an arm scenario (a joint start "
-                "and goal among primitives, e.g. scenarios/mbm/ur5/box/box-0001.toml)"
-            )
+    if is_arm_scenario(text):
         return run_arm_plan(args, text)
     scenario = load_scenario(args.scenario)
+    if args.robot not in (None, "puma560"):
+        return run_paper_scene(args, scenario)
     overrides = parse_set_option(args.set or [])
     ready_kernels()
     result = run_plan(scenario, args.planner, args.seed, args.backend, overrides, args.time_limit)

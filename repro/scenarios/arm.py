@@ -30,9 +30,11 @@ import numpy as np
 
 from ..atomic import shown
 from ..errors import ReproError
+from ..planners.arm.lattice import ArmProblem
 from ..robot.arms import ARMS, arm
 from ..robot.chain import Chain
-from ..world.primitives import Primitive, spheres_clearance
+from ..world.primitives import Primitive, quaternion_of, spheres_clearance
+from .model import Scenario
 
 
 @dataclass(frozen=True, eq=False)
@@ -164,3 +166,29 @@ def load_arm_scenario(path: str | Path, chain: Chain | None = None) -> ArmScenar
     except (OSError, UnicodeDecodeError) as exc:
         raise ReproError(f"{shown(path)}: cannot read it: {exc}") from None
     return parse_arm_scenario(text, str(path), chain)
+
+
+def paper_scene_for(scenario: Scenario, chain: Chain) -> tuple[tuple[Primitive, ...], ArmProblem]:
+    """A PUMA560 scenario (balls, Sec. 3.1 boxes, a wrist-centre goal X_g0) posed to another
+    arm: the scene's base frame, the PUMA's shoulder, placed at the arm's joint 1 (axes
+    kept); each ball an exact sphere and each box an exact box; the goal the point X_g0
+    for the arm's control point (:mod:`repro.planners.arm.lattice`); the start the arm's
+    zero configuration, as Table 3's T0 (clipped into the arm's limits; the scenario's own
+    start is PUMA joints and does not carry over)."""
+    shoulder = (chain.base @ chain.joints[0].origin)[:3, 3]
+
+    def at(c) -> tuple[float, float, float]:
+        x, y, z = np.asarray(c, dtype=float) + shoulder
+        return float(x), float(y), float(z)
+
+    obstacles = [
+        Primitive("sphere", at(b.center), (0.0, 0.0, 0.0, 1.0), (float(b.radius),), f"ball {i}")
+        for i, b in enumerate(scenario.obstacles)
+    ]
+    obstacles += [
+        Primitive("box", at(b.center), quaternion_of(b.R), tuple(map(float, b.size)), f"box {i}")
+        for i, b in enumerate(scenario.boxes)
+    ]
+    start = tuple(float(v) for v in np.clip(np.zeros(chain.dof), chain.lower, chain.upper))
+    problem = ArmProblem(start, None, f"{scenario.name} ({chain.name})", at(scenario.goal))
+    return tuple(obstacles), problem

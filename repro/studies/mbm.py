@@ -23,11 +23,15 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
+from ..planners.arm.checker import ArmChecker
 from ..planners.arm.lattice import ArmProblem, ArmSettings
 from ..planners.arm.registry import ARM_PLANNERS, COMPLETE, plan_arm
 from ..planners.arm.result import measure
 from ..planners.params import PlannerParams
 from ..robot.arms import arm
+from ..robot.numeric_ik import solve
 from ..scenarios.arm import ArmScenario, load_arm_scenario
 from ..world.arm_world import ArmWorld
 
@@ -112,15 +116,49 @@ def _scenario(path: str) -> tuple[ArmScenario, ArmWorld]:
 _CONTEXT: dict[str, object] = {}
 
 
+IK = "numeric-ik"
+"""The task that times the numeric IK instead of planning (:func:`ik_task`)."""
+SAME_CONFIGURATION = 1e-3
+"""rad: an IK solution within this of the goal configuration in every joint is it."""
+
+
+def ik_task(task: Task) -> dict:
+    """Numeric IK (:func:`repro.robot.numeric_ik.solve`, the pose problem) of the tip pose
+    of the problem's goal configuration, from its start configuration, then from seeded
+    random ones; a solution must be out of collision (the arm checker, counted)."""
+    sc, world = _scenario(task.path)
+    checker = ArmChecker(world)
+    chain = world.chain
+    target = chain.tip_frame(np.asarray(sc.goal))
+    rng = np.random.default_rng(task.seed)
+    r = solve(chain, target, np.asarray(sc.start), rng, lambda q: not checker.colliding(q))
+    same = r.q is not None and bool(np.all(np.abs(r.q - np.asarray(sc.goal)) <= SAME_CONFIGURATION))
+    return {
+        "kind": "ik",
+        "robot": task.robot,
+        "scenario": sc.name,
+        "scene": Path(task.path).parent.name,
+        "seed": task.seed,
+        "found": r.q is not None,
+        "same": same,
+        "seconds": r.seconds,
+        "starts": r.starts,
+        "iterations": r.iterations,
+        "checks": checker.checks,
+    }
+
+
 def run_task(task: Task) -> dict:
     """Plan ``task`` with the context's parameters and settings, measured: a JSON dict."""
+    if task.planner == IK:
+        return ik_task(task)
     params: PlannerParams = _CONTEXT["params"]  # type: ignore[assignment]
     settings: ArmSettings = _CONTEXT["settings"]  # type: ignore[assignment]
     settings = dataclasses.replace(settings, wrist=task.wrist)
     sc, world = _scenario(task.path)
     problem = ArmProblem(sc.start, sc.goal, sc.name)
     plan = plan_arm(task.planner, world, problem, params, settings, task.seed)
-    result = measure(plan, world, task.label, sc.name, task.seed, sc.goal)
+    result = measure(plan, world, task.label, problem, task.seed, params, settings)
     out = result.to_json()
     out["scene"] = Path(task.path).parent.name
     del out["path"]  # the paths stay out of the report's data (re-plan to see one)
@@ -132,9 +170,10 @@ def warm(robot: str) -> None:
     timed."""
     files = problem_files(robot, 1)
     sc, world = _scenario(str(files[0]))
-    problem = ArmProblem(sc.start, sc.goal)
-    plan = plan_arm("improved", world, problem, PlannerParams(), ArmSettings(), 0)
-    measure(plan, world, "improved", sc.name, 0, sc.goal)
+    problem = ArmProblem(sc.start, sc.goal, sc.name)
+    params, settings = PlannerParams(), ArmSettings()
+    plan = plan_arm("improved", world, problem, params, settings, 0)
+    measure(plan, world, "improved", problem, 0, params, settings)
 
 
 def run(

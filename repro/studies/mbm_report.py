@@ -126,8 +126,31 @@ def _anchor(robot: str, results: list[dict]) -> list[str]:
     ]
 
 
+def _ik(rows: list[dict]) -> list[str]:
+    """The numeric IK's table: how often it found a collision-free configuration for the
+    goal's tip pose, how often that was the goal configuration itself, and its costs."""
+    if not rows:
+        return []
+    found = [r for r in rows if r["found"]]
+    return [
+        "### Numeric IK (damped least squares) for the goal's tip pose",
+        "",
+        "From the start configuration, then seeded random ones (at most 30 starts of 200 "
+        "iterations), a solution out of collision; `repro/robot/numeric_ik.py`.",
+        "",
+        "| found (Wilson 95 %) | the goal configuration itself | time s | starts | checks |",
+        "|---|---|---|---|---|",
+        f"| {success_text(len(found), len(rows))} | {sum(r['same'] for r in rows)} "
+        f"| {quartiles([r['seconds'] for r in rows])} | {quartiles([r['starts'] for r in rows])} "
+        f"| {quartiles([r['checks'] for r in rows])} |",
+        "",
+    ]
+
+
 def markdown(results: list[dict], meta: dict) -> str:
     """The block (markers included) for BENCHMARK.md."""
+    iks = [r for r in results if r.get("kind") == "ik"]
+    results = [r for r in results if r.get("kind") != "ik"]
     planners = list(dict.fromkeys(r["planner"] for r in results))
     L = [
         BEGIN,
@@ -164,6 +187,7 @@ def markdown(results: list[dict], meta: dict) -> str:
         pairs = _pairs(mine, planners)
         if pairs:
             L += ["### Paired by problem", ""] + pairs + [""]
+        L += _ik([r for r in iks if r["robot"] == robot])
         L += _anchor(robot, mine) + [""]
     L.append(END)
     return "\n".join(L)

@@ -33,6 +33,44 @@ def rotation_of(quat_xyzw: npt.ArrayLike) -> Array:
     )
 
 
+def quaternion_of(R: npt.ArrayLike) -> tuple[float, float, float, float]:
+    """The unit quaternion (x, y, z, w) of the rotation matrix ``R`` (Shepperd's method:
+    from the largest of the four squared components; :func:`rotation_of`'s inverse)."""
+    m = np.asarray(R, dtype=float)
+    t = np.trace(m)
+    cases = [t, m[0, 0], m[1, 1], m[2, 2]]
+    i = int(np.argmax(cases))
+    if i == 0:
+        w = 0.5 * np.sqrt(1.0 + t)
+        x, y, z = (
+            (m[2, 1] - m[1, 2]) / (4 * w),
+            (m[0, 2] - m[2, 0]) / (4 * w),
+            (m[1, 0] - m[0, 1]) / (4 * w),
+        )
+    elif i == 1:
+        x = 0.5 * np.sqrt(1.0 + m[0, 0] - m[1, 1] - m[2, 2])
+        w, y, z = (
+            (m[2, 1] - m[1, 2]) / (4 * x),
+            (m[0, 1] + m[1, 0]) / (4 * x),
+            (m[0, 2] + m[2, 0]) / (4 * x),
+        )
+    elif i == 2:
+        y = 0.5 * np.sqrt(1.0 - m[0, 0] + m[1, 1] - m[2, 2])
+        w, x, z = (
+            (m[0, 2] - m[2, 0]) / (4 * y),
+            (m[0, 1] + m[1, 0]) / (4 * y),
+            (m[1, 2] + m[2, 1]) / (4 * y),
+        )
+    else:
+        z = 0.5 * np.sqrt(1.0 - m[0, 0] - m[1, 1] + m[2, 2])
+        w, x, y = (
+            (m[1, 0] - m[0, 1]) / (4 * z),
+            (m[0, 2] + m[2, 0]) / (4 * z),
+            (m[1, 2] + m[2, 1]) / (4 * z),
+        )
+    return float(x), float(y), float(z), float(w)
+
+
 @dataclass(frozen=True, eq=False)
 class Primitive:
     """An obstacle: its ``kind`` (:data:`KINDS`), ``center`` (m), orientation

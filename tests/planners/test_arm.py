@@ -4,8 +4,13 @@ the full joint space, on MotionBenchMaker's problems."""
 
 from __future__ import annotations
 
+import json
+import subprocess
+import sys
+
 import numpy as np
 import pytest
+from scipy.spatial.transform import Rotation
 
 from repro.errors import ReproError
 from repro.kernels import chain as KC
@@ -17,7 +22,8 @@ from repro.planners.extras import ompl_installed
 from repro.planners.motion import FREE
 from repro.planners.params import PlannerParams
 from repro.robot.arms import arm
-from repro.scenarios.arm import load_arm_scenario
+from repro.scenarios.arm import load_arm_scenario, paper_scene_for
+from repro.scenarios.load import load_scenario
 from repro.studies.mbm import MBM_ROOT
 from repro.world.arm_world import ArmWorld
 from repro.world.primitives import (
@@ -25,6 +31,7 @@ from repro.world.primitives import (
     PrimitiveSet,
     cover_balls,
     prims_arrays,
+    quaternion_of,
     rotation_of,
 )
 
@@ -142,7 +149,7 @@ def test_paper_planners_on_an_arm_give_valid_reproducible_paths(name, wrist):
     assert a.path.tobytes() == b.path.tobytes() and a.reason == b.reason
     assert (world.clearance(dense(a.path)) > 0).all()
     assert a.checker.checks > 0 and a.checker.motion_checks > 0
-    r = measure(a, world, name, sc.name, 7, sc.goal)
+    r = measure(a, world, name, problem, 7, PlannerParams(), settings)
     assert r.dense_valid and r.success == (a.success and r.at_goal)
     if a.success:
         assert np.allclose(a.path[-1], sc.goal, atol=0)
@@ -177,5 +184,71 @@ def test_ompl_on_an_arm_reaches_the_goal_configuration():
     problem = ArmProblem(sc.start, sc.goal, sc.name)
     for name in ("rrtconnect", "improved-complete"):
         plan = plan_arm(name, world, problem, PlannerParams(), ArmSettings(), 1)
-        r = measure(plan, world, name, sc.name, 1, sc.goal)
+        r = measure(plan, world, name, problem, 1, PlannerParams(), ArmSettings())
         assert r.success and r.at_goal and r.dense_valid, (name, r.reason)
+
+
+def test_a_paper_scene_is_placed_at_the_arms_joint_1():
+    scenario = load_scenario("paper-5.2")
+    chain = arm("ur5")
+    obstacles, problem = paper_scene_for(scenario, chain)
+    shoulder = (chain.base @ chain.joints[0].origin)[:3, 3]
+    assert shoulder[2] > 0.9  # MotionBenchMaker's UR5 stands on a pedestal
+    assert len(obstacles) == len(scenario.obstacles)
+    for ball, prim in zip(scenario.obstacles, obstacles, strict=True):
+        assert np.allclose(prim.center, np.asarray(ball.center) + shoulder, atol=0)
+        assert prim.kind == "sphere" and prim.dims == (ball.radius,)
+    assert np.allclose(problem.goal_point, np.asarray(scenario.goal) + shoulder, atol=0)
+    assert problem.goal is None and problem.start == (0.0,) * 6
+
+
+def test_quaternions_round_trip():
+    for q in Rotation.random(100, random_state=2).as_quat():
+        R = rotation_of(q)
+        assert np.allclose(rotation_of(quaternion_of(R)), R, atol=1e-12)
+
+
+def _plan(*argv):
+    return subprocess.run(
+        [sys.executable, "-m", "repro.cli", "plan", *map(str, argv)],
+        capture_output=True,
+        text=True,
+    )
+
+
+def test_repro_plan_on_an_arm_scenario_writes_a_rechecked_result(tmp_path):
+    out = tmp_path / "r.json"
+    p = _plan(BOX, "--planner", "baseline", "--out", out)
+    assert p.returncode in (0, 1), p.stderr
+    assert "(ur5, 6 joints)" in p.stderr and "dense re-check: free" in p.stderr
+    saved = json.loads(out.read_text())
+    r = saved["arm_result"]
+    assert r["planner"] == "baseline" and r["dense_valid"] and len(r["path"]) >= 1
+    assert saved["scenario"].startswith('name = "box-0001"')
+
+
+def test_repro_plan_poses_a_paper_scene_to_another_arm():
+    p = _plan("paper-5.1", "--robot", "iiwa", "--planner", "baseline")
+    assert p.returncode == 0, p.stderr
+    assert "paper-5.1 (iiwa) baseline seed 0 (iiwa, 7 joints): reached the goal" in p.stderr
+
+
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        ((BOX, "--robot", "panda"), "'start' must be 7 joint angles (rad) for the arm panda"),
+        ((BOX, "--robot", "puma560"), "is an arm scenario"),
+        ((BOX, "--robot", "nope"), "not a shipped arm"),
+        ((BOX, "--backend", "analytic"), "--backend chooses the PUMA560's"),
+        ((BOX, "--planner", "lattice-astar"), "unknown arm planner 'lattice-astar'"),
+        ((BOX, "--moved-joints", "6"), "must be <= 5, got 6"),
+        (("paper-5.1", "--robot", "ur5", "--moved-joints", "5", "--planner", "rrtconnect"), ""),
+    ],
+)
+def test_repro_plan_refuses_bad_arm_input_in_one_line(argv, words):
+    p = _plan(*argv)
+    if not words:  # a valid request: it plans, whatever the outcome
+        assert p.returncode in (0, 1), p.stderr
+        return
+    assert p.returncode == 2 and words in p.stderr, p.stderr
+    assert p.stderr.count("\n") == 1 and "Traceback" not in p.stderr

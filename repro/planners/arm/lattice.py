@@ -92,11 +92,18 @@ class ArmSettings:
 
 @dataclass(frozen=True)
 class ArmProblem:
-    """Plan from the configuration ``start`` to the configuration ``goal`` (rad)."""
+    """Plan from the configuration ``start`` (rad) to the configuration ``goal`` (rad,
+    MotionBenchMaker's problems) or, with ``goal`` None, until the control point is within
+    the goal tolerance of ``goal_point`` (m: the paper's own problem, on another arm)."""
 
     start: tuple[float, ...]
-    goal: tuple[float, ...]
+    goal: tuple[float, ...] | None
     name: str = ""
+    goal_point: tuple[float, float, float] | None = None
+
+    def __post_init__(self) -> None:
+        if (self.goal is None) == (self.goal_point is None):
+            raise ReproError("an arm problem has a goal configuration or a goal point")
 
 
 @dataclass
@@ -132,8 +139,12 @@ class Walk:
         self.checker = ArmChecker(world)
         self.rng = np.random.default_rng(seed)
         self.start = np.asarray(problem.start, dtype=float)
-        self.goal_q = np.asarray(problem.goal, dtype=float)
-        self.goal = self.control(self.goal_q[None])[0]
+        if problem.goal is None:
+            self.goal_q = None
+            self.goal = np.asarray(problem.goal_point, dtype=float)
+        else:
+            self.goal_q = np.asarray(problem.goal, dtype=float)
+            self.goal = self.control(self.goal_q[None])[0]
         balls = world.field_balls()
         self.centers, radii = ball_arrays(balls)
         self.inflated = radii + params.link_radius
@@ -264,8 +275,12 @@ class Walk:
     def begin(self) -> str | None:
         """The wrist joints' move to their goal values (``wrist = "goal"``); the reason
         the plan fails, or None."""
-        k = self.k
-        if self.settings.wrist != "goal" or np.array_equal(self.start[k:], self.goal_q[k:]):
+        k, goal = self.k, self.goal_q
+        if (
+            self.settings.wrist != "goal"
+            or goal is None
+            or np.array_equal(self.start[k:], goal[k:])
+        ):
             return None
         q = self.start.copy()
         q[self.k :] = self.goal_q[self.k :]
@@ -278,6 +293,8 @@ class Walk:
         """The last move, to the goal configuration, from where the walk reached X_g0."""
         self.reached = True
         q = self.path[-1]
+        if self.goal_q is None:  # the paper's problem: the point is the goal
+            return True, "reached the goal"
         if np.array_equal(q, self.goal_q):
             return True, "reached the goal configuration"
         if self.checker.free(q, self.goal_q):

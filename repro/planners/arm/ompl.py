@@ -14,6 +14,7 @@ import time
 
 import numpy as np
 
+from ...robot.numeric_ik import solve
 from ...world.arm_world import ArmWorld
 from ..ompl import OmplPlanner, seeded, solve_query
 from ..params import PlannerParams
@@ -39,19 +40,64 @@ def connect_arm(
     )
 
 
+def goal_configuration(
+    checker: ArmChecker, problem: ArmProblem, settings: ArmSettings, seed: int
+) -> tuple[np.ndarray | None, dict]:
+    """The problem's goal configuration: its own, or for a goal point a numeric IK
+    solution (:func:`repro.robot.numeric_ik.solve`: the lattice joints move, the others
+    keep the start's values, out of collision by the checker, counted), with what the IK
+    cost (``ik_s``, ``ik_starts``)."""
+    if problem.goal is not None:
+        return np.asarray(problem.goal, dtype=float), {}
+    chain = checker.chain
+    if out_of_reach(chain, problem, settings):  # no solution to search for
+        return None, {"ik_s": 0.0, "ik_starts": 0, "ik_found": False}
+    k = settings.moved(chain.name, chain.dof)
+    start = np.asarray(problem.start, dtype=float)
+    rng = np.random.default_rng(seed)
+    point = np.asarray(problem.goal_point, dtype=float)
+    ik = solve(chain, point, start, rng, lambda q: not checker.colliding(q), k, k + 1)
+    return ik.q, {"ik_s": ik.seconds, "ik_starts": ik.starts, "ik_found": ik.q is not None}
+
+
+def out_of_reach(chain, problem: ArmProblem, settings: ArmSettings) -> str:
+    """ ", the goal point lies beyond the control point's reach" with the numbers, when it
+    does (the lengths of the fixed origins from joint 1 to link k + 1 bound how far the
+    control point can be from joint 1), else ""."""
+    if problem.goal_point is None:
+        return ""
+    k = settings.moved(chain.name, chain.dof)
+    shoulder = (chain.base @ chain.joints[0].origin)[:3, 3]
+    reach = sum(float(np.linalg.norm(j.origin[:3, 3])) for j in chain.joints[1 : k + 1])
+    far = float(np.linalg.norm(np.asarray(problem.goal_point) - shoulder))
+    if far <= reach:
+        return ""
+    return f": the goal is {far:.3f} m from joint 1, beyond the control point's reach {reach:.3f} m"
+
+
 def plan_ompl_arm(
-    planner: OmplPlanner, world: ArmWorld, problem: ArmProblem, params: PlannerParams, seed: int
+    planner: OmplPlanner,
+    world: ArmWorld,
+    problem: ArmProblem,
+    params: PlannerParams,
+    settings: ArmSettings,
+    seed: int,
 ) -> ArmPlan:
-    """One query of ``planner`` from ``problem.start`` to ``problem.goal`` on ``world``."""
+    """One query of ``planner`` from ``problem.start`` to the goal configuration on
+    ``world`` (for a goal point, a numeric IK solution: :func:`goal_configuration`)."""
     t0 = time.perf_counter()
     checker = ArmChecker(world)
-    start, goal = np.asarray(problem.start, dtype=float), np.asarray(problem.goal, dtype=float)
-    if checker.colliding(start) or checker.colliding(goal):
+    start = np.asarray(problem.start, dtype=float)
+    goal, extra = goal_configuration(checker, problem, settings, seed)
+    if goal is None:
+        reason = "no collision-free IK solution" + out_of_reach(checker.chain, problem, settings)
+        path, ok, clock = start[None], False, False
+    elif checker.colliding(start) or checker.colliding(goal):
         which = "start" if checker.colliding(start) else "goal"
         path, ok, reason, clock = start[None], False, f"the {which} configuration collides", False
     else:
         path, ok, reason, clock = connect_arm(checker, start, goal, params, seed, planner)
-    extra = {"path_states": len(path), "time_guard_hit": clock}
+    extra.update(path_states=len(path), time_guard_hit=clock)
     return ArmPlan(path, ok, reason, [], checker, time.perf_counter() - t0, extra)
 
 
@@ -74,7 +120,11 @@ def plan_complete_arm(
     if walked.success or walked.reason.startswith("time limit"):
         return walked
     checker = walked.checker
-    goal = np.asarray(problem.goal, dtype=float)
+    goal, ik = goal_configuration(checker, problem, settings, seed)
+    walked.extra.update(ik)
+    if goal is None:
+        walked.reason += "; no collision-free IK solution for the fallback"
+        return walked
     path, ok, reason, clock = connect_arm(checker, walked.path[-1], goal, params, seed, fallback)
     walked.extra.update(fallback=True, walk_reason=walked.reason, time_guard_hit=clock)
     joined = np.concatenate([walked.path, path[1:]]) if ok else walked.path

@@ -48,4 +48,4 @@ def plan_arm(
     if name == COMPLETE:
         return plan_complete_arm(world, problem, params, settings, seed, OMPL["rrtconnect"])
     arm_planners([name])
-    return plan_ompl_arm(OMPL[name], world, problem, params, seed)
+    return plan_ompl_arm(OMPL[name], world, problem, params, settings, seed)

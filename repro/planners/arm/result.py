@@ -18,8 +18,9 @@ from typing import Any
 import numpy as np
 
 from ...world.arm_world import ArmWorld
+from ..params import PlannerParams
 from ..result import REPLAY_STEP
-from .lattice import ArmPlan
+from .lattice import ArmPlan, ArmProblem, ArmSettings
 
 GOAL_TOLERANCE = 1e-9
 """A successful plan ends on the goal configuration within this, rad (every joint)."""
@@ -63,8 +64,26 @@ class ArmResult:
         return asdict(self)
 
 
+def at_goal(
+    path: np.ndarray, world: ArmWorld, problem: ArmProblem, params: PlannerParams, k: int
+) -> bool:
+    """Does ``path`` end on the goal: the goal configuration (within
+    :data:`GOAL_TOLERANCE`), or for a goal point the control point of the lattice's ``k``
+    joints (the origin of link frame k + 1) within ``params.goal_tolerance`` of it?"""
+    if problem.goal is not None:
+        return bool(np.all(np.abs(path[-1] - np.asarray(problem.goal)) <= GOAL_TOLERANCE))
+    x = world.chain.frames(path[-1])[k + 1, :3, 3]
+    return bool(np.linalg.norm(x - np.asarray(problem.goal_point)) <= params.goal_tolerance)
+
+
 def measure(
-    plan: ArmPlan, world: ArmWorld, planner: str, scenario: str, seed: int, goal
+    plan: ArmPlan,
+    world: ArmWorld,
+    planner: str,
+    problem: ArmProblem,
+    seed: int,
+    params: PlannerParams,
+    settings: ArmSettings,
 ) -> ArmResult:
     """The :class:`ArmResult` of ``plan``, its path re-checked densely on ``world``."""
     path = np.asarray(plan.path, dtype=float)
@@ -72,15 +91,16 @@ def measure(
     samples = dense(path)
     clear = world.clearance(samples)
     tips = world.chain.tip_frame(samples)[:, :3, 3]
-    at_goal = bool(np.all(np.abs(path[-1] - np.asarray(goal)) <= GOAL_TOLERANCE))
+    chain = world.chain
+    ended = at_goal(path, world, problem, params, settings.moved(chain.name, chain.dof))
     c = plan.checker
     return ArmResult(
         planner=planner,
         robot=world.chain.name,
-        scenario=scenario,
+        scenario=problem.name,
         seed=seed,
-        success=plan.success and at_goal,
-        reason=plan.reason if at_goal or not plan.success else "ended off the goal",
+        success=plan.success and ended,
+        reason=plan.reason if ended or not plan.success else "ended off the goal",
         path=path.tolist(),
         plan_s=plan.plan_s,
         checks=c.checks,
@@ -93,6 +113,6 @@ def measure(
         dense_states=len(samples),
         dense_valid=bool((clear > 0).all()),
         min_clearance=float(clear.min()),
-        at_goal=at_goal,
+        at_goal=ended,
         extra=dict(plan.extra),
     )
