@@ -15,17 +15,8 @@ from ..errors import ReproError
 from ..machine import machine_line
 from ..planners.arm.lattice import MAX_MOVED, WRIST, ArmSettings
 from ..planners.arm.registry import ARM_PLANNERS, PAPER, arm_planners
-from ..planners.params import PlannerParams
-from ..studies.mbm import (
-    DEFAULT_PER_SCENE,
-    DEFAULT_PLANNERS,
-    IK,
-    ROBOTS,
-    SCENES,
-    Task,
-    problem_files,
-    run,
-)
+from ..studies.arm_runs import IK, Task, run
+from ..studies.mbm import DEFAULT_PER_SCENE, DEFAULT_PLANNERS, ROBOTS, SCENES, problem_files
 from ..studies.mbm_report import markdown
 from ..studies.sections import replace_block
 from ..studies.sensitivity import parse_seeds
@@ -144,7 +135,7 @@ def run_command(args: argparse.Namespace) -> int:
     workers = args.workers or 2
     t0 = time.perf_counter()
     with tqdm(total=len(tasks), unit="plan", disable=args.no_progress, file=sys.stderr) as bar:
-        results = run(tasks, PlannerParams(), settings, min(workers, len(tasks)), bar.update)
+        results = run(tasks, settings, min(workers, len(tasks)), bar.update)
     wall = time.perf_counter() - t0
     write_text_atomic(Path(args.results), "".join(json.dumps(r) + "\n" for r in results))
     meta = {

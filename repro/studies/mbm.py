@@ -16,24 +16,10 @@ published RRT-Connect numbers on the same problems (:data:`VAMP_ANCHORS`).
 
 from __future__ import annotations
 
-import dataclasses
-import functools
-import multiprocessing
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-
-from ..planners.arm.checker import ArmChecker
-from ..planners.arm.lattice import ArmProblem, ArmSettings
-from ..planners.arm.registry import ARM_PLANNERS, COMPLETE, plan_arm
-from ..planners.arm.result import measure
-from ..planners.params import PlannerParams
-from ..robot.arms import arm
-from ..robot.numeric_ik import solve
-from ..scenarios.arm import ArmScenario, load_arm_scenario
-from ..world.arm_world import ArmWorld
+from ..planners.arm.registry import ARM_PLANNERS, COMPLETE
+from .arm_runs import START
 
 MBM_ROOT = Path(__file__).resolve().parents[2] / "scenarios" / "mbm"
 """The committed converted sets, one folder per robot, one per scene."""
@@ -65,8 +51,6 @@ SLOW = ("ompl-rrtstar", "ompl-informed-rrtstar", "ompl-sorrtstar")
 """OMPL planners left out of the default run: about 2.5 s a plan here, each mostly a failed
 5,000-poll query; they stop at their first solution, as RRT does (``--planners all``)."""
 
-START = " (wrist at start)"
-"""The suffix of the paper's planners' names under the ``wrist = "start"`` reading."""
 PAIRS = (
     ("improved", "baseline"),
     ("improved" + START, "baseline" + START),
@@ -81,123 +65,10 @@ DEFAULT_PLANNERS = tuple(n for n in ARM_PLANNERS if n not in SLOW)
 """``make benchmark-mbm``'s planners: all but :data:`SLOW`."""
 
 
-@dataclass(frozen=True)
-class Task:
-    """One plan: the robot, the scenario file, the planner, the seed and, for the paper's
-    planners, the reading of the joints off the lattice (``wrist``)."""
-
-    robot: str
-    path: str
-    planner: str
-    seed: int
-    wrist: str = "goal"
-
-    @property
-    def label(self) -> str:
-        """The planner as the report names it (the wrist reading when not the default)."""
-        return self.planner if self.wrist == "goal" else self.planner + START
-
-
 def problem_files(robot: str, per_scene: int, root: Path = MBM_ROOT) -> list[Path]:
     """The first ``per_scene`` problem files of each scene of ``robot``, in file order."""
     out = []
     for scene in SCENES:
         files = sorted((root / robot / scene).glob("*.toml"))
         out.extend(files[:per_scene])
-    return out
-
-
-@functools.lru_cache(maxsize=64)
-def _scenario(path: str) -> tuple[ArmScenario, ArmWorld]:
-    sc = load_arm_scenario(path)
-    return sc, ArmWorld(arm(sc.robot), sc.obstacles)
-
-
-_CONTEXT: dict[str, object] = {}
-
-
-IK = "numeric-ik"
-"""The task that times the numeric IK instead of planning (:func:`ik_task`)."""
-SAME_CONFIGURATION = 1e-3
-"""rad: an IK solution within this of the goal configuration in every joint is it."""
-
-
-def ik_task(task: Task) -> dict:
-    """Numeric IK (:func:`repro.robot.numeric_ik.solve`, the pose problem) of the tip pose
-    of the problem's goal configuration, from its start configuration, then from seeded
-    random ones; a solution must be out of collision (the arm checker, counted)."""
-    sc, world = _scenario(task.path)
-    checker = ArmChecker(world)
-    chain = world.chain
-    target = chain.tip_frame(np.asarray(sc.goal))
-    rng = np.random.default_rng(task.seed)
-    r = solve(chain, target, np.asarray(sc.start), rng, lambda q: not checker.colliding(q))
-    same = r.q is not None and bool(np.all(np.abs(r.q - np.asarray(sc.goal)) <= SAME_CONFIGURATION))
-    return {
-        "kind": "ik",
-        "robot": task.robot,
-        "scenario": sc.name,
-        "scene": Path(task.path).parent.name,
-        "seed": task.seed,
-        "found": r.q is not None,
-        "same": same,
-        "seconds": r.seconds,
-        "starts": r.starts,
-        "iterations": r.iterations,
-        "checks": checker.checks,
-    }
-
-
-def run_task(task: Task) -> dict:
-    """Plan ``task`` with the context's parameters and settings, measured: a JSON dict."""
-    if task.planner == IK:
-        return ik_task(task)
-    params: PlannerParams = _CONTEXT["params"]  # type: ignore[assignment]
-    settings: ArmSettings = _CONTEXT["settings"]  # type: ignore[assignment]
-    settings = dataclasses.replace(settings, wrist=task.wrist)
-    sc, world = _scenario(task.path)
-    problem = ArmProblem(sc.start, sc.goal, sc.name)
-    plan = plan_arm(task.planner, world, problem, params, settings, task.seed)
-    result = measure(plan, world, task.label, problem, task.seed, params, settings)
-    out = result.to_json()
-    out["scene"] = Path(task.path).parent.name
-    del out["path"]  # the paths stay out of the report's data (re-plan to see one)
-    return out
-
-
-def warm(robot: str) -> None:
-    """Compile (or load) the arm kernels on one problem of ``robot`` before any plan is
-    timed."""
-    files = problem_files(robot, 1)
-    sc, world = _scenario(str(files[0]))
-    problem = ArmProblem(sc.start, sc.goal, sc.name)
-    params, settings = PlannerParams(), ArmSettings()
-    plan = plan_arm("improved", world, problem, params, settings, 0)
-    measure(plan, world, "improved", problem, 0, params, settings)
-
-
-def run(
-    tasks: Sequence[Task],
-    params: PlannerParams,
-    settings: ArmSettings,
-    workers: int = 1,
-    progress: Callable[[int], None] | None = None,
-) -> list[dict]:
-    """Every task's result, in task order (``workers`` processes, forked after the
-    kernels are warm)."""
-    _CONTEXT.update(params=params, settings=settings)
-    for robot in dict.fromkeys(t.robot for t in tasks):
-        warm(robot)
-    out: list[dict] = []
-    if workers <= 1:
-        for t in tasks:
-            out.append(run_task(t))
-            if progress:
-                progress(1)
-        return out
-    with multiprocessing.get_context("fork").Pool(workers) as pool:
-        for r in pool.imap(run_task, tasks, chunksize=1):
-            out.append(r)
-            if progress:
-                progress(1)
     return out

@@ -30,7 +30,8 @@ def _per_problem(results: list[dict], planner: str, value) -> dict[str, float]:
     return {k: float(np.mean(v)) for k, v in acc.items()}
 
 
-def _summary(results: list[dict], planners: list[str]) -> list[str]:
+def summary_table(results: list[dict], planners: list[str]) -> list[str]:
+    """Per planner: success, reached X_g0, costs and path quality (medians [IQR])."""
     L = [
         "| planner | solved (Wilson 95 %) | reached X_g0 | time s | checks | motion checks "
         "| path length (L2, rad) | tip travel ΔX (m) | least clearance (m) | dense re-check |",
@@ -54,9 +55,13 @@ def _summary(results: list[dict], planners: list[str]) -> list[str]:
     return L
 
 
-def _scenes(results: list[dict], planners: list[str]) -> list[str]:
+def scene_table(
+    results: list[dict], planners: list[str], order: tuple[str, ...] = SCENES
+) -> list[str]:
+    """Problems solved per planner and scene (the scenes in ``order``, then the others)."""
     g = _by(results, "planner", "scene")
-    scenes = [s for s in SCENES if any((p, s) in g for p in planners)]
+    present = list(dict.fromkeys(r["scene"] for r in results))
+    scenes = [s for s in order if s in present] + [s for s in present if s not in order]
     L = ["| planner | " + " | ".join(scenes) + " |", "|---|" + "---|" * len(scenes)]
     for name in planners:
         cells = []
@@ -67,11 +72,13 @@ def _scenes(results: list[dict], planners: list[str]) -> list[str]:
     return L
 
 
-def _pairs(results: list[dict], planners: list[str]) -> list[str]:
+def pairs_table(
+    results: list[dict], planners: list[str], pairs: tuple[tuple[str, str], ...] = PAIRS
+) -> list[str]:
     """Paired by problem: the difference in success (every problem; a failure is 0) and,
     on the problems both solved, the ratio of checks; sign tests, Holm over the rows."""
     rows = []
-    for a, b in PAIRS:
+    for a, b in pairs:
         if a not in planners or b not in planners:
             continue
         sa = _per_problem(results, a, lambda r: r["success"])
@@ -182,9 +189,9 @@ def markdown(results: list[dict], meta: dict) -> str:
     for robot in dict.fromkeys(r["robot"] for r in results):
         mine = [r for r in results if r["robot"] == robot]
         L += [f"## {robot}", "", "### Success, costs and path quality", ""]
-        L += _summary(mine, planners) + ["", "### Solved per scene", ""]
-        L += _scenes(mine, planners) + [""]
-        pairs = _pairs(mine, planners)
+        L += summary_table(mine, planners) + ["", "### Solved per scene", ""]
+        L += scene_table(mine, planners) + [""]
+        pairs = pairs_table(mine, planners)
         if pairs:
             L += ["### Paired by problem", ""] + pairs + [""]
         L += _ik([r for r in iks if r["robot"] == robot])

@@ -106,7 +106,10 @@ def test_a_small_run_writes_its_section_and_results(tmp_path):
     p = subprocess.run(REPRO + ["benchmark-mbm", *args], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     rows = [json.loads(line) for line in results.read_text().splitlines()]
+    iks = [r for r in rows if r.get("kind") == "ik"]
+    rows = [r for r in rows if r.get("kind") != "ik"]
     assert len(rows) == 7 * 2 * 2  # scenes x planners x the two wrist readings
+    assert len(iks) == 7 and all(r["found"] <= (r["checks"] > 0) for r in iks)
     assert {r["planner"] for r in rows} == {
         "improved",
         "baseline",
@@ -116,3 +119,4 @@ def test_a_small_run_writes_its_section_and_results(tmp_path):
     assert all(r["dense_valid"] for r in rows)
     text = out.read_text()
     assert text.startswith("# Benchmark\n") and "## ur5" in text and "Solved per scene" in text
+    assert "Numeric IK (damped least squares)" in text
