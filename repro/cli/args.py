@@ -13,6 +13,7 @@ from pathlib import Path
 from ..atomic import STDOUT, shown, written_through
 from ..errors import ReproError
 from ..numbers import read_float, read_int
+from ..planners.arm.lattice import MAX_MOVED, WRIST
 from ..planners.registry import PAPER_PLANNERS, planner_names
 from ..runs.execute import WORKERS_PER_CORE
 from ..runs.task import MAX_TIME_LIMIT, SEED_END
@@ -235,3 +236,39 @@ def command_line(name: str) -> str:
     """The command as typed, for the record in an output file (bytes that are not UTF-8
     shown as ``\\xNN``)."""
     return printable(f"repro {name} " + " ".join(shlex.quote(a) for a in sys.argv[2:]))
+
+
+def add_arm_options(p: argparse.ArgumentParser, wrist_both: bool = False) -> None:
+    """--robot, --moved-joints and --wrist: another arm than the PUMA560
+    (:mod:`repro.planners.arm`)."""
+    p.add_argument(
+        "--robot",
+        default=None,
+        metavar="ARM|FILE.urdf",
+        help="the arm: puma560 (Table 1), ur5, panda, iiwa, or a URDF of revolute joints (its "
+        "<sphere> collisions, else spheres along its links). Default: the scenario's own "
+        "arm. Another arm plans an arm scenario (robot, joint start and goal, primitives: "
+        "scenarios/mbm/ROBOT/...) or one of the PUMA's: its scene placed at the arm's joint 1, "
+        "its goal for the arm's control point, from the arm's zero configuration",
+    )
+    p.add_argument(
+        "--moved-joints",
+        type=int_in(0, MAX_MOVED),
+        default=0,
+        metavar="K",
+        help=f"another arm: the joints the paper's lattice moves, 1-{MAX_MOVED} (default 0: "
+        "the arm's default, UR5 3, Panda and iiwa 4, else 3)",
+    )
+    choices = (*WRIST, "both") if wrist_both else WRIST
+    p.add_argument(
+        "--wrist",
+        choices=choices,
+        default="both" if wrist_both else "goal",
+        help="another arm: the joints off the lattice turn to their goal values first (goal)"
+        " or stay at their start values until the last move (start)"
+        + (
+            "; both (default) runs the paper's planners under each"
+            if wrist_both
+            else " (default goal)"
+        ),
+    )

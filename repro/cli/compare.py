@@ -9,11 +9,13 @@ from pathlib import Path
 from ..planners.overrides import parse_set_option
 from ..planners.registry import planner_names
 from ..runs.store import ResultLines
+from ..studies.arm_compare import wants_arm
 from ..studies.compare import MAX_PLANS, run_comparison, write_markdown
 from ..studies.compare_figure import update_figure
 from ..studies.sensitivity import parse_seeds
 from .args import (
     Once,
+    add_arm_options,
     add_backend,
     add_pool,
     add_time_limit,
@@ -21,6 +23,7 @@ from .args import (
     output_folder,
     planner_list,
 )
+from .arm_studies import run_arm_compare
 from .commands import HELP
 from .warmup import say_compiling
 
@@ -75,10 +78,13 @@ def register(sub) -> None:
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created)")
     add_pool(p)
     add_time_limit(p)
+    add_arm_options(p, wrist_both=True)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    if wants_arm(args.scenarios, args.robot):
+        return run_arm_compare(args)
     planners = planner_list(args.planners)
     seeds = parse_seeds(args.seeds)
     overrides = parse_set_option(args.set or [])

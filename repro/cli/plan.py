@@ -6,7 +6,6 @@ import argparse
 import sys
 
 from ..atomic import shown, write_json_atomic
-from ..planners.arm.lattice import MAX_MOVED, WRIST
 from ..planners.overrides import parse_set_option
 from ..planners.registry import PLANNERS, plugin_names
 from ..planners.result import PlanResult
@@ -17,10 +16,10 @@ from ..scenarios.arm import is_arm_scenario
 from ..scenarios.load import load_scenario, read_spec
 from ..viz.animate import animate
 from .args import (
+    add_arm_options,
     add_backend,
     add_planner,
     add_time_limit,
-    int_in,
     output_path,
     positive_int,
     seed,
@@ -78,31 +77,7 @@ def register(sub) -> None:
         "(`repro show FILE.json --out FILE.png` draws it)",
     )
     add_time_limit(p)
-    p.add_argument(
-        "--robot",
-        default=None,
-        metavar="ARM|FILE.urdf",
-        help="the arm: puma560 (Table 1), ur5, panda, iiwa, or a URDF of revolute joints (its "
-        "<sphere> collisions, else spheres along its links). Default: the scenario's own "
-        "arm. Another arm plans an arm scenario (robot, joint start and goal, primitives: "
-        "scenarios/mbm/ROBOT/...) or one of the PUMA's: its scene placed at the arm's joint 1, "
-        "its goal for the arm's control point, from the arm's zero configuration",
-    )
-    p.add_argument(
-        "--moved-joints",
-        type=int_in(0, MAX_MOVED),
-        default=0,
-        metavar="K",
-        help=f"arm scenarios: the joints the paper's lattice moves, 1-{MAX_MOVED} (default 0: "
-        "the arm's default, UR5 3, Panda and iiwa 4, else 3)",
-    )
-    p.add_argument(
-        "--wrist",
-        choices=WRIST,
-        default="goal",
-        help="arm scenarios: the joints off the lattice turn to their goal values first "
-        "(goal, default) or stay at their start values until the last move (start)",
-    )
+    add_arm_options(p)
     p.set_defaults(func=run_plan_command)
 
     p = sub.add_parser(

@@ -8,7 +8,7 @@ import sys
 
 from ..atomic import shown, write_json_atomic
 from ..errors import ReproError
-from ..planners.arm.lattice import ArmProblem, ArmSettings
+from ..planners.arm.lattice import TIME_LIMIT, ArmProblem, ArmSettings
 from ..planners.arm.registry import arm_planners, plan_arm
 from ..planners.arm.result import measure
 from ..planners.overrides import params_from_mapping, parse_set_option
@@ -20,9 +20,6 @@ from ..scenarios.arm import paper_scene_for, parse_arm_scenario
 from ..scenarios.model import Scenario
 from ..world.arm_world import ArmWorld
 from ..world.primitives import Primitive
-
-ARM_TIME_LIMIT = 60.0
-"""s: an arm plan's wall-clock guard without ``--time-limit``."""
 
 
 def run_arm_plan(args: argparse.Namespace, text: str) -> int:
@@ -72,7 +69,7 @@ def plan_and_report(
     """One plan of ``args.planner``, timed without compilation, re-checked, summarised on
     stderr and written to ``args.out`` with ``meta``; exit 0 when it reached the goal."""
     arm_planners([args.planner])
-    settings = ArmSettings(args.moved_joints, args.wrist, args.time_limit or ARM_TIME_LIMIT)
+    settings = ArmSettings(args.moved_joints, args.wrist, args.time_limit or TIME_LIMIT)
     settings.moved(chain.name, chain.dof)  # validated before any planning
     world = ArmWorld(chain, obstacles)
     # the first plan compiles or loads the kernels it meets: planned again, the same plan

@@ -12,6 +12,7 @@ from ..errors import ReproError
 from ..runs.execute import execute
 from ..runs.store import ResultLines
 from ..scenarios.load import expand_specs
+from ..studies.arm_compare import wants_arm
 from ..studies.sensitivity import (
     check_size,
     grid_tasks,
@@ -21,7 +22,16 @@ from ..studies.sensitivity import (
     write_heatmap,
     write_sweep_markdown,
 )
-from .args import add_backend, add_planner, add_pool, add_time_limit, command_line, output_path
+from .args import (
+    add_arm_options,
+    add_backend,
+    add_planner,
+    add_pool,
+    add_time_limit,
+    command_line,
+    output_path,
+)
+from .arm_studies import run_arm_sweep
 from .commands import HELP
 from .warmup import say_compiling
 
@@ -76,11 +86,14 @@ def register(sub) -> None:
     )
     add_pool(p)
     add_time_limit(p)
+    add_arm_options(p, wrist_both=True)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     grid = parse_grid(args.param or [])  # the whole grid is checked before any file is made
+    if wants_arm(args.scenarios, args.robot):
+        return run_arm_sweep(args, grid)
     seeds = parse_seeds(args.seeds)
     output_path(args.out)
     output_path(args.markdown)

@@ -60,6 +60,8 @@ WRIST = ("goal", "start")
 """Where the joints the lattice does not move sit during the walk."""
 MAX_MOVED = 5
 """At most this many joints on the lattice (3^5 = 243 neighbours a step)."""
+TIME_LIMIT = 60.0
+"""s: an arm plan's wall-clock guard unless told otherwise."""
 
 
 @dataclass(frozen=True)
@@ -71,7 +73,7 @@ class ArmSettings:
 
     moved_joints: int = 0
     wrist: str = "goal"
-    time_limit: float = 60.0
+    time_limit: float = TIME_LIMIT
 
     def moved(self, chain_name: str, dof: int) -> int:
         """The number of lattice joints for an arm of ``dof`` joints, validated."""

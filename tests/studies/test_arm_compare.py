@@ -1,0 +1,113 @@
+"""``repro compare`` and ``repro sweep`` on another arm: the arm runner, its files, its
+refusals."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from repro.errors import ReproError
+from repro.studies.arm_compare import arm_specs, wants_arm
+from repro.studies.mbm import MBM_ROOT
+
+BOX = MBM_ROOT / "ur5" / "box"
+
+
+def repro(*argv):
+    return subprocess.run(
+        [sys.executable, "-m", "repro.cli", *map(str, argv)], capture_output=True, text=True
+    )
+
+
+def test_which_runner_a_request_takes():
+    box = str(BOX / "box-0001.toml")
+    assert wants_arm([box], None) and wants_arm(["paper-5.1"], "ur5")
+    assert not wants_arm(["paper-5.1"], None) and not wants_arm(["paper-5.1"], "puma560")
+    with pytest.raises(ReproError, match="mix arm scenarios and the PUMA560's"):
+        wants_arm([box, "paper-5.1"], None)
+    assert len(arm_specs([str(BOX)])) == 100
+    with pytest.raises(ReproError, match="given twice"):
+        arm_specs([box, box])
+
+
+def test_compare_on_an_arm_writes_its_report(tmp_path):
+    specs = [BOX / "box-0001.toml", BOX / "box-0002.toml"]
+    p = repro(
+        "compare",
+        *specs,
+        "paper-5.1",
+        "--robot",
+        "ur5",
+        "--planners",
+        "baseline,improved",
+        "--seeds",
+        "0-1",
+        "--wrist",
+        "goal",
+        "--out",
+        tmp_path,
+        "--no-progress",
+    )
+    assert p.returncode == 0, p.stderr
+    rows = [json.loads(x) for x in (tmp_path / "compare-arm.jsonl").read_text().splitlines()]
+    assert len(rows) == 3 * 2 * 2 and {r["robot"] for r in rows} == {"ur5"}
+    assert all(r["dense_valid"] for r in rows)
+    text = (tmp_path / "compare.md").read_text()
+    assert "| baseline | " in text and "| improved − " not in text
+    assert "| baseline − improved | success rate |" in text
+    assert "paper-5.1 (ur5)" in text and "Solved per scenario" in text
+
+
+def test_sweep_on_an_arm_tabulates_each_setting(tmp_path):
+    out, md = tmp_path / "s.jsonl", tmp_path / "s.md"
+    p = repro(
+        "sweep",
+        "paper-5.1",
+        "paper-5.2",
+        "--robot",
+        "iiwa",
+        "--planner",
+        "baseline",
+        "--param",
+        "step=0.02,0.0314",
+        "--out",
+        out,
+        "--markdown",
+        md,
+        "--no-progress",
+    )
+    assert p.returncode == 0, p.stderr
+    rows = [json.loads(x) for x in out.read_text().splitlines()]
+    assert sorted(r["set"]["step"] for r in rows) == [0.02] * 4 + [0.0314] * 4  # 2 readings
+    text = md.read_text()
+    assert "| step | planner | solved (Wilson 95 %)" in text
+    assert "| 0.02 | baseline | " in text and "| 0.0314 | baseline (wrist at start) | " in text
+
+
+@pytest.mark.parametrize(
+    "argv, words",
+    [
+        (
+            ["compare", "paper-5.1", "--robot", "ur5", "--backend", "bullet", "--out", "x"],
+            "--backend is for the PUMA560's studies",
+        ),
+        (["sweep", "paper-5.1", "--robot", "ur5", "--figure", "f"], "--figure is for the"),
+        (
+            ["compare", "paper-5.1", "--robot", "ur5", "--planners", "lattice-astar", "--out", "x"],
+            "unknown arm planner",
+        ),
+        (
+            ["compare", str(BOX / "box-0001.toml"), "--robot", "panda", "--out", "x"],
+            "must be 7 joint angles",
+        ),
+    ],
+)
+def test_bad_arm_requests_are_refused_in_one_line(argv, words, tmp_path):
+    p = subprocess.run(
+        [sys.executable, "-m", "repro.cli", *argv], capture_output=True, text=True, cwd=tmp_path
+    )
+    assert p.returncode == 2 and words in p.stderr, p.stderr
+    assert p.stderr.count("\n") == 1 and not (tmp_path / "x").exists()
