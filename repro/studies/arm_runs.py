@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..machine import machine_line
 from ..planners.arm.checker import ArmChecker
 from ..planners.arm.lattice import ArmProblem, ArmSettings
 from ..planners.arm.registry import plan_arm
@@ -128,8 +129,14 @@ def run_task(task: Task) -> dict:
     plan = plan_arm(task.planner, p.world, p.problem, params, settings, task.seed)
     result = measure(plan, p.world, task.label, p.problem, task.seed, params, settings)
     out = result.to_json()
-    out["scene"] = p.scene
-    out["set"] = dict(task.overrides)
+    out.update(
+        scene=p.scene,
+        set=dict(task.overrides),
+        moves=len(result.path) - 1,
+        machine=machine_line(),
+        time_limit=settings.time_limit,
+        params=params.as_dict(),
+    )
     del out["path"]  # the paths stay out of the reports' data (re-plan to see one)
     return out
 

@@ -3,7 +3,11 @@ refusals."""
 
 from __future__ import annotations
 
+import contextlib
+import csv
+import io
 import json
+import sqlite3
 import subprocess
 import sys
 
@@ -111,3 +115,48 @@ def test_bad_arm_requests_are_refused_in_one_line(argv, words, tmp_path):
     )
     assert p.returncode == 2 and words in p.stderr, p.stderr
     assert p.stderr.count("\n") == 1 and not (tmp_path / "x").exists()
+
+
+def test_arm_runs_export_to_csv_and_to_planner_arenas_database(tmp_path):
+    stats = pytest.importorskip("ompl._benchmark_statistics")
+    specs = [BOX / "box-0001.toml", BOX / "box-0002.toml"]
+    out = tmp_path / "c"
+    p = repro(
+        "compare",
+        *specs,
+        "--planners",
+        "baseline,rrtconnect",
+        "--seeds",
+        "0-1",
+        "--wrist",
+        "goal",
+        "--out",
+        out,
+        "--no-progress",
+    )
+    assert p.returncode == 0, p.stderr
+    results = out / "compare-arm.jsonl"
+    rows = [json.loads(x) for x in results.read_text().splitlines()]
+    p = repro("export", results, "--csv", tmp_path / "c.csv", "--ompl-log", tmp_path / "logs")
+    assert p.returncode == 0, p.stderr
+    table = list(csv.DictReader((tmp_path / "c.csv").open()))
+    assert len(table) == len(rows) == 2 * 2 * 2
+    assert {t["planner"] for t in table} == {"baseline", "rrtconnect"}
+    logs = sorted((tmp_path / "logs").glob("*.log"))
+    assert [x.name for x in logs] == ["ur5_box-0001.log", "ur5_box-0002.log"]
+    db = tmp_path / "arena.db"
+    with contextlib.redirect_stdout(io.StringIO()):
+        stats.readBenchmarkLog(str(db), [str(x) for x in logs], False)
+    con = sqlite3.connect(db)
+    assert {n for (n,) in con.execute("SELECT name FROM experiments")} == {
+        "ur5/box-0001",
+        "ur5/box-0002",
+    }
+    solved = dict(
+        con.execute(
+            "SELECT p.name, SUM(r.solved) FROM runs r JOIN plannerConfigs p "
+            "ON r.plannerid = p.id GROUP BY p.name"
+        )
+    )
+    for name in ("baseline", "rrtconnect"):
+        assert solved[name] == sum(r["success"] for r in rows if r["planner"] == name)
