@@ -10,18 +10,21 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from ..atomic import shown, write_text_atomic
+from ..atomic import shown, write_json_atomic, write_text_atomic
 from ..errors import ReproError
 from ..machine import machine_line
 from ..planners.arm.lattice import MAX_MOVED, WRIST, ArmSettings
 from ..planners.arm.registry import ARM_PLANNERS, PAPER, arm_planners
 from ..studies.arm_runs import IK, Task, run
 from ..studies.mbm import DEFAULT_PER_SCENE, DEFAULT_PLANNERS, ROBOTS, SCENES, problem_files
-from ..studies.mbm_report import markdown
+from ..studies.mbm_report import markdown, summary_data
 from ..studies.sections import replace_block
 from ..studies.sensitivity import parse_seeds
 from .args import add_pool, command_line, int_in, output_path, positive_float
 from .commands import HELP
+
+SUMMARY = "figures/mbm_summary.json"
+"""Where ``make benchmark-mbm`` writes what REPORT.md quotes of it."""
 
 
 def register(sub) -> None:
@@ -93,6 +96,12 @@ def register(sub) -> None:
         help="every plan's result as JSON lines (default results/mbm.jsonl)",
     )
     p.add_argument(
+        "--summary",
+        default=SUMMARY,
+        metavar="FILE.json",
+        help=f"what REPORT.md quotes of the run (default {SUMMARY}; empty: none)",
+    )
+    p.add_argument(
         "--no-ik",
         action="store_true",
         help="leave out the numeric IK's table (one IK of each goal's tip pose)",
@@ -120,6 +129,7 @@ def run_command(args: argparse.Namespace) -> int:
     seeds = parse_seeds(args.seeds)
     output_path(args.out)
     output_path(args.results)
+    output_path(args.summary or None)
     settings = ArmSettings(args.moved_joints, "goal", args.time_limit)
     tasks = []
     for robot in robots:
@@ -151,6 +161,8 @@ def run_command(args: argparse.Namespace) -> int:
         "time_limit": args.time_limit,
     }
     replace_block(Path(args.out), markdown(results, meta))
+    if args.summary:
+        write_json_atomic(args.summary, summary_data(results, meta))
     what = f"{len(results)} plans in {wall:.0f} s"
     print(f"wrote {shown(args.out)} and {shown(args.results)}: {what}", file=sys.stderr)
     return 0

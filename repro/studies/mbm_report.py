@@ -11,7 +11,7 @@ import numpy as np
 from ..planners.arm.registry import COMPLETE
 from .mbm import PAIRS, SCENES, VAMP_ANCHORS
 from .sections import BEGIN, END
-from .stats import cluster_bootstrap, holm, quartiles, sign_test, success_text
+from .stats import cluster_bootstrap, holm, quartiles, sign_test, success_text, wilson
 
 
 def _by(results: list[dict], *keys: str) -> dict[tuple, list[dict]]:
@@ -198,3 +198,34 @@ def markdown(results: list[dict], meta: dict) -> str:
         L += _anchor(robot, mine) + [""]
     L.append(END)
     return "\n".join(L)
+
+
+def summary_data(results: list[dict], meta: dict) -> dict:
+    """What REPORT.md quotes of a run (``figures/mbm_summary.json``): per robot and planner,
+    the plans, those solved with their Wilson interval and, for the paper's planners,
+    those whose control point reached X_g0; and the run's subset and command."""
+    plans = [r for r in results if r.get("kind") != "ik"]
+    out: dict = {
+        "command": meta["command"],
+        "per_scene": meta["per_scene"],
+        "seeds": meta["seeds"],
+        "robots": {},
+    }
+    for robot in dict.fromkeys(r["robot"] for r in plans):
+        rows = {}
+        for name in dict.fromkeys(r["planner"] for r in plans):
+            rs = [r for r in plans if r["robot"] == robot and r["planner"] == name]
+            k = sum(r["success"] for r in rs)
+            rate, lo, hi = wilson(k, len(rs))
+            paper = any("reached_point" in r["extra"] for r in rs) and name != COMPLETE
+            reached = sum(bool(r["extra"].get("reached_point")) for r in rs) if paper else None
+            rows[name] = {
+                "plans": len(rs),
+                "solved": k,
+                "rate": rate,
+                "lo": lo,
+                "hi": hi,
+                "reached": reached,
+            }
+        out["robots"][robot] = rows
+    return out

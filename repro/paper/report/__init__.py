@@ -30,6 +30,7 @@ from ..tables import comparison_markdown
 from ..verdicts.abstract import abstract
 from ..verdicts.judge import Verdict
 from ..verdicts.render import claims_section, published_section, rules_section, update_readme
+from .beyond import beyond_section
 from .checks import how_to_check
 from .comparison import comparison_section
 from .complete import complete_section
@@ -99,6 +100,7 @@ def write_report(
     L += demote(optimum_section(results))
     L += demote(complete_section(c, results))
     L += demote(sweep_section(c, sweep))
+    L += demote(beyond_section(c.figures))
     L += _closing(r51, imp52)
     path = Path(c.report)
     write_text_atomic(path, "\n".join(L) + "\n")
