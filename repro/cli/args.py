@@ -244,9 +244,10 @@ def add_arm_options(p: argparse.ArgumentParser, wrist_both: bool = False) -> Non
     p.add_argument(
         "--robot",
         default=None,
-        metavar="ARM|FILE.urdf",
-        help="the arm: puma560 (Table 1), ur5, panda, iiwa, or a URDF of revolute joints (its "
-        "<sphere> collisions, else spheres along its links). Default: the scenario's own "
+        metavar="ARM|FILE.urdf|FILE.toml",
+        help="the arm: puma560 (Table 1), ur5, panda, iiwa, a URDF of revolute joints (its "
+        "<sphere> collisions, else spheres along its links) or a DH table (standard or "
+        "modified, repro/robot/dh.py). Default: the scenario's own "
         "arm. Another arm plans an arm scenario (robot, joint start and goal, primitives: "
         "scenarios/mbm/ROBOT/...) or one of the PUMA's: its scene placed at the arm's joint 1, "
         "its goal for the arm's control point, from the arm's zero configuration",

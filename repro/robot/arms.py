@@ -21,6 +21,7 @@ from pathlib import Path
 
 from ..errors import ReproError
 from .chain import Chain, read_chain, segment_spheres
+from .dh import read_dh
 
 URDF_DIR = Path(__file__).resolve().parents[2] / "urdf"
 """The shipped models' folder (``urdf/`` at the top of a checkout)."""
@@ -72,19 +73,20 @@ URDF_SPHERE_SPACING = 0.04
 
 
 def robot_of(text: str) -> Chain:
-    """The arm ``text`` names: a shipped arm (:data:`ARMS`) or a URDF file, read by
-    :func:`~.chain.read_chain`; a URDF without ``<sphere>`` collisions gets spheres of
+    """The arm ``text`` names: a shipped arm (:data:`ARMS`), a URDF file, read by
+    :func:`~.chain.read_chain`, or a DH table (:func:`~.dh.read_dh`); an arm without
+    sphere collisions gets spheres of
     :data:`URDF_SPHERE_RADIUS` every :data:`URDF_SPHERE_SPACING` along its links
     (:func:`~.chain.segment_spheres`, a rough model: say so where it matters)."""
     if text in ARMS:
         return arm(text)
     path = Path(text)
-    if path.suffix.lower() != ".urdf" or not path.is_file():
+    if path.suffix.lower() not in (".urdf", ".toml") or not path.is_file():
         raise ReproError(
-            f"--robot {text!r}: not a shipped arm ({', '.join(['puma560', *ARMS])}) nor a "
-            "URDF file (FILE.urdf)"
+            f"--robot {text!r}: not a shipped arm ({', '.join(['puma560', *ARMS])}), a URDF "
+            "file (FILE.urdf) nor a DH table (FILE.toml, repro/robot/dh.py)"
         )
-    chain = read_chain(path)
+    chain = read_dh(path) if path.suffix.lower() == ".toml" else read_chain(path)
     if not chain.spheres:
         spheres = segment_spheres(chain, URDF_SPHERE_RADIUS, URDF_SPHERE_SPACING)
         chain = dataclasses.replace(chain, spheres=spheres)
