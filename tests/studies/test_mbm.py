@@ -8,6 +8,7 @@ import sys
 
 import pytest
 
+from repro.studies.benchmark_report import write_markdown
 from repro.studies.mbm import SCENES, problem_files
 from repro.studies.mbm_report import markdown
 from repro.studies.sections import BEGIN, END, kept_block, replace_block
@@ -120,3 +121,11 @@ def test_a_small_run_writes_its_section_and_results(tmp_path):
     text = out.read_text()
     assert text.startswith("# Benchmark\n") and "## ur5" in text and "Solved per scene" in text
     assert "Numeric IK (damped least squares)" in text
+
+
+def test_repro_bench_keeps_the_section_when_it_rewrites_the_file(tmp_path):
+    f = tmp_path / "B.md"
+    f.write_text(f"# old benchmark\n\n{BEGIN}\nthe arms' tables\n{END}\n")
+    write_markdown([], f, "repro bench obstacles", 1.0, 1, 0)
+    text = f.read_text()
+    assert "# old benchmark" not in text and kept_block(f) == f"{BEGIN}\nthe arms' tables\n{END}"
