@@ -77,11 +77,12 @@ class ArmSettings:
 
     def moved(self, chain_name: str, dof: int) -> int:
         """The number of lattice joints for an arm of ``dof`` joints, validated."""
-        k = self.moved_joints or DEFAULT_MOVED.get(chain_name, 3)
-        if not 1 <= k <= min(dof, MAX_MOVED):
+        top = min(dof - 1, MAX_MOVED)  # the control point is link k + 1's origin
+        k = self.moved_joints or min(DEFAULT_MOVED.get(chain_name, 3), top)
+        if not 1 <= k <= top:
             raise ReproError(
-                f"moved_joints = {k}: give 1 to {min(dof, MAX_MOVED)} for the {dof}-joint "
-                f"arm {chain_name} (0: its default)"
+                f"moved_joints = {k}: give 1 to {top} for the {dof}-joint arm {chain_name} "
+                "(the control point is the origin of link K + 1; 0: the arm's default)"
             )
         return k
 
