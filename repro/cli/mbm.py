@@ -149,7 +149,7 @@ def run_command(args: argparse.Namespace) -> int:
     wall = time.perf_counter() - t0
     write_text_atomic(Path(args.results), "".join(json.dumps(r) + "\n" for r in results))
     meta = {
-        "command": command_line("benchmark-mbm"),
+        "command": command_line("benchmark-mbm").strip(),
         "machine": machine_line(),
         "plans": len(results),
         "wall_s": wall,

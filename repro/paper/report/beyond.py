@@ -56,6 +56,12 @@ def beyond_section(figures: Path) -> list[str]:
             cells += [_cell(row), reached]
         L.append(f"| {name} | " + " | ".join(cells) + " |")
     L += ["", _verdict(data), ""]
+    L += [
+        "Table 1's PUMA560 itself is checked against an independent model, the Robotics "
+        "Toolbox's URDF: the same arm up to joint zeros and three link constants "
+        "([docs/puma-crosscheck.md](docs/puma-crosscheck.md)); Table 1 is used as printed.",
+        "",
+    ]
     return L
 
 
