@@ -3,23 +3,37 @@
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import sys
 import time
 from pathlib import Path
 
+from tqdm import tqdm
+
+from ..atomic import write_text_atomic
 from ..errors import ReproError
+from ..machine import machine_line
+from ..planners.arm.lattice import MAX_MOVED, TIME_LIMIT, ArmSettings
+from ..planners.arm.registry import arm_planners
 from ..planners.params import PlannerParams
 from ..planners.registry import plugin_names, require
+from ..robot.arms import robot_of
 from ..runs.execute import execute
 from ..runs.store import ResultLines
+from ..studies import arm_bench
+from ..studies.arm_runs import run as run_arm
 from ..studies.benchmark import BENCH_PLANNERS, suite_tasks
 from ..studies.benchmark_figures import write_figures
 from ..studies.benchmark_report import write_markdown
+from ..studies.mbm import DEFAULT_PLANNERS
+from ..studies.sections import replace_block
 from .args import (
     Once,
     add_pool,
     add_time_limit,
     command_line,
+    int_in,
     output_folder,
     output_path,
     planner_list,
@@ -98,6 +112,22 @@ def register(sub) -> None:
     )
     p.add_argument("--figures", default="figures", help="figure folder (default figures)")
     add_out_dir(p)
+    p.add_argument(
+        "--robot",
+        default=None,
+        metavar="ARM|FILE.urdf|FILE.toml",
+        help="pose the suite's scenarios to another arm (ur5, panda, iiwa, a URDF or a DH "
+        "table) and write its own section of --report (the rest of the file is kept); "
+        "the planners are the arm planners (default: all installed but OMPL's RRT* "
+        "variants)",
+    )
+    p.add_argument(
+        "--moved-joints",
+        type=int_in(0, MAX_MOVED),
+        default=0,
+        metavar="K",
+        help="with --robot: the joints the paper's lattice moves (0: the arm's default)",
+    )
     p.set_defaults(func=run)
 
 
@@ -107,6 +137,8 @@ def run(args: argparse.Namespace) -> int:
     n = args.n if args.n is not None else (40 if args.quick else 200)
     if n > MAX_N:
         raise ReproError(f"--n {n}: give at most {MAX_N} scenarios per obstacle count and family")
+    if args.robot not in (None, "puma560"):
+        return run_arm_bench(args, n)
     planners = planner_list(args.planners)
     require(planners)  # an OMPL planner without OMPL is refused before any work
     enter_out_dir(args.out_dir)
@@ -129,5 +161,45 @@ def run(args: argparse.Namespace) -> int:
     md = write_markdown(records, Path(args.report), command_line("bench").strip(), wall, n, new)
     figs = write_figures(records, Path(args.figures))
     for path in [store.path, md, *figs]:
+        print(f"wrote {path}", file=sys.stderr)
+    return 0
+
+
+def run_arm_bench(args: argparse.Namespace, n: int) -> int:
+    """The suite posed to the arm ``args.robot`` (:mod:`repro.studies.arm_bench`)."""
+    for option in ("--scheduler", "--figures", "--ompl-iterations", "--ompl-time-guard"):
+        if option in sys.argv[2:]:
+            raise ReproError(f"{option} is for the PUMA560's benchmark; leave it out with --robot")
+    chain = robot_of(args.robot)
+    if "--planners" in sys.argv[2:]:
+        planners = arm_planners([p.strip() for p in args.planners.split(",") if p.strip()])
+    else:
+        planners = [p for p in arm_planners() if p in DEFAULT_PLANNERS]
+    settings = ArmSettings(args.moved_joints, "goal", args.time_limit or TIME_LIMIT)
+    settings.moved(chain.name, chain.dof)
+    enter_out_dir(args.out_dir)
+    output_path(args.report)
+    output_folder(args.results)
+    stem = f"bench-{args.suite}-{arm_bench.key(chain.name)}-n{n}-seed{args.seed}"
+    folder = Path(args.results) / stem
+    tasks = arm_bench.bench_tasks(n, args.seed, args.robot, planners, folder)
+    workers = min(args.workers or os.cpu_count() or 1, len(tasks))
+    t0 = time.perf_counter()
+    with tqdm(total=len(tasks), unit="plan", disable=args.no_progress, file=sys.stderr) as bar:
+        results = run_arm(tasks, settings, workers, bar.update)
+    meta = {
+        "command": command_line("bench").strip(),
+        "machine": machine_line(),
+        "plans": len(results),
+        "wall_s": time.perf_counter() - t0,
+        "workers": workers,
+        "n": n,
+        "seed": args.seed,
+    }
+    lines = Path(args.results) / f"{stem}.jsonl"
+    write_text_atomic(lines, "".join(json.dumps(r) + "\n" for r in results))
+    block = arm_bench.markdown(results, chain.name, meta)
+    replace_block(Path(args.report), block, arm_bench.key(chain.name))
+    for path in (lines, args.report):
         print(f"wrote {path}", file=sys.stderr)
     return 0

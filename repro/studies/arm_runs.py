@@ -54,6 +54,8 @@ class Task:
     seed: int
     wrist: str = "goal"
     overrides: tuple[tuple[str, object], ...] = ()
+    tags: tuple[tuple[str, object], ...] = ()
+    """Free tags for grouping (a benchmark's family and obstacle count)."""
 
     @property
     def label(self) -> str:
@@ -132,6 +134,7 @@ def run_task(task: Task) -> dict:
     out.update(
         scene=p.scene,
         set=dict(task.overrides),
+        tags=dict(task.tags),
         moves=len(result.path) - 1,
         machine=machine_line(),
         time_limit=settings.time_limit,

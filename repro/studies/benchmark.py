@@ -17,7 +17,7 @@ differences on the scenarios both planners of a pair solved, with a 95 % t inter
 from __future__ import annotations
 
 import importlib.metadata as md
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 
 import numpy as np
 
@@ -79,6 +79,24 @@ def suite_tasks(
     parameters (``ompl_iterations``, ``ompl_time_guard``) for the tasks of
     :data:`RRT_BUDGETED` only.  Tags: the obstacle count and the family."""
     tasks = []
+    for fam, c, i, name, text in suite_scenarios(n, seed, counts, families):
+        for p in planners:
+            over = dict(rrt or {}) if p in RRT_BUDGETED else {}
+            tags = {"obstacles": c, "family": fam}
+            tasks.append(
+                Task.make(name, p, i, backend, over, tags, text=text, time_limit=time_limit)
+            )
+    return tasks
+
+
+def suite_scenarios(
+    n: int,
+    seed: int = 2020,
+    counts: Sequence[int] = COUNTS,
+    families: Sequence[str] = BENCH_FAMILIES,
+) -> Iterator[tuple[str, int, int, str, str]]:
+    """The ``obstacles`` suite's scenarios: (family, obstacle count, index, name, TOML
+    text), ``n`` per count and family, each drawn from its own spawned seed."""
     for fam in families:
         for c in counts:
             head = "bench" if fam == "head-on" else f"bench-{fam}"
@@ -86,14 +104,7 @@ def suite_tasks(
             for i, ss in enumerate(np.random.SeedSequence(entropy).spawn(n)):
                 name = f"{head}-{c}b-{i}"
                 sc, _ = generate(c, np.random.default_rng(ss), name, fam)
-                text = to_toml(sc)
-                for p in planners:
-                    over = dict(rrt or {}) if p in RRT_BUDGETED else {}
-                    tags = {"obstacles": c, "family": fam}
-                    tasks.append(
-                        Task.make(name, p, i, backend, over, tags, text=text, time_limit=time_limit)
-                    )
-    return tasks
+                yield fam, c, i, name, to_toml(sc)
 
 
 def group(records: list[Record]) -> dict[tuple[str, int], list[Record]]:

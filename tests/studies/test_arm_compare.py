@@ -16,6 +16,7 @@ import pytest
 from repro.errors import ReproError
 from repro.studies.arm_compare import arm_specs, wants_arm
 from repro.studies.mbm import MBM_ROOT
+from repro.studies.sections import BEGIN, END, kept_block
 
 BOX = MBM_ROOT / "ur5" / "box"
 
@@ -160,3 +161,51 @@ def test_arm_runs_export_to_csv_and_to_planner_arenas_database(tmp_path):
     )
     for name in ("baseline", "rrtconnect"):
         assert solved[name] == sum(r["success"] for r in rows if r["planner"] == name)
+
+
+def test_bench_on_an_arm_writes_its_own_section_and_keeps_the_others(tmp_path):
+    report = tmp_path / "B.md"
+    report.write_text(f"# PUMA benchmark\n\n{BEGIN}\nthe MotionBenchMaker tables\n{END}\n")
+    p = repro(
+        "bench",
+        "obstacles",
+        "--robot",
+        "iiwa",
+        "--n",
+        "1",
+        "--planners",
+        "improved,baseline",
+        "--report",
+        report,
+        "--results",
+        tmp_path / "r",
+        "--no-progress",
+    )
+    assert p.returncode == 0, p.stderr
+    text = report.read_text()
+    assert "the MotionBenchMaker tables" in text and "# PUMA benchmark" in text
+    assert (
+        "## Family `head-on` on the iiwa" in text and "## Family `paper-like` on the iiwa" in text
+    )
+    assert "| improved − baseline | success rate |" in text
+    rows = [json.loads(x) for x in next((tmp_path / "r").glob("*.jsonl")).read_text().splitlines()]
+    assert len(rows) == 2 * 5 * 2 and {r["tags"]["obstacles"] for r in rows} == {1, 2, 3, 4, 5}
+    again = repro(
+        "bench",
+        "obstacles",
+        "--robot",
+        "iiwa",
+        "--n",
+        "1",
+        "--planners",
+        "baseline",
+        "--report",
+        report,
+        "--results",
+        tmp_path / "r",
+        "--no-progress",
+    )
+    assert again.returncode == 0, again.stderr
+    text = report.read_text()
+    assert text.count("# The generated scenarios on the iiwa") == 1 and "| improved |" not in text
+    assert kept_block(report).count("<!-- benchmark-") == 4  # two blocks, their markers
