@@ -9,7 +9,7 @@ FIGS    := fig02 fig03 fig04 fig05 fig06 fig07 fig08 fig09 fig10 fig11 fig12 fig
 TABS    := table4 table5 table6 table7
 
 .DEFAULT_GOAL := help
-.PHONY: help install test test-all lint reproduce figures tables report calibrate identify urdf bench benchmark benchmark-full benchmark-mbm sweep clean $(FIGS) $(TABS)
+.PHONY: help install test test-all lint reproduce figures tables report calibrate identify urdf bench benchmark benchmark-full benchmark-mbm benchmark-arms sweep clean $(FIGS) $(TABS)
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z0-9_-]+:.*## ' $(MAKEFILE_LIST) | \
@@ -100,6 +100,10 @@ benchmark-full: $(STAMP) ## the full benchmark (200 scenarios per obstacle count
 
 benchmark-mbm: $(STAMP) ## every arm planner on MotionBenchMaker's UR5 and Panda problems (10 per scene, both wrist readings): BENCHMARK.md's MotionBenchMaker section, results/mbm.jsonl
 	$(REPRO) benchmark-mbm
+
+benchmark-arms: $(STAMP) ## the generated suite (20 scenarios per obstacle count and family) posed to the UR5 and the Panda: their BENCHMARK.md sections
+	$(REPRO) bench obstacles --robot ur5 --n 20
+	$(REPRO) bench obstacles --robot panda --n 20
 
 sweep: $(STAMP) ## sensitivity of success to b and the link radius: figures/sweep.png, sweep.md
 	$(REPRO) sweep scenarios/table5 scenarios/table6 scenarios/table7 --param b=0.5,0.75,1,1.5,2 \
