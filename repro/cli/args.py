@@ -238,20 +238,24 @@ def command_line(name: str) -> str:
     return printable(f"repro {name} " + " ".join(shlex.quote(a) for a in sys.argv[2:]))
 
 
-def add_arm_options(p: argparse.ArgumentParser, wrist_both: bool = False) -> None:
-    """--robot, --moved-joints and --wrist: another arm than the PUMA560
-    (:mod:`repro.planners.arm`)."""
-    p.add_argument(
-        "--robot",
-        default=None,
-        metavar="ARM|FILE.urdf|FILE.toml",
-        help="the arm: puma560 (Table 1), ur5, panda, iiwa, a URDF of revolute joints (its "
-        "<sphere> collisions, else spheres along its links) or a DH table (standard or "
-        "modified, repro/robot/dh.py). Default: the scenario's own "
-        "arm. Another arm plans an arm scenario (robot, joint start and goal, primitives: "
-        "scenarios/mbm/ROBOT/...) or one of the PUMA's: its scene placed at the arm's joint 1, "
-        "its goal for the arm's control point, from the arm's zero configuration",
-    )
+def add_arm_options(
+    p: argparse.ArgumentParser, wrist: str | None = "goal", robot: bool = True
+) -> None:
+    """--robot (unless ``robot`` is false), --moved-joints and --wrist (default ``wrist``:
+    ``goal``, or ``both`` to run each reading; None: no --wrist): another arm than the
+    PUMA560 (:mod:`repro.planners.arm`)."""
+    if robot:
+        p.add_argument(
+            "--robot",
+            default=None,
+            metavar="ARM|FILE.urdf|FILE.toml",
+            help="the arm: puma560 (Table 1), ur5, panda, iiwa, a URDF of revolute joints "
+            "(its <sphere> collisions, else spheres along its links) or a DH table "
+            "(standard or modified, repro/robot/dh.py). Default: the scenario's own arm. "
+            "Another arm plans an arm scenario (robot, joint start and goal, primitives: "
+            "scenarios/mbm/ROBOT/...) or one of the PUMA's: its scene placed at the arm's "
+            "joint 1, its goal for the arm's control point, from the arm's zero configuration",
+        )
     p.add_argument(
         "--moved-joints",
         type=int_in(0, MAX_MOVED),
@@ -260,16 +264,14 @@ def add_arm_options(p: argparse.ArgumentParser, wrist_both: bool = False) -> Non
         help=f"another arm: the joints the paper's lattice moves, 1-{MAX_MOVED} (default 0: "
         "the arm's default, UR5 3, Panda and iiwa 4, else 3)",
     )
-    choices = (*WRIST, "both") if wrist_both else WRIST
+    if wrist is None:
+        return
+    both = wrist == "both"
     p.add_argument(
         "--wrist",
-        choices=choices,
-        default="both" if wrist_both else "goal",
+        choices=(*WRIST, "both") if both else WRIST,
+        default=wrist,
         help="another arm: the joints off the lattice turn to their goal values first (goal)"
         " or stay at their start values until the last move (start)"
-        + (
-            "; both (default) runs the paper's planners under each"
-            if wrist_both
-            else " (default goal)"
-        ),
+        + ("; both (default) runs the paper's planners under each" if both else " (default goal)"),
     )

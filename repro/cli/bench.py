@@ -14,7 +14,7 @@ from tqdm import tqdm
 from ..atomic import write_text_atomic
 from ..errors import ReproError
 from ..machine import machine_line
-from ..planners.arm.lattice import MAX_MOVED, TIME_LIMIT, ArmSettings
+from ..planners.arm.lattice import TIME_LIMIT, ArmSettings
 from ..planners.arm.registry import arm_planners
 from ..planners.params import PlannerParams
 from ..planners.registry import plugin_names, require
@@ -30,10 +30,10 @@ from ..studies.mbm import DEFAULT_PLANNERS
 from ..studies.sections import replace_block
 from .args import (
     Once,
+    add_arm_options,
     add_pool,
     add_time_limit,
     command_line,
-    int_in,
     output_folder,
     output_path,
     planner_list,
@@ -68,7 +68,10 @@ def register(sub) -> None:
         "Wilson 95 % intervals; paired differences are taken on the scenarios both planners\n"
         "solved; success is also drawn against time and check budgets.  Plans stream to a\n"
         "JSON-lines file in --results and a re-run resumes where it stopped.  The OMPL\n"
-        "planners need the [ompl] extra.",
+        "planners need the [ompl] extra.\n\n"
+        "--robot ARM poses the suite's scenarios to another arm (docs/arms.md) and runs\n"
+        "the arm planners on them (default: all installed but OMPL's RRT* variants); it\n"
+        "writes that arm's own section of --report and keeps the rest of the file.",
     )
     p.add_argument("suite", metavar="SUITE", help="obstacles")
     p.add_argument(
@@ -112,22 +115,7 @@ def register(sub) -> None:
     )
     p.add_argument("--figures", default="figures", help="figure folder (default figures)")
     add_out_dir(p)
-    p.add_argument(
-        "--robot",
-        default=None,
-        metavar="ARM|FILE.urdf|FILE.toml",
-        help="pose the suite's scenarios to another arm (ur5, panda, iiwa, a URDF or a DH "
-        "table) and write its own section of --report (the rest of the file is kept); "
-        "the planners are the arm planners (default: all installed but OMPL's RRT* "
-        "variants)",
-    )
-    p.add_argument(
-        "--moved-joints",
-        type=int_in(0, MAX_MOVED),
-        default=0,
-        metavar="K",
-        help="with --robot: the joints the paper's lattice moves (0: the arm's default)",
-    )
+    add_arm_options(p, wrist=None)
     p.set_defaults(func=run)
 
 

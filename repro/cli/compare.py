@@ -78,7 +78,7 @@ def register(sub) -> None:
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created)")
     add_pool(p)
     add_time_limit(p)
-    add_arm_options(p, wrist_both=True)
+    add_arm_options(p, wrist="both")
     p.set_defaults(func=run)
 
 

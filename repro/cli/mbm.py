@@ -13,14 +13,14 @@ from tqdm import tqdm
 from ..atomic import shown, write_json_atomic, write_text_atomic
 from ..errors import ReproError
 from ..machine import machine_line
-from ..planners.arm.lattice import MAX_MOVED, WRIST, ArmSettings
+from ..planners.arm.lattice import WRIST, ArmSettings
 from ..planners.arm.registry import ARM_PLANNERS, PAPER, arm_planners
 from ..studies.arm_runs import IK, Task, run
 from ..studies.mbm import DEFAULT_PER_SCENE, DEFAULT_PLANNERS, ROBOTS, SCENES, problem_files
 from ..studies.mbm_report import markdown, summary_data
 from ..studies.sections import replace_block
 from ..studies.sensitivity import parse_seeds
-from .args import add_pool, command_line, int_in, output_path, positive_float
+from .args import add_arm_options, add_pool, command_line, int_in, output_path, positive_float
 from .commands import HELP
 
 SUMMARY = "figures/mbm_summary.json"
@@ -65,22 +65,7 @@ def register(sub) -> None:
     p.add_argument(
         "--seeds", default="0", help="seeds, e.g. 0 or 0-4 or 0,3 (default 0; each plan's rng)"
     )
-    p.add_argument(
-        "--moved-joints",
-        type=int_in(0, MAX_MOVED),
-        default=0,
-        metavar="K",
-        help=f"joints on the paper's lattice, 1-{MAX_MOVED}; 0 (default): the arm's default "
-        "(UR5 3, Panda 4)",
-    )
-    p.add_argument(
-        "--wrist",
-        choices=(*WRIST, "both"),
-        default="both",
-        help="the paper's planners' joints off the lattice: turned to their goal values "
-        "first (goal) or kept at their start values until the last move (start); both "
-        "(default) runs each reading",
-    )
+    add_arm_options(p, wrist="both", robot=False)
     p.add_argument(
         "--time-limit",
         type=lambda t: positive_float(t, 3600),

@@ -86,7 +86,7 @@ def register(sub) -> None:
     )
     add_pool(p)
     add_time_limit(p)
-    add_arm_options(p, wrist_both=True)
+    add_arm_options(p, wrist="both")
     p.set_defaults(func=run)
 
 

@@ -205,6 +205,19 @@ class Walk:
                 return cand[i], X[i]
         return None
 
+    def ended(self) -> tuple[bool, str] | None:
+        """Whether the walk ends before its next step, and how: the control point at X_g0
+        (then the last move, :meth:`finish`), the step budget or the time limit spent;
+        None to go on."""
+        p = self.params
+        if self.near_goal(self.points[-1]):
+            return self.finish()
+        if self.steps >= p.max_steps:
+            return False, f"step budget of {p.max_steps} spent"
+        if self.out_of_time():
+            return False, f"time limit of {self.settings.time_limit:g} s reached"
+        return None
+
     def near_goal(self, x: Array) -> bool:
         return float(np.linalg.norm(x - self.goal)) <= self.params.goal_tolerance
 
@@ -330,15 +343,8 @@ def improved_walk(w: Walk) -> tuple[bool, str, list[int]]:
     the RRT's X_ggg for one step)."""
     p = w.params
     q, extreme, x_ggg = w.path[-1].copy(), [], None
-    while True:
+    while (end := w.ended()) is None:
         x = w.points[-1]
-        if w.near_goal(x):
-            ok, why = w.finish()
-            return ok, why, extreme
-        if w.steps >= p.max_steps:
-            return False, f"step budget of {p.max_steps} spent", extreme
-        if w.out_of_time():
-            return False, f"time limit of {w.settings.time_limit:g} s reached", extreme
         if x_ggg is not None:
             Xg, x_ggg = x_ggg, None
         elif p.virtual_target:
@@ -361,6 +367,7 @@ def improved_walk(w: Walk) -> tuple[bool, str, list[int]]:
             continue
         q = q_next
         w.add(q, x_next)
+    return *end, extreme
 
 
 def baseline_walk(w: Walk) -> tuple[bool, str, list[int]]:
@@ -370,15 +377,8 @@ def baseline_walk(w: Walk) -> tuple[bool, str, list[int]]:
     p = w.params
     q, traps = w.path[-1].copy(), []
     x_vt, vt_steps = None, 0
-    while True:
+    while (end := w.ended()) is None:
         x = w.points[-1]
-        if w.near_goal(x):
-            ok, why = w.finish()
-            return ok, why, traps
-        if w.steps >= p.max_steps:
-            return False, f"step budget of {p.max_steps} spent", traps
-        if w.out_of_time():
-            return False, f"time limit of {w.settings.time_limit:g} s reached", traps
         if x_vt is not None and math.dist(x, x_vt) <= p.baseline_vt_tolerance:
             x_vt = None
         choice = w.best(q, x, w.goal if x_vt is None else x_vt)
@@ -398,6 +398,7 @@ def baseline_walk(w: Walk) -> tuple[bool, str, list[int]]:
         w.add(q, x_next)
         if x_vt is not None:
             vt_steps += 1
+    return *end, traps
 
 
 WALKS = {"improved": (improved_walk, True), "baseline": (baseline_walk, False)}
