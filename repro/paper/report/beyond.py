@@ -37,7 +37,7 @@ def beyond_section(figures: Path) -> list[str]:
     L += [
         "The paper's planners on n joints beside RRT-Connect, on the first "
         f"{data['per_scene']} problems of each of MotionBenchMaker's seven scenes per robot "
-        f"(`{data['command']}`; every planner, the costs and the paired tests are in "
+        f"(`{data['command'].strip()}`; every planner, the costs and the paired tests are in "
         "[BENCHMARK.md](BENCHMARK.md#motionbenchmaker-problems-ur5-panda); how the paper's "
         "planners read another arm: [docs/arms.md](docs/arms.md)). 'Solved' is reaching "
         "the goal configuration; the paper's planners steer one point, and 'reached X_g0' "
