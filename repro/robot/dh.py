@@ -105,6 +105,8 @@ def read_dh(path: str | Path) -> Chain:
         raise ReproError(f"{where}: cannot read it: {exc}") from None
     except tomllib.TOMLDecodeError as exc:
         raise ReproError(f"{where}: not TOML: {exc}") from None
+    except RecursionError:
+        raise ReproError(f"{where}: nests too deeply; no DH table key does") from None
     convention = d.get("convention", "modified")
     if convention not in CONVENTIONS:
         raise ReproError(f"{where}: 'convention' {convention!r}: use {' or '.join(CONVENTIONS)}")

@@ -97,7 +97,7 @@ def is_arm_scenario(text: str) -> bool:
     """Is ``text`` an arm scenario (TOML with a ``robot`` key), not one of the PUMA560's?"""
     try:
         return "robot" in tomllib.loads(text)
-    except tomllib.TOMLDecodeError:
+    except (tomllib.TOMLDecodeError, RecursionError):  # the scenario loader names either
         return False
 
 
@@ -112,6 +112,8 @@ def parse_arm_scenario(
         d = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ReproError(f"{shown(where)}: not TOML: {exc}") from None
+    except RecursionError:
+        raise ReproError(f"{shown(where)}: nests too deeply; no arm scenario key does") from None
     robot = d.get("robot")
     if chain is None:
         if robot not in ARMS:

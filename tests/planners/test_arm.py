@@ -252,3 +252,11 @@ def test_repro_plan_refuses_bad_arm_input_in_one_line(argv, words):
         return
     assert p.returncode == 2 and words in p.stderr, p.stderr
     assert p.stderr.count("\n") == 1 and "Traceback" not in p.stderr
+
+
+def test_an_arm_scenario_nested_too_deeply_is_refused_in_one_line(tmp_path):
+    f = tmp_path / "deep.toml"
+    f.write_text('robot = "ur5"\nx = ' + "[" * 100_000 + "]" * 100_000 + "\n")
+    p = _plan(f)
+    assert p.returncode == 2 and "nests too deeply" in p.stderr, p.stderr
+    assert p.stderr.count("\n") == 1
