@@ -11,7 +11,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from ..atomic import write_text_atomic
+from ..atomic import write_json_atomic, write_text_atomic
 from ..errors import ReproError
 from ..machine import machine_line
 from ..planners.arm.lattice import TIME_LIMIT, ArmSettings
@@ -71,7 +71,8 @@ def register(sub) -> None:
         "planners need the [ompl] extra.\n\n"
         "--robot ARM poses the suite's scenarios to another arm (docs/arms.md) and runs\n"
         "the arm planners on them (default: all installed but OMPL's RRT* variants); it\n"
-        "writes that arm's own section of --report and keeps the rest of the file.",
+        "writes that arm's own section of --report, keeping the rest of the file, and\n"
+        "what REPORT.md quotes of it, --figures/bench-arm-ROBOT.json.",
     )
     p.add_argument("suite", metavar="SUITE", help="obstacles")
     p.add_argument(
@@ -155,7 +156,7 @@ def run(args: argparse.Namespace) -> int:
 
 def run_arm_bench(args: argparse.Namespace, n: int) -> int:
     """The suite posed to the arm ``args.robot`` (:mod:`repro.studies.arm_bench`)."""
-    for option in ("--scheduler", "--figures", "--ompl-iterations", "--ompl-time-guard"):
+    for option in ("--scheduler", "--ompl-iterations", "--ompl-time-guard"):
         if option in sys.argv[2:]:
             raise ReproError(f"{option} is for the PUMA560's benchmark; leave it out with --robot")
     chain = robot_of(args.robot)
@@ -168,6 +169,7 @@ def run_arm_bench(args: argparse.Namespace, n: int) -> int:
     enter_out_dir(args.out_dir)
     output_path(args.report)
     output_folder(args.results)
+    output_folder(args.figures)
     stem = f"bench-{args.suite}-{arm_bench.key(chain.name)}-n{n}-seed{args.seed}"
     folder = Path(args.results) / stem
     tasks = arm_bench.bench_tasks(n, args.seed, args.robot, planners, folder)
@@ -188,6 +190,8 @@ def run_arm_bench(args: argparse.Namespace, n: int) -> int:
     write_text_atomic(lines, "".join(json.dumps(r) + "\n" for r in results))
     block = arm_bench.markdown(results, chain.name, meta)
     replace_block(Path(args.report), block, arm_bench.key(chain.name))
-    for path in (lines, args.report):
+    quoted = Path(args.figures) / f"bench-{arm_bench.key(chain.name)}.json"
+    write_json_atomic(quoted, arm_bench.summary(results, chain.name, meta))
+    for path in (lines, args.report, quoted):
         print(f"wrote {path}", file=sys.stderr)
     return 0

@@ -16,6 +16,7 @@ from .arm_runs import Task
 from .benchmark import suite_scenarios
 from .mbm_report import pairs_table, scene_table, summary_table
 from .sections import begin, end
+from .stats import cluster_bootstrap, sign_test
 
 PAIRS = (("improved", "baseline"), ("improved", "rrtconnect"), (COMPLETE, "rrtconnect"))
 """The paired comparisons: the paper's claim (Sec. 5.3), then each against RRT-Connect."""
@@ -72,3 +73,39 @@ def markdown(results: list[dict], robot: str, meta: dict[str, Any]) -> str:
             L += ["### Paired by scenario", ""] + table + [""]
     L.append(end(key(robot)))
     return "\n".join(L)
+
+
+SHOWN = ("improved", "baseline", COMPLETE, "rrtconnect")
+"""The planners the summary keeps."""
+
+
+def summary(results: list[dict], robot: str, meta: dict[str, Any]) -> dict[str, Any]:
+    """What REPORT.md quotes of the run (``figures/bench-arm-ROBOT.json``): per family,
+    each of :data:`SHOWN`'s plans and successes, and the paper's claim of fewer failures
+    paired by scenario: the mean difference in success (improved − baseline) with its
+    cluster-bootstrap interval and the sign test's p."""
+    out: dict[str, Any] = {
+        "command": meta["command"],
+        "robot": robot,
+        "n": meta["n"],
+        "seed": meta["seed"],
+        "families": {},
+    }
+    for fam in dict.fromkeys(r["tags"]["family"] for r in results):
+        mine = [r for r in results if r["tags"]["family"] == fam]
+        rows: dict[str, Any] = {}
+        for name in SHOWN:
+            rs = [r for r in mine if r["planner"] == name]
+            if rs:
+                rows[name] = {"plans": len(rs), "solved": sum(r["success"] for r in rs)}
+        by = {
+            name: {r["scenario"]: float(r["success"]) for r in mine if r["planner"] == name}
+            for name in ("improved", "baseline")
+        }
+        common = sorted(set(by["improved"]) & set(by["baseline"]))
+        if common:
+            d = [by["improved"][k] - by["baseline"][k] for k in common]
+            mean, lo, hi = cluster_bootstrap([[x] for x in d])
+            rows["difference"] = {"mean": mean, "lo": lo, "hi": hi, "p": sign_test(d)[2]}
+        out["families"][fam] = rows
+    return out

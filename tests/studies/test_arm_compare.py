@@ -179,9 +179,15 @@ def test_bench_on_an_arm_writes_its_own_section_and_keeps_the_others(tmp_path):
         report,
         "--results",
         tmp_path / "r",
+        "--figures",
+        tmp_path / "f",
         "--no-progress",
     )
     assert p.returncode == 0, p.stderr
+    quoted = json.loads((tmp_path / "f" / "bench-arm-iiwa.json").read_text())
+    assert set(quoted["families"]) == {"head-on", "paper-like"}
+    for rows in quoted["families"].values():
+        assert rows["improved"]["plans"] == 5 and -1 <= rows["difference"]["mean"] <= 1
     text = report.read_text()
     assert "the MotionBenchMaker tables" in text and "# PUMA benchmark" in text
     assert (
@@ -203,6 +209,8 @@ def test_bench_on_an_arm_writes_its_own_section_and_keeps_the_others(tmp_path):
         report,
         "--results",
         tmp_path / "r",
+        "--figures",
+        tmp_path / "f",
         "--no-progress",
     )
     assert again.returncode == 0, again.stderr

@@ -56,6 +56,7 @@ def beyond_section(figures: Path) -> list[str]:
             cells += [_cell(row), reached]
         L.append(f"| {name} | " + " | ".join(cells) + " |")
     L += ["", _verdict(data), ""]
+    L += _generated(Path(figures))
     L += [
         "Table 1's PUMA560 itself is checked against an independent model, the Robotics "
         "Toolbox's URDF: the same arm up to joint zeros and three link constants "
@@ -89,3 +90,37 @@ def _verdict(data: dict) -> str:
         + ". The paper's claim of fewer failures than the commonly used method (Sec. 5.3) "
         "is tested paired, by problem, in BENCHMARK.md."
     )
+
+
+def _generated(figures: Path) -> list[str]:
+    """The generated families posed to other arms (``repro bench obstacles --robot``,
+    ``make benchmark-arms``): each robot's ``bench-arm-ROBOT.json``, the paper's claim of
+    fewer failures paired by scenario."""
+    files = sorted(figures.glob("bench-arm-*.json"))
+    if not files:
+        return []
+    L = [
+        "The paper's own kind of scene on other arms: the generated families of Sec. 5.3's "
+        "comparison (1-5 balls), posed to each arm (`make benchmark-arms`; the scene at the "
+        "arm's joint 1, X_g0 for its control point). Success, and the difference improved − "
+        "baseline paired by scenario with its 95 % bootstrap interval and the sign test's p "
+        "(uncorrected; BENCHMARK.md has every planner and Holm's correction):",
+        "",
+        "| arm | family | scenarios | improved | baseline | improved − baseline | p | "
+        "RRT-Connect |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
+    for path in files:
+        data = json.loads(path.read_text(encoding="utf-8"))
+        for fam, rows in data["families"].items():
+            imp, base = rows.get("improved"), rows.get("baseline")
+            rrt, diff = rows.get("rrtconnect"), rows.get("difference")
+            if not (imp and base and diff):
+                continue
+            size = f"{diff['mean']:+.2f} [{diff['lo']:+.2f}, {diff['hi']:+.2f}]"
+            rrt_cell = f"{rrt['solved']}/{rrt['plans']}" if rrt else "–"
+            L.append(
+                f"| {data['robot']} | {fam} | {imp['plans']} | {imp['solved']}/{imp['plans']} "
+                f"| {base['solved']}/{base['plans']} | {size} | {diff['p']:.2g} | {rrt_cell} |"
+            )
+    return L + [""]
