@@ -4,6 +4,7 @@ the full joint space, on MotionBenchMaker's problems."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import subprocess
 import sys
@@ -12,6 +13,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from repro import plan as repro_plan
 from repro.errors import ReproError
 from repro.kernels import chain as KC
 from repro.planners.arm.checker import ArmChecker, certify_reference
@@ -22,6 +24,9 @@ from repro.planners.extras import ompl_installed
 from repro.planners.motion import FREE
 from repro.planners.params import PlannerParams
 from repro.robot.arms import arm
+from repro.robot.chain import segment_spheres
+from repro.robot.dh import chain_from_dh
+from repro.robot.model import DEFAULT_LINK_RADIUS, PUMA560
 from repro.scenarios.arm import load_arm_scenario, paper_scene_for
 from repro.scenarios.load import load_scenario
 from repro.studies.mbm import MBM_ROOT
@@ -260,3 +265,28 @@ def test_an_arm_scenario_nested_too_deeply_is_refused_in_one_line(tmp_path):
     p = _plan(f)
     assert p.returncode == 2 and "nests too deeply" in p.stderr, p.stderr
     assert p.stderr.count("\n") == 1
+
+
+def test_table_1_as_a_dh_chain_makes_the_puma560s_plans():
+    """The arm planners on the PUMA560 rebuilt from Table 1's rows (spheres along its
+    links for its capsules) plan what the PUMA560's own planners plan: the same moves,
+    joint for joint, on the paper's scenes and on Table 5's, away from contact (where the
+    spheres, a little thinner than the capsules between their centres, may decide
+    otherwise)."""
+    rows = [dict(a=k.a, alpha=k.alpha, d=k.d, lower=k.lower, upper=k.upper) for k in PUMA560.links]
+    chain = chain_from_dh(rows, "modified", "puma-dh")
+    chain = dataclasses.replace(chain, spheres=segment_spheres(chain, DEFAULT_LINK_RADIUS, 0.04))
+    compared = 0
+    for name in ("paper-5.1", "paper-5.2", "scenarios/table5/s1.toml"):
+        scenario = load_scenario(name)
+        obstacles, problem = paper_scene_for(scenario, chain)
+        world = ArmWorld(chain, obstacles)
+        for planner in ("improved", "baseline"):
+            puma = repro_plan(name, planner=planner, backend="analytic", seed=0)
+            mine = plan_lattice(planner, world, problem, scenario.params(), ArmSettings(), 0)
+            if puma.min_clearance < 0.005:
+                continue
+            compared += 1
+            assert mine.success == puma.success, (name, planner)
+            assert np.allclose(mine.path, puma.joints, atol=1e-9), (name, planner)
+    assert compared >= 4

@@ -31,6 +31,7 @@ primitives); the field's balls are only what the potential sees.
 
 from __future__ import annotations
 
+import functools
 import itertools
 import math
 import time
@@ -38,9 +39,11 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
+from scipy.optimize import minimize
 
 from ...errors import ReproError
 from ...kernels import chain as KC
+from ...robot.chain import Chain
 from ...world.arm_world import ArmWorld
 from ...world.obstacles import Ball, ball_arrays
 from ..field import Field
@@ -157,7 +160,7 @@ class Walk:
         start_point = self.control(self.start[None])[0]
         ghost = _invisible(params, self.shoulder, start_point) if invisible else None
         self.field = Field(balls, params, ghost)
-        self.reach = _reach(chain)
+        self.reach = control_reach(chain, self.k)
         grid = np.array(list(itertools.product((-1.0, 0.0, 1.0), repeat=self.k)))
         self.offsets = params.step * grid
         self.current = (len(grid) - 1) // 2
@@ -330,11 +333,37 @@ def _invisible(params: PlannerParams, shoulder: Array, start_point: Array) -> Ba
     return Ball(tuple(float(v) for v in at), radius)
 
 
-def _reach(chain) -> float:
-    """A bound on the arm's reach from joint 1, m: the lengths of the later joints' fixed
-    origins and of its tip's offset (the radius of the workspace RRT's samples)."""
-    lengths = [float(np.linalg.norm(j.origin[:3, 3])) for j in chain.joints[1:]]
-    return sum(lengths) + float(np.linalg.norm(chain.tip_offset[:3, 3]))
+REACH_STARTS = 16
+"""Starts of the search for the control point's reach (:func:`control_reach`)."""
+
+
+@functools.lru_cache(maxsize=32)
+def control_reach(chain: Chain, k: int) -> float:
+    """The control point's greatest distance from joint 1, m (the radius of the workspace
+    RRT's samples; for the PUMA560 the ``Robot.reach`` of Table 1's closed form): joint 1
+    turns the point about an axis through joint 1, so only joints 2..k change the
+    distance; it is maximised over all their angles (their limits aside, as the PUMA's
+    closed form) by bounded quasi-Newton descents from :data:`REACH_STARTS` fixed starts,
+    the best kept (never below the best start)."""
+    arrays = chain.arrays()
+    shoulder = (chain.base @ chain.joints[0].origin)[:3, 3]
+    frames = np.empty((chain.dof + 1, 4, 4))
+    lo, hi = np.full(k - 1, -math.pi), np.full(k - 1, math.pi)
+
+    def negative(x: Array) -> float:
+        q = np.zeros(chain.dof)
+        q[1:k] = x
+        KC.chain_frames(q, arrays, frames)
+        return -float(np.linalg.norm(frames[k + 1, :3, 3] - shoulder))
+
+    if k == 1:
+        return -negative(np.zeros(0))
+    starts = lo + (hi - lo) * (np.arange(REACH_STARTS)[:, None] + 0.5) / REACH_STARTS
+    best = min(negative(x) for x in starts)
+    for x in starts:
+        res = minimize(negative, x, method="L-BFGS-B", bounds=list(zip(lo, hi, strict=True)))
+        best = min(best, float(res.fun))
+    return -best
 
 
 def improved_walk(w: Walk) -> tuple[bool, str, list[int]]:
