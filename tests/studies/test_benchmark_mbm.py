@@ -100,6 +100,8 @@ def test_a_small_run_writes_its_section_and_results(tmp_path):
         str(out),
         "--results",
         str(results),
+        "--summary",
+        str(tmp_path / "summary.json"),
         "--no-progress",
         "--workers",
         "1",
@@ -121,6 +123,8 @@ def test_a_small_run_writes_its_section_and_results(tmp_path):
     text = out.read_text()
     assert text.startswith("# Benchmark\n") and "## ur5" in text and "Solved per scene" in text
     assert "Numeric IK (damped least squares)" in text
+    summary = json.loads((tmp_path / "summary.json").read_text())
+    assert summary["robots"]["ur5"]["improved"]["plans"] == 7
 
 
 def test_repro_bench_keeps_the_section_when_it_rewrites_the_file(tmp_path):
