@@ -100,7 +100,7 @@ def write_report(
     L += demote(optimum_section(results))
     L += demote(complete_section(c, results))
     L += demote(sweep_section(c, sweep))
-    L += demote(beyond_section(c.figures))
+    L += demote(beyond_section())
     L += _closing(r51, imp52)
     path = Path(c.report)
     write_text_atomic(path, "\n".join(L) + "\n")
