@@ -109,6 +109,12 @@ class Chain:
         return len(self.joints)
 
     @property
+    def shoulder(self) -> Array:
+        """Where joint 1 sits in the world, m (3,): the PUMA560's base origin, about which
+        the paper's planners place their invisible obstacle and workspace samples."""
+        return (self.base @ self.joints[0].origin)[:3, 3].copy()
+
+    @property
     def lower(self) -> Array:
         return np.array([j.lower for j in self.joints])
 

@@ -177,7 +177,7 @@ def paper_scene_for(scenario: Scenario, chain: Chain) -> tuple[tuple[Primitive, 
     for the arm's control point (:mod:`repro.planners.arm.lattice`); the start the arm's
     zero configuration, as Table 3's T0 (clipped into the arm's limits; the scenario's own
     start is PUMA joints and does not carry over)."""
-    shoulder = (chain.base @ chain.joints[0].origin)[:3, 3]
+    shoulder = chain.shoulder
 
     def at(c) -> tuple[float, float, float]:
         x, y, z = np.asarray(c, dtype=float) + shoulder

@@ -19,19 +19,12 @@ from __future__ import annotations
 from pathlib import Path
 
 from ..planners.arm.registry import ARM_PLANNERS, COMPLETE
+from ..scenarios.mbm import SETS
 from .arm_runs import START
 
 MBM_ROOT = Path(__file__).resolve().parents[2] / "scenarios" / "mbm"
 """The committed converted sets, one folder per robot, one per scene."""
-SCENES = (
-    "table_pick",
-    "table_under_pick",
-    "box",
-    "bookshelf_small",
-    "bookshelf_tall",
-    "bookshelf_thin",
-    "cage",
-)
+SCENES = SETS
 """MotionBenchMaker's seven scenes, in the order VAMP lists them."""
 ROBOTS = ("ur5", "panda")
 """The robots with converted sets."""

@@ -197,7 +197,7 @@ def test_a_paper_scene_is_placed_at_the_arms_joint_1():
     scenario = load_scenario("paper-5.2")
     chain = arm("ur5")
     obstacles, problem = paper_scene_for(scenario, chain)
-    shoulder = (chain.base @ chain.joints[0].origin)[:3, 3]
+    shoulder = chain.shoulder
     assert shoulder[2] > 0.9  # MotionBenchMaker's UR5 stands on a pedestal
     assert len(obstacles) == len(scenario.obstacles)
     for ball, prim in zip(scenario.obstacles, obstacles, strict=True):

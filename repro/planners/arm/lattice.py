@@ -154,7 +154,7 @@ class Walk:
         balls = world.field_balls()
         self.centers, radii = ball_arrays(balls)
         self.inflated = radii + params.link_radius
-        self.shoulder = (chain.base @ chain.joints[0].origin)[:3, 3].copy()
+        self.shoulder = chain.shoulder
         """Where joint 1 sits (the PUMA's base origin): the invisible obstacle's centre and
         the centre of the workspace RRT's samples."""
         start_point = self.control(self.start[None])[0]
@@ -346,7 +346,7 @@ def control_reach(chain: Chain, k: int) -> float:
     closed form) by bounded quasi-Newton descents from :data:`REACH_STARTS` fixed starts,
     the best kept (never below the best start)."""
     arrays = chain.arrays()
-    shoulder = (chain.base @ chain.joints[0].origin)[:3, 3]
+    shoulder = chain.shoulder
     frames = np.empty((chain.dof + 1, 4, 4))
     lo, hi = np.full(k - 1, -math.pi), np.full(k - 1, math.pi)
 

@@ -67,7 +67,7 @@ def out_of_reach(chain, problem: ArmProblem, settings: ArmSettings) -> str:
     if problem.goal_point is None:
         return ""
     k = settings.moved(chain.name, chain.dof)
-    shoulder = (chain.base @ chain.joints[0].origin)[:3, 3]
+    shoulder = chain.shoulder
     reach = sum(float(np.linalg.norm(j.origin[:3, 3])) for j in chain.joints[1 : k + 1])
     far = float(np.linalg.norm(np.asarray(problem.goal_point) - shoulder))
     if far <= reach:
