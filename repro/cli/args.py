@@ -16,7 +16,10 @@ from ..numbers import read_float, read_int
 from ..planners.arm.lattice import MAX_MOVED, WRIST
 from ..planners.registry import PAPER_PLANNERS, planner_names
 from ..runs.execute import WORKERS_PER_CORE
-from ..runs.task import MAX_TIME_LIMIT, SEED_END
+from ..runs.posed import PUMA
+from ..runs.task import MAX_TIME_LIMIT, SEED_END, ArmChoice
+from ..scenarios.arm import is_arm_scenario
+from ..scenarios.load import read_spec
 from ..world import BACKENDS
 
 
@@ -190,8 +193,23 @@ def add_time_limit(p: argparse.ArgumentParser) -> None:
 
 
 def add_backend(p: argparse.ArgumentParser, default: str, text: str) -> None:
-    """--backend, one of the worlds."""
-    p.add_argument("--backend", choices=BACKENDS, default=default, help=text)
+    """--backend, one of the PUMA560's worlds (``default`` when it is not given, read by
+    :func:`backend_of`; another arm has one world and refuses the option)."""
+    p.add_argument("--backend", choices=BACKENDS, default=None, help=text)
+    p.set_defaults(backend_default=default)
+
+
+def backend_of(args: argparse.Namespace, other_arm: bool) -> str | None:
+    """The backend the command plans on: ``--backend`` or the command's default for the
+    PUMA560; None for another arm, which refuses ``--backend`` (however it was typed)."""
+    if not other_arm:
+        return args.backend or args.backend_default
+    if args.backend is not None:
+        raise ReproError(
+            f"--backend {args.backend}: chooses the PUMA560's collision world; another arm "
+            "plans among its scenario's exact primitives (leave --backend out)"
+        )
+    return None
 
 
 def workers(text: str) -> int:
@@ -236,6 +254,26 @@ def command_line(name: str) -> str:
     """The command as typed, for the record in an output file (bytes that are not UTF-8
     shown as ``\\xNN``)."""
     return printable(f"repro {name} " + " ".join(shlex.quote(a) for a in sys.argv[2:]))
+
+
+def arm_choice(args: argparse.Namespace) -> tuple[ArmChoice, bool]:
+    """The arm a study plans on, from --robot, --wrist and --moved-joints, and whether it
+    is another arm than the PUMA560 (named, or the scenarios' own: arm scenarios)."""
+    robot = args.robot or ""
+    choice = ArmChoice(robot, getattr(args, "wrist", "goal"), args.moved_joints)
+    specs = [str(f) for s in args.scenarios for f in _scenario_files(s)]
+    kinds = {is_arm_scenario(read_spec(s)) for s in specs}
+    if not robot and kinds == {True, False}:
+        raise ReproError(
+            "the scenarios mix arm scenarios and the PUMA560's; give --robot ARM to pose the "
+            "PUMA's to that arm, or run them apart"
+        )
+    return choice, robot not in ("", PUMA) or kinds == {True}
+
+
+def _scenario_files(spec: str) -> list[Path | str]:
+    p = Path(spec)
+    return sorted(p.glob("*.toml")) if p.is_dir() else [spec]
 
 
 def add_arm_options(

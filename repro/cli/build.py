@@ -11,7 +11,7 @@ from ..errors import ReproError
 from ..paper.config import PaperConfig
 from ..paper.resources import resources_text, write_resources
 from ..paper.targets import FIGURES, TABLE_TARGETS, TARGETS, build
-from .args import add_backend, add_pool, output_folder
+from .args import add_backend, add_pool, backend_of, output_folder
 from .commands import HELP
 from .outdir import add_out_dir, enter_out_dir
 from .warmup import say_compiling
@@ -83,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
         figures=Path(args.out),
         scenarios=Path(args.scenarios),
         report=Path(args.report),
-        backend=args.backend,
+        backend=backend_of(args, False),
         workers=args.workers,
         progress=not args.no_progress,
         notify=say_compiling,

@@ -9,7 +9,6 @@ from pathlib import Path
 from ..planners.overrides import parse_set_option
 from ..planners.registry import planner_names
 from ..runs.store import ResultLines
-from ..studies.arm_compare import wants_arm
 from ..studies.compare import MAX_PLANS, run_comparison, write_markdown
 from ..studies.compare_figure import update_figure
 from ..studies.sensitivity import parse_seeds
@@ -19,11 +18,12 @@ from .args import (
     add_backend,
     add_pool,
     add_time_limit,
+    arm_choice,
+    backend_of,
     command_line,
     output_folder,
     planner_list,
 )
-from .arm_studies import run_arm_compare
 from .commands import HELP
 from .warmup import say_compiling
 
@@ -83,8 +83,8 @@ def register(sub) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    if wants_arm(args.scenarios, args.robot):
-        return run_arm_compare(args)
+    arm, other_arm = arm_choice(args)
+    backend = backend_of(args, other_arm)
     planners = planner_list(args.planners)
     seeds = parse_seeds(args.seeds)
     overrides = parse_set_option(args.set or [])
@@ -95,13 +95,14 @@ def run(args: argparse.Namespace) -> int:
         planners,
         seeds,
         ResultLines(out / RESULTS),
-        args.backend,
+        backend,
         overrides,
         args.workers,
         args.scheduler,
         not args.no_progress,
         say_compiling,
         args.time_limit,
+        arm,
     )
     md = write_markdown(comparison, out / "compare.md", command_line("compare").strip())
     for path in [out / RESULTS, md]:

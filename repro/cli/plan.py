@@ -6,13 +6,16 @@ import argparse
 import sys
 
 from ..atomic import shown, write_json_atomic
+from ..errors import ReproError
+from ..planners.applies import refuse_unused
 from ..planners.overrides import parse_set_option
 from ..planners.registry import PLANNERS, plugin_names
 from ..planners.result import PlanResult
-from ..runs.execute import run_plan
+from ..runs.execute import run_plan, run_task
+from ..runs.posed import PUMA, is_other_arm
 from ..runs.record import Record
 from ..runs.saved import plan_json
-from ..scenarios.arm import is_arm_scenario
+from ..runs.task import Task, resolve_params
 from ..scenarios.load import load_scenario, read_spec
 from ..viz.animate import animate
 from .args import (
@@ -20,12 +23,12 @@ from .args import (
     add_backend,
     add_planner,
     add_time_limit,
+    backend_of,
     output_path,
     positive_int,
     seed,
 )
 from .commands import HELP
-from .plan_arm import run_arm_plan, run_paper_scene
 from .warmup import ready_kernels
 
 _WIDTH = max(len(name) for name in PLANNERS) + 2
@@ -125,14 +128,20 @@ def dx_text(result: PlanResult) -> str:
 def run_plan_command(args: argparse.Namespace) -> int:
     output_path(args.out)
     text = read_spec(args.scenario)
-    if is_arm_scenario(text):
+    other_arm = is_other_arm(text, args.robot or "")
+    backend = backend_of(args, other_arm)
+    if other_arm:
         return run_arm_plan(args, text)
+    if args.moved_joints or args.wrist != "goal":
+        raise ReproError(
+            "--wrist and --moved-joints are for another arm than the PUMA560 (whose lattice "
+            "moves joints 1-3, Sec. 4.3); leave them out"
+        )
     scenario = load_scenario(args.scenario)
-    if args.robot not in (None, "puma560"):
-        return run_paper_scene(args, scenario)
     overrides = parse_set_option(args.set or [])
+    refuse_unused(args.planner, PUMA, resolve_params(scenario, overrides), "--set")
     ready_kernels()
-    result = run_plan(scenario, args.planner, args.seed, args.backend, overrides, args.time_limit)
+    result = run_plan(scenario, args.planner, args.seed, backend, overrides, args.time_limit)
     for w in result.warnings:
         print(f"repro: warning: {w}", file=sys.stderr)
     if args.out:
@@ -149,12 +158,57 @@ def run_plan_command(args: argparse.Namespace) -> int:
     return 0 if result.success else 1
 
 
+def run_arm_plan(args: argparse.Namespace, text: str) -> int:
+    """One plan of another arm than the PUMA560 (:mod:`repro.runs.posed`), through the
+    task and the record every run makes: timed without compilation, its path re-checked
+    densely, summarised on stderr and written to ``args.out`` as its record (``repro
+    show`` draws it, ``repro export`` reads it); exit 0 when it reached the goal."""
+    task = Task.make(
+        args.scenario,
+        args.planner,
+        args.seed,
+        None,
+        parse_set_option(args.set or []),
+        text=text,
+        time_limit=args.time_limit,
+        robot=args.robot or "",
+        wrist=args.wrist,
+        moved_joints=args.moved_joints,
+    )
+    ready_kernels()
+    record = run_task(task)
+    if args.out:
+        write_json_atomic(args.out, record.to_json())
+    print(arm_summary(record), file=sys.stderr)
+    if args.out:
+        print(f"wrote {shown(args.out)}", file=sys.stderr)
+    return 0 if record.success else 1
+
+
+def arm_summary(r: Record) -> str:
+    """The one-line summary of another arm's plan: the PUMA560's measures, over the
+    lattice's joints and its control point, with the joint path and the tool's travel."""
+    goal = "goal configuration" if r.scenario_data.goal_q is not None else "goal"
+    status = f"reached the {goal}" if r.success else f"FAILED: {r.reason}"
+    check = "free" if r.dense_valid else "COLLIDES"
+    return (
+        f"{r.scenario} {r.planner} seed {r.seed} ({r.robot}, {r.joints.shape[1]} joints, "
+        f"lattice joints 1-{r.moved_joints}): {status}; s_sum {r.s_sum} moves, dtheta_sum "
+        f"{r.dtheta_sum:.4f} rad (joints 1-{r.moved_joints}), dx_sum {r.dense_dx_sum:.4f} m "
+        f"(control point, densely sampled), joint path {r.joint_length:.3f} rad (L2), tip "
+        f"travel {r.tip_travel:.3f} m, extreme points {list(r.extreme_points) or 'none'}, "
+        f"final distance {r.final_distance:.4f} m, {clearance_text(r.min_clearance)} (dense "
+        f"re-check: {check}), {r.checks} checks, {r.motion_checks} motion checks, "
+        f"{r.plan_s * 1e3:.1f} ms"
+    )
+
+
 def run_animate(args: argparse.Namespace) -> int:
     output_path(args.out)
     scenario = load_scenario(args.scenario)
     overrides = parse_set_option(args.set or [])
     ready_kernels()
-    result = run_plan(scenario, args.planner, args.seed, args.backend, overrides)
+    result = run_plan(scenario, args.planner, args.seed, backend_of(args, False), overrides)
     path = animate(
         Record.of(result, scenario=scenario), args.out, fps=args.fps, max_frames=args.frames
     )

@@ -12,7 +12,6 @@ from ..errors import ReproError
 from ..runs.execute import execute
 from ..runs.store import ResultLines
 from ..scenarios.load import expand_specs
-from ..studies.arm_compare import wants_arm
 from ..studies.sensitivity import (
     check_size,
     grid_tasks,
@@ -28,10 +27,11 @@ from .args import (
     add_planner,
     add_pool,
     add_time_limit,
+    arm_choice,
+    backend_of,
     command_line,
     output_path,
 )
-from .arm_studies import run_arm_sweep
 from .commands import HELP
 from .warmup import say_compiling
 
@@ -86,14 +86,14 @@ def register(sub) -> None:
     )
     add_pool(p)
     add_time_limit(p)
-    add_arm_options(p, wrist="both")
+    add_arm_options(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     grid = parse_grid(args.param or [])  # the whole grid is checked before any file is made
-    if wants_arm(args.scenarios, args.robot):
-        return run_arm_sweep(args, grid)
+    arm, other_arm = arm_choice(args)
+    backend = backend_of(args, other_arm)
     seeds = parse_seeds(args.seeds)
     output_path(args.out)
     output_path(args.markdown)
@@ -104,7 +104,7 @@ def run(args: argparse.Namespace) -> int:
     output_path(f"{args.figure}.png" if args.figure else None)
     scenarios = expand_specs(args.scenarios)
     check_size(settings(grid), len(scenarios), len(seeds))
-    tasks = grid_tasks(scenarios, grid, seeds, args.planner, args.backend, args.time_limit)
+    tasks = grid_tasks(scenarios, grid, seeds, args.planner, backend, args.time_limit, arm)
     # held by execute: a second sweep on it is refused
     store = ResultLines(args.out, keep_paths=args.keep_paths)
     progress = not args.no_progress

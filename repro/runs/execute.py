@@ -25,6 +25,9 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from ..errors import ReproError
+from ..planners.arm.registry import COMPLETE as ARM_COMPLETE
+from ..planners.arm.registry import PAPER as ARM_PAPER
+from ..planners.arm.registry import plan_arm
 from ..planners.extras import install_command
 from ..planners.plugins import PluginPlanner
 from ..planners.registry import planner, require
@@ -33,6 +36,7 @@ from ..scenarios.model import Scenario
 from ..world import BACKENDS, open_world
 from ..world.obstacles import Ball
 from .limit import effective_limit, failed_result, run_limited
+from .posed import EXACT
 from .record import Record
 from .store import Store
 from .task import Task, check_time_limit, code_hash, resolve_params
@@ -101,6 +105,8 @@ def run_plan(
 
 def run_task(task: Task) -> Record:
     """Run one task (in whatever process) and return its record."""
+    if task.arm:
+        return run_arm_task(task)
     spec = planner(task.planner)
     if task.code and task.code != code_hash(spec.sources, spec.version):
         raise ReproError(
@@ -116,6 +122,28 @@ def run_task(task: Task) -> Record:
         task.time_limit,
     )
     return Record.of(result, task)
+
+
+def run_arm_task(task: Task) -> Record:
+    """One plan of another arm than the PUMA560 (:mod:`repro.runs.posed`): the arm planner
+    on the task's posed scenario, planned again when it was the first of its planner in
+    this process or a kernel compiled or loaded meanwhile (:func:`~.warm.plan_warm`), so
+    that its time holds no compile; the record re-checks its path densely."""
+    if task.code and task.code != code_hash():
+        raise ReproError(
+            f"{task.describe()}: this worker runs other planning code than the run was "
+            "made with; install the same version of repro on every worker"
+        )
+    p = task.posed()
+    params = task.params()
+    settings = task.settings()
+    k = settings.moved(p.chain.name, p.chain.dof)
+
+    def plan() -> Any:
+        return plan_arm(task.planner, p.world, p.problem, params, settings, task.seed)
+
+    answer = plan_warm(plan, task.planner, EXACT)
+    return Record.of_arm(answer, task, p, params, k)
 
 
 def executor(workers: int | None, scheduler: str | None) -> tuple[Executor, Any]:
@@ -152,7 +180,12 @@ def execute(
     record's time holds a compile and forked workers start with them compiled."""
     tasks = list(tasks)
     unique = list(dict.fromkeys(tasks))  # targets may share runs
-    require(t.planner for t in unique)  # a missing extra is refused before any work
+    require(t.planner for t in unique if not t.arm)  # a missing extra: refused before any work
+    require(  # another arm's improved-complete falls back to OMPL's RRT-Connect
+        "rrtconnect" if t.planner == ARM_COMPLETE else t.planner
+        for t in unique
+        if t.arm and t.planner not in ARM_PAPER
+    )
     with store.hold():
         done = store.load(unique)
         for t in unique:  # a record is its task's answer, or it is planned again
@@ -201,7 +234,7 @@ def answers(record: Record, task: Task) -> bool:
     backend), as every record made since the task decides its identity does."""
     return (record.scenario, record.planner, record.seed, record.backend) == (
         task.scenario_name,
-        task.planner,
+        task.label_planner,
         task.seed,
         task.backend,
     )

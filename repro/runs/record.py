@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import MISSING, dataclass, field, fields
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -20,9 +21,11 @@ import numpy.typing as npt
 from ..errors import ReproError
 from ..machine import machine_line
 from ..planners.params import PlannerParams
-from ..planners.result import Fallbacks, PlanResult
+from ..planners.result import Fallbacks, PlanResult, replay_path
+from ..robot.kinematics import link_frames
 from ..scenarios.model import Scenario
 from ..world.obstacles import Ball
+from ..world.primitives import Primitive
 from .limit import effective_limit
 from .task import Task
 
@@ -31,30 +34,73 @@ Array = npt.NDArray[np.float64]
 
 @dataclass(frozen=True)
 class ScenarioData:
-    """What a plan depends on in a scenario: name, goal (m), start (rad) and the balls
-    after Sec. 3.1."""
+    """What a plan depends on in a scenario: name, goal (m: the control point's goal X_g0,
+    the PUMA560's wrist centre), start (rad) and the balls after Sec. 3.1; for another arm
+    than the PUMA560 also the arm (``robot``: a shipped arm's name or its file, as
+    :func:`repro.robot.arms.robot_of` reads it), its exact obstacle ``primitives`` and, for
+    a joint-space goal, the goal configuration ``goal_q`` (rad)."""
 
     name: str
     goal: tuple[float, ...]
     start: tuple[float, ...]
     balls: tuple[Ball, ...]
+    robot: str = ""
+    primitives: tuple[Primitive, ...] = ()
+    goal_q: tuple[float, ...] | None = None
 
     @classmethod
     def of(cls, scenario: Scenario) -> ScenarioData:
         return cls(scenario.name, scenario.goal, scenario.start, scenario.balls)
 
     def to_json(self) -> dict[str, Any]:
-        return {
+        out: dict[str, Any] = {
             "name": self.name,
             "goal": list(self.goal),
             "start": list(self.start),
             "balls": [{"center": list(b.center), "radius": b.radius} for b in self.balls],
         }
+        if self.robot:  # the PUMA560's records stay as they were
+            out["robot"] = self.robot
+            out["primitives"] = [primitive_json(o) for o in self.primitives]
+            out["goal_q"] = None if self.goal_q is None else list(self.goal_q)
+        return out
 
     @classmethod
     def from_json(cls, d: dict[str, Any]) -> ScenarioData:
         balls = tuple(Ball(tuple(b["center"]), b["radius"]) for b in d["balls"])
-        return cls(d["name"], tuple(d["goal"]), tuple(d["start"]), balls)
+        prims = tuple(primitive_of(o) for o in d.get("primitives", ()))
+        goal_q = d.get("goal_q")
+        return cls(
+            d["name"],
+            tuple(d["goal"]),
+            tuple(d["start"]),
+            balls,
+            str(d.get("robot", "")),
+            prims,
+            None if goal_q is None else tuple(float(x) for x in goal_q),
+        )
+
+
+def primitive_json(o: Primitive) -> dict[str, Any]:
+    """An obstacle primitive as JSON (the keys of an arm scenario's ``[[obstacles]]``)."""
+    return {
+        "kind": o.kind,
+        "name": o.name,
+        "center": list(o.center),
+        "quaternion": list(o.quat_xyzw),
+        "dims": list(o.dims),
+    }
+
+
+def primitive_of(d: dict[str, Any]) -> Primitive:
+    """:func:`primitive_json` read back."""
+    return Primitive(
+        str(d["kind"]),
+        tuple(float(x) for x in d["center"]),
+        tuple(float(x) for x in d["quaternion"]),
+        tuple(float(x) for x in d["dims"]),
+        str(d.get("name", "")),
+    )
 
 
 class ImpossibleRecord(ValueError):
@@ -104,6 +150,19 @@ class Record:
     overrides: dict[str, Any] = field(default_factory=dict)
     machine: str = ""
     time_limit: float = 0.0
+    robot: str = ""
+    """The arm: "" for the PUMA560, else a shipped arm's name or its file's name."""
+    joint_length: float | None = None
+    """rad: the path's length in joint space, the L2 norm of each move summed over every
+    joint (as OMPL and VAMP report it); None where not computed (the PUMA560's records)."""
+    tip_travel: float | None = None
+    """m: the tool frame's travel along the densely sampled path (another arm)."""
+    dense_valid: bool | None = None
+    """Whether every state of the path sampled every 0.01 rad is free (another arm: the
+    numpy reference geometry, apart from the planner's checker); a plan whose path is not
+    is a failure."""
+    moved_joints: int = 0
+    """Another arm: the joints K the paper's lattice moved (Delta-theta_sum is over them)."""
 
     @classmethod
     def of(
@@ -131,6 +190,83 @@ class Record:
             overrides={} if task is None else dict(task.overrides),
             machine=machine_line(),
             time_limit=0.0 if task is None else effective_limit(task.planner, task.time_limit),
+            **puma_lengths(values["joints"]),
+        )
+
+    @classmethod
+    def of_arm(cls, plan: Any, task: Task, posed: Any, params: PlannerParams, k: int) -> Record:
+        """The record of the arm plan ``plan`` (:class:`~repro.planners.arm.lattice.ArmPlan`)
+        of ``task`` on its posed scenario, its path re-checked densely
+        (:func:`~repro.planners.arm.result.measure`): the same measures as the PUMA560's
+        (Eqs. 18-21 over the lattice's ``k`` joints and its control point) with the
+        joint-space length and the tip's travel beside them.  A path that fails the dense
+        re-check is a failure, saying so."""
+        from ..planners.arm.result import control_points, dense, measure
+
+        world, problem = posed.world, posed.problem
+        m = measure(plan, world, task.planner, problem, task.seed, params, task.settings())
+        path = np.asarray(m.path, dtype=float)
+        X = control_points(world.chain, path, k)
+        if problem.goal is None:
+            goal = np.asarray(problem.goal_point, dtype=float)
+        else:
+            goal = control_points(world.chain, np.asarray(problem.goal, dtype=float), k)[0]
+        success, reason = m.success, m.reason
+        if success and not m.dense_valid:
+            success = False
+            reason = (
+                f"the path collides on the dense re-check (least clearance "
+                f"{m.min_clearance:.4f} m)"
+            )
+        steps = np.diff(path[:, :k], axis=0)
+        dense_x = control_points(world.chain, dense(path), k)
+        chain = world.chain
+        data = ScenarioData(
+            problem.name,
+            tuple(float(v) for v in goal),
+            tuple(problem.start),
+            (),
+            task.robot or chain.name,
+            tuple(world.obstacles),
+            None if problem.goal is None else tuple(problem.goal),
+        )
+        return cls(
+            success=success,
+            reason=reason,
+            planner=task.label_planner,
+            scenario=task.scenario_name,
+            seed=task.seed,
+            backend=task.backend,
+            s_sum=len(path) - 1,
+            dtheta_sum=float(np.abs(steps).sum()),
+            dx_sum=float(np.linalg.norm(np.diff(X, axis=0), axis=1).sum()),
+            extreme_points=tuple(int(e) for e in plan.extreme),
+            link_radius=params.link_radius,
+            goal_tolerance=params.goal_tolerance,
+            final_distance=float(np.linalg.norm(X[-1] - goal)),
+            warnings=(),
+            params=params,
+            checks=m.checks,
+            motion_checks=m.motion_checks,
+            joints=path,
+            end_points=X,
+            motion_unproven=m.unproven,
+            checked_by=world.name,
+            min_clearance=m.min_clearance if np.isfinite(m.min_clearance) else None,
+            dense_dx_sum=float(np.linalg.norm(np.diff(dense_x, axis=0), axis=1).sum()),
+            extra=dict(plan.extra),
+            timing={"plan_s": float(m.plan_s)},
+            scenario_data=data,
+            task_id=task.task_id,
+            tags=dict(task.tags),
+            overrides=dict(task.overrides),
+            machine=machine_line(),
+            time_limit=task.settings().time_limit,
+            robot=Path(task.robot).name if task.robot else chain.name,
+            joint_length=m.joint_length,
+            tip_travel=m.dx_sum,
+            dense_valid=m.dense_valid,
+            moved_joints=k,
         )
 
     @property
@@ -234,6 +370,21 @@ class Record:
             if isinstance(v, bool) or not isinstance(v, int) or v < 0:
                 return f"{name} {v!r} is not a count"
         return _value_faults(self)
+
+
+def puma_lengths(joints: Array) -> dict[str, float]:
+    """The PUMA560 path's joint-space length (rad, L2 over the six joints, move by move)
+    and its tool frame's travel along the replayed motion (m, frame 6's origin,
+    :func:`~repro.planners.result.replay_path`): the measures every arm's records share."""
+    q = np.asarray(joints, dtype=float)
+    if q.ndim != 2 or len(q) == 0 or not np.all(np.isfinite(q)):
+        return {}
+    dense, _ = replay_path(q)
+    tips = link_frames(dense)[:, -1, :3, 3] if len(dense) > 1 else np.zeros((1, 3))
+    return {
+        "joint_length": float(np.linalg.norm(np.diff(q, axis=0), axis=1).sum()),
+        "tip_travel": float(np.linalg.norm(np.diff(tips, axis=0), axis=1).sum()),
+    }
 
 
 MAX_JOINT = 1e3

@@ -19,6 +19,10 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import ReproError
+from ..planners.applies import refuse_unused
+from ..planners.arm.lattice import TIME_LIMIT, ArmSettings
+from ..planners.arm.registry import PAPER as ARM_PAPER
+from ..planners.arm.registry import arm_planners
 from ..planners.overrides import params_from_mapping
 from ..planners.params import PlannerParams
 from ..planners.registry import planner
@@ -26,6 +30,7 @@ from ..scenarios.load import parse_cached, read_spec
 from ..scenarios.model import Scenario
 from ..scenarios.validate import validate
 from ..world import BACKENDS
+from .posed import EXACT, PUMA, Posed, is_other_arm, posed, robot_digest
 
 SEED_END = 2**31 - 1
 """Every planner takes a seed in ``range(SEED_END)``, 0 <= seed < 2**31 - 1 (one range for
@@ -152,6 +157,39 @@ def resolve_params(
 
 
 @dataclass(frozen=True)
+class ArmChoice:
+    """The arm a study plans on (``--robot``, ``--wrist``, ``--moved-joints``): ``robot``
+    ("" for the PUMA560 or each arm scenario's own arm), the reading of the joints off the
+    lattice for the paper's planners on another arm (``goal``, ``start`` or ``both``, each
+    reading a planner of its own) and the lattice's joints (0: the arm's default)."""
+
+    robot: str = ""
+    wrist: str = "goal"
+    moved_joints: int = 0
+
+    def readings(self, text: str, planner_name: str) -> list[dict[str, Any]]:
+        """:meth:`Task.make`'s arm arguments for the scenario ``text`` and the planner:
+        one per reading of the wrist (none for the PUMA560, whose lattice moves joints
+        1-3)."""
+        robot = "" if self.robot in ("", PUMA) else self.robot
+        if not is_other_arm(text, self.robot):
+            if self.moved_joints or self.wrist not in ("goal", "both"):
+                raise ReproError(
+                    "--wrist and --moved-joints are for another arm than the PUMA560 (whose "
+                    "lattice moves joints 1-3, Sec. 4.3); leave them out"
+                )
+            return [{"robot": robot}]
+        wrists = ["goal", "start"] if self.wrist == "both" else [self.wrist]
+        if planner_name not in ARM_PAPER:
+            wrists = ["goal"]  # the joints off the lattice are the walks' reading alone
+        return [{"robot": robot, "wrist": w, "moved_joints": self.moved_joints} for w in wrists]
+
+
+PUMA_CHOICE = ArmChoice()
+"""The PUMA560 (or each arm scenario's own arm) under the default readings."""
+
+
+@dataclass(frozen=True)
 class Task:
     """One plan: scenario (TOML text and name), planner, seed, backend, parameter overrides
     as sorted (key, value) pairs, free tags for grouping (e.g. the obstacle count) and the
@@ -170,6 +208,18 @@ class Task:
     variant: str = ""
     time_limit: float = 0.0
     """Seconds the plan may take (0: the planner's default, :func:`repro.runs.execute.run_plan`)."""
+    robot: str = ""
+    """The arm (:mod:`repro.runs.posed`): "" for the PUMA560 of Table 1 or an arm
+    scenario's own arm, else a shipped arm's name, a URDF or a DH table."""
+    robot_digest: str = ""
+    """The bytes of the arm's file, hashed (:func:`~repro.runs.posed.robot_digest`)."""
+    arm: bool = False
+    """Whether the arm planners plan it (another arm than the PUMA560)."""
+    wrist: str = ""
+    """Another arm: where the joints off the lattice sit (:data:`~repro.planners.arm.lattice.WRIST`;
+    "" for the default, ``goal``)."""
+    moved_joints: int = 0
+    """Another arm: the joints the paper's lattice moves (0: the arm's default)."""
 
     @classmethod
     def make(
@@ -177,24 +227,41 @@ class Task:
         spec: str,
         planner_name: str = "improved",
         seed: int = 0,
-        backend: str = "bullet",
+        backend: str | None = None,
         overrides: dict[str, Any] | None = None,
         tags: dict[str, Any] | None = None,
         text: str | None = None,
         where: str = "--set",
         time_limit: float = 0.0,
+        robot: str = "",
+        wrist: str = "",
+        moved_joints: int = 0,
     ) -> Task:
-        """A task for the scenario file or built-in name ``spec`` (or its TOML ``text``),
-        validated now: the scenario, the planner, the backend and the overrides (the
-        option they came from named ``where`` in errors)."""
+        """A task for the scenario file or built-in name ``spec`` (or its TOML ``text``)
+        on the arm ``robot`` ("" or "puma560": the PUMA560, or an arm scenario's own arm;
+        :mod:`repro.runs.posed`), validated now: the scenario (for its arm), the planner,
+        the backend (another arm has one world, ``exact``) and the overrides (the option
+        they came from named ``where`` in errors).  ``backend`` None: ``bullet`` for the
+        PUMA560, ``exact`` for another arm."""
         text = read_spec(spec) if text is None else text
+        robot = "" if robot in (None, PUMA) else str(robot)
+        if is_other_arm(text, robot):
+            return cls._make_arm(spec, text, planner_name, seed, backend, overrides, tags,
+                                 where, time_limit, robot, wrist, moved_joints)
+        if wrist or moved_joints:
+            raise ReproError(
+                "--wrist and --moved-joints are for another arm than the PUMA560 (whose "
+                "lattice moves joints 1-3, Sec. 4.3); leave them out"
+            )
         scenario = parse_cached(text, spec)
         solver = planner(planner_name)
+        backend = "bullet" if backend is None else backend
         check_seed(seed)
         seed = int(seed)  # a numpy integer as a plain one
         if backend not in BACKENDS:
             raise ReproError(f"unknown backend {backend!r}; use {' or '.join(BACKENDS)}")
-        resolve_params(scenario, overrides, where)
+        params = resolve_params(scenario, overrides, where)
+        refuse_unused(planner_name, PUMA, params, where)
         check_time_limit(time_limit)
         return cls(
             text,
@@ -209,28 +276,85 @@ class Task:
             float(time_limit),
         )
 
+    @classmethod
+    def _make_arm(
+        cls, spec, text, planner_name, seed, backend, overrides, tags, where, time_limit,
+        robot, wrist, moved_joints,
+    ) -> Task:
+        """:meth:`make` for another arm than the PUMA560."""
+        if backend not in (EXACT, None):
+            raise ReproError(
+                f"backend {backend!r} chooses the PUMA560's collision world; another arm "
+                f"plans among its scenario's exact primitives ({EXACT}; leave the backend out)"
+            )
+        arm_planners([planner_name])
+        check_seed(seed)
+        check_time_limit(time_limit)
+        digest = robot_digest(robot)
+        p = posed(text, str(spec), robot, digest)
+        params = params_from_mapping(dict(overrides or {}), p.params, where=where)
+        refuse_unused(planner_name, p.chain.name, params, where)
+        settings = ArmSettings(moved_joints, wrist or "goal")
+        settings.moved(p.chain.name, p.chain.dof)  # validated before any plan
+        return cls(
+            text,
+            p.problem.name,
+            planner_name,
+            int(seed),
+            EXACT,
+            tuple(sorted((overrides or {}).items())),
+            tuple(sorted((tags or {}).items())),
+            code_hash(),
+            "",
+            float(time_limit),
+            robot,
+            digest,
+            True,
+            "" if wrist == "goal" else wrist,
+            int(moved_joints),
+        )
+
     @functools.cached_property
     def task_id(self) -> str:
         """A hash of everything the plan depends on (computed once per task object); an
         empty ``variant`` is left out, so the planners without one keep their ids."""
         fields = asdict(self)
-        for name in ("variant", "time_limit"):  # left out when unset: the ids stay
+        unset = ("variant", "time_limit", "robot", "robot_digest", "arm", "wrist", "moved_joints")
+        for name in unset:  # left out when unset: the ids stay
             if not fields[name]:
                 del fields[name]
         blob = json.dumps(fields, sort_keys=True, default=list)
         return hashlib.sha256(blob.encode()).hexdigest()[:20]
 
     def scenario(self) -> Scenario:
-        """The task's scenario, parsed (once per process) and validated."""
+        """The task's scenario, parsed (once per process) and validated: a PUMA560
+        scenario (another arm's: :meth:`posed`)."""
         return parse_cached(self.scenario_toml, self.scenario_name)
+
+    def posed(self) -> Posed:
+        """Another arm's task: its scenario posed to its arm (:mod:`repro.runs.posed`)."""
+        return posed(self.scenario_toml, self.scenario_name, self.robot, self.robot_digest)
+
+    def settings(self) -> ArmSettings:
+        """Another arm's task: the arm planners' readings, under its time limit."""
+        return ArmSettings(self.moved_joints, self.wrist or "goal", self.time_limit or TIME_LIMIT)
+
+    @property
+    def label_planner(self) -> str:
+        """The planner as a report names it: with the wrist reading when not the default."""
+        return self.planner + (f" (wrist at {self.wrist})" if self.wrist else "")
 
     def params(self) -> PlannerParams:
         """The planner parameters with the scenario's and the task's overrides."""
+        if self.arm:
+            return params_from_mapping(dict(self.overrides), self.posed().params)
         return resolve_params(self.scenario(), dict(self.overrides))
 
     def label(self) -> str:
         """A readable file-name stem: planner, seed, backend and overrides."""
         extra = "".join(f"-{k}={v}" for k, v in self.overrides)
+        if self.arm:  # the arm's name, never a path
+            extra = f"-{Path(self.robot).stem or 'own'}-wrist{self.wrist or 'goal'}{extra}"
         return f"{self.planner}-seed{self.seed}-{self.backend}{extra}"
 
     def describe(self) -> str:

@@ -35,6 +35,7 @@ from ..atomic import shown
 from ..errors import ReproError, did_you_mean
 from ..robot.model import PUMA560, Robot
 from ..world.obstacles import Ball, Box, box_to_balls, rotation_from_rpy
+from .arm import is_arm_scenario
 from .model import T0, Scenario
 from .validate import validate
 
@@ -120,8 +121,18 @@ def expand_specs(specs: list[str]) -> list[tuple[str, str, str]]:
             raise ReproError(f"{shown(spec)}: no .toml files in this folder")
         for f in files:
             text = read_spec(f)
-            out.append((str(f), parse_cached(text, shown(f)).name, text))
+            out.append((str(f), scenario_name(text, f), text))
     return out
+
+
+def scenario_name(text: str, spec: str | Path) -> str:
+    """The name of the scenario ``text`` (the file ``spec``): a PUMA560 scenario parsed
+    and validated, an arm scenario's ``name`` (its file's stem by default; it is validated
+    for its arm when a task is made of it, :mod:`repro.runs.posed`)."""
+    if is_arm_scenario(text):
+        name = tomllib.loads(text).get("name", Path(spec).stem)
+        return str(name)
+    return parse_cached(text, shown(spec)).name
 
 
 def check_distinct_scenarios(scenarios: list[tuple[str, str, str]]) -> None:

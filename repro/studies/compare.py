@@ -27,7 +27,7 @@ from ..planners.registry import require
 from ..runs.execute import execute
 from ..runs.record import Record
 from ..runs.store import Store
-from ..runs.task import Task
+from ..runs.task import PUMA_CHOICE, ArmChoice, Task
 from ..scenarios.load import check_distinct_scenarios, expand_specs
 from .benchmark import metric
 from .stats import quartiles, sign_test, success_text, wilson
@@ -51,15 +51,22 @@ class Metric:
 
     def of(self, r: Record) -> float:
         """The quantity of record ``r`` in the label's unit (nan where it has none)."""
-        if self.name == "min_clearance":
-            return np.nan if r.min_clearance is None else self.scale * r.min_clearance
+        if self.name in OPTIONAL:
+            v = getattr(r, self.name)
+            return np.nan if v is None else self.scale * v
         return self.scale * metric(r, self.name)
+
+
+OPTIONAL = ("min_clearance", "joint_length", "tip_travel")
+"""The record fields a plan may lack (no obstacles; not measured on the PUMA560)."""
 
 
 METRICS: tuple[Metric, ...] = (
     Metric("s_sum", "s_sum [steps]"),
     Metric("dtheta_sum", "Δθ_sum [rad]"),
     Metric("dx_sum", "ΔX_sum [m]"),
+    Metric("joint_length", "joint path [rad, L2]"),
+    Metric("tip_travel", "tip travel [m]"),
     Metric("min_clearance", "min clearance [mm]", 1e3),
     Metric("plan_s", "time [ms]", 1e3),
     Metric("checks", "checks [configurations]"),
@@ -77,6 +84,7 @@ def compare_tasks(
     backend: str = "analytic",
     overrides: dict[str, Any] | None = None,
     time_limit: float = 0.0,
+    arm: ArmChoice = PUMA_CHOICE,
 ) -> list[Task]:
     """Every (scenario, planner, seed) as a task, ``scenarios`` as
     :func:`repro.scenarios.load.expand_specs` gives them; two scenarios of one name are
@@ -89,9 +97,10 @@ def compare_tasks(
         )
     check_distinct_scenarios(list(scenarios))
     return [
-        Task.make(spec, p, s, backend, overrides, text=text, time_limit=time_limit)
+        Task.make(spec, p, s, backend, overrides, text=text, time_limit=time_limit, **kw)
         for spec, _, text in scenarios
         for p in planners
+        for kw in arm.readings(text, p)
         for s in seeds
     ]
 
@@ -276,16 +285,19 @@ def markdown(c: Comparison, command: str) -> list[str]:
         "",
         f"Command: `{command}`: {len(c.scenarios)} scenario(s), {len(c.planners)} planners, "
         f"{len(seeds)} seed(s) ({seeds[0]}–{seeds[-1]}), {n} plans on the "
-        f"{c.records[0].backend if n else '?'} backend.",
+        f"{c.records[0].backend if n else '?'} backend, arm "
+        f"{', '.join(sorted({r.robot or 'puma560' for r in c.records})) or '?'}.",
         "",
         "Success is the share of runs that reached the goal, with its Wilson 95 % interval. "
         "The other columns are medians [interquartile range] over the successful runs: "
         "s_sum the steps (path segments for continuous planners, which are not lattice steps: "
         "s_sum is compared only between planners that count the same), Δθ_sum the summed joint "
-        "changes of joints 1–3 (Eqs. 18–19), ΔX_sum the wrist centre's path length along the "
-        "executed motion (Eqs. 20–21), the smallest link-ball clearance along the path, "
-        "the planning time, and the configurations checked and motions validated by the one "
-        "checker. A paired difference is the mean of (planner − "
+        "changes of the lattice's joints (Eqs. 18–19; the PUMA560's joints 1–3), ΔX_sum the "
+        "control point's path length along the executed motion (Eqs. 20–21; the PUMA560's "
+        "wrist centre), the joint path's length (the L2 norm of each move, every joint), the "
+        "tool frame's travel, the smallest clearance of the arm's collision model along the "
+        "path, the planning time, and the configurations checked and motions validated by "
+        "the one checker. A paired difference is the mean of (planner − "
         f"`{c.planners[0]}`) over the runs both solved, with its 95 % t interval; "
         "`dropped` counts the runs both made that the comparison leaves out because one of "
         "the two failed (a planner that fails more often is compared on the easier runs).",
@@ -316,6 +328,7 @@ def run_comparison(
     progress: bool = False,
     notify: Callable[[], None] | None = None,
     time_limit: float = 0.0,
+    arm: ArmChoice = PUMA_CHOICE,
 ) -> Comparison:
     """Plan every (scenario, planner, seed) of the scenario names, files or folders
     ``specs`` through the one runner (:func:`repro.runs.execute.execute`: what ``store``
@@ -324,7 +337,8 @@ def run_comparison(
         raise ReproError("repro compare: give at least one planner")
     require(planners)  # an OMPL planner without OMPL is refused before any work
     scenarios = expand_specs(list(specs))
-    tasks = compare_tasks(scenarios, planners, seeds, backend, overrides, time_limit)
+    tasks = compare_tasks(scenarios, planners, seeds, backend, overrides, time_limit, arm)
     records = execute(tasks, store, workers, scheduler, progress, "compare", notify=notify)
     names = tuple(dict.fromkeys(name for _, name, _ in scenarios))
-    return Comparison(tuple(records), tuple(planners), names)
+    labels = tuple(dict.fromkeys(t.label_planner for t in tasks))  # a wrist reading apart
+    return Comparison(tuple(records), labels, names)

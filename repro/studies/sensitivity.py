@@ -17,7 +17,7 @@ from ..errors import ReproError
 from ..numbers import read_float, read_int
 from ..planners.overrides import field_types, params_from_mapping, split_assignment
 from ..runs.record import Record
-from ..runs.task import SEED_END, Task, check_distinct
+from ..runs.task import PUMA_CHOICE, SEED_END, ArmChoice, Task, check_distinct
 from ..scenarios.load import check_distinct_scenarios
 from ..viz.style import pyplot, save
 from .stats import wilson
@@ -150,8 +150,9 @@ def grid_tasks(
     grid: dict[str, list[Any]],
     seeds: list[int],
     planner: str,
-    backend: str,
+    backend: str | None,
     time_limit: float = 0.0,
+    arm: ArmChoice = PUMA_CHOICE,
 ) -> list[Task]:
     """Every (setting, scenario, seed) of the grid as a task; ``scenarios`` as given by
     :func:`repro.scenarios.load.expand_specs` (each once)."""
@@ -162,6 +163,7 @@ def grid_tasks(
         over = dict(zip(keys, combo, strict=True))
         where = setting(over)
         for spec, _, text in scenarios:
+            (kw,) = arm.readings(text, planner)  # one reading of the wrist: a sweep's own
             for s in seeds:
                 tasks.append(
                     Task.make(
@@ -173,6 +175,7 @@ def grid_tasks(
                         text=text,
                         where=where,
                         time_limit=time_limit,
+                        **kw,
                     )
                 )
     return tasks

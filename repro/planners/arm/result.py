@@ -35,6 +35,12 @@ def dense(path: np.ndarray, step: float = REPLAY_STEP) -> np.ndarray:
     return np.concatenate(out)
 
 
+def control_points(chain, Q: np.ndarray, k: int) -> np.ndarray:
+    """The control points (n, 3) of the configurations ``Q`` (n, dof): the origin of link
+    frame k + 1, the point the paper's lattice of ``k`` joints steers, m."""
+    return chain.frames(np.atleast_2d(Q))[:, k + 1, :3, 3]
+
+
 @dataclass
 class ArmResult:
     """One arm plan, as the benchmark records it (JSON-ready)."""

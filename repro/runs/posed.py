@@ -1,0 +1,91 @@
+"""A scenario posed to an arm other than the PUMA560: the world, the problem and the
+parameters the arm planners take (:mod:`repro.planners.arm`).
+
+A task names its arm (:attr:`~repro.runs.task.Task.robot`: a shipped arm's name, a URDF
+or a DH table; "" for the PUMA560) and its scenario text.  An arm scenario (a joint start
+and goal among exact primitives, :mod:`repro.scenarios.arm`) plans on its own arm unless
+the task names another; a PUMA560 scenario is posed to the named arm
+(:func:`~repro.scenarios.arm.paper_scene_for`: the scene at the arm's joint 1, X_g0 for
+its control point, from its zero configuration).
+"""
+
+from __future__ import annotations
+
+import functools
+import hashlib
+from dataclasses import dataclass
+from pathlib import Path
+
+from ..atomic import shown
+from ..errors import ReproError
+from ..planners.arm.lattice import ArmProblem
+from ..planners.params import PlannerParams
+from ..robot.arms import ARMS, arm, robot_of
+from ..robot.chain import Chain
+from ..scenarios.arm import is_arm_scenario, paper_scene_for, parse_arm_scenario
+from ..scenarios.load import parse_cached
+from ..world.arm_world import ArmWorld
+
+PUMA = "puma560"
+"""The arm of the paper (Table 1), planned by the planners of :mod:`repro.planners`."""
+EXACT = "exact"
+"""The collision world of every other arm: its spheres against the exact primitives
+(:class:`~repro.world.arm_world.ArmWorld`); a task's ``backend`` for such an arm."""
+
+
+@dataclass(frozen=True, eq=False)
+class Posed:
+    """A scenario as an arm planner takes it: the world, the problem, the base parameters
+    (a PUMA scenario's ``[planner]`` table applies) and its scene (an arm scenario's
+    folder, else the scenario's name)."""
+
+    world: ArmWorld
+    problem: ArmProblem
+    params: PlannerParams
+    scene: str
+
+    @property
+    def chain(self) -> Chain:
+        return self.world.chain
+
+
+def is_other_arm(text: str, robot: str) -> bool:
+    """Whether the scenario ``text`` planned on ``robot`` ("" for the scenario's own arm)
+    is planned by the arm planners: another arm than the PUMA560 is named, or the
+    scenario is an arm scenario.  An arm scenario on the PUMA560 is refused."""
+    arm_file = is_arm_scenario(text)
+    if robot == PUMA and arm_file:
+        raise ReproError(
+            "--robot puma560: an arm scenario (a joint start and goal among primitives) "
+            "plans on a serial arm of the arm planners; the PUMA560 plans the paper's "
+            "scenarios (e.g. paper-5.1)"
+        )
+    return arm_file or robot not in ("", PUMA)
+
+
+def robot_digest(robot: str) -> str:
+    """What keys a task's arm beyond its name: the SHA-256 of a URDF's or DH table's
+    bytes ("" for a shipped arm, keyed by the package's own files), so that an edited
+    file plans again."""
+    if robot in ("", PUMA) or robot in ARMS:
+        return ""
+    try:
+        return hashlib.sha256(Path(robot).read_bytes()).hexdigest()[:20]
+    except OSError as exc:
+        raise ReproError(f"--robot {shown(robot)}: cannot read it: {exc}") from None
+
+
+@functools.lru_cache(maxsize=256)
+def posed(text: str, where: str, robot: str, digest: str = "") -> Posed:
+    """The scenario ``text`` (read from ``where``) for the arm ``robot`` ("" for an arm
+    scenario's own arm); ``digest`` (:func:`robot_digest`) only keys this cache."""
+    if is_arm_scenario(text):
+        chain = robot_of(robot) if robot else None
+        sc = parse_arm_scenario(text, where, chain)
+        world = ArmWorld(chain or arm(sc.robot), sc.obstacles)
+        problem = ArmProblem(sc.start, sc.goal, sc.name)
+        return Posed(world, problem, PlannerParams(), Path(where).parent.name)
+    scenario = parse_cached(text, where)
+    chain = robot_of(robot)
+    obstacles, problem = paper_scene_for(scenario, chain)
+    return Posed(ArmWorld(chain, obstacles), problem, scenario.params(), scenario.name)
