@@ -3,18 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 import time
 from pathlib import Path
 
-from tqdm import tqdm
-
-from ..atomic import write_json_atomic, write_text_atomic
+from ..atomic import write_json_atomic
 from ..errors import ReproError
 from ..machine import machine_line
-from ..planners.arm.lattice import TIME_LIMIT, ArmSettings
 from ..planners.arm.registry import arm_planners
 from ..planners.params import PlannerParams
 from ..planners.registry import plugin_names, require
@@ -22,7 +18,6 @@ from ..robot.arms import robot_of
 from ..runs.execute import execute
 from ..runs.store import ResultLines
 from ..studies import arm_bench
-from ..studies.arm_runs import run as run_arm
 from ..studies.benchmark import BENCH_PLANNERS, suite_tasks
 from ..studies.benchmark_figures import write_figures
 from ..studies.benchmark_report import write_markdown
@@ -43,7 +38,7 @@ from .args import (
 )
 from .commands import HELP
 from .outdir import add_out_dir, enter_out_dir
-from .warmup import warm_kernels
+from .warmup import say_compiling, warm_kernels
 
 DEFAULTS = PlannerParams()
 
@@ -164,19 +159,20 @@ def run_arm_bench(args: argparse.Namespace, n: int) -> int:
         planners = arm_planners([p.strip() for p in args.planners.split(",") if p.strip()])
     else:
         planners = [p for p in arm_planners() if p in DEFAULT_PLANNERS]
-    settings = ArmSettings(args.moved_joints, "goal", args.time_limit or TIME_LIMIT)
-    settings.moved(chain.name, chain.dof)
     enter_out_dir(args.out_dir)
     output_path(args.report)
     output_folder(args.results)
     output_folder(args.figures)
     stem = f"bench-{args.suite}-{arm_bench.key(chain.name)}-n{n}-seed{args.seed}"
-    folder = Path(args.results) / stem
-    tasks = arm_bench.bench_tasks(n, args.seed, args.robot, planners, folder)
+    tasks = arm_bench.bench_tasks(
+        n, args.seed, args.robot, planners, args.time_limit, args.moved_joints
+    )
     workers = min(args.workers or os.cpu_count() or 1, len(tasks))
     t0 = time.perf_counter()
-    with tqdm(total=len(tasks), unit="plan", disable=args.no_progress, file=sys.stderr) as bar:
-        results = run_arm(tasks, settings, workers, bar.update)
+    lines = Path(args.results) / f"{stem}.jsonl"
+    results = execute(
+        tasks, ResultLines(lines), workers, None, not args.no_progress, "bench", say_compiling
+    )  # cached in the results file: a second run plans nothing
     meta = {
         "command": command_line("bench").strip(),
         "machine": machine_line(),
@@ -186,8 +182,6 @@ def run_arm_bench(args: argparse.Namespace, n: int) -> int:
         "n": n,
         "seed": args.seed,
     }
-    lines = Path(args.results) / f"{stem}.jsonl"
-    write_text_atomic(lines, "".join(json.dumps(r) + "\n" for r in results))
     block = arm_bench.markdown(results, chain.name, meta)
     replace_block(Path(args.report), block, arm_bench.key(chain.name))
     quoted = Path(args.figures) / f"bench-{arm_bench.key(chain.name)}.json"

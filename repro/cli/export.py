@@ -9,8 +9,7 @@ import sys
 from ..atomic import shown
 from ..errors import ReproError
 from ..runs.saved import saved_records
-from ..studies.arm_export import ArmRow, is_arm_results, read_arm_results, write_arm_csv
-from ..studies.export import COLUMNS, write_csv, write_ompl_logs
+from ..studies.export import COLUMNS, experiment, write_csv, write_ompl_logs
 from .args import output_folder, output_path
 from .commands import HELP
 
@@ -33,9 +32,8 @@ def register(sub) -> None:
         "columns.  `steps` says whether s_sum counts lattice steps or path segments, which\n"
         "do not compare.  A sweep's parameters are set_<name> columns, a benchmark's tags\n"
         "tag_<name>.\n\n"
-        "The arm runs' JSON lines (repro benchmark-mbm's results/mbm.jsonl, and\n"
-        "DIR/compare-arm.jsonl or a sweep's --out with --robot) export the same way, with\n"
-        "their own columns (planner, robot, scenario, success, costs, path measures).\n\n"
+        "Every arm's plans export alike (repro benchmark-mbm's results/mbm.jsonl too);\n"
+        "another arm's OMPL experiments are named ROBOT/SCENARIO.\n\n"
         "--ompl-log writes OMPL's benchmark log format (one experiment per scenario, one\n"
         "run per seed, OMPL's time, solved, status and solution length, and ours):\n"
         "  ompl_benchmark_statistics.py DIR/*.log -d results.db   # then Planner Arena\n\n"
@@ -57,10 +55,8 @@ def run(args: argparse.Namespace) -> int:
     if not (args.csv or args.ompl_log):
         raise ReproError("repro export: give --csv FILE, --ompl-log FILE|DIR, or both")
     output_path(args.csv)
-    if is_arm_results(args.results):
-        return export_arm(args)
     records = saved_records(args.results)
-    several = len({r.scenario for r in records}) > 1
+    several = len({experiment(r) for r in records}) > 1
     if args.ompl_log:
         (output_folder if several else output_path)(args.ompl_log)
     failed = sum(not r.success for r in records)
@@ -81,21 +77,3 @@ def version() -> str:
         return md.version("zhaolv-apf")
     except md.PackageNotFoundError:
         return "unknown"
-
-
-def export_arm(args: argparse.Namespace) -> int:
-    """The arm runs' JSON lines (benchmark-mbm, compare or sweep with --robot)."""
-    rows = read_arm_results(args.results)
-    several = len({(r["robot"], r["scenario"]) for r in rows}) > 1
-    if args.ompl_log:
-        (output_folder if several else output_path)(args.ompl_log)
-    failed = sum(not r["success"] for r in rows)
-    what = f"{len(rows)} arm plans ({failed} failed) from {shown(args.results)}"
-    if args.csv:
-        write_arm_csv(rows, args.csv)
-        print(f"wrote {shown(args.csv)}: {what}", file=sys.stderr)
-    if args.ompl_log:
-        logs = write_ompl_logs([ArmRow.of(r) for r in rows], args.ompl_log, version())
-        where = shown(args.ompl_log) + ("/" if several else "")
-        print(f"wrote {where}: {len(logs)} OMPL benchmark log(s) of {what}", file=sys.stderr)
-    return 0

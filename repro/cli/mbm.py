@@ -3,25 +3,35 @@
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 import time
 from pathlib import Path
 
 from tqdm import tqdm
 
-from ..atomic import shown, write_json_atomic, write_text_atomic
+from ..atomic import shown, write_json_atomic
 from ..errors import ReproError
 from ..machine import machine_line
-from ..planners.arm.lattice import WRIST, ArmSettings
-from ..planners.arm.registry import ARM_PLANNERS, PAPER, arm_planners
-from ..studies.arm_runs import IK, Task, run
-from ..studies.mbm import DEFAULT_PER_SCENE, DEFAULT_PLANNERS, ROBOTS, SCENES, problem_files
+from ..planners.arm.lattice import WRIST
+from ..planners.arm.registry import ARM_PLANNERS, arm_planners
+from ..runs.execute import execute
+from ..runs.store import ResultLines
+from ..runs.task import ArmChoice, Task
+from ..scenarios.load import read_spec
+from ..studies.mbm import (
+    DEFAULT_PER_SCENE,
+    DEFAULT_PLANNERS,
+    ROBOTS,
+    SCENES,
+    problem_files,
+    time_ik,
+)
 from ..studies.mbm_report import markdown, summary_data
 from ..studies.sections import replace_block
 from ..studies.sensitivity import parse_seeds
 from .args import add_arm_options, add_pool, command_line, int_in, output_path, positive_float
 from .commands import HELP
+from .warmup import say_compiling
 
 SUMMARY = "figures/mbm_summary.json"
 """Where ``make benchmark-mbm`` writes what REPORT.md quotes of it."""
@@ -115,28 +125,49 @@ def run_command(args: argparse.Namespace) -> int:
     output_path(args.out)
     output_path(args.results)
     output_path(args.summary or None)
-    settings = ArmSettings(args.moved_joints, "goal", args.time_limit)
-    tasks = []
-    for robot in robots:
+    arm = ArmChoice("", args.wrist, args.moved_joints)
+    tasks, iks = [], []
+    for robot in dict.fromkeys(robots):
         files = problem_files(robot, args.per_scene)
         if not files:
             raise ReproError(f"no problems under scenarios/mbm/{robot}; see its SOURCE.md")
         for f in files:
+            text = read_spec(f)
+            tags = {"scene": f.parent.name}
             for name in planners:
-                for w in readings if name in PAPER else ("goal",):
-                    tasks += [Task(robot, str(f), name, s, w) for s in seeds]
+                for kw in arm.readings(text, name):
+                    tasks += [
+                        Task.make(
+                            str(f),
+                            name,
+                            s,
+                            None,
+                            text=text,
+                            tags=tags,
+                            time_limit=args.time_limit,
+                            **kw,
+                        )
+                        for s in seeds
+                    ]
             if not args.no_ik:
-                tasks.append(Task(robot, str(f), IK, seeds[0]))
+                iks.append(Task.make(str(f), "improved", seeds[0], None, text=text))
     workers = args.workers or 2
     t0 = time.perf_counter()
-    with tqdm(total=len(tasks), unit="plan", disable=args.no_progress, file=sys.stderr) as bar:
-        results = run(tasks, settings, min(workers, len(tasks)), bar.update)
+    store = ResultLines(args.results)
+    records = execute(
+        tasks, store, workers, None, not args.no_progress, "benchmark-mbm", notify=say_compiling
+    )
+    ik_rows = [
+        time_ik(t)
+        for t in tqdm(
+            iks, desc="numeric IK", unit="goal", disable=args.no_progress, file=sys.stderr
+        )
+    ]
     wall = time.perf_counter() - t0
-    write_text_atomic(Path(args.results), "".join(json.dumps(r) + "\n" for r in results))
     meta = {
         "command": command_line("benchmark-mbm").strip(),
         "machine": machine_line(),
-        "plans": len(results),
+        "plans": len(records),
         "wall_s": wall,
         "workers": workers,
         "per_scene": args.per_scene,
@@ -145,9 +176,9 @@ def run_command(args: argparse.Namespace) -> int:
         "wrist": " and ".join(readings),
         "time_limit": args.time_limit,
     }
-    replace_block(Path(args.out), markdown(results, meta))
+    replace_block(Path(args.out), markdown(records, ik_rows, meta))
     if args.summary:
-        write_json_atomic(args.summary, summary_data(results, meta))
-    what = f"{len(results)} plans in {wall:.0f} s"
+        write_json_atomic(args.summary, summary_data(records, meta))
+    what = f"{len(records)} plans in {wall:.0f} s"
     print(f"wrote {shown(args.out)} and {shown(args.results)}: {what}", file=sys.stderr)
     return 0

@@ -163,6 +163,9 @@ class Record:
     is a failure."""
     moved_joints: int = 0
     """Another arm: the joints K the paper's lattice moved (Delta-theta_sum is over them)."""
+    reached_point: bool | None = None
+    """Another arm, the paper's walks: whether the control point reached X_g0 (a goal
+    configuration then needs one free last move; None for the other planners)."""
 
     @classmethod
     def of(
@@ -267,6 +270,7 @@ class Record:
             tip_travel=m.dx_sum,
             dense_valid=m.dense_valid,
             moved_joints=k,
+            reached_point=plan.extra.get("reached_point"),
         )
 
     @property

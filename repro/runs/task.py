@@ -26,7 +26,7 @@ from ..planners.arm.registry import arm_planners
 from ..planners.overrides import params_from_mapping
 from ..planners.params import PlannerParams
 from ..planners.registry import planner
-from ..scenarios.load import parse_cached, read_spec
+from ..scenarios.load import parse_cached, read_spec, scenario_name
 from ..scenarios.model import Scenario
 from ..scenarios.validate import validate
 from ..world import BACKENDS
@@ -298,7 +298,7 @@ class Task:
         settings.moved(p.chain.name, p.chain.dof)  # validated before any plan
         return cls(
             text,
-            p.problem.name,
+            scenario_name(text, spec),  # the arm is the task's own field
             planner_name,
             int(seed),
             EXACT,

@@ -7,12 +7,12 @@ scenario (Holm over the rows)."""
 
 from __future__ import annotations
 
-from pathlib import Path
+import dataclasses
 from typing import Any
 
-from ..atomic import write_text_atomic
 from ..planners.arm.registry import COMPLETE
-from .arm_runs import Task
+from ..runs.record import Record
+from ..runs.task import Task
 from .benchmark import suite_scenarios
 from .mbm_report import pairs_table, scene_table, summary_table
 from .sections import begin, end
@@ -27,24 +27,40 @@ def key(robot: str) -> str:
     return f"arm-{robot}"
 
 
-def bench_tasks(n: int, seed: int, robot: str, planners: list[str], folder: Path) -> list[Task]:
+def bench_tasks(
+    n: int,
+    seed: int,
+    robot: str,
+    planners: list[str],
+    time_limit: float = 0.0,
+    moved_joints: int = 0,
+) -> list[Task]:
     """One task per scenario and planner (the scenario's index its seed, as the PUMA560's
-    benchmark), the scenarios written into ``folder`` (the runner reads files)."""
-    folder.mkdir(parents=True, exist_ok=True)
+    benchmark) on the arm ``robot``, its lattice moving ``moved_joints`` (0: its default)."""
     tasks = []
     for fam, c, i, name, text in suite_scenarios(n, seed):
-        path = folder / f"{name}.toml"
-        if not path.is_file() or path.read_text(encoding="utf-8") != text:
-            write_text_atomic(path, text)
-        tags = (("family", fam), ("obstacles", c))
-        tasks += [Task(robot, str(path), p, i, "goal", (), tags) for p in planners]
+        tags = {"family": fam, "obstacles": c}
+        tasks += [
+            Task.make(
+                name,
+                p,
+                i,
+                None,
+                text=text,
+                tags=tags,
+                time_limit=time_limit,
+                robot=robot,
+                moved_joints=moved_joints,
+            )
+            for p in planners
+        ]
     return tasks
 
 
-def markdown(results: list[dict], robot: str, meta: dict[str, Any]) -> str:
+def markdown(results: list[Record], robot: str, meta: dict[str, Any]) -> str:
     """The block (markers included) of ``robot``'s section."""
-    planners = list(dict.fromkeys(r["planner"] for r in results))
-    name = results[0]["robot"] if results else robot
+    planners = list(dict.fromkeys(r.planner for r in results))
+    name = results[0].robot if results else robot
     L = [
         begin(key(robot)),
         "",
@@ -62,9 +78,12 @@ def markdown(results: list[dict], robot: str, meta: dict[str, Any]) -> str:
         "over solved plans.",
         "",
     ]
-    for fam in dict.fromkeys(r["tags"]["family"] for r in results):
-        mine = [r for r in results if r["tags"]["family"] == fam]
-        per_count = [dict(r, scene=f"{r['tags']['obstacles']} balls") for r in mine]
+    for fam in dict.fromkeys(r.tags["family"] for r in results):
+        mine = [r for r in results if r.tags["family"] == fam]
+        per_count = [
+            dataclasses.replace(r, tags={**r.tags, "scene": f"{r.tags['obstacles']} balls"})
+            for r in mine
+        ]
         L += [f"## Family `{fam}` on the {name}", "", "### Success, costs and path quality", ""]
         L += summary_table(mine, planners) + ["", "### Solved per obstacle count", ""]
         L += scene_table(per_count, planners, ()) + [""]
@@ -79,7 +98,7 @@ SHOWN = ("improved", "baseline", COMPLETE, "rrtconnect")
 """The planners the summary keeps."""
 
 
-def summary(results: list[dict], robot: str, meta: dict[str, Any]) -> dict[str, Any]:
+def summary(results: list[Record], robot: str, meta: dict[str, Any]) -> dict[str, Any]:
     """What REPORT.md quotes of the run (``figures/bench-arm-ROBOT.json``): per family,
     each of :data:`SHOWN`'s plans and successes, and the paper's claim of fewer failures
     paired by scenario: the mean difference in success (improved − baseline) with its
@@ -91,15 +110,15 @@ def summary(results: list[dict], robot: str, meta: dict[str, Any]) -> dict[str, 
         "seed": meta["seed"],
         "families": {},
     }
-    for fam in dict.fromkeys(r["tags"]["family"] for r in results):
-        mine = [r for r in results if r["tags"]["family"] == fam]
+    for fam in dict.fromkeys(r.tags["family"] for r in results):
+        mine = [r for r in results if r.tags["family"] == fam]
         rows: dict[str, Any] = {}
         for name in SHOWN:
-            rs = [r for r in mine if r["planner"] == name]
+            rs = [r for r in mine if r.planner == name]
             if rs:
-                rows[name] = {"plans": len(rs), "solved": sum(r["success"] for r in rs)}
+                rows[name] = {"plans": len(rs), "solved": sum(r.success for r in rs)}
         by = {
-            name: {r["scenario"]: float(r["success"]) for r in mine if r["planner"] == name}
+            name: {r.scenario: float(r.success) for r in mine if r.planner == name}
             for name in ("improved", "baseline")
         }
         common = sorted(set(by["improved"]) & set(by["baseline"]))

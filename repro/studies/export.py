@@ -19,29 +19,43 @@ from pathlib import Path
 from typing import Any
 
 from ..atomic import write_text_atomic
+from ..runs.posed import PUMA
 from ..runs.record import Record
 from .compare import step_kind
 
 COLUMNS: tuple[tuple[str, str], ...] = (
     ("scenario", "the scenario's name"),
+    ("robot", "the arm: puma560 (Table 1), a shipped arm's name or its file's"),
     ("planner", "the planner's name"),
     ("seed", "the planner's seed"),
-    ("backend", "the collision world planned on (analytic or bullet)"),
+    ("backend", "the collision world planned on (the PUMA560's analytic or bullet; exact)"),
     ("success", "whether the plan reached the goal (true/false)"),
     ("reason", "why the plan ended"),
     ("steps", "what s_sum counts: lattice steps or path segments (they do not compare)"),
     ("s_sum", "Eq. (18)'s step count of the solution (empty when the plan failed)"),
-    ("dtheta_sum_rad", "Eq. (19): the summed joint changes of joints 1-3, rad (empty: failed)"),
+    (
+        "dtheta_sum_rad",
+        "Eq. (19): the summed joint changes of the lattice's joints (the PUMA560's 1-3), rad "
+        "(empty: failed)",
+    ),
     (
         "dx_sum_m",
-        "Eqs. (20)-(21): the wrist centre's path along the executed motion, m (empty: failed)",
+        "Eqs. (20)-(21): the control point's (the PUMA560's wrist centre's) path along the "
+        "executed motion, m (empty: failed)",
     ),
+    ("joint_length_rad", "the joint path's length, each move's L2 norm summed (empty: failed)"),
+    ("tip_travel_m", "the tool frame's travel along the executed motion, m (empty: failed)"),
     ("travelled_s_sum", "s_sum of what was travelled, until the goal or the failure"),
     ("travelled_dtheta_sum_rad", "dtheta_sum of what was travelled, rad"),
     ("travelled_dx_sum_m", "dx_sum of what was travelled, m"),
     ("extreme_points", "how many extreme points (traps) the plan met"),
-    ("final_distance_m", "the wrist centre's distance from the goal at the end, m"),
-    ("min_clearance_mm", "the smallest link-ball clearance along the path, mm (empty: no balls)"),
+    ("final_distance_m", "the control point's distance from the goal point at the end, m"),
+    (
+        "min_clearance_mm",
+        "the smallest clearance of the arm's collision model along the path, mm (empty: no "
+        "obstacles)",
+    ),
+    ("dense_valid", "another arm: whether the path re-checked every 0.01 rad is free"),
     ("plan_time_s", "planning time, s (machine-dependent)"),
     ("checks", "configurations the one checker was asked about"),
     ("motion_checks", "motions the one checker validated"),
@@ -69,6 +83,7 @@ def row(r: Record, steps: str) -> dict[str, str]:
     clearance = None if r.min_clearance is None else 1e3 * r.min_clearance
     cells: dict[str, Any] = {
         "scenario": r.scenario,
+        "robot": r.robot or PUMA,
         "planner": r.planner,
         "seed": str(r.seed),
         "backend": r.backend,
@@ -78,12 +93,15 @@ def row(r: Record, steps: str) -> dict[str, str]:
         "s_sum": _number(r.s_sum) if solved else "",
         "dtheta_sum_rad": _number(r.dtheta_sum) if solved else "",
         "dx_sum_m": _number(r.dx_executed) if solved else "",
+        "joint_length_rad": _number(r.joint_length) if solved else "",
+        "tip_travel_m": _number(r.tip_travel) if solved else "",
         "travelled_s_sum": _number(r.s_sum),
         "travelled_dtheta_sum_rad": _number(r.dtheta_sum),
         "travelled_dx_sum_m": _number(r.dx_executed),
         "extreme_points": str(len(r.extreme_points)),
         "final_distance_m": _number(r.final_distance),
         "min_clearance_mm": _number(clearance),
+        "dense_valid": "" if r.dense_valid is None else _cell(r.dense_valid),
         "plan_time_s": _number(r.plan_s, 6),
         "checks": str(r.checks),
         "motion_checks": str(r.motion_checks),
@@ -204,11 +222,17 @@ def _run_values(r: Record) -> list[str]:
     return [_log_value(v) for v in values]
 
 
+def experiment(r: Record) -> str:
+    """The OMPL experiment a record belongs to: its scenario, and on another arm than the
+    PUMA560 ``ROBOT/SCENARIO`` (one problem's name on two arms is two experiments)."""
+    return f"{r.robot}/{r.scenario}" if r.robot else r.scenario
+
+
 def ompl_log_text(records: Sequence[Record], scenario: str, version: str) -> str:
-    """One scenario's records as an OMPL benchmark log (the format ``ompl.tools``' reader,
-    ``ompl_benchmark_statistics.py``, turns into Planner Arena's database): the scenario
-    is the experiment, each planner a planner, each seed a run."""
-    mine = [r for r in records if r.scenario == scenario]
+    """One experiment's records (:func:`experiment`) as an OMPL benchmark log (the format
+    ``ompl.tools``' reader, ``ompl_benchmark_statistics.py``, turns into Planner Arena's
+    database): the scenario is the experiment, each planner a planner, each seed a run."""
+    mine = [r for r in records if experiment(r) == scenario]
     planners = _planners(mine)
     machines = sorted({r.machine for r in mine if r.machine}) or ["not recorded"]
     limits = sorted({r.time_limit for r in mine})
@@ -251,7 +275,7 @@ def ompl_log_text(records: Sequence[Record], scenario: str, version: str) -> str
 def write_ompl_logs(records: Sequence[Record], out: str | Path, version: str) -> list[Path]:
     """The OMPL benchmark log of ``records`` at ``out`` when they hold one scenario; else
     one log per scenario, ``<scenario>.log``, in the folder ``out`` (created)."""
-    scenarios = list(dict.fromkeys(r.scenario for r in records))
+    scenarios = list(dict.fromkeys(experiment(r) for r in records))
     out = Path(out)
     if len(scenarios) == 1:
         write_text_atomic(out, ompl_log_text(records, scenarios[0], version))

@@ -16,11 +16,16 @@ published RRT-Connect numbers on the same problems (:data:`VAMP_ANCHORS`).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
+
+from ..planners.arm.checker import ArmChecker
 from ..planners.arm.registry import ARM_PLANNERS, COMPLETE
+from ..robot.numeric_ik import solve
+from ..runs.task import Task
 from ..scenarios.mbm import SETS
-from .arm_runs import START
 
 MBM_ROOT = Path(__file__).resolve().parents[2] / "scenarios" / "mbm"
 """The committed converted sets, one folder per robot, one per scene."""
@@ -44,6 +49,10 @@ SLOW = ("ompl-rrtstar", "ompl-informed-rrtstar", "ompl-sorrtstar")
 """OMPL planners left out of the default run: about 2.5 s a plan here, each mostly a failed
 5,000-poll query; they stop at their first solution, as RRT does (``--planners all``)."""
 
+START = " (wrist at start)"
+"""The suffix of the paper's planners' names under the ``wrist = "start"`` reading
+(:attr:`repro.runs.task.Task.label_planner`)."""
+
 PAIRS = (
     ("improved", "baseline"),
     ("improved" + START, "baseline" + START),
@@ -65,3 +74,40 @@ def problem_files(robot: str, per_scene: int, root: Path = MBM_ROOT) -> list[Pat
         files = sorted((root / robot / scene).glob("*.toml"))
         out.extend(files[:per_scene])
     return out
+
+
+SAME_CONFIGURATION = 1e-3
+"""rad: an IK solution within this of the goal configuration in every joint is it."""
+
+
+@dataclass(frozen=True)
+class IKResult:
+    """One numeric IK of a problem's goal tip pose (:func:`time_ik`): whether it found a
+    collision-free configuration, whether that was the goal configuration itself, its
+    time (s), starts and configuration checks."""
+
+    robot: str
+    scenario: str
+    found: bool
+    same: bool
+    seconds: float
+    starts: int
+    checks: int
+
+
+def time_ik(task: Task) -> IKResult:
+    """Numeric IK (:func:`repro.robot.numeric_ik.solve`, the pose problem) of the tip pose
+    of ``task``'s goal configuration, from its start configuration, then from seeded
+    random ones (``task.seed``); a solution must be out of collision (the arm checker,
+    counted)."""
+    p = task.posed()
+    checker = ArmChecker(p.world)
+    chain = p.chain
+    goal = np.asarray(p.problem.goal, dtype=float)
+    rng = np.random.default_rng(task.seed)
+    start = np.asarray(p.problem.start, dtype=float)
+    r = solve(chain, chain.tip_frame(goal), start, rng, lambda q: not checker.colliding(q))
+    same = r.q is not None and bool(np.all(np.abs(r.q - goal) <= SAME_CONFIGURATION))
+    return IKResult(
+        chain.name, p.problem.name, r.q is not None, same, r.seconds, r.starts, checker.checks
+    )

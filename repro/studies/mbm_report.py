@@ -9,28 +9,34 @@ from collections import defaultdict
 import numpy as np
 
 from ..planners.arm.registry import COMPLETE
-from .mbm import PAIRS, SCENES, VAMP_ANCHORS
+from ..runs.record import Record
+from .mbm import PAIRS, SCENES, VAMP_ANCHORS, IKResult
 from .sections import BEGIN, END
 from .stats import cluster_bootstrap, holm, quartiles, sign_test, success_text, wilson
 
 
-def _by(results: list[dict], *keys: str) -> dict[tuple, list[dict]]:
-    out: dict[tuple, list[dict]] = defaultdict(list)
+def scene(r: Record) -> str:
+    """The scene a record's problem belongs to (its ``scene`` tag: the problem's folder)."""
+    return str(r.tags.get("scene", r.scenario))
+
+
+def _by(results: list[Record], *keys: str) -> dict[tuple, list[Record]]:
+    out: dict[tuple, list[Record]] = defaultdict(list)
     for r in results:
-        out[tuple(r[k] for k in keys)].append(r)
+        out[tuple(scene(r) if k == "scene" else getattr(r, k) for k in keys)].append(r)
     return out
 
 
-def _per_problem(results: list[dict], planner: str, value) -> dict[str, float]:
+def _per_problem(results: list[Record], planner: str, value) -> dict[str, float]:
     """The mean of ``value(result)`` over the seeds of each problem of ``planner``."""
     acc: dict[str, list[float]] = defaultdict(list)
     for r in results:
-        if r["planner"] == planner:
-            acc[r["scenario"]].append(float(value(r)))
+        if r.planner == planner:
+            acc[r.scenario].append(float(value(r)))
     return {k: float(np.mean(v)) for k, v in acc.items()}
 
 
-def summary_table(results: list[dict], planners: list[str]) -> list[str]:
+def summary_table(results: list[Record], planners: list[str]) -> list[str]:
     """Per planner: success, reached X_g0, costs and path quality (medians [IQR])."""
     L = [
         "| planner | solved (Wilson 95 %) | reached X_g0 | time s | checks | motion checks "
@@ -40,40 +46,40 @@ def summary_table(results: list[dict], planners: list[str]) -> list[str]:
     g = _by(results, "planner")
     for name in planners:
         rs = g[(name,)]
-        ok = [r for r in rs if r["success"]]
-        paper = any("reached_point" in r["extra"] for r in rs) and name != COMPLETE
-        reached = str(sum(bool(r["extra"].get("reached_point")) for r in rs)) if paper else "–"
-        valid = sum(r["dense_valid"] for r in ok)
+        ok = [r for r in rs if r.success]
+        paper = any(r.reached_point is not None for r in rs) and name != COMPLETE
+        reached = str(sum(bool(r.reached_point) for r in rs)) if paper else "–"
+        valid = sum(bool(r.dense_valid) for r in ok)
         L.append(
             f"| {name} | {success_text(len(ok), len(rs))} | {reached} "
-            f"| {quartiles([r['plan_s'] for r in rs])} | {quartiles([r['checks'] for r in rs])} "
-            f"| {quartiles([r['motion_checks'] for r in rs])} "
-            f"| {quartiles([r['joint_length'] for r in ok])} "
-            f"| {quartiles([r['dx_sum'] for r in ok])} "
-            f"| {quartiles([r['min_clearance'] for r in ok])} | {valid}/{len(ok)} free |"
+            f"| {quartiles([r.plan_s for r in rs])} | {quartiles([r.checks for r in rs])} "
+            f"| {quartiles([r.motion_checks for r in rs])} "
+            f"| {quartiles([r.joint_length for r in ok])} "
+            f"| {quartiles([r.tip_travel for r in ok])} "
+            f"| {quartiles([r.min_clearance for r in ok])} | {valid}/{len(ok)} free |"
         )
     return L
 
 
 def scene_table(
-    results: list[dict], planners: list[str], order: tuple[str, ...] = SCENES
+    results: list[Record], planners: list[str], order: tuple[str, ...] = SCENES
 ) -> list[str]:
     """Problems solved per planner and scene (the scenes in ``order``, then the others)."""
     g = _by(results, "planner", "scene")
-    present = list(dict.fromkeys(r["scene"] for r in results))
+    present = list(dict.fromkeys(scene(r) for r in results))
     scenes = [s for s in order if s in present] + [s for s in present if s not in order]
     L = ["| planner | " + " | ".join(scenes) + " |", "|---|" + "---|" * len(scenes)]
     for name in planners:
         cells = []
         for s in scenes:
             rs = g.get((name, s), [])
-            cells.append(f"{sum(r['success'] for r in rs)}/{len(rs)}")
+            cells.append(f"{sum(r.success for r in rs)}/{len(rs)}")
         L.append(f"| {name} | " + " | ".join(cells) + " |")
     return L
 
 
 def pairs_table(
-    results: list[dict], planners: list[str], pairs: tuple[tuple[str, str], ...] = PAIRS
+    results: list[Record], planners: list[str], pairs: tuple[tuple[str, str], ...] = PAIRS
 ) -> list[str]:
     """Paired by problem: the difference in success (every problem; a failure is 0) and,
     on the problems both solved, the ratio of checks; sign tests, Holm over the rows."""
@@ -81,8 +87,8 @@ def pairs_table(
     for a, b in pairs:
         if a not in planners or b not in planners:
             continue
-        sa = _per_problem(results, a, lambda r: r["success"])
-        sb = _per_problem(results, b, lambda r: r["success"])
+        sa = _per_problem(results, a, lambda r: r.success)
+        sb = _per_problem(results, b, lambda r: r.success)
         common = sorted(set(sa) & set(sb))
         d = [sa[k] - sb[k] for k in common]
         mean, lo, hi = cluster_bootstrap([[x] for x in d])
@@ -91,8 +97,8 @@ def pairs_table(
             (f"{a} − {b}", "success rate", f"{mean:+.2f} [{lo:+.2f}, {hi:+.2f}]", up, down, p)
         )
         both = {k for k in common if sa[k] == 1.0 and sb[k] == 1.0}
-        ca = _per_problem(results, a, lambda r: math.log(max(r["checks"], 1)))
-        cb = _per_problem(results, b, lambda r: math.log(max(r["checks"], 1)))
+        ca = _per_problem(results, a, lambda r: math.log(max(r.checks, 1)))
+        cb = _per_problem(results, b, lambda r: math.log(max(r.checks, 1)))
         lr = [ca[k] - cb[k] for k in sorted(both)]
         if lr:
             m, lo2, hi2 = cluster_bootstrap([[x] for x in lr])
@@ -112,15 +118,15 @@ def pairs_table(
     return L
 
 
-def _anchor(robot: str, results: list[dict]) -> list[str]:
+def _anchor(robot: str, results: list[Record]) -> list[str]:
     a = VAMP_ANCHORS.get(robot)
     if a is None:
         return []
-    ours = [r for r in results if r["planner"] == "rrtconnect-simplify" and r["success"]]
-    raw = [r for r in results if r["planner"] == "rrtconnect" and r["success"]]
-    cost = quartiles([r["joint_length"] for r in raw]) if raw else "–"
-    simp = quartiles([r["joint_length"] for r in ours]) if ours else "–"
-    med = f"{np.median([r['plan_s'] for r in raw]) * 1e6:.0f}" if raw else "–"
+    ours = [r for r in results if r.planner == "rrtconnect-simplify" and r.success]
+    raw = [r for r in results if r.planner == "rrtconnect" and r.success]
+    cost = quartiles([r.joint_length for r in raw]) if raw else "–"
+    simp = quartiles([r.joint_length for r in ours]) if ours else "–"
+    med = f"{np.median([r.plan_s for r in raw]) * 1e6:.0f}" if raw else "–"
     return [
         f"Published anchor, VAMP's RRT-Connect on all 700 {robot} problems (KavrakiLab/vamp "
         f"`resources/README.md`, AMD Ryzen 9 7950X, SIMD collision checking in C++): solved "
@@ -133,12 +139,12 @@ def _anchor(robot: str, results: list[dict]) -> list[str]:
     ]
 
 
-def _ik(rows: list[dict]) -> list[str]:
+def _ik(rows: list[IKResult]) -> list[str]:
     """The numeric IK's table: how often it found a collision-free configuration for the
     goal's tip pose, how often that was the goal configuration itself, and its costs."""
     if not rows:
         return []
-    found = [r for r in rows if r["found"]]
+    found = [r for r in rows if r.found]
     return [
         "### Numeric IK (damped least squares) for the goal's tip pose",
         "",
@@ -147,18 +153,16 @@ def _ik(rows: list[dict]) -> list[str]:
         "",
         "| found (Wilson 95 %) | the goal configuration itself | time s | starts | checks |",
         "|---|---|---|---|---|",
-        f"| {success_text(len(found), len(rows))} | {sum(r['same'] for r in rows)} "
-        f"| {quartiles([r['seconds'] for r in rows])} | {quartiles([r['starts'] for r in rows])} "
-        f"| {quartiles([r['checks'] for r in rows])} |",
+        f"| {success_text(len(found), len(rows))} | {sum(r.same for r in rows)} "
+        f"| {quartiles([r.seconds for r in rows])} | {quartiles([r.starts for r in rows])} "
+        f"| {quartiles([r.checks for r in rows])} |",
         "",
     ]
 
 
-def markdown(results: list[dict], meta: dict) -> str:
+def markdown(results: list[Record], iks: list[IKResult], meta: dict) -> str:
     """The block (markers included) for BENCHMARK.md."""
-    iks = [r for r in results if r.get("kind") == "ik"]
-    results = [r for r in results if r.get("kind") != "ik"]
-    planners = list(dict.fromkeys(r["planner"] for r in results))
+    planners = list(dict.fromkeys(r.planner for r in results))
     L = [
         BEGIN,
         "",
@@ -186,39 +190,38 @@ def markdown(results: list[dict], meta: dict) -> str:
         "by a free last move.",
         "",
     ]
-    for robot in dict.fromkeys(r["robot"] for r in results):
-        mine = [r for r in results if r["robot"] == robot]
+    for robot in dict.fromkeys(r.robot for r in results):
+        mine = [r for r in results if r.robot == robot]
         L += [f"## {robot}", "", "### Success, costs and path quality", ""]
         L += summary_table(mine, planners) + ["", "### Solved per scene", ""]
         L += scene_table(mine, planners) + [""]
         pairs = pairs_table(mine, planners)
         if pairs:
             L += ["### Paired by problem", ""] + pairs + [""]
-        L += _ik([r for r in iks if r["robot"] == robot])
+        L += _ik([r for r in iks if r.robot == robot])
         L += _anchor(robot, mine) + [""]
     L.append(END)
     return "\n".join(L)
 
 
-def summary_data(results: list[dict], meta: dict) -> dict:
+def summary_data(plans: list[Record], meta: dict) -> dict:
     """What REPORT.md quotes of a run (``figures/mbm_summary.json``): per robot and planner,
     the plans, those solved with their Wilson interval and, for the paper's planners,
     those whose control point reached X_g0; and the run's subset and command."""
-    plans = [r for r in results if r.get("kind") != "ik"]
     out: dict = {
         "command": meta["command"],
         "per_scene": meta["per_scene"],
         "seeds": meta["seeds"],
         "robots": {},
     }
-    for robot in dict.fromkeys(r["robot"] for r in plans):
+    for robot in dict.fromkeys(r.robot for r in plans):
         rows = {}
-        for name in dict.fromkeys(r["planner"] for r in plans):
-            rs = [r for r in plans if r["robot"] == robot and r["planner"] == name]
-            k = sum(r["success"] for r in rs)
+        for name in dict.fromkeys(r.planner for r in plans):
+            rs = [r for r in plans if r.robot == robot and r.planner == name]
+            k = sum(r.success for r in rs)
             rate, lo, hi = wilson(k, len(rs))
-            paper = any("reached_point" in r["extra"] for r in rs) and name != COMPLETE
-            reached = sum(bool(r["extra"].get("reached_point")) for r in rs) if paper else None
+            paper = any(r.reached_point is not None for r in rs) and name != COMPLETE
+            reached = sum(bool(r.reached_point) for r in rs) if paper else None
             rows[name] = {
                 "plans": len(rs),
                 "solved": k,

@@ -1,5 +1,5 @@
-"""``repro compare`` and ``repro sweep`` on another arm: the arm runner, its files, its
-refusals."""
+"""``repro compare``, ``sweep``, ``bench`` and ``export`` on another arm: the one runner,
+its cache, its files, its refusals."""
 
 from __future__ import annotations
 
@@ -13,8 +13,7 @@ import sys
 
 import pytest
 
-from repro.errors import ReproError
-from repro.studies.arm_compare import arm_specs, wants_arm
+from repro.cli import main
 from repro.studies.mbm import MBM_ROOT
 from repro.studies.sections import BEGIN, END, kept_block
 
@@ -27,15 +26,13 @@ def repro(*argv):
     )
 
 
-def test_which_runner_a_request_takes():
+def test_a_mix_of_arm_and_puma_scenarios_without_robot_is_refused(tmp_path, capsys):
     box = str(BOX / "box-0001.toml")
-    assert wants_arm([box], None) and wants_arm(["paper-5.1"], "ur5")
-    assert not wants_arm(["paper-5.1"], None) and not wants_arm(["paper-5.1"], "puma560")
-    with pytest.raises(ReproError, match="mix arm scenarios and the PUMA560's"):
-        wants_arm([box, "paper-5.1"], None)
-    assert len(arm_specs([str(BOX)])) == 100
-    with pytest.raises(ReproError, match="given twice"):
-        arm_specs([box, box])
+    assert main(["compare", box, "paper-5.1", "--out", str(tmp_path / "x")]) == 2
+    assert "mix arm scenarios and the PUMA560's" in capsys.readouterr().err
+    assert main(["compare", box, box, "--out", str(tmp_path / "x")]) == 2
+    assert "given twice" in capsys.readouterr().err
+    assert not (tmp_path / "x").exists()
 
 
 def test_compare_on_an_arm_writes_its_report(tmp_path):
@@ -57,13 +54,17 @@ def test_compare_on_an_arm_writes_its_report(tmp_path):
         "--no-progress",
     )
     assert p.returncode == 0, p.stderr
-    rows = [json.loads(x) for x in (tmp_path / "compare-arm.jsonl").read_text().splitlines()]
+    results = tmp_path / "compare.jsonl"
+    rows = [json.loads(x) for x in results.read_text().splitlines()]
     assert len(rows) == 3 * 2 * 2 and {r["robot"] for r in rows} == {"ur5"}
-    assert all(r["dense_valid"] for r in rows)
+    assert all(r["dense_valid"] for r in rows if r["success"])
     text = (tmp_path / "compare.md").read_text()
-    assert "| baseline | " in text and "| improved − " not in text
-    assert "| baseline − improved | success rate |" in text
-    assert "paper-5.1 (ur5)" in text and "Solved per scenario" in text
+    assert "| baseline | " in text and "| improved − baseline |" in text
+    assert "## Scenario `paper-5.1`" in text and "arm ur5." in text
+    before = results.read_bytes()
+    again = repro(*p.args[3:])  # the same command: every plan is in the results file
+    assert again.returncode == 0, again.stderr
+    assert results.read_bytes() == before and "compare:" not in again.stderr
 
 
 def test_sweep_on_an_arm_tabulates_each_setting(tmp_path):
@@ -86,10 +87,9 @@ def test_sweep_on_an_arm_tabulates_each_setting(tmp_path):
     )
     assert p.returncode == 0, p.stderr
     rows = [json.loads(x) for x in out.read_text().splitlines()]
-    assert sorted(r["set"]["step"] for r in rows) == [0.02] * 4 + [0.0314] * 4  # 2 readings
-    text = md.read_text()
-    assert "| step | planner | solved (Wilson 95 %)" in text
-    assert "| 0.02 | baseline | " in text and "| 0.0314 | baseline (wrist at start) | " in text
+    assert sorted(r["overrides"]["step"] for r in rows) == [0.02] * 2 + [0.0314] * 2
+    assert {r["robot"] for r in rows} == {"iiwa"} and {r["moved_joints"] for r in rows} == {4}
+    assert "step" in md.read_text()
 
 
 @pytest.mark.parametrize(
@@ -97,9 +97,16 @@ def test_sweep_on_an_arm_tabulates_each_setting(tmp_path):
     [
         (
             ["compare", "paper-5.1", "--robot", "ur5", "--backend", "bullet", "--out", "x"],
-            "--backend is for the PUMA560's studies",
+            "--backend bullet: chooses the PUMA560's collision world",
         ),
-        (["sweep", "paper-5.1", "--robot", "ur5", "--figure", "f"], "--figure is for the"),
+        (
+            ["compare", "paper-5.1", "--robot", "ur5", "--backend=analytic", "--out", "x"],
+            "--backend analytic: chooses the PUMA560's collision world",
+        ),
+        (
+            ["compare", "paper-5.1", "--moved-joints", "2", "--out", "x"],
+            "--wrist and --moved-joints are for another arm",
+        ),
         (
             ["compare", "paper-5.1", "--robot", "ur5", "--planners", "lattice-astar", "--out", "x"],
             "unknown arm planner",
@@ -136,7 +143,7 @@ def test_arm_runs_export_to_csv_and_to_planner_arenas_database(tmp_path):
         "--no-progress",
     )
     assert p.returncode == 0, p.stderr
-    results = out / "compare-arm.jsonl"
+    results = out / "compare.jsonl"
     rows = [json.loads(x) for x in results.read_text().splitlines()]
     p = repro("export", results, "--csv", tmp_path / "c.csv", "--ompl-log", tmp_path / "logs")
     assert p.returncode == 0, p.stderr
