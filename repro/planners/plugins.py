@@ -53,16 +53,27 @@ GROUP = "repro.planners"
 
 @dataclass(frozen=True, eq=False)
 class Query(Problem):
-    """What a plug-in planner is asked: the :class:`Problem` (``start`` 6 joints, rad;
-    ``goal`` the wrist centre, m; ``name``) with ``goal_configurations`` (k, 3) rad, every
+    """What a plug-in planner is asked, on every arm: the :class:`Problem` (``start`` the
+    arm's joints, rad; ``goal`` the control point's goal, m: the PUMA560's wrist centre;
+    ``name``) with ``goal_configurations`` (k, ``joints``) rad (the PUMA560: every
     closed-form inverse-kinematics solution within the limits whose arm is free of the
-    balls, the ``balls`` (m) and the ``checker`` that answers and counts every collision
-    question (its counts are the plan's ``checks`` and ``motion_checks``)."""
+    balls; another arm: its problem's goal configuration, or one numeric IK solution),
+    the ``balls`` (m; another arm: the Sec. 3.1 cover of its exact ``primitives``), the
+    ``checker`` that answers and counts every collision question (its counts are the
+    plan's ``checks`` and ``motion_checks``), and what a configuration is: ``joints``
+    angles (the PUMA560's three that carry its collision model, Sec. 3.2; another arm's
+    every joint) within ``lower`` and ``upper`` (rad).  ``robot`` is the PUMA560's Table 1,
+    ``chain`` another arm (:class:`~repro.robot.chain.Chain`, else None)."""
 
     goal_configurations: Array = field(default_factory=lambda: np.empty((0, 3)))
     balls: tuple[Ball, ...] = ()
-    checker: Checker | None = None
+    checker: Any = None
     robot: Robot = PUMA560
+    joints: int = 3
+    lower: Array = field(default_factory=lambda: PUMA560.lower[:3].copy())
+    upper: Array = field(default_factory=lambda: PUMA560.upper[:3].copy())
+    chain: Any = None
+    primitives: tuple[Any, ...] = ()
 
 
 PluginSolve = Callable[[World, Query, PlannerParams, int], "PlanResult | Sequence[Any] | None"]
@@ -223,7 +234,10 @@ def _put_back(world: World, originals: tuple[Ball, ...], before: list) -> bool:
 def as_path(out: Any, start: Array, name: str) -> Array:
     """A plug-in's returned path as (n, 6) joints, rad, beginning at ``start``; None or an
     empty path is the start alone.  :class:`ReproError` for anything that is not a
-    sequence of 3- or 6-joint configurations of finite numbers."""
+    sequence of 3- or 6-joint configurations of finite numbers (another arm's: of its
+    ``len(start)`` joints, :func:`arm_path`)."""
+    if len(start) != 6:
+        return arm_path(out, start, name)
     scalar = np.isscalar(out) or (isinstance(out, np.ndarray) and out.ndim == 0)
     if out is None or (not scalar and hasattr(out, "__len__") and len(out) == 0):
         return start[None].copy()
@@ -245,6 +259,33 @@ def as_path(out: Any, start: Array, name: str) -> Array:
             "joints (rad)"
         )
     q = np.array([s if len(s) == 6 else np.concatenate([s, np.zeros(3)]) for s in states])
+    if not np.all(np.isfinite(q)):
+        raise ReproError(f"planner {name!r} returned a path with a non-finite joint angle")
+    if not np.allclose(q[0], start, rtol=0.0, atol=1e-9):
+        q = np.concatenate([start[None], q])
+    return q
+
+
+def arm_path(out: Any, start: Array, name: str) -> Array:
+    """:func:`as_path` on another arm: (n, dof) joints, rad, beginning at ``start``."""
+    dof = len(start)
+    if out is None or (hasattr(out, "__len__") and not np.isscalar(out) and len(out) == 0):
+        return start[None].copy()
+    try:
+        raw = [np.asarray(s) for s in out]
+        if any(np.iscomplexobj(s) for s in raw):
+            raise ReproError(f"planner {name!r} returned complex joint angles; give real ones")
+        states = [s.astype(float).reshape(-1) for s in raw]
+    except (TypeError, ValueError):
+        raise ReproError(
+            f"planner {name!r} returned {type(out).__name__}, not a joint path"
+        ) from None
+    sizes = sorted({len(s) for s in states} - {dof})
+    if sizes:
+        raise ReproError(
+            f"planner {name!r} returned a state of {sizes[0]} joints; this arm has {dof}"
+        )
+    q = np.array(states)
     if not np.all(np.isfinite(q)):
         raise ReproError(f"planner {name!r} returned a path with a non-finite joint angle")
     if not np.allclose(q[0], start, rtol=0.0, atol=1e-9):
@@ -314,3 +355,131 @@ def judge_path(
     result.min_clearance = min_clearance(q, Checker(world, robot))  # on the judge's world
     result.extra["path_states"] = len(q)
     return result
+
+
+def ask_arm(
+    name: str,
+    solve: PluginSolve,
+    world: Any,
+    problem: Any,
+    params: PlannerParams,
+    seed: int,
+    k: int,
+) -> Answer:
+    """Run the plug-in ``solve`` on another arm than the PUMA560 (``world`` an
+    :class:`~repro.world.arm_world.ArmWorld`, ``problem`` an
+    :class:`~repro.planners.arm.lattice.ArmProblem`, the lattice's ``k`` joints steering
+    the control point) and return its :class:`Answer`, as :meth:`PluginPlanner.ask` does
+    on the PUMA560.  A goal point is given a goal configuration by numeric IK (on a
+    checker of its own, not the plug-in's)."""
+    from .arm.checker import ArmChecker
+    from .arm.lattice import ArmSettings
+    from .arm.ompl import goal_configuration
+
+    t0 = time.perf_counter()
+    chain = world.chain
+    own = ArmChecker(world)
+    goal_q, _ = goal_configuration(own, problem, ArmSettings(moved_joints=k), seed)
+    goals = np.empty((0, chain.dof)) if goal_q is None else np.asarray(goal_q)[None]
+    if problem.goal_point is not None:
+        point = np.asarray(problem.goal_point, dtype=float)
+    else:
+        point = chain.frames(np.asarray(problem.goal, dtype=float))[k + 1, :3, 3]
+    checker = ArmChecker(world)
+    query = Query(
+        tuple(float(x) for x in point),
+        tuple(problem.start),
+        problem.name,
+        goals.copy(),
+        world.field_balls(),
+        checker,
+        joints=chain.dof,
+        lower=chain.lower.copy(),
+        upper=chain.upper.copy(),
+        chain=chain,
+        primitives=tuple(world.obstacles),
+    )
+    out, fault = _ask(name, solve, world, query, dataclasses.replace(params), seed)
+    return _answer(out, fault, np.asarray(problem.start, dtype=float), name, checker, world,
+                   len(goals), time.perf_counter() - t0)
+
+
+def _answer(out, fault, start, name, checker, world, goals: int, plan_s: float) -> Answer:
+    if isinstance(out, PlanResult):
+        out = out.joints
+    try:
+        path = as_path(out, start, name)
+    except ReproError as exc:
+        path, fault = None, fault or str(exc)
+    except SystemExit as exc:
+        path, fault = None, fault or f"planner {name!r}'s answer called sys.exit({exc.code!r})"
+    except (Exception, KeyboardInterrupt) as exc:
+        why = f"planner {name!r}'s answer cannot be read: {type(exc).__name__}: {exc}"
+        path, fault = None, fault or why
+    counts = (checker.checks, checker.motion_checks, checker.unproven)
+    return Answer(path, fault, *counts, world.name, goals, plan_s)
+
+
+def judge_arm(answer: Any, world: Any, problem: Any, params: PlannerParams, k: int, name: str):
+    """The arm plan (:class:`~repro.planners.arm.lattice.ArmPlan`) of a plug-in's
+    ``answer`` on another arm, judged on a checker of its own: every state within the
+    arm's limits, every move provably free (the exact motion test), the end on the goal
+    configuration (within :data:`~repro.planners.arm.result.GOAL_TOLERANCE` rad) or, for a
+    goal point, the control point within ``goal_tolerance``.  The checks counted are the
+    plug-in's own."""
+    from .arm.checker import ArmChecker
+    from .arm.lattice import ArmPlan
+    from .arm.result import GOAL_TOLERANCE
+
+    chain = world.chain
+    start = np.asarray(problem.start, dtype=float)
+    if not isinstance(answer, Answer):
+        answer = Answer(None, f"planner {name!r} sent back no plan")
+    fault = None if answer.fault is None else str(answer.fault)
+    try:
+        q = start[None].copy() if answer.path is None else as_path(answer.path, start, name)
+    except (ReproError, TypeError, ValueError) as exc:
+        q, fault = start[None].copy(), fault or str(exc)
+    judge = ArmChecker(world)
+    if fault is None:
+        fault = _arm_fault(q, chain, judge)
+    if fault is None:
+        if problem.goal is not None:
+            off = float(np.max(np.abs(q[-1] - np.asarray(problem.goal, dtype=float))))
+            if off > GOAL_TOLERANCE:
+                fault = f"ends {off:.4g} rad from the goal configuration"
+        else:
+            x = chain.frames(q[-1])[k + 1, :3, 3]
+            far = float(np.linalg.norm(x - np.asarray(problem.goal_point, dtype=float)))
+            if far > params.goal_tolerance:
+                fault = f"ends {far:.4f} m from the goal (tolerance {params.goal_tolerance} m)"
+    counted = ArmChecker(world)
+    counts = (answer.checks, answer.motion_checks, answer.motion_unproven)
+    if all(isinstance(c, int) and not isinstance(c, bool) and c >= 0 for c in counts):
+        counted.counts[:] = counts
+    plan_s = answer.plan_s if isinstance(answer.plan_s, float) and answer.plan_s >= 0 else 0.0
+    extra = {"path_states": len(q), "goal_configurations": answer.goal_configurations}
+    why = "reached the goal" if fault is None else fault
+    return ArmPlan(q, fault is None, why, [], counted, plan_s, extra)
+
+
+def _arm_fault(q: Array, chain: Any, checker: Any) -> str | None:
+    """:func:`first_fault` on another arm: the first state outside its limits, or the
+    first move the exact motion test does not prove free."""
+    lo, hi = chain.lower, chain.upper
+    outside = np.any((q < lo - 1e-12) | (q > hi + 1e-12), axis=1)
+    if outside.any():
+        i = int(np.argmax(outside))
+        j = int(np.argmax((q[i] < lo - 1e-12) | (q[i] > hi + 1e-12)))
+        return (
+            f"state {i} leaves joint {j + 1}'s range: {q[i, j]:.4f} rad outside "
+            f"[{lo[j]:.4f}, {hi[j]:.4f}]"
+        )
+    for s in range(1, len(q)):
+        verdict = checker.motion(q[s - 1], q[s])
+        if verdict != FREE:
+            what = "passes through an obstacle" if verdict != UNPROVEN else f"is {UNPROVEN}"
+            return f"move {s} (state {s - 1} -> {s}) {what}"
+    if len(q) == 1 and checker.colliding(q[0]):
+        return "the start collides"
+    return None

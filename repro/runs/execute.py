@@ -24,12 +24,15 @@ from concurrent.futures import FIRST_COMPLETED, Executor, Future, wait
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
+import numpy as np
+
 from ..errors import ReproError
+from ..planners.arm.checker import ArmChecker
+from ..planners.arm.registry import ARM_PLANNERS, plan_arm
 from ..planners.arm.registry import COMPLETE as ARM_COMPLETE
 from ..planners.arm.registry import PAPER as ARM_PAPER
-from ..planners.arm.registry import plan_arm
 from ..planners.extras import install_command
-from ..planners.plugins import PluginPlanner
+from ..planners.plugins import Answer, PluginPlanner, ask_arm, judge_arm
 from ..planners.registry import planner, require
 from ..planners.result import PlanResult
 from ..scenarios.model import Scenario
@@ -39,7 +42,7 @@ from .limit import effective_limit, failed_result, run_limited
 from .posed import EXACT
 from .record import Record
 from .store import Store
-from .task import Task, check_time_limit, code_hash, resolve_params
+from .task import Task, arm_planner_code, check_time_limit, code_hash, resolve_params
 from .warm import plan_warm, warm
 from .workers import BROKEN_GRACE, POLL, DeferredStop, process_pool, stop
 
@@ -129,7 +132,7 @@ def run_arm_task(task: Task) -> Record:
     on the task's posed scenario, planned again when it was the first of its planner in
     this process or a kernel compiled or loaded meanwhile (:func:`~.warm.plan_warm`), so
     that its time holds no compile; the record re-checks its path densely."""
-    if task.code and task.code != code_hash():
+    if task.code and task.code != arm_planner_code(task.planner):
         raise ReproError(
             f"{task.describe()}: this worker runs other planning code than the run was "
             "made with; install the same version of repro on every worker"
@@ -138,12 +141,37 @@ def run_arm_task(task: Task) -> Record:
     params = task.params()
     settings = task.settings()
     k = settings.moved(p.chain.name, p.chain.dof)
+    if task.planner not in ARM_PLANNERS:  # a plug-in: in a process of its own, judged here
+        return Record.of_arm(_arm_plugin(task, p, params, k), task, p, params, k)
 
     def plan() -> Any:
         return plan_arm(task.planner, p.world, p.problem, params, settings, task.seed)
 
     answer = plan_warm(plan, task.planner, EXACT)
     return Record.of_arm(answer, task, p, params, k)
+
+
+def _arm_plugin(task: Task, p: Any, params: Any, k: int) -> Any:
+    """A plug-in's plan on another arm: asked in a child process under its time limit
+    (:func:`~.limit.run_limited`; the arm's checker kernels loaded here first, so that its
+    time holds no compile), its answer judged in this process
+    (:func:`~repro.planners.plugins.judge_arm`)."""
+    spec = planner(task.planner)
+    solve = spec.solve.solve if isinstance(spec.solve, PluginPlanner) else spec.solve
+    start = np.asarray(p.problem.start, dtype=float)
+    warm_checker = ArmChecker(p.world)
+    warm_checker.colliding(start)
+    warm_checker.free(start, start)
+    limit = effective_limit(task.planner, task.time_limit)
+
+    def ask() -> Answer:
+        return ask_arm(task.planner, solve, p.world, p.problem, params, task.seed, k)
+
+    def fail(why: str) -> Answer:
+        return Answer(None, why, plan_s=float(limit))
+
+    answer = run_limited(ask, limit, fail)
+    return judge_arm(answer, p.world, p.problem, params, k, task.planner)
 
 
 def executor(workers: int | None, scheduler: str | None) -> tuple[Executor, Any]:

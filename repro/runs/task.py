@@ -21,11 +21,11 @@ from typing import Any
 from ..errors import ReproError
 from ..planners.applies import refuse_unused
 from ..planners.arm.lattice import TIME_LIMIT, ArmSettings
+from ..planners.arm.registry import ARM_PLANNERS, arm_planners
 from ..planners.arm.registry import PAPER as ARM_PAPER
-from ..planners.arm.registry import arm_planners
 from ..planners.overrides import params_from_mapping
 from ..planners.params import PlannerParams
-from ..planners.registry import planner
+from ..planners.registry import planner, plugin_names
 from ..scenarios.load import parse_cached, read_spec, scenario_name
 from ..scenarios.model import Scenario
 from ..scenarios.validate import validate
@@ -154,6 +154,19 @@ def resolve_params(
         params = params_from_mapping(overrides, params, where=where)
         validate(scenario, params=params, check_reach=False)  # reach was checked on load
     return params
+
+
+def arm_planner_code(name: str) -> str:
+    """The code hash of another arm's planner ``name``: an arm planner
+    (:data:`~repro.planners.arm.registry.ARM_PLANNERS`) or a plug-in (keyed by its sources
+    too); a planner of the PUMA560 alone is refused, naming the others."""
+    if name in ARM_PLANNERS:
+        return code_hash()
+    if name in plugin_names():
+        solver = planner(name)
+        return code_hash(solver.sources, solver.version)
+    arm_planners([name])  # refused, naming the arm planners
+    return ""
 
 
 @dataclass(frozen=True)
@@ -287,7 +300,7 @@ class Task:
                 f"backend {backend!r} chooses the PUMA560's collision world; another arm "
                 f"plans among its scenario's exact primitives ({EXACT}; leave the backend out)"
             )
-        arm_planners([planner_name])
+        code = arm_planner_code(planner_name)
         check_seed(seed)
         check_time_limit(time_limit)
         digest = robot_digest(robot)
@@ -304,7 +317,7 @@ class Task:
             EXACT,
             tuple(sorted((overrides or {}).items())),
             tuple(sorted((tags or {}).items())),
-            code_hash(),
+            code,
             "",
             float(time_limit),
             robot,

@@ -4,8 +4,9 @@ from the :class:`~repro.planners.plugins.Query` a plug-in is handed, every colli
 question asked of its one counted checker (so that the plan's ``checks`` and
 ``motion_checks`` are what it cost).
 
-A configuration here is the arm's three joints (rad): joints 4-6 move no link of the
-collision model (Sec. 3.2) and a plug-in's path may give 3 or 6 joints a state.
+A configuration here is ``query.joints`` angles (rad): on the PUMA560 its three first,
+joints 4-6 moving no link of the collision model (Sec. 3.2; a plug-in's path may give 3 or
+6 joints a state); on any other arm every joint.
 
     from repro import toolkit
 
@@ -25,8 +26,8 @@ What the checker answers (and what not):
   the balls (an exact adaptive test, not sampling)?  It does not look at the limits
   either; :func:`motion_fn` does (a straight move between two configurations within the
   limits stays within them: the joint ranges form a box).
-- The limits are Table 1's: ``query.robot.lower[:3]``, ``query.robot.upper[:3]`` (rad),
-  :func:`limits`.
+- The limits are the arm's: ``query.lower``, ``query.upper`` (rad; the PUMA560's Table
+  1 for joints 1-3), :func:`limits`.
 """
 
 from __future__ import annotations
@@ -45,6 +46,7 @@ Array = npt.NDArray[np.float64]
 __all__ = [
     "Query",
     "collision_fn",
+    "configuration",
     "extend_fn",
     "limits",
     "motion_fn",
@@ -52,13 +54,16 @@ __all__ = [
     "shortcut",
 ]
 
-JOINTS = 3
-"""The joints a toolkit configuration gives: the arm's, which carry the collision model."""
-
-
 def limits(query: Query) -> tuple[Array, Array]:
-    """The lower and upper limits of joints 1-3, rad, shape (3,) each (Table 1)."""
-    return query.robot.lower[:JOINTS].copy(), query.robot.upper[:JOINTS].copy()
+    """The lower and upper limits of a configuration's joints, rad, shape (joints,) each
+    (the PUMA560's joints 1-3: Table 1)."""
+    return np.array(query.lower, dtype=float), np.array(query.upper, dtype=float)
+
+
+def configuration(query: Query, q: npt.ArrayLike) -> Array:
+    """``q`` as a toolkit configuration of ``query``'s arm, (joints,) rad: the PUMA560's
+    joints 1-3 of 3 or 6 given, another arm's every joint (``query.start`` too)."""
+    return _arm(q, query.joints)
 
 
 LIMIT_TOL = 1e-12
@@ -70,15 +75,18 @@ def _inside(q: Array, lo: Array, hi: Array) -> bool:
     return bool(np.all((q >= lo - LIMIT_TOL) & (q <= hi + LIMIT_TOL)))
 
 
-def _arm(q: npt.ArrayLike) -> Array:
+def _arm(q: npt.ArrayLike, joints: int = 3) -> Array:
     a = np.asarray(q, dtype=float).reshape(-1)
-    if a.shape not in ((3,), (6,)):
-        raise ValueError(f"a configuration has 3 or 6 joints, not {a.size}")
-    return a[:JOINTS]
+    if joints == 3 and a.shape in ((3,), (6,)):
+        return a[:3]
+    if joints != 3 and a.shape == (joints,):
+        return a
+    given = "3 or 6" if joints == 3 else str(joints)
+    raise ValueError(f"a configuration has {given} joints, not {a.size}")
 
 
 def sample_fn(query: Query, rng: np.random.Generator) -> Callable[[], Array]:
-    """A sampler of configurations (3,) rad drawn uniformly within the joint limits from
+    """A sampler of configurations (joints,) rad drawn uniformly within the joint limits from
     ``rng`` (a seeded ``numpy.random.Generator``: the same seed, the same samples).  It
     asks the checker nothing."""
     lo, hi = limits(query)
@@ -89,28 +97,32 @@ def sample_fn(query: Query, rng: np.random.Generator) -> Callable[[], Array]:
     return sample
 
 
-def extend_fn(resolution: float = REPLAY_STEP) -> Callable[[Array, Array], Array]:
-    """Joint-space interpolation: ``extend(qa, qb)`` gives the configurations (n, 3) from
-    qa to qb (qa left out, qb the last), at most ``resolution`` rad apart in every joint
-    (default :data:`~repro.planners.result.REPLAY_STEP`, 0.01 rad).  It asks nothing."""
+def extend_fn(
+    resolution: float = REPLAY_STEP, query: Query | None = None
+) -> Callable[[Array, Array], Array]:
+    """Joint-space interpolation: ``extend(qa, qb)`` gives the configurations (n, joints)
+    from qa to qb (qa left out, qb the last), at most ``resolution`` rad apart in every
+    joint (default :data:`~repro.planners.result.REPLAY_STEP`, 0.01 rad); ``query`` says
+    the arm (default: the PUMA560's three joints).  It asks nothing."""
     if not resolution > 0:
         raise ValueError(f"resolution {resolution!r}: give a positive number of radians")
+    joints = 3 if query is None else query.joints
 
     def extend(qa: npt.ArrayLike, qb: npt.ArrayLike) -> Array:
-        return motion_steps(_arm(qa), _arm(qb), resolution)
+        return motion_steps(_arm(qa, joints), _arm(qb, joints), resolution)
 
     return extend
 
 
 def collision_fn(query: Query) -> Callable[[Array], bool]:
-    """``collides(q)``: True when ``q`` (3 or 6 joints, rad) lies outside the joint limits
-    or the arm there touches a ball.  A configuration within the limits costs one counted
-    check; one outside them costs none."""
+    """``collides(q)``: True when ``q`` (a configuration, rad) lies outside the joint
+    limits or the arm there touches an obstacle.  A configuration within the limits costs
+    one counted check; one outside them costs none."""
     checker = query.checker
     lo, hi = limits(query)
 
     def collides(q: npt.ArrayLike) -> bool:
-        a = _arm(q)
+        a = _arm(q, query.joints)
         if not _inside(a, lo, hi):
             return True
         return bool(checker.colliding(a))
@@ -126,7 +138,7 @@ def motion_fn(query: Query) -> Callable[[Array, Array], bool]:
     lo, hi = limits(query)
 
     def free(qa: npt.ArrayLike, qb: npt.ArrayLike) -> bool:
-        a, b = _arm(qa), _arm(qb)
+        a, b = _arm(qa, query.joints), _arm(qb, query.joints)
         if not (_inside(a, lo, hi) and _inside(b, lo, hi)):
             return False
         return bool(checker.free(a, b))
@@ -137,14 +149,14 @@ def motion_fn(query: Query) -> Callable[[Array, Array], bool]:
 def shortcut(
     path: Sequence[npt.ArrayLike], query: Query, rng: np.random.Generator, attempts: int = 100
 ) -> list[Array]:
-    """``path`` (configurations of 3 or 6 joints, its moves free) shortened by random
+    """``path`` (configurations, its moves free) shortened by random
     shortcuts: ``attempts`` times two states are drawn from ``rng`` and the states between
     them dropped when the straight move joining them is free (:func:`motion_fn`).  The
     first and the last state are kept; each attempt costs at most one motion check."""
     if attempts < 0:
         raise ValueError(f"attempts {attempts!r}: give a whole number >= 0")
     free = motion_fn(query)
-    states = [_arm(q).copy() for q in path]
+    states = [_arm(q, query.joints).copy() for q in path]
     for _ in range(attempts):
         if len(states) < 3:
             break

@@ -63,16 +63,17 @@ GOAL_BIAS = 0.1
 
 
 def solve(world, query, params, seed):
-    """A path (a list of 3-joint configurations, rad) from ``query.start`` to one of
+    """A path (a list of configurations of ``query.joints`` joints, rad: the PUMA560's
+    joints 1-3, another arm's every joint) from ``query.start`` to one of
     ``query.goal_configurations``, or None.  ``world`` and ``params`` are not needed
     here; ``seed`` seeds the only random stream."""
     rng = np.random.default_rng(seed)
     goals = list(query.goal_configurations)
     if not goals:
-        return None  # no inverse-kinematics solution free of the balls
+        return None  # no inverse-kinematics solution free of the obstacles
     sample = toolkit.sample_fn(query, rng)
     free = toolkit.motion_fn(query)
-    start = np.asarray(query.start, dtype=float)[:3]
+    start = toolkit.configuration(query, query.start)
     nodes, parent = [start], [-1]
     for _ in range(ITERATIONS):
         target = goals[rng.integers(len(goals))] if rng.random() < GOAL_BIAS else sample()
@@ -101,12 +102,14 @@ Install it into the environment repro runs in, then use it as any planner:
 
     pip install -e {folder}
     repro plan paper-5.2 --planner {name}
+    repro plan scenarios/mbm/ur5/box/box-0001.toml --planner {name}
     repro compare paper-5.1 paper-5.2 --planners improved,{name} --seeds 0-4 --out c
 
 `{module}.py` holds the planner; `solve(world, query, params, seed)` returns a joint path
-(3 or 6 joints a state, rad).  Build it from `repro.toolkit` (a sampler within the joint
-limits, interpolation, collision and motion checks that include the limits, a shortcut
-smoother), all on the counted checker `query.checker`.  repro judges the path (limits,
+(on the PUMA560 3 or 6 joints a state, on another arm every joint; rad).  Build it from
+`repro.toolkit` (a sampler within the joint limits, interpolation, collision and motion
+checks that include the limits, a shortcut smoother), all on the counted checker
+`query.checker`.  repro judges the path (limits,
 exact motion validation, the goal tolerance) and measures it as every planner's.  A
 change to this file, or to a module it imports, makes repro plan again.
 """
