@@ -16,17 +16,19 @@ from typing import Any
 
 from ..atomic import shown
 from ..errors import ReproError
+from ..planners.applies import refuse_unused
 from ..planners.params import PlannerParams
 from ..planners.plugins import Query
 from ..planners.problem import Problem
 from ..planners.registry import PlannerSpec, planner_names, require
 from ..planners.registry import planner as find_planner
 from ..planners.result import PlanResult
-from ..runs.execute import execute, run_plan
+from ..runs.execute import execute, run_plan, run_task
+from ..runs.posed import PUMA, is_other_arm
 from ..runs.record import Record
 from ..runs.store import ResultLines, Store
-from ..runs.task import Task, check_distinct, check_seed, check_seeds
-from ..scenarios.load import check_scenario, expand_specs
+from ..runs.task import ArmChoice, Task, check_distinct, check_seed, check_seeds, resolve_params
+from ..scenarios.load import check_scenario, expand_specs, read_spec
 from ..scenarios.load import load_scenario as load_file
 from ..scenarios.model import Scenario
 from ..studies.compare import Comparison, run_comparison, write_markdown
@@ -69,25 +71,66 @@ def load_scenario(spec: Spec) -> Scenario:
 def plan(
     scenario: Scenario | Spec,
     planner: str = "improved",
-    backend: str = "analytic",
+    backend: str | None = None,
     seed: int = 0,
     time_limit: float = 0.0,
+    robot: str | None = None,
+    wrist: str = "goal",
+    moved_joints: int = 0,
     **params: Any,
-) -> PlanResult:
+) -> Record:
     """``repro plan``: plan ``scenario`` (a :class:`Scenario`, checked as a file is, or a
     name or file) with ``planner`` (built in or plug-in) on ``backend`` with ``seed``;
     ``params`` override planner parameters as ``--set`` does (``b=1.2``); ``time_limit``
     as ``--time-limit`` (s, 0: 60 s for a plug-in, none for the built-ins).  Returns the
-    :class:`PlanResult` whose s_sum, dtheta_sum and dx_sum ``repro plan`` reports.
+    plan's :class:`Record`, whose s_sum, dtheta_sum and dx_sum ``repro plan`` reports.
 
-    ``backend`` defaults to ``"analytic"``, as ``repro sweep``, ``repro compare`` and every
-    function here do: the same plans as ``"bullet"`` (tested), several times faster and
-    with no PyBullet client per plan.  ``repro plan`` alone defaults to ``bullet``, the
-    world the reproduction's figures are planned on; pass ``backend="bullet"`` for it."""
+    ``robot`` as ``--robot`` (None: the PUMA560, or an arm scenario's own arm; a shipped
+    arm's name, a URDF or a DH table), with ``wrist`` and ``moved_joints`` as ``--wrist``
+    and ``--moved-joints`` for another arm (:mod:`repro.runs.posed`).
+
+    ``backend`` (the PUMA560's world) defaults to ``"analytic"``, as ``repro sweep``,
+    ``repro compare`` and every function here do: the same plans as ``"bullet"``
+    (tested), several times faster and with no PyBullet client per plan.  ``repro plan``
+    alone defaults to ``bullet``, the world the reproduction's figures are planned on; pass
+    ``backend="bullet"`` for it.  Another arm has one world and refuses a backend."""
+    _check_name(planner, "planner")
+    if robot is not None and not isinstance(robot, str | Path):
+        raise ReproError(f"robot {robot!r}: give an arm's name or its file (str or Path)")
+    if not isinstance(scenario, Scenario):
+        text = read_spec(scenario)
+        if is_other_arm(text, str(robot or "")):
+            task = Task.make(
+                str(scenario),
+                planner,
+                seed,
+                backend,
+                params,
+                text=text,
+                where="params",
+                time_limit=time_limit,
+                robot=str(robot or ""),
+                wrist=wrist,
+                moved_joints=moved_joints,
+            )
+            require([planner] if planner in planner_names() else [])
+            return run_task(task)
+    if robot not in (None, PUMA):
+        raise ReproError(
+            "robot: a Scenario built in Python is the PUMA560's; write it to a .toml file "
+            "to pose it to another arm"
+        )
+    if wrist != "goal" or moved_joints:
+        raise ReproError(
+            "wrist and moved_joints are for another arm than the PUMA560 (whose lattice "
+            "moves joints 1-3, Sec. 4.3); leave them out"
+        )
+    backend = "analytic" if backend is None else backend
     sc = check_scenario(scenario) if isinstance(scenario, Scenario) else load_scenario(scenario)
     _check_run(planner, backend, seed)
     require([planner])
-    return run_plan(sc, planner, seed, backend, params, time_limit)
+    refuse_unused(planner, PUMA, resolve_params(sc, params, "params"), "params")
+    return Record.of(run_plan(sc, planner, seed, backend, params, time_limit), scenario=sc)
 
 
 def _check_pool(workers: Any, progress: Any, out: Any, folder: bool) -> None:
@@ -115,6 +158,33 @@ def _check_run(name: str, backend: str, seed: int) -> None:
     if backend not in BACKENDS:
         raise ReproError(f"unknown backend {backend!r}; use {' or '.join(BACKENDS)}")
     check_seed(seed)
+
+
+def _arm(robot: Any, wrist: Any, moved_joints: Any, both: bool = False) -> ArmChoice:
+    """The arm of a study, checked as the commands check ``--robot``, ``--wrist`` and
+    ``--moved-joints``."""
+    if robot is not None and not isinstance(robot, str | Path):
+        raise ReproError(f"robot {robot!r}: give an arm's name or its file (str or Path)")
+    readings = ("goal", "start", "both") if both else ("goal", "start")
+    if wrist not in readings:
+        raise ReproError(f"wrist {wrist!r}: use one of {', '.join(readings)}")
+    if isinstance(moved_joints, bool) or not isinstance(moved_joints, int):
+        raise ReproError(f"moved_joints {moved_joints!r}: give an integer (0: the arm's default)")
+    return ArmChoice(str(robot or ""), wrist, moved_joints)
+
+
+def _backend(backend: Any, specs: list[tuple[str, str, str]], arm: ArmChoice) -> str | None:
+    """The PUMA560's backend (default ``analytic``), or None for another arm, which
+    refuses one."""
+    other = any(is_other_arm(text, arm.robot) for _, _, text in specs)
+    if other:
+        if backend is not None:
+            raise ReproError(
+                f"backend {backend!r} chooses the PUMA560's collision world; another arm "
+                "plans among its scenario's exact primitives (leave the backend out)"
+            )
+        return None
+    return "analytic" if backend is None else backend
 
 
 class MemoryStore:
@@ -164,16 +234,19 @@ def sweep(
     grid: Mapping[str, Sequence[Any]] | None = None,
     seeds: Sequence[int] = (0,),
     planner: str = "improved",
-    backend: str = "analytic",
+    backend: str | None = None,
     out: str | Path | None = None,
     workers: int | None = 1,
     progress: bool = False,
     time_limit: float = 0.0,
+    robot: str | None = None,
+    wrist: str = "goal",
+    moved_joints: int = 0,
 ) -> list[Record]:
     """``repro sweep``: every combination of the ``grid`` values (``{"b": [0.5, 1.0]}``;
     None or empty: the scenarios' own parameters) on every scenario and seed; the
     records in task order, kept in the JSON-lines file ``out`` when given (a re-run plans
-    only what it lacks)."""
+    only what it lacks).  ``robot``, ``wrist`` and ``moved_joints`` as for :func:`plan`."""
     if grid is not None and not isinstance(grid, Mapping):
         raise ReproError(f"grid {grid!r}: give a dict of lists, e.g. {{'b': [0.5, 1.0]}}")
     _check_name(planner, "planner")
@@ -191,7 +264,9 @@ def sweep(
     specs = expand_specs(_specs(scenarios))
     seeds = check_seeds(seeds)
     check_size(settings(grid), len(specs), len(seeds))
-    tasks = grid_tasks(specs, grid, seeds, planner, backend, time_limit)
+    arm = _arm(robot, wrist, moved_joints)
+    backend = _backend(backend, specs, arm)
+    tasks = grid_tasks(specs, grid, seeds, planner, backend, time_limit, arm)
     store: Store = MemoryStore() if out is None else ResultLines(out)
     return execute(tasks, store, workers, None, progress, "sweep")
 
@@ -200,17 +275,21 @@ def compare(
     scenarios: Spec | Sequence[Spec],
     planners: Sequence[str] = ("improved", "baseline"),
     seeds: Sequence[int] = (0,),
-    backend: str = "analytic",
+    backend: str | None = None,
     out: str | Path | None = None,
     workers: int | None = 1,
     progress: bool = False,
     time_limit: float = 0.0,
+    robot: str | None = None,
+    wrist: str = "goal",
+    moved_joints: int = 0,
     **params: Any,
 ) -> Comparison:
     """``repro compare``: every planner on every scenario and seed (``params`` override
     planner parameters for all of them); the :class:`Comparison`, and with ``out`` its
     folder holds compare.jsonl (the cache), compare.md and compare.png as the command
-    writes them."""
+    writes them.  ``robot``, ``wrist`` (also ``"both"``: each reading a planner of its
+    own) and ``moved_joints`` as for :func:`plan`."""
     _check_pool(workers, progress, out, folder=True)
     if not isinstance(planners, str | Sequence):
         raise ReproError(f"planners {planners!r}: give a list of planners' names")
@@ -221,8 +300,18 @@ def compare(
     check_distinct(names, "planners")
     seeds = check_seeds(seeds)
     store: Store = MemoryStore() if out is None else ResultLines(Path(out) / "compare.jsonl")
+    arm = _arm(robot, wrist, moved_joints, both=True)
+    backend = _backend(backend, expand_specs(_specs(scenarios)), arm)
     c = run_comparison(
-        _specs(scenarios), names, seeds, store, backend, params, workers, time_limit=time_limit
+        _specs(scenarios),
+        names,
+        seeds,
+        store,
+        backend,
+        params,
+        workers,
+        time_limit=time_limit,
+        arm=arm,
     )
     if out is not None:
         command = f"repro.compare({_specs(scenarios)!r}, planners={names!r}, seeds={seeds!r})"
