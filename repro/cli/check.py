@@ -7,12 +7,18 @@ import math
 
 import numpy as np
 
+from ..atomic import shown
+from ..errors import ReproError
+from ..planners.arm.lattice import control_reach
 from ..robot.kinematics import reach_shell, wrist_centre
-from ..scenarios.load import load_scenario
+from ..runs.posed import is_other_arm
+from ..runs.task import Task
+from ..scenarios.load import load_scenario, read_spec
 from ..scenarios.model import Scenario
 from ..world.analytic import AnalyticWorld
 from ..world.collision import segment_closest
 from ..world.obstacles import box_to_balls
+from .args import add_arm_options
 from .commands import HELP
 
 
@@ -25,15 +31,95 @@ def register(sub) -> None:
         "the goal, the arm's reach shell (the least and greatest distance of the wrist centre "
         "from the shoulder), their distance, each ball's distance from the straight "
         "start-goal segment and the start's clearance.  Exit 0 when valid, 2 otherwise; a "
-        "start or goal in collision names the ball and the link.",
+        "start or goal in collision names the ball and the link.  Another arm's scenario "
+        "(or --robot ARM): the arm, its lattice's joints and reach, the exact obstacles, "
+        "the start and goal with their clearances.",
     )
     p.add_argument("scenario", metavar="SCENARIO", help="TOML file or built-in scenario name")
+    add_arm_options(p, wrist=None)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
+    text = read_spec(args.scenario)
+    if is_other_arm(text, args.robot or ""):
+        task = Task.make(
+            args.scenario,
+            "improved",
+            text=text,
+            robot=args.robot or "",
+            moved_joints=args.moved_joints,
+        )
+        lines, collides = arm_summary(task)
+        print(lines)
+        if collides:
+            raise ReproError(f"{shown(args.scenario)}: {collides}")
+        return 0
+    if args.moved_joints:
+        raise ReproError(
+            "--moved-joints is for another arm than the PUMA560 (whose lattice moves joints "
+            "1-3, Sec. 4.3); leave it out"
+        )
     print(summary(load_scenario(args.scenario)))
     return 0
+
+
+def arm_summary(task: Task) -> tuple[str, str]:
+    """Another arm's scenario as its planners take it (:mod:`repro.runs.posed`): the arm,
+    the lattice's joints and its control point's reach, the obstacles, the start and the
+    goal with their clearances; and why the scenario cannot be planned ("": it can), the
+    start or goal configuration in collision, naming the obstacle and the link."""
+    p = task.posed()
+    chain, world, problem = p.chain, p.world, p.problem
+    k = task.settings().moved(chain.name, chain.dof)
+    shoulder = chain.shoulder
+    lines = [f"scenario {task.scenario_name} on the {task.robot or chain.name}"]
+    lines.append(
+        f"  arm            {chain.name}: {chain.dof} joints, {len(chain.spheres)} collision "
+        f"spheres; the lattice moves joints 1-{k} and steers the origin of link frame {k + 1}"
+    )
+    lines.append(f"  joint 1        {_fmt(shoulder)} m")
+    lines.append(
+        f"  obstacles: {len(world.obstacles)} (exact), {len(world.field_balls())} "
+        "balls in the field's Sec. 3.1 cover"
+    )
+    for i, o in enumerate(world.obstacles):
+        lines.append(
+            f"    [{i}] {o.kind:<8} {o.name:<16} centre {_fmt(o.center)} m, dims {_fmt(o.dims)} m"
+        )
+    lines.append(f"  start joints   {_fmt(problem.start)} rad")
+    if problem.goal is not None:
+        lines.append(f"  goal joints    {_fmt(problem.goal)} rad")
+        goal_point = chain.frames(np.asarray(problem.goal))[k + 1, :3, 3]
+    else:
+        goal_point = np.asarray(problem.goal_point, dtype=float)
+    lines.append(
+        f"  goal  Xg0      {_fmt(goal_point)} m, "
+        f"{np.linalg.norm(goal_point - shoulder):.4f} m from joint 1"
+    )
+    reach = control_reach(chain, k)
+    far = float(np.linalg.norm(goal_point - shoulder))
+    beyond = "; the goal lies beyond it: the walks cannot reach it" if far > reach else ""
+    lines.append(
+        f"  reach          {reach:.4f} m from joint 1 (the control point's greatest "
+        f"distance){beyond}"
+    )
+    collides = ""
+    ends = [("start", problem.start)] + ([("goal", problem.goal)] if problem.goal else [])
+    for what, q in ends:
+        per = world.sphere_clearances(np.asarray(q, dtype=float))[0]
+        c = float(per.min()) if per.size else math.inf
+        lines.append(f"  {what} clearance {'no obstacles' if math.isinf(c) else f'{c:.4f} m'}")
+        if c <= 0 and not collides:
+            sphere = chain.spheres[int(np.argmin(per))]
+            centre = chain.sphere_centres(np.asarray(q, dtype=float))[0][int(np.argmin(per))]
+            hit = int(np.argmin([o.distance(centre)[0] for o in world.obstacles]))
+            name = world.obstacles[hit].name or f"obstacles[{hit}]"
+            collides = (
+                f"the {what} configuration collides: a sphere of link {chain.links[sphere.frame]}"
+                f" is {-c:.4f} m inside {name} ({world.obstacles[hit].kind})"
+            )
+    return "\n".join(lines), collides
 
 
 def _fmt(v) -> str:
