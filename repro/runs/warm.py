@@ -18,7 +18,16 @@ passes them:
 * on the analytic world, the calls ``repro identify`` makes from a known state of Table 4
   (:mod:`repro.paper.identify.scoring`): one step, one step towards several targets, the
   virtual target and the RRT's tree, each from a read-only wrist centre, as that module's
-  cached positions are (numba compiles a read-only array as a type of its own).
+  cached positions are (numba compiles a read-only array as a type of its own);
+* the arm kernels of :mod:`repro.kernels.chain` (:func:`warm_arms`): the paper's two walks
+  of :mod:`repro.planners.arm.lattice` (:data:`~repro.planners.arm.registry.PAPER`) for
+  the shipped :data:`ARM`, on :data:`SCENARIO` posed to it (a goal point: the improved
+  walk jumps out, the baseline is trapped) and to a goal configuration (the wrist's first
+  move and the last move), each re-checked as a result is
+  (:func:`~repro.planners.arm.result.measure`), and the checker's three questions that
+  OMPL's planners ask.  Every arm passes these kernels the same types (float64 and int64
+  arrays, C-contiguous and writable, whatever its joints: the checker and the lattice make
+  them so), so one arm covers them all.
 
 Once per process (a later call returns at once); a process forked from a warmed one
 inherits the compiled code.  ``python -m repro.runs.warm`` (run by ``make install``) warms
@@ -35,26 +44,35 @@ its own warm-up: the warm-up's plans run first in the parent (``warm(plans=True)
 
 from __future__ import annotations
 
+import contextlib
 import sys
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from typing import TypeVar
 
 import numpy as np
 
+from ..planners.arm.checker import ArmChecker
+from ..planners.arm.lattice import ArmProblem, ArmSettings
+from ..planners.arm.registry import PAPER, plan_arm
+from ..planners.arm.result import measure
 from ..planners.improved.invisible import invisible_obstacle
 from ..planners.improved.jump_out import jump_out
 from ..planners.improved.virtual_target import virtual_target
 from ..planners.lattice_astar import COSTS
 from ..planners.lattice_astar import NAME as LATTICE_ASTAR
 from ..planners.lattice_walk import Setup, setup
+from ..planners.params import PlannerParams
 from ..planners.registry import PLANNERS
 from ..planners.rrt import grow_tree, workspace_tree
+from ..robot.arms import arm
 from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560
+from ..scenarios.arm import paper_scene_for
 from ..scenarios.load import load_scenario
 from ..world import BACKENDS, open_world
+from ..world.arm_world import ArmWorld
 from .kernel_cache import (
     cache_misses,
     dispatchers,
@@ -78,9 +96,18 @@ POLL = 0.1
 COMPILE_SECONDS = 60
 """About how long the compile takes with an empty cache on two cores, s (measured: the
 README gives the numbers)."""
+ARM = "ur5"
+"""The shipped arm the arm kernels are warmed with (any arm would do: module docstring)."""
+ARM_GOAL = (0.6, -0.8, 0.8, 0.3, 0.2, 0.1)
+"""rad: the goal configuration of :data:`ARM`'s second warm-up problem, clear of
+:data:`SCENARIO`'s obstacles posed to it, its wrist joints away from their start."""
+ARM_COMPILE_SECONDS = 30
+"""About how long the arm kernels take to compile with an empty cache on two cores, s
+(measured: 29 s of a first UR5 plan's 35 s)."""
 
 _lock = threading.Lock()
 _warm = False
+_arms_warm = False
 _planned: set[tuple[str, str]] = set()
 """The (planner, backend) pairs this process (or the one it was forked from) has planned."""
 T = TypeVar("T")
@@ -109,21 +136,38 @@ def warm(
         planned = set(_planned) >= _warm_up_pairs()
         if _warm and (planned or not plans):
             return 0.0
-        done = threading.Event()
         compiled = list(dispatchers().values())
         misses = cache_misses(compiled)
-        if notify is not None:
-            watch = (done, notify, after, compiled, misses)
-            threading.Thread(target=_watch, args=watch, name="warm-watch", daemon=True).start()
         t0 = time.perf_counter()
-        try:
+        with _watching(notify, after, compiled):
             record = None if plans else recorded()
             if record is None or record[1] or not load_record(record[0]):
                 _plan_all()
+                _plan_arms()
                 write_record(compiled=cache_misses(compiled) > misses)
-        finally:
-            done.set()
         _warm = True
+        return time.perf_counter() - t0
+
+
+def warm_arms(notify: Callable[[], None] | None = None, after: float = NOTIFY_AFTER) -> float:
+    """Compile, or load from the cache, the kernels the arm planners use
+    (:mod:`repro.kernels.chain` and the field's, geometry's and jump's they share), once
+    per process, through the arm planners' own code (:func:`_plan_arms`), for a command
+    that plans another arm than the PUMA560 and finds no record of the warm-up
+    (:func:`repro.cli.warmup.ready_kernels`).  :func:`warm`
+    warms them too, and its record lists them; this leaves no record (a record says that
+    every kernel is compiled on disk).
+
+    ``notify`` and ``after`` as for :func:`warm`.  Returns the seconds it took, 0.0 when
+    this process (or the one it was forked from) was warm already."""
+    global _arms_warm
+    with _lock:
+        if _warm or _arms_warm:
+            return 0.0
+        t0 = time.perf_counter()
+        with _watching(notify, after, list(dispatchers().values())):
+            _plan_arms()
+        _arms_warm = True
         return time.perf_counter() - t0
 
 
@@ -146,6 +190,21 @@ def plan_warm(plan: Callable[[], T], planner: str, backend: str) -> T:
         _planned.add((planner, backend))
         if not first and loaded() == before:
             return answer
+
+
+@contextlib.contextmanager
+def _watching(notify: Callable[[], None] | None, after: float, compiled: list) -> Iterator[None]:
+    """Run the block with a watcher (:func:`_watch`) that calls ``notify``, from another
+    thread and at most once, when a kernel of ``compiled`` misses numba's cache while the
+    block has run for ``after`` seconds; the watcher ends with the block."""
+    done = threading.Event()
+    if notify is not None:
+        watch = (done, notify, after, compiled, cache_misses(compiled))
+        threading.Thread(target=_watch, args=watch, name="warm-watch", daemon=True).start()
+    try:
+        yield
+    finally:
+        done.set()
 
 
 def _watch(
@@ -206,6 +265,35 @@ def _identify_calls(st: Setup, T: np.ndarray, x: np.ndarray) -> None:
     virtual_target(fixed, st.goal, st.search.field, p, rng)
     grow = (st.centers, st.inflated, st.robot.reach, p.rrt_step, p.rrt_iterations, rng)
     grow_tree(fixed, st.goal, *grow)
+
+
+def _plan_arms() -> None:
+    """The arm warm-up's plans and checks (module docstring): each walk of
+    :data:`~repro.planners.arm.registry.PAPER` on each of :func:`arm_problems`,
+    re-checked; then a configuration, a batch and a motion put to the checker, as OMPL's
+    planners put them."""
+    world, params, problems = arm_problems()
+    settings = ArmSettings()
+    for problem in problems:
+        for name in PAPER:
+            plan = plan_arm(name, world, problem, params, settings, 0)
+            measure(plan, world, name, problem, 0, params, settings)
+    checker = ArmChecker(world)
+    start, goal = np.asarray(problems[-1].start), np.asarray(problems[-1].goal)
+    checker.colliding(start)
+    checker.in_collision(np.stack([start, goal]))
+    checker.motion(start, goal)
+
+
+def arm_problems() -> tuple[ArmWorld, PlannerParams, tuple[ArmProblem, ArmProblem]]:
+    """The arm warm-up's world, parameters and problems: :data:`ARM` among
+    :data:`SCENARIO`'s obstacles posed to it, from its zero configuration to the
+    scenario's goal point and to :data:`ARM_GOAL`
+    (:func:`~repro.scenarios.arm.paper_scene_for`)."""
+    scenario = load_scenario(SCENARIO)
+    obstacles, to_point = paper_scene_for(scenario, arm(ARM))
+    to_goal = ArmProblem(to_point.start, ARM_GOAL, f"{SCENARIO} ({ARM}, to a configuration)")
+    return ArmWorld(arm(ARM), obstacles), resolve_params(scenario), (to_point, to_goal)
 
 
 def _settings(name: str) -> list[dict[str, object]]:

@@ -100,3 +100,14 @@ def test_the_compile_notice_says_whether_later_runs_load_the_cache(monkeypatch, 
     monkeypatch.setattr(jit, "_off", True)
     say_compiling()
     assert capsys.readouterr().err.splitlines() == [NOTICE, NOTICE_NO_CACHE]
+
+
+def test_an_arm_command_says_it_compiles_the_arm_kernels(monkeypatch, capsys):
+    import repro.kernels.jit as jit
+    from repro.cli.warmup import ARM_NOTICE, ARM_NOTICE_NO_CACHE, say_compiling_arm
+
+    say_compiling_arm()
+    monkeypatch.setattr(jit, "_off", True)
+    say_compiling_arm()
+    assert capsys.readouterr().err.splitlines() == [ARM_NOTICE, ARM_NOTICE_NO_CACHE]
+    assert ARM_NOTICE.startswith("repro: compiling the arm kernels once, about ")

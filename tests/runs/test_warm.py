@@ -1,6 +1,6 @@
 """The warm-up compiles every kernel production uses, with the argument types production
-passes: after it, real plans (jump-outs, fallbacks, both backends) compile and load
-nothing; and no record's time holds a compile."""
+passes: after it, real plans (jump-outs, fallbacks, both backends, other arms) compile and
+load nothing; and no record's time holds a compile."""
 
 import json
 import os
@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from repro.cli.warmup import NOTICE
+from repro.cli.warmup import ARM_NOTICE, NOTICE
 from repro.planners.extras import ompl_installed
 from repro.runs.warm import dispatchers, warm
 
@@ -139,3 +139,113 @@ def test_on_a_cold_cache_the_compile_is_in_no_record_and_in_no_later_process(tmp
     )
     assert warmed.returncode == 0, warmed.stderr
     assert "loaded from the cache" in warmed.stderr
+
+
+def arm_commands() -> list[list[str]]:
+    """``repro plan`` of other arms than the PUMA560, as production runs them: both of
+    MotionBenchMaker's arms (6 and 7 joints) under the paper's walks, a PUMA scenario
+    posed to the iiwa (a goal point), the wrist kept at its start, and with OMPL the
+    complete planner and RRT-Connect to a goal point (its numeric IK)."""
+    ur5 = str(ROOT / "scenarios/mbm/ur5/box/box-0001.toml")
+    panda = str(ROOT / "scenarios/mbm/panda/box/box-0001.toml")
+    commands = [["plan", s, "--planner", p] for s in (ur5, panda) for p in ("improved", "baseline")]
+    commands.append(["plan", "paper-5.1", "--robot", "iiwa", "--planner", "improved"])
+    commands.append(["plan", panda, "--planner", "baseline", "--wrist", "start"])
+    if ompl_installed():
+        commands.append(["plan", ur5, "--planner", "improved-complete"])
+        commands.append(["plan", "paper-5.2", "--robot", "ur5", "--planner", "rrtconnect"])
+    return commands
+
+
+ARM_PRODUCTION = """
+import json, sys
+from repro.cli import main
+from repro.runs.kernel_cache import cache_misses, dispatchers
+from repro.runs.warm import warm
+
+warm()
+kernels = dispatchers()
+before = {name: set(map(str, d.signatures)) for name, d in kernels.items()}
+misses = cache_misses()
+codes = [main(argv) for argv in json.loads(sys.argv[1])]
+gained = {n: sorted(set(map(str, d.signatures)) - before[n]) for n, d in kernels.items()}
+gained = {n: s for n, s in gained.items() if s}
+print(json.dumps({"gained": gained, "compiled": cache_misses() - misses, "codes": codes}))
+"""
+"""Warm up, then run the ``repro`` commands of argv[1]; print what each kernel gained
+(compiled or loaded) during them, how many compiles they started and their exit codes."""
+
+
+@pytest.mark.slow
+def test_after_the_warm_up_an_arm_plan_compiles_and_loads_nothing():
+    """Slow tier: a fresh process warms up, then plans other arms (about 20 s)."""
+    commands = arm_commands()
+    out = subprocess.run(
+        [sys.executable, "-c", ARM_PRODUCTION, json.dumps(commands)],
+        capture_output=True, text=True, timeout=900, env=os.environ,
+    )
+    assert out.returncode == 0, out.stderr
+    report = json.loads(out.stdout.splitlines()[-1])
+    assert report["gained"] == {}, "loaded after the warm-up: " + ", ".join(report["gained"])
+    assert report["compiled"] == 0
+    assert set(report["codes"]) <= {0, 1} and len(report["codes"]) == len(commands), out.stderr
+
+
+@pytest.mark.slow
+def test_after_the_install_warm_up_on_a_cold_cache_an_arm_command_compiles_nothing(tmp_path):
+    """``make install``'s warm-up on an empty cache, then a first arm plan in a fresh
+    process: it neither compiles nor says so (about 2 minutes on two cores)."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    warmed = subprocess.run(
+        [sys.executable, "-m", "repro.runs.warm"],
+        capture_output=True, text=True, timeout=900, env=env,
+    )
+    assert warmed.returncode == 0, warmed.stderr
+    assert "compiled" in warmed.stderr
+    ur5 = str(ROOT / "scenarios/mbm/ur5/box/box-0001.toml")
+    first = subprocess.run(
+        [sys.executable, "-c", PLAN_COUNTING, "plan", ur5, "--planner", "baseline"],
+        capture_output=True, text=True, timeout=300, env=env,
+    )
+    assert first.returncode in (0, 1), first.stderr
+    assert "box-0001 baseline" in first.stderr
+    assert first.stdout.split() == ["0"]  # no kernel missed the cache
+    assert "compiling" not in first.stderr
+
+
+PUMA_OWN = {"checks", "astar", "step", "lattice", "motion", "walk"}
+"""The kernel modules only the PUMA560's planners call."""
+
+ARM_COLD = """
+import json
+from repro.cli.warmup import ready_kernels
+from repro.runs.kernel_cache import dispatchers
+
+ready_kernels(arm=True)
+misses = {n: sum(d.stats.cache_misses.values()) for n, d in dispatchers().items()}
+print(json.dumps({n: m for n, m in misses.items() if m}))
+"""
+"""A command's readying of the arm kernels; print which kernels missed numba's cache."""
+
+
+@pytest.mark.slow
+def test_on_a_cold_cache_an_arm_command_compiles_the_arm_kernels_alone_and_says_so(tmp_path):
+    """About 40 s on two cores: the arm kernels compile (the chain's, and the field's,
+    geometry's and jump's kernels the arm planners share with the PUMA560's), none of the
+    PUMA560's own (its checker's, A*'s, step's, lattice's, motion's, walk's), with
+    :data:`ARM_NOTICE` said once; the next arm command loads them and says nothing."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "numba")}
+    runs = [
+        subprocess.run(
+            [sys.executable, "-c", ARM_COLD],
+            capture_output=True, text=True, timeout=600, env=env,
+        )
+        for _ in range(2)
+    ]
+    for out in runs:
+        assert out.returncode == 0, out.stderr
+    cold, again = (json.loads(out.stdout.splitlines()[-1]) for out in runs)
+    modules = {name.rsplit(".", 1)[0].rsplit(".", 1)[1] for name in cold}
+    assert "chain" in modules and not modules & PUMA_OWN, cold
+    assert runs[0].stderr.count(ARM_NOTICE) == 1 and NOTICE not in runs[0].stderr
+    assert again == {} and "compiling" not in runs[1].stderr

@@ -9,12 +9,16 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
+import repro.cli.warmup as warmup
 import repro.runs.kernel_cache as kernel_cache
 import repro.runs.warm as warm_module
+from repro.planners.arm.lattice import ArmSettings
+from repro.planners.arm.registry import PAPER, plan_arm
 from repro.runs.kernel_cache import compiled_on_disk, record_path, recorded
-from repro.runs.warm import plan_warm
+from repro.runs.warm import arm_problems, plan_warm
 
 
 def run(code: str, *args: str, env: dict | None = None) -> subprocess.CompletedProcess:
@@ -45,7 +49,7 @@ NO_PLANS = """
 import repro.runs.warm as w
 def refuse():
     raise AssertionError("the warm-up planned")
-w._plan_all = refuse
+w._plan_all = w._plan_arms = refuse
 """
 """Make this process's warm-up fail if it plans."""
 
@@ -139,10 +143,11 @@ def test_a_record_made_by_a_compile_is_planned_again(monkeypatch):
     planned, written = [], []
     monkeypatch.setattr(warm_module, "_warm", False)
     monkeypatch.setattr(warm_module, "recorded", lambda: ({}, True))
-    monkeypatch.setattr(warm_module, "_plan_all", lambda: planned.append(1))
+    monkeypatch.setattr(warm_module, "_plan_all", lambda: planned.append("puma560"))
+    monkeypatch.setattr(warm_module, "_plan_arms", lambda: planned.append("arms"))
     monkeypatch.setattr(warm_module, "write_record", lambda compiled: written.append(compiled))
     warm_module.warm()
-    assert planned == [1] and written == [False]
+    assert planned == ["puma560", "arms"] and written == [False]
 
 
 def test_the_record_lives_in_numbas_cache_folder(on_disk):
@@ -153,7 +158,7 @@ def test_the_record_lives_in_numbas_cache_folder(on_disk):
 
 
 LOADED_THEN_PLANNED = (
-    NO_PLANS.replace("w._plan_all = refuse", "")
+    NO_PLANS.replace("w._plan_all = w._plan_arms = refuse", "")
     + """
 import json
 from repro.runs import execute
@@ -182,3 +187,61 @@ def test_after_a_warm_up_that_loaded_a_first_plan_of_each_planner_is_planned_twi
     attempts, planned = json.loads(run(LOADED_THEN_PLANNED).stdout.splitlines()[-1])
     assert attempts == 2 + 1 + 2  # the child's plan opens its world in the child
     assert planned
+
+
+def test_the_record_holds_every_arm_kernel_an_arm_plan_loads(on_disk):
+    """The warm-up's record lists the arm kernels (:mod:`repro.kernels.chain`) with every
+    argument type an arm plan gives them, so a warm-up that loads its record holds them."""
+    world, params, problems = arm_problems()
+    for problem in problems:
+        plan_arm("improved", world, problem, params, ArmSettings(), 0)
+    record = recorded()[0]
+    held = {
+        name: set(map(str, d.signatures))
+        for name, d in kernel_cache.dispatchers().items()
+        if name.startswith("repro.kernels.chain.") and d.signatures
+    }
+    assert held
+    for name, signatures in held.items():
+        assert signatures <= set(map(str, record.get(name, []))), name
+
+
+def test_the_arm_warm_up_plans_jump_outs_traps_and_the_wrists_moves():
+    """Its goal point traps both walks (the improved one jumps out, the baseline grows its
+    RRT); both reach its goal configuration, the wrist's joints moved first and the last
+    move made to it."""
+    world, params, (to_point, to_goal) = arm_problems()
+    for name in PAPER:
+        trapped = plan_arm(name, world, to_point, params, ArmSettings(), 0)
+        assert trapped.extreme, name
+        reached = plan_arm(name, world, to_goal, params, ArmSettings(), 0)
+        k = reached.extra["moved_joints"]
+        assert reached.success, (name, reached.reason)
+        assert np.array_equal(reached.path[1][k:], np.asarray(to_goal.goal)[k:])
+        assert np.array_equal(reached.path[-1], np.asarray(to_goal.goal))
+
+
+def test_the_arm_warm_up_runs_once_per_process(monkeypatch):
+    planned = []
+    monkeypatch.setattr(warm_module, "_warm", False)
+    monkeypatch.setattr(warm_module, "_arms_warm", False)
+    monkeypatch.setattr(warm_module, "_plan_arms", lambda: planned.append(1))
+    warm_module.warm_arms()
+    assert warm_module.warm_arms() == 0.0 and planned == [1]
+    monkeypatch.setattr(warm_module, "_arms_warm", False)
+    monkeypatch.setattr(warm_module, "_warm", True)  # warm() warms the arm kernels too
+    assert warm_module.warm_arms() == 0.0 and planned == [1]
+
+
+def test_a_command_readies_the_arm_kernels_alone_unless_they_are_on_disk(monkeypatch):
+    calls = []
+    monkeypatch.setattr(warmup, "warm_arms", lambda notify: calls.append(("arms", notify)))
+    monkeypatch.setattr(warmup, "warm", lambda notify: calls.append(("all", notify)))
+    monkeypatch.setattr(warmup, "compiled_on_disk", lambda: True)
+    warmup.ready_kernels(arm=True)
+    warmup.ready_kernels()
+    assert calls == []
+    monkeypatch.setattr(warmup, "compiled_on_disk", lambda: False)
+    warmup.ready_kernels(arm=True)
+    warmup.ready_kernels()
+    assert calls == [("arms", warmup.say_compiling_arm), ("all", warmup.say_compiling)]
