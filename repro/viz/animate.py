@@ -27,6 +27,7 @@ from ..world.obstacles import ball_arrays
 from ..world.sessions import bullet_world
 from .approach import PlanPicture, closest_approach, position_text
 from .bullet_plan import PATH_RADIUS, build_scene, cameras, label_scene, supersampled, view_name
+from .chain_view import chain_frames
 from .scene import add_arm, add_tube, rgba
 from .style import GHOST_RGBA, PATH_COLOUR, pyplot
 
@@ -54,7 +55,9 @@ def frame_positions(pic: PlanPicture, max_frames: int) -> list[float]:
 def animate(result: Record, out: Path, fps: int = 12, max_frames: int = 60, dpi: int = 100) -> Path:
     """Write an animation of ``result`` (a record with its path and scenario) to ``out``
     (``.gif`` or ``.mp4``): at most ``max_frames`` frames at ``fps`` frames per second, the
-    first and the last held :data:`HOLD_S`; ``dpi`` sets the size of the lettering."""
+    first and the last held :data:`HOLD_S`; ``dpi`` sets the size of the lettering.  A
+    record of another arm than the PUMA560 is drawn frame by frame in the 3-D view of
+    :func:`~.chain_view.chain_frames`."""
     from matplotlib import animation
 
     out = Path(out)
@@ -63,7 +66,10 @@ def animate(result: Record, out: Path, fps: int = 12, max_frames: int = 60, dpi:
         raise ReproError(f"{out}: the animation file must end in .gif or .mp4")
     if suffix == ".mp4" and not animation.writers.is_available("ffmpeg"):
         raise ReproError(f"{out}: .mp4 needs ffmpeg on PATH; install it or write a .gif")
-    frames = list(_frames(result, max_frames, dpi))
+    if result.scenario_data.robot:  # another arm than the PUMA560: its own 3-D view
+        frames = list(chain_frames(result, max_frames, dpi))
+    else:
+        frames = list(_frames(result, max_frames, dpi))
     if suffix == ".gif":
         data = _gif(frames, fps)
     else:

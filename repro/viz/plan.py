@@ -24,6 +24,7 @@ from .approach import (
     profile,
     snapshot_indices,
 )
+from .chain_plan import chain_plan_figure
 from .depth import densify, hidden, runs, towards_viewer
 from .style import (
     APPROACH_COLOUR,
@@ -50,6 +51,8 @@ PROJECTIONS = (
     ("side view (from -y)", (0, 2), np.array([0.0, -1.0, 0.0])),
 )
 """The orthographic projections: title, the two coordinates shown, towards the viewer."""
+PUMA_VIEW = (22, -58)
+"""The 3-D view of Figs. 2 and 4: elevation and azimuth, deg."""
 
 
 def _line(ax, pts, balls, towards, colour, lw, zorder, dims=None, **kw) -> None:
@@ -259,12 +262,17 @@ def _legend_handles(pic: PlanPicture) -> list:
     return handles
 
 
-def plan_figure(result: Record, title: str, view=(22, -58)):
-    """The plan of ``result`` in a 3-D view (``view``: elevation and azimuth, deg) with
-    depth cues, its top and side views and the clearance from each ball along the path;
-    axes in metres.  Returns the Matplotlib figure (to save).
+def plan_figure(result: Record, title: str, view: tuple[float, float] | None = None):
+    """The plan of ``result`` in a 3-D view (``view``: elevation and azimuth, deg; None:
+    :data:`PUMA_VIEW`) with depth cues, its top and side views and the clearance from each
+    ball along the path; axes in metres.  Returns the Matplotlib figure (to save).
 
-    ``result`` must hold its path (``joints``, ``end_points``) and ``scenario_data``."""
+    ``result`` must hold its path (``joints``, ``end_points``) and ``scenario_data``; a
+    record of another arm than the PUMA560 (``scenario_data.robot`` given) is drawn by
+    :func:`~.chain_plan.chain_plan_figure` (None: a view towards its goal)."""
+    if result.scenario_data.robot:
+        return chain_plan_figure(result, title, view)
+    view = PUMA_VIEW if view is None else view
     plt = pyplot()
     pic = picture(result)
     fig = plt.figure(figsize=(13.5, 7.2))

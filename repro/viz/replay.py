@@ -40,6 +40,9 @@ from ..world.collision import arm_clearance
 from ..world.obstacles import ball_arrays
 from .approach import PlanPicture, picture
 from .bullet_plan import cameras
+from .chain_replay import ArmWindow, add_scene, gui_urdf, window_aim
+from .chain_scene import ChainPicture, chain_picture
+from .chain_view import TIP_COLOUR
 from .playback import Playback
 from .scene import add_balls, add_sphere, rgba
 from .screenshot import Line, screenshot
@@ -99,6 +102,28 @@ def replay_scene(record: Record) -> ReplayScene:
         gap = np.array([pic.approach.on_link, pic.approach.on_ball])
         lines.append(Line(gap, rgba(APPROACH_COLOUR)[:3]))
     return ReplayScene(dense, states, clear, pic, lines)
+
+
+@dataclass(frozen=True)
+class ChainReplayScene:
+    """What a replay shows of another arm's record: the ``picture``
+    (:class:`~.chain_scene.ChainPicture`: the dense path, the index in it of each planned
+    state, the arm's clearance from the obstacles at each dense configuration) and the
+    debug ``lines``: the tip's path and the control point's."""
+
+    picture: ChainPicture
+    lines: list[Line]
+
+
+def chain_replay_scene(record: Record) -> ChainReplayScene:
+    """The :class:`ChainReplayScene` of ``record`` (another arm's, with path and scenario)."""
+    pic = chain_picture(record)
+    most = MAX_PATH_SEGMENTS // 2  # two lines, as many segments as the PUMA560's one
+    lines = [
+        Line(thinned(pic.tip_path, most), rgba(TIP_COLOUR)[:3], 2.0),
+        Line(thinned(pic.control_path, most), rgba(PATH_COLOUR)[:3]),
+    ]
+    return ChainReplayScene(pic, lines)
 
 
 def _build(world: BulletWorld, pic: PlanPicture, lines: Sequence[Line]) -> None:
@@ -178,6 +203,8 @@ def replay(
     writes to stdout is dropped): PyBullet's window does not take a window manager's
     request to close, so closing it breaks its X connection and Xlib ends its process at
     once (saying "X connection ... broken"), which this process reports as closed."""
+    if record.scenario_data.robot:  # another arm: refused here when it has no URDF
+        gui_urdf(record.scenario_data.robot)
     need_display()
     if screenshot_to is not None and seconds is None:
         raise ReproError("a screenshot is taken when the replay's time runs out; give seconds")
@@ -230,6 +257,8 @@ def _replay_here(
     opened: Callable[[], None] | None,
 ) -> Replayed:
     """:func:`replay` in this process."""
+    if record.scenario_data.robot:
+        return _replay_chain_here(record, speed, loop, seconds, screenshot_to, opened)
     scene = replay_scene(record)
     world = BulletWorld((), record.link_radius, gui=True)
     try:
@@ -244,23 +273,69 @@ def _replay_here(
         play = Playback(scene.states, len(scene.dense), loop=loop, speed=speed)
         above = [*aim[3][:2], scene.picture.extent_points()[:, 2].max() + 0.08]
         viewer = Viewer(world, controls, play, scene.dense, scene.clearance, above)
-        if opened is not None:
-            opened()
-        start = time.monotonic()
-        why = viewer.run(aim, None if seconds is None else start + seconds)
-        elapsed = time.monotonic() - start
-        if screenshot_to is None:
-            return Replayed(why, viewer.frames, elapsed, None)
-        if why != "time":
-            raise ReproError(
-                f"the replay was {'quit' if why == 'quit' else 'closed'} before its time ran "
-                f"out; {shown(screenshot_to)} was not written"
-            )
-        from PIL import Image
-
-        buf = io.BytesIO()
-        Image.fromarray(screenshot(world, scene.lines)).save(buf, format="PNG")
-        write_bytes_atomic(screenshot_to, buf.getvalue())
-        return Replayed(why, viewer.frames, elapsed, Path(screenshot_to))
+        return _watch(world, viewer, aim, scene.lines, seconds, screenshot_to, opened)
     finally:
         world.close()
+
+
+def _replay_chain_here(
+    record: Record,
+    speed: float,
+    loop: bool,
+    seconds: float | None,
+    screenshot_to: Path | None,
+    opened: Callable[[], None] | None,
+) -> Replayed:
+    """:func:`replay` in this process for another arm than the PUMA560
+    (:mod:`.chain_replay`): its URDF and its obstacle primitives in the window."""
+    scene = chain_replay_scene(record)
+    pic = scene.picture
+    urdf = gui_urdf(record.scenario_data.robot)
+    window = ArmWindow(pic.chain, urdf, record.scenario_data.primitives)
+    try:
+        p, cid = window.pybullet, window.client
+        for flag in WITHOUT:
+            p.configureDebugVisualizer(getattr(p, f"COV_ENABLE_{flag}"), 0, physicsClientId=cid)
+        add_scene(window, pic, scene.lines)
+        controls = Controls(window, speed)
+        pose(window, pic.dense[0], window.joints)
+        p.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 1, physicsClientId=cid)
+        aim = window_aim(window, pic)
+        play = Playback(pic.states, len(pic.dense), loop=loop, speed=speed)
+        above = [*aim[3][:2], pic.view_box(0.0)[1][2] + 0.05]
+        viewer = Viewer(window, controls, play, pic.dense, pic.clearance, above, window.joints)
+        return _watch(window, viewer, aim, scene.lines, seconds, screenshot_to, opened)
+    finally:
+        window.close()
+
+
+def _watch(
+    world,
+    viewer: Viewer,
+    aim: Aim,
+    lines: Sequence[Line],
+    seconds: float | None,
+    screenshot_to: Path | None,
+    opened: Callable[[], None] | None,
+) -> Replayed:
+    """Run ``viewer`` in the window of ``world`` from the camera ``aim`` until it ends
+    (or ``seconds`` pass), then write the window, with ``lines`` drawn over it, to
+    ``screenshot_to`` when given."""
+    if opened is not None:
+        opened()
+    start = time.monotonic()
+    why = viewer.run(aim, None if seconds is None else start + seconds)
+    elapsed = time.monotonic() - start
+    if screenshot_to is None:
+        return Replayed(why, viewer.frames, elapsed, None)
+    if why != "time":
+        raise ReproError(
+            f"the replay was {'quit' if why == 'quit' else 'closed'} before its time ran "
+            f"out; {shown(screenshot_to)} was not written"
+        )
+    from PIL import Image
+
+    buf = io.BytesIO()
+    Image.fromarray(screenshot(world, lines)).save(buf, format="PNG")
+    write_bytes_atomic(screenshot_to, buf.getvalue())
+    return Replayed(why, viewer.frames, elapsed, Path(screenshot_to))

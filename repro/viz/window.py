@@ -12,6 +12,7 @@ import ctypes.util
 import os
 import sys
 import time
+from collections.abc import Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -151,12 +152,13 @@ class Controls:
         return [a for a in actions if a != "panels"]
 
 
-def pose(world: BulletWorld, q: Array) -> None:
+def pose(world: BulletWorld, q: Array, joints: Sequence[int] | None = None) -> None:
     """Move the window's arm to ``q`` (6,), rad, in one call (the GUI waits a frame for
-    each)."""
+    each); ``joints`` are the PyBullet joints of ``q``'s angles (None: the first ones,
+    the PUMA560's; another arm's URDF has fixed joints among them)."""
     world.pybullet.resetJointStatesMultiDof(
         world.arm,
-        list(range(world.n_joints)),
+        list(range(world.n_joints)) if joints is None else list(joints),
         [[float(a)] for a in q],
         physicsClientId=world.client,
     )
@@ -164,9 +166,9 @@ def pose(world: BulletWorld, q: Array) -> None:
 
 class Viewer:
     """A replay's frame loop: read the controls, move the playback on, pose the arm at the
-    ``dense`` configuration (k, 6), rad, it has reached, and redraw the status line at
-    ``status_at`` (m) with the ``clearance`` there (k,), m, at most every
-    :data:`STATUS_S`."""
+    ``dense`` configuration (k, dof), rad, it has reached (its PyBullet ``joints``,
+    :func:`pose`), and redraw the status line at ``status_at`` (m) with the
+    ``clearance`` there (k,), m, at most every :data:`STATUS_S`."""
 
     def __init__(
         self,
@@ -176,7 +178,9 @@ class Viewer:
         dense: Array,
         clearance: Array,
         status_at: npt.ArrayLike,
+        joints: Sequence[int] | None = None,
     ) -> None:
+        self.joints = joints
         self.world, self.controls, self.play = world, controls, play
         self.dense, self.clearance = dense, clearance
         self.status_at = [float(x) for x in status_at]
@@ -218,7 +222,7 @@ class Viewer:
         play.advance(dt)
         if play.index != self.drawn:
             self.drawn = play.index
-            pose(self.world, self.dense[self.drawn])
+            pose(self.world, self.dense[self.drawn], self.joints)
         c = self.clearance[self.drawn]
         text = f"state {play.state} of {len(play.states) - 1}"
         text += f", clearance {1e3 * c:.0f} mm" if np.isfinite(c) else ""
