@@ -21,6 +21,7 @@ File format (lengths m, angles rad, the arm's base frame)::
 
 from __future__ import annotations
 
+import functools
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -93,6 +94,7 @@ def to_toml(sc: ArmScenario) -> str:
     return "\n".join(lines) + "\n"
 
 
+@functools.lru_cache(maxsize=4096)
 def is_arm_scenario(text: str) -> bool:
     """Is ``text`` an arm scenario (TOML with a ``robot`` key), not one of the PUMA560's?"""
     try:

@@ -18,7 +18,7 @@ from ..numbers import read_float, read_int
 from ..planners.overrides import field_types, params_from_mapping, split_assignment
 from ..runs.record import Record
 from ..runs.task import PUMA_CHOICE, SEED_END, ArmChoice, Task, check_distinct
-from ..scenarios.load import check_distinct_scenarios
+from ..scenarios.load import check_distinct_scenarios, read_spec
 from ..viz.style import pyplot, save
 from .stats import wilson
 
@@ -163,6 +163,7 @@ def grid_tasks(
         over = dict(zip(keys, combo, strict=True))
         where = setting(over)
         for spec, _, text in scenarios:
+            text = read_spec(spec) if text is None else text
             (kw,) = arm.readings(text, planner)  # one reading of the wrist: a sweep's own
             for s in seeds:
                 tasks.append(
