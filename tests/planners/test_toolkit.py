@@ -3,6 +3,7 @@ motion checks that include the limits, a shortcut smoother, all counted on the q
 checker; and ``repro plugin new``, whose template installs with pip and runs in
 ``repro compare``."""
 
+import json
 import os
 import subprocess
 import sys
@@ -118,6 +119,20 @@ def test_a_new_plug_in_installs_with_pip_and_runs_in_repro_compare(tmp_path):
     md = (out / "compare.md").read_text()
     row = next(x for x in md.splitlines() if x.startswith("| my-rrt |"))
     assert row.split(" | ")[1].startswith(("3/3", "2/3")), row  # it solves, judged
+    for arm, joints in (("ur5", 6), ("panda", 7)):  # the template plans any number of joints
+        plan = tmp_path / f"{arm}.json"
+        problem = REPO / "scenarios" / "mbm" / arm / "box" / "box-0001.toml"
+        planned = subprocess.run(
+            [*run, "plan", str(problem), "--planner", "my-rrt", "--out", str(plan)],
+            capture_output=True,
+            text=True,
+            env=env,
+            timeout=300,
+        )
+        assert planned.returncode == 0, planned.stderr  # seed 0 reaches the goal, re-checked
+        rec = json.loads(plan.read_text())
+        assert rec["robot"] == arm and rec["dense_valid"] is True
+        assert {len(q) for q in rec["joints"]} == {joints}
 
     def new(name: str) -> subprocess.CompletedProcess:
         argv = [*run, "plugin", "new", name, "--folder", str(tmp_path / "my-rrt")]
