@@ -39,6 +39,10 @@ from ..robot.model import PUMA560, Robot, within_limits
 from ..world import open_world
 from ..world.base import World
 from ..world.obstacles import Ball
+from .arm.checker import ArmChecker
+from .arm.lattice import ArmPlan, ArmSettings
+from .arm.ompl import goal_configuration
+from .arm.result import GOAL_TOLERANCE
 from .field import goal_warnings
 from .motion import FREE, UNPROVEN, Checker
 from .params import PlannerParams
@@ -372,10 +376,6 @@ def ask_arm(
     the control point) and return its :class:`Answer`, as :meth:`PluginPlanner.ask` does
     on the PUMA560.  A goal point is given a goal configuration by numeric IK (on a
     checker of its own, not the plug-in's)."""
-    from .arm.checker import ArmChecker
-    from .arm.lattice import ArmSettings
-    from .arm.ompl import goal_configuration
-
     t0 = time.perf_counter()
     chain = world.chain
     own = ArmChecker(world)
@@ -427,10 +427,6 @@ def judge_arm(answer: Any, world: Any, problem: Any, params: PlannerParams, k: i
     configuration (within :data:`~repro.planners.arm.result.GOAL_TOLERANCE` rad) or, for a
     goal point, the control point within ``goal_tolerance``.  The checks counted are the
     plug-in's own."""
-    from .arm.checker import ArmChecker
-    from .arm.lattice import ArmPlan
-    from .arm.result import GOAL_TOLERANCE
-
     chain = world.chain
     start = np.asarray(problem.start, dtype=float)
     if not isinstance(answer, Answer):

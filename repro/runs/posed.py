@@ -56,8 +56,9 @@ def is_other_arm(text: str, robot: str) -> bool:
     arm_file = is_arm_scenario(text)
     if robot == PUMA and arm_file:
         raise ReproError(
-            "--robot puma560: an arm scenario (a joint start and goal among primitives) "
-            "plans on a serial arm of the arm planners; the PUMA560 plans the paper's "
+            "--robot puma560: this is an arm scenario (a joint start and goal among exact "
+            "primitives), planned on the arm it names or on another serial arm (--robot "
+            "ur5, panda, iiwa, a URDF or a DH table); the PUMA560 plans the paper's "
             "scenarios (e.g. paper-5.1)"
         )
     return arm_file or robot not in ("", PUMA)
@@ -69,6 +70,7 @@ def robot_digest(robot: str) -> str:
     file plans again."""
     if robot in ("", PUMA) or robot in ARMS:
         return ""
+    robot_of(robot)  # not a shipped arm, a URDF nor a DH table: says so
     try:
         return hashlib.sha256(Path(robot).read_bytes()).hexdigest()[:20]
     except OSError as exc:

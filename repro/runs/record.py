@@ -20,6 +20,7 @@ import numpy.typing as npt
 
 from ..errors import ReproError
 from ..machine import machine_line
+from ..planners.arm.result import control_points, dense, measure
 from ..planners.params import PlannerParams
 from ..planners.result import Fallbacks, PlanResult, replay_path
 from ..robot.kinematics import link_frames
@@ -204,8 +205,6 @@ class Record:
         (Eqs. 18-21 over the lattice's ``k`` joints and its control point) with the
         joint-space length and the tip's travel beside them.  A path that fails the dense
         re-check is a failure, saying so."""
-        from ..planners.arm.result import control_points, dense, measure
-
         world, problem = posed.world, posed.problem
         m = measure(plan, world, task.planner, problem, task.seed, params, task.settings())
         path = np.asarray(m.path, dtype=float)

@@ -181,6 +181,7 @@ def test_a_colliding_start_fails_every_planner_alike():
     for name in ("improved", "baseline"):
         r = plan_lattice(name, world, problem, PlannerParams(), ArmSettings(), 0)
         assert not r.success and len(r.path) == 1, r.reason
+        assert r.reason == "the start configuration collides"
 
 
 @pytest.mark.skipif(not ompl_installed(), reason="needs the [ompl] extra")
@@ -224,18 +225,20 @@ def _plan(*argv):
 def test_repro_plan_on_an_arm_scenario_writes_a_rechecked_result(tmp_path):
     out = tmp_path / "r.json"
     p = _plan(BOX, "--planner", "baseline", "--out", out)
-    assert p.returncode in (0, 1), p.stderr
-    assert "(ur5, 6 joints)" in p.stderr and "dense re-check: free" in p.stderr
-    saved = json.loads(out.read_text())
-    r = saved["arm_result"]
-    assert r["planner"] == "baseline" and r["dense_valid"] and len(r["path"]) >= 1
-    assert saved["scenario"].startswith('name = "box-0001"')
+    assert p.returncode == 1, p.stderr  # box-0001 traps the baseline: its steps run out
+    assert "(ur5, 6 joints, lattice joints 1-3): FAILED: step budget of 400 spent" in p.stderr
+    assert "dense re-check: free" in p.stderr
+    r = json.loads(out.read_text())
+    assert r["planner"] == "baseline" and r["robot"] == "ur5" and r["dense_valid"] is True
+    assert len(r["joints"]) == 401 and r["scenario_data"]["name"] == "box-0001"
 
 
 def test_repro_plan_poses_a_paper_scene_to_another_arm():
     p = _plan("paper-5.1", "--robot", "iiwa", "--planner", "baseline")
     assert p.returncode == 0, p.stderr
-    assert "paper-5.1 (iiwa) baseline seed 0 (iiwa, 7 joints): reached the goal" in p.stderr
+    assert "paper-5.1 baseline seed 0 (iiwa, 7 joints, lattice joints 1-4): reached the goal" in (
+        p.stderr
+    )
 
 
 @pytest.mark.parametrize(
@@ -244,7 +247,7 @@ def test_repro_plan_poses_a_paper_scene_to_another_arm():
         ((BOX, "--robot", "panda"), "'start' must be 7 joint angles (rad) for the arm panda"),
         ((BOX, "--robot", "puma560"), "is an arm scenario"),
         ((BOX, "--robot", "nope"), "not a shipped arm"),
-        ((BOX, "--backend", "analytic"), "--backend chooses the PUMA560's"),
+        ((BOX, "--backend", "analytic"), "--backend analytic: chooses the PUMA560's"),
         ((BOX, "--planner", "lattice-astar"), "unknown arm planner 'lattice-astar'"),
         ((BOX, "--moved-joints", "6"), "must be <= 5, got 6"),
         (("paper-5.1", "--robot", "ur5", "--moved-joints", "5", "--planner", "rrtconnect"), ""),
@@ -252,8 +255,8 @@ def test_repro_plan_poses_a_paper_scene_to_another_arm():
 )
 def test_repro_plan_refuses_bad_arm_input_in_one_line(argv, words):
     p = _plan(*argv)
-    if not words:  # a valid request: it plans, whatever the outcome
-        assert p.returncode in (0, 1), p.stderr
+    if not words:  # a valid request: RRT-Connect reaches the IK goal of 5 moved joints
+        assert p.returncode == 0 and "(ur5, 6 joints, lattice joints 1-5): reached" in p.stderr
         return
     assert p.returncode == 2 and words in p.stderr, p.stderr
     assert p.stderr.count("\n") == 1 and "Traceback" not in p.stderr

@@ -95,7 +95,12 @@ def test_a_dh_file_reads_and_plans(tmp_path):
         capture_output=True,
         text=True,
     )
-    assert p.returncode in (0, 1) and "(corke-puma, 6 joints)" in p.stderr, p.stderr
+    # planned on the table's arm, named by its file; its spheres along the links meet
+    # paper-5.1's ball at the zero configuration, so the walk cannot start
+    assert p.returncode == 1, p.stderr
+    assert "(arm.toml, 6 joints, lattice joints 1-3): FAILED: the start configuration collides" in (
+        p.stderr
+    )
 
 
 @pytest.mark.parametrize(

@@ -8,6 +8,8 @@ import sys
 
 import pytest
 
+from repro.planners.params import PlannerParams
+from repro.runs.record import Record
 from repro.studies.benchmark_report import write_markdown
 from repro.studies.mbm import SCENES, problem_files
 from repro.studies.mbm_report import markdown
@@ -34,22 +36,36 @@ def test_the_section_replaces_only_itself(tmp_path):
 
 
 def _result(planner, scenario, success, checks=100, robot="ur5"):
-    return {
-        "planner": planner,
-        "robot": robot,
-        "scenario": scenario,
-        "scene": "box",
-        "seed": 0,
-        "success": success,
-        "plan_s": 0.1,
-        "checks": checks,
-        "motion_checks": 10,
-        "joint_length": 5.0,
-        "dx_sum": 1.0,
-        "min_clearance": 0.01,
-        "dense_valid": True,
-        "extra": {"reached_point": success},
-    }
+    """A record of a plan on ``robot``: only what the report reads is set."""
+    return Record(
+        success=success,
+        reason="reached the goal configuration" if success else "failed",
+        planner=planner,
+        scenario=scenario,
+        seed=0,
+        backend="exact",
+        s_sum=10,
+        dtheta_sum=2.0,
+        dx_sum=1.0,
+        extreme_points=(),
+        link_radius=0.0,
+        goal_tolerance=0.03,
+        final_distance=0.0 if success else 0.5,
+        warnings=(),
+        params=PlannerParams(),
+        checks=checks,
+        motion_checks=10,
+        joints=None,
+        end_points=None,
+        min_clearance=0.01,
+        timing={"plan_s": 0.1},
+        tags={"scene": "box"},
+        robot=robot,
+        joint_length=5.0,
+        tip_travel=1.0,
+        dense_valid=True,
+        reached_point=success if planner in ("improved", "baseline") else None,
+    )
 
 
 def test_the_report_counts_failures_and_pairs_by_problem():
@@ -70,7 +86,7 @@ def test_the_report_counts_failures_and_pairs_by_problem():
         wrist="goal",
         time_limit=60.0,
     )
-    text = markdown(rs, meta)
+    text = markdown(rs, [], meta)
     assert text.startswith(BEGIN) and text.endswith(END)
     assert "| improved | 3/12 = 25%" in text and "| rrtconnect | 12/12 = 100%" in text
     assert "| improved − rrtconnect | success rate | -0.75" in text

@@ -293,7 +293,10 @@ class Walk:
 
     def begin(self) -> str | None:
         """The wrist joints' move to their goal values (``wrist = "goal"``); the reason
-        the plan fails, or None."""
+        the plan fails (a colliding start, as OMPL's planners say, or a move that is not
+        free), or None."""
+        if self.checker.colliding(self.start):
+            return "the start configuration collides"
         k, goal = self.k, self.goal_q
         if (
             self.settings.wrist != "goal"
