@@ -28,7 +28,9 @@ def planned(request, tmp_path_factory):
     arm, the file and the file's record."""
     arm = request.param
     out = tmp_path_factory.mktemp(arm) / "plan.json"
-    assert main(["plan", problem(arm), "--planner", "baseline", "--out", str(out)]) in (0, 1)
+    # seed 0: the box traps the baseline on the UR5, and on the Panda its wrist's first
+    # move is not free; a failed plan is written as a success is
+    assert main(["plan", problem(arm), "--planner", "baseline", "--out", str(out)]) == 1
     return arm, out, json.loads(out.read_text())
 
 

@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 
 from repro.cli import main
 from repro.errors import ReproError
+from repro.planners.applies import PUMA, declared
 from repro.planners.overrides import params_from_mapping, parse_set_option
 from repro.planners.params import RANGES, ZERO_ALLOWED, PlannerParams, number_text
 from repro.runs.execute import run_plan
@@ -135,15 +136,30 @@ def test_the_bounds_are_accepted_and_beyond_them_refused(name: str, capsys) -> N
         params_from_mapping({name: 0.0})
 
 
+MAXIMA_FAIL = {
+    "b": 1, "vt_threshold": 1, "vt_range_max": 1, "invisible_rho0": 1, "baseline_vt_tolerance": 1
+}
+"""The maxima with which paper-5.1's plan fails (exit 1): the others reach the goal."""
+MAXIMA_REFUSED = {"link_radius": "'start' puts the arm in collision"}
+"""The maxima paper-5.1 cannot be planned with (exit 2): 0.5 m links hit its ball."""
+READERS = ("improved", "baseline", "improved-complete", "lattice-astar", "rrtconnect-simplify")
+"""The planners a parameter's maximum is planned with: the first that reads it."""
+
+
 def test_the_maxima_plan(capsys) -> None:
-    """A plan at every single maximum finishes (exit 0 or 1; or 2 when the scenario cannot
-    be planned with it, as a start in collision with 0.5 m links, but not for the range)."""
+    """A plan at every single maximum, by the first planner that reads it, finishes with
+    its pinned outcome; vt_range_min's maximum needs vt_range_max as large."""
     for name, (_, hi, _) in RANGES.items():
         if name == "vt_range_min":
-            continue  # needs vt_range_max as large
-        code = _cli([f"{name}={_text(hi)}"])
-        assert code in (0, 1) or "must lie in" not in capsys.readouterr().err, name
-    assert _cli(["vt_range_min=10", "vt_range_max=10"]) in (0, 1)
+            continue
+        planner = next(p for p in READERS if name in (declared(p, PUMA) or ()))
+        code = _cli([f"{name}={_text(hi)}"], planner)
+        err = capsys.readouterr().err
+        if name in MAXIMA_REFUSED:
+            assert code == 2 and MAXIMA_REFUSED[name] in err, (name, err)
+        else:
+            assert code == MAXIMA_FAIL.get(name, 0), (name, planner, err)
+    assert _cli(["vt_range_min=10", "vt_range_max=10"]) == 1
 
 
 @pytest.mark.parametrize("raw", ["1_0", "１０", " 1", "1 ", "0x10", "1e3"])

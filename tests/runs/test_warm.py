@@ -188,7 +188,9 @@ def test_after_the_warm_up_an_arm_plan_compiles_and_loads_nothing():
     report = json.loads(out.stdout.splitlines()[-1])
     assert report["gained"] == {}, "loaded after the warm-up: " + ", ".join(report["gained"])
     assert report["compiled"] == 0
-    assert set(report["codes"]) <= {0, 1} and len(report["codes"]) == len(commands), out.stderr
+    # seed 0's outcomes: the box traps both walks on both arms (the Panda's wrist cannot
+    # move first, nor last when kept at its start); the iiwa's walk and OMPL's reach
+    assert report["codes"] == [1, 1, 1, 1, 0, 1, 0, 0][: len(commands)], out.stderr
 
 
 @pytest.mark.slow
@@ -207,8 +209,8 @@ def test_after_the_install_warm_up_on_a_cold_cache_an_arm_command_compiles_nothi
         [sys.executable, "-c", PLAN_COUNTING, "plan", ur5, "--planner", "baseline"],
         capture_output=True, text=True, timeout=300, env=env,
     )
-    assert first.returncode in (0, 1), first.stderr
-    assert "box-0001 baseline" in first.stderr
+    assert first.returncode == 1, first.stderr  # the box traps the baseline (seed 0)
+    assert "box-0001 baseline seed 0 (ur5, 6 joints, lattice joints 1-3): FAILED" in first.stderr
     assert first.stdout.split() == ["0"]  # no kernel missed the cache
     assert "compiling" not in first.stderr
 
