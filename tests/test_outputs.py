@@ -13,6 +13,7 @@ import pytest
 
 from repro import atomic
 from repro.cli import main
+from repro.planners.details import Details
 from repro.runs.record import Record
 from repro.runs.store import ResultDir, ResultLines
 from repro.runs.task import Task
@@ -34,9 +35,9 @@ def test_a_failed_search_writes_strict_json_and_keeps_its_status(tmp_path, capsy
     assert main(argv) == 1
     assert "Traceback" not in capsys.readouterr().err
     data = strict(out.read_text())
-    assert data["success"] is False and data["extra"]["optimal_cost"] is None
+    assert data["success"] is False and data["details"]["optimal_cost"] is None
     rec = Record.from_json(data)
-    assert math.isnan(rec.extra["optimal_cost"])
+    assert math.isnan(rec.details.optimal_cost)
 
 
 @pytest.fixture(scope="module")
@@ -52,13 +53,13 @@ def with_nans(rec: Record) -> Record:
     reads one without them as damaged)."""
     return dataclasses.replace(
         rec, success=False, dx_sum=math.nan, final_distance=math.inf,
-        timing={"plan_s": math.nan}, extra={"optimal_cost": -math.inf},
+        timing={"plan_s": math.nan}, details=Details(optimal_cost=-math.inf),
     )
 
 
 def same_with_nans(back: Record, rec: Record) -> None:
     assert math.isnan(back.dx_sum) and math.isnan(back.final_distance)
-    assert math.isnan(back.timing["plan_s"]) and math.isnan(back.extra["optimal_cost"])
+    assert math.isnan(back.timing["plan_s"]) and math.isnan(back.details.optimal_cost)
     assert back.dtheta_sum == rec.dtheta_sum and back.task_id == rec.task_id
     assert back.min_clearance == rec.min_clearance
 

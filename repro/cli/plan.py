@@ -110,7 +110,7 @@ def clearance_text(c: float | None) -> str:
 def steps_text(result: PlanResult) -> str:
     """The summary's s_sum part: lattice steps, or for a planner whose path is a few states
     joined by straight joint-space segments (OMPL's, a plug-in's), those segments."""
-    states = result.extra.get("path_states")
+    states = result.details.path_states
     if states is None:
         return f"s_sum {result.s_sum}"
     spec = PLANNERS.get(result.planner)

@@ -67,6 +67,7 @@ from ..kernels.checks import CHECKS, MOTIONS, UNPROVEN_MOTIONS
 from ..robot.kinematics import arm_arrays, is_puma_structure
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
+from .details import Details
 from .field import goal_warnings
 from .lattice import BYTES_PER_NODE, MAX_NODES, Lattice, Workspace, make_lattice
 from .motion import Checker
@@ -230,13 +231,13 @@ def plan_lattice_astar(
     )
     result.timing["plan_s"] = time.perf_counter() - t0
     result.counted(checker, ANALYTIC)
-    result.extra.update(
-        cost=cost,
-        optimal_cost=found.optimal_cost,
-        status=found.status,
-        expanded=found.counts["expanded"],
-        generated=found.counts["generated"],
-        lattice_nodes=lat.size,
-        goal_nodes=found.goal_nodes,
+    result.details = Details(
+        status=str(found.status),
+        cost=str(cost),
+        optimal_cost=float(found.optimal_cost),
+        expanded=int(found.counts["expanded"]),
+        generated=int(found.counts["generated"]),
+        lattice_nodes=int(lat.size),
+        goal_nodes=int(found.goal_nodes),
     )
     return result

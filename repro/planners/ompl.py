@@ -39,6 +39,7 @@ from ..robot.ik import goal_configurations
 from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
+from .details import Details
 from .extras import install_command
 from .field import goal_warnings
 from .motion import Checker
@@ -169,9 +170,9 @@ def plan_ompl(
         final_distance=float(np.linalg.norm(wrist_centre(path[-1], robot) - goal)),
         dense_dx_sum=dense_dx_sum(path, params.step / 10, robot),
     ).counted(checker)
-    result.extra["path_states"] = len(path)
-    result.extra["goal_configurations"] = len(goals)
-    result.extra["time_guard_hit"] = clock  # results are reproducible only when False
+    result.details = Details(  # results are reproducible only when the guard is not hit
+        path_states=len(path), goal_configurations=len(goals), time_guard_hit=bool(clock)
+    )
     result.timing.update(plan_s=plan_s, ik_s=ik_s, solve_s=solve_s)
     return result
 

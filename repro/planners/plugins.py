@@ -43,6 +43,7 @@ from .arm.checker import ArmChecker
 from .arm.lattice import ArmPlan, ArmSettings
 from .arm.ompl import goal_configuration
 from .arm.result import GOAL_TOLERANCE
+from .details import Details
 from .field import goal_warnings
 from .motion import FREE, UNPROVEN, Checker
 from .params import PlannerParams
@@ -184,11 +185,11 @@ class PluginPlanner:
         if fault is not None:
             result.success, result.reason = False, fault
         counts = (answer.checks, answer.motion_checks, answer.motion_unproven)
-        if all(isinstance(c, int) and not isinstance(c, bool) and c >= 0 for c in counts):
+        if all(_count(c) for c in counts):
             result.checks, result.motion_checks, result.motion_unproven = counts
         result.checked_by = str(answer.checked_by)
-        if isinstance(answer.goal_configurations, int):
-            result.extra["goal_configurations"] = answer.goal_configurations
+        if _count(answer.goal_configurations):
+            result.details.goal_configurations = answer.goal_configurations
         plan_s = answer.plan_s
         if isinstance(plan_s, float) and 0 <= plan_s < math.inf:
             result.timing["plan_s"] = plan_s
@@ -357,7 +358,7 @@ def judge_path(
         dense_dx_sum=dense_dx_sum(q[:, :3], params.step / 10, robot),
     )
     result.min_clearance = min_clearance(q, Checker(world, robot))  # on the judge's world
-    result.extra["path_states"] = len(q)
+    result.details.path_states = len(q)
     return result
 
 
@@ -451,12 +452,13 @@ def judge_arm(answer: Any, world: Any, problem: Any, params: PlannerParams, k: i
                 fault = f"ends {far:.4f} m from the goal (tolerance {params.goal_tolerance} m)"
     counted = ArmChecker(world)
     counts = (answer.checks, answer.motion_checks, answer.motion_unproven)
-    if all(isinstance(c, int) and not isinstance(c, bool) and c >= 0 for c in counts):
+    if all(_count(c) for c in counts):
         counted.counts[:] = counts
     plan_s = answer.plan_s if isinstance(answer.plan_s, float) and answer.plan_s >= 0 else 0.0
-    extra = {"path_states": len(q), "goal_configurations": answer.goal_configurations}
+    goals = answer.goal_configurations
+    details = Details(path_states=len(q), goal_configurations=goals if _count(goals) else None)
     why = "reached the goal" if fault is None else fault
-    return ArmPlan(q, fault is None, why, [], counted, plan_s, extra)
+    return ArmPlan(q, fault is None, why, [], counted, plan_s, details)
 
 
 def _arm_fault(q: Array, chain: Any, checker: Any) -> str | None:
@@ -479,3 +481,8 @@ def _arm_fault(q: Array, chain: Any, checker: Any) -> str | None:
     if len(q) == 1 and checker.colliding(q[0]):
         return "the start collides"
     return None
+
+
+def _count(v: object) -> bool:
+    """Is ``v`` a count a plug-in may report (an int, not a bool, not negative)?"""
+    return isinstance(v, int) and not isinstance(v, bool) and v >= 0

@@ -13,6 +13,7 @@ import numpy.typing as npt
 from ..kernels.geometry import end_points, path_clearance
 from ..robot.kinematics import arm_arrays, wrist_centre
 from ..robot.model import PUMA560, Robot
+from .details import Details
 from .motion import Checker, motion_steps
 from .params import PlannerParams
 from .trace import Trace
@@ -131,8 +132,9 @@ class PlanResult:
     what Table 4's last row did (None: not asked for, ``params.goal_snap`` false, or not a
     lattice walk); ``dense_dx_sum`` the densely sampled Delta-X_sum of a path with
     continuous moves (None where the lattice steps are the path); ``fallback`` what
-    improved-complete's fallback did (None for every other planner).  ``extra`` holds what
-    only one planner reports (OMPL's path states, the A*'s expansions)."""
+    improved-complete's fallback did (None for every other planner).  ``details`` holds what
+    only some planners report (:class:`~repro.planners.details.Details`: OMPL's path
+    states, the A*'s expansions)."""
 
     success: bool
     reason: str
@@ -154,7 +156,7 @@ class PlanResult:
     goal_snap: str | None = None
     dense_dx_sum: float | None = None
     fallback: Fallbacks | None = None
-    extra: dict[str, Any] = field(default_factory=dict)
+    details: Details = field(default_factory=Details)
     timing: dict[str, float] = field(default_factory=dict)
     jumpout_moves: list[int] = field(default_factory=list)
 
@@ -226,7 +228,7 @@ class PlanResult:
             "params": self.params.as_dict(),
             "joints": self.joints.tolist(),
             "end_points": self.end_points.tolist(),
-            "extra": dict(self.extra),
+            "details": self.details.to_json(),
             "timing": dict(self.timing),
         }
 

@@ -11,7 +11,7 @@ from the result directly (:meth:`Record.of`) and read back from JSON
 from __future__ import annotations
 
 import math
-from dataclasses import MISSING, dataclass, field, fields
+from dataclasses import MISSING, dataclass, field, fields, replace
 from pathlib import Path
 from typing import Any
 
@@ -21,6 +21,7 @@ import numpy.typing as npt
 from ..errors import ReproError
 from ..machine import machine_line
 from ..planners.arm.result import control_points, dense, measure
+from ..planners.details import Details
 from ..planners.params import PlannerParams
 from ..planners.result import Fallbacks, PlanResult, replay_path
 from ..robot.kinematics import link_frames
@@ -142,7 +143,7 @@ class Record:
     goal_snap: str | None = None
     dense_dx_sum: float | None = None
     fallback: Fallbacks | None = None
-    extra: dict[str, Any] = field(default_factory=dict)
+    details: Details = field(default_factory=Details)
     timing: dict[str, float] = field(default_factory=dict)
     jumpout_moves: tuple[int, ...] = ()
     scenario_data: ScenarioData | None = None
@@ -256,7 +257,7 @@ class Record:
             checked_by=world.name,
             min_clearance=m.min_clearance if np.isfinite(m.min_clearance) else None,
             dense_dx_sum=float(np.linalg.norm(np.diff(dense_x, axis=0), axis=1).sum()),
-            extra=dict(plan.extra),
+            details=plan.details,
             timing={"plan_s": float(m.plan_s)},
             scenario_data=data,
             task_id=task.task_id,
@@ -269,7 +270,7 @@ class Record:
             tip_travel=m.dx_sum,
             dense_valid=m.dense_valid,
             moved_joints=k,
-            reached_point=plan.extra.get("reached_point"),
+            reached_point=plan.details.reached_point,
         )
 
     @property
@@ -296,7 +297,7 @@ class Record:
             v = getattr(self, f.name)
             if f.name == "params":
                 v = v.as_dict()
-            elif f.name in ("scenario_data", "fallback"):
+            elif f.name in ("scenario_data", "fallback", "details"):
                 v = None if v is None else v.to_json()
             elif f.name in ("joints", "end_points"):
                 v = None if v is None or not with_path else v.tolist()
@@ -312,7 +313,7 @@ class Record:
         """Read a record back; raises ``KeyError``, ``TypeError`` or ``ValueError`` when
         ``d`` is not one.  A ``null`` where a number was (how a non-finite float is
         written, :func:`repro.atomic.finite_json`) reads as NaN: in a float field, in
-        ``timing`` and ``extra``, and in the path arrays; an optional field
+        ``timing`` and ``details``, and in the path arrays; an optional field
         (``min_clearance``, ...) keeps ``None``."""
         kw: dict[str, Any] = {}
         for f in fields(cls):
@@ -331,7 +332,12 @@ class Record:
                 v = None if v is None else np.asarray(v, dtype=float)
             elif f.name in ("extreme_points", "warnings", "jumpout_moves"):
                 v = tuple(v)
-            elif f.name in ("timing", "extra") and isinstance(v, dict):
+            elif f.name == "details":
+                try:
+                    v = Details.from_json(v)
+                except ValueError as exc:
+                    raise ImpossibleRecord(str(exc)) from None
+            elif f.name == "timing" and isinstance(v, dict):
                 v = {k: math.nan if x is None else x for k, x in v.items()}
             elif f.type == "float" and v is None:
                 v = math.nan
@@ -403,7 +409,9 @@ def _kind_faults(r: Record) -> str:
             return f"{name} {getattr(r, name)!r} is not text"
     if isinstance(r.seed, bool) or not isinstance(r.seed, int) or r.seed < 0:
         return f"seed {r.seed!r} is not a seed"
-    for name in ("extra", "timing", "tags", "overrides"):
+    if not isinstance(r.details, Details):
+        return f"details {r.details!r} are not a planner's details"
+    for name in ("timing", "tags", "overrides"):
         if not isinstance(getattr(r, name), dict):
             return f"{name} {getattr(r, name)!r} is not a table"
     if not all(isinstance(w, str) for w in r.warnings):
@@ -462,9 +470,11 @@ included), copied by :meth:`Record.of`."""
 
 def _frozen(name: str, value: Any) -> Any:
     """A result's value as a record keeps it: the path (``joints``, ``end_points``) as
-    float arrays, lists as tuples, dicts as copies, the rest as it is."""
+    float arrays, lists as tuples, dicts and details as copies, the rest as it is."""
     if name in ("joints", "end_points"):
         return np.array(value, dtype=float)
+    if isinstance(value, Details):
+        return replace(value)
     if isinstance(value, list):
         return tuple(value)
     if isinstance(value, dict):

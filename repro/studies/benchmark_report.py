@@ -102,7 +102,7 @@ def _header(records: list[Record], command: str, wall_s: float, n: int, new: int
         "each planner stopped at its first exact solution, a fixed budget of "
         f"{p.ompl_iterations} termination polls per query with a wall-clock guard of "
         f"{p.ompl_time_guard:g} s (reached in "
-        f"{sum(bool(r.extra.get('time_guard_hit')) for r in records)} queries), OMPL's seed "
+        f"{sum(bool(r.details.time_guard_hit) for r in records)} queries), OMPL's seed "
         "reset for every query, so their results are reproducible too. Their 's_sum' is "
         "the number of path segments and their ΔX_sum the wrist's path along the joint-space "
         "segments. Left out: PRM and PRM* (their threaded roadmap construction deadlocks on "

@@ -152,7 +152,8 @@ joint-space segments between a continuous planner's path states (OMPL's, a plug-
 def step_kind(records: Sequence[Record]) -> str:
     """What the s_sum of a planner's ``records`` counts (:data:`LATTICE_STEPS` or
     :data:`PATH_SEGMENTS`)."""
-    return PATH_SEGMENTS if any("path_states" in r.extra for r in records) else LATTICE_STEPS
+    sampled = any(r.details.path_states is not None for r in records)
+    return PATH_SEGMENTS if sampled else LATTICE_STEPS
 
 
 @dataclass(frozen=True)

@@ -185,7 +185,7 @@ class PlanPicture:
     def states_marked(self) -> bool:
         """Whether the path's configurations are marked on it: a path of a few states
         joined by long straight joint-space moves (a sampling planner's, a plug-in's)."""
-        return "path_states" in self.record.extra and len(self.record.joints) > 1
+        return self.record.details.path_states is not None and len(self.record.joints) > 1
 
     @property
     def approach_pose(self) -> bool:

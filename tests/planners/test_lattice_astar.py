@@ -141,11 +141,11 @@ def test_a_walled_off_goal_has_no_path_on_the_lattice():
     world = AnalyticWorld(shell(GOAL, 0.2), params.link_radius)
     r = plan_lattice_astar(world, problem, params, 0)
     assert not r.success and r.reason == "no path on the lattice"
-    assert r.extra["status"] == "no path on the lattice"
-    assert r.extra["goal_nodes"] > 0 and r.extra["expanded"] > 100
+    assert r.details.status == "no path on the lattice"
+    assert r.details.goal_nodes > 0 and r.details.expanded > 100
     assert r.joints.shape == (1, 6)
     d = search_lattice(Checker(world), make_lattice(np.zeros(3), COARSE), GOAL, TOL, informed=False)
-    assert d.status == "no path on the lattice" and d.counts["expanded"] == r.extra["expanded"]
+    assert d.status == "no path on the lattice" and d.counts["expanded"] == r.details.expanded
     free = plan_lattice_astar(AnalyticWorld((), params.link_radius), problem, params, 0)
     assert free.success
 
@@ -177,7 +177,7 @@ def paper51():
 def test_the_path_is_lattice_moves_free_and_ends_at_the_goal(paper51, cost):
     sc, params, world = paper51
     r = plan_lattice_astar(world, sc.problem, params, 0, cost=cost)
-    assert r.success and r.extra["status"] == "optimal path on the lattice"
+    assert r.success and r.details.status == "optimal path on the lattice"
     q = r.joints[:, :3]
     assert np.all(r.joints[:, 3:] == 0.0) and np.all(q[0] == np.asarray(sc.problem.start)[:3])
     d = np.diff(q, axis=0) / params.step
@@ -192,7 +192,7 @@ def test_the_path_is_lattice_moves_free_and_ends_at_the_goal(paper51, cost):
         assert not world.in_collision(dense).any()
     assert r.final_distance <= params.goal_tolerance
     metric = {"dtheta": r.dtheta_sum, "steps": r.s_sum, "dx": r.dx_sum}[cost]
-    assert r.extra["optimal_cost"] == pytest.approx(metric, rel=1e-9)
+    assert r.details.optimal_cost == pytest.approx(metric, rel=1e-9)
     assert r.checks > 0 and r.motion_checks >= r.s_sum
 
 
@@ -305,7 +305,7 @@ def test_a_plans_checks_are_its_checkers_counts(paper51, monkeypatch):
     assert (r.checks, r.motion_checks, r.motion_unproven) == (
         checker.checks, checker.motion_checks, checker.unproven
     )
-    assert r.checks > r.extra["expanded"] and r.motion_checks > 0
+    assert r.checks > r.details.expanded and r.motion_checks > 0
 
 
 def _same_search(a, b):

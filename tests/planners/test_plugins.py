@@ -293,7 +293,7 @@ def test_what_a_plug_in_is_asked_and_how_its_answers_are_read():
     r = _plan_with(straight)
     assert r.success and r.s_sum == 1 and np.all(r.joints[0] == 0.0)
     assert asked["goals"].shape == (2, 3) and len(asked["balls"]) == 3 and asked["seed"] == 0
-    assert r.motion_checks >= 1 and r.extra["goal_configurations"] == 2
+    assert r.motion_checks >= 1 and r.details.goal_configurations == 2
     nothing = _plan_with(lambda w, p, params, s: None)
     assert not nothing.success and nothing.reason == "returned no path"
     short = _plan_with(lambda w, p, params, s: [p.start, (0.1, 0.0, 0.0)])

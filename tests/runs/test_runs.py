@@ -157,7 +157,7 @@ def test_rrtconnect_results_do_not_depend_on_workers_or_order(tmp_path):
     ]
     one = execute(ts, ResultLines(tmp_path / "1.jsonl"), workers=1, progress=False)
     two = execute(ts[::-1], ResultLines(tmp_path / "2.jsonl"), workers=2, progress=False)
-    assert not any(r.extra["time_guard_hit"] for r in one + two)
+    assert not any(r.details.time_guard_hit for r in one + two)
     assert comparable(one) == comparable(two)
 
 

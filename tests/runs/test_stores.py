@@ -196,7 +196,9 @@ def test_one_plan_twice_is_read_once_and_two_outcomes_of_it_are_refused(tmp_path
         ({"seed": "0"}, "seed '0' is not a seed"),
         ({"params": {"b": -50}}, "'b'"),
         ({"timing": {"plan_s": "fast"}}, "planning time 'fast' s is not a time"),
-        ({"extra": [1]}, "extra [1] is not a table"),
+        ({"details": [1]}, "details [1] is not a table"),
+        ({"details": {"expanded": "many"}}, "details: expanded 'many' is not a count"),
+        ({"details": {"novel": 1}}, "details: no planner reports 'novel'"),
     ],
 )
 def test_a_hand_edited_line_is_named_and_planned_again(tmp_path, capsys, edit, why):

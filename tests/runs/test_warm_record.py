@@ -215,7 +215,7 @@ def test_the_arm_warm_up_plans_jump_outs_traps_and_the_wrists_moves():
         trapped = plan_arm(name, world, to_point, params, ArmSettings(), 0)
         assert trapped.extreme, name
         reached = plan_arm(name, world, to_goal, params, ArmSettings(), 0)
-        k = reached.extra["moved_joints"]
+        k = reached.details.moved_joints
         assert reached.success, (name, reached.reason)
         assert np.array_equal(reached.path[1][k:], np.asarray(to_goal.goal)[k:])
         assert np.array_equal(reached.path[-1], np.asarray(to_goal.goal))

@@ -177,8 +177,8 @@ def optimum_section(results: list[Record]) -> list[str]:
     best = optima(results)
     if not best:
         return []
-    expanded = [int(r.extra.get("expanded", 0)) for r in best.values()]
-    nodes = max(int(r.extra.get("lattice_nodes", 0)) for r in best.values())
+    expanded = [r.details.expanded or 0 for r in best.values()]
+    nodes = max(r.details.lattice_nodes or 0 for r in best.values())
     n_tables = len({s for s, _ in best} - set(PAPER_SCENARIOS))
     ours51 = _seed0(results, "paper-5.1", "improved")
     L = [

@@ -46,6 +46,7 @@ from ...kernels import chain as KC
 from ...robot.chain import Chain
 from ...world.arm_world import ArmWorld
 from ...world.obstacles import Ball, ball_arrays
+from ..details import Details
 from ..field import Field
 from ..improved.bqga import bqga_minimise
 from ..improved.jump_out import BQGA_MOTION_TRIES, quantised
@@ -124,7 +125,7 @@ class ArmPlan:
     extreme: list[int]
     checker: ArmChecker
     plan_s: float
-    extra: dict
+    details: Details
 
 
 class Walk:
@@ -455,10 +456,11 @@ def plan_lattice(
         ok, why, extreme = walk_fn(w)
     else:
         ok, extreme = False, []
-    extra = {
-        "moved_joints": w.k,
-        "reached_point": w.reached,
-        "control_goal": w.goal.tolist(),
-        "field_balls": len(w.centers),
-    }
-    return ArmPlan(np.array(w.path), ok, why, extreme, w.checker, time.perf_counter() - t0, extra)
+    details = Details(
+        moved_joints=w.k,
+        reached_point=bool(w.reached),
+        control_goal=tuple(float(x) for x in w.goal),
+        field_balls=len(w.centers),
+    )
+    plan_s = time.perf_counter() - t0
+    return ArmPlan(np.array(w.path), ok, why, extreme, w.checker, plan_s, details)

@@ -16,6 +16,7 @@ import numpy as np
 
 from ...robot.numeric_ik import solve
 from ...world.arm_world import ArmWorld
+from ..details import Details
 from ..ompl import OmplPlanner, seeded, solve_query
 from ..params import PlannerParams
 from .checker import ArmChecker
@@ -42,22 +43,23 @@ def connect_arm(
 
 def goal_configuration(
     checker: ArmChecker, problem: ArmProblem, settings: ArmSettings, seed: int
-) -> tuple[np.ndarray | None, dict]:
+) -> tuple[np.ndarray | None, Details]:
     """The problem's goal configuration: its own, or for a goal point a numeric IK
     solution (:func:`repro.robot.numeric_ik.solve`: the lattice joints move, the others
     keep the start's values, out of collision by the checker, counted), with what the IK
-    cost (``ik_s``, ``ik_starts``)."""
+    cost (``ik_s``, ``ik_starts``, ``ik_found``)."""
     if problem.goal is not None:
-        return np.asarray(problem.goal, dtype=float), {}
+        return np.asarray(problem.goal, dtype=float), Details()
     chain = checker.chain
     if out_of_reach(chain, problem, settings):  # no solution to search for
-        return None, {"ik_s": 0.0, "ik_starts": 0, "ik_found": False}
+        return None, Details(ik_s=0.0, ik_starts=0, ik_found=False)
     k = settings.moved(chain.name, chain.dof)
     start = np.asarray(problem.start, dtype=float)
     rng = np.random.default_rng(seed)
     point = np.asarray(problem.goal_point, dtype=float)
     ik = solve(chain, point, start, rng, lambda q: not checker.colliding(q), k, k + 1)
-    return ik.q, {"ik_s": ik.seconds, "ik_starts": ik.starts, "ik_found": ik.q is not None}
+    found = ik.q is not None
+    return ik.q, Details(ik_s=float(ik.seconds), ik_starts=int(ik.starts), ik_found=found)
 
 
 def out_of_reach(chain, problem: ArmProblem, settings: ArmSettings) -> str:
@@ -88,7 +90,7 @@ def plan_ompl_arm(
     t0 = time.perf_counter()
     checker = ArmChecker(world)
     start = np.asarray(problem.start, dtype=float)
-    goal, extra = goal_configuration(checker, problem, settings, seed)
+    goal, details = goal_configuration(checker, problem, settings, seed)
     if goal is None:
         reason = "no collision-free IK solution" + out_of_reach(checker.chain, problem, settings)
         path, ok, clock = start[None], False, False
@@ -97,8 +99,8 @@ def plan_ompl_arm(
         path, ok, reason, clock = start[None], False, f"the {which} configuration collides", False
     else:
         path, ok, reason, clock = connect_arm(checker, start, goal, params, seed, planner)
-    extra.update(path_states=len(path), time_guard_hit=clock)
-    return ArmPlan(path, ok, reason, [], checker, time.perf_counter() - t0, extra)
+    details.path_states, details.time_guard_hit = len(path), bool(clock)
+    return ArmPlan(path, ok, reason, [], checker, time.perf_counter() - t0, details)
 
 
 def plan_complete_arm(
@@ -116,18 +118,19 @@ def plan_complete_arm(
     end is the hand-over)."""
     t0 = time.perf_counter()
     walked = plan_lattice("improved", world, problem, params, settings, seed)
-    walked.extra["fallback"] = False
+    walked.details.fallback_ran = False
     if walked.success or walked.reason.startswith("time limit"):
         return walked
     checker = walked.checker
     goal, ik = goal_configuration(checker, problem, settings, seed)
-    walked.extra.update(ik)
+    d = walked.details
+    d.ik_s, d.ik_starts, d.ik_found = ik.ik_s, ik.ik_starts, ik.ik_found
     if goal is None:
         walked.reason += "; no collision-free IK solution for the fallback"
         return walked
     path, ok, reason, clock = connect_arm(checker, walked.path[-1], goal, params, seed, fallback)
-    walked.extra.update(fallback=True, walk_reason=walked.reason, time_guard_hit=clock)
+    d.fallback_ran, d.walk_reason, d.time_guard_hit = True, walked.reason, bool(clock)
     joined = np.concatenate([walked.path, path[1:]]) if ok else walked.path
     why = f"the walk failed ({walked.reason}); {fallback.name} {reason}"
     plan_s = time.perf_counter() - t0
-    return ArmPlan(joined, ok, why, walked.extreme, checker, plan_s, walked.extra)
+    return ArmPlan(joined, ok, why, walked.extreme, checker, plan_s, walked.details)

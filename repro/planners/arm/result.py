@@ -12,7 +12,7 @@ delta-theta) and the tip's travel (Eq. 20's delta-X along the dense path).
 from __future__ import annotations
 
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass
 from typing import Any
 
 import numpy as np
@@ -64,7 +64,6 @@ class ArmResult:
     dense_valid: bool
     min_clearance: float
     at_goal: bool
-    extra: dict[str, Any] = field(default_factory=dict)
 
     def to_json(self) -> dict[str, Any]:
         return asdict(self)
@@ -120,5 +119,4 @@ def measure(
         dense_valid=bool((clear > 0).all()),
         min_clearance=float(clear.min()),
         at_goal=ended,
-        extra=dict(plan.extra),
     )
