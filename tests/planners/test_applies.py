@@ -446,32 +446,32 @@ with its RRT-Connect fallback)."""
 
 ARM_EFFECTS = {
     # (planner, arm scenario, wrist, base readings): as PUMA_EFFECTS, an outcome
-    # (success, moves, checks)
+    # (success, moves, checks; a walk's first check is its start's)
     ("improved", UR5_BOX, "goal", (("max_jumpouts", 3),)): (
-        (False, 35, 3070),
+        (False, 35, 3071),
         {
-            "bqga_box": (0.1, (False, 34, 3197)),
-            "bqga_quantum": (0.01 * PI, (False, 37, 3218)),
-            "rrt_iterations": (120, (False, 38, 3256)),
-            "virtual_target": (False, (False, 28, 3015)),
-            "invisible_at": ("start_end", (False, 25, 2815)),
-            "link_radius": (0.08, (False, 34, 3017)),
-            "step": (0.02, (False, 55, 5671)),
+            "bqga_box": (0.1, (False, 34, 3198)),
+            "bqga_quantum": (0.01 * PI, (False, 37, 3219)),
+            "rrt_iterations": (120, (False, 38, 3257)),
+            "virtual_target": (False, (False, 28, 3016)),
+            "invisible_at": ("start_end", (False, 25, 2816)),
+            "link_radius": (0.08, (False, 34, 3018)),
+            "step": (0.02, (False, 55, 5672)),
         },
     ),
     ("baseline", UR5_BOX, "goal", (("max_steps", 100),)): (
-        (False, 100, 2942),
+        (False, 100, 2943),
         {
-            "baseline_vt_steps": (10, (False, 100, 3223)),
-            "baseline_vt_tolerance": (0.1, (False, 100, 2967)),
-            "link_radius": (0.08, (False, 18, 1073)),
+            "baseline_vt_steps": (10, (False, 100, 3224)),
+            "baseline_vt_tolerance": (0.1, (False, 100, 2968)),
+            "link_radius": (0.08, (False, 18, 1074)),
         },
     ),
     ("improved-complete", UR5_BOX, "goal", (("max_jumpouts", 3),)): (
-        (True, 41, 3604),
+        (True, 41, 3605),
         {
-            "ompl_iterations": (1, (False, 35, 3075)),
-            "bqga_box": (0.1, (True, 42, 3943)),
+            "ompl_iterations": (1, (False, 35, 3076)),
+            "bqga_box": (0.1, (True, 42, 3944)),
         },
     ),
     ("rrtconnect", UR5_BOX, "goal", ()): ((True, 9, 722), {"ompl_iterations": (1, (False, 0, 6))}),
@@ -480,8 +480,8 @@ ARM_EFFECTS = {
         {"ompl_simplify_checks": (1, (True, 8, 3232))},
     ),
     ("improved", PANDA_BOX, "start", (("max_jumpouts", 3),)): (
-        (False, 56, 11122),
-        {"bqga_box": (0.1, (False, 56, 7841))},
+        (False, 56, 11123),
+        {"bqga_box": (0.1, (False, 56, 7842))},
     ),
 }
 """A few declared fields per arm planner and what changing each does (seed 0)."""
