@@ -1,5 +1,7 @@
-"""The one collision checker every planner uses: configuration checks and exact motion
-validation, both counted.
+"""The collision checker of the PUMA560, which every planner on it uses: configuration
+checks and exact motion validation, both counted; and :class:`CollisionChecker`, the
+protocol it and another arm's checker (:class:`repro.planners.arm.checker.ArmChecker`)
+keep, with one counting rule (docs/checker.md).
 
 Motion validation is Schwarzer, Saha and Latombe's exact adaptive test ("Exact collision
 checking of robot paths", 2002; IEEE T-RO 2005).  Along the straight joint motion
@@ -24,6 +26,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 import numpy.typing as npt
@@ -110,8 +113,44 @@ in one kernel (:func:`repro.kernels.checks.motion_memo`; False: three calls, the
 the tests compare the two)."""
 
 
+@runtime_checkable
+class CollisionChecker(Protocol):
+    """The questions every planner asks of its arm's checker, counted by one rule: a check
+    is a configuration whose verdict or clearances were computed, a motion check a motion
+    validated, and ``unproven`` counts the motions that ended :data:`UNPROVEN` (only
+    :data:`FREE` is accepted).  OMPL's validators, the plug-ins' toolkit and the judges
+    ask only these."""
+
+    @property
+    def checks(self) -> int: ...
+
+    @property
+    def motion_checks(self) -> int: ...
+
+    @property
+    def unproven(self) -> int: ...
+
+    def colliding(self, q: Array) -> bool:
+        """Does the arm at the configuration ``q`` touch an obstacle?  One check."""
+        ...
+
+    def in_collision(self, q: Array) -> npt.NDArray[np.bool_]:
+        """The verdicts of configurations (n, joints).  One check each."""
+        ...
+
+    def motion(self, qa: Array, qb: Array) -> str:
+        """:data:`FREE`, :data:`COLLIDES` or :data:`UNPROVEN` for the straight motion
+        qa -> qb.  One motion check, and one check per configuration it computes."""
+        ...
+
+    def free(self, qa: Array, qb: Array) -> bool:
+        """Is the straight motion qa -> qb provably free (:meth:`motion` is FREE)?"""
+        ...
+
+
 class Checker:
-    """Every question a planner asks about collisions on one world, counted.
+    """Every question a planner asks about collisions on one world of the PUMA560, counted
+    (:class:`CollisionChecker`).
 
     ``checks`` counts configurations whose verdict or clearance was computed (the batches of
     the lattice planners and BQGA count each configuration; a clearance the checker still

@@ -42,7 +42,7 @@ from ..world.base import World
 from .details import Details
 from .extras import install_command
 from .field import goal_warnings
-from .motion import Checker
+from .motion import Checker, CollisionChecker
 from .params import PlannerParams
 from .problem import Problem
 from .result import PlanResult, dense_dx_sum
@@ -197,10 +197,11 @@ def _budget(ob, iterations: int, guard: float, hit: list[bool]):
 
 @functools.cache
 def _validator_class(ob) -> type:
-    """``ompl.base.MotionValidator`` answered by a :class:`Checker`."""
+    """``ompl.base.MotionValidator`` answered by any arm's checker
+    (:class:`~repro.planners.motion.CollisionChecker`)."""
 
     class CheckerMotionValidator(ob.MotionValidator):
-        def __init__(self, si, checker: Checker, dim: int = 3) -> None:
+        def __init__(self, si, checker: CollisionChecker, dim: int = 3) -> None:
             super().__init__(si)
             self.checker = checker
             self.dim = dim
@@ -250,7 +251,14 @@ def goal_states(ob, si, space, goals: Array):
 
 
 def solve_query(
-    ob, og, checker, q0, goals, params: PlannerParams, planner: OmplPlanner, bounds=None
+    ob,
+    og,
+    checker: CollisionChecker,
+    q0,
+    goals,
+    params: PlannerParams,
+    planner: OmplPlanner,
+    bounds=None,
 ):
     """One query of ``planner`` from q0 to any of ``goals`` on ``checker`` (its
     ``colliding`` and ``free``): joints 1-3 of the PUMA560, or the joints within

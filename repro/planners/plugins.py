@@ -45,7 +45,7 @@ from .arm.ompl import goal_configuration
 from .arm.result import GOAL_TOLERANCE
 from .details import Details
 from .field import goal_warnings
-from .motion import FREE, UNPROVEN, Checker
+from .motion import FREE, UNPROVEN, Checker, CollisionChecker
 from .params import PlannerParams
 from .problem import Problem
 from .result import PlanResult, dense_dx_sum, min_clearance
@@ -72,7 +72,7 @@ class Query(Problem):
 
     goal_configurations: Array = field(default_factory=lambda: np.empty((0, 3)))
     balls: tuple[Ball, ...] = ()
-    checker: Any = None
+    checker: CollisionChecker | None = None
     robot: Robot = PUMA560
     joints: int = 3
     lower: Array = field(default_factory=lambda: PUMA560.lower[:3].copy())
@@ -461,7 +461,7 @@ def judge_arm(answer: Any, world: Any, problem: Any, params: PlannerParams, k: i
     return ArmPlan(q, fault is None, why, [], counted, plan_s, details)
 
 
-def _arm_fault(q: Array, chain: Any, checker: Any) -> str | None:
+def _arm_fault(q: Array, chain: Any, checker: CollisionChecker) -> str | None:
     """:func:`first_fault` on another arm: the first state outside its limits, or the
     first move the exact motion test does not prove free."""
     lo, hi = chain.lower, chain.upper

@@ -5,11 +5,15 @@ import pytest
 from conftest import random_joints
 
 from repro.planners import motion
-from repro.planners.motion import COLLIDES, FREE, UNPROVEN, Checker, motion_steps
+from repro.planners.arm.checker import ArmChecker
+from repro.planners.motion import COLLIDES, FREE, UNPROVEN, Checker, CollisionChecker, motion_steps
+from repro.robot.arms import arm
 from repro.robot.kinematics import arm_points, link_sweep_bounds
 from repro.robot.model import DEFAULT_LINK_RADIUS, PUMA560, within_limits
 from repro.world import AnalyticWorld
+from repro.world.arm_world import ArmWorld
 from repro.world.obstacles import Ball
+from repro.world.primitives import Primitive
 
 DENSE = 1e-4
 """The dense re-check's resolution, rad per joint."""
@@ -127,3 +131,20 @@ def test_the_checker_refuses_a_robot_of_another_structure():
     other = dataclasses.replace(PUMA560, name="other", links=links)
     with pytest.raises(ValueError, match="PUMA560 structure"):
         Checker(AnalyticWorld([], robot=other), other)
+
+
+def test_both_checkers_keep_the_one_protocol():
+    """The PUMA560's checker and another arm's answer the same questions, and count a
+    configuration's check and a motion's check alike: a free motion from a checked start
+    is one motion check, and each answer it computes is a check."""
+    puma = Checker(AnalyticWorld([Ball((0.6, 0.6, 0.6), 0.05)]), PUMA560)
+    box = Primitive("box", (2.0, 2.0, 2.0), (0, 0, 0, 1), (0.1, 0.1, 0.1), "far")
+    ur5 = ArmChecker(ArmWorld(arm("ur5"), (box,)))
+    for checker, dof in ((puma, 3), (ur5, 6)):
+        assert isinstance(checker, CollisionChecker)
+        q = np.zeros(dof)
+        assert not checker.colliding(q) and (checker.checks, checker.motion_checks) == (1, 0)
+        assert checker.in_collision(np.zeros((2, dof))).tolist() == [False, False]
+        assert checker.checks == 3
+        assert checker.free(q, q + 0.01) and checker.motion_checks == 1
+        assert checker.unproven == 0

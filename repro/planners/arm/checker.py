@@ -31,7 +31,8 @@ _VERDICTS = {FREE_CODE: FREE, COLLIDES_CODE: COLLIDES}
 
 class ArmChecker:
     """Every collision question an arm planner asks of ``world``, counted in
-    :attr:`counts` (checks, motions, unproven motions)."""
+    :attr:`counts` (checks, motions, unproven motions) by the rule of
+    :class:`~repro.planners.motion.CollisionChecker`, which it keeps."""
 
     def __init__(self, world: ArmWorld) -> None:
         self.world = world
