@@ -2,12 +2,20 @@
 
 Every (scenario, planner, seed) is one :class:`~repro.runs.task.Task` run by the one runner
 (cached, parallel, resumable).  :class:`Comparison` summarises the records per scenario and
-pooled: success with its Wilson 95 % interval; the medians [IQR] over successful runs of
-s_sum, Delta-theta_sum (Eqs. 18-19), Delta-X_sum (Eqs. 20-21, along the executed motion:
+pooled: success with its 95 % interval; the medians [IQR] over successful runs of s_sum,
+Delta-theta_sum (Eqs. 18-19), Delta-X_sum (Eqs. 20-21, along the executed motion:
 :attr:`~repro.runs.record.Record.dx_executed`), the smallest clearance, the planning time
 and the configuration checks and motion validations; and every planner's paired
 differences against the first one over the runs (scenario, seed) both solved, with a 95 %
-t interval, the sign test and how many runs each comparison dropped.
+interval, the sign test and how many runs each comparison dropped.
+
+The unit of inference is named on the page.  Within one scenario it is the run (its
+seed): Wilson intervals, t intervals and the sign test over runs.  Pooled over several
+scenarios it is the scenario, since a scenario's seeds are not independent of one
+another (a lattice planner may give one path for every seed): each scenario's success
+share and mean paired difference weighs one, the intervals are 95 % cluster-bootstrap
+percentile intervals resampling whole scenarios (:func:`~.stats.cluster_bootstrap`), and
+the sign test counts scenarios.
 :func:`write_markdown` writes them as ``compare.md``
 (:func:`repro.studies.compare_figure.write_figure`: ``compare.png``).
 """
@@ -30,14 +38,26 @@ from ..runs.store import Store
 from ..runs.task import PUMA_CHOICE, ArmChoice, Task
 from ..scenarios.load import check_distinct_scenarios, expand_specs
 from .benchmark import metric
-from .stats import quartiles, sign_test, success_text, wilson
-from .tables import difference_cell, markdown_table, pair_runs
+from .stats import (
+    BOOTSTRAP_REPS,
+    BOOTSTRAP_SEED,
+    cluster_bootstrap,
+    quartiles,
+    sign_test,
+    t_interval,
+    wilson,
+)
+from .tables import interval_cell, markdown_table, pair_runs
 
 MAX_PLANS = 100_000
 """The most plans one comparison may make (scenarios x planners x seeds)."""
 
 POOLED = "pooled"
 """The name of the group of every scenario's runs together."""
+
+FEW_SCENARIOS = 10
+"""Below this many scenarios, the pooled group says that its intervals, resampling so few
+scenarios, are too narrow to trust."""
 
 
 @dataclass(frozen=True)
@@ -108,25 +128,41 @@ def compare_tasks(
 @dataclass(frozen=True)
 class Row:
     """One planner in one group (a scenario, or :data:`POOLED`): its runs, how many
-    succeeded, and the values (:data:`METRICS` order, in their units) of the successful
-    runs."""
+    succeeded, the values (:data:`METRICS` order, in their units) of the successful runs,
+    and each scenario's runs as successes (1.0) and failures (0.0)."""
 
     planner: str
     runs: int
     successes: int
     values: tuple[tuple[float, ...], ...]
+    outcomes: tuple[tuple[float, ...], ...] = ()
+
+    @property
+    def by_scenario(self) -> bool:
+        """Whether the row pools several scenarios (its unit is the scenario)."""
+        return len(self.outcomes) > 1
 
     @property
     def rate(self) -> tuple[float, float, float]:
-        """The success rate and its Wilson 95 % interval."""
+        """The success rate and its 95 % interval: Wilson's over the runs of one scenario;
+        pooled, the mean of the scenarios' success shares with its cluster bootstrap."""
+        if self.by_scenario:
+            return cluster_bootstrap(self.outcomes)
         return wilson(self.successes, self.runs)
+
+    def success_cell(self) -> str:
+        """ "k/n = rate [lo, hi]" in whole percent."""
+        rate, lo, hi = self.rate
+        if not self.runs:
+            return "0/0"
+        return f"{self.successes}/{self.runs} = {rate:.0%} [{lo:.0%}, {hi:.0%}]"
 
 
 @dataclass(frozen=True)
 class Difference:
     """``planner`` minus the first planner on one quantity over ``n`` runs both solved;
-    ``dropped`` runs both ran but one (or both) failed.  ``mean``, ``lo``, ``hi``: the mean
-    difference and its 95 % t interval; ``up``, ``down``, ``p``: the sign test."""
+    ``dropped`` runs both ran but one (or both) failed; ``clusters`` the differences by
+    scenario (one cluster within a scenario)."""
 
     planner: str
     against: str
@@ -134,9 +170,31 @@ class Difference:
     n: int
     dropped: int
     differences: tuple[float, ...]
+    clusters: tuple[tuple[float, ...], ...] = ()
+
+    @property
+    def by_scenario(self) -> bool:
+        """Whether the unit is the scenario (several scenarios pooled)."""
+        return len(self.clusters) > 1
+
+    @property
+    def scenarios(self) -> int:
+        """How many scenarios have a run both solved."""
+        return sum(1 for c in self.clusters if c)
+
+    @property
+    def estimate(self) -> tuple[float, float, float]:
+        """The mean difference and its 95 % interval: a t interval over the runs of one
+        scenario; pooled, the mean of the scenario means with its cluster bootstrap."""
+        if self.by_scenario:
+            return cluster_bootstrap(self.clusters)
+        return t_interval(self.differences)
 
     @property
     def sign(self) -> tuple[int, int, float]:
+        """The sign test: over runs within a scenario, over scenario means pooled."""
+        if self.by_scenario:
+            return sign_test([float(np.mean(c)) for c in self.clusters if c])
         return sign_test(self.differences)
 
 
@@ -180,7 +238,11 @@ class Comparison:
             rs = [r for r in mine if r.planner == p]
             ok = [r for r in rs if r.success]
             values = tuple(tuple(m.of(r) for r in ok) for m in METRICS)
-            out.append(Row(p, len(rs), len(ok), values))
+            outcomes = ()
+            if group == POOLED and len(self.scenarios) > 1:
+                each = [[float(r.success) for r in rs if r.scenario == s] for s in self.scenarios]
+                outcomes = tuple(tuple(o) for o in each if o)
+            out.append(Row(p, len(rs), len(ok), values, outcomes))
         return out
 
     def step_kinds(self) -> dict[str, str]:
@@ -209,16 +271,21 @@ class Comparison:
     def differences(self, group: str) -> list[Difference]:
         """Every other planner against the first on each of :data:`PAIRED` in ``group``
         (s_sum left empty, n = 0, between planners that count it in different units)."""
-        mine, first = self._of(group), self.planners[0]
+        first = self.planners[0]
+        scenarios = self.scenarios if group == POOLED else (group,)
         out = []
         for p in self.planners[1:]:
             for m in PAIRED:
                 if m.name == "s_sum" and not self.steps_comparable(p, first):
                     out.append(Difference(p, first, m, 0, 0, ()))
                     continue
-                d, dropped = pair_runs(mine, p, first, m.of, _run)
-                d = [v for v in d if np.isfinite(v)]
-                out.append(Difference(p, first, m, len(d), dropped, tuple(d)))
+                clusters, dropped = [], 0
+                for s in scenarios:
+                    d, lost = pair_runs(self._of(s), p, first, m.of, _run)
+                    clusters.append(tuple(v for v in d if np.isfinite(v)))
+                    dropped += lost
+                flat = tuple(v for c in clusters for v in c)
+                out.append(Difference(p, first, m, len(flat), dropped, flat, tuple(clusters)))
         return out
 
 
@@ -229,7 +296,9 @@ def _median_cell(values: Sequence[float]) -> str:
 
 def group_lines(c: Comparison, group: str) -> list[str]:
     """The Markdown of one group: success and medians, then the paired differences."""
-    head = ["planner", "success [Wilson 95 %]", *(m.label for m in METRICS)]
+    pooled = group == POOLED and len(c.scenarios) > 1
+    success = "success [95 %, by scenario]" if pooled else "success [Wilson 95 %]"
+    head = ["planner", success, *(m.label for m in METRICS)]
     kinds = c.step_kinds()
     mixed = len(set(kinds.values())) > 1
     rows = []
@@ -237,7 +306,7 @@ def group_lines(c: Comparison, group: str) -> list[str]:
         cells = [*map(_median_cell, r.values)]
         if mixed and kinds[r.planner] == PATH_SEGMENTS and cells[0] != "–":
             cells[0] += " segments"
-        rows.append([r.planner, success_text(r.successes, r.runs), *cells])
+        rows.append([r.planner, r.success_cell(), *cells])
     title = "All scenarios pooled" if group == POOLED else f"Scenario `{group}`"
     L = [f"## {title}", "", *markdown_table(head, rows), ""]
     diffs = c.differences(group)
@@ -247,25 +316,44 @@ def group_lines(c: Comparison, group: str) -> list[str]:
     by: dict[str, list[Difference]] = {}
     for d in diffs:
         by.setdefault(d.planner, []).append(d)
-    head = ["pair", "n", "dropped", *(m.label for m in PAIRED), "sign test Δθ_sum (+/−, p)"]
+    unit = "scenarios" if pooled else "runs"
+    n_head = "scenarios (runs)" if pooled else "n"
+    sign = f"sign test Δθ_sum over {unit} (+/−, p)"
+    head = ["pair", n_head, "dropped", *(m.label for m in PAIRED), sign]
     rows = []
     for p, ds in by.items():
-        up, down, pv = next(d for d in ds if d.metric.name == "dtheta_sum").sign
+        theta = next(d for d in ds if d.metric.name == "dtheta_sum")
+        up, down, pv = theta.sign
+        n = max(d.n for d in ds)
         rows.append(
             [
                 f"{p} − {first}",
-                str(max(d.n for d in ds)),
+                f"{max(d.scenarios for d in ds)} ({n})" if pooled else str(n),
                 str(ds[0].dropped),
                 *(_difference(c, d) for d in ds),
                 f"{up}/{down}, p = {pv:.3g}",
             ]
         )
+    how = (
+        "each scenario's mean difference weighs one; 95 % cluster-bootstrap intervals "
+        "resampling scenarios"
+        if pooled
+        else "95 % t intervals over the runs (seeds)"
+    )
     L += [
-        f"Paired differences against `{first}` over the runs (scenario, seed) both solved:",
+        f"Paired differences against `{first}` over the runs (scenario, seed) both solved; "
+        f"{how}:",
         "",
         *markdown_table(head, rows),
         "",
     ]
+    if pooled and len(c.scenarios) < FEW_SCENARIOS:
+        L += [
+            f"Only {len(c.scenarios)} scenarios: intervals that resample so few are too "
+            "narrow to trust; read the pooled rows as a description and the scenarios' own "
+            "tables for their uncertainty.",
+            "",
+        ]
     if c.steps_note():
         L += [c.steps_note(), ""]
     return L
@@ -274,7 +362,9 @@ def group_lines(c: Comparison, group: str) -> list[str]:
 def _difference(c: Comparison, d: Difference) -> str:
     if d.metric.name == "s_sum" and not c.steps_comparable(d.planner, d.against):
         return "not comparable"
-    return difference_cell(d.differences)
+    if d.by_scenario:
+        return interval_cell(*d.estimate) if d.scenarios >= 2 else "–"
+    return interval_cell(*d.estimate) if d.n >= 2 else "–"
 
 
 def markdown(c: Comparison, command: str) -> list[str]:
@@ -289,7 +379,7 @@ def markdown(c: Comparison, command: str) -> list[str]:
         f"{c.records[0].backend if n else '?'} backend, arm "
         f"{', '.join(sorted({r.robot or 'puma560' for r in c.records})) or '?'}.",
         "",
-        "Success is the share of runs that reached the goal, with its Wilson 95 % interval. "
+        "Success is the share of runs that reached the goal, with its 95 % interval. "
         "The other columns are medians [interquartile range] over the successful runs: "
         "s_sum the steps (path segments for continuous planners, which are not lattice steps: "
         "s_sum is compared only between planners that count the same), Δθ_sum the summed joint "
@@ -298,10 +388,17 @@ def markdown(c: Comparison, command: str) -> list[str]:
         "wrist centre), the joint path's length (the L2 norm of each move, every joint), the "
         "tool frame's travel, the smallest clearance of the arm's collision model along the "
         "path, the planning time, and the configurations checked and motions validated by "
-        "the one checker. A paired difference is the mean of (planner − "
-        f"`{c.planners[0]}`) over the runs both solved, with its 95 % t interval; "
+        "the arm's checker. A paired difference is the mean of (planner − "
+        f"`{c.planners[0]}`) over the runs both solved, with its 95 % interval; "
         "`dropped` counts the runs both made that the comparison leaves out because one of "
-        "the two failed (a planner that fails more often is compared on the easier runs).",
+        "the two failed (a planner that fails more often is compared on the easier runs). "
+        "The unit of inference: within a scenario, the run (seed), with Wilson and t "
+        "intervals and the sign test over runs; pooled over scenarios, the scenario (its "
+        "seeds are not independent draws: a lattice planner may give one path for every "
+        "seed), each scenario's success share and mean difference weighing one, with 95 % "
+        "cluster-bootstrap percentile intervals resampling whole scenarios "
+        f"({BOOTSTRAP_REPS} draws, seed {BOOTSTRAP_SEED}) and the sign test over scenario "
+        "means.",
         "",
         "![comparison](compare.png)",
         "",

@@ -85,7 +85,7 @@ def draw_figure(c: Comparison, stem: Path) -> list[Path]:
             axs[k + 1].bar(off, q[:, 1], width, yerr=spread, capsize=2, **bar)
     axs[0].set_ylabel("success rate [%]")
     axs[0].set_ylim(0, 105)
-    axs[0].set_title("success (Wilson 95 % CI)", fontsize=9)
+    axs[0].set_title("success, 95 % CI (Wilson; pooled: by scenario)", fontsize=9)
     for k, m in enumerate(METRICS):
         axs[k + 1].set_ylabel(m.label)
         axs[k + 1].set_title(f"{m.label.split(' [')[0]}: median [IQR], successful runs", fontsize=9)

@@ -20,8 +20,15 @@ def markdown_table(head: Sequence[str], rows: Sequence[Sequence[str]]) -> list[s
 def difference_cell(d: Sequence[float]) -> str:
     """A mean paired difference with its 95 % t interval, "+m [+lo, +hi]" ("–" for fewer
     than two differences)."""
-    m, lo, hi = t_interval(d)
     if len(d) < 2:
+        return "–"
+    return interval_cell(*t_interval(d))
+
+
+def interval_cell(m: float, lo: float, hi: float) -> str:
+    """An estimate and its interval, "+m [+lo, +hi]", to two significant digits of the
+    interval's width ("–" when the estimate is not a number)."""
+    if not math.isfinite(m):
         return "–"
     places = interval_places(hi - lo, m)
     return f"{m:+.{places}f} [{lo:+.{places}f}, {hi:+.{places}f}]"

@@ -1,0 +1,71 @@
+"""``repro compare`` infers by scenario when it pools scenarios: a scenario's seeds are
+not independent draws (a lattice planner may give one path for every seed), so each
+scenario weighs one, the intervals resample scenarios and the sign test counts them;
+within one scenario the unit is the run."""
+
+from repro.planners.params import PlannerParams
+from repro.runs.record import Record
+from repro.studies.compare import POOLED, Comparison, markdown
+
+
+def record(planner: str, scenario: str, seed: int, success: bool, dtheta: float) -> Record:
+    """A record of a plan: only what a comparison reads is set."""
+    return Record(
+        success=success,
+        reason="reached the goal" if success else "failed",
+        planner=planner,
+        scenario=scenario,
+        seed=seed,
+        backend="analytic",
+        s_sum=10,
+        dtheta_sum=dtheta,
+        dx_sum=1.0,
+        extreme_points=(),
+        link_radius=0.05,
+        goal_tolerance=0.03,
+        final_distance=0.0 if success else 0.5,
+        warnings=(),
+        params=PlannerParams(),
+        checks=100,
+        motion_checks=10,
+        joints=None,
+        end_points=None,
+        timing={"plan_s": 0.001},
+    )
+
+
+def comparison() -> Comparison:
+    """Scenario a: five seeds, the baseline 1 rad longer in each (one path for every seed);
+    scenario b: one seed solved by both, the baseline 1 rad shorter, four it fails."""
+    rs = []
+    for s in range(5):
+        rs += [record("improved", "a", s, True, 4.0), record("baseline", "a", s, True, 5.0)]
+        rs += [record("improved", "b", s, True, 4.0)]
+        rs += [record("baseline", "b", s, s == 0, 3.0)]
+    return Comparison(tuple(rs), ("improved", "baseline"), ("a", "b"))
+
+
+def test_pooled_differences_weigh_each_scenario_once():
+    theta = next(d for d in comparison().differences(POOLED) if d.metric.name == "dtheta_sum")
+    assert theta.n == 6 and theta.scenarios == 2 and theta.dropped == 4
+    assert theta.estimate[0] == 0.0  # (+1 + -1) / 2 scenarios, not (5 - 1) / 6 runs
+    assert theta.sign[:2] == (1, 1)  # one scenario up, one down
+
+
+def test_within_a_scenario_the_unit_is_the_run():
+    (theta,) = [d for d in comparison().differences("a") if d.metric.name == "dtheta_sum"]
+    assert not theta.by_scenario and theta.estimate[0] == 1.0 and theta.sign[:2] == (5, 0)
+
+
+def test_pooled_success_is_the_mean_of_the_scenarios_shares():
+    baseline = comparison().rows(POOLED)[1]
+    assert (baseline.successes, baseline.runs) == (6, 10)
+    assert baseline.rate[0] == (1.0 + 0.2) / 2
+    assert baseline.success_cell().startswith("6/10 = 60% [")
+
+
+def test_the_page_names_the_unit():
+    text = "\n".join(markdown(comparison(), "repro compare a b"))
+    assert "| baseline − improved | 2 (6) | 4 |" in text
+    assert "sign test Δθ_sum over scenarios" in text and "sign test Δθ_sum over runs" in text
+    assert "success [95 %, by scenario]" in text and "Only 2 scenarios" in text
