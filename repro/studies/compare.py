@@ -22,6 +22,7 @@ the sign test counts scenarios.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,7 +42,8 @@ from .benchmark import metric
 from .stats import (
     BOOTSTRAP_REPS,
     BOOTSTRAP_SEED,
-    cluster_bootstrap,
+    FEW_CLUSTERS,
+    by_clusters,
     quartiles,
     sign_test,
     t_interval,
@@ -55,9 +57,7 @@ MAX_PLANS = 100_000
 POOLED = "pooled"
 """The name of the group of every scenario's runs together."""
 
-FEW_SCENARIOS = 10
-"""Below this many scenarios, the pooled group says that its intervals, resampling so few
-scenarios, are too narrow to trust."""
+
 
 
 @dataclass(frozen=True)
@@ -145,17 +145,19 @@ class Row:
     @property
     def rate(self) -> tuple[float, float, float]:
         """The success rate and its 95 % interval: Wilson's over the runs of one scenario;
-        pooled, the mean of the scenarios' success shares with its cluster bootstrap."""
+        pooled, the mean of the scenarios' success shares with its cluster bootstrap (no
+        interval, nan, for fewer than :data:`~.stats.FEW_CLUSTERS` scenarios)."""
         if self.by_scenario:
-            return cluster_bootstrap(self.outcomes)
+            return by_clusters(self.outcomes)
         return wilson(self.successes, self.runs)
 
     def success_cell(self) -> str:
-        """ "k/n = rate [lo, hi]" in whole percent."""
+        """ "k/n = rate [lo, hi]" in whole percent (no interval where there is none)."""
         rate, lo, hi = self.rate
         if not self.runs:
             return "0/0"
-        return f"{self.successes}/{self.runs} = {rate:.0%} [{lo:.0%}, {hi:.0%}]"
+        cell = f"{self.successes}/{self.runs} = {rate:.0%}"
+        return cell if math.isnan(lo) else f"{cell} [{lo:.0%}, {hi:.0%}]"
 
 
 @dataclass(frozen=True)
@@ -187,7 +189,7 @@ class Difference:
         """The mean difference and its 95 % interval: a t interval over the runs of one
         scenario; pooled, the mean of the scenario means with its cluster bootstrap."""
         if self.by_scenario:
-            return cluster_bootstrap(self.clusters)
+            return by_clusters(self.clusters)
         return t_interval(self.differences)
 
     @property
@@ -347,11 +349,11 @@ def group_lines(c: Comparison, group: str) -> list[str]:
         *markdown_table(head, rows),
         "",
     ]
-    if pooled and len(c.scenarios) < FEW_SCENARIOS:
+    if pooled and len(c.scenarios) < FEW_CLUSTERS:
         L += [
-            f"Only {len(c.scenarios)} scenarios: intervals that resample so few are too "
-            "narrow to trust; read the pooled rows as a description and the scenarios' own "
-            "tables for their uncertainty.",
+            f"Only {len(c.scenarios)} scenarios: too few to resample (fewer than "
+            f"{FEW_CLUSTERS}), so the pooled rows give their estimates without intervals; "
+            "the scenarios' own tables give their uncertainty.",
             "",
         ]
     if c.steps_note():
@@ -362,9 +364,9 @@ def group_lines(c: Comparison, group: str) -> list[str]:
 def _difference(c: Comparison, d: Difference) -> str:
     if d.metric.name == "s_sum" and not c.steps_comparable(d.planner, d.against):
         return "not comparable"
-    if d.by_scenario:
-        return interval_cell(*d.estimate) if d.scenarios >= 2 else "–"
-    return interval_cell(*d.estimate) if d.n >= 2 else "–"
+    if (d.scenarios if d.by_scenario else d.n) < 2:
+        return "–"
+    return interval_cell(*d.estimate)
 
 
 def markdown(c: Comparison, command: str) -> list[str]:

@@ -20,7 +20,7 @@ from ..runs.record import Record
 from ..runs.task import PUMA_CHOICE, SEED_END, ArmChoice, Task, check_distinct
 from ..scenarios.load import check_distinct_scenarios, read_spec
 from ..viz.style import pyplot, save
-from .stats import wilson
+from .stats import FEW_CLUSTERS, by_clusters, wilson
 
 MAX_TASKS = 100_000
 """The most plans one sweep may make (settings x scenarios x seeds): about 7 minutes of
@@ -215,10 +215,25 @@ def grid_table(
     return rows, cols, rate, count
 
 
+def success_rate(rs: list[Record]) -> tuple[float, float, float]:
+    """The success rate of a cell's plans and its 95 % interval: Wilson's over the runs of
+    one scenario; over several, the mean of the scenarios' success shares with its cluster
+    bootstrap resampling scenarios (a scenario's seeds are not independent draws), without
+    an interval (nan) for fewer than :data:`~.stats.FEW_CLUSTERS` scenarios."""
+    by: dict[str, list[float]] = {}
+    for r in rs:
+        by.setdefault(r.scenario, []).append(float(r.success))
+    if len(by) > 1:
+        return by_clusters(list(by.values()))
+    return wilson(sum(r.success for r in rs), len(rs))
+
+
 def _success_cell(rs: list[Record]) -> str:
     if not rs:
         return "–"
-    rate, lo, hi = wilson(sum(r.success for r in rs), len(rs))
+    rate, lo, hi = success_rate(rs)
+    if math.isnan(lo):
+        return f"{100 * rate:.0f}%"
     return f"{100 * rate:.0f}%\n[{100 * lo:.0f}, {100 * hi:.0f}]"
 
 
@@ -228,9 +243,10 @@ def _median_dtheta(rs: list[Record]) -> float:
 
 
 def write_heatmap(records: list[Record], grid: dict, stem: Path, title: str) -> list[Path]:
-    """Every setting's success rate with its Wilson 95 % interval, and beside it the
-    median Δθ_sum (Eq. 19) of its successful plans, as two heatmaps, ``stem``.png and
-    .pdf."""
+    """Every setting's success rate with its 95 % interval (:func:`success_rate`), and
+    beside it the median Δθ_sum (Eq. 19) of its successful plans, pooled over the cell's
+    scenarios and seeds, its colour scale from 0 rad (so that a difference looks as large
+    as it is against the whole), as two heatmaps, ``stem``.png and .pdf."""
     plt = pyplot()
     keys = list(grid) or [DEFAULTS]
     rows, cols, cells = grid_cells(records, grid)
@@ -245,7 +261,7 @@ def write_heatmap(records: list[Record], grid: dict, stem: Path, title: str) -> 
         (100 * rate, (0, 100), "viridis", "success rate [%]", _success_cell),
         (
             dtheta,
-            (float(finite.min()), float(finite.max())) if finite.size else (0, 1),
+            (0.0, float(finite.max())) if finite.size else (0, 1),
             "cividis_r",
             "median Δθ_sum [rad]",
             lambda rs: "–" if np.isnan(v := _median_dtheta(rs)) else f"{v:.3g}",
@@ -271,8 +287,17 @@ def write_heatmap(records: list[Record], grid: dict, stem: Path, title: str) -> 
         ax.set_xticks(range(len(cols)), column_labels(grid), rotation=30, ha="right")
         ax.grid(False)
         fig.colorbar(im, ax=ax, label=label)
-    axs[0].set_title("success rate [Wilson 95 % interval]", fontsize=9)
-    axs[1].set_title("median Δθ_sum (Eq. 19) of the successful plans", fontsize=9)
+    scenarios = len({r.scenario for r in records})
+    seeds = len({r.seed for r in records})
+    unit = "Wilson" if scenarios == 1 else "by scenario"
+    if 1 < scenarios < FEW_CLUSTERS:
+        unit = "none: too few scenarios to resample"
+    axs[0].set_title(f"success rate [95 % interval, {unit}]", fontsize=9)
+    axs[1].set_title(
+        f"median Δθ_sum (Eq. 19) of the successful plans\n(pooled over {scenarios} "
+        f"scenario(s) × {seeds} seed(s); colour from 0 rad)",
+        fontsize=9,
+    )
     fig.suptitle(title, fontsize=9.5)
     return save(fig, stem)
 
@@ -289,8 +314,12 @@ def sweep_markdown(records: list[Record], grid: dict[str, list[Any]], command: s
     keys = list(grid) or ["setting"]
     rows, cols, rate, count = grid_table(records, grid)
     L = [
-        f"Sweep `{command}`: success rate of each setting with its Wilson 95 % interval "
-        f"({len(records)} plans; each cell pools {int(count.max())} plans).",
+        f"Sweep `{command}`: success rate of each setting with its 95 % interval "
+        f"({len(records)} plans; each cell pools {int(count.max())} plans of "
+        f"{len({r.scenario for r in records})} scenario(s); over several scenarios the "
+        "rate is the mean of their success shares, its interval a cluster bootstrap "
+        f"resampling scenarios, none for fewer than {FEW_CLUSTERS}; for one, Wilson's over "
+        "the runs).",
         "",
         f"| {keys[0]} | " + " | ".join(column_labels(grid)) + " |",
         "|---|" + "---|" * len(cols),

@@ -56,6 +56,12 @@ BOOTSTRAP_SEED = 2020
 interval."""
 
 
+FEW_CLUSTERS = 10
+"""Below this many clusters (scenarios) a cluster bootstrap is not drawn: resampling so
+few gives intervals too narrow to trust (two scenarios that agree give a zero-width one),
+so a pooled estimate is given without its interval."""
+
+
 def cluster_bootstrap(
     clusters: Sequence[Sequence[float]], reps: int = BOOTSTRAP_REPS
 ) -> tuple[float, float, float]:
@@ -69,6 +75,15 @@ def cluster_bootstrap(
     draws = means[rng.integers(0, len(means), (reps, len(means)))].mean(axis=1)
     lo, hi = np.percentile(draws, [2.5, 97.5])
     return float(means.mean()), float(lo), float(hi)
+
+
+def by_clusters(clusters: Sequence[Sequence[float]]) -> tuple[float, float, float]:
+    """:func:`cluster_bootstrap` of ``clusters``, or for fewer than :data:`FEW_CLUSTERS`
+    non-empty ones the mean of their means without an interval (nan, nan)."""
+    means = [float(np.mean(c)) for c in clusters if len(c)]
+    if len(means) < FEW_CLUSTERS:
+        return (float(np.mean(means)) if means else math.nan, math.nan, math.nan)
+    return cluster_bootstrap(clusters)
 
 
 def sign_test(differences: Sequence[float]) -> tuple[int, int, float]:

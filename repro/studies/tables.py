@@ -30,6 +30,8 @@ def interval_cell(m: float, lo: float, hi: float) -> str:
     interval's width ("–" when the estimate is not a number)."""
     if not math.isfinite(m):
         return "–"
+    if math.isnan(lo):  # an estimate without an interval
+        return f"{m:+.{interval_places(0.0, m)}f}"
     places = interval_places(hi - lo, m)
     return f"{m:+.{places}f} [{lo:+.{places}f}, {hi:+.{places}f}]"
 

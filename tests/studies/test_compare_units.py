@@ -3,6 +3,11 @@ not independent draws (a lattice planner may give one path for every seed), so e
 scenario weighs one, the intervals resample scenarios and the sign test counts them;
 within one scenario the unit is the run."""
 
+import math
+
+import numpy as np
+import pytest
+
 from repro.planners.params import PlannerParams
 from repro.runs.record import Record
 from repro.studies.compare import POOLED, Comparison, markdown
@@ -61,7 +66,24 @@ def test_pooled_success_is_the_mean_of_the_scenarios_shares():
     baseline = comparison().rows(POOLED)[1]
     assert (baseline.successes, baseline.runs) == (6, 10)
     assert baseline.rate[0] == (1.0 + 0.2) / 2
-    assert baseline.success_cell().startswith("6/10 = 60% [")
+    assert baseline.success_cell() == "6/10 = 60%"  # two scenarios: too few to resample
+
+
+def test_ten_scenarios_or_more_are_resampled():
+    """Twelve scenarios, the baseline failing every run of four: its rate is 8/12 by
+    scenario with a bootstrap interval about it, and the differences get theirs."""
+    rs = []
+    for k in range(12):
+        for s in range(3):
+            rs.append(record("improved", f"s{k}", s, True, 4.0))
+            rs.append(record("baseline", f"s{k}", s, k >= 4, 4.0 + 0.1 * k))
+    c = Comparison(tuple(rs), ("improved", "baseline"), tuple(f"s{k}" for k in range(12)))
+    rate, lo, hi = c.rows(POOLED)[1].rate
+    assert rate == 8 / 12 and lo < rate < hi
+    theta = next(d for d in c.differences(POOLED) if d.metric.name == "dtheta_sum")
+    m, lo, hi = theta.estimate
+    assert theta.scenarios == 8 and math.isnan(lo)  # eight scenarios both solved
+    assert m == pytest.approx(np.mean([0.1 * k for k in range(4, 12)]), abs=1e-12)
 
 
 def test_the_page_names_the_unit():
