@@ -34,6 +34,7 @@ from typing import Any
 
 import numpy as np
 
+from ..planners.applies import read_by
 from ..planners.lattice_walk import SNAPPED
 from ..planners.params import PlannerParams
 from ..planners.registry import PAPER_PLANNERS
@@ -191,9 +192,15 @@ def fits(rs: list[Reading], records: list[Record]) -> list[Fit]:
 
 
 def lattice_tasks(reading: Reading, table_files: list[str]) -> list[Task]:
-    """Both planners on the tables' scenarios at seed 0 under ``reading``."""
+    """Both planners on the tables' scenarios at seed 0 under ``reading``: each planner
+    with the reading's parameters it reads (the baseline reads no jump-out or repeat
+    setting, :func:`~repro.planners.applies.read_by`)."""
     over = dict(reading.overrides)
-    return [Task.make(f, p, 0, BACKEND, over) for f in table_files for p in PAPER_PLANNERS]
+    return [
+        Task.make(f, p, 0, BACKEND, read_by(p, over))
+        for f in table_files
+        for p in PAPER_PLANNERS
+    ]
 
 
 def whole_share(runs, tol: float) -> dict[str, tuple[int, int]]:

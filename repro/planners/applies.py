@@ -33,6 +33,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field, fields
+from typing import Any
 
 from ..errors import ReproError
 from .complete import fallback_planner
@@ -256,6 +257,17 @@ def _reads(planner: str, robot: str, arm: bool | None) -> Reads | None:
     if isinstance(entry, dict):
         return entry[fallback_planner()]
     return entry
+
+
+def read_by(planner: str, overrides: Mapping[str, Any], robot: str = PUMA) -> dict[str, Any]:
+    """The ``overrides`` the built-in ``planner`` reads on ``robot`` (all of them for a
+    plug-in): a reading given to several planners (:mod:`repro.paper.calibrate`'s) applies
+    to each planner as the parameters it reads, the rest of it being nothing to that
+    planner (:func:`refuse_unused` would refuse them)."""
+    fields_ = declared(planner, robot)
+    if fields_ is None:
+        return dict(overrides)
+    return {k: v for k, v in overrides.items() if k in fields_}
 
 
 def unused(planner: str, robot: str, params: PlannerParams, arm: bool | None = None) -> list[str]:

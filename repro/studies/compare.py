@@ -44,6 +44,7 @@ from .stats import (
     BOOTSTRAP_SEED,
     FEW_CLUSTERS,
     by_clusters,
+    cluster_rate,
     quartiles,
     sign_test,
     t_interval,
@@ -145,10 +146,10 @@ class Row:
     @property
     def rate(self) -> tuple[float, float, float]:
         """The success rate and its 95 % interval: Wilson's over the runs of one scenario;
-        pooled, the mean of the scenarios' success shares with its cluster bootstrap (no
-        interval, nan, for fewer than :data:`~.stats.FEW_CLUSTERS` scenarios)."""
+        pooled, the mean of the scenarios' success shares with Wilson's interval over the
+        scenarios (:func:`~.stats.cluster_rate`)."""
         if self.by_scenario:
-            return by_clusters(self.outcomes)
+            return cluster_rate(self.outcomes)
         return wilson(self.successes, self.runs)
 
     def success_cell(self) -> str:
@@ -299,7 +300,7 @@ def _median_cell(values: Sequence[float]) -> str:
 def group_lines(c: Comparison, group: str) -> list[str]:
     """The Markdown of one group: success and medians, then the paired differences."""
     pooled = group == POOLED and len(c.scenarios) > 1
-    success = "success [95 %, by scenario]" if pooled else "success [Wilson 95 %]"
+    success = "success [Wilson 95 %, by scenario]" if pooled else "success [Wilson 95 %]"
     head = ["planner", success, *(m.label for m in METRICS)]
     kinds = c.step_kinds()
     mixed = len(set(kinds.values())) > 1
@@ -352,7 +353,7 @@ def group_lines(c: Comparison, group: str) -> list[str]:
     if pooled and len(c.scenarios) < FEW_CLUSTERS:
         L += [
             f"Only {len(c.scenarios)} scenarios: too few to resample (fewer than "
-            f"{FEW_CLUSTERS}), so the pooled rows give their estimates without intervals; "
+            f"{FEW_CLUSTERS}), so the pooled differences are given without intervals; "
             "the scenarios' own tables give their uncertainty.",
             "",
         ]
@@ -397,8 +398,9 @@ def markdown(c: Comparison, command: str) -> list[str]:
         "The unit of inference: within a scenario, the run (seed), with Wilson and t "
         "intervals and the sign test over runs; pooled over scenarios, the scenario (its "
         "seeds are not independent draws: a lattice planner may give one path for every "
-        "seed), each scenario's success share and mean difference weighing one, with 95 % "
-        "cluster-bootstrap percentile intervals resampling whole scenarios "
+        "seed), each scenario's success share and mean difference weighing one: a rate's "
+        "Wilson interval takes the scenarios as its sample size, a difference's 95 % "
+        "cluster-bootstrap percentile interval resamples whole scenarios "
         f"({BOOTSTRAP_REPS} draws, seed {BOOTSTRAP_SEED}) and the sign test over scenario "
         "means.",
         "",

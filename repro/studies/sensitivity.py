@@ -20,7 +20,7 @@ from ..runs.record import Record
 from ..runs.task import PUMA_CHOICE, SEED_END, ArmChoice, Task, check_distinct
 from ..scenarios.load import check_distinct_scenarios, read_spec
 from ..viz.style import pyplot, save
-from .stats import FEW_CLUSTERS, by_clusters, wilson
+from .stats import cluster_rate, wilson
 
 MAX_TASKS = 100_000
 """The most plans one sweep may make (settings x scenarios x seeds): about 7 minutes of
@@ -217,14 +217,14 @@ def grid_table(
 
 def success_rate(rs: list[Record]) -> tuple[float, float, float]:
     """The success rate of a cell's plans and its 95 % interval: Wilson's over the runs of
-    one scenario; over several, the mean of the scenarios' success shares with its cluster
-    bootstrap resampling scenarios (a scenario's seeds are not independent draws), without
-    an interval (nan) for fewer than :data:`~.stats.FEW_CLUSTERS` scenarios."""
+    one scenario; over several, the mean of the scenarios' success shares with Wilson's
+    interval over the scenarios (:func:`~.stats.cluster_rate`: a scenario's seeds are not
+    independent draws)."""
     by: dict[str, list[float]] = {}
     for r in rs:
         by.setdefault(r.scenario, []).append(float(r.success))
     if len(by) > 1:
-        return by_clusters(list(by.values()))
+        return cluster_rate(list(by.values()))
     return wilson(sum(r.success for r in rs), len(rs))
 
 
@@ -232,8 +232,6 @@ def _success_cell(rs: list[Record]) -> str:
     if not rs:
         return "–"
     rate, lo, hi = success_rate(rs)
-    if math.isnan(lo):
-        return f"{100 * rate:.0f}%"
     return f"{100 * rate:.0f}%\n[{100 * lo:.0f}, {100 * hi:.0f}]"
 
 
@@ -289,10 +287,8 @@ def write_heatmap(records: list[Record], grid: dict, stem: Path, title: str) -> 
         fig.colorbar(im, ax=ax, label=label)
     scenarios = len({r.scenario for r in records})
     seeds = len({r.seed for r in records})
-    unit = "Wilson" if scenarios == 1 else "by scenario"
-    if 1 < scenarios < FEW_CLUSTERS:
-        unit = "none: too few scenarios to resample"
-    axs[0].set_title(f"success rate [95 % interval, {unit}]", fontsize=9)
+    unit = "over the runs" if scenarios == 1 else f"over the {scenarios} scenarios"
+    axs[0].set_title(f"success rate [Wilson 95 % interval {unit}]", fontsize=9)
     axs[1].set_title(
         f"median Δθ_sum (Eq. 19) of the successful plans\n(pooled over {scenarios} "
         f"scenario(s) × {seeds} seed(s); colour from 0 rad)",
@@ -317,9 +313,9 @@ def sweep_markdown(records: list[Record], grid: dict[str, list[Any]], command: s
         f"Sweep `{command}`: success rate of each setting with its 95 % interval "
         f"({len(records)} plans; each cell pools {int(count.max())} plans of "
         f"{len({r.scenario for r in records})} scenario(s); over several scenarios the "
-        "rate is the mean of their success shares, its interval a cluster bootstrap "
-        f"resampling scenarios, none for fewer than {FEW_CLUSTERS}; for one, Wilson's over "
-        "the runs).",
+        "rate is the mean of their success shares and its Wilson interval takes the "
+        "scenarios as its sample size, since a scenario's seeds are not independent draws; "
+        "for one scenario, Wilson's over its runs).",
         "",
         f"| {keys[0]} | " + " | ".join(column_labels(grid)) + " |",
         "|---|" + "---|" * len(cols),

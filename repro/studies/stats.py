@@ -10,7 +10,7 @@ from collections.abc import Sequence
 import numpy as np
 
 
-def wilson(k: int, n: int, z: float = 1.959964) -> tuple[float, float, float]:
+def wilson(k: float, n: float, z: float = 1.959964) -> tuple[float, float, float]:
     """Success rate and its Wilson score interval."""
     if n == 0:
         return (math.nan, math.nan, math.nan)
@@ -75,6 +75,18 @@ def cluster_bootstrap(
     draws = means[rng.integers(0, len(means), (reps, len(means)))].mean(axis=1)
     lo, hi = np.percentile(draws, [2.5, 97.5])
     return float(means.mean()), float(lo), float(hi)
+
+
+def cluster_rate(clusters: Sequence[Sequence[float]]) -> tuple[float, float, float]:
+    """A success rate over clusters (each a scenario's runs as 1.0 and 0.0): the mean of
+    the clusters' shares, each cluster weighing one, with Wilson's interval taking the
+    clusters as its sample size (conservative: a cluster's runs are not independent
+    draws, and at most as informative as one each when they agree; unlike a bootstrap it
+    keeps its width when every cluster succeeds)."""
+    shares = [float(np.mean(c)) for c in clusters if len(c)]
+    if not shares:
+        return (math.nan, math.nan, math.nan)
+    return wilson(float(np.mean(shares)) * len(shares), len(shares))
 
 
 def by_clusters(clusters: Sequence[Sequence[float]]) -> tuple[float, float, float]:

@@ -11,6 +11,7 @@ import pytest
 from repro.planners.params import PlannerParams
 from repro.runs.record import Record
 from repro.studies.compare import POOLED, Comparison, markdown
+from repro.studies.stats import wilson
 
 
 def record(planner: str, scenario: str, seed: int, success: bool, dtheta: float) -> Record:
@@ -66,28 +67,33 @@ def test_pooled_success_is_the_mean_of_the_scenarios_shares():
     baseline = comparison().rows(POOLED)[1]
     assert (baseline.successes, baseline.runs) == (6, 10)
     assert baseline.rate[0] == (1.0 + 0.2) / 2
-    assert baseline.success_cell() == "6/10 = 60%"  # two scenarios: too few to resample
+    rate, lo, hi = baseline.rate  # Wilson's interval over the two scenarios, not the 10 runs
+    assert (lo, hi) == pytest.approx(wilson(1.2, 2)[1:]) and hi - lo > 0.5
+    assert baseline.success_cell() == f"6/10 = 60% [{lo:.0%}, {hi:.0%}]"
 
 
 def test_ten_scenarios_or_more_are_resampled():
-    """Twelve scenarios, the baseline failing every run of four: its rate is 8/12 by
-    scenario with a bootstrap interval about it, and the differences get theirs."""
+    """Twelve scenarios, the baseline failing every run of one: its rate is 11/12 by
+    scenario with Wilson's interval over the 12, and the differences over the eleven both
+    solved get a cluster-bootstrap interval; below ten scenarios they get none."""
     rs = []
     for k in range(12):
         for s in range(3):
             rs.append(record("improved", f"s{k}", s, True, 4.0))
-            rs.append(record("baseline", f"s{k}", s, k >= 4, 4.0 + 0.1 * k))
+            rs.append(record("baseline", f"s{k}", s, k >= 1, 4.0 + 0.1 * k))
     c = Comparison(tuple(rs), ("improved", "baseline"), tuple(f"s{k}" for k in range(12)))
     rate, lo, hi = c.rows(POOLED)[1].rate
-    assert rate == 8 / 12 and lo < rate < hi
+    assert rate == 11 / 12 and (lo, hi) == pytest.approx(wilson(11, 12)[1:])
     theta = next(d for d in c.differences(POOLED) if d.metric.name == "dtheta_sum")
     m, lo, hi = theta.estimate
-    assert theta.scenarios == 8 and math.isnan(lo)  # eight scenarios both solved
-    assert m == pytest.approx(np.mean([0.1 * k for k in range(4, 12)]), abs=1e-12)
+    assert theta.scenarios == 11 and lo < m < hi
+    assert m == pytest.approx(np.mean([0.1 * k for k in range(1, 12)]), abs=1e-12)
+    few = next(d for d in comparison().differences(POOLED) if d.metric.name == "dtheta_sum")
+    assert math.isnan(few.estimate[1])
 
 
 def test_the_page_names_the_unit():
     text = "\n".join(markdown(comparison(), "repro compare a b"))
     assert "| baseline − improved | 2 (6) | 4 |" in text
     assert "sign test Δθ_sum over scenarios" in text and "sign test Δθ_sum over runs" in text
-    assert "success [95 %, by scenario]" in text and "Only 2 scenarios" in text
+    assert "success [Wilson 95 %, by scenario]" in text and "Only 2 scenarios" in text

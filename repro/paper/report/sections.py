@@ -13,8 +13,13 @@ from ...planners.registry import PAPER_PLANNERS
 from ...runs.record import Record
 from ...scenarios.families import TABLE_FAMILY
 from ...scenarios.load import load_scenario
-from ...studies.sensitivity import column_labels, grid_table, sweep_markdown
-from ...studies.stats import wilson
+from ...studies.sensitivity import (
+    column_labels,
+    grid_cells,
+    grid_table,
+    success_rate,
+    sweep_markdown,
+)
 from .. import data as paper
 from ..config import SEEDS, SWEEP_GRID, TABLES, PaperConfig, scenario_name
 from ..headline import headline, run_from_result
@@ -186,16 +191,19 @@ def sweep_section(c: PaperConfig, records: list[Record]) -> list[str]:
     """The parameter sweep (``make sweep``; `figures/sweep.md`) and what it shows."""
     rows, cols, rate, count = grid_table(records, SWEEP_GRID)
     key = next(iter(SWEEP_GRID))
-    row_mean = np.nanmean(rate, axis=1)
+    cells = grid_cells(records, SWEEP_GRID)[2]
+    ci = [success_rate([r for cell in line for r in cell]) for line in cells]
+    row_mean = np.array([m for m, _, _ in ci])
     col_mean = np.nanmean(rate, axis=0)
     best, worst = int(np.nanargmax(row_mean)), int(np.nanargmin(row_mean))
     spread_cols = 100 * (np.nanmax(col_mean) - np.nanmin(col_mean))
     per_row = int(count.max()) * rate.shape[1]
-    ci = [wilson(round(m * per_row), per_row) for m in row_mean]
+    n_sc = len({r.scenario for r in records})
     overlap = [i for i in range(len(rows)) if i != best and ci[i][2] >= ci[best][1]]
     sentence = (
-        f"Averaged over the other parameter ({per_row} plans per value of {key}, Wilson 95 % "
-        f"intervals), success is highest at {key} = {rows[best]} ({100 * row_mean[best]:.0f} % "
+        f"Averaged over the other parameter ({per_row} plans of {n_sc} scenarios per value "
+        f"of {key}; Wilson 95 % intervals over the scenarios, each weighing one, since its "
+        f"seeds and the other parameter's values are not independent draws), success is highest at {key} = {rows[best]} ({100 * row_mean[best]:.0f} % "
         f"[{100 * ci[best][1]:.0f}, {100 * ci[best][2]:.0f}]) and lowest at {key} = "
         f"{rows[worst]} ({100 * row_mean[worst]:.0f} % [{100 * ci[worst][1]:.0f}, "
         f"{100 * ci[worst][2]:.0f}]). "
@@ -207,8 +215,7 @@ def sweep_section(c: PaperConfig, records: list[Record]) -> list[str]:
         )
         + f"across {', '.join(column_labels(SWEEP_GRID))} the column means differ by {spread_cols:.0f} "
         "points. Larger b widens the influence zones until they hold goals (the planner warns "
-        "then), where the goal is no longer the potential's minimum. The plans of a row share "
-        "scenarios and seeds, so the intervals are optimistic."
+        "then), where the goal is no longer the potential's minimum."
     )
     return [
         "## Sensitivity to the unstated parameters (`make sweep`)",
