@@ -6,11 +6,13 @@ document types a timing by hand, every relative link (and its ``#anchor``) resol
 import re
 import tomllib
 import unicodedata
+from dataclasses import fields
 from pathlib import Path
 
 import pytest
 
 from repro.paper.verdicts.render import BEGIN, END
+from repro.planners.params import PlannerParams, number_text
 from repro.studies.timing import PAGE_BEGIN, PAGE_END
 
 REPO = Path(__file__).resolve().parents[1]
@@ -127,3 +129,20 @@ def test_the_citation_matches_the_project() -> None:
     assert paper["title"].startswith("Improved Manipulator Obstacle Avoidance Path Planning")
     assert paper["journal"] == "Mathematical Problems in Engineering" and paper["year"] == 2020
     assert [a["family-names"] for a in paper["authors"]] == ["Zhao", "Lv"]
+
+
+def test_the_parameter_table_is_the_parameters() -> None:
+    """docs/planners.md's table lists every planner parameter once, with its default as
+    ``--set`` writes it, and nothing else."""
+    text = (REPO / "docs" / "planners.md").read_text(encoding="utf-8")
+    table = text.split("| parameter | default | valid range |", 1)[1].split("\n\n", 1)[0]
+    rows = re.findall(r"^\| `(\w+)` \| ([^|]+) \|", table, re.M)
+    want = []
+    for f in fields(PlannerParams):
+        v = f.default
+        if isinstance(v, bool):
+            v = "true" if v else "false"
+        elif isinstance(v, int | float):
+            v = number_text(v)
+        want.append((f.name, str(v)))
+    assert [(name, default.strip()) for name, default in rows] == want
