@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import importlib.metadata as md
 import sys
+from pathlib import Path
 
 from ..atomic import shown
 from ..errors import ReproError
@@ -55,6 +56,12 @@ def run(args: argparse.Namespace) -> int:
     if not (args.csv or args.ompl_log):
         raise ReproError("repro export: give --csv FILE, --ompl-log FILE|DIR, or both")
     output_path(args.csv)
+    for out in (args.csv, args.ompl_log):
+        if out and out != "-" and Path(out).resolve() == Path(args.results).resolve():
+            raise ReproError(
+                f"{shown(out)} is the results file being exported; write the export to "
+                "another file"
+            )
     records = saved_records(args.results)
     several = len({experiment(r) for r in records}) > 1
     if args.ompl_log:

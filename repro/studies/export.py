@@ -82,13 +82,13 @@ def row(r: Record, steps: str) -> dict[str, str]:
     solved = r.success is True
     clearance = None if r.min_clearance is None else 1e3 * r.min_clearance
     cells: dict[str, Any] = {
-        "scenario": r.scenario,
-        "robot": r.robot or PUMA,
-        "planner": r.planner,
+        "scenario": text_cell(r.scenario),
+        "robot": text_cell(r.robot or PUMA),
+        "planner": text_cell(r.planner),
         "seed": str(r.seed),
         "backend": r.backend,
         "success": "true" if solved else "false",
-        "reason": r.reason,
+        "reason": text_cell(r.reason),
         "steps": steps,
         "s_sum": _number(r.s_sum) if solved else "",
         "dtheta_sum_rad": _number(r.dtheta_sum) if solved else "",
@@ -107,7 +107,7 @@ def row(r: Record, steps: str) -> dict[str, str]:
         "motion_checks": str(r.motion_checks),
         "motion_unproven": str(r.motion_unproven),
         "time_limit_s": _number(r.time_limit),
-        "machine": r.machine,
+        "machine": text_cell(r.machine),
         "task_id": r.task_id,
     }
     for k, v in r.overrides.items():
@@ -122,7 +122,20 @@ def _cell(v: Any) -> str:
         return _number(v)
     if isinstance(v, bool):
         return "true" if v else "false"
-    return str(v)
+    if isinstance(v, int):
+        return str(v)
+    return text_cell(str(v))
+
+
+FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
+"""What a spreadsheet reads as the start of a formula in a cell (OWASP's CSV injection)."""
+
+
+def text_cell(v: str) -> str:
+    """A text cell as a spreadsheet cannot run it: one starting as a formula would
+    (:data:`FORMULA_STARTS`) gets a leading apostrophe, as OWASP's CSV-injection guidance
+    says; numbers are written by :func:`_number`, never through here."""
+    return "'" + v if v.startswith(FORMULA_STARTS) else v
 
 
 def csv_text(records: Sequence[Record]) -> str:
