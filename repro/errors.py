@@ -35,3 +35,15 @@ def did_you_mean(word: str, names: Sequence[str]) -> str:
         return f"did you mean {known[0]} ({known[1]})? "
     close = difflib.get_close_matches(word, list(names), n=3, cutoff=0.6)
     return f"did you mean {', '.join(close)}? " if close else ""
+
+
+def refuse_unknown_keys(table: dict, allowed: Sequence[str], where: str) -> None:
+    """Refuse the first key of ``table`` not in ``allowed`` in one line naming ``where``
+    (the file and the table), the key, a "did you mean" and the keys allowed: a misspelt
+    key is an error, never a silently default value."""
+    for key in table:
+        if key not in allowed:
+            hint = did_you_mean(str(key), sorted(allowed))
+            raise ReproError(
+                f"{where}: unknown key {key!r}; {hint}allowed: {', '.join(allowed)}"
+            )

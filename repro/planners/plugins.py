@@ -40,7 +40,7 @@ from ..world import open_world
 from ..world.base import World
 from ..world.obstacles import Ball
 from .arm.checker import ArmChecker
-from .arm.lattice import ArmPlan, ArmSettings
+from .arm.lattice import START_COLLIDES, ArmPlan, ArmSettings
 from .arm.ompl import goal_configuration
 from .arm.result import GOAL_TOLERANCE
 from .details import Details
@@ -479,7 +479,7 @@ def _arm_fault(q: Array, chain: Any, checker: CollisionChecker) -> str | None:
             what = "passes through an obstacle" if verdict != UNPROVEN else f"is {UNPROVEN}"
             return f"move {s} (state {s - 1} -> {s}) {what}"
     if len(q) == 1 and checker.colliding(q[0]):
-        return "the start collides"
+        return START_COLLIDES
     return None
 
 

@@ -77,7 +77,9 @@ def robot_of(text: str) -> Chain:
     :func:`~.chain.read_chain`, or a DH table (:func:`~.dh.read_dh`); an arm without
     sphere collisions gets spheres of
     :data:`URDF_SPHERE_RADIUS` every :data:`URDF_SPHERE_SPACING` along its links
-    (:func:`~.chain.segment_spheres`, a rough model: say so where it matters)."""
+    (:func:`~.chain.segment_spheres`, a rough model: say so where it matters).  A file's
+    arm that calls itself by a shipped arm's name is named with its file too, so that no
+    shipped arm's defaults or label reach it."""
     if text in ARMS:
         return arm(text)
     path = Path(text)
@@ -87,6 +89,8 @@ def robot_of(text: str) -> Chain:
             "file (FILE.urdf) nor a DH table (FILE.toml, repro/robot/dh.py)"
         )
     chain = read_dh(path) if path.suffix.lower() == ".toml" else read_chain(path)
+    if chain.name in ARMS or chain.name == "puma560":  # a user's arm, not the shipped one
+        chain = dataclasses.replace(chain, name=f"{chain.name} ({path.name})")
     if not chain.spheres:
         spheres = segment_spheres(chain, URDF_SPHERE_RADIUS, URDF_SPHERE_SPACING)
         chain = dataclasses.replace(chain, spheres=spheres)

@@ -215,6 +215,15 @@ def _origin(element: ET.Element | None) -> Array:
 
 
 def read_chain(path: str | Path, tip: str | None = None, name: str | None = None) -> Chain:
+    """:func:`_read_chain`, a number that is not one (an origin's, a limit's) named in one
+    line with the file."""
+    try:
+        return _read_chain(Path(path), tip, name)
+    except ValueError as exc:
+        raise ReproError(f"{path}: {exc}") from None
+
+
+def _read_chain(path: Path, tip: str | None, name: str | None) -> Chain:
     """The chain of revolute joints of the URDF ``path`` from its root link to ``tip`` (a
     link name; default the end of the longest chain of revolute joints), with the
     ``<sphere>`` collisions of the chain's links as its spheres.  Continuous joints have
@@ -222,16 +231,32 @@ def read_chain(path: str | Path, tip: str | None = None, name: str | None = None
     that is not a tree.  :class:`ReproError` names the file and the problem."""
     path = Path(path)
     try:
+        if path.stat().st_size > MAX_URDF_BYTES:
+            raise ReproError(f"{path}: larger than {MAX_URDF_BYTES >> 20} MB; not an arm's URDF")
         root = ET.parse(path).getroot()
     except (OSError, ET.ParseError) as exc:
         raise ReproError(f"{path}: cannot read it as a URDF: {exc}") from None
     links = {link.get("name"): link for link in root.iter("link")}
     parent_of: dict[str, ET.Element] = {}
     for joint in root.iter("joint"):
-        child = joint.find("child").get("link")
+        called = joint.get("name")
+        ends = [joint.find(tag) for tag in ("parent", "child")]
+        if any(e is None or e.get("link") is None for e in ends) or joint.get("type") is None:
+            raise ReproError(
+                f"{path}: joint {called!r} needs a type, a <parent link=...> and a "
+                "<child link=...>"
+            )
+        for e in ends:
+            if e.get("link") not in links:
+                raise ReproError(
+                    f"{path}: joint {called!r} names link {e.get('link')!r}, which the URDF "
+                    "does not declare"
+                )
+        child = ends[1].get("link")
         if child in parent_of:
             raise ReproError(f"{path}: link {child!r} has two parents; a URDF is a tree")
         parent_of[child] = joint
+    _refuse_cycles(path, links, parent_of)
     roots = [n for n in links if n not in parent_of]
     if len(roots) != 1:
         raise ReproError(f"{path}: {len(roots)} root links ({', '.join(roots)}); give one tree")
@@ -263,7 +288,17 @@ def read_chain(path: str | Path, tip: str | None = None, name: str | None = None
         if kind == "continuous" or limit is None:
             lo, hi = -math.pi, math.pi
         else:
-            lo, hi = float(limit.get("lower", -math.pi)), float(limit.get("upper", math.pi))
+            try:
+                lo, hi = float(limit.get("lower", -math.pi)), float(limit.get("upper", math.pi))
+            except ValueError as exc:
+                raise ReproError(f"{path}: joint {joint.get('name')!r}'s limit: {exc}") from None
+        if not (math.isfinite(lo) and math.isfinite(hi) and lo < hi):
+            raise ReproError(
+                f"{path}: joint {joint.get('name')!r}: its limits [{lo}, {hi}] rad must be "
+                "finite, lower below upper"
+            )
+        if not np.all(np.isfinite(origin)) or not np.all(np.isfinite(axis)):
+            raise ReproError(f"{path}: joint {joint.get('name')!r}: a non-finite origin or axis")
         unit = axis / np.linalg.norm(axis)
         joints.append(ChainJoint(joint.get("name"), child, pending @ origin, unit, lo, hi))
         pending = np.eye(4)
@@ -279,7 +314,18 @@ def read_chain(path: str | Path, tip: str | None = None, name: str | None = None
             if sphere is None:
                 continue
             local = offset @ _origin(col.find("origin"))
-            spheres.append(Sphere(k, local[:3, 3].copy(), float(sphere.get("radius"))))
+            try:
+                radius = float(sphere.get("radius"))
+            except (TypeError, ValueError):
+                radius = math.nan
+            if not (radius > 0 and math.isfinite(radius) and np.all(np.isfinite(local))):
+                raise ReproError(
+                    f"{path}: link {link_name!r}: a collision sphere needs a positive finite "
+                    f"radius and a finite origin (radius {sphere.get('radius')!r})"
+                )
+            spheres.append(Sphere(k, local[:3, 3].copy(), radius))
+            if len(spheres) > MAX_SPHERES:
+                raise ReproError(f"{path}: more than {MAX_SPHERES} collision spheres")
     return Chain(
         name or root.get("name") or path.stem,
         np.eye(4),
@@ -289,6 +335,27 @@ def read_chain(path: str | Path, tip: str | None = None, name: str | None = None
         tuple(spheres),
         tuple(names),
     )
+
+
+MAX_URDF_BYTES = 16 << 20
+"""The largest URDF read (an arm's is tens of kilobytes)."""
+MAX_SPHERES = 10_000
+"""The most collision spheres an arm may have (the motion test's buffers grow with them)."""
+
+
+def _refuse_cycles(path: Path, links: dict, parent_of: dict[str, ET.Element]) -> None:
+    """Refuse a URDF whose joints close a cycle (no walk up from a link may meet itself)."""
+    done: set[str] = set()
+    for start in links:
+        seen: set[str] = set()
+        link = start
+        while link in parent_of and link not in done:
+            if link in seen:
+                raise ReproError(f"{path}: the joints close a cycle through link {link!r}; "
+                                 "a URDF is a tree")
+            seen.add(link)
+            link = parent_of[link].find("parent").get("link")
+        done |= seen
 
 
 def _attached(

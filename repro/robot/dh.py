@@ -42,7 +42,7 @@ from pathlib import Path
 import numpy as np
 
 from ..atomic import shown
-from ..errors import ReproError
+from ..errors import ReproError, refuse_unknown_keys
 from .chain import Chain, ChainJoint, Sphere
 
 CONVENTIONS = ("modified", "standard")
@@ -95,6 +95,18 @@ def chain_from_dh(
     return Chain(name, np.eye(4), tuple(joints), links[-1], tip, tuple(spheres), links)
 
 
+TOP_KEYS = ("name", "convention", "joints", "spheres")
+"""The keys of a DH table file; any other is refused (a misspelt ``convention`` would
+otherwise read the table as modified DH)."""
+JOINT_KEYS = ("a", "alpha", "d", "offset", "lower", "upper")
+SPHERE_KEYS = ("link", "center", "radius")
+MAX_JOINTS = 64
+"""The most joints a DH table may give."""
+MAX_SPHERES = 10_000
+"""The most collision spheres a DH table may give (the motion test's buffers grow with
+them)."""
+
+
 def read_dh(path: str | Path) -> Chain:
     """The arm of the DH TOML file ``path`` (module docstring); :class:`ReproError` names
     the file, the key and the fix."""
@@ -107,14 +119,22 @@ def read_dh(path: str | Path) -> Chain:
         raise ReproError(f"{where}: not TOML: {exc}") from None
     except RecursionError:
         raise ReproError(f"{where}: nests too deeply; no DH table key does") from None
+    refuse_unknown_keys(d, TOP_KEYS, where)
     convention = d.get("convention", "modified")
     if convention not in CONVENTIONS:
         raise ReproError(f"{where}: 'convention' {convention!r}: use {' or '.join(CONVENTIONS)}")
     raw = d.get("joints")
     if not isinstance(raw, list) or not raw:
         raise ReproError(f"{where}: no [[joints]]; give one table per joint (a, alpha, d, ...)")
+    if len(raw) > MAX_JOINTS or len(d.get("spheres", [])) > MAX_SPHERES:
+        raise ReproError(
+            f"{where}: at most {MAX_JOINTS} [[joints]] and {MAX_SPHERES} [[spheres]]"
+        )
     rows = []
     for i, j in enumerate(raw):
+        if not isinstance(j, dict):
+            raise ReproError(f"{where}: joints[{i}] must be a [[joints]] table")
+        refuse_unknown_keys(j, JOINT_KEYS, f"{where}: joints[{i}]")
         row = {}
         for key in ("a", "alpha", "d", "offset", "lower", "upper"):
             value = j.get(key, 0.0 if key == "offset" else None)
@@ -128,6 +148,9 @@ def read_dh(path: str | Path) -> Chain:
         rows.append(row)
     spheres = []
     for i, s in enumerate(d.get("spheres", [])):
+        if not isinstance(s, dict):
+            raise ReproError(f"{where}: spheres[{i}] must be a [[spheres]] table")
+        refuse_unknown_keys(s, SPHERE_KEYS, f"{where}: spheres[{i}]")
         try:
             link, center, radius = (
                 int(s["link"]),
@@ -136,10 +159,11 @@ def read_dh(path: str | Path) -> Chain:
             )
         except (KeyError, TypeError, ValueError) as exc:
             raise ReproError(f"{where}: spheres[{i}]: {exc}") from None
-        if not 0 <= link <= len(rows) or len(center) != 3 or not radius > 0:
+        finite = all(math.isfinite(v) for v in (*center, radius))
+        if not 0 <= link <= len(rows) or len(center) != 3 or not radius > 0 or not finite:
             raise ReproError(
-                f"{where}: spheres[{i}]: link 0..{len(rows)}, a centre of 3 numbers and a "
-                "positive radius"
+                f"{where}: spheres[{i}]: link 0..{len(rows)}, a centre of 3 finite numbers "
+                "and a positive finite radius"
             )
         spheres.append(Sphere(link, np.array(center), radius))
     name = str(d.get("name", Path(path).stem))

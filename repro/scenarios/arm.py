@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from ..atomic import shown
-from ..errors import ReproError
+from ..errors import ReproError, refuse_unknown_keys
 from ..planners.arm.lattice import ArmProblem
 from ..robot.arms import ARMS, arm
 from ..robot.chain import Chain
@@ -116,6 +116,15 @@ def parse_arm_scenario(
         raise ReproError(f"{shown(where)}: not TOML: {exc}") from None
     except RecursionError:
         raise ReproError(f"{shown(where)}: nests too deeply; no arm scenario key does") from None
+    refuse_unknown_keys(d, TOP_KEYS, shown(where))
+    if not isinstance(d.get("obstacles", []), list) or not all(
+        isinstance(o, dict) for o in d.get("obstacles", [])
+    ):
+        raise ReproError(f"{shown(where)}: 'obstacles' must be [[obstacles]] tables")
+    if not isinstance(d.get("source", {}), dict):
+        raise ReproError(f"{shown(where)}: 'source' must be a [source] table")
+    for i, o in enumerate(d.get("obstacles", [])):
+        refuse_unknown_keys(o, OBSTACLE_KEYS, f"{shown(where)}: obstacles[{i}]")
     robot = d.get("robot")
     if chain is None:
         if robot not in ARMS:
@@ -161,6 +170,13 @@ def parse_arm_scenario(
         tuple(obstacles),
         dict(d.get("source", {})),
     )
+
+
+TOP_KEYS = ("name", "robot", "start", "goal", "obstacles", "source")
+"""The keys of an arm scenario file; any other is refused (a misspelt ``[[obstacle]]``
+would otherwise plan an empty world)."""
+OBSTACLE_KEYS = ("kind", "name", "center", "quaternion", "dims")
+"""The keys of one ``[[obstacles]]`` table."""
 
 
 def load_arm_scenario(path: str | Path, chain: Chain | None = None) -> ArmScenario:

@@ -6,6 +6,7 @@ and the signed distance of points from them, for arms whose collision model is s
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -17,6 +18,9 @@ from .obstacles import Ball, Box, box_to_balls
 Array = npt.NDArray[np.float64]
 
 KINDS = ("box", "cylinder", "sphere")
+MAX_SIZE = 100.0
+"""m: the largest dimension and centre coordinate an obstacle may have (a bound on the
+ball cover's work; a scene around an arm is a few metres across)."""
 """The primitives: a box of full sizes (x, y, z), a cylinder of (length, radius) along
 its local z, a sphere of (radius,)."""
 
@@ -87,8 +91,20 @@ class Primitive:
         sizes = {"box": 3, "cylinder": 2, "sphere": 1}
         if self.kind not in sizes:
             raise ValueError(f"unknown primitive {self.kind!r}; use one of {', '.join(KINDS)}")
+        if len(self.center) != 3 or len(self.quat_xyzw) != 4:
+            raise ValueError(f"a {self.kind} has a centre of 3 numbers and a quaternion of 4")
+        values = (*self.center, *self.quat_xyzw, *self.dims)
+        if not all(math.isfinite(v) for v in values):
+            raise ValueError(f"a {self.kind}'s centre, quaternion and dimensions must be finite")
         if len(self.dims) != sizes[self.kind] or not all(d > 0 for d in self.dims):
             raise ValueError(f"a {self.kind} has {sizes[self.kind]} positive dimensions")
+        if max(self.dims) > MAX_SIZE or max(map(abs, self.center)) > MAX_SIZE:
+            raise ValueError(
+                f"a {self.kind}'s dimensions and centre are within {MAX_SIZE:g} m (an arm "
+                "reaches about a metre)"
+            )
+        if math.hypot(*self.quat_xyzw) < 1e-9:
+            raise ValueError(f"a {self.kind}'s quaternion has no length")
 
     def distance(self, points: npt.ArrayLike) -> Array:
         """The signed distance (n,) of ``points`` (n, 3) from the surface, m: negative

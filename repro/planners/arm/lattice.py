@@ -113,6 +113,10 @@ class ArmProblem:
             raise ReproError("an arm problem has a goal configuration or a goal point")
 
 
+START_COLLIDES = "the start configuration collides"
+"""Why a plan from a colliding start fails, on every planner of another arm."""
+
+
 @dataclass
 class ArmPlan:
     """What a planner returns: the path's configurations (p, dof), success and its
@@ -297,7 +301,7 @@ class Walk:
         the plan fails (a colliding start, as OMPL's planners say, or a move that is not
         free), or None."""
         if self.checker.colliding(self.start):
-            return "the start configuration collides"
+            return START_COLLIDES
         k, goal = self.k, self.goal_q
         if (
             self.settings.wrist != "goal"

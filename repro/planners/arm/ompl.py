@@ -20,7 +20,7 @@ from ..details import Details
 from ..ompl import OmplPlanner, seeded, solve_query
 from ..params import PlannerParams
 from .checker import ArmChecker
-from .lattice import ArmPlan, ArmProblem, ArmSettings, plan_lattice
+from .lattice import START_COLLIDES, ArmPlan, ArmProblem, ArmSettings, plan_lattice
 
 
 def connect_arm(
@@ -95,8 +95,8 @@ def plan_ompl_arm(
         reason = "no collision-free IK solution" + out_of_reach(checker.chain, problem, settings)
         path, ok, clock = start[None], False, False
     elif checker.colliding(start) or checker.colliding(goal):
-        which = "start" if checker.colliding(start) else "goal"
-        path, ok, reason, clock = start[None], False, f"the {which} configuration collides", False
+        collides = START_COLLIDES if checker.colliding(start) else "the goal configuration collides"
+        path, ok, reason, clock = start[None], False, collides, False
     else:
         path, ok, reason, clock = connect_arm(checker, start, goal, params, seed, planner)
     details.path_states, details.time_guard_hit = len(path), bool(clock)
@@ -119,8 +119,8 @@ def plan_complete_arm(
     t0 = time.perf_counter()
     walked = plan_lattice("improved", world, problem, params, settings, seed)
     walked.details.fallback_ran = False
-    if walked.success or walked.reason.startswith("time limit"):
-        return walked
+    if walked.success or walked.reason.startswith("time limit") or walked.reason == START_COLLIDES:
+        return walked  # nothing for a fallback to plan from
     checker = walked.checker
     goal, ik = goal_configuration(checker, problem, settings, seed)
     d = walked.details
