@@ -243,20 +243,9 @@ def as_path(out: Any, start: Array, name: str) -> Array:
     ``len(start)`` joints, :func:`arm_path`)."""
     if len(start) != 6:
         return arm_path(out, start, name)
-    scalar = np.isscalar(out) or (isinstance(out, np.ndarray) and out.ndim == 0)
-    if out is None or (not scalar and hasattr(out, "__len__") and len(out) == 0):
+    states = _states(out, name, "not a PlanResult or a joint path")
+    if states is None:
         return start[None].copy()
-    try:
-        if scalar:
-            raise TypeError("a single number")
-        raw = [np.asarray(s) for s in out]
-        if any(np.iscomplexobj(s) for s in raw):
-            raise ReproError(f"planner {name!r} returned complex joint angles; give real ones")
-        states = [s.astype(float).reshape(-1) for s in raw]
-    except (TypeError, ValueError):
-        raise ReproError(
-            f"planner {name!r} returned {type(out).__name__}, not a PlanResult or a joint path"
-        ) from None
     sizes = sorted({len(s) for s in states} - {3, 6})
     if sizes:
         raise ReproError(
@@ -264,33 +253,43 @@ def as_path(out: Any, start: Array, name: str) -> Array:
             "joints (rad)"
         )
     q = np.array([s if len(s) == 6 else np.concatenate([s, np.zeros(3)]) for s in states])
-    if not np.all(np.isfinite(q)):
-        raise ReproError(f"planner {name!r} returned a path with a non-finite joint angle")
-    if not np.allclose(q[0], start, rtol=0.0, atol=1e-9):
-        q = np.concatenate([start[None], q])
-    return q
+    return _from_start(q, start, name)
 
 
 def arm_path(out: Any, start: Array, name: str) -> Array:
     """:func:`as_path` on another arm: (n, dof) joints, rad, beginning at ``start``."""
-    dof = len(start)
-    if out is None or (hasattr(out, "__len__") and not np.isscalar(out) and len(out) == 0):
+    states = _states(out, name, "not a joint path")
+    if states is None:
         return start[None].copy()
+    sizes = sorted({len(s) for s in states} - {len(start)})
+    if sizes:
+        raise ReproError(
+            f"planner {name!r} returned a state of {sizes[0]} joints; this arm has "
+            f"{len(start)}"
+        )
+    return _from_start(np.array(states), start, name)
+
+
+def _states(out: Any, name: str, expected: str) -> list[Array] | None:
+    """A plug-in's returned states as flat float arrays, None for no path (None or
+    empty); :class:`ReproError` naming what was ``expected`` for a single number,
+    complex angles or anything that is not a sequence of states."""
+    scalar = np.isscalar(out) or (isinstance(out, np.ndarray) and out.ndim == 0)
+    if out is None or (not scalar and hasattr(out, "__len__") and len(out) == 0):
+        return None
     try:
+        if scalar:
+            raise TypeError("a single number")
         raw = [np.asarray(s) for s in out]
         if any(np.iscomplexobj(s) for s in raw):
             raise ReproError(f"planner {name!r} returned complex joint angles; give real ones")
-        states = [s.astype(float).reshape(-1) for s in raw]
+        return [s.astype(float).reshape(-1) for s in raw]
     except (TypeError, ValueError):
-        raise ReproError(
-            f"planner {name!r} returned {type(out).__name__}, not a joint path"
-        ) from None
-    sizes = sorted({len(s) for s in states} - {dof})
-    if sizes:
-        raise ReproError(
-            f"planner {name!r} returned a state of {sizes[0]} joints; this arm has {dof}"
-        )
-    q = np.array(states)
+        raise ReproError(f"planner {name!r} returned {type(out).__name__}, {expected}") from None
+
+
+def _from_start(q: Array, start: Array, name: str) -> Array:
+    """The path ``q`` of finite angles, beginning at ``start`` (prepended when not)."""
     if not np.all(np.isfinite(q)):
         raise ReproError(f"planner {name!r} returned a path with a non-finite joint angle")
     if not np.allclose(q[0], start, rtol=0.0, atol=1e-9):
