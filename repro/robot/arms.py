@@ -59,6 +59,11 @@ def arm_path(name: str) -> Path:
 @functools.cache
 def arm(name: str) -> Chain:
     """The shipped arm ``name`` as a :class:`~.chain.Chain` with its collision spheres."""
+    if not arm_path(name).is_file():
+        raise ReproError(
+            f"the {name}'s model is not installed: it ships in a checkout's "
+            f"urdf/{name}/ (an installed wheel carries PyBullet's iiwa only)"
+        )
     chain = read_chain(arm_path(name), name=name)
     if not chain.spheres:
         spheres = segment_spheres(chain, IIWA_SPHERE_RADIUS, IIWA_SPHERE_SPACING)

@@ -66,7 +66,7 @@ from ..planners.lattice_walk import Setup, setup
 from ..planners.params import PlannerParams
 from ..planners.registry import PLANNERS
 from ..planners.rrt import grow_tree, workspace_tree
-from ..robot.arms import arm
+from ..robot.arms import arm, arm_path
 from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560
 from ..scenarios.arm import paper_scene_for
@@ -271,7 +271,11 @@ def _plan_arms() -> None:
     """The arm warm-up's plans and checks (module docstring): each walk of
     :data:`~repro.planners.arm.registry.PAPER` on each of :func:`arm_problems`,
     re-checked; then a configuration, a batch and a motion put to the checker, as OMPL's
-    planners put them."""
+    planners put them.  Nothing where :data:`ARM`'s model is not installed (a wheel
+    carries no ``urdf/`` folder): an arm command then compiles at its first plan, and
+    says so."""
+    if not arm_path(ARM).is_file():
+        return
     world, params, problems = arm_problems()
     settings = ArmSettings()
     for problem in problems:

@@ -199,8 +199,8 @@ def test_a_plan_at_the_maximal_budgets_is_bounded() -> None:
     assert elapsed < 300
 
 
-def test_the_readme_lists_every_parameter_with_its_range() -> None:
-    readme = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+def test_the_parameter_table_lists_every_parameter_with_its_range() -> None:
+    readme = (Path(__file__).resolve().parents[2] / "docs" / "planners.md").read_text()
     for name in NAMES:
         assert f"| `{name}` |" in readme, name
     for name, (lo, hi, _) in RANGES.items():

@@ -189,21 +189,34 @@ def test_after_a_warm_up_that_loaded_a_first_plan_of_each_planner_is_planned_twi
     assert planned
 
 
+ARM_SIGNATURES = """
+import json
+from repro.planners.arm.lattice import ArmSettings
+from repro.planners.arm.registry import plan_arm
+from repro.runs import kernel_cache
+from repro.runs.warm import arm_problems
+
+world, params, problems = arm_problems()
+for problem in problems:
+    plan_arm("improved", world, problem, params, ArmSettings(), 0)
+print(json.dumps({
+    name: sorted(map(str, d.signatures))
+    for name, d in kernel_cache.dispatchers().items()
+    if name.startswith("repro.kernels.chain.") and d.signatures
+}))
+"""
+"""The chain kernels' argument types after the arm plans of the warm-up, in a fresh
+process (another test of this process may have given them others)."""
+
+
 def test_the_record_holds_every_arm_kernel_an_arm_plan_loads(on_disk):
     """The warm-up's record lists the arm kernels (:mod:`repro.kernels.chain`) with every
     argument type an arm plan gives them, so a warm-up that loads its record holds them."""
-    world, params, problems = arm_problems()
-    for problem in problems:
-        plan_arm("improved", world, problem, params, ArmSettings(), 0)
+    held = json.loads(run(ARM_SIGNATURES).stdout.splitlines()[-1])
     record = recorded()[0]
-    held = {
-        name: set(map(str, d.signatures))
-        for name, d in kernel_cache.dispatchers().items()
-        if name.startswith("repro.kernels.chain.") and d.signatures
-    }
     assert held
     for name, signatures in held.items():
-        assert signatures <= set(map(str, record.get(name, []))), name
+        assert set(signatures) <= set(map(str, record.get(name, []))), name
 
 
 def test_the_arm_warm_up_plans_jump_outs_traps_and_the_wrists_moves():

@@ -125,10 +125,7 @@ def test_a_small_run_writes_its_section_and_results(tmp_path):
     p = subprocess.run(REPRO + ["benchmark-mbm", *args], capture_output=True, text=True)
     assert p.returncode == 0, p.stderr
     rows = [json.loads(line) for line in results.read_text().splitlines()]
-    iks = [r for r in rows if r.get("kind") == "ik"]
-    rows = [r for r in rows if r.get("kind") != "ik"]
-    assert len(rows) == 7 * 2 * 2  # scenes x planners x the two wrist readings
-    assert len(iks) == 7 and all(r["found"] <= (r["checks"] > 0) for r in iks)
+    assert len(rows) == 7 * 2 * 2  # scenes x planners x the two wrist readings: records only
     assert {r["planner"] for r in rows} == {
         "improved",
         "baseline",
