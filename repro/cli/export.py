@@ -67,7 +67,8 @@ def run(args: argparse.Namespace) -> int:
     if args.ompl_log:
         (output_folder if several else output_path)(args.ompl_log)
     failed = sum(not r.success for r in records)
-    what = f"{len(records)} plans ({failed} failed) from {shown(args.results)}"
+    plans = f"{len(records)} plan" + ("" if len(records) == 1 else "s")
+    what = f"{plans} ({failed} failed) from {shown(args.results)}"
     if args.csv:
         write_csv(records, args.csv)
         print(f"wrote {shown(args.csv)}: {what}", file=sys.stderr)
