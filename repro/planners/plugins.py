@@ -146,19 +146,8 @@ class PluginPlanner:
         plan_s = time.perf_counter() - t0
         if _put_back(world, originals, before) and fault is None:
             fault = f"planner {name!r} changed the world's balls (put back; the plan fails)"
-        if isinstance(out, PlanResult):
-            out = out.joints
-        try:  # reading its answer runs its code too (__len__, __iter__, __array__)
-            path = as_path(out, np.asarray(problem.start, dtype=float), name)
-        except ReproError as exc:  # not a path at all
-            path, fault = None, fault or str(exc)
-        except SystemExit as exc:
-            path, fault = None, fault or f"planner {name!r}'s answer called sys.exit({exc.code!r})"
-        except (Exception, KeyboardInterrupt) as exc:
-            why = f"planner {name!r}'s answer cannot be read: {type(exc).__name__}: {exc}"
-            path, fault = None, fault or why
-        counts = (checker.checks, checker.motion_checks, checker.unproven)
-        return Answer(path, fault, *counts, checker.describe(), len(goals), plan_s)
+        start = np.asarray(problem.start, dtype=float)
+        return _answer(out, fault, start, name, checker, checker.describe(), len(goals), plan_s)
 
     def judge(
         self,
@@ -400,16 +389,20 @@ def ask_arm(
         primitives=tuple(world.obstacles),
     )
     out, fault = _ask(name, solve, world, query, dataclasses.replace(params), seed)
-    return _answer(out, fault, np.asarray(problem.start, dtype=float), name, checker, world,
-                   len(goals), time.perf_counter() - t0)
+    start = np.asarray(problem.start, dtype=float)
+    plan_s = time.perf_counter() - t0
+    return _answer(out, fault, start, name, checker, world.name, len(goals), plan_s)
 
 
-def _answer(out, fault, start, name, checker, world, goals: int, plan_s: float) -> Answer:
+def _answer(out, fault, start, name, checker, checked_by: str, goals: int, plan_s: float) -> Answer:
+    """The :class:`Answer` of a plug-in's returned ``out`` on any arm: its path read by
+    :func:`as_path` (``fault`` kept, or why it cannot be read), with the counts of the
+    ``checker`` it was handed and what answered them (``checked_by``)."""
     if isinstance(out, PlanResult):
         out = out.joints
-    try:
+    try:  # reading its answer runs its code too (__len__, __iter__, __array__)
         path = as_path(out, start, name)
-    except ReproError as exc:
+    except ReproError as exc:  # not a path at all
         path, fault = None, fault or str(exc)
     except SystemExit as exc:
         path, fault = None, fault or f"planner {name!r}'s answer called sys.exit({exc.code!r})"
@@ -417,7 +410,7 @@ def _answer(out, fault, start, name, checker, world, goals: int, plan_s: float) 
         why = f"planner {name!r}'s answer cannot be read: {type(exc).__name__}: {exc}"
         path, fault = None, fault or why
     counts = (checker.checks, checker.motion_checks, checker.unproven)
-    return Answer(path, fault, *counts, world.name, goals, plan_s)
+    return Answer(path, fault, *counts, checked_by, goals, plan_s)
 
 
 def judge_arm(answer: Any, world: Any, problem: Any, params: PlannerParams, k: int, name: str):
