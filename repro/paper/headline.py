@@ -64,3 +64,44 @@ def run_from_result(result: Record) -> dict[str, object]:
         "dx_sum": result.dx_sum,
         "extreme": bool(result.extreme_points),
     }
+
+
+def paper_uncertainty(
+    tables: Mapping[int, Sequence[tuple[Run, Run]]], reps: int = 4000, seed: int = 2020
+) -> dict[str, dict[str, float]]:
+    """The paper's own uncertainty on each of the five figures: its N scenarios (rows of
+    Tables 5-7, one run of each method) resampled with replacement ``reps`` times
+    (``default_rng(seed)``), each draw's figures by :func:`headline` (a draw without a
+    both-solved pair of two or more obstacles has no path figure and is left out of that
+    figure's draws).  For each figure: ``recomputed`` (the figure from the tables as
+    printed), ``lo`` and ``hi`` (the draws' 2.5th and 97.5th percentiles) and ``se`` (their
+    standard deviation)."""
+    rows = [(t, pair) for t, pairs in tables.items() for pair in pairs]
+    rng = np.random.default_rng(seed)
+    draws = rng.integers(0, len(rows), (reps, len(rows)))
+    whole = headline(tables)
+    samples: dict[str, list[float]] = {k: [] for k in ("extreme", "failure", *PATHS)}
+    for idx in draws:
+        resampled: dict[int, list[tuple[Run, Run]]] = {}
+        for i in idx:
+            t, pair = rows[i]
+            resampled.setdefault(t, []).append(pair)
+        h = headline(resampled)
+        for k, xs in samples.items():
+            if np.isfinite(h[k]):
+                xs.append(h[k])
+    out = {}
+    for k, xs in samples.items():
+        lo, hi = np.percentile(xs, [2.5, 97.5])
+        out[k] = {
+            "recomputed": whole[k],
+            "lo": float(lo),
+            "hi": float(hi),
+            "se": float(np.std(xs, ddof=1)),
+            "draws": float(len(xs)),
+        }
+    return out
+
+
+PATHS = ("steps", "angle", "distance")
+"""The path figures of :func:`headline`, over the both-solved scenarios of Tables 6-7."""

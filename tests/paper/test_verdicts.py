@@ -97,11 +97,15 @@ def test_a_planner_that_never_traps_against_one_that_always_does_holds():
     ext = vs["fewer extreme points"]
     assert ext["verdict"] == HOLDS and ext["estimate"] == 100.0 and ext["size"] == BELOW
     assert vs["fewer failures"]["verdict"] == NOT_SHOWN  # nobody failed
-    steps = vs["fewer steps"]
-    assert steps["verdict"] == HOLDS and steps["estimate"] == 1.0  # always better
-    assert steps["conditional"]["ci"][0] > 45 and steps["conditional"]["n_dropped"] == 0
+    steps = vs["fewer steps"]  # the paper's estimand: 1 - 50 / (100 + i) over scenarios i
+    expected = 100 * (1 - sum(50 / (100 + i) for i in range(40)) / 40)
+    assert steps["verdict"] == HOLDS and steps["estimate"] == pytest.approx(expected)
+    assert steps["ci"][0] > 45 and steps["n_dropped"] == 0 and steps["n_pairs"] == 400
+    c = steps["composite"]  # always better; every pair both solved
+    assert c["estimate"] == 1.0 and c["parts"]["both solved"]["estimate"] == 1.0
+    assert c["parts"]["one failed"]["estimate"] == 0.0
     assert steps["untrapped"]["n_pairs"] == 0  # the baseline is always trapped
-    assert vs["smaller angle change"]["conditional"]["estimate"] == pytest.approx(50.0)
+    assert vs["smaller angle change"]["estimate"] == pytest.approx(50.0)
     for v in vs.values():
         assert KEYS | TEST_KEYS <= set(v) and v["family"] == "paper-like"
         assert v["n_seeds"] == 10 and v["reading"] == {}
@@ -110,17 +114,21 @@ def test_a_planner_that_never_traps_against_one_that_always_does_holds():
 
 def test_failures_count_against_the_planner_that_fails():
     """The referee's case: the improved planner fails most scenarios the baseline solves,
-    and is better where both solve: the conditional reduction favours it, the estimate
-    that keeps every run is reversed, and the dropped pairs are counted."""
+    and is better where both solve: the paper's estimand (both solved) favours it and
+    holds, with the dropped pairs counted; the composite that keeps every run is negative,
+    all of it from the failures, which the failure claim judges once."""
     imp = lambda i, s: Run(success=i % 4 == 0, s_sum=40)  # noqa: E731
     base = lambda i, s: Run(s_sum=60)  # noqa: E731
     vs = _judged("paper-like", READINGS[5], _scenarios(40, imp, base))
     steps = vs["fewer steps"]
-    assert steps["verdict"] == REVERSED
-    assert steps["estimate"] == pytest.approx(0.25 - 0.75)
-    c = steps["conditional"]
-    assert c["estimate"] == pytest.approx(100 / 3) and c["n_dropped"] == 300
-    assert c["n_scenarios"] == 10 and steps["size"] == BELOW  # 27.37 below [33.3, 33.3]
+    assert steps["verdict"] == HOLDS and steps["estimate"] == pytest.approx(100 / 3)
+    assert steps["n_dropped"] == 300 and steps["n_scenarios"] == 10
+    c = steps["composite"]
+    assert c["estimate"] == pytest.approx(0.25 - 0.75)
+    assert c["parts"]["one failed"]["estimate"] == pytest.approx(-0.75)
+    assert c["parts"]["both solved"]["estimate"] == pytest.approx(0.25)
+    # 33.3 [33.3, 33.3] against the paper's 27.37 with its own uncertainty: compatible
+    assert steps["size"] == WITHIN and 0 < steps["size_z"] < 1.96
     assert vs["fewer failures"]["verdict"] == REVERSED
 
 
@@ -160,6 +168,44 @@ def test_size_says_where_the_paper_lies():
     assert size_of(27.78, 30.0, 40.0) == BELOW
     assert size_of(27.78, 0.0, 20.0) == ABOVE
     assert size_of(None, 0.0, 1.0) is None and size_of(1.0, math.nan, 1.0) is None
+
+
+def test_size_is_judged_against_the_papers_own_uncertainty():
+    """The paper's figures come from 18 scenarios: resampled, the failure figure's 22.22 %
+    spans about [6, 44]; our +10 [+4, +15] is compatible with it, +66 [+54, +78] extreme
+    points is not.  The printed path figures are not those of the paper's own tables."""
+    from repro.paper import data
+    from repro.paper.headline import paper_uncertainty
+    from repro.paper.verdicts.judge import size_against_paper
+
+    u = paper_uncertainty(data.TABLES)
+    assert u["failure"]["recomputed"] == pytest.approx(400 / 18)
+    assert 4 < u["failure"]["lo"] < 8 and 40 < u["failure"]["hi"] < 48
+    assert u["steps"]["recomputed"] == pytest.approx(27.63, abs=0.01) != data.HEADLINE["steps"]
+    fail = size_against_paper("failure", 10.0, 4.0, 15.0)
+    assert fail["size"] == WITHIN and fail["size_z"] == pytest.approx(-1.2, abs=0.1)
+    ext = size_against_paper("extreme", 66.0, 54.0, 78.0)
+    assert ext["size"] == BELOW and ext["size_z"] > 1.96
+    assert size_against_paper("extreme", 0.0, -1.0, 1.0)["size"] == ABOVE
+    assert size_against_paper("steps", math.nan, math.nan, math.nan)["size"] is None
+
+
+def test_a_published_outcome_is_shared_only_by_a_run_that_succeeds_with_exactly_it():
+    """Sec. 5.2's jump-outs at steps 21 and 24, then a success: a failed run with them,
+    or a run with another extreme point beside them, does not share it; and mostly failed
+    runs reproduce no outcome."""
+    runs = [Run(success=False, extreme_points=(21, 24))] * 60
+    runs += [Run(extreme_points=(21, 24, 30))] * 30 + [Run(extreme_points=(21, 24))] * 10
+    vs = {v["claim"]: v for v in published("5.2", runs)}
+    at = vs["Sec. 5.2: jump-outs at steps 21, 24"]
+    assert at["share_as_paper"] == pytest.approx(0.10) and at["share_with"] == pytest.approx(0.7)
+    assert at["verdict"] == NOT_REPRODUCED and "60% of the runs failed" in at["why"]
+    some = runs[60:] + [Run()] * 60  # 10 % with exactly them, none failed
+    at = {v["claim"]: v for v in published("5.2", some)}["Sec. 5.2: jump-outs at steps 21, 24"]
+    assert at["verdict"] == REPRODUCED and at["estimate"] == pytest.approx(0.10)
+    none = [Run(success=False)] * 40 + [Run()] * 60  # Sec. 5.1: no jump-out, and a success
+    v = {v["claim"]: v for v in published("5.1", none)}["Sec. 5.1: any jump-out"]
+    assert v["share_as_paper"] == pytest.approx(0.6) and v["verdict"] == REPRODUCED
 
 
 def test_published_numbers_are_judged_with_their_precision_and_failures():
@@ -219,7 +265,7 @@ def test_the_file_round_trips_and_the_readme_names_every_reversed_verdict(tmp_pa
     text = readme.read_text()
     assert "STALE TEXT" not in text and text.endswith("\n\nkept\n")
     assert "\n".join(readme_block(back)) in text
-    assert "fewer failures: holds in 0 of" in text
+    assert "Over all readings: holds in 0 of" in text
     assert "**reversed** under eq17 selection on head-on" in text
     published_ = published("5.2", [Run(s_sum=70) for i in range(100)])
     lines = abstract(back + published_, "no reading takes every step")

@@ -115,6 +115,15 @@ def inconsistencies(c: Table4Check | None = None) -> list[str]:
             f"step of {c.last_step:.3f} m, {c.last_step / c.longest_step:.1f} times the longest "
             f"step between consecutive printed rows ({c.longest_step:.3f} m)."
         )
+    return out
+
+
+def inferences(c: Table4Check | None = None) -> list[str]:
+    """What Table 4 contradicts under our model of the walk (the λ-lattice of Sec. 4.3,
+    Eqs. 18-19's sum over its moves), one sentence each: inferences from that model, not
+    disagreements with the text itself."""
+    c = c or table4_check()
+    out = []
     if c.goal_off_lattice > 1e-3:
         out.append(
             "A last row on X_g0 itself is no state of the walk: Sec. 4.3 step (8) ends it in "

@@ -25,7 +25,7 @@ from ..identify.run import SINGLE_INDEX, Identification, forward_readings
 from ..identify.scoring import floor
 from ..identify.space import DEFAULTS, class_text, text
 from ..identify.states import JUMPS, REPEAT, SINGLE, position, table_positions
-from ..identify.table4 import inconsistencies, table4_check
+from ..identify.table4 import inconsistencies, inferences, table4_check
 from .identify_tables import (
     LATTICE_NOTE,
     forward_table,
@@ -121,6 +121,7 @@ def counts(ident: Identification) -> dict[str, Any]:
             "repeated_rows": [list(p) for p in c.repeats],
             "extreme_points_text": c.extreme_points,
             "inconsistencies": len(inconsistencies(c)),
+            "inferences": len(inferences(c)),
         },
     }
 
@@ -276,8 +277,16 @@ def _head_lines(ident: Identification) -> list[str]:
 
 
 def table4_lines() -> list[str]:
-    """Table 4's inconsistencies with the text, as a list (:mod:`..identify.table4`)."""
-    return [f"- {s}" for s in inconsistencies()]
+    """Table 4's inconsistencies with the text, as a list, then what it contradicts under
+    our model of the walk (:mod:`..identify.table4`)."""
+    more = inferences()
+    tail = [
+        "",
+        f"{len(more)} more follow from our model of the walk (the λ-lattice of Sec. 4.3): "
+        "inferences from that model, not disagreements with the text:",
+        "",
+    ]
+    return [f"- {s}" for s in inconsistencies()] + (tail + [f"- {s}" for s in more] if more else [])
 
 
 def identify_lines(ident: Identification) -> list[str]:

@@ -18,12 +18,20 @@ from ..config import FAMILY_NAMES, PAPER_SCENARIOS, PaperConfig
 from .draw import draw_verdict_figures, read_verdicts, write_verdicts
 from .judge import Verdict, adjust, claim_verdicts, published
 from .runs import (
+    ARMS,
+    CALIBRATED,
     COMPARISONS,
+    IDENTIFIED,
     MULTIVERSE_SEEDS,
     PUBLISHED_READINGS,
     SEED_STUDY,
+    Arm,
+    Reading,
+    arms_of,
+    best_comparisons,
     ensure_verdict_scenarios,
     multiverse_layout,
+    multiverse_tasks,
     seed_tasks,
     verdict_tasks,
 )
@@ -42,7 +50,7 @@ def verdict_size(c: PaperConfig) -> int:
 def best_readings(calibrated: dict[str, Any], identified: dict[str, Any]) -> list[Named]:
     """The best readings of ``repro calibrate`` (its best fit) and of ``repro identify``
     (its most likely reading that can be planned), as :func:`judge` takes them."""
-    return [("calibrate's best", dict(calibrated)), ("identify's best", dict(identified))]
+    return [(CALIBRATED, dict(calibrated)), (IDENTIFIED, dict(identified))]
 
 
 def published_verdicts(readings: Sequence[Named], records: Sequence[Record]) -> list[Verdict]:
@@ -60,10 +68,16 @@ def published_verdicts(readings: Sequence[Named], records: Sequence[Record]) -> 
     return out
 
 
-def multiverse_verdicts(c: PaperConfig, runs: Sequence[Record]) -> list[Verdict]:
-    """Sec. 5.3's claims under every comparison of :data:`~.runs.COMPARISONS` on each
-    family, from the records of :func:`~.runs.multiverse_tasks` (in its order)."""
-    layout = multiverse_layout(c)
+def multiverse_verdicts(
+    c: PaperConfig,
+    runs: Sequence[Record],
+    comparisons: Sequence[Reading] = COMPARISONS,
+    arms: Sequence[Arm] = ARMS,
+) -> list[Verdict]:
+    """Sec. 5.3's claims under each of ``comparisons`` (default :data:`~.runs.COMPARISONS`)
+    on each family, from the records of :func:`~.runs.multiverse_tasks` of ``arms`` (in
+    its order)."""
+    layout = multiverse_layout(c, arms)
     if len(runs) != len(layout):
         raise ValueError(f"{len(runs)} multiverse records for {len(layout)} runs")
     cells: dict[tuple, Record] = {}
@@ -73,7 +87,7 @@ def multiverse_verdicts(c: PaperConfig, runs: Sequence[Record]) -> list[Verdict]
         if i not in scenarios.setdefault(family, []):
             scenarios[family].append(i)
     out = []
-    for comparison in COMPARISONS:
+    for comparison in comparisons:
         judged, against = comparison.arms
         for family in FAMILY_NAMES:
             clusters = []
@@ -91,17 +105,25 @@ def judge(
     c: PaperConfig, records: Sequence[Record], best: Sequence[Named] = (), best_records=()
 ) -> list[Verdict]:
     """Every verdict from the records of :func:`~.runs.verdict_tasks` (in its order), and
-    of the ``best`` readings' seed tasks (``best_records``, :func:`best_tasks`' order)."""
+    of the ``best`` readings' tasks (``best_records``, :func:`best_tasks`' order): their
+    seed study, and Sec. 5.3's claims under each of them
+    (:func:`~.runs.best_comparisons`), Holm-adjusted with every other Sec. 5.3 test."""
     n = len(PAPER_SCENARIOS) * len(SEED_STUDY) * len(PUBLISHED_READINGS)
     out = published_verdicts(PUBLISHED_READINGS, records[:n])
+    claims = multiverse_verdicts(c, records[n:])
     if best:
-        out += published_verdicts(best, best_records)
-    return out + adjust(multiverse_verdicts(c, records[n:]))
+        k = len(PAPER_SCENARIOS) * len(SEED_STUDY) * len(best)
+        out += published_verdicts(best, best_records[:k])
+        comparisons = best_comparisons(best)
+        claims += multiverse_verdicts(c, best_records[k:], comparisons, arms_of(comparisons))
+    return out + adjust(claims)
 
 
 def best_tasks(c: PaperConfig, best: Sequence[Named]) -> list[Task]:
-    """The seed study's tasks under the ``best`` readings."""
-    return seed_tasks(c, tuple(best))
+    """The ``best`` readings' tasks: the seed study's under each, then the multiverse's
+    arms of their Sec. 5.3 comparisons (:func:`~.runs.best_comparisons`)."""
+    arms = arms_of(best_comparisons(best))
+    return seed_tasks(c, tuple(best)) + multiverse_tasks(c, arms)
 
 
 def write_all(

@@ -10,10 +10,27 @@ from __future__ import annotations
 from collections.abc import Sequence
 from typing import Any
 
+from .. import data as paper
 from ..config import FAMILY_NAMES
+from ..headline import trapped
 from .judge import ABOVE, BELOW, CLAIMS, HOLDS, REPRODUCED, REVERSED, WITHIN, Verdict
-from .runs import ABLATIONS, DEFAULT_READING, MULTIVERSE_SCENARIOS, MULTIVERSE_SEEDS, SEED_STUDY
-from .tables import by_claim, cells_of, distinct, published_groups, published_only, subject
+from .runs import (
+    ABLATIONS,
+    BEST_READINGS,
+    DEFAULT_READING,
+    MULTIVERSE_SCENARIOS,
+    MULTIVERSE_SEEDS,
+    SEED_STUDY,
+)
+from .tables import (
+    by_claim,
+    cells_of,
+    distinct,
+    published_groups,
+    published_only,
+    subject,
+    where_holds,
+)
 
 RE, NOT_RE = "[Re]", "[¬Re]"
 
@@ -54,37 +71,65 @@ def _published_line(verdicts: Sequence[Verdict], section: str) -> str:
     return out
 
 
-def _size_words(sizes: list[str | None]) -> str:
+def _size_words(cells: list[Verdict]) -> str:
+    """Our size against the paper's, both uncertain, per family (``size`` and ``size_z``)."""
+    sizes = [v["size"] for v in cells]
+    z = " / ".join("–" if v["size_z"] is None else f"{v['size_z']:+.1f}" for v in cells)
     if all(s == WITHIN for s in sizes):
-        return f"{RE} size"
-    if all(s == BELOW for s in sizes):
-        return f"{NOT_RE} size: we find more"
-    if all(s == ABOVE for s in sizes):
-        return f"{NOT_RE} size: we find less"
-    return f"{NOT_RE} size in " + ", ".join(
-        f"{f} ({'we find more' if s == BELOW else 'we find less'})"
-        for f, s in zip(FAMILY_NAMES, sizes, strict=True)
-        if s != WITHIN
+        return f"{RE} size (compatible, z {z})"
+    words = {BELOW: "we find more", ABOVE: "we find less", WITHIN: "compatible", None: "–"}
+    if len(set(sizes)) == 1:
+        return f"{NOT_RE} size: {words[sizes[0]]} (z {z})"
+    return (
+        f"{NOT_RE} size: "
+        + ", ".join(f"{words[v['size']]} on {v['family']}" for v in cells)
+        + f" (z {z})"
     )
 
 
 def _claim_phrase(verdicts: Sequence[Verdict], key: str, claim: str, path: bool) -> str:
-    cells = [v for v in cells_of(verdicts, claim) if v["reading_name"] == DEFAULT_READING]
-    by = {v["family"]: v for v in cells}
+    """One claim: its direction under the literal rule (the defaults) and under the best
+    readings, its size against the paper's own uncertainty."""
+    readings: dict[str, dict[str, Verdict]] = {}
+    for v in cells_of(verdicts, claim):
+        readings.setdefault(v["reading_name"], {})[v["family"]] = v
+    by = readings[DEFAULT_READING]
     held = [f for f in FAMILY_NAMES if by[f]["verdict"] == HOLDS]
     tag = RE if len(held) == len(FAMILY_NAMES) else NOT_RE
-    ours = []
-    for f in FAMILY_NAMES:
-        v = by[f]
-        est = v["conditional"]["estimate"] if path else v["estimate"]
-        ours.append(f"{est:+.0f}")
+    best = [n for n in BEST_READINGS if n in readings]
+    under = "; ".join(f"{n}: {where_holds(readings[n])}" for n in best)
+    ours = " / ".join(f"{by[f]['estimate']:+.0f}" for f in FAMILY_NAMES)
     unit = " % where both solved" if path else " points"
-    where = "both families" if tag == RE else (", ".join(held) or "neither family")
-    size = _size_words([by[f]["size"] for f in FAMILY_NAMES])
-    paper = by[FAMILY_NAMES[0]]["paper"]
+    first = by[FAMILY_NAMES[0]]
+    lo, hi = first["paper_ci"]
+    recomputed = first["paper_recomputed"]
+    off = abs(recomputed - first["paper"]) > 5e-3
+    again = f"; {recomputed:.2f} from its own tables" if off else ""
     return (
-        f"  - {claim}: {tag} direction (holds in {where}), {size} "
-        f"({' / '.join(ours)}{unit} against the paper's {paper:g} %)"
+        f"  - {claim}: {tag} direction under the literal rule ({where_holds(by)})"
+        + (f"; under the readings that best fit the paper's runs, {under}" if under else "")
+        + f"; {_size_words([by[f] for f in FAMILY_NAMES])}: {ours}{unit} against the paper's "
+        f"{first['paper']:g} % ({lo:.0f} to {hi:.0f} over its own scenarios resampled{again})"
+    )
+
+
+def _cause_line(verdicts: Sequence[Verdict]) -> str:
+    """Why the literal rule's baseline loses so often: how often it is trapped with one
+    ball, against the paper's own Table 5 baseline."""
+    cells = {
+        v["family"]: v
+        for v in cells_of(verdicts, CLAIMS[0][1])
+        if v["reading_name"] == DEFAULT_READING and "one_ball_trapped" in v
+    }
+    if len(cells) != len(FAMILY_NAMES):
+        return ""
+    shares = " / ".join(f"{cells[f]['one_ball_trapped']['against']:.0%}" for f in FAMILY_NAMES)
+    table5 = paper.TABLES[5]
+    theirs = sum(trapped(b) for _, b in table5)
+    return (
+        f"  - a likely cause: the literal rule's baseline is trapped in {shares} of our "
+        f"one-ball runs, the paper's Table 5 baseline in {theirs} of its {len(table5)} "
+        "one-obstacle scenarios"
     )
 
 
@@ -93,26 +138,32 @@ def table4_finding(counts: dict[str, Any]) -> str:
     (``figures/identify.json``, :func:`repro.paper.report.identify.counts`)."""
     n, k = counts["single_steps"], counts["best_possible"]
     t4 = counts["table4"]
+    vt = counts["readings_with_virtual_target"]
     head = (
-        f"no reading of {counts['readings']:,} ({counts['behaviours']} distinct behaviours) "
-        f"gives all {n} single steps of Table 4 a probability above zero (the best gives "
-        f"{k}), so Table 4 is a trajectory of none of them"
+        f"within the class searched, no reading of {counts['readings']:,} "
+        f"({counts['behaviours']} distinct behaviours) gives all {n} single steps of Table 4 "
+        f"a probability above zero (the best gives {k}), so Table 4 is a trajectory of none "
+        f"of them (for the {vt:,} readings with the virtual target a zero is 0 of "
+        f"{counts['draws']} draws: a probability below about {counts['zero_bound']:.3f})"
         if counts["zero_likelihood_everywhere"]
         else f"{counts['readings_at_best']} readings give all {n} single steps a probability "
         "above zero"
     )
+    more = t4.get("inferences", 0)
     return (
         f"{head}; and it disagrees with the text in {t4['inconsistencies']} ways "
         f"({t4['rows']} rows against s_sum = {t4['s_sum']}, repeated rows the text says "
-        "are absent, ...)."
+        "are absent, ...)"
+        + (f", and under our lattice model of the walk in {more} more (inferences)" if more else "")
+        + "."
     )
 
 
 def _untrapped_line(verdicts: Sequence[Verdict]) -> str:
-    """Where the path claims' advantage comes from: their reduction under the defaults
-    among the pairs where neither planner was trapped, against the reduction where both
-    solved."""
-    parts, pairs, shrinks = [], [], []
+    """The path claims' reduction under the defaults among the pairs where neither planner
+    was trapped: a selection on an outcome of the planners, so suggestive only, with its
+    scenarios and pairs."""
+    parts, pairs, clusters = [], [], []
     for _key, claim, _what, field_ in CLAIMS:
         if field_ is None:
             continue
@@ -124,34 +175,31 @@ def _untrapped_line(verdicts: Sequence[Verdict]) -> str:
         ests = [cells[f]["untrapped"]["estimate"] for f in FAMILY_NAMES]
         parts.append(f"{claim} {' / '.join('–' if e is None else f'{e:+.0f}' for e in ests)} %")
         pairs = [cells[f]["untrapped"]["n_pairs"] for f in FAMILY_NAMES]
-        for f, e in zip(FAMILY_NAMES, ests, strict=True):
-            whole = cells[f]["conditional"]["estimate"]
-            if e is not None and whole:
-                shrinks.append(e < 0.5 * whole)
-    where = (
-        "most of the path claims' advantage comes from the baseline's detours after a trap"
-        if shrinks and all(shrinks)
-        else "set them against the reductions where both solved"
-    )
+        clusters = [cells[f]["untrapped"]["n_scenarios"] for f in FAMILY_NAMES]
     return (
-        "  - where neither planner is trapped: "
+        "  - suggestive only (a selection on the planners' outcome): where neither planner "
+        "is trapped, "
         + ", ".join(parts)
-        + f" ({' / '.join(map(str, pairs))} pairs): {where}"
+        + f" ({' / '.join(map(str, clusters))} scenarios, {' / '.join(map(str, pairs))} pairs)"
     )
 
 
 def abstract(verdicts: Sequence[Verdict], table4: str | None = None) -> list[str]:
     """The abstract's lines (at most 15), ``table4`` the identification's finding."""
     n_fam = len(FAMILY_NAMES)
+    n_pub = len({v["reading_name"] for v in published_only(verdicts)})
+    n_claim = len({v["reading_name"] for v in cells_of(verdicts, CLAIMS[0][1])})
     L = [
         "## Abstract",
         "",
         "We rerun the paper's improved APF planner and the commonly used APF+RRT method on "
         "the PUMA560 in a headless PyBullet world. Each published number is judged over "
-        f"{len(SEED_STUDY)} seeds under every plausible reading of what the paper leaves "
-        f"open, and the five claims of Sec. 5.3 on {n_fam} × {MULTIVERSE_SCENARIOS} "
-        f"generated scenarios × {len(MULTIVERSE_SEEDS)} seeds, every failed run counted and "
-        "the tests Holm-corrected. [Re]: reproduced; [¬Re]: not.",
+        f"{len(SEED_STUDY)} seeds under each of {n_pub} readings of what the paper leaves "
+        "open (those we found plausible, and the two that best fit its own runs), and the "
+        f"five claims of Sec. 5.3 under {n_claim} of them on {n_fam} × {MULTIVERSE_SCENARIOS} "
+        f"generated scenarios × {len(MULTIVERSE_SEEDS)} seeds, every failed run counted in "
+        "the rates, the path claims over the runs both planners solved as the paper's are, "
+        "and the tests Holm-corrected. [Re]: reproduced; [¬Re]: not.",
         "",
         _published_line(verdicts, "5.1"),
         _published_line(verdicts, "5.2"),
@@ -162,8 +210,13 @@ def abstract(verdicts: Sequence[Verdict], table4: str | None = None) -> list[str
         _claim_phrase(verdicts, key, claim, field_ is not None)
         for key, claim, _what, field_ in CLAIMS
     ]
-    L.append(f"- **Sec. 5.3** under the defaults ({' / '.join(FAMILY_NAMES)}):")
+    L.append(
+        f"- **Sec. 5.3** ({' / '.join(FAMILY_NAMES)}; the paper's own estimands; size against "
+        "the paper's own uncertainty, its 18 scenarios resampled):"
+    )
     L += phrases
+    cause = _cause_line(verdicts)
+    L += [cause] if cause else []
     L.append(_untrapped_line(verdicts))
     reversed_ = distinct([v for c in CLAIMS for v in cells_of(verdicts, c[1])])
     rev = sorted({v["reading_name"] for v in reversed_ if v["verdict"] == REVERSED})
@@ -195,6 +248,7 @@ def abstract(verdicts: Sequence[Verdict], table4: str | None = None) -> list[str
         )
     ]
     text = "; ".join(why) or "no mechanism earns a claim"
+    text = "(path claims where both solved) " + text
     if quiet:
         text += f"; no effect of {', '.join(quiet)} is shown"
     L.append(f"- **Why**, from the ablations: {text}.")

@@ -112,11 +112,14 @@ def fig_seeds(section: str, runs: Sequence[Record], verdicts: Sequence[Verdict],
 
 
 VERDICT_COLOURS = {HOLDS: "#2a9d3c", REVERSED: "#c0392b"}
+UNJUDGED = "#3b6ea8"
+"""The colour of an estimate beside a verdict, with no test of its own (the composite)."""
 
 
-def _spec_panel(ax, rows, value, interval, paper, ylabel, title):
+def _spec_panel(ax, rows, value, interval, paper, ylabel, title, judged=True):
     """One panel of a specification curve: ``rows`` sorted by ``value``, each with its
-    ``interval``, coloured by its verdict, the defaults a diamond."""
+    ``interval``, coloured by its verdict (``judged``; else all one colour: an estimate
+    with no test of its own), the defaults a diamond."""
 
     def key(v):
         x = value(v)
@@ -124,7 +127,7 @@ def _spec_panel(ax, rows, value, interval, paper, ylabel, title):
 
     rows = sorted(rows, key=key)
     for i, v in enumerate(rows):
-        colour = VERDICT_COLOURS.get(v["verdict"], "0.45")
+        colour = VERDICT_COLOURS.get(v["verdict"], "0.45") if judged else UNJUDGED
         est, (lo, hi) = value(v), interval(v)
         if key(v) == -np.inf or lo is None or hi is None:
             continue  # no pair to estimate it from
@@ -152,16 +155,16 @@ def _spec_panel(ax, rows, value, interval, paper, ylabel, title):
 def fig_spec_curve(claim: str, verdicts: Sequence[Verdict], stem: Path) -> list[Path]:
     """The specification curve of one claim: per family, the effect with its 95 % interval
     under every reading, sorted by effect, coloured by the (Holm-adjusted) verdict, the
-    defaults marked, no effect and the paper's value drawn.  A path claim gets a second
-    row: the reduction among the runs both planners solved (the paper's estimand), where
-    the paper's number can be read against ours."""
+    defaults marked, no effect and the paper's value drawn; for a path claim that effect is
+    the paper's estimand (the reduction over the runs both planners solved), and a second
+    row shows the composite score over every run, which counts failures too."""
     plt = pyplot()
     mine = [
         v
         for v in verdicts
         if v["section"] == "5.3" and v["claim"] == claim and v["kind"] == "reading"
     ]
-    path = "conditional" in mine[0]
+    path = "composite" in mine[0]
     nrows = 2 if path else 1
     fig, axes = plt.subplots(
         nrows, len(FAMILY_NAMES), figsize=(11, 4.3 * nrows), sharey="row", squeeze=False
@@ -172,21 +175,20 @@ def fig_spec_curve(claim: str, verdicts: Sequence[Verdict], stem: Path) -> list[
         held = sum(v["verdict"] == HOLDS for v in rows)
         rev = sum(v["verdict"] == REVERSED for v in rows)
         title = f"{family}: holds in {held}, reversed in {rev} of {len(rows)} readings"
-        ylabel, line = (
-            ("paired score, all runs (-1 to +1)", None) if path else ("percentage points", paper)
-        )
+        ylabel = "reduction where both solved, %" if path else "percentage points"
         _spec_panel(
-            axes[0, j], rows, lambda v: v["estimate"], lambda v: v["ci"], line, ylabel, title
+            axes[0, j], rows, lambda v: v["estimate"], lambda v: v["ci"], paper, ylabel, title
         )
-        if path:  # the paper's estimand, where its number can be read against ours
+        if path:  # beside it: the composite, which also counts the failures
             _spec_panel(
                 axes[1, j],
                 rows,
-                lambda v: v["conditional"]["estimate"],
-                lambda v: v["conditional"]["ci"],
-                paper,
-                "reduction where both solved, %",
-                f"{family}: the paper's estimand",
+                lambda v: v["composite"]["estimate"],
+                lambda v: v["composite"]["ci"],
+                None,
+                "composite score, all runs (-1 to +1)",
+                f"{family}: composite of success and path (not the paper's; no test)",
+                judged=False,
             )
     handles = [
         plt.Line2D([], [], color="#2a9d3c", marker="o", ls="", label="holds"),
@@ -195,7 +197,9 @@ def fig_spec_curve(claim: str, verdicts: Sequence[Verdict], stem: Path) -> list[
         plt.Line2D([], [], color="0.3", marker="D", ls="", label="the defaults"),
         plt.Line2D([], [], color="black", ls="--", label=f"the paper's {paper:g} %"),
     ]
-    fig.legend(handles=handles, loc="lower center", ncol=5, fontsize=8, frameon=False)
+    if path:
+        handles.append(plt.Line2D([], [], color=UNJUDGED, marker="o", ls="", label="composite"))
+    fig.legend(handles=handles, loc="lower center", ncol=len(handles), fontsize=8, frameon=False)
     fig.suptitle(
         f"Sec. 5.3, '{claim}': {mine[0]['metric']}; 95 % bootstrap over scenarios, "
         "verdicts Holm-adjusted",

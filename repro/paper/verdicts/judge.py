@@ -18,35 +18,47 @@ The rules, stated once:
   counting as a tie.  ΔX_sum is judged once more with the goal tolerance's slack
   (``verdict_with_slack``: a plan ends anywhere within ``goal_tolerance`` of X_g0).  The
   three sums of one reading get a ``joint`` verdict: reproduced when all three are.  A
-  published yes/no outcome (a jump-out, jump-outs at steps 21 and 24) is reproduced when at
-  least 2.5 % of our runs share it.
+  published yes/no outcome (a jump-out or none; the jump-outs at steps 21 and 24) is
+  shared by a run that succeeds with it (for the steps: with exactly those extreme points),
+  as the paper's run does; it is reproduced when at least 2.5 % of our runs share it and,
+  as for the sums, at most half failed (``share_with``: the share with the outcome,
+  failed runs included).
 * **A claim of Sec. 5.3** is judged on each family's scenarios, the scenario the unit
   (its :data:`~.runs.MULTIVERSE_SEEDS` runs within it), the two arms paired by scenario
   and seed.  Extreme points and failures: the mean over scenarios of the arm judged
   against's rate minus the judged arm's (percentage points; a failure counts as trapped,
   the paper's own rule; the paper's "reduces by 27.78 %" is 5 of 18 scenarios).  Steps,
   angle and distance, over the scenarios of two or more balls (Tables 6 and 7): the
-  primary estimate keeps every run, as a paired score (+1 when the judged arm's run is
-  better, -1 when worse, a failed run worse than any solved one, both failed a tie; the
-  mean is P(better) - P(worse)); beside it, labelled, the paper's own estimand, the mean
-  relative reduction 1 - sum(judged) / sum(against) over the pairs both solved
-  (``conditional``, with the pairs it drops), and the same among pairs where neither was
-  trapped (``untrapped``: what is left of the advantage without the detours of a trap).
-  Every interval is a 95 % bootstrap over scenarios (each resampled with its seeds).
+  primary estimate is the paper's own estimand, the mean relative reduction
+  1 - judged / against over the pairs both solved (each scenario with a both-solved pair
+  weighing one; ``n_dropped`` pairs one planner failed are dropped, a selection on an
+  outcome the estimate states).  Beside it, labelled, ``composite``: the failure-aware
+  paired score over every run (+1 when the judged arm's run is better, -1 when worse, a
+  failed run worse than any solved one, both failed a tie), a composite of success and
+  path quality, with its two additive ``parts`` (the pairs one planner failed, the pairs
+  both solved); and ``untrapped``, the reduction among pairs where neither was trapped
+  (a selection on the treatment's outcome: suggestive only).  Every interval is a 95 %
+  bootstrap over scenarios (each resampled with its seeds).
 * **The tests.**  Each claim's paired test is the sign test over scenarios of the
   scenario means of the primary estimate (zeros left out), two-sided; its ``p_raw`` is
-  adjusted by Holm's rule over every distinct Sec. 5.3 test (``p_adjusted``; readings that
-  give identical runs on a claim are one test, listed together in ``distinct_readings``).
-  A claim *holds* when the interval lies above zero and the adjusted p is at most
-  :data:`ALPHA`; it is *reversed* when the interval lies below zero with the same p; else
-  it is *not shown*, and ``why`` says which of the two disagreed.
-* **Size beside direction.**  ``size`` says where the paper's number lies against our
-  interval of the same estimand: "within", "above" (the paper claims more than we find) or
-  "below"; for the path claims that estimand is the conditional reduction, the paper's.
+  adjusted by Holm's rule over every distinct Sec. 5.3 test (``p_adjusted``; comparisons,
+  readings or ablations, that give identical values on a claim in a family are one test,
+  listed together in ``distinct_readings``).  A claim *holds* when the interval lies above
+  zero and the adjusted p is at most :data:`ALPHA`; it is *reversed* when the interval
+  lies below zero with the same p; else it is *not shown*, and ``why`` says which of the
+  two disagreed.
+* **Size beside direction**, against the paper's own uncertainty: its figure comes from
+  18 scenarios with one run each (7 both-solved pairs for the paths), so ``size`` sets our
+  estimate against the paper's printed figure with both uncertainties
+  (:func:`size_against_paper`: "within" when compatible, "above" when the paper claims
+  more than we find, "below" when less), with ``size_z``, the paper's resampled interval
+  (``paper_ci``) and the figure recomputed from its own tables (``paper_recomputed``; the
+  printed 27.37, 31.66 and 28.77 do not follow exactly from Tables 6-7).
 """
 
 from __future__ import annotations
 
+import functools
 import hashlib
 from collections.abc import Sequence
 from typing import Any
@@ -56,6 +68,7 @@ import numpy as np
 from ...runs.record import Record
 from ...studies.stats import cluster_bootstrap, holm, percentile_of, sign_test, wilson
 from .. import data as paper
+from ..headline import paper_uncertainty
 from .runs import SEED_STUDY, Reading
 
 Verdict = dict[str, Any]
@@ -192,36 +205,48 @@ def _published_why(inside, mostly, share, x, tol, lo, hi) -> str:
 
 
 def _outcomes(section: str, runs: Sequence[Record], data: dict, kw: dict) -> list[Verdict]:
-    """The published yes/no outcomes: a jump-out at all, and at the paper's steps."""
+    """The published yes/no outcomes: a jump-out at all, and exactly the paper's jump-outs.
+    The paper's run has its outcome and succeeds, so a run of ours shares it only when it
+    succeeds with it: for "any jump-out", with (Sec. 5.2) or without (Sec. 5.1) extreme
+    points; for the paper's steps, with exactly those extreme points and no other."""
     steps = tuple(data["extreme_points"])
     outcomes = [("any jump-out", lambda r: bool(r.extreme_points), bool(steps))]
     if steps:
         at = ", ".join(map(str, steps))
         outcomes.append(
-            (f"jump-outs at steps {at}", lambda r: set(steps) <= set(r.extreme_points), True)
+            (f"jump-outs at steps {at}", lambda r: tuple(r.extreme_points) == steps, True)
         )
     firsts = [r.extreme_points[0] for r in runs if r.extreme_points]
     first = f"; our first extreme point at step {int(np.median(firsts))} (median)" if firsts else ""
+    mostly = kw["failure_share"] > MOSTLY_FAILED
     out = []
     for what, has, theirs in outcomes:
-        k = sum(has(r) for r in runs)
+        with_it = sum(has(r) for r in runs)
+        k = sum(r.success and has(r) == theirs for r in runs)
         share, lo, hi = wilson(k, len(runs))
-        same = share if theirs else 1.0 - share
-        kw["share_as_paper"] = same
+        kw["share_as_paper"] = share
+        kw["share_with"] = with_it / len(runs) if runs else float("nan")
+        as_paper = f"succeed with {'' if theirs else 'no '}{what.replace('any ', 'a ')}"
+        if mostly:
+            why = f"{kw['failure_share']:.0%} of the runs failed: more than {MOSTLY_FAILED:.0%}"
+        else:
+            why = f"{share:.0%} of our runs {as_paper}"
         out.append(
             _verdict(
                 section,
                 f"Sec. {section}: {what}",
-                f"share of runs with {what}",
+                f"share of runs that {as_paper}",
                 **kw,
                 paper=1.0 if theirs else 0.0,
                 estimate=share,
                 ci=[lo, hi],
-                estimand=f"share of all {len(runs)} runs (failed ones included){first}",
-                method=f"the paper's outcome ({'yes' if theirs else 'no'}) against our "
-                f"{len(runs)} runs: reproduced when at least 2.5 % share it (Wilson 95 %)",
-                verdict=REPRODUCED if same >= 0.025 else NOT_REPRODUCED,
-                why=f"{same:.0%} of our runs share it",
+                estimand=f"share of all {len(runs)} runs (failed ones included) that "
+                f"{as_paper}, as the paper's run does{first}",
+                method=f"the paper's outcome ({'yes' if theirs else 'no'}, and a success) "
+                f"against our {len(runs)} runs: reproduced when at least 2.5 % of them share "
+                f"it (Wilson 95 %) and at most {MOSTLY_FAILED:.0%} of them failed",
+                verdict=REPRODUCED if share >= 0.025 and not mostly else NOT_REPRODUCED,
+                why=why,
             )
         )
     return out
@@ -266,9 +291,72 @@ def _reductions(clusters: Sequence[Cluster], field_: str, keep) -> list[list[flo
     ]
 
 
+def _solved(a: Record, b: Record) -> bool:
+    return bool(a.success and b.success)
+
+
+def _composite(clusters: Sequence[Cluster], field_: str) -> dict[str, Any]:
+    """The failure-aware paired score (+1 better, -1 worse, a failed run worse than any
+    solved one) over every run, and its two additive parts: what the pairs where one
+    planner failed contribute and what the pairs both solved contribute (each a mean over
+    scenarios of the scenario's sum over seeds divided by its seeds, so the parts add up
+    to the whole)."""
+    score = [[float(_score(a, b, field_)) for a, b in c] for c in clusters]
+    fail = [[float(_score(a, b, field_)) * (not _solved(a, b)) for a, b in c] for c in clusters]
+    both = [[float(_score(a, b, field_)) * _solved(a, b) for a, b in c] for c in clusters]
+    est, lo, hi = cluster_bootstrap(score)
+    parts = {}
+    for name, values in (("one failed", fail), ("both solved", both)):
+        e, pl, ph = cluster_bootstrap(values)
+        parts[name] = {"estimate": e, "ci": [pl, ph]}
+    return {"estimate": est, "ci": [lo, hi], "parts": parts, "behaviour": _digest(score)}
+
+
 def _digest(values: list[list[float]]) -> str:
     text = ";".join(",".join(f"{v:.9g}" for v in c) for c in values)
     return hashlib.sha1(text.encode()).hexdigest()[:16]
+
+
+@functools.cache
+def paper_figures() -> dict[str, dict[str, float]]:
+    """The paper's own uncertainty on its five figures, from its 18 scenarios resampled
+    (:func:`repro.paper.headline.paper_uncertainty`)."""
+    return paper_uncertainty(paper.TABLES)
+
+
+SIZE_Z = 1.959964
+"""Two-sided 95 %: |z| above this is a size that differs from the paper's."""
+
+
+def size_against_paper(key: str, est: float, lo: float, hi: float) -> dict[str, Any]:
+    """Our estimate against the paper's printed figure with both uncertainties:
+    z = (ours - paper) / sqrt(se_ours^2 + se_paper^2), se_ours from our 95 % interval's
+    width / (2 x 1.96), se_paper the standard deviation of the paper's resampled figure
+    (:func:`paper_figures`).  ``size`` is "within" (|z| <= 1.96: compatible), "above"
+    (the paper claims more than we find) or "below" (we find more)."""
+    x = float(paper.HEADLINE[key])
+    u = paper_figures()[key]
+    out: dict[str, Any] = {
+        "paper_recomputed": u["recomputed"],
+        "paper_ci": [u["lo"], u["hi"]],
+        "paper_se": u["se"],
+        "size": None,
+        "size_z": None,
+    }
+    if not (np.isfinite(est) and np.isfinite(lo) and np.isfinite(hi)):
+        return out
+    se = float(np.hypot((hi - lo) / (2 * SIZE_Z), u["se"]))
+    z = (est - x) / se
+    out["size_z"] = z
+    out["size"] = WITHIN if abs(z) <= SIZE_Z else (ABOVE if z < 0 else BELOW)
+    return out
+
+
+SIZE_METHOD = (
+    "ours against the paper's printed figure, both with their uncertainty: the paper's from "
+    "its 18 scenarios (Tables 5-7, one run of each method) resampled 4000 times; z = "
+    "(ours - paper) / sqrt(se_ours^2 + se_paper^2), compatible when |z| <= 1.96"
+)
 
 
 def claim_verdicts(
@@ -279,6 +367,7 @@ def claim_verdicts(
     verdicts carry ``p_raw``; :func:`adjust` sets ``p_adjusted`` and the verdict."""
     out = []
     n_seeds = max((len(c) for _, c in scenarios), default=0)
+    one = [(a, b) for balls, c in scenarios if balls == 1 for a, b in c]
     base_kw = dict(
         reading=dict(reading.improved),
         reading_against=dict(reading.baseline),
@@ -301,50 +390,61 @@ def claim_verdicts(
                 f"share of {what} over all {len(values)} scenarios and their seeds "
                 "(a failure counts as trapped)"
             )
-            size_basis = "estimate"
+            if key == "extreme" and one:
+                extra["one_ball_trapped"] = {
+                    "judged": float(np.mean([_trapped(a) for a, _ in one])),
+                    "against": float(np.mean([_trapped(b) for _, b in one])),
+                    "n_runs": len(one),
+                }
+            behaviour = _digest(values)
         else:
             multi = [c for balls, c in scenarios if balls >= 2]
-            values = [[float(_score(a, b, field_)) for a, b in c] for c in multi]
+            values = _reductions(multi, field_, _solved)
             n_runs = sum(map(len, multi))
-            metric = f"{what}: paired score over scenarios of two or more balls, -1 to +1"
-            estimand = (
-                f"P(better) - P(worse) of {judged}'s {what} against {against}'s over all "
-                f"{len(multi)} scenarios of two or more balls and their seeds (a failed run "
-                "is worse than any solved one; both failed: a tie)"
+            metric = (
+                f"{what}: reduction 1 - {judged}/{against} over the pairs both solved, %, "
+                "scenarios of two or more balls"
             )
-            both = _reductions(multi, field_, lambda a, b: a.success and b.success)
+            kept = sum(map(len, values))
+            estimand = (
+                f"the paper's estimand: the mean relative reduction of {what} over the "
+                f"{kept} pairs (of {n_runs}) both planners solved, in the {len(multi)} "
+                "scenarios of two or more balls (each scenario weighing one); the "
+                f"{n_runs - kept} pairs one planner failed are dropped, a selection on an "
+                "outcome of the planners"
+            )
+            extra["n_pairs"] = kept
+            extra["n_dropped"] = n_runs - kept
+            extra["composite"] = _composite(multi, field_)
             calm = _reductions(multi, field_, lambda a, b: not _trapped(a) and not _trapped(b))
-            extra["conditional"] = _summary(both, n_runs)
             extra["untrapped"] = _summary(calm, n_runs)
-            extra["n_dropped"] = extra["conditional"]["n_dropped"]
-            size_basis = "conditional"
+            behaviour = _digest(values)
         est, lo, hi = cluster_bootstrap(values)
-        up, down, p = sign_test([float(np.mean(c)) for c in values if c])
-        if size_basis == "conditional":
-            slo, shi = extra["conditional"]["ci"]
-        else:
-            slo, shi = lo, hi
+        means = [float(np.mean(c)) for c in values if c]
+        up, down, p = sign_test(means)
+        size = size_against_paper(key, est, lo, hi) if x is not None else {"size": None}
         out.append(
             _verdict(
                 "5.3",
                 claim,
                 metric,
                 **base_kw,
-                n_scenarios=len(values),
+                n_scenarios=len(means),
                 paper=x,
                 estimate=est,
                 ci=[lo, hi],
                 estimand=estimand,
-                method=f"paired by scenario and seed over {len(values)} scenarios x "
-                f"{n_seeds} seeds: mean with a 95 % bootstrap over scenarios (each with its "
-                f"seeds); sign test over scenarios: {up} favour {judged}, {down} {against}",
+                method=f"paired by scenario and seed over {len(means)} scenarios x "
+                f"{n_seeds} seeds: mean of the scenario means with a 95 % bootstrap over "
+                f"scenarios (each with its seeds); sign test over scenarios: {up} favour "
+                f"{judged}, {down} {against}",
                 sign=[up, down],
                 p_raw=p,
                 p_adjusted=None,
                 adjustment="",
-                size=size_of(x, slo, shi),
-                size_basis=size_basis if x is not None else None,
-                behaviour=_digest(values),
+                **size,
+                size_method=SIZE_METHOD if x is not None else None,
+                behaviour=behaviour,
                 distinct_readings=[reading.name],
                 **extra,
             )
@@ -361,7 +461,7 @@ def adjust(verdicts: list[Verdict], alpha: float = ALPHA) -> list[Verdict]:
     tests = [v for v in verdicts if v["section"] == "5.3"]
     groups: dict[tuple, list[Verdict]] = {}
     for v in tests:
-        groups.setdefault((v["family"], v["claim"], v["kind"], v["behaviour"]), []).append(v)
+        groups.setdefault((v["family"], v["claim"], v["behaviour"]), []).append(v)
     for members in groups.values():
         names = [m["reading_name"] for m in members]
         for m in members:
@@ -370,7 +470,7 @@ def adjust(verdicts: list[Verdict], alpha: float = ALPHA) -> list[Verdict]:
     adjusted = holm([h["p_raw"] for h in heads])
     rule = f"Holm over the {len(heads)} distinct Sec. 5.3 tests, familywise {alpha:g}"
     for h, pa in zip(heads, adjusted, strict=True):
-        for m in groups[(h["family"], h["claim"], h["kind"], h["behaviour"])]:
+        for m in groups[(h["family"], h["claim"], h["behaviour"])]:
             m["p_adjusted"] = pa
             m["adjustment"] = rule
             m["verdict"], m["why"] = _direction(m, alpha)

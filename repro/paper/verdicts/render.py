@@ -12,10 +12,10 @@ from .draw import claim_stem
 from .judge import ALPHA, CLAIMS, HOLDS, MOSTLY_FAILED, REPRODUCED, REVERSED, Verdict
 from .runs import (
     ABLATIONS,
+    BEST_READINGS,
     DEFAULT_READING,
     MULTIVERSE_SCENARIOS,
     MULTIVERSE_SEEDS,
-    READINGS,
     SEED_STUDY,
 )
 from .tables import (
@@ -24,7 +24,9 @@ from .tables import (
     by_claim,
     claim_summary,
     claim_table,
+    composite_parts,
     contradictions,
+    directions,
     joint_readings,
     paper_value,
     published_groups,
@@ -32,6 +34,7 @@ from .tables import (
     published_rows,
     reading_matrix,
     reading_names,
+    reading_order,
     slack_note,
     subject,
     which,
@@ -71,27 +74,56 @@ def rules_section(verdicts: Sequence[Verdict]) -> list[str]:
         f"readings of what the paper leaves open, over {n} seeds each. It is **reproduced** "
         "when the paper's value, widened by its printed precision (± 0.5 step, ± 0.00005 "
         "rad or m), overlaps the central 95 % of our successful runs, and at most "
-        f"{MOSTLY_FAILED:.0%} of the runs failed.",
+        f"{MOSTLY_FAILED:.0%} of the runs failed. A published outcome (a jump-out or none, "
+        "the jump-outs at steps 21 and 24) is shared by a run that succeeds with exactly it, "
+        "as the paper's run does; it is reproduced when at least 2.5 % of our runs share it, "
+        "with the same failure rule. Calibrate's best is fitted to Sec. 5.1's sums and Table "
+        "4's rows: its Sec. 5.1 verdicts are in-sample.",
         f"- **A claim of Sec. 5.3** is judged on {MULTIVERSE_SCENARIOS} generated scenarios "
         f"of each family, each planned at {len(MULTIVERSE_SEEDS)} seeds by both planners, "
-        "paired by scenario and seed; the scenario is the unit, and every interval is a 95 % "
-        "bootstrap over scenarios, each resampled with its seeds. No run is dropped: a "
-        "failed run counts as trapped for the extreme-point claim, and as worse than any "
-        "solved run for the path claims, whose primary estimate is a paired score "
-        "(P(better) − P(worse), from −1 to +1). The paper's own estimand for those, the "
-        "mean reduction over the runs both planners solved, stands beside it, labelled "
-        "*both solved* with the pairs it drops, and so does the same reduction among pairs "
-        "where *neither* planner was *trapped*.",
+        "paired by scenario and seed, under every reading and the two that best fit the "
+        "paper's own runs (calibrate's and identify's; the baseline shares the part of a "
+        "reading it reads); the scenario is the unit, and every interval is a 95 % "
+        "bootstrap over scenarios, each resampled with its seeds. Rates keep every run: a "
+        "failed run counts as trapped for the extreme-point claim. The path claims' primary "
+        "estimate is the paper's own estimand, the mean relative reduction over the pairs "
+        "both planners solved, with the pairs it drops (a selection on the planners' "
+        "outcome). Beside it, labelled, the *composite* paired score over every run "
+        "(P(better) − P(worse), −1 to +1, a failed run worse than any solved one), a "
+        "composite of success and path quality, split into what the pairs one planner "
+        "failed and the pairs both solved contribute; and the reduction where *neither* "
+        "planner was *trapped*, a selection on the outcome again, so suggestive only.",
         f"- **Many tests, corrected.** Each claim's test is the sign test over scenarios; "
-        f"its p is adjusted by {rule}. Readings whose runs are identical on a claim are one "
-        "test and are listed together. A claim **holds** when the interval lies above zero "
-        f"and the adjusted p is at most {ALPHA:g}; **reversed** when it lies below zero with "
-        "the same p; otherwise **not shown**.",
-        "- **Size beside direction.** Each verdict also says whether the paper's number lies "
-        "within our interval of the same estimand, above it or below it (for the path "
-        "claims: the both-solved reduction, the paper's estimand).",
+        f"its p is adjusted by {rule}. Comparisons whose values are identical on a claim "
+        "(readings or ablations) are one test and are listed together. A claim **holds** "
+        f"when the interval lies above zero and the adjusted p is at most {ALPHA:g}; "
+        "**reversed** when it lies below zero with the same p; otherwise **not shown**.",
+        "- **Size beside direction, against the paper's own uncertainty.** The paper's "
+        "figures come from 18 scenarios with one run each (7 both-solved pairs for the path "
+        "claims); resampling its Tables 5–7 gives each figure an interval. Our estimate is "
+        "compatible with the paper's when |z| ≤ 1.96, z = (ours − paper) / √(se_ours² + "
+        "se_paper²); otherwise the paper's size is larger (we find less) or smaller (we find "
+        "more). The printed path figures do not follow exactly from the paper's own tables: "
+        + paper_figures_text(tests)
+        + ".",
         "",
     ]
+
+
+def paper_figures_text(tests: Sequence[Verdict]) -> str:
+    """The paper's printed figures against the same figures recomputed from its tables,
+    with their resampled intervals."""
+    out = []
+    for _key, claim, _what, _field in CLAIMS:
+        v = next((t for t in tests if t["claim"] == claim and t.get("paper") is not None), None)
+        if v is None:
+            continue
+        lo, hi = v["paper_ci"]
+        out.append(
+            f"{claim} printed {v['paper']:g} %, recomputed {v['paper_recomputed']:.2f} % "
+            f"[{lo:.1f}, {hi:.1f}]"
+        )
+    return "; ".join(out)
 
 
 def published_section(verdicts: Sequence[Verdict], section: str) -> list[str]:
@@ -119,13 +151,15 @@ def published_section(verdicts: Sequence[Verdict], section: str) -> list[str]:
 
 def claims_section(verdicts: Sequence[Verdict]) -> list[str]:
     """Sec. 5.3's claims under every reading, then the ablations."""
+    names = reading_order(verdicts)
     L = [
         f"### The claims over {MULTIVERSE_SCENARIOS} scenarios per family and "
-        f"{len(MULTIVERSE_SEEDS)} seeds, under {len(READINGS)} readings",
+        f"{len(MULTIVERSE_SEEDS)} seeds, under {len(names)} readings",
         "",
-        f"The readings: {', '.join(r.name for r in READINGS)} (`repro/paper/verdicts/runs.py`; "
-        "the baseline shares a reading of the selection rule or of b, and keeps its defaults "
-        "under a reading of the improved planner's own mechanisms). Scenarios: the first "
+        f"The readings: {', '.join(names)} (`repro/paper/verdicts/runs.py`; the baseline "
+        "shares a reading of the selection rule, of b or of the Eq. 17 step, and keeps its "
+        "defaults under a reading of the improved planner's own mechanisms; the last two "
+        "are the readings that best fit the paper's own runs). Scenarios: the first "
         f"{MULTIVERSE_SCENARIOS} of `scenarios/verdicts/FAMILY/` (one to four balls), "
         f"{len(MULTIVERSE_SEEDS)} seeds each.",
         "",
@@ -143,8 +177,9 @@ def claims_section(verdicts: Sequence[Verdict]) -> list[str]:
         "with the mechanism is judged against itself without it, on the same scenarios and "
         "seeds, with the same estimands, test and correction. A mechanism **earns** a claim "
         "when the planner with it is better (the claim's verdict holds), **costs** it when "
-        "worse; – when not shown. Rates in percentage points, path claims as the paired "
-        "score.",
+        "worse; – when not shown. Rates in percentage points, path claims as the reduction "
+        "where both solved (the paper's estimand), with the composite score's two parts: "
+        "what the mechanism earns through failures and through the paths both solved.",
         "",
     ]
     L += ablation_matrix(verdicts)
@@ -168,37 +203,45 @@ def readme_block(verdicts: Sequence[Verdict]) -> list[str]:
         "(reproduced: within our central 95 %, at its printed precision):",
         "",
     ]
-    groups = published_groups(verdicts)
-    firsts = {g[0] for g in groups}
     for section in ("5.1", "5.2"):
+        groups = published_groups(verdicts, (section,))
+        firsts = {g[0] for g in groups}
         mine = [v for v in pub if v["section"] == section and v["reading_name"] == DEFAULT_READING]
         ok = [plain(subject(v)) for v in mine if v["verdict"] == REPRODUCED]
         subjects = dict.fromkeys(subject(v) for v in pub if v["section"] == section)
         some = [
-            f"{plain(s)} {which([r for r in any_readings(verdicts, section, s) if r in firsts])}"
+            f"{plain(s)} "
+            + which([r for r in any_readings(verdicts, section, s) if r in firsts], section=section)
             for s in subjects
         ]
         joint = [r for r in joint_readings(verdicts, section) if r in firsts]
         L.append(
             f"- Sec. {section}, under the defaults: {', '.join(ok) or 'nothing'} reproduced. "
-            f"Over the {len(groups)} distinct readings: {'; '.join(some)}; all three sums at "
-            f"once {which(joint)}."
+            f"Over its {len(groups)} distinct readings: {'; '.join(some)}; all three sums at "
+            f"once {which(joint, section=section)}."
         )
     against = [t for t in (contradictions(verdicts, sec) for sec in ("5.1", "5.2")) if t]
     if against:
         L += ["", " ".join(against)]
+    names = reading_order(verdicts)
     L += [
         "",
         f"Sec. 5.3's claims on {MULTIVERSE_SCENARIOS} scenarios of each family x "
-        f"{len(MULTIVERSE_SEEDS)} seeds, under {len(READINGS)} readings, every run counted "
-        "and the tests Holm-corrected:",
+        f"{len(MULTIVERSE_SEEDS)} seeds, under {len(names)} readings, every run counted, "
+        "the path claims on the paper's own estimand (the runs both planners solved) and "
+        "the tests Holm-corrected. The defaults use the literal smallest-|F| rule; the "
+        "readings that best fit the paper's own runs use Eq. 17's:",
         "",
     ]
     for _key, claim, _what, _field in CLAIMS:
-        L.append(f"- {claim}: {claim_summary(verdicts, claim)}.")
+        L.append(
+            f"- {claim}: {directions(verdicts, claim, (DEFAULT_READING, *BEST_READINGS))}. "
+            f"Over all readings: {claim_summary(verdicts, claim)}."
+        )
     L += [
         "",
-        "Which mechanism earns what (each switched off alone, its planner against itself):",
+        "Which mechanism earns what (each switched off alone, its planner against itself; "
+        "path claims where both solved):",
         "",
     ]
     for r in ABLATIONS:
@@ -208,9 +251,12 @@ def readme_block(verdicts: Sequence[Verdict]) -> list[str]:
             if v["section"] == "5.3" and v["kind"] == "ablation" and v["reading_name"] == r.name
         ]
         earns, costs = by_claim(cells, HOLDS), by_claim(cells, REVERSED)
+        parts = composite_parts(cells)
         L.append(
             f"- {r.name} (Sec. {r.section}, {r.planner}): earns "
-            f"{', '.join(earns) or 'nothing shown'}; costs {', '.join(costs) or 'nothing shown'}."
+            f"{', '.join(earns) or 'nothing shown'}; costs {', '.join(costs) or 'nothing shown'}"
+            + (f"; {parts}" if parts else "")
+            + "."
         )
     return L + ["", END]
 

@@ -19,6 +19,7 @@ and Sec. 5.3's claims under every plausible reading on many scenarios of each fa
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -26,6 +27,7 @@ from typing import Any
 import numpy as np
 
 from ...atomic import write_text_atomic
+from ...planners.applies import read_by
 from ...runs.task import Task
 from ...scenarios.generator import generate, to_toml
 from ...scenarios.load import parse_cached, read_spec
@@ -86,6 +88,20 @@ def _both(name: str, **over: Any) -> Reading:
     return Reading(name, dict(over), dict(over))
 
 
+def best_comparisons(best: Sequence[tuple[str, dict[str, Any]]]) -> tuple[Reading, ...]:
+    """The best-fitting readings (``repro calibrate``'s and ``repro identify``'s, (name,
+    overrides)) as Sec. 5.3 comparisons: the improved planner under the reading against
+    the baseline under the part of it the baseline reads (the selection rule, b, the Eq.
+    17 step, ...; :func:`~repro.planners.applies.read_by`), as a reading of the selection
+    rule or of b is shared by both planners above."""
+    return tuple(Reading(name, dict(over), read_by("baseline", over)) for name, over in best)
+
+
+def arms_of(comparisons: Sequence[Reading]) -> tuple[Arm, ...]:
+    """Every distinct arm of ``comparisons``, in order."""
+    return tuple(dict.fromkeys(a for r in comparisons for a in r.arms))
+
+
 READINGS = (
     Reading("defaults"),
     _both("eq17 selection", selection="eq17"),
@@ -103,6 +119,11 @@ target of Sec. 4.2.1 off, BQGA's move continuous (the default) or on the lambda-
 (Sec. 5.2's two jump-outs are lattice moves), and the commonly used method with the fixed
 rho0 of Sec. 4.2.2's "normal case" (the paper does not say which rho0 its baseline used)."""
 DEFAULT_READING = READINGS[0].name
+CALIBRATED, IDENTIFIED = "calibrate's best", "identify's best"
+BEST_READINGS = (CALIBRATED, IDENTIFIED)
+"""The names of the readings that best fit the paper's own runs: ``repro calibrate``'s
+(fitted to Sec. 5.1's sums and Table 4's known rows) and ``repro identify``'s (to Table
+4's transitions); :func:`repro.paper.verdicts.best_readings` gives their overrides."""
 
 ABLATIONS = (
     Reading(
@@ -141,7 +162,7 @@ jump-out: an extreme point ends the plan), and the variable rho0 the baseline sh
 each judged against the same planner with it."""
 COMPARISONS = READINGS + ABLATIONS
 """Every comparison the multiverse judges."""
-ARMS: tuple[Arm, ...] = tuple(dict.fromkeys(a for r in COMPARISONS for a in r.arms))
+ARMS: tuple[Arm, ...] = arms_of(COMPARISONS)
 """Every distinct arm, planned once per scenario and seed."""
 
 
@@ -212,25 +233,27 @@ def multiverse_files(c: PaperConfig, family: str) -> list[Path]:
     return verdict_files(c, family)[:MULTIVERSE_SCENARIOS]
 
 
-def multiverse_layout(c: PaperConfig) -> list[tuple[str, int, Path, int, Arm]]:
+def multiverse_layout(
+    c: PaperConfig, arms: Sequence[Arm] = ARMS
+) -> list[tuple[str, int, Path, int, Arm]]:
     """(family, scenario index, file, seed, arm) of every multiverse run, in the order of
-    :func:`multiverse_tasks` (and of their records): each arm of :data:`ARMS` once per
-    scenario and seed."""
+    :func:`multiverse_tasks` (and of their records): each of ``arms`` (default
+    :data:`ARMS`) once per scenario and seed."""
     return [
         (family, i, path, seed, arm)
         for family in FAMILY_NAMES
         for i, path in enumerate(multiverse_files(c, family))
         for seed in MULTIVERSE_SEEDS
-        for arm in ARMS
+        for arm in arms
     ]
 
 
-def multiverse_tasks(c: PaperConfig) -> list[Task]:
-    """Every arm on every multiverse scenario and seed of every family, tagged with the
-    family and the ball count, in :func:`multiverse_layout`'s order; planner seed
+def multiverse_tasks(c: PaperConfig, arms: Sequence[Arm] = ARMS) -> list[Task]:
+    """Each of ``arms`` on every multiverse scenario and seed of every family, tagged with
+    the family and the ball count, in :func:`multiverse_layout`'s order; planner seed
     ``100 i + seed`` for scenario i, so no two runs of a family share a stream."""
     tasks, texts = [], {}
-    for family, i, path, seed, (planner, over) in multiverse_layout(c):
+    for family, i, path, seed, (planner, over) in multiverse_layout(c, arms):
         if path not in texts:
             text = read_spec(str(path))
             texts[path] = (text, len(parse_cached(text, str(path)).balls))

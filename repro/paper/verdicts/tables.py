@@ -8,10 +8,25 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from ..config import FAMILY_NAMES
-from .judge import ABOVE, BELOW, CLAIMS, HOLDS, REPRODUCED, REVERSED, WITHIN, Verdict
-from .runs import ABLATIONS, DEFAULT_READING, READINGS
+from .judge import (
+    ABOVE,
+    BELOW,
+    CLAIMS,
+    HOLDS,
+    NOT_SHOWN,
+    REPRODUCED,
+    REVERSED,
+    WITHIN,
+    Verdict,
+)
+from .runs import ABLATIONS, CALIBRATED, DEFAULT_READING
 
-SIZE_WORDS = {WITHIN: "within our interval", ABOVE: "above it", BELOW: "below it"}
+SIZE_WORDS = {
+    WITHIN: "size compatible",
+    ABOVE: "the paper's size larger",
+    BELOW: "the paper's size smaller",
+}
+"""Our size against the paper's, both with their uncertainty (``size``)."""
 
 
 def _num(x: float | None, metric: str) -> str:
@@ -48,15 +63,16 @@ def published_groups(verdicts: Sequence[Verdict], sections=("5.1", "5.2")) -> li
 
 def contradictions(verdicts: Sequence[Verdict], section: str) -> str:
     """A sentence on the published outcome of ``section``: for 5.1, the readings that meet
-    an extreme point in most runs (the paper: none); for 5.2, those under which any run
-    meets the jump-outs at the paper's steps ("" when there is nothing to say)."""
+    an extreme point in most runs (the paper: none); for 5.2, those under which a run
+    succeeds with exactly the paper's jump-outs, and those whose runs have them and fail
+    ("" when there is nothing to say)."""
     pub = [v for v in published_only(verdicts) if not is_sum(v) and v["section"] == section]
     if section == "5.1":
         trapped = [
-            f"{v['reading_name']} ({1 - v['share_as_paper']:.0%}"
+            f"{v['reading_name']} ({v['share_with']:.0%}"
             + (f", {v['failure_share']:.0%} fail)" if v["failure_share"] else ")")
             for v in pub
-            if v["share_as_paper"] < 0.5
+            if v["share_with"] > 0.5
         ]
         if not trapped:
             return ""
@@ -69,12 +85,19 @@ def contradictions(verdicts: Sequence[Verdict], section: str) -> str:
     if not at:
         return ""
     hits = [f"{v['reading_name']} ({v['share_as_paper']:.0%})" for v in at if v["share_as_paper"]]
+    failed = [
+        f"{v['reading_name']} ({v['share_with']:.0%})"
+        for v in at
+        if v["share_with"] and not v["share_as_paper"]
+    ]
     steps = at[0]["claim"].removeprefix("Sec. 5.2: jump-outs at steps ")
-    return (
-        f"Meet Sec. 5.2's jump-outs at steps {steps} in any run: "
-        + (", ".join(hits) if hits else "no reading")
-        + f"; under the other readings none of {at[0]['n_seeds']} runs does."
+    text = (
+        f"Succeed with exactly Sec. 5.2's jump-outs at steps {steps}, as the paper's run "
+        "does, in any run: " + (", ".join(hits) if hits else "no reading")
     )
+    if failed:
+        text += f"; runs with them that all fail: {', '.join(failed)}"
+    return text + f"; under the other readings none of {at[0]['n_seeds']} runs has them."
 
 
 def published_rows(
@@ -83,7 +106,8 @@ def published_rows(
     """The table of the published numbers of ``sections`` against our distributions
     under one reading."""
     L = [
-        "| section | what | paper | ours: median [central 95 %] or share [Wilson 95 %] "
+        "| section | what | paper | ours: median [central 95 %] or share of runs as the "
+        "paper [Wilson 95 %] "
         "| the paper's percentile among ours | failed runs | verdict |",
         "|---|---|---|---|---|---|---|",
     ]
@@ -176,7 +200,7 @@ def names_of(vs: Sequence[Verdict]) -> str:
 
 def claim_summary(verdicts: Sequence[Verdict], claim: str) -> str:
     """ "holds in k of n distinct readings" for one claim, per family, every reversed
-    reading named, where the paper's size lies, and the defaults' estimate of it."""
+    reading named, how our size compares with the paper's, and the defaults' estimate."""
     cells = distinct(cells_of(verdicts, claim))
     held = [v for v in cells if v["verdict"] == HOLDS]
     rev = [v for v in cells if v["verdict"] == REVERSED]
@@ -187,24 +211,24 @@ def claim_summary(verdicts: Sequence[Verdict], claim: str) -> str:
     text = f"holds in {len(held)} of {len(cells)} distinct readings ({per})"
     text += f"; **reversed** under {names_of(rev)}" if rev else "; reversed under none"
     sizes = [v["size"] for v in cells]
+    lo, hi = cells[0]["paper_ci"]
     text += (
-        f". Size: the paper's {cells[0]['paper']:g} % lies within our interval in "
-        f"{sizes.count(WITHIN)}, above it (we find less) in {sizes.count(ABOVE)}, below it "
-        f"(we find more) in {sizes.count(BELOW)}"
+        f". Size against the paper's {cells[0]['paper']:g} % [{lo:.0f}, {hi:.0f}] (its own "
+        f"scenarios resampled): compatible in {sizes.count(WITHIN)}, the paper's larger "
+        f"(we find less) in {sizes.count(ABOVE)}, smaller (we find more) in "
+        f"{sizes.count(BELOW)}"
     )
     defaults = [v for v in cells if v["reading_name"] == DEFAULT_READING]
     if defaults:
-        parts = []
-        for v in defaults:
-            est, ci = (
-                (v["conditional"]["estimate"], v["conditional"]["ci"])
-                if v.get("size_basis") == "conditional"
-                else (v["estimate"], v["ci"])
-            )
-            parts.append(f"{interval(est, ci, '+.0f')} on {v['family']}")
-        unit = "% where both solved" if defaults[0].get("size_basis") == "conditional" else "points"
+        parts = [f"{interval(v['estimate'], v['ci'], '+.0f')} on {v['family']}" for v in defaults]
+        unit = "% where both solved" if is_path(defaults[0]) else "points"
         text += f"; under the defaults we find {' and '.join(parts)} ({unit})"
     return text
+
+
+def is_path(v: Verdict) -> bool:
+    """A path claim's verdict (its primary estimate the both-solved reduction)."""
+    return "composite" in v
 
 
 def interval(est: float | None, ci: Sequence[float], fmt: str) -> str:
@@ -213,11 +237,33 @@ def interval(est: float | None, ci: Sequence[float], fmt: str) -> str:
     return f"{est:{fmt}} [{ci[0]:{fmt}}, {ci[1]:{fmt}}]"
 
 
+def composite_text(v: Verdict) -> str:
+    """A path claim's failure-aware composite and its two parts, in words."""
+    c = v["composite"]
+    one, both = c["parts"]["one failed"], c["parts"]["both solved"]
+    return (
+        f"composite score {interval(c['estimate'], c['ci'], '+.2f')}: "
+        f"{signed(one['estimate'])} from pairs one failed, {signed(both['estimate'])} from "
+        "pairs both solved"
+    )
+
+
+def reading_order(verdicts: Sequence[Verdict], kind: str = "reading") -> list[str]:
+    """The comparisons of ``kind`` in the file, in its order: the readings of
+    :data:`~.runs.READINGS` and the best-fitting ones (or the ablations)."""
+    return list(
+        dict.fromkeys(
+            v["reading_name"] for v in verdicts if v["section"] == "5.3" and v["kind"] == kind
+        )
+    )
+
+
 def claim_table(verdicts: Sequence[Verdict], claim: str, kind: str = "reading") -> list[str]:
     """One claim's effect, interval, adjusted p and verdict per reading (or ablation) and
-    family; for the path claims the conditional and untrapped reductions beside it."""
+    family; for the path claims the composite with its parts and the untrapped reduction
+    beside it."""
     cells = {(v["family"], v["reading_name"]): v for v in cells_of(verdicts, claim, kind)}
-    path = any("conditional" in v for v in cells.values())
+    path = any(is_path(v) for v in cells.values())
     L = [
         "| "
         + ("reading" if kind == "reading" else "mechanism switched off")
@@ -226,31 +272,37 @@ def claim_table(verdicts: Sequence[Verdict], claim: str, kind: str = "reading") 
         + " |",
         "|---" * (1 + len(FAMILY_NAMES)) + "|",
     ]
-    for r in READINGS if kind == "reading" else ABLATIONS:
+    ablations = {r.name: r for r in ABLATIONS}
+    for name in reading_order(verdicts, kind):
         row = []
         for fam in FAMILY_NAMES:
-            v = cells[(fam, r.name)]
-            fmt = "+.2f" if path else "+.1f"
+            v = cells[(fam, name)]
+            fmt = "+.1f"
             cell = (
-                f"{interval(v['estimate'], v['ci'], fmt)} **{v['verdict']}** "
-                f"(p_adj {v['p_adjusted']:.2g})"
+                f"{interval(v['estimate'], v['ci'], fmt)}{' %' if path else ''} "
+                f"**{v['verdict']}** (p_adj {v['p_adjusted']:.2g}"
+                + (f"; {v['n_pairs']} pairs, {v['n_dropped']} dropped)" if path else ")")
             )
             if path:
-                c, u = v["conditional"], v["untrapped"]
+                u = v["untrapped"]
                 cell += (
-                    f"; both solved {interval(c['estimate'], c['ci'], '+.1f')} % "
-                    f"(n = {c['n_pairs']}, {c['n_dropped']} dropped); neither trapped "
-                    f"{interval(u['estimate'], u['ci'], '+.1f')} % (n = {u['n_pairs']})"
+                    f"; {composite_text(v)}; neither trapped (suggestive) "
+                    f"{interval(u['estimate'], u['ci'], '+.1f')} % ({u['n_scenarios']} "
+                    f"scenarios, {u['n_pairs']} pairs)"
                 )
             if v["size"]:
-                cell += f"; paper {SIZE_WORDS[v['size']]}"
+                cell += f"; {SIZE_WORDS[v['size']]} (z {v['size_z']:+.1f})"
             if len(v["distinct_readings"]) > 1 and kind == "reading":
-                others = [n for n in v["distinct_readings"] if n != r.name]
+                others = [n for n in v["distinct_readings"] if n != name]
                 cell += f"; same runs as {', '.join(others)}"
             row.append(cell)
-        label = r.name if kind == "reading" else f"{r.name} (Sec. {r.section}, {r.planner})"
-        name = f"**{label}**" if label == DEFAULT_READING else label
-        L.append(f"| {name} | " + " | ".join(row) + " |")
+        if kind == "reading":
+            label = name
+        else:
+            r = ablations[name]
+            label = f"{r.name} (Sec. {r.section}, {r.planner})"
+        label = f"**{label}**" if label == DEFAULT_READING else label
+        L.append(f"| {label} | " + " | ".join(row) + " |")
     return L
 
 
@@ -269,9 +321,17 @@ def ablation_matrix(verdicts: Sequence[Verdict]) -> list[str]:
             row = []
             for _key, claim, _what, field_ in CLAIMS:
                 v = by[(r.name, fam, claim)]
-                fmt = "+.2f" if field_ else "+.1f"
                 mark = {HOLDS: "**earns it**", REVERSED: "**costs it**"}.get(v["verdict"], "–")
-                row.append(f"{v['estimate']:{fmt}} {mark}")
+                est = "–" if missing(v["estimate"]) else f"{v['estimate']:+.1f}"
+                cell = f"{est}{' %' if field_ else ''} {mark}"
+                if field_:
+                    parts = v["composite"]["parts"]
+                    cell += (
+                        f" (composite {signed(v['composite']['estimate'])}: "
+                        f"{signed(parts['one failed']['estimate'])} failures, "
+                        f"{signed(parts['both solved']['estimate'])} both solved)"
+                    )
+                row.append(cell)
             label = f"{r.name}, Sec. {r.section} ({r.planner})"
             L.append(f"| {label} | {fam} | " + " | ".join(row) + " |")
     return L
@@ -330,11 +390,61 @@ def any_readings(verdicts: Sequence[Verdict], section: str, what: str) -> list[s
     ]
 
 
-def which(names: Sequence[str], most: int = 3) -> str:
-    """ "under a, b" for a few readings, "under k readings" for more, "under no reading"."""
+def which(names: Sequence[str], most: int = 3, section: str = "") -> str:
+    """ "under a, b" for a few readings, "under k readings" for more, "under no reading";
+    on Sec. 5.1, calibrate's best is marked in-sample (it is fitted to 5.1's sums)."""
     if not names:
         return "under no reading"
-    return f"under {', '.join(names)}" if len(names) <= most else f"under {len(names)} readings"
+    if len(names) > most:
+        inside = " (one of them calibrate's best, in-sample)" if CALIBRATED in names else ""
+        return f"under {len(names)} readings" + (inside if section == "5.1" else "")
+    return f"under {', '.join(in_sample(n, section) for n in names)}"
+
+
+def in_sample(name: str, section: str) -> str:
+    """``name``, marked when its verdict on ``section`` is in-sample: calibrate's best is
+    fitted to Sec. 5.1's sums (and Table 4's rows), so its Sec. 5.1 verdicts are."""
+    return f"{name} (in-sample)" if name == CALIBRATED and section == "5.1" else name
+
+
+def where_holds(cells: dict[str, Verdict]) -> str:
+    """Where one reading's claim holds, from its verdict per family: "holds in both
+    families", "holds on head-on, not shown on paper-like", "not shown in either", ..."""
+    by: dict[str, list[str]] = {}
+    for f in FAMILY_NAMES:
+        by.setdefault(cells[f]["verdict"], []).append(f)
+    if len(by) == 1:
+        (verdict,) = by
+        return f"{verdict} in both families" if verdict != NOT_SHOWN else "not shown in either"
+    return ", ".join(f"{verdict} on {' and '.join(fams)}" for verdict, fams in by.items())
+
+
+def directions(verdicts: Sequence[Verdict], claim: str, names: Sequence[str]) -> str:
+    """``claim``'s direction under each of ``names`` (those judged), as "a: holds in both
+    families; b: not shown in either"."""
+    readings: dict[str, dict[str, Verdict]] = {}
+    for v in cells_of(verdicts, claim):
+        readings.setdefault(v["reading_name"], {})[v["family"]] = v
+    return "; ".join(f"{n}: {where_holds(readings[n])}" for n in names if n in readings)
+
+
+def composite_parts(cells: Sequence[Verdict]) -> str:
+    """The ranges, over ``cells``' path claims, of the composite score's two parts."""
+    paths = [v for v in cells if is_path(v)]
+    if not paths:
+        return ""
+    fail = [v["composite"]["parts"]["one failed"]["estimate"] for v in paths]
+    both = [v["composite"]["parts"]["both solved"]["estimate"] for v in paths]
+    return (
+        f"its composite path scores take {signed(min(fail))} to {signed(max(fail))} from "
+        f"failures and {signed(min(both))} to {signed(max(both))} from the paths both solved"
+    )
+
+
+def signed(x: float, digits: int = 2) -> str:
+    """``x`` with its sign, rounded to ``digits`` decimals, a rounded zero as 0."""
+    r = round(x, digits) + 0.0
+    return f"{r:.{digits}f}" if r == 0 else f"{r:+.{digits}f}"
 
 
 def by_claim(cells: Sequence[Verdict], verdict: str) -> list[str]:
