@@ -90,7 +90,7 @@ def arm_summary(task: Task) -> tuple[str, str]:
     lines.append(f"  start joints   {_fmt(problem.start)} rad")
     if problem.goal is not None:
         lines.append(f"  goal joints    {_fmt(problem.goal)} rad")
-        goal_point = chain.frames(np.asarray(problem.goal))[k + 1, :3, 3]
+        goal_point = chain.control_point(np.asarray(problem.goal), k)
     else:
         goal_point = np.asarray(problem.goal_point, dtype=float)
     lines.append(

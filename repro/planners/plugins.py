@@ -373,7 +373,7 @@ def ask_arm(
     if problem.goal_point is not None:
         point = np.asarray(problem.goal_point, dtype=float)
     else:
-        point = chain.frames(np.asarray(problem.goal, dtype=float))[k + 1, :3, 3]
+        point = chain.control_point(np.asarray(problem.goal, dtype=float), k)
     checker = ArmChecker(world)
     query = Query(
         tuple(float(x) for x in point),
@@ -438,7 +438,7 @@ def judge_arm(answer: Any, world: Any, problem: Any, params: PlannerParams, k: i
             if off > GOAL_TOLERANCE:
                 fault = f"ends {off:.4g} rad from the goal configuration"
         else:
-            x = chain.frames(q[-1])[k + 1, :3, 3]
+            x = chain.control_point(q[-1], k)
             far = float(np.linalg.norm(x - np.asarray(problem.goal_point, dtype=float)))
             if far > params.goal_tolerance:
                 fault = f"ends {far:.4f} m from the goal (tolerance {params.goal_tolerance} m)"

@@ -44,6 +44,9 @@ ARMS: dict[str, tuple[str, str]] = {
 }
 """Each shipped arm: its URDF (under ``urdf/``, or ``pybullet_data:`` for PyBullet's) and
 what it is."""
+TIPS = {"ur5": "wrist_3_link", "panda": "panda_link7", "iiwa": "lbr_iiwa_link_7"}
+"""Each shipped arm's tip link: its last moving link, as MotionBenchMaker's problems and
+the benchmark's figures were made (not the tool links fixed beyond it)."""
 
 
 def arm_path(name: str) -> Path:
@@ -64,7 +67,7 @@ def arm(name: str) -> Chain:
             f"the {name}'s model is not installed: it ships in a checkout's "
             f"urdf/{name}/ (an installed wheel carries PyBullet's iiwa only)"
         )
-    chain = read_chain(arm_path(name), name=name)
+    chain = read_chain(arm_path(name), TIPS[name], name=name, meshes_ok=name == "iiwa")
     if not chain.spheres:
         spheres = segment_spheres(chain, IIWA_SPHERE_RADIUS, IIWA_SPHERE_SPACING)
         chain = dataclasses.replace(chain, spheres=spheres)

@@ -5,8 +5,10 @@ The paper's planner is written for the PUMA560 of Table 1 (:mod:`.model`); an ar
 field's benchmarks (MotionBenchMaker's UR5 and Panda, a KUKA iiwa) is read here from its
 URDF: the joints from the root link to a tip link, each a fixed ``origin`` transform from
 its parent link's frame, an axis and limits; fixed joints fold into the next origin.  Its
-collision model is the spheres of a spherized URDF (one ``<sphere>`` per ``<collision>``,
-in its link's frame), as VAMP and MotionBenchMaker use them; an arm without one gets
+collision model is spheres: those of a spherized URDF (one ``<sphere>`` per
+``<collision>``, in its link's frame), as VAMP and MotionBenchMaker use them, and spheres
+covering its cylinders, capsules and boxes (:mod:`.covering`); no element is dropped (a
+link with a mesh only is refused).  An arm whose URDF has no collision element at all gets
 spheres along the segments between its joint origins (:func:`segment_spheres`).
 
 Forward kinematics is numpy, batched; a test holds it to PyBullet's on the same URDF.
@@ -24,6 +26,7 @@ import numpy.typing as npt
 
 from ..errors import ReproError
 from ..kernels.chain import ChainArrays
+from .covering import cover, mesh_only
 
 Array = npt.NDArray[np.float64]
 
@@ -144,6 +147,14 @@ class Chain:
         """The tip link's world frame (n, 4, 4) (or (4, 4) for one configuration)."""
         return self.frames(q)[..., -1, :, :] @ self.tip_offset
 
+    def control_point(self, q: npt.ArrayLike, k: int) -> Array:
+        """The point the paper's lattice of joints 1..``k`` steers, at ``q`` (n, 3) m (or
+        (3,)): the tip of the chain those joints move, the origin of link k + 1's frame
+        (the first point only they move), and for k = dof the tip itself."""
+        if k >= self.dof:
+            return self.tip_frame(q)[..., :3, 3]
+        return self.frames(q)[..., k + 1, :3, 3]
+
     def sphere_centres(self, q: npt.ArrayLike) -> Array:
         """The collision spheres' world centres (n, m, 3), m (or (m, 3))."""
         f = self.frames(q)
@@ -214,19 +225,25 @@ def _origin(element: ET.Element | None) -> Array:
     return transform(_floats(element.get("xyz"), 3), _floats(element.get("rpy"), 3))
 
 
-def read_chain(path: str | Path, tip: str | None = None, name: str | None = None) -> Chain:
+def read_chain(
+    path: str | Path, tip: str | None = None, name: str | None = None, meshes_ok: bool = False
+) -> Chain:
     """:func:`_read_chain`, a number that is not one (an origin's, a limit's) named in one
     line with the file."""
     try:
-        return _read_chain(Path(path), tip, name)
+        return _read_chain(Path(path), tip, name, meshes_ok)
     except ValueError as exc:
         raise ReproError(f"{path}: {exc}") from None
 
 
-def _read_chain(path: Path, tip: str | None, name: str | None) -> Chain:
+def _read_chain(path: Path, tip: str | None, name: str | None, meshes_ok: bool) -> Chain:
     """The chain of revolute joints of the URDF ``path`` from its root link to ``tip`` (a
-    link name; default the end of the longest chain of revolute joints), with the
-    ``<sphere>`` collisions of the chain's links as its spheres.  Continuous joints have
+    link name; default the end of the longest chain of revolute joints, a tool link fixed
+    to its last link included), with the
+    collision elements of the chain's links as its spheres (:mod:`.covering`: spheres
+    exactly, cylinders, capsules and boxes covered; a link whose only geometry is a mesh
+    refused unless ``meshes_ok``, for an arm whose model is given otherwise, the iiwa's).
+    Continuous joints have
     limits of -pi..pi; a prismatic or floating joint on the chain is refused, as is a URDF
     that is not a tree.  :class:`ReproError` names the file and the problem."""
     path = Path(path)
@@ -309,21 +326,25 @@ def _read_chain(path: Path, tip: str | None, name: str | None) -> Chain:
     spheres = []
     for link_name in links:
         k, offset = _attached(link_name, parent_of, moving)
+        covered, meshes = [], 0
         for col in links[link_name].iter("collision"):
-            sphere = col.find("geometry/sphere")
-            if sphere is None:
-                continue
-            local = offset @ _origin(col.find("origin"))
-            try:
-                radius = float(sphere.get("radius"))
-            except (TypeError, ValueError):
-                radius = math.nan
-            if not (radius > 0 and math.isfinite(radius) and np.all(np.isfinite(local))):
+            geometry = col.find("geometry")
+            if geometry is None or len(geometry) != 1:
                 raise ReproError(
-                    f"{path}: link {link_name!r}: a collision sphere needs a positive finite "
-                    f"radius and a finite origin (radius {sphere.get('radius')!r})"
+                    f"{path}: link {link_name!r}: a <collision> needs one element in its "
+                    "<geometry>"
                 )
-            spheres.append(Sphere(k, local[:3, 3].copy(), radius))
+            local = offset @ _origin(col.find("origin"))
+            c = cover(path, link_name, geometry[0], local)
+            if c is None:
+                meshes += 1
+            else:
+                covered.append(c)
+        if meshes and not covered and not meshes_ok:
+            raise mesh_only(path, link_name)
+        for c in covered:
+            pairs = zip(c.centres, c.radii, strict=True)
+            spheres += [Sphere(k, centre.copy(), float(r)) for centre, r in pairs]
             if len(spheres) > MAX_SPHERES:
                 raise ReproError(f"{path}: more than {MAX_SPHERES} collision spheres")
     return Chain(
@@ -373,16 +394,18 @@ def _attached(
 
 
 def _deepest(links: dict[str, ET.Element], parent_of: dict[str, ET.Element]) -> str:
-    """The link with the most moving joints above it (the first such in the file)."""
+    """The link with the most moving joints above it and, among those, the most joints
+    (a tool link fixed to the last one: its tip; the first such in the file)."""
 
-    def moving(link: str) -> int:
-        n = 0
+    def depth(link: str) -> tuple[int, int]:
+        moving = every = 0
         while link in parent_of:
-            n += parent_of[link].get("type") != "fixed"
+            moving += parent_of[link].get("type") != "fixed"
+            every += 1
             link = parent_of[link].find("parent").get("link")
-        return n
+        return moving, every
 
-    return max(links, key=moving)
+    return max(links, key=depth)
 
 
 def segment_spheres(chain: Chain, radius: float, spacing: float) -> tuple[Sphere, ...]:

@@ -5,8 +5,9 @@ pseudoinverse and damped least squares methods", 2004).
 The PUMA560 keeps its closed form (:mod:`.ik`); another arm's goal configurations come
 from here.  Two problems:
 
-* a point: the origin of link frame ``frame`` at a target position, moving joints
-  ``0..k-1`` only (the paper's planners steer such a point, :mod:`repro.planners.arm`);
+* a point: the origin of link frame ``frame`` (the tip for dof + 1) at a target position,
+  moving joints ``0..k-1`` only (the paper's planners steer such a point,
+  :mod:`repro.planners.arm`);
 * a pose: the tip link's frame at a target position and orientation, every joint moving.
 
 Each iteration takes dq = J^T (J J^T + damping^2 I)^-1 e, clipped to the joint limits,
@@ -85,7 +86,8 @@ def descend(
     iterations: int = ITERATIONS,
 ) -> tuple[Array, bool, int]:
     """Damped least squares from ``q0``: the point problem (``frame``: the link frame
-    whose origin goes to ``target`` (3,), moving joints ``0..joints-1``) or, with
+    whose origin goes to ``target`` (3,), the tip's for ``frame`` = dof + 1, moving joints
+    ``0..joints-1``) or, with
     ``frame`` None, the pose problem (the tip frame to ``target`` (4, 4)).  Returns (q,
     converged, iterations used)."""
     rotation = frame is None
@@ -100,7 +102,8 @@ def descend(
     frames = np.empty((chain.dof + 1, 4, 4))
     for it in range(1, iterations + 1):
         chain_frames(q, arrays, frames)  # compiled; the same frames as chain.frames(q)
-        current = frames[-1] @ chain.tip_offset if rotation else frames[frame]
+        tip = rotation or frame > chain.dof
+        current = frames[-1] @ chain.tip_offset if tip else frames[frame]
         e = _error(current, goal, rotation)
         pos_ok = np.linalg.norm(e[:3]) <= POSITION_TOLERANCE
         if pos_ok and (not rotation or np.linalg.norm(e[3:]) <= ORIENTATION_TOLERANCE):

@@ -293,3 +293,45 @@ def test_table_1_as_a_dh_chain_makes_the_puma560s_plans():
             assert mine.success == puma.success, (name, planner)
             assert np.allclose(mine.path, puma.joints, atol=1e-9), (name, planner)
     assert compared >= 4
+
+
+THREE_JOINTS = """<robot name="three">
+<link name="base"/><link name="l1"/><link name="l2"/><link name="l3"/><link name="tool">
+<collision><geometry><sphere radius="0.03"/></geometry></collision></link>
+<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+  <axis xyz="0 0 1"/><limit lower="-3" upper="3"/></joint>
+<joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+  <origin xyz="0 0 0.3"/><axis xyz="0 1 0"/><limit lower="-3" upper="3"/></joint>
+<joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/>
+  <origin xyz="0.4 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3"/></joint>
+<joint name="tool" type="fixed"><parent link="l3"/><child link="tool"/>
+  <origin xyz="0.35 0 0"/></joint>
+</robot>
+"""
+
+
+def test_a_three_joint_arm_steers_its_tip_within_its_true_reach(tmp_path):
+    """Three joints on the lattice by default, the control point the tool point (not the
+    elbow), the reach that point's: 0.3 m up to joint 2, then 0.4 + 0.35 m of arm, 1.05 m;
+    a goal point 0.81 m away is reached by both of the paper's planners."""
+    from repro.planners.arm.lattice import control_reach
+    from repro.planners.arm.ompl import out_of_reach
+    from repro.robot.arms import robot_of
+
+    f = tmp_path / "three.urdf"
+    f.write_text(THREE_JOINTS)
+    chain = robot_of(str(f))
+    assert chain.dof == 3 and ArmSettings().moved(chain.name, 3) == 3
+    assert np.allclose(chain.control_point(np.zeros(3), 3), [0.75, 0.0, 0.3])
+    assert np.allclose(chain.control_point(np.zeros(3), 2), [0.4, 0.0, 0.3])  # the elbow
+    assert control_reach(chain, 3) == pytest.approx(1.05, abs=1e-6)
+    problem = ArmProblem((0.0, 0.0, 0.0), None, "reach", goal_point=(0.5, 0.2, 0.6))
+    assert out_of_reach(chain, problem, ArmSettings()) == ""
+    far = ArmProblem((0.0, 0.0, 0.0), None, "far", goal_point=(0.0, 0.0, 1.5))
+    assert "beyond the control point's reach 1.050 m" in out_of_reach(chain, far, ArmSettings())
+    world = ArmWorld(chain, ())
+    for name in ("improved", "baseline"):
+        plan = plan_lattice(name, world, problem, PlannerParams(), ArmSettings(), 0)
+        tip = chain.control_point(plan.path[-1], 3)
+        assert plan.success, (name, plan.reason)
+        assert np.linalg.norm(tip - problem.goal_point) <= PlannerParams().goal_tolerance

@@ -41,6 +41,26 @@ URDFS = {
         "lower below upper",
     ),
     "non-finite origin": (urdf(joint=JOINT.replace("0 0 0.1", "0 0 nan")), "non-finite origin"),
+    "a mesh only": (
+        urdf(sphere='<collision><geometry><mesh filename="b.stl"/></geometry></collision>'),
+        "link 'b': its collision geometry is a mesh only",
+    ),
+    "an unknown geometry": (
+        urdf(sphere='<collision><geometry><cone radius="1"/></geometry></collision>'),
+        "a collision <cone> is not modelled",
+    ),
+    "a flat cylinder": (
+        urdf(sphere='<collision><geometry><cylinder radius="0.05" length="0"/></geometry>'
+             "</collision>"),
+        "a collision cylinder needs a positive finite length",
+    ),
+    "a box of two sides": (
+        urdf(sphere='<collision><geometry><box size="0.1 0.1"/></geometry></collision>'),
+        "three positive finite sides",
+    ),
+    "an empty geometry": (
+        urdf(sphere="<collision><geometry/></collision>"), "needs one element in its <geometry>"
+    ),
 }
 
 DH = '[[joints]]\na = 0\nalpha = 0\nd = 0.3\nlower = -1\nupper = 1\n'
@@ -127,3 +147,60 @@ def test_a_start_inside_an_obstacle_fails_every_planner(planner, tmp_path, capsy
     spec = arm_scenario(tmp_path, INSIDE)
     assert main(["plan", spec, "--planner", planner]) == 1
     assert "FAILED: the start configuration collides" in capsys.readouterr().err
+
+
+CYLINDER_ARM = """<robot name="cyl4">
+<link name="base"/>
+<link name="l1"><collision><origin xyz="0 0 0.25"/>
+  <geometry><cylinder radius="0.05" length="0.5"/></geometry></collision></link>
+<link name="l2"><collision><origin xyz="0.2 0 0"/><geometry><box size="0.4 0.06 0.06"/>
+  </geometry></collision><collision><geometry><mesh filename="l2.stl"/></geometry></collision>
+</link>
+<link name="l3"><collision><origin xyz="0.15 0 0"/><geometry><sphere radius="0.04"/>
+  </geometry></collision></link>
+<link name="l4"><collision><geometry><sphere radius="0.03"/></geometry></collision></link>
+<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+  <axis xyz="0 0 1"/><limit lower="-3" upper="3"/></joint>
+<joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+  <origin xyz="0 0 0.5"/><axis xyz="0 1 0"/><limit lower="-3" upper="3"/></joint>
+<joint name="j3" type="revolute"><parent link="l2"/><child link="l3"/>
+  <origin xyz="0.4 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3"/></joint>
+<joint name="j4" type="revolute"><parent link="l3"/><child link="l4"/>
+  <origin xyz="0.3 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3"/></joint>
+</robot>
+"""
+
+
+def test_cylinders_and_boxes_are_covered_beside_spheres_and_a_start_in_them_collides(
+    tmp_path, capsys
+):
+    """The audit's arm: a 5 cm cylinder as its first link beside spheres, a ball that
+    overlaps the cylinder by 2 cm at the start.  The cylinder is modelled (covered by
+    spheres, none of its points outside them), so every planner fails on the start."""
+    import numpy as np
+
+    f = tmp_path / "cyl4.urdf"
+    f.write_text(CYLINDER_ARM)
+    chain = robot_of(str(f))
+    frames = [s.frame for s in chain.spheres]
+    assert frames.count(1) >= 10 and frames.count(2) >= 10  # the cylinder, the box
+    assert frames.count(3) == 1 and frames.count(4) == 1  # the spheres; the mesh left out
+    # every point on the cylinder's surface at zero lies in a sphere of link 1's model
+    a = np.linspace(0, 2 * np.pi, 50)
+    z = np.linspace(0.0, 0.5, 40)
+    pts = np.array([[0.05 * np.cos(t), 0.05 * np.sin(t), h] for t in a for h in z])
+    centres = chain.sphere_centres(np.zeros(4))[np.array(frames) == 1]
+    radii = chain.radii[np.array(frames) == 1]
+    gap = np.linalg.norm(pts[:, None] - centres[None], axis=-1) - radii[None]
+    assert (gap.min(axis=1) <= 1e-12).all()
+    scen = tmp_path / "touch.toml"
+    scen.write_text(
+        f'name = "touch"\nrobot = "{f}"\nstart = [0, 0, 0, 0]\ngoal = [1, 0, 0, 0]\n\n'
+        '[[obstacles]]\n'
+        'kind = "sphere"\nname = "ball"\ncenter = [0.13, 0, 0.25]\n'
+        "quaternion = [0, 0, 0, 1]\ndims = [0.1]\n"
+    )
+    for planner in ("baseline", "improved"):
+        code = main(["plan", str(scen), "--robot", str(f), "--planner", planner])
+        out = capsys.readouterr()
+        assert code == 1 and "the start configuration collides" in out.out + out.err, planner

@@ -13,8 +13,10 @@ What the PUMA560 fixes and another arm must be told (:class:`ArmSettings`):
 
 * ``moved_joints`` k: Sec. 4.3 moves joints 1-3 of the PUMA and steers the wrist centre.
   Here the lattice moves joints 1..k (3^k neighbours, the current one among them) and the
-  point steered, the control point, is the origin of link k + 1's frame, the first point
-  that only joints 1..k move (for the PUMA560 with k = 3 that is the wrist centre).
+  point steered, the control point, is the tip of the chain those joints move: the origin
+  of link k + 1's frame, the first point that only joints 1..k move (for the PUMA560 with
+  k = 3 that is the wrist centre), and the arm's tip when k is every joint (a 3-joint
+  arm's default).
   Defaults (:data:`DEFAULT_MOVED`): 3 for the UR5 (its joint 4 sits at the wrist), 4 for
   the 7-joint Panda and iiwa (joint 3 is the redundant upper-arm roll).
 * ``wrist``: the joints the lattice does not move.  MotionBenchMaker's goals are
@@ -81,12 +83,13 @@ class ArmSettings:
 
     def moved(self, chain_name: str, dof: int) -> int:
         """The number of lattice joints for an arm of ``dof`` joints, validated."""
-        top = min(dof - 1, MAX_MOVED)  # the control point is link k + 1's origin
+        top = min(dof, MAX_MOVED)
         k = self.moved_joints or min(DEFAULT_MOVED.get(chain_name, 3), top)
         if not 1 <= k <= top:
             raise ReproError(
                 f"moved_joints = {k}: give 1 to {top} for the {dof}-joint arm {chain_name} "
-                "(the control point is the origin of link K + 1; 0: the arm's default)"
+                "(the control point is the origin of link K + 1, the tip for K = the arm's "
+                "joints; 0: the arm's default)"
             )
         return k
 
@@ -144,7 +147,7 @@ class Walk:
         seed: int,
         invisible: bool,
     ) -> None:
-        chain = world.chain
+        chain = self.chain = world.chain
         self.params, self.settings = params, settings
         self.k = settings.moved(chain.name, chain.dof)
         self.checker = ArmChecker(world)
@@ -177,8 +180,11 @@ class Walk:
         """Whether the control point reached X_g0."""
 
     def control(self, Q: Array) -> Array:
-        """The control points (n, 3) of the configurations Q (n, dof), m."""
+        """The control points (n, 3) of the configurations Q (n, dof), m (compiled; the
+        tip, for a lattice of every joint, in numpy)."""
         Q = np.ascontiguousarray(Q, dtype=float)
+        if self.k >= self.chain.dof:
+            return self.chain.control_point(Q, self.k)
         out = np.empty((len(Q), 3))
         KC.frame_origins(Q, self.checker.arm, self.k + 1, out)
         return out
@@ -362,7 +368,8 @@ def control_reach(chain: Chain, k: int) -> float:
         q = np.zeros(chain.dof)
         q[1:k] = x
         KC.chain_frames(q, arrays, frames)
-        return -float(np.linalg.norm(frames[k + 1, :3, 3] - shoulder))
+        point = (frames[-1] @ chain.tip_offset)[:3, 3] if k >= chain.dof else frames[k + 1, :3, 3]
+        return -float(np.linalg.norm(point - shoulder))
 
     if k == 1:
         return -negative(np.zeros(0))

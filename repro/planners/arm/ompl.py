@@ -64,13 +64,15 @@ def goal_configuration(
 
 def out_of_reach(chain, problem: ArmProblem, settings: ArmSettings) -> str:
     """ ", the goal point lies beyond the control point's reach" with the numbers, when it
-    does (the lengths of the fixed origins from joint 1 to link k + 1 bound how far the
-    control point can be from joint 1), else ""."""
+    does (the lengths of the fixed origins from joint 1 to link k + 1, and to the tip for
+    k = dof, bound how far the control point can be from joint 1), else ""."""
     if problem.goal_point is None:
         return ""
     k = settings.moved(chain.name, chain.dof)
     shoulder = chain.shoulder
     reach = sum(float(np.linalg.norm(j.origin[:3, 3])) for j in chain.joints[1 : k + 1])
+    if k >= chain.dof:
+        reach += float(np.linalg.norm(chain.tip_offset[:3, 3]))
     far = float(np.linalg.norm(np.asarray(problem.goal_point) - shoulder))
     if far <= reach:
         return ""

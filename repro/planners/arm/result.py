@@ -36,9 +36,9 @@ def dense(path: np.ndarray, step: float = REPLAY_STEP) -> np.ndarray:
 
 
 def control_points(chain, Q: np.ndarray, k: int) -> np.ndarray:
-    """The control points (n, 3) of the configurations ``Q`` (n, dof): the origin of link
-    frame k + 1, the point the paper's lattice of ``k`` joints steers, m."""
-    return chain.frames(np.atleast_2d(Q))[:, k + 1, :3, 3]
+    """The control points (n, 3) of the configurations ``Q`` (n, dof), m: the point the
+    paper's lattice of ``k`` joints steers (:meth:`~repro.robot.chain.Chain.control_point`)."""
+    return chain.control_point(np.atleast_2d(Q), k)
 
 
 @dataclass
@@ -74,10 +74,11 @@ def at_goal(
 ) -> bool:
     """Does ``path`` end on the goal: the goal configuration (within
     :data:`GOAL_TOLERANCE`), or for a goal point the control point of the lattice's ``k``
-    joints (the origin of link frame k + 1) within ``params.goal_tolerance`` of it?"""
+    joints (:meth:`~repro.robot.chain.Chain.control_point`) within ``params.goal_tolerance``
+    of it?"""
     if problem.goal is not None:
         return bool(np.all(np.abs(path[-1] - np.asarray(problem.goal)) <= GOAL_TOLERANCE))
-    x = world.chain.frames(path[-1])[k + 1, :3, 3]
+    x = world.chain.control_point(path[-1], k)
     return bool(np.linalg.norm(x - np.asarray(problem.goal_point)) <= params.goal_tolerance)
 
 
