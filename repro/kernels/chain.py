@@ -31,8 +31,10 @@ class ChainArrays(NamedTuple):
     """A serial arm as the kernels take it: the ``base`` transform (4, 4); each joint's
     fixed ``origins`` (dof, 4, 4) and unit ``axes`` (dof, 3); the spheres' link frames
     ``frames`` (m,) int64 (0 the base, k the link of joint k), centres in them ``local``
-    (m, 3) and ``radii`` (m,), m; the lever arms ``bounds`` (m, dof), m/rad; the joint
-    limits ``lower``, ``upper`` (dof,), rad."""
+    (m, 3) and ``radii`` (m,), m; the rate bounds of every clearance ``bounds``
+    (m + p, dof), m/rad (the spheres' lever arms, then the self-collision pairs'); the
+    joint limits ``lower``, ``upper`` (dof,), rad; and the self-collision ``pairs``
+    (p, 2) int64 of sphere indices."""
 
     base: np.ndarray
     origins: np.ndarray
@@ -43,6 +45,7 @@ class ChainArrays(NamedTuple):
     bounds: np.ndarray
     lower: np.ndarray
     upper: np.ndarray
+    pairs: np.ndarray
 
 
 class Prims(NamedTuple):
@@ -141,19 +144,33 @@ def nearest(x, y, z, prims):
 
 
 @kernel
+def pair_gap(centres, arm, t):
+    """Self-collision pair t's clearance: its spheres' distance less their radii, m."""
+    i, j = arm.pairs[t, 0], arm.pairs[t, 1]
+    dx = centres[i, 0] - centres[j, 0]
+    dy = centres[i, 1] - centres[j, 1]
+    dz = centres[i, 2] - centres[j, 2]
+    return math.sqrt(dx * dx + dy * dy + dz * dz) - arm.radii[i] - arm.radii[j]
+
+
+@kernel
 def clearances_one(q, arm, prims, frames, centres, out):
-    """Each sphere's clearance (m,) at joints q into ``out``; ``frames`` (dof + 1, 4, 4)
-    and ``centres`` (m, 3) are scratch."""
+    """Every clearance (m + p,) at joints q into ``out``: each sphere's from the nearest
+    primitive, then each self-collision pair's; ``frames`` (dof + 1, 4, 4) and
+    ``centres`` (m, 3) are scratch."""
     chain_frames(q, arm, frames)
     sphere_centres(frames, arm, centres)
-    for s in range(centres.shape[0]):
+    m = centres.shape[0]
+    for s in range(m):
         out[s] = nearest(centres[s, 0], centres[s, 1], centres[s, 2], prims) - arm.radii[s]
+    for t in range(arm.pairs.shape[0]):
+        out[m + t] = pair_gap(centres, arm, t)
 
 
 @kernel
 def colliding_one(q, arm, prims, counts):
-    """Whether joints q (dof,) collide (some sphere's clearance is not positive), counted
-    in ``counts[0]``."""
+    """Whether joints q (dof,) collide (some sphere's clearance from the primitives or
+    some self-collision pair's is not positive), counted in ``counts[0]``."""
     counts[0] += 1
     frames = np.empty((q.shape[0] + 1, 4, 4))
     centres = np.empty((arm.radii.shape[0], 3))
@@ -161,6 +178,9 @@ def colliding_one(q, arm, prims, counts):
     sphere_centres(frames, arm, centres)
     for s in range(centres.shape[0]):
         if nearest(centres[s, 0], centres[s, 1], centres[s, 2], prims) <= arm.radii[s]:
+            return True
+    for t in range(arm.pairs.shape[0]):
+        if pair_gap(centres, arm, t) <= 0.0:
             return True
     return False
 
@@ -174,7 +194,8 @@ def colliding_many(Q, arm, prims, counts, out):
 
 @kernel
 def clearances_many(Q, arm, prims, out):
-    """Each sphere's clearance (n, m) at the configurations Q (n, dof) into ``out``."""
+    """Every clearance (n, m + p) at the configurations Q (n, dof) into ``out``
+    (:func:`clearances_one`)."""
     frames = np.empty((Q.shape[1] + 1, 4, 4))
     centres = np.empty((arm.radii.shape[0], 3))
     for i in range(Q.shape[0]):
@@ -198,9 +219,9 @@ def certify(qa, qb, arm, prims, min_res, max_eval, counts):
     """The exact adaptive test of the straight motion qa -> qb: FREE, COLLIDES or
     UNPROVEN (:mod:`.motion`'s codes), counted (``counts``: checks, motions, unproven)."""
     counts[1] += 1
-    dof, m = qa.shape[0], arm.radii.shape[0]
+    dof, m = qa.shape[0], arm.bounds.shape[0]  # the clearances: spheres, then pairs
     frames = np.empty((dof + 1, 4, 4))
-    centres = np.empty((m, 3))
+    centres = np.empty((arm.radii.shape[0], 3))
     cap = max_eval + 2
     A, B = np.empty((cap, dof)), np.empty((cap, dof))
     CA, CB = np.empty((cap, m)), np.empty((cap, m))

@@ -22,6 +22,7 @@ from pathlib import Path
 from ..errors import ReproError
 from .chain import Chain, read_chain, segment_spheres
 from .dh import read_dh
+from .srdf import srdf_beside, with_self_collision
 
 URDF_DIR = Path(__file__).resolve().parents[2] / "urdf"
 """The shipped models' folder (``urdf/`` at the top of a checkout)."""
@@ -68,10 +69,11 @@ def arm(name: str) -> Chain:
             f"urdf/{name}/ (an installed wheel carries PyBullet's iiwa only)"
         )
     chain = read_chain(arm_path(name), TIPS[name], name=name, meshes_ok=name == "iiwa")
-    if not chain.spheres:
+    rough = not chain.spheres
+    if rough:
         spheres = segment_spheres(chain, IIWA_SPHERE_RADIUS, IIWA_SPHERE_SPACING)
         chain = dataclasses.replace(chain, spheres=spheres)
-    return chain
+    return with_self_collision(chain, srdf_beside(arm_path(name)), rough)
 
 
 URDF_SPHERE_RADIUS = 0.05
@@ -87,7 +89,9 @@ def robot_of(text: str) -> Chain:
     :data:`URDF_SPHERE_RADIUS` every :data:`URDF_SPHERE_SPACING` along its links
     (:func:`~.chain.segment_spheres`, a rough model: say so where it matters).  A file's
     arm that calls itself by a shipped arm's name is named with its file too, so that no
-    shipped arm's defaults or label reach it."""
+    shipped arm's defaults or label reach it.  Its self-collision pairs come from the SRDF
+    beside a URDF (same name, ``.srdf``), else every pair of links but adjacent ones, and
+    none for the rough model (:mod:`.srdf`)."""
     if text in ARMS:
         return arm(text)
     path = Path(text)
@@ -99,7 +103,9 @@ def robot_of(text: str) -> Chain:
     chain = read_dh(path) if path.suffix.lower() == ".toml" else read_chain(path)
     if chain.name in ARMS or chain.name == "puma560":  # a user's arm, not the shipped one
         chain = dataclasses.replace(chain, name=f"{chain.name} ({path.name})")
-    if not chain.spheres:
+    rough = not chain.spheres
+    if rough:
         spheres = segment_spheres(chain, URDF_SPHERE_RADIUS, URDF_SPHERE_SPACING)
         chain = dataclasses.replace(chain, spheres=spheres)
-    return chain
+    srdf = srdf_beside(path) if path.suffix.lower() == ".urdf" else None
+    return with_self_collision(chain, srdf, rough)

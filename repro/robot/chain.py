@@ -84,11 +84,13 @@ class ChainJoint:
 @dataclass(frozen=True, eq=False)
 class Sphere:
     """A collision sphere: its centre in the frame of link ``frame`` (0 the base, k the
-    link after joint k), m, and its radius, m."""
+    link after joint k), m, its radius, m, and the URDF link it models (``link``; "" for
+    a DH table's or a segment's sphere)."""
 
     frame: int
     center: Array
     radius: float
+    link: str = ""
 
 
 @dataclass(frozen=True, eq=False)
@@ -106,6 +108,13 @@ class Chain:
     spheres: tuple[Sphere, ...]
     links: tuple[str, ...]
     """The frames' link names: the root, then each joint's link."""
+    self_pairs: tuple[tuple[int, int], ...] = ()
+    """The pairs of spheres (indices, i < j) checked against each other for
+    self-collision (:mod:`.srdf`); none: self-collision is not checked."""
+    self_rule: str = "not checked"
+    """Which pairs of the arm's own links are checked, in words (:mod:`.srdf`)."""
+    named_states: tuple[tuple[str, tuple[float, ...]], ...] = ()
+    """The SRDF's named configurations (MoveIt's group states: "home", "ready", ...)."""
 
     @property
     def dof(self) -> int:
@@ -181,6 +190,34 @@ class Chain:
                 )
         return out
 
+    def pair_arms(self) -> Array:
+        """Bounds (p, dof) on how fast each self-collision pair's distance changes, m/rad:
+        the distance between two spheres depends only on the joints between their links,
+        which move the distal sphere about them (its :meth:`lever_arms` for those joints,
+        0 for the joints below both, which move the pair rigidly)."""
+        levers = self.lever_arms()
+        out = np.zeros((len(self.self_pairs), self.dof))
+        for t, (i, j) in enumerate(self.self_pairs):
+            near, far = sorted((i, j), key=lambda s: self.spheres[s].frame)
+            lo = self.spheres[near].frame
+            out[t, lo:] = levers[far, lo:]
+        return out
+
+    def bounds(self) -> Array:
+        """Every clearance's rate bound (m + p, dof), m/rad: the spheres' against the world
+        (:meth:`lever_arms`), then the self-collision pairs' (:meth:`pair_arms`); the rows
+        of the clearances the motion test adds up."""
+        return np.vstack([self.lever_arms(), self.pair_arms()])
+
+    def self_clearances(self, centres: Array) -> Array:
+        """Each self-collision pair's clearance (n, p) from the spheres' world centres
+        (n, m, 3): their distance less both radii, m."""
+        if not self.self_pairs:
+            return np.zeros((len(centres), 0))
+        i, j = np.array(self.self_pairs).T
+        gap = np.linalg.norm(centres[:, i] - centres[:, j], axis=-1)
+        return gap - self.radii[i] - self.radii[j]
+
     def arrays(self) -> ChainArrays:
         """The arm as the compiled kernels take it (:class:`~repro.kernels.chain.
         ChainArrays`)."""
@@ -192,9 +229,10 @@ class Chain:
             np.array([s.frame for s in self.spheres], dtype=np.int64),
             c(np.array([s.center for s in self.spheres]).reshape(-1, 3), dtype=float),
             c(self.radii, dtype=float),
-            c(self.lever_arms(), dtype=float),
+            c(self.bounds(), dtype=float),
             c(self.lower, dtype=float),
             c(self.upper, dtype=float),
+            np.array(self.self_pairs, dtype=np.int64).reshape(-1, 2),
         )
 
     def clearance(self, q: npt.ArrayLike, centers: npt.ArrayLike, radii: npt.ArrayLike) -> Array:
@@ -344,7 +382,7 @@ def _read_chain(path: Path, tip: str | None, name: str | None, meshes_ok: bool) 
             raise mesh_only(path, link_name)
         for c in covered:
             pairs = zip(c.centres, c.radii, strict=True)
-            spheres += [Sphere(k, centre.copy(), float(r)) for centre, r in pairs]
+            spheres += [Sphere(k, centre.copy(), float(r), link_name) for centre, r in pairs]
             if len(spheres) > MAX_SPHERES:
                 raise ReproError(f"{path}: more than {MAX_SPHERES} collision spheres")
     return Chain(

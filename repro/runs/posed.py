@@ -22,6 +22,7 @@ from ..planners.arm.lattice import ArmProblem
 from ..planners.params import PlannerParams
 from ..robot.arms import ARMS, arm, robot_of
 from ..robot.chain import Chain
+from ..robot.srdf import srdf_beside
 from ..scenarios.arm import is_arm_scenario, paper_scene_for, parse_arm_scenario
 from ..scenarios.load import parse_cached
 from ..world.arm_world import ArmWorld
@@ -65,14 +66,18 @@ def is_other_arm(text: str, robot: str) -> bool:
 
 
 def robot_digest(robot: str) -> str:
-    """What keys a task's arm beyond its name: the SHA-256 of a URDF's or DH table's
-    bytes ("" for a shipped arm, keyed by the package's own files), so that an edited
-    file plans again."""
+    """What keys a task's arm beyond its name: the SHA-256 of a URDF's (with the SRDF
+    beside it) or DH table's bytes ("" for a shipped arm, keyed by the package's own
+    files), so that an edited file plans again."""
     if robot in ("", PUMA) or robot in ARMS:
         return ""
     robot_of(robot)  # not a shipped arm, a URDF nor a DH table: says so
     try:
-        return hashlib.sha256(Path(robot).read_bytes()).hexdigest()[:20]
+        data = Path(robot).read_bytes()
+        srdf = srdf_beside(Path(robot)) if Path(robot).suffix.lower() == ".urdf" else None
+        if srdf is not None:  # its self-collision pairs
+            data += b"\0srdf\0" + srdf.read_bytes()
+        return hashlib.sha256(data).hexdigest()[:20]
     except OSError as exc:
         raise ReproError(f"--robot {shown(robot)}: cannot read it: {exc}") from None
 

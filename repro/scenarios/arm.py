@@ -34,6 +34,7 @@ from ..errors import ReproError, refuse_unknown_keys
 from ..planners.arm.lattice import ArmProblem
 from ..robot.arms import ARMS, arm
 from ..robot.chain import Chain
+from ..world.arm_world import ArmWorld
 from ..world.primitives import Primitive, quaternion_of, spheres_clearance
 from .model import Scenario
 
@@ -193,8 +194,9 @@ def paper_scene_for(scenario: Scenario, chain: Chain) -> tuple[tuple[Primitive, 
     arm: the scene's base frame, the PUMA's shoulder, placed at the arm's joint 1 (axes
     kept); each ball an exact sphere and each box an exact box; the goal the point X_g0
     for the arm's control point (:mod:`repro.planners.arm.lattice`); the start the arm's
-    zero configuration, as Table 3's T0 (clipped into the arm's limits; the scenario's own
-    start is PUMA joints and does not carry over)."""
+    zero configuration, as Table 3's T0, or a named one where that collides with the arm
+    itself (:func:`posed_start`; the scenario's own start is PUMA joints and does not carry
+    over)."""
     shoulder = chain.shoulder
 
     def at(c) -> tuple[float, float, float]:
@@ -209,6 +211,26 @@ def paper_scene_for(scenario: Scenario, chain: Chain) -> tuple[tuple[Primitive, 
         Primitive("box", at(b.center), quaternion_of(b.R), tuple(map(float, b.size)), f"box {i}")
         for i, b in enumerate(scenario.boxes)
     ]
-    start = tuple(float(v) for v in np.clip(np.zeros(chain.dof), chain.lower, chain.upper))
-    problem = ArmProblem(start, None, f"{scenario.name} ({chain.name})", at(scenario.goal))
+    name = f"{scenario.name} ({chain.name})"
+    problem = ArmProblem(posed_start(chain), None, name, at(scenario.goal))
     return tuple(obstacles), problem
+
+
+def posed_start(chain: Chain) -> tuple[float, ...]:
+    """Where a posed paper scene starts the arm: its zero configuration, as Table 3's T0
+    (clipped into its limits), unless the arm collides with itself there (the Panda's
+    hand folds onto its fifth link); then the named configuration of its SRDF nearest to
+    it (largest joint difference) that does not, clipped likewise (the Panda's
+    "extended"); without one, the zero configuration, which every planner then refuses."""
+    def clipped(q) -> np.ndarray:
+        return np.clip(np.asarray(q, dtype=float), chain.lower, chain.upper)
+
+    zero = clipped(np.zeros(chain.dof))
+    alone = ArmWorld(chain, ())
+    if not alone.colliding(zero):
+        return tuple(float(v) for v in zero)
+    free = [clipped(q) for _, q in chain.named_states if not alone.colliding(clipped(q))]
+    if not free:
+        return tuple(float(v) for v in zero)
+    best = min(free, key=lambda q: float(np.max(np.abs(q - zero))))
+    return tuple(float(v) for v in best)

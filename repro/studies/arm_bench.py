@@ -72,8 +72,10 @@ def markdown(results: list[Record], robot: str, meta: dict[str, Any]) -> str:
         f"The `obstacles` suite above ({meta['n']} scenarios per obstacle count and family, "
         f"generator seed {meta['seed']}), each posed to the {name}: the scene with its origin "
         "at the arm's joint 1, the balls exact spheres, the goal X_g0 for the arm's control "
-        "point, the start its zero configuration (docs/arms.md).  One checker for all, every "
-        "path re-checked at 0.01 rad.  OMPL's planners plan to a goal configuration found "
+        "point, the start its zero configuration or, where that collides with the arm "
+        "itself, its SRDF's nearest named one (docs/arms.md).  One checker for all, "
+        "self-collision included (the arm's SRDF), every path re-checked at 0.01 rad.  "
+        "OMPL's planners plan to a goal configuration found "
         "by numeric IK.  Medians [IQR]; times and checks over every plan, path measures "
         "over solved plans.",
         "",

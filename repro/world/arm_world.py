@@ -42,9 +42,25 @@ class ArmWorld:
         n, m = centres.shape[:2]
         return self.primitives.nearest(centres.reshape(-1, 3)).reshape(n, m) - self.radii
 
+    def self_clearances(self, q: npt.ArrayLike) -> Array:
+        """Each self-collision pair's clearance (n, p) at the configurations ``q`` (n, dof):
+        the distance of its two spheres less their radii, m
+        (:attr:`~repro.robot.chain.Chain.self_pairs`)."""
+        centres = self.chain.sphere_centres(np.atleast_2d(np.asarray(q, dtype=float)))
+        return self.chain.self_clearances(centres)
+
+    def clearances(self, q: npt.ArrayLike) -> Array:
+        """Every clearance (n, m + p): the spheres' from the obstacles, then the
+        self-collision pairs' (the rows of :meth:`~repro.robot.chain.Chain.bounds`)."""
+        return np.hstack([self.sphere_clearances(q), self.self_clearances(q)])
+
     def clearance(self, q: npt.ArrayLike) -> Array:
-        """The arm's clearance (n,) at each configuration, m (inf without obstacles)."""
-        return self.sphere_clearances(q).min(axis=1)
+        """The arm's clearance (n,) at each configuration, m: from the obstacles and from
+        itself (inf with neither obstacles nor self-collision pairs)."""
+        every = self.clearances(q)
+        if every.shape[1] == 0:
+            return np.full(len(every), np.inf)
+        return every.min(axis=1)
 
     def in_collision(self, q: npt.ArrayLike) -> npt.NDArray[np.bool_]:
         """Which configurations (n, dof) collide (n,)."""

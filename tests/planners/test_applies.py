@@ -446,38 +446,38 @@ with its RRT-Connect fallback)."""
 
 ARM_EFFECTS = {
     # (planner, arm scenario, wrist, base readings): as PUMA_EFFECTS, an outcome
-    # (success, moves, checks; a walk's first check is its start's)
+    # (success, moves, checks; a walk's first check is its start's; self-collision checked)
     ("improved", UR5_BOX, "goal", (("max_jumpouts", 3),)): (
-        (False, 35, 3071),
+        (False, 35, 3078),
         {
-            "bqga_box": (0.1, (False, 34, 3198)),
-            "bqga_quantum": (0.01 * PI, (False, 37, 3219)),
-            "rrt_iterations": (120, (False, 38, 3257)),
-            "virtual_target": (False, (False, 28, 3016)),
-            "invisible_at": ("start_end", (False, 25, 2816)),
-            "link_radius": (0.08, (False, 34, 3018)),
-            "step": (0.02, (False, 55, 5672)),
+            "bqga_box": (0.1, (False, 34, 3205)),
+            "bqga_quantum": (0.01 * PI, (False, 37, 3226)),
+            "rrt_iterations": (120, (False, 38, 3264)),
+            "virtual_target": (False, (False, 28, 3023)),
+            "invisible_at": ("start_end", (False, 25, 2823)),
+            "link_radius": (0.08, (False, 34, 3025)),
+            "step": (0.02, (False, 55, 5679)),
         },
     ),
     ("baseline", UR5_BOX, "goal", (("max_steps", 100),)): (
-        (False, 100, 2943),
+        (False, 100, 7629),
         {
-            "baseline_vt_steps": (10, (False, 100, 3224)),
-            "baseline_vt_tolerance": (0.1, (False, 100, 2968)),
-            "link_radius": (0.08, (False, 18, 1074)),
+            "baseline_vt_steps": (10, (False, 100, 3231)),
+            "baseline_vt_tolerance": (0.1, (False, 100, 2993)),
+            "link_radius": (0.08, (False, 18, 1081)),
         },
     ),
     ("improved-complete", UR5_BOX, "goal", (("max_jumpouts", 3),)): (
-        (True, 41, 3605),
+        (True, 42, 4114),
         {
-            "ompl_iterations": (1, (False, 35, 3076)),
-            "bqga_box": (0.1, (True, 42, 3944)),
+            "ompl_iterations": (1, (False, 35, 3083)),
+            "bqga_box": (0.1, (True, 41, 4388)),
         },
     ),
-    ("rrtconnect", UR5_BOX, "goal", ()): ((True, 9, 722), {"ompl_iterations": (1, (False, 0, 6))}),
+    ("rrtconnect", UR5_BOX, "goal", ()): ((True, 5, 1004), {"ompl_iterations": (1, (False, 0, 6))}),
     ("rrtconnect-simplify", UR5_BOX, "goal", ()): (
-        (True, 7, 3431),
-        {"ompl_simplify_checks": (1, (True, 8, 3232))},
+        (True, 4, 4938),
+        {"ompl_simplify_checks": (1, (True, 5, 5161))},
     ),
     ("improved", PANDA_BOX, "start", (("max_jumpouts", 3),)): (
         (False, 56, 11123),

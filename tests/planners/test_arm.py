@@ -55,9 +55,10 @@ def test_compiled_clearances_equal_the_numpy_reference(robot):
     sc, world = world_of(BOX, robot, (EXTRA,))
     chain = world.chain
     Q = np.random.default_rng(3).uniform(chain.lower, chain.upper, (300, chain.dof))
-    out = np.empty((300, len(chain.spheres)))
+    out = np.empty((300, len(chain.spheres) + len(chain.self_pairs)))
     KC.clearances_many(Q, chain.arrays(), prims_arrays(world.obstacles), out)
-    assert np.abs(out - world.sphere_clearances(Q)).max() < 1e-12
+    assert bool(chain.self_pairs) == (robot != "iiwa")  # the iiwa's rough model: none
+    assert np.abs(out - world.clearances(Q)).max() < 1e-12
     verdicts = ArmChecker(world).in_collision(Q)
     assert verdicts.any() and not verdicts.all()
     assert (verdicts == (world.clearance(Q) <= 0)).all()

@@ -2,9 +2,11 @@
 motion test for sphere models, counted.
 
 A configuration collides when some sphere of the arm's model touches a primitive
-(:class:`~repro.world.arm_world.ArmWorld`).  A motion is Schwarzer, Saha and Latombe's
-exact adaptive test, with a sphere in place of the PUMA's link capsules
-(:mod:`repro.kernels.chain`): it ends FREE (proved), COLLIDES (a configuration on it
+(:class:`~repro.world.arm_world.ArmWorld`) or a sphere of another of its links that the
+arm's self-collision pairs check (:attr:`~repro.robot.chain.Chain.self_pairs`).  A motion
+is Schwarzer, Saha and Latombe's exact adaptive test, with a sphere in place of the PUMA's
+link capsules and each self-collision pair a clearance of its own (:mod:`repro.kernels.
+chain`): it ends FREE (proved), COLLIDES (a configuration on it
 collides) or UNPROVEN (a half shorter than :data:`~repro.planners.motion.MIN_RESOLUTION`
 or :data:`~repro.planners.motion.MAX_EVALUATIONS` clearances), and only FREE is accepted.
 ``checks`` counts configurations whose verdict or clearances were computed,
@@ -89,8 +91,8 @@ class ArmChecker:
 def certify_reference(world: ArmWorld, qa: Array, qb: Array) -> tuple[str, int]:
     """The exact adaptive test in numpy, level by level as the kernel: (verdict,
     clearances computed, the ends included)."""
-    bounds = world.chain.lever_arms()
-    ca, cb = world.sphere_clearances(np.stack([qa, qb]))
+    bounds = world.chain.bounds()
+    ca, cb = world.clearances(np.stack([qa, qb]))
     used = 2
     if (ca <= 0).any() or (cb <= 0).any():
         return COLLIDES, used
@@ -106,7 +108,7 @@ def certify_reference(world: ArmWorld, qa: Array, qb: Array) -> tuple[str, int]:
         if shortest <= MIN_RESOLUTION or evaluated + len(a) > MAX_EVALUATIONS:
             return UNPROVEN, used
         mid = 0.5 * (a + b)
-        cm = world.sphere_clearances(mid)
+        cm = world.clearances(mid)
         used += len(mid)
         evaluated += len(mid)
         if (cm <= 0).any():
