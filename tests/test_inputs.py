@@ -518,7 +518,7 @@ WRONG = [None, 3.5, "x", [], {}, object(), b"x", -1, True, float("nan"), 10**30,
 @pytest.mark.parametrize(
     "name,base",
     [
-        ("plan", {"scenario": "paper-5.1"}),
+        ("plan", {"scenario": "paper-5.1", "backend": "analytic"}),  # a plan a tenth as dear
         ("sweep", {"scenarios": "paper-5.1"}),
         ("compare", {"scenarios": "paper-5.1", "planners": ("improved",)}),
         ("load_scenario", {"spec": "paper-5.1"}),
@@ -599,3 +599,23 @@ def test_a_fifo_given_for_an_output_folder_is_named_as_one(tmp_path, capsys):
     fifo = tmp_path / "ff"
     os.mkfifo(fifo)
     refused(capsys, ["compare", "paper-5.1", "--out", str(fifo)], "is a FIFO or device, not a")
+
+
+def test_a_plan_written_to_a_pictures_name_is_refused_with_the_two_commands(tmp_path, capsys):
+    """``repro plan ... --out p.png`` once wrote JSON into p.png."""
+    out = tmp_path / "p.png"
+    refused(capsys, ["plan", "paper-5.1", "--out", str(out)], "writes its plan as JSON",
+            "p.json, then draw it with repro show", "--out")
+    assert not out.exists()
+
+
+def test_a_sweep_figure_named_with_its_suffix_is_taken_as_its_stem(tmp_path, capsys):
+    """``--figure sw.png`` once wrote sw.png.png."""
+    args = [
+        "sweep", "paper-5.1", "--param", "b=1.0", "--backend", "analytic", "--no-progress",
+        "--out", str(tmp_path / "s.jsonl"), "--figure", str(tmp_path / "sw.png"),
+    ]
+    assert main(args) == 0
+    capsys.readouterr()
+    assert (tmp_path / "sw.png").is_file() and (tmp_path / "sw.pdf").is_file()
+    assert not (tmp_path / "sw.png.png").exists()

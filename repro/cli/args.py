@@ -126,6 +126,22 @@ def output_path(path: str | None) -> None:
     _writable_folder(path, p.parent, "give another output file")
 
 
+PICTURES = (".png", ".gif", ".pdf", ".svg", ".jpg", ".jpeg")
+"""Suffixes of pictures, which a JSON output is not."""
+
+
+def json_output(path: str | None, command: str) -> None:
+    """:func:`output_path` for a JSON output, refusing a picture's name: ``repro plan
+    --out p.png`` once wrote JSON into ``p.png``."""
+    if path is not None and Path(path).suffix.lower() in PICTURES:
+        stem = Path(path).with_suffix(".json")
+        raise ReproError(
+            f"--out {shown(path)}: repro {command} writes its plan as JSON; give "
+            f"{shown(stem)}, then draw it with repro show {shown(stem)} --out {shown(path)}"
+        )
+    output_path(path)
+
+
 class Once(argparse.Action):
     """An option that may be given once: a second one is refused with ``hint``."""
 

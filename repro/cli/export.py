@@ -37,7 +37,7 @@ def register(sub) -> None:
         "another arm's OMPL experiments are named ROBOT/SCENARIO.\n\n"
         "--ompl-log writes OMPL's benchmark log format (one experiment per scenario, one\n"
         "run per seed, OMPL's time, solved, status and solution length, and ours):\n"
-        "  ompl_benchmark_statistics.py DIR/*.log -d results.db   # then Planner Arena\n\n"
+        "  ompl_benchmark_statistics DIR/*.log -d results.db   # then Planner Arena\n\n"
         f"The CSV columns:\n\n{columns}",
     )
     p.add_argument("results", metavar="RESULTS", help="a plan file or a JSON-lines results file")
@@ -46,7 +46,7 @@ def register(sub) -> None:
         "--ompl-log",
         metavar="FILE.log|DIR",
         help="OMPL benchmark log(s): one file for one scenario, else a folder with one "
-        "SCENARIO.log each (ompl_benchmark_statistics.py turns them into Planner Arena's "
+        "SCENARIO.log each (ompl_benchmark_statistics turns them into Planner Arena's "
         "database)",
     )
     p.set_defaults(func=run)

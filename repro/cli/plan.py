@@ -24,6 +24,7 @@ from .args import (
     add_planner,
     add_time_limit,
     backend_of,
+    json_output,
     output_path,
     positive_int,
     seed,
@@ -126,7 +127,7 @@ def dx_text(result: PlanResult) -> str:
 
 
 def run_plan_command(args: argparse.Namespace) -> int:
-    output_path(args.out)
+    json_output(args.out, "plan")
     text = read_spec(args.scenario)
     other_arm = is_other_arm(text, args.robot or "")
     backend = backend_of(args, other_arm)

@@ -75,7 +75,12 @@ def register(sub) -> None:
         "world)",
     )
     p.add_argument("--out", default="results/sweep.jsonl", help="JSON-lines results file")
-    p.add_argument("--figure", default=None, metavar="STEM", help="write STEM.png and STEM.pdf")
+    p.add_argument(
+        "--figure",
+        default=None,
+        metavar="STEM",
+        help="write STEM.png and STEM.pdf (a name ending in .png or .pdf is taken as its stem)",
+    )
     p.add_argument("--markdown", default=None, metavar="FILE.md", help="write a Markdown table")
     p.add_argument(
         "--keep-paths",
@@ -101,6 +106,8 @@ def run(args: argparse.Namespace) -> int:
         args.figure.endswith(("/", os.sep)) or Path(args.figure).is_dir()
     ):
         raise ReproError(f"--figure {shown(args.figure)}: a folder; give a file stem (STEM.png)")
+    if args.figure is not None and Path(args.figure).suffix.lower() in (".png", ".pdf"):
+        args.figure = str(Path(args.figure).with_suffix(""))  # sw.png: the stem sw, not sw.png.png
     output_path(f"{args.figure}.png" if args.figure else None)
     scenarios = expand_specs(args.scenarios)
     check_size(settings(grid), len(scenarios), len(seeds))

@@ -241,9 +241,16 @@ def experiment(r: Record) -> str:
     return f"{r.robot}/{r.scenario}" if r.robot else r.scenario
 
 
+def _host(machines: Sequence[str]) -> str:
+    """The log's host, one word (OMPL's reader keeps the line's last word): the runs'
+    machine by its CPU and cores, or how many machines ran them."""
+    one = machines[0] if len(machines) == 1 else f"{len(machines)} machines"
+    return one.replace(", ", "_").replace(" ", "_")
+
+
 def ompl_log_text(records: Sequence[Record], scenario: str, version: str) -> str:
     """One experiment's records (:func:`experiment`) as an OMPL benchmark log (the format
-    ``ompl.tools``' reader, ``ompl_benchmark_statistics.py``, turns into Planner Arena's
+    ``ompl.tools``' reader, ``ompl_benchmark_statistics``, turns into Planner Arena's
     database): the scenario is the experiment, each planner a planner, each seed a run."""
     mine = [r for r in records if experiment(r) == scenario]
     planners = _planners(mine)
@@ -255,10 +262,12 @@ def ompl_log_text(records: Sequence[Record], scenario: str, version: str) -> str
         f"repro version {version}",
         f"Experiment {scenario}",
         "0 experiment properties",
-        "Running on unrecorded",  # the runs keep their machine's CPU (below), not its name
+        f"Running on {_host(machines)}",
         f"Starting at {UNRECORDED_DATE}",
         "<<<|",
-        f"repro: {len(mine)} plans of scenario {scenario} by {', '.join(planners)}",
+        f"repro: {len(mine)} plans of scenario {scenario} by {', '.join(planners)}; the "
+        f"runs' dates are not recorded ({UNRECORDED_DATE} stands for none) and the host is "
+        "named by its CPU",
         "|>>>",
         "<<<|",
         *(f"{m}" for m in machines),

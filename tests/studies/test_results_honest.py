@@ -127,8 +127,12 @@ def test_an_ompl_log_loads_into_planner_arenas_database_with_omplss_reader(compa
     with contextlib.redirect_stdout(io.StringIO()):
         stats.readBenchmarkLog(str(db), [str(log)], False)
     con = sqlite3.connect(db)
-    ((name, runcount, cpu),) = con.execute("SELECT name, runcount, cpuinfo FROM experiments")
+    ((name, runcount, cpu, host),) = con.execute(
+        "SELECT name, runcount, cpuinfo, hostname FROM experiments"
+    )
     assert name == "paper-5.1" and runcount == 3 and "cores" in cpu
+    assert host == c.records[0].machine.replace(", ", "_").replace(" ", "_")  # its CPU
+    assert "dates are not recorded" in log.read_text()
     got = dict(
         (p, (n, solved, dtheta))
         for p, n, solved, dtheta in con.execute(
