@@ -619,3 +619,18 @@ def test_a_sweep_figure_named_with_its_suffix_is_taken_as_its_stem(tmp_path, cap
     capsys.readouterr()
     assert (tmp_path / "sw.png").is_file() and (tmp_path / "sw.pdf").is_file()
     assert not (tmp_path / "sw.png.png").exists()
+
+
+@pytest.mark.parametrize(
+    "argv,wanted",
+    [
+        (["sweep", "paper-5.1", "--keep"], "unrecognized arguments: --keep"),
+        (["bench", "obstacles", "--robot", "ur5", "--scheduler=tcp://h:1"], "--scheduler is for"),
+        (["bench", "obstacles", "--robot", "ur5", "--ompl-iterations=9"], "--ompl-iterations is"),
+        (["plan", "paper-5.1", "--robot", "ur5", "--backend=analytic"], "--backend analytic"),
+    ],
+)
+def test_an_option_typed_with_equals_or_abbreviated_is_judged_as_typed_whole(argv, wanted, capsys):
+    """``--keep`` once meant ``--keep-paths`` and ``--scheduler=...`` slipped past a check
+    that looked for the bare word in sys.argv."""
+    refused(capsys, argv, wanted)

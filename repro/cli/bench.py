@@ -84,7 +84,7 @@ def register(sub) -> None:
         "--planners",
         action=Once,
         hint="; list every planner in one --planners A,B,...",
-        default=",".join(BENCH_PLANNERS),
+        default=None,
         help=f"comma-separated planners (default every built-in one: "
         f"{', '.join(BENCH_PLANNERS)}; installed plug-ins: "
         f"{', '.join(plugin_names()) or 'none'})",
@@ -92,14 +92,14 @@ def register(sub) -> None:
     p.add_argument(
         "--ompl-time-guard",
         type=positive_float,
-        default=DEFAULTS.ompl_time_guard,
+        default=None,
         help="wall-clock guard per OMPL query, s; ends only runaway queries "
         f"(default {DEFAULTS.ompl_time_guard:g})",
     )
     p.add_argument(
         "--ompl-iterations",
         type=positive_int,
-        default=DEFAULTS.ompl_iterations,
+        default=None,
         help="termination polls per OMPL query (about one per iteration), its budget "
         f"(default {DEFAULTS.ompl_iterations})",
     )
@@ -123,15 +123,15 @@ def run(args: argparse.Namespace) -> int:
         raise ReproError(f"--n {n}: give at most {MAX_N} scenarios per obstacle count and family")
     if args.robot not in (None, "puma560"):
         return run_arm_bench(args, n)
-    planners = planner_list(args.planners)
+    planners = planner_list(args.planners or ",".join(BENCH_PLANNERS))
     require(planners)  # an OMPL planner without OMPL is refused before any work
     enter_out_dir(args.out_dir)
     output_path(args.report)
     output_folder(args.figures)
     output_folder(args.results)
     rrt = {
-        "ompl_iterations": args.ompl_iterations,
-        "ompl_time_guard": args.ompl_time_guard,
+        "ompl_iterations": args.ompl_iterations or DEFAULTS.ompl_iterations,
+        "ompl_time_guard": args.ompl_time_guard or DEFAULTS.ompl_time_guard,
     }
     tasks = suite_tasks(n, args.seed, planners=planners, rrt=rrt, time_limit=args.time_limit)
     store = ResultLines(Path(args.results) / f"bench-{args.suite}-n{n}-seed{args.seed}.jsonl")
@@ -151,11 +151,16 @@ def run(args: argparse.Namespace) -> int:
 
 def run_arm_bench(args: argparse.Namespace, n: int) -> int:
     """The suite posed to the arm ``args.robot`` (:mod:`repro.studies.arm_bench`)."""
-    for option in ("--scheduler", "--ompl-iterations", "--ompl-time-guard"):
-        if option in sys.argv[2:]:
+    given = {
+        "--scheduler": args.scheduler,
+        "--ompl-iterations": args.ompl_iterations,
+        "--ompl-time-guard": args.ompl_time_guard,
+    }
+    for option, value in given.items():  # however it was typed (--scheduler=..., a prefix)
+        if value is not None:
             raise ReproError(f"{option} is for the PUMA560's benchmark; leave it out with --robot")
     chain = robot_of(args.robot)
-    if "--planners" in sys.argv[2:]:
+    if args.planners is not None:
         planners = arm_planners([p.strip() for p in args.planners.split(",") if p.strip()])
     else:
         planners = [p for p in arm_planners() if p in DEFAULT_PLANNERS]

@@ -67,7 +67,12 @@ HELP: dict[str, str] = {
 
 
 class Parser(argparse.ArgumentParser):
-    """argparse with one-line errors (exit 2), like every other bad input."""
+    """argparse with one-line errors (exit 2), like every other bad input, and no
+    abbreviated options (``--keep`` is not ``--keep-paths``: an option is spelt whole)."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        kwargs.setdefault("allow_abbrev", False)
+        super().__init__(*args, **kwargs)
 
     def error(self, message: str):
         print(f"{self.prog}: error: {message} (see {self.prog} --help)", file=sys.stderr)

@@ -97,3 +97,20 @@ def test_every_reversed_reading_the_abstract_names_is_reversed_in_the_file(verdi
         if v["section"] == "5.3" and v["kind"] == "reading" and v["verdict"] == REVERSED
     }
     assert named == reversed_
+
+
+def test_the_plain_sentences_count_what_the_file_says(verdicts):
+    """The three sentences that open "What we find": the claims that hold in both
+    families under the defaults and under each best reading, counted here."""
+    block = "\n".join(_readme_block())
+    line = next(x for x in block.split("\n") if x.startswith("**What holds:**"))
+    counts = []
+    for name in (DEFAULT_READING, *BEST_READINGS):
+        n = 0
+        for _key, claim, _what, _field in CLAIMS:
+            cells = _cells(verdicts, claim, name)
+            n += all(cells[f]["verdict"] == HOLDS for f in FAMILY_NAMES)
+        counts.append(n)
+    assert line.startswith(f"**What holds:** {counts[0]} of Sec. 5.3's {len(CLAIMS)} claims")
+    for name, n in zip(BEST_READINGS, counts[1:], strict=True):
+        assert f"{n} under {name}" in line

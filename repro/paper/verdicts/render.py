@@ -8,8 +8,11 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from ...atomic import write_text_atomic
+from .. import data as paper
+from ..config import FAMILY_NAMES
+from ..headline import trapped
 from .draw import claim_stem
-from .judge import ALPHA, CLAIMS, HOLDS, MOSTLY_FAILED, REPRODUCED, REVERSED, Verdict
+from .judge import ALPHA, CLAIMS, HOLDS, MOSTLY_FAILED, REPRODUCED, REVERSED, WITHIN, Verdict
 from .runs import (
     ABLATIONS,
     BEST_READINGS,
@@ -22,11 +25,13 @@ from .tables import (
     ablation_matrix,
     any_readings,
     by_claim,
+    cells_of,
     claim_summary,
     claim_table,
     composite_parts,
     contradictions,
     directions,
+    is_sum,
     joint_readings,
     paper_value,
     published_groups,
@@ -191,12 +196,75 @@ def claims_section(verdicts: Sequence[Verdict]) -> list[str]:
     return L
 
 
+def plain_sentences(verdicts: Sequence[Verdict]) -> list[str]:
+    """Three plain sentences that open "What we find", from the same file: what
+    reproduces, what holds in direction and in size, and where the advantage comes from."""
+    pub = published_only(verdicts)
+    got = []
+    for section in ("5.1", "5.2"):
+        mine = [v for v in pub if v["section"] == section and v["reading_name"] == DEFAULT_READING]
+        ok = [plain(subject(v)) for v in mine if v["verdict"] == REPRODUCED and is_sum(v)]
+        got.append(f"{', '.join(ok) or 'none'} of Sec. {section}'s")
+    joint = [r for sec in ("5.1", "5.2") for r in joint_readings(verdicts, sec)]
+    first = f"**What reproduces:** under the defaults, {' and '.join(got)} published sums; " + (
+        "no reading reproduces all three sums of either section."
+        if not joint
+        else f"all three sums of a section under {', '.join(dict.fromkeys(joint))}."
+    )
+    claims = [c for _k, c, _w, _f in CLAIMS]
+
+    def both(name: str) -> list[str]:
+        return [
+            c for c in claims if directions(verdicts, c, (name,)).endswith("holds in both families")
+        ]
+
+    held = both(DEFAULT_READING)
+    best = [f"{len(both(n))} under {n}" for n in BEST_READINGS]
+    sizes = [
+        c
+        for c in claims
+        if all(
+            v["size"] == WITHIN
+            for v in cells_of(verdicts, c)
+            if v["reading_name"] == DEFAULT_READING
+        )
+    ]
+    second = (
+        f"**What holds:** {len(held)} of Sec. 5.3's {len(claims)} claims hold in both "
+        "families under the literal smallest-|F| rule, the defaults; of the readings that "
+        f"best fit the paper's own runs, {' and '.join(best)}. Under the defaults the size is "
+        f"compatible with the paper's own uncertainty for {len(sizes)} of {len(claims)} "
+        f"({', '.join(sizes) or 'none'})."
+    )
+    cells = {
+        v["family"]: v
+        for v in cells_of(verdicts, CLAIMS[0][1])
+        if v["reading_name"] == DEFAULT_READING and "one_ball_trapped" in v
+    }
+    third = ""
+    if len(cells) == len(FAMILY_NAMES):
+        shares = " / ".join(f"{cells[f]['one_ball_trapped']['against']:.0%}" for f in FAMILY_NAMES)
+        table5 = paper.TABLES[5]
+        theirs = sum(trapped(b) for _, b in table5)
+        third = (
+            f"**Where the advantage comes from:** the literal rule's baseline is trapped in "
+            f"{shares} of our one-ball runs ({' / '.join(FAMILY_NAMES)}), the paper's Table 5 "
+            f"baseline in {theirs} of its {len(table5)}; under the defaults the improved planner "
+            "is trapped less often by "
+            + " / ".join(f"{cells[f]['estimate']:+.0f}" for f in FAMILY_NAMES)
+            + " points (REPORT.md, Sec. 5.3)."
+        )
+    return [x for x in (first, second, third) if x]
+
+
 def readme_block(verdicts: Sequence[Verdict]) -> list[str]:
-    """The README's "What we find": the verdicts in a few lines, from the same file."""
+    """The README's "What we find": three plain sentences, then the verdicts in a few
+    lines, from the same file."""
     pub = published_only(verdicts)
     n_read = len(reading_names(verdicts))
     L = [
         BEGIN,
+        *(x for s in plain_sentences(verdicts) for x in (s, "")),
         f"From `make reproduce` (`figures/verdicts.json`; the rules and every interval in "
         f"`REPORT.md`). Sec. 5.1 and 5.2's published numbers against {len(SEED_STUDY)} "
         f"seeded runs under each of {n_read} readings of what the paper leaves open "
