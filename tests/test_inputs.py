@@ -634,3 +634,20 @@ def test_an_option_typed_with_equals_or_abbreviated_is_judged_as_typed_whole(arg
     """``--keep`` once meant ``--keep-paths`` and ``--scheduler=...`` slipped past a check
     that looked for the bare word in sys.argv."""
     refused(capsys, argv, wanted)
+
+
+def test_benchmark_mbm_refuses_a_study_too_large_before_building_it(capsys):
+    """``--seeds 0-99999`` once spent a minute in a quadratic duplicate check and then
+    had no cap on its task count."""
+    refused(capsys, ["benchmark-mbm", "--seeds", "0-99999"], "up to 308000000 plans", "more than")
+
+
+def test_a_long_list_of_seeds_is_checked_for_repeats_in_linear_time():
+    from repro.errors import ReproError
+    from repro.runs.task import check_distinct
+
+    check_distinct(list(range(100_000)), "seeds")  # a quadratic check took minutes
+    with pytest.raises(ReproError, match="given twice"):
+        check_distinct([*range(1000), 7], "seeds")
+    with pytest.raises(ReproError, match="given twice"):
+        check_distinct([[1, 2], [1, 2]], "grid")  # unhashable values too

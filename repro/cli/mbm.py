@@ -28,7 +28,7 @@ from ..studies.mbm import (
 )
 from ..studies.mbm_report import markdown, summary_data
 from ..studies.sections import replace_block
-from ..studies.sensitivity import parse_seeds
+from ..studies.sensitivity import MAX_TASKS, parse_seeds
 from .args import add_arm_options, add_pool, command_line, int_in, output_path, positive_float
 from .commands import HELP
 from .warmup import say_compiling
@@ -126,6 +126,14 @@ def run_command(args: argparse.Namespace) -> int:
     output_path(args.results)
     output_path(args.summary or None)
     arm = ArmChoice("", args.wrist, args.moved_joints)
+    n_files = sum(len(problem_files(r, args.per_scene)) for r in dict.fromkeys(robots))
+    n = n_files * len(planners) * len(readings) * len(seeds)
+    if n > MAX_TASKS:  # before a task is built
+        raise ReproError(
+            f"benchmark-mbm: {n_files} problems x {len(planners)} planners x {len(readings)} "
+            f"wrist readings x {len(seeds)} seeds: up to {n} plans, more than {MAX_TASKS}; "
+            "give fewer --seeds or --per-scene"
+        )
     tasks, iks = [], []
     for robot in dict.fromkeys(robots):
         files = problem_files(robot, args.per_scene)

@@ -60,12 +60,19 @@ def check_time_limit(seconds: Any, where: str = "time limit") -> None:
 
 def check_distinct(values: Sequence[Any], where: str) -> None:
     """Refuse (:class:`ReproError`, naming ``where``) a list that gives a value twice: a
-    repeated seed, planner or grid value would count one plan as several."""
-    seen: list[Any] = []
+    repeated seed, planner or grid value would count one plan as several.  Linear in the
+    values (a set; an unhashable value, a list, is compared with the others like it)."""
+    hashed: set[Any] = set()
+    other: list[Any] = []
     for v in values:
-        if v in seen:
+        try:
+            again = v in hashed
+            hashed.add(v)
+        except TypeError:
+            again = v in other
+            other.append(v)
+        if again:
             raise ReproError(f"{where}: {v!r} is given twice; give each once")
-        seen.append(v)
 
 
 MAX_SEEDS = 100_000
