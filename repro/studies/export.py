@@ -141,7 +141,8 @@ def text_cell(v: str) -> str:
 def csv_text(records: Sequence[Record]) -> str:
     """The records as CSV: a header of :data:`COLUMNS`, then the ``set_*`` and ``tag_*``
     columns the records have (sorted), then a row per record in the file's order."""
-    kinds = {p: step_kind([r for r in records if r.planner == p]) for p in _planners(records)}
+    planners = dict.fromkeys(r.planner for r in records)
+    kinds = {p: step_kind([r for r in records if r.planner == p]) for p in planners}
     rows = [row(r, kinds[r.planner]) for r in records]
     extra = sorted({k for cells in rows for k in cells} - {name for name, _ in COLUMNS})
     header = [name for name, _ in COLUMNS] + extra
@@ -153,7 +154,20 @@ def csv_text(records: Sequence[Record]) -> str:
 
 
 def _planners(records: Sequence[Record]) -> list[str]:
-    return list(dict.fromkeys(r.planner for r in records))
+    return list(dict.fromkeys(configuration(r) for r in records))
+
+
+def configuration(r: Record) -> str:
+    """The planner configuration a record's run is, as an OMPL log names it: the planner,
+    with its overrides when it has any (a sweep's settings are configurations of their
+    own, ``improved[b=0.5]``), in one word (OMPL's reader keeps a line's words)."""
+    over = ",".join(f"{k}={v}" for k, v in sorted(r.overrides.items()))
+    return one_word(f"{r.planner}[{over}]" if over else r.planner)
+
+
+def one_word(text: str) -> str:
+    """``text`` with its white space as ``_``: OMPL's reader splits lines at white space."""
+    return "_".join(text.split()) or "_"
 
 
 def write_csv(records: Sequence[Record], path: str | Path) -> Path:
@@ -256,11 +270,11 @@ def ompl_log_text(records: Sequence[Record], scenario: str, version: str) -> str
     planners = _planners(mine)
     machines = sorted({r.machine for r in mine if r.machine}) or ["not recorded"]
     limits = sorted({r.time_limit for r in mine})
-    runs = max((sum(r.planner == p for r in mine) for p in planners), default=0)
+    runs = max((sum(configuration(r) == p for r in mine) for p in planners), default=0)
     spent = sum(r.plan_s for r in mine if math.isfinite(r.plan_s))
     lines = [
         f"repro version {version}",
-        f"Experiment {scenario}",
+        f"Experiment {one_word(scenario)}",
         "0 experiment properties",
         f"Running on {_host(machines)}",
         f"Starting at {UNRECORDED_DATE}",
@@ -282,7 +296,7 @@ def ompl_log_text(records: Sequence[Record], scenario: str, version: str) -> str
         f"{len(planners)} planners",
     ]
     for p in planners:
-        rs = [r for r in mine if r.planner == p]
+        rs = [r for r in mine if configuration(r) == p]
         settings = sorted(rs[0].params.as_dict().items())
         lines += [p, f"{len(settings)} common properties"]
         lines += [f"{k} = {v}" for k, v in settings]
@@ -302,9 +316,14 @@ def write_ompl_logs(records: Sequence[Record], out: str | Path, version: str) ->
     if len(scenarios) == 1:
         write_text_atomic(out, ompl_log_text(records, scenarios[0], version))
         return [out]
-    paths = []
+    paths, taken = [], set()
     for s in scenarios:
-        path = out / f"{_file_name(s)}.log"
+        stem, k = _file_name(s), 1
+        while stem.lower() in taken:  # two names that sanitise alike: two files
+            k += 1
+            stem = f"{_file_name(s)}-{k}"
+        taken.add(stem.lower())
+        path = out / f"{stem}.log"
         write_text_atomic(path, ompl_log_text(records, s, version))
         paths.append(path)
     return paths

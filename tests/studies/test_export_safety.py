@@ -34,3 +34,23 @@ def test_the_results_file_is_not_overwritten_by_its_export(tmp_path, capsys):
     err = capsys.readouterr().err
     assert "is the results file being exported" in err and err.count("\n") == 1
     assert out.read_bytes() == before
+
+
+def test_ompl_logs_keep_experiments_and_settings_apart(tmp_path, capsys):
+    """Two experiments whose names sanitise alike once overwrote one log; a name with
+    spaces lost all but its last word in OMPL's reader; a sweep's settings were one
+    planner configuration."""
+    from repro.studies.export import configuration, ompl_log_text, write_ompl_logs
+
+    out = tmp_path / "p.json"
+    assert main(["plan", "paper-5.1", "--backend", "analytic", "--out", str(out)]) == 0
+    base = Record.from_json(json.loads(out.read_text()))
+    a = dataclasses.replace(base, scenario="paper 5.1")
+    b = dataclasses.replace(base, scenario="paper_5.1")
+    c = dataclasses.replace(base, scenario="paper 5.1", overrides={"b": 0.5}, seed=1)
+    paths = write_ompl_logs([a, b, c], tmp_path / "logs", "test")
+    assert len(paths) == 2 and len(set(paths)) == 2 and all(p.is_file() for p in paths)
+    text = ompl_log_text([a, c], "paper 5.1", "test")
+    assert "Experiment paper_5.1\n" in text
+    assert configuration(c) == "improved[b=0.5]" and configuration(a) == "improved"
+    assert "2 planners" in text
