@@ -274,6 +274,18 @@ def read_chain(
         raise ReproError(f"{path}: {exc}") from None
 
 
+def read_xml(path: Path, limit: int, kind: str, whose: str) -> ET.Element:
+    """The root of the XML file ``path`` (a URDF, an SRDF), refused in one line naming
+    the file when it is larger than ``limit`` bytes (not ``whose``) or cannot be read as
+    ``kind``."""
+    try:
+        if path.stat().st_size > limit:
+            raise ReproError(f"{path}: larger than {limit >> 20} MB; not {whose}")
+        return ET.parse(path).getroot()
+    except (OSError, ET.ParseError) as exc:
+        raise ReproError(f"{path}: cannot read it as {kind}: {exc}") from None
+
+
 def _read_chain(path: Path, tip: str | None, name: str | None, meshes_ok: bool) -> Chain:
     """The chain of revolute joints of the URDF ``path`` from its root link to ``tip`` (a
     link name; default the end of the longest chain of revolute joints, a tool link fixed
@@ -285,12 +297,7 @@ def _read_chain(path: Path, tip: str | None, name: str | None, meshes_ok: bool) 
     limits of -pi..pi; a prismatic or floating joint on the chain is refused, as is a URDF
     that is not a tree.  :class:`ReproError` names the file and the problem."""
     path = Path(path)
-    try:
-        if path.stat().st_size > MAX_URDF_BYTES:
-            raise ReproError(f"{path}: larger than {MAX_URDF_BYTES >> 20} MB; not an arm's URDF")
-        root = ET.parse(path).getroot()
-    except (OSError, ET.ParseError) as exc:
-        raise ReproError(f"{path}: cannot read it as a URDF: {exc}") from None
+    root = read_xml(path, MAX_URDF_BYTES, "a URDF", "an arm's URDF")
     links = {link.get("name"): link for link in root.iter("link")}
     parent_of: dict[str, ET.Element] = {}
     for joint in root.iter("joint"):

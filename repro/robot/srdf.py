@@ -17,12 +17,11 @@ the world (:meth:`~repro.robot.chain.Chain.bounds`).
 from __future__ import annotations
 
 import dataclasses
-import xml.etree.ElementTree as ET
 from itertools import combinations
 from pathlib import Path
 
 from ..errors import ReproError
-from .chain import Chain
+from .chain import Chain, read_xml
 
 MAX_SRDF_BYTES = 4 << 20
 """The largest SRDF read (an arm's is kilobytes)."""
@@ -30,12 +29,7 @@ MAX_SRDF_BYTES = 4 << 20
 
 def disabled_pairs(path: Path) -> frozenset[frozenset[str]]:
     """The link pairs the SRDF ``path`` disables, each as a set of two link names."""
-    try:
-        if path.stat().st_size > MAX_SRDF_BYTES:
-            raise ReproError(f"{path}: larger than {MAX_SRDF_BYTES >> 20} MB; not an SRDF")
-        root = ET.parse(path).getroot()
-    except (OSError, ET.ParseError) as exc:
-        raise ReproError(f"{path}: cannot read it as an SRDF: {exc}") from None
+    root = read_xml(path, MAX_SRDF_BYTES, "an SRDF", "an SRDF")
     out = set()
     for d in root.iter("disable_collisions"):
         a, b = d.get("link1"), d.get("link2")
@@ -56,7 +50,7 @@ ROUGH = (
 def named_states(path: Path, chain: Chain) -> tuple[tuple[str, tuple[float, ...]], ...]:
     """The SRDF's ``<group_state>`` configurations that set some of the chain's joints
     (the others at 0), by name, in the file's order."""
-    root = ET.parse(path).getroot()
+    root = read_xml(path, MAX_SRDF_BYTES, "an SRDF", "an SRDF")
     names = [j.name for j in chain.joints]
     out = []
     for g in root.iter("group_state"):
