@@ -651,3 +651,10 @@ def test_a_long_list_of_seeds_is_checked_for_repeats_in_linear_time():
         check_distinct([*range(1000), 7], "seeds")
     with pytest.raises(ReproError, match="given twice"):
         check_distinct([[1, 2], [1, 2]], "grid")  # unhashable values too
+
+
+def test_export_of_a_folder_names_the_results_files_inside_it(tmp_path, capsys):
+    """``repro export DIR`` once said only "is a folder", not DIR/compare.jsonl."""
+    (tmp_path / "compare.jsonl").write_text("")
+    refused(capsys, ["export", str(tmp_path), "--csv", str(tmp_path / "x.csv")],
+            "is a folder", "compare.jsonl")

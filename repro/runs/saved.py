@@ -37,7 +37,9 @@ def _objects(path: Path) -> list[Any]:
     except FileNotFoundError:
         raise ReproError(f"{shown(path)}: no such file; give {PLAN_FILE}") from None
     except IsADirectoryError:
-        raise ReproError(f"{shown(path)}: is a folder; give {PLAN_FILE}") from None
+        inside = sorted(p.name for p in path.glob("*.jsonl"))[:3]
+        hint = f" (it holds {', '.join(shown(path / n) for n in inside)})" if inside else ""
+        raise ReproError(f"{shown(path)}: is a folder; give {PLAN_FILE}{hint}") from None
     except UnicodeDecodeError:
         raise ReproError(f"{shown(path)}: not UTF-8 text; give {PLAN_FILE}") from None
     try:
