@@ -192,10 +192,11 @@ def never_plan(*a, **k):
 def test_an_unwritable_folder_is_refused_before_planning(command, tmp_path, monkeypatch, capsys):
     monkeypatch.setattr(plan, "run_plan", never_plan)
     monkeypatch.setattr(cli_args.os, "access", lambda p, mode: Path(p) != tmp_path)
-    out = tmp_path / "new" / "x.gif"
+    name = "x.json" if command == "plan" else "x.gif"  # plan writes JSON, animate a GIF
+    out = tmp_path / "new" / name
     refused(capsys, [command, "paper-5.1", "--out", str(out)], str(out), "not writable")
     (tmp_path / "f").write_text("")
-    out = tmp_path / "f" / "x.gif"
+    out = tmp_path / "f" / name
     refused(capsys, [command, "paper-5.1", "--out", str(out)], "is a file, not a folder")
 
 
@@ -214,9 +215,10 @@ def test_output_folders_are_created_for_every_command(tmp_path):
 
 
 @pytest.mark.parametrize("planners", [",", "", " , ,"])
-def test_bench_refuses_an_empty_planner_list_before_writing(planners, tmp_path, capsys):
+@pytest.mark.parametrize("robot", [[], ["--robot", "ur5"]])
+def test_bench_refuses_an_empty_planner_list_before_writing(planners, robot, tmp_path, capsys):
     argv = ["bench", "obstacles", "--quick", "--planners", planners, "--out-dir", str(tmp_path)]
-    refused(capsys, argv, "--planners", "names no planner")
+    refused(capsys, argv + robot, "--planners", "names no planner")
     assert files(tmp_path) == []
 
 

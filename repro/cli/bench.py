@@ -123,7 +123,8 @@ def run(args: argparse.Namespace) -> int:
         raise ReproError(f"--n {n}: give at most {MAX_N} scenarios per obstacle count and family")
     if args.robot not in (None, "puma560"):
         return run_arm_bench(args, n)
-    planners = planner_list(args.planners or ",".join(BENCH_PLANNERS))
+    given = args.planners if args.planners is not None else ",".join(BENCH_PLANNERS)
+    planners = planner_list(given)
     require(planners)  # an OMPL planner without OMPL is refused before any work
     enter_out_dir(args.out_dir)
     output_path(args.report)
@@ -162,6 +163,8 @@ def run_arm_bench(args: argparse.Namespace, n: int) -> int:
     chain = robot_of(args.robot)
     if args.planners is not None:
         planners = arm_planners([p.strip() for p in args.planners.split(",") if p.strip()])
+        if not planners:
+            raise ReproError(f"--planners {args.planners!r} names no planner")
     else:
         planners = [p for p in arm_planners() if p in DEFAULT_PLANNERS]
     enter_out_dir(args.out_dir)
