@@ -3,8 +3,8 @@ FILE.png``: :func:`repro.viz.plan.plan_figure` dispatches here when the record n
 arm): the 3-D view of :mod:`.chain_view` (the obstacles, the arm at
 :data:`~.chain_scene.POSES` poses spread evenly over its joint motion, numbered, the
 control point's and the tip's paths as travelled, the start and the goal) beside each
-joint's angle and the arm's clearance from the obstacles against the joint-space path
-length, the drawn poses marked at the same places, and a legend.
+joint's angle and the arm's clearance (from the obstacles and itself) against the
+joint-space path length, the drawn poses marked at the same places, and a legend.
 """
 
 from __future__ import annotations
@@ -71,7 +71,7 @@ def _draw_joints(ax, pic: ChainPicture) -> None:
 
 
 def _draw_clearance(ax, pic: ChainPicture) -> None:
-    """The arm's clearance from the obstacles, mm, against the joint-space path length."""
+    """The arm's clearance from the obstacles and itself, mm, against the path length."""
     x, c = pic.length, 1e3 * pic.clearance
     ax.set_xlim(0, max(float(x[-1]), 1e-9))
     ax.set_xlabel("joint-space path length from the start [rad] (L2, sampled every 0.01 rad)")
@@ -81,7 +81,13 @@ def _draw_clearance(ax, pic: ChainPicture) -> None:
     if not np.isfinite(c).any():
         ax.text(0.5, 0.5, "no obstacles", transform=ax.transAxes, ha="center", color="0.4")
         return
-    ax.plot(x, c, color="k", lw=1.4)
+    world_part, own_part = (1e3 * v for v in pic.parts)
+    if np.isfinite(own_part).any():  # both parts, the obstacles' solid, the arm's own dashed
+        ax.plot(x, world_part, color="k", lw=1.4, label="from the obstacles")
+        ax.plot(x, own_part, color="0.45", lw=1.2, ls="--", label="from its own links")
+        ax.legend(fontsize=7, loc="upper right", frameon=False)
+    else:
+        ax.plot(x, c, color="k", lw=1.4)
     ax.axhline(0.0, color="k", lw=0.8)
     k = int(np.argmin(c))
     ax.plot(x[k], c[k], "o", color=APPROACH_COLOUR, ms=6, zorder=5, clip_on=False)
@@ -96,10 +102,11 @@ def _draw_clearance(ax, pic: ChainPicture) -> None:
         color=APPROACH_COLOUR,
         fontweight="bold",
     )
-    top = float(np.max(c))
+    shown = np.concatenate([v[np.isfinite(v)] for v in (world_part, own_part, c)])
+    top = float(np.max(shown))
     ax.set_ylim(min(-0.06 * top, 1.1 * c[k]), 1.15 * top)
     ax.set_title(
-        "the arm's clearance from the obstacles (collision spheres to exact primitives)",
+        "the arm's clearance (collision spheres to exact primitives and to its own links)",
         fontsize=9,
     )
 

@@ -177,9 +177,20 @@ class ChainPicture:
         return np.r_[0.0, np.cumsum(steps)]
 
     @functools.cached_property
+    def parts(self) -> tuple[Array, Array]:
+        """The clearance's two parts at each dense sample, m: from the obstacles (inf
+        without them) and from the arm's own links (inf without self-collision pairs)."""
+        world = ArmWorld(self.chain, self.record.scenario_data.primitives)
+        world_part = world.sphere_clearances(self.dense).min(axis=1)
+        own = world.self_clearances(self.dense)
+        own_part = own.min(axis=1) if own.shape[1] else np.full(len(self.dense), np.inf)
+        return world_part, own_part
+
+    @functools.cached_property
     def clearance(self) -> Array:
-        """The arm's clearance from the obstacles at each dense sample (m,), m (its
-        collision spheres against the exact primitives; inf without obstacles)."""
+        """The arm's clearance at each dense sample (m,), m: its collision spheres against
+        the exact primitives and against its own other links (self-collision), as the dense
+        re-check measures it (inf with neither)."""
         world = ArmWorld(self.chain, self.record.scenario_data.primitives)
         return world.clearance(self.dense)
 

@@ -48,11 +48,12 @@ OBSTACLES = (
 
 
 def arm_record(name: str, states: int = 5, planner: str = "rrtconnect") -> Record:
-    """A record of ``name`` moving straight in joint space from 30 % to 70 % of its joint
-    ranges in ``states`` states, among :data:`OBSTACLES`."""
+    """A record of ``name`` moving straight in joint space from 40 % to 60 % of its joint
+    ranges in ``states`` states, among :data:`OBSTACLES` (free of them and of itself: from
+    30 % to 70 % the UR5's wrist passes through its forearm)."""
     chain = arm(name)
     lo, hi = chain.lower, chain.upper
-    q0, q1 = lo + 0.3 * (hi - lo), lo + 0.7 * (hi - lo)
+    q0, q1 = lo + 0.4 * (hi - lo), lo + 0.6 * (hi - lo)
     joints = q0 + np.linspace(0, 1, states)[:, None] * (q1 - q0)
     control = stick_points(chain, joints)[:, MOVED[name] + 1]
     data = ScenarioData(
