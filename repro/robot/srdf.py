@@ -17,6 +17,7 @@ the world (:meth:`~repro.robot.chain.Chain.bounds`).
 from __future__ import annotations
 
 import dataclasses
+import xml.etree.ElementTree as ET
 from itertools import combinations
 from pathlib import Path
 
@@ -27,9 +28,9 @@ MAX_SRDF_BYTES = 4 << 20
 """The largest SRDF read (an arm's is kilobytes)."""
 
 
-def disabled_pairs(path: Path) -> frozenset[frozenset[str]]:
-    """The link pairs the SRDF ``path`` disables, each as a set of two link names."""
-    root = read_xml(path, MAX_SRDF_BYTES, "an SRDF", "an SRDF")
+def disabled_pairs(root: ET.Element, path: Path) -> frozenset[frozenset[str]]:
+    """The link pairs the SRDF ``root`` (read from ``path``) disables, each as a set of
+    two link names."""
     out = set()
     for d in root.iter("disable_collisions"):
         a, b = d.get("link1"), d.get("link2")
@@ -47,10 +48,11 @@ ROUGH = (
 (:func:`~.chain.segment_spheres`): its own links are not checked against each other."""
 
 
-def named_states(path: Path, chain: Chain) -> tuple[tuple[str, tuple[float, ...]], ...]:
-    """The SRDF's ``<group_state>`` configurations that set some of the chain's joints
-    (the others at 0), by name, in the file's order."""
-    root = read_xml(path, MAX_SRDF_BYTES, "an SRDF", "an SRDF")
+def named_states(
+    root: ET.Element, path: Path, chain: Chain
+) -> tuple[tuple[str, tuple[float, ...]], ...]:
+    """The SRDF's (``root``, read from ``path``) ``<group_state>`` configurations that set
+    some of the chain's joints (the others at 0), by name, in the file's order."""
     names = [j.name for j in chain.joints]
     out = []
     for g in root.iter("group_state"):
@@ -76,8 +78,9 @@ def with_self_collision(chain: Chain, srdf: Path | None, rough: bool = False) ->
     if rough:
         return dataclasses.replace(chain, self_pairs=(), self_rule=ROUGH)
     spheres = chain.spheres
+    root = read_xml(srdf, MAX_SRDF_BYTES, "an SRDF", "an SRDF") if srdf is not None else None
     if srdf is not None:
-        disabled = disabled_pairs(srdf)
+        disabled = disabled_pairs(root, srdf)
         named = sorted({n for pair in disabled for n in pair})
         if named and not set(named) & ({s.link for s in spheres} | set(chain.links)):
             raise ReproError(
@@ -102,7 +105,7 @@ def with_self_collision(chain: Chain, srdf: Path | None, rough: bool = False) ->
         for i, j in combinations(range(len(spheres)), 2)
         if abs(spheres[i].frame - spheres[j].frame) > 1 and checked(spheres[i], spheres[j])
     )
-    states = named_states(srdf, chain) if srdf is not None else ()
+    states = named_states(root, srdf, chain) if srdf is not None else ()
     return dataclasses.replace(chain, self_pairs=pairs, self_rule=rule, named_states=states)
 
 
