@@ -122,13 +122,12 @@ def arm_summary(task: Task) -> tuple[str, str]:
         own = world.self_clearances(np.asarray(q, dtype=float))[0]
         if own.size and own.min() <= 0 and not collides:
             i, j = chain.self_pairs[int(np.argmin(own))]
-            a, b = (chain.spheres[i].link or chain.links[chain.spheres[i].frame],
-                    chain.spheres[j].link or chain.links[chain.spheres[j].frame])
             collides = (
-                f"the {what} configuration collides with itself: spheres of links {a} and {b} "
-                f"overlap by {-float(own.min()):.4f} m"
+                f"the {what} configuration collides with itself: spheres of links "
+                f"{chain.sphere_link(i)} and {chain.sphere_link(j)} overlap by "
+                f"{-float(own.min()):.4f} m"
             )
-    lines.append(f"  self-collision {chain.self_rule} ({len(chain.self_pairs)} sphere pairs)")
+    lines.append(f"  {chain.self_collision_text}")
     return "\n".join(lines), collides
 
 

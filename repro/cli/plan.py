@@ -181,10 +181,7 @@ def run_arm_plan(args: argparse.Namespace, text: str) -> int:
     if args.out:
         write_json_atomic(args.out, record.to_json())
     chain = task.posed().chain
-    print(
-        f"{chain.name}: self-collision {chain.self_rule} ({len(chain.self_pairs)} sphere pairs)",
-        file=sys.stderr,
-    )
+    print(f"{chain.name}: {chain.self_collision_text}", file=sys.stderr)
     print(arm_summary(record), file=sys.stderr)
     if args.out:
         print(f"wrote {shown(args.out)}", file=sys.stderr)

@@ -190,6 +190,15 @@ class Chain:
                 )
         return out
 
+    @property
+    def self_collision_text(self) -> str:
+        """The arm's self-collision rule in one phrase, with its count of sphere pairs."""
+        return f"self-collision {self.self_rule} ({len(self.self_pairs)} sphere pairs)"
+
+    def sphere_link(self, s: int) -> str:
+        """The link sphere ``s`` models: its URDF link, else its frame's link."""
+        return self.spheres[s].link or self.links[self.spheres[s].frame]
+
     def pair_arms(self) -> Array:
         """Bounds (p, dof) on how fast each self-collision pair's distance changes, m/rad:
         the distance between two spheres depends only on the joints between their links,
