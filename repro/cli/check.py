@@ -107,28 +107,39 @@ def arm_summary(task: Task) -> tuple[str, str]:
     collides = ""
     ends = [("start", problem.start)] + ([("goal", problem.goal)] if problem.goal else [])
     for what, q in ends:
-        per = world.sphere_clearances(np.asarray(q, dtype=float))[0]
-        c = float(per.min()) if per.size else math.inf
-        lines.append(f"  {what} clearance {'no obstacles' if math.isinf(c) else f'{c:.4f} m'}")
-        if c <= 0 and not collides:
-            sphere = chain.spheres[int(np.argmin(per))]
-            centre = chain.sphere_centres(np.asarray(q, dtype=float))[0][int(np.argmin(per))]
-            hit = int(np.argmin([o.distance(centre)[0] for o in world.obstacles]))
-            name = world.obstacles[hit].name or f"obstacles[{hit}]"
-            collides = (
-                f"the {what} configuration collides: a sphere of link {chain.links[sphere.frame]}"
-                f" is {-c:.4f} m inside {name} ({world.obstacles[hit].kind})"
-            )
-        own = world.self_clearances(np.asarray(q, dtype=float))[0]
-        if own.size and own.min() <= 0 and not collides:
-            i, j = chain.self_pairs[int(np.argmin(own))]
-            collides = (
-                f"the {what} configuration collides with itself: spheres of links "
-                f"{chain.sphere_link(i)} and {chain.sphere_link(j)} overlap by "
-                f"{-float(own.min()):.4f} m"
-            )
+        line, why = _end_collision(world, what, np.asarray(q, dtype=float))
+        lines.append(line)
+        collides = collides or why
     lines.append(f"  {chain.self_collision_text}")
     return "\n".join(lines), collides
+
+
+def _end_collision(world, what: str, q: np.ndarray) -> tuple[str, str]:
+    """The clearance line of the end ``what`` at ``q``, and why it collides ("" if it
+    does not): a sphere inside an obstacle, else two of the arm's own links overlapping."""
+    chain = world.chain
+    per = world.sphere_clearances(q)[0]
+    c = float(per.min()) if per.size else math.inf
+    line = f"  {what} clearance {'no obstacles' if math.isinf(c) else f'{c:.4f} m'}"
+    if c <= 0:
+        s = int(np.argmin(per))
+        centre = chain.sphere_centres(q)[0][s]
+        hit = int(np.argmin([o.distance(centre)[0] for o in world.obstacles]))
+        name = world.obstacles[hit].name or f"obstacles[{hit}]"
+        return line, (
+            f"the {what} configuration collides: a sphere of link "
+            f"{chain.links[chain.spheres[s].frame]} is {-c:.4f} m inside {name} "
+            f"({world.obstacles[hit].kind})"
+        )
+    own = world.self_clearances(q)[0]
+    if own.size and own.min() <= 0:
+        i, j = chain.self_pairs[int(np.argmin(own))]
+        return line, (
+            f"the {what} configuration collides with itself: spheres of links "
+            f"{chain.sphere_link(i)} and {chain.sphere_link(j)} overlap by "
+            f"{-float(own.min()):.4f} m"
+        )
+    return line, ""
 
 
 def _fmt(v) -> str:
