@@ -68,7 +68,7 @@ Paper index:
     the paper's data   repro.paper.data:TABLES
     beyond: optimum    repro.planners.lattice_astar:plan_lattice_astar
     beyond: complete   repro.planners.complete:plan_improved_complete
-    beyond: any arm    repro.planners.arm.lattice:plan_lattice
+    beyond: any arm    repro.planners.lattice_walk:plan_on_chain
 """
 
 from __future__ import annotations

@@ -13,7 +13,7 @@ from pathlib import Path
 from ..atomic import STDOUT, shown, written_through
 from ..errors import ReproError
 from ..numbers import read_float, read_int
-from ..planners.arm.lattice import MAX_MOVED, WRIST
+from ..planners.problem import MAX_MOVED, WRIST
 from ..planners.registry import PAPER_PLANNERS, planner_names
 from ..runs.execute import WORKERS_PER_CORE
 from ..runs.posed import PUMA
@@ -297,7 +297,7 @@ def add_arm_options(
 ) -> None:
     """--robot (unless ``robot`` is false), --moved-joints and --wrist (default ``wrist``:
     ``goal``, or ``both`` to run each reading; None: no --wrist): another arm than the
-    PUMA560 (:mod:`repro.planners.arm`)."""
+    PUMA560 (:func:`repro.planners.lattice_walk.plan_on_chain`)."""
     if robot:
         p.add_argument(
             "--robot",

@@ -11,9 +11,8 @@ from pathlib import Path
 from ..atomic import write_json_atomic
 from ..errors import ReproError
 from ..machine import machine_line
-from ..planners.arm.registry import arm_planners
 from ..planners.params import PlannerParams
-from ..planners.registry import plugin_names, require
+from ..planners.registry import arm_planners, plugin_names, require
 from ..robot.arms import robot_of
 from ..runs.execute import execute
 from ..runs.store import ResultLines

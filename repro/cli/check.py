@@ -9,7 +9,7 @@ import numpy as np
 
 from ..atomic import shown
 from ..errors import ReproError
-from ..planners.arm.lattice import control_reach
+from ..planners.neighbours import control_reach
 from ..robot.kinematics import reach_shell, wrist_centre
 from ..runs.posed import is_other_arm
 from ..runs.task import Task

@@ -5,7 +5,7 @@ spheres, and the exact adaptive motion test for spheres.
 The arm comes as :class:`ChainArrays` (from :func:`repro.robot.chain.Chain`'s joints and
 spheres), the obstacles as :class:`Prims`.  The references are numpy:
 :meth:`repro.robot.chain.Chain.sphere_centres`, :meth:`repro.world.primitives.PrimitiveSet.
-distances` and :func:`repro.planners.arm.checker.certify_reference`; the tests compare them.
+distances` and :func:`repro.planners.motion.certify_reference`; the tests compare them.
 
 The motion test is Schwarzer, Saha and Latombe's, as for the PUMA560
 (:mod:`.motion`), with a sphere in place of a link: along the straight joint motion

@@ -16,9 +16,10 @@ planners share:
   its fallback (RRT-Connect with OMPL installed, else the lattice A*:
   :func:`~repro.planners.complete.fallback_planner`, so its entry has one set per
   fallback);
-* any other arm (:mod:`repro.planners.arm`): the same walks on the arm's lattice, which
-  steer a control point and end with one move to the goal configuration (no ``force_at``,
-  ``goal_snap``, ``record_repeat``, ``count_jumpouts``), OMPL's query in the arm's joint
+* any other arm: the same walks on the arm's lattice
+  (:func:`~repro.planners.lattice_walk.plan_on_chain`), which steer a control point and
+  end with one move to the goal configuration (no ``force_at``, ``goal_snap``,
+  ``count_jumpouts``), OMPL's query in the arm's joint
   space, and improved-complete as the improved walk with RRT-Connect from where it ends
   (no trap watch, no lattice A*).  The lattice A* plans the PUMA560 alone.
 
@@ -42,8 +43,7 @@ from .ompl import OMPL_PLANNERS
 from .params import PlannerParams, number_text
 
 PUMA = "puma560"
-"""The arm of Table 1, planned by the planners of :mod:`repro.planners`; any other name is
-an arm of :mod:`repro.planners.arm`."""
+"""The arm of Table 1; any other name is another arm's."""
 
 # -- the mechanisms' fields ------------------------------------------------------------------
 
@@ -88,8 +88,8 @@ BASELINE_VT = frozenset({"baseline_vt_tolerance", "baseline_vt_steps"})
 """Sec. 5.3, the baseline's RRT virtual target."""
 PUMA_WALK = frozenset({"force_at", "goal_snap"})
 """The PUMA560's walk alone: step (7)'s control points and Table 4's last row."""
-PUMA_JUMP_RECORD = frozenset({"record_repeat", "count_jumpouts"})
-"""The PUMA560's improved walk alone: its recorded repeats and uncounted jump-out moves."""
+PUMA_JUMP_RECORD = frozenset({"count_jumpouts"})
+"""The PUMA560's improved walk alone: its uncounted jump-out moves."""
 OMPL_QUERY = frozenset({"ompl_iterations", "ompl_time_guard"})
 """One OMPL query's budget and clock guard (:func:`~.ompl.solve_query`)."""
 SIMPLIFY = frozenset({"ompl_simplify_checks"})
@@ -101,8 +101,8 @@ TRAP_WATCH = frozenset({"complete_escapes", "complete_escape_distance"})
 
 LATTICE = FIELD | NEIGHBOURS | WALK | RRT
 """What both of the paper's walks read, on any arm."""
-IMPROVED = LATTICE | VIRTUAL_TARGET | INVISIBLE | BQGA
-"""The improved walk, on any arm."""
+IMPROVED = LATTICE | VIRTUAL_TARGET | INVISIBLE | BQGA | {"record_repeat"}
+"""The improved walk, on any arm (its repeats recorded as steps with ``record_repeat``)."""
 BASELINE = LATTICE | BASELINE_VT
 """The baseline's walk, on any arm."""
 
@@ -119,7 +119,7 @@ OWNERS: dict[str, str] = {
     **dict.fromkeys(("max_steps", "repeat_tolerance", "repeat_window"), "it sets the lattice walk"),
     "max_jumpouts": "it is the lattice walks' jump-out or trap budget",
     "goal_snap": "it ends a PUMA560 lattice walk on an IK solution of X_g0 (Table 4)",
-    "record_repeat": "it records the PUMA560 improved walk's repeats (Table 4)",
+    "record_repeat": "it records the improved walk's repeats as steps (Table 4)",
     "count_jumpouts": "it leaves the PUMA560 improved walk's jump-out moves out of the metrics",
     **dict.fromkeys(VIRTUAL_TARGET, "it sets the improved planner's virtual target, Sec. 4.2.1"),
     **dict.fromkeys(
@@ -138,7 +138,6 @@ OWNERS: dict[str, str] = {
 ARM_WALK_WHY: dict[str, str] = {
     "force_at": "the arm walk steers a control point; its force is the field's at that point",
     "goal_snap": "the arm walk ends with one validated move to the goal configuration",
-    "record_repeat": "the arm walk records no repeat as a step",
     "count_jumpouts": "an arm result counts every move",
 }
 """Why the walks on another arm leave the PUMA560 walk's own fields."""
@@ -217,7 +216,7 @@ ARM_READS: dict[str, Reads] = {
     **{p.name: _ompl(p.simplify, frozenset(), OMPL_ARM_WHY) for p in OMPL_PLANNERS},
     LATTICE_ASTAR: Reads(frozenset(), why_all="lattice-astar plans the PUMA560 alone"),
 }
-"""What each built-in planner reads on any other arm (:mod:`repro.planners.arm`)."""
+"""What each built-in planner reads on any other arm."""
 
 WARNINGS_ONLY = "the goal warnings of Sec. 4.2.2 (whether the goal lies in an influence zone)"
 NO_JUMPOUT_MOVES = "the metrics, which have no jump-out move to leave out"
@@ -244,9 +243,9 @@ refused all the same."""
 
 def declared(planner: str, robot: str, arm: bool | None = None) -> frozenset[str] | None:
     """The fields the built-in ``planner`` reads on ``robot``; None for a planner that is
-    not built in (a plug-in).  ``arm``: whether the arm planners of
-    :mod:`repro.planners.arm` plan it (None: every arm but :data:`PUMA`; true for an arm
-    file named puma560, which they plan too)."""
+    not built in (a plug-in).  ``arm``: whether it plans another arm's
+    problem (None: every arm but :data:`PUMA`; true for an arm file named puma560, planned
+    as another arm too)."""
     reads = _reads(planner, robot, arm)
     return None if reads is None else reads.fields
 

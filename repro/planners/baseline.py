@@ -35,14 +35,14 @@ def plan_baseline(
     world: World, problem: Problem, params: PlannerParams, seed: int, robot: Robot = PUMA560
 ) -> PlanResult:
     """Plan with the commonly used APF+RRT method on ``world``."""
-    return plan_on_lattice("baseline", _walk, world, problem, params, seed, robot, None)
+    return plan_on_lattice("baseline", baseline_walk, world, problem, params, seed, robot, None)
 
 
-def _walk(st: Setup) -> tuple[bool, str, list[int]]:
-    """Head for the goal, or for the current RRT virtual target; returns (success, reason,
-    trap steps)."""
+def baseline_walk(st: Setup) -> tuple[bool, str, list[int]]:
+    """Head for the goal, or for the current RRT virtual target, on any arm; returns
+    (success, reason, trap steps)."""
     params, goal, search, trace = st.params, st.goal, st.search, st.trace
-    T = trace.joints[0].copy()
+    T = trace.joints[-1].copy()
     traps: list[int] = []
     x_vt, vt_steps = None, 0
     while True:
@@ -51,6 +51,8 @@ def _walk(st: Setup) -> tuple[bool, str, list[int]]:
             return True, "reached the goal", traps
         if trace.steps >= params.max_steps:
             return False, f"step budget of {params.max_steps} spent", traps
+        if st.out_of_time():
+            return False, st.timed_out(), traps
         if x_vt is not None and (distance(x, x_vt) <= params.baseline_vt_tolerance):
             x_vt = None  # virtual target reached: head for the goal again
         Xg = goal if x_vt is None else x_vt

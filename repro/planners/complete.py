@@ -55,6 +55,7 @@ paths.
 
 from __future__ import annotations
 
+import time
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -66,18 +67,19 @@ from ..kernels.geometry import distance
 from ..robot.ik import goal_configurations
 from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560, Robot
+from ..world.arm_world import ArmWorld
 from ..world.base import World
 from .extras import ompl_installed
-from .improved import jump_escape, walk
+from .improved import improved_walk, jump_escape, walk
 from .improved.invisible import invisible_obstacle
 from .lattice_astar import NAME as LATTICE_ASTAR
 from .lattice_astar import STATUS, make_lattice, search_lattice
-from .lattice_walk import Setup, plan_on_lattice
+from .lattice_walk import Setup, plan_on_chain, plan_on_lattice
 from .motion import Checker, motion_steps
-from .ompl import connect
+from .ompl import OmplPlanner, connect, connect_arm, goal_configuration
 from .params import PlannerParams
-from .problem import Problem
-from .result import Fallbacks, PlanResult, dense_dx_sum
+from .problem import START_COLLIDES, ArmProblem, ArmSettings, Problem
+from .result import ArmPlan, Fallbacks, PlanResult, dense_dx_sum
 
 Array = npt.NDArray[np.float64]
 
@@ -232,3 +234,36 @@ def shortcut(checker: Checker, path: Array) -> Array | None:
         kept.append(j)
         i = j
     return path[kept]
+
+
+def plan_complete_on_chain(
+    world: ArmWorld,
+    problem: ArmProblem,
+    params: PlannerParams,
+    settings: ArmSettings,
+    seed: int,
+    fallback: OmplPlanner,
+) -> ArmPlan:
+    """The improved planner with a complete fallback, on an arm: the improved walk, and
+    where it fails (any reason but the time limit), one query of ``fallback`` from where
+    it stopped to the goal configuration, on the same checker (the PUMA560's
+    ``improved-complete`` calls it when the jump-out fails to escape; here the walk's own
+    end is the hand-over)."""
+    t0 = time.perf_counter()
+    walked = plan_on_chain(improved_walk, True, world, problem, params, settings, seed)
+    walked.details.fallback_ran = False
+    if walked.success or walked.reason.startswith("time limit") or walked.reason == START_COLLIDES:
+        return walked  # nothing for a fallback to plan from
+    checker = walked.checker
+    goal, ik = goal_configuration(checker, problem, settings, seed)
+    d = walked.details
+    d.ik_s, d.ik_starts, d.ik_found = ik.ik_s, ik.ik_starts, ik.ik_found
+    if goal is None:
+        walked.reason += "; no collision-free IK solution for the fallback"
+        return walked
+    path, ok, reason, clock = connect_arm(checker, walked.path[-1], goal, params, seed, fallback)
+    d.fallback_ran, d.walk_reason, d.time_guard_hit = True, walked.reason, bool(clock)
+    joined = np.concatenate([walked.path, path[1:]]) if ok else walked.path
+    why = f"the walk failed ({walked.reason}); {fallback.name} {reason}"
+    plan_s = time.perf_counter() - t0
+    return ArmPlan(joined, ok, why, walked.extreme, checker, plan_s, walked.details)

@@ -23,12 +23,13 @@ class Details:
     returned; ``goal_configurations``, the goal states it was given; ``time_guard_hit``,
     whether OMPL's wall-clock guard ended a query (a plan is reproducible only when not).
 
-    Another arm's paper walk (:mod:`repro.planners.arm.lattice`): ``moved_joints``, the
-    lattice's joints; ``reached_point``, whether the walk reached X_g0; ``control_goal``,
-    X_g0 in the arm's base frame (m); ``field_balls``, the balls of the field's Sec. 3.1
-    cover.  Its ``improved-complete``: ``fallback_ran``, whether the fallback planned;
-    ``walk_reason``, why the walk handed over; ``ik_s``, ``ik_starts`` and ``ik_found``,
-    the numeric IK of a goal point (s, starts, a solution found)."""
+    Another arm's paper walk (:func:`repro.planners.lattice_walk.plan_on_chain`):
+    ``moved_joints``, the lattice's joints; ``reached_point``, whether the walk reached
+    X_g0; ``control_goal``, X_g0 in the arm's base frame (m); ``field_balls``, the balls
+    of the field's Sec. 3.1 cover.  Its ``improved-complete``: ``fallback_ran``, whether
+    the fallback planned; ``walk_reason``, why the walk handed over; ``ik_s``,
+    ``ik_starts`` and ``ik_found``, the numeric IK of a goal point (s, starts, a solution
+    found)."""
 
     status: str | None = None
     cost: str | None = None

@@ -1,7 +1,8 @@
-"""The collision checker of the PUMA560, which every planner on it uses: configuration
-checks and exact motion validation, both counted; and :class:`CollisionChecker`, the
-protocol it and another arm's checker (:class:`repro.planners.arm.checker.ArmChecker`)
-keep, with one counting rule (docs/checker.md).
+"""The collision checkers: the PUMA560's (:class:`Checker`, its link capsules) and another
+arm's (:class:`ArmChecker`, its spheres and self-collision pairs), which every planner on
+that arm uses: configuration checks and exact motion validation, both counted; and
+:class:`CollisionChecker`, the protocol both keep, with one counting rule
+(docs/checker.md).
 
 Motion validation is Schwarzer, Saha and Latombe's exact adaptive test ("Exact collision
 checking of robot paths", 2002; IEEE T-RO 2005).  Along the straight joint motion
@@ -20,6 +21,13 @@ cannot be decided, as when the motion grazes a ball.  Only :data:`FREE` is accep
 accepted motion is free.  Clearances are the exact capsule distances of the Table 2
 geometry on either backend.  The checker runs the test compiled
 (:func:`repro.kernels.motion.certify`); :func:`certify` here is its numpy reference.
+
+On another arm a configuration collides when some sphere of the arm's model touches a
+primitive (:class:`~repro.world.arm_world.ArmWorld`) or a sphere of another of its links
+that the arm's self-collision pairs check (:attr:`~repro.robot.chain.Chain.self_pairs`);
+the motion test is the same, a sphere in place of a capsule and each self-collision pair
+a clearance of its own (:func:`repro.kernels.chain.certify`, its numpy reference
+:func:`certify_reference`), with the same verdicts, limits and counts.
 """
 
 from __future__ import annotations
@@ -31,6 +39,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 import numpy.typing as npt
 
+from ..kernels import chain as KC
 from ..kernels import checks as K
 from ..kernels.geometry import Balls, arm_points_one
 from ..kernels.motion import COLLIDES as COLLIDES_CODE
@@ -38,9 +47,11 @@ from ..kernels.motion import FREE as FREE_CODE
 from ..kernels.motion import UNPROVEN as UNPROVEN_CODE
 from ..robot.kinematics import arm_arrays, arm_points, is_puma_structure
 from ..robot.model import PUMA560, Robot
+from ..world.arm_world import ArmWorld
 from ..world.base import World
 from ..world.collision import pair_clearance
 from ..world.obstacles import kernel_balls
+from ..world.primitives import prims_arrays
 
 Array = npt.NDArray[np.float64]
 
@@ -75,17 +86,20 @@ def certify(
     bounds: Array,
     clearances: Callable[[Array], Array],
 ) -> tuple[str, int]:
-    """The exact adaptive test of qa -> qb (3 joints each) given the link-ball clearances
-    ``ca``, ``cb`` (3, m) at its ends, the lever arms ``bounds`` (3, 3) and a function giving
-    the clearances (n, 3, m) of configurations (n, 3).  Returns (verdict, clearances
-    computed)."""
+    """The exact adaptive test of qa -> qb in numpy, level by level as the kernels, for
+    either model: given the clearances ``ca``, ``cb`` at its ends (the PUMA560's (3, m),
+    link by ball; another arm's (s,), one per sphere and self-collision pair), the lever
+    arms ``bounds`` (one row per link or sphere, one column per joint) and a function
+    giving the clearances of configurations (n, joints) in the same layout.  Returns
+    (verdict, clearances computed)."""
     if (ca <= 0.0).any() or (cb <= 0.0).any():
         return COLLIDES, 0
     a, b, ca, cb = qa[None], qb[None], ca[None], cb[None]
+    extra = (1,) * (ca.ndim - 2)  # the PUMA560's balls: one bound per link
     used = 0
     while True:
-        need = np.abs(b - a) @ bounds.T  # (n, 3 links)
-        open_ = ~np.all(ca + cb > need[:, :, None], axis=(1, 2))
+        need = np.abs(b - a) @ bounds.T  # (n, links or spheres)
+        open_ = ~(ca + cb > need.reshape(need.shape + extra)).reshape(len(a), -1).all(axis=1)
         if not open_.any():
             return FREE, used
         a, b, ca, cb = a[open_], b[open_], ca[open_], cb[open_]
@@ -267,3 +281,68 @@ class Checker:
     ) -> bool:
         """Is the straight joint motion qa -> qb provably free?"""
         return self.motion(qa, qb, pts_a, pts_b) == FREE
+
+
+class ArmChecker:
+    """Every collision question a planner asks of another arm's ``world``, counted in
+    :attr:`counts` (checks, motions, unproven motions) by the rule of
+    :class:`CollisionChecker`, which it keeps."""
+
+    def __init__(self, world: ArmWorld) -> None:
+        self.world = world
+        self.chain = world.chain
+        self.arm = world.chain.arrays()
+        self.prims = prims_arrays(world.obstacles)
+        self.counts = np.zeros(3, dtype=np.int64)
+
+    @property
+    def checks(self) -> int:
+        return int(self.counts[0])
+
+    @property
+    def motion_checks(self) -> int:
+        return int(self.counts[1])
+
+    @property
+    def unproven(self) -> int:
+        return int(self.counts[2])
+
+    def colliding(self, q: npt.ArrayLike) -> bool:
+        """Does the configuration ``q`` (dof,) collide?"""
+        return bool(
+            KC.colliding_one(
+                np.ascontiguousarray(q, dtype=float), self.arm, self.prims, self.counts
+            )
+        )
+
+    def in_collision(self, Q: npt.ArrayLike) -> npt.NDArray[np.bool_]:
+        """Which of the configurations ``Q`` (n, dof) collide, (n,)."""
+        Q = np.ascontiguousarray(np.atleast_2d(Q), dtype=float)
+        out = np.empty(len(Q), dtype=np.bool_)
+        KC.colliding_many(Q, self.arm, self.prims, self.counts, out)
+        return out
+
+    def motion(self, qa: npt.ArrayLike, qb: npt.ArrayLike) -> str:
+        """The verdict on the straight joint motion qa -> qb."""
+        code = KC.certify(
+            np.ascontiguousarray(qa, dtype=float),
+            np.ascontiguousarray(qb, dtype=float),
+            self.arm,
+            self.prims,
+            MIN_RESOLUTION,
+            MAX_EVALUATIONS,
+            self.counts,
+        )
+        return _VERDICTS.get(code, UNPROVEN)
+
+    def free(self, qa: npt.ArrayLike, qb: npt.ArrayLike) -> bool:
+        """Is the straight joint motion qa -> qb provably free?"""
+        return self.motion(qa, qb) == FREE
+
+
+def certify_reference(world: ArmWorld, qa: Array, qb: Array) -> tuple[str, int]:
+    """:func:`certify` on another arm's ``world``: (verdict, clearances computed, the ends
+    included)."""
+    ca, cb = world.clearances(np.stack([qa, qb]))
+    verdict, used = certify(qa, qb, ca, cb, world.chain.bounds(), world.clearances)
+    return verdict, used + 2

@@ -1,6 +1,14 @@
-"""The neighbour search of Sec. 4.3 steps (4)-(7): the 27 joint combinations around the
-current arm joints, those within the limits and out of collision, ranked by the selection
-rule of step (7), the first whose motion is free taken."""
+"""The neighbour search of Sec. 4.3 steps (4)-(7): the joint combinations around the
+current lattice joints, those within the limits and out of collision, ranked by the
+selection rule of step (7), the first whose motion is free taken.
+
+Two searches keep the same questions (``best``, ``field``, ``checker``, ``lower``,
+``upper``), each what its arm's model offers: :class:`NeighbourSearch`, the PUMA560's 27
+neighbours of joints 1-3 compiled for Table 1's structure and its link capsules (with the
+fused walk and jump-out of :mod:`repro.kernels`), and :class:`ChainSearch`, the 3^k
+neighbours of joints 1..k of any serial arm of spheres, steering its control point
+(:meth:`~repro.robot.chain.Chain.control_point`).
+"""
 
 from __future__ import annotations
 
@@ -10,7 +18,9 @@ import math
 
 import numpy as np
 import numpy.typing as npt
+from scipy.optimize import minimize
 
+from ..kernels import chain as KC
 from ..kernels.geometry import neighbour_points, offset_trig
 from ..kernels.step import (
     AT_ELBOW,
@@ -28,11 +38,12 @@ from ..kernels.step import (
     within,
 )
 from ..kernels.walk import Lattice
+from ..robot.chain import Chain
 from ..robot.kinematics import is_puma_structure
 from ..robot.model import PUMA560, Robot
 from ..world.base import World
 from .field import Field, potential
-from .motion import Checker
+from .motion import ArmChecker, Checker
 from .params import PlannerParams
 
 Array = npt.NDArray[np.float64]
@@ -181,6 +192,11 @@ class NeighbourSearch:
         )
         self._pts = np.empty((len(OFFSETS), 4, 3))
 
+    @property
+    def fused(self) -> bool:
+        """Whether the walk and the jump-out may run fused (the world's compiled balls)."""
+        return self.checker.compiled is not None
+
     def best(self, T: Array, x_now: Array, Xg: Array) -> tuple[Array, Array] | None:
         """The chosen neighbour (joints (3,), end point (3,)), or None when none is valid.
 
@@ -261,3 +277,120 @@ class NeighbourSearch:
         valid = ~self.checker.in_collision(cand, pts)
         within(T, self.offsets, self.lower, self.upper, valid)  # clears those outside
         return valid
+
+
+class ChainSearch:
+    """Sec. 4.3 steps (4)-(7) on another arm: the 3^k neighbours of the lattice joints
+    1..k (the current one among them, the others at :attr:`rest`), those within the
+    limits and out of collision, ranked by the selection rule at their control points,
+    the first whose motion from the current configuration is free (the checker's exact
+    test, :class:`~repro.planners.motion.ArmChecker`).  The field is set by the walk's
+    set-up (it needs the start's control point)."""
+
+    fused = False
+    """Nothing of this search is fused: its kernels are the chain's, called one by one."""
+
+    def __init__(self, checker: ArmChecker, params: PlannerParams, k: int, start: Array):
+        chain = self.chain = checker.chain
+        self.checker, self.params, self.k = checker, params, k
+        self.field: Field | None = None
+        grid = np.array(list(itertools.product((-1.0, 0.0, 1.0), repeat=k)))
+        self.offsets = params.step * grid
+        self.current = (len(grid) - 1) // 2
+        self.lower, self.upper = chain.lower[:k], chain.upper[:k]
+        self.rest = np.array(start[k:], dtype=float)
+        """The joints off the lattice (their start values, or their goal values after the
+        walk's first move)."""
+
+    def full(self, T: Array) -> Array:
+        """The configurations of lattice joints T ((k,) or (n, k)) with :attr:`rest`."""
+        T = np.asarray(T, dtype=float)
+        rest = np.broadcast_to(self.rest, (*T.shape[:-1], len(self.rest)))
+        return np.concatenate([T, rest], axis=-1)
+
+    def point(self, q: Array) -> Array:
+        """The control point (3,) of the configuration q (dof,) (compiled; the tip, for a
+        lattice of every joint, in numpy)."""
+        return self.points(np.asarray(q, dtype=float)[None])[0]
+
+    def point_of(self, T: Array) -> Array:
+        """The control point (3,) of the lattice joints T (k,)."""
+        return self.point(self.full(T))
+
+    def points(self, Q: Array) -> Array:
+        """The control points (n, 3) of the configurations Q (n, dof), m."""
+        Q = np.ascontiguousarray(Q, dtype=float)
+        if self.k >= self.chain.dof:
+            return self.chain.control_point(Q, self.k)
+        out = np.empty((len(Q), 3))
+        KC.frame_origins(Q, self.checker.arm, self.k + 1, out)
+        return out
+
+    def path(self, trace, start: Array) -> Array:
+        """The configurations (p, dof) of the trace's rows: the start, then each row's
+        lattice joints with :attr:`rest`."""
+        rows = np.array(trace.joints, dtype=float)
+        return np.concatenate([start[None], self.full(rows[1:])]) if len(rows) > 1 else start[None]
+
+    def best(self, T: Array, x: Array, Xg: Array) -> tuple[Array, Array] | None:
+        """The chosen neighbour (lattice joints (k,), control point (3,)), or None when
+        none is valid."""
+        q = self.full(T)
+        cand = np.repeat(q[None], len(self.offsets), axis=0)
+        cand[:, : self.k] += self.offsets
+        lattice = cand[:, : self.k]
+        inside = np.all((lattice >= self.lower) & (lattice <= self.upper), axis=1)
+        valid = inside.copy()
+        valid[inside] = ~self.checker.in_collision(cand[inside])
+        X = self.points(cand)
+        p = self.params
+        for i in select(self.field, X, x, Xg, p.selection, p.eq17_step).tolist():
+            if valid[i] and (i == self.current or self.checker.free(q, cand[i])):
+                return cand[i, : self.k].copy(), X[i]
+        return None
+
+    def bqga_fitness(self, T: Array, Xg: Array, lam: Array) -> Array:
+        """|F| at the control point of each displacement ``lam`` (n, k) of T (inf where it
+        leaves the limits or collides)."""
+        Q = self.full(T + lam)
+        fit = np.full(len(lam), np.inf)
+        ok = np.all((Q[:, : self.k] >= self.lower) & (Q[:, : self.k] <= self.upper), axis=1)
+        ok[ok] = ~self.checker.in_collision(Q[ok])
+        if ok.any():
+            F = self.field.forces(self.points(Q[ok]), Xg)
+            fit[ok] = np.sqrt((F * F).sum(axis=1))
+        return fit
+
+
+REACH_STARTS = 16
+"""Starts of the search for the control point's reach (:func:`control_reach`)."""
+
+
+@functools.lru_cache(maxsize=32)
+def control_reach(chain: Chain, k: int) -> float:
+    """The control point's greatest distance from joint 1, m (the radius of the workspace
+    RRT's samples; for the PUMA560 the ``Robot.reach`` of Table 1's closed form): joint 1
+    turns the point about an axis through joint 1, so only joints 2..k change the
+    distance; it is maximised over all their angles (their limits aside, as the PUMA's
+    closed form) by bounded quasi-Newton descents from :data:`REACH_STARTS` fixed starts,
+    the best kept (never below the best start)."""
+    arrays = chain.arrays()
+    shoulder = chain.shoulder
+    frames = np.empty((chain.dof + 1, 4, 4))
+    lo, hi = np.full(k - 1, -math.pi), np.full(k - 1, math.pi)
+
+    def negative(x: Array) -> float:
+        q = np.zeros(chain.dof)
+        q[1:k] = x
+        KC.chain_frames(q, arrays, frames)
+        point = (frames[-1] @ chain.tip_offset)[:3, 3] if k >= chain.dof else frames[k + 1, :3, 3]
+        return -float(np.linalg.norm(point - shoulder))
+
+    if k == 1:
+        return -negative(np.zeros(0))
+    starts = lo + (hi - lo) * (np.arange(REACH_STARTS)[:, None] + 0.5) / REACH_STARTS
+    best = min(negative(x) for x in starts)
+    for x in starts:
+        res = minimize(negative, x, method="L-BFGS-B", bounds=list(zip(lo, hi, strict=True)))
+        best = min(best, float(res.fun))
+    return -best

@@ -39,16 +39,13 @@ from ..robot.model import PUMA560, Robot, within_limits
 from ..world import open_world
 from ..world.base import World
 from ..world.obstacles import Ball
-from .arm.checker import ArmChecker
-from .arm.lattice import START_COLLIDES, ArmPlan, ArmSettings
-from .arm.ompl import goal_configuration
-from .arm.result import GOAL_TOLERANCE
 from .details import Details
 from .field import goal_warnings
-from .motion import FREE, UNPROVEN, Checker, CollisionChecker
+from .motion import FREE, UNPROVEN, ArmChecker, Checker, CollisionChecker
+from .ompl import goal_configuration
 from .params import PlannerParams
-from .problem import Problem
-from .result import PlanResult, dense_dx_sum, min_clearance
+from .problem import START_COLLIDES, ArmSettings, Problem
+from .result import GOAL_TOLERANCE, ArmPlan, PlanResult, dense_dx_sum, min_clearance
 
 Array = npt.NDArray[np.float64]
 
@@ -361,7 +358,7 @@ def ask_arm(
 ) -> Answer:
     """Run the plug-in ``solve`` on another arm than the PUMA560 (``world`` an
     :class:`~repro.world.arm_world.ArmWorld`, ``problem`` an
-    :class:`~repro.planners.arm.lattice.ArmProblem`, the lattice's ``k`` joints steering
+    :class:`~repro.planners.problem.ArmProblem`, the lattice's ``k`` joints steering
     the control point) and return its :class:`Answer`, as :meth:`PluginPlanner.ask` does
     on the PUMA560.  A goal point is given a goal configuration by numeric IK (on a
     checker of its own, not the plug-in's)."""
@@ -414,10 +411,10 @@ def _answer(out, fault, start, name, checker, checked_by: str, goals: int, plan_
 
 
 def judge_arm(answer: Any, world: Any, problem: Any, params: PlannerParams, k: int, name: str):
-    """The arm plan (:class:`~repro.planners.arm.lattice.ArmPlan`) of a plug-in's
+    """The arm plan (:class:`~repro.planners.result.ArmPlan`) of a plug-in's
     ``answer`` on another arm, judged on a checker of its own: every state within the
     arm's limits, every move provably free (the exact motion test), the end on the goal
-    configuration (within :data:`~repro.planners.arm.result.GOAL_TOLERANCE` rad) or, for a
+    configuration (within :data:`~repro.planners.result.GOAL_TOLERANCE` rad) or, for a
     goal point, the control point within ``goal_tolerance``.  The checks counted are the
     plug-in's own."""
     chain = world.chain

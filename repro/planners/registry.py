@@ -21,29 +21,35 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..child import in_child
-from ..errors import ReproError
+from ..errors import ReproError, did_you_mean
+from ..world.arm_world import ArmWorld
 from ..world.base import World
-from .baseline import plan_baseline
-from .complete import fallback_planner, plan_improved_complete
-from .extras import EXTRAS, install_command, installed
-from .improved import plan_improved
+from .baseline import baseline_walk, plan_baseline
+from .complete import RRTCONNECT, fallback_planner, plan_complete_on_chain, plan_improved_complete
+from .extras import EXTRAS, install_command, installed, ompl_installed
+from .improved import improved_walk, plan_improved
 from .lattice_astar import NAME as LATTICE_ASTAR
 from .lattice_astar import plan_lattice_astar
-from .ompl import OMPL_PLANNERS
+from .lattice_walk import plan_on_chain
+from .ompl import OMPL_PLANNERS, plan_ompl_arm
 from .params import PlannerParams
 from .plugins import GROUP, PluginPlanner
-from .problem import Problem
-from .result import PlanResult
+from .problem import ArmProblem, ArmSettings, Problem
+from .result import ArmPlan, PlanResult
 
 Solve = Callable[[World, Problem, PlannerParams, int], PlanResult]
+"""A planner on the PUMA560."""
+ArmSolve = Callable[[ArmWorld, ArmProblem, PlannerParams, ArmSettings, int], ArmPlan]
+"""A planner on another arm."""
 
 
 @dataclass(frozen=True)
 class PlannerSpec:
-    """A planner: its name, solve function, one-line description, whether it is one of the
-    paper's two methods, the optional extra it needs (``None``: none) and the source files
-    outside this package that its plans depend on (``sources``: a plug-in's modules; the
-    package's own planning sources key every task already,
+    """A planner: its name, solve function (the PUMA560's), one-line description, whether
+    it is one of the paper's two methods, its solve function on another arm (``arm``;
+    None: it plans the PUMA560 alone), the optional extra it needs (``None``: none) and
+    the source files outside this package that its plans depend on (``sources``: a
+    plug-in's modules; the package's own planning sources key every task already,
     :func:`repro.runs.task.code_hash`); for a plug-in, the distribution it comes from with
     its version (``version``, e.g. ``"my-planners 1.2"``; empty for the built-ins), which
     keys its tasks too; and, when its plans depend on which extras are installed,
@@ -57,6 +63,7 @@ class PlannerSpec:
     sources: tuple[Path, ...] = ()
     variant: Callable[[], str] | None = None
     version: str = ""
+    arm: ArmSolve | None = None
 
 
 def solve_lattice_astar(
@@ -78,6 +85,9 @@ def solve_lattice_astar(
     return result
 
 
+OMPL_BY_NAME = {p.name: p for p in OMPL_PLANNERS}
+
+
 def fallback_variant() -> str:
     """``improved-complete``'s variant: the fallback it queries here
     (:func:`~repro.planners.complete.fallback_planner`)."""
@@ -93,20 +103,29 @@ PLANNERS: dict[str, PlannerSpec] = {
             "the paper's method (Sec. 4.2-4.3): dynamic virtual target, variable rho0, "
             "invisible obstacle, BQGA + RRT extreme-point jump-out",
             paper=True,
+            arm=functools.partial(plan_on_chain, improved_walk, True),
         ),
         PlannerSpec(
             "baseline",
             plan_baseline,
             "the commonly used APF+RRT method (Sec. 5.3)",
             paper=True,
+            arm=functools.partial(plan_on_chain, baseline_walk, False),
         ),
-        *(PlannerSpec(p.name, p, p.description, extra="ompl") for p in OMPL_PLANNERS),
+        *(
+            PlannerSpec(
+                p.name, p, p.description, extra="ompl", arm=functools.partial(plan_ompl_arm, p)
+            )
+            for p in OMPL_PLANNERS
+        ),
         PlannerSpec(
             "improved-complete",
             plan_improved_complete,
             "the improved method, and RRT-Connect (without OMPL: the lattice A*) from where "
-            "its jump-out fails to escape (not in the paper)",
+            "its jump-out fails to escape (not in the paper; on another arm RRT-Connect "
+            "from where its walk fails)",
             variant=fallback_variant,
+            arm=functools.partial(plan_complete_on_chain, fallback=OMPL_BY_NAME[RRTCONNECT]),
         ),
         PlannerSpec(
             LATTICE_ASTAR,
@@ -122,6 +141,44 @@ keep their figure styles, :func:`repro.viz.style.planner_styles`)."""
 
 PAPER_PLANNERS = tuple(name for name, spec in PLANNERS.items() if spec.paper)
 """The paper's two methods, improved first: ("improved", "baseline")."""
+COMPLETE = "improved-complete"
+"""The improved planner with a complete fallback."""
+ARM_PLANNERS = (
+    *PAPER_PLANNERS,
+    COMPLETE,
+    *(name for name, spec in PLANNERS.items() if spec.arm and spec.extra == "ompl"),
+)
+"""The built-in planners of another arm, in the order its studies list them (the lattice
+A* plans the PUMA560 alone)."""
+
+
+def arm_planners(requested: list[str] | None = None) -> list[str]:
+    """``requested`` validated as another arm's built-in planners (default: every one,
+    OMPL's only when installed)."""
+    if requested is None:
+        return [n for n in ARM_PLANNERS if PLANNERS[n].extra is None or ompl_installed()]
+    for name in requested:
+        if name not in ARM_PLANNERS:
+            hint = did_you_mean(name, ARM_PLANNERS)
+            raise ReproError(
+                f"unknown arm planner {name!r}; {hint}use one of {', '.join(ARM_PLANNERS)}"
+            )
+    return list(requested)
+
+
+def plan_arm(
+    name: str,
+    world: ArmWorld,
+    problem: ArmProblem,
+    params: PlannerParams,
+    settings: ArmSettings,
+    seed: int,
+) -> ArmPlan:
+    """Plan another arm's ``problem`` with the built-in planner ``name``
+    (:data:`ARM_PLANNERS`)."""
+    solve = PLANNERS[arm_planners([name])[0]].arm
+    assert solve is not None
+    return solve(world, problem, params, settings, seed)
 
 
 def planner(name: str) -> PlannerSpec:

@@ -109,8 +109,11 @@ def grow_tree_reference(
 
 def workspace_tree(st: Setup, x: Array) -> Tree:
     """The workspace RRT of Sec. 4.2.4 from end point x towards the goal X_g0, with the
-    walk's parameters, balls and rng."""
-    p = st.params
-    return grow_tree(
-        x, st.goal, st.centers, st.inflated, st.robot.reach, p.rrt_step, p.rrt_iterations, st.rng
-    )
+    walk's parameters, balls and rng, its samples in the ball of the control point's reach
+    about joint 1 (the PUMA560's base origin; another arm's ``st.origin``)."""
+    p, o = st.params, st.origin
+    grow = (st.reach, p.rrt_step, p.rrt_iterations, st.rng)
+    if not o.any():
+        return grow_tree(x, st.goal, st.centers, st.inflated, *grow)
+    tree = grow_tree(x - o, st.goal - o, st.centers - o, st.inflated, *grow)
+    return Tree(tree.nodes + o, tree.parents, tree.chosen)

@@ -1,8 +1,10 @@
-"""The path as a lattice planner executes it (:class:`Trace`): the joints and end points of
-every move so far in buffers a compiled walk can fill, the repeat test of Sec. 4.3 step
+"""The path as a lattice planner executes it (:class:`Trace`): the lattice joints and end
+points of every move so far in buffers a compiled walk can fill, the repeat test of Sec. 4.3 step
 (9), and which moves were the jump-out's."""
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 import numpy as np
 import numpy.typing as npt
@@ -15,16 +17,24 @@ Array = npt.NDArray[np.float64]
 
 
 class Trace:
-    """The path as it is executed: joints (3 arm joints) and wrist-centre points, and which
+    """The path as it is executed: lattice joints (the PUMA560's 3 arm joints, another
+    arm's k) and end points (the wrist centre, another arm's control point), and which
     moves were the jump-out's (``jumpout_moves``: the s of each move joints[s-1] ->
     joints[s] added with ``jumpout=True``)."""
 
-    def __init__(self, robot: Robot = PUMA560) -> None:
+    def __init__(
+        self,
+        robot: Robot = PUMA560,
+        point: Callable[[Array], Array] | None = None,
+        width: int = 3,
+    ) -> None:
         self.robot = robot
+        self.point = point
+        """The end point of ``width`` lattice joints (None: the PUMA560's wrist centre)."""
         self.joints: list[Array] = []
         self.points: list[Array] = []
         self.jumpout_moves: list[int] = []
-        self._q = np.empty((64, 3))
+        self._q = np.empty((64, width))
         self._pts = np.empty((64, 3))
 
     def add(self, q: Array, x: Array | None = None, jumpout: bool = False) -> None:
@@ -33,7 +43,9 @@ class Trace:
         marks the move to them as a jump-out move (Sec. 4.2.4)."""
         if jumpout:
             self.jumpout_moves.append(len(self.joints))
-        if x is None:
+        if x is None and self.point is not None:
+            x = self.point(np.asarray(q, dtype=float))
+        elif x is None:
             pts = np.empty((4, 3))
             arm_points_one(np.ascontiguousarray(q, dtype=float), arm_arrays(self.robot).consts, pts)
             x = pts[3]

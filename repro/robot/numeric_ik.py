@@ -7,7 +7,7 @@ from here.  Two problems:
 
 * a point: the origin of link frame ``frame`` (the tip for dof + 1) at a target position,
   moving joints ``0..k-1`` only (the paper's planners steer such a point,
-  :mod:`repro.planners.arm`);
+  :func:`repro.planners.lattice_walk.plan_on_chain`);
 * a pose: the tip link's frame at a target position and orientation, every joint moving.
 
 Each iteration takes dq = J^T (J J^T + damping^2 I)^-1 e, clipped to the joint limits,

@@ -27,13 +27,12 @@ from typing import Any
 import numpy as np
 
 from ..errors import ReproError
-from ..planners.arm.checker import ArmChecker
-from ..planners.arm.registry import ARM_PLANNERS, plan_arm
-from ..planners.arm.registry import COMPLETE as ARM_COMPLETE
-from ..planners.arm.registry import PAPER as ARM_PAPER
 from ..planners.extras import install_command
+from ..planners.motion import ArmChecker
 from ..planners.plugins import Answer, PluginPlanner, ask_arm, judge_arm
-from ..planners.registry import planner, require
+from ..planners.registry import ARM_PLANNERS, plan_arm, planner, require
+from ..planners.registry import COMPLETE as ARM_COMPLETE
+from ..planners.registry import PAPER_PLANNERS as ARM_PAPER
 from ..planners.result import PlanResult
 from ..scenarios.model import Scenario
 from ..world import BACKENDS, open_world

@@ -1,5 +1,5 @@
 """A scenario posed to an arm other than the PUMA560: the world, the problem and the
-parameters the arm planners take (:mod:`repro.planners.arm`).
+parameters the arm planners take (:func:`repro.planners.lattice_walk.plan_on_chain`).
 
 A task names its arm (:attr:`~repro.runs.task.Task.robot`: a shipped arm's name, a URDF
 or a DH table; "" for the PUMA560) and its scenario text.  An arm scenario (a joint start
@@ -18,8 +18,8 @@ from pathlib import Path
 
 from ..atomic import shown
 from ..errors import ReproError
-from ..planners.arm.lattice import ArmProblem
 from ..planners.params import PlannerParams
+from ..planners.problem import ArmProblem
 from ..robot.arms import ARMS, arm, robot_of
 from ..robot.chain import Chain
 from ..robot.srdf import srdf_beside

@@ -20,10 +20,9 @@ import numpy.typing as npt
 
 from ..errors import ReproError
 from ..machine import machine_line
-from ..planners.arm.result import control_points, dense, measure
 from ..planners.details import Details
 from ..planners.params import PlannerParams
-from ..planners.result import Fallbacks, PlanResult, replay_path
+from ..planners.result import Fallbacks, PlanResult, control_points, dense, measure, replay_path
 from ..robot.kinematics import link_frames
 from ..scenarios.model import Scenario
 from ..world.obstacles import Ball
@@ -200,9 +199,9 @@ class Record:
 
     @classmethod
     def of_arm(cls, plan: Any, task: Task, posed: Any, params: PlannerParams, k: int) -> Record:
-        """The record of the arm plan ``plan`` (:class:`~repro.planners.arm.lattice.ArmPlan`)
+        """The record of the arm plan ``plan`` (:class:`~repro.planners.result.ArmPlan`)
         of ``task`` on its posed scenario, its path re-checked densely
-        (:func:`~repro.planners.arm.result.measure`): the same measures as the PUMA560's
+        (:func:`~repro.planners.result.measure`): the same measures as the PUMA560's
         (Eqs. 18-21 over the lattice's ``k`` joints and its control point) with the
         joint-space length and the tip's travel beside them.  A path that fails the dense
         re-check is a failure, saying so."""

@@ -20,12 +20,11 @@ from typing import Any
 
 from ..errors import ReproError
 from ..planners.applies import refuse_unused
-from ..planners.arm.lattice import TIME_LIMIT, ArmSettings
-from ..planners.arm.registry import ARM_PLANNERS, arm_planners
-from ..planners.arm.registry import PAPER as ARM_PAPER
 from ..planners.overrides import params_from_mapping
 from ..planners.params import PlannerParams
-from ..planners.registry import planner, plugin_names
+from ..planners.problem import TIME_LIMIT, ArmSettings
+from ..planners.registry import ARM_PLANNERS, arm_planners, planner, plugin_names
+from ..planners.registry import PAPER_PLANNERS as ARM_PAPER
 from ..scenarios.load import parse_cached, read_spec, scenario_name
 from ..scenarios.model import Scenario
 from ..scenarios.validate import validate
@@ -165,7 +164,7 @@ def resolve_params(
 
 def arm_planner_code(name: str) -> str:
     """The code hash of another arm's planner ``name``: an arm planner
-    (:data:`~repro.planners.arm.registry.ARM_PLANNERS`) or a plug-in (keyed by its sources
+    (:data:`~repro.planners.registry.ARM_PLANNERS`) or a plug-in (keyed by its sources
     too); a planner of the PUMA560 alone is refused, naming the others."""
     if name in ARM_PLANNERS:
         return code_hash()
@@ -236,7 +235,7 @@ class Task:
     arm: bool = False
     """Whether the arm planners plan it (another arm than the PUMA560)."""
     wrist: str = ""
-    """Another arm: where the joints off the lattice sit (:data:`~repro.planners.arm.lattice.WRIST`;
+    """Another arm: where the joints off the lattice sit (:data:`~repro.planners.problem.WRIST`;
     "" for the default, ``goal``)."""
     moved_joints: int = 0
     """Another arm: the joints the paper's lattice moves (0: the arm's default)."""

@@ -20,11 +20,12 @@ passes them:
   virtual target and the RRT's tree, each from a read-only wrist centre, as that module's
   cached positions are (numba compiles a read-only array as a type of its own);
 * the arm kernels of :mod:`repro.kernels.chain` (:func:`warm_arms`): the paper's two walks
-  of :mod:`repro.planners.arm.lattice` (:data:`~repro.planners.arm.registry.PAPER`) for
+  of :func:`repro.planners.lattice_walk.plan_on_chain`
+  (:data:`~repro.planners.registry.PAPER_PLANNERS`) for
   the shipped :data:`ARM`, on :data:`SCENARIO` posed to it (a goal point: the improved
   walk jumps out, the baseline is trapped) and to a goal configuration (the wrist's first
   move and the last move), each re-checked as a result is
-  (:func:`~repro.planners.arm.result.measure`), and the checker's three questions that
+  (:func:`~repro.planners.result.measure`), and the checker's three questions that
   OMPL's planners ask.  Every arm passes these kernels the same types (float64 and int64
   arrays, C-contiguous and writable, whatever its joints: the checker and the lattice make
   them so), so one arm covers them all.
@@ -53,18 +54,18 @@ from typing import TypeVar
 
 import numpy as np
 
-from ..planners.arm.checker import ArmChecker
-from ..planners.arm.lattice import ArmProblem, ArmSettings
-from ..planners.arm.registry import PAPER, plan_arm
-from ..planners.arm.result import measure
 from ..planners.improved.invisible import invisible_obstacle
 from ..planners.improved.jump_out import jump_out
 from ..planners.improved.virtual_target import virtual_target
 from ..planners.lattice_astar import COSTS
 from ..planners.lattice_astar import NAME as LATTICE_ASTAR
 from ..planners.lattice_walk import Setup, setup
+from ..planners.motion import ArmChecker
 from ..planners.params import PlannerParams
-from ..planners.registry import PLANNERS
+from ..planners.problem import ArmProblem, ArmSettings
+from ..planners.registry import PAPER_PLANNERS as PAPER
+from ..planners.registry import PLANNERS, plan_arm
+from ..planners.result import measure
 from ..planners.rrt import grow_tree, workspace_tree
 from ..robot.arms import arm, arm_path
 from ..robot.kinematics import wrist_centre
@@ -269,7 +270,7 @@ def _identify_calls(st: Setup, T: np.ndarray, x: np.ndarray) -> None:
 
 def _plan_arms() -> None:
     """The arm warm-up's plans and checks (module docstring): each walk of
-    :data:`~repro.planners.arm.registry.PAPER` on each of :func:`arm_problems`,
+    :data:`~repro.planners.registry.PAPER_PLANNERS` on each of :func:`arm_problems`,
     re-checked; then a configuration, a batch and a motion put to the checker, as OMPL's
     planners put them.  Nothing where :data:`ARM`'s model is not installed (a wheel
     carries no ``urdf/`` folder): an arm command then compiles at its first plan, and

@@ -31,7 +31,7 @@ import numpy as np
 
 from ..atomic import shown
 from ..errors import ReproError, refuse_unknown_keys
-from ..planners.arm.lattice import ArmProblem
+from ..planners.problem import ArmProblem
 from ..robot.arms import ARMS, arm
 from ..robot.chain import Chain
 from ..world.arm_world import ArmWorld
@@ -193,10 +193,10 @@ def paper_scene_for(scenario: Scenario, chain: Chain) -> tuple[tuple[Primitive, 
     """A PUMA560 scenario (balls, Sec. 3.1 boxes, a wrist-centre goal X_g0) posed to another
     arm: the scene's base frame, the PUMA's shoulder, placed at the arm's joint 1 (axes
     kept); each ball an exact sphere and each box an exact box; the goal the point X_g0
-    for the arm's control point (:mod:`repro.planners.arm.lattice`); the start the arm's
-    zero configuration, as Table 3's T0, or a named one where that collides with the arm
-    itself (:func:`posed_start`; the scenario's own start is PUMA joints and does not carry
-    over)."""
+    for the arm's control point (:func:`repro.planners.lattice_walk.plan_on_chain`); the
+    start the arm's zero configuration, as Table 3's T0, or a named one where that
+    collides with the arm itself (:func:`posed_start`; the scenario's own start is PUMA
+    joints and does not carry over)."""
     shoulder = chain.shoulder
 
     def at(c) -> tuple[float, float, float]:

@@ -10,7 +10,7 @@ from __future__ import annotations
 import dataclasses
 from typing import Any
 
-from ..planners.arm.registry import COMPLETE
+from ..planners.registry import COMPLETE
 from ..runs.record import Record
 from ..runs.task import Task
 from .benchmark import suite_scenarios

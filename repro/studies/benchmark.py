@@ -74,17 +74,34 @@ def suite_tasks(
     rrt: dict[str, float] | None = None,
     families: Sequence[str] = BENCH_FAMILIES,
     time_limit: float = 0.0,
+    robot: str = "",
+    moved_joints: int = 0,
 ) -> list[Task]:
-    """The ``obstacles`` suite on each of ``families``; ``rrt`` overrides the OMPL planners'
-    parameters (``ompl_iterations``, ``ompl_time_guard``) for the tasks of
-    :data:`RRT_BUDGETED` only.  Tags: the obstacle count and the family."""
+    """The ``obstacles`` suite on each of ``families``, on the PUMA560 or posed to the arm
+    ``robot`` (:func:`~repro.scenarios.arm.paper_scene_for`, its lattice moving
+    ``moved_joints``, 0: its default; ``backend`` is then its one world); ``rrt``
+    overrides the OMPL planners' parameters (``ompl_iterations``, ``ompl_time_guard``) for
+    the tasks of :data:`RRT_BUDGETED` only.  The scenario's index is its seed.  Tags: the
+    obstacle count and the family."""
     tasks = []
+    arm = robot not in ("", "puma560")
     for fam, c, i, name, text in suite_scenarios(n, seed, counts, families):
         for p in planners:
             over = dict(rrt or {}) if p in RRT_BUDGETED else {}
             tags = {"obstacles": c, "family": fam}
+            where = {"robot": robot, "moved_joints": moved_joints} if arm else {}
             tasks.append(
-                Task.make(name, p, i, backend, over, tags, text=text, time_limit=time_limit)
+                Task.make(
+                    name,
+                    p,
+                    i,
+                    None if arm else backend,
+                    over,
+                    tags,
+                    text=text,
+                    time_limit=time_limit,
+                    **where,
+                )
             )
     return tasks
 

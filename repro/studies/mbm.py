@@ -5,7 +5,7 @@ The subset is fixed before any run: the first ``per_scene`` problems of each of 
 scenes, in file order (``--per-scene 100`` is the full sets).  No problem is left out for
 its outcome; a problem whose start or goal collides under the spheres stays in and fails
 for every planner alike.  Each plan's path is re-checked densely against the exact
-primitives (:mod:`repro.planners.arm.result`).  Times exclude compilation: the kernels are
+primitives (:func:`repro.planners.result.measure`).  Times exclude compilation: the kernels are
 compiled (or loaded) before the first plan.
 
 The report (:func:`markdown`) is a section of BENCHMARK.md per robot: success with Wilson
@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..planners.arm.checker import ArmChecker
-from ..planners.arm.registry import ARM_PLANNERS, COMPLETE
+from ..planners.motion import ArmChecker
+from ..planners.registry import ARM_PLANNERS, COMPLETE
 from ..robot.numeric_ik import solve
 from ..runs.task import Task
 from ..scenarios.mbm import SETS

@@ -1,17 +1,21 @@
-"""BENCHMARK.md's MotionBenchMaker sections, from the results of :mod:`.mbm`, between
-the markers of :mod:`.sections`."""
+"""BENCHMARK.md's sections of another arm, between the markers of :mod:`.sections`: its
+MotionBenchMaker problems, from the results of :mod:`.mbm`, and the PUMA560's generated
+suite posed to it (``repro bench obstacles --robot ARM``, the tasks of
+:func:`~.benchmark.suite_tasks`: :func:`suite_markdown`, :func:`suite_summary`)."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections import defaultdict
+from typing import Any
 
 import numpy as np
 
-from ..planners.arm.registry import COMPLETE
+from ..planners.registry import COMPLETE
 from ..runs.record import Record
 from .mbm import PAIRS, SCENES, VAMP_ANCHORS, IKResult
-from .sections import BEGIN, END
+from .sections import BEGIN, END, begin, end
 from .stats import cluster_bootstrap, holm, quartiles, sign_test, success_text, wilson
 
 
@@ -186,8 +190,9 @@ def markdown(results: list[Record], iks: list[IKResult], meta: dict) -> str:
         f"limit {meta['time_limit']:g} s per plan.  Medians [IQR]; times, checks and "
         "motion checks over every plan, path measures over solved plans.",
         "",
-        "The paper's planners steer one point (the control point, module docstring of "
-        "`repro/planners/arm/lattice.py`); MotionBenchMaker's goals are configurations. "
+        "The paper's planners steer one point (the control point, the docstring of "
+        "`ArmSettings` in `repro/planners/problem.py`); MotionBenchMaker's goals are "
+        "configurations. "
         "'reached X_g0' counts the plans whose control point reached the goal "
         "configuration's; 'solved' those that then also reached the goal configuration "
         "by a free last move.",
@@ -234,4 +239,91 @@ def summary_data(plans: list[Record], meta: dict) -> dict:
                 "reached": reached,
             }
         out["robots"][robot] = rows
+    return out
+
+
+SUITE_PAIRS = (("improved", "baseline"), ("improved", "rrtconnect"), (COMPLETE, "rrtconnect"))
+"""The paired comparisons of the generated suite on another arm: the paper's claim
+(Sec. 5.3), then each against RRT-Connect."""
+
+
+def suite_key(robot: str) -> str:
+    """The BENCHMARK.md block of the generated suite on ``robot`` (``repro bench --robot``)."""
+    return f"arm-{robot}"
+
+
+def suite_markdown(results: list[Record], robot: str, meta: dict[str, Any]) -> str:
+    """The block (markers included) of the generated suite's section on ``robot``: per
+    family, success, costs and path quality, solved per obstacle count, and the paper's
+    claim of fewer failures paired by scenario (Holm over the rows)."""
+    planners = list(dict.fromkeys(r.planner for r in results))
+    name = results[0].robot if results else robot
+    L = [
+        begin(suite_key(robot)),
+        "",
+        f"# The generated scenarios on the {name}",
+        "",
+        f"Command: `{meta['command']}`; {meta['machine']}; {meta['plans']} plans in "
+        f"{meta['wall_s']:.0f} s of wall clock on {meta['workers']} worker(s).",
+        "",
+        f"The `obstacles` suite above ({meta['n']} scenarios per obstacle count and family, "
+        f"generator seed {meta['seed']}), each posed to the {name}: the scene with its origin "
+        "at the arm's joint 1, the balls exact spheres, the goal X_g0 for the arm's control "
+        "point, the start its zero configuration or, where that collides with the arm "
+        "itself, its SRDF's nearest named one (docs/arms.md).  One checker for all, "
+        "self-collision included (the arm's SRDF), every path re-checked at 0.01 rad.  "
+        "OMPL's planners plan to a goal configuration found "
+        "by numeric IK.  Medians [IQR]; times and checks over every plan, path measures "
+        "over solved plans.",
+        "",
+    ]
+    for fam in dict.fromkeys(r.tags["family"] for r in results):
+        mine = [r for r in results if r.tags["family"] == fam]
+        per_count = [
+            dataclasses.replace(r, tags={**r.tags, "scene": f"{r.tags['obstacles']} balls"})
+            for r in mine
+        ]
+        L += [f"## Family `{fam}` on the {name}", "", "### Success, costs and path quality", ""]
+        L += summary_table(mine, planners) + ["", "### Solved per obstacle count", ""]
+        L += scene_table(per_count, planners, ()) + [""]
+        table = pairs_table(mine, planners, SUITE_PAIRS)
+        if table:
+            L += ["### Paired by scenario", ""] + table + [""]
+    L.append(end(suite_key(robot)))
+    return "\n".join(L)
+
+
+SUITE_SHOWN = ("improved", "baseline", COMPLETE, "rrtconnect")
+"""The planners the summary keeps."""
+
+
+def suite_summary(results: list[Record], robot: str, meta: dict[str, Any]) -> dict[str, Any]:
+    """What REPORT.md quotes of the run (``figures/bench-arm-ROBOT.json``): per family,
+    each of :data:`SUITE_SHOWN`'s plans and successes, and the paper's claim of fewer failures
+    paired by scenario: the mean difference in success (improved − baseline) with its
+    cluster-bootstrap interval and the sign test's p."""
+    out: dict[str, Any] = {
+        "command": meta["command"],
+        "robot": robot,
+        "n": meta["n"],
+        "seed": meta["seed"],
+        "families": {},
+    }
+    for fam in dict.fromkeys(r.tags["family"] for r in results):
+        mine = [r for r in results if r.tags["family"] == fam]
+        rows: dict[str, Any] = {}
+        for name in SUITE_SHOWN:
+            rs = [r for r in mine if r.planner == name]
+            if rs:
+                rows[name] = {"plans": len(rs), "solved": sum(r.success for r in rs)}
+        by = {
+            name: {r.scenario: float(r.success) for r in mine if r.planner == name}
+            for name in ("improved", "baseline")
+        }
+        common = sorted(set(by["improved"]) & set(by["baseline"]))
+        if common:
+            d = [by["improved"][k] - by["baseline"][k] for k in common]
+            mean, lo, hi = cluster_bootstrap([[x] for x in d])
+            rows["difference"] = {"mean": mean, "lo": lo, "hi": hi, "p": sign_test(d)[2]}
+        out["families"][fam] = rows
     return out

@@ -26,8 +26,6 @@ from repro.planners.applies import (
     refuse_unused,
     unused,
 )
-from repro.planners.arm.lattice import ArmProblem, ArmSettings
-from repro.planners.arm.registry import ARM_PLANNERS, plan_arm
 from repro.planners.extras import ompl_installed
 from repro.planners.lattice_astar import NAME as LATTICE_ASTAR
 from repro.planners.ompl import OMPL_PLANNERS
@@ -41,7 +39,8 @@ from repro.planners.params import (
     SELECTIONS,
     PlannerParams,
 )
-from repro.planners.registry import PLANNERS
+from repro.planners.problem import ArmProblem, ArmSettings
+from repro.planners.registry import ARM_PLANNERS, PLANNERS, plan_arm
 from repro.robot.arms import arm
 from repro.runs import execute
 from repro.scenarios.arm import load_arm_scenario, paper_scene_for
@@ -457,6 +456,8 @@ ARM_EFFECTS = {
             "invisible_at": ("start_end", (False, 25, 2823)),
             "link_radius": (0.08, (False, 34, 3025)),
             "step": (0.02, (False, 55, 5679)),
+            # each of the 3 repeats recorded as a step where the arm stays: no new check
+            "record_repeat": (True, (False, 38, 3078)),
         },
     ),
     ("baseline", UR5_BOX, "goal", (("max_steps", 100),)): (

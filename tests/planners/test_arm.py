@@ -16,13 +16,12 @@ from scipy.spatial.transform import Rotation
 from repro import plan as repro_plan
 from repro.errors import ReproError
 from repro.kernels import chain as KC
-from repro.planners.arm.checker import ArmChecker, certify_reference
-from repro.planners.arm.lattice import ArmProblem, ArmSettings, plan_lattice
-from repro.planners.arm.registry import plan_arm
-from repro.planners.arm.result import dense, measure
 from repro.planners.extras import ompl_installed
-from repro.planners.motion import FREE
+from repro.planners.motion import FREE, ArmChecker, certify_reference
 from repro.planners.params import PlannerParams
+from repro.planners.problem import ArmProblem, ArmSettings
+from repro.planners.registry import plan_arm
+from repro.planners.result import dense, measure
 from repro.robot.arms import arm
 from repro.robot.chain import segment_spheres
 from repro.robot.dh import chain_from_dh
@@ -150,8 +149,8 @@ def test_paper_planners_on_an_arm_give_valid_reproducible_paths(name, wrist):
     sc, world = world_of(MBM_ROOT / "ur5" / "table_pick" / "table_pick-0001.toml")
     problem = ArmProblem(sc.start, sc.goal, sc.name)
     settings = ArmSettings(wrist=wrist)
-    a = plan_lattice(name, world, problem, PlannerParams(), settings, 7)
-    b = plan_lattice(name, world, problem, PlannerParams(), settings, 7)
+    a = plan_arm(name, world, problem, PlannerParams(), settings, 7)
+    b = plan_arm(name, world, problem, PlannerParams(), settings, 7)
     assert a.path.tobytes() == b.path.tobytes() and a.reason == b.reason
     assert (world.clearance(dense(a.path)) > 0).all()
     assert a.checker.checks > 0 and a.checker.motion_checks > 0
@@ -180,7 +179,7 @@ def test_a_colliding_start_fails_every_planner_alike():
     world = ArmWorld(world.chain, world.obstacles + (blob,))
     problem = ArmProblem(sc.start, sc.goal)
     for name in ("improved", "baseline"):
-        r = plan_lattice(name, world, problem, PlannerParams(), ArmSettings(), 0)
+        r = plan_arm(name, world, problem, PlannerParams(), ArmSettings(), 0)
         assert not r.success and len(r.path) == 1, r.reason
         assert r.reason == "the start configuration collides"
 
@@ -287,7 +286,7 @@ def test_table_1_as_a_dh_chain_makes_the_puma560s_plans():
         world = ArmWorld(chain, obstacles)
         for planner in ("improved", "baseline"):
             puma = repro_plan(name, planner=planner, backend="analytic", seed=0)
-            mine = plan_lattice(planner, world, problem, scenario.params(), ArmSettings(), 0)
+            mine = plan_arm(planner, world, problem, scenario.params(), ArmSettings(), 0)
             if puma.min_clearance < 0.005:
                 continue
             compared += 1
@@ -315,8 +314,8 @@ def test_a_three_joint_arm_steers_its_tip_within_its_true_reach(tmp_path):
     """Three joints on the lattice by default, the control point the tool point (not the
     elbow), the reach that point's: 0.3 m up to joint 2, then 0.4 + 0.35 m of arm, 1.05 m;
     a goal point 0.81 m away is reached by both of the paper's planners."""
-    from repro.planners.arm.lattice import control_reach
-    from repro.planners.arm.ompl import out_of_reach
+    from repro.planners.neighbours import control_reach
+    from repro.planners.ompl import out_of_reach
     from repro.robot.arms import robot_of
 
     f = tmp_path / "three.urdf"
@@ -332,7 +331,7 @@ def test_a_three_joint_arm_steers_its_tip_within_its_true_reach(tmp_path):
     assert "beyond the control point's reach 1.050 m" in out_of_reach(chain, far, ArmSettings())
     world = ArmWorld(chain, ())
     for name in ("improved", "baseline"):
-        plan = plan_lattice(name, world, problem, PlannerParams(), ArmSettings(), 0)
+        plan = plan_arm(name, world, problem, PlannerParams(), ArmSettings(), 0)
         tip = chain.control_point(plan.path[-1], 3)
         assert plan.success, (name, plan.reason)
         assert np.linalg.norm(tip - problem.goal_point) <= PlannerParams().goal_tolerance

@@ -5,8 +5,15 @@ import pytest
 from conftest import random_joints
 
 from repro.planners import motion
-from repro.planners.arm.checker import ArmChecker
-from repro.planners.motion import COLLIDES, FREE, UNPROVEN, Checker, CollisionChecker, motion_steps
+from repro.planners.motion import (
+    COLLIDES,
+    FREE,
+    UNPROVEN,
+    ArmChecker,
+    Checker,
+    CollisionChecker,
+    motion_steps,
+)
 from repro.robot.arms import arm
 from repro.robot.kinematics import arm_points, link_sweep_bounds
 from repro.robot.model import DEFAULT_LINK_RADIUS, PUMA560, within_limits

@@ -10,7 +10,7 @@ import pytest
 
 from repro.cli import main
 from repro.errors import ReproError
-from repro.planners.arm.checker import ArmChecker
+from repro.planners.motion import ArmChecker
 from repro.robot.arms import arm, arm_path, robot_of
 from repro.robot.srdf import with_self_collision
 from repro.world.arm_world import ArmWorld

@@ -15,8 +15,9 @@ import pytest
 import repro.cli.warmup as warmup
 import repro.runs.kernel_cache as kernel_cache
 import repro.runs.warm as warm_module
-from repro.planners.arm.lattice import ArmSettings
-from repro.planners.arm.registry import PAPER, plan_arm
+from repro.planners.problem import ArmSettings
+from repro.planners.registry import PAPER_PLANNERS as PAPER
+from repro.planners.registry import plan_arm
 from repro.runs.kernel_cache import compiled_on_disk, record_path, recorded
 from repro.runs.warm import arm_problems, plan_warm
 
@@ -191,8 +192,8 @@ def test_after_a_warm_up_that_loaded_a_first_plan_of_each_planner_is_planned_twi
 
 ARM_SIGNATURES = """
 import json
-from repro.planners.arm.lattice import ArmSettings
-from repro.planners.arm.registry import plan_arm
+from repro.planners.problem import ArmSettings
+from repro.planners.registry import plan_arm
 from repro.runs import kernel_cache
 from repro.runs.warm import arm_problems
 

@@ -63,10 +63,13 @@ def plan_improved(
     """Plan with the improved method on ``world`` from ``problem.start`` (rad) to
     ``problem.goal`` (m); the planner's rng is ``default_rng(seed)``."""
     invisible = invisible_obstacle(params, robot, problem.start)
-    return plan_on_lattice("improved", _walk, world, problem, params, seed, robot, invisible)
+    return plan_on_lattice(
+        "improved", improved_walk, world, problem, params, seed, robot, invisible
+    )
 
 
-def _walk(st: Setup) -> tuple[bool, str, list[int]]:
+def improved_walk(st: Setup) -> tuple[bool, str, list[int]]:
+    """The improved planner's walk on any arm: :func:`walk` with the paper's jump-out."""
     return walk(st, jump_escape)
 
 
@@ -98,9 +101,9 @@ def walk(st: Setup, escape: Escape) -> tuple[bool, str, list[int]]:
     paper's: :func:`jump_escape`); returns (success, reason, extreme-point steps)."""
     params, trace = st.params, st.trace
     steps: Steps = step_once
-    if FUSED_WALK and st.search.checker.compiled is not None:
+    if FUSED_WALK and st.search.fused:
         steps = CompiledSteps(st)
-    T = trace.joints[0].copy()
+    T = trace.joints[-1].copy()
     extreme: list[int] = []
     x_ggg = None  # sg = 1 while set
     while True:
@@ -112,6 +115,8 @@ def walk(st: Setup, escape: Escape) -> tuple[bool, str, list[int]]:
             return False, f"step budget of {params.max_steps} spent", extreme
         if event == NO_CANDIDATE:
             return False, f"no valid candidate at step {trace.steps + 1}", extreme
+        if event == OUT_OF_TIME:
+            return False, st.timed_out(), extreme
         if event == EXTREME:  # step (9): a repeated end position is an extreme point
             if len(extreme) >= params.max_jumpouts:
                 return False, f"jump-out budget of {params.max_jumpouts} spent", extreme
@@ -124,6 +129,9 @@ def walk(st: Setup, escape: Escape) -> tuple[bool, str, list[int]]:
 
 MOVED = -1
 """The event of :func:`step_once` when it made its step."""
+OUT_OF_TIME = -2
+"""The event of :func:`step_once` when the set-up's wall-clock guard is spent (another
+arm's plans; never on the PUMA560)."""
 
 
 def step_once(st: Setup, T: Array, x_ggg: Array | None) -> tuple[int, Array, Array | None]:
@@ -135,6 +143,8 @@ def step_once(st: Setup, T: Array, x_ggg: Array | None) -> tuple[int, Array, Arr
         return REACHED, T, None
     if trace.steps >= params.max_steps:
         return BUDGET, T, None
+    if st.out_of_time():
+        return OUT_OF_TIME, T, None
     # step (3)
     if x_ggg is None:
         vt = params.virtual_target

@@ -23,7 +23,7 @@ import numpy.typing as npt
 from ...kernels.jump import BQGA, bqga_fitness, bqga_jump, bqga_points, force_norms
 from ...robot.kinematics import wrist_centre
 from ..lattice_walk import Setup
-from ..neighbours import NeighbourSearch
+from ..neighbours import ChainSearch, NeighbourSearch
 from ..params import PlannerParams
 from ..rrt import Tree, workspace_tree
 from .bqga import bqga_minimise
@@ -84,11 +84,17 @@ def bqga_move(
 
 
 def bqga_step(
-    search: NeighbourSearch, T: Array, Xg: Array, params: PlannerParams, rng: np.random.Generator
+    search: NeighbourSearch | ChainSearch,
+    T: Array,
+    Xg: Array,
+    params: PlannerParams,
+    rng: np.random.Generator,
 ) -> tuple[Array | None, Array | None]:
     """:func:`bqga_move` and the end point (3,) of its move (None, None when the arm stays):
     the whole move in one kernel (:func:`~repro.kernels.jump.bqga_jump`) where the world
     offers its compiled balls and the displacement is continuous."""
+    if isinstance(search, ChainSearch):
+        return _chain_move(search, T, Xg, params, rng)
     c = search.checker
     if c.compiled is not None and FUSED_BQGA and params.bqga_quantum == 0:
         f, settings = search.field.arrays, bqga_settings(params)
@@ -180,3 +186,44 @@ def _lattice_move(
         if search.checker.free(T, q):
             return q
     return None
+
+
+def _chain_move(
+    search: ChainSearch, T: Array, Xg: Array, params: PlannerParams, rng: np.random.Generator
+) -> tuple[Array | None, Array | None]:
+    """:func:`bqga_step` on another arm: the displacement of the lattice joints in the box
+    minimising |F| at the control point (:meth:`~repro.planners.neighbours.ChainSearch.
+    bqga_fitness`), then BQGA's best distinct non-zero solutions tried, best first, for a
+    free motion (at most :data:`BQGA_MOTION_TRIES`); the move and its control point, or
+    (None, None) when the arm stays."""
+    p = params
+    lo = np.maximum(T - p.bqga_box, search.lower) - T
+    hi = np.minimum(T + p.bqga_box, search.upper) - T
+
+    def fitness(lam: Array) -> Array:
+        if p.bqga_quantum > 0:
+            lam = quantised(lam, p.bqga_quantum)
+        return search.bqga_fitness(T, Xg, lam)
+
+    res = bqga_minimise(
+        fitness,
+        lo,
+        hi,
+        p.bqga_population,
+        p.bqga_generations,
+        p.bqga_rotation,
+        p.bqga_mutation,
+        rng,
+    )
+    sols = res.solutions if p.bqga_quantum == 0 else quantised(res.solutions, p.bqga_quantum)
+    tried: set[bytes] = set()
+    for lam, fit in zip(sols, res.fitness, strict=True):
+        if not np.isfinite(fit) or len(tried) >= BQGA_MOTION_TRIES:
+            break
+        if lam.tobytes() in tried or not np.any(lam):
+            continue
+        tried.add(lam.tobytes())
+        target = T + lam
+        if search.checker.free(search.full(T), search.full(target)):
+            return target, search.point_of(target)
+    return None, None
