@@ -16,7 +16,7 @@ from ..planners.registry import arm_planners, plugin_names, require
 from ..robot.arms import robot_of
 from ..runs.execute import execute
 from ..runs.store import ResultLines
-from ..studies import arm_bench
+from ..studies import mbm_report
 from ..studies.benchmark import BENCH_PLANNERS, suite_tasks
 from ..studies.benchmark_figures import write_figures
 from ..studies.benchmark_report import write_markdown
@@ -150,7 +150,8 @@ def run(args: argparse.Namespace) -> int:
 
 
 def run_arm_bench(args: argparse.Namespace, n: int) -> int:
-    """The suite posed to the arm ``args.robot`` (:mod:`repro.studies.arm_bench`)."""
+    """The suite posed to the arm ``args.robot`` (:func:`~repro.studies.benchmark.
+    suite_tasks`), its section written by :func:`~repro.studies.mbm_report.suite_markdown`."""
     given = {
         "--scheduler": args.scheduler,
         "--ompl-iterations": args.ompl_iterations,
@@ -170,9 +171,15 @@ def run_arm_bench(args: argparse.Namespace, n: int) -> int:
     output_path(args.report)
     output_folder(args.results)
     output_folder(args.figures)
-    stem = f"bench-{args.suite}-{arm_bench.key(chain.name)}-n{n}-seed{args.seed}"
-    tasks = arm_bench.bench_tasks(
-        n, args.seed, args.robot, planners, args.time_limit, args.moved_joints
+    key = mbm_report.suite_key(chain.name)
+    stem = f"bench-{args.suite}-{key}-n{n}-seed{args.seed}"
+    tasks = suite_tasks(
+        n,
+        args.seed,
+        planners=planners,
+        time_limit=args.time_limit,
+        robot=args.robot,
+        moved_joints=args.moved_joints,
     )
     workers = min(args.workers or os.cpu_count() or 1, len(tasks))
     t0 = time.perf_counter()
@@ -189,10 +196,9 @@ def run_arm_bench(args: argparse.Namespace, n: int) -> int:
         "n": n,
         "seed": args.seed,
     }
-    block = arm_bench.markdown(results, chain.name, meta)
-    replace_block(Path(args.report), block, arm_bench.key(chain.name))
-    quoted = Path(args.figures) / f"bench-{arm_bench.key(chain.name)}.json"
-    write_json_atomic(quoted, arm_bench.summary(results, chain.name, meta))
+    replace_block(Path(args.report), mbm_report.suite_markdown(results, chain.name, meta), key)
+    quoted = Path(args.figures) / f"bench-{key}.json"
+    write_json_atomic(quoted, mbm_report.suite_summary(results, chain.name, meta))
     for path in (lines, args.report, quoted):
         print(f"wrote {path}", file=sys.stderr)
     return 0
