@@ -233,7 +233,7 @@ def distance(a, b):
 
 def arm_constants(robot) -> np.ndarray:
     """(a2, a3, d2, d4) of Table 1's structure, m."""
-    return np.array([robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d])
+    return np.array([robot.dh[2].a, robot.dh[3].a, robot.dh[1].d, robot.dh[3].d])
 
 
 @kernel

@@ -14,7 +14,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..kernels.geometry import distance
-from ..robot.model import PUMA560, Robot
+from ..robot.chain import Chain
+from ..robot.model import PUMA560
 from ..world.base import World
 from .lattice_walk import Setup, plan_on_lattice
 from .params import PlannerParams
@@ -32,7 +33,7 @@ def baseline_target(tree: Tree, rng: np.random.Generator) -> np.ndarray:
 
 
 def plan_baseline(
-    world: World, problem: Problem, params: PlannerParams, seed: int, robot: Robot = PUMA560
+    world: World, problem: Problem, params: PlannerParams, seed: int, robot: Chain = PUMA560
 ) -> PlanResult:
     """Plan with the commonly used APF+RRT method on ``world``."""
     return plan_on_lattice("baseline", baseline_walk, world, problem, params, seed, robot, None)

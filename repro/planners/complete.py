@@ -64,9 +64,10 @@ import numpy.typing as npt
 from ..errors import ReproError
 from ..kernels.astar import FOUND
 from ..kernels.geometry import distance
+from ..robot.chain import Chain
 from ..robot.ik import goal_configurations
 from ..robot.kinematics import wrist_centre
-from ..robot.model import PUMA560, Robot
+from ..robot.model import PUMA560
 from ..world.arm_world import ArmWorld
 from ..world.base import World
 from .extras import ompl_installed
@@ -95,7 +96,7 @@ def fallback_planner() -> str:
 
 
 def plan_improved_complete(
-    world: World, problem: Problem, params: PlannerParams, seed: int, robot: Robot = PUMA560
+    world: World, problem: Problem, params: PlannerParams, seed: int, robot: Chain = PUMA560
 ) -> PlanResult:
     """Plan as :func:`repro.planners.improved.plan_improved`, with the fallback of the
     module docstring when the jump-out fails to escape."""

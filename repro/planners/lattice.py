@@ -20,7 +20,8 @@ import numpy as np
 import numpy.typing as npt
 
 from ..kernels import lattice as L
-from ..robot.model import PUMA560, Robot
+from ..robot.chain import Chain
+from ..robot.model import PUMA560
 
 Array = npt.NDArray[np.float64]
 
@@ -56,7 +57,7 @@ class Lattice:
         return L.Grid(self.origin, float(self.step), self.kmin, self.shape)
 
 
-def make_lattice(start: npt.ArrayLike, step: float, robot: Robot = PUMA560) -> Lattice:
+def make_lattice(start: npt.ArrayLike, step: float, robot: Chain = PUMA560) -> Lattice:
     """The lattice through the start's joints 1-3 with spacing ``step`` over the points
     within ``robot``'s limits (lower <= q <= upper, as the neighbour search tests)."""
     s = np.asarray(start, dtype=float)[:3].copy()

@@ -64,8 +64,9 @@ import numpy.typing as npt
 from ..kernels import astar as K
 from ..kernels import lattice as L
 from ..kernels.checks import CHECKS, MOTIONS, UNPROVEN_MOTIONS
+from ..robot.chain import Chain
 from ..robot.kinematics import arm_arrays, is_puma_structure
-from ..robot.model import PUMA560, Robot
+from ..robot.model import PUMA560
 from ..world.base import World
 from .details import Details
 from .field import goal_warnings
@@ -111,7 +112,7 @@ class Search:
     arrays: dict[str, np.ndarray] = field(default_factory=dict)
 
 
-def heuristic(ws: Workspace, lat: Lattice, goal: Array, tol: float, cost: str, robot: Robot):
+def heuristic(ws: Workspace, lat: Lattice, goal: Array, tol: float, cost: str, robot: Chain):
     """Fill ``ws.h`` with the heuristic for ``cost`` and ``ws.flags`` with the goal bits;
     returns the number of goal nodes.  The module docstring proves each admissible and
     consistent."""
@@ -199,7 +200,7 @@ def plan_lattice_astar(
     problem: Problem,
     params: PlannerParams,
     seed: int,
-    robot: Robot = PUMA560,
+    robot: Chain = PUMA560,
     cost: str = "dtheta",
     max_expansions: int = DEFAULT_EXPANSIONS,
 ) -> PlanResult:

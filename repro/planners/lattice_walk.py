@@ -25,8 +25,8 @@ from dataclasses import dataclass, field
 import numpy as np
 import numpy.typing as npt
 
+from ..robot.chain import Chain
 from ..robot.ik import solutions
-from ..robot.model import Robot
 from ..world.arm_world import ArmWorld
 from ..world.base import World
 from ..world.obstacles import Ball, ball_arrays
@@ -53,7 +53,7 @@ class Setup:
     radius) for the workspace RRT, its sampling ball (``origin``, joint 1, and ``reach``,
     the control point's greatest distance from it), the wall-clock ``deadline``
     (``time.perf_counter``; infinite on the PUMA560, whose runner keeps the time) and, on
-    the PUMA560, its :class:`~repro.robot.model.Robot` (None on another arm)."""
+    the PUMA560, its :class:`~repro.robot.chain.Chain` (None on another arm)."""
 
     params: PlannerParams
     rng: np.random.Generator
@@ -63,7 +63,7 @@ class Setup:
     warnings: list[str]
     centers: Array
     inflated: Array
-    robot: Robot | None
+    robot: Chain | None
     reach: float
     origin: Array = field(default_factory=lambda: ORIGIN)
     deadline: float = math.inf
@@ -82,7 +82,7 @@ def setup(
     problem: Problem,
     params: PlannerParams,
     seed: int,
-    robot: Robot,
+    robot: Chain,
     invisible: Ball | None,
 ) -> Setup:
     """Build a :class:`Setup` (the repulsion includes ``invisible`` when given)."""
@@ -117,7 +117,7 @@ def plan_on_lattice(
     problem: Problem,
     params: PlannerParams,
     seed: int,
-    robot: Robot,
+    robot: Chain,
     invisible: Ball | None,
 ) -> PlanResult:
     """Set up, ``walk`` and package the result of a planner that walks the lambda-lattice

@@ -45,8 +45,9 @@ from ..kernels.geometry import Balls, arm_points_one
 from ..kernels.motion import COLLIDES as COLLIDES_CODE
 from ..kernels.motion import FREE as FREE_CODE
 from ..kernels.motion import UNPROVEN as UNPROVEN_CODE
+from ..robot.chain import Chain
 from ..robot.kinematics import arm_arrays, arm_points, is_puma_structure
-from ..robot.model import PUMA560, Robot
+from ..robot.model import PUMA560
 from ..world.arm_world import ArmWorld
 from ..world.base import World
 from ..world.collision import pair_clearance
@@ -178,7 +179,7 @@ class Checker:
     configuration verdicts as the compiled Table 2 test, else None.
     """
 
-    def __init__(self, world: World, robot: Robot = PUMA560) -> None:
+    def __init__(self, world: World, robot: Chain = PUMA560) -> None:
         if not is_puma_structure(robot):
             raise ValueError("the checker's compiled motion test needs the PUMA560 structure")
         self.world = world

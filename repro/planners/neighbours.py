@@ -40,7 +40,7 @@ from ..kernels.step import (
 from ..kernels.walk import Lattice
 from ..robot.chain import Chain
 from ..robot.kinematics import is_puma_structure
-from ..robot.model import PUMA560, Robot
+from ..robot.model import PUMA560
 from ..world.base import World
 from .field import Field, potential
 from .motion import ArmChecker, Checker
@@ -171,7 +171,7 @@ class NeighbourSearch:
     reference."""
 
     def __init__(
-        self, world: World, field_: Field, params: PlannerParams, robot: Robot = PUMA560
+        self, world: World, field_: Field, params: PlannerParams, robot: Chain = PUMA560
     ) -> None:
         if not is_puma_structure(robot):
             raise ValueError("NeighbourSearch needs the PUMA560 structure of Table 1")
@@ -369,7 +369,7 @@ REACH_STARTS = 16
 @functools.lru_cache(maxsize=32)
 def control_reach(chain: Chain, k: int) -> float:
     """The control point's greatest distance from joint 1, m (the radius of the workspace
-    RRT's samples; for the PUMA560 the ``Robot.reach`` of Table 1's closed form): joint 1
+    RRT's samples; for the PUMA560 the ``Chain.reach`` of Table 1's closed form): joint 1
     turns the point about an axis through joint 1, so only joints 2..k change the
     distance; it is maximised over all their angles (their limits aside, as the PUMA's
     closed form) by bounded quasi-Newton descents from :data:`REACH_STARTS` fixed starts,

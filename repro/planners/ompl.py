@@ -37,9 +37,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ReproError
+from ..robot.chain import Chain
 from ..robot.ik import goal_configurations
 from ..robot.kinematics import wrist_centre
-from ..robot.model import PUMA560, Robot
+from ..robot.model import PUMA560
 from ..robot.numeric_ik import solve
 from ..world.arm_world import ArmWorld
 from ..world.base import World
@@ -70,7 +71,7 @@ class OmplPlanner:
         problem: Problem,
         params: PlannerParams,
         seed: int,
-        robot: Robot = PUMA560,
+        robot: Chain = PUMA560,
     ) -> PlanResult:
         return plan_ompl(world, problem, params, seed, self, robot)
 
@@ -136,7 +137,7 @@ def plan_ompl(
     params: PlannerParams,
     seed: int,
     planner: OmplPlanner,
-    robot: Robot = PUMA560,
+    robot: Chain = PUMA560,
 ) -> PlanResult:
     """One query of ``planner`` from ``problem.start`` to any goal configuration; none
     when the start is within the goal tolerance already (the path is the start, as every
@@ -219,7 +220,7 @@ def _validator_class(ob) -> type:
     return CheckerMotionValidator
 
 
-def joint_space(ob, robot: Robot = PUMA560, lower: Array | None = None, upper: Array | None = None):
+def joint_space(ob, robot: Chain = PUMA560, lower: Array | None = None, upper: Array | None = None):
     """OMPL's state space of joints 1-3 within Table 1's limits (or of as many joints as
     ``lower`` and ``upper`` give, within them)."""
     lo = robot.lower[:3] if lower is None else lower

@@ -33,9 +33,10 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import ReproError
+from ..robot.chain import Chain
 from ..robot.ik import goal_configurations
 from ..robot.kinematics import wrist_centre
-from ..robot.model import PUMA560, Robot, within_limits
+from ..robot.model import PUMA560, within_limits
 from ..world import open_world
 from ..world.base import World
 from ..world.obstacles import Ball
@@ -70,7 +71,7 @@ class Query(Problem):
     goal_configurations: Array = field(default_factory=lambda: np.empty((0, 3)))
     balls: tuple[Ball, ...] = ()
     checker: CollisionChecker | None = None
-    robot: Robot = PUMA560
+    robot: Chain = PUMA560
     joints: int = 3
     lower: Array = field(default_factory=lambda: PUMA560.lower[:3].copy())
     upper: Array = field(default_factory=lambda: PUMA560.upper[:3].copy())
@@ -283,7 +284,7 @@ def _from_start(q: Array, start: Array, name: str) -> Array:
     return q
 
 
-def first_fault(q: Array, checker: Checker, robot: Robot = PUMA560) -> str | None:
+def first_fault(q: Array, checker: Checker, robot: Chain = PUMA560) -> str | None:
     """Why the path ``q`` (n, 6) is not a valid plan, or None: the first state outside
     Table 1's limits, or the first move the exact motion validation does not prove free
     (it passes through a ball, or grazes one too closely to be proved)."""
@@ -311,7 +312,7 @@ def judge_path(
     params: PlannerParams,
     seed: int,
     backend: str | None = None,
-    robot: Robot = PUMA560,
+    robot: Chain = PUMA560,
 ) -> PlanResult:
     """The :class:`PlanResult` of a joint path a plug-in returned, validated on a checker
     of its own on ``world`` (:func:`first_fault`), its metrics and clearance measured on

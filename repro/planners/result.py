@@ -21,8 +21,9 @@ import numpy as np
 import numpy.typing as npt
 
 from ..kernels.geometry import end_points, path_clearance
+from ..robot.chain import Chain
 from ..robot.kinematics import arm_arrays, wrist_centre
-from ..robot.model import PUMA560, Robot
+from ..robot.model import PUMA560
 from ..world.arm_world import ArmWorld
 from .details import Details
 from .motion import ArmChecker, Checker, motion_steps
@@ -40,7 +41,7 @@ DENSE_SUM_AT = 1 << 22
 that, so the result does not depend on the chunking)."""
 
 
-def dense_dx_sum(path: Array, max_joint_step: float, robot: Robot = PUMA560) -> float:
+def dense_dx_sum(path: Array, max_joint_step: float, robot: Chain = PUMA560) -> float:
     """The wrist centre's path length along the executed joint-space segments of ``path``
     (k, 3), sampled at most ``max_joint_step`` apart, m: the Delta-X_sum of Eqs. (20)-(21)
     comparable with the lattice planners' (whose steps are short) for paths whose states

@@ -10,8 +10,9 @@ import numpy as np
 import numpy.typing as npt
 
 from ..kernels.geometry import any_within, arm_points_one
+from ..robot.chain import Chain
 from ..robot.kinematics import arm_arrays
-from ..robot.model import PUMA560, Robot
+from ..robot.model import PUMA560
 
 Array = npt.NDArray[np.float64]
 
@@ -24,7 +25,7 @@ class Trace:
 
     def __init__(
         self,
-        robot: Robot = PUMA560,
+        robot: Chain = PUMA560,
         point: Callable[[Array], Array] | None = None,
         width: int = 3,
     ) -> None:

@@ -1,9 +1,12 @@
-"""Any serial arm as data: the chain of revolute joints of a URDF, its forward kinematics
-and its collision spheres.
+"""Any serial arm as data, the PUMA560 among them: the chain of revolute joints, its
+forward kinematics and its collision model.
 
-The paper's planner is written for the PUMA560 of Table 1 (:mod:`.model`); an arm of the
-field's benchmarks (MotionBenchMaker's UR5 and Panda, a KUKA iiwa) is read here from its
-URDF: the joints from the root link to a tip link, each a fixed ``origin`` transform from
+The PUMA560 is Table 1's modified DH rows read as a chain (:mod:`.model`, through
+:mod:`.dh`), which keeps its rows (:attr:`Chain.dh`) for the closed forms of Table 1's
+structure (:mod:`.kinematics`, :mod:`.ik`) and has Table 2's link capsules as its
+collision model (:attr:`Chain.collision`), checked by its own world and checker.  An arm
+of the field's benchmarks (MotionBenchMaker's UR5 and Panda, a KUKA iiwa) is read here
+from its URDF: the joints from the root link to a tip link, each a fixed ``origin`` transform from
 its parent link's frame, an axis and limits; fixed joints fold into the next origin.  Its
 collision model is spheres: those of a spherized URDF (one ``<sphere>`` per
 ``<collision>``, in its link's frame), as VAMP and MotionBenchMaker use them, and spheres
@@ -16,6 +19,7 @@ Forward kinematics is numpy, batched; a test holds it to PyBullet's on the same 
 
 from __future__ import annotations
 
+import functools
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -64,6 +68,18 @@ def _rotation(axis: Array, q: Array) -> Array:
     out[:, 2, 0], out[:, 2, 1], out[:, 2, 2] = t * x * z - s * y, t * y * z + s * x, t * z * z + c
     out[:, 3, 3] = 1.0
     return out
+
+
+@dataclass(frozen=True)
+class DHLink:
+    """One modified (Craig) DH row, as Table 1's: alpha_{i-1} [rad], a_{i-1} [m], d_i [m],
+    the joint's range [rad]."""
+
+    alpha: float
+    a: float
+    d: float
+    lower: float
+    upper: float
 
 
 @dataclass(frozen=True, eq=False)
@@ -115,6 +131,15 @@ class Chain:
     """Which pairs of the arm's own links are checked, in words (:mod:`.srdf`)."""
     named_states: tuple[tuple[str, tuple[float, ...]], ...] = ()
     """The SRDF's named configurations (MoveIt's group states: "home", "ready", ...)."""
+    dh: tuple[DHLink, ...] = ()
+    """The modified DH rows the arm was read from, without theta offsets (Table 1's for
+    the PUMA560), which the closed forms of Table 1's structure read; none for an arm of a
+    URDF or of another table."""
+    collision: str = "spheres"
+    """The collision model: ``"spheres"`` (:attr:`spheres`, checked by
+    :class:`~repro.world.arm_world.ArmWorld`) or ``"capsules"`` (the PUMA560's Table 2 link
+    capsules about its arm points, of the planners' ``link_radius``, checked by its worlds,
+    :mod:`repro.world`)."""
 
     @property
     def dof(self) -> int:
@@ -125,6 +150,17 @@ class Chain:
         """Where joint 1 sits in the world, m (3,): the PUMA560's base origin, about which
         the paper's planners place their invisible obstacle and workspace samples."""
         return (self.base @ self.joints[0].origin)[:3, 3].copy()
+
+    @functools.cached_property
+    def reach(self) -> float:
+        """The wrist centre's greatest distance from the base origin, m, in the closed form
+        of Table 1's structure: the shoulder offset d2 is perpendicular to the plane of the
+        upper arm and forearm, so it is sqrt(d2^2 + (a2 + |(a3, d4)|)^2).  (Another arm's
+        control point: :func:`repro.planners.neighbours.control_reach`.)"""
+        if len(self.dh) < 4:
+            raise ValueError(f"{self.name}: the closed-form reach needs Table 1's DH rows")
+        l2, l3, l4 = self.dh[1], self.dh[2], self.dh[3]
+        return float(np.hypot(l2.d, l3.a + np.hypot(l4.a, l4.d)))
 
     @property
     def lower(self) -> Array:

@@ -37,7 +37,7 @@ from scipy.optimize import least_squares
 from .arms import URDF_DIR
 from .chain import Chain, read_chain
 from .kinematics import arm_points, link_frames
-from .model import A2, D2, D4, PUMA560, Robot
+from .model import A2, D2, D4, PUMA560, table1_arm
 
 Array = npt.NDArray[np.float64]
 RTB_PUMA = URDF_DIR / "rtb-puma560" / "puma560_robot.urdf"
@@ -182,10 +182,10 @@ def measured_constants(chain: Chain) -> tuple[list[float], list[float]]:
     return ours, theirs
 
 
-def _robot_with(a2: float, d2: float, d4: float) -> Robot:
-    L = PUMA560.links
+def _robot_with(a2: float, d2: float, d4: float) -> Chain:
+    L = PUMA560.dh
     links = (L[0], replace(L[1], d=d2), replace(L[2], a=a2), replace(L[3], d=d4), *L[4:])
-    return replace(PUMA560, links=links)
+    return table1_arm(links, "puma560-fit")
 
 
 def _arm_residual(p: Array, s: Array, q: Array, chain: Chain) -> Array:
@@ -298,7 +298,7 @@ def fit_rtb_puma(n: int = 300, seed: int = 0) -> CrossCheck:
     signs, offsets = np.r_[s_arm, s_wr], np.r_[x_arm[:3], x_wr[:3]]
     base = np.eye(4)
     base[:3, :3], base[:3, 3] = _rx(x_arm[3]) @ _ry(x_arm[4]), x_arm[5:8]
-    a3 = PUMA560.links[3].a
+    a3 = PUMA560.dh[3].a
     fitted = [None, x_c[8], a3, x_c[9], x_c[10], float(np.hypot(a3, x_c[10])), None]
     return CrossCheck(
         n=n,

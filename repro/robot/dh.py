@@ -43,7 +43,7 @@ import numpy as np
 
 from ..atomic import shown
 from ..errors import ReproError, refuse_unknown_keys
-from .chain import Chain, ChainJoint, Sphere
+from .chain import Chain, ChainJoint, DHLink, Sphere
 
 CONVENTIONS = ("modified", "standard")
 """The DH conventions a table may use."""
@@ -77,7 +77,8 @@ def chain_from_dh(
     spheres: tuple[Sphere, ...] = (),
 ) -> Chain:
     """The chain of the DH ``rows`` (each with ``a``, ``alpha``, ``d``, ``lower``,
-    ``upper`` and optionally ``offset``) under ``convention``."""
+    ``upper`` and optionally ``offset``) under ``convention``; modified rows without
+    offsets are kept as its :attr:`~.chain.Chain.dh`."""
     if convention not in CONVENTIONS:
         raise ReproError(f"convention {convention!r}: use one of {', '.join(CONVENTIONS)}")
     joints = []
@@ -92,7 +93,13 @@ def chain_from_dh(
         joints.append(ChainJoint(f"joint{i}", f"link{i}", origin, Z, r["lower"], r["upper"]))
     tip = np.eye(4) if convention == "modified" else fixed
     links = ("base", *(j.link for j in joints))
-    return Chain(name, np.eye(4), tuple(joints), links[-1], tip, tuple(spheres), links)
+    rows_kept = ()
+    if convention == "modified" and not any(r.get("offset", 0.0) for r in rows):
+        keys = ("alpha", "a", "d", "lower", "upper")
+        rows_kept = tuple(DHLink(*(float(r[k]) for k in keys)) for r in rows)
+    return Chain(
+        name, np.eye(4), tuple(joints), links[-1], tip, tuple(spheres), links, dh=rows_kept
+    )
 
 
 TOP_KEYS = ("name", "convention", "joints", "spheres")

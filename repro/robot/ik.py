@@ -29,8 +29,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from .chain import Chain
 from .kinematics import is_puma_structure, reach_shell
-from .model import PUMA560, Joints, Robot
+from .model import PUMA560, Joints
 
 DUPLICATE = 1e-6
 """Two solutions closer than this in every joint (rad) are one (the branches meet: at a
@@ -40,10 +41,10 @@ LIMIT_TOLERANCE = 1e-9
 closed form's rounding reaches about 1e-11 rad near a folded elbow)."""
 
 
-def _arm_constants(robot: Robot) -> tuple[float, float, float, float]:
+def _arm_constants(robot: Chain) -> tuple[float, float, float, float]:
     if not is_puma_structure(robot):
         raise ValueError("closed-form inverse kinematics needs the PUMA560 structure of Table 1")
-    return robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d
+    return robot.dh[2].a, robot.dh[3].a, robot.dh[1].d, robot.dh[3].d
 
 
 def _into_limits(angle: float, lo: float, hi: float) -> float | None:
@@ -58,7 +59,7 @@ def _into_limits(angle: float, lo: float, hi: float) -> float | None:
     return min(max(angle + k * math.tau, lo), hi)
 
 
-def branches(goal: npt.ArrayLike, robot: Robot = PUMA560) -> list[tuple[float, float, float]]:
+def branches(goal: npt.ArrayLike, robot: Chain = PUMA560) -> list[tuple[float, float, float]]:
     """All (theta1, theta2, theta3) placing the wrist centre at ``goal`` (m), ignoring the
     joint limits: four, or none (out of reach).  At a shoulder or elbow singularity two
     pairs coincide (up to rounding, or a whole turn); :func:`solutions` merges them."""
@@ -84,7 +85,7 @@ def branches(goal: npt.ArrayLike, robot: Robot = PUMA560) -> list[tuple[float, f
     return out
 
 
-def solutions(goal: npt.ArrayLike, robot: Robot = PUMA560) -> Joints:
+def solutions(goal: npt.ArrayLike, robot: Chain = PUMA560) -> Joints:
     """Every distinct arm configuration (k, 3), k <= 4, within Table 1's limits whose wrist
     centre is at ``goal``; shape (0, 3) when there is none."""
     lo, hi = robot.lower[:3], robot.upper[:3]
@@ -112,7 +113,7 @@ class Reach:
         return len(self.solutions) > 0
 
 
-def reach(goal: npt.ArrayLike, robot: Robot = PUMA560) -> Reach:
+def reach(goal: npt.ArrayLike, robot: Chain = PUMA560) -> Reach:
     """The solutions within the limits for ``goal``, with the reason when there are none."""
     sols = solutions(goal, robot)
     if len(sols):
@@ -138,7 +139,7 @@ def reach(goal: npt.ArrayLike, robot: Robot = PUMA560) -> Reach:
 
 
 def goal_configurations(
-    goal: npt.ArrayLike, in_collision: Callable[[Joints], bool], robot: Robot = PUMA560
+    goal: npt.ArrayLike, in_collision: Callable[[Joints], bool], robot: Chain = PUMA560
 ) -> npt.NDArray[np.float64]:
     """The collision-free solutions (k, 3) within the limits whose wrist centre is at ``goal``."""
     sols = solutions(goal, robot)

@@ -12,7 +12,8 @@ import numpy as np
 import numpy.typing as npt
 
 from ..kernels.geometry import Arm, arm_constants
-from .model import PUMA560, DHLink, Point, Robot, as_batch
+from .chain import Chain
+from .model import PUMA560, DHLink, Point, as_batch
 
 
 def link_transform(link: DHLink, theta: npt.ArrayLike) -> npt.NDArray[np.float64]:
@@ -36,7 +37,7 @@ def link_transform(link: DHLink, theta: npt.ArrayLike) -> npt.NDArray[np.float64
     return T
 
 
-def link_frames(q: npt.ArrayLike, robot: Robot = PUMA560) -> npt.NDArray[np.float64]:
+def link_frames(q: npt.ArrayLike, robot: Chain = PUMA560) -> npt.NDArray[np.float64]:
     """Eq. (2): the base-frame pose of every link frame 1..6.
 
     Parameters
@@ -49,16 +50,16 @@ def link_frames(q: npt.ArrayLike, robot: Robot = PUMA560) -> npt.NDArray[np.floa
     ndarray, shape (6, 4, 4) or (n, 6, 4, 4)
         ``frames[..., i, :, :]`` is ^0T_{i+1}.
     """
-    qb, single = as_batch(q, len(robot.links))
-    frames = np.empty((qb.shape[0], len(robot.links), 4, 4))
+    qb, single = as_batch(q, len(robot.dh))
+    frames = np.empty((qb.shape[0], len(robot.dh), 4, 4))
     T = np.broadcast_to(np.eye(4), (qb.shape[0], 4, 4))
-    for i, link in enumerate(robot.links):
+    for i, link in enumerate(robot.dh):
         T = T @ link_transform(link, qb[:, i])
         frames[:, i] = T
     return frames[0] if single else frames
 
 
-def arm_points(q: npt.ArrayLike, robot: Robot = PUMA560) -> Point:
+def arm_points(q: npt.ArrayLike, robot: Chain = PUMA560) -> Point:
     """The four points that carry the arm: base (frame 1), shoulder-offset end (frame 2),
     elbow (frame 3) and wrist centre (frame 4 = 5 = 6).
 
@@ -74,7 +75,7 @@ def arm_points(q: npt.ArrayLike, robot: Robot = PUMA560) -> Point:
     q = np.atleast_2d(q)
     if robot is not PUMA560 and not is_puma_structure(robot):
         return _arm_points_generic(q, robot, single)
-    a2, a3, d2, d4 = robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d
+    a2, a3, d2, d4 = robot.dh[2].a, robot.dh[3].a, robot.dh[1].d, robot.dh[3].d
     ang = np.empty((q.shape[0], 3))
     ang[:, :2] = q[:, :2]
     ang[:, 2] = q[:, 1] + q[:, 2]
@@ -92,9 +93,9 @@ def arm_points(q: npt.ArrayLike, robot: Robot = PUMA560) -> Point:
 
 
 @functools.lru_cache(maxsize=8)
-def is_puma_structure(robot: Robot) -> bool:
+def is_puma_structure(robot: Chain) -> bool:
     """Does ``robot`` have Table 1's structure (the one the closed forms here assume)?"""
-    L = robot.links
+    L = robot.dh
     return (
         np.allclose(
             [L[0].alpha, L[1].alpha, L[2].alpha, L[3].alpha], [0, -np.pi / 2, 0, -np.pi / 2]
@@ -103,24 +104,24 @@ def is_puma_structure(robot: Robot) -> bool:
     )
 
 
-def _arm_points_generic(qb: np.ndarray, robot: Robot, single: bool) -> Point:
-    qb, _ = as_batch(qb, len(robot.links))
+def _arm_points_generic(qb: np.ndarray, robot: Chain, single: bool) -> Point:
+    qb, _ = as_batch(qb, len(robot.dh))
     frames = link_frames(qb[:, :3], robot)  # wrist joints do not move frames 1-4
     pts = np.empty((qb.shape[0], 4, 3))
     pts[:, :3] = frames[:, :3, :3, 3]
-    l4 = robot.links[3]
+    l4 = robot.dh[3]
     p4_in_3 = np.array([l4.a, -l4.d * np.sin(l4.alpha), l4.d * np.cos(l4.alpha), 1.0])
     pts[:, 3] = (frames[:, 2] @ p4_in_3)[:, :3]
     return pts[0] if single else pts
 
 
-def wrist_centre(q: npt.ArrayLike, robot: Robot = PUMA560) -> Point:
+def wrist_centre(q: npt.ArrayLike, robot: Chain = PUMA560) -> Point:
     """The end point the paper plans for: the origin of frame 4, m, shape (3,) or (n, 3)."""
     return arm_points(q, robot)[..., 3, :]
 
 
 @functools.lru_cache(maxsize=16)
-def reach_shell(robot: Robot = PUMA560, samples: int = 3601) -> tuple[float, float]:
+def reach_shell(robot: Chain = PUMA560, samples: int = 3601) -> tuple[float, float]:
     """The least and greatest distance of the wrist centre from the base origin (the
     shoulder), m, over joint 3's range of Table 1 (``samples`` angles, its limits included,
     then as many about the nearest and the farthest).  Joints 1 and 2 turn the wrist centre
@@ -141,7 +142,7 @@ def reach_shell(robot: Robot = PUMA560, samples: int = 3601) -> tuple[float, flo
     return float(out[0].min()), float(out[1].max())
 
 
-def link_sweep_bounds(robot: Robot = PUMA560) -> npt.NDArray[np.float64]:
+def link_sweep_bounds(robot: Chain = PUMA560) -> npt.NDArray[np.float64]:
     """Per-link lever arms L_ki, m, shape (3 links, 3 joints): no point of link k (shoulder
     offset, upper arm, forearm) is farther than L_ki from the axis of joint i while joint i
     moves it, so along a straight joint motion dq every point of link k travels at most
@@ -152,8 +153,8 @@ def link_sweep_bounds(robot: Robot = PUMA560) -> npt.NDArray[np.float64]:
     |(a2, d2)| and a2 from their axes); the forearm with all three (the reach, a2 + f and
     f, with f = |(a3, d4)|).
     """
-    a2, d2 = robot.links[2].a, robot.links[1].d
-    forearm = float(np.hypot(robot.links[3].a, robot.links[3].d))
+    a2, d2 = robot.dh[2].a, robot.dh[1].d
+    forearm = float(np.hypot(robot.dh[3].a, robot.dh[3].d))
     return np.array(
         [
             [d2, 0.0, 0.0],
@@ -173,15 +174,15 @@ class NeighbourKinematics:
     :func:`arm_points`).  Valid for Table 1's structure only.
     """
 
-    def __init__(self, offsets: npt.ArrayLike, robot: Robot = PUMA560) -> None:
+    def __init__(self, offsets: npt.ArrayLike, robot: Chain = PUMA560) -> None:
         if not is_puma_structure(robot):
             raise ValueError("NeighbourKinematics needs the PUMA560 structure of Table 1")
         d = np.asarray(offsets, dtype=float)
         self.offsets = d
         delta = np.stack([d[:, 0], d[:, 1], d[:, 1] + d[:, 2]], axis=1)
         self.K = np.concatenate([np.cos(delta), np.sin(delta)], axis=1)  # (n, 6)
-        self.a2, self.a3 = robot.links[2].a, robot.links[3].a
-        self.d2, self.d4 = robot.links[1].d, robot.links[3].d
+        self.a2, self.a3 = robot.dh[2].a, robot.dh[3].a
+        self.d2, self.d4 = robot.dh[1].d, robot.dh[3].d
         self.n = len(d)
         self._W = np.zeros((6, 8))
         # the non-zero entries of W, row-major, in the order points() fills them
@@ -236,7 +237,7 @@ class NeighbourKinematics:
 
 
 @functools.lru_cache(maxsize=8)
-def arm_arrays(robot: Robot = PUMA560) -> Arm:
+def arm_arrays(robot: Chain = PUMA560) -> Arm:
     """The arm as the compiled kernels take it (:class:`repro.kernels.geometry.Arm`): Table
     1's (a2, a3, d2, d4), the lever arms of :func:`link_sweep_bounds` and the limits of
     joints 1-3.  Computed once per robot and shared: the kernels only read it."""

@@ -17,7 +17,8 @@ import numpy as np
 
 from ..atomic import shown, write_text_atomic
 from ..errors import ReproError
-from .model import DEFAULT_LINK_RADIUS, PUMA560, Robot
+from .chain import Chain
+from .model import DEFAULT_LINK_RADIUS, PUMA560
 
 URDF_PATH = Path(__file__).resolve().parents[2] / "urdf" / "puma560.urdf"
 """The committed, generated URDF of a source checkout (the PyBullet world loads it when it
@@ -58,7 +59,7 @@ def rpy_z_to(u: np.ndarray) -> tuple[float, float, float]:
     return (roll, pitch, 0.0)
 
 
-def link_segments(robot: Robot = PUMA560) -> dict[int, tuple[np.ndarray, np.ndarray]]:
+def link_segments(robot: Chain = PUMA560) -> dict[int, tuple[np.ndarray, np.ndarray]]:
     """The segment each arm link carries, in that link's own frame: {link index: (p, q)}.
 
     Link 1 carries the shoulder offset (to frame 2's origin), link 2 the upper arm (to
@@ -66,7 +67,7 @@ def link_segments(robot: Robot = PUMA560) -> dict[int, tuple[np.ndarray, np.ndar
     """
     segs = {}
     for i in (1, 2, 3):
-        nxt = robot.links[i]
+        nxt = robot.dh[i]
         end = np.array([nxt.a, -nxt.d * np.sin(nxt.alpha), nxt.d * np.cos(nxt.alpha)])
         segs[i] = (np.zeros(3), end)
     return segs
@@ -94,7 +95,7 @@ _INERTIAL = (
 )
 
 
-def urdf_text(robot: Robot = PUMA560, link_radius: float = DEFAULT_LINK_RADIUS) -> str:
+def urdf_text(robot: Chain = PUMA560, link_radius: float = DEFAULT_LINK_RADIUS) -> str:
     """The URDF document for ``robot`` with capsules of ``link_radius`` (m)."""
     grey = '      <material name="grey"/>\n'
     orange = '      <material name="orange"/>\n'
@@ -114,7 +115,7 @@ def urdf_text(robot: Robot = PUMA560, link_radius: float = DEFAULT_LINK_RADIUS) 
         "  </link>\n",
     ]
     segs = link_segments(robot)
-    for i, link in enumerate(robot.links, start=1):
+    for i, link in enumerate(robot.dh, start=1):
         out.append(f'  <link name="link{i}">\n')
         out.append(_INERTIAL)
         if i in segs:

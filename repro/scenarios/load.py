@@ -33,7 +33,8 @@ import numpy as np
 
 from ..atomic import shown
 from ..errors import ReproError, did_you_mean
-from ..robot.model import PUMA560, Robot
+from ..robot.chain import Chain
+from ..robot.model import PUMA560
 from ..world.obstacles import Ball, Box, box_to_balls, rotation_from_rpy
 from .arm import is_arm_scenario
 from .model import T0, Scenario
@@ -61,7 +62,7 @@ def builtin_names() -> list[str]:
     return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
-def load_scenario(spec: str | Path, robot: Robot = PUMA560) -> Scenario:
+def load_scenario(spec: str | Path, robot: Chain = PUMA560) -> Scenario:
     """Load a scenario from a path, or a built-in one by name, and validate it."""
     return parse_scenario(read_spec(spec), shown(spec), robot)
 
@@ -208,7 +209,7 @@ def _tables(src: str, data: dict, key: str) -> list[dict]:
     return items
 
 
-def parse_scenario(text: str, source: str = "<memory>", robot: Robot = PUMA560) -> Scenario:
+def parse_scenario(text: str, source: str = "<memory>", robot: Chain = PUMA560) -> Scenario:
     """Parse and validate scenario TOML text; ``source`` names it in error messages (as
     its ``repr`` when it holds unprintable characters)."""
     source = shown(source)
@@ -329,7 +330,7 @@ def _plain(value: Any) -> Any:
     return value
 
 
-def check_scenario(scenario: Scenario, robot: Robot = PUMA560) -> Scenario:
+def check_scenario(scenario: Scenario, robot: Chain = PUMA560) -> Scenario:
     """A scenario built in Python checked as a scenario file is (its name, every vector
     and radius, its boxes, its ``planner`` overrides, then :func:`validate`: limits,
     collisions, reach), with its numbers as plain float tuples; :class:`ReproError`

@@ -6,8 +6,9 @@ import numpy as np
 
 from ..errors import ReproError
 from ..planners.params import PlannerParams
+from ..robot.chain import Chain
 from ..robot.ik import reach
-from ..robot.model import PUMA560, Robot, within_limits
+from ..robot.model import PUMA560, within_limits
 from ..world.analytic import AnalyticWorld
 from ..world.collision import LINK_NAMES, closest_pair
 from ..world.obstacles import Ball
@@ -28,7 +29,7 @@ def _ball(ball: Ball) -> str:
 
 def validate(
     scenario: Scenario,
-    robot: Robot = PUMA560,
+    robot: Chain = PUMA560,
     params: PlannerParams | None = None,
     check_reach: bool = True,
 ) -> None:

@@ -15,8 +15,9 @@ import numpy.typing as npt
 
 from ..kernels.geometry import Balls as KernelBalls
 from ..kernels.geometry import arm_constants, arms_hit, config_hits, configs_hit, make_balls
+from ..robot.chain import Chain
 from ..robot.kinematics import arm_points, is_puma_structure
-from ..robot.model import DEFAULT_LINK_RADIUS, PUMA560, Robot
+from ..robot.model import DEFAULT_LINK_RADIUS, PUMA560
 from .collision import arm_clearance, arm_hits_balls
 from .obstacles import Ball, ball_arrays
 
@@ -30,7 +31,7 @@ class AnalyticWorld:
         self,
         balls: Sequence[Ball],
         link_radius: float = DEFAULT_LINK_RADIUS,
-        robot: Robot = PUMA560,
+        robot: Chain = PUMA560,
     ) -> None:
         self.balls = tuple(balls)
         self.link_radius = float(link_radius)

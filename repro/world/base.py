@@ -15,7 +15,7 @@ import numpy as np
 import numpy.typing as npt
 
 from ..kernels.geometry import Balls as KernelBalls
-from ..robot.model import Robot
+from ..robot.chain import Chain
 from .obstacles import Ball
 
 
@@ -25,7 +25,7 @@ class World(Protocol):
     name: str
     balls: tuple[Ball, ...]
     link_radius: float
-    robot: Robot
+    robot: Chain
 
     def link_points(self, q: npt.ArrayLike) -> npt.NDArray[np.float64]: ...
 

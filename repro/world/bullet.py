@@ -21,7 +21,8 @@ import numpy as np
 import numpy.typing as npt
 
 from ..errors import ReproError
-from ..robot.model import DEFAULT_LINK_RADIUS, PUMA560, Joints, Robot, as_batch
+from ..robot.chain import Chain
+from ..robot.model import DEFAULT_LINK_RADIUS, PUMA560, Joints, as_batch
 from ..robot.urdf import URDF_PATH, link_segments, rpy_z_to, urdf_text
 from .obstacles import Ball
 
@@ -64,7 +65,7 @@ class BulletWorld:
         self,
         balls: Sequence[Ball],
         link_radius: float = DEFAULT_LINK_RADIUS,
-        robot: Robot = PUMA560,
+        robot: Chain = PUMA560,
         *,
         gui: bool = False,
     ) -> None:
@@ -254,7 +255,7 @@ class BulletWorld:
                     physicsClientId=cid,
                 )
             )
-        links = self.robot.links[:3]
+        links = self.robot.dh[:3]
         pos = [[lk.a, -lk.d * np.sin(lk.alpha), lk.d * np.cos(lk.alpha)] for lk in links]
         orn = [p.getQuaternionFromEuler([lk.alpha, 0.0, 0.0]) for lk in links]
         k = BATCH_COPIES

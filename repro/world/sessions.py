@@ -9,11 +9,12 @@ import os
 import threading
 from collections.abc import Iterator, Sequence
 
-from ..robot.model import DEFAULT_LINK_RADIUS, PUMA560, Robot
+from ..robot.chain import Chain
+from ..robot.model import DEFAULT_LINK_RADIUS, PUMA560
 from .bullet import BulletWorld
 from .obstacles import Ball
 
-_SHARED: dict[tuple[int, int, float, Robot], BulletWorld] = {}
+_SHARED: dict[tuple[int, int, float, Chain], BulletWorld] = {}
 """The worlds :func:`shared_bullet_world` reuses, by process, thread, link radius and robot."""
 _BUSY: set[int] = set()
 """The ids of the shared worlds inside a ``with`` block right now."""
@@ -21,7 +22,7 @@ _BUSY: set[int] = set()
 
 @contextlib.contextmanager
 def shared_bullet_world(
-    balls: Sequence[Ball], link_radius: float = DEFAULT_LINK_RADIUS, robot: Robot = PUMA560
+    balls: Sequence[Ball], link_radius: float = DEFAULT_LINK_RADIUS, robot: Chain = PUMA560
 ) -> Iterator[BulletWorld]:
     """A :class:`BulletWorld` built once per process and thread (and link radius) and reused
     by every plan: the URDF and the batch body are loaded once, only the balls change.  It
@@ -46,7 +47,7 @@ def shared_bullet_world(
 
 @contextlib.contextmanager
 def bullet_world(
-    balls: Sequence[Ball], link_radius: float = DEFAULT_LINK_RADIUS, robot: Robot = PUMA560
+    balls: Sequence[Ball], link_radius: float = DEFAULT_LINK_RADIUS, robot: Chain = PUMA560
 ) -> Iterator[BulletWorld]:
     """Open a :class:`BulletWorld` and disconnect it on exit."""
     world = BulletWorld(balls, link_radius, robot)

@@ -276,7 +276,7 @@ def test_table_1_as_a_dh_chain_makes_the_puma560s_plans():
     joint for joint, on the paper's scenes and on Table 5's, away from contact (where the
     spheres, a little thinner than the capsules between their centres, may decide
     otherwise)."""
-    rows = [dict(a=k.a, alpha=k.alpha, d=k.d, lower=k.lower, upper=k.upper) for k in PUMA560.links]
+    rows = [dict(a=k.a, alpha=k.alpha, d=k.d, lower=k.lower, upper=k.upper) for k in PUMA560.dh]
     chain = chain_from_dh(rows, "modified", "puma-dh")
     chain = dataclasses.replace(chain, spheres=segment_spheres(chain, DEFAULT_LINK_RADIUS, 0.04))
     compared = 0

@@ -16,7 +16,7 @@ from repro.planners.motion import (
 )
 from repro.robot.arms import arm
 from repro.robot.kinematics import arm_points, link_sweep_bounds
-from repro.robot.model import DEFAULT_LINK_RADIUS, PUMA560, within_limits
+from repro.robot.model import DEFAULT_LINK_RADIUS, PUMA560, table1_arm, within_limits
 from repro.world import AnalyticWorld
 from repro.world.arm_world import ArmWorld
 from repro.world.obstacles import Ball
@@ -134,8 +134,8 @@ def test_link_sweep_bounds_bound_every_link_point(rng, link):
 def test_the_checker_refuses_a_robot_of_another_structure():
     import dataclasses
 
-    links = (dataclasses.replace(PUMA560.links[0], a=0.2), *PUMA560.links[1:])
-    other = dataclasses.replace(PUMA560, name="other", links=links)
+    links = (dataclasses.replace(PUMA560.dh[0], a=0.2), *PUMA560.dh[1:])
+    other = table1_arm(links, "other")
     with pytest.raises(ValueError, match="PUMA560 structure"):
         Checker(AnalyticWorld([], robot=other), other)
 

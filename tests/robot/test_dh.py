@@ -44,7 +44,7 @@ def standard_product(rows, q):
 
 
 def test_table_1_as_modified_dh_rows_is_the_puma560():
-    rows = [dict(a=k.a, alpha=k.alpha, d=k.d, lower=k.lower, upper=k.upper) for k in PUMA560.links]
+    rows = [dict(a=k.a, alpha=k.alpha, d=k.d, lower=k.lower, upper=k.upper) for k in PUMA560.dh]
     chain = chain_from_dh(rows, "modified", "puma")
     q = np.random.default_rng(0).uniform(PUMA560.lower, PUMA560.upper, (100, 6))
     assert np.abs(chain.frames(q)[:, 1:] - link_frames(q)).max() < 1e-12

@@ -95,7 +95,7 @@ def test_a_solution_on_a_joint_limit_is_kept():
 
 def test_singular_branches_are_merged():
     # a goal on the shoulder-singular cylinder x^2 + y^2 = d2^2 (joint 1 axis at distance d2)
-    d2 = PUMA560.links[1].d
+    d2 = PUMA560.dh[1].d
     goal = np.array([d2 * np.cos(0.3), d2 * np.sin(0.3), 0.5])
     sols = solutions(goal)
     d = np.max(np.abs(sols[:, None] - sols[None]), axis=2) + np.eye(len(sols))

@@ -34,8 +34,9 @@ import numpy as np
 import numpy.typing as npt
 
 from ...planners.neighbours import CURRENT, FORCE_DIGITS, OFFSETS, NeighbourSearch
+from ...robot.chain import Chain
 from ...robot.kinematics import arm_points, is_puma_structure
-from ...robot.model import PUMA560, Robot
+from ...robot.model import PUMA560
 
 Array = npt.NDArray[np.float64]
 
@@ -45,7 +46,7 @@ AT = ("wrist", "links")
 """Where the force is taken: the wrist centre, or also the control points' repulsion."""
 
 
-def arm_jacobians(q: npt.ArrayLike, robot: Robot = PUMA560) -> Array:
+def arm_jacobians(q: npt.ArrayLike, robot: Chain = PUMA560) -> Array:
     """d(arm point)/d(theta_1..3) of the four arm points of
     :func:`~repro.robot.kinematics.arm_points` (base, shoulder offset, elbow, wrist centre).
 
@@ -62,7 +63,7 @@ def arm_jacobians(q: npt.ArrayLike, robot: Robot = PUMA560) -> Array:
     if not is_puma_structure(robot):
         raise ValueError("arm_jacobians needs the PUMA560 structure of Table 1")
     t = np.asarray(q, dtype=float)
-    a2, a3, d2, d4 = robot.links[2].a, robot.links[3].a, robot.links[1].d, robot.links[3].d
+    a2, a3, d2, d4 = robot.dh[2].a, robot.dh[3].a, robot.dh[1].d, robot.dh[3].d
     c1, s1 = math.cos(t[0]), math.sin(t[0])
     c2, s2 = math.cos(t[1]), math.sin(t[1])
     c23, s23 = math.cos(t[1] + t[2]), math.sin(t[1] + t[2])

@@ -17,8 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 import numpy.typing as npt
 
+from ...robot.chain import Chain
 from ...robot.kinematics import wrist_centre
-from ...robot.model import PUMA560, Robot
+from ...robot.model import PUMA560
 from .. import data as paper
 
 Array = npt.NDArray[np.float64]
@@ -100,7 +101,7 @@ def joints(row: int) -> Array:
 
 
 @functools.lru_cache(maxsize=256)
-def position(row: int, robot: Robot = PUMA560) -> Array:
+def position(row: int, robot: Chain = PUMA560) -> Array:
     """Row ``row``'s wrist centre from the kinematics, m, shape (3,) (computed once;
     read-only)."""
     q = np.zeros(6)

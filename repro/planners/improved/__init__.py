@@ -39,7 +39,8 @@ import numpy.typing as npt
 
 from ...kernels.geometry import distance
 from ...kernels.walk import BUDGET, EXTREME, FULL, NO_CANDIDATE, REACHED, WalkParams, walk_steps
-from ...robot.model import PUMA560, Robot
+from ...robot.chain import Chain
+from ...robot.model import PUMA560
 from ...world.base import World
 from ..lattice_walk import Setup, plan_on_lattice
 from ..params import PlannerParams
@@ -58,7 +59,7 @@ joints then reached with the next step's target (X_ggg, or None for a fresh X_gg
 
 
 def plan_improved(
-    world: World, problem: Problem, params: PlannerParams, seed: int, robot: Robot = PUMA560
+    world: World, problem: Problem, params: PlannerParams, seed: int, robot: Chain = PUMA560
 ) -> PlanResult:
     """Plan with the improved method on ``world`` from ``problem.start`` (rad) to
     ``problem.goal`` (m); the planner's rng is ``default_rng(seed)``."""

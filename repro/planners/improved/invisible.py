@@ -15,14 +15,15 @@ from __future__ import annotations
 import numpy as np
 import numpy.typing as npt
 
+from ...robot.chain import Chain
 from ...robot.kinematics import wrist_centre
-from ...robot.model import PUMA560, Robot
+from ...robot.model import PUMA560
 from ...world.obstacles import Ball
 from ..params import PlannerParams
 
 
 def invisible_obstacle(
-    params: PlannerParams, robot: Robot = PUMA560, start: npt.ArrayLike | None = None
+    params: PlannerParams, robot: Chain = PUMA560, start: npt.ArrayLike | None = None
 ) -> Ball | None:
     """Sec. 4.2.3's invisible obstacle under ``params.invisible_at``: a ball of radius
     ``invisible_factor`` x the link radius at the base origin (frame 1), or at the end point
