@@ -190,15 +190,23 @@ def run_arm_plan(args: argparse.Namespace, text: str) -> int:
 
 def arm_summary(r: Record) -> str:
     """The one-line summary of another arm's plan: the PUMA560's measures, over the
-    lattice's joints and its control point, with the joint path and the tool's travel."""
+    lattice's joints and its control point, with the joint path (a simplified one's raw
+    length and cost beside) and the tool's travel."""
     goal = "goal configuration" if r.scenario_data.goal_q is not None else "goal"
     status = f"reached the {goal}" if r.success else f"FAILED: {r.reason}"
     check = "free" if r.dense_valid else "COLLIDES"
+    d = r.details
+    raw = (
+        ""
+        if d.raw_joint_length is None
+        else f"; simplified from {d.raw_joint_length:.3f} rad in "
+        f"{(d.simplify_s or 0.0) * 1e3:.1f} ms, {d.simplify_motion_checks} motion checks"
+    )
     return (
         f"{r.scenario} {r.planner} seed {r.seed} ({r.robot}, {r.joints.shape[1]} joints, "
         f"lattice joints 1-{r.moved_joints}): {status}; s_sum {r.s_sum} moves, dtheta_sum "
         f"{r.dtheta_sum:.4f} rad (joints 1-{r.moved_joints}), dx_sum {r.dense_dx_sum:.4f} m "
-        f"(control point, densely sampled), joint path {r.joint_length:.3f} rad (L2), tip "
+        f"(control point, densely sampled), joint path {r.joint_length:.3f} rad (L2{raw}), tip "
         f"travel {r.tip_travel:.3f} m, extreme points {list(r.extreme_points) or 'none'}, "
         f"final distance {r.final_distance:.4f} m, {clearance_text(r.min_clearance)} (dense "
         f"re-check: {check}), {r.checks} checks, {r.motion_checks} motion checks, "

@@ -217,12 +217,15 @@ def _open(a, b, ca, cb, bounds):
 @kernel
 def certify(qa, qb, arm, prims, min_res, max_eval, counts):
     """The exact adaptive test of the straight motion qa -> qb: FREE, COLLIDES or
-    UNPROVEN (:mod:`.motion`'s codes), counted (``counts``: checks, motions, unproven)."""
+    UNPROVEN (:mod:`.motion`'s codes), counted (``counts``: checks, motions, unproven).
+    Its buffers start at :data:`FIRST_ROWS` halves and double as the bisection needs them,
+    up to ``max_eval`` + 2 (a short motion allocates little)."""
     counts[1] += 1
     dof, m = qa.shape[0], arm.bounds.shape[0]  # the clearances: spheres, then pairs
     frames = np.empty((dof + 1, 4, 4))
     centres = np.empty((arm.radii.shape[0], 3))
-    cap = max_eval + 2
+    most = max_eval + 2
+    cap = min(most, FIRST_ROWS)
     A, B = np.empty((cap, dof)), np.empty((cap, dof))
     CA, CB = np.empty((cap, m)), np.empty((cap, m))
     A[0], B[0] = qa, qb
@@ -250,9 +253,15 @@ def certify(qa, qb, arm, prims, min_res, max_eval, counts):
                 keep += 1
         if keep == 0:
             return FREE
-        if shortest <= min_res or used + keep > max_eval or 2 * keep > cap:
+        if shortest <= min_res or used + keep > max_eval or 2 * keep > most:
             counts[2] += 1
             return UNPROVEN
+        if 2 * keep > cap:  # the next level's halves need more rows
+            cap = min(most, max(2 * cap, 2 * keep))
+            A, B = _grown(A, keep, cap), _grown(B, keep, cap)
+            CA, CB = _grown(CA, keep, cap), _grown(CB, keep, cap)
+            NA, NB = np.empty((cap, dof)), np.empty((cap, dof))
+            NCA, NCB = np.empty((cap, m)), np.empty((cap, m))
         hit = False
         for h in range(keep):
             for i in range(dof):
@@ -272,6 +281,18 @@ def certify(qa, qb, arm, prims, min_res, max_eval, counts):
         B, NB = NB, B
         CA, NCA = NCA, CA
         CB, NCB = NCB, CB
+
+
+FIRST_ROWS = 64
+"""The halves :func:`certify`'s buffers hold at first."""
+
+
+@kernel
+def _grown(X, rows, cap):
+    """A (cap, columns) copy of X holding its first ``rows`` rows."""
+    out = np.empty((cap, X.shape[1]))
+    out[:rows] = X[:rows]
+    return out
 
 
 @kernel

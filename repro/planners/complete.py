@@ -77,7 +77,7 @@ from .lattice_astar import NAME as LATTICE_ASTAR
 from .lattice_astar import STATUS, make_lattice, search_lattice
 from .lattice_walk import Setup, plan_on_chain, plan_on_lattice
 from .motion import Checker, motion_steps
-from .ompl import OmplPlanner, connect, connect_arm, goal_configuration
+from .ompl import OmplPlanner, connect, connect_arm, goal_configuration, reduce_vertices
 from .params import PlannerParams
 from .problem import START_COLLIDES, ArmProblem, ArmSettings, Problem
 from .result import ArmPlan, Fallbacks, PlanResult, dense_dx_sum
@@ -204,7 +204,7 @@ class TrapWatch:
             if self.goals is None:
                 self.goals = goal_configurations(st.goal, checker.colliding, st.robot)
             raw = connect(checker, T, self.goals, st.params, int(st.rng.integers(SEED_SPAN)))
-        return None if raw is None else shortcut(checker, raw)
+        return None if raw is None else reduce_vertices(checker, raw)
 
 
 def lattice_path(checker: Checker, T: Array, st: Setup) -> Array | None:
@@ -221,20 +221,6 @@ def lattice_path(checker: Checker, T: Array, st: Setup) -> Array | None:
     except ValueError as exc:
         raise ReproError(f"improved-complete's lattice A* fallback: {exc}") from None
     return found.joints if found.status == STATUS[FOUND] else None
-
-
-def shortcut(checker: Checker, path: Array) -> Array | None:
-    """Greedy shortcut of ``path`` (n, 3): from each kept state, the farthest later state
-    whose straight motion ``checker`` proves FREE.  None when some state's next motion is
-    not provably free (the path cannot be executed)."""
-    kept, i = [0], 0
-    while i < len(path) - 1:
-        j = next((j for j in range(len(path) - 1, i, -1) if checker.free(path[i], path[j])), i)
-        if j == i:
-            return None
-        kept.append(j)
-        i = j
-    return path[kept]
 
 
 def plan_complete_on_chain(

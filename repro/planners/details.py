@@ -29,7 +29,11 @@ class Details:
     of the field's Sec. 3.1 cover.  Its ``improved-complete``: ``fallback_ran``, whether
     the fallback planned; ``walk_reason``, why the walk handed over; ``ik_s``,
     ``ik_starts`` and ``ik_found``, the numeric IK of a goal point (s, starts, a solution
-    found)."""
+    found).  A sampling planner on another arm, whose path is simplified
+    (:func:`repro.planners.ompl.simplify`): ``raw_path``, the path it returned, flattened
+    (its ``path_states`` configurations of the arm's joints), ``raw_joint_length`` its
+    length (L2, rad), ``simplify_s`` and ``simplify_motion_checks`` what simplifying it
+    cost (s, and motion checks, counted in the plan's too)."""
 
     status: str | None = None
     cost: str | None = None
@@ -50,6 +54,10 @@ class Details:
     ik_s: float | None = None
     ik_starts: int | None = None
     ik_found: bool | None = None
+    raw_path: tuple[float, ...] | None = None
+    raw_joint_length: float | None = None
+    simplify_s: float | None = None
+    simplify_motion_checks: int | None = None
 
     def to_json(self) -> dict[str, Any]:
         """The reported fields, in field order (a non-finite float is written as null by

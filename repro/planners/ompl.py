@@ -357,6 +357,74 @@ def out_of_reach(chain, problem: ArmProblem, settings: ArmSettings) -> str:
     return f": the goal is {far:.3f} m from joint 1, beyond the control point's reach {reach:.3f} m"
 
 
+def reduce_vertices(checker: CollisionChecker, path: Array) -> Array | None:
+    """Greedy shortcut of ``path`` (n, joints): from each kept state, the farthest later
+    state whose straight motion ``checker`` proves FREE.  None when some state's next
+    motion is not provably free (the path cannot be executed)."""
+    kept, i = [0], 0
+    while i < len(path) - 1:
+        j = next((j for j in range(len(path) - 1, i, -1) if checker.free(path[i], path[j])), i)
+        if j == i:
+            return None
+        kept.append(j)
+        i = j
+    return path[kept]
+
+
+SIMPLIFY_ATTEMPTS = 30
+"""Random shortcuts :func:`simplify` tries (each at most one motion check).  On 18 UR5
+problems of MotionBenchMaker (RRT-Connect, seed 0) the median raw path of 15.1 rad (L2)
+became 9.5 rad with the vertices reduced alone, 7.7 with 10 or 30 shortcuts and 7.6 with
+100, which took 2.5 times as long as 30 (median 39 ms against 16 ms of CPU)."""
+
+
+def simplify(
+    checker: CollisionChecker,
+    path: Array,
+    rng: np.random.Generator,
+    attempts: int = SIMPLIFY_ATTEMPTS,
+) -> Array:
+    """A sampling planner's ``path`` (p, joints; its moves proved free) shortened as OMPL's
+    simplifier shortens it, every new move proved free by ``checker``'s exact test: the
+    vertices reduced (:func:`reduce_vertices`), then ``attempts`` random shortcuts, each
+    between two points drawn uniformly along the path's joint-space length (L2) and kept
+    when the straight move joining them is free (a part of a free move is free), then the
+    vertices reduced again.  The ends are kept; the length never grows."""
+    path = reduce_vertices(checker, path)
+    assert path is not None, "a planner's path is made of free moves"
+    for _ in range(attempts):
+        steps = np.linalg.norm(np.diff(path, axis=0), axis=1)
+        if len(path) < 3 or not steps.sum() > 0:
+            break
+        ends = np.concatenate([[0.0], np.cumsum(steps)])
+        s, t = np.sort(rng.random(2) * ends[-1])
+        i = min(int(np.searchsorted(ends, s, side="right")) - 1, len(steps) - 1)
+        j = min(int(np.searchsorted(ends, t, side="right")) - 1, len(steps) - 1)
+        if i == j:
+            continue  # on one move: already straight
+        a = path[i] + (s - ends[i]) / steps[i] * (path[i + 1] - path[i])
+        b = path[j] + (t - ends[j]) / steps[j] * (path[j + 1] - path[j])
+        if checker.free(a, b):
+            path = np.concatenate([path[: i + 1], a[None], b[None], path[j + 1 :]])
+    out = reduce_vertices(checker, path)
+    assert out is not None
+    return out
+
+
+def simplified(
+    checker: ArmChecker, path: Array, seed: int, details: Details
+) -> Array:
+    """:func:`simplify` of another arm's solved ``path`` (its rng ``default_rng(seed)``),
+    with the raw path, its length and what simplifying cost written into ``details``."""
+    t0, before = time.perf_counter(), checker.motion_checks
+    out = simplify(checker, path, np.random.default_rng(seed))
+    details.raw_path = tuple(float(x) for x in path.ravel())
+    details.raw_joint_length = float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+    details.simplify_s = time.perf_counter() - t0
+    details.simplify_motion_checks = checker.motion_checks - before
+    return out
+
+
 def plan_ompl_arm(
     planner: OmplPlanner,
     world: ArmWorld,
@@ -366,7 +434,8 @@ def plan_ompl_arm(
     seed: int,
 ) -> ArmPlan:
     """One query of ``planner`` from ``problem.start`` to the goal configuration on
-    ``world`` (for a goal point, a numeric IK solution: :func:`goal_configuration`)."""
+    ``world`` (for a goal point, a numeric IK solution: :func:`goal_configuration`), its
+    path simplified (:func:`simplified`; ``path_states`` counts the raw path's)."""
     t0 = time.perf_counter()
     checker = ArmChecker(world)
     start = np.asarray(problem.start, dtype=float)
@@ -380,4 +449,6 @@ def plan_ompl_arm(
     else:
         path, ok, reason, clock = connect_arm(checker, start, goal, params, seed, planner)
     details.path_states, details.time_guard_hit = len(path), bool(clock)
+    if ok:  # simplified, as OMPL's and VAMP's benchmarks report paths
+        path = simplified(checker, path, seed, details)
     return ArmPlan(path, ok, reason, [], checker, time.perf_counter() - t0, details)

@@ -44,8 +44,9 @@ def summary_table(results: list[Record], planners: list[str]) -> list[str]:
     """Per planner: success, reached X_g0, costs and path quality (medians [IQR])."""
     L = [
         "| planner | solved (Wilson 95 %) | reached X_g0 | time s | checks | motion checks "
-        "| path length (L2, rad) | tip travel ΔX (m) | least clearance (m) | dense re-check |",
-        "|---|---|---|---|---|---|---|---|---|---|",
+        "| path length (L2, rad) | raw path length (L2, rad) | tip travel ΔX (m) "
+        "| least clearance (m) | dense re-check |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     g = _by(results, "planner")
     for name in planners:
@@ -54,11 +55,12 @@ def summary_table(results: list[Record], planners: list[str]) -> list[str]:
         paper = any(r.reached_point is not None for r in rs) and name != COMPLETE
         reached = str(sum(bool(r.reached_point) for r in rs)) if paper else "–"
         valid = sum(bool(r.dense_valid) for r in ok)
+        raw = [r.details.raw_joint_length for r in ok if r.details.raw_joint_length is not None]
         L.append(
             f"| {name} | {success_text(len(ok), len(rs))} | {reached} "
             f"| {quartiles([r.plan_s for r in rs])} | {quartiles([r.checks for r in rs])} "
             f"| {quartiles([r.motion_checks for r in rs])} "
-            f"| {quartiles([r.joint_length for r in ok])} "
+            f"| {quartiles([r.joint_length for r in ok])} | {quartiles(raw) if raw else '–'} "
             f"| {quartiles([r.tip_travel for r in ok])} "
             f"| {quartiles([r.min_clearance for r in ok])} | {valid}/{len(ok)} free |"
         )
@@ -185,7 +187,10 @@ def markdown(results: list[Record], iks: list[IKResult], meta: dict) -> str:
         "adjacent ones and those its SRDF (VAMP's) disables, as MoveIt and VAMP check it "
         "(docs/arms.md; the spheres being conservative, a goal configuration may "
         "self-collide: such a problem is unsolvable here).  Every path is re-checked at "
-        "0.01 rad against the exact primitives and itself (last column).  Lattice "
+        "0.01 rad against the exact primitives and itself (last column).  OMPL's paths are "
+        "simplified as OMPL's and VAMP's benchmarks report them (vertices reduced, 30 "
+        "random shortcuts, every new move exactly checked; its time and checks counted in "
+        "the plan's), the raw path's length beside.  Lattice "
         f"settings: moved joints {meta['moved']}, wrist joints `{meta['wrist']}`, time "
         f"limit {meta['time_limit']:g} s per plan.  Medians [IQR]; times, checks and "
         "motion checks over every plan, path measures over solved plans.",
@@ -272,9 +277,9 @@ def suite_markdown(results: list[Record], robot: str, meta: dict[str, Any]) -> s
         "point, the start its zero configuration or, where that collides with the arm "
         "itself, its SRDF's nearest named one (docs/arms.md).  One checker for all, "
         "self-collision included (the arm's SRDF), every path re-checked at 0.01 rad.  "
-        "OMPL's planners plan to a goal configuration found "
-        "by numeric IK.  Medians [IQR]; times and checks over every plan, path measures "
-        "over solved plans.",
+        "OMPL's planners plan to a goal configuration found by numeric IK, their paths "
+        "simplified (the raw length beside).  Medians [IQR]; times and checks over every "
+        "plan, path measures over solved plans.",
         "",
     ]
     for fam in dict.fromkeys(r.tags["family"] for r in results):

@@ -475,10 +475,11 @@ ARM_EFFECTS = {
             "bqga_box": (0.1, (True, 41, 4388)),
         },
     ),
-    ("rrtconnect", UR5_BOX, "goal", ()): ((True, 5, 1004), {"ompl_iterations": (1, (False, 0, 6))}),
+    # OMPL's solved paths are simplified on another arm (its checks counted in the plan's)
+    ("rrtconnect", UR5_BOX, "goal", ()): ((True, 4, 2308), {"ompl_iterations": (1, (False, 0, 6))}),
     ("rrtconnect-simplify", UR5_BOX, "goal", ()): (
-        (True, 4, 4938),
-        {"ompl_simplify_checks": (1, (True, 5, 5161))},
+        (True, 4, 5873),
+        {"ompl_simplify_checks": (1, (True, 4, 6318))},
     ),
     ("improved", PANDA_BOX, "start", (("max_jumpouts", 3),)): (
         (False, 56, 11123),

@@ -117,6 +117,23 @@ def test_compiled_motion_test_equals_its_reference():
     assert len(verdicts) >= 2
 
 
+def test_the_motion_test_grows_its_buffers_to_the_same_verdicts():
+    """Long motions bisect into more halves than the kernel's first buffers hold: they
+    grow, and verdicts and counts stay the reference's."""
+    sc, world = world_of(BOX)
+    checker = ArmChecker(world)
+    rng = np.random.default_rng(6)
+    deepest = 0
+    for _ in range(60):
+        qa = np.asarray(sc.start) + rng.normal(0, 0.5, 6)
+        qb = qa + rng.normal(0, 2.0, 6)
+        before = checker.checks
+        verdict = checker.motion(qa, qb)
+        assert (verdict, checker.checks - before) == certify_reference(world, qa, qb)
+        deepest = max(deepest, checker.checks - before)
+    assert deepest > 4 * KC.FIRST_ROWS  # some motion needed grown buffers
+
+
 def test_a_free_motion_is_free_when_sampled_densely():
     sc, world = world_of(SHELF)
     checker = ArmChecker(world)
@@ -192,6 +209,29 @@ def test_ompl_on_an_arm_reaches_the_goal_configuration():
         plan = plan_arm(name, world, problem, PlannerParams(), ArmSettings(), 1)
         r = measure(plan, world, name, problem, 1, PlannerParams(), ArmSettings())
         assert r.success and r.at_goal and r.dense_valid, (name, r.reason)
+
+
+def _length(path) -> float:
+    return float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
+
+
+@pytest.mark.skipif(not ompl_installed(), reason="needs the [ompl] extra")
+def test_ompl_paths_on_an_arm_are_simplified_with_the_raw_path_kept():
+    """box-0001, seed 0: RRT-Connect's 6 states (13.37 rad, L2) simplify to 8.86 rad, every
+    new move proved free by a fresh checker, the ends kept, the same for the same seed."""
+    sc, world = world_of(BOX)
+    problem = ArmProblem(sc.start, sc.goal, sc.name)
+    plan = plan_arm("rrtconnect", world, problem, PlannerParams(), ArmSettings(), 0)
+    d = plan.details
+    raw = np.array(d.raw_path).reshape(d.path_states, 6)
+    assert d.raw_joint_length == pytest.approx(_length(raw)) == pytest.approx(13.3727, abs=1e-4)
+    assert _length(plan.path) == pytest.approx(8.855, abs=1e-3)
+    assert np.array_equal(plan.path[[0, -1]], raw[[0, -1]])
+    fresh = ArmChecker(world)
+    assert all(fresh.free(a, b) for a, b in zip(plan.path, plan.path[1:], strict=False))
+    assert d.simplify_motion_checks > 0 and d.simplify_s > 0
+    again = plan_arm("rrtconnect", world, problem, PlannerParams(), ArmSettings(), 0)
+    assert np.array_equal(again.path, plan.path)
 
 
 def test_a_paper_scene_is_placed_at_the_arms_joint_1():

@@ -146,13 +146,13 @@ def test_every_fallback_move_is_counted_by_the_planners_checker(monkeypatch):
     whose counts are the result's."""
     sc = table("table7/s2")
     calls = []
-    real = complete.shortcut
+    real = complete.reduce_vertices
 
     def spy(checker, path):
         calls.append(checker)
         return real(checker, path)
 
-    monkeypatch.setattr(complete, "shortcut", spy)
+    monkeypatch.setattr(complete, "reduce_vertices", spy)
     r = run_plan(sc, "improved-complete", 0, "analytic")
     assert r.success and len(calls) == len(r.fallback.started)
     assert all(c is calls[0] for c in calls)
@@ -164,7 +164,7 @@ def test_shortcut_keeps_only_provably_free_motions():
     r = run_plan(sc, "improved", 0, "analytic")
     world = AnalyticWorld(sc.balls, r.params.link_radius)
     path = np.asarray(r.joints)[:, :3]
-    out = complete.shortcut(complete.Checker(world), path)
+    out = complete.reduce_vertices(complete.Checker(world), path)
     assert out is not None and 2 <= len(out) < len(path)
     assert np.array_equal(out[0], path[0]) and np.array_equal(out[-1], path[-1])
     fresh = complete.Checker(world)
@@ -172,4 +172,4 @@ def test_shortcut_keeps_only_provably_free_motions():
     rng = np.random.default_rng(0)
     qs = rng.uniform(-2.0, 2.0, (2000, 3))
     hit = qs[np.asarray(world.in_collision(qs), dtype=bool)][0]
-    assert complete.shortcut(complete.Checker(world), np.stack([path[0], hit])) is None
+    assert complete.reduce_vertices(complete.Checker(world), np.stack([path[0], hit])) is None
