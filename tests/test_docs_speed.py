@@ -5,6 +5,10 @@ them kept, atomically."""
 import re
 from pathlib import Path
 
+import pytest
+
+from repro.planners.extras import ompl_installed
+from repro.studies.speed_targets import VAMP_MEDIAN_US, Target, mbm_rrtconnect, targets
 from repro.studies.timing import (
     PAGE_BEGIN,
     PAGE_END,
@@ -55,3 +59,27 @@ def test_the_committed_page_was_written_by_make_bench() -> None:
     assert block.lstrip().startswith("Measured by `make bench`")
     assert HEADER.search(block), "the block does not name its date, CPU and cores"
     assert "### Targets" in block
+
+
+def test_the_motionbenchmaker_target_is_measured_against_its_floor() -> None:
+    """``make bench``'s MotionBenchMaker row: RRT-Connect on one problem per scene, its
+    median plan with and without simplification beside its checks at the compiled batch
+    rate, judged against 10 times VAMP's median (no time is asserted)."""
+    if not ompl_installed():
+        pytest.skip("needs the [ompl] extra")
+    m = mbm_rrtconnect("ur5", per_scene=1)
+    assert m["problems"] == 7 and 0 <= m["solved"] <= 7
+    assert 0 < m["floor"] and 0 < m["plan"] <= m["simplified"]
+    rows = [t for t in targets_with_mbm(targets, m) if "MotionBenchMaker ur5" in t.what]
+    assert len(rows) == 1 and isinstance(rows[0], Target)
+    assert rows[0].goal == pytest.approx(10 * VAMP_MEDIAN_US["ur5"] * 1e-3)
+
+
+def targets_with_mbm(targets, m):
+    """The targets of a run that measured only the MotionBenchMaker row (the others'
+    measurements stand-ins, their floors measured as ``targets`` measures them)."""
+    keys = ("walk_step", "step_kernel", "plan51_analytic", "step_bullet", "plan51_bullet")
+    measured = dict.fromkeys(keys, 1e-6)
+    measured |= {"plans_per_min_2": 1.0, "plans_per_min_2_ceiling": 1.0}
+    measured |= {"mbm_ur5": m["plan"], "mbm_ur5_floor": m["floor"]}
+    return targets(measured)

@@ -184,6 +184,7 @@ def run_arm_bench(args: argparse.Namespace, n: int) -> int:
     workers = min(args.workers or os.cpu_count() or 1, len(tasks))
     t0 = time.perf_counter()
     lines = Path(args.results) / f"{stem}.jsonl"
+    new = len({t.task_id for t in tasks} - set(ResultLines(lines).load()))
     results = execute(
         tasks, ResultLines(lines), workers, None, not args.no_progress, "bench", say_compiling
     )  # cached in the results file: a second run plans nothing
@@ -191,6 +192,7 @@ def run_arm_bench(args: argparse.Namespace, n: int) -> int:
         "command": command_line("bench").strip(),
         "machine": machine_line(),
         "plans": len(results),
+        "new": new,
         "wall_s": time.perf_counter() - t0,
         "workers": workers,
         "n": n,

@@ -162,6 +162,7 @@ def run_command(args: argparse.Namespace) -> int:
     workers = args.workers or 2
     t0 = time.perf_counter()
     store = ResultLines(args.results)
+    new = len({t.task_id for t in tasks} - set(store.load()))
     records = execute(
         tasks, store, workers, None, not args.no_progress, "benchmark-mbm", notify=say_compiling
     )
@@ -176,6 +177,7 @@ def run_command(args: argparse.Namespace) -> int:
         "command": command_line("benchmark-mbm").strip(),
         "machine": machine_line(),
         "plans": len(records),
+        "new": new,
         "wall_s": wall,
         "workers": workers,
         "per_scene": args.per_scene,

@@ -19,6 +19,20 @@ from .sections import BEGIN, END, begin, end
 from .stats import cluster_bootstrap, holm, quartiles, sign_test, success_text, wilson
 
 
+def ran(meta: dict[str, Any], results: list[Record]) -> str:
+    """How the run went, as the PUMA560's benchmark says it: its plans and their planning
+    times' sum, those planned in this run (the others read from its results file, planned
+    by an earlier run of the same code), the wall clock and the workers."""
+    new = meta.get("new", len(results))
+    total = sum(r.plan_s for r in results)
+    rest = ", the rest came from the results file" if new < len(results) else ""
+    return (
+        f"{len(results)} plans whose planning times add up to {total:.0f} s; this run "
+        f"planned {new} of them in {meta['wall_s']:.0f} s of wall clock on "
+        f"{meta['workers']} worker(s){rest}"
+    )
+
+
 def scene(r: Record) -> str:
     """The scene a record's problem belongs to (its ``scene`` tag: the problem's folder)."""
     return str(r.tags.get("scene", r.scenario))
@@ -125,23 +139,29 @@ def pairs_table(
 
 
 def _anchor(robot: str, results: list[Record]) -> list[str]:
+    """VAMP's published RRT-Connect figures on all of ``robot``'s problems beside ours on
+    the subset: the median plan time without and with simplification, and the initial
+    (raw) and simplified path lengths."""
     a = VAMP_ANCHORS.get(robot)
     if a is None:
         return []
-    ours = [r for r in results if r.planner == "rrtconnect-simplify" and r.success]
-    raw = [r for r in results if r.planner == "rrtconnect" and r.success]
-    cost = quartiles([r.joint_length for r in raw]) if raw else "–"
-    simp = quartiles([r.joint_length for r in ours]) if ours else "–"
-    med = f"{np.median([r.plan_s for r in raw]) * 1e6:.0f}" if raw else "–"
+    ok = [r for r in results if r.planner == "rrtconnect" and r.success]
+    raw = [r.details.raw_joint_length for r in ok if r.details.raw_joint_length is not None]
+    initial = quartiles(raw) if raw else "–"
+    simp = quartiles([r.joint_length for r in ok]) if ok else "–"
+    total = [r.plan_s for r in ok]
+    plan = [r.plan_s - (r.details.simplify_s or 0.0) for r in ok]
+    med, med_total = (f"{np.median(x) * 1e6:.0f}" if ok else "–" for x in (plan, total))
     return [
         f"Published anchor, VAMP's RRT-Connect on all 700 {robot} problems (KavrakiLab/vamp "
         f"`resources/README.md`, AMD Ryzen 9 7950X, SIMD collision checking in C++): solved "
         f"{a['solved']}; median planning time {a['plan_us']} µs ({a['total_us']} µs with "
         f"simplification); median initial path length {a['cost']} rad (L2).  Ours, OMPL's "
-        f"RRT-Connect through Python callbacks on this machine and subset: median "
-        f"{med} µs, path length {cost} rad ({simp} after simplification).  The times are "
-        "not comparable (hardware, language, checker); the success and path lengths are "
-        "the like-for-like part.",
+        f"RRT-Connect through Python callbacks on this machine and subset, solved plans: "
+        f"median {med} µs ({med_total} µs with simplification), initial path length "
+        f"{initial} rad, {simp} after simplification.  The times are not comparable "
+        "(hardware, language, checker); the success and path lengths are the like-for-like "
+        "part.",
     ]
 
 
@@ -174,8 +194,7 @@ def markdown(results: list[Record], iks: list[IKResult], meta: dict) -> str:
         "",
         "# MotionBenchMaker problems (UR5, Panda)",
         "",
-        f"Command: `{meta['command']}`; {meta['machine']}; {meta['plans']} plans in "
-        f"{meta['wall_s']:.0f} s of wall clock on {meta['workers']} worker(s).",
+        f"Command: `{meta['command']}`; {meta['machine']}; {ran(meta, results)}.",
         "",
         f"Subset, fixed before any run: the first {meta['per_scene']} problems of each of "
         f"the seven scenes (file order), seeds {meta['seeds']}; `--per-scene 100` runs the "
@@ -268,8 +287,7 @@ def suite_markdown(results: list[Record], robot: str, meta: dict[str, Any]) -> s
         "",
         f"# The generated scenarios on the {name}",
         "",
-        f"Command: `{meta['command']}`; {meta['machine']}; {meta['plans']} plans in "
-        f"{meta['wall_s']:.0f} s of wall clock on {meta['workers']} worker(s).",
+        f"Command: `{meta['command']}`; {meta['machine']}; {ran(meta, results)}.",
         "",
         f"The `obstacles` suite above ({meta['n']} scenarios per obstacle count and family, "
         f"generator seed {meta['seed']}), each posed to the {name}: the scene with its origin "

@@ -25,15 +25,21 @@ from ..kernels.field import point_path as compiled_point_path
 from ..planners.field import Field
 from ..planners.improved.invisible import invisible_obstacle
 from ..planners.improved.virtual_target import point_path
+from ..planners.motion import ArmChecker
 from ..planners.neighbours import OFFSETS, select
+from ..planners.problem import ArmSettings
+from ..planners.registry import plan_arm
 from ..robot.kinematics import NeighbourKinematics
 from ..runs.execute import run_plan
+from ..runs.posed import posed
 from ..scenarios.generator import generate
 from ..scenarios.load import load_scenario
+from ..scenarios.mbm import SETS
 from ..scenarios.model import Scenario
 from ..world import open_world
 from ..world.collision import arm_hits_balls
 from ..world.obstacles import ball_arrays
+from .mbm import MBM_ROOT
 
 
 @dataclass(frozen=True)
@@ -157,6 +163,54 @@ def floor_scenarios(n_per_count: int = 8) -> Iterator[Scenario]:
             yield generate(c, np.random.default_rng(ss), f"floor-{c}-{i}", "head-on")[0]
 
 
+VAMP_MEDIAN_US = {"ur5": 61.0, "panda": 71.0}
+"""VAMP 0.6.4's median RRT-Connect plan on all of MotionBenchMaker's problems of the arm,
+µs of CPU, its simplification apart (built from its source distribution and run on the
+machine of docs/speed.md's first measurement: 689 of 700 UR5 and 699 of 700 Panda
+problems solved); the goal is 10 times it."""
+MBM_PER_SCENE = 3
+"""MotionBenchMaker problems per scene that :func:`mbm_rrtconnect` plans (the first, in
+the order of their names)."""
+
+
+def mbm_rrtconnect(robot: str, per_scene: int = MBM_PER_SCENE) -> dict[str, float]:
+    """RRT-Connect on the first ``per_scene`` problems of each MotionBenchMaker scene of
+    ``robot`` (seed 0, after one plan to warm): the median CPU time of a plan without its
+    simplification (``plan``) and with it (``simplified``), the solved count, and the
+    floor: the plan's configuration checks at the compiled batch rate of the arm's own
+    checker (:meth:`~repro.planners.motion.ArmChecker.in_collision` on 2,000 random
+    configurations of the first problem's world), what the plan's checks would cost were
+    they all one batch."""
+    files = [f for s in SETS for f in sorted((MBM_ROOT / robot / s).glob("*.toml"))[:per_scene]]
+    problems = [posed(f.read_text(encoding="utf-8"), str(f), "") for f in files]
+    first = problems[0]
+    plan_arm("rrtconnect", first.world, first.problem, first.params, ArmSettings(), 0)
+    chain = first.chain
+    rng = np.random.default_rng(0)
+    Q = chain.lower + (chain.upper - chain.lower) * rng.random((2000, chain.dof))
+    checker = ArmChecker(first.world)
+    checker.in_collision(Q[:10])
+    t0 = time.process_time()
+    checker.in_collision(Q)
+    per_check = (time.process_time() - t0) / len(Q)
+    plans, simplified, floors, solved = [], [], [], 0
+    for p in problems:
+        t0 = time.process_time()
+        plan = plan_arm("rrtconnect", p.world, p.problem, p.params, ArmSettings(), 0)
+        cpu = time.process_time() - t0
+        simplified.append(cpu)
+        plans.append(cpu - (plan.details.simplify_s or 0.0))
+        floors.append(plan.checker.checks * per_check)
+        solved += plan.success
+    return {
+        "plan": statistics.median(plans),
+        "simplified": statistics.median(simplified),
+        "floor": statistics.median(floors),
+        "solved": solved,
+        "problems": len(problems),
+    }
+
+
 def targets(measured: dict[str, float]) -> list[Target]:
     """The targets, from what ``make bench`` measured (``walk_step`` with its kernel's own
     ``step_kernel``, ``step_bullet``, ``plan51_analytic``, ``plan51_bullet`` in
@@ -167,7 +221,10 @@ def targets(measured: dict[str, float]) -> list[Target]:
     (floor: its compiled step kernel alone);
     at least 30,000 plans a minute on 2 workers (floor: the rate of the plans' own time,
     nothing else); the improved planner's median plan time at most twice RRT-Connect's on
-    the same generated scenarios (floor: RRT-Connect's)."""
+    the same generated scenarios (floor: RRT-Connect's); and, with OMPL, ``mbm_ur5`` and
+    ``mbm_panda`` (s, with their ``_floor``): the median RRT-Connect plan on
+    MotionBenchMaker at most 10 times VAMP's (:data:`VAMP_MEDIAN_US`; floor: its checks at
+    the compiled batch rate, :func:`mbm_rrtconnect`)."""
     path_ours, path_ref = point_path_times()
     bpass = bullet_pass()
     setup = bullet_setup()
@@ -216,6 +273,14 @@ def targets(measured: dict[str, float]) -> list[Target]:
         out.append(
             Target(what + "RRT-Connect's)", measured["improved_plan_gen"] * 1e3, 2 * rrt, "ms", rrt)
         )
+    for robot, vamp in VAMP_MEDIAN_US.items():
+        if f"mbm_{robot}" in measured:
+            what = (
+                f"MotionBenchMaker {robot} RRT-Connect median plan, CPU (goal: 10 x VAMP's "
+                f"{vamp:g} µs; floor: its checks at the compiled batch rate)"
+            )
+            value, floor = measured[f"mbm_{robot}"] * 1e3, measured[f"mbm_{robot}_floor"] * 1e3
+            out.append(Target(what, value, 10 * vamp * 1e-3, "ms", floor))
     return out
 
 

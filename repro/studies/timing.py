@@ -46,6 +46,7 @@ import numpy as np
 
 from ..atomic import write_text_atomic
 from ..machine import cpu_model
+from ..planners.extras import ompl_installed
 from ..planners.improved.invisible import invisible_obstacle
 from ..planners.lattice_walk import setup
 from ..planners.motion import Checker
@@ -63,7 +64,14 @@ from .benchmark import OPTIMUM, suite_tasks
 from .breakdown import plan_breakdown
 from .latency import TABLE_HEAD as LATENCY_HEAD
 from .latency import latencies
-from .speed_targets import TABLE_HEAD, floor_scenarios, reference_step, targets
+from .speed_targets import (
+    TABLE_HEAD,
+    VAMP_MEDIAN_US,
+    floor_scenarios,
+    mbm_rrtconnect,
+    reference_step,
+    targets,
+)
 from .step_timing import search_step, walk_step
 
 CHECKED = tuple(name for name in PLANNERS if name != OPTIMUM)
@@ -294,6 +302,27 @@ def print_rrtconnect(measured: dict[str, float], say: Output) -> None:
     )
 
 
+def print_mbm(measured: dict[str, float], say: Output) -> None:
+    """RRT-Connect on MotionBenchMaker's UR5 and Panda problems (:func:`~.speed_targets.
+    mbm_rrtconnect`): its median CPU time a plan, simplified and not, beside its floor."""
+    if not ompl_installed():
+        say("| MotionBenchMaker RRT-Connect | exact | needs the [ompl] extra |")
+        return
+    for robot in VAMP_MEDIAN_US:
+        m = mbm_rrtconnect(robot)
+        measured[f"mbm_{robot}"], measured[f"mbm_{robot}_floor"] = m["plan"], m["floor"]
+        what = (
+            f"MotionBenchMaker {robot} RRT-Connect, {m['problems']} problems "
+            f"({m['solved']} solved)"
+        )
+        say(
+            f"| {what}: median plan, CPU | exact | {m['plan'] * 1e3:.2f} ms |\n"
+            f"| the same with its simplification | exact | {m['simplified'] * 1e3:.2f} ms |\n"
+            f"| its checks at the compiled batch rate (the floor) | exact | "
+            f"{m['floor'] * 1e3:.3f} ms |"
+        )
+
+
 def _say_compiling() -> None:
     print(
         f"repro bench: compiling the planning kernels first, about {COMPILE_SECONDS} s",
@@ -326,6 +355,7 @@ def measure(repeat: int, breakdown: bool, say: Output) -> None:
     print_plans(repeat, measured, say)
     print_checks(say)
     print_rrtconnect(measured, say)
+    print_mbm(measured, say)
     for workers in (1, 2):
         rate, ok, ceiling, plans = sweep_throughput(workers)
         measured[f"plans_per_min_{workers}"] = rate
