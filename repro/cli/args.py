@@ -14,7 +14,7 @@ from ..atomic import STDOUT, shown, written_through
 from ..errors import ReproError
 from ..numbers import read_float, read_int
 from ..planners.problem import MAX_MOVED, WRIST
-from ..planners.registry import PAPER_PLANNERS, planner_names
+from ..planners.registry import PAPER_PLANNERS, canonical, planner_names
 from ..runs.execute import WORKERS_PER_CORE
 from ..runs.posed import PUMA
 from ..runs.task import MAX_TIME_LIMIT, SEED_END, ArmChoice
@@ -162,11 +162,13 @@ def add_planner(p: argparse.ArgumentParser, paper_only: bool = True, twice: str 
     when it is given twice (empty: the last one given counts)."""
     names = PAPER_PLANNERS if paper_only else planner_names()
     extra = {"action": Once, "hint": twice} if twice else {}
+    aliases = "" if paper_only else "; OMPL's own names (RRTConnect, KPIECE1, ...) also do"
     p.add_argument(
         "--planner",
         choices=names,
+        type=canonical,
         default="improved",
-        help="which method (default improved)",
+        help=f"which method (default improved{aliases})",
         **extra,
     )
 
@@ -174,7 +176,7 @@ def add_planner(p: argparse.ArgumentParser, paper_only: bool = True, twice: str 
 def planner_list(text: str, option: str = "--planners") -> list[str]:
     """Comma-separated planner names, each known (built in or plug-in) and given once;
     :class:`ReproError` otherwise."""
-    names = [p.strip() for p in text.split(",") if p.strip()]
+    names = [canonical(p.strip()) for p in text.split(",") if p.strip()]
     known = planner_names()
     if not names:
         raise ReproError(

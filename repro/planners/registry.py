@@ -181,14 +181,38 @@ def plan_arm(
     return solve(world, problem, params, settings, seed)
 
 
+def _aliases() -> dict[str, str]:
+    """OMPL's own names of its planners (``RRTConnect``, ``rrtconnect``'s class; lower
+    case; with our ``ompl-`` prefix) and ``rrt-connect``, each for our name."""
+    out = {"rrt-connect": "rrtconnect"}
+    for p in OMPL_PLANNERS:
+        if not p.simplify:
+            for alias in (p.cls, p.cls.lower(), f"ompl-{p.cls.lower()}"):
+                out.setdefault(alias, p.name)
+    return {alias: name for alias, name in out.items() if alias != name}
+
+
+ALIASES = _aliases()
+"""Names a user may type for an OMPL planner, each with ours (``repro plan --planner
+RRTConnect`` plans ``rrtconnect``)."""
+
+
+def canonical(name: str) -> str:
+    """Our name of the planner ``name`` names (an alias of :data:`ALIASES`, or itself)."""
+    return name if name in PLANNERS else ALIASES.get(name, name)
+
+
 def planner(name: str) -> PlannerSpec:
     """The planner called ``name``, built in or a plug-in (loaded from its entry point the
-    first time it is asked for); :class:`ReproError` naming the known ones otherwise."""
+    first time it is asked for); :class:`ReproError` naming the known ones otherwise (and
+    ours, for OMPL's name of one of its planners)."""
     if name in PLANNERS:
         return PLANNERS[name]
     points = _plugin_points()
     if name not in points:
-        raise ReproError(f"unknown planner {name!r}; use one of {', '.join(planner_names())}")
+        hint = f"did you mean {ALIASES[name]} (OMPL's {name})? " if name in ALIASES else ""
+        hint = hint or did_you_mean(name, planner_names())
+        raise ReproError(f"unknown planner {name!r}; {hint}use one of {', '.join(planner_names())}")
     return _load_plugin(points[name])
 
 

@@ -22,6 +22,7 @@ that names the file and the key.
 from __future__ import annotations
 
 import functools
+import itertools
 import math
 import tomllib
 import unicodedata
@@ -90,7 +91,12 @@ def read_spec(spec: str | Path) -> str:
         )
     if not path.is_file():
         known = ", ".join(builtin_names())
-        raise ReproError(f"{shown(spec_str)}: no such scenario file (built-in scenarios: {known})")
+        found = path.parent.glob("*.toml") if path.parent.is_dir() else iter(())
+        beside = sorted(p.name for p in itertools.islice(found, 1000))  # a hint, bounded
+        hint = did_you_mean(path.name, beside) or did_you_mean(spec_str, builtin_names())
+        raise ReproError(
+            f"{shown(spec_str)}: no such scenario file; {hint}(built-in scenarios: {known})"
+        )
     try:
         return path.read_text(encoding="utf-8-sig")
     except OSError as exc:
