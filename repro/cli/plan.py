@@ -116,7 +116,8 @@ def steps_text(result: PlanResult) -> str:
         return f"s_sum {result.s_sum}"
     spec = PLANNERS.get(result.planner)
     whose = "OMPL path" if spec is not None and spec.extra == "ompl" else "path"
-    return f"s_sum {result.s_sum} path segments (between {states} {whose} states)"
+    segments = "path segment" if result.s_sum == 1 else "path segments"
+    return f"s_sum {result.s_sum} {segments} (between {states} {whose} states)"
 
 
 def dx_text(result: PlanResult) -> str:
