@@ -219,12 +219,13 @@ def certify(qa, qb, arm, prims, min_res, max_eval, counts):
     """The exact adaptive test of the straight motion qa -> qb: FREE, COLLIDES or
     UNPROVEN (:mod:`.motion`'s codes), counted (``counts``: checks, motions, unproven).
     Its buffers start at :data:`FIRST_ROWS` halves and double as the bisection needs them,
-    up to ``max_eval`` + 2 (a short motion allocates little)."""
+    up to ``max_eval`` + 2 and at most :data:`MAX_BUFFER` clearances each (a short motion
+    allocates little; an arm of very many spheres and pairs is UNPROVEN sooner)."""
     counts[1] += 1
     dof, m = qa.shape[0], arm.bounds.shape[0]  # the clearances: spheres, then pairs
     frames = np.empty((dof + 1, 4, 4))
     centres = np.empty((arm.radii.shape[0], 3))
-    most = max_eval + 2
+    most = min(max_eval + 2, max(FIRST_ROWS, MAX_BUFFER // max(m, 1)))
     cap = min(most, FIRST_ROWS)
     A, B = np.empty((cap, dof)), np.empty((cap, dof))
     CA, CB = np.empty((cap, m)), np.empty((cap, m))
@@ -285,6 +286,10 @@ def certify(qa, qb, arm, prims, min_res, max_eval, counts):
 
 FIRST_ROWS = 64
 """The halves :func:`certify`'s buffers hold at first."""
+MAX_BUFFER = 1 << 25
+"""The most clearances one of :func:`certify`'s four clearance buffers holds (256 MB):
+every shipped arm's 20,002 halves fit (the Panda's 749 clearances a configuration: 15
+million)."""
 
 
 @kernel

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import xml.etree.ElementTree as ET
+from collections import Counter
 from itertools import combinations
 from pathlib import Path
 
@@ -69,6 +70,11 @@ def named_states(
     return tuple(out)
 
 
+MAX_SELF_PAIRS = 200_000
+"""The most sphere pairs an arm's self-collision check may hold (the Panda's: 690); more
+is refused before they are listed."""
+
+
 def with_self_collision(chain: Chain, srdf: Path | None, rough: bool = False) -> Chain:
     """``chain`` with its self-collision pairs (:attr:`~.chain.Chain.self_pairs`): every
     pair of spheres on two rigid bodies that are not adjacent, less the SRDF's disabled
@@ -92,18 +98,31 @@ def with_self_collision(chain: Chain, srdf: Path | None, rough: bool = False) ->
             f"pairs the SRDF {srdf.name} disables"
         )
 
-        def checked(a, b) -> bool:
-            return frozenset((a.link, b.link)) not in disabled
+        def checked(a: str, b: str) -> bool:
+            return frozenset((a, b)) not in disabled
     else:
         rule = "checked between every pair of links but adjacent ones (no SRDF beside it)"
 
-        def checked(a, b) -> bool:
+        def checked(a: str, b: str) -> bool:
             return True
 
+    groups = Counter((s.link, s.frame) for s in spheres)  # few: one a link
+    count = sum(
+        n_a * n_b
+        for ((a, fa), n_a), ((b, fb), n_b) in combinations(groups.items(), 2)
+        if abs(fa - fb) > 1 and checked(a, b)
+    )
+    if count > MAX_SELF_PAIRS:
+        raise ReproError(
+            f"{chain.name}: {count} pairs of spheres to check for self-collision, more than "
+            f"{MAX_SELF_PAIRS}; give the arm fewer spheres, or an SRDF beside its URDF that "
+            "disables the pairs of links that cannot touch"
+        )
     pairs = tuple(
         (i, j)
         for i, j in combinations(range(len(spheres)), 2)
-        if abs(spheres[i].frame - spheres[j].frame) > 1 and checked(spheres[i], spheres[j])
+        if abs(spheres[i].frame - spheres[j].frame) > 1
+        and checked(spheres[i].link, spheres[j].link)
     )
     states = named_states(root, srdf, chain) if srdf is not None else ()
     return dataclasses.replace(chain, self_pairs=pairs, self_rule=rule, named_states=states)

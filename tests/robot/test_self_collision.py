@@ -4,6 +4,8 @@ the same spherized URDF, and the bound the exact motion test takes for a pair.""
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pybullet as pb
 import pytest
@@ -12,7 +14,9 @@ from repro.cli import main
 from repro.errors import ReproError
 from repro.planners.motion import ArmChecker
 from repro.robot.arms import arm, arm_path, robot_of
-from repro.robot.srdf import with_self_collision
+from repro.robot.chain import Sphere
+from repro.robot.dh import chain_from_dh
+from repro.robot.srdf import MAX_SELF_PAIRS, with_self_collision
 from repro.world.arm_world import ArmWorld
 
 CONFIGURATIONS = 2000
@@ -121,3 +125,13 @@ def test_a_posed_scene_starts_the_panda_where_it_does_not_collide_with_itself():
     assert posed_start(panda) == tuple(np.clip(extended, panda.lower, panda.upper))
     assert not ArmWorld(panda, ()).colliding(np.asarray(posed_start(panda)))
     assert posed_start(arm("ur5")) == (0.0,) * 6
+
+
+def test_an_arm_of_too_many_self_collision_pairs_is_refused_before_listing_them():
+    """1,200 spheres on three non-adjacent links: 480,000 pairs, more than the bound; the
+    count is made link by link, not pair by pair (it answers at once)."""
+    rows = [dict(a=0.1, alpha=0.0, d=0.0, lower=-1.0, upper=1.0)] * 4
+    spheres = tuple(Sphere(f, np.zeros(3), 0.01) for f in (0, 2, 4) for _ in range(400))
+    chain = dataclasses.replace(chain_from_dh(rows, name="many"), spheres=spheres)
+    with pytest.raises(ReproError, match=f"many: 480000 pairs .* more than {MAX_SELF_PAIRS}"):
+        with_self_collision(chain, None)
