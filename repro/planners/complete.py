@@ -248,7 +248,10 @@ def plan_complete_on_chain(
     if goal is None:
         walked.reason += "; no collision-free IK solution for the fallback"
         return walked
-    path, ok, reason, clock = connect_arm(checker, walked.path[-1], goal, params, seed, fallback)
+    left = settings.time_limit - (time.perf_counter() - t0)
+    path, ok, reason, clock = connect_arm(
+        checker, walked.path[-1], goal, params, seed, fallback, left
+    )
     d.fallback_ran, d.walk_reason, d.time_guard_hit = True, walked.reason, bool(clock)
     joined = np.concatenate([walked.path, path[1:]]) if ok else walked.path
     why = f"the walk failed ({walked.reason}); {fallback.name} {reason}"

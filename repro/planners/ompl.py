@@ -30,6 +30,7 @@ extra ``[ompl]``.
 from __future__ import annotations
 
 import functools
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -308,15 +309,23 @@ def connect_arm(
     params: PlannerParams,
     seed: int,
     planner: OmplPlanner,
+    time_limit: float = math.inf,
 ) -> tuple[np.ndarray, bool, str, bool]:
     """One query of ``planner`` from ``q_from`` to ``goal`` on ``checker``: (path (p, dof),
-    solved, reason, whether the time guard ended it)."""
+    solved, reason, whether the time guard ended it).  Its clock guard is
+    ``ompl_time_guard`` or, when sooner, what is left of the plan's ``time_limit`` (s),
+    which then is the reason it failed."""
     ob, og = seeded(seed)
     bounds = (checker.chain.lower, checker.chain.upper)
     goals = np.asarray(goal, dtype=float)[None]
-    return solve_query(
-        ob, og, checker, np.asarray(q_from, dtype=float), goals, params, planner, bounds
+    limited = time_limit < params.ompl_time_guard
+    query = params.replace(ompl_time_guard=max(1e-3, time_limit)) if limited else params
+    path, ok, reason, clock = solve_query(
+        ob, og, checker, np.asarray(q_from, dtype=float), goals, query, planner, bounds
     )
+    if clock and limited and not ok:
+        reason = "time limit reached"
+    return path, ok, reason, clock
 
 
 def goal_configuration(
@@ -447,7 +456,8 @@ def plan_ompl_arm(
         collides = START_COLLIDES if checker.colliding(start) else "the goal configuration collides"
         path, ok, reason, clock = start[None], False, collides, False
     else:
-        path, ok, reason, clock = connect_arm(checker, start, goal, params, seed, planner)
+        left = settings.time_limit - (time.perf_counter() - t0)
+        path, ok, reason, clock = connect_arm(checker, start, goal, params, seed, planner, left)
     details.path_states, details.time_guard_hit = len(path), bool(clock)
     if ok:  # simplified, as OMPL's and VAMP's benchmarks report paths
         path = simplified(checker, path, seed, details)

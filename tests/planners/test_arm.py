@@ -211,6 +211,19 @@ def test_ompl_on_an_arm_reaches_the_goal_configuration():
         assert r.success and r.at_goal and r.dense_valid, (name, r.reason)
 
 
+@pytest.mark.skipif(not ompl_installed(), reason="needs the [ompl] extra")
+def test_an_arms_time_limit_bounds_ompls_query():
+    """RRT* finds no first solution on box-0001 in its 5,000 polls (2 s here, each poll a
+    Python callback with exact motion checks): within the shortest time limit, 0.1 s, its
+    query stops at the plan's limit (not at the 10-s guard) and says so."""
+    sc, world = world_of(BOX)
+    problem = ArmProblem(sc.start, sc.goal, sc.name)
+    settings = ArmSettings(time_limit=0.1)
+    plan = plan_arm("ompl-rrtstar", world, problem, PlannerParams(), settings, 0)
+    assert not plan.success and plan.reason == "time limit reached"
+    assert plan.details.time_guard_hit
+
+
 def _length(path) -> float:
     return float(np.linalg.norm(np.diff(path, axis=0), axis=1).sum())
 
