@@ -12,6 +12,7 @@ import pytest
 
 from repro.errors import ReproError
 from repro.robot.arms import robot_of
+from repro.robot.chain import Sphere
 from repro.robot.dh import chain_from_dh, read_dh
 from repro.robot.kinematics import link_frames
 from repro.robot.model import PUMA560
@@ -122,3 +123,44 @@ def test_a_bad_dh_file_is_named(tmp_path, body, words):
     with pytest.raises(ReproError, match=None) as e:
         read_dh(write_table(tmp_path, body))
     assert words in str(e.value) and "arm.toml" in str(e.value)
+
+
+def _standard_a(theta: float, r: dict) -> np.ndarray:
+    """Standard DH's A_i = RotZ(theta) TransZ(d) TransX(a) RotX(alpha), written out."""
+    ct, st, ca, sa = math.cos(theta), math.sin(theta), math.cos(r["alpha"]), math.sin(r["alpha"])
+    return np.array(
+        [
+            [ct, -st * ca, st * sa, r["a"] * ct],
+            [st, ct * ca, -ct * sa, r["a"] * st],
+            [0.0, sa, ca, r["d"]],
+            [0.0, 0.0, 0.0, 1.0],
+        ]
+    )
+
+
+def test_a_standard_tables_sphere_sits_in_the_frame_its_joint_turns():
+    """docs/arms.md: a standard table's sphere of ``link = i`` sits at ^0T_{i-1} RotZ(θ_i) c,
+    checked against an independent product of the written-out A matrices, not standard
+    frame i (which differs by d_i and a_i)."""
+    rng = np.random.default_rng(3)
+    rows = [
+        dict(a=float(a), alpha=float(al), d=float(d), lower=-3.0, upper=3.0)
+        for a, al, d in zip(
+            rng.uniform(0.1, 0.4, 4),
+            rng.uniform(-1.5, 1.5, 4),
+            rng.uniform(0.1, 0.3, 4),
+            strict=True,
+        )
+    ]
+    c = np.array([0.05, -0.02, 0.03])
+    spheres = tuple(Sphere(i, c, 0.01) for i in range(1, 5))
+    chain = chain_from_dh(rows, "standard", "std", spheres)
+    for q in rng.uniform(-2, 2, (20, 4)):
+        T = np.eye(4)
+        for i in range(4):
+            turned = T @ _standard_a(q[i], dict(a=0.0, alpha=0.0, d=0.0))  # ^0T_{i-1} RotZ
+            ours = chain.sphere_centres(q)[i]
+            assert np.allclose(ours, (turned @ [*c, 1.0])[:3], atol=1e-12)
+            standard_frame_i = T @ _standard_a(q[i], rows[i])
+            assert not np.allclose(ours, (standard_frame_i @ [*c, 1.0])[:3], atol=1e-3)
+            T = standard_frame_i
