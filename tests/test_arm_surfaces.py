@@ -12,6 +12,7 @@ import pytest
 
 import repro
 from repro.cli import main
+from repro.planners.extras import ompl_installed
 from repro.studies.mbm import MBM_ROOT
 
 ARMS = {"ur5": 6, "panda": 7}
@@ -90,3 +91,37 @@ def test_an_unused_parameter_on_an_arm_is_refused_in_one_line(arm, tmp_path, cap
     err = capsys.readouterr().err
     assert "force_at" in err and arm in err and err.count("\n") == 1
     assert not out.exists()
+
+
+PLATE = """name = "plate"
+robot = "ur5"
+start = [1.57, -1.5707, 0, -1.5707, -1.57, 3.14]
+goal = [-0.5967475061, -0.7665678721, 1.373208816, -2.184912337, -1.563569778, 0.1145459364]
+
+[[obstacles]]
+kind = "box"
+name = "plate"
+center = [0.5, 0.5, 0.3]
+quaternion = [0, 0, 0, 1]
+dims = [1.0, 1.0, 0.001]
+"""
+
+
+@pytest.mark.parametrize("command", ["plan", "compare"])
+def test_a_box_too_flat_for_the_ball_cover_is_refused_for_the_paper_planners(
+    command, tmp_path, capsys
+):
+    """A 1 mm plate a metre wide needs more than 16 halvings of Sec. 3.1: the paper's
+    planners are refused in one line naming the obstacle, before anything is written (it
+    was a traceback); OMPL's planners, whose world is the exact box, plan it."""
+    f = tmp_path / "plate.toml"
+    f.write_text(PLATE, encoding="utf-8")
+    out = tmp_path / "out"
+    argv = [command, str(f), "--planner" if command == "plan" else "--planners", "improved"]
+    argv += ["--out", str(out)] if command == "compare" else []
+    assert main([*argv, "--no-progress"] if command == "compare" else argv) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "obstacle 'plate'" in err[0] and "16 halvings" in err[0]
+    assert not out.exists()
+    if ompl_installed():
+        assert main(["plan", str(f), "--planner", "rrtconnect"]) == 0

@@ -26,6 +26,7 @@ from ..robot.srdf import srdf_beside
 from ..scenarios.arm import is_arm_scenario, paper_scene_for, parse_arm_scenario
 from ..scenarios.load import parse_cached
 from ..world.arm_world import ArmWorld
+from ..world.primitives import cover_balls
 
 PUMA = "puma560"
 """The arm of the paper (Table 1), planned by the planners of :mod:`repro.planners`."""
@@ -48,6 +49,22 @@ class Posed:
     @property
     def chain(self) -> Chain:
         return self.world.chain
+
+
+@functools.lru_cache(maxsize=256)
+def cover_refusal(p: Posed) -> str:
+    """Why the paper's planners cannot see ``p``'s obstacles through the ball cover of
+    Sec. 3.1 (a box too flat for its halvings), naming the obstacle; "" when they can."""
+    for prim in p.world.obstacles:
+        try:
+            cover_balls((prim,))
+        except ValueError as exc:
+            return (
+                f"obstacle {prim.name!r}: {exc}; the paper's planners see the obstacles "
+                "through this cover (their collisions are exact): make it thicker, or plan "
+                "this scenario with OMPL's planners"
+            )
+    return ""
 
 
 def is_other_arm(text: str, robot: str) -> bool:

@@ -18,18 +18,22 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
 
+from ..atomic import shown
 from ..errors import ReproError
 from ..planners.applies import refuse_unused
 from ..planners.overrides import params_from_mapping
 from ..planners.params import PlannerParams
 from ..planners.problem import TIME_LIMIT, ArmSettings
-from ..planners.registry import ARM_PLANNERS, arm_planners, planner, plugin_names
+from ..planners.registry import ARM_PLANNERS, COMPLETE, arm_planners, planner, plugin_names
 from ..planners.registry import PAPER_PLANNERS as ARM_PAPER
 from ..scenarios.load import parse_cached, read_spec, scenario_name
 from ..scenarios.model import Scenario
 from ..scenarios.validate import validate
 from ..world import BACKENDS
-from .posed import EXACT, PUMA, Posed, is_other_arm, posed, robot_digest
+from .posed import EXACT, PUMA, Posed, cover_refusal, is_other_arm, posed, robot_digest
+
+FIELD_PLANNERS = (*ARM_PAPER, COMPLETE)
+"""Another arm's planners that see the obstacles through the ball cover of Sec. 3.1."""
 
 SEED_END = 2**31 - 1
 """Every planner takes a seed in ``range(SEED_END)``, 0 <= seed < 2**31 - 1 (one range for
@@ -311,6 +315,8 @@ class Task:
         check_time_limit(time_limit)
         digest = robot_digest(robot)
         p = posed(text, str(spec), robot, digest)
+        if planner_name in FIELD_PLANNERS and (why := cover_refusal(p)):
+            raise ReproError(f"{shown(str(spec))}: {planner_name}: {why}")
         params = params_from_mapping(dict(overrides or {}), p.params, where=where)
         refuse_unused(planner_name, p.chain.name, params, where)
         settings = ArmSettings(moved_joints, wrist or "goal")
