@@ -16,7 +16,8 @@ def test_every_field_round_trips_through_json():
         generated=9, lattice_nodes=100, goal_nodes=2, path_states=4, goal_configurations=3,
         time_guard_hit=False, moved_joints=3, reached_point=True, control_goal=(0.1, 0.2, 0.3),
         field_balls=12, fallback_ran=True, walk_reason="trapped", ik_s=0.01, ik_starts=2,
-        ik_found=True,
+        ik_found=True, raw_path=(0.0, 0.5, 1.0, 1.5), raw_joint_length=1.5, simplify_s=0.02,
+        simplify_motion_checks=30,
     )
     assert set(full.to_json()) == set(KINDS)  # the test sets every field
     assert Details.from_json(json.loads(json.dumps(full.to_json()))) == full
