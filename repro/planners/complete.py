@@ -72,7 +72,7 @@ from ..world.arm_world import ArmWorld
 from ..world.base import World
 from .extras import ompl_installed
 from .improved import improved_walk, jump_escape, walk
-from .improved.invisible import invisible_obstacle
+from .improved.invisible import invisible_ball, invisible_obstacle
 from .lattice_astar import NAME as LATTICE_ASTAR
 from .lattice_astar import STATUS, make_lattice, search_lattice
 from .lattice_walk import Setup, plan_on_chain, plan_on_lattice
@@ -237,7 +237,7 @@ def plan_complete_on_chain(
     ``improved-complete`` calls it when the jump-out fails to escape; here the walk's own
     end is the hand-over)."""
     t0 = time.perf_counter()
-    walked = plan_on_chain(improved_walk, True, world, problem, params, settings, seed)
+    walked = plan_on_chain(improved_walk, invisible_ball, world, problem, params, settings, seed)
     walked.details.fallback_ran = False
     if walked.success or walked.reason.startswith("time limit") or walked.reason == START_COLLIDES:
         return walked  # nothing for a fallback to plan from

@@ -171,9 +171,14 @@ def snap_to_goal(st: Setup) -> str:
     return "no free IK motion"
 
 
+Invisible = Callable[[PlannerParams, Array, Array], Ball | None]
+"""Sec. 4.2.3's invisible obstacle of a planner from its parameters, the arm's joint 1 and
+the start's control point (:func:`repro.planners.improved.invisible.invisible_ball`)."""
+
+
 def plan_on_chain(
     walk: Walk,
-    invisible: bool,
+    invisible: Invisible | None,
     world: ArmWorld,
     problem: ArmProblem,
     params: PlannerParams,
@@ -181,7 +186,7 @@ def plan_on_chain(
     seed: int,
 ) -> ArmPlan:
     """Plan with the lattice planner ``walk`` (with Sec. 4.2.3's invisible obstacle when
-    ``invisible``) on another arm's ``world``: the lattice joints and control point of
+    ``invisible`` gives one) on another arm's ``world``: the lattice joints and control point of
     ``settings``, the joints off the lattice first moved to their goal values (``wrist =
     "goal"``), the walk, and from where it reached X_g0 the move to the goal configuration
     (module docstring); timed, the rng ``default_rng(seed)``."""
@@ -197,7 +202,7 @@ def plan_on_chain(
     balls = world.field_balls()
     centers, radii = ball_arrays(balls)
     start_point = search.point(start)
-    ghost = _invisible(params, chain.shoulder, start_point) if invisible else None
+    ghost = invisible(params, chain.shoulder, start_point) if invisible else None
     search.field = Field(balls, params, ghost)
     trace = Trace(point=search.point_of, width=k)
     trace.add(start[:k].copy(), start_point)
@@ -263,13 +268,3 @@ def _finish(st: Setup, goal_q: Array | None) -> tuple[bool, str]:
     if np.array_equal(q, goal_q) or st.search.checker.free(q, goal_q):
         return True, "reached the goal configuration"
     return False, "reached X_g0, but the last move, to the goal configuration, is not free"
-
-
-def _invisible(params: PlannerParams, shoulder: Array, start_point: Array) -> Ball | None:
-    """Sec. 4.2.3's invisible obstacle under ``params.invisible_at`` on another arm (as
-    :func:`repro.planners.improved.invisible.invisible_obstacle`: at the arm's first
-    joint, or at the start's control point, or none)."""
-    if params.invisible_at == "off":
-        return None
-    at = start_point if params.invisible_at == "start_end" else shoulder
-    return Ball(tuple(float(v) for v in at), params.invisible_factor * params.link_radius)

@@ -28,6 +28,7 @@ from .baseline import baseline_walk, plan_baseline
 from .complete import RRTCONNECT, fallback_planner, plan_complete_on_chain, plan_improved_complete
 from .extras import EXTRAS, install_command, installed, ompl_installed
 from .improved import improved_walk, plan_improved
+from .improved.invisible import invisible_ball
 from .lattice_astar import NAME as LATTICE_ASTAR
 from .lattice_astar import plan_lattice_astar
 from .lattice_walk import plan_on_chain
@@ -103,14 +104,14 @@ PLANNERS: dict[str, PlannerSpec] = {
             "the paper's method (Sec. 4.2-4.3): dynamic virtual target, variable rho0, "
             "invisible obstacle, BQGA + RRT extreme-point jump-out",
             paper=True,
-            arm=functools.partial(plan_on_chain, improved_walk, True),
+            arm=functools.partial(plan_on_chain, improved_walk, invisible_ball),
         ),
         PlannerSpec(
             "baseline",
             plan_baseline,
             "the commonly used APF+RRT method (Sec. 5.3)",
             paper=True,
-            arm=functools.partial(plan_on_chain, baseline_walk, False),
+            arm=functools.partial(plan_on_chain, baseline_walk, None),
         ),
         *(
             PlannerSpec(

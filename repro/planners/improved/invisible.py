@@ -28,13 +28,24 @@ def invisible_obstacle(
     """Sec. 4.2.3's invisible obstacle under ``params.invisible_at``: a ball of radius
     ``invisible_factor`` x the link radius at the base origin (frame 1), or at the end point
     of the ``start`` joints (rad, 3 or 6), or None (``"off"``)."""
-    radius = params.invisible_factor * params.link_radius
-    if params.invisible_at == "off":
-        return None
+    point = None
     if params.invisible_at == "start_end":
         if start is None:
             raise ValueError("invisible_at = 'start_end' needs the start joints")
         q = np.zeros(6)
         q[: len(np.ravel(start))] = np.ravel(start)
-        return Ball(tuple(float(v) for v in wrist_centre(q, robot)), radius)
-    return Ball((0.0, 0.0, 0.0), radius)
+        point = wrist_centre(q, robot)
+    return invisible_ball(params, np.zeros(3), point)
+
+
+def invisible_ball(
+    params: PlannerParams, joint1: npt.ArrayLike, start_point: npt.ArrayLike | None
+) -> Ball | None:
+    """Sec. 4.2.3's invisible obstacle on any arm under ``params.invisible_at``: a ball of
+    radius ``invisible_factor`` x the link radius at the arm's first joint ``joint1``, or
+    at ``start_point``, the start's end point (the control point on another arm), or
+    None."""
+    if params.invisible_at == "off":
+        return None
+    at = start_point if params.invisible_at == "start_end" else joint1
+    return Ball(tuple(float(v) for v in at), params.invisible_factor * params.link_radius)

@@ -15,6 +15,7 @@ extreme point (a local minimum of the field).  The jump-out then
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
@@ -173,18 +174,26 @@ def _lattice_move(
     search: NeighbourSearch, T: Array, solutions: Array, fitness: Array, quantum: float
 ) -> Array | None:
     """The first of BQGA's best solutions, rounded to multiples of ``quantum``, whose motion
-    from T is free; the rounded solutions repeat, so each is tried once."""
+    from T is free (:func:`_first_free`; a zero displacement has no finite fitness here)."""
+    rounded = quantised(solutions, quantum)
+    lam = _first_free(rounded, fitness, lambda d: search.checker.free(T, T + d))
+    return None if lam is None else T + lam
+
+
+def _first_free(solutions: Array, fitness: Array, free: Callable[[Array], bool]) -> Array | None:
+    """The first of BQGA's best ``solutions`` (displacements, best first) whose move is
+    ``free``: the distinct non-zero ones of finite fitness, at most
+    :data:`BQGA_MOTION_TRIES` tried (rounded solutions repeat; each is tried once)."""
     tried: set[bytes] = set()
-    for lam, fit in zip(quantised(solutions, quantum), fitness, strict=True):
+    for lam, fit in zip(solutions, fitness, strict=True):
         if not np.isfinite(fit) or len(tried) >= BQGA_MOTION_TRIES:
             break
         key = lam.tobytes()
-        if key in tried:
+        if key in tried or not np.any(lam):
             continue
         tried.add(key)
-        q = T + lam
-        if search.checker.free(T, q):
-            return q
+        if free(lam):
+            return lam
     return None
 
 
@@ -216,14 +225,6 @@ def _chain_move(
         rng,
     )
     sols = res.solutions if p.bqga_quantum == 0 else quantised(res.solutions, p.bqga_quantum)
-    tried: set[bytes] = set()
-    for lam, fit in zip(sols, res.fitness, strict=True):
-        if not np.isfinite(fit) or len(tried) >= BQGA_MOTION_TRIES:
-            break
-        if lam.tobytes() in tried or not np.any(lam):
-            continue
-        tried.add(lam.tobytes())
-        target = T + lam
-        if search.checker.free(search.full(T), search.full(target)):
-            return target, search.point_of(target)
-    return None, None
+    q = search.full(T)
+    lam = _first_free(sols, res.fitness, lambda d: search.checker.free(q, search.full(T + d)))
+    return (None, None) if lam is None else (T + lam, search.point_of(T + lam))
