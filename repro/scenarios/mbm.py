@@ -38,6 +38,18 @@ SETS = (
 
 SOURCE = "MotionBenchMaker (Chamzas et al., 2022), from KavrakiLab/vamp resources/ (Apache-2.0)"
 
+MAX_MEMBER_BYTES = 1 << 20
+"""The largest scene or request read, bytes (VAMP's largest is about 9 kB)."""
+MAX_ARCHIVE_BYTES = 64 << 20
+"""What all members of a tarball may hold together, bytes (VAMP's: about 6 MB)."""
+MAX_MEMBERS = 100_000
+"""The most members a tarball may list (VAMP's: 1,408)."""
+MAX_ID = 64
+"""The longest collision object id kept, characters."""
+MEMBER = r"(?:.*/)?(\w+?)_{robot}/(scene|request)([0-9]{{1,6}})\.yaml"
+"""A problem's member, ``SET_ROBOT/sceneNNNN.yaml``, as a pattern to format with the robot
+(ASCII only: ``١`` is not 1; ``0001`` and ``1`` are one problem, refused when both come)."""
+
 
 def _yaml(data: bytes, where: str) -> Any:
     try:
@@ -72,11 +84,17 @@ def scene_obstacles(scene: dict[str, Any]) -> tuple[Primitive, ...]:
     """The primitives of a PlanningScene's collision objects."""
     out = []
     for co in scene["world"]["collision_objects"]:
+        name = co["id"]
+        if not isinstance(name, str) or not 0 < len(name) <= MAX_ID or not name.isprintable():
+            raise ValueError(
+                f"a collision object's id is a line of 1 to {MAX_ID} printable characters, "
+                f"not {str(name)[:40]!r}"
+            )
         base = _matrix(co["pose"]) if "pose" in co else np.eye(4)
         prim, pose = co["primitives"][0], base @ _matrix(co["primitive_poses"][0])
         dims = tuple(float(x) for x in prim["dimensions"])
         center = tuple(float(x) for x in pose[:3, 3])
-        out.append(Primitive(prim["type"], center, _quaternion(pose[:3, :3]), dims, co["id"]))
+        out.append(Primitive(prim["type"], center, _quaternion(pose[:3, :3]), dims, name))
     return tuple(out)
 
 
@@ -103,20 +121,38 @@ def read_problems(tarball: str | Path, robot: str) -> list[Converted]:
     if robot not in ARMS or robot == "iiwa":
         raise ReproError(f"--robot {robot!r}: MotionBenchMaker's problems are for ur5 and panda")
     joints = [j.name for j in arm(robot).joints]
+    pattern = re.compile(MEMBER.format(robot=re.escape(robot)), re.ASCII)
     files: dict[tuple[str, int], dict[str, Any]] = {}
+    names: dict[tuple[str, int, str], str] = {}
+    total = 0
     try:
         with tarfile.open(tarball, "r:*") as tar:
-            for member in tar.getmembers():
-                m = re.fullmatch(
-                    r"(?:.*/)?(\w+?)_" + robot + r"/(scene|request)(\d+)\.yaml", member.name
-                )
+            for count, member in enumerate(tar, 1):  # read as they come: no member list first
+                if count > MAX_MEMBERS:
+                    raise ReproError(f"{shown(tarball)}: more than {MAX_MEMBERS:,} members")
+                m = pattern.fullmatch(member.name)
                 if not member.isfile() or m is None:
                     continue
-                data = tar.extractfile(member).read()
-                files.setdefault((m[1], int(m[3])), {})[m[2]] = _yaml(
-                    data, f"{tarball}:{member.name}"
+                key = (m[1], int(m[3]), m[2])
+                if key in names:
+                    raise ReproError(
+                        f"{shown(tarball)}: {m[1]} problem {key[1]} has two {m[2]}s "
+                        f"({names[key]} and {member.name})"
+                    )
+                names[key] = member.name
+                total += member.size
+                if member.size > MAX_MEMBER_BYTES or total > MAX_ARCHIVE_BYTES:
+                    raise ReproError(
+                        f"{shown(tarball)}:{member.name}: larger than a problem's file may "
+                        f"be ({MAX_MEMBER_BYTES >> 20} MiB each, {MAX_ARCHIVE_BYTES >> 20} MiB "
+                        "in all)"
+                    )
+                data = tar.extractfile(member).read(MAX_MEMBER_BYTES + 1)
+                files.setdefault(key[:2], {})[m[2]] = (
+                    _yaml(data, f"{tarball}:{member.name}"),
+                    member.name,
                 )
-    except (OSError, tarfile.TarError) as exc:
+    except (OSError, EOFError, tarfile.TarError) as exc:
         raise ReproError(f"{shown(tarball)}: cannot read it as a tar archive: {exc}") from None
     if not files:
         raise ReproError(
@@ -126,18 +162,31 @@ def read_problems(tarball: str | Path, robot: str) -> list[Converted]:
     for (name, index), parts in sorted(files.items()):
         if set(parts) != {"scene", "request"}:
             raise ReproError(f"{shown(tarball)}: {name} problem {index} lacks its scene or request")
-        start, goal = request_joints(parts["request"], joints)
+        (scene, scene_member), (request, request_member) = parts["scene"], parts["request"]
+        try:
+            obstacles = scene_obstacles(scene)
+        except (KeyError, IndexError, TypeError, ValueError, AttributeError) as exc:
+            raise ReproError(
+                f"{shown(tarball)}:{scene_member}: not a PlanningScene: {_why(exc)}"
+            ) from None
+        try:
+            start, goal = request_joints(request, joints)
+        except (KeyError, IndexError, TypeError, ValueError, AttributeError) as exc:
+            raise ReproError(
+                f"{shown(tarball)}:{request_member}: not a MotionPlanRequest for the {robot}'s "
+                f"joints: {_why(exc)}"
+            ) from None
         source = {"benchmark": SOURCE, "set": name, "problem": index}
-        sc = ArmScenario(
-            f"{name}-{index:04d}",
-            robot,
-            tuple(start),
-            tuple(goal),
-            scene_obstacles(parts["scene"]),
-            source,
-        )
+        sc = ArmScenario(f"{name}-{index:04d}", robot, tuple(start), tuple(goal), obstacles, source)
         sets.setdefault(name, []).append(sc)
     return [Converted(name, tuple(scs)) for name, scs in sets.items()]
+
+
+def _why(exc: Exception) -> str:
+    """What a malformed scene or request lacks, in a few words."""
+    if isinstance(exc, KeyError):
+        return f"no key {exc.args[0]!r} where one is needed"
+    return str(exc)[:200] or type(exc).__name__
 
 
 def write_sets(converted: list[Converted], out: str | Path) -> list[Path]:

@@ -118,3 +118,81 @@ def test_the_committed_sets_are_a_fresh_conversion(robot, tmp_path):
     committed = ROOT / "scenarios" / "mbm" / robot
     for f in sorted(tmp_path.glob("*/*.toml")):
         assert f.read_bytes() == (committed / f.relative_to(tmp_path)).read_bytes(), f
+
+
+def _members(tmp_path: Path, members: dict[str, bytes], mode: str = "w:bz2") -> Path:
+    path = tmp_path / f"hostile.tar.{mode[2:] or 'x'}"
+    with tarfile.open(path, mode) as tar:
+        for name, data in members.items():
+            info = tarfile.TarInfo(name)
+            info.size = len(data)
+            tar.addfile(info, io.BytesIO(data))
+    return path
+
+
+BOMB = (  # YAML's billion laughs: nine levels of ten aliases, about 10^9 strings as text
+    "a: &a [x, x, x, x, x, x, x, x, x, x]\n"
+    + "".join(
+        f"{b}: &{b} [{', '.join([f'*{a}'] * 10)}]\n"
+        for a, b in zip("abcdefgh", "bcdefghi", strict=True)
+    )
+)
+
+
+@pytest.mark.parametrize(
+    "members, says",
+    [
+        (  # an anchor bomb as the object's id once wrote a 63 MB scenario
+            {"p/box_ur5/scene0001.yaml": (BOMB + SCENE.replace("id: shelf", "id: *i")).encode()},
+            "box_ur5/scene0001.yaml: not a PlanningScene: a collision object's id is a line",
+        ),
+        (  # a newline in an id once wrote an invalid scenario
+            {"p/box_ur5/scene0001.yaml": SCENE.replace("id: shelf", 'id: "a\\nb"').encode()},
+            "a collision object's id is a line of 1 to 64 printable characters, not 'a\\nb'",
+        ),
+        (  # 0001 and 1 are one problem: once "wrote 2 scenarios" for 3
+            {
+                "p/box_ur5/scene0001.yaml": SCENE.encode(),
+                "p/box_ur5/scene1.yaml": SCENE.encode(),
+            },
+            "box problem 1 has two scenes (p/box_ur5/scene0001.yaml and p/box_ur5/scene1.yaml)",
+        ),
+        (  # a malformed scene: no key 'world'
+            {"p/box_ur5/scene0001.yaml": b"{}\n"},
+            "box_ur5/scene0001.yaml: not a PlanningScene: no key 'world' where one is needed",
+        ),
+        (  # a request that names none of the arm's joints
+            {"p/box_ur5/request0001.yaml": REQUEST.replace("elbow_joint", "knee").encode()},
+            "box_ur5/request0001.yaml: not a MotionPlanRequest for the ur5's joints",
+        ),
+        (  # a 700 MB member of a small gzip was read whole
+            {"p/box_ur5/scene0001.yaml": b"#" * (1 << 21)},
+            "box_ur5/scene0001.yaml: larger than a problem's file may be (1 MiB each, 64 MiB",
+        ),
+    ],
+    ids=["anchor-bomb-id", "newline-id", "one-problem-twice", "no-world", "joints", "big"],
+)
+def test_a_hostile_tarball_is_refused_in_one_line(tmp_path, capsys, members, says):
+    pytest.importorskip("yaml")
+    given = {
+        "p/box_ur5/scene0001.yaml": SCENE.encode(),
+        "p/box_ur5/request0001.yaml": REQUEST.encode(),
+    }
+    tarball = _members(tmp_path, {**given, **members}, "w:gz")
+    out = tmp_path / "out"
+    assert main(["scenarios", "import-mbm", str(tarball), "--robot", "ur5", "--out", str(out)]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert says in line, line
+    assert not out.exists()  # nothing half-written
+
+
+def test_a_problem_numbered_in_other_digits_is_not_a_problem(tmp_path):
+    """``scene١.yaml`` (an Arabic-Indic one) once counted as problem 1."""
+    pytest.importorskip("yaml")
+    members = {
+        "p/box_ur5/scene0001.yaml": SCENE.encode(),
+        "p/box_ur5/request0001.yaml": REQUEST.encode(),
+        "p/box_ur5/scene\u0661.yaml": SCENE.replace("shelf", "other").encode(),
+    }
+    (converted,) = read_problems(_members(tmp_path, members), "ur5")
+    assert [sc.obstacles[0].name for sc in converted.scenarios] == ["shelf"]
