@@ -3,26 +3,37 @@ PY      ?= python3
 VENV    := .venv
 BIN     := $(VENV)/bin
 STAMP   := $(VENV)/.installed
+LOCK    := requirements.lock
 REPRO   := $(BIN)/repro
 
 FIGS    := fig02 fig03 fig04 fig05 fig06 fig07 fig08 fig09 fig10 fig11 fig12 fig13 fig14
 TABS    := table4 table5 table6 table7
 
 .DEFAULT_GOAL := help
-.PHONY: help install test test-all lint reproduce figures tables report calibrate identify urdf bench benchmark benchmark-full benchmark-mbm benchmark-arms sweep clean $(FIGS) $(TABS)
+.PHONY: help install lock test test-all lint reproduce figures tables report calibrate identify urdf bench benchmark benchmark-full benchmark-mbm benchmark-arms sweep clean $(FIGS) $(TABS)
 
 help: ## list the targets
 	@grep -E '^[a-zA-Z0-9_-]+:.*## ' $(MAKEFILE_LIST) | \
 	  awk 'BEGIN {FS = ":.*## "}; {printf "  %-12s %s\n", $$1, $$2}'
 
-$(STAMP): pyproject.toml
+$(STAMP): pyproject.toml $(LOCK)
 	$(PY) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet -e '.[dev]'
+	$(BIN)/python -m pip install --quiet --require-hashes -r $(LOCK)
+	$(BIN)/python -m pip install --quiet --no-deps -e .
 	$(BIN)/python -m repro.runs.warm
 	@touch $(STAMP)
 
-install: $(STAMP) ## create .venv, install the package with its dev extra and compile its kernels (re-runs only when pyproject.toml changes)
+install: $(STAMP) ## create .venv, install the locked versions of requirements.lock and the package, and compile its kernels (re-runs when pyproject.toml or the lock changes)
+
+lock: ## rewrite requirements.lock with the versions .venv has, with their hashes (FRESH=1: the newest that pyproject.toml allows)
+	@test -x $(BIN)/python || { echo "make lock reads the versions of .venv: run make install first"; exit 2; }
+	$(BIN)/python -m pip install --quiet uv
+	$(BIN)/python -m pip freeze --exclude-editable > $(VENV)/freeze.txt
+	$(BIN)/uv pip compile pyproject.toml --extra dev --generate-hashes --universal \
+	  --python-version 3.11 --no-header --no-annotate --quiet \
+	  $(if $(FRESH),,--constraint $(VENV)/freeze.txt) -o $(LOCK)
+	$(if $(FRESH),@echo "requirements.lock moved to the newest versions: run make install",@touch $(STAMP))
 
 lint: $(STAMP) ## ruff over the package and the tests
 	$(BIN)/ruff check repro tests

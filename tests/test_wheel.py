@@ -27,6 +27,13 @@ TEXT_OUTPUTS = (
 """Outputs that must come out byte for byte as committed."""
 PER_RUN = ("figures/resources.md",)
 """Outputs that say what the run cost on its machine: made, but different every run."""
+RENDERS = ("figures/fig02_bullet.png", "figures/fig04_bullet.png")
+"""PyBullet's renders, compared pixel by pixel within :data:`RENDER_TOLERANCE`; every
+other picture byte for byte."""
+RENDER_TOLERANCE = (0.001, 8)
+"""(share of pixels, channel levels of 255): a render may differ from the committed one in
+at most 0.1 % of its pixels, each by at most 8 levels.  One made on a second machine with
+the same CPU model differed in 10 pixels by at most 3 levels (docs/reproduce.md)."""
 
 
 def _run(cmd: list, cwd: Path, timeout: float) -> subprocess.CompletedProcess:
@@ -90,6 +97,25 @@ def test_reproduce_from_a_wheel_in_an_empty_folder(installed, tmp_path):
         committed = ROOT / rel
         assert committed.is_file(), f"{rel} is made but not committed"
         assert path.read_bytes() == committed.read_bytes(), f"{rel} differs from the committed one"
+    for path in sorted((run / "figures").glob("*.png")):
+        rel = str(path.relative_to(run))
+        if rel in RENDERS:
+            share, levels = render_difference(path, ROOT / rel)
+            assert share <= RENDER_TOLERANCE[0], (rel, share, levels)
+            assert levels <= RENDER_TOLERANCE[1], (rel, share, levels)
+        else:
+            assert path.read_bytes() == (ROOT / rel).read_bytes(), f"{rel} differs as committed"
+
+
+def render_difference(made: Path, committed: Path) -> tuple[float, int]:
+    """(share of pixels that differ, largest difference in channel levels) of two PNGs."""
+    import numpy as np
+    from matplotlib.image import imread
+
+    a, b = (np.round(imread(p) * 255).astype(int) for p in (made, committed))
+    assert a.shape == b.shape, (made, a.shape, b.shape)
+    diff = np.abs(a - b).max(axis=-1)
+    return float((diff > 0).mean()), int(diff.max())
 
 
 @pytest.mark.slow

@@ -19,6 +19,22 @@ from ..atomic import write_text_atomic
 from ..machine import cpu_model, memory_gib
 
 RESOURCES_FILE = "resources.md"
+SHAPING = ("numpy", "scipy", "pybullet", "matplotlib", "pillow", "numba", "llvmlite", "ompl")
+"""The installed packages whose versions the outputs' bytes can depend on (the planning
+arithmetic, the renders, the figures' encoding); ``requirements.lock`` pins them."""
+
+
+def versions() -> str:
+    """``numpy 2.4.6, scipy 1.17.1, ...``: the installed versions of :data:`SHAPING`."""
+    from importlib import metadata
+
+    def version(name: str) -> str:
+        try:
+            return metadata.version(name)
+        except metadata.PackageNotFoundError:
+            return "not installed"
+
+    return ", ".join(f"{name} {version(name)}" for name in SHAPING)
 
 
 def disk_use(folder: Path) -> tuple[int, int]:
@@ -55,6 +71,7 @@ def resources_text(
         f"- machine: {cpu_model()}, {os.cpu_count()} cores"
         + (f", {mem:.0f} GiB" if mem else "")
         + f"; Python {platform.python_version()}; workers {workers or os.cpu_count()}",
+        f"- packages: {versions()}",
         f"- wall time of the whole run: {_duration(wall)}",
         f"- result cache `{results}/`: {files} files, {size / 2**20:.0f} MiB",
         "",
