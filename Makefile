@@ -38,7 +38,7 @@ lock: ## rewrite requirements.lock with the versions .venv has, with their hashe
 lint: $(STAMP) ## ruff over the package and the tests
 	$(BIN)/ruff check repro tests
 
-test: lint ## ruff, then the fast tier: unit and property tests (not the slow end-to-end runs)
+test: lint ## ruff, then the fast tier: unit and property tests of under a second each (not the slow tier)
 	$(BIN)/pytest -m "not slow"
 
 test-all: lint ## ruff, then every test: the fast tier and the slow one (the wheel, end-to-end reproduction, signals); what CI runs

@@ -35,6 +35,7 @@ def planned(request, tmp_path_factory):
     return arm, out, json.loads(out.read_text())
 
 
+@pytest.mark.slow
 def test_the_plan_file_is_the_arms(planned):
     arm, _, rec = planned
     assert rec["robot"] == arm and rec["dense_valid"] is not None
@@ -42,6 +43,7 @@ def test_the_plan_file_is_the_arms(planned):
     assert rec["scenario_data"]["robot"] == arm
 
 
+@pytest.mark.slow
 def test_the_api_plans_what_repro_plan_writes(planned):
     arm, _, rec = planned
     r = repro.plan(problem(arm), planner="baseline")
@@ -54,6 +56,7 @@ def test_the_api_plans_what_repro_plan_writes(planned):
     )
 
 
+@pytest.mark.slow
 def test_show_draws_the_plan_file(planned, tmp_path, capsys):
     _, file, _ = planned
     png = tmp_path / "x.png"

@@ -36,6 +36,7 @@ def test_top_level_help_and_errors_import_nothing_heavy(argv):
     assert not heavy, heavy
 
 
+@pytest.mark.slow
 def test_a_command_imports_what_it_needs():
     code, modules = _modules(["plan", "--help"])
     assert code == 0 and "repro.planners.registry" in modules

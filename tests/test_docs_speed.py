@@ -61,6 +61,7 @@ def test_the_committed_page_was_written_by_make_bench() -> None:
     assert "### Targets" in block
 
 
+@pytest.mark.slow
 def test_the_motionbenchmaker_target_is_measured_against_its_floor() -> None:
     """``make bench``'s MotionBenchMaker row: RRT-Connect on one problem per scene, its
     median plan with and without simplification beside its checks at the compiled batch

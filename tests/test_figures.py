@@ -129,6 +129,7 @@ def test_the_3d_figure_has_depth_cues_labels_and_the_clearance(plan):
         pyplot().close(fig)
 
 
+@pytest.mark.slow
 def test_the_render_shows_two_views_every_ball_and_the_closest_approach(plan):
     fig = bullet_figure(plan, "Fig. 4")
     try:
@@ -148,6 +149,7 @@ def test_the_render_shows_two_views_every_ball_and_the_closest_approach(plan):
         pyplot().close(fig)
 
 
+@pytest.mark.slow
 def test_figs_2_and_4_are_the_same_bytes_when_drawn_again(plan, tmp_path):
     paths = {}
     for run in ("a", "b"):
@@ -161,6 +163,7 @@ def test_figs_2_and_4_are_the_same_bytes_when_drawn_again(plan, tmp_path):
         assert im.size[0] >= 1400
 
 
+@pytest.mark.slow
 def test_the_animation_is_rendered_wide_small_and_the_same_again(plan, tmp_path):
     a, b = tmp_path / "a.gif", tmp_path / "b.gif"
     animate(plan, a, max_frames=4)
@@ -175,6 +178,7 @@ def test_the_animation_is_rendered_wide_small_and_the_same_again(plan, tmp_path)
     assert colours > 30  # shaded balls and arms, not a line drawing
 
 
+@pytest.mark.slow
 def test_a_plan_without_balls_is_drawn_too(no_balls, tmp_path):
     assert closest_approach(no_balls.joints, (), no_balls.link_radius) is None
     for make in (plan_figure, bullet_figure):
@@ -210,6 +214,7 @@ def _bench_records(plan):
     return out
 
 
+@pytest.mark.slow
 def test_the_benchmark_figures_keep_legends_short_and_name_the_family(plan, tmp_path, monkeypatch):
     records = _bench_records(plan)
     planners = list(PLANNERS)

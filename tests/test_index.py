@@ -64,6 +64,7 @@ def _module_of(name: str) -> str:
     return name if path.with_suffix(".py").is_file() or path.is_dir() else name.rsplit(".", 1)[0]
 
 
+@pytest.mark.slow
 def test_no_cycle_and_no_private_import():
     graph: dict[str, set[str]] = {}
     for path in sorted(PACKAGE.rglob("*.py")):
@@ -91,6 +92,7 @@ def test_no_cycle_and_no_private_import():
         visit(m, [])
 
 
+@pytest.mark.slow
 def test_imports_of_the_package_are_at_the_top_of_modules():
     late = [
         f"{path.relative_to(PACKAGE.parent)}: {target}"
@@ -127,6 +129,7 @@ def test_the_layers_are_the_package():
     assert layers()[0] == {"kernels"}, "kernels imports nothing of the package: it comes first"
 
 
+@pytest.mark.slow
 def test_every_import_goes_to_its_own_layer_or_one_above():
     rank = {name: i for i, layer in enumerate(layers()) for name in layer}
     wrong = []

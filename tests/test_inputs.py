@@ -78,6 +78,7 @@ def test_scenarios_refuses_bad_numbers_and_flags(argv, flag, tmp_path, capsys):
     assert files(tmp_path) == []
 
 
+@pytest.mark.slow
 def test_scenarios_maxima_are_met(tmp_path, capsys):
     for fam, most in MAX_BALLS.items():
         argv = ["scenarios", "random", "--balls", str(most), "--count", "1", "--family", fam]
@@ -472,6 +473,7 @@ def test_the_api_refuses_an_out_of_the_wrong_kind(tmp_path):
         repro.sweep("paper-5.1", out=3)
 
 
+@pytest.mark.slow
 def test_names_in_any_encoding_are_printed_and_written(tmp_path):
     """A non-UTF-8 byte in --out once crashed compare after planning everything; an ASCII
     terminal once made `repro check` of a non-ASCII name a traceback."""
@@ -498,6 +500,7 @@ def test_names_in_any_encoding_are_printed_and_written(tmp_path):
     assert b"bad\\xffname" in open(out + b"/compare.md", "rb").read()
 
 
+@pytest.mark.slow
 def test_a_box_that_covers_too_many_balls_is_refused_at_once(tmp_path, capsys):
     """One long thin box once became 32,768 balls and a check that did not end."""
     path = box_scenario(tmp_path, (0.6, 3.0, 0.3), "0.01, 600, 0.01")
@@ -517,6 +520,7 @@ WRONG = [None, 3.5, "x", [], {}, object(), b"x", -1, True, float("nan"), 10**30,
 """Values of every wrong type an API argument may be given."""
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "name,base",
     [

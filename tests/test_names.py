@@ -49,6 +49,7 @@ def test_a_mistyped_scenario_gets_a_did_you_mean(tmp_path):
         load_scenario(str(tmp_path / "shelves.toml"))
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not ompl_installed(), reason="needs the [ompl] extra")
 def test_repro_plan_takes_an_ompl_name():
     out = subprocess.run(

@@ -59,6 +59,7 @@ def test_the_plan_file_carries_its_scenario(plan_file):
     assert rec.joints.shape == (rec.s_sum + 1, 6)
 
 
+@pytest.mark.slow
 def test_show_draws_a_plan_file_without_planning(plan_file, tmp_path, monkeypatch, capsys):
     no_planning(monkeypatch)
     out = tmp_path / "p.png"
@@ -67,6 +68,7 @@ def test_show_draws_a_plan_file_without_planning(plan_file, tmp_path, monkeypatc
     assert "wrote" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_show_draws_a_gif_without_planning(plan_file, tmp_path, monkeypatch):
     no_planning(monkeypatch)
     out = tmp_path / "p.gif"
@@ -130,3 +132,37 @@ def test_a_plan_file_nested_too_deep_is_refused_in_one_line(tmp_path, capsys):
     bad = tmp_path / "deep.json"
     bad.write_text("[" * 100000 + "]" * 100000)
     refused(capsys, ["show", str(bad), "--out", str(tmp_path / "x.png")], "nested too deep")
+
+
+@pytest.mark.slow
+def test_a_compare_keeps_paths_when_asked_and_its_hint_replans_the_same_plan(
+    tmp_path, capsys, monkeypatch
+):
+    """``repro show compare.jsonl --index N`` once told to rerun compare with a
+    --keep-paths it did not have, and replanning by hand needed --backend analytic
+    (compare's default, not plan's): compare keeps paths when asked, and the hint's own
+    command plans the same plan with its path."""
+    kept, bare = tmp_path / "kept", tmp_path / "bare"
+    common = ["paper-5.1", "--planners", "improved,baseline", "--set", "b=1.5", "--workers", "1"]
+    assert main(["compare", *common, "--no-progress", "--keep-paths", "--out", str(kept)]) == 0
+    assert main(["compare", *common, "--no-progress", "--out", str(bare)]) == 0
+    capsys.readouterr()
+    png = tmp_path / "x.png"
+    assert main(["show", str(kept / "compare.jsonl"), "--index", "1", "--out", str(png)]) == 0
+    assert is_png(png)
+    assert main(["show", str(bare / "compare.jsonl"), "--index", "1", "--out", str(png)]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    command = line.split("plan this one: `")[1].rstrip("`")
+    assert command == (
+        "repro plan paper-5.1 --planner baseline --seed 0 --backend analytic --set b=1.5 "
+        "--out FILE.json"
+    )
+    replanned = tmp_path / "p.json"
+    assert main(command.split()[1:-1] + [str(replanned)]) == 0
+    again = Record.from_json(json.loads(replanned.read_text()))
+    (want,) = [
+        Record.from_json(json.loads(x))
+        for x in (kept / "compare.jsonl").read_text().splitlines()
+        if json.loads(x)["planner"] == "baseline"
+    ]
+    assert again.s_sum == want.s_sum and (again.joints == want.joints).all()

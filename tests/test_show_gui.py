@@ -73,6 +73,7 @@ def under_xvfb(script: str, cwd, timeout=TIMEOUT_S):
 # without a display ------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not X11, reason="macOS and Windows need no DISPLAY")
 def test_without_a_display_it_says_so_on_one_line(plan_file, tmp_path):
     env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
@@ -82,6 +83,7 @@ def test_without_a_display_it_says_so_on_one_line(plan_file, tmp_path):
     assert done.stdout == ""
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not X11, reason="macOS and Windows need no DISPLAY")
 def test_a_display_that_does_not_answer_is_refused_on_one_line(plan_file, tmp_path):
     env = {**os.environ, "DISPLAY": ":7391"}

@@ -262,6 +262,17 @@ def add_pool(p: argparse.ArgumentParser, dask: bool = True) -> None:
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
+def add_keep_paths(p: argparse.ArgumentParser, results: str) -> None:
+    """--keep-paths of a command writing the results file ``results``."""
+    p.add_argument(
+        "--keep-paths",
+        action="store_true",
+        help="also store each plan's path (joints, control point's points) in the results, "
+        f"so that `repro show {results} --index N --out FILE.png` can draw it (records "
+        "already there from a run without it keep none)",
+    )
+
+
 def printable(text: str) -> str:
     """``text`` with the bytes an argument or file name may hold that are not UTF-8 (a
     ``surrogateescape``'d byte) shown as ``\\xNN``, so that it can be written anywhere."""

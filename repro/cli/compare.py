@@ -16,6 +16,7 @@ from .args import (
     Once,
     add_arm_options,
     add_backend,
+    add_keep_paths,
     add_pool,
     add_time_limit,
     arm_choice,
@@ -76,6 +77,7 @@ def register(sub) -> None:
         help="override a planner parameter for every plan (repeatable)",
     )
     p.add_argument("--out", required=True, metavar="DIR", help="output folder (created)")
+    add_keep_paths(p, f"DIR/{RESULTS}")
     add_pool(p)
     add_time_limit(p)
     add_arm_options(p, wrist="both")
@@ -94,7 +96,7 @@ def run(args: argparse.Namespace) -> int:
         args.scenarios,
         planners,
         seeds,
-        ResultLines(out / RESULTS),
+        ResultLines(out / RESULTS, keep_paths=args.keep_paths),
         backend,
         overrides,
         args.workers,

@@ -24,6 +24,7 @@ from ..studies.sensitivity import (
 from .args import (
     add_arm_options,
     add_backend,
+    add_keep_paths,
     add_planner,
     add_pool,
     add_time_limit,
@@ -82,13 +83,7 @@ def register(sub) -> None:
         help="write STEM.png and STEM.pdf (a name ending in .png or .pdf is taken as its stem)",
     )
     p.add_argument("--markdown", default=None, metavar="FILE.md", help="write a Markdown table")
-    p.add_argument(
-        "--keep-paths",
-        action="store_true",
-        help="also store each plan's path (joints, wrist points) in --out, so that "
-        "`repro show RESULTS.jsonl --index N --out FILE.png` can draw it (records "
-        "already in --out from a run without it keep none)",
-    )
+    add_keep_paths(p, "RESULTS.jsonl")
     add_pool(p)
     add_time_limit(p)
     add_arm_options(p)

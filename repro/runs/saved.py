@@ -11,6 +11,7 @@ only when it ran with ``--keep-paths``.
 from __future__ import annotations
 
 import json
+import shlex
 from pathlib import Path
 from typing import Any
 
@@ -95,11 +96,25 @@ def saved_plan(path: str | Path, index: int | None = None) -> Record:
         )
     if record.joints is None or record.end_points is None or len(record.joints) == 0:
         raise ReproError(
-            f"{where}: holds no path (joints null: repro sweep keeps paths only with "
-            "--keep-paths, repro bench never); run the sweep again with --keep-paths on a "
-            "new --out, or plan it with `repro plan SCENARIO --out FILE.json`"
+            f"{where}: holds no path (joints null: repro sweep and repro compare keep paths "
+            "only with --keep-paths, repro bench never); run it again with --keep-paths on a "
+            f"new --out, or plan this one: `{replan_command(record)}`"
         )
     return record
+
+
+def replan_command(record: Record) -> str:
+    """The ``repro plan`` command that plans ``record`` again with its path: its scenario (by
+    name: give its file if it is not built in), planner, seed, ``--set`` values, and its arm,
+    or its backend (compare's default, analytic, is not plan's, bullet)."""
+    robot = record.scenario_data.robot if record.scenario_data else ""
+    words = ["repro plan", shlex.quote(record.scenario), "--planner", record.planner]
+    words += ["--seed", str(record.seed)]
+    words += ["--robot", robot] if robot else ["--backend", record.backend]
+    for key, value in record.overrides.items():
+        shown_value = str(value).lower() if isinstance(value, bool) else str(value)
+        words += ["--set", shlex.quote(f"{key}={shown_value}")]
+    return " ".join(words) + " --out FILE.json"
 
 
 def saved_records(path: str | Path) -> list[Record]:

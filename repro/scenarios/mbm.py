@@ -85,10 +85,15 @@ def scene_obstacles(scene: dict[str, Any]) -> tuple[Primitive, ...]:
     out = []
     for co in scene["world"]["collision_objects"]:
         name = co["id"]
-        if not isinstance(name, str) or not 0 < len(name) <= MAX_ID or not name.isprintable():
+        if not isinstance(name, str):  # never str() it: an alias bomb is 10^9 items long
             raise ValueError(
                 f"a collision object's id is a line of 1 to {MAX_ID} printable characters, "
-                f"not {str(name)[:40]!r}"
+                f"not a {type(name).__name__}"
+            )
+        if not 0 < len(name) <= MAX_ID or not name.isprintable():
+            raise ValueError(
+                f"a collision object's id is a line of 1 to {MAX_ID} printable characters, "
+                f"not {name[:40]!r}"
             )
         base = _matrix(co["pose"]) if "pose" in co else np.eye(4)
         prim, pose = co["primitives"][0], base @ _matrix(co["primitive_poses"][0])

@@ -32,14 +32,22 @@ def interval_cell(m: float, lo: float, hi: float) -> str:
         return "–"
     if math.isnan(lo):  # an estimate without an interval
         return f"{m:+.{interval_places(0.0, m)}f}"
-    places = interval_places(hi - lo, m)
+    places = interval_places(hi - lo, max(abs(m), abs(lo), abs(hi)))
     return f"{m:+.{places}f} [{lo:+.{places}f}, {hi:+.{places}f}]"
+
+
+NOISE = 1e-9
+"""An interval narrower than this share of its largest end is one number up to rounding
+(the same difference in every run): it is printed as a number without width, to three
+significant digits, not to its 17 digits of rounding noise."""
 
 
 def interval_places(width: float, value: float = 0.0) -> int:
     """The decimal places that give an interval of ``width`` two significant digits (a
     number and its interval printed to the same place); three significant digits of
-    ``value`` when the interval has no width."""
+    ``value`` when the interval has no width (or less than :data:`NOISE` of ``value``)."""
+    if width and abs(width) < NOISE * abs(value):
+        width = 0.0
     scale = abs(width) if width and math.isfinite(width) else abs(value)
     if not scale or not math.isfinite(scale):
         return 0

@@ -7,6 +7,8 @@ import subprocess
 import sys
 from pathlib import Path
 
+import pytest
+
 import repro
 
 TINY = """\
@@ -47,6 +49,7 @@ def installed_copy(tmp_path: Path) -> Path:
     return root
 
 
+@pytest.mark.slow
 def test_no_writable_cache_folder_is_one_line_not_an_error(tmp_path):
     site = installed_copy(tmp_path)
     env = {**unwritable(tmp_path), "PYTHONPATH": str(site)}
@@ -59,6 +62,7 @@ def test_no_writable_cache_folder_is_one_line_not_an_error(tmp_path):
     assert "no writable folder for numba's cache" in tiny.stderr
 
 
+@pytest.mark.slow
 def test_damaged_entry_is_recompiled_and_rewritten(tmp_path):
     env = {"NUMBA_CACHE_DIR": str(tmp_path / "cache")}
     (tmp_path / "tiny.py").write_text(TINY.format(package=str(Path(repro.__file__).parents[1])))
@@ -74,6 +78,7 @@ def test_damaged_entry_is_recompiled_and_rewritten(tmp_path):
     assert (again.returncode, again.stdout, again.stderr) == (0, "42\n", "")
 
 
+@pytest.mark.slow
 def test_cache_entry_that_cannot_be_written_is_one_line(tmp_path):
     full = (
         "import errno, os\n"

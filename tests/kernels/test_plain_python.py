@@ -48,6 +48,7 @@ def plain(tmp_path_factory):
     return {cost: result(tmp / f"{cost}.json") for cost in COSTS}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("cost", COSTS)
 def test_lattice_astar_without_jit_plans_as_compiled(tmp_path, plain, cost):
     """The compiled plan in this process, the plain one from :func:`plain`."""

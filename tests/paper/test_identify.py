@@ -118,6 +118,7 @@ def _without(over, *keys) -> tuple:
     return tuple((k, v) for k, v in over if k not in keys)
 
 
+@pytest.mark.slow
 def test_the_space_holds_the_new_readings() -> None:
     """The virtual target is searched over the same grid as without it, the inflated ball
     over the same grid as the ball itself, and every Jacobian rule with both force points
@@ -160,6 +161,7 @@ def _small(seed: int):
     return identify(draws=3, seed=seed, space=[tuple(sorted(o)) for o in space])
 
 
+@pytest.mark.slow
 def test_csv_json_format_and_determinism(tmp_path) -> None:
     a, b = _small(7), _small(7)
     csv = identify_csv(a)

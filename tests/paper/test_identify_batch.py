@@ -114,6 +114,7 @@ def _sample() -> list[tuple]:
     return list(dict.fromkeys(out))
 
 
+@pytest.mark.slow
 def test_batch_equals_the_reference(probe: Probe) -> None:
     """Reading by reading, the batched scoring's counts are the reference scorer's (the
     planner's own neighbour search, or the Jacobian search), with 4 draws."""
@@ -125,6 +126,7 @@ def test_batch_equals_the_reference(probe: Probe) -> None:
         assert [got.hits[0].tolist(), got.draws[0].tolist()] == want, over
 
 
+@pytest.mark.slow
 def test_tube_walks_end_where_the_references_do(probe: Probe) -> None:
     """Each tube walk of the batch ends at the step and for the reason the reference's
     walk does (stuck, a repeat, leaving the tube), draw by draw."""
@@ -145,6 +147,7 @@ def test_tube_walks_end_where_the_references_do(probe: Probe) -> None:
         assert got == ref, over
 
 
+@pytest.mark.slow
 def test_one_field_at_once_equals_reading_by_reading(probe: Probe) -> None:
     """A field's readings scored together give each reading's counts alone."""
     space = readings()

@@ -28,6 +28,7 @@ def records(tmp_path_factory):
     return execute(tasks, ResultDir(tmp_path_factory.mktemp("r")), workers=2, progress=False)
 
 
+@pytest.mark.slow
 def test_the_optimum_section_answers_the_papers_question(records):
     text = "\n".join(optimum_section(records))
     opt51 = optima(records)[("paper-5.1", "dtheta")]

@@ -37,6 +37,7 @@ def test_fixture_has_success_jumpouts_and_failure(fixture_results):
     assert ok.success and jumps.extreme_points and not failed.success
 
 
+@pytest.mark.slow
 def test_figure_builders_write_files(fixture_results, tmp_path):
     ok, jumps, failed = fixture_results
     paths = fig_arm(ok, tmp_path / "a", "t") + fig_joints(jumps, tmp_path / "j", "t")
@@ -150,6 +151,7 @@ def test_reproduce_includes_animations_and_skips_unchanged(tmp_path, monkeypatch
     assert "animations" in seen and seen[-1] == "report" and "fig14" in seen and "table7" in seen
 
 
+@pytest.mark.slow
 def test_animation_gif_and_bad_suffix(tmp_path, capsys):
     from PIL import Image
 

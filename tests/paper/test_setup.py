@@ -41,6 +41,7 @@ def test_existing_scenario_files_are_left_alone(tmp_path):
     assert mine.read_text() == "# my own scenario\n"
 
 
+@pytest.mark.slow
 def test_each_target_declares_the_scenario_files_its_runs_read(tmp_path):
     """Each target's runs can be listed from its declared sets alone (copied from the
     committed ones, which the tests above show the build writes).  Left out, for time:

@@ -285,6 +285,7 @@ ARM_RUNS = {
 """The arm plans, by planner, whose reads together are the declaration."""
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("planner", [ompl_case(p, fallback=True) for p in ARM_RUNS])
 def test_the_arm_planners_read_what_they_declare(planner):
     union: set[str] = set()

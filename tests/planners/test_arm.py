@@ -102,6 +102,7 @@ def test_lever_arms_bound_the_spheres_speed():
         assert (moved <= np.abs(dq) @ L.T + 1e-12).all()
 
 
+@pytest.mark.slow
 def test_compiled_motion_test_equals_its_reference():
     sc, world = world_of(BOX)
     checker = ArmChecker(world)
@@ -134,6 +135,7 @@ def test_the_motion_test_grows_its_buffers_to_the_same_verdicts():
     assert deepest > 4 * KC.FIRST_ROWS  # some motion needed grown buffers
 
 
+@pytest.mark.slow
 def test_a_free_motion_is_free_when_sampled_densely():
     sc, world = world_of(SHELF)
     checker = ArmChecker(world)
@@ -160,6 +162,7 @@ def test_control_point_is_the_first_frame_joints_beyond_k_do_not_move():
     assert np.allclose(out, out2, atol=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["improved", "baseline"])
 @pytest.mark.parametrize("wrist", ["goal", "start"])
 def test_paper_planners_on_an_arm_give_valid_reproducible_paths(name, wrist):
@@ -275,6 +278,7 @@ def _plan(*argv):
     )
 
 
+@pytest.mark.slow
 def test_repro_plan_on_an_arm_scenario_writes_a_rechecked_result(tmp_path):
     out = tmp_path / "r.json"
     p = _plan(BOX, "--planner", "baseline", "--out", out)
@@ -286,6 +290,7 @@ def test_repro_plan_on_an_arm_scenario_writes_a_rechecked_result(tmp_path):
     assert len(r["joints"]) == 401 and r["scenario_data"]["name"] == "box-0001"
 
 
+@pytest.mark.slow
 def test_repro_plan_poses_a_paper_scene_to_another_arm():
     p = _plan("paper-5.1", "--robot", "iiwa", "--planner", "baseline")
     assert p.returncode == 0, p.stderr
@@ -294,6 +299,7 @@ def test_repro_plan_poses_a_paper_scene_to_another_arm():
     )
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "argv, words",
     [
@@ -315,6 +321,7 @@ def test_repro_plan_refuses_bad_arm_input_in_one_line(argv, words):
     assert p.stderr.count("\n") == 1 and "Traceback" not in p.stderr
 
 
+@pytest.mark.slow
 def test_an_arm_scenario_nested_too_deeply_is_refused_in_one_line(tmp_path):
     f = tmp_path / "deep.toml"
     f.write_text('robot = "ur5"\nx = ' + "[" * 100_000 + "]" * 100_000 + "\n")

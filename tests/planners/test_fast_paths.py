@@ -49,6 +49,7 @@ def both_ways(monkeypatch, owner, flag: str, scenario, planner: str, seed: int, 
     return json.loads(fast)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("planner", "overrides"),
     [("improved", None), ("improved-complete", None), ("improved", {"bqga_quantum": 0.01})],
@@ -63,6 +64,7 @@ def test_fused_bqga_gives_the_same_plans(planner, overrides, monkeypatch):
     assert jumped >= 5  # the jump-out, where the fused fitness runs, was exercised
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("planner", "backend"),
     [
@@ -96,6 +98,7 @@ WALK_READINGS = [
 ]
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(("planner", "overrides"), WALK_READINGS)
 def test_compiled_walk_gives_the_same_plans(planner, overrides, monkeypatch):
     reasons, jumped, grew = set(), 0, 0
@@ -122,6 +125,7 @@ def test_compiled_walk_grows_a_full_trace(monkeypatch):
     assert len(d["joints"]) > 64  # past the first buffer: a call ended FULL
 
 
+@pytest.mark.slow
 def test_pruned_path_clearance_is_the_every_sample_minimum():
     from repro.kernels.geometry import path_clearance
     from repro.planners.motion import Checker

@@ -70,6 +70,7 @@ def scenarios():
     return [load_scenario(s) for s in COMMITTED] + generated()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("planner", ["improved", "baseline"])
 def test_no_planner_freezes_while_a_free_move_exists(planner, scenarios):
     frozen = 0

@@ -246,6 +246,7 @@ def _reference_dijkstra(world, lat, cost):
     return None
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("cost", COSTS)
 def test_astar_equals_an_independent_dijkstra(cost):
     world, lat = coarse((BALL,))
@@ -318,6 +319,7 @@ def _same_search(a, b):
         np.testing.assert_array_equal(a.arrays[name], b.arrays[name])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("cost", COSTS)
 def test_a_search_in_chunks_is_the_search_in_one(cost):
     """The compiled search returns to Python every ``chunk`` expansions (a signal stops it

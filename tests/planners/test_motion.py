@@ -41,6 +41,7 @@ def ball_near_arm(rng, q):
     return Ball(tuple(p + n * (r + DEFAULT_LINK_RADIUS + gap)), r)
 
 
+@pytest.mark.slow
 def test_never_accepts_a_motion_a_dense_recheck_finds_in_collision(rng):
     verdicts = {FREE: 0, COLLIDES: 0, UNPROVEN: 0}
     near_misses = 0

@@ -72,6 +72,7 @@ def test_set_fuzz_inner(items: list[str], planner: str) -> None:
     assert time.perf_counter() - t0 < 60, items
 
 
+@pytest.mark.slow
 def test_set_never_tracebacks() -> None:
     """Random ``--set`` items through the real CLI in a child process whose data segment may
     grow by at most 1 GiB beyond its imports (RLIMIT_DATA counts heap and private mappings,
@@ -183,6 +184,7 @@ def test_the_overflowing_gains_of_the_reports_are_refused(capsys) -> None:
 MAXIMAL = {n: hi for n, (_, hi, _) in RANGES.items() if isinstance(hi, int)}
 
 
+@pytest.mark.slow
 def test_a_plan_at_the_maximal_budgets_is_bounded() -> None:
     """paper-5.2 with a goal tolerance it never reaches: the improved planner spends every
     jump-out (each a BQGA of 3 x 100 x 101 displacements and an RRT of 5000 samples).  The

@@ -185,6 +185,7 @@ def plans(plugin, tmp_path_factory) -> dict:
     return out
 
 
+@pytest.mark.slow
 def test_a_plug_in_runs_in_repro_plan_and_its_path_is_judged_and_scored(plans):
     code, err, r = plans["toy"]
     assert code == 0, err
@@ -210,6 +211,7 @@ def test_a_path_through_a_ball_or_out_of_range_fails_with_that_reason(plans):
     assert "FAILED: state 1 leaves joint 2's range" in err
 
 
+@pytest.mark.slow
 def test_an_unknown_planner_lists_the_plug_ins(plans, plugin):
     code, err, _ = plans["nope"]
     assert code == 2 and "'toy'" in err and "Traceback" not in err
@@ -381,6 +383,7 @@ def test_a_plan_stopped_at_its_time_limit_gives_the_starts_clearance():
     assert result.min_clearance is not None and 0 < result.min_clearance < 1.0
 
 
+@pytest.mark.slow
 def test_a_plug_in_that_prints_cannot_corrupt_the_json_on_stdout(plugin):
     run = repro(
         plugin, "plan", "paper-5.1", "--backend", "analytic", "--planner", "toy-chat", "--out", "-"
@@ -407,6 +410,7 @@ def plug_in_task_id(site: Path, planner: str) -> str:
     return run.stdout.strip()
 
 
+@pytest.mark.slow
 def test_a_plug_ins_key_covers_its_sibling_modules_and_its_entry_point(tmp_path):
     """Editing a module the plug-in imports, or re-pointing its entry point at another
     function of the same version, once served the old records."""
@@ -433,6 +437,7 @@ def test_a_plug_ins_key_covers_its_sibling_modules_and_its_entry_point(tmp_path)
     assert task_id() not in (first, edited)
 
 
+@pytest.mark.slow
 def test_a_helper_a_plug_in_imports_only_when_it_plans_keys_its_tasks(tmp_path):
     """A helper imported inside solve() once escaped the key: after it changed, compare
     served the old records (0/2) while repro plan now reached the goal."""
@@ -461,6 +466,7 @@ def test_a_helper_a_plug_in_imports_only_when_it_plans_keys_its_tasks(tmp_path):
     assert task_id() not in (first, second)
 
 
+@pytest.mark.slow
 def test_a_plug_in_that_takes_a_built_in_name_or_anothers_is_left_out_with_a_warning(tmp_path):
     """A plug-in named ``improved`` once broke every command, even ``plan --help``."""
     (tmp_path / "clash_planner.py").write_text(
@@ -499,6 +505,7 @@ def test_a_plug_ins_helper_process_neither_holds_the_plan_nor_outlives_it(plans)
     assert code == 0 and "reached the goal" in err, err
 
 
+@pytest.mark.slow
 def test_a_plug_in_that_exits_at_import_is_refused(tmp_path):
     (tmp_path / "exits_at_import.py").write_text("import sys\nsys.exit(0)\n")
     info = tmp_path / "exits_at_import-0.1.dist-info"
@@ -509,6 +516,7 @@ def test_a_plug_in_that_exits_at_import_is_refused(tmp_path):
     assert run.returncode == 2 and "its import calls sys.exit(0)" in run.stderr, run.stderr
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "body,said",
     [

@@ -51,6 +51,7 @@ def test_forward_kinematics_equal_pybullets(loaded):
     assert worst < 1e-6, (name, worst)
 
 
+@pytest.mark.slow
 def test_the_collision_spheres_agree_with_pybullets_check_near_obstacles(loaded):
     name, chain, pybullet, cid, body, joints, _ = loaded
     rng = np.random.default_rng(400)

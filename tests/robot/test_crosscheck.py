@@ -100,6 +100,7 @@ def test_the_constants_read_off_the_axes():
     )
 
 
+@pytest.mark.slow
 def test_the_map_is_the_one_found(result):
     assert result.signs == (1, 1, 1, 1, 1, 1)
     o = np.array(result.offsets)

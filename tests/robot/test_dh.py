@@ -76,6 +76,7 @@ def corke_toml() -> str:
     return "\n".join(lines) + "\n"
 
 
+@pytest.mark.slow
 def test_a_dh_file_reads_and_plans(tmp_path):
     path = write_table(tmp_path, corke_toml())
     chain = read_dh(path)

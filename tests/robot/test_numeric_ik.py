@@ -10,6 +10,7 @@ from repro.robot.arms import arm
 from repro.robot.numeric_ik import ORIENTATION_TOLERANCE, POSITION_TOLERANCE, descend, solve
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("robot", ["ur5", "panda", "iiwa"])
 def test_pose_ik_reaches_reachable_poses(robot):
     chain = arm(robot)

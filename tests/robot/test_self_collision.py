@@ -55,6 +55,7 @@ def _pybullet_verdicts(name: str, Q: np.ndarray) -> np.ndarray:
         pb.disconnect(cid)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["ur5", "panda"])
 def test_self_collision_verdicts_equal_pybullets_on_random_configurations(name):
     """On 2,000 configurations drawn within the limits, the checker's self-collision

@@ -35,6 +35,7 @@ def test_the_planning_sources_are_everything_below_the_presentation_layers(copy)
     assert every - sources == {s for s in every if s.split("/")[0] in PRESENTATION}
 
 
+@pytest.mark.slow
 def test_touching_any_planning_source_changes_the_key(copy):
     base = source_hash(copy)
     unchanged = [p for p in planning_sources(copy) if _touched(p, copy) == base]

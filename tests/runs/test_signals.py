@@ -76,10 +76,16 @@ class Sweep:
     """A ``repro sweep`` subprocess in its own session, its stderr in a file."""
 
     def __init__(
-        self, tmp: Path, out: Path, progress: bool = False, repro=REPRO, workers: int = 2
+        self,
+        tmp: Path,
+        out: Path,
+        progress: bool = False,
+        repro=REPRO,
+        workers: int = 2,
+        command: list[str] = SWEEP,
     ) -> None:
         self.err = tmp / f"stderr-{time.monotonic_ns()}.txt"
-        args = [*SWEEP, "--backend", "analytic", "--workers", str(workers), "--out", str(out)]
+        args = [*command, "--backend", "analytic", "--workers", str(workers), "--out", str(out)]
         with open(self.err, "wb") as err:
             self.proc = subprocess.Popen(
                 [*repro, *args, *([] if progress else ["--no-progress"])],
@@ -183,6 +189,54 @@ def test_sigint_to_the_parent_alone_stops_within_seconds(tmp_path, sweeps):
     kept = complete_records(out)
     assert seen <= len(kept) < 1600
     assert len({r["task_id"] for r in kept}) == len(kept)
+
+
+ARM_COMPARE = [
+    "compare",
+    str(Path(__file__).resolve().parents[2] / "scenarios" / "mbm" / "ur5" / "box"),
+    "--robot",
+    "ur5",
+    "--planners",
+    "improved,baseline",
+    "--seeds",
+    "0-9",
+]
+"""2,000 plans of the UR5 among MotionBenchMaker's boxes: far more than the test lets run."""
+
+
+def test_an_arm_compare_is_interrupted_locked_and_resumed_as_a_sweep_is(tmp_path, sweeps):
+    """Another arm's compare runs on the one runner: SIGINT exits 130 keeping its finished
+    lines, a second compare into the same folder is refused while it runs, and a rerun
+    resumes (an arm compare once wrote nothing at SIGINT and let two runs write one
+    file)."""
+    folder = tmp_path / "arm"
+    out = folder / "compare.jsonl"
+    sweeps.append(s := Sweep(tmp_path, folder, repro=IN_BACKGROUND, command=ARM_COMPARE))
+    s.wait_for_work(out)
+    second = subprocess.run(
+        [*REPRO, *ARM_COMPARE, "--out", str(folder), "--no-progress"],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
+    assert second.returncode == 2, second.stderr
+    assert second.stderr.strip().splitlines() == [
+        f"repro: error: {out}: in use by another run writing to it now; wait for it to end "
+        "or give another output file"
+    ]
+    os.kill(s.proc.pid, signal.SIGINT)
+    assert s.proc.wait(timeout=20) == 130, s.stderr()
+    s.assert_workers_gone()
+    assert s.stderr().rstrip().splitlines()[-1] == "repro: interrupted"
+    kept = complete_records(out)
+    assert 0 < len(kept) < 2000 and all(r["robot"] == "ur5" for r in kept), kept[:1]
+    sweeps.append(again := Sweep(tmp_path, folder, command=ARM_COMPARE))
+    again.wait_for_work(out, more_than=len(kept))
+    os.kill(again.proc.pid, signal.SIGTERM)
+    assert again.proc.wait(timeout=20) == 130, again.stderr()
+    records = complete_records(out)
+    assert records[: len(kept)] == kept and len(records) > len(kept)
+    assert len({r["task_id"] for r in records}) == len(records)
 
 
 def sleeper(task):

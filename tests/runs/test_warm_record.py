@@ -61,6 +61,7 @@ print(json.dumps(sorted(f"{n} {s}" for n, d in dispatchers().items() for s in d.
 """
 
 
+@pytest.mark.slow
 def test_the_warm_up_loads_its_record_and_holds_what_its_plans_would(on_disk):
     loads = run(NO_PLANS + "w.warm()\n" + HELD)
     plans = run(
@@ -91,6 +92,7 @@ print(json.dumps({"attempts": attempts, "after": after,
 """
 
 
+@pytest.mark.slow
 def test_a_first_plan_loads_only_its_kernels_and_keeps_the_time_of_a_warm_one(on_disk):
     """Its first attempt loads (from the cache, compiling nothing), the attempt kept
     loaded nothing, the process holds fewer argument types than the warm-up's record, and
@@ -101,6 +103,7 @@ def test_a_first_plan_loads_only_its_kernels_and_keeps_the_time_of_a_warm_one(on
     assert report["misses"] == 0
 
 
+@pytest.mark.slow
 def test_repro_plan_with_the_kernels_on_disk_plans_no_warm_up(on_disk):
     out = run(
         NO_PLANS + "import sys\nfrom repro.cli import main\nsys.exit(main(sys.argv[1:]))",
@@ -112,6 +115,7 @@ def test_repro_plan_with_the_kernels_on_disk_plans_no_warm_up(on_disk):
     assert "reached the goal" in out.stderr and "compiling" not in out.stderr
 
 
+@pytest.mark.slow
 def test_no_record_without_numba_cache_folder_of_this_code(tmp_path):
     out = run(
         "from repro.runs.kernel_cache import compiled_on_disk; print(compiled_on_disk())",
@@ -181,6 +185,7 @@ print(json.dumps([len(attempts), sorted(w._planned) == sorted(w._warm_up_pairs()
 )
 
 
+@pytest.mark.slow
 def test_after_a_warm_up_that_loaded_a_first_plan_of_each_planner_is_planned_twice(on_disk):
     """A warm-up that loaded its record ran no plan: each planner's first plan is its own
     warm-up; a plan in a child process, against its limit, has the warm-up's plans made
@@ -210,6 +215,7 @@ print(json.dumps({
 process (another test of this process may have given them others)."""
 
 
+@pytest.mark.slow
 def test_the_record_holds_every_arm_kernel_an_arm_plan_loads(on_disk):
     """The warm-up's record lists the arm kernels (:mod:`repro.kernels.chain`) with every
     argument type an arm plan gives them, so a warm-up that loads its record holds them."""

@@ -92,6 +92,7 @@ def test_import_mbm_writes_the_sets_and_refuses_what_it_cannot_read(tmp_path, ca
     assert "--count does not apply to import-mbm" in err
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("robot", ["ur5", "panda"])
 def test_the_committed_sets_are_complete_and_their_starts_and_goals_free(robot):
     """699 of each robot's 700 starts and goals are free of the exact primitives under

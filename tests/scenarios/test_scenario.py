@@ -145,6 +145,7 @@ def test_parse_scenario_raises_named_error():
         parse_scenario("goal = [0.3, 0, 0.4]", "mem")
 
 
+@pytest.mark.slow
 def test_console_script_exit_code_without_traceback(tmp_path):
     path = write(tmp_path, "goal = [1, 2")
     proc = subprocess.run(

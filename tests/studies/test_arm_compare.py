@@ -35,6 +35,7 @@ def test_a_mix_of_arm_and_puma_scenarios_without_robot_is_refused(tmp_path, caps
     assert not (tmp_path / "x").exists()
 
 
+@pytest.mark.slow
 def test_compare_on_an_arm_writes_its_report(tmp_path):
     specs = [BOX / "box-0001.toml", BOX / "box-0002.toml"]
     p = repro(
@@ -67,6 +68,7 @@ def test_compare_on_an_arm_writes_its_report(tmp_path):
     assert results.read_bytes() == before and "compare:" not in again.stderr
 
 
+@pytest.mark.slow
 def test_sweep_on_an_arm_tabulates_each_setting(tmp_path):
     out, md = tmp_path / "s.jsonl", tmp_path / "s.md"
     p = repro(
@@ -92,6 +94,7 @@ def test_sweep_on_an_arm_tabulates_each_setting(tmp_path):
     assert "step" in md.read_text()
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "argv, words",
     [
@@ -125,6 +128,7 @@ def test_bad_arm_requests_are_refused_in_one_line(argv, words, tmp_path):
     assert p.stderr.count("\n") == 1 and not (tmp_path / "x").exists()
 
 
+@pytest.mark.slow
 def test_arm_runs_export_to_csv_and_to_planner_arenas_database(tmp_path):
     stats = pytest.importorskip("ompl._benchmark_statistics")
     specs = [BOX / "box-0001.toml", BOX / "box-0002.toml"]
@@ -170,6 +174,7 @@ def test_arm_runs_export_to_csv_and_to_planner_arenas_database(tmp_path):
         assert solved[name] == sum(r["success"] for r in rows if r["planner"] == name)
 
 
+@pytest.mark.slow
 def test_bench_on_an_arm_writes_its_own_section_and_keeps_the_others(tmp_path):
     report = tmp_path / "B.md"
     report.write_text(f"# PUMA benchmark\n\n{BEGIN}\nthe MotionBenchMaker tables\n{END}\n")

@@ -46,6 +46,7 @@ def test_benchmark_outputs_on_a_small_suite(tmp_path):
             assert gap(r, best) >= -1e-9  # no lattice plan beats the lattice optimum
 
 
+@pytest.mark.slow
 def test_the_benchmark_tables_list_every_planner_that_ran(tmp_path):
     ts = suite_tasks(1, seed=3, counts=(1,), planners=("improved", "baseline"))
     records = execute(ts, ResultLines(tmp_path / "b.jsonl"), workers=1, progress=False)
@@ -70,6 +71,7 @@ def test_solved_within_counts_successes_at_or_below_the_budget():
     assert solved_within(rs, "plan_s", (0.001, 0.01, 0.5, 1.0)) == [0.0, 0.25, 0.5, 0.75]
 
 
+@pytest.mark.slow
 def test_sweep_cli_heatmap_and_errors(tmp_path, capsys):
     from repro.cli import main
 

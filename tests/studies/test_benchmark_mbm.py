@@ -94,6 +94,7 @@ def test_the_report_counts_failures_and_pairs_by_problem():
     assert "p (Holm)" in text and "608 / 608 valid / 700" in text
 
 
+@pytest.mark.slow
 def test_bad_input_is_one_line_and_exit_2(tmp_path):
     for args in (["--robots", "puma560"], ["--per-scene", "0"], ["--planners", "rtt"]):
         p = subprocess.run(REPRO + ["benchmark-mbm", *args], capture_output=True, text=True)

@@ -23,6 +23,7 @@ def compared(tmp_path_factory):
     return c, out
 
 
+@pytest.mark.slow
 def test_the_csv_export_gives_failed_runs_no_solution_sums(compared, tmp_path):
     """A pandas user once averaged failed runs' sums with the solutions' (3.19 against a
     success median of 5.52)."""
@@ -110,6 +111,7 @@ def test_the_sweep_shows_each_rate_with_its_interval_and_a_path_metric(monkeypat
     assert medians[0] == pytest.approx(np.median(ok), rel=1e-2)
 
 
+@pytest.mark.slow
 def test_an_ompl_log_loads_into_planner_arenas_database_with_omplss_reader(compared, tmp_path):
     """Results leave the suite as OMPL benchmark logs: the reader that builds Planner
     Arena's SQLite database (OMPL's own ompl_benchmark_statistics) reads them."""
@@ -161,6 +163,7 @@ def test_every_run_records_its_machine_and_time_limit(compared):
     assert effective_limit("improved", 5.0) == 5.0
 
 
+@pytest.mark.slow
 def test_a_cached_compare_keeps_its_figure_and_a_change_redraws_it(tmp_path):
     """A fully cached compare rerun once spent about 3 s redrawing an unchanged figure."""
     out = tmp_path / "c"

@@ -175,6 +175,7 @@ def test_a_polygon_is_cut_to_the_view_box():
 # the pictures ------------------------------------------------------------------------------
 
 
+@pytest.mark.slow
 def test_plan_figure_draws_another_arm(record, tmp_path):
     out = save_file(plan_figure(record, f"{record.scenario} (test)"), tmp_path / "p.png", "png")
     with Image.open(out) as im:
@@ -184,6 +185,7 @@ def test_plan_figure_draws_another_arm(record, tmp_path):
     assert hue_pixels(image, OBSTACLE_COLOUR, sat=0.1) > 1000, "the obstacles"
 
 
+@pytest.mark.slow
 def test_animate_writes_a_gif_of_another_arm(record, tmp_path):
     out = animate(record, tmp_path / "a.gif", fps=10, max_frames=3)
     with Image.open(out) as im:

@@ -52,6 +52,7 @@ def test_open_world_rejects_unknown_backend():
         pass
 
 
+@pytest.mark.slow
 def test_import_has_no_side_effects():
     """Importing every module connects no client: the first connect still gets id 0."""
     code = (
