@@ -150,6 +150,7 @@ def test_a_compare_keeps_paths_when_asked_and_its_hint_replans_the_same_plan(
     png = tmp_path / "x.png"
     assert main(["show", str(kept / "compare.jsonl"), "--index", "1", "--out", str(png)]) == 0
     assert is_png(png)
+    capsys.readouterr()
     assert main(["show", str(bare / "compare.jsonl"), "--index", "1", "--out", str(png)]) == 2
     (line,) = capsys.readouterr().err.strip().splitlines()
     command = line.split("plan this one: `")[1].rstrip("`")
@@ -157,12 +158,13 @@ def test_a_compare_keeps_paths_when_asked_and_its_hint_replans_the_same_plan(
         "repro plan paper-5.1 --planner baseline --seed 0 --backend analytic --set b=1.5 "
         "--out FILE.json"
     )
-    replanned = tmp_path / "p.json"
-    assert main(command.split()[1:-1] + [str(replanned)]) == 0
-    again = Record.from_json(json.loads(replanned.read_text()))
     (want,) = [
         Record.from_json(json.loads(x))
         for x in (kept / "compare.jsonl").read_text().splitlines()
         if json.loads(x)["planner"] == "baseline"
     ]
-    assert again.s_sum == want.s_sum and (again.joints == want.joints).all()
+    replanned = tmp_path / "p.json"
+    assert main(command.split()[1:-1] + [str(replanned)]) == (0 if want.success else 1)
+    again = Record.from_json(json.loads(replanned.read_text()))
+    assert (again.success, again.reason, again.s_sum) == (want.success, want.reason, want.s_sum)
+    assert (again.joints == want.joints).all()

@@ -18,7 +18,6 @@ import math
 
 import numpy as np
 import numpy.typing as npt
-from scipy.optimize import minimize
 
 from ..kernels import chain as KC
 from ..kernels.geometry import neighbour_points, offset_trig
@@ -388,6 +387,8 @@ def control_reach(chain: Chain, k: int) -> float:
 
     if k == 1:
         return -negative(np.zeros(0))
+    from scipy.optimize import minimize  # here: importing it costs every command 0.3 s
+
     starts = lo + (hi - lo) * (np.arange(REACH_STARTS)[:, None] + 0.5) / REACH_STARTS
     best = min(negative(x) for x in starts)
     for x in starts:

@@ -25,7 +25,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import numpy.typing as npt
-from scipy.spatial.transform import Rotation
 
 from ..kernels.chain import chain_frames
 from .chain import Chain
@@ -73,6 +72,8 @@ def _error(current: Array, target: Array, rotation: bool) -> Array:
     e = target[:3, 3] - current[:3, 3]
     if not rotation:
         return e
+    from scipy.spatial.transform import Rotation  # here: importing it costs 0.2 s a command
+
     w = Rotation.from_matrix(target[:3, :3] @ current[:3, :3].T).as_rotvec()
     return np.concatenate([e, w])
 

@@ -3,8 +3,11 @@ time of a fresh process (Python's start-up, the imports, numba's start-up and th
 loaded from its cache all included), the median of :data:`RUNS` runs, beside its goal.
 Measures and reports; asserts nothing.
 
-* ``repro plan paper-5.1 --backend analytic`` with the kernels compiled in numba's cache
-  (it caches no plan): goal at most 1 s;
+* ``repro plan paper-5.1`` (as a user types it: PyBullet's world) with the kernels
+  compiled in numba's cache (it caches no plan): goal at most :data:`PLAN_RATIO` times
+  the floor;
+* a mistyped scenario, ``repro plan paper-5.9``: its one-line error at most
+  :data:`ERROR_GOAL` s;
 * ``repro compare`` of 8 scenarios (the two built-in ones and six generated) x 3 planners
   x 5 seeds, run again with every plan in its results file: goal at most 2 s;
 * ``python -c "import repro; repro.plan('paper-5.1')"``: goal at most 1 s;
@@ -35,6 +38,10 @@ from ..scenarios.generator import generate, to_toml
 
 RUNS = 3
 """Timed runs per command (after one that is not timed)."""
+PLAN_RATIO = 1.5
+"""A plan's goal, as a multiple of the floor."""
+ERROR_GOAL = 0.5
+"""A bad argument's one-line error's goal, s."""
 SEEDS = "0-4"
 """The compare's seeds."""
 GENERATED = (1, 1, 2, 2, 3, 3)
@@ -63,21 +70,26 @@ class Latency:
     goal: float | None
     cpu: float
     compiled: bool = False
+    floor: float | None = None
 
     def row(self) -> str:
         if self.goal is None:
             verdict, goal = "floor", "–"
         else:
             verdict = "met" if self.seconds <= self.goal else "not met"
-            goal = f"≤ {self.goal:g} s"
+            goal = f"≤ {self.goal:.2f} s"
         if self.compiled:
             verdict += " (a run compiled: not a cached start)"
-        return f"| {self.what} | {self.seconds:.2f} s | {goal} | {verdict} | {self.cpu:.2f} s |"
+        ratio = "–" if self.floor is None else f"{self.seconds / self.floor:.2f}"
+        return (
+            f"| {self.what} | {self.seconds:.2f} s | {goal} | {ratio} | {verdict} | "
+            f"{self.cpu:.2f} s |"
+        )
 
 
 TABLE_HEAD = (
-    "| command (a fresh process) | wall, median | goal | | processor time, median |\n"
-    "|---|---|---|---|---|"
+    "| command (a fresh process) | wall, median | goal | ratio to floor | | processor time, "
+    "median |\n|---|---|---|---|---|---|"
 )
 """The head of the latency table (:meth:`Latency.row` its lines)."""
 
@@ -89,25 +101,36 @@ def repro_command() -> list[str]:
     return [str(script)] if script.is_file() else [sys.executable, "-m", "repro.cli"]
 
 
-def wall(argv: list[str], cwd: Path) -> tuple[float, float, bool]:
+def wall(argv: list[str], cwd: Path, exits: tuple[int, ...] = (0, 1)) -> tuple[float, float, bool]:
     """Seconds ``argv`` took in ``cwd`` from start to exit, its processor seconds, and
-    whether it compiled (said so on stderr); a command that fails raises, naming it."""
+    whether it compiled (said so on stderr); a command that exits with another code than
+    ``exits`` (0, or 1: a plan that failed, still an answer) raises, naming it."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
     out = subprocess.run(argv, cwd=cwd, capture_output=True, text=True, env=os.environ)
     seconds = time.perf_counter() - t
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
-    if out.returncode not in (0, 1):  # 1: a plan that failed, still an answer
+    if out.returncode not in exits:
         raise RuntimeError(f"{' '.join(argv)} exited {out.returncode}: {out.stderr[-2000:]}")
     return seconds, cpu, "compiling the planning kernels" in out.stderr
 
 
-def median_wall(what: str, argv: list[str], cwd: Path, goal: float | None) -> Latency:
+def median_wall(
+    what: str,
+    argv: list[str],
+    cwd: Path,
+    goal: float | None,
+    floor: float | None = None,
+    exits: tuple[int, ...] = (0, 1),
+) -> Latency:
     """:func:`wall` of ``argv``: one run untimed, then the medians of :data:`RUNS`."""
-    wall(argv, cwd)
-    seconds, cpu, compiled = zip(*(wall(argv, cwd) for _ in range(RUNS)), strict=True)
-    return Latency(what, statistics.median(seconds), goal, statistics.median(cpu), any(compiled))
+    wall(argv, cwd, exits)
+    runs = [wall(argv, cwd, exits) for _ in range(RUNS)]
+    seconds, cpu, compiled = zip(*runs, strict=True)
+    return Latency(
+        what, statistics.median(seconds), goal, statistics.median(cpu), any(compiled), floor
+    )
 
 
 def compare_scenarios(folder: Path) -> list[str]:
@@ -130,7 +153,7 @@ def compare_planners() -> str:
 
 
 def latencies() -> list[Latency]:
-    """The three commands' wall times against their goals, and the floor."""
+    """The commands' wall times against their goals, and the floor."""
     repro = repro_command()
     with tempfile.TemporaryDirectory(prefix="repro-latency-") as tmp:
         here = Path(tmp)
@@ -142,11 +165,21 @@ def latencies() -> list[Latency]:
             here,
             None,
         )
+        f = floor.seconds
         plan = median_wall(
-            "`repro plan paper-5.1 --backend analytic`",
-            [*repro, "plan", "paper-5.1", "--backend", "analytic"],
+            f"`repro plan paper-5.1` (goal: {PLAN_RATIO:g} x the floor)",
+            [*repro, "plan", "paper-5.1"],
             here,
-            1.0,
+            PLAN_RATIO * f,
+            f,
+        )
+        error = median_wall(
+            "`repro plan paper-5.9`: its one-line error (no such scenario)",
+            [*repro, "plan", "paper-5.9"],
+            here,
+            ERROR_GOAL,
+            f,
+            exits=(2,),
         )
         specs = compare_scenarios(here / "scenarios")
         planners = compare_planners()
@@ -156,11 +189,12 @@ def latencies() -> list[Latency]:
             f"`repro compare` again, {len(specs)} scenarios x {planners.replace(',', ', ')} "
             f"x seeds {SEEDS}, every plan cached"
         )
-        compare = median_wall(what, [*repro, *args], here, 2.0)  # the untimed run plans
+        compare = median_wall(what, [*repro, *args], here, 2.0, f)  # the untimed run plans
         api = median_wall(
             "`python -c \"import repro; repro.plan('paper-5.1')\"`",
             [sys.executable, "-c", "import repro; repro.plan('paper-5.1')"],
             here,
             1.0,
+            f,
         )
-    return [plan, compare, api, floor]
+    return [plan, error, compare, api, floor]

@@ -7,12 +7,12 @@ from repro.studies.latency import TABLE_HEAD, Latency, compare_scenarios
 
 def test_a_row_states_value_goal_and_verdict() -> None:
     columns = TABLE_HEAD.splitlines()[0].count("|")
-    met = Latency("`repro plan`", 0.94, 1.0, 0.9).row()
-    assert met == "| `repro plan` | 0.94 s | ≤ 1 s | met | 0.90 s |"
+    met = Latency("`repro plan`", 0.94, 1.05, 0.9, floor=0.7).row()
+    assert met == "| `repro plan` | 0.94 s | ≤ 1.05 s | 1.34 | met | 0.90 s |"
     assert met.count("|") == columns
     late = Latency("`repro compare`", 2.5, 2.0, 2.4, compiled=True).row()
-    assert "| ≤ 2 s | not met (a run compiled: not a cached start) |" in late
-    assert "| – | floor |" in Latency("numba alone", 0.7, None, 0.7).row()
+    assert "| ≤ 2.00 s | – | not met (a run compiled: not a cached start) |" in late
+    assert "| – | – | floor |" in Latency("numba alone", 0.7, None, 0.7).row()
 
 
 def test_the_compare_scenarios_are_the_same_every_run(tmp_path) -> None:

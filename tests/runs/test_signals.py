@@ -85,7 +85,8 @@ class Sweep:
         command: list[str] = SWEEP,
     ) -> None:
         self.err = tmp / f"stderr-{time.monotonic_ns()}.txt"
-        args = [*command, "--backend", "analytic", "--workers", str(workers), "--out", str(out)]
+        backend = [] if "--robot" in command else ["--backend", "analytic"]
+        args = [*command, *backend, "--workers", str(workers), "--out", str(out)]
         with open(self.err, "wb") as err:
             self.proc = subprocess.Popen(
                 [*repro, *args, *([] if progress else ["--no-progress"])],

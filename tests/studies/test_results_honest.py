@@ -74,6 +74,9 @@ def test_a_difference_is_printed_to_the_digits_its_interval_supports():
     assert difference_cell([-0.02, 0.01, -0.005, 0.003, -0.03, 0.0]) == "-0.007 [-0.023, +0.009]"
     assert difference_cell([10, 20, 33, 40]) == "+26 [+4, +47]"
     assert difference_cell([5]) == "–"
+    # one difference in every run up to rounding once printed 17 digits of its noise
+    x = -1.7663282692413602
+    assert difference_cell([x, x + 2e-16, x - 4e-16, x]) == "-1.77 [-1.77, -1.77]"
 
 
 def test_twenty_planners_get_twenty_styles_each_kept_across_figures():
