@@ -17,6 +17,12 @@ from .compare import METRICS, Comparison
 
 KEY_SOURCES = (Path(__file__), Path(__file__).parents[1] / "viz" / "style.py")
 """The code that draws the figure: a change redraws it."""
+COSTS = ("plan_s", "checks", "motion_checks")
+"""Panels drawn on a log scale when their medians span more than :data:`LOG_SPAN`: one
+planner's cost a hundred times another's would flatten the rest to nothing."""
+LOG_SPAN = 30.0
+INTERVAL = {"ecolor": "0.35", "elinewidth": 0.7, "capthick": 0.7, "capsize": 1.5}
+"""The intervals' look: thin grey bars, so that many of them read as ranges, not a wall."""
 
 
 def figure_key(c: Comparison) -> str:
@@ -76,18 +82,21 @@ def draw_figure(c: Comparison, stem: Path) -> list[Path]:
         rates = np.array([table[g][j].rate for g in groups])
         err = np.clip([rates[:, 0] - rates[:, 1], rates[:, 2] - rates[:, 0]], 0, 1)
         bar = styles[p].bar_kw()
-        axs[0].bar(off, 100 * rates[:, 0], width, yerr=100 * err, capsize=2, label=p, **bar)
+        axs[0].bar(off, 100 * rates[:, 0], width, yerr=100 * err, label=p, **bar, error_kw=INTERVAL)
         for k, m in enumerate(METRICS):
             if m.name == "s_sum" and steps_left_out:
                 continue
             q = np.array([_iqr(table[g][j].values[k]) for g in groups])
             spread = [q[:, 1] - q[:, 0], q[:, 2] - q[:, 1]]
-            axs[k + 1].bar(off, q[:, 1], width, yerr=spread, capsize=2, **bar)
+            axs[k + 1].bar(off, q[:, 1], width, yerr=spread, **bar, error_kw=INTERVAL)
     axs[0].set_ylabel("success rate [%]")
     axs[0].set_ylim(0, 105)
     axs[0].set_title("success, 95 % CI (Wilson; pooled: by scenario)", fontsize=9)
     for k, m in enumerate(METRICS):
-        axs[k + 1].set_ylabel(m.label)
+        log = m.name in COSTS and _span(c, table, groups, k) > LOG_SPAN
+        if log:
+            axs[k + 1].set_yscale("log")
+        axs[k + 1].set_ylabel(m.label + (", log scale" if log else ""))
         axs[k + 1].set_title(f"{m.label.split(' [')[0]}: median [IQR], successful runs", fontsize=9)
         if m.name == "s_sum" and steps_left_out:
             axs[k + 1].text(
@@ -106,7 +115,10 @@ def draw_figure(c: Comparison, stem: Path) -> list[Path]:
         if i and METRICS[i - 1].name == "s_sum" and steps_left_out:
             ax.set_xticks([])
             continue
-        ax.set_xticks(x, groups, rotation=20 if len(groups) > 2 else 0, fontsize=8)
+        if len(groups) > 2:  # turned, each label's end under its group
+            ax.set_xticks(x, groups, fontsize=8, rotation=35, ha="right", rotation_mode="anchor")
+        else:
+            ax.set_xticks(x, groups, fontsize=8)
     for ax in axs[panels:]:
         ax.axis("off")
     handles, labels = axs[0].get_legend_handles_labels()
@@ -114,6 +126,13 @@ def draw_figure(c: Comparison, stem: Path) -> list[Path]:
     fig.suptitle(f"{', '.join(c.planners)} on {len(c.scenarios)} scenario(s)", fontsize=10)
     fig.tight_layout()
     return save(fig, Path(stem))
+
+
+def _span(c: Comparison, table: dict, groups: list[str], k: int) -> float:
+    """How many times the largest positive median of metric ``k`` is the smallest."""
+    medians = [_iqr(table[g][j].values[k])[1] for g in groups for j in range(len(c.planners))]
+    positive = [m for m in medians if np.isfinite(m) and m > 0]
+    return max(positive) / min(positive) if positive else 1.0
 
 
 def _iqr(values: Sequence[float]) -> tuple[float, float, float]:

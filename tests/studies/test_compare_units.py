@@ -97,3 +97,38 @@ def test_the_page_names_the_unit():
     assert "| baseline − improved | 2 (6) | 4 |" in text
     assert "sign test Δθ_sum over scenarios" in text and "sign test Δθ_sum over runs" in text
     assert "success [Wilson 95 %, by scenario]" in text and "Only 2 scenarios" in text
+
+
+@pytest.mark.slow
+def test_a_cost_panel_spanning_more_than_thirty_times_is_drawn_on_a_log_scale(
+    tmp_path, monkeypatch
+):
+    """compare.png once drew the lattice A*'s 250,000 checks beside the others' 2,000 on
+    one linear axis, every other bar flat: a cost panel whose medians span more than 30
+    times is logarithmic, the others stay linear; the x labels of three groups or more are
+    turned, so that they do not run into each other."""
+    import dataclasses
+
+    from repro.studies import compare_figure as cf
+
+    rs = []
+    for s in range(3):
+        a, b = record("improved", "a", s, True, 4.0), record("baseline", "a", s, True, 5.0)
+        rs += [a, dataclasses.replace(b, checks=100 * 40)]  # 40 times the improved's checks
+    c = Comparison(tuple(rs), ("improved", "baseline"), ("a", "b"))
+    drawn = {}
+    real = cf.save
+
+    def keep(fig, stem):
+        for ax in fig.axes:
+            if ax.get_title():
+                turned = {t.get_rotation() for t in ax.get_xticklabels()}
+                drawn[ax.get_title()] = (ax.get_yscale(), ax.get_ylabel(), turned)
+        return real(fig, stem)
+
+    monkeypatch.setattr(cf, "save", keep)
+    cf.draw_figure(c, tmp_path / "compare")
+    checks = drawn["checks: median [IQR], successful runs"]
+    assert checks == ("log", "checks [configurations], log scale", {35.0})  # a, b, pooled
+    assert drawn["time: median [IQR], successful runs"][0] == "linear"  # both 1 ms
+    assert drawn["Δθ_sum: median [IQR], successful runs"][0] == "linear"
