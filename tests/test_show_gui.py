@@ -21,7 +21,7 @@ from repro.robot.kinematics import wrist_centre
 from repro.runs.saved import saved_plan
 from repro.viz.playback import HOLD_S, RATE, SPEEDS, Playback
 from repro.viz.replay import replay_scene, thinned
-from repro.viz.screenshot import Line, draw_line
+from repro.viz.screenshot import GRID_STEP, Line, captioned, draw_line, floor_and_axes
 from repro.viz.style import END_POSE_RGBA, PATH_COLOUR, ball_colour
 from repro.viz.window import Controls
 
@@ -266,6 +266,24 @@ def test_controls_read_taps_held_keys_and_every_click():
 # debug lines in a screenshot ----------------------------------------------------------------
 
 
+def test_a_screenshot_has_a_caption_a_floor_grid_and_the_base_axes():
+    """The screenshot once had no overlay, floor or axes: a caption band names the plan
+    and the status line above the image, a grid on multiples of its step lies under the
+    scene's extent at the floor's height, and the base frame's axes stand at the origin."""
+    image = np.full((60, 200, 3), 90, dtype=np.uint8)
+    out = captioned(image, ["paper-5.1: improved, seed 0; reached the goal", "state 3 of 9"])
+    band = out.shape[0] - 60
+    assert out.shape[1:] == (200, 3) and band > 30 and (out[band:] == image).all()
+    assert (out[:band] == 255).mean() > 0.8 and (out[:band] < 100).any()  # dark text on white
+    lines = floor_and_axes(np.array([[-0.3, -0.1, 0.5], [0.6, 0.4, 0.2]]), -0.7)
+    grid, axes = lines[:-3], lines[-3:]
+    ends = np.concatenate([g.points for g in grid])
+    assert (ends[:, 2] == -0.7).all()
+    assert np.allclose(ends[:, :2] / GRID_STEP, np.round(ends[:, :2] / GRID_STEP))
+    assert ends[:, 0].min() <= -0.3 - GRID_STEP and ends[:, 0].max() >= 0.6 + GRID_STEP
+    assert [tuple(a.points[1].round(3)) for a in axes] == [(0.2, 0, 0), (0, 0.2, 0), (0, 0, 0.2)]
+
+
 def test_a_debug_line_is_drawn_where_nothing_nearer_hides_it():
     w = h = 64
     view = np.eye(4)  # the camera at the origin looking along -z
@@ -349,6 +367,7 @@ def test_the_window_draws_the_arm_the_balls_and_the_path(plan_file, tmp_path):
     with Image.open(tmp_path / "shot.png") as im:
         assert im.format == "PNG" and im.size[0] >= 640
         image = np.asarray(im.convert("RGB"))
+    assert (image[:30] == 255).mean() > 0.8 and (image[:30] < 100).any(), "the caption"
     assert hue_pixels(image, END_POSE_RGBA[:3]) > 1000, "the arm"
     for b in range(3):
         assert hue_pixels(image, ball_colour(b)) > 1000, f"ball {b + 1}"

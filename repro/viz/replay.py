@@ -45,8 +45,8 @@ from .chain_scene import ChainPicture, chain_picture
 from .chain_view import TIP_COLOUR
 from .playback import Playback
 from .scene import add_balls, add_sphere, rgba
-from .screenshot import Line, screenshot
-from .style import APPROACH_COLOUR, GOAL_COLOUR, PATH_COLOUR
+from .screenshot import Line, captioned, floor_and_axes, screenshot
+from .style import APPROACH_COLOUR, ARM_LIMITS, GOAL_COLOUR, PATH_COLOUR
 from .window import Aim, Controls, Viewer, need_display, pose
 
 Array = npt.NDArray[np.float64]
@@ -124,6 +124,13 @@ def chain_replay_scene(record: Record) -> ChainReplayScene:
         Line(thinned(pic.control_path, most), rgba(PATH_COLOUR)[:3]),
     ]
     return ChainReplayScene(pic, lines)
+
+
+def plan_caption(record: Record) -> str:
+    """A replay's first caption line: what was planned and how it ended."""
+    arm = f" on the {record.scenario_data.robot}" if record.scenario_data.robot else ""
+    status = "reached the goal" if record.success else f"FAILED: {record.reason}"
+    return f"{record.scenario}{arm}: {record.planner}, seed {record.seed}; {status}"
 
 
 def _build(world: BulletWorld, pic: PlanPicture, lines: Sequence[Line]) -> None:
@@ -260,12 +267,14 @@ def _replay_here(
     if record.scenario_data.robot:
         return _replay_chain_here(record, speed, loop, seconds, screenshot_to, opened)
     scene = replay_scene(record)
+    floor = float(ARM_LIMITS[2, 0])  # the floor of the figures, under the pedestal
+    lines = [*floor_and_axes(scene.picture.extent_points(), floor), *scene.lines]
     world = BulletWorld((), record.link_radius, gui=True)
     try:
         p, cid = world.pybullet, world.client
         for flag in WITHOUT:
             p.configureDebugVisualizer(getattr(p, f"COV_ENABLE_{flag}"), 0, physicsClientId=cid)
-        _build(world, scene.picture, scene.lines)
+        _build(world, scene.picture, lines)
         controls = Controls(world, speed)
         pose(world, scene.dense[0])
         p.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 1, physicsClientId=cid)
@@ -273,7 +282,7 @@ def _replay_here(
         play = Playback(scene.states, len(scene.dense), loop=loop, speed=speed)
         above = [*aim[3][:2], scene.picture.extent_points()[:, 2].max() + 0.08]
         viewer = Viewer(world, controls, play, scene.dense, scene.clearance, above)
-        return _watch(world, viewer, aim, scene.lines, seconds, screenshot_to, opened)
+        return _watch(world, viewer, aim, lines, seconds, screenshot_to, opened, record)
     finally:
         world.close()
 
@@ -290,13 +299,15 @@ def _replay_chain_here(
     (:mod:`.chain_replay`): its URDF and its obstacle primitives in the window."""
     scene = chain_replay_scene(record)
     pic = scene.picture
+    low, high = pic.view_box(0.0)
+    lines = [*floor_and_axes(np.array([low, high]), min(0.0, low[2])), *scene.lines]
     urdf = gui_urdf(record.scenario_data.robot)
     window = ArmWindow(pic.chain, urdf, record.scenario_data.primitives)
     try:
         p, cid = window.pybullet, window.client
         for flag in WITHOUT:
             p.configureDebugVisualizer(getattr(p, f"COV_ENABLE_{flag}"), 0, physicsClientId=cid)
-        add_scene(window, pic, scene.lines)
+        add_scene(window, pic, lines)
         controls = Controls(window, speed)
         pose(window, pic.dense[0], window.joints)
         p.configureDebugVisualizer(p.COV_ENABLE_RENDERING, 1, physicsClientId=cid)
@@ -304,7 +315,7 @@ def _replay_chain_here(
         play = Playback(pic.states, len(pic.dense), loop=loop, speed=speed)
         above = [*aim[3][:2], pic.view_box(0.0)[1][2] + 0.05]
         viewer = Viewer(window, controls, play, pic.dense, pic.clearance, above, window.joints)
-        return _watch(window, viewer, aim, scene.lines, seconds, screenshot_to, opened)
+        return _watch(window, viewer, aim, lines, seconds, screenshot_to, opened, record)
     finally:
         window.close()
 
@@ -317,10 +328,12 @@ def _watch(
     seconds: float | None,
     screenshot_to: Path | None,
     opened: Callable[[], None] | None,
+    record: Record,
 ) -> Replayed:
     """Run ``viewer`` in the window of ``world`` from the camera ``aim`` until it ends
-    (or ``seconds`` pass), then write the window, with ``lines`` drawn over it, to
-    ``screenshot_to`` when given."""
+    (or ``seconds`` pass), then write the window, with ``lines`` drawn over it and under
+    a caption naming ``record``'s plan and the status line, to ``screenshot_to`` when
+    given."""
     if opened is not None:
         opened()
     start = time.monotonic()
@@ -336,6 +349,7 @@ def _watch(
     from PIL import Image
 
     buf = io.BytesIO()
-    Image.fromarray(screenshot(world, lines)).save(buf, format="PNG")
+    image = captioned(screenshot(world, lines), [plan_caption(record), viewer.text])
+    Image.fromarray(image).save(buf, format="PNG")
     write_bytes_atomic(screenshot_to, buf.getvalue())
     return Replayed(why, viewer.frames, elapsed, Path(screenshot_to))

@@ -1,7 +1,10 @@
 """What PyBullet's GUI window shows, as a picture (``repro show --gui --screenshot``): the
 scene rendered by OpenGL from the window's camera, with the window's debug lines drawn
 over it where nothing in the scene is nearer, as the window draws them (PyBullet's camera
-images leave debug lines out)."""
+images leave debug lines out), and above it a caption band: what was planned (scenario,
+planner, seed, reached or failed) and the replay's status line when it was taken.  The
+window and the picture both carry a floor grid and the base frame's axes
+(:func:`floor_and_axes`) for scale and direction."""
 
 from __future__ import annotations
 
@@ -70,6 +73,56 @@ def draw_line(
                 y, x = row + dy, col + dx
                 ok = (x >= 0) & (x < w) & (y >= 0) & (y < h)
                 image[y[ok], x[ok]] = colour
+
+
+GRID_STEP = 0.25
+"""The floor grid's spacing, m."""
+GRID_COLOUR = (0.5, 0.5, 0.55)
+AXIS_LENGTH = 0.2
+"""The base frame's axes drawn, m: x red, y green, z blue."""
+AXES = (
+    ((1.0, 0.0, 0.0), (0.85, 0.1, 0.1)),
+    ((0.0, 1.0, 0.0), (0.1, 0.6, 0.1)),
+    ((0.0, 0.0, 1.0), (0.1, 0.25, 0.85)),
+)
+
+
+def floor_and_axes(points: npt.ArrayLike, floor: float) -> list[Line]:
+    """A floor grid at height ``floor`` (m) under the x-y extent of ``points`` (n, 3), its
+    lines :data:`GRID_STEP` apart on multiples of it, and the base frame's axes from the
+    origin (:data:`AXIS_LENGTH`)."""
+    xy = np.asarray(points, dtype=float).reshape(-1, 3)[:, :2]
+    lo = np.floor(xy.min(axis=0) / GRID_STEP - 1) * GRID_STEP
+    hi = np.ceil(xy.max(axis=0) / GRID_STEP + 1) * GRID_STEP
+    out = []
+    for x in np.arange(lo[0], hi[0] + GRID_STEP / 2, GRID_STEP):
+        out.append(Line(np.array([[x, lo[1], floor], [x, hi[1], floor]]), GRID_COLOUR, 1.0))
+    for y in np.arange(lo[1], hi[1] + GRID_STEP / 2, GRID_STEP):
+        out.append(Line(np.array([[lo[0], y, floor], [hi[0], y, floor]]), GRID_COLOUR, 1.0))
+    for axis, colour in AXES:
+        out.append(Line(np.array([[0.0, 0.0, 0.0], AXIS_LENGTH * np.array(axis)]), colour, 2.0))
+    return out
+
+
+CAPTION_SIZE = 14
+"""The caption's font size, px."""
+CAPTION_ROW = 19
+"""A caption line's height, px."""
+
+
+def captioned(image: npt.NDArray[np.uint8], lines: Sequence[str]) -> npt.NDArray[np.uint8]:
+    """``image`` (h, w, 3) under a white band holding ``lines`` of text, dark on white."""
+    from PIL import Image, ImageDraw, ImageFont
+
+    band = CAPTION_ROW * len(lines) + 8
+    h, w = image.shape[:2]
+    out = Image.new("RGB", (w, h + band), "white")
+    out.paste(Image.fromarray(image), (0, band))
+    draw = ImageDraw.Draw(out)
+    font = ImageFont.load_default(size=CAPTION_SIZE)
+    for i, text in enumerate(lines):
+        draw.text((8, 4 + CAPTION_ROW * i), text, fill=(30, 30, 40), font=font)
+    return np.asarray(out)
 
 
 def screenshot(world: BulletWorld, lines: Sequence[Line]) -> npt.NDArray[np.uint8]:
