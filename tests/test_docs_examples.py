@@ -70,3 +70,24 @@ def test_the_plugin_example_plans(plugin, scenario) -> None:
     assert result.planner == name and result.joints.shape[1] == 6
     assert result.final_distance <= result.params.goal_tolerance
     assert result.checks > 0  # its own use of the checker, counted
+
+
+@pytest.mark.slow
+def test_the_quick_start_reaches_a_plan_and_its_picture(tmp_path) -> None:
+    """The README's quick start, its ``repro`` lines run as they stand by the console
+    script of this environment (``make install`` and ``source`` make that environment)."""
+    import shlex
+    import subprocess
+
+    (block,) = fenced("quick-start", "sh")
+    lines = [line.split("#")[0].strip() for line in block.splitlines()]
+    assert lines[:2] == ["make install", "source .venv/bin/activate"]
+    script = Path(sys.executable).with_name("repro")
+    for line in lines[2:]:
+        argv = shlex.split(line)
+        assert argv[0] == "repro", line
+        done = subprocess.run([str(script), *argv[1:]], cwd=tmp_path, capture_output=True,
+                              text=True, timeout=300)
+        assert done.returncode == 0, (line, done.stderr)
+    with open(tmp_path / "p.png", "rb") as f:
+        assert f.read(8) == b"\x89PNG\r\n\x1a\n"

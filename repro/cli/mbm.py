@@ -110,6 +110,8 @@ def run_command(args: argparse.Namespace) -> int:
     for r in robots:
         if r not in ROBOTS:
             raise ReproError(f"--robots: no converted sets for {r!r}; use {', '.join(ROBOTS)}")
+        if robots.count(r) > 1:
+            raise ReproError(f"--robots: {r!r} is given twice (each robot's problems plan once)")
     if not robots:
         raise ReproError(f"--robots {args.robots!r} names no robot; use {', '.join(ROBOTS)}")
     if args.planners is None:
@@ -126,7 +128,7 @@ def run_command(args: argparse.Namespace) -> int:
     output_path(args.results)
     output_path(args.summary or None)
     arm = ArmChoice("", args.wrist, args.moved_joints)
-    n_files = sum(len(problem_files(r, args.per_scene)) for r in dict.fromkeys(robots))
+    n_files = sum(len(problem_files(r, args.per_scene)) for r in robots)
     n = n_files * len(planners) * len(readings) * len(seeds)
     if n > MAX_TASKS:  # before a task is built
         raise ReproError(
@@ -135,7 +137,7 @@ def run_command(args: argparse.Namespace) -> int:
             "give fewer --seeds or --per-scene"
         )
     tasks, iks = [], []
-    for robot in dict.fromkeys(robots):
+    for robot in robots:
         files = problem_files(robot, args.per_scene)
         if not files:
             raise ReproError(f"no problems under scenarios/mbm/{robot}; see its SOURCE.md")

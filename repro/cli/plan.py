@@ -116,8 +116,12 @@ def steps_text(result: PlanResult) -> str:
         return f"s_sum {result.s_sum}"
     spec = PLANNERS.get(result.planner)
     whose = "OMPL path" if spec is not None and spec.extra == "ompl" else "path"
-    segments = "path segment" if result.s_sum == 1 else "path segments"
-    return f"s_sum {result.s_sum} {segments} (between {states} {whose} states)"
+    return f"s_sum {counted(result.s_sum, 'path segment')} (between {states} {whose} states)"
+
+
+def counted(n: int, noun: str) -> str:
+    """``1 move``, ``2 moves``: ``n`` and ``noun``, plural but for one."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
 
 
 def dx_text(result: PlanResult) -> str:
@@ -205,10 +209,11 @@ def arm_summary(r: Record) -> str:
     )
     return (
         f"{r.scenario} {r.planner} seed {r.seed} ({r.robot}, {r.joints.shape[1]} joints, "
-        f"lattice joints 1-{r.moved_joints}): {status}; s_sum {r.s_sum} moves, dtheta_sum "
-        f"{r.dtheta_sum:.4f} rad (joints 1-{r.moved_joints}), dx_sum {r.dense_dx_sum:.4f} m "
-        f"(control point, densely sampled), joint path {r.joint_length:.3f} rad (L2{raw}), tip "
-        f"travel {r.tip_travel:.3f} m, extreme points {list(r.extreme_points) or 'none'}, "
+        f"lattice joints 1-{r.moved_joints}): {status}; s_sum {counted(r.s_sum, 'move')}, "
+        f"dtheta_sum {r.dtheta_sum:.4f} rad (joints 1-{r.moved_joints}), dx_sum "
+        f"{r.dense_dx_sum:.4f} m (control point, densely sampled), joint path "
+        f"{r.joint_length:.3f} rad (L2{raw}), tip travel {r.tip_travel:.3f} m, extreme points "
+        f"{list(r.extreme_points) or 'none'}, "
         f"final distance {r.final_distance:.4f} m, {clearance_text(r.min_clearance)} (dense "
         f"re-check: {check}), {r.checks} checks, {r.motion_checks} motion checks, "
         f"{r.plan_s * 1e3:.1f} ms"

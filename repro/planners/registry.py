@@ -154,17 +154,21 @@ A* plans the PUMA560 alone)."""
 
 
 def arm_planners(requested: list[str] | None = None) -> list[str]:
-    """``requested`` validated as another arm's built-in planners (default: every one,
-    OMPL's only when installed)."""
+    """``requested`` validated as another arm's built-in planners, each by our name (OMPL's
+    names, :data:`ALIASES`, are taken for ours) and once (default: every one, OMPL's only
+    when installed)."""
     if requested is None:
         return [n for n in ARM_PLANNERS if PLANNERS[n].extra is None or ompl_installed()]
-    for name in requested:
+    names = [canonical(name) for name in requested]
+    for given, name in zip(requested, names, strict=True):
         if name not in ARM_PLANNERS:
-            hint = did_you_mean(name, ARM_PLANNERS)
+            hint = did_you_mean(given, ARM_PLANNERS)
             raise ReproError(
-                f"unknown arm planner {name!r}; {hint}use one of {', '.join(ARM_PLANNERS)}"
+                f"unknown arm planner {given!r}; {hint}use one of {', '.join(ARM_PLANNERS)}"
             )
-    return list(requested)
+        if names.count(name) > 1:
+            raise ReproError(f"--planners: {name!r} is given twice (a planner plans once)")
+    return names
 
 
 def plan_arm(

@@ -10,7 +10,9 @@ starting point to edit, not a tuned planner.
 from __future__ import annotations
 
 import keyword
+import os
 import re
+import shutil
 from pathlib import Path
 
 from ..atomic import shown, write_text_atomic
@@ -18,6 +20,9 @@ from ..errors import ReproError
 
 NAME = re.compile(r"[a-z][a-z0-9]*(-[a-z0-9]+)*")
 """A plug-in's name: lower-case letters and digits, words joined by single hyphens."""
+MAX_NAME = 64
+"""The longest plug-in name, characters (its module's file name adds 11: a name of 246
+once left a half-written folder behind a "File name too long")."""
 
 PYPROJECT = """\
 [build-system]
@@ -125,8 +130,12 @@ def check_name(name: str, taken: tuple[str, ...]) -> None:
     planner (``taken``) already has."""
     if not NAME.fullmatch(name):
         raise ReproError(
-            f"plug-in name {shown(name)}: give lower-case letters and digits, words joined "
-            "by single hyphens (e.g. my-rrt)"
+            f"plug-in name {shown(name)[:80]}: give lower-case letters and digits, words "
+            "joined by single hyphens (e.g. my-rrt)"
+        )
+    if len(name) > MAX_NAME:
+        raise ReproError(
+            f"plug-in name {name[:20]}...: {len(name)} characters; give at most {MAX_NAME}"
         )
     if name in taken:
         raise ReproError(f"plug-in name {name!r}: a planner of that name exists; pick another")
@@ -147,6 +156,15 @@ def write_template(folder: Path, name: str) -> list[Path]:
         folder / f"{module}.py": MODULE.format(**fill),
         folder / "README.md": README.format(**fill),
     }
-    for path, text in files.items():
-        write_text_atomic(path, text)
+    # written into a sibling folder first, then moved in whole: a failure leaves nothing
+    staging = folder.parent / f".{folder.name[:100]}.new-{os.getpid()}"
+    try:
+        staging.mkdir(parents=True)
+        for path, text in files.items():
+            write_text_atomic(staging / path.name, text)
+        os.replace(staging, folder)
+    except OSError as exc:
+        shutil.rmtree(staging, ignore_errors=True)
+        why = exc.strerror or str(exc)
+        raise ReproError(f"{shown(folder)}: cannot write the plug-in there: {why}") from None
     return list(files)

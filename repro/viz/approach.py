@@ -61,10 +61,10 @@ class Approach:
 
     def text(self) -> str:
         """The closest approach in words with its unit, e.g. ``58.9 mm (forearm, ball 2,
-        step 41.3)``."""
+        step 41.3)``, or ``step 41`` at a configuration (not ``41.0``)."""
         return (
             f"{1e3 * self.clearance:.1f} mm ({SHORT_LINK_NAMES[self.link]}, "
-            f"ball {self.ball + 1}, step {self.s:.1f})"
+            f"ball {self.ball + 1}, step {position_text(self.s)})"
         )
 
 

@@ -81,7 +81,7 @@ def legend_handles(pic: PlanPicture) -> list:
     ]
     ap = pic.approach
     if ap is not None:
-        where = f"step {ap.s:.1f}" if pic.approach_pose else f"step {round(ap.s)}"
+        where = f"step {position_text(ap.s) if pic.approach_pose else round(ap.s)}"
         handles.append(
             Line2D([], [], color=APPROACH_COLOUR, lw=2.5, label=f"closest approach ({where})")
         )

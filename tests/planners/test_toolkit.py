@@ -142,3 +142,34 @@ def test_a_new_plug_in_installs_with_pip_and_runs_in_repro_compare(tmp_path):
     assert again.returncode == 2 and "a planner of that name exists" in again.stderr
     again = new("other")
     assert again.returncode == 2 and "exists and is not an empty folder" in again.stderr
+
+
+def test_a_plugin_name_too_long_for_a_file_leaves_nothing_behind(tmp_path, capsys):
+    """``plugin new`` with a 246-character name once stopped at "File name too long" with
+    a folder holding pyproject.toml left behind."""
+    from repro.cli import main
+
+    long = "a" * 246
+    assert main(["plugin", "new", long, "--folder", str(tmp_path / "p")]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "246 characters; give at most 64" in line
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_plugin_that_cannot_be_written_leaves_no_half_written_folder(tmp_path, monkeypatch):
+    """A write that fails after the first file (a full disk, say) leaves neither the folder
+    nor its staging copy: the files are written aside and moved in whole."""
+    from repro.toolkit import template
+
+    real, calls = template.write_text_atomic, []
+
+    def second_fails(path, text):
+        calls.append(path)
+        if len(calls) == 2:
+            raise OSError(28, "No space left on device")
+        real(path, text)
+
+    monkeypatch.setattr(template, "write_text_atomic", second_fails)
+    with pytest.raises(template.ReproError, match="cannot write the plug-in there: No space"):
+        template.write_template(tmp_path / "mine", "mine")
+    assert list(tmp_path.iterdir()) == []

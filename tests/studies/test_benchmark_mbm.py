@@ -8,6 +8,7 @@ import sys
 
 import pytest
 
+from repro.cli import main
 from repro.planners.params import PlannerParams
 from repro.runs.record import Record
 from repro.studies.benchmark_report import write_markdown
@@ -147,3 +148,33 @@ def test_repro_bench_keeps_the_section_when_it_rewrites_the_file(tmp_path):
     write_markdown([], f, "repro bench obstacles", 1.0, 1, 0)
     text = f.read_text()
     assert "# old benchmark" not in text and kept_block(f) == f"{BEGIN}\nthe arms' tables\n{END}"
+
+
+@pytest.mark.parametrize(
+    "argv, says",
+    [
+        (["benchmark-mbm", "--planners", "rrtconnect,RRTConnect"], "'rrtconnect' is given twice"),
+        (["benchmark-mbm", "--robots", "ur5,ur5"], "'ur5' is given twice"),
+        (["bench", "obstacles", "--robot", "ur5", "--planners", "improved,improved"], "twice"),
+    ],
+    ids=["alias-twice", "robot-twice", "bench-twice"],
+)
+def test_a_planner_or_robot_given_twice_is_refused_before_any_plan(capsys, argv, says):
+    """benchmark-mbm once planned ``--planners rrtconnect,rrtconnect`` once and counted it
+    twice ("14 plans, 2/14" from 7 lines), and bench --robot the same ("20 plans ...
+    planned 10")."""
+    assert main(argv) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert says in line, line
+
+
+def test_the_arm_studies_take_ompls_names_for_ours():
+    """benchmark-mbm and bench --robot once refused ``RRTConnect`` and ``rrt-connect``,
+    which plan, compare and sweep take."""
+    from repro.errors import ReproError
+    from repro.planners.registry import arm_planners
+
+    assert arm_planners(["RRTConnect", "improved"]) == ["rrtconnect", "improved"]
+    assert arm_planners(["rrt-connect", "ompl-bkpiece1"]) == ["rrtconnect", "ompl-bkpiece"]
+    with pytest.raises(ReproError, match="'rrtconnect' is given twice"):
+        arm_planners(["RRTConnect", "rrt-connect"])
