@@ -23,7 +23,12 @@ from ..planners.problem import ArmProblem
 from ..robot.arms import ARMS, arm, robot_of
 from ..robot.chain import Chain
 from ..robot.srdf import srdf_beside
-from ..scenarios.arm import is_arm_scenario, paper_scene_for, parse_arm_scenario
+from ..scenarios.arm import (
+    is_arm_scenario,
+    paper_scene_for,
+    parse_arm_scenario,
+    too_many_obstacles,
+)
 from ..scenarios.load import parse_cached
 from ..world.arm_world import ArmWorld
 from ..world.primitives import cover_balls
@@ -112,4 +117,5 @@ def posed(text: str, where: str, robot: str, digest: str = "") -> Posed:
     scenario = parse_cached(text, where)
     chain = robot_of(robot)
     obstacles, problem = paper_scene_for(scenario, chain)
+    too_many_obstacles(len(obstacles), where)
     return Posed(ArmWorld(chain, obstacles), problem, scenario.params(), scenario.name)

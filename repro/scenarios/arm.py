@@ -124,6 +124,7 @@ def parse_arm_scenario(
         raise ReproError(f"{shown(where)}: 'obstacles' must be [[obstacles]] tables")
     if not isinstance(d.get("source", {}), dict):
         raise ReproError(f"{shown(where)}: 'source' must be a [source] table")
+    too_many_obstacles(len(d.get("obstacles", [])), where)
     for i, o in enumerate(d.get("obstacles", [])):
         refuse_unknown_keys(o, OBSTACLE_KEYS, f"{shown(where)}: obstacles[{i}]")
     robot = d.get("robot")
@@ -172,6 +173,21 @@ def parse_arm_scenario(
         dict(d.get("source", {})),
     )
 
+
+MAX_OBSTACLES = 1_000
+"""The most obstacles another arm plans among: its exact checks test each of its spheres
+against every primitive, so memory and time grow with their count (20,000 boxes took 9 GB;
+MotionBenchMaker's scenes hold at most 21)."""
+
+
+def too_many_obstacles(n: int, where: str) -> None:
+    """Refuse ``n`` obstacles for another arm when there are more than
+    :data:`MAX_OBSTACLES`, naming ``where``."""
+    if n > MAX_OBSTACLES:
+        raise ReproError(
+            f"{shown(where)}: {n:,} obstacles, more than another arm plans among "
+            f"({MAX_OBSTACLES:,}: it tests each sphere against every one); merge or drop some"
+        )
 
 TOP_KEYS = ("name", "robot", "start", "goal", "obstacles", "source")
 """The keys of an arm scenario file; any other is refused (a misspelt ``[[obstacle]]``

@@ -204,3 +204,26 @@ def test_cylinders_and_boxes_are_covered_beside_spheres_and_a_start_in_them_coll
         code = main(["plan", str(scen), "--robot", str(f), "--planner", planner])
         out = capsys.readouterr()
         assert code == 1 and "the start configuration collides" in out.out + out.err, planner
+
+
+def test_more_obstacles_than_an_arm_plans_among_are_refused_before_planning(tmp_path, capsys):
+    """20,000 boxes once took 43 s and 9 GB to plan: an arm scenario of more than 1,000
+    obstacles, and a PUMA560 scenario posed to another arm with as many balls, are refused
+    in one line."""
+    from repro.scenarios.arm import MAX_OBSTACLES
+
+    box = BOX[BOX.index("[[obstacles]]") : BOX.index("\n\n", BOX.index("[[obstacles]]"))]
+    head = BOX[: BOX.index("[[obstacles]]")]
+    many = head + "\n\n".join([box] * (MAX_OBSTACLES + 1)) + "\n"
+    assert main(["plan", arm_scenario(tmp_path, many), "--planner", "rrtconnect"]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "1,001 obstacles, more than another arm plans among (1,000" in line
+    balls = "\n".join(
+        f"[[obstacles]]\ncenter = [-0.6, {-0.5 + 0.001 * i:.3f}, -0.5]\nradius = 0.01\n"
+        for i in range(MAX_OBSTACLES + 1)
+    )
+    puma = tmp_path / "many.toml"
+    puma.write_text('name = "many"\ngoal = [0.35, -0.25, 0.40]\n\n' + balls)
+    assert main(["plan", str(puma), "--robot", "ur5", "--planner", "rrtconnect"]) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "many.toml: 1,001 obstacles" in line, line
