@@ -282,6 +282,12 @@ def run_tasks(tasks: list[Task]) -> tuple[list[Record], ReproError | None]:
 
 def failed(task: Task, exc: BaseException) -> ReproError:
     """The run's error for ``task`` failing with ``exc``."""
+    if isinstance(exc, BrokenProcessPool):
+        return ReproError(
+            f"a planning worker died (killed, or out of memory) while {task.describe()} was "
+            "planned or queued; the plans finished before are kept: run the command again to "
+            "resume"
+        )
     return ReproError(f"{task.describe()} failed: {type(exc).__name__}: {exc}")
 
 

@@ -240,6 +240,28 @@ def test_an_arm_compare_is_interrupted_locked_and_resumed_as_a_sweep_is(tmp_path
     assert len({r["task_id"] for r in records}) == len(records)
 
 
+def test_a_killed_worker_ends_an_arm_compare_in_one_line_and_a_rerun_resumes(tmp_path, sweeps):
+    """A worker of an arm compare killed mid-run once could leave it running for ever:
+    the run ends within seconds, exit 2, in one line saying what happened and what to do,
+    its other worker gone; a rerun adds to what was kept."""
+    folder = tmp_path / "arm"
+    out = folder / "compare.jsonl"
+    sweeps.append(s := Sweep(tmp_path, folder, command=ARM_COMPARE))
+    s.wait_for_work(out)
+    os.kill(s.workers[0], signal.SIGKILL)
+    assert s.proc.wait(timeout=20) == 2, s.stderr()
+    s.assert_workers_gone()
+    last = s.stderr().rstrip().splitlines()[-1]
+    assert last.startswith("repro: error: a planning worker died (killed, or out of memory)")
+    assert last.endswith("run the command again to resume"), last
+    kept = complete_records(out)
+    sweeps.append(again := Sweep(tmp_path, folder, command=ARM_COMPARE))
+    again.wait_for_work(out, more_than=len(kept))
+    os.kill(again.proc.pid, signal.SIGTERM)
+    assert again.proc.wait(timeout=20) == 130, again.stderr()
+    assert complete_records(out)[: len(kept)] == kept
+
+
 def sleeper(task):
     time.sleep(60)
 
