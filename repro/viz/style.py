@@ -18,9 +18,12 @@ IMPROVED_COLOUR = "#1f77b4"
 BASELINE_COLOUR = "#ff7f0e"
 PLANNER_PALETTE = (IMPROVED_COLOUR, BASELINE_COLOUR) + tuple(
     "#2ca02c #9467bd #8c564b #e377c2 #7f7f7f #bcbd22 #17becf "
-    "#d62728 #98df8a #c5b0d5 #c49c94 #f7b6d2 #dbdb8d #9edae5".split()
+    "#d62728 #000080 #ff00ff #b0e0e6 #000000 #0000ff #00ff00".split()
 )
-"""The planners' colours: the first 16 planners differ in colour alone."""
+"""The planners' colours: the first 16 planners differ in colour alone.  Matplotlib's ten,
+then six chosen, each in turn, as far as any of the named colours is from those before
+(no light twin of a colour already taken: ``improved-complete`` and ``ompl-rrtstar`` were
+two pinks, ``ompl-bkpiece`` and ``rrtconnect`` two greens)."""
 MARKERS = ("o", "s", "^", "D", "v", "P", "X")
 """The planners' markers in line plots, cycled with the colours (16 and 7 are coprime: the
 pair (colour, marker) differs for the first 112 planners)."""

@@ -181,3 +181,25 @@ def test_a_cached_compare_keeps_its_figure_and_a_change_redraws_it(tmp_path):
     second = png.stat().st_mtime_ns
     repro.compare("paper-5.1", ["baseline", "improved"], range(2), out=out)
     assert png.stat().st_mtime_ns != second  # a key that does not match: redrawn
+
+
+def test_no_two_built_in_planners_have_colours_alike():
+    """Two planners once got a colour and its light twin (two pinks, two greens): every
+    pair of the built-ins' colours is at least 110 apart in the red-mean colour distance
+    (0 to about 765), as far as Matplotlib's own ten are from each other."""
+    import itertools
+    import math
+
+    from matplotlib.colors import to_rgb
+
+    def distance(a: str, b: str) -> float:
+        (r1, g1, b1), (r2, g2, b2) = ([255 * x for x in to_rgb(c)] for c in (a, b))
+        rm = (r1 + r2) / 2
+        red, green, blue = (r1 - r2) ** 2, (g1 - g2) ** 2, (b1 - b2) ** 2
+        return math.sqrt((2 + rm / 256) * red + 4 * green + (2 + (255 - rm) / 256) * blue)
+
+    styles = planner_styles(repro.planner_names())
+    colours = [s.colour for s in styles.values()]
+    assert len(colours) >= 15
+    worst = min(distance(a, b) for a, b in itertools.combinations(colours, 2))
+    assert worst >= 110, worst
