@@ -41,6 +41,11 @@ URDFS = {
         "lower below upper",
     ),
     "non-finite origin": (urdf(joint=JOINT.replace("0 0 0.1", "0 0 nan")), "non-finite origin"),
+    "infinite limit": (urdf(joint=JOINT.replace('upper="1"', 'upper="inf"')), "must be finite"),
+    "too many spheres": (  # 100,000 once allocated buffers of evaluations x spheres (16 GB)
+        urdf(sphere=SPHERE * 10_001),
+        "more than 10000 collision spheres",
+    ),
     "a mesh only": (
         urdf(sphere='<collision><geometry><mesh filename="b.stl"/></geometry></collision>'),
         "link 'b': its collision geometry is a mesh only",
