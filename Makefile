@@ -16,24 +16,33 @@ help: ## list the targets
 	@grep -E '^[a-zA-Z0-9_-]+:.*## ' $(MAKEFILE_LIST) | \
 	  awk 'BEGIN {FS = ":.*## "}; {printf "  %-12s %s\n", $$1, $$2}'
 
-$(STAMP): pyproject.toml $(LOCK)
+$(STAMP): pyproject.toml $(wildcard $(LOCK))
 	$(PY) -m venv $(VENV)
 	$(BIN)/python -m pip install --quiet --upgrade pip
-	$(BIN)/python -m pip install --quiet --require-hashes -r $(LOCK)
-	$(BIN)/python -m pip install --quiet --no-deps -e .
+	@if [ -f $(LOCK) ]; then \
+	  echo "$(BIN)/python -m pip install --quiet --require-hashes -r $(LOCK)"; \
+	  $(BIN)/python -m pip install --quiet --require-hashes -r $(LOCK) && \
+	  $(BIN)/python -m pip install --quiet --no-deps -e .; \
+	else \
+	  echo "no $(LOCK): installing the newest versions pyproject.toml allows (make lock writes one)"; \
+	  $(BIN)/python -m pip install --quiet -e '.[dev]'; \
+	fi
+	$(BIN)/python -m pip check
 	$(BIN)/python -m repro.runs.warm
 	@touch $(STAMP)
 
 install: $(STAMP) ## create .venv, install the locked versions of requirements.lock and the package, and compile its kernels (re-runs when pyproject.toml or the lock changes)
 
-lock: ## rewrite requirements.lock with the versions .venv has, with their hashes (FRESH=1: the newest that pyproject.toml allows)
+lock: ## rewrite requirements.lock with the versions .venv has, with their hashes (FRESH=1: the newest that pyproject.toml allows), and install it into .venv
 	@test -x $(BIN)/python || { echo "make lock reads the versions of .venv: run make install first"; exit 2; }
 	$(BIN)/python -m pip install --quiet uv
 	$(BIN)/python -m pip freeze --exclude-editable > $(VENV)/freeze.txt
 	$(BIN)/uv pip compile pyproject.toml --extra dev --generate-hashes --universal \
 	  --python-version 3.11 --no-header --no-annotate --quiet \
-	  $(if $(FRESH),,--constraint $(VENV)/freeze.txt) -o $(LOCK)
-	$(if $(FRESH),@echo "requirements.lock moved to the newest versions: run make install",@touch $(STAMP))
+	  $(if $(filter 1,$(FRESH)),,--constraint $(VENV)/freeze.txt) -o $(LOCK)
+	$(BIN)/python -m pip install --quiet --require-hashes -r $(LOCK)
+	$(BIN)/python -m pip install --quiet --no-deps -e .
+	@touch $(STAMP)
 
 lint: $(STAMP) ## ruff over the package and the tests
 	$(BIN)/ruff check repro tests

@@ -128,3 +128,35 @@ def test_a_box_too_flat_for_the_ball_cover_is_refused_for_the_paper_planners(
     assert not out.exists()
     if ompl_installed():
         assert main(["plan", str(f), "--planner", "rrtconnect"]) == 0
+
+
+@pytest.mark.slow
+def test_a_pathless_arm_record_names_the_plan_that_replans_it(planned, tmp_path, capsys):
+    """The hint once printed another arm's record as ``--planner improved (wrist at
+    start)`` (unquoted parentheses, the reading lost) with the scenario's name for its
+    file and no --moved-joints: the command names the planner, --wrist, --moved-joints
+    and the time limit, and SCENARIO.toml stands for the file; run with the file, it
+    plans the same plan."""
+    import dataclasses
+    import shlex
+
+    from repro.runs.record import Record
+    from repro.runs.saved import replan_command
+
+    arm, _, rec = planned
+    r = dataclasses.replace(
+        Record.from_json(rec), planner="baseline (wrist at start)", time_limit=30.0
+    )
+    command = replan_command(r)
+    assert command == (
+        f"repro plan SCENARIO.toml --planner baseline --seed 0 --robot {arm} --wrist start "
+        f"--moved-joints {r.moved_joints} --time-limit 30 --out FILE.json"
+    )
+    out = tmp_path / "again.json"
+    filled = command.replace("SCENARIO.toml", problem(arm)).replace("FILE.json", str(out))
+    argv = shlex.split(filled)
+    code = main(argv[1:])
+    again = json.loads(out.read_text())
+    assert code == (0 if again["success"] else 1)
+    assert again["planner"] == "baseline (wrist at start)"
+    assert again["moved_joints"] == r.moved_joints

@@ -282,6 +282,8 @@ def test_a_screenshot_has_a_caption_a_floor_grid_and_the_base_axes():
     assert np.allclose(ends[:, :2] / GRID_STEP, np.round(ends[:, :2] / GRID_STEP))
     assert ends[:, 0].min() <= -0.3 - GRID_STEP and ends[:, 0].max() >= 0.6 + GRID_STEP
     assert [tuple(a.points[1].round(3)) for a in axes] == [(0.2, 0, 0), (0, 0.2, 0), (0, 0, 0.2)]
+    wide = floor_and_axes(np.array([[-900.0, -900.0, 0.0], [900.0, 900.0, 1.0]]), 0.0)
+    assert len(wide) <= 2 * 40 + 3  # wider squares, not 14,000 lines
 
 
 def test_a_debug_line_is_drawn_where_nothing_nearer_hides_it():

@@ -167,7 +167,7 @@ def arm_planners(requested: list[str] | None = None) -> list[str]:
                 f"unknown arm planner {given!r}; {hint}use one of {', '.join(ARM_PLANNERS)}"
             )
         if names.count(name) > 1:
-            raise ReproError(f"--planners: {name!r} is given twice (a planner plans once)")
+            raise ReproError(f"planner {name!r} is given twice (a planner plans once)")
     return names
 
 

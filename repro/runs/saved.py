@@ -1,11 +1,12 @@
 """Saved plans read back to be drawn (``repro show``): the plan file ``repro plan --out``
 writes or a cached plan of a reproduction (``results/**/*.json``; one JSON object each),
-or a results file of ``repro sweep`` or ``repro bench`` (one record a line), one record
-picked by its index in the file.
+or a results file of ``repro sweep``, ``repro compare`` or ``repro bench`` (one record a
+line), one record picked by its index in the file.
 
 Drawing needs what the record keeps of its scenario (``scenario_data``) and its path
-(``joints`` and ``end_points``): a plan file has both, a sweep's records have their path
-only when it ran with ``--keep-paths``.
+(``joints`` and ``end_points``): a plan file has both, a sweep's or a compare's records
+have their path only when it ran with ``--keep-paths`` (for one without,
+:func:`replan_command` is the ``repro plan`` that plans it again).
 """
 
 from __future__ import annotations
@@ -18,8 +19,10 @@ from typing import Any
 from ..atomic import shown
 from ..errors import ReproError
 from ..planners.result import PlanResult
+from ..scenarios.load import builtin_names
 from ..scenarios.model import Scenario
 from .record import Record, ScenarioData
+from .task import planner_of_label
 
 PLAN_FILE = "a plan file of `repro plan --out` or a results file of `repro sweep`"
 
@@ -98,23 +101,40 @@ def saved_plan(path: str | Path, index: int | None = None) -> Record:
         raise ReproError(
             f"{where}: holds no path (joints null: repro sweep and repro compare keep paths "
             "only with --keep-paths, repro bench never); run it again with --keep-paths on a "
-            f"new --out, or plan this one: `{replan_command(record)}`"
+            f"new --out, or plan this one: {replan_hint(record)}"
         )
     return record
 
 
 def replan_command(record: Record) -> str:
-    """The ``repro plan`` command that plans ``record`` again with its path: its scenario (by
-    name: give its file if it is not built in), planner, seed, ``--set`` values, and its arm,
-    or its backend (compare's default, analytic, is not plan's, bullet)."""
-    robot = record.scenario_data.robot if record.scenario_data else ""
-    words = ["repro plan", shlex.quote(record.scenario), "--planner", record.planner]
-    words += ["--seed", str(record.seed)]
-    words += ["--robot", robot] if robot else ["--backend", record.backend]
+    """The ``repro plan`` command that plans ``record`` again with its path: its scenario
+    (a built-in by name, else ``SCENARIO.toml``, its file), planner and seed, its ``--set``
+    values and time limit, and its arm, wrist reading and lattice joints, or its backend
+    (compare's default, analytic, is not plan's, bullet); every word quoted for a shell."""
+    planner, wrist = planner_of_label(record.planner)
+    data = record.scenario_data
+    robot = data.robot if data is not None else ""
+    scenario = record.scenario if record.scenario in builtin_names() else "SCENARIO.toml"
+    words = ["plan", scenario, "--planner", planner, "--seed", str(record.seed)]
+    if robot:
+        words += ["--robot", robot]
+        words += ["--wrist", wrist] if wrist else []
+        words += ["--moved-joints", str(record.moved_joints)] if record.moved_joints else []
+    else:
+        words += ["--backend", record.backend]
     for key, value in record.overrides.items():
         shown_value = str(value).lower() if isinstance(value, bool) else str(value)
-        words += ["--set", shlex.quote(f"{key}={shown_value}")]
-    return " ".join(words) + " --out FILE.json"
+        words += ["--set", f"{key}={shown_value}"]
+    if record.time_limit:
+        words += ["--time-limit", f"{record.time_limit:g}"]
+    return "repro " + " ".join(shlex.quote(w) for w in [*words, "--out", "FILE.json"])
+
+
+def replan_hint(record: Record) -> str:
+    """:func:`replan_command` in backticks, with what ``SCENARIO.toml`` stands for."""
+    command = replan_command(record)
+    where = f" (SCENARIO.toml: the file of {record.scenario})" if "SCENARIO.toml" in command else ""
+    return f"`{command}`{where}"
 
 
 def saved_records(path: str | Path) -> list[Record]:

@@ -13,6 +13,7 @@ import itertools
 import json
 import numbers
 import os
+import re
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -166,6 +167,14 @@ def resolve_params(
     return params
 
 
+def planner_of_label(label: str) -> tuple[str, str]:
+    """(planner, wrist reading) of a record's planner as :attr:`Task.label_planner` names
+    it: ``"improved (wrist at start)"`` is ``("improved", "start")``, ``"improved"`` is
+    ``("improved", "")``."""
+    m = re.fullmatch(r"(.+) \(wrist at (\w+)\)", label)
+    return (m[1], m[2]) if m else (label, "")
+
+
 def arm_planner_code(name: str) -> str:
     """The code hash of another arm's planner ``name``: an arm planner
     (:data:`~repro.planners.registry.ARM_PLANNERS`) or a plug-in (keyed by its sources
@@ -175,8 +184,9 @@ def arm_planner_code(name: str) -> str:
     if name in plugin_names():
         solver = planner(name)
         return code_hash(solver.sources, solver.version)
-    arm_planners([name])  # refused, naming the arm planners
-    return ""
+    planner(name)  # refused: an unknown name, or OMPL's name of one of ours (naming ours)
+    arm_planners([name])  # refused: a planner of the PUMA560 alone, naming the arm's
+    raise ReproError(f"unknown arm planner {name!r}")  # not reached: one of the two refuses
 
 
 @dataclass(frozen=True)
@@ -366,7 +376,8 @@ class Task:
 
     @property
     def label_planner(self) -> str:
-        """The planner as a report names it: with the wrist reading when not the default."""
+        """The planner as a report names it: with the wrist reading when not the default
+        (:func:`planner_of_label` reads it back)."""
         return self.planner + (f" (wrist at {self.wrist})" if self.wrist else "")
 
     def params(self) -> PlannerParams:

@@ -11,8 +11,10 @@ the order of its chain, the first primitive of each object.
 
 from __future__ import annotations
 
+import lzma
 import re
 import tarfile
+import zlib
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -63,10 +65,20 @@ def _yaml(data: bytes, where: str) -> Any:
         raise ReproError(f"{where}: not YAML: {exc}") from None
 
 
+def _numbers(value: Any, sizes: tuple[int, ...], what: str) -> list[float]:
+    """``value`` as a flat list of one of ``sizes`` real numbers, checked before numpy sees
+    it (a nested alias bomb would have numpy walk 10^9 leaves)."""
+    if not isinstance(value, list) or len(value) not in sizes:
+        raise ValueError(f"{what} is a list of {' or '.join(map(str, sizes))} numbers")
+    if not all(isinstance(x, int | float) and not isinstance(x, bool) for x in value):
+        raise ValueError(f"{what} holds something that is not a number")
+    return [float(x) for x in value]
+
+
 def _matrix(pose: dict[str, Any]) -> np.ndarray:
     m = np.eye(4)
-    m[:3, :3] = rotation_of(pose["orientation"])
-    m[:3, 3] = pose["position"]
+    m[:3, :3] = rotation_of(_numbers(pose["orientation"], (4,), "an orientation"))
+    m[:3, 3] = _numbers(pose["position"], (3,), "a position")
     return m
 
 
@@ -97,7 +109,7 @@ def scene_obstacles(scene: dict[str, Any]) -> tuple[Primitive, ...]:
             )
         base = _matrix(co["pose"]) if "pose" in co else np.eye(4)
         prim, pose = co["primitives"][0], base @ _matrix(co["primitive_poses"][0])
-        dims = tuple(float(x) for x in prim["dimensions"])
+        dims = tuple(_numbers(prim["dimensions"], (1, 2, 3), "a primitive's dimensions"))
         center = tuple(float(x) for x in pose[:3, 3])
         out.append(Primitive(prim["type"], center, _quaternion(pose[:3, :3]), dims, name))
     return tuple(out)
@@ -135,8 +147,16 @@ def read_problems(tarball: str | Path, robot: str) -> list[Converted]:
             for count, member in enumerate(tar, 1):  # read as they come: no member list first
                 if count > MAX_MEMBERS:
                     raise ReproError(f"{shown(tarball)}: more than {MAX_MEMBERS:,} members")
+                if not member.isfile():
+                    continue
+                total += member.size  # skipped members too: reading past them inflates them
+                if total > MAX_ARCHIVE_BYTES:
+                    raise ReproError(
+                        f"{shown(tarball)}: its members hold more than "
+                        f"{MAX_ARCHIVE_BYTES >> 20} MiB (VAMP's hold about 6 MB)"
+                    )
                 m = pattern.fullmatch(member.name)
-                if not member.isfile() or m is None:
+                if m is None:
                     continue
                 key = (m[1], int(m[3]), m[2])
                 if key in names:
@@ -145,19 +165,17 @@ def read_problems(tarball: str | Path, robot: str) -> list[Converted]:
                         f"({names[key]} and {member.name})"
                     )
                 names[key] = member.name
-                total += member.size
-                if member.size > MAX_MEMBER_BYTES or total > MAX_ARCHIVE_BYTES:
+                if member.size > MAX_MEMBER_BYTES:
                     raise ReproError(
                         f"{shown(tarball)}:{member.name}: larger than a problem's file may "
-                        f"be ({MAX_MEMBER_BYTES >> 20} MiB each, {MAX_ARCHIVE_BYTES >> 20} MiB "
-                        "in all)"
+                        f"be ({MAX_MEMBER_BYTES >> 20} MiB)"
                     )
                 data = tar.extractfile(member).read(MAX_MEMBER_BYTES + 1)
                 files.setdefault(key[:2], {})[m[2]] = (
                     _yaml(data, f"{tarball}:{member.name}"),
                     member.name,
                 )
-    except (OSError, EOFError, tarfile.TarError) as exc:
+    except (OSError, EOFError, tarfile.TarError, zlib.error, lzma.LZMAError) as exc:
         raise ReproError(f"{shown(tarball)}: cannot read it as a tar archive: {exc}") from None
     if not files:
         raise ReproError(

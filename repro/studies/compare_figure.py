@@ -129,10 +129,13 @@ def draw_figure(c: Comparison, stem: Path) -> list[Path]:
 
 
 def _span(c: Comparison, table: dict, groups: list[str], k: int) -> float:
-    """How many times the largest positive median of metric ``k`` is the smallest."""
+    """How many times the largest median of metric ``k`` is the smallest (1 when one is 0
+    or below: a bar of 0 would vanish on a log scale, as if the planner solved nothing)."""
     medians = [_iqr(table[g][j].values[k])[1] for g in groups for j in range(len(c.planners))]
-    positive = [m for m in medians if np.isfinite(m) and m > 0]
-    return max(positive) / min(positive) if positive else 1.0
+    finite = [m for m in medians if np.isfinite(m)]
+    if not finite or min(finite) <= 0:
+        return 1.0
+    return max(finite) / min(finite)
 
 
 def _iqr(values: Sequence[float]) -> tuple[float, float, float]:

@@ -37,17 +37,20 @@ def interval_cell(m: float, lo: float, hi: float) -> str:
 
 
 NOISE = 1e-9
-"""An interval narrower than this share of its largest end is one number up to rounding
-(the same difference in every run): it is printed as a number without width, to three
-significant digits, not to its 17 digits of rounding noise."""
+"""An interval narrower than this share of its largest end, or than this itself when its
+ends are smaller than 1, is one number up to rounding (the same difference in every run,
+zero included): it is printed as a number without width, to three significant digits,
+not to its 17 digits of rounding noise."""
 
 
 def interval_places(width: float, value: float = 0.0) -> int:
     """The decimal places that give an interval of ``width`` two significant digits (a
     number and its interval printed to the same place); three significant digits of
     ``value`` when the interval has no width (or less than :data:`NOISE` of ``value``)."""
-    if width and abs(width) < NOISE * abs(value):
+    if width and abs(width) < NOISE * max(abs(value), 1.0):
         width = 0.0
+        if abs(value) < NOISE:  # ends that are themselves rounding noise about 0
+            return 0
     scale = abs(width) if width and math.isfinite(width) else abs(value)
     if not scale or not math.isfinite(scale):
         return 0

@@ -156,15 +156,24 @@ def write_template(folder: Path, name: str) -> list[Path]:
         folder / f"{module}.py": MODULE.format(**fill),
         folder / "README.md": README.format(**fill),
     }
-    # written into a sibling folder first, then moved in whole: a failure leaves nothing
-    staging = folder.parent / f".{folder.name[:100]}.new-{os.getpid()}"
     try:
-        staging.mkdir(parents=True)
-        for path, text in files.items():
-            write_text_atomic(staging / path.name, text)
-        os.replace(staging, folder)
+        if folder.exists():  # an empty folder (``.``, say): written in place, undone on failure
+            for path, text in files.items():
+                write_text_atomic(path, text)
+        else:  # written into a sibling folder, then moved in whole
+            folder.parent.mkdir(parents=True, exist_ok=True)
+            staging = folder.parent / f".{folder.name[:100]}.new-{os.getpid()}"
+            staging.mkdir()
+            try:
+                for path, text in files.items():
+                    write_text_atomic(staging / path.name, text)
+                os.replace(staging, folder)
+            finally:
+                shutil.rmtree(staging, ignore_errors=True)
     except OSError as exc:
-        shutil.rmtree(staging, ignore_errors=True)
+        for path in files:
+            if folder.exists() and path.exists():
+                path.unlink(missing_ok=True)
         why = exc.strerror or str(exc)
         raise ReproError(f"{shown(folder)}: cannot write the plug-in there: {why}") from None
     return list(files)

@@ -134,7 +134,7 @@ def snapshot_positions(n: int, k: int = 6) -> list[float]:
 def position_text(s: float) -> str:
     """A position along a path in steps, as a label gives it: ``41`` at a configuration,
     ``0.4`` between two."""
-    return f"{round(s)}" if abs(s - round(s)) < 1e-9 else f"{s:.2f}".rstrip("0")
+    return f"{round(s)}" if abs(s - round(s)) < 1e-9 else f"{s:.2f}".rstrip("0").rstrip(".")
 
 
 @dataclass(frozen=True)

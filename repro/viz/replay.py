@@ -128,7 +128,7 @@ def chain_replay_scene(record: Record) -> ChainReplayScene:
 
 def plan_caption(record: Record) -> str:
     """A replay's first caption line: what was planned and how it ended."""
-    arm = f" on the {record.scenario_data.robot}" if record.scenario_data.robot else ""
+    arm = f" on the {record.scenario_data.robot or 'PUMA560'}"
     status = "reached the goal" if record.success else f"FAILED: {record.reason}"
     return f"{record.scenario}{arm}: {record.planner}, seed {record.seed}; {status}"
 

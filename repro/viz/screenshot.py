@@ -76,7 +76,9 @@ def draw_line(
 
 
 GRID_STEP = 0.25
-"""The floor grid's spacing, m."""
+"""The floor grid's spacing, m (doubled until a wide scene needs at most
+:data:`MAX_GRID_LINES` lines a direction)."""
+MAX_GRID_LINES = 40
 GRID_COLOUR = (0.5, 0.5, 0.55)
 AXIS_LENGTH = 0.2
 """The base frame's axes drawn, m: x red, y green, z blue."""
@@ -89,15 +91,18 @@ AXES = (
 
 def floor_and_axes(points: npt.ArrayLike, floor: float) -> list[Line]:
     """A floor grid at height ``floor`` (m) under the x-y extent of ``points`` (n, 3), its
-    lines :data:`GRID_STEP` apart on multiples of it, and the base frame's axes from the
-    origin (:data:`AXIS_LENGTH`)."""
+    lines :data:`GRID_STEP` apart (or a multiple of it) on multiples of it, and the base
+    frame's axes from the origin (:data:`AXIS_LENGTH`)."""
     xy = np.asarray(points, dtype=float).reshape(-1, 3)[:, :2]
-    lo = np.floor(xy.min(axis=0) / GRID_STEP - 1) * GRID_STEP
-    hi = np.ceil(xy.max(axis=0) / GRID_STEP + 1) * GRID_STEP
+    step = GRID_STEP
+    while (xy.max(axis=0) - xy.min(axis=0)).max() / step > MAX_GRID_LINES - 3:
+        step *= 2  # a scene metres wide: wider squares, never thousands of lines
+    lo = np.floor(xy.min(axis=0) / step - 1) * step
+    hi = np.ceil(xy.max(axis=0) / step + 1) * step
     out = []
-    for x in np.arange(lo[0], hi[0] + GRID_STEP / 2, GRID_STEP):
+    for x in np.arange(lo[0], hi[0] + step / 2, step):
         out.append(Line(np.array([[x, lo[1], floor], [x, hi[1], floor]]), GRID_COLOUR, 1.0))
-    for y in np.arange(lo[1], hi[1] + GRID_STEP / 2, GRID_STEP):
+    for y in np.arange(lo[1], hi[1] + step / 2, step):
         out.append(Line(np.array([[lo[0], y, floor], [hi[0], y, floor]]), GRID_COLOUR, 1.0))
     for axis, colour in AXES:
         out.append(Line(np.array([[0.0, 0.0, 0.0], AXIS_LENGTH * np.array(axis)]), colour, 2.0))

@@ -173,3 +173,27 @@ def test_a_plugin_that_cannot_be_written_leaves_no_half_written_folder(tmp_path,
     with pytest.raises(template.ReproError, match="cannot write the plug-in there: No space"):
         template.write_template(tmp_path / "mine", "mine")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_plugin_is_written_into_the_empty_current_folder(tmp_path, monkeypatch):
+    """``plugin new NAME --folder .`` in an empty folder writes there (a move of the whole
+    folder onto ``.`` is impossible); a failure there leaves it empty again."""
+    from repro.toolkit import template
+
+    monkeypatch.chdir(tmp_path)
+    written = template.write_template(Path("."), "here")
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(p.name for p in written)
+    empty = tmp_path / "empty"
+    empty.mkdir()
+    real, calls = template.write_text_atomic, []
+
+    def second_fails(path, text):
+        calls.append(path)
+        if len(calls) == 2:
+            raise OSError(28, "No space left on device")
+        real(path, text)
+
+    monkeypatch.setattr(template, "write_text_atomic", second_fails)
+    with pytest.raises(template.ReproError, match="No space left"):
+        template.write_template(empty, "there")
+    assert list(empty.iterdir()) == []

@@ -202,7 +202,8 @@ ARM_COMPARE = [
     "--seeds",
     "0-9",
 ]
-"""2,000 plans of the UR5 among MotionBenchMaker's boxes: far more than the test lets run."""
+"""4,000 plans of the UR5 among MotionBenchMaker's boxes (100 problems x 2 planners x the
+two wrist readings x 10 seeds): far more than the test lets run."""
 
 
 def test_an_arm_compare_is_interrupted_locked_and_resumed_as_a_sweep_is(tmp_path, sweeps):
@@ -230,7 +231,7 @@ def test_an_arm_compare_is_interrupted_locked_and_resumed_as_a_sweep_is(tmp_path
     s.assert_workers_gone()
     assert s.stderr().rstrip().splitlines()[-1] == "repro: interrupted"
     kept = complete_records(out)
-    assert 0 < len(kept) < 2000 and all(r["robot"] == "ur5" for r in kept), kept[:1]
+    assert 0 < len(kept) < 4000 and all(r["robot"] == "ur5" for r in kept), kept[:1]
     sweeps.append(again := Sweep(tmp_path, folder, command=ARM_COMPARE))
     again.wait_for_work(out, more_than=len(kept))
     os.kill(again.proc.pid, signal.SIGTERM)

@@ -158,6 +158,14 @@ BOMB = (  # YAML's billion laughs: nine levels of ten aliases, about 10^9 string
             },
             "box problem 1 has two scenes (p/box_ur5/scene0001.yaml and p/box_ur5/scene1.yaml)",
         ),
+        (  # an alias bomb as a position: numpy would walk its 10^9 leaves
+            {
+                "p/box_ur5/scene0001.yaml": (
+                    BOMB + SCENE.replace("position: [0.3, 0.6, 0.45]", "position: *i")
+                ).encode()
+            },
+            "not a PlanningScene: a position is a list of 3 numbers",
+        ),
         (  # a malformed scene: no key 'world'
             {"p/box_ur5/scene0001.yaml": b"{}\n"},
             "box_ur5/scene0001.yaml: not a PlanningScene: no key 'world' where one is needed",
@@ -168,10 +176,11 @@ BOMB = (  # YAML's billion laughs: nine levels of ten aliases, about 10^9 string
         ),
         (  # a 700 MB member of a small gzip was read whole
             {"p/box_ur5/scene0001.yaml": b"#" * (1 << 21)},
-            "box_ur5/scene0001.yaml: larger than a problem's file may be (1 MiB each, 64 MiB",
+            "box_ur5/scene0001.yaml: larger than a problem's file may be (1 MiB)",
         ),
     ],
-    ids=["anchor-bomb-id", "newline-id", "one-problem-twice", "no-world", "joints", "big"],
+    ids=["anchor-bomb-id", "newline-id", "one-problem-twice", "bomb-position", "no-world",
+         "joints", "big"],
 )
 def test_a_hostile_tarball_is_refused_in_one_line(tmp_path, capsys, members, says):
     pytest.importorskip("yaml")
@@ -197,3 +206,21 @@ def test_a_problem_numbered_in_other_digits_is_not_a_problem(tmp_path):
     }
     (converted,) = read_problems(_members(tmp_path, members), "ur5")
     assert [sc.obstacles[0].name for sc in converted.scenarios] == ["shelf"]
+
+
+def test_members_past_the_archives_bound_are_refused_even_when_skipped(tmp_path, monkeypatch):
+    """Skipping a member still inflates it: every regular member counts towards the
+    archive's bound (64 MiB), matched or not; a corrupt stream is one line too."""
+    pytest.importorskip("yaml")
+    import repro.scenarios.mbm as mbm
+    from repro.errors import ReproError
+
+    monkeypatch.setattr(mbm, "MAX_ARCHIVE_BYTES", 3 << 20)
+    members = {f"p/other/blob{i}.bin": b"\0" * (1 << 20) for i in range(4)}
+    with pytest.raises(ReproError, match="its members hold more than 3 MiB"):
+        read_problems(_members(tmp_path, members, "w:gz"), "ur5")
+    broken = tmp_path / "broken.tar.gz"
+    data = _members(tmp_path, {"p/box_ur5/scene0001.yaml": SCENE.encode() * 50}, "w:gz")
+    broken.write_bytes(data.read_bytes()[:200] + b"\xff" * 200)
+    with pytest.raises(ReproError, match="cannot read it as a tar archive"):
+        read_problems(broken, "ur5")

@@ -132,3 +132,7 @@ def test_a_cost_panel_spanning_more_than_thirty_times_is_drawn_on_a_log_scale(
     assert checks == ("log", "checks [configurations], log scale", {35.0})  # a, b, pooled
     assert drawn["time: median [IQR], successful runs"][0] == "linear"  # both 1 ms
     assert drawn["Δθ_sum: median [IQR], successful runs"][0] == "linear"
+    zero = [dataclasses.replace(r, checks=0) if r.planner == "improved" else r for r in rs]
+    cf.draw_figure(Comparison(tuple(zero), ("improved", "baseline"), ("a", "b")), tmp_path / "z")
+    # a median of 0 would vanish on a log scale, as if the planner solved nothing
+    assert drawn["checks: median [IQR], successful runs"][0] == "linear"

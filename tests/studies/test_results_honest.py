@@ -77,6 +77,7 @@ def test_a_difference_is_printed_to_the_digits_its_interval_supports():
     # one difference in every run up to rounding once printed 17 digits of its noise
     x = -1.7663282692413602
     assert difference_cell([x, x + 2e-16, x - 4e-16, x]) == "-1.77 [-1.77, -1.77]"
+    assert difference_cell([0, 2.2e-16, -2.2e-16, 0]) == "+0 [-0, +0]"  # one path for both
 
 
 def test_twenty_planners_get_twenty_styles_each_kept_across_figures():

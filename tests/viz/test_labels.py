@@ -15,6 +15,7 @@ def test_a_closest_approach_names_its_step_as_a_label_does():
     assert _approach(3.0).text() == "58.9 mm (forearm, ball 2, step 3)"
     assert _approach(41.3).text().endswith("step 41.3)")
     assert [position_text(s) for s in (259.0, 0.4, 12.25)] == ["259", "0.4", "12.25"]
+    assert position_text(3.999) == "4"  # rounded to the hundredth, not "4."
 
 
 def test_a_count_of_one_is_singular_in_the_plan_summaries():
