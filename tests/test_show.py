@@ -168,3 +168,24 @@ def test_a_compare_keeps_paths_when_asked_and_its_hint_replans_the_same_plan(
     again = Record.from_json(json.loads(replanned.read_text()))
     assert (again.success, again.reason, again.s_sum) == (want.success, want.reason, want.s_sum)
     assert (again.joints == want.joints).all()
+
+
+def test_a_plan_files_ompl_log_names_the_machine_that_planned_it(plan_file, tmp_path):
+    """A PUMA560 plan file's OMPL log once said "Running on not recorded": the file keeps
+    the machine as a run's record does."""
+    from repro.machine import machine_line
+
+    assert json.loads(plan_file.read_text())["machine"] == machine_line()
+    log = tmp_path / "p.log"
+    assert main(["export", str(plan_file), "--ompl-log", str(log)]) == 0
+    host = machine_line().replace(", ", "_").replace(" ", "_")
+    assert f"\nRunning on {host}\n" in log.read_text()
+
+
+def test_the_export_help_names_ompls_command_as_installed(capsys):
+    """The help once named ``ompl_benchmark_statistics.py``; the installed command has no
+    ``.py``."""
+    with pytest.raises(SystemExit):
+        main(["export", "--help"])
+    text = capsys.readouterr().out
+    assert "ompl_benchmark_statistics DIR/*.log" in text and "statistics.py" not in text

@@ -18,6 +18,7 @@ from typing import Any
 
 from ..atomic import shown
 from ..errors import ReproError
+from ..machine import machine_line
 from ..planners.result import PlanResult
 from ..scenarios.load import builtin_names
 from ..scenarios.model import Scenario
@@ -28,9 +29,15 @@ PLAN_FILE = "a plan file of `repro plan --out` or a results file of `repro sweep
 
 
 def plan_json(result: PlanResult, scenario: Scenario) -> dict[str, Any]:
-    """What ``repro plan --out`` writes: the result's JSON and the scenario it was planned
-    on (``scenario_data``, :class:`ScenarioData`), so that the file can be drawn alone."""
-    return {**result.to_json(), "scenario_data": ScenarioData.of(scenario).to_json()}
+    """What ``repro plan --out`` writes: the result's JSON, the scenario it was planned
+    on (``scenario_data``, :class:`ScenarioData`), so that the file can be drawn alone, and
+    the machine that planned it (as a run's record names it; an OMPL log of the file
+    said "Running on not recorded")."""
+    return {
+        **result.to_json(),
+        "scenario_data": ScenarioData.of(scenario).to_json(),
+        "machine": machine_line(),
+    }
 
 
 def _objects(path: Path) -> list[Any]:
