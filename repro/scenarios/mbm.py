@@ -140,7 +140,6 @@ def read_problems(tarball: str | Path, robot: str) -> list[Converted]:
     joints = [j.name for j in arm(robot).joints]
     pattern = re.compile(MEMBER.format(robot=re.escape(robot)), re.ASCII)
     files: dict[tuple[str, int], dict[str, Any]] = {}
-    names: dict[tuple[str, int, str], str] = {}
     total = 0
     try:
         with tarfile.open(tarball, "r:*") as tar:
@@ -158,23 +157,19 @@ def read_problems(tarball: str | Path, robot: str) -> list[Converted]:
                 m = pattern.fullmatch(member.name)
                 if m is None:
                     continue
-                key = (m[1], int(m[3]), m[2])
-                if key in names:
+                parts = files.setdefault((m[1], int(m[3])), {})
+                if m[2] in parts:
                     raise ReproError(
-                        f"{shown(tarball)}: {m[1]} problem {key[1]} has two {m[2]}s "
-                        f"({names[key]} and {member.name})"
+                        f"{shown(tarball)}: {m[1]} problem {int(m[3])} has two {m[2]}s "
+                        f"({parts[m[2]][1]} and {member.name})"
                     )
-                names[key] = member.name
                 if member.size > MAX_MEMBER_BYTES:
                     raise ReproError(
                         f"{shown(tarball)}:{member.name}: larger than a problem's file may "
                         f"be ({MAX_MEMBER_BYTES >> 20} MiB)"
                     )
                 data = tar.extractfile(member).read(MAX_MEMBER_BYTES + 1)
-                files.setdefault(key[:2], {})[m[2]] = (
-                    _yaml(data, f"{tarball}:{member.name}"),
-                    member.name,
-                )
+                parts[m[2]] = (_yaml(data, f"{tarball}:{member.name}"), member.name)
     except (OSError, EOFError, tarfile.TarError, zlib.error, lzma.LZMAError) as exc:
         raise ReproError(f"{shown(tarball)}: cannot read it as a tar archive: {exc}") from None
     if not files:

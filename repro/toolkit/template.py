@@ -156,8 +156,9 @@ def write_template(folder: Path, name: str) -> list[Path]:
         folder / f"{module}.py": MODULE.format(**fill),
         folder / "README.md": README.format(**fill),
     }
+    existed = folder.exists()
     try:
-        if folder.exists():  # an empty folder (``.``, say): written in place, undone on failure
+        if existed:  # an empty folder (``.``, say): written in place, undone on failure
             for path, text in files.items():
                 write_text_atomic(path, text)
         else:  # written into a sibling folder, then moved in whole
@@ -171,8 +172,8 @@ def write_template(folder: Path, name: str) -> list[Path]:
             finally:
                 shutil.rmtree(staging, ignore_errors=True)
     except OSError as exc:
-        for path in files:
-            if folder.exists() and path.exists():
+        if existed:
+            for path in files:
                 path.unlink(missing_ok=True)
         why = exc.strerror or str(exc)
         raise ReproError(f"{shown(folder)}: cannot write the plug-in there: {why}") from None

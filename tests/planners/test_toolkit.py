@@ -156,9 +156,8 @@ def test_a_plugin_name_too_long_for_a_file_leaves_nothing_behind(tmp_path, capsy
     assert list(tmp_path.iterdir()) == []
 
 
-def test_a_plugin_that_cannot_be_written_leaves_no_half_written_folder(tmp_path, monkeypatch):
-    """A write that fails after the first file (a full disk, say) leaves neither the folder
-    nor its staging copy: the files are written aside and moved in whole."""
+def disk_full_at_the_second_file(monkeypatch) -> None:
+    """Make the template's second file write fail as a full disk does."""
     from repro.toolkit import template
 
     real, calls = template.write_text_atomic, []
@@ -170,6 +169,14 @@ def test_a_plugin_that_cannot_be_written_leaves_no_half_written_folder(tmp_path,
         real(path, text)
 
     monkeypatch.setattr(template, "write_text_atomic", second_fails)
+
+
+def test_a_plugin_that_cannot_be_written_leaves_no_half_written_folder(tmp_path, monkeypatch):
+    """A write that fails after the first file (a full disk, say) leaves neither the folder
+    nor its staging copy: the files are written aside and moved in whole."""
+    from repro.toolkit import template
+
+    disk_full_at_the_second_file(monkeypatch)
     with pytest.raises(template.ReproError, match="cannot write the plug-in there: No space"):
         template.write_template(tmp_path / "mine", "mine")
     assert list(tmp_path.iterdir()) == []
@@ -185,15 +192,7 @@ def test_a_plugin_is_written_into_the_empty_current_folder(tmp_path, monkeypatch
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(p.name for p in written)
     empty = tmp_path / "empty"
     empty.mkdir()
-    real, calls = template.write_text_atomic, []
-
-    def second_fails(path, text):
-        calls.append(path)
-        if len(calls) == 2:
-            raise OSError(28, "No space left on device")
-        real(path, text)
-
-    monkeypatch.setattr(template, "write_text_atomic", second_fails)
+    disk_full_at_the_second_file(monkeypatch)
     with pytest.raises(template.ReproError, match="No space left"):
         template.write_template(empty, "there")
     assert list(empty.iterdir()) == []
