@@ -11,8 +11,8 @@ from pathlib import Path
 import pytest
 
 import repro
-from repro.planners import registry
-from repro.planners.plugins import GROUP
+from repro.planners import catalogue
+from repro.planners.catalogue import GROUP
 
 README = (Path(__file__).resolve().parents[1] / "README.md").read_text(encoding="utf-8")
 
@@ -54,9 +54,9 @@ def plugin(tmp_path, monkeypatch):
     lines = [f"{name} = {value}" for name, value in points.items()]
     (info / "entry_points.txt").write_text(f"[{GROUP}]\n" + "\n".join(lines) + "\n")
     monkeypatch.syspath_prepend(str(tmp_path))
-    registry._plugin_points.cache_clear()
+    catalogue.plugin_points.cache_clear()
     yield list(points)
-    registry._plugin_points.cache_clear()
+    catalogue.plugin_points.cache_clear()
     for name in [m for m in sys.modules if m == module or m.startswith(module + ".")]:
         del sys.modules[name]
 

@@ -7,8 +7,9 @@ import sys
 import pytest
 
 from repro.errors import ReproError
+from repro.planners.catalogue import ALIASES, canonical
 from repro.planners.extras import ompl_installed
-from repro.planners.registry import ALIASES, canonical, planner
+from repro.planners.registry import planner
 from repro.scenarios.load import load_scenario
 
 

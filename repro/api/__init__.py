@@ -17,10 +17,11 @@ from typing import Any
 from ..atomic import shown
 from ..errors import ReproError
 from ..planners.applies import refuse_unused
+from ..planners.catalogue import planner_names
 from ..planners.params import PlannerParams
 from ..planners.plugins import Query
 from ..planners.problem import Problem
-from ..planners.registry import PlannerSpec, planner_names, require
+from ..planners.registry import PlannerSpec, require
 from ..planners.registry import planner as find_planner
 from ..planners.result import PlanResult
 from ..runs.execute import execute, run_plan, run_task

@@ -13,8 +13,8 @@ from pathlib import Path
 from ..atomic import STDOUT, shown, written_through
 from ..errors import ReproError
 from ..numbers import read_float, read_int
+from ..planners.catalogue import PAPER_PLANNERS, canonical, planner_names
 from ..planners.problem import MAX_MOVED, WRIST
-from ..planners.registry import PAPER_PLANNERS, canonical, planner_names
 from ..runs.execute import WORKERS_PER_CORE
 from ..runs.posed import PUMA
 from ..runs.task import MAX_TIME_LIMIT, SEED_END, ArmChoice

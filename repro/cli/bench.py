@@ -11,8 +11,9 @@ from pathlib import Path
 from ..atomic import write_json_atomic
 from ..errors import ReproError
 from ..machine import machine_line
+from ..planners.catalogue import arm_planners, plugin_names
 from ..planners.params import PlannerParams
-from ..planners.registry import arm_planners, plugin_names, require
+from ..planners.registry import require
 from ..robot.arms import robot_of
 from ..runs.execute import execute
 from ..runs.store import ResultLines

@@ -6,8 +6,8 @@ import argparse
 import sys
 from pathlib import Path
 
+from ..planners.catalogue import planner_names
 from ..planners.overrides import parse_set_option
-from ..planners.registry import planner_names
 from ..runs.store import ResultLines
 from ..studies.compare import MAX_PLANS, run_comparison, write_markdown
 from ..studies.compare_figure import update_figure

@@ -12,8 +12,8 @@ from tqdm import tqdm
 from ..atomic import shown, write_json_atomic
 from ..errors import ReproError
 from ..machine import machine_line
+from ..planners.catalogue import ARM_PLANNERS, arm_planners
 from ..planners.problem import WRIST
-from ..planners.registry import ARM_PLANNERS, arm_planners
 from ..runs.execute import execute
 from ..runs.store import ResultLines
 from ..runs.task import ArmChoice, Task

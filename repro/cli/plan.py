@@ -8,8 +8,9 @@ import sys
 from ..atomic import shown, write_json_atomic
 from ..errors import ReproError
 from ..planners.applies import refuse_unused
+from ..planners.catalogue import plugin_names
 from ..planners.overrides import parse_set_option
-from ..planners.registry import PLANNERS, plugin_names
+from ..planners.registry import PLANNERS
 from ..planners.result import PlanResult
 from ..runs.execute import run_plan, run_task
 from ..runs.posed import PUMA, is_other_arm

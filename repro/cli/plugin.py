@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 from ..atomic import shown
-from ..planners.registry import planner_names
+from ..planners.catalogue import planner_names
 from ..toolkit.template import check_name, module_name, write_template
 from .commands import HELP, Parser
 

@@ -35,9 +35,9 @@ from typing import Any
 import numpy as np
 
 from ..planners.applies import read_by
+from ..planners.catalogue import PAPER_PLANNERS
 from ..planners.lattice_walk import SNAPPED
 from ..planners.params import PlannerParams
-from ..planners.registry import PAPER_PLANNERS
 from ..runs.execute import execute
 from ..runs.record import Record
 from ..runs.task import Task

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..atomic import write_text_atomic
-from ..planners.registry import PAPER_PLANNERS
+from ..planners.catalogue import PAPER_PLANNERS
 from ..runs.record import Record
 from ..runs.task import Task
 from ..scenarios.families import FAMILIES, TABLE_FAMILY

@@ -22,8 +22,8 @@ from pathlib import Path
 
 from ..atomic import write_text_atomic
 from ..errors import ReproError
+from ..planners.catalogue import PAPER_PLANNERS
 from ..planners.extras import ompl_installed
-from ..planners.registry import PAPER_PLANNERS
 from ..runs.execute import execute
 from ..runs.store import ResultDir
 from ..runs.task import PACKAGE, Task

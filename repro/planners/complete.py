@@ -70,10 +70,10 @@ from ..robot.kinematics import wrist_centre
 from ..robot.model import PUMA560
 from ..world.arm_world import ArmWorld
 from ..world.base import World
+from .catalogue import LATTICE_ASTAR, RRTCONNECT
 from .extras import ompl_installed
 from .improved import improved_walk, jump_escape, walk
 from .improved.invisible import invisible_ball, invisible_obstacle
-from .lattice_astar import NAME as LATTICE_ASTAR
 from .lattice_astar import STATUS, make_lattice, search_lattice
 from .lattice_walk import Setup, plan_on_chain, plan_on_lattice
 from .motion import Checker, motion_steps
@@ -84,8 +84,6 @@ from .result import ArmPlan, Fallbacks, PlanResult, dense_dx_sum
 
 Array = npt.NDArray[np.float64]
 
-RRTCONNECT = "rrtconnect"
-"""The fallback planners' names, as ``Fallbacks.planner`` records them."""
 SEED_SPAN = 2**31 - 2
 """Fallback queries' seeds are drawn from [0, SEED_SPAN) (OMPL's seeds are 32-bit)."""
 

@@ -68,6 +68,7 @@ from ..robot.chain import Chain
 from ..robot.kinematics import arm_arrays, is_puma_structure
 from ..robot.model import PUMA560
 from ..world.base import World
+from .catalogue import LATTICE_ASTAR
 from .details import Details
 from .field import goal_warnings
 from .lattice import BYTES_PER_NODE, MAX_NODES, Lattice, Workspace, make_lattice
@@ -84,7 +85,7 @@ COSTS = {"dtheta": K.DTHETA, "steps": K.STEPS, "dx": K.DX}
 DEFAULT_EXPANSIONS = 5_000_000
 """The default node budget: more than the 4.06e6 nodes of the lattice at lambda = 0.01 pi,
 so at Table 3's step the search always ends with the optimum or a proof of none."""
-NAME = "lattice-astar"  # the planner's name in the registry and in its results
+NAME = LATTICE_ASTAR  # the planner's name in the registry and in its results
 ANALYTIC = "configurations and motions: analytic (exact, inside the compiled search)"
 """What answers the A*'s checks on either backend (``PlanResult.checked_by``)."""
 STATUS = {

@@ -45,6 +45,7 @@ from ..robot.model import PUMA560
 from ..robot.numeric_ik import solve
 from ..world.arm_world import ArmWorld
 from ..world.base import World
+from .catalogue import OMPL_ENTRIES
 from .details import Details
 from .extras import install_command
 from .field import goal_warnings
@@ -77,23 +78,8 @@ class OmplPlanner:
         return plan_ompl(world, problem, params, seed, self, robot)
 
 
-OMPL_PLANNERS = (
-    OmplPlanner("rrtconnect", "RRTConnect", "OMPL's RRT-Connect (bidirectional RRT)"),
-    OmplPlanner(
-        "rrtconnect-simplify",
-        "RRTConnect",
-        "RRT-Connect followed by OMPL's path simplification",
-        simplify=True,
-    ),
-    OmplPlanner("ompl-rrt", "RRT", "OMPL's RRT (one tree, goal bias 0.05)"),
-    OmplPlanner("ompl-rrtstar", "RRTstar", "OMPL's RRT*, first solution"),
-    OmplPlanner("ompl-informed-rrtstar", "InformedRRTstar", "OMPL's Informed RRT*, first solution"),
-    OmplPlanner("ompl-sorrtstar", "SORRTstar", "OMPL's Sorting RRT*, first solution"),
-    OmplPlanner("ompl-bitstar", "BITstar", "OMPL's BIT* (batch informed trees), first solution"),
-    OmplPlanner("ompl-kpiece", "KPIECE1", "OMPL's KPIECE (projection-cell exploration)"),
-    OmplPlanner("ompl-bkpiece", "BKPIECE1", "OMPL's bidirectional KPIECE"),
-    OmplPlanner("ompl-lbkpiece", "LBKPIECE1", "OMPL's lazy bidirectional KPIECE"),
-    OmplPlanner("ompl-fmt", "FMT", "OMPL's FMT* (fast marching tree, 1000 samples)"),
+OMPL_PLANNERS = tuple(
+    OmplPlanner(e.name, e.ompl_class, e.description, e.simplify) for e in OMPL_ENTRIES
 )
 """The OMPL planners offered, RRT-Connect first."""
 

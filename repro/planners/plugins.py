@@ -50,9 +50,6 @@ from .result import GOAL_TOLERANCE, ArmPlan, PlanResult, dense_dx_sum, min_clear
 
 Array = npt.NDArray[np.float64]
 
-GROUP = "repro.planners"
-"""The entry-point group other distributions register planners under."""
-
 
 @dataclass(frozen=True, eq=False)
 class Query(Problem):

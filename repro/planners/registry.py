@@ -25,16 +25,26 @@ from ..errors import ReproError, did_you_mean
 from ..world.arm_world import ArmWorld
 from ..world.base import World
 from .baseline import baseline_walk, plan_baseline
-from .complete import RRTCONNECT, fallback_planner, plan_complete_on_chain, plan_improved_complete
-from .extras import EXTRAS, install_command, installed, ompl_installed
+from .catalogue import (
+    ALIASES,
+    CATALOGUE,
+    COMPLETE,
+    LATTICE_ASTAR,
+    RRTCONNECT,
+    arm_planners,
+    distribution,
+    planner_names,
+    plugin_points,
+)
+from .complete import fallback_planner, plan_complete_on_chain, plan_improved_complete
+from .extras import EXTRAS, install_command, installed
 from .improved import improved_walk, plan_improved
 from .improved.invisible import invisible_ball
-from .lattice_astar import NAME as LATTICE_ASTAR
 from .lattice_astar import plan_lattice_astar
 from .lattice_walk import plan_on_chain
 from .ompl import OMPL_PLANNERS, plan_ompl_arm
 from .params import PlannerParams
-from .plugins import GROUP, PluginPlanner
+from .plugins import PluginPlanner
 from .problem import ArmProblem, ArmSettings, Problem
 from .result import ArmPlan, PlanResult
 
@@ -95,80 +105,32 @@ def fallback_variant() -> str:
     return f"fallback={fallback_planner()}"
 
 
-PLANNERS: dict[str, PlannerSpec] = {
-    spec.name: spec
-    for spec in (
-        PlannerSpec(
-            "improved",
-            plan_improved,
-            "the paper's method (Sec. 4.2-4.3): dynamic virtual target, variable rho0, "
-            "invisible obstacle, BQGA + RRT extreme-point jump-out",
-            paper=True,
-            arm=functools.partial(plan_on_chain, improved_walk, invisible_ball),
-        ),
-        PlannerSpec(
-            "baseline",
-            plan_baseline,
-            "the commonly used APF+RRT method (Sec. 5.3)",
-            paper=True,
-            arm=functools.partial(plan_on_chain, baseline_walk, None),
-        ),
-        *(
-            PlannerSpec(
-                p.name, p, p.description, extra="ompl", arm=functools.partial(plan_ompl_arm, p)
-            )
-            for p in OMPL_PLANNERS
-        ),
-        PlannerSpec(
-            "improved-complete",
-            plan_improved_complete,
-            "the improved method, and RRT-Connect (without OMPL: the lattice A*) from where "
-            "its jump-out fails to escape (not in the paper; on another arm RRT-Connect "
-            "from where its walk fails)",
-            variant=fallback_variant,
-            arm=functools.partial(plan_complete_on_chain, fallback=OMPL_BY_NAME[RRTCONNECT]),
-        ),
-        PlannerSpec(
-            LATTICE_ASTAR,
-            solve_lattice_astar,
-            "the optimal path on the paper's λ-lattice (A*), the yardstick",
-        ),
-    )
+SOLVES: dict[str, tuple[Solve, ArmSolve | None]] = {
+    "improved": (plan_improved, functools.partial(plan_on_chain, improved_walk, invisible_ball)),
+    "baseline": (plan_baseline, functools.partial(plan_on_chain, baseline_walk, None)),
+    **{p.name: (p, functools.partial(plan_ompl_arm, p)) for p in OMPL_PLANNERS},
+    COMPLETE: (
+        plan_improved_complete,
+        functools.partial(plan_complete_on_chain, fallback=OMPL_BY_NAME[RRTCONNECT]),
+    ),
+    LATTICE_ASTAR: (solve_lattice_astar, None),
 }
-"""Every planner by name: the paper's two first, OMPL's (RRT-Connect first), then the improved
-one with its complete fallback and the lattice A* (last, so that the planners before them
-keep their figure styles, :func:`repro.viz.style.planner_styles`)."""
+"""Each built-in planner's solve functions: on the PUMA560, and on another arm (None: it
+plans the PUMA560 alone)."""
 
-
-PAPER_PLANNERS = tuple(name for name, spec in PLANNERS.items() if spec.paper)
-"""The paper's two methods, improved first: ("improved", "baseline")."""
-COMPLETE = "improved-complete"
-"""The improved planner with a complete fallback."""
-ARM_PLANNERS = (
-    *PAPER_PLANNERS,
-    COMPLETE,
-    *(name for name, spec in PLANNERS.items() if spec.arm and spec.extra == "ompl"),
-)
-"""The built-in planners of another arm, in the order its studies list them (the lattice
-A* plans the PUMA560 alone)."""
-
-
-def arm_planners(requested: list[str] | None = None) -> list[str]:
-    """``requested`` validated as another arm's built-in planners, each by our name (OMPL's
-    names, :data:`ALIASES`, are taken for ours) and once (default: every one, OMPL's only
-    when installed)."""
-    if requested is None:
-        return [n for n in ARM_PLANNERS if PLANNERS[n].extra is None or ompl_installed()]
-    names = [canonical(name) for name in requested]
-    for given, name in zip(requested, names, strict=True):
-        if name not in ARM_PLANNERS:
-            hint = did_you_mean(given, ARM_PLANNERS)
-            raise ReproError(
-                f"unknown arm planner {given!r}; {hint}use one of {', '.join(ARM_PLANNERS)}"
-            )
-        if names.count(name) > 1:
-            raise ReproError(f"planner {name!r} is given twice (a planner plans once)")
-    return names
+PLANNERS: dict[str, PlannerSpec] = {
+    name: PlannerSpec(
+        name,
+        SOLVES[name][0],
+        entry.description,
+        paper=entry.paper,
+        extra=entry.extra,
+        variant=fallback_variant if name == COMPLETE else None,
+        arm=SOLVES[name][1],
+    )
+    for name, entry in CATALOGUE.items()
+}
+"""Every built-in planner by name, in the order of :data:`~.catalogue.CATALOGUE`."""
 
 
 def plan_arm(
@@ -186,88 +148,18 @@ def plan_arm(
     return solve(world, problem, params, settings, seed)
 
 
-def _aliases() -> dict[str, str]:
-    """OMPL's own names of its planners (``RRTConnect``, ``rrtconnect``'s class; lower
-    case; with our ``ompl-`` prefix) and ``rrt-connect``, each for our name."""
-    out = {"rrt-connect": "rrtconnect"}
-    for p in OMPL_PLANNERS:
-        if not p.simplify:
-            for alias in (p.cls, p.cls.lower(), f"ompl-{p.cls.lower()}"):
-                out.setdefault(alias, p.name)
-    return {alias: name for alias, name in out.items() if alias != name}
-
-
-ALIASES = _aliases()
-"""Names a user may type for an OMPL planner, each with ours (``repro plan --planner
-RRTConnect`` plans ``rrtconnect``)."""
-
-
-def canonical(name: str) -> str:
-    """Our name of the planner ``name`` names (an alias of :data:`ALIASES`, or itself)."""
-    return name if name in PLANNERS else ALIASES.get(name, name)
-
-
 def planner(name: str) -> PlannerSpec:
     """The planner called ``name``, built in or a plug-in (loaded from its entry point the
     first time it is asked for); :class:`ReproError` naming the known ones otherwise (and
     ours, for OMPL's name of one of its planners)."""
     if name in PLANNERS:
         return PLANNERS[name]
-    points = _plugin_points()
+    points = plugin_points()
     if name not in points:
         hint = f"did you mean {ALIASES[name]} (OMPL's {name})? " if name in ALIASES else ""
         hint = hint or did_you_mean(name, planner_names())
         raise ReproError(f"unknown planner {name!r}; {hint}use one of {', '.join(planner_names())}")
     return _load_plugin(points[name])
-
-
-def planner_names() -> tuple[str, ...]:
-    """Every planner's name: the built-in ones of :data:`PLANNERS`, then the plug-ins'
-    (entry-point group ``repro.planners``) in the order of their names."""
-    return (*PLANNERS, *_plugin_points())
-
-
-def plugin_names() -> tuple[str, ...]:
-    """The names of the plug-in planners installed in this environment."""
-    return tuple(_plugin_points())
-
-
-@functools.cache
-def _plugin_points() -> dict[str, md.EntryPoint]:
-    """The installed entry points of group ``repro.planners`` by name (the first one found
-    where a distribution is seen twice on the path); :class:`ReproError` for a plug-in that
-    takes a built-in planner's name."""
-    out: dict[str, md.EntryPoint] = {}
-    for ep in sorted(md.entry_points(group=GROUP), key=lambda e: e.name):
-        what = f"the plug-in planner {ep.name!r} ({ep.value}, distribution {_distribution(ep)})"
-        if ep.name in PLANNERS:
-            _warn(
-                f"{what} takes the name of a built-in planner and is left out; rename its "
-                f"entry point in group {GROUP}"
-            )
-        elif ep.name in out and out[ep.name].value != ep.value:
-            first = out[ep.name]
-            _warn(
-                f"{what} is left out: {first.value} (distribution {_distribution(first)}) "
-                "registers the same name first on the path; rename one of them"
-            )
-        else:
-            out.setdefault(ep.name, ep)
-    return out
-
-
-def _warn(text: str) -> None:
-    """A one-line warning on stderr (the entry points are read once per process, so it is
-    given once)."""
-    print(f"repro: warning: {text}", file=sys.stderr)
-
-
-def _distribution(ep: md.EntryPoint) -> str:
-    """The name and version of the distribution that registers ``ep``."""
-    dist = ep.dist
-    if dist is None:
-        return "unknown 0"
-    return f"{dist.metadata['Name'] or dist.name} {dist.version}"
 
 
 def _package_files(folder: Path) -> list[Path]:
@@ -301,7 +193,7 @@ def _load_plugin(ep: md.EntryPoint) -> PlannerSpec:
     """The :class:`PlannerSpec` of the plug-in registered by ``ep``: its object (a solve
     callable or a PlannerSpec) wrapped as a :class:`~repro.planners.plugins.PluginPlanner`,
     keyed by its package's source files and its distribution's version."""
-    where = f"plug-in planner {ep.name!r} ({ep.value}, distribution {_distribution(ep)})"
+    where = f"plug-in planner {ep.name!r} ({ep.value}, distribution {distribution(ep)})"
     tried = in_child(functools.partial(_try_import, ep), IMPORT_TIME_LIMIT)
     if not tried.returned:
         how = "did not finish" if tried.timed_out else f"ended the process ({tried.why})"
@@ -332,10 +224,10 @@ def _load_plugin(ep: md.EntryPoint) -> PlannerSpec:
     return PlannerSpec(
         ep.name,
         PluginPlanner(ep.name, solve),
-        text or f"plug-in from {_distribution(ep)}",
+        text or f"plug-in from {distribution(ep)}",
         extra=extra if extra in EXTRAS else None,
         sources=sources,
-        version=" ".join((_distribution(ep), ep.value, *versions)),
+        version=" ".join((distribution(ep), ep.value, *versions)),
     )
 
 
@@ -444,7 +336,7 @@ def require(names: Iterable[str]) -> None:
     installed; :class:`ReproError` naming the first missing extra and how to install it
     otherwise.  Unknown names are left to :func:`planner` (a task names one when it runs)."""
     for name in dict.fromkeys(names):
-        spec = PLANNERS.get(name) or (planner(name) if name in _plugin_points() else None)
+        spec = PLANNERS.get(name) or (planner(name) if name in plugin_points() else None)
         extra = spec.extra if spec else None
         if extra and not installed(extra):
             raise ReproError(

@@ -27,12 +27,13 @@ from typing import Any
 import numpy as np
 
 from ..errors import ReproError
+from ..planners.catalogue import ARM_PLANNERS
+from ..planners.catalogue import COMPLETE as ARM_COMPLETE
+from ..planners.catalogue import PAPER_PLANNERS as ARM_PAPER
 from ..planners.extras import install_command
 from ..planners.motion import ArmChecker
 from ..planners.plugins import Answer, PluginPlanner, ask_arm, judge_arm
-from ..planners.registry import ARM_PLANNERS, plan_arm, planner, require
-from ..planners.registry import COMPLETE as ARM_COMPLETE
-from ..planners.registry import PAPER_PLANNERS as ARM_PAPER
+from ..planners.registry import plan_arm, planner, require
 from ..planners.result import PlanResult
 from ..scenarios.model import Scenario
 from ..world import BACKENDS, open_world

@@ -22,11 +22,12 @@ from typing import Any
 from ..atomic import shown
 from ..errors import ReproError
 from ..planners.applies import refuse_unused
+from ..planners.catalogue import ARM_PLANNERS, COMPLETE, arm_planners, plugin_names
+from ..planners.catalogue import PAPER_PLANNERS as ARM_PAPER
 from ..planners.overrides import params_from_mapping
 from ..planners.params import PlannerParams
 from ..planners.problem import TIME_LIMIT, ArmSettings
-from ..planners.registry import ARM_PLANNERS, COMPLETE, arm_planners, planner, plugin_names
-from ..planners.registry import PAPER_PLANNERS as ARM_PAPER
+from ..planners.registry import planner
 from ..scenarios.load import parse_cached, read_spec, scenario_name
 from ..scenarios.model import Scenario
 from ..scenarios.validate import validate
@@ -177,7 +178,7 @@ def planner_of_label(label: str) -> tuple[str, str]:
 
 def arm_planner_code(name: str) -> str:
     """The code hash of another arm's planner ``name``: an arm planner
-    (:data:`~repro.planners.registry.ARM_PLANNERS`) or a plug-in (keyed by its sources
+    (:data:`~repro.planners.catalogue.ARM_PLANNERS`) or a plug-in (keyed by its sources
     too); a planner of the PUMA560 alone is refused, naming the others."""
     if name in ARM_PLANNERS:
         return code_hash()

@@ -21,7 +21,7 @@ passes them:
   cached positions are (numba compiles a read-only array as a type of its own);
 * the arm kernels of :mod:`repro.kernels.chain` (:func:`warm_arms`): the paper's two walks
   of :func:`repro.planners.lattice_walk.plan_on_chain`
-  (:data:`~repro.planners.registry.PAPER_PLANNERS`) for
+  (:data:`~repro.planners.catalogue.PAPER_PLANNERS`) for
   the shipped :data:`ARM`, on :data:`SCENARIO` posed to it (a goal point: the improved
   walk jumps out, the baseline is trapped) and to a goal configuration (the wrist's first
   move and the last move), each re-checked as a result is
@@ -54,6 +54,7 @@ from typing import TypeVar
 
 import numpy as np
 
+from ..planners.catalogue import PAPER_PLANNERS as PAPER
 from ..planners.improved.invisible import invisible_obstacle
 from ..planners.improved.jump_out import jump_out
 from ..planners.improved.virtual_target import virtual_target
@@ -63,7 +64,6 @@ from ..planners.lattice_walk import Setup, setup
 from ..planners.motion import ArmChecker
 from ..planners.params import PlannerParams
 from ..planners.problem import ArmProblem, ArmSettings
-from ..planners.registry import PAPER_PLANNERS as PAPER
 from ..planners.registry import PLANNERS, plan_arm
 from ..planners.result import measure
 from ..planners.rrt import grow_tree, workspace_tree
@@ -270,7 +270,7 @@ def _identify_calls(st: Setup, T: np.ndarray, x: np.ndarray) -> None:
 
 def _plan_arms() -> None:
     """The arm warm-up's plans and checks (module docstring): each walk of
-    :data:`~repro.planners.registry.PAPER_PLANNERS` on each of :func:`arm_problems`,
+    :data:`~repro.planners.catalogue.PAPER_PLANNERS` on each of :func:`arm_problems`,
     re-checked; then a configuration, a batch and a motion put to the checker, as OMPL's
     planners put them.  Nothing where :data:`ARM`'s model is not installed (a wheel
     carries no ``urdf/`` folder): an arm command then compiles at its first plan, and

@@ -21,8 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..planners.catalogue import ARM_PLANNERS, COMPLETE
 from ..planners.motion import ArmChecker
-from ..planners.registry import ARM_PLANNERS, COMPLETE
 from ..robot.numeric_ik import solve
 from ..runs.task import Task
 from ..scenarios.mbm import SETS

@@ -12,7 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from ..planners.registry import COMPLETE
+from ..planners.catalogue import COMPLETE
 from ..runs.record import Record
 from .mbm import PAIRS, SCENES, VAMP_ANCHORS, IKResult
 from .sections import BEGIN, END, begin, end

@@ -12,7 +12,7 @@ from pathlib import Path
 import numpy as np
 
 from ..atomic import write_bytes_atomic
-from ..planners.registry import planner_names
+from ..planners.catalogue import planner_names
 
 IMPROVED_COLOUR = "#1f77b4"
 BASELINE_COLOUR = "#ff7f0e"
@@ -65,7 +65,7 @@ class PlannerStyle:
 def planner_styles(names: Sequence[str]) -> dict[str, PlannerStyle]:
     """The styles of the planners ``names`` in one figure, different for up to
     :data:`STYLES` of them.  An installed planner (built-in first, then the plug-ins,
-    :func:`~repro.planners.registry.planner_names`) has the style of its place in that
+    :func:`~repro.planners.catalogue.planner_names`) has the style of its place in that
     list in every figure; a name no longer installed (a plug-in's old results) gets the
     first style from one chosen by its name that no other planner of the figure has."""
     known = {n: i for i, n in enumerate(planner_names())}

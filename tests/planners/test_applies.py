@@ -26,6 +26,7 @@ from repro.planners.applies import (
     refuse_unused,
     unused,
 )
+from repro.planners.catalogue import ARM_PLANNERS
 from repro.planners.extras import ompl_installed
 from repro.planners.lattice_astar import NAME as LATTICE_ASTAR
 from repro.planners.ompl import OMPL_PLANNERS
@@ -40,7 +41,7 @@ from repro.planners.params import (
     PlannerParams,
 )
 from repro.planners.problem import ArmProblem, ArmSettings
-from repro.planners.registry import ARM_PLANNERS, PLANNERS, plan_arm
+from repro.planners.registry import PLANNERS, plan_arm
 from repro.robot.arms import arm
 from repro.runs import execute
 from repro.scenarios.arm import load_arm_scenario, paper_scene_for

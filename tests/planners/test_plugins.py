@@ -532,12 +532,12 @@ def test_a_plug_in_that_hangs_or_ends_the_process_at_import_is_refused_in_time(
     import importlib.metadata as md
 
     from repro.errors import ReproError
-    from repro.planners import registry
+    from repro.planners import catalogue, registry
 
     (tmp_path / "bad_import.py").write_text(body)
     monkeypatch.syspath_prepend(str(tmp_path))
     monkeypatch.setattr(registry, "IMPORT_TIME_LIMIT", 2.0)
-    ep = md.EntryPoint(name="bad", value="bad_import:solve", group=registry.GROUP)
+    ep = md.EntryPoint(name="bad", value="bad_import:solve", group=catalogue.GROUP)
     with pytest.raises(ReproError, match=re.escape(said)):
         registry._load_plugin.__wrapped__(ep)
     assert "bad_import" not in sys.modules

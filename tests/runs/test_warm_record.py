@@ -15,8 +15,8 @@ import pytest
 import repro.cli.warmup as warmup
 import repro.runs.kernel_cache as kernel_cache
 import repro.runs.warm as warm_module
+from repro.planners.catalogue import PAPER_PLANNERS as PAPER
 from repro.planners.problem import ArmSettings
-from repro.planners.registry import PAPER_PLANNERS as PAPER
 from repro.planners.registry import plan_arm
 from repro.runs.kernel_cache import compiled_on_disk, record_path, recorded
 from repro.runs.warm import arm_problems, plan_warm

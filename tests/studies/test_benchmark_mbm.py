@@ -172,7 +172,7 @@ def test_the_arm_studies_take_ompls_names_for_ours():
     """benchmark-mbm and bench --robot once refused ``RRTConnect`` and ``rrt-connect``,
     which plan, compare and sweep take."""
     from repro.errors import ReproError
-    from repro.planners.registry import arm_planners
+    from repro.planners.catalogue import arm_planners
 
     assert arm_planners(["RRTConnect", "improved"]) == ["rrtconnect", "improved"]
     assert arm_planners(["rrt-connect", "ompl-bkpiece1"]) == ["rrtconnect", "ompl-bkpiece"]

@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 
 from ...atomic import write_text_atomic
+from ...planners.catalogue import PAPER_PLANNERS
 from ...planners.params import PlannerParams
-from ...planners.registry import PAPER_PLANNERS
 from ...runs.record import Record
 from ...scenarios.load import load_scenario
 from .. import data as paper

@@ -5,9 +5,9 @@ from __future__ import annotations
 
 import statistics
 
+from ...planners.catalogue import PAPER_PLANNERS
 from ...planners.extras import install_command
 from ...planners.motion import MAX_EVALUATIONS, MIN_RESOLUTION
-from ...planners.registry import PAPER_PLANNERS
 from ...runs.record import Record
 from ...studies.stats import cluster_bootstrap
 from ..config import OMPL_COMPARED

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...planners.registry import PAPER_PLANNERS
+from ...planners.catalogue import PAPER_PLANNERS
 from ...runs.record import Record
 from ...scenarios.families import FAMILIES, TABLE_FAMILY
 from ...scenarios.features import Features, features

@@ -8,8 +8,8 @@ from typing import Any
 
 import numpy as np
 
+from ...planners.catalogue import PAPER_PLANNERS
 from ...planners.params import PlannerParams
-from ...planners.registry import PAPER_PLANNERS
 from ...runs.record import Record
 from ...scenarios.families import TABLE_FAMILY
 from ...scenarios.load import load_scenario
