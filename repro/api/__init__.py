@@ -25,13 +25,13 @@ from ..planners.registry import PlannerSpec, require
 from ..planners.registry import planner as find_planner
 from ..planners.result import PlanResult
 from ..runs.execute import execute, run_plan, run_task
-from ..runs.posed import PUMA, is_other_arm
 from ..runs.record import Record
 from ..runs.store import ResultLines, Store
 from ..runs.task import ArmChoice, Task, check_distinct, check_seed, check_seeds, resolve_params
-from ..scenarios.load import check_scenario, expand_specs, read_spec
+from ..scenarios.load import check_scenario, expand_specs
 from ..scenarios.load import load_scenario as load_file
 from ..scenarios.model import Scenario
+from ..scenarios.spec import PUMA, is_other_arm, read_spec
 from ..studies.compare import Comparison, run_comparison, write_markdown
 from ..studies.compare_figure import write_figure
 from ..studies.sensitivity import check_grid, check_size, grid_tasks, settings

@@ -16,10 +16,8 @@ from ..numbers import read_float, read_int
 from ..planners.catalogue import PAPER_PLANNERS, canonical, planner_names
 from ..planners.problem import MAX_MOVED, WRIST
 from ..runs.execute import WORKERS_PER_CORE
-from ..runs.posed import PUMA
 from ..runs.task import MAX_TIME_LIMIT, SEED_END, ArmChoice
-from ..scenarios.arm import is_arm_scenario
-from ..scenarios.load import read_spec
+from ..scenarios.spec import PUMA, is_arm_scenario, read_spec
 from ..world import BACKENDS
 
 

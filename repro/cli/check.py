@@ -11,10 +11,10 @@ from ..atomic import shown
 from ..errors import ReproError
 from ..planners.neighbours import control_reach
 from ..robot.kinematics import reach_shell, wrist_centre
-from ..runs.posed import is_other_arm
 from ..runs.task import Task
-from ..scenarios.load import load_scenario, read_spec
+from ..scenarios.load import load_scenario
 from ..scenarios.model import Scenario
+from ..scenarios.spec import is_other_arm, read_spec
 from ..world.analytic import AnalyticWorld
 from ..world.collision import segment_closest
 from ..world.obstacles import box_to_balls

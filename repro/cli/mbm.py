@@ -17,7 +17,7 @@ from ..planners.problem import WRIST
 from ..runs.execute import execute
 from ..runs.store import ResultLines
 from ..runs.task import ArmChoice, Task
-from ..scenarios.load import read_spec
+from ..scenarios.spec import read_spec
 from ..studies.mbm import (
     DEFAULT_PER_SCENE,
     DEFAULT_PLANNERS,

@@ -13,11 +13,11 @@ from ..planners.overrides import parse_set_option
 from ..planners.registry import PLANNERS
 from ..planners.result import PlanResult
 from ..runs.execute import run_plan, run_task
-from ..runs.posed import PUMA, is_other_arm
 from ..runs.record import Record
 from ..runs.saved import plan_json
 from ..runs.task import Task, resolve_params
-from ..scenarios.load import load_scenario, read_spec
+from ..scenarios.load import load_scenario
+from ..scenarios.spec import PUMA, is_other_arm, read_spec
 from ..viz.animate import animate
 from .args import (
     add_arm_options,

@@ -23,18 +23,12 @@ from ..planners.problem import ArmProblem
 from ..robot.arms import ARMS, arm, robot_of
 from ..robot.chain import Chain
 from ..robot.srdf import srdf_beside
-from ..scenarios.arm import (
-    is_arm_scenario,
-    paper_scene_for,
-    parse_arm_scenario,
-    too_many_obstacles,
-)
+from ..scenarios.arm import paper_scene_for, parse_arm_scenario, too_many_obstacles
 from ..scenarios.load import parse_cached
+from ..scenarios.spec import PUMA, is_arm_scenario
 from ..world.arm_world import ArmWorld
 from ..world.primitives import cover_balls
 
-PUMA = "puma560"
-"""The arm of the paper (Table 1), planned by the planners of :mod:`repro.planners`."""
 EXACT = "exact"
 """The collision world of every other arm: its spheres against the exact primitives
 (:class:`~repro.world.arm_world.ArmWorld`); a task's ``backend`` for such an arm."""
@@ -70,21 +64,6 @@ def cover_refusal(p: Posed) -> str:
                 "this scenario with OMPL's planners"
             )
     return ""
-
-
-def is_other_arm(text: str, robot: str) -> bool:
-    """Whether the scenario ``text`` planned on ``robot`` ("" for the scenario's own arm)
-    is planned by the arm planners: another arm than the PUMA560 is named, or the
-    scenario is an arm scenario.  An arm scenario on the PUMA560 is refused."""
-    arm_file = is_arm_scenario(text)
-    if robot == PUMA and arm_file:
-        raise ReproError(
-            "--robot puma560: this is an arm scenario (a joint start and goal among exact "
-            "primitives), planned on the arm it names or on another serial arm (--robot "
-            "ur5, panda, iiwa, a URDF or a DH table); the PUMA560 plans the paper's "
-            "scenarios (e.g. paper-5.1)"
-        )
-    return arm_file or robot not in ("", PUMA)
 
 
 def robot_digest(robot: str) -> str:

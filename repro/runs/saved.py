@@ -20,8 +20,8 @@ from ..atomic import shown
 from ..errors import ReproError
 from ..machine import machine_line
 from ..planners.result import PlanResult
-from ..scenarios.load import builtin_names
 from ..scenarios.model import Scenario
+from ..scenarios.spec import builtin_names
 from .record import Record, ScenarioData
 from .task import planner_of_label
 

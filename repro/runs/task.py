@@ -28,11 +28,12 @@ from ..planners.overrides import params_from_mapping
 from ..planners.params import PlannerParams
 from ..planners.problem import TIME_LIMIT, ArmSettings
 from ..planners.registry import planner
-from ..scenarios.load import parse_cached, read_spec, scenario_name
+from ..scenarios.load import parse_cached, scenario_name
 from ..scenarios.model import Scenario
+from ..scenarios.spec import PUMA, is_other_arm, read_spec
 from ..scenarios.validate import validate
 from ..world import BACKENDS
-from .posed import EXACT, PUMA, Posed, cover_refusal, is_other_arm, posed, robot_digest
+from .posed import EXACT, Posed, cover_refusal, posed, robot_digest
 
 FIELD_PLANNERS = (*ARM_PAPER, COMPLETE)
 """Another arm's planners that see the obstacles through the ball cover of Sec. 3.1."""

@@ -21,7 +21,6 @@ File format (lengths m, angles rad, the arm's base frame)::
 
 from __future__ import annotations
 
-import functools
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -93,15 +92,6 @@ def to_toml(sc: ArmScenario) -> str:
             value = str(v).lower() if isinstance(v, bool) else v
             lines.append(f"{k} = {value if isinstance(v, int | float) else _text(value)}")
     return "\n".join(lines) + "\n"
-
-
-@functools.lru_cache(maxsize=4096)
-def is_arm_scenario(text: str) -> bool:
-    """Is ``text`` an arm scenario (TOML with a ``robot`` key), not one of the PUMA560's?"""
-    try:
-        return "robot" in tomllib.loads(text)
-    except (tomllib.TOMLDecodeError, RecursionError):  # the scenario loader names either
-        return False
 
 
 def parse_arm_scenario(

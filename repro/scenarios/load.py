@@ -22,11 +22,9 @@ that names the file and the key.
 from __future__ import annotations
 
 import functools
-import itertools
 import math
 import tomllib
 import unicodedata
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -37,8 +35,8 @@ from ..errors import ReproError, did_you_mean
 from ..robot.chain import Chain
 from ..robot.model import PUMA560
 from ..world.obstacles import Ball, Box, box_to_balls, rotation_from_rpy
-from .arm import is_arm_scenario
 from .model import T0, Scenario
+from .spec import is_arm_scenario, read_spec
 from .validate import validate
 
 TOP_KEYS = {"name", "goal", "start", "obstacles", "boxes", "planner"}
@@ -53,58 +51,11 @@ MAX_DEPTH = 8
 the file, ``[[boxes]]``, one box, its ``center``)."""
 MAX_NAME = 100
 """Longest scenario name, in characters (a name heads summaries, tables and plots)."""
-BUILTIN = "repro.scenarios.builtin"
-"""The package folder of the built-in scenarios."""
-
-
-def builtin_names() -> list[str]:
-    """Names of the scenarios that ship with the package."""
-    folder = resources.files(BUILTIN)
-    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".toml"))
 
 
 def load_scenario(spec: str | Path, robot: Chain = PUMA560) -> Scenario:
     """Load a scenario from a path, or a built-in one by name, and validate it."""
     return parse_scenario(read_spec(spec), shown(spec), robot)
-
-
-def read_spec(spec: str | Path) -> str:
-    """The TOML text of a scenario file (a UTF-8 byte-order mark is dropped), or of a
-    built-in scenario named ``spec``."""
-    spec_str = str(spec)
-    if spec_str == "":
-        raise ReproError(
-            f"{spec_str!r}: the scenario path is empty; give a .toml file or a built-in "
-            "scenario name"
-        )
-    if spec_str in builtin_names() and not Path(spec_str).exists():
-        return (resources.files(BUILTIN) / f"{spec_str}.toml").read_text(encoding="utf-8")
-    path = Path(spec_str)
-    if path.is_dir():
-        raise ReproError(
-            f"{shown(spec_str)}: is a folder, not a scenario file; give one .toml file "
-            "(`repro sweep` takes a folder of them)"
-        )
-    if path.exists() and not path.is_file():  # a FIFO or device: reading it could block
-        raise ReproError(
-            f"{shown(spec_str)}: not a regular file (a FIFO or device); give a .toml file"
-        )
-    if not path.is_file():
-        known = ", ".join(builtin_names())
-        found = path.parent.glob("*.toml") if path.parent.is_dir() else iter(())
-        beside = sorted(p.name for p in itertools.islice(found, 1000))  # a hint, bounded
-        hint = did_you_mean(path.name, beside) or did_you_mean(spec_str, builtin_names())
-        raise ReproError(
-            f"{shown(spec_str)}: no such scenario file; {hint}(built-in scenarios: {known})"
-        )
-    try:
-        return path.read_text(encoding="utf-8-sig")
-    except OSError as exc:
-        raise ReproError(f"{shown(spec_str)}: cannot read: {exc.strerror or exc}") from None
-    except UnicodeDecodeError as exc:
-        raise ReproError(
-            f"{shown(spec_str)}: not UTF-8 text (byte {exc.start}); save it as UTF-8"
-        ) from None
 
 
 @functools.lru_cache(maxsize=4096)

@@ -19,8 +19,8 @@ from pathlib import Path
 from typing import Any
 
 from ..atomic import write_text_atomic
-from ..runs.posed import PUMA
 from ..runs.record import Record
+from ..scenarios.spec import PUMA
 from .compare import step_kind
 
 COLUMNS: tuple[tuple[str, str], ...] = (

@@ -18,7 +18,8 @@ from ..numbers import read_float, read_int
 from ..planners.overrides import field_types, params_from_mapping, split_assignment
 from ..runs.record import Record
 from ..runs.task import PUMA_CHOICE, SEED_END, ArmChoice, Task, check_distinct
-from ..scenarios.load import check_distinct_scenarios, read_spec
+from ..scenarios.load import check_distinct_scenarios
+from ..scenarios.spec import read_spec
 from ..viz.style import pyplot, save
 from .stats import cluster_rate, wilson
 

@@ -5,7 +5,8 @@ import numpy as np
 import pytest
 
 from repro.errors import ReproError
-from repro.scenarios.load import builtin_names, load_scenario, parse_scenario
+from repro.scenarios.load import load_scenario, parse_scenario
+from repro.scenarios.spec import builtin_names
 
 GOOD = """
 name = "t"

@@ -30,7 +30,8 @@ from ...atomic import write_text_atomic
 from ...planners.applies import read_by
 from ...runs.task import Task
 from ...scenarios.generator import generate, to_toml
-from ...scenarios.load import parse_cached, read_spec
+from ...scenarios.load import parse_cached
+from ...scenarios.spec import read_spec
 from ..config import FAMILY_NAMES, PAPER_SCENARIOS, PaperConfig
 
 SEED_STUDY = tuple(range(100))
