@@ -8,8 +8,8 @@ from pathlib import Path
 import pytest
 
 from repro import atomic
+from repro.cli import animate_run, main, plan_run
 from repro.cli import args as cli_args
-from repro.cli import main, plan
 from repro.robot.urdf import urdf_text
 from repro.scenarios.generator import MAX_BALLS, MAX_COUNT
 
@@ -191,7 +191,8 @@ def never_plan(*a, **k):
 
 @pytest.mark.parametrize("command", ["plan", "animate"])
 def test_an_unwritable_folder_is_refused_before_planning(command, tmp_path, monkeypatch, capsys):
-    monkeypatch.setattr(plan, "run_plan", never_plan)
+    monkeypatch.setattr(plan_run, "run_plan", never_plan)
+    monkeypatch.setattr(animate_run, "run_plan", never_plan)
     monkeypatch.setattr(cli_args.os, "access", lambda p, mode: Path(p) != tmp_path)
     name = "x.json" if command == "plan" else "x.gif"  # plan writes JSON, animate a GIF
     out = tmp_path / "new" / name
@@ -237,7 +238,7 @@ BIG = str(2**64 - 1)
 )
 def test_a_seed_outside_the_one_range_is_refused(argv, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
-    monkeypatch.setattr(plan, "run_plan", never_plan)
+    monkeypatch.setattr(plan_run, "run_plan", never_plan)
     refused(capsys, argv, "seed", str(2**31 - 2))
     assert files(tmp_path) == []
 
@@ -329,7 +330,7 @@ def test_the_api_refuses_duplicates_and_a_string_for_a_list():
 def test_workers_are_capped_with_a_note_and_draws_bounded(tmp_path, monkeypatch, capsys):
     """``--workers 10000`` once forked thousands of processes on two cores."""
     from repro.cli.args import workers
-    from repro.runs.execute import WORKERS_PER_CORE, pool_size
+    from repro.runs.bounds import WORKERS_PER_CORE, pool_size
 
     cap = WORKERS_PER_CORE * (os.cpu_count() or 1)
     assert workers("10000") == cap and "capped at" in capsys.readouterr().err
@@ -650,7 +651,7 @@ def test_benchmark_mbm_refuses_a_study_too_large_before_building_it(capsys):
 
 def test_a_long_list_of_seeds_is_checked_for_repeats_in_linear_time():
     from repro.errors import ReproError
-    from repro.runs.task import check_distinct
+    from repro.runs.bounds import check_distinct
 
     check_distinct(list(range(100_000)), "seeds")  # a quadratic check took minutes
     with pytest.raises(ReproError, match="given twice"):

@@ -20,7 +20,7 @@ def no_planning(monkeypatch):
 
     for name in ("run_plan", "run_task"):
         monkeypatch.setattr(execute, name, refuse)
-    monkeypatch.setattr("repro.cli.plan.run_plan", refuse)
+    monkeypatch.setattr("repro.cli.plan_run.run_plan", refuse)
 
 
 def refused(capsys, argv, *wanted):

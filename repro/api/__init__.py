@@ -24,10 +24,12 @@ from ..planners.problem import Problem
 from ..planners.registry import PlannerSpec, require
 from ..planners.registry import planner as find_planner
 from ..planners.result import PlanResult
+from ..runs.bounds import check_distinct, check_seed, check_seeds
+from ..runs.choice import ArmChoice
 from ..runs.execute import execute, run_plan, run_task
 from ..runs.record import Record
 from ..runs.store import ResultLines, Store
-from ..runs.task import ArmChoice, Task, check_distinct, check_seed, check_seeds, resolve_params
+from ..runs.task import Task, resolve_params
 from ..scenarios.load import check_scenario, expand_specs
 from ..scenarios.load import load_scenario as load_file
 from ..scenarios.model import Scenario

@@ -13,7 +13,7 @@ import os
 import signal
 import sys
 import threading
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 from ..errors import ReproError
 from ..runs.stop import STOP_SIGNALS
@@ -59,6 +59,17 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
     return parser
 
 
+def _runner(args: argparse.Namespace) -> Callable[[argparse.Namespace], int]:
+    """The function that runs the parsed command: ``args.func``, or for a command whose
+    parser module is light, its ``check`` of the arguments first, then the function that
+    ``args.func`` names as ``"module:function"`` of this package, imported only then."""
+    if callable(args.func):
+        return args.func
+    getattr(args, "check", lambda _: None)(args)
+    module, name = args.func.split(":")
+    return getattr(importlib.import_module(f"{__name__}.{module}"), name)
+
+
 def _interrupted(signum, frame) -> None:
     raise KeyboardInterrupt
 
@@ -81,7 +92,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     before = {s: signal.signal(s, _interrupted) for s in STOP_SIGNALS} if here else {}
     cwd = os.getcwd()  # --out-dir moves into its folder for the command's duration
     try:
-        return int(args.func(args))
+        return int(_runner(args)(args))
     except ReproError as exc:
         print(f"repro: error: {exc}", file=sys.stderr)
         return 2

@@ -15,8 +15,8 @@ from ..errors import ReproError
 from ..numbers import read_float, read_int
 from ..planners.catalogue import PAPER_PLANNERS, canonical, planner_names
 from ..planners.problem import MAX_MOVED, WRIST
-from ..runs.execute import WORKERS_PER_CORE
-from ..runs.task import MAX_TIME_LIMIT, SEED_END, ArmChoice
+from ..runs.bounds import MAX_TIME_LIMIT, SEED_END, WORKERS_PER_CORE
+from ..runs.choice import ArmChoice
 from ..scenarios.spec import PUMA, is_arm_scenario, read_spec
 from ..world import BACKENDS
 
@@ -34,7 +34,7 @@ def _integer_at_least(text: str, lo: int, hi: int | None = None) -> int:
 
 
 def seed(text: str) -> int:
-    """A seed: an integer in [0, 2**31 - 2] (:data:`repro.runs.task.SEED_END`)."""
+    """A seed: an integer in [0, 2**31 - 2] (:data:`repro.runs.bounds.SEED_END`)."""
     return _integer_at_least(text, 0, SEED_END - 1)
 
 
@@ -230,7 +230,7 @@ def backend_of(args: argparse.Namespace, other_arm: bool) -> str | None:
 
 def workers(text: str) -> int:
     """--workers: an integer >= 1, capped (with a one-line note on stderr) at
-    :data:`repro.runs.execute.WORKERS_PER_CORE` per core."""
+    :data:`repro.runs.bounds.WORKERS_PER_CORE` per core."""
     value = positive_int(text)
     cap = WORKERS_PER_CORE * (os.cpu_count() or 1)
     if value > cap:

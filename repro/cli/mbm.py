@@ -14,9 +14,10 @@ from ..errors import ReproError
 from ..machine import machine_line
 from ..planners.catalogue import ARM_PLANNERS, arm_planners
 from ..planners.problem import WRIST
+from ..runs.choice import ArmChoice
 from ..runs.execute import execute
 from ..runs.store import ResultLines
-from ..runs.task import ArmChoice, Task
+from ..runs.task import Task
 from ..scenarios.spec import read_spec
 from ..studies.mbm import (
     DEFAULT_PER_SCENE,

@@ -38,11 +38,12 @@ from ..planners.result import PlanResult
 from ..scenarios.model import Scenario
 from ..world import BACKENDS, open_world
 from ..world.obstacles import Ball
+from .bounds import check_time_limit, pool_size
 from .limit import effective_limit, failed_result, run_limited
 from .posed import EXACT
 from .record import Record
 from .store import Store
-from .task import Task, arm_planner_code, check_time_limit, code_hash, resolve_params
+from .task import Task, arm_planner_code, code_hash, resolve_params
 from .warm import plan_warm, warm
 from .workers import BROKEN_GRACE, POLL, DeferredStop, process_pool, stop
 
@@ -304,18 +305,6 @@ def chunks(todo: list[Task], workers: int) -> list[list[Task]]:
     gets at least eight of them."""
     size = max(1, min(CHUNK, len(todo) // (8 * workers)))
     return [todo[i : i + size] for i in range(0, len(todo), size)]
-
-
-WORKERS_PER_CORE = 4
-"""A local pool has at most this many workers per core (and never more than tasks): more
-only crowd the machine (``--workers`` above it is capped, with a note)."""
-
-
-def pool_size(workers: int | None, tasks: int) -> int:
-    """The local pool's size for ``workers`` asked (None: one per core) and ``tasks`` to
-    plan: at most :data:`WORKERS_PER_CORE` per core and one per task."""
-    cores = os.cpu_count() or 1
-    return max(1, min(workers or cores, WORKERS_PER_CORE * cores, tasks))
 
 
 def _in_pool(todo: list[Task], keep, workers: int | None, scheduler: str | None) -> None:

@@ -9,12 +9,10 @@ from __future__ import annotations
 
 import functools
 import hashlib
-import itertools
 import json
-import numbers
 import os
 import re
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 from pathlib import Path
 from typing import Any
@@ -33,74 +31,11 @@ from ..scenarios.model import Scenario
 from ..scenarios.spec import PUMA, is_other_arm, read_spec
 from ..scenarios.validate import validate
 from ..world import BACKENDS
+from .bounds import check_seed, check_time_limit
 from .posed import EXACT, Posed, cover_refusal, posed, robot_digest
 
 FIELD_PLANNERS = (*ARM_PAPER, COMPLETE)
 """Another arm's planners that see the obstacles through the ball cover of Sec. 3.1."""
-
-SEED_END = 2**31 - 1
-"""Every planner takes a seed in ``range(SEED_END)``, 0 <= seed < 2**31 - 1 (one range for
-all: OMPL's generator is seeded with seed + 1, a 32-bit integer)."""
-
-
-def check_seed(seed: Any, where: str = "seed") -> None:
-    """Refuse (:class:`ReproError`, naming ``where``) a seed that is not an integer in
-    ``range(SEED_END)``."""
-    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral):
-        raise ReproError(f"{where} {seed!r}: not an integer")
-    if not 0 <= seed < SEED_END:
-        raise ReproError(f"{where} {seed}: must be in [0, {SEED_END - 1}]")
-
-
-MAX_TIME_LIMIT = 3600.0
-"""The largest time limit of one plan, s."""
-
-
-def check_time_limit(seconds: Any, where: str = "time limit") -> None:
-    """Refuse a time limit that is not 0 (the default) or a number in (0, 3600] s."""
-    if isinstance(seconds, bool) or not isinstance(seconds, numbers.Real):
-        raise ReproError(f"{where} {seconds!r}: not a number of seconds")
-    if not (seconds == 0 or 0 < seconds <= MAX_TIME_LIMIT):
-        raise ReproError(f"{where} {seconds!r}: must lie in (0, {MAX_TIME_LIMIT:g}] s")
-
-
-def check_distinct(values: Sequence[Any], where: str) -> None:
-    """Refuse (:class:`ReproError`, naming ``where``) a list that gives a value twice: a
-    repeated seed, planner or grid value would count one plan as several.  Linear in the
-    values (a set; an unhashable value, a list, is compared with the others like it)."""
-    hashed: set[Any] = set()
-    other: list[Any] = []
-    for v in values:
-        try:
-            again = v in hashed
-            hashed.add(v)
-        except TypeError:
-            again = v in other
-            other.append(v)
-        if again:
-            raise ReproError(f"{where}: {v!r} is given twice; give each once")
-
-
-MAX_SEEDS = 100_000
-"""The most seeds one call takes (more would only build a list too large to plan)."""
-
-
-def check_seeds(seeds: Any, where: str = "seeds") -> list[int]:
-    """Every seed valid (:func:`check_seed`) and given once, at most :data:`MAX_SEEDS` of
-    them; the seeds as a list."""
-    if isinstance(seeds, str | bytes) or not hasattr(seeds, "__iter__"):
-        raise ReproError(f"{where}: give a list of integers, e.g. [0, 1, 2], not {seeds!r}")
-    if hasattr(seeds, "__len__") and len(seeds) > MAX_SEEDS:
-        raise ReproError(f"{where}: {len(seeds):,} seeds, more than {MAX_SEEDS:,}")
-    seeds = list(itertools.islice(seeds, MAX_SEEDS + 1))
-    if len(seeds) > MAX_SEEDS:
-        raise ReproError(f"{where}: more than {MAX_SEEDS:,} seeds")
-    for s in seeds:
-        check_seed(s, where)
-    seeds = [int(s) for s in seeds]  # numpy's integers too, as plain ints
-    check_distinct(seeds, where)
-    return seeds
-
 
 PRESENTATION = ("paper", "studies", "viz", "api", "cli")
 """The layers above the runs (:mod:`repro`'s docstring lists the order): they read finished
@@ -189,39 +124,6 @@ def arm_planner_code(name: str) -> str:
     planner(name)  # refused: an unknown name, or OMPL's name of one of ours (naming ours)
     arm_planners([name])  # refused: a planner of the PUMA560 alone, naming the arm's
     raise ReproError(f"unknown arm planner {name!r}")  # not reached: one of the two refuses
-
-
-@dataclass(frozen=True)
-class ArmChoice:
-    """The arm a study plans on (``--robot``, ``--wrist``, ``--moved-joints``): ``robot``
-    ("" for the PUMA560 or each arm scenario's own arm), the reading of the joints off the
-    lattice for the paper's planners on another arm (``goal``, ``start`` or ``both``, each
-    reading a planner of its own) and the lattice's joints (0: the arm's default)."""
-
-    robot: str = ""
-    wrist: str = "goal"
-    moved_joints: int = 0
-
-    def readings(self, text: str, planner_name: str) -> list[dict[str, Any]]:
-        """:meth:`Task.make`'s arm arguments for the scenario ``text`` and the planner:
-        one per reading of the wrist (none for the PUMA560, whose lattice moves joints
-        1-3)."""
-        robot = "" if self.robot in ("", PUMA) else self.robot
-        if not is_other_arm(text, self.robot):
-            if self.moved_joints or self.wrist not in ("goal", "both"):
-                raise ReproError(
-                    "--wrist and --moved-joints are for another arm than the PUMA560 (whose "
-                    "lattice moves joints 1-3, Sec. 4.3); leave them out"
-                )
-            return [{"robot": robot}]
-        wrists = ["goal", "start"] if self.wrist == "both" else [self.wrist]
-        if planner_name not in ARM_PAPER:
-            wrists = ["goal"]  # the joints off the lattice are the walks' reading alone
-        return [{"robot": robot, "wrist": w, "moved_joints": self.moved_joints} for w in wrists]
-
-
-PUMA_CHOICE = ArmChoice()
-"""The PUMA560 (or each arm scenario's own arm) under the default readings."""
 
 
 @dataclass(frozen=True)

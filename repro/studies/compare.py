@@ -33,10 +33,11 @@ import numpy as np
 from ..atomic import write_text_atomic
 from ..errors import ReproError
 from ..planners.registry import require
+from ..runs.choice import PUMA_CHOICE, ArmChoice
 from ..runs.execute import execute
 from ..runs.record import Record
 from ..runs.store import Store
-from ..runs.task import PUMA_CHOICE, ArmChoice, Task
+from ..runs.task import Task
 from ..scenarios.load import check_distinct_scenarios, expand_specs
 from .benchmark import metric
 from .stats import (

@@ -16,8 +16,10 @@ from ..atomic import write_text_atomic
 from ..errors import ReproError
 from ..numbers import read_float, read_int
 from ..planners.overrides import field_types, params_from_mapping, split_assignment
+from ..runs.bounds import SEED_END, check_distinct
+from ..runs.choice import PUMA_CHOICE, ArmChoice
 from ..runs.record import Record
-from ..runs.task import PUMA_CHOICE, SEED_END, ArmChoice, Task, check_distinct
+from ..runs.task import Task
 from ..scenarios.load import check_distinct_scenarios
 from ..scenarios.spec import read_spec
 from ..viz.style import pyplot, save

@@ -1,6 +1,7 @@
-"""How long a :class:`~repro.world.bullet.BulletWorld` lives: one per ``with`` block
-(:func:`bullet_world`), or one per process reused by every plan (:func:`shared_bullet_world`,
-what the planners' runs use)."""
+"""How long a world lives: a :class:`~repro.world.bullet.BulletWorld` one per ``with``
+block (:func:`bullet_world`) or one per process reused by every plan
+(:func:`shared_bullet_world`, what the planners' runs use), and either backend by name
+(:func:`open_world`)."""
 
 from __future__ import annotations
 
@@ -11,6 +12,8 @@ from collections.abc import Iterator, Sequence
 
 from ..robot.chain import Chain
 from ..robot.model import DEFAULT_LINK_RADIUS, PUMA560
+from .analytic import AnalyticWorld
+from .base import World
 from .bullet import BulletWorld
 from .obstacles import Ball
 
@@ -55,3 +58,18 @@ def bullet_world(
         yield world
     finally:
         world.close()
+
+
+@contextlib.contextmanager
+def open_world(
+    backend: str, balls: Sequence[Ball], link_radius: float = DEFAULT_LINK_RADIUS
+) -> Iterator[World]:
+    """Either backend by name, ``"bullet"`` or ``"analytic"``, as a context manager (the
+    bullet world is the process's shared one, :func:`shared_bullet_world`)."""
+    if backend == "bullet":
+        with shared_bullet_world(balls, link_radius) as world:
+            yield world
+    elif backend == "analytic":
+        yield AnalyticWorld(balls, link_radius)
+    else:
+        raise ValueError(f"unknown backend {backend!r}; use 'bullet' or 'analytic'")

@@ -305,7 +305,7 @@ def test_sigterm_to_the_process_group_exits_130_keeping_finished_lines(tmp_path,
 def test_a_huge_worker_count_is_capped_and_its_pool_ends_with_the_run(tmp_path, sweeps, stop):
     """``--workers 10000`` once forked about 2,200 workers, ignored SIGTERM for minutes and
     left about 80 orphans after a SIGKILL of the parent."""
-    from repro.runs.execute import WORKERS_PER_CORE
+    from repro.runs.bounds import WORKERS_PER_CORE
 
     out = tmp_path / "w.jsonl"
     sweeps.append(s := Sweep(tmp_path, out, workers=10000))

@@ -20,7 +20,7 @@ def test_a_closest_approach_names_its_step_as_a_label_does():
 
 def test_a_count_of_one_is_singular_in_the_plan_summaries():
     """``s_sum 1 path segments`` and another arm's ``s_sum 1 moves`` once."""
-    from repro.cli.plan import counted
+    from repro.cli.plan_run import counted
 
     assert [counted(n, "move") for n in (0, 1, 2)] == ["0 moves", "1 move", "2 moves"]
     assert counted(1, "path segment") == "1 path segment"
