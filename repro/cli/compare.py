@@ -1,17 +1,13 @@
-"""``repro compare``: several planners on the same scenarios and seeds, side by side."""
+"""``repro compare``: its parser and the checks of its arguments, light (no planner,
+kernel or plotting imported), so that a mistyped argument is answered at once;
+:mod:`.compare_run` plans once they pass."""
 
 from __future__ import annotations
 
 import argparse
-import sys
-from pathlib import Path
 
 from ..planners.catalogue import planner_names
-from ..planners.overrides import parse_set_option
-from ..runs.store import ResultLines
-from ..studies.compare import MAX_PLANS, run_comparison, write_markdown
-from ..studies.compare_figure import update_figure
-from ..studies.sensitivity import parse_seeds
+from ..runs.bounds import MAX_PLANS, parse_seeds
 from .args import (
     Once,
     add_arm_options,
@@ -21,12 +17,10 @@ from .args import (
     add_time_limit,
     arm_choice,
     backend_of,
-    command_line,
     output_folder,
     planner_list,
 )
 from .commands import HELP
-from .warmup import say_compiling
 
 RESULTS = "compare.jsonl"
 """The results file in the output folder (one JSON line per plan; a re-run resumes)."""
@@ -81,37 +75,16 @@ def register(sub) -> None:
     add_pool(p)
     add_time_limit(p)
     add_arm_options(p, wrist="both")
-    p.set_defaults(func=run)
+    p.set_defaults(func="compare_run:run", check=check)
 
 
-def run(args: argparse.Namespace) -> int:
-    arm, other_arm = arm_choice(args)
-    backend = backend_of(args, other_arm)
-    planners = planner_list(args.planners)
-    seeds = parse_seeds(args.seeds)
-    overrides = parse_set_option(args.set or [])
+def check(args: argparse.Namespace) -> None:
+    """``repro compare``'s arguments, before anything heavy is imported: every scenario
+    readable and of one kind of arm (``args.arm``), the backend (``args.backend_name``),
+    the planners (``args.planner_names``), the seeds (``args.seed_list``) and the output
+    folder."""
+    args.arm, other_arm = arm_choice(args)
+    args.backend_name = backend_of(args, other_arm)
+    args.planner_names = planner_list(args.planners)
+    args.seed_list = parse_seeds(args.seeds)
     output_folder(args.out)
-    out = Path(args.out)
-    comparison = run_comparison(
-        args.scenarios,
-        planners,
-        seeds,
-        ResultLines(out / RESULTS, keep_paths=args.keep_paths),
-        backend,
-        overrides,
-        args.workers,
-        args.scheduler,
-        not args.no_progress,
-        say_compiling,
-        args.time_limit,
-        arm,
-    )
-    md = write_markdown(comparison, out / "compare.md", command_line("compare").strip())
-    for path in [out / RESULTS, md]:
-        print(f"wrote {path}", file=sys.stderr)
-    figure, kept = update_figure(comparison, out / "compare")
-    for path in figure:
-        print(
-            f"{'kept' if kept else 'wrote'} {path}{' (unchanged)' if kept else ''}", file=sys.stderr
-        )
-    return 0

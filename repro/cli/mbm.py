@@ -14,6 +14,7 @@ from ..errors import ReproError
 from ..machine import machine_line
 from ..planners.catalogue import ARM_PLANNERS, arm_planners
 from ..planners.problem import WRIST
+from ..runs.bounds import parse_seeds
 from ..runs.choice import ArmChoice
 from ..runs.execute import execute
 from ..runs.store import ResultLines
@@ -29,7 +30,7 @@ from ..studies.mbm import (
 )
 from ..studies.mbm_report import markdown, summary_data
 from ..studies.sections import replace_block
-from ..studies.sensitivity import MAX_TASKS, parse_seeds
+from ..studies.sensitivity import MAX_TASKS
 from .args import add_arm_options, add_pool, command_line, int_in, output_path, positive_float
 from .commands import HELP
 from .warmup import say_compiling

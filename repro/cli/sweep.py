@@ -9,6 +9,7 @@ from pathlib import Path
 
 from ..atomic import shown
 from ..errors import ReproError
+from ..runs.bounds import parse_seeds
 from ..runs.execute import execute
 from ..runs.store import ResultLines
 from ..scenarios.load import expand_specs
@@ -16,7 +17,6 @@ from ..studies.sensitivity import (
     check_size,
     grid_tasks,
     parse_grid,
-    parse_seeds,
     settings,
     write_heatmap,
     write_sweep_markdown,

@@ -11,6 +11,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from ..errors import ReproError
+from ..numbers import read_int
 
 SEED_END = 2**31 - 1
 """Every planner takes a seed in ``range(SEED_END)``, 0 <= seed < 2**31 - 1 (one range for
@@ -75,6 +76,29 @@ def check_seeds(seeds: Any, where: str = "seeds") -> list[int]:
     check_distinct(seeds, where)
     return seeds
 
+
+def parse_seeds(text: str) -> list[int]:
+    """``0-9`` or ``0,3,5`` to a list of seeds (integers >= 0, plain ASCII digits)."""
+    try:
+        if "-" in text:
+            lo, hi = (read_int(v.strip()) for v in text.split("-", 1))
+            if hi - lo >= MAX_SEEDS:
+                raise ReproError(f"--seeds {text!r}: more than {MAX_SEEDS} seeds")
+            seeds = list(range(lo, hi + 1))
+        else:
+            seeds = [read_int(v.strip()) for v in text.split(",")]
+    except ValueError:
+        raise ReproError(f"--seeds {text!r}: expected A-B or A,B,C (integers >= 0)") from None
+    if not seeds:
+        raise ReproError(f"--seeds {text!r}: empty")
+    if min(seeds) < 0 or max(seeds) >= SEED_END:
+        raise ReproError(f"--seeds {text!r}: a seed is an integer in [0, {SEED_END - 1}]")
+    check_distinct(seeds, f"--seeds {text!r}")
+    return seeds
+
+
+MAX_PLANS = 100_000
+"""The most plans one comparison may make (scenarios x planners x seeds)."""
 
 WORKERS_PER_CORE = 4
 """A local pool has at most this many workers per core (and never more than tasks): more

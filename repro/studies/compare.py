@@ -33,6 +33,7 @@ import numpy as np
 from ..atomic import write_text_atomic
 from ..errors import ReproError
 from ..planners.registry import require
+from ..runs.bounds import MAX_PLANS
 from ..runs.choice import PUMA_CHOICE, ArmChoice
 from ..runs.execute import execute
 from ..runs.record import Record
@@ -52,9 +53,6 @@ from .stats import (
     wilson,
 )
 from .tables import interval_cell, markdown_table, pair_runs
-
-MAX_PLANS = 100_000
-"""The most plans one comparison may make (scenarios x planners x seeds)."""
 
 POOLED = "pooled"
 """The name of the group of every scenario's runs together."""

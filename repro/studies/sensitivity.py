@@ -16,7 +16,7 @@ from ..atomic import write_text_atomic
 from ..errors import ReproError
 from ..numbers import read_float, read_int
 from ..planners.overrides import field_types, params_from_mapping, split_assignment
-from ..runs.bounds import SEED_END, check_distinct
+from ..runs.bounds import check_distinct
 from ..runs.choice import PUMA_CHOICE, ArmChoice
 from ..runs.record import Record
 from ..runs.task import Task
@@ -29,8 +29,6 @@ MAX_TASKS = 100_000
 """The most plans one sweep may make (settings x scenarios x seeds): about 7 minutes of
 planning on two cores at a few ms a plan, and a task list of a few hundred MB at most;
 larger studies are several sweeps into one results file."""
-MAX_SEEDS = MAX_TASKS
-"""The most seeds one ``--seeds`` may give."""
 
 
 DEFAULTS = "defaults"
@@ -126,26 +124,6 @@ def read_value(raw: str, kind: type, where: str) -> Any:
         return raw
     except ValueError:
         raise ReproError(f"{where}: cannot read {raw!r} as {kind.__name__}") from None
-
-
-def parse_seeds(text: str) -> list[int]:
-    """``0-9`` or ``0,3,5`` to a list of seeds (integers >= 0, plain ASCII digits)."""
-    try:
-        if "-" in text:
-            lo, hi = (read_int(v.strip()) for v in text.split("-", 1))
-            if hi - lo >= MAX_SEEDS:
-                raise ReproError(f"--seeds {text!r}: more than {MAX_SEEDS} seeds")
-            seeds = list(range(lo, hi + 1))
-        else:
-            seeds = [read_int(v.strip()) for v in text.split(",")]
-    except ValueError:
-        raise ReproError(f"--seeds {text!r}: expected A-B or A,B,C (integers >= 0)") from None
-    if not seeds:
-        raise ReproError(f"--seeds {text!r}: empty")
-    if min(seeds) < 0 or max(seeds) >= SEED_END:
-        raise ReproError(f"--seeds {text!r}: a seed is an integer in [0, {SEED_END - 1}]")
-    check_distinct(seeds, f"--seeds {text!r}")
-    return seeds
 
 
 def grid_tasks(

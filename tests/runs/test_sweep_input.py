@@ -4,7 +4,8 @@ made; an error names the ``--param`` it is about."""
 import pytest
 
 from repro.cli import main
-from repro.studies.sensitivity import parse_grid, parse_seeds
+from repro.runs.bounds import parse_seeds
+from repro.studies.sensitivity import parse_grid
 
 
 def sweep(tmp_path, *args):
