@@ -1,6 +1,7 @@
 """How soon a command answers when nothing needs compiling, for ``make bench``: the wall
 time of a fresh process (Python's start-up, the imports, numba's start-up and the kernels
-loaded from its cache all included), the median of :data:`RUNS` runs, beside its goal.
+loaded from its cache all included), the median of :data:`RUNS` runs, beside its goal
+(the plan's runs alternate with the floor's).
 Measures and reports; asserts nothing.
 
 * ``repro plan paper-5.1`` (as a user types it: PyBullet's world) with the kernels
@@ -15,8 +16,11 @@ Measures and reports; asserts nothing.
   kernel from numba's cache.
 
 The scenarios, results and the floor's kernel live in a temporary folder; the commands run
-there.  A run that printed the compile notice is marked: it measured a compile, not a
-cached start.
+there, with their bytecode cached as in a user's environment: Python writes it (an inherited
+``PYTHONDONTWRITEBYTECODE`` is dropped) into a cache in that folder
+(``PYTHONPYCACHEPREFIX``), which each command's untimed first run fills, so no timed run
+compiles a module's source (this package's, or numba's).  A run that printed the compile
+notice is marked: it measured a compile, not a cached start.
 """
 
 from __future__ import annotations
@@ -36,8 +40,9 @@ import numpy as np
 from ..planners.extras import ompl_installed
 from ..scenarios.generator import generate, to_toml
 
-RUNS = 3
-"""Timed runs per command (after one that is not timed)."""
+RUNS = 7
+"""Timed runs per command (after one that is not timed); the plan's alternate with the
+floor's, so that the two medians see the same machine."""
 PLAN_RATIO = 1.5
 """A plan's goal, as a multiple of the floor."""
 ERROR_GOAL = 0.5
@@ -101,19 +106,45 @@ def repro_command() -> list[str]:
     return [str(script)] if script.is_file() else [sys.executable, "-m", "repro.cli"]
 
 
+def user_environment(folder: Path) -> dict[str, str]:
+    """This process's environment, but with bytecode written and read from ``folder``'s
+    ``pycache`` (:func:`latencies`' runs)."""
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
+    env["PYTHONPYCACHEPREFIX"] = str(folder / "pycache")
+    return env
+
+
 def wall(argv: list[str], cwd: Path, exits: tuple[int, ...] = (0, 1)) -> tuple[float, float, bool]:
     """Seconds ``argv`` took in ``cwd`` from start to exit, its processor seconds, and
     whether it compiled (said so on stderr); a command that exits with another code than
     ``exits`` (0, or 1: a plan that failed, still an answer) raises, naming it."""
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
-    out = subprocess.run(argv, cwd=cwd, capture_output=True, text=True, env=os.environ)
+    out = subprocess.run(argv, cwd=cwd, capture_output=True, text=True, env=user_environment(cwd))
     seconds = time.perf_counter() - t
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = after.ru_utime + after.ru_stime - before.ru_utime - before.ru_stime
     if out.returncode not in exits:
         raise RuntimeError(f"{' '.join(argv)} exited {out.returncode}: {out.stderr[-2000:]}")
     return seconds, cpu, "compiling the planning kernels" in out.stderr
+
+
+def paired_walls(
+    what: str, argv: list[str], floor_argv: list[str], cwd: Path, ratio: float
+) -> tuple[Latency, Latency]:
+    """The floor's and ``argv``'s :func:`wall`, each run once untimed, then :data:`RUNS`
+    times in turn (floor, command, floor, ...): the floor's median and the command's, its
+    goal ``ratio`` times the floor's."""
+    wall(floor_argv, cwd)
+    wall(argv, cwd)
+    pairs = [(wall(floor_argv, cwd), wall(argv, cwd)) for _ in range(RUNS)]
+    out = []
+    for runs in zip(*pairs, strict=True):
+        seconds, cpu, compiled = zip(*runs, strict=True)
+        out.append((statistics.median(seconds), statistics.median(cpu), any(compiled)))
+    (fs, fc, fcomp), (cs, cc, ccomp) = out
+    floor = Latency("python importing numba, one kernel from its cache", fs, None, fc, fcomp)
+    return floor, Latency(what, cs, ratio * fs, cc, ccomp, fs)
 
 
 def median_wall(
@@ -159,20 +190,14 @@ def latencies() -> list[Latency]:
         here = Path(tmp)
         (here / "floor.py").write_text(FLOOR, encoding="utf-8")
         wall([sys.executable, "floor.py"], here)  # compiles the floor's kernel once
-        floor = median_wall(
-            "python importing numba, one kernel from its cache",
-            [sys.executable, "floor.py"],
-            here,
-            None,
-        )
-        f = floor.seconds
-        plan = median_wall(
+        floor, plan = paired_walls(
             f"`repro plan paper-5.1` (goal: {PLAN_RATIO:g} x the floor)",
             [*repro, "plan", "paper-5.1"],
+            [sys.executable, "floor.py"],
             here,
-            PLAN_RATIO * f,
-            f,
+            PLAN_RATIO,
         )
+        f = floor.seconds
         error = median_wall(
             "`repro plan paper-5.9`: its one-line error (no such scenario)",
             [*repro, "plan", "paper-5.9"],
