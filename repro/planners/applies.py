@@ -20,8 +20,8 @@ planners share:
   (:func:`~repro.planners.lattice_walk.plan_on_chain`), which steer a control point and
   end with one move to the goal configuration (no ``force_at``, ``goal_snap``,
   ``count_jumpouts``), OMPL's query in the arm's joint
-  space, and improved-complete as the improved walk with RRT-Connect from where it ends
-  (no trap watch, no lattice A*).  The lattice A* plans the PUMA560 alone.
+  space, and improved-complete as the improved walk, with its trap watch, and RRT-Connect
+  from where it ends (no lattice A*).  The lattice A* plans the PUMA560 alone.
 
 A field is declared read when some run can change the plan (its path, its success or its
 check counts) through it.  Some are read without that (:data:`READ_WITHOUT_EFFECT`): only
@@ -97,7 +97,7 @@ SIMPLIFY = frozenset({"ompl_simplify_checks"})
 ASTAR = frozenset({"astar_cost", "astar_max_expansions"})
 """The lattice A*'s cost and budget."""
 TRAP_WATCH = frozenset({"complete_escapes", "complete_escape_distance"})
-"""improved-complete's trap watch on the PUMA560 (:class:`~.complete.TrapWatch`)."""
+"""improved-complete's trap watch (:class:`~.complete.Trap`), on every arm."""
 
 LATTICE = FIELD | NEIGHBOURS | WALK | RRT
 """What both of the paper's walks read, on any arm."""
@@ -131,7 +131,7 @@ OWNERS: dict[str, str] = {
     **dict.fromkeys(OMPL_QUERY, "it sets OMPL's queries"),
     "ompl_simplify_checks": "it sets rrtconnect-simplify's path simplification",
     **dict.fromkeys(ASTAR, "it sets the lattice A*"),
-    **dict.fromkeys(TRAP_WATCH, "it sets improved-complete's trap watch on the PUMA560"),
+    **dict.fromkeys(TRAP_WATCH, "it sets improved-complete's trap watch"),
 }
 """Why a planner that does not read a field leaves it: the mechanism the field sets."""
 
@@ -157,10 +157,6 @@ OMPL_ARM_WHY: dict[str, str] = {
 """Why OMPL's planners on another arm leave the fields they leave on it alone."""
 COMPLETE_ARM_WHY: dict[str, str] = {
     **ARM_WALK_WHY,
-    **dict.fromkeys(
-        TRAP_WATCH,
-        "on another arm RRT-Connect takes over where the improved walk ends, not at a trap",
-    ),
     **dict.fromkeys(ASTAR, "on another arm the fallback is RRT-Connect"),
 }
 """Why improved-complete on another arm leaves what it reads on the PUMA560."""
@@ -212,7 +208,7 @@ PUMA_READS: dict[str, Reads | dict[str, Reads]] = {
 ARM_READS: dict[str, Reads] = {
     "improved": Reads(IMPROVED, ARM_WALK_WHY),
     "baseline": Reads(BASELINE, ARM_WALK_WHY),
-    "improved-complete": Reads(IMPROVED | OMPL_QUERY, COMPLETE_ARM_WHY),
+    "improved-complete": Reads(IMPROVED | TRAP_WATCH | OMPL_QUERY, COMPLETE_ARM_WHY),
     **{p.name: _ompl(p.simplify, frozenset(), OMPL_ARM_WHY) for p in OMPL_PLANNERS},
     LATTICE_ASTAR: Reads(frozenset(), why_all="lattice-astar plans the PUMA560 alone"),
 }

@@ -82,8 +82,8 @@ CATALOGUE: dict[str, Entry] = {
         Entry(
             COMPLETE,
             "the improved method, and RRT-Connect (without OMPL: the lattice A*) from where "
-            "its jump-out fails to escape (not in the paper; on another arm RRT-Connect "
-            "from where its walk fails)",
+            "its jump-out fails to escape (not in the paper; on another arm RRT-Connect to "
+            "the goal from that trap, or where its walk fails)",
         ),
         Entry(
             LATTICE_ASTAR,

@@ -35,6 +35,10 @@ check.  The fallback steps in when the jump-out fails to escape:
   was exhaustive), so a goal with no way to it costs one exhaustive search, not one per
   extreme point.
 
+On another arm (:func:`plan_complete_on_chain`) the same trap ends the walk
+(:func:`trap_walk`), as does any other failure of the walk but the time limit, and
+RRT-Connect from there to the goal configuration is followed to the goal.
+
 Guarantee: the planner terminates (at most max_steps + max_jumpouts iterations of the walk,
 each starting at most one fallback query of at most ``ompl_iterations`` polls, plus one
 final query).  It reaches the goal whenever the last query finds a path; RRT-Connect is
@@ -72,7 +76,7 @@ from ..world.arm_world import ArmWorld
 from ..world.base import World
 from .catalogue import LATTICE_ASTAR, RRTCONNECT
 from .extras import ompl_installed
-from .improved import improved_walk, jump_escape, walk
+from .improved import jump_escape, walk
 from .improved.invisible import invisible_ball, invisible_obstacle
 from .lattice_astar import STATUS, make_lattice, search_lattice
 from .lattice_walk import Setup, plan_on_chain, plan_on_lattice
@@ -112,12 +116,43 @@ def plan_improved_complete(
 
 
 @dataclass
+class Trap:
+    """The current trap of a walk (module docstring, **Trap**): its anchor, the end point of
+    the extreme point that started it, and the jump-outs in a row that failed to escape
+    it."""
+
+    anchor: Array | None = None
+    failures: int = 0
+
+    def caught(self, params: PlannerParams, x: Array) -> bool:
+        """Record the extreme point at ``x``: whether the jump-outs have now failed to
+        escape ``params.complete_escapes`` times in a row (a new trap, anchored at ``x``,
+        when ``x`` is farther than ``params.complete_escape_distance`` from the anchor)."""
+        if self.anchor is not None and distance(x, self.anchor) <= params.complete_escape_distance:
+            self.failures += 1
+        else:
+            self.anchor, self.failures = np.array(x, dtype=float), 0
+        return self.failures >= params.complete_escapes
+
+
+def trap_walk(st: Setup) -> tuple[bool, str, list[int]]:
+    """The improved walk of another arm until a trap catches it (:class:`Trap`): the
+    paper's jump-out while it escapes, and the walk's end, :data:`~.improved.TRAPPED`, at
+    the extreme point where it has failed ``complete_escapes`` times in a row."""
+    trap = Trap()
+
+    def escape(st: Setup, T: Array, Xg: Array, x: Array) -> tuple[Array, Array | None] | None:
+        return None if trap.caught(st.params, x) else jump_escape(st, T, Xg, x)
+
+    return walk(st, escape)
+
+
+@dataclass
 class TrapWatch:
     """The trap bookkeeping of one plan and its fallbacks (see the module docstring)."""
 
     planner: str
-    anchor: Array | None = None
-    failures: int = 0
+    trap: Trap = field(default_factory=Trap)
     places: list[Array] = field(default_factory=list)
     started: list[int] = field(default_factory=list)
     moves: list[int] = field(default_factory=list)
@@ -139,19 +174,15 @@ class TrapWatch:
     def escape(self, st: Setup, T: Array, Xg: Array, x: Array) -> tuple[Array, Array | None]:
         """The :data:`~repro.planners.improved.Escape` of improved-complete."""
         d = st.params.complete_escape_distance
-        if self.anchor is not None and distance(x, self.anchor) <= d:
-            self.failures += 1
-        else:
-            self.anchor, self.failures = np.array(x, dtype=float), 0
-        if self.failures < st.params.complete_escapes or not self.may_query(st):
+        if not self.trap.caught(st.params, x) or not self.may_query(st):
             return jump_escape(st, T, Xg, x)
-        anchor = self.anchor
+        anchor = self.trap.anchor
         again = any(distance(anchor, a) <= d for a in self.places)
         q = self.follow(st, None if again else anchor)
         if q is None:
             return jump_escape(st, T, Xg, x)
         self.places.append(anchor)
-        self.anchor, self.failures = None, 0
+        self.trap = Trap()
         return q, None
 
     def may_query(self, st: Setup) -> bool:
@@ -229,13 +260,14 @@ def plan_complete_on_chain(
     seed: int,
     fallback: OmplPlanner,
 ) -> ArmPlan:
-    """The improved planner with a complete fallback, on an arm: the improved walk, and
-    where it fails (any reason but the time limit), one query of ``fallback`` from where
-    it stopped to the goal configuration, on the same checker (the PUMA560's
-    ``improved-complete`` calls it when the jump-out fails to escape; here the walk's own
-    end is the hand-over)."""
+    """The improved planner with a complete fallback, on an arm: the improved walk until the
+    jump-out fails to escape (the trap of the module docstring, :func:`trap_walk`) or the
+    walk fails otherwise (any reason but the time limit), then one query of ``fallback``
+    from where it stopped to the goal configuration, on the same checker, followed to the
+    goal (the walk does not resume: the fallback moves every joint, the walk only the
+    lattice's)."""
     t0 = time.perf_counter()
-    walked = plan_on_chain(improved_walk, invisible_ball, world, problem, params, settings, seed)
+    walked = plan_on_chain(trap_walk, invisible_ball, world, problem, params, settings, seed)
     walked.details.fallback_ran = False
     if walked.success or walked.reason.startswith("time limit") or walked.reason == START_COLLIDES:
         return walked  # nothing for a fallback to plan from

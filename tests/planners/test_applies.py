@@ -471,11 +471,17 @@ ARM_EFFECTS = {
         },
     ),
     ("improved-complete", UR5_BOX, "goal", (("max_jumpouts", 3),)): (
-        (True, 42, 4114),
+        (True, 42, 4114),  # its jump-out budget spent at steps 28, 33, 34, then RRT-Connect
         {
             "ompl_iterations": (1, (False, 35, 3083)),
             "bqga_box": (0.1, (True, 41, 4388)),
+            # step 34's extreme point within 0.05 m of step 33's: trapped, RRT-Connect
+            "complete_escapes": (1, (True, 40, 3544)),
         },
+    ),
+    ("improved-complete", UR5_BOX, "goal", (("max_jumpouts", 3), ("complete_escapes", 1))): (
+        (True, 40, 3544),
+        {"complete_escape_distance": (0.001, (True, 42, 4114))},  # no trap: the budget
     ),
     # OMPL's solved paths are simplified on another arm (its checks counted in the plan's)
     ("rrtconnect", UR5_BOX, "goal", ()): ((True, 4, 2308), {"ompl_iterations": (1, (False, 0, 6))}),

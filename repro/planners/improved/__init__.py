@@ -52,10 +52,13 @@ from .virtual_target import virtual_target
 
 Array = npt.NDArray[np.float64]
 
-Escape = Callable[[Setup, Array, Array, Array], tuple[Array, Array | None]]
+Escape = Callable[[Setup, Array, Array, Array], tuple[Array, Array | None] | None]
 """What the walk does at an extreme point, after recording it: from joints T at end point
 x, trapped while heading for X_g, move (adding every move to ``st.trace``) and return the
-joints then reached with the next step's target (X_ggg, or None for a fresh X_gg)."""
+joints then reached with the next step's target (X_ggg, or None for a fresh X_gg); or
+return None to end the walk there, trapped (:data:`TRAPPED`)."""
+TRAPPED = "trapped: the jump-out failed to escape"
+"""The reason of a walk its :data:`Escape` ended at an extreme point."""
 
 
 def plan_improved(
@@ -125,7 +128,10 @@ def walk(st: Setup, escape: Escape) -> tuple[bool, str, list[int]]:
             x = trace.points[-1]
             if params.record_repeat:  # the repeat as a step where the arm stays (Table 4)
                 trace.add(T, x, jumpout=True)
-            T, x_ggg = escape(st, T, Xg, x)
+            escaped = escape(st, T, Xg, x)
+            if escaped is None:
+                return False, TRAPPED, extreme
+            T, x_ggg = escaped
 
 
 MOVED = -1
