@@ -50,6 +50,7 @@ def _heavy(modules: list[str]) -> list[str]:
         (["plan", "paper-5.1", "--out", "p.png"], 2),  # plan writes JSON
         (["plan", "scenarios/mbm/ur5/box/box-0001.toml", "--backend", "analytic"], 2),
         (["animate", "paper-5.9", "--out", "a.gif"], 2),
+        (["animate", "scenarios/mbm/ur5/box/box-0001.toml", "--out", "a.gif"], 2),
         (["compare", "paper-5.9", "--out", "o"], 2),
         (["compare", "paper-5.1", "--planners", "improved,nosuch", "--out", "o"], 2),
         (["compare", "paper-5.1", "--seeds", "1-x", "--out", "o"], 2),

@@ -6,9 +6,10 @@ from __future__ import annotations
 
 import argparse
 
+from ..atomic import shown
 from ..errors import ReproError
 from ..planners.catalogue import CATALOGUE, plugin_names
-from ..scenarios.spec import is_other_arm, read_spec
+from ..scenarios.spec import is_arm_scenario, is_other_arm, read_spec
 from .args import (
     add_arm_options,
     add_backend,
@@ -110,6 +111,11 @@ def check_plan(args: argparse.Namespace) -> None:
 
 def check_animate(args: argparse.Namespace) -> None:
     """``repro animate``'s arguments, before anything heavy is imported: the output and
-    the scenario."""
+    the scenario, one of the PUMA560's."""
     output_path(args.out)
-    read_spec(args.scenario)
+    if is_arm_scenario(read_spec(args.scenario)):
+        raise ReproError(
+            f"{shown(args.scenario)}: an arm scenario; repro animate plans the PUMA560's "
+            f"scenarios (e.g. paper-5.1). For another arm: repro plan {shown(args.scenario)} "
+            "--out p.json, then repro show p.json --out p.gif"
+        )

@@ -15,11 +15,9 @@ from ..runs.execute import run_plan, run_task
 from ..runs.record import Record
 from ..runs.saved import plan_json
 from ..runs.task import Task, resolve_params
-from ..scenarios.load import load_scenario
+from ..scenarios.load import parse_scenario
 from ..scenarios.spec import PUMA
-from .args import (
-    backend_of,
-)
+from .args import backend_of
 from .warmup import ready_kernels
 
 
@@ -56,7 +54,7 @@ def run_plan_command(args: argparse.Namespace) -> int:
     if args.other_arm:
         return run_arm_plan(args, args.text)
     backend = backend_of(args, False)
-    scenario = load_scenario(args.scenario)
+    scenario = parse_scenario(args.text, shown(args.scenario))
     overrides = parse_set_option(args.set or [])
     refuse_unused(args.planner, PUMA, resolve_params(scenario, overrides), "--set")
     ready_kernels()

@@ -228,10 +228,10 @@ class PlannerParams:
         default=0.05, metadata=valid(1e-4, 2.0, "m; the arm reaches about 0.9 m")
     )
     """improved-complete: a jump-out fails to escape when the next extreme point is within
-    this of the trap's first one, m; also the radius of the trap region the fallback path
-    must leave before the walk resumes.  0.05 m: about 4 of the wrist's lambda-steps at
-    Table 3's lambda (median 0.013 m), and above the 0.01-0.04 m over which the extreme
-    points of one trap spread in the same one-off count."""
+    this of the trap's first one, m; also, on the PUMA560, the radius of the trap region
+    the fallback path must leave before the walk resumes.  0.05 m: about 4 of the wrist's
+    lambda-steps at Table 3's lambda (median 0.013 m), and above the 0.01-0.04 m over which
+    the extreme points of one trap spread in the same one-off count."""
 
     def replace(self, **changes: Any) -> PlannerParams:
         """A copy with some fields changed (validated)."""

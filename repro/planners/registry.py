@@ -1,12 +1,14 @@
-"""The one list of planners: each name with its solve function and what it is.
+"""The planners with their code: each name of the catalogue (:mod:`.catalogue`) with its
+solve functions and what it is.
 
 Every planner has one signature, ``solve(world, problem, params, seed) -> PlanResult``
 (:class:`~repro.planners.problem.Problem`, :class:`~repro.planners.params.PlannerParams`).
-The command line's choices, the runs, the sweeps, the benchmark and the report all read
-this registry: the built-in planners of :data:`PLANNERS`, then those other distributions
-register under the entry-point group ``repro.planners`` (:mod:`repro.planners.plugins`),
-found by :func:`planner_names` and loaded by :func:`planner` in whatever process asks for
-them (a Dask worker from its own installed distributions).
+The command line builds its choices and checks its arguments from the light catalogue;
+the runs, the sweeps, the benchmark and the report read this registry: the built-in
+planners of :data:`PLANNERS`, then those other distributions register under the
+entry-point group ``repro.planners`` (:mod:`repro.planners.plugins`), found by
+:func:`~.catalogue.planner_names` and loaded by :func:`planner` in whatever process asks
+for them (a Dask worker from its own installed distributions).
 """
 
 from __future__ import annotations
@@ -142,7 +144,7 @@ def plan_arm(
     seed: int,
 ) -> ArmPlan:
     """Plan another arm's ``problem`` with the built-in planner ``name``
-    (:data:`ARM_PLANNERS`)."""
+    (:data:`~.catalogue.ARM_PLANNERS`)."""
     solve = PLANNERS[arm_planners([name])[0]].arm
     assert solve is not None
     return solve(world, problem, params, settings, seed)

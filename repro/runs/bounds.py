@@ -56,7 +56,7 @@ def check_distinct(values: Sequence[Any], where: str) -> None:
             raise ReproError(f"{where}: {v!r} is given twice; give each once")
 
 
-MAX_SEEDS = 100_000
+MAX_SEEDS = 100_000  # as many as one sweep plans (studies.sensitivity.MAX_TASKS)
 """The most seeds one call takes (more would only build a list too large to plan)."""
 
 

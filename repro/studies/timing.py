@@ -62,8 +62,8 @@ from ..scenarios.load import load_scenario
 from ..world import open_world
 from .benchmark import OPTIMUM, suite_tasks
 from .breakdown import plan_breakdown
+from .latency import RUNS, latencies
 from .latency import TABLE_HEAD as LATENCY_HEAD
-from .latency import latencies
 from .speed_targets import (
     TABLE_HEAD,
     VAMP_MEDIAN_US,
@@ -369,8 +369,9 @@ def measure(repeat: int, breakdown: bool, say: Output) -> None:
         say(target.row())
     say(
         "\n### How soon a command answers (the kernels compiled in numba's cache)\n\n"
-        "Each the wall time of a fresh process, start-up included, the median of "
-        "three runs after one more (`repro/studies/latency.py`).\n\n" + LATENCY_HEAD
+        "Each the wall time of a fresh process, start-up included, its bytecode cached, "
+        f"the median of {RUNS} runs after one more, the plan's in turn with the floor's "
+        "(`repro/studies/latency.py`).\n\n" + LATENCY_HEAD
     )
     for latency in latencies():
         say(latency.row())
