@@ -36,8 +36,10 @@ check.  The fallback steps in when the jump-out fails to escape:
   extreme point.
 
 On another arm (:func:`plan_complete_on_chain`) the same trap ends the walk
-(:func:`trap_walk`), as does any other failure of the walk but the time limit, and
-RRT-Connect from there to the goal configuration is followed to the goal.
+(:func:`trap_walk`; unless the goal point has no collision-free IK solution for the
+fallback to go to, when the jump-out is made instead), as does any other failure of the
+walk but the time limit, and RRT-Connect from there to the goal configuration is
+followed to the goal.
 
 Guarantee: the planner terminates (at most max_steps + max_jumpouts iterations of the walk,
 each starting at most one fallback query of at most ``ompl_iterations`` polls, plus one
@@ -59,6 +61,7 @@ paths.
 
 from __future__ import annotations
 
+import functools
 import time
 from dataclasses import dataclass, field
 
@@ -75,12 +78,13 @@ from ..robot.model import PUMA560
 from ..world.arm_world import ArmWorld
 from ..world.base import World
 from .catalogue import LATTICE_ASTAR, RRTCONNECT
+from .details import Details
 from .extras import ompl_installed
 from .improved import jump_escape, walk
 from .improved.invisible import invisible_ball, invisible_obstacle
 from .lattice_astar import STATUS, make_lattice, search_lattice
 from .lattice_walk import Setup, plan_on_chain, plan_on_lattice
-from .motion import Checker, motion_steps
+from .motion import ArmChecker, Checker, motion_steps
 from .ompl import OmplPlanner, connect, connect_arm, goal_configuration, reduce_vertices
 from .params import PlannerParams
 from .problem import START_COLLIDES, ArmProblem, ArmSettings, Problem
@@ -135,14 +139,35 @@ class Trap:
         return self.failures >= params.complete_escapes
 
 
-def trap_walk(st: Setup) -> tuple[bool, str, list[int]]:
+@dataclass
+class HandOver:
+    """Where another arm's fallback goes: the goal configuration of ``problem`` (its own,
+    or a numeric IK solution for a goal point, :func:`~.ompl.goal_configuration`), solved
+    once, when first asked for, on the plan's checker, with what the IK cost."""
+
+    problem: ArmProblem
+    settings: ArmSettings
+    seed: int
+    solved: tuple[Array | None, Details] | None = None
+
+    def goal(self, checker: ArmChecker) -> tuple[Array | None, Details]:
+        if self.solved is None:
+            self.solved = goal_configuration(checker, self.problem, self.settings, self.seed)
+        return self.solved
+
+
+def trap_walk(hand: HandOver, st: Setup) -> tuple[bool, str, list[int]]:
     """The improved walk of another arm until a trap catches it (:class:`Trap`): the
     paper's jump-out while it escapes, and the walk's end, :data:`~.improved.TRAPPED`, at
-    the extreme point where it has failed ``complete_escapes`` times in a row."""
+    the extreme point where it has failed ``complete_escapes`` times in a row, unless the
+    fallback has no goal configuration to go to (``hand``), when the jump-out is made
+    instead (as on the PUMA560 when a query finds no path)."""
     trap = Trap()
 
     def escape(st: Setup, T: Array, Xg: Array, x: Array) -> tuple[Array, Array | None] | None:
-        return None if trap.caught(st.params, x) else jump_escape(st, T, Xg, x)
+        if trap.caught(st.params, x) and hand.goal(st.search.checker)[0] is not None:
+            return None
+        return jump_escape(st, T, Xg, x)
 
     return walk(st, escape)
 
@@ -267,12 +292,14 @@ def plan_complete_on_chain(
     goal (the walk does not resume: the fallback moves every joint, the walk only the
     lattice's)."""
     t0 = time.perf_counter()
-    walked = plan_on_chain(trap_walk, invisible_ball, world, problem, params, settings, seed)
+    hand = HandOver(problem, settings, seed)
+    walk_ = functools.partial(trap_walk, hand)
+    walked = plan_on_chain(walk_, invisible_ball, world, problem, params, settings, seed)
     walked.details.fallback_ran = False
     if walked.success or walked.reason.startswith("time limit") or walked.reason == START_COLLIDES:
         return walked  # nothing for a fallback to plan from
     checker = walked.checker
-    goal, ik = goal_configuration(checker, problem, settings, seed)
+    goal, ik = hand.goal(checker)
     d = walked.details
     d.ik_s, d.ik_starts, d.ik_found = ik.ik_s, ik.ik_starts, ik.ik_found
     if goal is None:

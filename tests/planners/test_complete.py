@@ -3,18 +3,26 @@ where its jump-out does not."""
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 import pytest
 from conftest import shell
 
 import repro.planners.complete as complete
+from repro.planners.details import Details
+from repro.planners.improved import TRAPPED as WALK_TRAPPED
+from repro.planners.improved.invisible import invisible_ball
+from repro.planners.lattice_walk import plan_on_chain
 from repro.planners.motion import motion_steps
 from repro.planners.params import PlannerParams
-from repro.planners.problem import Problem
+from repro.planners.problem import ArmSettings, Problem
 from repro.planners.registry import PLANNERS
 from repro.runs.execute import run_plan
+from repro.runs.posed import posed
 from repro.scenarios.generator import generate
 from repro.scenarios.load import load_scenario
+from repro.studies.mbm import MBM_ROOT
 from repro.world import AnalyticWorld
 
 OWN = {"fallback", "dense_dx_sum"}
@@ -173,3 +181,21 @@ def test_shortcut_keeps_only_provably_free_motions():
     qs = rng.uniform(-2.0, 2.0, (2000, 3))
     hit = qs[np.asarray(world.in_collision(qs), dtype=bool)][0]
     assert complete.reduce_vertices(complete.Checker(world), np.stack([path[0], hit])) is None
+
+
+@pytest.mark.parametrize("has_goal", [True, False])
+def test_another_arm_hands_over_at_a_trap_only_with_a_goal_to_go_to(has_goal):
+    """On the UR5, with ``complete_escapes`` = 1, step 34's extreme point is a trap: the walk
+    ends there when the fallback has a goal configuration; when it has none (a goal point
+    without an IK solution), the jump-outs go on until their budget is spent, as on the
+    PUMA560 when a query finds no path."""
+    spec = MBM_ROOT / "ur5" / "box" / "box-0001.toml"
+    p = posed(spec.read_text(encoding="utf-8"), str(spec), "")
+    params = PlannerParams().replace(max_jumpouts=3, complete_escapes=1)
+    hand = complete.HandOver(p.problem, ArmSettings(), 0)
+    goal = np.asarray(p.problem.goal, dtype=float) if has_goal else None
+    hand.solved = (goal, Details())
+    walk = functools.partial(complete.trap_walk, hand)
+    walked = plan_on_chain(walk, invisible_ball, p.world, p.problem, params, ArmSettings(), 0)
+    assert walked.extreme == [28, 33, 34]
+    assert walked.reason == (WALK_TRAPPED if has_goal else "jump-out budget of 3 spent")
