@@ -110,8 +110,18 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 
 def entry() -> None:
-    """The console script: run :func:`main`, then exit quietly with its code."""
-    sys.exit(main())
+    """The console script: run :func:`main`, flush its output, then end the process with
+    its code at once.  Every command has finished its work, stopped its pools and written
+    its files (atomically) before :func:`main` returns, so the interpreter's teardown is
+    skipped: freeing every module, numba's compiled kernels and PyBullet's client took
+    about 0.2 s of every command's answer."""
+    code = main()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (BrokenPipeError, ValueError):  # a reader that left, or a closed stream
+            pass
+    os._exit(code)
 
 
 if __name__ == "__main__":
