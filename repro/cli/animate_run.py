@@ -10,18 +10,17 @@ from ..atomic import shown
 from ..planners.overrides import parse_set_option
 from ..runs.execute import run_plan
 from ..runs.record import Record
-from ..scenarios.load import load_scenario
+from ..scenarios.load import parse_scenario
 from ..viz.animate import animate
-from .args import backend_of
 from .warmup import ready_kernels
 
 
 def run_animate(args: argparse.Namespace) -> int:
     """``repro animate``, its arguments checked by :func:`.plan.check_animate`."""
-    scenario = load_scenario(args.scenario)
+    scenario = parse_scenario(args.text, shown(args.scenario))
     overrides = parse_set_option(args.set or [])
     ready_kernels()
-    result = run_plan(scenario, args.planner, args.seed, backend_of(args, False), overrides)
+    result = run_plan(scenario, args.planner, args.seed, args.backend_name, overrides)
     path = animate(
         Record.of(result, scenario=scenario), args.out, fps=args.fps, max_frames=args.frames
     )

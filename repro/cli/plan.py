@@ -96,12 +96,12 @@ def register(sub) -> None:
 
 def check_plan(args: argparse.Namespace) -> None:
     """``repro plan``'s arguments, before anything heavy is imported: the output, the
-    scenario (read into ``args.text``; whose arm, into ``args.other_arm``), the backend and
-    the PUMA560's refusal of another arm's options."""
+    scenario (read into ``args.text``; whose arm, into ``args.other_arm``), the backend
+    (``args.backend_name``) and the PUMA560's refusal of another arm's options."""
     json_output(args.out, "plan")
     args.text = read_spec(args.scenario)
     args.other_arm = is_other_arm(args.text, args.robot or "")
-    backend_of(args, args.other_arm)
+    args.backend_name = backend_of(args, args.other_arm)
     if not args.other_arm and (args.moved_joints or args.wrist != "goal"):
         raise ReproError(
             "--wrist and --moved-joints are for another arm than the PUMA560 (whose lattice "
@@ -110,12 +110,15 @@ def check_plan(args: argparse.Namespace) -> None:
 
 
 def check_animate(args: argparse.Namespace) -> None:
-    """``repro animate``'s arguments, before anything heavy is imported: the output and
-    the scenario, one of the PUMA560's."""
+    """``repro animate``'s arguments, before anything heavy is imported: the output, the
+    scenario (read into ``args.text``), one of the PUMA560's, and the backend
+    (``args.backend_name``)."""
     output_path(args.out)
-    if is_arm_scenario(read_spec(args.scenario)):
+    args.text = read_spec(args.scenario)
+    if is_arm_scenario(args.text):
         raise ReproError(
             f"{shown(args.scenario)}: an arm scenario; repro animate plans the PUMA560's "
             f"scenarios (e.g. paper-5.1). For another arm: repro plan {shown(args.scenario)} "
             "--out p.json, then repro show p.json --out p.gif"
         )
+    args.backend_name = backend_of(args, False)

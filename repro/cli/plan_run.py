@@ -8,8 +8,8 @@ import sys
 
 from ..atomic import shown, write_json_atomic
 from ..planners.applies import refuse_unused
+from ..planners.catalogue import CATALOGUE
 from ..planners.overrides import parse_set_option
-from ..planners.registry import PLANNERS
 from ..planners.result import PlanResult
 from ..runs.execute import run_plan, run_task
 from ..runs.record import Record
@@ -17,7 +17,6 @@ from ..runs.saved import plan_json
 from ..runs.task import Task, resolve_params
 from ..scenarios.load import parse_scenario
 from ..scenarios.spec import PUMA
-from .args import backend_of
 from .warmup import ready_kernels
 
 
@@ -32,7 +31,7 @@ def steps_text(result: PlanResult) -> str:
     states = result.details.path_states
     if states is None:
         return f"s_sum {result.s_sum}"
-    spec = PLANNERS.get(result.planner)
+    spec = CATALOGUE.get(result.planner)
     whose = "OMPL path" if spec is not None and spec.extra == "ompl" else "path"
     return f"s_sum {counted(result.s_sum, 'path segment')} (between {states} {whose} states)"
 
@@ -53,12 +52,13 @@ def run_plan_command(args: argparse.Namespace) -> int:
     """``repro plan``, its arguments checked by :func:`.plan.check_plan`."""
     if args.other_arm:
         return run_arm_plan(args, args.text)
-    backend = backend_of(args, False)
     scenario = parse_scenario(args.text, shown(args.scenario))
     overrides = parse_set_option(args.set or [])
     refuse_unused(args.planner, PUMA, resolve_params(scenario, overrides), "--set")
     ready_kernels()
-    result = run_plan(scenario, args.planner, args.seed, backend, overrides, args.time_limit)
+    result = run_plan(
+        scenario, args.planner, args.seed, args.backend_name, overrides, args.time_limit
+    )
     for w in result.warnings:
         print(f"repro: warning: {w}", file=sys.stderr)
     if args.out:

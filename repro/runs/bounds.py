@@ -1,6 +1,7 @@
 """What one run may be asked, checked before anything is planned: its seeds, its time
-limit and the workers of a pool.  Light (the standard library alone), so that the command
-line checks its arguments before it imports anything heavy."""
+limit, how many plans a comparison makes and the workers of a pool.  Light (the standard
+library alone), so that the command line checks its arguments before it imports anything
+heavy."""
 
 from __future__ import annotations
 

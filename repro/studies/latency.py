@@ -138,13 +138,17 @@ def paired_walls(
     wall(floor_argv, cwd)
     wall(argv, cwd)
     pairs = [(wall(floor_argv, cwd), wall(argv, cwd)) for _ in range(RUNS)]
-    out = []
-    for runs in zip(*pairs, strict=True):
-        seconds, cpu, compiled = zip(*runs, strict=True)
-        out.append((statistics.median(seconds), statistics.median(cpu), any(compiled)))
-    (fs, fc, fcomp), (cs, cc, ccomp) = out
-    floor = Latency("python importing numba, one kernel from its cache", fs, None, fc, fcomp)
-    return floor, Latency(what, cs, ratio * fs, cc, ccomp, fs)
+    floors, commands = zip(*pairs, strict=True)
+    floor = _median("python importing numba, one kernel from its cache", floors, None)
+    return floor, _median(what, commands, ratio * floor.seconds, floor.seconds)
+
+
+def _median(what: str, runs, goal: float | None, floor: float | None = None) -> Latency:
+    """The :class:`Latency` of the :func:`wall` results ``runs``: their medians."""
+    seconds, cpu, compiled = zip(*runs, strict=True)
+    return Latency(
+        what, statistics.median(seconds), goal, statistics.median(cpu), any(compiled), floor
+    )
 
 
 def median_wall(
@@ -157,11 +161,7 @@ def median_wall(
 ) -> Latency:
     """:func:`wall` of ``argv``: one run untimed, then the medians of :data:`RUNS`."""
     wall(argv, cwd, exits)
-    runs = [wall(argv, cwd, exits) for _ in range(RUNS)]
-    seconds, cpu, compiled = zip(*runs, strict=True)
-    return Latency(
-        what, statistics.median(seconds), goal, statistics.median(cpu), any(compiled), floor
-    )
+    return _median(what, [wall(argv, cwd, exits) for _ in range(RUNS)], goal, floor)
 
 
 def compare_scenarios(folder: Path) -> list[str]:
